@@ -1,0 +1,1 @@
+//! Rendering diagnostics: human text through miette, and the JSON array of `--format json`.

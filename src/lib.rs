@@ -1,0 +1,23 @@
+//! irs: Interpretable Responsibility Sharing for task-and-motion planning.
+//!
+//! The crate is a compiler and interpreter for three small languages (domains `.irsd`,
+//! problems `.irsp`, rules `.irs`) plus the planner that uses them. Data flows one way:
+//!
+//! ```text
+//!  source ─► syntax ─► AST ─► lower ─► kg::KnowledgeGraph ─┬─► check ─► diagnostics
+//!                 │                                         └─► (plan, cpg, learn: later stages)
+//!                 └─► fmt ─► canonical text (re-parsed and compared before it is returned)
+//! ```
+//!
+//! Architecture invariants (docs/dev/architecture.md): parsing never panics and never fails
+//! outright; every diagnostic has a stable code and a doc entry; the library does no terminal IO;
+//! the same inputs give byte-identical outputs.
+
+pub mod check;
+pub mod diag;
+pub mod driver;
+pub mod fmt;
+pub mod kg;
+pub mod lower;
+pub mod source;
+pub mod syntax;

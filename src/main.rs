@@ -1,0 +1,5 @@
+//! `irsc`: the command-line front end of irs.
+
+fn main() -> std::process::ExitCode {
+    std::process::ExitCode::SUCCESS
+}
