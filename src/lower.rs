@@ -1,8 +1,30 @@
 //! Lowering: resolve names and types across a domain, its problems and rule files, and build the
 //! knowledge graph.
+//!
+//! A [`Unit`] is one domain with the problems and rule files that name it. Lowering resolves the
+//! domain's vocabulary ([`domain::Domain`]), instantiates every member of every problem family
+//! ([`family`]), checks the rules against both, and builds the [`KnowledgeGraph`]. It never stops
+//! at the first error: every item is checked and every problem reported, once.
+//!
+//! ```irs
+//! domain serving
+//! type item
+//! predicate held(o: item)
+//! action drop(o: item)
+//!   pre holdng(o)          # E0102 unknown predicate `holdng`, help: did you mean `held`?
+//! ```
 
 pub mod codes;
+pub mod cond;
+pub mod domain;
+pub mod eval;
+pub mod family;
+pub mod problem;
+pub mod rules;
+pub mod text;
+pub mod types;
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 
 use crate::diag::Diag;
@@ -10,7 +32,11 @@ use crate::kg::KnowledgeGraph;
 use crate::source::SourceFile;
 use crate::syntax::ast;
 
-/// One domain with the problems and rule files that name it: the unit that is lowered and checked.
+pub use domain::Domain;
+pub use family::{Family, Instance, Member};
+pub use problem::ProblemInfo;
+
+/// One domain with the problems and rule files naming it: the unit that is lowered and checked.
 #[derive(Debug, Default)]
 pub struct Unit {
     pub domain: Option<(Arc<SourceFile>, ast::DomainFile)>,
@@ -22,11 +48,45 @@ pub struct Unit {
 #[derive(Debug, Default)]
 pub struct Lowered {
     pub kg: KnowledgeGraph,
+    /// Every lowering error, sorted and deduplicated.
     pub diags: Vec<Diag>,
+    /// The domain's resolved vocabulary (empty, with `declared == false`, without a domain).
+    pub domain: Domain,
+    /// The unit's problems in order, with their instantiated members.
+    pub problems: Vec<ProblemInfo>,
 }
 
 /// Resolves names and types and builds the knowledge graph.
 pub fn lower_unit(unit: &Unit) -> Lowered {
-    let _ = unit;
-    Lowered::default()
+    let mut diags = Vec::new();
+    let domain = match &unit.domain {
+        Some((file, ast)) => domain::lower_domain(file, ast, &mut diags),
+        None => Domain::default(),
+    };
+    let problems: Vec<ProblemInfo> =
+        unit.problems.iter().map(|(file, ast)| problem::lower_problem(file, ast, &domain, &mut diags)).collect();
+    let objects = problem_objects(&problems);
+    let mut seen = rules::SeenRules::new();
+    for (file, ast) in &unit.rules {
+        rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
+    }
+    let kg = crate::kg::build::build(unit, &domain, &problems);
+    crate::diag::sort_and_dedup(&mut diags);
+    Lowered { kg, diags, domain, problems }
+}
+
+/// Every object of every instantiated member with the types it has, or `None` without problems.
+fn problem_objects(problems: &[ProblemInfo]) -> Option<BTreeMap<String, BTreeSet<String>>> {
+    if problems.is_empty() {
+        return None;
+    }
+    let mut objects: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for instance in problems.iter().flat_map(|p| p.instances.iter()) {
+        for (name, ty) in &instance.objects {
+            if !objects.get(name).is_some_and(|types| types.contains(ty)) {
+                objects.entry(name.clone()).or_default().insert(ty.clone());
+            }
+        }
+    }
+    Some(objects)
 }

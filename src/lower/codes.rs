@@ -1,6 +1,264 @@
 //! Diagnostic codes of name and type resolution (E01xx domain, E02xx rules, E03xx problems).
+//!
+//! Name-resolution codes (unknown type, predicate or name, arity and argument type mismatch,
+//! contradictory condition) are reported wherever the name occurs: in the domain, in a rule file
+//! or in a problem file. They are E01xx because they resolve against the domain's vocabulary.
 
-use crate::diag::Code;
+use crate::diag::{Code, Severity};
+
+pub static UNKNOWN_TYPE: Code = Code {
+    code: "E0101",
+    name: "unknown-type",
+    severity: Severity::Error,
+    summary: "a type name that the domain does not declare",
+    why: "every parameter, variable, constant and object has a type from the domain's type DAG; an undeclared type cannot be checked or grounded",
+    example: "domain d\ntype item\npredicate on(s: surfce, o: item)",
+    fix: "declare the type with `type surface`, or correct the spelling",
+};
+
+pub static UNKNOWN_PREDICATE: Code = Code {
+    code: "E0102",
+    name: "unknown-predicate",
+    severity: Severity::Error,
+    summary: "an atom names a predicate that the domain does not declare",
+    why: "the planner and the rule evaluator only know the declared predicates; an atom over an unknown one can never hold",
+    example: "domain d\ntype item\npredicate held(o: item)\naction drop(o: item)\n  pre holdng(o)",
+    fix: "declare the predicate, or correct the spelling (`held`)",
+};
+
+pub static UNKNOWN_NAME: Code = Code {
+    code: "E0103",
+    name: "unknown-name",
+    severity: Severity::Error,
+    summary: "an argument is neither a variable in scope, a domain constant nor a declared object",
+    why: "a name that refers to nothing makes the atom meaningless; usually it is a misspelt parameter",
+    example: "domain d\ntype item\npredicate held(o: item)\naction drop(o: item)\n  pre held(p)",
+    fix: "use a parameter, a quantified variable, a constant or an object the problems declare",
+};
+
+pub static UNKNOWN_ACTION: Code = Code {
+    code: "E0104",
+    name: "unknown-action",
+    severity: Severity::Error,
+    summary: "an auxiliary's `using` or `share` clause names an action the domain does not declare",
+    why: "the preparing sub-problem and the responsibility split are built from these actions; an unknown action cannot be planned with",
+    example: "domain d\ntype tray\npredicate loaded(t: tray)\nauxiliary tray(t: tray)\n  prepare loaded(t)\n  share cary",
+    fix: "name a declared action, or correct the spelling",
+};
+
+pub static ARITY_MISMATCH: Code = Code {
+    code: "E0105",
+    name: "arity-mismatch",
+    severity: Severity::Error,
+    summary: "an atom or motion constraint has the wrong number of arguments",
+    why: "arguments are matched to parameters by position; a missing or extra argument has no meaning",
+    example: "domain d\ntype item\npredicate held(o: item)\naction drop(o: item)\n  pre held(o, o)",
+    fix: "pass exactly as many arguments as the predicate declares parameters",
+};
+
+pub static ARGUMENT_TYPE_MISMATCH: Code = Code {
+    code: "E0106",
+    name: "argument-type-mismatch",
+    severity: Severity::Error,
+    summary: "an argument's type is not a subtype of the parameter's type",
+    why: "a fact over an object of the wrong type can never be produced by a well-typed action; the mistake is usually swapped arguments",
+    example: "domain d\ntype item\ntype surface\npredicate on(s: surface, o: item)\naction put(s: surface, o: item)\n  eff on(o, s)",
+    fix: "swap the arguments, or declare the argument's type as a subtype of the parameter's type",
+};
+
+pub static DUPLICATE_DECLARATION: Code = Code {
+    code: "E0107",
+    name: "duplicate-declaration",
+    severity: Severity::Error,
+    summary: "a domain declares the same type, constant, predicate, action, auxiliary or parameter name twice",
+    why: "names are looked up by their spelling; two declarations of one name make every use ambiguous",
+    example: "domain d\ntype item\ntype item",
+    fix: "remove or rename one of the declarations",
+};
+
+pub static TYPE_CYCLE: Code = Code {
+    code: "E0108",
+    name: "type-cycle",
+    severity: Severity::Error,
+    summary: "a type is, through its supertypes, a supertype of itself",
+    why: "types form a directed acyclic graph under the implicit root `object`; a cycle makes subtyping meaningless",
+    example: "domain d\ntype a: b\ntype b: a",
+    fix: "remove one supertype edge of the cycle",
+};
+
+pub static QUALIFIER_NOT_ALLOWED: Code = Code {
+    code: "E0109",
+    name: "qualifier-not-allowed",
+    severity: Severity::Error,
+    summary: "an `init` or `goal` qualifier in an action precondition or effect",
+    why: "actions are about the current state; `init` and `goal` only make sense in sub-goals and rule conditions",
+    example: "domain d\ntype item\npredicate held(o: item)\naction drop(o: item)\n  pre init held(o)",
+    fix: "drop the qualifier: `pre held(o)`",
+};
+
+pub static WILDCARD_IN_ADD: Code = Code {
+    code: "E0110",
+    name: "wildcard-in-add-effect",
+    severity: Severity::Error,
+    summary: "an add effect has a `_` argument",
+    why: "a wildcard matches any object, so a delete can remove every matching fact, but an add must name the one fact it makes true",
+    example: "domain d\ntype item\ntype surface\npredicate on(s: surface, o: item)\naction put(s: surface, o: item)\n  eff on(_, o)",
+    fix: "name the argument with a parameter, or quantify: `forall s: surface: on(s, o)`",
+};
+
+pub static CONTRADICTORY_CONDITION: Code = Code {
+    code: "E0111",
+    name: "contradictory-condition",
+    severity: Severity::Error,
+    summary: "a conjunction requires both an atom and its negation, or both `x = y` and `x != y`",
+    why: "such a condition can never hold, so the action never fires, the sub-goal is unreachable or the rule never matches",
+    example: "domain d\ntype item\npredicate held(o: item)\naction drop(o: item)\n  pre held(o) and not held(o)",
+    fix: "remove one of the two contradictory conjuncts",
+};
+
+pub static INVALID_MOTION_CONSTRAINT: Code = Code {
+    code: "E0112",
+    name: "invalid-motion-constraint",
+    severity: Severity::Error,
+    summary: "a motion constraint outside the closed set, or with an argument that is not a parameter of the action",
+    why: "the motion planner implements exactly `grasp`, `release`, `rest-on`, `reach`, `pour` and `hand-over`, each over the action's own parameters",
+    example: "domain d\ntype gripper\ntype item\naction pick(g: gripper, o: item)\n  motion grab(g, o)",
+    fix: "use one of `grasp`, `release`, `rest-on`, `reach`, `pour`, `hand-over` with the action's parameters",
+};
+
+pub static UNKNOWN_AUXILIARY: Code = Code {
+    code: "E0201",
+    name: "unknown-auxiliary",
+    severity: Severity::Error,
+    summary: "a rule decides about an auxiliary object the domain does not declare",
+    why: "rules decide whether to use a declared auxiliary; a rule about anything else can never apply",
+    example: "rules r for serving\nrule a: use trey\n  when init on(kitchen_counter, _)",
+    fix: "name an `auxiliary` of the domain, or correct the spelling",
+};
+
+pub static CONFIDENCE_OUT_OF_RANGE: Code = Code {
+    code: "E0202",
+    name: "confidence-out-of-range",
+    severity: Severity::Error,
+    summary: "a rule's confidence is outside [0, 1]",
+    why: "confidence is a probability; the decision picks the matching rule with the highest one, so values outside [0, 1] distort it",
+    example: "rules r for serving\nrule a: use tray\n  when init on(kitchen_counter, _)\n  confidence 1.5",
+    fix: "write a confidence between 0 and 1",
+};
+
+pub static UNQUALIFIED_ATOM_IN_RULE: Code = Code {
+    code: "E0203",
+    name: "unqualified-atom-in-rule",
+    severity: Severity::Error,
+    summary: "a rule condition has a bare atom without `init` or `goal`",
+    why: "a rule is evaluated before planning, on the initial state and the goal; a bare atom does not say which one it asks about",
+    example: "rules r for serving\nrule a: use tray\n  when on(kitchen_counter, _)",
+    fix: "write `init on(kitchen_counter, _)` or `goal on(kitchen_counter, _)`",
+};
+
+pub static INVALID_SUPPORT: Code = Code {
+    code: "E0204",
+    name: "invalid-support",
+    severity: Severity::Error,
+    summary: "a rule's support is not a non-negative integer",
+    why: "support counts the training rows a rule covers; a fraction or a negative count has no meaning",
+    example: "rules r for serving\nrule a: use tray\n  when init on(kitchen_counter, _)\n  support 2.5",
+    fix: "write a whole number such as `support 41`",
+};
+
+pub static DUPLICATE_RULE: Code = Code {
+    code: "E0205",
+    name: "duplicate-rule",
+    severity: Severity::Error,
+    summary: "two rules of one unit have the same name",
+    why: "rule names identify the rule that decided in explanations and in learned rule sets; a repeated name is ambiguous",
+    example: "rules r for serving\nrule a: use tray\n  when true\nrule a: avoid tray\n  when true",
+    fix: "rename one of the rules",
+};
+
+pub static UNKNOWN_PARAMETER: Code = Code {
+    code: "E0301",
+    name: "unknown-parameter",
+    severity: Severity::Error,
+    summary: "a name is used where a number or tuple is required, but it is neither a loop variable nor a parameter",
+    why: "arithmetic, tuple fields, indexing and range bounds need a value; a plain name only stands for an object",
+    example: "problem p for serving\nobject obj{i}: item for i in 0..m - 1",
+    fix: "declare the parameter with `param m in 1..5`, or correct the spelling",
+};
+
+pub static EXPRESSION_TYPE_ERROR: Code = Code {
+    code: "E0302",
+    name: "expression-type-error",
+    severity: Severity::Error,
+    summary: "an expression of a problem file cannot be evaluated: wrong kind of value, field out of range, non-integer bound or division by zero",
+    why: "every member of a scenario family must evaluate to concrete objects, facts and poses",
+    example: "problem p for serving\nparam t in [(kitchen_counter, 1, 2)]\nobject x: item\ninit on(t.3, x)",
+    fix: "use a tuple field that exists, integer range bounds and numbers where arithmetic is done",
+};
+
+pub static UNKNOWN_OBJECT: Code = Code {
+    code: "E0303",
+    name: "unknown-object",
+    severity: Severity::Error,
+    summary: "a fact of a problem names an object that is neither declared by the problem nor a domain constant",
+    why: "the initial state and the goal are facts over the member's objects; a fact over anything else cannot be planned with",
+    example: "problem p for serving\nobject mug: item\ninit on(kitchen_countr, mug)",
+    fix: "declare the object with `object NAME: TYPE`, or correct the spelling",
+};
+
+pub static DUPLICATE_OBJECT: Code = Code {
+    code: "E0304",
+    name: "duplicate-object",
+    severity: Severity::Error,
+    summary: "a problem declares the same object twice, or an object with the name of a domain constant",
+    why: "objects are identified by name; a second declaration with the same name is ambiguous",
+    example: "problem p for serving\nobject mug: item\nobject mug: item",
+    fix: "rename one of the objects, or use a template `mug{i}` with a comprehension",
+};
+
+pub static DUPLICATE_PARAMETER: Code = Code {
+    code: "E0305",
+    name: "duplicate-parameter",
+    severity: Severity::Error,
+    summary: "a problem declares the same parameter twice",
+    why: "scenario members are named by their parameters; two parameters with one name are ambiguous",
+    example: "problem p for serving\nparam n in 1..3\nparam n in 1..5",
+    fix: "remove or rename one of the parameters",
+};
+
+pub static INVALID_SCENE: Code = Code {
+    code: "E0306",
+    name: "invalid-scene",
+    severity: Severity::Error,
+    summary: "a body or robot of the scene is malformed: wrong number of dimensions, unknown joint kind or link, or a body resting on an unknown body",
+    why: "the motion planner builds its collision and kinematic model from these declarations",
+    example: "problem p for serving\nrobot r\n  base planar at (0, 0, 0)\n  joint j: sliding parent base",
+    fix: "use the shapes, joint kinds and links the problem language documents",
+};
 
 /// Every code this stage can report.
-pub static ALL: &[&Code] = &[];
+pub static ALL: &[&Code] = &[
+    &UNKNOWN_TYPE,
+    &UNKNOWN_PREDICATE,
+    &UNKNOWN_NAME,
+    &UNKNOWN_ACTION,
+    &ARITY_MISMATCH,
+    &ARGUMENT_TYPE_MISMATCH,
+    &DUPLICATE_DECLARATION,
+    &TYPE_CYCLE,
+    &QUALIFIER_NOT_ALLOWED,
+    &WILDCARD_IN_ADD,
+    &CONTRADICTORY_CONDITION,
+    &INVALID_MOTION_CONSTRAINT,
+    &UNKNOWN_AUXILIARY,
+    &CONFIDENCE_OUT_OF_RANGE,
+    &UNQUALIFIED_ATOM_IN_RULE,
+    &INVALID_SUPPORT,
+    &DUPLICATE_RULE,
+    &UNKNOWN_PARAMETER,
+    &EXPRESSION_TYPE_ERROR,
+    &UNKNOWN_OBJECT,
+    &DUPLICATE_OBJECT,
+    &DUPLICATE_PARAMETER,
+    &INVALID_SCENE,
+];

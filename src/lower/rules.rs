@@ -1,0 +1,111 @@
+//! Lowering rule files: auxiliaries, conditions, confidence, support and unique names.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
+
+use crate::diag::{did_you_mean, Diag};
+use crate::lower::codes;
+use crate::lower::cond::{Place, Resolver};
+use crate::lower::domain::Domain;
+use crate::source::{SourceFile, Span};
+use crate::syntax::ast::RuleFile;
+
+/// Where each rule name of the unit was first declared, to report duplicates across files.
+pub type SeenRules = BTreeMap<String, (Arc<SourceFile>, Span)>;
+
+/// Checks one rule file. `objects` are the objects of the unit's problems with their types
+/// (`None` when the unit has no problems, so object names cannot be checked).
+pub fn lower_rules(
+    file: &Arc<SourceFile>,
+    ast: &RuleFile,
+    domain: &Domain,
+    objects: Option<&BTreeMap<String, BTreeSet<String>>>,
+    seen: &mut SeenRules,
+    diags: &mut Vec<Diag>,
+) {
+    for rule in &ast.rules {
+        let context = (rule.name.span, format!("in rule `{}`", rule.name.name));
+        if let Some((first_file, first_span)) = seen.get(&rule.name.name) {
+            let mut diag = Diag::new(
+                &codes::DUPLICATE_RULE,
+                file,
+                rule.name.span,
+                format!("duplicate rule `{}`", rule.name.name),
+                "declared again here".to_string(),
+            );
+            if Arc::ptr_eq(first_file, file) || first_file.path == file.path {
+                diag = diag
+                    .with_label(*first_span, "first declared here".to_string())
+                    .with_help("rename one of the two rules");
+            } else {
+                let (line, column) = first_file.line_col(first_span.start);
+                diag = diag.with_help(format!(
+                    "the first rule of this name is in `{}` at {line}:{column}; rename one of the two",
+                    first_file.path
+                ));
+            }
+            diags.push(diag);
+        } else {
+            seen.insert(rule.name.name.clone(), (Arc::clone(file), rule.name.span));
+        }
+        if domain.declared && !domain.auxiliaries.contains_key(&rule.auxiliary.name) {
+            let help = did_you_mean(&rule.auxiliary.name, domain.auxiliaries.keys().map(String::as_str))
+                .map(|n| format!("did you mean `{n}`?"))
+                .unwrap_or_else(|| {
+                    if domain.auxiliaries.is_empty() {
+                        format!("domain `{}` declares no auxiliary", domain.name)
+                    } else {
+                        format!(
+                            "the auxiliaries of domain `{}` are {}",
+                            domain.name,
+                            domain.auxiliaries.keys().map(|a| format!("`{a}`")).collect::<Vec<_>>().join(", ")
+                        )
+                    }
+                });
+            diags.push(
+                Diag::new(
+                    &codes::UNKNOWN_AUXILIARY,
+                    file,
+                    rule.auxiliary.span,
+                    format!("unknown auxiliary `{}`", rule.auxiliary.name),
+                    format!("not declared in domain `{}`", domain.name),
+                )
+                .with_label(context.0, context.1.clone())
+                .with_help(help),
+            );
+        }
+        let mut resolver =
+            Resolver { domain, file, diags, context: Some(context.clone()), place: Place::Rule, objects, scope: Vec::new() };
+        resolver.cond(&rule.when);
+        if let Some(confidence) = &rule.confidence {
+            if !(0.0..=1.0).contains(&confidence.value) {
+                diags.push(
+                    Diag::new(
+                        &codes::CONFIDENCE_OUT_OF_RANGE,
+                        file,
+                        confidence.span,
+                        format!("confidence `{}` is outside [0, 1]", crate::lower::text::number_text(confidence)),
+                        "a confidence is a probability".to_string(),
+                    )
+                    .with_label(context.0, context.1.clone())
+                    .with_help("write a confidence between 0 and 1"),
+                );
+            }
+        }
+        if let Some(support) = &rule.support {
+            if support.value < 0.0 || support.value.fract() != 0.0 || !support.value.is_finite() {
+                diags.push(
+                    Diag::new(
+                        &codes::INVALID_SUPPORT,
+                        file,
+                        support.span,
+                        format!("support `{}` is not a non-negative integer", crate::lower::text::number_text(support)),
+                        "support counts training rows".to_string(),
+                    )
+                    .with_label(context.0, context.1.clone())
+                    .with_help("write a whole number such as `support 41`"),
+                );
+            }
+        }
+    }
+}
