@@ -1,13 +1,20 @@
 //! `irsc check`: lowering errors plus the lints (warnings) over a lowered unit.
+//!
+//! Lints run even when lowering reported errors: each lint only looks at what resolved, so an
+//! error elsewhere does not hide an unrelated warning.
 
 pub mod lints;
 
 use crate::diag::Diag;
 use crate::lower::Unit;
 
-/// Lowers a unit and runs every lint; returns the knowledge graph's summary and all diagnostics.
+/// Lowers a unit and runs every lint; returns the lowered unit and all diagnostics (errors and
+/// warnings), sorted by file, position and code, without duplicates.
 pub fn check_unit(unit: &Unit) -> (crate::lower::Lowered, Vec<Diag>) {
     let lowered = crate::lower::lower_unit(unit);
-    let diags = lowered.diags.clone();
+    let mut diags = lowered.diags.clone();
+    let ctx = lints::LintCtx { unit, lowered: &lowered };
+    lints::run(&ctx, &mut diags);
+    crate::diag::sort_and_dedup(&mut diags);
     (lowered, diags)
 }

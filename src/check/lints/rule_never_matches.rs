@@ -1,0 +1,260 @@
+//! W0105 `rule-never-matches`: a rule whose condition is never true.
+//!
+//! ## What it does
+//! Reports a rule whose condition is statically unsatisfiable (a numeric feature bounded to an
+//! empty range, such as `count(o: item) < 0` or `misplaced > 2 and misplaced < 1`, or a
+//! comparison of two numbers that is false), or, when the unit has problems, a rule that matches
+//! no member of any of them. Each rule is evaluated once per member, stopping at the first match.
+//!
+//! ## Why is this bad?
+//! A rule that never matches never decides anything; it usually names an object or a constant
+//! the problems do not have, or asks for a count no member reaches.
+//!
+//! ## Example
+//! ```irs
+//! rule many: use tray
+//!   when count(o: item) > 10       # the family has at most 5 items
+//! ```
+//!
+//! ## Use instead
+//! Fix the names or the numbers of the condition, or remove the rule.
+
+use std::collections::BTreeMap;
+
+use crate::check::lints::LintCtx;
+use crate::diag::{Code, Diag, Severity};
+use crate::lower::cond::literal_key;
+use crate::lower::eval::World;
+use crate::lower::text::{cond_text, conjuncts};
+use crate::syntax::ast::{CmpOp, Cond, NumExpr};
+
+pub static RULE_NEVER_MATCHES: Code = Code {
+    code: "W0105",
+    name: "rule-never-matches",
+    severity: Severity::Warning,
+    summary: "a rule whose condition is unsatisfiable, or false on every member of the unit's problems",
+    why: "a rule that never matches never decides anything; it usually names something the problems lack or asks for an impossible count",
+    example: "rules r for serving\nrule many: use tray\n  when count(o: item) > 10",
+    fix: "fix the names or numbers in the condition, or remove the rule",
+};
+
+/// Reports every rule that can never match, saying whether statically or on the members.
+pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
+    let types = &ctx.lowered.domain.types;
+    let instances: Vec<_> = ctx.lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
+    let worlds: Vec<World<'_>> = instances.iter().map(|i| World::new(i, types)).collect();
+    let problems: Vec<String> = ctx.lowered.problems.iter().map(|p| format!("`{}`", p.name)).collect();
+    for (file, rules) in &ctx.unit.rules {
+        for rule in &rules.rules {
+            if has_contradiction(&rule.when) {
+                // Already an error (E0111); a warning would say the same thing again.
+                continue;
+            }
+            if let Some(reason) = unsatisfiable(&rule.when) {
+                diags.push(
+                    Diag::new(
+                        &RULE_NEVER_MATCHES,
+                        file,
+                        rule.name.span,
+                        format!("rule `{}` can never match", rule.name.name),
+                        format!("its condition is unsatisfiable: {reason}"),
+                    )
+                    .with_help("fix the numbers in the condition, or remove the rule"),
+                );
+                continue;
+            }
+            if worlds.is_empty() {
+                continue;
+            }
+            let mut bindings = Vec::new();
+            if worlds.iter().any(|world| world.holds(&rule.when, &mut bindings)) {
+                continue;
+            }
+            diags.push(
+                Diag::new(
+                    &RULE_NEVER_MATCHES,
+                    file,
+                    rule.name.span,
+                    format!(
+                        "rule `{}` matches no member of problem{} {}",
+                        rule.name.name,
+                        if problems.len() == 1 { "" } else { "s" },
+                        problems.join(", ")
+                    ),
+                    format!(
+                        "its condition is false on all {} member{}",
+                        worlds.len(),
+                        if worlds.len() == 1 { "" } else { "s" }
+                    ),
+                )
+                .with_help("check the objects, constants and numbers the condition mentions, or remove the rule"),
+            );
+        }
+    }
+}
+
+fn has_contradiction(cond: &Cond) -> bool {
+    let mut seen: BTreeMap<String, bool> = BTreeMap::new();
+    for conjunct in conjuncts(cond) {
+        if let Some((key, positive)) = literal_key(conjunct) {
+            if seen.get(&key).is_some_and(|p| *p != positive) {
+                return true;
+            }
+            seen.insert(key, positive);
+        }
+    }
+    false
+}
+
+/// The bounds a conjunction puts on one numeric feature.
+struct Range {
+    integer: bool,
+    lo: f64,
+    lo_strict: bool,
+    hi: f64,
+    hi_strict: bool,
+    excluded: Vec<f64>,
+    text: Vec<String>,
+}
+
+impl Range {
+    fn new(integer: bool) -> Range {
+        Range { integer, lo: 0.0, lo_strict: false, hi: f64::INFINITY, hi_strict: false, excluded: Vec::new(), text: Vec::new() }
+    }
+
+    /// Adds `feature op value`.
+    fn constrain(&mut self, op: CmpOp, value: f64) {
+        match op {
+            CmpOp::Lt => self.upper(value, true),
+            CmpOp::Le => self.upper(value, false),
+            CmpOp::Gt => self.lower(value, true),
+            CmpOp::Ge => self.lower(value, false),
+            CmpOp::Eq => {
+                self.lower(value, false);
+                self.upper(value, false);
+            }
+            CmpOp::Ne => self.excluded.push(value),
+        }
+    }
+
+    fn lower(&mut self, value: f64, strict: bool) {
+        if value > self.lo || (value == self.lo && strict) {
+            self.lo = value;
+            self.lo_strict = strict;
+        }
+    }
+
+    fn upper(&mut self, value: f64, strict: bool) {
+        if value < self.hi || (value == self.hi && strict) {
+            self.hi = value;
+            self.hi_strict = strict;
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        let (lo, hi) = if self.integer {
+            let lo = if self.lo_strict { self.lo.floor() + 1.0 } else { self.lo.ceil() };
+            let hi = if self.hi_strict { self.hi.ceil() - 1.0 } else { self.hi.floor() };
+            if lo > hi {
+                return true;
+            }
+            (lo, hi)
+        } else {
+            if self.lo > self.hi || (self.lo == self.hi && (self.lo_strict || self.hi_strict)) {
+                return true;
+            }
+            (self.lo, self.hi)
+        };
+        lo == hi && self.excluded.contains(&lo)
+    }
+}
+
+fn flip(op: CmpOp) -> CmpOp {
+    match op {
+        CmpOp::Lt => CmpOp::Gt,
+        CmpOp::Le => CmpOp::Ge,
+        CmpOp::Gt => CmpOp::Lt,
+        CmpOp::Ge => CmpOp::Le,
+        CmpOp::Eq => CmpOp::Eq,
+        CmpOp::Ne => CmpOp::Ne,
+    }
+}
+
+/// Why a condition is statically unsatisfiable, if it is: a false comparison of two numbers, or
+/// a numeric feature (`count`, `misplaced`: non-negative integers; `distance`: non-negative)
+/// bounded to an empty range by the conjunction.
+pub fn unsatisfiable(cond: &Cond) -> Option<String> {
+    let mut ranges: BTreeMap<String, Range> = BTreeMap::new();
+    for conjunct in conjuncts(cond) {
+        let Cond::Compare { left, op, right, .. } = conjunct else { continue };
+        let (feature, op, value) = match (left, right) {
+            (NumExpr::Number(a), NumExpr::Number(b)) => {
+                if !crate::lower::eval::compare(a.value, *op, b.value) {
+                    return Some(format!("`{}` is false", cond_text(conjunct)));
+                }
+                continue;
+            }
+            (feature, NumExpr::Number(b)) => (feature, *op, b.value),
+            (NumExpr::Number(a), feature) => (feature, flip(*op), a.value),
+            _ => continue,
+        };
+        let integer = !matches!(feature, NumExpr::Distance { .. });
+        let key = cond_text(&Cond::Compare {
+            left: feature.clone(),
+            op: CmpOp::Eq,
+            right: NumExpr::Number(crate::syntax::ast::Number { value: 0.0, int: true, span: Default::default() }),
+            span: Default::default(),
+        });
+        let range = ranges.entry(key).or_insert_with(|| Range::new(integer));
+        range.constrain(op, value);
+        range.text.push(format!("`{}`", cond_text(conjunct)));
+        if range.is_empty() {
+            let what = if range.text.len() == 1 { "can never hold" } else { "cannot all hold" };
+            return Some(format!("{} {what}", range.text.join(" and ")));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::check::lints::test_support::{check, codes};
+
+    const DOMAIN: &str = "domain d\ntype item\ntype tray\ntype table\nconstant dining: table\npredicate on(s: table, o: item)\npredicate loaded(t: tray)\naction load(t: tray)\n  eff loaded(t)\naction put(s: table, o: item)\n  eff on(s, o)\nauxiliary tray(t: tray)\n  prepare loaded(t)\n  share load\n";
+    const PROBLEM: &str = "problem p for d\nparam n in 1..3\nobject o{i}: item for i in 1..n\nobject t: tray\ngoal on(dining, o{i}) for i in 1..n\n";
+
+    fn warnings(rule: &str, with_problem: bool) -> Vec<String> {
+        let rules = format!("rules r for d\nrule a: use tray\n  when {rule}\n");
+        let mut files = vec![("d.irsd", DOMAIN), ("r.irs", rules.as_str())];
+        if with_problem {
+            files.push(("p.irsp", PROBLEM));
+        }
+        check(&files).into_iter().filter(|d| d.code.code == "W0105").map(|d| d.primary.text).collect()
+    }
+
+    #[test]
+    fn statically_unsatisfiable_conditions_are_reported() {
+        for rule in ["count(o: item) < 0", "misplaced > 2 and misplaced < 3", "1 > 2", "distance(dining, dining) < 0", "count(o: item) = 1 and count(o: item) != 1"] {
+            let found = warnings(rule, false);
+            assert_eq!(found.len(), 1, "{rule}: {found:?}");
+            assert!(found.iter().all(|l| l.starts_with("its condition is unsatisfiable")), "{rule}: {found:?}");
+        }
+    }
+
+    #[test]
+    fn rules_matching_no_member_are_reported() {
+        let found = warnings("count(o: item) > 3", true);
+        assert_eq!(found, vec!["its condition is false on all 3 members".to_string()]);
+        // An object no member declares is an error, and the rule also matches nothing.
+        let unknown = codes(&check(&[("d.irsd", DOMAIN), ("p.irsp", PROBLEM), ("r.irs", "rules r for d\nrule a: use tray\n  when goal on(dining, o9)\n")]));
+        assert!(unknown.contains(&"E0103") && unknown.contains(&"W0105"), "{unknown:?}");
+    }
+
+    #[test]
+    fn satisfiable_rules_pass() {
+        for rule in ["count(o: item) >= 3", "goal on(dining, o2)", "misplaced >= 1 and misplaced <= 3", "not init on(dining, _)"] {
+            assert!(warnings(rule, true).is_empty(), "{rule}");
+        }
+        assert!(warnings("count(o: item) > 3", false).is_empty());
+    }
+}
