@@ -1,1 +1,297 @@
 //! Integration tests: check.
+//!
+//! Fixtures live in tests/fixtures/check/{ok,err,warn}/*.irstest. Each is one text file holding
+//! several source files: an optional first line `# expect: CODE` (required in err/ and warn/),
+//! then sections that each start with a line `#- FILENAME.irsd|irsp|irs`. The harness parses the
+//! sections as files named `CASE/FILENAME`, builds the unit, runs `check_unit`, asserts the
+//! expected code (or, in ok/, that there is no diagnostic at all) and snapshots the plain
+//! rendering of every diagnostic.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use irs::diag::Diag;
+use irs::lower::Unit;
+use irs::source::{FileKind, SourceFile};
+
+/// The sections of a fixture: `(file name, text)`.
+fn sections(text: &str) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    for line in text.split_inclusive('\n') {
+        if let Some(name) = line.strip_prefix("#- ") {
+            out.push((name.trim().to_string(), String::new()));
+        } else if let Some((_, body)) = out.last_mut() {
+            body.push_str(line);
+        }
+    }
+    out
+}
+
+/// Parses the sections into a unit; returns it with every parse diagnostic.
+pub fn unit_from(case: &str, text: &str) -> (Unit, Vec<Diag>) {
+    let mut unit = Unit::default();
+    let mut diags = Vec::new();
+    for (name, body) in sections(text) {
+        let file: Arc<SourceFile> = SourceFile::new(format!("{case}/{name}"), body);
+        match FileKind::from_path(&name) {
+            Some(FileKind::Domain) => {
+                let parsed = irs::syntax::parse_domain(&file);
+                diags.extend(parsed.diags);
+                if let Some(ast) = parsed.ast {
+                    unit.domain = Some((file, ast));
+                }
+            }
+            Some(FileKind::Problem) => {
+                let parsed = irs::syntax::parse_problem(&file);
+                diags.extend(parsed.diags);
+                if let Some(ast) = parsed.ast {
+                    unit.problems.push((file, ast));
+                }
+            }
+            Some(FileKind::Rules) => {
+                let parsed = irs::syntax::parse_rules(&file);
+                diags.extend(parsed.diags);
+                if let Some(ast) = parsed.ast {
+                    unit.rules.push((file, ast));
+                }
+            }
+            None => panic!("fixture section `{name}` has no .irsd, .irsp or .irs extension"),
+        }
+    }
+    (unit, diags)
+}
+
+fn run_fixture(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let case = path.file_stem().unwrap().to_str().unwrap();
+    let outcome = path.parent().unwrap().file_name().unwrap().to_str().unwrap();
+    let expect = text.lines().next().and_then(|l| l.strip_prefix("# expect: ")).map(str::trim);
+    let (unit, parse_diags) = unit_from(case, &text);
+    assert!(parse_diags.is_empty(), "{case}: the fixture does not parse:\n{}", irs::diag::render::plain(&parse_diags));
+    let (_, diags) = irs::check::check_unit(&unit);
+    let rendered = irs::diag::render::plain(&diags);
+    match outcome {
+        "ok" => {
+            assert!(expect.is_none(), "{case}: ok fixtures carry no `# expect:` line");
+            assert!(diags.is_empty(), "{case}: expected no diagnostics, got:\n{rendered}");
+        }
+        "err" | "warn" => {
+            let code = expect.unwrap_or_else(|| panic!("{case}: missing `# expect: CODE` first line"));
+            assert!(diags.iter().any(|d| d.code.code == code), "{case}: expected {code}, got:\n{rendered}");
+            if outcome == "err" {
+                assert!(code.starts_with('E'), "{case}: err fixtures expect an error code");
+            } else {
+                assert!(code.starts_with('W'), "{case}: warn fixtures expect a lint code");
+            }
+        }
+        other => panic!("unexpected fixture folder `{other}`"),
+    }
+    rendered
+}
+
+#[test]
+fn check_fixtures() {
+    insta::glob!("../fixtures/check", "**/*.irstest", |path| {
+        let rendered = run_fixture(path);
+        insta::assert_snapshot!(rendered);
+    });
+}
+
+/// Every registered lowering and lint code has an err or warn fixture that expects it.
+#[test]
+fn every_code_has_a_fixture() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/check");
+    let mut expected = std::collections::BTreeSet::new();
+    for folder in ["err", "warn"] {
+        for entry in std::fs::read_dir(root.join(folder)).unwrap() {
+            let text = std::fs::read_to_string(entry.unwrap().path()).unwrap_or_default();
+            if let Some(code) = text.lines().next().and_then(|l| l.strip_prefix("# expect: ")) {
+                expected.insert(code.trim().to_string());
+            }
+        }
+    }
+    let missing: Vec<&str> = irs::lower::codes::ALL
+        .iter()
+        .chain(irs::check::lints::ALL.iter())
+        .map(|c| c.code)
+        .filter(|c| !expected.contains(*c))
+        .collect();
+    assert!(missing.is_empty(), "codes without a fixture: {missing:?}");
+}
+
+fn fixture_unit(name: &str) -> Unit {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/check/ok").join(format!("{name}.irstest"));
+    let text = std::fs::read_to_string(path).unwrap();
+    let (unit, parse_diags) = unit_from(name, &text);
+    assert!(parse_diags.is_empty());
+    unit
+}
+
+#[test]
+fn kg_dump_of_a_small_unit() {
+    let unit = fixture_unit("kg_small");
+    let lowered = irs::lower::lower_unit(&unit);
+    insta::assert_snapshot!(format!("{}\n{}", lowered.kg.summary(), lowered.kg.dump()));
+}
+
+#[test]
+fn kg_triples_cover_every_edge_kind() {
+    let unit = fixture_unit("kg_small");
+    let lowered = irs::lower::lower_unit(&unit);
+    let triples = lowered.kg.triples();
+    let has = |h: &str, r: &str, t: &str| triples.iter().any(|(a, b, c)| a == h && b == r && c == t);
+    assert!(has("type:tray", "is_a", "type:item"));
+    assert!(has("type:tray", "is_a", "type:surface"));
+    assert!(has("type:item", "is_a", "type:object"));
+    assert!(has("const:counter", "has_type", "type:table"));
+    assert!(has("object:cup0", "has_type", "type:item"));
+    assert!(has("problem:small", "declares", "object:cup0"));
+    // Binary facts are edges between their arguments, unary facts point at the predicate,
+    // ternary facts go through a reified fact node.
+    assert!(has("const:counter", "init:on", "object:cup0"));
+    assert!(has("const:table1", "goal:on", "object:cup0"));
+    assert!(has("const:robot", "init:free", "pred:free"));
+    assert!(has("fact:small/init/between(counter, cup0, table1)", "init:between", "pred:between"));
+    assert!(has("fact:small/init/between(counter, cup0, table1)", "arg2", "object:cup0"));
+    assert!(has("action:pick", "pre", "pred:on"));
+    assert!(has("action:pick", "adds", "pred:holding"));
+    assert!(has("action:pick", "deletes", "pred:on"));
+    assert!(has("aux:tray", "shares", "action:carry"));
+    assert!(has("aux:tray", "uses", "action:pick"));
+    assert!(has("aux:tray", "prepares", "pred:on"));
+    assert!(has("rule:many", "decides:use", "aux:tray"));
+    assert!(has("rule:many", "mentions", "pred:on"));
+    assert!(has("rule:many", "mentions", "const:counter"));
+    let mut sorted = triples.clone();
+    sorted.sort();
+    assert_eq!(sorted, triples, "triples are sorted");
+    // The default member is the first one: `n=1` has only `cup0`.
+    assert!(!triples.iter().any(|(a, _, _)| a == "object:cup1"));
+    assert_eq!(lowered.kg.summary(), "domain `small`: 5 types, 4 predicates, 3 actions, 1 auxiliary\nproblem `small`: 2 members\nrules `small_rules`: 1 rule");
+}
+
+#[test]
+fn members_are_named_and_ordered_last_fastest() {
+    let text = "#- p.irsp\nproblem p for d\nparam n in 1..2\nparam goal in [dining = dining_table, kitchen_table, (a, 1)]\n";
+    let (unit, parse_diags) = unit_from("members", text);
+    assert!(parse_diags.is_empty());
+    let (file, problem) = unit.problems.first().unwrap();
+    let family = irs::lower::family::members(file, problem);
+    assert_eq!(family.len(), 6);
+    let names: Vec<String> = family.members().map(|m| m.name).collect();
+    assert_eq!(
+        names,
+        vec![
+            "n=1,goal=dining",
+            "n=1,goal=kitchen_table",
+            "n=1,goal=2",
+            "n=2,goal=dining",
+            "n=2,goal=kitchen_table",
+            "n=2,goal=2",
+        ]
+    );
+    assert_eq!(family.member(4).unwrap().name, "n=2,goal=kitchen_table");
+    assert!(family.member(6).is_none());
+}
+
+#[test]
+fn instances_hold_objects_facts_bodies_and_robots() {
+    let unit = fixture_unit("serving_family");
+    let lowered = irs::lower::lower_unit(&unit);
+    let problem = lowered.problems.first().unwrap();
+    assert_eq!(problem.members, 12);
+    let instance = problem.instances.iter().find(|i| i.member == "n=3,goal_at=dining,tray_at=kitchen").unwrap();
+    assert_eq!(instance.params, vec![("n".into(), "3".into()), ("goal_at".into(), "dining".into()), ("tray_at".into(), "kitchen".into())]);
+    assert_eq!(instance.objects.get("obj2").map(String::as_str), Some("item"));
+    assert_eq!(instance.objects.get("kitchen_counter").map(String::as_str), Some("table"));
+    assert!(instance.init.iter().any(|a| a.text() == "on(kitchen_table, tray)"));
+    let goals: Vec<String> = instance.goal.iter().map(|g| g.atom.text()).collect();
+    assert_eq!(goals, vec!["on(dining_table, obj0)", "on(dining_table, obj1)", "on(dining_table, obj2)"]);
+    let tray = instance.bodies.iter().find(|b| b.name == "tray").unwrap();
+    assert_eq!(tray.position, [1.9, 1.9, 0.75]);
+    assert_eq!(tray.on.as_deref(), Some("kitchen_table"));
+    let obj2 = instance.bodies.iter().find(|b| b.name == "obj2").unwrap();
+    assert!((obj2.position[1] - (0.4 + 0.19 * 2.0)).abs() < 1e-9);
+    let robot = instance.robots.first().unwrap();
+    assert_eq!(robot.base.kind, irs::lower::family::BaseKind::Planar);
+    assert_eq!(robot.joints.first().map(|j| j.name.as_str()), Some("torso_lift"));
+    assert_eq!(robot.joints.first().and_then(|j| j.limits), Some((0.0, 0.31)));
+    assert_eq!(robot.grippers.first().map(|g| g.link.as_str()), Some("torso_lift"));
+    assert_eq!(robot.start, vec![("torso_lift".to_string(), 0.1)]);
+}
+
+/// A generated rule file of 10,000 rules against a small domain and a 45-member family:
+/// `check_unit` must stay fast (the release-mode budget is 200 ms; debug builds get 20x).
+#[test]
+fn check_scales_to_ten_thousand_rules() {
+    let text = generated_unit(10_000);
+    let (unit, parse_diags) = unit_from("perf", &text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    assert_eq!(unit.rules.first().map(|(_, r)| r.rules.len()), Some(10_000));
+    let start = std::time::Instant::now();
+    let (_, diags) = irs::check::check_unit(&unit);
+    let elapsed = start.elapsed();
+    let budget_ms = if cfg!(debug_assertions) { 4_000 } else { 200 };
+    eprintln!("check_unit on 10,000 rules: {elapsed:?}, {} diagnostics", diags.len());
+    assert!(elapsed.as_millis() < budget_ms, "check_unit took {elapsed:?}");
+    assert!(!diags.iter().any(|d| d.is_error()), "{}", irs::diag::render::plain(&diags[..diags.len().min(5)]));
+}
+
+/// The fixture text of a unit with `n_rules` generated rules (a deterministic LCG, no deps).
+pub fn generated_unit(n_rules: usize) -> String {
+    let mut text = String::from(concat!(
+        "#- domain.irsd\n",
+        "domain gen\n",
+        "type surface\ntype item\ntype gripper\ntype table: surface\ntype tray: item, surface\n",
+        "constant kitchen_counter: table\nconstant kitchen_table: table\nconstant dining_table: table\nconstant hand: gripper\n",
+        "predicate on(s: surface, o: item)\npredicate holding(g: gripper, o: item)\npredicate busy(g: gripper)\n",
+        "action pick(g: gripper, o: item, s: surface)\n  pre on(s, o) and not busy(g)\n  eff holding(g, o), busy(g), not on(s, o)\n",
+        "action place(g: gripper, o: item, s: surface)\n  pre holding(g, o) and o != s\n  eff not holding(g, o), not busy(g), on(s, o)\n",
+        "action carry(g: gripper, t: tray, s: surface)\n  pre holding(g, t) and t != s\n  eff not holding(g, t), not busy(g), on(s, t), forall o: item where on(t, o): on(s, o)\n",
+        "auxiliary tray(t: tray)\n  prepare forall o: item where goal on(_, o): on(t, o)\n  using pick, place\n  share carry\n",
+        "#- problem.irsp\n",
+        "problem gen for gen\n",
+        "param n in 1..5\nparam goal_at in [counter = kitchen_counter, kitchen = kitchen_table, dining = dining_table]\n",
+        "param tray_at in [counter = kitchen_counter, kitchen = kitchen_table, dining = dining_table]\n",
+        "object obj{i}: item for i in 0..n - 1\nobject tray: tray\n",
+        "init on(kitchen_counter, obj{i}) for i in 0..n - 1\ninit on(tray_at, tray)\n",
+        "goal on(goal_at, obj{i}) for i in 0..n - 1\n",
+        "body kitchen_counter: box(1, 3, 0.1) at (3, 0, 0.6)\nbody kitchen_table: box(1, 1, 0.1) at (2, 2, 0.6)\nbody dining_table: box(1, 1, 0.1) at (-2, 3, 0.6)\n",
+        "#- rules.irs\n",
+        "rules generated for gen\n",
+    ));
+    let names = ["kitchen_counter", "kitchen_table", "dining_table", "_"];
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = |bound: u64| {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (state >> 33) % bound
+    };
+    for index in 0..n_rules {
+        let mut conjuncts = Vec::new();
+        for _ in 0..(1 + next(4)) {
+            let kind = next(10);
+            let conjunct = if kind < 6 {
+                let a = names[next(4) as usize];
+                let b = if next(2) == 0 { "_" } else { "tray" };
+                let qualifier = if next(2) == 0 { "init" } else { "goal" };
+                let literal = format!("{qualifier} on({a}, {b})");
+                if next(5) == 0 { format!("not {literal}") } else { literal }
+            } else if kind < 8 {
+                format!("count(o: item) >= {}", 1 + next(5))
+            } else if kind < 9 {
+                format!("distance(kitchen_counter, dining_table) < {}.{}", next(6), next(10))
+            } else {
+                format!("misplaced > {}", next(5))
+            };
+            conjuncts.push(conjunct);
+        }
+        let verdict = if next(2) == 0 { "use" } else { "avoid" };
+        text.push_str(&format!(
+            "rule r{index}: {verdict} tray\n  when {}\n  confidence 0.{:03}\n  support {}\n  source bench dataset \"generated\" seed 0\n",
+            conjuncts.join(" and "),
+            1 + next(999),
+            next(200)
+        ));
+    }
+    text
+}
