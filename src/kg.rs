@@ -130,18 +130,18 @@ impl Relation {
 #[derive(Debug, Default)]
 pub struct KnowledgeGraph {
     graph: StableGraph<Node, Relation>,
-    index: BTreeMap<(NodeKind, String), NodeId>,
+    index: BTreeMap<NodeKind, BTreeMap<String, NodeId>>,
     summary: Vec<String>,
 }
 
 impl KnowledgeGraph {
     /// The node of this kind and name, adding it if it is new.
     pub fn add_node(&mut self, kind: NodeKind, name: &str) -> NodeId {
-        if let Some(id) = self.index.get(&(kind, name.to_string())) {
-            return *id;
+        if let Some(id) = self.node(kind, name) {
+            return id;
         }
         let id = NodeId(self.graph.add_node(Node { kind, name: name.to_string() }));
-        self.index.insert((kind, name.to_string()), id);
+        self.index.entry(kind).or_default().insert(name.to_string(), id);
         id
     }
 
@@ -155,7 +155,7 @@ impl KnowledgeGraph {
 
     /// Looks a node up by kind and name.
     pub fn node(&self, kind: NodeKind, name: &str) -> Option<NodeId> {
-        self.index.get(&(kind, name.to_string())).copied()
+        self.index.get(&kind).and_then(|names| names.get(name)).copied()
     }
 
     /// The data of a node.
@@ -165,7 +165,7 @@ impl KnowledgeGraph {
 
     /// Every node of a kind, sorted by name.
     pub fn nodes_of(&self, kind: NodeKind) -> impl Iterator<Item = (NodeId, &str)> + '_ {
-        self.index.range((kind, String::new())..).take_while(move |((k, _), _)| *k == kind).map(|((_, name), id)| (*id, name.as_str()))
+        self.index.get(&kind).into_iter().flat_map(|names| names.iter().map(|(name, id)| (*id, name.as_str())))
     }
 
     /// The outgoing edges of a node: relation and target, sorted by target key then relation.

@@ -10,8 +10,14 @@ pub mod unreachable_goal;
 pub mod unused_predicate;
 pub mod unused_type;
 
+use std::collections::HashMap;
+use std::sync::Arc;
+
 use crate::diag::{Code, Diag};
+use crate::lower::text::{cond_text, conjuncts};
 use crate::lower::{Lowered, Unit};
+use crate::source::SourceFile;
+use crate::syntax::ast::{Cond, RuleDecl};
 
 /// Every lint code.
 pub static ALL: &[&Code] = &[
@@ -23,10 +29,60 @@ pub static ALL: &[&Code] = &[
     &unreachable_goal::UNREACHABLE_GOAL,
 ];
 
-/// What a lint sees: the unit as parsed and the unit as lowered.
+/// What a lint sees: the unit as parsed, the unit as lowered, and the rules' conjuncts.
 pub struct LintCtx<'a> {
     pub unit: &'a Unit,
     pub lowered: &'a Lowered,
+    pub rules: RuleTable<'a>,
+}
+
+impl<'a> LintCtx<'a> {
+    /// Builds the context, interning every rule's conjuncts once for the rule lints.
+    pub fn new(unit: &'a Unit, lowered: &'a Lowered) -> LintCtx<'a> {
+        LintCtx { unit, lowered, rules: RuleTable::new(unit) }
+    }
+}
+
+/// Every rule of the unit with its top-level conjuncts interned: two conjuncts with the same
+/// canonical text share an id, so the rule lints compare and evaluate each distinct conjunct once.
+pub struct RuleTable<'a> {
+    pub rules: Vec<RuleEntry<'a>>,
+    /// One representative condition per conjunct id.
+    pub conjuncts: Vec<&'a Cond>,
+}
+
+/// One rule and its conjunct ids (sorted, without duplicates).
+pub struct RuleEntry<'a> {
+    pub file: &'a Arc<SourceFile>,
+    pub rule: &'a RuleDecl,
+    pub conjuncts: Vec<usize>,
+}
+
+impl<'a> RuleTable<'a> {
+    fn new(unit: &'a Unit) -> RuleTable<'a> {
+        // Only looked up, never iterated, so hash order cannot leak into the output.
+        let mut ids: HashMap<String, usize> = HashMap::new();
+        let mut table = RuleTable { rules: Vec::new(), conjuncts: Vec::new() };
+        for (file, rules) in &unit.rules {
+            for rule in &rules.rules {
+                let mut set: Vec<usize> = conjuncts(&rule.when)
+                    .into_iter()
+                    .map(|conjunct| {
+                        let next = table.conjuncts.len();
+                        let id = *ids.entry(cond_text(conjunct)).or_insert(next);
+                        if id == next {
+                            table.conjuncts.push(conjunct);
+                        }
+                        id
+                    })
+                    .collect();
+                set.sort_unstable();
+                set.dedup();
+                table.rules.push(RuleEntry { file, rule, conjuncts: set });
+            }
+        }
+        table
+    }
 }
 
 /// Runs every lint, appending its warnings.

@@ -141,11 +141,13 @@ pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledg
             let mut names = Vec::new();
             cond_mentions(&rule.when, &mut preds, &mut names, 0);
             link_preds(&mut kg, domain, node, Relation::Mentions, &preds);
+            names.sort_unstable();
+            names.dedup();
             for name in names {
-                let target = if domain.constants.contains_key(&name) {
-                    kg.node(NodeKind::Constant, &name)
+                let target = if domain.constants.contains_key(name) {
+                    kg.node(NodeKind::Constant, name)
                 } else {
-                    kg.node(NodeKind::Object, &name)
+                    kg.node(NodeKind::Object, name)
                 };
                 if let Some(target) = target {
                     kg.add_edge(node, Relation::Mentions, target);
@@ -170,33 +172,36 @@ fn entity(kg: &mut KnowledgeGraph, domain: &Domain, name: &str) -> NodeId {
     }
 }
 
-fn link_preds(kg: &mut KnowledgeGraph, domain: &Domain, from: NodeId, relation: Relation, preds: &[String]) {
-    for pred in preds.iter().filter(|p| domain.predicates.contains_key(p.as_str())) {
+fn link_preds(kg: &mut KnowledgeGraph, domain: &Domain, from: NodeId, relation: Relation, preds: &[&str]) {
+    let mut preds = preds.to_vec();
+    preds.sort_unstable();
+    preds.dedup();
+    for pred in preds.into_iter().filter(|p| domain.predicates.contains_key(*p)) {
         let target = kg.add_node(NodeKind::Predicate, pred);
         kg.add_edge(from, relation.clone(), target);
     }
 }
 
 /// Every predicate a condition mentions.
-pub fn cond_preds(cond: &Cond, out: &mut Vec<String>, depth: usize) {
+pub fn cond_preds<'a>(cond: &'a Cond, out: &mut Vec<&'a str>, depth: usize) {
     let mut names = Vec::new();
     cond_mentions(cond, out, &mut names, depth);
 }
 
 /// Every predicate and every argument name (variables included) a condition mentions.
-pub fn cond_mentions(cond: &Cond, preds: &mut Vec<String>, names: &mut Vec<String>, depth: usize) {
+pub fn cond_mentions<'a>(cond: &'a Cond, preds: &mut Vec<&'a str>, names: &mut Vec<&'a str>, depth: usize) {
     if depth > MAX_DEPTH {
         return;
     }
-    let term = |term: &Term, names: &mut Vec<String>| {
+    let term = |term: &'a Term, names: &mut Vec<&'a str>| {
         if let Term::Name(ident) = term {
-            names.push(ident.name.clone());
+            names.push(ident.name.as_str());
         }
     };
     match cond {
         Cond::True(_) => {}
         Cond::Atom(atom) => {
-            preds.push(atom.pred.name.clone());
+            preds.push(atom.pred.name.as_str());
             for arg in &atom.args {
                 term(arg, names);
             }
@@ -233,14 +238,20 @@ pub fn cond_mentions(cond: &Cond, preds: &mut Vec<String>, names: &mut Vec<Strin
 }
 
 /// The predicates effects add and delete; effect filters count as preconditions.
-pub fn effect_preds(effects: &[Effect], adds: &mut Vec<String>, deletes: &mut Vec<String>, pre: &mut Vec<String>, depth: usize) {
+pub fn effect_preds<'a>(
+    effects: &'a [Effect],
+    adds: &mut Vec<&'a str>,
+    deletes: &mut Vec<&'a str>,
+    pre: &mut Vec<&'a str>,
+    depth: usize,
+) {
     if depth > MAX_DEPTH {
         return;
     }
     for effect in effects {
         match effect {
-            Effect::Add(atom) => adds.push(atom.pred.name.clone()),
-            Effect::Delete(atom) => deletes.push(atom.pred.name.clone()),
+            Effect::Add(atom) => adds.push(atom.pred.name.as_str()),
+            Effect::Delete(atom) => deletes.push(atom.pred.name.as_str()),
             Effect::Forall { filter, body, .. } => {
                 if let Some(filter) = filter {
                     cond_preds(filter, pre, depth + 1);

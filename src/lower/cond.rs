@@ -29,9 +29,11 @@ pub enum Place {
 }
 
 /// How a name used as an argument resolved.
-enum Resolved {
-    /// A variable, constant or object with these types.
-    Types(Vec<String>),
+enum Resolved<'r> {
+    /// A variable or constant of this type.
+    One(&'r str),
+    /// An object of the unit's problems, with every type it has in some member.
+    Objects(&'r BTreeSet<String>),
     /// A name that cannot be checked here (objects when the unit has no problems).
     Unchecked,
     Unknown,
@@ -42,13 +44,14 @@ pub struct Resolver<'a> {
     pub domain: &'a Domain,
     pub file: &'a Arc<SourceFile>,
     pub diags: &'a mut Vec<Diag>,
-    /// The enclosing item ("in action `pick`"), added to every diagnostic as a secondary label.
-    pub context: Option<(Span, String)>,
+    /// The enclosing item, kind and name (`(span, "action", "pick")`), added to every diagnostic
+    /// as a secondary label ("in action `pick`"); formatted only when something is reported.
+    pub context: Option<(Span, &'static str, &'a str)>,
     pub place: Place,
     /// Objects of the unit's problems and their types; `None` when they are not known.
     pub objects: Option<&'a BTreeMap<String, BTreeSet<String>>>,
     /// Variables in scope, innermost last; `None` as a type means the type was unknown.
-    pub scope: Vec<(String, Option<String>)>,
+    pub scope: Vec<(&'a str, Option<&'a str>)>,
 }
 
 /// Whether an atom is a condition, an add effect or a delete effect.
@@ -63,8 +66,8 @@ impl<'a> Resolver<'a> {
     /// Reports a diagnostic with the context label attached.
     pub fn report(&mut self, code: &'static Code, span: Span, message: String, label: String, help: Option<String>) {
         let mut diag = Diag::new(code, self.file, span, message, label);
-        if let Some((ctx_span, text)) = &self.context {
-            diag = diag.with_label(*ctx_span, text.clone());
+        if let Some((ctx_span, kind, name)) = self.context {
+            diag = diag.with_label(ctx_span, format!("in {kind} `{name}`"));
         }
         if let Some(help) = help {
             diag = diag.with_help(help);
@@ -73,10 +76,10 @@ impl<'a> Resolver<'a> {
     }
 
     /// Pushes typed variables into scope, reporting unknown types. Returns how many were pushed.
-    pub fn bind(&mut self, vars: &[TypedVar]) -> usize {
+    pub fn bind(&mut self, vars: &'a [TypedVar]) -> usize {
         for var in vars {
             let ty = self.check_type(&var.ty.name, var.ty.span);
-            self.scope.push((var.name.name.clone(), ty));
+            self.scope.push((var.name.name.as_str(), ty));
         }
         vars.len()
     }
@@ -88,9 +91,9 @@ impl<'a> Resolver<'a> {
     }
 
     /// Returns the type if it is known, else reports E0101 and returns `None`.
-    pub fn check_type(&mut self, name: &str, span: Span) -> Option<String> {
+    pub fn check_type<'n>(&mut self, name: &'n str, span: Span) -> Option<&'n str> {
         if self.domain.types.contains(name) {
-            return Some(name.to_string());
+            return Some(name);
         }
         if !self.domain.declared {
             return None;
@@ -107,11 +110,11 @@ impl<'a> Resolver<'a> {
     }
 
     /// Checks a condition.
-    pub fn cond(&mut self, cond: &Cond) {
+    pub fn cond(&mut self, cond: &'a Cond) {
         self.cond_at(cond, 0);
     }
 
-    fn cond_at(&mut self, cond: &Cond, depth: usize) {
+    fn cond_at(&mut self, cond: &'a Cond, depth: usize) {
         if depth > MAX_DEPTH {
             return;
         }
@@ -149,7 +152,7 @@ impl<'a> Resolver<'a> {
         }
     }
 
-    fn num(&mut self, num: &NumExpr, depth: usize) {
+    fn num(&mut self, num: &'a NumExpr, depth: usize) {
         match num {
             NumExpr::Number(_) | NumExpr::Misplaced(_) => {}
             NumExpr::Count { vars, filter, .. } => {
@@ -167,11 +170,11 @@ impl<'a> Resolver<'a> {
     }
 
     /// Checks effects (adds, deletes and conditional `forall` effects).
-    pub fn effects(&mut self, effects: &[Effect]) {
+    pub fn effects(&mut self, effects: &'a [Effect]) {
         self.effects_at(effects, 0);
     }
 
-    fn effects_at(&mut self, effects: &[Effect], depth: usize) {
+    fn effects_at(&mut self, effects: &'a [Effect], depth: usize) {
         if depth > MAX_DEPTH {
             return;
         }
@@ -192,7 +195,7 @@ impl<'a> Resolver<'a> {
     }
 
     /// Checks one atom: qualifier, predicate, arity and every argument's name and type.
-    pub fn atom(&mut self, atom: &Atom, role: AtomRole) {
+    pub fn atom(&mut self, atom: &'a Atom, role: AtomRole) {
         match (self.place, atom.qualifier) {
             (Place::Rule, None) => self.report(
                 &codes::UNQUALIFIED_ATOM_IN_RULE,
@@ -216,7 +219,7 @@ impl<'a> Resolver<'a> {
                     atom.span,
                     format!("`{word}` qualifier is not allowed here"),
                     label.to_string(),
-                    Some(format!("drop the qualifier: `{}`", atom.pred.name)),
+                    Some(format!("drop the qualifier: `{}`", atom_text(&Atom { qualifier: None, ..atom.clone() }))),
                 );
             }
             _ => {}
@@ -266,9 +269,23 @@ impl<'a> Resolver<'a> {
                     }
                 }
                 Term::Name(ident) => {
-                    if let Some(types) = self.name_types(&ident.name, ident.span) {
-                        if !types.iter().any(|t| self.domain.types.is_subtype(t, param_ty)) {
-                            let shown = types.first().cloned().unwrap_or_default();
+                    let mismatch = match self.resolve(&ident.name) {
+                        Resolved::One(ty) => (!self.domain.types.is_subtype(ty, param_ty)).then(|| ty.to_string()),
+                        Resolved::Objects(types) => {
+                            if types.iter().any(|t| self.domain.types.is_subtype(t, param_ty)) {
+                                None
+                            } else {
+                                types.first().cloned()
+                            }
+                        }
+                        Resolved::Unchecked => None,
+                        Resolved::Unknown => {
+                            self.unknown_name(&ident.name, ident.span);
+                            None
+                        }
+                    };
+                    if let Some(shown) = mismatch {
+                        {
                             self.report(
                                 &codes::ARGUMENT_TYPE_MISMATCH,
                                 ident.span,
@@ -284,22 +301,22 @@ impl<'a> Resolver<'a> {
     }
 
     /// Checks a term that is not a predicate argument (equality, distance).
-    pub fn term(&mut self, term: &Term) {
+    pub fn term(&mut self, term: &'a Term) {
         if let Term::Name(ident) = term {
-            let _ = self.name_types(&ident.name, ident.span);
+            if matches!(self.resolve(&ident.name), Resolved::Unknown) {
+                self.unknown_name(&ident.name, ident.span);
+            }
         }
     }
 
-    /// Resolves a name; reports E0103 if unknown. Returns its types when they can be checked.
-    fn name_types(&mut self, name: &str, span: Span) -> Option<Vec<String>> {
-        match self.resolve(name) {
-            Resolved::Types(types) => Some(types),
-            Resolved::Unchecked => None,
-            Resolved::Unknown => {
+    /// Reports E0103 for a name that resolves to nothing.
+    fn unknown_name(&mut self, name: &str, span: Span) {
+        {
+            {
                 if !self.domain.declared {
-                    return None;
+                    return;
                 }
-                let mut candidates: Vec<&str> = self.scope.iter().map(|(n, _)| n.as_str()).collect();
+                let mut candidates: Vec<&str> = self.scope.iter().map(|(n, _)| *n).collect();
                 candidates.extend(self.domain.constants.keys().map(String::as_str));
                 if let Some(objects) = self.objects {
                     candidates.extend(objects.keys().map(String::as_str));
@@ -311,24 +328,23 @@ impl<'a> Resolver<'a> {
                     Place::Action | Place::Prepare => "not a parameter, a quantified variable or a constant",
                 };
                 self.report(&codes::UNKNOWN_NAME, span, format!("unknown name `{name}`"), label.to_string(), help);
-                None
             }
         }
     }
 
-    fn resolve(&self, name: &str) -> Resolved {
-        if let Some((_, ty)) = self.scope.iter().rev().find(|(n, _)| n == name) {
+    fn resolve(&self, name: &str) -> Resolved<'_> {
+        if let Some((_, ty)) = self.scope.iter().rev().find(|(n, _)| *n == name) {
             return match ty {
-                Some(ty) => Resolved::Types(vec![ty.clone()]),
+                Some(ty) => Resolved::One(ty),
                 None => Resolved::Unchecked,
             };
         }
         if let Some(ty) = self.domain.constants.get(name) {
-            return Resolved::Types(vec![ty.clone()]);
+            return Resolved::One(ty);
         }
         match (self.place, self.objects) {
             (Place::Rule | Place::ProblemFilter, Some(objects)) => match objects.get(name) {
-                Some(types) => Resolved::Types(types.iter().cloned().collect()),
+                Some(types) => Resolved::Objects(types),
                 None => Resolved::Unknown,
             },
             (Place::Rule | Place::ProblemFilter, None) => Resolved::Unchecked,
@@ -337,7 +353,7 @@ impl<'a> Resolver<'a> {
     }
 
     /// Reports `p(x) and not p(x)` or `x = y and x != y` within one flattened conjunction.
-    fn contradictions(&mut self, cond: &Cond) {
+    fn contradictions(&mut self, cond: &'a Cond) {
         let mut seen: BTreeMap<(String, bool), Span> = BTreeMap::new();
         for conjunct in conjuncts(cond) {
             let Some((key, positive)) = literal_key(conjunct) else { continue };
@@ -351,8 +367,8 @@ impl<'a> Resolver<'a> {
                     "the same conjunction requires the opposite".to_string(),
                 )
                 .with_label(other, "contradicted here".to_string());
-                if let Some((ctx_span, text)) = &self.context {
-                    diag = diag.with_label(*ctx_span, text.clone());
+                if let Some((ctx_span, kind, name)) = self.context {
+                    diag = diag.with_label(ctx_span, format!("in {kind} `{name}`"));
                 }
                 self.diags.push(diag.with_help("remove one of the two conjuncts; as written the condition can never hold"));
                 return;

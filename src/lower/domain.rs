@@ -199,19 +199,19 @@ fn check_type_name(
     domain: &Domain,
     ty: &Ident,
     owner: &Ident,
-    kind: &str,
+    kind: &'static str,
     diags: &mut Vec<Diag>,
 ) -> Option<String> {
     let mut resolver = Resolver {
         domain,
         file,
         diags,
-        context: Some((owner.span, format!("in {kind} `{}`", owner.name))),
+        context: Some((owner.span, kind, &owner.name)),
         place: Place::Action,
         objects: None,
         scope: Vec::new(),
     };
-    resolver.check_type(&ty.name, ty.span)
+    resolver.check_type(&ty.name, ty.span).map(str::to_string)
 }
 
 /// The parameters of a predicate or action, with duplicates and unknown types reported.
@@ -220,7 +220,7 @@ fn typed_params(
     domain: &Domain,
     params: &[TypedVar],
     owner: &Ident,
-    kind: &str,
+    kind: &'static str,
     diags: &mut Vec<Diag>,
 ) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = Vec::new();
@@ -239,6 +239,8 @@ fn typed_params(
                 .with_label(owner.span, format!("in {kind} `{}`", owner.name))
                 .with_help("give every parameter its own name"),
             );
+            // The first declaration stays in scope, so uses are checked against it only.
+            continue;
         }
         seen.insert(&param.name.name, param.name.span);
         let ty = check_type_name(file, domain, &param.ty, owner, kind, diags);
@@ -253,10 +255,10 @@ fn lower_action(file: &Arc<SourceFile>, domain: &Domain, decl: &ActionDecl, diag
         domain,
         file,
         diags,
-        context: Some((decl.name.span, format!("in action `{}`", decl.name.name))),
+        context: Some((decl.name.span, "action", &decl.name.name)),
         place: Place::Action,
         objects: None,
-        scope: params.iter().map(|(n, t)| (n.clone(), Some(t.clone()))).collect(),
+        scope: params.iter().map(|(n, t)| (n.as_str(), Some(t.as_str()))).collect(),
     };
     if let Some(pre) = &decl.pre {
         resolver.cond(pre);
@@ -315,10 +317,10 @@ fn lower_auxiliary(file: &Arc<SourceFile>, domain: &Domain, decl: &AuxiliaryDecl
         domain,
         file,
         diags,
-        context: Some((decl.name.span, format!("in auxiliary `{}`", decl.name.name))),
+        context: Some((decl.name.span, "auxiliary", &decl.name.name)),
         place: Place::Prepare,
         objects: None,
-        scope: vec![(decl.var.name.name.clone(), var_ty)],
+        scope: vec![(decl.var.name.name.as_str(), var_ty.as_deref())],
     };
     resolver.cond(&decl.prepare);
     for (clause, actions) in [("using", &decl.using), ("share", &decl.share)] {

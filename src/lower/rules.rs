@@ -11,21 +11,22 @@ use crate::source::{SourceFile, Span};
 use crate::syntax::ast::RuleFile;
 
 /// Where each rule name of the unit was first declared, to report duplicates across files.
-pub type SeenRules = BTreeMap<String, (Arc<SourceFile>, Span)>;
+pub type SeenRules<'a> = BTreeMap<&'a str, (&'a Arc<SourceFile>, Span)>;
 
 /// Checks one rule file. `objects` are the objects of the unit's problems with their types
 /// (`None` when the unit has no problems, so object names cannot be checked).
-pub fn lower_rules(
-    file: &Arc<SourceFile>,
-    ast: &RuleFile,
-    domain: &Domain,
-    objects: Option<&BTreeMap<String, BTreeSet<String>>>,
-    seen: &mut SeenRules,
+pub fn lower_rules<'a>(
+    file: &'a Arc<SourceFile>,
+    ast: &'a RuleFile,
+    domain: &'a Domain,
+    objects: Option<&'a BTreeMap<String, BTreeSet<String>>>,
+    seen: &mut SeenRules<'a>,
     diags: &mut Vec<Diag>,
 ) {
     for rule in &ast.rules {
-        let context = (rule.name.span, format!("in rule `{}`", rule.name.name));
-        if let Some((first_file, first_span)) = seen.get(&rule.name.name) {
+        let in_rule = || format!("in rule `{}`", rule.name.name);
+        let lazy_context = (rule.name.span, "rule", rule.name.name.as_str());
+        if let Some((first_file, first_span)) = seen.get(rule.name.name.as_str()) {
             let mut diag = Diag::new(
                 &codes::DUPLICATE_RULE,
                 file,
@@ -46,7 +47,7 @@ pub fn lower_rules(
             }
             diags.push(diag);
         } else {
-            seen.insert(rule.name.name.clone(), (Arc::clone(file), rule.name.span));
+            seen.insert(&rule.name.name, (file, rule.name.span));
         }
         if domain.declared && !domain.auxiliaries.contains_key(&rule.auxiliary.name) {
             let help = did_you_mean(&rule.auxiliary.name, domain.auxiliaries.keys().map(String::as_str))
@@ -70,12 +71,12 @@ pub fn lower_rules(
                     format!("unknown auxiliary `{}`", rule.auxiliary.name),
                     format!("not declared in domain `{}`", domain.name),
                 )
-                .with_label(context.0, context.1.clone())
+                .with_label(rule.name.span, in_rule())
                 .with_help(help),
             );
         }
         let mut resolver =
-            Resolver { domain, file, diags, context: Some(context.clone()), place: Place::Rule, objects, scope: Vec::new() };
+            Resolver { domain, file, diags, context: Some(lazy_context), place: Place::Rule, objects, scope: Vec::new() };
         resolver.cond(&rule.when);
         if let Some(confidence) = &rule.confidence {
             if !(0.0..=1.0).contains(&confidence.value) {
@@ -87,7 +88,7 @@ pub fn lower_rules(
                         format!("confidence `{}` is outside [0, 1]", crate::lower::text::number_text(confidence)),
                         "a confidence is a probability".to_string(),
                     )
-                    .with_label(context.0, context.1.clone())
+                    .with_label(rule.name.span, in_rule())
                     .with_help("write a confidence between 0 and 1"),
                 );
             }
@@ -102,7 +103,7 @@ pub fn lower_rules(
                         format!("support `{}` is not a non-negative integer", crate::lower::text::number_text(support)),
                         "support counts training rows".to_string(),
                     )
-                    .with_label(context.0, context.1.clone())
+                    .with_label(rule.name.span, in_rule())
                     .with_help("write a whole number such as `support 41`"),
                 );
             }

@@ -84,6 +84,13 @@ fn write_num(out: &mut String, num: &NumExpr, depth: usize) {
     }
 }
 
+/// The canonical text of a numeric feature: `count(o: item where ...)`, `misplaced`.
+pub fn num_text(num: &NumExpr) -> String {
+    let mut out = String::new();
+    write_num(&mut out, num, 0);
+    out
+}
+
 fn op_text(op: CmpOp) -> &'static str {
     match op {
         CmpOp::Lt => "<",

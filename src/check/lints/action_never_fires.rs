@@ -102,7 +102,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
             })
             .collect();
         let help = match missing.first() {
-            Some(pred) => format!("no initial state holds a `{pred}` fact and no action that can fire adds one"),
+            Some(pred) => format!("no initial state has a fact of `{pred}`, and no action that can fire adds one"),
             None => "even ignoring delete effects, no reachable state satisfies its precondition".to_string(),
         };
         diags.push(

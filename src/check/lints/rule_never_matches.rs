@@ -38,64 +38,95 @@ pub static RULE_NEVER_MATCHES: Code = Code {
     fix: "fix the names or numbers in the condition, or remove the rule",
 };
 
+/// Memo tables larger than this many (conjunct, member) cells are not built; rules are then
+/// evaluated directly on each member.
+const MAX_MEMO_CELLS: usize = 1 << 24;
+
 /// Reports every rule that can never match, saying whether statically or on the members.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let types = &ctx.lowered.domain.types;
     let instances: Vec<_> = ctx.lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
     let worlds: Vec<World<'_>> = instances.iter().map(|i| World::new(i, types)).collect();
     let problems: Vec<String> = ctx.lowered.problems.iter().map(|p| format!("`{}`", p.name)).collect();
-    for (file, rules) in &ctx.unit.rules {
-        for rule in &rules.rules {
-            if has_contradiction(&rule.when) {
-                // Already an error (E0111); a warning would say the same thing again.
-                continue;
-            }
-            if let Some(reason) = unsatisfiable(&rule.when) {
-                diags.push(
-                    Diag::new(
-                        &RULE_NEVER_MATCHES,
-                        file,
-                        rule.name.span,
-                        format!("rule `{}` can never match", rule.name.name),
-                        format!("its condition is unsatisfiable: {reason}"),
-                    )
-                    .with_help("fix the numbers in the condition, or remove the rule"),
-                );
-                continue;
-            }
-            if worlds.is_empty() {
-                continue;
-            }
-            let mut bindings = Vec::new();
-            if worlds.iter().any(|world| world.holds(&rule.when, &mut bindings)) {
-                continue;
-            }
+    // Rules share most of their conjuncts, so each (conjunct, member) truth value is computed
+    // once: 0 = not yet known, 1 = false, 2 = true.
+    let n_cells = ctx.rules.conjuncts.len().saturating_mul(worlds.len());
+    let mut memo: Vec<u8> = if n_cells <= MAX_MEMO_CELLS { vec![0; n_cells] } else { Vec::new() };
+    let mut bindings = Vec::new();
+    for entry in &ctx.rules.rules {
+        let (file, rule) = (entry.file, entry.rule);
+        if has_contradiction(&rule.when) {
+            // Already an error (E0111); a warning would say the same thing again.
+            continue;
+        }
+        if let Some(reason) = unsatisfiable(&rule.when) {
             diags.push(
                 Diag::new(
                     &RULE_NEVER_MATCHES,
                     file,
                     rule.name.span,
-                    format!(
-                        "rule `{}` matches no member of problem{} {}",
-                        rule.name.name,
-                        if problems.len() == 1 { "" } else { "s" },
-                        problems.join(", ")
-                    ),
-                    format!(
-                        "its condition is false on all {} member{}",
-                        worlds.len(),
-                        if worlds.len() == 1 { "" } else { "s" }
-                    ),
+                    format!("rule `{}` can never match", rule.name.name),
+                    format!("its condition is unsatisfiable: {reason}"),
                 )
-                .with_help("check the objects, constants and numbers the condition mentions, or remove the rule"),
+                .with_help("fix the numbers in the condition, or remove the rule"),
             );
+            continue;
         }
+        if worlds.is_empty() {
+            continue;
+        }
+        let matches_some = worlds.iter().enumerate().any(|(member, world)| {
+            if memo.is_empty() {
+                return world.holds(&rule.when, &mut bindings);
+            }
+            entry.conjuncts.iter().all(|id| {
+                let cell = id * worlds.len() + member;
+                match memo.get(cell).copied() {
+                    Some(1) => false,
+                    Some(2) => true,
+                    _ => {
+                        let holds = ctx.rules.conjuncts.get(*id).is_some_and(|c| world.holds(c, &mut bindings));
+                        if let Some(slot) = memo.get_mut(cell) {
+                            *slot = if holds { 2 } else { 1 };
+                        }
+                        holds
+                    }
+                }
+            })
+        });
+        if matches_some {
+            continue;
+        }
+        diags.push(
+            Diag::new(
+                &RULE_NEVER_MATCHES,
+                file,
+                rule.name.span,
+                format!(
+                    "rule `{}` matches no member of problem{} {}",
+                    rule.name.name,
+                    if problems.len() == 1 { "" } else { "s" },
+                    problems.join(", ")
+                ),
+                if worlds.len() == 1 {
+                    "its condition is false on the only member".to_string()
+                } else {
+                    format!("its condition is false on all {} members", worlds.len())
+                },
+            )
+            .with_help("check the objects, constants and numbers the condition mentions, or remove the rule"),
+        );
     }
 }
 
 fn has_contradiction(cond: &Cond) -> bool {
+    let all = conjuncts(cond);
+    let negative = |c: &&Cond| matches!(c, Cond::Not(..) | Cond::Equal { negated: true, .. });
+    if all.len() < 2 || !all.iter().any(negative) {
+        return false;
+    }
     let mut seen: BTreeMap<String, bool> = BTreeMap::new();
-    for conjunct in conjuncts(cond) {
+    for conjunct in all {
         if let Some((key, positive)) = literal_key(conjunct) {
             if seen.get(&key).is_some_and(|p| *p != positive) {
                 return true;
@@ -107,18 +138,18 @@ fn has_contradiction(cond: &Cond) -> bool {
 }
 
 /// The bounds a conjunction puts on one numeric feature.
-struct Range {
+struct Range<'c> {
     integer: bool,
     lo: f64,
     lo_strict: bool,
     hi: f64,
     hi_strict: bool,
     excluded: Vec<f64>,
-    text: Vec<String>,
+    text: Vec<&'c Cond>,
 }
 
-impl Range {
-    fn new(integer: bool) -> Range {
+impl Range<'_> {
+    fn new(integer: bool) -> Self {
         Range { integer, lo: 0.0, lo_strict: false, hi: f64::INFINITY, hi_strict: false, excluded: Vec::new(), text: Vec::new() }
     }
 
@@ -184,7 +215,7 @@ fn flip(op: CmpOp) -> CmpOp {
 /// a numeric feature (`count`, `misplaced`: non-negative integers; `distance`: non-negative)
 /// bounded to an empty range by the conjunction.
 pub fn unsatisfiable(cond: &Cond) -> Option<String> {
-    let mut ranges: BTreeMap<String, Range> = BTreeMap::new();
+    let mut ranges: BTreeMap<String, Range<'_>> = BTreeMap::new();
     for conjunct in conjuncts(cond) {
         let Cond::Compare { left, op, right, .. } = conjunct else { continue };
         let (feature, op, value) = match (left, right) {
@@ -199,18 +230,14 @@ pub fn unsatisfiable(cond: &Cond) -> Option<String> {
             _ => continue,
         };
         let integer = !matches!(feature, NumExpr::Distance { .. });
-        let key = cond_text(&Cond::Compare {
-            left: feature.clone(),
-            op: CmpOp::Eq,
-            right: NumExpr::Number(crate::syntax::ast::Number { value: 0.0, int: true, span: Default::default() }),
-            span: Default::default(),
-        });
+        let key = crate::lower::text::num_text(feature);
         let range = ranges.entry(key).or_insert_with(|| Range::new(integer));
         range.constrain(op, value);
-        range.text.push(format!("`{}`", cond_text(conjunct)));
+        range.text.push(conjunct);
         if range.is_empty() {
             let what = if range.text.len() == 1 { "can never hold" } else { "cannot all hold" };
-            return Some(format!("{} {what}", range.text.join(" and ")));
+            let shown: Vec<String> = range.text.iter().map(|c| format!("`{}`", cond_text(c))).collect();
+            return Some(format!("{} {what}", shown.join(" and ")));
         }
     }
     None

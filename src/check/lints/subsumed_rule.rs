@@ -23,15 +23,15 @@
 //! ## Use instead
 //! Remove `b`, or give it a higher confidence than `a` if it is the more specific, better rule.
 //!
-//! Rules are indexed by auxiliary and verdict, and each rule by its rarest conjunct, so the lint
-//! compares a rule only with rules whose rarest conjunct it contains (10,000 rules in a few ms).
+//! Rules are grouped by auxiliary and verdict and indexed by their exact conjunct set; a rule is
+//! compared only with the strongest rule of each subset of its own conjuncts, so 10,000 rules
+//! take a few milliseconds instead of 10^8 comparisons.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
-use crate::lower::text::{cond_text, conjuncts};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::Verdict;
 
@@ -50,69 +50,99 @@ struct RuleFacts<'a> {
     name: &'a str,
     span: Span,
     /// Sorted, deduplicated conjunct ids.
-    conjuncts: Vec<usize>,
+    conjuncts: &'a [usize],
     confidence: f64,
 }
 
+/// Rules with more conjuncts than this are compared by scanning the group instead of by
+/// enumerating the subsets of their conjuncts.
+const MAX_SUBSET_BITS: usize = 10;
+
 /// Reports every rule subsumed by another rule of the unit.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
-    let mut ids: BTreeMap<String, usize> = BTreeMap::new();
     let mut groups: BTreeMap<(&str, bool), Vec<RuleFacts<'_>>> = BTreeMap::new();
-    for (file, rules) in &ctx.unit.rules {
-        for rule in &rules.rules {
-            let mut set: Vec<usize> = conjuncts(&rule.when)
-                .into_iter()
-                .map(|c| {
-                    let next = ids.len();
-                    *ids.entry(cond_text(c)).or_insert(next)
-                })
-                .collect();
-            set.sort_unstable();
-            set.dedup();
-            let key = (rule.auxiliary.name.as_str(), matches!(rule.verdict, Verdict::Use));
-            groups.entry(key).or_default().push(RuleFacts {
-                file,
-                name: &rule.name.name,
-                span: rule.name.span,
-                conjuncts: set,
-                confidence: rule.confidence.as_ref().map_or(1.0, |c| c.value),
-            });
-        }
+    for entry in &ctx.rules.rules {
+        let rule = entry.rule;
+        let key = (rule.auxiliary.name.as_str(), matches!(rule.verdict, Verdict::Use));
+        groups.entry(key).or_default().push(RuleFacts {
+            file: entry.file,
+            name: &rule.name.name,
+            span: rule.name.span,
+            conjuncts: &entry.conjuncts,
+            confidence: rule.confidence.as_ref().map_or(1.0, |c| c.value),
+        });
     }
     for rules in groups.values() {
         check_group(rules, diags);
     }
 }
 
+/// The two strongest rules of each exact conjunct set: highest confidence, then earliest.
+#[derive(Default)]
+struct Best {
+    first: Option<usize>,
+    second: Option<usize>,
+}
+
+fn stronger(rules: &[RuleFacts<'_>], a: usize, b: usize) -> bool {
+    let (ca, cb) = (rules.get(a).map_or(0.0, |r| r.confidence), rules.get(b).map_or(0.0, |r| r.confidence));
+    ca > cb || (ca == cb && a < b)
+}
+
 fn check_group(rules: &[RuleFacts<'_>], diags: &mut Vec<Diag>) {
-    let mut frequency: BTreeMap<usize, usize> = BTreeMap::new();
-    for rule in rules {
-        for id in &rule.conjuncts {
-            *frequency.entry(*id).or_default() += 1;
-        }
-    }
-    // Each rule is filed under its rarest conjunct (or under `None` for an empty condition);
-    // a rule that subsumes `b` has all its conjuncts in `b`, its rarest one included.
-    let mut index: BTreeMap<Option<usize>, Vec<usize>> = BTreeMap::new();
+    // Rule `g` subsumes `s` only if g's conjunct set is a subset of s's, so it is enough to look
+    // at the best rules of each subset of s's conjuncts. Exact sets are looked up, never
+    // iterated, so hash order cannot leak into the output.
+    let mut by_set: std::collections::HashMap<&[usize], Best> = std::collections::HashMap::new();
     for (position, rule) in rules.iter().enumerate() {
-        let rarest = rule.conjuncts.iter().min_by_key(|id| (frequency.get(id).copied().unwrap_or(0), **id)).copied();
-        index.entry(rarest).or_default().push(position);
-    }
-    for (position, rule) in rules.iter().enumerate() {
-        let mut best: Option<usize> = None;
-        let keys = std::iter::once(None).chain(rule.conjuncts.iter().map(|id| Some(*id)));
-        for key in keys {
-            for &other_position in index.get(&key).map_or(&[][..], Vec::as_slice) {
-                if other_position == position || best.is_some_and(|b| b <= other_position) {
-                    continue;
-                }
-                let Some(other) = rules.get(other_position) else { continue };
-                if subsumes(other, other_position, rule, position) {
-                    best = Some(other_position);
+        let best = by_set.entry(rule.conjuncts).or_default();
+        match best.first {
+            Some(first) if !stronger(rules, position, first) => {
+                if best.second.is_none_or_weaker(rules, position) {
+                    best.second = Some(position);
                 }
             }
+            _ => {
+                best.second = best.first;
+                best.first = Some(position);
+            }
         }
-        let Some(other) = best.and_then(|b| rules.get(b)) else { continue };
+    }
+    for (position, rule) in rules.iter().enumerate() {
+        let mut found: Option<usize> = None;
+        let consider = |candidate: usize, found: &mut Option<usize>| {
+            let Some(general) = rules.get(candidate) else { return };
+            if candidate != position
+                && subsumes(general, candidate, rule, position)
+                && found.is_none_or_weaker(rules, candidate)
+            {
+                *found = Some(candidate);
+            }
+        };
+        if rule.conjuncts.len() <= MAX_SUBSET_BITS {
+            let mut subset: Vec<usize> = Vec::with_capacity(rule.conjuncts.len());
+            for mask in 0u32..(1u32 << rule.conjuncts.len()) {
+                subset.clear();
+                subset.extend(
+                    rule.conjuncts.iter().enumerate().filter(|(bit, _)| mask & (1 << bit) != 0).map(|(_, id)| *id),
+                );
+                let Some(best) = by_set.get(subset.as_slice()) else { continue };
+                match best.first {
+                    Some(first) if first == position => {
+                        if let Some(second) = best.second {
+                            consider(second, &mut found);
+                        }
+                    }
+                    Some(first) => consider(first, &mut found),
+                    None => {}
+                }
+            }
+        } else {
+            for candidate in 0..rules.len() {
+                consider(candidate, &mut found);
+            }
+        }
+        let Some(other) = found.and_then(|b| rules.get(b)) else { continue };
         let mut diag = Diag::new(
             &SUBSUMED_RULE,
             rule.file,
@@ -130,6 +160,17 @@ fn check_group(rules: &[RuleFacts<'_>], diags: &mut Vec<Diag>) {
             diag = diag.with_label(other.span, format!("`{}` declared here", other.name));
         }
         diags.push(diag);
+    }
+}
+
+/// `None`, or a rule weaker than `candidate` (lower confidence, or equal and later).
+trait WeakerThan {
+    fn is_none_or_weaker(&self, rules: &[RuleFacts<'_>], candidate: usize) -> bool;
+}
+
+impl WeakerThan for Option<usize> {
+    fn is_none_or_weaker(&self, rules: &[RuleFacts<'_>], candidate: usize) -> bool {
+        self.map_or(true, |current| stronger(rules, candidate, current))
     }
 }
 

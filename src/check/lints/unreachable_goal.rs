@@ -36,20 +36,20 @@ pub static UNREACHABLE_GOAL: Code = Code {
 /// Reports, once per goal fact, every positive goal no action can achieve.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let Some((_, domain)) = &ctx.unit.domain else { return };
-    let mut added: Vec<String> = Vec::new();
+    let mut added: Vec<&str> = Vec::new();
     for item in &domain.items {
         if let DomainItem::Action(action) = item {
             let (mut deletes, mut pre) = (Vec::new(), Vec::new());
             effect_preds(&action.effects, &mut added, &mut deletes, &mut pre, 0);
         }
     }
-    let added: BTreeSet<String> = added.into_iter().collect();
+    let added: BTreeSet<&str> = added.into_iter().collect();
     let mut reported: BTreeSet<(usize, usize)> = BTreeSet::new();
     for problem in &ctx.lowered.problems {
         for instance in &problem.instances {
             for literal in instance.goal.iter().filter(|l| l.positive) {
                 let key = (literal.span.start, literal.span.end);
-                if added.contains(&literal.atom.pred) || reported.contains(&key) || instance.init.contains(&literal.atom) {
+                if added.contains(literal.atom.pred.as_str()) || reported.contains(&key) || instance.init.contains(&literal.atom) {
                     continue;
                 }
                 reported.insert(key);

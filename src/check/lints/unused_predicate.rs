@@ -43,7 +43,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let used = used_predicates(ctx);
     for item in &domain.items {
         let DomainItem::Predicate(decl) = item else { continue };
-        if used.contains(&decl.name.name) {
+        if used.contains(decl.name.name.as_str()) {
             continue;
         }
         diags.push(
@@ -59,8 +59,8 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     }
 }
 
-fn used_predicates(ctx: &LintCtx<'_>) -> BTreeSet<String> {
-    let mut preds: Vec<String> = Vec::new();
+fn used_predicates<'a>(ctx: &LintCtx<'a>) -> BTreeSet<&'a str> {
+    let mut preds: Vec<&'a str> = Vec::new();
     if let Some((_, domain)) = &ctx.unit.domain {
         for item in &domain.items {
             match item {
@@ -89,9 +89,9 @@ fn used_predicates(ctx: &LintCtx<'_>) -> BTreeSet<String> {
             let (ProblemItem::Init(decl) | ProblemItem::Goal(decl)) = item else { continue };
             for fact in &decl.facts {
                 match fact {
-                    Fact::Atom(atom) => preds.push(atom.pred.name.clone()),
+                    Fact::Atom(atom) => preds.push(atom.pred.name.as_str()),
                     Fact::Forall { filter, body, .. } => {
-                        preds.push(body.pred.name.clone());
+                        preds.push(body.pred.name.as_str());
                         if let Some(filter) = filter {
                             cond_preds(filter, &mut preds, 0);
                         }

@@ -44,7 +44,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let used = used_types(ctx);
     for item in &domain.items {
         let DomainItem::Type(decl) = item else { continue };
-        if used.contains(&decl.name.name) {
+        if used.contains(decl.name.name.as_str()) {
             continue;
         }
         diags.push(
@@ -60,17 +60,17 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     }
 }
 
-fn used_types(ctx: &LintCtx<'_>) -> BTreeSet<String> {
+fn used_types<'a>(ctx: &LintCtx<'a>) -> BTreeSet<&'a str> {
     let mut used = BTreeSet::new();
-    let vars = |vars: &[TypedVar], used: &mut BTreeSet<String>| {
-        used.extend(vars.iter().map(|v| v.ty.name.clone()));
+    let vars = |vars: &'a [TypedVar], used: &mut BTreeSet<&'a str>| {
+        used.extend(vars.iter().map(|v| v.ty.name.as_str()));
     };
     if let Some((_, domain)) = &ctx.unit.domain {
         for item in &domain.items {
             match item {
-                DomainItem::Type(decl) => used.extend(decl.supertypes.iter().map(|s| s.name.clone())),
+                DomainItem::Type(decl) => used.extend(decl.supertypes.iter().map(|s| s.name.as_str())),
                 DomainItem::Constant(decl) => {
-                    used.insert(decl.ty.name.clone());
+                    used.insert(decl.ty.name.as_str());
                 }
                 DomainItem::Predicate(decl) => vars(&decl.params, &mut used),
                 DomainItem::Action(action) => {
@@ -81,7 +81,7 @@ fn used_types(ctx: &LintCtx<'_>) -> BTreeSet<String> {
                     effect_types(&action.effects, &mut used, 0);
                 }
                 DomainItem::Auxiliary(aux) => {
-                    used.insert(aux.var.ty.name.clone());
+                    used.insert(aux.var.ty.name.as_str());
                     cond_types(&aux.prepare, &mut used, 0);
                 }
             }
@@ -96,7 +96,7 @@ fn used_types(ctx: &LintCtx<'_>) -> BTreeSet<String> {
         for item in &problem.items {
             match item {
                 ProblemItem::Object(decl) => {
-                    used.insert(decl.ty.name.clone());
+                    used.insert(decl.ty.name.as_str());
                 }
                 ProblemItem::Init(decl) | ProblemItem::Goal(decl) => {
                     for fact in &decl.facts {
@@ -115,7 +115,7 @@ fn used_types(ctx: &LintCtx<'_>) -> BTreeSet<String> {
     used
 }
 
-fn cond_types(cond: &Cond, used: &mut BTreeSet<String>, depth: usize) {
+fn cond_types<'a>(cond: &'a Cond, used: &mut BTreeSet<&'a str>, depth: usize) {
     if depth > MAX_DEPTH {
         return;
     }
@@ -124,7 +124,7 @@ fn cond_types(cond: &Cond, used: &mut BTreeSet<String>, depth: usize) {
         Cond::Compare { left, right, .. } => {
             for side in [left, right] {
                 if let NumExpr::Count { vars, filter, .. } = side {
-                    used.extend(vars.iter().map(|v| v.ty.name.clone()));
+                    used.extend(vars.iter().map(|v| v.ty.name.as_str()));
                     if let Some(filter) = filter {
                         cond_types(filter, used, depth + 1);
                     }
@@ -138,7 +138,7 @@ fn cond_types(cond: &Cond, used: &mut BTreeSet<String>, depth: usize) {
             }
         }
         Cond::Quant { vars, filter, body, .. } => {
-            used.extend(vars.iter().map(|v| v.ty.name.clone()));
+            used.extend(vars.iter().map(|v| v.ty.name.as_str()));
             if let Some(filter) = filter {
                 cond_types(filter, used, depth + 1);
             }
@@ -147,13 +147,13 @@ fn cond_types(cond: &Cond, used: &mut BTreeSet<String>, depth: usize) {
     }
 }
 
-fn effect_types(effects: &[Effect], used: &mut BTreeSet<String>, depth: usize) {
+fn effect_types<'a>(effects: &'a [Effect], used: &mut BTreeSet<&'a str>, depth: usize) {
     if depth > MAX_DEPTH {
         return;
     }
     for effect in effects {
         if let Effect::Forall { vars, filter, body, .. } = effect {
-            used.extend(vars.iter().map(|v| v.ty.name.clone()));
+            used.extend(vars.iter().map(|v| v.ty.name.as_str()));
             if let Some(filter) = filter {
                 cond_types(filter, used, depth + 1);
             }
