@@ -3,14 +3,39 @@
 //! Each entry point returns a [`Parsed`]: the AST it could build (items with syntax errors are
 //! dropped, the others kept) and every diagnostic. See docs/reference/lexical.md for the item
 //! splitting that makes this recovery possible.
+//!
+//! A file goes through four steps:
+//!
+//! 1. [`lex::split_items`] cuts it into the header and one chunk per item (an item keyword as the
+//!    first token of a line).
+//! 2. [`lex::check`] scans each chunk for lexical problems and excessive nesting, which get their
+//!    own codes and keep pest away from input that could exhaust its stack.
+//! 3. The language's pest parser parses the chunk with its item rule.
+//! 4. [`to_ast`] converts the parse tree, shifting spans by the chunk's offset.
+//!
+//! ```irs
+//! domain serving
+//!
+//! type item
+//! predicate on(s: surface, o: item)    # an error here drops only this item
+//! ```
 
 pub mod ast;
 pub mod codes;
+mod errors;
+pub mod grammar;
+pub mod lex;
+mod to_ast;
 
 use std::sync::Arc;
 
+use pest::iterators::Pair;
+use pest::Parser;
+
 use crate::diag::Diag;
-use crate::source::{FileKind, SourceFile};
+use crate::source::{FileKind, SourceFile, Span};
+use grammar::Lang;
+use to_ast::{Cx, Malformed};
 
 /// The result of parsing one file: what could be built, plus every diagnostic.
 #[derive(Debug)]
@@ -22,20 +47,65 @@ pub struct Parsed<T> {
 
 /// Parses a domain file.
 pub fn parse_domain(file: &Arc<SourceFile>) -> Parsed<ast::DomainFile> {
-    let _ = file;
-    Parsed { ast: None, diags: Vec::new() }
+    use grammar::domain::{DomainParser as P, Rule};
+    let mut diags = Vec::new();
+    let (header_end, chunks) = lex::split_items(&file.text, FileKind::Domain);
+    let header = parse_header(
+        file,
+        FileKind::Domain,
+        header_end,
+        &mut diags,
+        |text| P::parse(Rule::domain_header_only, text),
+        |text| P::parse(Rule::domain_header_head, text),
+    );
+    let items = parse_items(file, FileKind::Domain, &chunks, &mut diags, |text| P::parse(Rule::domain_item_only, text), to_ast::domain_item);
+    let ast = header.and_then(|(header, cx)| {
+        let name = to_ast::ident(cx, &first_ident(&header)?);
+        Some(ast::DomainFile { name, items, span: Span::new(0, file.text.len()) })
+    });
+    Parsed { ast, diags }
 }
 
 /// Parses a problem file.
 pub fn parse_problem(file: &Arc<SourceFile>) -> Parsed<ast::ProblemFile> {
-    let _ = file;
-    Parsed { ast: None, diags: Vec::new() }
+    use grammar::problem::{ProblemParser as P, Rule};
+    let mut diags = Vec::new();
+    let (header_end, chunks) = lex::split_items(&file.text, FileKind::Problem);
+    let header = parse_header(
+        file,
+        FileKind::Problem,
+        header_end,
+        &mut diags,
+        |text| P::parse(Rule::problem_header_only, text),
+        |text| P::parse(Rule::problem_header_head, text),
+    );
+    let items = parse_items(file, FileKind::Problem, &chunks, &mut diags, |text| P::parse(Rule::problem_item_only, text), to_ast::problem_item);
+    let ast = header.and_then(|(header, cx)| {
+        let (name, domain) = two_idents(cx, &header)?;
+        Some(ast::ProblemFile { name, domain, items, span: Span::new(0, file.text.len()) })
+    });
+    Parsed { ast, diags }
 }
 
 /// Parses a rule file.
 pub fn parse_rules(file: &Arc<SourceFile>) -> Parsed<ast::RuleFile> {
-    let _ = file;
-    Parsed { ast: None, diags: Vec::new() }
+    use grammar::rules::{Rule, RulesParser as P};
+    let mut diags = Vec::new();
+    let (header_end, chunks) = lex::split_items(&file.text, FileKind::Rules);
+    let header = parse_header(
+        file,
+        FileKind::Rules,
+        header_end,
+        &mut diags,
+        |text| P::parse(Rule::rules_header_only, text),
+        |text| P::parse(Rule::rules_header_head, text),
+    );
+    let rules = parse_items(file, FileKind::Rules, &chunks, &mut diags, |text| P::parse(Rule::rules_item_only, text), to_ast::rule_decl);
+    let ast = header.and_then(|(header, cx)| {
+        let (name, domain) = two_idents(cx, &header)?;
+        Some(ast::RuleFile { name, domain, rules, span: Span::new(0, file.text.len()) })
+    });
+    Parsed { ast, diags }
 }
 
 /// Parses a file of the given kind.
@@ -49,4 +119,85 @@ pub fn parse(file: &Arc<SourceFile>, kind: FileKind) -> Parsed<ast::AnyFile> {
 
 fn map<T, U>(parsed: Parsed<T>, f: impl FnOnce(T) -> U) -> Parsed<U> {
     Parsed { ast: parsed.ast.map(f), diags: parsed.diags }
+}
+
+type PestResult<'i, L> = Result<pest::iterators::Pairs<'i, L>, pest::error::Error<L>>;
+
+/// Parses the header chunk `0..header_end`; returns the header pair when the header itself could
+/// be read (even if stray text follows it, which is reported).
+fn parse_header<'i, L: Lang>(
+    file: &'i Arc<SourceFile>,
+    kind: FileKind,
+    header_end: usize,
+    diags: &mut Vec<Diag>,
+    whole: impl Fn(&'i str) -> PestResult<'i, L>,
+    head: impl Fn(&'i str) -> PestResult<'i, L>,
+) -> Option<(Pair<'i, L>, Cx)> {
+    let text = file.text.get(..header_end).unwrap_or("");
+    let cx = Cx { offset: 0 };
+    if let Some(error) = lex::check(text) {
+        let context = errors::Context { file, kind, start: 0, end: header_end, keyword: None };
+        diags.push(errors::from_lex(context, &error));
+        return None;
+    }
+    if let Ok(mut pairs) = whole(text) {
+        return pairs.next().map(|pair| (pair, cx));
+    }
+    match head(text) {
+        Ok(mut pairs) => {
+            let pair = pairs.next()?;
+            let after = pair.as_span().end();
+            diags.push(errors::text_before_first_item(file, kind, after, header_end));
+            Some((pair, cx))
+        }
+        Err(_) => {
+            diags.push(errors::missing_header(file, kind, header_end));
+            None
+        }
+    }
+}
+
+/// Parses every item chunk on its own; broken items are reported and dropped.
+fn parse_items<'i, L: Lang, T>(
+    file: &'i Arc<SourceFile>,
+    kind: FileKind,
+    chunks: &[lex::Chunk],
+    diags: &mut Vec<Diag>,
+    parse: impl Fn(&'i str) -> PestResult<'i, L>,
+    convert: impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed>,
+) -> Vec<T> {
+    let mut items = Vec::with_capacity(chunks.len());
+    for chunk in chunks {
+        if let Some(foreign) = chunk.foreign {
+            diags.push(errors::foreign_item(file, kind, chunk.keyword, foreign, chunk.start));
+            continue;
+        }
+        let context = errors::Context { file, kind, start: chunk.start, end: chunk.end, keyword: Some(chunk.keyword) };
+        let text = file.text.get(chunk.start..chunk.end).unwrap_or("");
+        if let Some(error) = lex::check(text) {
+            diags.push(errors::from_lex(context, &error));
+            continue;
+        }
+        let cx = Cx { offset: chunk.start };
+        match parse(text) {
+            Ok(mut pairs) => match pairs.next().map(|pair| convert(cx, &pair)) {
+                Some(Ok(item)) => items.push(item),
+                Some(Err(Malformed(span))) => diags.push(errors::malformed(context, span)),
+                None => diags.push(errors::malformed(context, Span::new(chunk.start, chunk.start))),
+            },
+            Err(error) => diags.push(errors::from_pest(context, &error)),
+        }
+    }
+    items
+}
+
+fn first_ident<'i, L: Lang>(pair: &Pair<'i, L>) -> Option<Pair<'i, L>> {
+    pair.clone().into_inner().find(|p| p.as_rule().kind() == grammar::Kind::ident)
+}
+
+fn two_idents<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Option<(ast::Ident, ast::Ident)> {
+    let mut idents = pair.clone().into_inner().filter(|p| p.as_rule().kind() == grammar::Kind::ident);
+    let name = idents.next()?;
+    let domain = idents.next()?;
+    Some((to_ast::ident(cx, &name), to_ast::ident(cx, &domain)))
 }
