@@ -150,8 +150,13 @@ fn parse_header<'i, L: Lang>(
             diags.push(errors::text_before_first_item(file, kind, after, header_end));
             Some((pair, cx))
         }
-        Err(_) => {
-            diags.push(errors::missing_header(file, kind, header_end));
+        Err(error) => {
+            if errors::starts_with_header_keyword(text, kind) {
+                let context = errors::Context { file, kind, start: 0, end: header_end, keyword: None };
+                diags.push(errors::invalid_header(context, &error));
+            } else {
+                diags.push(errors::missing_header(file, kind));
+            }
             None
         }
     }
@@ -185,7 +190,13 @@ fn parse_items<'i, L: Lang, T>(
                 Some(Err(Malformed(span))) => diags.push(errors::malformed(context, span)),
                 None => diags.push(errors::malformed(context, Span::new(chunk.start, chunk.start))),
             },
-            Err(error) => diags.push(errors::from_pest(context, &error)),
+            Err(error) => {
+                let retried = errors::clause_before(text, errors::error_pos(&error)).and_then(|(line_start, clause)| {
+                    let cut = parse(text.get(..line_start)?).err()?;
+                    Some(errors::from_pest(context, &cut, Some(clause)))
+                });
+                diags.push(retried.unwrap_or_else(|| errors::from_pest(context, &error, None)));
+            }
         }
     }
     items

@@ -41,8 +41,40 @@ impl Context<'_> {
     }
 }
 
-/// A pest failure as one diagnostic at the failure position.
-pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>) -> Diag {
+/// The clause keywords that start a line inside an item.
+const CLAUSE_KEYWORDS: &[&str] = &[
+    "pre", "eff", "cost", "motion", "prepare", "using", "share", "base", "joint", "gripper", "start", "when",
+    "confidence", "support", "source",
+];
+
+/// Where pest failed, relative to the chunk.
+pub fn error_pos<L: Lang>(error: &Error<L>) -> usize {
+    match error.location {
+        InputLocation::Pos(pos) => pos,
+        InputLocation::Span((start, _)) => start,
+    }
+}
+
+/// The start of the clause line just before `pos`, if the token before `pos` is a clause
+/// keyword at the start of its line (not the chunk's first line).
+///
+/// Clause keywords are contextual, so after a dangling `and` the next line's `confidence` reads
+/// as a predicate name and pest fails one token later. Re-parsing the chunk without that line
+/// gives the real expectation, which is then reported at the keyword.
+pub fn clause_before(text: &str, pos: usize) -> Option<(usize, lex::Token)> {
+    let token = lex::Lexer::new(text, 0).take_while(|t| t.start < pos).last()?;
+    let word = text.get(token.start..token.end)?;
+    if token.kind != Tok::Word || !CLAUSE_KEYWORDS.contains(&word) {
+        return None;
+    }
+    let line_start = text.get(..token.start)?.rfind('\n')? + 1;
+    let indent = text.get(line_start..token.start)?;
+    indent.chars().all(|c| c == ' ' || c == '\t').then_some((line_start, token))
+}
+
+/// A pest failure as one diagnostic at the failure position. With `clause`, the error came from
+/// re-parsing the chunk cut before that clause keyword, which is reported as what was found.
+pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>, clause: Option<lex::Token>) -> Diag {
     let pos = match error.location {
         InputLocation::Pos(pos) => pos,
         InputLocation::Span((start, _)) => start,
@@ -58,6 +90,12 @@ pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>) -> Diag {
     let mut expected: Vec<&str> = positives.iter().filter_map(|r| describe(r.kind())).collect();
     expected.sort_unstable();
     expected.dedup();
+    // Operators that could continue the expression or condition before the error are noise
+    // when something else was expected too: `box(1, 2)` should say "expected `,`".
+    const CONTINUATIONS: &[&str] = &["`*`", "`+`", "`-`", "`/`", "`.`", "`[`", "`and`", "`or`"];
+    if expected.iter().any(|e| !CONTINUATIONS.contains(e)) {
+        expected.retain(|e| !CONTINUATIONS.contains(e));
+    }
     let at_file_end = cx.end >= cx.file.text.len();
     let end_word = match (cx.keyword, at_file_end) {
         (_, true) => "end of file",
@@ -67,7 +105,7 @@ pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>) -> Diag {
     let expected: Vec<&str> = expected.into_iter().map(|e| if e == "end of item" { end_word } else { e }).collect();
     let list = or_list(&expected);
     let text = cx.text();
-    let token = lex::token_at(text, pos);
+    let token = clause.or_else(|| lex::token_at(text, pos));
     let diag = match token {
         Some(token) => {
             let span = Span::new(cx.start + token.start, cx.start + token.end);
@@ -138,8 +176,8 @@ fn too_deep(file: &Arc<SourceFile>, span: Span) -> Diag {
 }
 
 /// The diagnostic for a header that could not be read at all.
-pub fn missing_header(file: &Arc<SourceFile>, kind: FileKind, header_end: usize) -> Diag {
-    let text = file.text.get(..header_end).unwrap_or("");
+pub fn missing_header(file: &Arc<SourceFile>, kind: FileKind) -> Diag {
+    let text: &str = &file.text;
     let header = header_form(kind);
     let (span, found) = match lex::token_at(text, 0) {
         Some(token) => {
@@ -149,11 +187,7 @@ pub fn missing_header(file: &Arc<SourceFile>, kind: FileKind, header_end: usize)
             };
             (Span::new(token.start, token.end), format!("found `{}`", word.unwrap_or("")))
         }
-        None => {
-            let at = lex::last_token_end(file.text.get(..).unwrap_or(""), header_end.min(file.text.len()));
-            let found = if header_end >= file.text.len() { "found end of file" } else { "found an item" };
-            (Span::new(at, at), found.to_string())
-        }
+        None => (Span::new(text.len(), text.len()), "found end of file".to_string()),
     };
     let first_word = lex::token_at(text, 0).and_then(|t| text.get(t.start..t.end));
     let help = match (first_word, kind) {
@@ -276,4 +310,22 @@ pub fn malformed(cx: Context<'_>, span: Span) -> Diag {
     let diag = Diag::new(&codes::SYNTAX_ERROR, cx.file, span, "this item could not be read", "here")
         .with_help("simplify the item; if it looks correct, please report this as a bug in irs");
     cx.with_item_label(diag)
+}
+
+/// A header that starts with the right keyword but does not parse: pest's error, as E0002.
+pub fn invalid_header<L: Lang>(cx: Context<'_>, error: &Error<L>) -> Diag {
+    let mut diag = from_pest(cx, error, None);
+    diag.code = &codes::MISSING_HEADER;
+    diag.message = format!("invalid header: {}", diag.message);
+    diag.with_help(format!("the header is `{}`, e.g. `{}`", header_form(cx.kind), header_example(cx.kind)))
+}
+
+/// Whether `text` starts with the header keyword of `kind`.
+pub fn starts_with_header_keyword(text: &str, kind: FileKind) -> bool {
+    let keyword = match kind {
+        FileKind::Domain => "domain",
+        FileKind::Problem => "problem",
+        FileKind::Rules => "rules",
+    };
+    lex::token_at(text, 0).and_then(|t| text.get(t.start..t.end)) == Some(keyword)
 }
