@@ -61,7 +61,8 @@ pub fn parse_domain(file: &Arc<SourceFile>) -> Parsed<ast::DomainFile> {
     let items = parse_items(file, FileKind::Domain, &chunks, &mut diags, |text| P::parse(Rule::domain_item_only, text), to_ast::domain_item);
     let ast = header.and_then(|(header, cx)| {
         let name = to_ast::ident(cx, &first_ident(&header)?);
-        Some(ast::DomainFile { name, items, span: Span::new(0, file.text.len()) })
+        let span = file_span(cx, &header, items.iter().map(domain_item_span).last());
+        Some(ast::DomainFile { name, items, span })
     });
     Parsed { ast, diags }
 }
@@ -82,7 +83,8 @@ pub fn parse_problem(file: &Arc<SourceFile>) -> Parsed<ast::ProblemFile> {
     let items = parse_items(file, FileKind::Problem, &chunks, &mut diags, |text| P::parse(Rule::problem_item_only, text), to_ast::problem_item);
     let ast = header.and_then(|(header, cx)| {
         let (name, domain) = two_idents(cx, &header)?;
-        Some(ast::ProblemFile { name, domain, items, span: Span::new(0, file.text.len()) })
+        let span = file_span(cx, &header, items.iter().map(problem_item_span).last());
+        Some(ast::ProblemFile { name, domain, items, span })
     });
     Parsed { ast, diags }
 }
@@ -103,7 +105,8 @@ pub fn parse_rules(file: &Arc<SourceFile>) -> Parsed<ast::RuleFile> {
     let rules = parse_items(file, FileKind::Rules, &chunks, &mut diags, |text| P::parse(Rule::rules_item_only, text), to_ast::rule_decl);
     let ast = header.and_then(|(header, cx)| {
         let (name, domain) = two_idents(cx, &header)?;
-        Some(ast::RuleFile { name, domain, rules, span: Span::new(0, file.text.len()) })
+        let span = file_span(cx, &header, rules.last().map(|rule| rule.span));
+        Some(ast::RuleFile { name, domain, rules, span })
     });
     Parsed { ast, diags }
 }
@@ -202,6 +205,32 @@ fn parse_items<'i, L: Lang, T>(
     items
 }
 
+/// From the header to the end of the last item that was kept.
+fn file_span<L: Lang>(cx: Cx, header: &Pair<'_, L>, last_item: Option<Span>) -> Span {
+    let header = to_ast::span(cx, header);
+    last_item.map_or(header, |item| header.join(item))
+}
+
+fn domain_item_span(item: &ast::DomainItem) -> Span {
+    match item {
+        ast::DomainItem::Type(decl) => decl.span,
+        ast::DomainItem::Constant(decl) => decl.span,
+        ast::DomainItem::Predicate(decl) => decl.span,
+        ast::DomainItem::Action(decl) => decl.span,
+        ast::DomainItem::Auxiliary(decl) => decl.span,
+    }
+}
+
+fn problem_item_span(item: &ast::ProblemItem) -> Span {
+    match item {
+        ast::ProblemItem::Param(decl) => decl.span,
+        ast::ProblemItem::Object(decl) => decl.span,
+        ast::ProblemItem::Init(decl) | ast::ProblemItem::Goal(decl) => decl.span,
+        ast::ProblemItem::Body(decl) => decl.span,
+        ast::ProblemItem::Robot(decl) => decl.span,
+    }
+}
+
 fn first_ident<'i, L: Lang>(pair: &Pair<'i, L>) -> Option<Pair<'i, L>> {
     pair.clone().into_inner().find(|p| p.as_rule().kind() == grammar::Kind::ident)
 }
@@ -212,3 +241,6 @@ fn two_idents<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Option<(ast::Ident, ast::I
     let domain = idents.next()?;
     Some((to_ast::ident(cx, &name), to_ast::ident(cx, &domain)))
 }
+
+#[cfg(test)]
+mod tests;

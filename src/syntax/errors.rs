@@ -92,7 +92,7 @@ pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>, clause: Option<lex:
     expected.dedup();
     // Operators that could continue the expression or condition before the error are noise
     // when something else was expected too: `box(1, 2)` should say "expected `,`".
-    const CONTINUATIONS: &[&str] = &["`*`", "`+`", "`-`", "`/`", "`.`", "`[`", "`and`", "`or`"];
+    const CONTINUATIONS: &[&str] = &["`*`", "`+`", "`-`", "`/`", "`.`", "`[`", "`(`", "`{`", "name", "`and`", "`or`"];
     if expected.iter().any(|e| !CONTINUATIONS.contains(e)) {
         expected.retain(|e| !CONTINUATIONS.contains(e));
     }

@@ -394,7 +394,7 @@ mod tests {
     #[test]
     fn lexes_numbers_fields_and_ranges() {
         assert_eq!(
-            kinds("t.0.1 1..5 .6 1.2.3 2x 1e-5 \"a\\\"b\" # c"),
+            kinds("t.0.1 1..5, .6 1.2.3 2x 1e-5 \"a\\\"b\" # c"),
             vec![
                 (Tok::Word, "t"),
                 (Tok::Punct, "."),
@@ -404,6 +404,7 @@ mod tests {
                 (Tok::Number, "1"),
                 (Tok::Punct, ".."),
                 (Tok::Number, "5"),
+                (Tok::Punct, ","),
                 (Tok::Number, ".6"),
                 (Tok::BadNumber, "1.2.3"),
                 (Tok::BadNumber, "2x"),

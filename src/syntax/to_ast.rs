@@ -24,11 +24,55 @@ pub struct Cx {
     pub offset: usize,
 }
 
+/// The pair's span in the file, without trailing whitespace and comments.
+pub fn span<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Span {
+    cx.span(pair)
+}
+
 impl Cx {
     fn span<L: Lang>(&self, pair: &Pair<'_, L>) -> Span {
         let span = pair.as_span();
-        Span::new(span.start() + self.offset, span.end() + self.offset)
+        let end = trim_trivia_end(span.get_input(), span.start(), span.end());
+        Span::new(span.start() + self.offset, end + self.offset)
     }
+}
+
+/// pest keeps the whitespace it skipped before a failed optional part (`cost 1` followed by an
+/// absent `motion` clause) inside the rule's span, so spans are trimmed back to their last token.
+fn trim_trivia_end(input: &str, start: usize, mut end: usize) -> usize {
+    let bytes = input.as_bytes();
+    let is_space = |b: Option<&u8>| matches!(b, Some(b' ' | b'\t' | b'\r' | b'\n'));
+    // A span that ends in a token (the common case) is left alone without scanning; a trailing
+    // comment is always followed by a newline, except at the very end of the input.
+    if end <= start || (!is_space(bytes.get(end - 1)) && end != input.len()) {
+        return end;
+    }
+    loop {
+        while end > start && is_space(bytes.get(end - 1)) {
+            end -= 1;
+        }
+        let line_start = input.get(..end).and_then(|s| s.rfind('\n')).map_or(0, |i| i + 1).max(start);
+        match input.get(line_start..end).and_then(comment_start) {
+            Some(offset) => end = line_start + offset,
+            None => return end,
+        }
+    }
+}
+
+/// Where a comment starts in one line of source, skipping `#` inside strings.
+fn comment_start(line: &str) -> Option<usize> {
+    let mut in_string = false;
+    let mut escaped = false;
+    for (i, b) in line.bytes().enumerate() {
+        match b {
+            _ if escaped => escaped = false,
+            b'\\' if in_string => escaped = true,
+            b'"' => in_string = !in_string,
+            b'#' if !in_string => return Some(i),
+            _ => {}
+        }
+    }
+    None
 }
 
 fn kind<L: Lang>(pair: &Pair<'_, L>) -> Kind {
@@ -187,7 +231,12 @@ fn chain<L: Lang>(cx: Cx, pair: &Pair<'_, L>, mut operands: Vec<Cond>, make: fn(
 
 fn unary<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
     let depth = deeper(cx, pair, depth)?;
-    let inner = pair.clone().into_inner().next().ok_or_else(|| Malformed(cx.span(pair)))?;
+    // A parenthesised condition's brackets are tokens of their own; the condition is between.
+    let inner = pair
+        .clone()
+        .into_inner()
+        .find(|child| !matches!(kind(child), Kind::lparen | Kind::rparen))
+        .ok_or_else(|| Malformed(cx.span(pair)))?;
     let span = cx.span(&inner);
     match kind(&inner) {
         Kind::not_cond => {

@@ -22,9 +22,10 @@ fn parse_path(path: &Path) -> (std::sync::Arc<SourceFile>, Parsed<AnyFile>) {
 #[test]
 fn ok_fixtures() {
     insta::glob!("../fixtures/parse", "ok/*.irs*", |path| {
-        let (_, parsed) = parse_path(path);
+        let (file, parsed) = parse_path(path);
         assert!(parsed.diags.is_empty(), "{}:\n{}", path.display(), plain(&parsed.diags));
         let ast = parsed.ast.expect("an ok fixture has an AST");
+        check_spans(&file.text, &format!("{ast:?}"));
         insta::assert_snapshot!(format!("{ast:#?}"));
     });
 }
@@ -43,4 +44,27 @@ fn err_fixtures() {
         );
         insta::assert_snapshot!(plain(&parsed.diags));
     });
+}
+
+/// Every span in the AST's debug dump lies on character boundaries, starts and ends at a token
+/// (no surrounding whitespace or comment), and every identifier's span is exactly its name.
+fn check_spans(text: &str, dump: &str) {
+    const SPAN: &str = "span: Span { start: ";
+    for (at, _) in dump.match_indices(SPAN) {
+        let rest = &dump[at + SPAN.len()..];
+        let (start, rest) = rest.split_once(", end: ").unwrap();
+        let end = rest.split_once(' ').unwrap().0;
+        let (start, end): (usize, usize) = (start.parse().unwrap(), end.parse().unwrap());
+        let slice = text.get(start..end).unwrap_or_else(|| panic!("span {start}..{end} not on char boundaries"));
+        assert!(!slice.is_empty(), "empty span at {start}");
+        assert_eq!(slice.trim(), slice, "span {start}..{end} has surrounding whitespace");
+        assert!(!slice.lines().last().unwrap().contains('#') || slice.contains('"'), "span {start}..{end} ends in a comment: {slice:?}");
+        let before = &dump[..at];
+        if let Some(name_at) = before.rfind("Ident { name: \"") {
+            let name = before[name_at + 15..].split('"').next().unwrap();
+            if before[name_at..].len() == 15 + name.len() + 3 {
+                assert_eq!(slice, name, "identifier span");
+            }
+        }
+    }
 }
