@@ -1,1 +1,70 @@
 //! Integration tests: parse.
+//!
+//! `tests/fixtures/parse/ok/*` must parse without diagnostics (the snapshot is the AST);
+//! `tests/fixtures/parse/err/*` start with `# expect: CODE`, which must be among the diagnostics
+//! (the snapshot is the rendered diagnostics). The extension selects the language.
+
+use std::path::Path;
+
+use irs::diag::render::plain;
+use irs::source::{FileKind, SourceFile};
+use irs::syntax::{self, ast::AnyFile, Parsed};
+
+fn parse_path(path: &Path) -> (std::sync::Arc<SourceFile>, Parsed<AnyFile>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let name = format!("{}/{}", path.parent().unwrap().file_name().unwrap().to_str().unwrap(), path.file_name().unwrap().to_str().unwrap());
+    let kind = FileKind::from_path(&name).unwrap();
+    let file = SourceFile::new(name, text);
+    let parsed = syntax::parse(&file, kind);
+    (file, parsed)
+}
+
+#[test]
+fn ok_fixtures() {
+    insta::glob!("../fixtures/parse", "ok/*.irs*", |path| {
+        let (file, parsed) = parse_path(path);
+        assert!(parsed.diags.is_empty(), "{}:\n{}", path.display(), plain(&parsed.diags));
+        let ast = parsed.ast.expect("an ok fixture has an AST");
+        check_spans(&file.text, &format!("{ast:?}"));
+        insta::assert_snapshot!(format!("{ast:#?}"));
+    });
+}
+
+#[test]
+fn err_fixtures() {
+    insta::glob!("../fixtures/parse", "err/*.irs*", |path| {
+        let (file, parsed) = parse_path(path);
+        let first_line = file.text.lines().next().unwrap_or("");
+        let code = first_line.strip_prefix("# expect: ").unwrap_or_else(|| panic!("{} lacks `# expect: CODE`", path.display())).trim();
+        assert!(
+            parsed.diags.iter().any(|d| d.code.code == code),
+            "{}: expected {code} among:\n{}",
+            path.display(),
+            plain(&parsed.diags)
+        );
+        insta::assert_snapshot!(plain(&parsed.diags));
+    });
+}
+
+/// Every span in the AST's debug dump lies on character boundaries, starts and ends at a token
+/// (no surrounding whitespace or comment), and every identifier's span is exactly its name.
+fn check_spans(text: &str, dump: &str) {
+    const SPAN: &str = "span: Span { start: ";
+    for (at, _) in dump.match_indices(SPAN) {
+        let rest = &dump[at + SPAN.len()..];
+        let (start, rest) = rest.split_once(", end: ").unwrap();
+        let end = rest.split_once(' ').unwrap().0;
+        let (start, end): (usize, usize) = (start.parse().unwrap(), end.parse().unwrap());
+        let slice = text.get(start..end).unwrap_or_else(|| panic!("span {start}..{end} not on char boundaries"));
+        assert!(!slice.is_empty(), "empty span at {start}");
+        assert_eq!(slice.trim(), slice, "span {start}..{end} has surrounding whitespace");
+        assert!(!slice.lines().last().unwrap().contains('#') || slice.contains('"'), "span {start}..{end} ends in a comment: {slice:?}");
+        let before = &dump[..at];
+        if let Some(name_at) = before.rfind("Ident { name: \"") {
+            let name = before[name_at + 15..].split('"').next().unwrap();
+            if before[name_at..].len() == 15 + name.len() + 3 {
+                assert_eq!(slice, name, "identifier span");
+            }
+        }
+    }
+}
