@@ -390,7 +390,8 @@ RULES = {
         ("single_item", "avoid", lambda f: f["n"] == 1),
         ("far_goal", "use", lambda f: f["goal"] == "dining_goal"),
         ("far_goal_tray_near", "use",
-         lambda f: f["goal"] == "dining_goal" and f["on"]["tray"] != "dining_table" and f["n"] >= 2),
+         lambda f: f["goal"] == "dining_goal" and f["on"]["tray"] != "dining_table"
+         and count_on(f, "kitchen_counter", "obj") >= 2),
         ("kitchen_goal_tray_beside", "use",
          lambda f: f["goal"] == "kitchen_goal" and f["on"]["tray"] == "kitchen_table" and f["n"] >= 4),
     ],
