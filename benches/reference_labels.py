@@ -465,10 +465,9 @@ def report(task, rows, show_members):
         for row in rows:
             print(f"    {row['label']}  ETT {row['ett']:+8.3f}  {row['member']}")
     else:
-        # The shorter of the two lists says everything.
-        label = 1 if len(ones) * 2 <= len(rows) else 0
-        listed = [row["member"] for row in rows if row["label"] == label]
-        print(f"  label {label}: {', '.join(listed)}")
+        for label in (1, 0):
+            listed = [row["member"] for row in rows if row["label"] == label]
+            print(f"  label {label}: {', '.join(listed)}")
 
 
 def main():
