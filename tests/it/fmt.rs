@@ -1,1 +1,219 @@
-//! Integration tests: fmt.
+//! Integration tests: the formatter (snapshots, idempotence, round trips, comment preservation).
+
+#![allow(clippy::panic, reason = "a test reports failure by panicking")]
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use irs::fmt::{format_source, FmtError};
+use irs::source::{FileKind, SourceFile};
+use irs::syntax;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Reads a fixture as the formatter sees it, with its path relative to the crate root.
+fn load(path: &Path) -> (Arc<SourceFile>, FileKind) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let shown = path.strip_prefix(root()).unwrap_or(path).display().to_string();
+    let kind = FileKind::from_path(&shown).unwrap_or_else(|| panic!("{shown}: not an irs file"));
+    (SourceFile::new(shown, text), kind)
+}
+
+fn format_ok(file: &Arc<SourceFile>, kind: FileKind) -> String {
+    match format_source(file, kind) {
+        Ok(text) => text,
+        Err(FmtError::Syntax(diags)) => {
+            panic!("{}: unexpected syntax errors:\n{}", file.path, irs::diag::render::plain(&diags))
+        }
+        Err(FmtError::Unsound { formatted, detail }) => {
+            panic!("{}: unsound formatting: {detail}\n---\n{formatted}", file.path)
+        }
+    }
+}
+
+/// Every `.irsd`, `.irsp` and `.irs` file under `dir` (recursively), sorted; none if it is missing.
+fn irs_files(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(current) = pending.pop() {
+        let Ok(entries) = std::fs::read_dir(&current) else { continue };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if FileKind::from_path(&path.to_string_lossy()).is_some() {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
+fn reformat(text: &str, path: &str, kind: FileKind) -> String {
+    format_ok(&SourceFile::new(path, text), kind)
+}
+
+#[test]
+fn ok_fixtures() {
+    insta::glob!("../fixtures/fmt/ok", "*.irs*", |path| {
+        let (file, kind) = load(path);
+        let formatted = format_ok(&file, kind);
+        assert_eq!(reformat(&formatted, &file.path, kind), formatted, "{}: not idempotent", file.path);
+        insta::assert_snapshot!(formatted);
+    });
+}
+
+#[test]
+fn err_fixtures() {
+    insta::glob!("../fixtures/fmt/err", "*.irs*", |path| {
+        let (file, kind) = load(path);
+        let first = file.text.lines().next().unwrap_or("");
+        let code = first
+            .strip_prefix("# expect: ")
+            .unwrap_or_else(|| panic!("{}: first line must be `# expect: CODE`", file.path))
+            .trim()
+            .to_string();
+        match format_source(&file, kind) {
+            Err(FmtError::Syntax(diags)) => {
+                assert!(
+                    diags.iter().any(|d| d.code.code == code),
+                    "{}: expected {code}, got {:?}",
+                    file.path,
+                    diags.iter().map(|d| d.code.code).collect::<Vec<_>>()
+                );
+                insta::assert_snapshot!(irs::diag::render::plain(&diags));
+            }
+            Err(FmtError::Unsound { detail, .. }) => panic!("{}: unsound instead of a syntax error: {detail}", file.path),
+            Ok(text) => panic!("{}: formatted although it has a syntax error:\n{text}", file.path),
+        }
+    });
+}
+
+/// Formats every clean file the repository has and checks parse → fmt → parse gives the same AST
+/// and that the output is a fixed point. Returns how many files were checked.
+fn round_trip_dir(dir: &str) -> usize {
+    let files = irs_files(&root().join(dir));
+    for path in &files {
+        let (file, kind) = load(path);
+        let before = syntax::parse(&file, kind);
+        assert!(before.diags.is_empty(), "{}: fixture has diagnostics", file.path);
+        let formatted = format_ok(&file, kind);
+        let after = syntax::parse(&SourceFile::new(file.path.clone(), formatted.as_str()), kind);
+        assert!(after.diags.is_empty(), "{}: formatted text has diagnostics", file.path);
+        assert!(before.ast.is_some(), "{}: no AST", file.path);
+        assert_eq!(before.ast, after.ast, "{}: the AST changed", file.path);
+        assert_eq!(reformat(&formatted, &file.path, kind), formatted, "{}: not idempotent", file.path);
+    }
+    files.len()
+}
+
+#[test]
+fn round_trip_fixtures() {
+    assert!(round_trip_dir("tests/fixtures/fmt/ok") > 0, "no formatter fixtures found");
+    assert!(round_trip_dir("tests/fixtures/parse/ok") == irs_files(&root().join("tests/fixtures/parse/ok")).len());
+}
+
+#[test]
+fn round_trip_bundled_domains_and_rules() {
+    for dir in ["domains", "rules"] {
+        let present = irs_files(&root().join(dir)).len();
+        assert_eq!(round_trip_dir(dir), present, "{dir}: not every file was checked");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Unit-style checks through one helper: input, expected output.
+// ---------------------------------------------------------------------------------------------
+
+fn check(kind: FileKind, input: &str, expect: &str) {
+    let path = match kind {
+        FileKind::Domain => "test.irsd",
+        FileKind::Problem => "test.irsp",
+        FileKind::Rules => "test.irs",
+    };
+    let formatted = reformat(input, path, kind);
+    assert_eq!(formatted, expect, "formatted:\n{formatted}");
+    assert_eq!(reformat(&formatted, path, kind), formatted, "not idempotent");
+}
+
+#[test]
+fn header_only_file() {
+    check(FileKind::Domain, "domain   d", "domain d\n");
+    check(FileKind::Rules, "rules r for d # c\n", "rules r for d  # c\n");
+}
+
+#[test]
+fn blank_lines_collapse_and_groups_stay() {
+    check(
+        FileKind::Domain,
+        "domain d\ntype a\ntype b\n\n\n\ntype c\npredicate p()\npredicate q()\n",
+        "domain d\n\ntype a\ntype b\n\ntype c\n\npredicate p()\npredicate q()\n",
+    );
+}
+
+#[test]
+fn multi_line_items_are_separated() {
+    check(
+        FileKind::Domain,
+        "domain d\ntype t\naction a(x: t) pre p(x) eff q(x)\naction b(x: t)\n  eff not q(x)\n",
+        "domain d\n\ntype t\n\naction a(x: t)\n  pre p(x)\n  eff q(x)\n\naction b(x: t)\n  eff not q(x)\n",
+    );
+}
+
+#[test]
+fn comment_before_item_keeps_its_group() {
+    check(
+        FileKind::Problem,
+        "problem p for d\nobject a: t\n# b is special\nobject b: t\n",
+        "problem p for d\n\nobject a: t\n# b is special\nobject b: t\n",
+    );
+}
+
+#[test]
+fn several_trailing_comments_on_one_line() {
+    // Both comments end up on the same printed line; only one can trail it.
+    check(
+        FileKind::Domain,
+        "domain d\ntype a: b,  # one\n  c  # two\n",
+        "domain d\n\n# one\ntype a: b, c  # two\n",
+    );
+}
+
+#[test]
+fn hash_in_string_is_not_a_comment() {
+    check(
+        FileKind::Rules,
+        "rules r for d\nrule x: use t when init p(a)\n  source hand dataset \"#1\"\n",
+        "rules r for d\n\nrule x: use t\n  when init p(a)\n  source hand dataset \"#1\"\n",
+    );
+}
+
+#[test]
+fn syntax_errors_are_reported_not_formatted() {
+    let file = SourceFile::new("bad.irsd", "domain d\ntype\n");
+    match format_source(&file, FileKind::Domain) {
+        Err(FmtError::Syntax(diags)) => assert!(!diags.is_empty()),
+        other => panic!("expected a syntax error, got {other:?}"),
+    }
+}
+
+#[test]
+fn deeply_nested_input_is_an_error_not_a_crash() {
+    let text = format!("rules r for d\nrule x: use t when {}init p(a){}\n", "(".repeat(100_000), ")".repeat(100_000));
+    let file = SourceFile::new("deep.irs", text);
+    assert!(matches!(format_source(&file, FileKind::Rules), Err(FmtError::Syntax(_))));
+}
+
+#[test]
+fn generated_rules_print_canonically() {
+    let file = SourceFile::new("gen.irs", "rules g for d\nrule a: use t when   init p(x)  confidence 0.5\n");
+    let parsed = syntax::parse_rules(&file);
+    let ast = parsed.ast.unwrap_or_else(|| panic!("no AST: {:?}", parsed.diags));
+    assert_eq!(
+        irs::fmt::print_rules(&ast),
+        "rules g for d\n\nrule a: use t\n  when init p(x)\n  confidence 0.5\n"
+    );
+}
