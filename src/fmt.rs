@@ -76,8 +76,7 @@ pub fn print_rules(file: &ast::RuleFile) -> String {
 
 /// Prints `ast` with `comments` (taken from `source`) put back; `None` if nesting is too deep.
 fn render(ast: &ast::AnyFile, comments: &[trivia::Comment], source: &str) -> Option<String> {
-    let breaks: Vec<usize> = comments.iter().map(|c| c.start).collect();
-    let mut printer = printer::Printer::new(&breaks);
+    let mut printer = printer::Printer::new(source, comments);
     let blocks = match ast {
         ast::AnyFile::Domain(file) => printer.domain(file),
         ast::AnyFile::Problem(file) => printer.problem(file),

@@ -5,14 +5,15 @@
 //! starts after it; a trailing comment goes at the end of the line whose range contains it, or
 //! else of the last line that ends before it. Comments after everything go at the end.
 
-use super::printer::{Block, Line};
-use super::trivia::{has_blank_line, Comment};
+use super::printer::Block;
+use super::trivia::{has_blank_line, tighten, Comment};
+use crate::source::Span;
 
 /// Where the comments attached to one line go.
 #[derive(Default)]
-struct Attached {
-    before: Vec<String>,
-    after: Vec<String>,
+struct Attached<'c> {
+    before: Vec<&'c Comment>,
+    after: Vec<&'c Comment>,
 }
 
 /// The text of `source` between two offsets, or `""` when they do not describe a valid range.
@@ -25,38 +26,44 @@ fn gap(source: &str, start: usize, end: usize) -> &str {
 
 /// Joins the blocks into the final text, every comment kept.
 pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String {
-    let lines: Vec<&Line> = blocks.iter().flat_map(|b| b.lines.iter()).collect();
-    let mut attached: Vec<Attached> = lines.iter().map(|_| Attached::default()).collect();
+    // Spans as the parser reports them may run on over trailing blanks and comments; attaching
+    // by position needs them to end at their last token.
+    let spans: Vec<Vec<Span>> = blocks
+        .iter()
+        .map(|b| b.lines.iter().map(|l| tighten(source, comments, l.span)).collect())
+        .collect();
+    let flat: Vec<Span> = spans.iter().flatten().copied().collect();
+    let mut attached: Vec<Attached> = flat.iter().map(|_| Attached::default()).collect();
     let mut at_end: Vec<&Comment> = Vec::new();
 
     for comment in comments {
         let at = comment.start;
-        let containing = lines.iter().rposition(|l| l.span.start <= at && at < l.span.end);
+        let containing = flat.iter().rposition(|s| s.start <= at && at < s.end);
         let (target, trailing) = if comment.trailing {
-            match containing.or_else(|| last_ending_before(&lines, at)) {
+            match containing.or_else(|| last_ending_before(&flat, at)) {
                 Some(index) => (Some(index), true),
-                None => (first_starting_after(&lines, at), false),
+                None => (first_starting_after(&flat, at), false),
             }
         } else {
-            (containing.or_else(|| first_starting_after(&lines, at)), false)
+            (containing.or_else(|| first_starting_after(&flat, at)), false)
         };
         match target.and_then(|index| attached.get_mut(index)) {
-            Some(slot) if trailing => slot.after.push(comment.text.clone()),
-            Some(slot) => slot.before.push(comment.text.clone()),
+            Some(slot) if trailing => slot.after.push(comment),
+            Some(slot) => slot.before.push(comment),
             None => at_end.push(comment),
         }
     }
 
     let mut out = String::new();
     let mut index = 0;
-    let mut previous: Option<&Block> = None;
-    for block in blocks {
-        if let Some(prev) = previous {
-            if !grouped(prev, block, source) {
+    let mut previous: Option<(&Block, &[Span])> = None;
+    for (block, block_spans) in blocks.iter().zip(&spans) {
+        if let Some((prev, prev_spans)) = previous {
+            if !grouped(prev, prev_spans, block, block_spans, source) {
                 out.push('\n');
             }
         }
-        for line in &block.lines {
+        for (line, span) in block.lines.iter().zip(block_spans) {
             let slot = attached.get(index);
             index += 1;
             let indent = " ".repeat(line.indent);
@@ -64,6 +71,18 @@ pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String 
                 Some(slot) => (slot.before.as_slice(), slot.after.as_slice()),
                 None => (&[][..], &[][..]),
             };
+            // A blank line the source had between an item's leading comments, or between them and
+            // the item, is kept: it separates a section comment from what follows.
+            let keep_blanks = line.indent == 0;
+            for (position, comment) in before.iter().enumerate() {
+                out.push_str(&indent);
+                out.push_str(&comment.text);
+                out.push('\n');
+                let next_start = before.get(position + 1).map_or(span.start, |c| c.start);
+                if keep_blanks && has_blank_line(gap(source, comment.end, next_start)) {
+                    out.push('\n');
+                }
+            }
             // Only one comment fits at the end of a line; further trailing comments that landed
             // on the same line go on lines of their own just above it, where they stay on
             // reformatting.
@@ -71,52 +90,51 @@ pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String 
                 Some((last, extra)) => (extra, Some(last)),
                 None => (&[][..], None),
             };
-            for text in before.iter().chain(extra) {
+            for comment in extra {
                 out.push_str(&indent);
-                out.push_str(text);
+                out.push_str(&comment.text);
                 out.push('\n');
             }
             out.push_str(&indent);
             out.push_str(&line.text);
-            if let Some(text) = last {
+            if let Some(comment) = last {
                 out.push_str("  ");
-                out.push_str(text);
+                out.push_str(&comment.text);
             }
             out.push('\n');
         }
-        previous = Some(block);
+        previous = Some((block, block_spans.as_slice()));
     }
 
-    if let Some(first) = at_end.first() {
-        let last_end = lines.iter().map(|l| l.span.end).max().unwrap_or(0);
-        if has_blank_line(gap(source, last_end, first.start)) {
+    let mut last_end = flat.iter().map(|s| s.end).max().unwrap_or(0);
+    for comment in at_end {
+        if has_blank_line(gap(source, last_end, comment.start)) {
             out.push('\n');
         }
-        for comment in at_end {
-            out.push_str(&comment.text);
-            out.push('\n');
-        }
+        out.push_str(&comment.text);
+        out.push('\n');
+        last_end = comment.end;
     }
     out
 }
 
 /// The last line (in output order) that ends at or before `at`.
-fn last_ending_before(lines: &[&Line], at: usize) -> Option<usize> {
+fn last_ending_before(spans: &[Span], at: usize) -> Option<usize> {
     let mut best: Option<(usize, usize)> = None;
-    for (index, line) in lines.iter().enumerate() {
-        if line.span.end <= at && best.map_or(true, |(end, _)| line.span.end >= end) {
-            best = Some((line.span.end, index));
+    for (index, span) in spans.iter().enumerate() {
+        if span.end <= at && best.map_or(true, |(end, _)| span.end >= end) {
+            best = Some((span.end, index));
         }
     }
     best.map(|(_, index)| index)
 }
 
 /// The first line (in output order) with the smallest start at or after `at`.
-fn first_starting_after(lines: &[&Line], at: usize) -> Option<usize> {
+fn first_starting_after(spans: &[Span], at: usize) -> Option<usize> {
     let mut best: Option<(usize, usize)> = None;
-    for (index, line) in lines.iter().enumerate() {
-        if line.span.start >= at && best.map_or(true, |(start, _)| line.span.start < start) {
-            best = Some((line.span.start, index));
+    for (index, span) in spans.iter().enumerate() {
+        if span.start >= at && best.map_or(true, |(start, _)| span.start < start) {
+            best = Some((span.start, index));
         }
     }
     best.map(|(_, index)| index)
@@ -124,14 +142,14 @@ fn first_starting_after(lines: &[&Line], at: usize) -> Option<usize> {
 
 /// True when two consecutive blocks stay together without a blank line: both are one-line items
 /// of the same kind and the source had no blank line between them.
-fn grouped(prev: &Block, next: &Block, source: &str) -> bool {
+fn grouped(prev: &Block, prev_spans: &[Span], next: &Block, next_spans: &[Span], source: &str) -> bool {
     let (Some(a), Some(b)) = (prev.group, next.group) else {
         return false;
     };
     if a != b {
         return false;
     }
-    let end = prev.lines.iter().map(|l| l.span.end).max().unwrap_or(0);
-    let start = next.lines.iter().map(|l| l.span.start).min().unwrap_or(0);
+    let end = prev_spans.iter().map(|s| s.end).max().unwrap_or(0);
+    let start = next_spans.iter().map(|s| s.start).min().unwrap_or(0);
     !has_blank_line(gap(source, end, start))
 }

@@ -4,6 +4,7 @@
 //! Parentheses are written only where the parser would otherwise build a different tree; the
 //! grammar has no parenthesis node, so parentheses the printer adds never change the AST.
 
+use super::trivia::{comment_inside, tighten, Comment};
 use crate::source::Span;
 use crate::syntax::ast::*;
 
@@ -31,11 +32,12 @@ pub struct Block {
     pub lines: Vec<Line>,
 }
 
-/// Converts AST nodes to text. `breaks` holds the offsets of comments: a condition chain or an
-/// effects list with a comment inside it is wrapped one operand a line, so the comment keeps a
-/// line of its own next to the operand it was written at.
+/// Converts AST nodes to text. A condition chain or an effects list with a comment inside it is
+/// wrapped one operand a line, so that the comment keeps a line of its own next to the operand it
+/// was written at; `source` and `comments` are what that decision looks at.
 pub struct Printer<'a> {
-    breaks: &'a [usize],
+    source: &'a str,
+    comments: &'a [Comment],
     /// Set when the AST was nested deeper than [`MAX_DEPTH`]; the output is then incomplete.
     pub too_deep: bool,
 }
@@ -187,8 +189,8 @@ fn bin_op(op: BinOp) -> &'static str {
 }
 
 impl<'a> Printer<'a> {
-    pub fn new(breaks: &'a [usize]) -> Printer<'a> {
-        Printer { breaks, too_deep: false }
+    pub fn new(source: &'a str, comments: &'a [Comment]) -> Printer<'a> {
+        Printer { source, comments, too_deep: false }
     }
 
     fn deep(&mut self, depth: usize) -> bool {
@@ -199,7 +201,7 @@ impl<'a> Printer<'a> {
     }
 
     fn has_comment_inside(&self, span: Span) -> bool {
-        self.breaks.iter().any(|&at| span.start < at && at < span.end)
+        comment_inside(self.comments, tighten(self.source, self.comments, span))
     }
 
     // -----------------------------------------------------------------------------------------
@@ -764,7 +766,7 @@ mod tests {
     }
 
     fn show(cond: &Cond) -> String {
-        Printer::new(&[]).cond(cond, 0)
+        Printer::new("", &[]).cond(cond, 0)
     }
 
     fn num(value: f64, int: bool) -> String {
@@ -822,7 +824,7 @@ mod tests {
 
     #[test]
     fn expressions_parenthesise_by_precedence() {
-        let mut printer = Printer::new(&[]);
+        let mut printer = Printer::new("", &[]);
         let e = bin(bin(name("a"), BinOp::Sub, n(1.0)), BinOp::Sub, bin(name("b"), BinOp::Add, n(2.0)));
         assert_eq!(printer.expr(&e, 0), "a - 1 - (b + 2)");
         let e = bin(bin(name("a"), BinOp::Add, n(1.0)), BinOp::Mul, name("b"));
@@ -844,7 +846,7 @@ mod tests {
     fn long_chains_wrap_with_leading_operators() {
         let ops: Vec<Cond> = (0..8).map(|i| at(&format!("predicate_number_{i}"), &["x", "y"])).collect();
         let cond = Cond::And(ops, sp());
-        let lines = Printer::new(&[]).cond_clause("pre", &cond, 2);
+        let lines = Printer::new("", &[]).cond_clause("pre", &cond, 2);
         assert_eq!(lines.len(), 8);
         let texts: Vec<(usize, &str)> = lines.iter().map(|l| (l.indent, l.text.as_str())).collect();
         assert_eq!(texts.first(), Some(&(2, "pre predicate_number_0(x, y)")));
@@ -857,7 +859,7 @@ mod tests {
         for _ in 0..(MAX_DEPTH + 10) {
             cond = Cond::Not(Box::new(cond), sp());
         }
-        let mut printer = Printer::new(&[]);
+        let mut printer = Printer::new("", &[]);
         printer.cond(&cond, 0);
         assert!(printer.too_deep);
         // Dropping a deeply nested Box chain recurses too; unwind it iteratively.

@@ -6,6 +6,8 @@
 
 use logos::Logos;
 
+use crate::source::Span;
+
 /// The lexical classes the trivia scan distinguishes; everything else is code.
 #[derive(Logos, Debug, Clone, Copy, PartialEq, Eq)]
 enum Trivia {
@@ -69,6 +71,43 @@ pub fn comment_texts(text: &str) -> Vec<String> {
     texts
 }
 
+/// Shrinks `span` so that it runs from its first to its last token, without the blanks and
+/// comments around them that a parser's spans may include. `comments` must be in source order.
+pub fn tighten(text: &str, comments: &[Comment], span: Span) -> Span {
+    let mut start = span.start;
+    let mut end = span.end.min(text.len());
+    // Each round skips at least one comment or stops, so both loops end.
+    loop {
+        let Some(slice) = text.get(start..end) else {
+            return span;
+        };
+        start = end - slice.trim_start().len();
+        let index = comments.partition_point(|c| c.start < start);
+        match comments.get(index) {
+            Some(comment) if comment.start == start && comment.end <= end => start = comment.end,
+            _ => break,
+        }
+    }
+    loop {
+        let Some(slice) = text.get(start..end) else {
+            return span;
+        };
+        end = start + slice.trim_end().len();
+        let index = comments.partition_point(|c| c.end < end);
+        match comments.get(index) {
+            Some(comment) if comment.end == end && comment.start >= start => end = comment.start,
+            _ => break,
+        }
+    }
+    Span { start, end }
+}
+
+/// True when a comment starts strictly inside `span`.
+pub fn comment_inside(comments: &[Comment], span: Span) -> bool {
+    let index = comments.partition_point(|c| c.start <= span.start);
+    comments.get(index).is_some_and(|c| c.start < span.end)
+}
+
 /// True when `text` contains a blank line: two newlines with only blanks between them.
 pub fn has_blank_line(text: &str) -> bool {
     let mut lines = text.split('\n');
@@ -106,6 +145,19 @@ mod tests {
         let found = comments("ab # c \n");
         let offsets: Vec<(usize, usize)> = found.iter().map(|c| (c.start, c.end)).collect();
         assert_eq!(offsets, vec![(3, 6)]);
+    }
+
+    #[test]
+    fn spans_are_tightened_to_their_last_token() {
+        let text = "param n in 1..3  # how many\n\n# the objects\nobject";
+        let found = comments(text);
+        let tight = tighten(text, &found, Span { start: 11, end: 43 });
+        assert_eq!(text.get(tight.start..tight.end), Some("1..3"));
+        assert!(!comment_inside(&found, tight));
+        assert!(comment_inside(&found, Span { start: 11, end: 43 }));
+        let text = "# a\n\n  rules r for d";
+        let tight = tighten(text, &comments(text), Span { start: 0, end: text.len() });
+        assert_eq!(text.get(tight.start..tight.end), Some("rules r for d"));
     }
 
     #[test]
