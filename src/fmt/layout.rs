@@ -36,18 +36,19 @@ pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String 
     let mut attached: Vec<Attached> = flat.iter().map(|_| Attached::default()).collect();
     let mut at_end: Vec<&Comment> = Vec::new();
 
+    let index = LineIndex::new(&flat);
     for comment in comments {
         let at = comment.start;
-        let containing = flat.iter().rposition(|s| s.start <= at && at < s.end);
+        let containing = index.containing(at);
         let (target, trailing) = if comment.trailing {
-            match containing.or_else(|| last_ending_before(&flat, at)) {
-                Some(index) => (Some(index), true),
-                None => (first_starting_after(&flat, at), false),
+            match containing.or_else(|| index.last_ending_before(at)) {
+                Some(line) => (Some(line), true),
+                None => (index.first_starting_after(at), false),
             }
         } else {
-            (containing.or_else(|| first_starting_after(&flat, at)), false)
+            (containing.or_else(|| index.first_starting_after(at)), false)
         };
-        match target.and_then(|index| attached.get_mut(index)) {
+        match target.and_then(|line| attached.get_mut(line)) {
             Some(slot) if trailing => slot.after.push(comment),
             Some(slot) => slot.before.push(comment),
             None => at_end.push(comment),
@@ -72,14 +73,17 @@ pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String 
                 None => (&[][..], &[][..]),
             };
             // A blank line the source had between an item's leading comments, or between them and
-            // the item, is kept: it separates a section comment from what follows.
+            // the item, is kept: it separates a section comment from what follows. Only blank
+            // lines before the item count; those inside it (around comments written within the
+            // item) are not part of the gap that decides grouping, and keeping them would make
+            // the next run group the items differently.
             let keep_blanks = line.indent == 0;
             for (position, comment) in before.iter().enumerate() {
                 out.push_str(&indent);
                 out.push_str(&comment.text);
                 out.push('\n');
-                let next_start = before.get(position + 1).map_or(span.start, |c| c.start);
-                if keep_blanks && has_blank_line(gap(source, comment.end, next_start)) {
+                let next_start = before.get(position + 1).map_or(span.start, |c| c.start).min(span.start);
+                if keep_blanks && comment.start < span.start && has_blank_line(gap(source, comment.end, next_start)) {
                     out.push('\n');
                 }
             }
@@ -118,26 +122,50 @@ pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String 
     out
 }
 
-/// The last line (in output order) that ends at or before `at`.
-fn last_ending_before(spans: &[Span], at: usize) -> Option<usize> {
-    let mut best: Option<(usize, usize)> = None;
-    for (index, span) in spans.iter().enumerate() {
-        if span.end <= at && best.map_or(true, |(end, _)| span.end >= end) {
-            best = Some((span.end, index));
-        }
-    }
-    best.map(|(_, index)| index)
+/// The printed lines' source ranges, sorted for the three lookups comment attachment needs.
+struct LineIndex<'s> {
+    spans: &'s [Span],
+    /// `(start, line)` sorted: the first entry at or after a position is the nearest line after it.
+    by_start: Vec<(usize, usize)>,
+    /// `(end, line)` sorted: the last entry at or before a position is the last line before it.
+    by_end: Vec<(usize, usize)>,
 }
 
-/// The first line (in output order) with the smallest start at or after `at`.
-fn first_starting_after(spans: &[Span], at: usize) -> Option<usize> {
-    let mut best: Option<(usize, usize)> = None;
-    for (index, span) in spans.iter().enumerate() {
-        if span.start >= at && best.map_or(true, |(start, _)| span.start < start) {
-            best = Some((span.start, index));
-        }
+/// How many lines starting before a position are looked at to find one containing it. Printed
+/// lines do not overlap, so the nearest one decides; the margin only guards odd parser spans.
+const CONTAINING_WINDOW: usize = 8;
+
+impl<'s> LineIndex<'s> {
+    fn new(spans: &'s [Span]) -> LineIndex<'s> {
+        let mut by_start: Vec<(usize, usize)> = spans.iter().enumerate().map(|(i, s)| (s.start, i)).collect();
+        let mut by_end: Vec<(usize, usize)> = spans.iter().enumerate().map(|(i, s)| (s.end, i)).collect();
+        by_start.sort_unstable();
+        by_end.sort_unstable();
+        LineIndex { spans, by_start, by_end }
     }
-    best.map(|(_, index)| index)
+
+    /// The last line (in output order) whose range contains `at`.
+    fn containing(&self, at: usize) -> Option<usize> {
+        let before = self.by_start.partition_point(|&(start, _)| start <= at);
+        let window = self.by_start.get(before.saturating_sub(CONTAINING_WINDOW)..before).unwrap_or(&[]);
+        window
+            .iter()
+            .filter(|&&(_, line)| self.spans.get(line).is_some_and(|s| at < s.end))
+            .map(|&(_, line)| line)
+            .max()
+    }
+
+    /// The last line (in output order) among those ending latest at or before `at`.
+    fn last_ending_before(&self, at: usize) -> Option<usize> {
+        let count = self.by_end.partition_point(|&(end, _)| end <= at);
+        count.checked_sub(1).and_then(|i| self.by_end.get(i)).map(|&(_, line)| line)
+    }
+
+    /// The first line (in output order) among those starting earliest at or after `at`.
+    fn first_starting_after(&self, at: usize) -> Option<usize> {
+        let first = self.by_start.partition_point(|&(start, _)| start < at);
+        self.by_start.get(first).map(|&(_, line)| line)
+    }
 }
 
 /// True when two consecutive blocks stay together without a blank line: both are one-line items

@@ -200,8 +200,33 @@ impl<'a> Printer<'a> {
         self.too_deep
     }
 
-    fn has_comment_inside(&self, span: Span) -> bool {
-        comment_inside(self.comments, tighten(self.source, self.comments, span))
+    /// True when a chain printed one part a line (parts spanning `parts`) would hold a comment
+    /// between its lines. Only then is wrapping forced: a comment that would end up before the
+    /// first line or after the last one does not need it, and forcing it would not be idempotent,
+    /// since the next run would find that comment outside the chain.
+    fn comment_between_parts(&self, parts: &[Span]) -> bool {
+        let spans: Vec<Span> = parts.iter().map(|s| tighten(self.source, self.comments, *s)).collect();
+        let (Some(first), Some(last)) = (spans.first(), spans.last()) else {
+            return false;
+        };
+        let range = Span { start: first.start, end: last.end };
+        if !comment_inside(self.comments, range) {
+            return false;
+        }
+        let from = self.comments.partition_point(|c| c.start <= range.start);
+        let to = self.comments.partition_point(|c| c.start < range.end);
+        let inside = self.comments.get(from..to).unwrap_or(&[]);
+        inside.iter().any(|comment| {
+            let at = comment.start;
+            let containing = spans.iter().rposition(|s| s.start <= at && at < s.end);
+            if comment.trailing {
+                let line = containing.or_else(|| spans.iter().rposition(|s| s.end <= at));
+                line.is_some_and(|line| line + 1 < spans.len())
+            } else {
+                let line = containing.or_else(|| spans.iter().position(|s| s.start >= at));
+                line.is_some_and(|line| line >= 1)
+            }
+        })
     }
 
     // -----------------------------------------------------------------------------------------
@@ -304,7 +329,8 @@ impl<'a> Printer<'a> {
             Cond::Or(ops, _) => (ops, "or", 0),
             _ => return vec![line(indent, text, span)],
         };
-        if indent + text.chars().count() <= MAX_WIDTH && !self.has_comment_inside(span) {
+        let parts: Vec<Span> = ops.iter().map(Cond::span).collect();
+        if indent + text.chars().count() <= MAX_WIDTH && !self.comment_between_parts(&parts) {
             return vec![line(indent, text, span)];
         }
         let texts = self.chain_operands(ops, level, 1);
@@ -348,7 +374,8 @@ impl<'a> Printer<'a> {
         let span = list_span(effects, fallback, effect_span);
         let texts: Vec<String> = effects.iter().map(|e| self.effect(e, 1)).collect();
         let text = format!("eff {}", texts.join(", "));
-        if indent + text.chars().count() <= MAX_WIDTH && !self.has_comment_inside(span) {
+        let parts: Vec<Span> = effects.iter().map(effect_span).collect();
+        if indent + text.chars().count() <= MAX_WIDTH && !self.comment_between_parts(&parts) {
             return vec![line(indent, text, span)];
         }
         let count = texts.len();

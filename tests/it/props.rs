@@ -14,8 +14,11 @@ use proptest::sample::{select, Index};
 
 const KINDS: [FileKind; 3] = [FileKind::Domain, FileKind::Problem, FileKind::Rules];
 
+/// 256 cases a property by default, so the suite stays fast; `PROPTEST_CASES` raises it for a
+/// longer hunt.
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() }
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(256);
+    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
 }
 
 /// Runs every parser and the formatter on `text`; whenever formatting succeeds its output must be
@@ -30,7 +33,7 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
             Ok(formatted) => {
                 let again = SourceFile::new("prop", formatted.as_str());
                 match format_source(&again, kind) {
-                    Ok(twice) => prop_assert_eq!(&twice, &formatted, "not idempotent"),
+                    Ok(twice) => prop_assert_eq!(&twice, &formatted, "not idempotent; input:\n{}", text),
                     Err(err) => return Err(TestCaseError::fail(format!("formatted text fails to format: {err:?}"))),
                 }
                 let before = syntax::parse(&file, kind).ast;
@@ -196,6 +199,43 @@ proptest! {
             text = mutate(&text, m);
         }
         exercise(&text)?;
+    }
+}
+
+/// Inserts comments at blank positions of `text`: trailing (`  # cN` before a newline) or on a
+/// line of their own.
+fn with_comments(text: &str, places: &[(Index, bool)]) -> String {
+    let mut tokens = pieces(text);
+    for (number, (place, own_line)) in places.iter().enumerate() {
+        let blanks: Vec<usize> =
+            tokens.iter().enumerate().filter(|(_, t)| t.starts_with(char::is_whitespace)).map(|(i, _)| i).collect();
+        let Some(&at) = blanks.get(place.index(blanks.len().max(1))) else { break };
+        let comment = if *own_line { format!("\n# c{number}\n") } else { format!("  # c{number}\n") };
+        if let Some(token) = tokens.get_mut(at) {
+            token.insert_str(0, &comment);
+        }
+    }
+    tokens.concat()
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn comments_anywhere_are_kept(file in any::<Index>(), places in prop::collection::vec((any::<Index>(), any::<bool>()), 1..6)) {
+        let texts = corpus();
+        let text = texts.get(file.index(texts.len())).cloned().unwrap_or_default();
+        let text = with_comments(&text, &places);
+        exercise(&text)?;
+        // Formatting must keep every inserted comment, whatever kind the file is.
+        for kind in KINDS {
+            if let Ok(formatted) = format_source(&SourceFile::new("prop", text.as_str()), kind) {
+                for number in 0..places.len() {
+                    let comment = format!("# c{number}");
+                    prop_assert_eq!(formatted.matches(&comment).count(), text.matches(&comment).count());
+                }
+            }
+        }
     }
 }
 
