@@ -261,7 +261,7 @@ fn number() -> impl Strategy<Value = Number> {
 }
 
 fn name() -> impl Strategy<Value = Ident> {
-    select(&["a", "b", "x", "obj", "rest-on", "type", "on"][..]).prop_map(ident)
+    select(&["a", "b", "x", "obj", "rest-on", "type", "on", "at", "yaw", "pre", "when", "link", "object"][..]).prop_map(ident)
 }
 
 fn term() -> impl Strategy<Value = Term> {
@@ -421,19 +421,6 @@ fn effect() -> impl Strategy<Value = Effect> {
     })
 }
 
-fn action() -> impl Strategy<Value = DomainItem> {
-    (
-        name(),
-        typed_vars(),
-        prop::option::of(cond(false)),
-        prop::collection::vec(effect(), 0..4),
-        prop::option::of(number()),
-    )
-        .prop_map(|(name, params, pre, effects, cost)| {
-            DomainItem::Action(ActionDecl { name, params, pre, effects, cost, motion: Vec::new(), span: sp() })
-        })
-}
-
 fn expr() -> impl Strategy<Value = Expr> {
     let leaf = prop_oneof![
         number().prop_map(Expr::Number),
@@ -460,18 +447,109 @@ fn expr() -> impl Strategy<Value = Expr> {
     })
 }
 
-fn body_item() -> impl Strategy<Value = ProblemItem> {
-    (expr(), expr(), expr(), expr(), prop::option::of(expr())).prop_map(|(name, a, b, at, yaw)| {
-        ProblemItem::Body(BodyDecl {
-            name: NameTemplate { parts: vec![NamePart::Lit("b".to_string()), NamePart::Expr(name)], span: sp() },
-            shape: Shape { kind: ShapeKind::Cylinder, dims: vec![a, b], span: sp() },
-            at,
-            yaw,
-            on: None,
-            comps: Vec::new(),
+fn template() -> impl Strategy<Value = NameTemplate> {
+    prop_oneof![
+        name().prop_map(|n| NameTemplate { parts: vec![NamePart::Lit(n.name)], span: sp() }),
+        expr().prop_map(|e| NameTemplate { parts: vec![NamePart::Lit("b".to_string()), NamePart::Expr(e)], span: sp() }),
+        expr().prop_map(|e| NameTemplate { parts: vec![NamePart::Expr(e), NamePart::Lit("_top".to_string())], span: sp() }),
+    ]
+}
+
+fn comps() -> impl Strategy<Value = Vec<Comprehension>> {
+    prop::collection::vec(
+        (name(), expr(), expr()).prop_map(|(var, lo, hi)| Comprehension { var, lo, hi, span: sp() }),
+        0..3,
+    )
+}
+
+fn shape() -> impl Strategy<Value = Shape> {
+    prop_oneof![
+        prop::collection::vec(expr(), 3).prop_map(|dims| Shape { kind: ShapeKind::Box, dims, span: sp() }),
+        prop::collection::vec(expr(), 2).prop_map(|dims| Shape { kind: ShapeKind::Cylinder, dims, span: sp() }),
+        prop::collection::vec(expr(), 1).prop_map(|dims| Shape { kind: ShapeKind::Sphere, dims, span: sp() }),
+    ]
+}
+
+fn fact_atom() -> impl Strategy<Value = FactAtom> {
+    (any::<bool>(), name(), prop::collection::vec(expr(), 0..3))
+        .prop_map(|(negated, pred, args)| FactAtom { negated, pred, args, span: sp() })
+}
+
+fn fact() -> impl Strategy<Value = Fact> {
+    prop_oneof![
+        3 => fact_atom().prop_map(Fact::Atom),
+        1 => (typed_vars(), prop::option::of(cond(false)), fact_atom()).prop_map(|(vars, filter, body)| Fact::Forall {
+            vars,
+            filter: filter.map(Box::new),
+            body: Box::new(body),
             span: sp(),
-        })
-    })
+        }),
+    ]
+}
+
+fn robot_clause() -> impl Strategy<Value = RobotClause> {
+    let opt = || prop::option::of(expr());
+    prop_oneof![
+        (name(), expr(), opt()).prop_map(|(kind, at, yaw)| RobotClause::Base { kind, at, yaw, span: sp() }),
+        (name(), name(), name(), opt(), opt(), opt(), prop::option::of((expr(), expr())), prop::option::of(shape())).prop_map(
+            |(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(JointDecl {
+                name,
+                kind,
+                parent,
+                at,
+                rpy,
+                axis,
+                limits,
+                link,
+                span: sp()
+            })
+        ),
+        (name(), name(), opt(), opt()).prop_map(|(name, link, at, rpy)| RobotClause::Gripper { name, link, at, rpy, span: sp() }),
+        prop::collection::vec((name(), expr()), 1..3).prop_map(|values| RobotClause::Start(values, sp())),
+    ]
+}
+
+fn problem_item() -> impl Strategy<Value = ProblemItem> {
+    let param_value = (prop::option::of(name()), expr()).prop_map(|(label, value)| ParamValue { label, value, span: sp() });
+    prop_oneof![
+        (name(), expr(), expr()).prop_map(|(name, lo, hi)| ProblemItem::Param(ParamDecl {
+            name,
+            values: ParamValues::Range { lo, hi, span: sp() },
+            span: sp()
+        })),
+        (name(), prop::collection::vec(param_value, 0..3)).prop_map(|(name, values)| ProblemItem::Param(ParamDecl {
+            name,
+            values: ParamValues::List(values, sp()),
+            span: sp()
+        })),
+        (template(), name(), comps()).prop_map(|(name, ty, comps)| ProblemItem::Object(ObjectDecl { name, ty, comps, span: sp() })),
+        (prop::collection::vec(fact(), 1..3), comps()).prop_map(|(facts, comps)| ProblemItem::Init(FactsDecl { facts, comps, span: sp() })),
+        (prop::collection::vec(fact(), 1..3), comps()).prop_map(|(facts, comps)| ProblemItem::Goal(FactsDecl { facts, comps, span: sp() })),
+        (template(), shape(), expr(), prop::option::of(expr()), prop::option::of(expr()), comps()).prop_map(
+            |(name, shape, at, yaw, on, comps)| ProblemItem::Body(BodyDecl { name, shape, at, yaw, on, comps, span: sp() })
+        ),
+        (name(), prop::collection::vec(robot_clause(), 0..4)).prop_map(|(name, clauses)| ProblemItem::Robot(RobotDecl { name, clauses, span: sp() })),
+    ]
+}
+
+fn domain_item() -> impl Strategy<Value = DomainItem> {
+    let motion = prop::collection::vec(
+        (name(), prop::collection::vec(term(), 0..3)).prop_map(|(kind, args)| MotionAtom { kind, args, span: sp() }),
+        0..3,
+    );
+    let action = (name(), typed_vars(), prop::option::of(cond(false)), prop::collection::vec(effect(), 0..4), prop::option::of(number()), motion)
+        .prop_map(|(name, params, pre, effects, cost, motion)| DomainItem::Action(ActionDecl { name, params, pre, effects, cost, motion, span: sp() }));
+    let var = (name(), name()).prop_map(|(name, ty)| TypedVar { name, ty, span: sp() });
+    let auxiliary = (name(), var, cond(false), prop::collection::vec(name(), 0..3), prop::collection::vec(name(), 1..3))
+        .prop_map(|(name, var, prepare, using, share)| DomainItem::Auxiliary(AuxiliaryDecl { name, var, prepare, using, share, span: sp() }));
+    prop_oneof![
+        1 => (name(), prop::collection::vec(name(), 0..3)).prop_map(|(name, supertypes)| DomainItem::Type(TypeDecl { name, supertypes, span: sp() })),
+        1 => (name(), name()).prop_map(|(name, ty)| DomainItem::Constant(ConstantDecl { name, ty, span: sp() })),
+        1 => (name(), prop::collection::vec((name(), name()).prop_map(|(name, ty)| TypedVar { name, ty, span: sp() }), 0..3))
+            .prop_map(|(name, params)| DomainItem::Predicate(PredicateDecl { name, params, span: sp() })),
+        3 => action,
+        1 => auxiliary,
+    ]
 }
 
 /// Prints `text` as `kind`, parses it back and compares; then formats it and checks the fixed point.
@@ -502,14 +580,14 @@ proptest! {
     }
 
     #[test]
-    fn generated_domains_round_trip(items in prop::collection::vec(action(), 1..4)) {
+    fn generated_domains_round_trip(items in prop::collection::vec(domain_item(), 1..6)) {
         let file = DomainFile { name: ident("d"), items, span: sp() };
         let text = print_domain(&file);
         round_trip(&text, FileKind::Domain, &AnyFile::Domain(file))?;
     }
 
     #[test]
-    fn generated_problems_round_trip(items in prop::collection::vec(body_item(), 1..4)) {
+    fn generated_problems_round_trip(items in prop::collection::vec(problem_item(), 1..6)) {
         let file = ProblemFile { name: ident("p"), domain: ident("d"), items, span: sp() };
         let text = print_problem(&file);
         round_trip(&text, FileKind::Problem, &AnyFile::Problem(file))?;
