@@ -217,3 +217,44 @@ fn generated_rules_print_canonically() {
         "rules g for d\n\nrule a: use t\n  when init p(x)\n  confidence 0.5\n"
     );
 }
+
+/// The `irs` code blocks of a markdown file.
+fn irs_blocks(markdown: &str) -> Vec<String> {
+    let mut blocks = Vec::new();
+    let mut current: Option<String> = None;
+    for line in markdown.lines() {
+        match current.as_mut() {
+            None if line.trim() == "```irs" => current = Some(String::new()),
+            None => {}
+            Some(_) if line.trim() == "```" => blocks.extend(current.take()),
+            Some(block) => {
+                block.push_str(line);
+                block.push('\n');
+            }
+        }
+    }
+    blocks
+}
+
+/// The kind of a complete example from its header keyword.
+fn kind_of(text: &str) -> Option<FileKind> {
+    let first = text.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with('#'))?;
+    match first.split_whitespace().next()? {
+        "domain" => Some(FileKind::Domain),
+        "problem" => Some(FileKind::Problem),
+        "rules" => Some(FileKind::Rules),
+        _ => None,
+    }
+}
+
+#[test]
+fn formatting_reference_examples_are_canonical() {
+    let path = root().join("docs/reference/formatting.md");
+    let markdown = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let blocks = irs_blocks(&markdown);
+    assert!(blocks.len() >= 4, "expected the reference's examples, found {}", blocks.len());
+    for block in blocks {
+        let kind = kind_of(&block).unwrap_or_else(|| panic!("example without a header:\n{block}"));
+        assert_eq!(reformat(&block, "formatting.md", kind), block, "example is not in the canonical style");
+    }
+}
