@@ -181,3 +181,56 @@ fn grouped(prev: &Block, prev_spans: &[Span], next: &Block, next_spans: &[Span],
     let start = next_spans.iter().map(|s| s.start).min().unwrap_or(0);
     !has_blank_line(gap(source, end, start))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmt::printer::Line;
+    use crate::fmt::trivia::comments;
+
+    fn line(indent: usize, text: &str, start: usize, end: usize) -> Line {
+        Line { indent, text: text.to_string(), span: Span { start, end } }
+    }
+
+    /// Lays out one block per `(group, lines)` for `source`, whose spans the lines point into.
+    fn lay(source: &str, blocks: Vec<(Option<&'static str>, Vec<Line>)>) -> String {
+        let blocks: Vec<Block> = blocks.into_iter().map(|(group, lines)| Block { group, lines }).collect();
+        assemble(&blocks, &comments(source), source)
+    }
+
+    #[test]
+    fn own_line_comment_goes_before_the_next_line() {
+        let source = "type a\n# about b\ntype b\n";
+        let out = lay(source, vec![(Some("type"), vec![line(0, "type a", 0, 6)]), (Some("type"), vec![line(0, "type b", 17, 23)])]);
+        assert_eq!(out, "type a\n# about b\ntype b\n");
+    }
+
+    #[test]
+    fn blank_line_in_the_gap_separates_groups() {
+        let source = "type a\n\n\ntype b\n";
+        let out = lay(source, vec![(Some("type"), vec![line(0, "type a", 0, 6)]), (Some("type"), vec![line(0, "type b", 9, 15)])]);
+        assert_eq!(out, "type a\n\ntype b\n");
+    }
+
+    #[test]
+    fn trailing_comment_stays_on_its_line() {
+        let source = "action x()  # why\n  pre p()\n";
+        let out = lay(source, vec![(None, vec![line(0, "action x()", 0, 10), line(2, "pre p()", 22, 27)])]);
+        assert_eq!(out, "action x()  # why\n  pre p()\n");
+    }
+
+    #[test]
+    fn comments_after_everything_go_at_the_end() {
+        let source = "type a\n\n# one\n\n# two\n";
+        let out = lay(source, vec![(Some("type"), vec![line(0, "type a", 0, 6)])]);
+        assert_eq!(out, "type a\n\n# one\n\n# two\n");
+    }
+
+    #[test]
+    fn spans_running_over_trailing_comments_are_tightened() {
+        // The first line's span reaches into the next item, as a parser's may.
+        let source = "type a  # mine\n# next\ntype b\n";
+        let out = lay(source, vec![(Some("type"), vec![line(0, "type a", 0, 22)]), (Some("type"), vec![line(0, "type b", 22, 28)])]);
+        assert_eq!(out, "type a  # mine\n# next\ntype b\n");
+    }
+}
