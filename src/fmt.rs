@@ -52,8 +52,10 @@ pub fn format_source(file: &Arc<SourceFile>, kind: FileKind) -> Result<String, F
         _ => return Err(FmtError::Syntax(parsed.diags)),
     };
     let comments = trivia::comments(&file.text);
-    let formatted = render(&ast, &comments, &file.text)
-        .ok_or_else(|| FmtError::Unsound { formatted: String::new(), detail: "the file is nested too deeply to format".to_string() })?;
+    let formatted = render(&ast, &comments, &file.text).ok_or_else(|| FmtError::Unsound {
+        formatted: String::new(),
+        detail: "the file is nested too deeply to format".to_string(),
+    })?;
     verify(file, kind, &ast, &formatted)?;
     Ok(formatted)
 }
@@ -89,7 +91,12 @@ fn render(ast: &ast::AnyFile, comments: &[trivia::Comment], source: &str) -> Opt
 }
 
 /// The soundness check: the output parses cleanly, to the same AST, with the same comments.
-fn verify(file: &Arc<SourceFile>, kind: FileKind, ast: &ast::AnyFile, formatted: &str) -> Result<(), FmtError> {
+fn verify(
+    file: &Arc<SourceFile>,
+    kind: FileKind,
+    ast: &ast::AnyFile,
+    formatted: &str,
+) -> Result<(), FmtError> {
     let unsound = |detail: String| FmtError::Unsound { formatted: formatted.to_string(), detail };
     let reparsed_file = SourceFile::new(file.path.clone(), formatted);
     let reparsed = syntax::parse(&reparsed_file, kind);

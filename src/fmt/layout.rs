@@ -28,10 +28,8 @@ fn gap(source: &str, start: usize, end: usize) -> &str {
 pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String {
     // Spans as the parser reports them may run on over trailing blanks and comments; attaching
     // by position needs them to end at their last token.
-    let spans: Vec<Vec<Span>> = blocks
-        .iter()
-        .map(|b| b.lines.iter().map(|l| tighten(source, comments, l.span)).collect())
-        .collect();
+    let spans: Vec<Vec<Span>> =
+        blocks.iter().map(|b| b.lines.iter().map(|l| tighten(source, comments, l.span)).collect()).collect();
     let flat: Vec<Span> = spans.iter().flatten().copied().collect();
     let mut attached: Vec<Attached> = flat.iter().map(|_| Attached::default()).collect();
     let mut at_end: Vec<&Comment> = Vec::new();
@@ -83,7 +81,10 @@ pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String 
                 out.push_str(&comment.text);
                 out.push('\n');
                 let next_start = before.get(position + 1).map_or(span.start, |c| c.start).min(span.start);
-                if keep_blanks && comment.start < span.start && has_blank_line(gap(source, comment.end, next_start)) {
+                if keep_blanks
+                    && comment.start < span.start
+                    && has_blank_line(gap(source, comment.end, next_start))
+                {
                     out.push('\n');
                 }
             }
@@ -201,14 +202,26 @@ mod tests {
     #[test]
     fn own_line_comment_goes_before_the_next_line() {
         let source = "type a\n# about b\ntype b\n";
-        let out = lay(source, vec![(Some("type"), vec![line(0, "type a", 0, 6)]), (Some("type"), vec![line(0, "type b", 17, 23)])]);
+        let out = lay(
+            source,
+            vec![
+                (Some("type"), vec![line(0, "type a", 0, 6)]),
+                (Some("type"), vec![line(0, "type b", 17, 23)]),
+            ],
+        );
         assert_eq!(out, "type a\n# about b\ntype b\n");
     }
 
     #[test]
     fn blank_line_in_the_gap_separates_groups() {
         let source = "type a\n\n\ntype b\n";
-        let out = lay(source, vec![(Some("type"), vec![line(0, "type a", 0, 6)]), (Some("type"), vec![line(0, "type b", 9, 15)])]);
+        let out = lay(
+            source,
+            vec![
+                (Some("type"), vec![line(0, "type a", 0, 6)]),
+                (Some("type"), vec![line(0, "type b", 9, 15)]),
+            ],
+        );
         assert_eq!(out, "type a\n\ntype b\n");
     }
 
@@ -230,7 +243,13 @@ mod tests {
     fn spans_running_over_trailing_comments_are_tightened() {
         // The first line's span reaches into the next item, as a parser's may.
         let source = "type a  # mine\n# next\ntype b\n";
-        let out = lay(source, vec![(Some("type"), vec![line(0, "type a", 0, 22)]), (Some("type"), vec![line(0, "type b", 22, 28)])]);
+        let out = lay(
+            source,
+            vec![
+                (Some("type"), vec![line(0, "type a", 0, 22)]),
+                (Some("type"), vec![line(0, "type b", 22, 28)]),
+            ],
+        );
         assert_eq!(out, "type a  # mine\n# next\ntype b\n");
     }
 }

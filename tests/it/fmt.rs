@@ -15,7 +15,8 @@ fn root() -> &'static Path {
 
 /// Reads a fixture as the formatter sees it, with its path relative to the crate root.
 fn load(path: &Path) -> (Arc<SourceFile>, FileKind) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let text =
+        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let shown = path.strip_prefix(root()).unwrap_or(path).display().to_string();
     let kind = FileKind::from_path(&shown).unwrap_or_else(|| panic!("{shown}: not an irs file"));
     (SourceFile::new(shown, text), kind)
@@ -86,7 +87,9 @@ fn err_fixtures() {
                 );
                 insta::assert_snapshot!(irs::diag::render::plain(&diags));
             }
-            Err(FmtError::Unsound { detail, .. }) => panic!("{}: unsound instead of a syntax error: {detail}", file.path),
+            Err(FmtError::Unsound { detail, .. }) => {
+                panic!("{}: unsound instead of a syntax error: {detail}", file.path)
+            }
             Ok(text) => panic!("{}: formatted although it has a syntax error:\n{text}", file.path),
         }
     });
@@ -113,7 +116,9 @@ fn round_trip_dir(dir: &str) -> usize {
 #[test]
 fn round_trip_fixtures() {
     assert!(round_trip_dir("tests/fixtures/fmt/ok") > 0, "no formatter fixtures found");
-    assert!(round_trip_dir("tests/fixtures/parse/ok") == irs_files(&root().join("tests/fixtures/parse/ok")).len());
+    assert!(
+        round_trip_dir("tests/fixtures/parse/ok") == irs_files(&root().join("tests/fixtures/parse/ok")).len()
+    );
 }
 
 #[test]
@@ -202,7 +207,11 @@ fn syntax_errors_are_reported_not_formatted() {
 
 #[test]
 fn deeply_nested_input_is_an_error_not_a_crash() {
-    let text = format!("rules r for d\nrule x: use t when {}init p(a){}\n", "(".repeat(100_000), ")".repeat(100_000));
+    let text = format!(
+        "rules r for d\nrule x: use t when {}init p(a){}\n",
+        "(".repeat(100_000),
+        ")".repeat(100_000)
+    );
     let file = SourceFile::new("deep.irs", text);
     assert!(matches!(format_source(&file, FileKind::Rules), Err(FmtError::Syntax(_))));
 }
@@ -250,7 +259,8 @@ fn kind_of(text: &str) -> Option<FileKind> {
 #[test]
 fn formatting_reference_examples_are_canonical() {
     let path = root().join("docs/reference/formatting.md");
-    let markdown = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let markdown =
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let blocks = irs_blocks(&markdown);
     assert!(blocks.len() >= 4, "expected the reference's examples, found {}", blocks.len());
     for block in blocks {

@@ -34,7 +34,9 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
                 let again = SourceFile::new("prop", formatted.as_str());
                 match format_source(&again, kind) {
                     Ok(twice) => prop_assert_eq!(&twice, &formatted, "not idempotent; input:\n{}", text),
-                    Err(err) => return Err(TestCaseError::fail(format!("formatted text fails to format: {err:?}"))),
+                    Err(err) => {
+                        return Err(TestCaseError::fail(format!("formatted text fails to format: {err:?}")))
+                    }
                 }
                 let before = syntax::parse(&file, kind).ast;
                 let after = syntax::parse(&again, kind).ast;
@@ -42,7 +44,9 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
             }
             Err(FmtError::Syntax(_)) => {}
             Err(FmtError::Unsound { formatted, detail }) => {
-                return Err(TestCaseError::fail(format!("unsound: {detail}\n--- input\n{text}\n--- output\n{formatted}")));
+                return Err(TestCaseError::fail(format!(
+                    "unsound: {detail}\n--- input\n{text}\n--- output\n{formatted}"
+                )));
             }
         }
     }
@@ -54,14 +58,101 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
 // ---------------------------------------------------------------------------------------------
 
 const TOKENS: &[&str] = &[
-    "domain", "problem", "rules", "for", "type", "constant", "predicate", "action", "pre", "eff", "cost",
-    "motion", "auxiliary", "prepare", "using", "share", "param", "object", "init", "goal", "body", "robot",
-    "base", "joint", "gripper", "start", "at", "yaw", "on", "rpy", "axis", "limits", "link", "parent", "box",
-    "cylinder", "sphere", "rule", "use", "avoid", "when", "confidence", "support", "source", "dataset", "seed",
-    "and", "or", "not", "forall", "exists", "where", "true", "count", "distance", "misplaced", "in", "x", "obj",
-    "tray", "item", "rest-on", "_", "(", ")", "[", "]", "{", "}", ",", ":", ".", "=", "!=", "<", "<=", ">",
-    ">=", "+", "-", "*", "/", "..", "0", "1", "2.5", "-0.6", ".6", "1e3", "\"s\"", "\"a#b\"", "\n", "\n\n",
-    "# note\n", "  ",
+    "domain",
+    "problem",
+    "rules",
+    "for",
+    "type",
+    "constant",
+    "predicate",
+    "action",
+    "pre",
+    "eff",
+    "cost",
+    "motion",
+    "auxiliary",
+    "prepare",
+    "using",
+    "share",
+    "param",
+    "object",
+    "init",
+    "goal",
+    "body",
+    "robot",
+    "base",
+    "joint",
+    "gripper",
+    "start",
+    "at",
+    "yaw",
+    "on",
+    "rpy",
+    "axis",
+    "limits",
+    "link",
+    "parent",
+    "box",
+    "cylinder",
+    "sphere",
+    "rule",
+    "use",
+    "avoid",
+    "when",
+    "confidence",
+    "support",
+    "source",
+    "dataset",
+    "seed",
+    "and",
+    "or",
+    "not",
+    "forall",
+    "exists",
+    "where",
+    "true",
+    "count",
+    "distance",
+    "misplaced",
+    "in",
+    "x",
+    "obj",
+    "tray",
+    "item",
+    "rest-on",
+    "_",
+    "(",
+    ")",
+    "[",
+    "]",
+    "{",
+    "}",
+    ",",
+    ":",
+    ".",
+    "=",
+    "!=",
+    "<",
+    "<=",
+    ">",
+    ">=",
+    "+",
+    "-",
+    "*",
+    "/",
+    "..",
+    "0",
+    "1",
+    "2.5",
+    "-0.6",
+    ".6",
+    "1e3",
+    "\"s\"",
+    "\"a#b\"",
+    "\n",
+    "\n\n",
+    "# note\n",
+    "  ",
 ];
 
 fn soup() -> impl Strategy<Value = String> {
@@ -100,8 +191,10 @@ fn corpus() -> &'static [String] {
     CORPUS.get_or_init(|| {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let mut files = Vec::new();
-        let mut pending: Vec<PathBuf> =
-            ["tests/fixtures/parse", "tests/fixtures/fmt", "domains", "rules"].iter().map(|d| root.join(d)).collect();
+        let mut pending: Vec<PathBuf> = ["tests/fixtures/parse", "tests/fixtures/fmt", "domains", "rules"]
+            .iter()
+            .map(|d| root.join(d))
+            .collect();
         while let Some(dir) = pending.pop() {
             let Ok(entries) = std::fs::read_dir(&dir) else { continue };
             for entry in entries.flatten() {
@@ -116,7 +209,9 @@ fn corpus() -> &'static [String] {
         files.sort();
         let mut texts: Vec<String> = files.iter().filter_map(|p| std::fs::read_to_string(p).ok()).collect();
         // Keep the property meaningful before any fixture exists.
-        texts.push("domain d\ntype t\npredicate p(x: t)\naction a(x: t)\n  pre p(x)\n  eff not p(x)\n".to_string());
+        texts.push(
+            "domain d\ntype t\npredicate p(x: t)\naction a(x: t)\n  pre p(x)\n  eff not p(x)\n".to_string(),
+        );
         texts
     })
 }
@@ -147,7 +242,12 @@ enum Mutation {
 }
 
 fn mutation() -> impl Strategy<Value = Mutation> {
-    let chars = select(&['(', ')', '[', ']', '{', '}', ',', ':', '.', '=', '!', '<', '-', '#', '"', '\n', ' ', '_', 'a', '1'][..]);
+    let chars = select(
+        &[
+            '(', ')', '[', ']', '{', '}', ',', ':', '.', '=', '!', '<', '-', '#', '"', '\n', ' ', '_', 'a',
+            '1',
+        ][..],
+    );
     prop_oneof![
         any::<Index>().prop_map(Mutation::DeleteChar),
         (any::<Index>(), chars).prop_map(|(i, c)| Mutation::InsertChar(i, c)),
@@ -207,8 +307,12 @@ proptest! {
 fn with_comments(text: &str, places: &[(Index, bool)]) -> String {
     let mut tokens = pieces(text);
     for (number, (place, own_line)) in places.iter().enumerate() {
-        let blanks: Vec<usize> =
-            tokens.iter().enumerate().filter(|(_, t)| t.starts_with(char::is_whitespace)).map(|(i, _)| i).collect();
+        let blanks: Vec<usize> = tokens
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.starts_with(char::is_whitespace))
+            .map(|(i, _)| i)
+            .collect();
         let Some(&at) = blanks.get(place.index(blanks.len().max(1))) else { break };
         let comment = if *own_line { format!("\n# c{number}\n") } else { format!("  # c{number}\n") };
         if let Some(token) = tokens.get_mut(at) {
@@ -256,12 +360,26 @@ fn num(value: f64, int: bool) -> Number {
 }
 
 fn number() -> impl Strategy<Value = Number> {
-    select(&[(0.0, true), (1.0, true), (41.0, true), (-3.0, true), (0.5, false), (1.0, false), (-0.25, false), (2.5e-7, false), (1e21, false), (0.6, false)][..])
-        .prop_map(|(v, i)| num(v, i))
+    select(
+        &[
+            (0.0, true),
+            (1.0, true),
+            (41.0, true),
+            (-3.0, true),
+            (0.5, false),
+            (1.0, false),
+            (-0.25, false),
+            (2.5e-7, false),
+            (1e21, false),
+            (0.6, false),
+        ][..],
+    )
+    .prop_map(|(v, i)| num(v, i))
 }
 
 fn name() -> impl Strategy<Value = Ident> {
-    select(&["a", "b", "x", "obj", "rest-on", "type", "on", "at", "yaw", "pre", "when", "link", "object"][..]).prop_map(ident)
+    select(&["a", "b", "x", "obj", "rest-on", "type", "on", "at", "yaw", "pre", "when", "link", "object"][..])
+        .prop_map(ident)
 }
 
 fn term() -> impl Strategy<Value = Term> {
@@ -278,8 +396,12 @@ fn atom(qualified: bool) -> impl Strategy<Value = Atom> {
     } else {
         Just(None).boxed()
     };
-    (qualifier, name(), prop::collection::vec(term(), 0..3))
-        .prop_map(|(qualifier, pred, args)| Atom { qualifier, pred, args, span: sp() })
+    (qualifier, name(), prop::collection::vec(term(), 0..3)).prop_map(|(qualifier, pred, args)| Atom {
+        qualifier,
+        pred,
+        args,
+        span: sp(),
+    })
 }
 
 fn cmp_op() -> impl Strategy<Value = CmpOp> {
@@ -318,11 +440,13 @@ fn cond(rules: bool) -> impl Strategy<Value = Cond> {
                 body: Box::new(body),
                 span: sp(),
             });
-        let count = (typed_vars(), inner.clone(), cmp_op(), number()).prop_map(|(vars, filter, op, n)| Cond::Compare {
-            left: NumExpr::Count { vars, filter: Some(Box::new(filter)), span: sp() },
-            op,
-            right: NumExpr::Number(n),
-            span: sp(),
+        let count = (typed_vars(), inner.clone(), cmp_op(), number()).prop_map(|(vars, filter, op, n)| {
+            Cond::Compare {
+                left: NumExpr::Count { vars, filter: Some(Box::new(filter)), span: sp() },
+                op,
+                right: NumExpr::Number(n),
+                span: sp(),
+            }
         });
         let base = prop_oneof![
             inner.clone().prop_map(|c| Cond::Not(Box::new(c), sp())),
@@ -361,12 +485,18 @@ fn normalize(cond: Cond) -> Cond {
             body: Box::new(normalize(*body)),
             span,
         },
-        Cond::Compare { left: NumExpr::Count { vars, filter, span: count_span }, op, right, span } => Cond::Compare {
-            left: NumExpr::Count { vars, filter: filter.map(|f| Box::new(normalize(*f))), span: count_span },
-            op,
-            right,
-            span,
-        },
+        Cond::Compare { left: NumExpr::Count { vars, filter, span: count_span }, op, right, span } => {
+            Cond::Compare {
+                left: NumExpr::Count {
+                    vars,
+                    filter: filter.map(|f| Box::new(normalize(*f))),
+                    span: count_span,
+                },
+                op,
+                right,
+                span,
+            }
+        }
         other => other,
     }
 }
@@ -415,9 +545,9 @@ fn rule() -> impl Strategy<Value = RuleDecl> {
 fn effect() -> impl Strategy<Value = Effect> {
     let leaf = prop_oneof![atom(false).prop_map(Effect::Add), atom(false).prop_map(Effect::Delete)];
     leaf.prop_recursive(3, 12, 3, |inner| {
-        (typed_vars(), prop::option::of(cond(false)), prop::collection::vec(inner, 1..3)).prop_map(|(vars, filter, body)| {
-            Effect::Forall { vars, filter: filter.map(Box::new), body, span: sp() }
-        })
+        (typed_vars(), prop::option::of(cond(false)), prop::collection::vec(inner, 1..3)).prop_map(
+            |(vars, filter, body)| Effect::Forall { vars, filter: filter.map(Box::new), body, span: sp() },
+        )
     })
 }
 
@@ -432,7 +562,11 @@ fn expr() -> impl Strategy<Value = Expr> {
             (inner.clone(), select(&[BinOp::Add, BinOp::Sub, BinOp::Mul, BinOp::Div][..]), inner.clone())
                 .prop_map(|(l, op, r)| Expr::Binary(Box::new(l), op, Box::new(r), sp())),
             prop::collection::vec(inner.clone(), 2..4).prop_map(|items| Expr::Tuple(items, sp())),
-            (inner.clone(), 0..3u8).prop_map(|(e, i)| Expr::Field(Box::new(e), num(f64::from(i), true), sp())),
+            (inner.clone(), 0..3u8).prop_map(|(e, i)| Expr::Field(
+                Box::new(e),
+                num(f64::from(i), true),
+                sp()
+            )),
             (inner.clone(), inner.clone()).prop_map(|(e, i)| Expr::Index(Box::new(e), Box::new(i), sp())),
             inner.clone().prop_map(|e| Expr::Call(ident("len"), vec![e], sp())),
             inner.clone().prop_map(|e| Expr::Name(NameTemplate {
@@ -450,8 +584,14 @@ fn expr() -> impl Strategy<Value = Expr> {
 fn template() -> impl Strategy<Value = NameTemplate> {
     prop_oneof![
         name().prop_map(|n| NameTemplate { parts: vec![NamePart::Lit(n.name)], span: sp() }),
-        expr().prop_map(|e| NameTemplate { parts: vec![NamePart::Lit("b".to_string()), NamePart::Expr(e)], span: sp() }),
-        expr().prop_map(|e| NameTemplate { parts: vec![NamePart::Expr(e), NamePart::Lit("_top".to_string())], span: sp() }),
+        expr().prop_map(|e| NameTemplate {
+            parts: vec![NamePart::Lit("b".to_string()), NamePart::Expr(e)],
+            span: sp()
+        }),
+        expr().prop_map(|e| NameTemplate {
+            parts: vec![NamePart::Expr(e), NamePart::Lit("_top".to_string())],
+            span: sp()
+        }),
     ]
 }
 
@@ -465,14 +605,22 @@ fn comps() -> impl Strategy<Value = Vec<Comprehension>> {
 fn shape() -> impl Strategy<Value = Shape> {
     prop_oneof![
         prop::collection::vec(expr(), 3).prop_map(|dims| Shape { kind: ShapeKind::Box, dims, span: sp() }),
-        prop::collection::vec(expr(), 2).prop_map(|dims| Shape { kind: ShapeKind::Cylinder, dims, span: sp() }),
+        prop::collection::vec(expr(), 2).prop_map(|dims| Shape {
+            kind: ShapeKind::Cylinder,
+            dims,
+            span: sp()
+        }),
         prop::collection::vec(expr(), 1).prop_map(|dims| Shape { kind: ShapeKind::Sphere, dims, span: sp() }),
     ]
 }
 
 fn fact_atom() -> impl Strategy<Value = FactAtom> {
-    (any::<bool>(), name(), prop::collection::vec(expr(), 0..3))
-        .prop_map(|(negated, pred, args)| FactAtom { negated, pred, args, span: sp() })
+    (any::<bool>(), name(), prop::collection::vec(expr(), 0..3)).prop_map(|(negated, pred, args)| FactAtom {
+        negated,
+        pred,
+        args,
+        span: sp(),
+    })
 }
 
 fn fact() -> impl Strategy<Value = Fact> {
@@ -491,57 +639,94 @@ fn robot_clause() -> impl Strategy<Value = RobotClause> {
     let opt = || prop::option::of(expr());
     prop_oneof![
         (name(), expr(), opt()).prop_map(|(kind, at, yaw)| RobotClause::Base { kind, at, yaw, span: sp() }),
-        (name(), name(), name(), opt(), opt(), opt(), prop::option::of((expr(), expr())), prop::option::of(shape())).prop_map(
-            |(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(JointDecl {
-                name,
-                kind,
-                parent,
-                at,
-                rpy,
-                axis,
-                limits,
-                link,
-                span: sp()
-            })
-        ),
-        (name(), name(), opt(), opt()).prop_map(|(name, link, at, rpy)| RobotClause::Gripper { name, link, at, rpy, span: sp() }),
+        (
+            name(),
+            name(),
+            name(),
+            opt(),
+            opt(),
+            opt(),
+            prop::option::of((expr(), expr())),
+            prop::option::of(shape())
+        )
+            .prop_map(|(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(
+                JointDecl { name, kind, parent, at, rpy, axis, limits, link, span: sp() }
+            )),
+        (name(), name(), opt(), opt()).prop_map(|(name, link, at, rpy)| RobotClause::Gripper {
+            name,
+            link,
+            at,
+            rpy,
+            span: sp()
+        }),
         prop::collection::vec((name(), expr()), 1..3).prop_map(|values| RobotClause::Start(values, sp())),
     ]
 }
 
 fn problem_item() -> impl Strategy<Value = ProblemItem> {
-    let param_value = (prop::option::of(name()), expr()).prop_map(|(label, value)| ParamValue { label, value, span: sp() });
+    let param_value =
+        (prop::option::of(name()), expr()).prop_map(|(label, value)| ParamValue { label, value, span: sp() });
     prop_oneof![
         (name(), expr(), expr()).prop_map(|(name, lo, hi)| ProblemItem::Param(ParamDecl {
             name,
             values: ParamValues::Range { lo, hi, span: sp() },
             span: sp()
         })),
-        (name(), prop::collection::vec(param_value, 0..3)).prop_map(|(name, values)| ProblemItem::Param(ParamDecl {
+        (name(), prop::collection::vec(param_value, 0..3)).prop_map(|(name, values)| ProblemItem::Param(
+            ParamDecl { name, values: ParamValues::List(values, sp()), span: sp() }
+        )),
+        (template(), name(), comps()).prop_map(|(name, ty, comps)| ProblemItem::Object(ObjectDecl {
             name,
-            values: ParamValues::List(values, sp()),
+            ty,
+            comps,
             span: sp()
         })),
-        (template(), name(), comps()).prop_map(|(name, ty, comps)| ProblemItem::Object(ObjectDecl { name, ty, comps, span: sp() })),
-        (prop::collection::vec(fact(), 1..3), comps()).prop_map(|(facts, comps)| ProblemItem::Init(FactsDecl { facts, comps, span: sp() })),
-        (prop::collection::vec(fact(), 1..3), comps()).prop_map(|(facts, comps)| ProblemItem::Goal(FactsDecl { facts, comps, span: sp() })),
+        (prop::collection::vec(fact(), 1..3), comps())
+            .prop_map(|(facts, comps)| ProblemItem::Init(FactsDecl { facts, comps, span: sp() })),
+        (prop::collection::vec(fact(), 1..3), comps())
+            .prop_map(|(facts, comps)| ProblemItem::Goal(FactsDecl { facts, comps, span: sp() })),
         (template(), shape(), expr(), prop::option::of(expr()), prop::option::of(expr()), comps()).prop_map(
-            |(name, shape, at, yaw, on, comps)| ProblemItem::Body(BodyDecl { name, shape, at, yaw, on, comps, span: sp() })
+            |(name, shape, at, yaw, on, comps)| ProblemItem::Body(BodyDecl {
+                name,
+                shape,
+                at,
+                yaw,
+                on,
+                comps,
+                span: sp()
+            })
         ),
-        (name(), prop::collection::vec(robot_clause(), 0..4)).prop_map(|(name, clauses)| ProblemItem::Robot(RobotDecl { name, clauses, span: sp() })),
+        (name(), prop::collection::vec(robot_clause(), 0..4))
+            .prop_map(|(name, clauses)| ProblemItem::Robot(RobotDecl { name, clauses, span: sp() })),
     ]
 }
 
 fn domain_item() -> impl Strategy<Value = DomainItem> {
     let motion = prop::collection::vec(
-        (name(), prop::collection::vec(term(), 0..3)).prop_map(|(kind, args)| MotionAtom { kind, args, span: sp() }),
+        (name(), prop::collection::vec(term(), 0..3)).prop_map(|(kind, args)| MotionAtom {
+            kind,
+            args,
+            span: sp(),
+        }),
         0..3,
     );
-    let action = (name(), typed_vars(), prop::option::of(cond(false)), prop::collection::vec(effect(), 0..4), prop::option::of(number()), motion)
-        .prop_map(|(name, params, pre, effects, cost, motion)| DomainItem::Action(ActionDecl { name, params, pre, effects, cost, motion, span: sp() }));
+    let action = (
+        name(),
+        typed_vars(),
+        prop::option::of(cond(false)),
+        prop::collection::vec(effect(), 0..4),
+        prop::option::of(number()),
+        motion,
+    )
+        .prop_map(|(name, params, pre, effects, cost, motion)| {
+            DomainItem::Action(ActionDecl { name, params, pre, effects, cost, motion, span: sp() })
+        });
     let var = (name(), name()).prop_map(|(name, ty)| TypedVar { name, ty, span: sp() });
-    let auxiliary = (name(), var, cond(false), prop::collection::vec(name(), 0..3), prop::collection::vec(name(), 1..3))
-        .prop_map(|(name, var, prepare, using, share)| DomainItem::Auxiliary(AuxiliaryDecl { name, var, prepare, using, share, span: sp() }));
+    let auxiliary =
+        (name(), var, cond(false), prop::collection::vec(name(), 0..3), prop::collection::vec(name(), 1..3))
+            .prop_map(|(name, var, prepare, using, share)| {
+                DomainItem::Auxiliary(AuxiliaryDecl { name, var, prepare, using, share, span: sp() })
+            });
     prop_oneof![
         1 => (name(), prop::collection::vec(name(), 0..3)).prop_map(|(name, supertypes)| DomainItem::Type(TypeDecl { name, supertypes, span: sp() })),
         1 => (name(), name()).prop_map(|(name, ty)| DomainItem::Constant(ConstantDecl { name, ty, span: sp() })),
@@ -556,7 +741,12 @@ fn domain_item() -> impl Strategy<Value = DomainItem> {
 fn round_trip(text: &str, kind: FileKind, expected: &AnyFile) -> Result<(), TestCaseError> {
     let file = SourceFile::new("generated", text);
     let parsed = syntax::parse(&file, kind);
-    prop_assert!(parsed.diags.is_empty(), "diagnostics on\n{}\n{}", text, irs::diag::render::plain(&parsed.diags));
+    prop_assert!(
+        parsed.diags.is_empty(),
+        "diagnostics on\n{}\n{}",
+        text,
+        irs::diag::render::plain(&parsed.diags)
+    );
     prop_assert_eq!(parsed.ast.as_ref(), Some(expected), "printed as\n{}", text);
     match format_source(&file, kind) {
         Ok(formatted) => prop_assert_eq!(formatted.as_str(), text, "the printer's output is not canonical"),
@@ -596,7 +786,11 @@ proptest! {
 
 #[test]
 fn deeply_nested_parentheses_give_a_diagnostic() {
-    for (kind, header) in [(FileKind::Domain, "domain d\naction a()\n  pre "), (FileKind::Problem, "problem p for d\nbody b: sphere("), (FileKind::Rules, "rules r for d\nrule x: use t when ")] {
+    for (kind, header) in [
+        (FileKind::Domain, "domain d\naction a()\n  pre "),
+        (FileKind::Problem, "problem p for d\nbody b: sphere("),
+        (FileKind::Rules, "rules r for d\nrule x: use t when "),
+    ] {
         let text = format!("{header}{}", "(".repeat(100_000));
         let file = file_with(&text);
         let parsed = syntax::parse(&file, kind);
