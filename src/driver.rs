@@ -1,4 +1,157 @@
 //! The pipeline driver shared by the CLI and the tests: load files, group them by domain, parse,
 //! lower and check. No terminal IO here; the CLI prints.
+//!
+//! ```text
+//!  paths ─► load (walk, read, UTF-8) ─► parse ─► resolve domains ─► lower::Unit per domain
+//!                                                                   └─► check::check_unit ─► Report
+//! ```
+//!
+//! A problem or rule file names its domain in its header (`rules starter for serving`). The
+//! domain is looked up in this order: the file given with `--domain`; a loaded `.irsd` file
+//! declaring that name; a `.irsd` file in the same folder; `domains/*/*.irsd` below each
+//! ancestor of the file's folder and below the current directory. Problems that stop a file from
+//! being checked (unknown domain, invalid UTF-8) are diagnostics; only IO failures are errors.
 
 pub mod codes;
+pub mod embedded;
+mod load;
+mod resolve;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::diag::Diag;
+use crate::kg::KnowledgeGraph;
+use crate::source::{FileKind, SourceFile};
+
+pub use load::{load, write_atomically};
+
+/// A failure that stops the driver: the CLI reports it and exits with status 2.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A path could not be read (missing file, permission denied, ...).
+    #[error("cannot read `{path}`: {reason}")]
+    Read { path: String, reason: String },
+    /// A file could not be written.
+    #[error("cannot write `{path}`: {reason}")]
+    Write { path: String, reason: String },
+    /// A file given explicitly has an extension irs does not know.
+    #[error("`{path}` is not a domain, problem or rule file (expected `.irsd`, `.irsp` or `.irs`)")]
+    NotSource { path: String },
+}
+
+/// One source file to work on.
+#[derive(Clone, Debug)]
+pub struct Input {
+    pub file: Arc<SourceFile>,
+    pub kind: FileKind,
+    /// Where the file lives on disk; `None` for embedded files.
+    pub disk: Option<PathBuf>,
+}
+
+/// The files read from the given paths, plus the diagnostics of files that were skipped.
+#[derive(Debug, Default)]
+pub struct Loaded {
+    pub inputs: Vec<Input>,
+    /// Diagnostics of files that could not be used (for example invalid UTF-8).
+    pub diags: Vec<Diag>,
+    /// Display paths of every file read, including skipped ones, in load order.
+    pub paths: Vec<String>,
+}
+
+/// How `check` finds domains.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// `--domain PATH`: the domain every problem and rule file is checked against.
+    pub domain: Option<PathBuf>,
+    /// The directory whose `domains/*/*.irsd` files are searched last (normally the current
+    /// directory); `None` skips that step.
+    pub cwd: Option<PathBuf>,
+}
+
+/// The result of checking: every diagnostic and one knowledge graph per domain.
+#[derive(Debug, Default)]
+pub struct Report {
+    /// Display paths of every file read (inputs, then domains found by lookup).
+    pub files: Vec<String>,
+    /// Every diagnostic, sorted and deduplicated.
+    pub diags: Vec<Diag>,
+    /// One entry per checked domain, sorted by domain name.
+    pub units: Vec<UnitReport>,
+}
+
+/// One checked domain with its problems and rule files.
+#[derive(Debug)]
+pub struct UnitReport {
+    /// The domain's name.
+    pub domain: String,
+    /// Display paths of the unit's files: the domain first, then problems, then rule files.
+    pub files: Vec<String>,
+    pub kg: KnowledgeGraph,
+}
+
+impl Report {
+    /// The number of error diagnostics.
+    pub fn errors(&self) -> usize {
+        self.diags.iter().filter(|diag| diag.is_error()).count()
+    }
+
+    /// The number of warning diagnostics.
+    pub fn warnings(&self) -> usize {
+        self.diags.len() - self.errors()
+    }
+
+    /// The final line of `irsc check`, e.g. `checked 9 files: 0 errors, 0 warnings`.
+    pub fn summary_line(&self) -> String {
+        format!(
+            "checked {}: {}, {}",
+            plural(self.files.len(), "file"),
+            plural(self.errors(), "error"),
+            plural(self.warnings(), "warning")
+        )
+    }
+}
+
+/// `1 file`, `2 files`.
+pub fn plural(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("{count} {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
+}
+
+/// Loads `paths` and checks them.
+pub fn check_paths(paths: &[PathBuf], options: &Options) -> Result<Report, Error> {
+    let loaded = load(paths)?;
+    check(loaded, options)
+}
+
+/// Checks the bundled domains, problems and rule files embedded in the binary.
+pub fn check_embedded(options: &Options) -> Result<Report, Error> {
+    check(embedded::loaded(), options)
+}
+
+/// Parses the loaded files, groups them by domain, lowers and checks every unit.
+pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
+    let Loaded { inputs, mut diags, mut paths } = loaded;
+    let grouped = resolve::group(inputs, options)?;
+    diags.extend(grouped.diags);
+    for path in grouped.discovered {
+        if !paths.contains(&path) {
+            paths.push(path);
+        }
+    }
+    let mut units = Vec::new();
+    for (name, unit) in grouped.units {
+        let mut files: Vec<String> = Vec::new();
+        files.extend(unit.domain.iter().map(|(file, _)| file.path.clone()));
+        files.extend(unit.problems.iter().map(|(file, _)| file.path.clone()));
+        files.extend(unit.rules.iter().map(|(file, _)| file.path.clone()));
+        let (lowered, unit_diags) = crate::check::check_unit(&unit);
+        diags.extend(unit_diags);
+        units.push(UnitReport { domain: name, files, kg: lowered.kg });
+    }
+    crate::diag::sort_and_dedup(&mut diags);
+    Ok(Report { files: paths, diags, units })
+}

@@ -19,3 +19,66 @@ pub fn lookup(code_or_name: &str) -> Option<&'static Code> {
         code.code.eq_ignore_ascii_case(code_or_name) || code.name == code_or_name
     })
 }
+
+/// The text of docs/diagnostics.md: an index table, then a section per code with its severity,
+/// summary, why, an example and the fix. A test keeps the file equal to this.
+pub fn markdown() -> String {
+    let codes = all();
+    let mut out = String::new();
+    out.push_str("# Diagnostics\n\n");
+    out.push_str(
+        "<!-- Generated from the code registry by `irs::diag::registry::markdown()`; do not edit.\n     \
+         Regenerate with `IRS_UPDATE_DOCS=1 cargo test`. -->\n\n",
+    );
+    out.push_str(
+        "Every diagnostic `irsc` reports has a stable code and a kebab-case name.\n\
+         Codes are never reused.\n\
+         `irsc explain CODE` (or `irsc explain NAME`) prints the same entry; `irsc explain --all` lists them.\n\n\
+         Ranges: E00xx syntax, E01xx domain resolution, E02xx rule files, E03xx problem files, \
+         families and scenes, E04xx the driver (files, domain lookup), W01xx lints.\n\n",
+    );
+    if codes.is_empty() {
+        out.push_str("No codes are registered yet.\n");
+        return out;
+    }
+    out.push_str("| code | name | severity | summary |\n|---|---|---|---|\n");
+    for code in &codes {
+        out.push_str(&format!(
+            "| [{}](#{}-{}) | `{}` | {} | {} |\n",
+            code.code,
+            code.code.to_ascii_lowercase(),
+            code.name,
+            code.name,
+            severity_word(code),
+            code.summary.replace('|', "\\|")
+        ));
+    }
+    for code in &codes {
+        out.push_str(&format!("\n## {} {}\n\n", code.code, code.name));
+        out.push_str(&format!("Severity: {}.\n\n", severity_word(code)));
+        out.push_str(&format!("{}.\n\n", capitalised(code.summary)));
+        out.push_str(&format!("### Why\n\n{}\n\n", code.why));
+        out.push_str(&format!("### Example\n\n```irs\n{}\n```\n", code.example.trim_end()));
+        if !code.fix.is_empty() {
+            out.push_str(&format!("\n### Fix\n\n```irs\n{}\n```\n", code.fix.trim_end()));
+        }
+    }
+    out
+}
+
+/// `error` or `warning`.
+pub fn severity_word(code: &Code) -> &'static str {
+    match code.severity {
+        crate::diag::Severity::Error => "error",
+        crate::diag::Severity::Warning => "warning",
+    }
+}
+
+/// Summaries are written lowercase like messages; as a paragraph they start with a capital.
+fn capitalised(text: &str) -> String {
+    let mut chars = text.chars();
+    match chars.next() {
+        Some(first) => first.to_uppercase().chain(chars).collect(),
+        None => String::new(),
+    }
+}

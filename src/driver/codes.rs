@@ -1,6 +1,59 @@
 //! Diagnostic codes of the driver (E04xx): file discovery and domain lookup.
 
-use crate::diag::Code;
+use crate::diag::{Code, Severity};
+
+/// A problem or rule file names a domain that none of the searched places declares.
+pub static UNKNOWN_DOMAIN: Code = Code {
+    code: "E0401",
+    name: "unknown-domain",
+    severity: Severity::Error,
+    summary: "a problem or rule file names a domain that cannot be found",
+    why: "A problem or rule file is checked against the domain it names in its header. The \
+          domain is looked up in the file given with `--domain`, then among the loaded files and \
+          the `.irsd` files in the same folder, then in `domains/*/*.irsd` below the current \
+          directory and below each ancestor of the file's folder. Without its domain nothing in \
+          the file can be resolved, so the file is not checked further.",
+    example: "rules starter for servng\n\nrule many: use tray\n  when count(o: item) >= 2",
+    fix: "rules starter for serving\n\nrule many: use tray\n  when count(o: item) >= 2",
+};
+
+/// A file is not valid UTF-8.
+pub static INVALID_UTF8: Code = Code {
+    code: "E0402",
+    name: "invalid-utf8",
+    severity: Severity::Error,
+    summary: "a source file is not valid UTF-8 text",
+    why: "Domain, problem and rule files are UTF-8 text. A file with a byte sequence that is not \
+          UTF-8 (a binary file, or text saved in another encoding) cannot be parsed; it is \
+          skipped and the position of the first invalid sequence is reported.",
+    example: "domain serving  # followed by the byte 0xff",
+    fix: "domain serving  # the same text, saved as UTF-8",
+};
+
+/// A problem or rule file names a different domain than the one given with `--domain`.
+pub static DOMAIN_MISMATCH: Code = Code {
+    code: "E0403",
+    name: "domain-mismatch",
+    severity: Severity::Error,
+    summary: "a file names a different domain than the one given with `--domain`",
+    why: "With `--domain PATH` every problem and rule file is checked against that domain. A \
+          file whose header names another domain would only produce misleading resolution \
+          errors, so it is not checked further.",
+    example: "# irsc check --domain domains/serving/domain.irsd rules/pouring.irs\nrules pouring for pouring",
+    fix: "# irsc check --domain domains/pouring/domain.irsd rules/pouring.irs\nrules pouring for pouring",
+};
+
+/// Two loaded domain files declare the same domain name.
+pub static DUPLICATE_DOMAIN: Code = Code {
+    code: "E0404",
+    name: "duplicate-domain",
+    severity: Severity::Error,
+    summary: "two loaded domain files declare the same domain name",
+    why: "Problem and rule files find their domain by name, so the name must identify one \
+          domain file. The first file in path order is used; the other one is not checked.",
+    example: "# a/domain.irsd\ndomain serving\n\n# b/domain.irsd\ndomain serving",
+    fix: "# a/domain.irsd\ndomain serving\n\n# b/domain.irsd\ndomain serving_variant",
+};
 
 /// Every code this stage can report.
-pub static ALL: &[&Code] = &[];
+pub static ALL: &[&Code] = &[&UNKNOWN_DOMAIN, &INVALID_UTF8, &DOMAIN_MISMATCH, &DUPLICATE_DOMAIN];

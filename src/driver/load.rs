@@ -1,0 +1,169 @@
+//! Reading files from disk: walking directories, decoding UTF-8, writing files atomically.
+
+use std::collections::BTreeSet;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::diag::Diag;
+use crate::driver::{codes, Error, Input, Loaded};
+use crate::source::{FileKind, SourceFile, Span};
+
+/// Reads every file `paths` name: files as given, directories walked recursively in sorted order
+/// picking `*.irsd`, `*.irsp` and `*.irs`. A file named twice is read once.
+pub fn load(paths: &[PathBuf]) -> Result<Loaded, Error> {
+    let mut found: Vec<(PathBuf, FileKind)> = Vec::new();
+    for path in paths {
+        let meta = fs::metadata(path).map_err(|err| read_error(path, &err))?;
+        if meta.is_dir() {
+            let mut in_dir = Vec::new();
+            walk(path, &mut in_dir)?;
+            // Paths compare component by component, so this is the order of a sorted tree listing.
+            in_dir.sort();
+            found.extend(in_dir);
+        } else {
+            let kind = kind_of(path).ok_or_else(|| Error::NotSource { path: display(path) })?;
+            found.push((path.clone(), kind));
+        }
+    }
+    let mut seen = BTreeSet::new();
+    let mut loaded = Loaded::default();
+    for (path, kind) in found {
+        if !seen.insert(canonical(&path)) {
+            continue;
+        }
+        loaded.paths.push(display(&path));
+        match read_source(&path)? {
+            Ok(file) => loaded.inputs.push(Input { file, kind, disk: Some(path) }),
+            Err(diag) => loaded.diags.push(*diag),
+        }
+    }
+    Ok(loaded)
+}
+
+/// Reads one file: its text, or an `invalid-utf8` diagnostic if it is not UTF-8.
+pub(crate) fn read_source(path: &Path) -> Result<Result<Arc<SourceFile>, Box<Diag>>, Error> {
+    let bytes = fs::read(path).map_err(|err| read_error(path, &err))?;
+    Ok(decode(display(path), bytes))
+}
+
+/// Decodes bytes as UTF-8. On failure the diagnostic points at the first invalid sequence in a
+/// lossy copy of the text: the bytes before it are unchanged, so the offset is the file's.
+pub(crate) fn decode(path: String, bytes: Vec<u8>) -> Result<Arc<SourceFile>, Box<Diag>> {
+    match String::from_utf8(bytes) {
+        Ok(text) => Ok(SourceFile::new(path, text)),
+        Err(err) => {
+            let offset = err.utf8_error().valid_up_to();
+            let text = String::from_utf8_lossy(err.as_bytes()).into_owned();
+            let file = SourceFile::new(path, text);
+            // The replacement character U+FFFD is three bytes long in the lossy copy.
+            let span = Span::new(offset, offset + '\u{fffd}'.len_utf8());
+            Err(Box::new(Diag::new(
+                &codes::INVALID_UTF8,
+                &file,
+                span,
+                format!("file is not valid UTF-8 (first invalid byte at offset {offset})"),
+                "invalid byte sequence",
+            )
+            .with_help("save the file as UTF-8 text; the file is skipped")))
+        }
+    }
+}
+
+/// Writes `contents` to `path` atomically: a temporary file in the same directory is written,
+/// flushed to disk and renamed over `path`, so readers see the old or the new file, never a
+/// partial one. The original file's permissions are kept.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), Error> {
+    let write_error = |err: std::io::Error| Error::Write { path: display(path), reason: describe(&err) };
+    let dir = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path.file_name().map_or_else(|| "out".into(), |name| name.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(".{name}.irsc-tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut out = fs::File::create(&tmp)?;
+        out.write_all(contents)?;
+        if let Ok(meta) = fs::metadata(path) {
+            out.set_permissions(meta.permissions())?;
+        }
+        out.sync_all()?;
+        drop(out);
+        fs::rename(&tmp, path)?;
+        // Persisting the rename needs the directory flushed too; not every platform can open a
+        // directory for that, and the file itself is already safe, so failure is ignored.
+        if let Ok(dir_handle) = fs::File::open(&dir) {
+            let _ = dir_handle.sync_all();
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result.map_err(write_error)
+}
+
+/// The kind of a file from its extension.
+pub(crate) fn kind_of(path: &Path) -> Option<FileKind> {
+    FileKind::from_path(&path.to_string_lossy())
+}
+
+/// The path as shown to the user.
+pub(crate) fn display(path: &Path) -> String {
+    path.display().to_string()
+}
+
+/// The path that identifies a file, so that one file reached by two paths is read once.
+pub(crate) fn canonical(path: &Path) -> PathBuf {
+    fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+/// An IO error as a lowercase reason without the OS error number.
+pub(crate) fn describe(err: &std::io::Error) -> String {
+    let text = err.to_string();
+    let text = match text.find(" (os error") {
+        Some(at) => text.get(..at).unwrap_or(&text).to_string(),
+        None => text,
+    };
+    let mut chars = text.chars();
+    match chars.next() {
+        Some(first) => first.to_lowercase().chain(chars).collect(),
+        None => text,
+    }
+}
+
+fn read_error(path: &Path, err: &std::io::Error) -> Error {
+    Error::Read { path: display(path), reason: describe(err) }
+}
+
+/// Walks `root` with an explicit stack (no recursion, so deep trees cannot overflow the stack).
+/// Symbolic links to directories are not followed, which also rules out cycles; hidden entries
+/// (`.git`, editor files) are skipped.
+fn walk(root: &Path, found: &mut Vec<(PathBuf, FileKind)>) -> Result<(), Error> {
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let mut entries = Vec::new();
+        for entry in fs::read_dir(&dir).map_err(|err| read_error(&dir, &err))? {
+            let entry = entry.map_err(|err| read_error(&dir, &err))?;
+            let name = entry.file_name();
+            if name.to_string_lossy().starts_with('.') {
+                continue;
+            }
+            let file_type = entry.file_type().map_err(|err| read_error(&entry.path(), &err))?;
+            entries.push((name, file_type));
+        }
+        for (name, file_type) in entries {
+            let path = dir.join(&name);
+            if file_type.is_dir() {
+                stack.push(path);
+            } else if let Some(kind) = kind_of(&path) {
+                let is_file = file_type.is_file() || fs::metadata(&path).is_ok_and(|meta| meta.is_file());
+                if is_file {
+                    found.push((path, kind));
+                }
+            }
+        }
+    }
+    Ok(())
+}

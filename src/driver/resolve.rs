@@ -1,0 +1,330 @@
+//! Parsing the loaded files and grouping them by domain: the domain lookup of `irsc check`.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::diag::{did_you_mean, Diag};
+use crate::driver::load::{canonical, read_source};
+use crate::driver::{codes, Error, Input, Options};
+use crate::lower::Unit;
+use crate::source::{FileKind, SourceFile};
+use crate::syntax::{self, ast};
+
+/// The loaded files grouped into units, plus what grouping found.
+pub(crate) struct Grouped {
+    /// One unit per domain file, sorted by domain name (then by the order the files were found).
+    pub units: Vec<(String, Unit)>,
+    /// Parse diagnostics and lookup diagnostics.
+    pub diags: Vec<Diag>,
+    /// Display paths of domain files that were not inputs but were found by lookup and used.
+    pub discovered: Vec<String>,
+}
+
+/// Parses every input and groups problems and rule files with the domain they name.
+pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Error> {
+    let mut resolver = Resolver::new(options);
+    let mut diags = Vec::new();
+    let mut dependents: Vec<(Input, Dependent)> = Vec::new();
+    for input in inputs {
+        let parsed = syntax::parse(&input.file, input.kind);
+        diags.extend(parsed.diags);
+        match parsed.ast {
+            Some(ast::AnyFile::Domain(domain)) => {
+                if let Some(diag) = resolver.add_input_domain(&input, domain) {
+                    diags.push(diag);
+                }
+            }
+            Some(ast::AnyFile::Problem(problem)) => dependents.push((input, Dependent::Problem(problem))),
+            Some(ast::AnyFile::Rules(rules)) => dependents.push((input, Dependent::Rules(rules))),
+            None => {}
+        }
+    }
+    if let Some(path) = &options.domain {
+        diags.extend(resolver.force(path)?);
+    }
+
+    let mut units: BTreeMap<(String, usize), Unit> = BTreeMap::new();
+    for (index, domain) in resolver.domains.iter().enumerate() {
+        if domain.used {
+            units.insert((domain.ast.name.name.clone(), index), unit_for(domain));
+        }
+    }
+    let mut discovered = Vec::new();
+    for (input, dependent) in dependents {
+        let Some(index) = resolver.resolve(&input, dependent.domain(), &mut diags) else {
+            continue;
+        };
+        let Some(domain) = resolver.domains.get_mut(index) else {
+            continue;
+        };
+        if !domain.used {
+            domain.used = true;
+            diags.append(&mut domain.diags);
+            discovered.push(domain.file.path.clone());
+        }
+        let unit = units.entry((domain.ast.name.name.clone(), index)).or_insert_with(|| unit_for(domain));
+        match dependent {
+            Dependent::Problem(problem) => unit.problems.push((input.file, problem)),
+            Dependent::Rules(rules) => unit.rules.push((input.file, rules)),
+        }
+    }
+    let units = units
+        .into_iter()
+        .map(|((name, _), mut unit)| {
+            unit.problems.sort_by(|a, b| a.0.path.cmp(&b.0.path));
+            unit.rules.sort_by(|a, b| a.0.path.cmp(&b.0.path));
+            (name, unit)
+        })
+        .collect();
+    Ok(Grouped { units, diags, discovered })
+}
+
+/// A parsed file that needs a domain.
+enum Dependent {
+    Problem(ast::ProblemFile),
+    Rules(ast::RuleFile),
+}
+
+impl Dependent {
+    fn domain(&self) -> &ast::Ident {
+        match self {
+            Dependent::Problem(problem) => &problem.domain,
+            Dependent::Rules(rules) => &rules.domain,
+        }
+    }
+}
+
+/// A parsed domain file, loaded or found by lookup.
+struct Domain {
+    file: Arc<SourceFile>,
+    ast: ast::DomainFile,
+    /// Parse diagnostics not reported yet (a domain found by lookup reports them once used).
+    diags: Vec<Diag>,
+    /// Whether the domain is checked: every loaded domain is, a found one once a file uses it.
+    used: bool,
+}
+
+/// What `--domain` resolved to.
+enum Forced {
+    /// No `--domain` given.
+    No,
+    /// The file given could not be used; its own diagnostics say why.
+    Unusable,
+    Domain(usize),
+}
+
+struct Resolver<'a> {
+    options: &'a Options,
+    domains: Vec<Domain>,
+    /// Domain files already looked at, by canonical path (`None`: not a usable domain file).
+    by_path: BTreeMap<PathBuf, Option<usize>>,
+    /// Loaded domains by name (the first file in load order wins).
+    loaded: BTreeMap<String, usize>,
+    forced: Forced,
+    /// Every domain name seen, for the did-you-mean of `unknown-domain`.
+    names_seen: BTreeSet<String>,
+}
+
+impl<'a> Resolver<'a> {
+    fn new(options: &'a Options) -> Self {
+        Resolver {
+            options,
+            domains: Vec::new(),
+            by_path: BTreeMap::new(),
+            loaded: BTreeMap::new(),
+            forced: Forced::No,
+            names_seen: BTreeSet::new(),
+        }
+    }
+
+    /// Registers a loaded domain file; a second file declaring the same name gets a diagnostic.
+    fn add_input_domain(&mut self, input: &Input, domain: ast::DomainFile) -> Option<Diag> {
+        let name = domain.name.name.clone();
+        self.names_seen.insert(name.clone());
+        if let Some(first) = self.loaded.get(&name).and_then(|index| self.domains.get(*index)) {
+            return Some(
+                Diag::new(
+                    &codes::DUPLICATE_DOMAIN,
+                    &input.file,
+                    domain.name.span,
+                    format!("domain `{name}` is declared twice"),
+                    "second declaration of this domain",
+                )
+                .with_help(format!(
+                    "the domain in `{}` is used and this file is not checked; rename one of them",
+                    first.file.path
+                )),
+            );
+        }
+        let index = self.push(Domain { file: Arc::clone(&input.file), ast: domain, diags: Vec::new(), used: true });
+        self.loaded.insert(name, index);
+        if let Some(disk) = &input.disk {
+            self.by_path.insert(canonical(disk), Some(index));
+        }
+        None
+    }
+
+    /// Reads the `--domain` file; returns its diagnostics (it is always checked).
+    fn force(&mut self, path: &Path) -> Result<Vec<Diag>, Error> {
+        let key = canonical(path);
+        if let Some(Some(index)) = self.by_path.get(&key) {
+            self.forced = Forced::Domain(*index);
+            return Ok(Vec::new());
+        }
+        let file = match read_source(path)? {
+            Ok(file) => file,
+            Err(diag) => {
+                self.forced = Forced::Unusable;
+                return Ok(vec![*diag]);
+            }
+        };
+        let parsed = syntax::parse_domain(&file);
+        match parsed.ast {
+            Some(domain) => {
+                self.names_seen.insert(domain.name.name.clone());
+                let index = self.push(Domain { file, ast: domain, diags: Vec::new(), used: true });
+                self.by_path.insert(key, Some(index));
+                self.forced = Forced::Domain(index);
+            }
+            None => self.forced = Forced::Unusable,
+        }
+        Ok(parsed.diags)
+    }
+
+    /// Finds the domain a problem or rule file names, or reports why it cannot.
+    fn resolve(&mut self, input: &Input, name: &ast::Ident, diags: &mut Vec<Diag>) -> Option<usize> {
+        match self.forced {
+            Forced::Unusable => return None,
+            Forced::Domain(index) => {
+                let forced_name = self.domains.get(index).map(|domain| domain.ast.name.name.clone())?;
+                if forced_name == name.name {
+                    return Some(index);
+                }
+                diags.push(
+                    Diag::new(
+                        &codes::DOMAIN_MISMATCH,
+                        &input.file,
+                        name.span,
+                        format!("file is for domain `{}` but `--domain` declares `{forced_name}`", name.name),
+                        "the domain this file is for",
+                    )
+                    .with_help(format!(
+                        "pass the file of domain `{}` with `--domain`, or check this file on its own",
+                        name.name
+                    )),
+                );
+                return None;
+            }
+            Forced::No => {}
+        }
+        if let Some(index) = self.loaded.get(&name.name) {
+            return Some(*index);
+        }
+        if let Some(disk) = &input.disk {
+            let folder = disk.parent().unwrap_or(Path::new(""));
+            for candidate in irsd_files(folder) {
+                if let Some(index) = self.candidate(&candidate, &name.name) {
+                    return Some(index);
+                }
+            }
+            for ancestor in folder.ancestors() {
+                for candidate in bundled_layout(ancestor) {
+                    if let Some(index) = self.candidate(&candidate, &name.name) {
+                        return Some(index);
+                    }
+                }
+            }
+        }
+        if let Some(cwd) = &self.options.cwd {
+            for candidate in bundled_layout(cwd) {
+                if let Some(index) = self.candidate(&candidate, &name.name) {
+                    return Some(index);
+                }
+            }
+        }
+        let mut diag = Diag::new(
+            &codes::UNKNOWN_DOMAIN,
+            &input.file,
+            name.span,
+            format!("unknown domain `{}`", name.name),
+            "no domain file found for this name",
+        );
+        diag = match did_you_mean(&name.name, self.names_seen.iter().map(String::as_str)) {
+            Some(suggestion) => diag.with_help(format!("did you mean `{suggestion}`?")),
+            None => diag.with_help(format!(
+                "pass the domain file with `--domain PATH`, or put it in `domains/{}/domain.irsd`",
+                name.name
+            )),
+        };
+        diags.push(diag);
+        None
+    }
+
+    /// Parses a domain file found by lookup (once per file) and returns it if it declares `name`.
+    fn candidate(&mut self, path: &Path, name: &str) -> Option<usize> {
+        let key = canonical(path);
+        let index = match self.by_path.get(&key) {
+            Some(known) => *known,
+            None => {
+                let index = self.read_candidate(path);
+                self.by_path.insert(key, index);
+                index
+            }
+        };
+        index.filter(|index| self.domains.get(*index).is_some_and(|domain| domain.ast.name.name == name))
+    }
+
+    /// Unreadable and unparsable candidates are skipped: they were not asked for, and if one was
+    /// meant the `unknown-domain` diagnostic says where the lookup went.
+    fn read_candidate(&mut self, path: &Path) -> Option<usize> {
+        let file = read_source(path).ok()?.ok()?;
+        let parsed = syntax::parse(&file, FileKind::Domain);
+        let Some(ast::AnyFile::Domain(domain)) = parsed.ast else {
+            return None;
+        };
+        self.names_seen.insert(domain.name.name.clone());
+        Some(self.push(Domain { file, ast: domain, diags: parsed.diags, used: false }))
+    }
+
+    fn push(&mut self, domain: Domain) -> usize {
+        self.domains.push(domain);
+        self.domains.len() - 1
+    }
+}
+
+fn unit_for(domain: &Domain) -> Unit {
+    Unit { domain: Some((Arc::clone(&domain.file), domain.ast.clone())), problems: Vec::new(), rules: Vec::new() }
+}
+
+/// The `.irsd` files directly in `folder`, sorted.
+fn irsd_files(folder: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = list(folder)
+        .into_iter()
+        .filter(|path| path.extension().is_some_and(|ext| ext == "irsd") && path.is_file())
+        .collect();
+    files.sort();
+    files
+}
+
+/// `folder/domains/*/*.irsd`, sorted.
+fn bundled_layout(folder: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut dirs: Vec<PathBuf> = list(&folder.join("domains")).into_iter().filter(|path| path.is_dir()).collect();
+    dirs.sort();
+    for dir in dirs {
+        files.extend(irsd_files(&dir));
+    }
+    files
+}
+
+/// The entries of a directory (empty if it cannot be read), with paths shown relative to the
+/// way the directory was named (`Path::new("")` is the current directory).
+fn list(folder: &Path) -> Vec<PathBuf> {
+    let on_disk = if folder.as_os_str().is_empty() { Path::new(".") } else { folder };
+    let Ok(entries) = fs::read_dir(on_disk) else {
+        return Vec::new();
+    };
+    entries.filter_map(Result::ok).map(|entry| folder.join(entry.file_name())).collect()
+}
