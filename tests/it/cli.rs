@@ -1,1 +1,622 @@
-//! Integration tests: cli.
+//! Integration tests of the `irsc` binary (run for real in temporary folders), the generated
+//! diagnostics page, the code registry and the `//!` header rule.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+// ---------------------------------------------------------------------------------------------
+// Helpers
+// ---------------------------------------------------------------------------------------------
+
+/// The repository root.
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh folder under the system temp dir, removed again when the test ends.
+struct Sandbox {
+    dir: PathBuf,
+}
+
+impl Sandbox {
+    fn new(name: &str) -> Sandbox {
+        static COUNTER: AtomicUsize = AtomicUsize::new(0);
+        let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("irsc-it-{name}-{}-{unique}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Sandbox { dir }
+    }
+
+    fn write(&self, rel: &str, contents: impl AsRef<[u8]>) -> &Sandbox {
+        let path = self.dir.join(rel);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, contents).unwrap();
+        self
+    }
+
+    /// Copies a file of the repository into the sandbox at the same relative path.
+    fn copy(&self, rel: &str) -> String {
+        let text = std::fs::read_to_string(root().join(rel)).unwrap();
+        self.write(rel, &text);
+        text
+    }
+
+    fn read(&self, rel: &str) -> String {
+        std::fs::read_to_string(self.dir.join(rel)).unwrap()
+    }
+
+    /// The sorted names of every entry of a folder in the sandbox.
+    fn listing(&self, rel: &str) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(self.dir.join(rel))
+            .unwrap()
+            .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    fn run(&self, args: &[&str]) -> Run {
+        run_in(&self.dir, args, &[])
+    }
+
+    fn run_env(&self, args: &[&str], env: &[(&str, &str)]) -> Run {
+        run_in(&self.dir, args, env)
+    }
+}
+
+impl Drop for Sandbox {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// What one run of the binary did.
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+impl Run {
+    /// Exit code, stdout and stderr in one text for a snapshot.
+    fn snapshot(&self) -> String {
+        format!("exit: {}\n----- stdout -----\n{}----- stderr -----\n{}", self.code, self.stdout, self.stderr)
+    }
+
+    fn json(&self) -> Vec<serde_json::Value> {
+        let value: serde_json::Value = serde_json::from_str(&self.stdout)
+            .unwrap_or_else(|err| panic!("stdout is not JSON ({err}):\n{}", self.stdout));
+        value.as_array().unwrap_or_else(|| panic!("stdout is not a JSON array:\n{}", self.stdout)).clone()
+    }
+}
+
+fn run_in(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_irsc"));
+    command.args(args).current_dir(dir).env("NO_COLOR", "1").env_remove("IRSC_FORMAT").stdin(Stdio::null());
+    for (key, value) in env {
+        command.env(key, value);
+    }
+    let output = command.output().unwrap();
+    Run {
+        code: output.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
+    }
+}
+
+/// The keys every object of `--format json` output has.
+const JSON_KEYS: &[&str] =
+    &["code", "name", "severity", "file", "line", "column", "end_line", "end_column", "message", "help", "labels"];
+
+fn assert_json_diag_shape(entry: &serde_json::Value) {
+    for key in JSON_KEYS {
+        assert!(entry.get(key).is_some(), "missing key `{key}` in {entry}");
+    }
+    let labels = entry["labels"].as_array().unwrap();
+    assert!(!labels.is_empty(), "no labels in {entry}");
+    for label in labels {
+        for key in ["line", "column", "text"] {
+            assert!(label.get(key).is_some(), "missing label key `{key}` in {label}");
+        }
+    }
+}
+
+/// A small domain that is clean under `irsc check`.
+const TINY_DOMAIN: &str = "\
+domain tiny
+
+type item
+type surface
+
+predicate on(s: surface, o: item)
+predicate holding(o: item)
+
+action pick(o: item, s: surface)
+  pre on(s, o)
+  eff holding(o), not on(s, o)
+
+action place(o: item, s: surface)
+  pre holding(o)
+  eff not holding(o), on(s, o)
+";
+
+// ---------------------------------------------------------------------------------------------
+// irsc check
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn check_clean_file() {
+    let sandbox = Sandbox::new("check-clean");
+    sandbox.write("tiny.irsd", TINY_DOMAIN);
+    let run = sandbox.run(&["check", "tiny.irsd"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 1 file: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    insta::assert_snapshot!("check_clean_file", run.snapshot());
+}
+
+#[test]
+fn check_unknown_domain_is_an_error_with_did_you_mean() {
+    let sandbox = Sandbox::new("check-unknown-domain");
+    sandbox.write("tiny.irsd", TINY_DOMAIN);
+    sandbox.write("starter.irs", "rules starter for tinyy\n");
+    let run = sandbox.run(&["check", "."]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0401 unknown-domain"), "{}", run.snapshot());
+    assert!(run.stderr.contains("[./starter.irs:1:19]"), "{}", run.snapshot());
+    assert!(run.stderr.contains("did you mean `tiny`?"), "{}", run.snapshot());
+    insta::assert_snapshot!("check_unknown_domain", run.snapshot());
+}
+
+#[test]
+fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
+    let sandbox = Sandbox::new("check-lookup");
+    sandbox.write("tasks/tiny.irsd", TINY_DOMAIN);
+    sandbox.write("tasks/starter.irs", "rules starter for tiny\n");
+    sandbox.write("domains/tiny/domain.irsd", TINY_DOMAIN);
+    sandbox.write("rules/other.irs", "rules other for tiny\n");
+    // Same folder: the domain file is read although only the rule file was named.
+    let run = sandbox.run(&["check", "tasks/starter.irs"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    // `domains/*/*.irsd` below an ancestor of the file's folder.
+    let run = sandbox.run(&["check", "rules/other.irs"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.contains("domain tiny (2 files)"), "{}", run.snapshot());
+    // `--domain` wins, and a file for another domain is a mismatch.
+    sandbox.write("elsewhere/d.irsd", TINY_DOMAIN.replace("domain tiny", "domain small"));
+    let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "rules/other.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0403 domain-mismatch"), "{}", run.snapshot());
+}
+
+#[test]
+fn check_syntax_error_exits_1() {
+    let sandbox = Sandbox::new("check-syntax");
+    sandbox.write("broken.irsd", "domain broken\n\npredicate on(s: surface\n");
+    let run = sandbox.run(&["check", "broken.irsd"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E00"), "{}", run.snapshot());
+    assert!(run.stderr.contains("broken.irsd:3:"), "{}", run.snapshot());
+}
+
+#[test]
+fn check_deny_warnings_turns_warnings_into_exit_1() {
+    let sandbox = Sandbox::new("check-deny");
+    // `unused` is declared but no action, auxiliary or rule mentions it.
+    sandbox.write("tiny.irsd", format!("{TINY_DOMAIN}\npredicate unused(o: item)\n"));
+    let run = sandbox.run(&["check", "tiny.irsd"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stderr.contains("W01"), "{}", run.snapshot());
+    assert!(run.stdout.contains("0 errors, 1 warning"), "{}", run.snapshot());
+    let denied = sandbox.run(&["check", "--deny-warnings", "tiny.irsd"]);
+    assert_eq!(denied.code, 1, "{}", denied.snapshot());
+    assert_eq!(denied.stderr, run.stderr);
+}
+
+#[test]
+fn check_json_is_one_array_with_the_documented_keys() {
+    let sandbox = Sandbox::new("check-json");
+    sandbox.write("tiny.irsd", TINY_DOMAIN);
+    sandbox.write("starter.irs", "rules starter for tinyy\n");
+    let run = sandbox.run(&["--format", "json", "check", "tiny.irsd", "starter.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert_eq!(run.stderr, "");
+    let entries = run.json();
+    assert_eq!(entries.len(), 1, "{}", run.stdout);
+    let entry = &entries[0];
+    assert_json_diag_shape(entry);
+    assert_eq!(entry["code"], "E0401");
+    assert_eq!(entry["name"], "unknown-domain");
+    assert_eq!(entry["severity"], "error");
+    assert_eq!(entry["file"], "starter.irs");
+    assert_eq!((entry["line"].as_u64(), entry["column"].as_u64()), (Some(1), Some(19)));
+    assert_eq!((entry["end_line"].as_u64(), entry["end_column"].as_u64()), (Some(1), Some(24)));
+    assert_eq!(entry["help"], "did you mean `tiny`?");
+    // The environment variable selects the format too, and a clean run is an empty array.
+    let clean = sandbox.run_env(&["check", "tiny.irsd"], &[("IRSC_FORMAT", "json")]);
+    assert_eq!(clean.code, 0, "{}", clean.snapshot());
+    assert!(clean.json().is_empty());
+}
+
+#[test]
+fn check_missing_file_exits_2() {
+    let sandbox = Sandbox::new("check-missing");
+    let run = sandbox.run(&["check", "nope.irs"]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    insta::assert_snapshot!("check_missing_file", run.snapshot());
+}
+
+#[test]
+fn check_unknown_extension_exits_2() {
+    let sandbox = Sandbox::new("check-extension");
+    sandbox.write("notes.txt", "hello\n");
+    let run = sandbox.run(&["check", "notes.txt"]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    assert!(run.stderr.contains("`notes.txt` is not a domain, problem or rule file"), "{}", run.snapshot());
+}
+
+#[test]
+fn bad_flag_and_bad_format_are_usage_errors() {
+    let sandbox = Sandbox::new("bad-flag");
+    let run = sandbox.run(&["check", "--frobnicate"]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    assert!(run.stderr.contains("--frobnicate"), "{}", run.snapshot());
+    assert_eq!(sandbox.run(&["--format", "xml", "check"]).code, 2);
+    assert_eq!(sandbox.run_env(&["check"], &[("IRSC_FORMAT", "xml")]).code, 2);
+    assert_eq!(sandbox.run(&[]).code, 2);
+    assert_eq!(sandbox.run(&["fmt", "--check", "--write", "x.irs"]).code, 2);
+    assert_eq!(sandbox.run(&["--help"]).code, 0);
+}
+
+#[test]
+fn check_garbage_file_is_skipped_with_a_diagnostic() {
+    let sandbox = Sandbox::new("check-garbage");
+    let garbage: Vec<u8> = (0..512u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
+    sandbox.write("garbage.irsd", &garbage);
+    let run = sandbox.run(&["check", "garbage.irsd"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0402 invalid-utf8"), "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 1 file: 1 error, 0 warnings\n"), "{}", run.snapshot());
+}
+
+#[test]
+fn check_non_utf8_file_points_at_the_first_invalid_byte() {
+    let sandbox = Sandbox::new("check-non-utf8");
+    sandbox.write("latin1.irs", b"rules caf\xe9 for tiny\n".as_slice());
+    let run = sandbox.run(&["check", "latin1.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0402 invalid-utf8"), "{}", run.snapshot());
+    assert!(run.stderr.contains("[latin1.irs:1:10]"), "{}", run.snapshot());
+    insta::assert_snapshot!("check_non_utf8", run.snapshot());
+    let json = sandbox.run(&["--format", "json", "check", "latin1.irs"]);
+    let entries = json.json();
+    assert_eq!(entries.len(), 1, "{}", json.stdout);
+    assert_eq!(entries[0]["code"], "E0402");
+    assert_eq!((entries[0]["line"].as_u64(), entries[0]["column"].as_u64()), (Some(1), Some(10)));
+}
+
+#[test]
+fn check_empty_file_is_an_error() {
+    let sandbox = Sandbox::new("check-empty");
+    sandbox.write("empty.irs", "");
+    let run = sandbox.run(&["check", "empty.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E00"), "{}", run.snapshot());
+}
+
+#[test]
+fn check_without_paths_checks_the_embedded_tasks() {
+    let sandbox = Sandbox::new("check-embedded");
+    let run = sandbox.run(&["check"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 9 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    for task in ["handover", "pouring", "serving"] {
+        assert!(run.stdout.contains(&format!("domain {task} (3 files)")), "{}", run.snapshot());
+    }
+    insta::assert_snapshot!("check_embedded", run.snapshot());
+}
+
+#[test]
+fn check_bundled_files_from_disk_match_the_embedded_check() {
+    let from_disk = run_in(&root(), &["check", "domains", "rules"], &[]);
+    assert_eq!(from_disk.code, 0, "{}", from_disk.snapshot());
+    assert!(from_disk.stdout.ends_with("checked 9 files: 0 errors, 0 warnings\n"), "{}", from_disk.snapshot());
+}
+
+/// The key acceptance test: a misspelt predicate in a copy of the bundled serving rules.
+#[test]
+fn check_misspelt_predicate_in_serving_rules() {
+    let sandbox = Sandbox::new("check-misspelt");
+    sandbox.copy("domains/serving/domain.irsd");
+    let rules = sandbox.copy("rules/serving.irs");
+    // The first `init p(` or `goal p(` atom names a predicate; doubling its last letter gives a
+    // name close enough for a suggestion and declared nowhere.
+    let (offset, predicate) = first_qualified_predicate(&rules).expect("rules/serving.irs has no init/goal atom");
+    let misspelt = format!("{predicate}{}", predicate.chars().last().unwrap());
+    let mut broken = rules.clone();
+    broken.replace_range(offset..offset + predicate.len(), &misspelt);
+    sandbox.write("rules/serving.irs", &broken);
+    let line = rules[..offset].matches('\n').count() + 1;
+    let column = rules[..offset].rsplit('\n').next().unwrap().chars().count() + 1;
+
+    let run = sandbox.run(&["check", "rules/serving.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains(&format!("`{misspelt}`")), "{}", run.snapshot());
+    assert!(run.stderr.contains(&format!("[rules/serving.irs:{line}:{column}]")), "{}", run.snapshot());
+    assert!(run.stderr.contains(&format!("did you mean `{predicate}`?")), "{}", run.snapshot());
+
+    let json = sandbox.run(&["--format", "json", "check", "rules/serving.irs"]);
+    assert_eq!(json.code, 1, "{}", json.snapshot());
+    let entries = json.json();
+    let entry = entries
+        .iter()
+        .find(|entry| entry["message"].as_str().is_some_and(|message| message.contains(&misspelt)))
+        .unwrap_or_else(|| panic!("no diagnostic mentions `{misspelt}`:\n{}", json.stdout));
+    assert_json_diag_shape(entry);
+    assert!(entry["code"].as_str().unwrap().starts_with('E'), "{entry}");
+    assert_eq!(entry["file"], "rules/serving.irs");
+    assert_eq!((entry["line"].as_u64(), entry["column"].as_u64()), (Some(line as u64), Some(column as u64)));
+    assert_eq!(entry["help"], format!("did you mean `{predicate}`?"));
+}
+
+/// The byte offset and name of the first predicate after `init ` or `goal ` followed by `(`.
+fn first_qualified_predicate(text: &str) -> Option<(usize, String)> {
+    let mut best: Option<(usize, String)> = None;
+    for keyword in ["init ", "goal "] {
+        for (at, _) in text.match_indices(keyword) {
+            let start = at + keyword.len();
+            let name: String =
+                text[start..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-').collect();
+            let is_atom = !name.is_empty() && text[start + name.len()..].starts_with('(');
+            let is_comment = text[..at].rsplit('\n').next().is_some_and(|line| line.contains('#'));
+            if is_atom && !is_comment && best.as_ref().is_none_or(|(offset, _)| start < *offset) {
+                best = Some((start, name));
+                break;
+            }
+        }
+    }
+    best
+}
+
+// ---------------------------------------------------------------------------------------------
+// irsc explain
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn explain_known_code_and_name() {
+    let sandbox = Sandbox::new("explain");
+    let run = sandbox.run(&["explain", "E0401"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    insta::assert_snapshot!("explain_e0401", run.snapshot());
+    let by_name = sandbox.run(&["explain", "unknown-domain"]);
+    assert_eq!(by_name.stdout, run.stdout);
+    let lowercase = sandbox.run(&["explain", "e0401"]);
+    assert_eq!(lowercase.stdout, run.stdout);
+    let json = sandbox.run(&["--format", "json", "explain", "E0401"]);
+    let value: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
+    assert_eq!(value["name"], "unknown-domain");
+    for key in ["code", "name", "severity", "summary", "why", "example", "fix"] {
+        assert!(value.get(key).is_some(), "missing `{key}`");
+    }
+}
+
+#[test]
+fn explain_unknown_code_exits_2_with_a_suggestion() {
+    let sandbox = Sandbox::new("explain-unknown");
+    let run = sandbox.run(&["explain", "unknown-domian"]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    assert!(run.stderr.contains("did you mean `unknown-domain`?"), "{}", run.snapshot());
+    insta::assert_snapshot!("explain_unknown", run.snapshot());
+    assert_eq!(sandbox.run(&["explain"]).code, 2);
+}
+
+#[test]
+fn explain_all_lists_every_registered_code() {
+    let sandbox = Sandbox::new("explain-all");
+    let run = sandbox.run(&["explain", "--all"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    let codes = irs::diag::registry::all();
+    assert_eq!(run.stdout.lines().count(), codes.len());
+    for (line, code) in run.stdout.lines().zip(&codes) {
+        assert!(line.starts_with(&format!("{}  {} ", code.code, code.name)), "{line}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// irsc fmt
+// ---------------------------------------------------------------------------------------------
+
+/// The tiny domain with the spacing and indentation the formatter normalises.
+const TINY_UNFORMATTED: &str = "\
+domain   tiny
+type item
+type surface
+predicate on( s : surface , o : item )
+predicate holding(o: item)
+action pick(o: item, s: surface)
+    pre on(s,o)
+    eff holding(o),not on(s, o)
+action place(o: item, s: surface)
+ pre holding(o)
+ eff not holding(o), on(s, o)
+";
+
+#[test]
+fn fmt_prints_formatted_text() {
+    let sandbox = Sandbox::new("fmt-print");
+    sandbox.write("tiny.irsd", TINY_UNFORMATTED);
+    let run = sandbox.run(&["fmt", "tiny.irsd"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert_ne!(run.stdout, TINY_UNFORMATTED, "the formatter changed nothing");
+    assert!(run.stdout.starts_with("domain tiny\n"), "{}", run.snapshot());
+    // Formatting is idempotent, and the file itself is untouched.
+    sandbox.write("again.irsd", &run.stdout);
+    assert_eq!(sandbox.run(&["fmt", "again.irsd"]).stdout, run.stdout);
+    assert_eq!(sandbox.read("tiny.irsd"), TINY_UNFORMATTED);
+    // Several files: each one preceded by a header line.
+    let both = sandbox.run(&["fmt", "again.irsd", "tiny.irsd"]);
+    assert_eq!(both.code, 0, "{}", both.snapshot());
+    assert_eq!(both.stdout, format!("==> again.irsd <==\n{}\n==> tiny.irsd <==\n{}", run.stdout, run.stdout));
+    insta::assert_snapshot!("fmt_print", run.snapshot());
+}
+
+#[test]
+fn fmt_check_lists_files_that_would_change() {
+    let sandbox = Sandbox::new("fmt-check");
+    sandbox.write("tiny.irsd", TINY_UNFORMATTED);
+    let formatted = sandbox.run(&["fmt", "tiny.irsd"]).stdout;
+    sandbox.write("clean.irsd", &formatted);
+    let run = sandbox.run(&["fmt", "--check", "."]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stdout.contains("would reformat ./tiny.irsd"), "{}", run.snapshot());
+    assert!(!run.stdout.contains("would reformat ./clean.irsd"), "{}", run.snapshot());
+    assert_eq!(sandbox.read("tiny.irsd"), TINY_UNFORMATTED);
+    insta::assert_snapshot!("fmt_check", run.snapshot());
+    let clean = sandbox.run(&["fmt", "--check", "clean.irsd"]);
+    assert_eq!(clean.code, 0, "{}", clean.snapshot());
+}
+
+#[test]
+fn fmt_write_rewrites_only_changed_files_atomically() {
+    let sandbox = Sandbox::new("fmt-write");
+    sandbox.write("tiny.irsd", TINY_UNFORMATTED);
+    let formatted = sandbox.run(&["fmt", "tiny.irsd"]).stdout;
+    sandbox.write("clean.irsd", &formatted);
+    let before = std::fs::metadata(sandbox.dir.join("clean.irsd")).unwrap().modified().unwrap();
+    let run = sandbox.run(&["fmt", "--write", "tiny.irsd", "clean.irsd"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert_eq!(sandbox.read("tiny.irsd"), formatted);
+    assert_eq!(sandbox.read("clean.irsd"), formatted);
+    let after = std::fs::metadata(sandbox.dir.join("clean.irsd")).unwrap().modified().unwrap();
+    assert_eq!(before, after, "an already formatted file was rewritten");
+    // No temporary file is left behind.
+    assert_eq!(sandbox.listing("."), ["clean.irsd", "tiny.irsd"]);
+    insta::assert_snapshot!("fmt_write", run.snapshot());
+}
+
+#[test]
+fn fmt_syntax_error_writes_nothing() {
+    let sandbox = Sandbox::new("fmt-syntax");
+    sandbox.write("tiny.irsd", TINY_UNFORMATTED);
+    sandbox.write("broken.irsd", "domain broken\n\npredicate on(s: surface\n");
+    let run = sandbox.run(&["fmt", "--write", "tiny.irsd", "broken.irsd"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E00"), "{}", run.snapshot());
+    assert!(run.stderr.contains("nothing was written"), "{}", run.snapshot());
+    assert_eq!(sandbox.read("tiny.irsd"), TINY_UNFORMATTED);
+    assert_eq!(sandbox.listing("."), ["broken.irsd", "tiny.irsd"]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// irsc kg
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn kg_triples_are_tab_separated_and_sorted() {
+    let sandbox = Sandbox::new("kg");
+    sandbox.write("tiny.irsd", TINY_DOMAIN);
+    let run = sandbox.run(&["kg", "--triples", "tiny.irsd"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert!(!lines.is_empty(), "no triples");
+    for line in &lines {
+        assert_eq!(line.split('\t').count(), 3, "not a triple: {line:?}");
+    }
+    let mut sorted = lines.clone();
+    sorted.sort();
+    assert_eq!(lines, sorted);
+    insta::assert_snapshot!("kg_triples", run.snapshot());
+    // `-o` writes the same text to a file.
+    let to_file = sandbox.run(&["kg", "--triples", "-o", "out.tsv", "tiny.irsd"]);
+    assert_eq!(to_file.code, 0, "{}", to_file.snapshot());
+    assert_eq!(to_file.stdout, "");
+    assert_eq!(sandbox.read("out.tsv"), run.stdout);
+    // The dump is the default.
+    let dump = sandbox.run(&["kg", "tiny.irsd"]);
+    assert_eq!(dump.code, 0, "{}", dump.snapshot());
+    assert!(!dump.stdout.is_empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The registry and its generated page
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn diagnostics_page_is_up_to_date() {
+    let path = root().join("docs/diagnostics.md");
+    let expected = irs::diag::registry::markdown();
+    if std::env::var_os("IRS_UPDATE_DOCS").is_some() {
+        std::fs::write(&path, &expected).unwrap();
+        return;
+    }
+    let actual = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        actual == expected,
+        "docs/diagnostics.md is stale; regenerate it with `IRS_UPDATE_DOCS=1 cargo test diagnostics_page`"
+    );
+}
+
+#[test]
+fn registry_codes_are_unique_well_formed_and_documented() {
+    let codes = irs::diag::registry::all();
+    let mut seen_codes = std::collections::BTreeSet::new();
+    let mut seen_names = std::collections::BTreeSet::new();
+    for code in &codes {
+        assert!(seen_codes.insert(code.code), "code {} is registered twice", code.code);
+        assert!(seen_names.insert(code.name), "name {} is registered twice", code.name);
+        let bytes = code.code.as_bytes();
+        assert!(
+            bytes.len() == 5 && matches!(bytes[0], b'E' | b'W') && bytes[1..].iter().all(u8::is_ascii_digit),
+            "code {} does not match ^[EW][0-9]{{4}}$",
+            code.code
+        );
+        let prefix = match code.severity {
+            irs::diag::Severity::Error => b'E',
+            irs::diag::Severity::Warning => b'W',
+        };
+        assert_eq!(bytes[0], prefix, "code {} has the wrong letter for its severity", code.code);
+        let kebab = !code.name.is_empty()
+            && !code.name.starts_with('-')
+            && !code.name.ends_with('-')
+            && !code.name.contains("--")
+            && code.name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-');
+        assert!(kebab, "name `{}` of {} is not kebab-case", code.name, code.code);
+        for (field, text) in
+            [("summary", code.summary), ("why", code.why), ("example", code.example), ("fix", code.fix)]
+        {
+            assert!(!text.trim().is_empty(), "{} has an empty `{field}`", code.code);
+        }
+        assert!(irs::diag::registry::lookup(code.code).is_some_and(|found| std::ptr::eq(found, *code)));
+        assert!(irs::diag::registry::lookup(code.name).is_some_and(|found| std::ptr::eq(found, *code)));
+    }
+    let mut sorted = codes.iter().map(|code| code.code).collect::<Vec<_>>();
+    sorted.sort();
+    assert_eq!(sorted, codes.iter().map(|code| code.code).collect::<Vec<_>>());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tidy
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn every_rust_file_starts_with_a_module_doc_line() {
+    let mut offenders = Vec::new();
+    let mut stack = vec![root().join("src"), root().join("tests")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|ext| ext == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                if !text.starts_with("//!") {
+                    offenders.push(path.strip_prefix(root()).unwrap().display().to_string());
+                }
+            }
+        }
+    }
+    offenders.sort();
+    assert!(offenders.is_empty(), "these files do not start with a `//!` line: {offenders:?}");
+}
