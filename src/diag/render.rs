@@ -211,3 +211,68 @@ fn json_label<'a>(diag: &Diag, label: &'a Label, primary: bool) -> JsonLabel<'a>
     let (end_line, end_column) = diag.file.line_col(label.span.end);
     JsonLabel { primary, line, column, end_line, end_column, text: &label.text }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diag::Code;
+    use crate::source::SourceFile;
+
+    static TEST_CODE: Code = Code {
+        code: "E0999",
+        name: "test-code",
+        severity: Severity::Error,
+        summary: "a test",
+        why: "tests",
+        example: "x",
+        fix: "y",
+    };
+
+    fn sample() -> Diag {
+        let file = SourceFile::new("rules/a.irs", "rules a for d\n\nrule r: use tray\n  when init holdng(x, _)\n");
+        let start = file.text.find("holdng").unwrap();
+        let rule = file.text.find("rule r").unwrap();
+        Diag::new(&TEST_CODE, &file, Span::new(start, start + 6), "unknown predicate `holdng`", "not declared")
+            .with_label(Span::new(rule, rule + 6), "in rule `r`")
+            .with_help("did you mean `holding`?")
+    }
+
+    #[test]
+    fn json_has_positions_labels_and_help() {
+        let value: serde_json::Value = serde_json::from_str(&json(&[sample()]).unwrap()).unwrap();
+        let entry = &value[0];
+        assert_eq!(entry["code"], "E0999");
+        assert_eq!(entry["name"], "test-code");
+        assert_eq!(entry["severity"], "error");
+        assert_eq!(entry["file"], "rules/a.irs");
+        assert_eq!((entry["line"].as_u64(), entry["column"].as_u64()), (Some(4), Some(13)));
+        assert_eq!((entry["end_line"].as_u64(), entry["end_column"].as_u64()), (Some(4), Some(19)));
+        assert_eq!(entry["help"], "did you mean `holding`?");
+        assert_eq!(entry["labels"][0]["primary"], true);
+        assert_eq!(entry["labels"][1]["text"], "in rule `r`");
+        assert_eq!((entry["labels"][1]["line"].as_u64(), entry["labels"][1]["column"].as_u64()), (Some(3), Some(1)));
+        assert_eq!(json(&[]).unwrap(), "[]");
+    }
+
+    #[cfg(feature = "fancy")]
+    #[test]
+    fn human_shows_code_name_location_labels_and_help() {
+        let text = human(&[sample()], HumanStyle { fancy: false, width: 80 });
+        assert!(text.starts_with("E0999 test-code\n"), "{text}");
+        assert!(text.contains("x unknown predicate `holdng`"), "{text}");
+        assert!(text.contains("[rules/a.irs:4:13]"), "{text}");
+        assert!(text.contains("not declared"), "{text}");
+        assert!(text.contains("in rule `r`"), "{text}");
+        assert!(text.contains("help: did you mean `holding`?"), "{text}");
+        assert!(text.is_ascii(), "no colour or unicode without `fancy`: {text}");
+    }
+
+    #[cfg(feature = "fancy")]
+    #[test]
+    fn human_survives_spans_out_of_range_and_inside_characters() {
+        let file = SourceFile::new("a.irs", "café\n");
+        let diag = Diag::new(&TEST_CODE, &file, Span::new(4, 400), "m", "l");
+        let text = human(&[diag], HumanStyle { fancy: false, width: 80 });
+        assert!(text.contains("E0999 test-code"), "{text}");
+    }
+}

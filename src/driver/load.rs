@@ -167,3 +167,69 @@ fn walk(root: &Path, found: &mut Vec<(PathBuf, FileKind)>) -> Result<(), Error> 
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh folder under the temp dir for one test.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("irs-load-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn decode_points_at_the_first_invalid_byte() {
+        let diag = decode("x.irs".into(), b"rules a\n  b\xffc\xfe".to_vec()).unwrap_err();
+        assert_eq!(diag.code.code, "E0402");
+        assert_eq!(diag.primary.span.start, 11);
+        assert_eq!(diag.line_col(), (2, 4));
+        assert_eq!(diag.file.slice(diag.primary.span), "\u{fffd}");
+        assert!(decode("x.irs".into(), "domain café".as_bytes().to_vec()).is_ok());
+    }
+
+    #[test]
+    fn directories_are_walked_in_sorted_order_picking_source_files() {
+        let dir = scratch("walk");
+        for rel in ["b/z.irs", "b/a.irsp", "a.irsd", "c.irs", "notes.txt", ".hidden/x.irs", "b/c/d.irs"] {
+            let path = dir.join(rel);
+            fs::create_dir_all(path.parent().unwrap()).unwrap();
+            fs::write(path, "").unwrap();
+        }
+        let loaded = load(&[dir.clone(), dir.join("c.irs")]).unwrap();
+        let names: Vec<String> = loaded
+            .paths
+            .iter()
+            .map(|path| Path::new(path).strip_prefix(&dir).unwrap().display().to_string())
+            .collect();
+        assert_eq!(names, ["a.irsd", "b/a.irsp", "b/c/d.irs", "b/z.irs", "c.irs"]);
+        let kinds: Vec<FileKind> = loaded.inputs.iter().map(|input| input.kind).collect();
+        assert_eq!(kinds, [FileKind::Domain, FileKind::Problem, FileKind::Rules, FileKind::Rules, FileKind::Rules]);
+        assert!(matches!(load(&[dir.join("notes.txt")]), Err(Error::NotSource { .. })));
+        assert!(matches!(load(&[dir.join("missing.irs")]), Err(Error::Read { .. })));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn atomic_write_replaces_the_file_and_leaves_nothing_else() {
+        let dir = scratch("write");
+        let path = dir.join("a.irs");
+        fs::write(&path, "old").unwrap();
+        write_atomically(&path, b"new").unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "new");
+        let entries: Vec<_> = fs::read_dir(&dir).unwrap().map(|entry| entry.unwrap().file_name()).collect();
+        assert_eq!(entries, ["a.irs"]);
+        assert!(matches!(write_atomically(&dir.join("no/such/dir.irs"), b"x"), Err(Error::Write { .. })));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn io_reasons_are_lowercase_without_the_os_error_number() {
+        let err = std::io::Error::from_raw_os_error(2);
+        let reason = describe(&err);
+        assert!(!reason.contains("os error"), "{reason}");
+        assert!(reason.chars().next().is_some_and(char::is_lowercase), "{reason}");
+    }
+}
