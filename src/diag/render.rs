@@ -213,6 +213,7 @@ fn json_label<'a>(diag: &Diag, label: &'a Label, primary: bool) -> JsonLabel<'a>
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing, reason = "tests report failure by panicking")]
 mod tests {
     use super::*;
     use crate::diag::Code;

@@ -1,5 +1,6 @@
 //! Integration tests of the `irsc` binary (run for real in temporary folders), the generated
 //! diagnostics page, the code registry and the `//!` header rule.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing, reason = "tests report failure by panicking")]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -363,21 +364,20 @@ fn check_misspelt_predicate_in_serving_rules() {
 
 /// The byte offset and name of the first predicate after `init ` or `goal ` followed by `(`.
 fn first_qualified_predicate(text: &str) -> Option<(usize, String)> {
-    let mut best: Option<(usize, String)> = None;
+    let mut found = Vec::new();
     for keyword in ["init ", "goal "] {
         for (at, _) in text.match_indices(keyword) {
             let start = at + keyword.len();
             let name: String =
                 text[start..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-').collect();
             let is_atom = !name.is_empty() && text[start + name.len()..].starts_with('(');
-            let is_comment = text[..at].rsplit('\n').next().is_some_and(|line| line.contains('#'));
-            if is_atom && !is_comment && best.as_ref().is_none_or(|(offset, _)| start < *offset) {
-                best = Some((start, name));
-                break;
+            let in_comment = text[..at].rsplit('\n').next().is_some_and(|line| line.contains('#'));
+            if is_atom && !in_comment {
+                found.push((start, name));
             }
         }
     }
-    best
+    found.into_iter().min()
 }
 
 // ---------------------------------------------------------------------------------------------
