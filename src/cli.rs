@@ -103,13 +103,15 @@ impl Ctx {
     pub fn render_diags(&self, diags: &[Diag]) -> Result<String, ExitStatus> {
         match self.format {
             Format::Human => Ok(render::human(diags, HumanStyle { fancy: self.fancy, width: 80 })),
-            Format::Json => render::json(diags).map(|mut text| {
-                text.push('\n');
-                text
-            }).map_err(|err| {
-                error(&format!("internal error: cannot serialise diagnostics: {err}"));
-                ExitStatus::Error
-            }),
+            Format::Json => render::json(diags)
+                .map(|mut text| {
+                    text.push('\n');
+                    text
+                })
+                .map_err(|err| {
+                    error(&format!("internal error: cannot serialise diagnostics: {err}"));
+                    ExitStatus::Error
+                }),
         }
     }
 }

@@ -66,13 +66,7 @@ fn list(codes: &[&Code]) -> String {
     let width = codes.iter().map(|code| code.name.len()).max().unwrap_or(0);
     let mut text = String::new();
     for code in codes {
-        text.push_str(&format!(
-            "{}  {:width$}  {:7}  {}\n",
-            code.code,
-            code.name,
-            severity_word(code),
-            code.summary
-        ));
+        text.push_str(&format!("{}  {:width$}  {:7}  {}\n", code.code, code.name, severity_word(code), code.summary));
     }
     text
 }

@@ -15,9 +15,7 @@ pub fn all() -> Vec<&'static Code> {
 
 /// Looks a code up by its code (`E0101`, case-insensitive) or its name (`unknown-predicate`).
 pub fn lookup(code_or_name: &str) -> Option<&'static Code> {
-    all().into_iter().find(|code| {
-        code.code.eq_ignore_ascii_case(code_or_name) || code.name == code_or_name
-    })
+    all().into_iter().find(|code| code.code.eq_ignore_ascii_case(code_or_name) || code.name == code_or_name)
 }
 
 /// The text of docs/diagnostics.md: an index table, then a section per code with its severity,

@@ -26,9 +26,8 @@ pub fn plain(diags: &[Diag]) -> String {
         let source_line = text.get(line_start..line_end).unwrap_or("");
         out.push_str(&format!("  | {source_line}\n"));
         let pad = text.get(line_start..start).map_or(0, |s| s.chars().count());
-        let width = text
-            .get(start..diag.primary.span.end.min(line_end).max(start))
-            .map_or(1, |s| s.chars().count().max(1));
+        let width =
+            text.get(start..diag.primary.span.end.min(line_end).max(start)).map_or(1, |s| s.chars().count().max(1));
         out.push_str(&format!("  | {}{} {}\n", " ".repeat(pad), "^".repeat(width), diag.primary.text));
         for label in &diag.secondary {
             let (l, c) = diag.file.line_col(label.span.start);
@@ -123,8 +122,7 @@ pub struct HumanStyle {
 /// Renders diagnostics with miette's graphical handler, one report after another.
 #[cfg(feature = "fancy")]
 pub fn human(diags: &[Diag], style: HumanStyle) -> String {
-    let theme =
-        if style.fancy { miette::GraphicalTheme::unicode() } else { miette::GraphicalTheme::none() };
+    let theme = if style.fancy { miette::GraphicalTheme::unicode() } else { miette::GraphicalTheme::none() };
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
     let mut out = String::new();
     for diag in diags {
@@ -213,7 +211,13 @@ fn json_label<'a>(diag: &Diag, label: &'a Label, primary: bool) -> JsonLabel<'a>
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing, reason = "tests report failure by panicking")]
+#[allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing,
+    reason = "tests report failure by panicking"
+)]
 mod tests {
     use super::*;
     use crate::diag::Code;

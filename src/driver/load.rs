@@ -59,14 +59,16 @@ pub(crate) fn decode(path: String, bytes: Vec<u8>) -> Result<Arc<SourceFile>, Bo
             let file = SourceFile::new(path, text);
             // The replacement character U+FFFD is three bytes long in the lossy copy.
             let span = Span::new(offset, offset + '\u{fffd}'.len_utf8());
-            Err(Box::new(Diag::new(
-                &codes::INVALID_UTF8,
-                &file,
-                span,
-                format!("file is not valid UTF-8 (first invalid byte at offset {offset})"),
-                "invalid byte sequence",
-            )
-            .with_help("save the file as UTF-8 text; the file is skipped")))
+            Err(Box::new(
+                Diag::new(
+                    &codes::INVALID_UTF8,
+                    &file,
+                    span,
+                    format!("file is not valid UTF-8 (first invalid byte at offset {offset})"),
+                    "invalid byte sequence",
+                )
+                .with_help("save the file as UTF-8 text; the file is skipped"),
+            ))
         }
     }
 }
@@ -169,7 +171,13 @@ fn walk(root: &Path, found: &mut Vec<(PathBuf, FileKind)>) -> Result<(), Error> 
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing, reason = "tests report failure by panicking")]
+#[allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing,
+    reason = "tests report failure by panicking"
+)]
 mod tests {
     use super::*;
 
@@ -200,11 +208,8 @@ mod tests {
             fs::write(path, "").unwrap();
         }
         let loaded = load(&[dir.clone(), dir.join("c.irs")]).unwrap();
-        let names: Vec<String> = loaded
-            .paths
-            .iter()
-            .map(|path| Path::new(path).strip_prefix(&dir).unwrap().display().to_string())
-            .collect();
+        let names: Vec<String> =
+            loaded.paths.iter().map(|path| Path::new(path).strip_prefix(&dir).unwrap().display().to_string()).collect();
         assert_eq!(names, ["a.irsd", "b/a.irsp", "b/c/d.irs", "b/z.irs", "c.irs"]);
         let kinds: Vec<FileKind> = loaded.inputs.iter().map(|input| input.kind).collect();
         assert_eq!(kinds, [FileKind::Domain, FileKind::Problem, FileKind::Rules, FileKind::Rules, FileKind::Rules]);
