@@ -329,7 +329,27 @@ fn check_without_paths_checks_the_embedded_tasks() {
 fn check_bundled_files_from_disk_match_the_embedded_check() {
     let from_disk = run_in(&root(), &["check", "domains", "rules"], &[]);
     assert_eq!(from_disk.code, 0, "{}", from_disk.snapshot());
-    assert!(from_disk.stdout.ends_with("checked 9 files: 0 errors, 0 warnings\n"), "{}", from_disk.snapshot());
+    let embedded = Sandbox::new("check-embedded-compare").run(&["check"]);
+    assert_eq!(from_disk.stdout, embedded.stdout);
+}
+
+#[test]
+fn every_bundled_file_is_embedded() {
+    let mut on_disk = Vec::new();
+    let mut stack = vec![root().join("domains"), root().join("rules")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if irs::source::FileKind::from_path(&path.to_string_lossy()).is_some() {
+                on_disk.push(path.strip_prefix(root()).unwrap().display().to_string());
+            }
+        }
+    }
+    on_disk.sort();
+    let embedded: Vec<String> = irs::driver::embedded::FILES.iter().map(|(path, _)| path.to_string()).collect();
+    assert_eq!(on_disk, embedded);
 }
 
 /// The key acceptance test: a misspelt predicate in a copy of the bundled serving rules.
