@@ -119,13 +119,17 @@ pub struct HumanStyle {
     pub width: usize,
 }
 
-/// Renders diagnostics with miette's graphical handler, one report after another.
+/// Renders diagnostics with miette's graphical handler, one report after another, separated by
+/// a blank line.
 #[cfg(feature = "fancy")]
 pub fn human(diags: &[Diag], style: HumanStyle) -> String {
     let theme = if style.fancy { miette::GraphicalTheme::unicode() } else { miette::GraphicalTheme::none() };
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
     let mut out = String::new();
     for diag in diags {
+        if !out.is_empty() {
+            out.push('\n');
+        }
         let mut report = String::new();
         // Rendering into a String cannot fail on the writer's side; if miette itself fails on a
         // malformed span, the plain rendering still shows the diagnostic.
