@@ -55,20 +55,15 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     Ok(if failed { ExitStatus::Findings } else { ExitStatus::Clean })
 }
 
-/// `domain serving (3 files): <summary>`, the summary's lines indented below it.
+/// The unit's knowledge-graph summary (one line per file, e.g. ``domain `serving`: 7 types, ...``),
+/// or just the domain's name when lowering produced no summary.
 fn unit_line(unit: &driver::UnitReport) -> String {
     let summary = unit.kg.summary();
-    let mut line = format!("domain {} ({})", unit.domain, driver::plural(unit.files.len(), "file"));
-    let mut lines = summary.lines().filter(|text| !text.trim().is_empty());
-    if let Some(first) = lines.next() {
-        line.push_str(": ");
-        line.push_str(first.trim());
+    let lines: Vec<&str> = summary.lines().map(str::trim_end).filter(|line| !line.trim().is_empty()).collect();
+    if lines.is_empty() {
+        return format!("domain `{}`\n", unit.domain);
     }
-    line.push('\n');
-    for rest in lines {
-        line.push_str("  ");
-        line.push_str(rest.trim());
-        line.push('\n');
-    }
-    line
+    let mut text = lines.join("\n");
+    text.push('\n');
+    text
 }

@@ -190,7 +190,7 @@ fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
     // `domains/*/*.irsd` below an ancestor of the file's folder.
     let run = sandbox.run(&["check", "rules/other.irs"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
-    assert!(run.stdout.contains("domain tiny (2 files)"), "{}", run.snapshot());
+    assert!(run.stdout.starts_with("domain `tiny`"), "{}", run.snapshot());
     // `--domain` wins, and a file for another domain is a mismatch.
     sandbox.write("elsewhere/d.irsd", TINY_DOMAIN.replace("domain tiny", "domain small"));
     let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "rules/other.irs"]);
@@ -320,7 +320,7 @@ fn check_without_paths_checks_the_embedded_tasks() {
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert!(run.stdout.ends_with("checked 9 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
     for task in ["handover", "pouring", "serving"] {
-        assert!(run.stdout.contains(&format!("domain {task} (3 files)")), "{}", run.snapshot());
+        assert!(run.stdout.contains(&format!("domain `{task}`")), "{}", run.snapshot());
     }
     insta::assert_snapshot!("check_embedded", run.snapshot());
 }
