@@ -302,3 +302,54 @@ pub fn generated_unit(n_rules: usize) -> String {
     }
     text
 }
+
+/// The bundled task `task`: domains/TASK/*.irsd|irsp plus rules/TASK.irs, as one unit.
+fn bundled_unit(task: &str) -> Unit {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut text = String::new();
+    let mut paths: Vec<std::path::PathBuf> =
+        std::fs::read_dir(root.join("domains").join(task)).unwrap().map(|e| e.unwrap().path()).collect();
+    paths.push(root.join("rules").join(format!("{task}.irs")));
+    paths.sort();
+    for path in paths {
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        if FileKind::from_path(&name).is_some() {
+            text.push_str(&format!("#- {name}\n{}", std::fs::read_to_string(&path).unwrap()));
+        }
+    }
+    let (unit, parse_diags) = unit_from(task, &text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    assert!(unit.domain.is_some() && !unit.problems.is_empty() && !unit.rules.is_empty(), "{task}: incomplete");
+    unit
+}
+
+#[test]
+fn bundled_tasks_check_clean() {
+    for task in ["serving", "pouring", "handover"] {
+        let (_, diags) = irs::check::check_unit(&bundled_unit(task));
+        assert!(diags.is_empty(), "{task}:\n{}", irs::diag::render::plain(&diags));
+    }
+}
+
+/// The bundled rule files document `support` as the number of members a rule matches; the rule
+/// evaluator must agree on every rule of every task.
+#[test]
+fn bundled_rule_support_is_the_number_of_matching_members() {
+    for task in ["serving", "pouring", "handover"] {
+        let unit = bundled_unit(task);
+        let lowered = irs::lower::lower_unit(&unit);
+        let worlds: Vec<irs::lower::eval::World<'_>> = lowered
+            .problems
+            .iter()
+            .flat_map(|p| p.instances.iter())
+            .map(|i| irs::lower::eval::World::new(i, &lowered.domain.types))
+            .collect();
+        for (_, rules) in &unit.rules {
+            for rule in &rules.rules {
+                let matching = worlds.iter().filter(|w| w.holds(&rule.when, &mut Vec::new())).count();
+                let support = rule.support.as_ref().map(|s| s.value as usize);
+                assert_eq!(Some(matching), support, "{task}: rule `{}`", rule.name.name);
+            }
+        }
+    }
+}
