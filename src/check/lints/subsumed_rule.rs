@@ -177,7 +177,7 @@ impl WeakerThan for Option<usize> {
 /// True if `general` subsumes `specific`: its conjuncts are a subset and its confidence is at
 /// least as high; of two identical rules only the earlier subsumes the later.
 fn subsumes(general: &RuleFacts<'_>, general_pos: usize, specific: &RuleFacts<'_>, specific_pos: usize) -> bool {
-    if specific.confidence > general.confidence || !is_subset(&general.conjuncts, &specific.conjuncts) {
+    if specific.confidence > general.confidence || !is_subset(general.conjuncts, specific.conjuncts) {
         return false;
     }
     let identical = general.conjuncts == specific.conjuncts && general.confidence == specific.confidence;
