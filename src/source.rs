@@ -62,12 +62,15 @@ pub struct SourceFile {
     /// The path as the user gave it (or a pseudo-path such as `<stdin>` or `<embedded>/...`).
     pub path: String,
     pub text: Arc<str>,
+    /// The byte offset of every line start, built on first use: without it every `line_col`
+    /// scans the text from the start, which made 30,000 diagnostics on a 1 MB file take a minute.
+    line_starts: std::sync::OnceLock<Vec<usize>>,
 }
 
 impl SourceFile {
     /// Wraps text that did not come from disk (tests, embedded defaults, stdin).
     pub fn new(path: impl Into<String>, text: impl Into<Arc<str>>) -> Arc<SourceFile> {
-        Arc::new(SourceFile { path: path.into(), text: text.into() })
+        Arc::new(SourceFile { path: path.into(), text: text.into(), line_starts: std::sync::OnceLock::new() })
     }
 
     /// The 1-based line and column (in characters) of a byte offset, clamped to the text.
@@ -76,10 +79,13 @@ impl SourceFile {
         while !self.text.is_char_boundary(offset) {
             offset -= 1;
         }
-        let before = self.text.get(..offset).unwrap_or("");
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
+        let starts = self.line_starts.get_or_init(|| {
+            std::iter::once(0).chain(self.text.match_indices('\n').map(|(i, _)| i + 1)).collect()
+        });
+        // The number of line starts at or before `offset` is the 1-based line number.
+        let line = starts.partition_point(|start| *start <= offset).max(1);
+        let line_start = starts.get(line - 1).copied().unwrap_or(0);
+        let column = self.text.get(line_start..offset).map_or(0, |s| s.chars().count()) + 1;
         (line, column)
     }
 
