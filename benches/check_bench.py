@@ -25,35 +25,56 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def domain_vocabulary(domain_text):
-    """Predicates with their arities and the domain's constants, read off the domain file."""
+def domain_vocabulary(domain_text, problem_texts):
+    """Predicates with parameter types, typed names (constants and objects) and auxiliaries."""
+    supertypes = {}
+    for match in re.finditer(r"^type\s+([A-Za-z_][\w-]*)\s*(?::([^#\n]*))?", domain_text, re.M):
+        supers = [t.strip() for t in (match.group(2) or "").split(",") if t.strip()]
+        supertypes[match.group(1)] = supers
+
+    def ancestors(ty):
+        seen, stack = set(), [ty]
+        while stack:
+            current = stack.pop()
+            if current not in seen:
+                seen.add(current)
+                stack.extend(supertypes.get(current, []))
+        return seen
+
     predicates = []
     for match in re.finditer(r"^predicate\s+([A-Za-z_][\w-]*)\s*\(([^)]*)\)", domain_text, re.M):
-        params = [p for p in match.group(2).split(",") if p.strip()]
-        predicates.append((match.group(1), len(params)))
-    constants = re.findall(r"^constant\s+([A-Za-z_][\w-]*)\s*:", domain_text, re.M)
+        params = [p.split(":")[1].strip() for p in match.group(2).split(",") if ":" in p]
+        predicates.append((match.group(1), params))
+    typed = re.findall(r"^constant\s+([A-Za-z_][\w-]*)\s*:\s*([\w-]+)", domain_text, re.M)
+    for text in problem_texts:
+        # Plain (non-templated) objects only: templated names differ between members.
+        typed += re.findall(r"^object\s+([A-Za-z_][\w-]*)\s*:\s*([\w-]+)\s*$", text, re.M)
+    names_by_type = {}
+    for name, ty in typed:
+        for ancestor in ancestors(ty):
+            names_by_type.setdefault(ancestor, []).append(name)
     auxiliaries = re.findall(r"^auxiliary\s+([A-Za-z_][\w-]*)\s*\(", domain_text, re.M)
-    return predicates, constants, auxiliaries
+    constants = [name for name, _ in typed]
+    return predicates, names_by_type, constants, auxiliaries
 
 
-def generate_rules(n_rules, domain_name, predicates, constants, auxiliaries, seed):
-    """A rule file of n_rules distinct rules with 1-4 conjuncts each, mixing every feature kind."""
+def generate_rules(n_rules, domain_name, predicates, names_by_type, constants, auxiliaries, seed):
+    """A rule file of n_rules type-correct rules with 1-4 conjuncts each, mixing every feature kind."""
     rng = random.Random(seed)
-    names = constants + ["_"]
-    binary = [p for p in predicates if p[1] == 2] or predicates
+    item_type = "item" if "item" in names_by_type or any(p == "item" for _, ps in predicates for p in ps) else None
     lines = [f"rules generated for {domain_name}", ""]
     for index in range(n_rules):
         conjuncts = []
         for _ in range(rng.randint(1, 4)):
             kind = rng.random()
-            if kind < 0.6 and binary:
-                pred, arity = rng.choice(binary)
-                args = ", ".join(rng.choice(names) for _ in range(arity))
+            if kind < 0.6 and predicates:
+                pred, params = rng.choice(predicates)
+                args = ", ".join(rng.choice(names_by_type.get(ty, []) + ["_"]) for ty in params)
                 qualifier = rng.choice(["init", "goal"])
                 literal = f"{qualifier} {pred}({args})"
                 conjuncts.append(f"not {literal}" if rng.random() < 0.2 else literal)
-            elif kind < 0.8:
-                conjuncts.append(f"count(o: item) >= {rng.randint(1, 5)}")
+            elif kind < 0.8 and item_type:
+                conjuncts.append(f"count(o: {item_type}) >= {rng.randint(1, 5)}")
             elif kind < 0.9 and len(constants) >= 2:
                 a, b = rng.sample(constants, 2)
                 conjuncts.append(f"distance({a}, {b}) < {rng.randint(1, 50) / 10}")
@@ -99,7 +120,12 @@ def main():
     with open(os.path.join(task_dir, "domain.irsd"), encoding="utf-8") as handle:
         domain_text = handle.read()
     domain_name = re.search(r"^domain\s+(\S+)", domain_text, re.M).group(1)
-    predicates, constants, auxiliaries = domain_vocabulary(domain_text)
+    problem_texts = []
+    for name in sorted(os.listdir(task_dir)):
+        if name.endswith(".irsp"):
+            with open(os.path.join(task_dir, name), encoding="utf-8") as handle:
+                problem_texts.append(handle.read())
+    predicates, names_by_type, constants, auxiliaries = domain_vocabulary(domain_text, problem_texts)
 
     work = tempfile.mkdtemp(prefix="irs-check-bench-")
     try:
@@ -108,7 +134,7 @@ def main():
                 shutil.copy(os.path.join(task_dir, name), work)
         baseline_times, _, _ = timed_runs([irsc, "check", work], args.runs)
 
-        rules_text = generate_rules(args.rules, domain_name, predicates, constants, auxiliaries, args.seed)
+        rules_text = generate_rules(args.rules, domain_name, predicates, names_by_type, constants, auxiliaries, args.seed)
         rule_path = os.path.join(work, "generated.irs")
         with open(rule_path, "w", encoding="utf-8") as handle:
             handle.write(rules_text)

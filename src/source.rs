@@ -7,7 +7,9 @@ use std::sync::Arc;
 /// INVARIANT: two spans always compare equal. Every AST node carries a span, and the formatter's
 /// soundness check and the round-trip tests compare ASTs with `==`; making spans invisible to
 /// equality lets those comparisons stay plain derived `PartialEq` instead of a hand-written walk.
-#[derive(Clone, Copy, Debug, Default, Eq, Hash, PartialOrd, Ord)]
+/// `Hash` agrees (it hashes nothing) and there is deliberately no `Ord`: code that orders by
+/// position compares `start`/`end` explicitly.
+#[derive(Clone, Copy, Debug, Default, Eq)]
 pub struct Span {
     pub start: usize,
     pub end: usize,
@@ -17,6 +19,10 @@ impl PartialEq for Span {
     fn eq(&self, _other: &Self) -> bool {
         true
     }
+}
+
+impl std::hash::Hash for Span {
+    fn hash<H: std::hash::Hasher>(&self, _state: &mut H) {}
 }
 
 impl Span {

@@ -1,5 +1,13 @@
 //! The one integration-test binary: every stage's tests are modules of it.
 
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing,
+    reason = "a failing test should fail loudly at the spot"
+)]
+
 mod check;
 mod cli;
 mod fmt;
