@@ -6,13 +6,6 @@
 //! sections as files named `CASE/FILENAME`, builds the unit, runs `check_unit`, asserts the
 //! expected code (or, in ok/, that there is no diagnostic at all) and snapshots the plain
 //! rendering of every diagnostic.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing,
-    reason = "tests report failure by panicking"
-)]
 
 use std::path::Path;
 use std::sync::Arc;
