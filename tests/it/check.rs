@@ -353,3 +353,35 @@ fn bundled_rule_support_is_the_number_of_matching_members() {
         }
     }
 }
+
+#[test]
+fn empty_parameter_ranges_give_no_members_and_comprehensions_nest() {
+    let text = "#- p.irsp\nproblem p for d\nparam n in 3..2\n";
+    let (unit, parse_diags) = unit_from("empty", text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    let (file, problem) = unit.problems.first().unwrap();
+    assert_eq!(irs::lower::family::members(file, problem).len(), 0);
+
+    let text = "#- d.irsd\ndomain d\ntype item\npredicate near(a: item, b: item)\n#- p.irsp\nproblem p for d\nparam k in [2]\nobject o{i}_{j}: item for i in 1..k for j in i..k\ninit near(o{i}_{i}, o{i}_{k}) for i in 1..k\n";
+    let (unit, parse_diags) = unit_from("nested", text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    let lowered = irs::lower::lower_unit(&unit);
+    assert!(lowered.diags.is_empty(), "{}", irs::diag::render::plain(&lowered.diags));
+    let instance = lowered.problems.first().unwrap().instances.first().unwrap();
+    assert_eq!(instance.member, "k=2");
+    let objects: Vec<&str> = instance.objects.keys().map(String::as_str).collect();
+    assert_eq!(objects, vec!["o1_1", "o1_2", "o2_2"]);
+    let init: Vec<String> = instance.init.iter().map(|a| a.text()).collect();
+    assert_eq!(init, vec!["near(o1_1, o1_2)", "near(o2_2, o2_2)"]);
+}
+
+#[test]
+fn member_errors_are_reported_once_with_did_you_mean() {
+    let text = "#- d.irsd\ndomain d\ntype item\npredicate held(o: item)\n#- p.irsp\nproblem p for d\nparam total in 1..20\nobject o{i}: item for i in 1..totl\n";
+    let (unit, parse_diags) = unit_from("once", text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    let lowered = irs::lower::lower_unit(&unit);
+    let found: Vec<&irs::diag::Diag> = lowered.diags.iter().filter(|d| d.code.code == "E0301").collect();
+    assert_eq!(found.len(), 1, "{}", irs::diag::render::plain(&lowered.diags));
+    assert_eq!(found[0].help.as_deref(), Some("did you mean `total`?"));
+}
