@@ -385,3 +385,33 @@ fn member_errors_are_reported_once_with_did_you_mean() {
     assert_eq!(found.len(), 1, "{}", irs::diag::render::plain(&lowered.diags));
     assert_eq!(found[0].help.as_deref(), Some("did you mean `total`?"));
 }
+
+/// Every lowering and lint code's documented example parses in its language and, checked with
+/// the bundled `serving` task as context where it needs a domain, reports that code.
+#[test]
+fn code_examples_report_their_code() {
+    // These two need a domain and a problem of their own, which one example cannot hold.
+    let needs_own_problem = ["W0103", "W0106"];
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let serving = |name: &str| std::fs::read_to_string(root.join("domains/serving").join(name)).unwrap();
+    for code in irs::lower::codes::ALL.iter().chain(irs::check::lints::ALL.iter()) {
+        let example = code.example;
+        let (name, context) = if example.starts_with("domain") {
+            ("example.irsd", String::new())
+        } else if example.starts_with("problem") {
+            ("example.irsp", format!("#- domain.irsd\n{}", serving("domain.irsd")))
+        } else if example.starts_with("rules") {
+            ("example.irs", format!("#- domain.irsd\n{}#- serving.irsp\n{}", serving("domain.irsd"), serving("serving.irsp")))
+        } else {
+            panic!("{}: the example starts with no header", code.code);
+        };
+        let text = format!("{context}#- {name}\n{example}\n");
+        let (unit, parse_diags) = unit_from(code.code, &text);
+        assert!(parse_diags.is_empty(), "{}: {}", code.code, irs::diag::render::plain(&parse_diags));
+        if needs_own_problem.contains(&code.code) {
+            continue;
+        }
+        let (_, diags) = irs::check::check_unit(&unit);
+        assert!(diags.iter().any(|d| d.code.code == code.code), "{}: example reports\n{}", code.code, irs::diag::render::plain(&diags));
+    }
+}
