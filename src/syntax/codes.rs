@@ -12,6 +12,7 @@ pub static ALL: &[&Code] = &[
     &UNSPACED_MINUS,
     &NESTING_TOO_DEEP,
     &FOREIGN_ITEM,
+    &INVALID_CHARACTER,
 ];
 
 pub static SYNTAX_ERROR: Code = Code {
@@ -98,4 +99,16 @@ pub static FOREIGN_ITEM: Code = Code {
           and auxiliaries; problems (`.irsp`) objects, facts and the scene; rule files (`.irs`) rules",
     example: "domain kitchen\n\nrule r: use tray\n  when init on(a, b)\n",
     fix: "move the rule into a rule file, e.g. `kitchen.irs` starting with `rules starter for kitchen`",
+};
+
+pub static INVALID_CHARACTER: Code = Code {
+    code: "E0009",
+    name: "invalid-character",
+    severity: Severity::Error,
+    summary: "a character that cannot appear outside strings and comments",
+    why: "the languages are written in ASCII: names use letters, digits, `_` and `-`, and only tab, \
+          newline and carriage return count as white space; anything else is usually a typo or a \
+          character pasted from a word processor",
+    example: "domain kitchen\n\ntype café\n",
+    fix: "domain kitchen\n\ntype cafe\n",
 };

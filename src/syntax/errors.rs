@@ -166,6 +166,16 @@ pub fn from_lex(cx: Context<'_>, error: &LexError) -> Diag {
             .with_help(format!("write `{spaced}` to subtract; without spaces a `-` joins the parts of a name"))
         }
         LexError::TooDeep(span) => too_deep(file, span.shifted(cx.start)),
+        LexError::InvalidCharacter(span) => {
+            let text = cx.text().get(span.start..span.end).unwrap_or("");
+            let shown = match text.chars().next() {
+                Some(c) if c.is_control() => format!("U+{:04X}", u32::from(c)),
+                Some(c) => format!("`{c}`"),
+                None => String::new(),
+            };
+            Diag::new(&codes::INVALID_CHARACTER, file, span.shifted(cx.start), format!("unexpected character {shown}"), "not allowed here")
+                .with_help("names use ASCII letters, digits, `_` and `-`; other characters may appear only in strings and comments")
+        }
     };
     cx.with_item_label(diag)
 }

@@ -13,7 +13,6 @@ use pest::RuleType;
 pub enum Kind {
     EOI,
     WHITESPACE,
-    COMMENT,
     ident_start,
     ident_char,
     word_end,
@@ -202,7 +201,6 @@ macro_rules! impl_lang {
                 match self {
                     Rule::EOI => Kind::EOI,
                     Rule::WHITESPACE => Kind::WHITESPACE,
-                    Rule::COMMENT => Kind::COMMENT,
                     Rule::ident_start => Kind::ident_start,
                     Rule::ident_char => Kind::ident_char,
                     Rule::word_end => Kind::word_end,
@@ -554,7 +552,7 @@ pub fn describe(kind: Kind) -> Option<&'static str> {
         K::confidence_clause => "`confidence`",
         K::support_clause => "`support`",
         K::source_clause => "`source`",
-        K::WHITESPACE | K::COMMENT | K::ident_start | K::ident_char | K::word_end | K::reserved => {
+        K::WHITESPACE | K::ident_start | K::ident_char | K::word_end | K::reserved => {
             return None;
         }
     };

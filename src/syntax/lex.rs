@@ -24,6 +24,9 @@ pub enum LexError {
     UnspacedMinus(Span),
     /// Nesting beyond [`MAX_NESTING`]; the span is the token that went one level too deep.
     TooDeep(Span),
+    /// A character outside strings and comments that no token can contain: a non-ASCII
+    /// character or an ASCII control character other than tab, newline and carriage return.
+    InvalidCharacter(Span),
 }
 
 /// The kinds of token the scanner distinguishes.
@@ -156,7 +159,7 @@ impl Iterator for Lexer<'_> {
             self.number()
         } else if first == b'"' {
             self.string()
-        } else if first.is_ascii() {
+        } else if first.is_ascii() && !first.is_ascii_control() {
             let two = self.bytes.get(start..start + 2);
             self.pos += match two {
                 Some(b"..") | Some(b"!=") | Some(b"<=") | Some(b">=") => 2,
@@ -275,7 +278,8 @@ pub fn check(text: &str) -> Option<LexError> {
                 }
                 _ => {}
             },
-            Tok::Number | Tok::Str | Tok::Other => {}
+            Tok::Other => return Some(LexError::InvalidCharacter(span)),
+            Tok::Number | Tok::Str => {}
         }
         if depth > MAX_NESTING {
             return Some(LexError::TooDeep(span));
@@ -421,6 +425,9 @@ mod tests {
         assert_eq!(check("for i in 0..n-1"), Some(LexError::UnspacedMinus(Span::new(12, 15))));
         assert_eq!(check("for i in 0..n - 1, -x, (-0.5)"), None);
         assert_eq!(check("rest-on(a, b)"), None);
+        assert_eq!(check("on(café)"), Some(LexError::InvalidCharacter(Span::new(6, 8))));
+        assert_eq!(check("a\x0bb"), Some(LexError::InvalidCharacter(Span::new(1, 2))));
+        assert_eq!(check("\"café\" # é"), None);
     }
 
     #[test]

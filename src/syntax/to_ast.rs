@@ -143,7 +143,11 @@ fn string<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> StrLit {
 }
 
 fn typed_var<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<TypedVar> {
-    Ok(TypedVar { name: nth_ident(cx, pair, 0)?, ty: nth_ident(cx, pair, 1)?, span: cx.span(pair) })
+    let mut names = children(pair, Kind::ident);
+    match (names.next(), names.next()) {
+        (Some(name), Some(ty)) => Ok(TypedVar { name: ident(cx, &name), ty: ident(cx, &ty), span: cx.span(pair) }),
+        _ => Err(Malformed(cx.span(pair))),
+    }
 }
 
 fn typed_vars<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<TypedVar>> {
@@ -168,19 +172,21 @@ fn terms<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<Term>> {
 
 /// `[init|goal] pred(args)`: the first identifier is the predicate, the rest are arguments.
 fn atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Atom> {
-    let qualifier = if has(pair, Kind::kw_init) {
-        Some(Qualifier::Init)
-    } else if has(pair, Kind::kw_goal) {
-        Some(Qualifier::Goal)
-    } else {
-        None
-    };
-    let mut all = terms(cx, pair)?.into_iter();
-    let pred = match all.next() {
-        Some(Term::Name(pred)) => pred,
-        _ => return Err(Malformed(cx.span(pair))),
-    };
-    Ok(Atom { qualifier, pred, args: all.collect(), span: cx.span(pair) })
+    let mut qualifier = None;
+    let mut pred = None;
+    let mut args = Vec::new();
+    for child in pair.clone().into_inner() {
+        match kind(&child) {
+            Kind::kw_init => qualifier = Some(Qualifier::Init),
+            Kind::kw_goal => qualifier = Some(Qualifier::Goal),
+            Kind::ident if pred.is_none() => pred = Some(ident(cx, &child)),
+            Kind::ident => args.push(Term::Name(ident(cx, &child))),
+            Kind::wildcard => args.push(Term::Wildcard(cx.span(&child))),
+            _ => {}
+        }
+    }
+    let pred = pred.ok_or_else(|| Malformed(cx.span(pair)))?;
+    Ok(Atom { qualifier, pred, args, span: cx.span(pair) })
 }
 
 fn filter<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Option<Box<Cond>>> {
@@ -244,15 +250,21 @@ fn unary<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
             Ok(Cond::Not(Box::new(unary(cx, &operand, depth)?), span))
         }
         Kind::quant => {
-            let quant = if has(&inner, Kind::kw_forall) { Quantifier::Forall } else { Quantifier::Exists };
-            let body = first(cx, &inner, Kind::unary)?;
-            Ok(Cond::Quant {
-                quant,
-                vars: typed_vars(cx, &inner)?,
-                filter: filter(cx, &inner, depth)?,
-                body: Box::new(unary(cx, &body, depth)?),
-                span,
-            })
+            let mut quant = Quantifier::Exists;
+            let mut vars = Vec::new();
+            let mut filter = None;
+            let mut body = None;
+            for child in inner.clone().into_inner() {
+                match kind(&child) {
+                    Kind::kw_forall => quant = Quantifier::Forall,
+                    Kind::typed_var => vars.push(typed_var(cx, &child)?),
+                    Kind::cond => filter = Some(Box::new(cond(cx, &child, depth)?)),
+                    Kind::unary => body = Some(Box::new(unary(cx, &child, depth)?)),
+                    _ => {}
+                }
+            }
+            let body = body.ok_or(Malformed(span))?;
+            Ok(Cond::Quant { quant, vars, filter, body, span })
         }
         Kind::kw_true => Ok(Cond::True(span)),
         Kind::cond => cond(cx, &inner, depth),
@@ -309,7 +321,16 @@ fn num_expr<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<NumExpr> {
     match kind(pair) {
         Kind::number => Ok(NumExpr::Number(number(cx, pair)?)),
         Kind::count_expr => {
-            Ok(NumExpr::Count { vars: typed_vars(cx, pair)?, filter: filter(cx, pair, depth)?, span })
+            let mut vars = Vec::new();
+            let mut filter = None;
+            for child in pair.clone().into_inner() {
+                match kind(&child) {
+                    Kind::typed_var => vars.push(typed_var(cx, &child)?),
+                    Kind::cond => filter = Some(Box::new(cond(cx, &child, depth)?)),
+                    _ => {}
+                }
+            }
+            Ok(NumExpr::Count { vars, filter, span })
         }
         Kind::distance_expr => {
             let mut sides = terms(cx, pair)?.into_iter();
@@ -752,22 +773,24 @@ fn name<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<NameTemplate> 
 // ---------------------------------------------------------------------------------------------
 
 pub fn rule_decl<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RuleDecl> {
-    let mut decl = RuleDecl {
-        name: nth_ident(cx, pair, 0)?,
-        verdict: if has(pair, Kind::kw_avoid) { Verdict::Avoid } else { Verdict::Use },
-        auxiliary: nth_ident(cx, pair, 1)?,
-        when: cond(cx, &first(cx, pair, Kind::cond)?, 0)?,
-        confidence: None,
-        support: None,
-        source: None,
-        span: cx.span(pair),
-    };
+    let span = cx.span(pair);
+    let mut name = None;
+    let mut verdict = Verdict::Use;
+    let mut auxiliary = None;
+    let mut when = None;
+    let mut confidence = None;
+    let mut support = None;
+    let mut source = None;
     for clause in pair.clone().into_inner() {
         match kind(&clause) {
-            Kind::confidence_clause => decl.confidence = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
-            Kind::support_clause => decl.support = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
+            Kind::ident if name.is_none() => name = Some(ident(cx, &clause)),
+            Kind::ident => auxiliary = Some(ident(cx, &clause)),
+            Kind::kw_avoid => verdict = Verdict::Avoid,
+            Kind::cond => when = Some(cond(cx, &clause, 0)?),
+            Kind::confidence_clause => confidence = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
+            Kind::support_clause => support = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
             Kind::source_clause => {
-                decl.source = Some(Provenance {
+                source = Some(Provenance {
                     learner: nth_ident(cx, &clause, 0)?,
                     dataset: children(&clause, Kind::string).next().map(|s| string(cx, &s)),
                     seed: children(&clause, Kind::number).next().map(|n| number(cx, &n)).transpose()?,
@@ -777,5 +800,11 @@ pub fn rule_decl<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RuleDecl> {
             _ => {}
         }
     }
-    Ok(decl)
+    match (name, auxiliary, when) {
+        (Some(name), Some(auxiliary), Some(when)) => {
+            Ok(RuleDecl { name, verdict, auxiliary, when, confidence, support, source, span })
+        }
+        _ => Err(Malformed(span)),
+    }
 }
+

@@ -68,3 +68,49 @@ fn check_spans(text: &str, dump: &str) {
         }
     }
 }
+
+/// `n` rules in the style `irsc learn` emits, about 150 bytes each.
+fn many_rules(n: usize) -> String {
+    let mut text = String::from("rules generated for serving\n\n");
+    for i in 0..n {
+        text.push_str(&format!(
+            "rule r{i}: use tray\n  when goal on(dining_table, _) and count(o: item where init on(kitchen_counter, o)) >= {}\n  confidence 0.9{}\n  support {i}\n\n",
+            i % 7,
+            i % 10
+        ));
+    }
+    text
+}
+
+#[test]
+fn ten_thousand_rules() {
+    let text = many_rules(10_000);
+    assert!(text.len() > 1_400_000, "{} bytes", text.len());
+    let file = SourceFile::new("many.irs", text);
+    // The best of three runs is printed rather than asserted, so that a loaded test machine cannot
+    // fail the suite; `cargo test --release --test it ten_thousand -- --nocapture` shows it.
+    let mut best = std::time::Duration::MAX;
+    let mut parsed = None;
+    for _ in 0..3 {
+        let started = std::time::Instant::now();
+        parsed = Some(syntax::parse_rules(&file));
+        best = best.min(started.elapsed());
+    }
+    let parsed = parsed.unwrap();
+    println!("parsed {} bytes, 10000 rules in {best:?}", file.text.len());
+    assert!(parsed.diags.is_empty());
+    assert_eq!(parsed.ast.unwrap().rules.len(), 10_000);
+}
+
+#[test]
+fn ten_megabyte_file_with_errors() {
+    // Every tenth rule is broken; each broken rule is one diagnostic and the rest are kept.
+    let mut text = many_rules(70_000);
+    text = text.replace("confidence 0.90", "confidence 0.9.0");
+    assert!(text.len() > 10_000_000, "{} bytes", text.len());
+    let file = SourceFile::new("huge.irs", text);
+    let parsed = syntax::parse_rules(&file);
+    assert_eq!(parsed.diags.len(), 7_000);
+    assert!(parsed.diags.iter().all(|d| d.code.code == "E0005"));
+    assert_eq!(parsed.ast.unwrap().rules.len(), 63_000);
+}
