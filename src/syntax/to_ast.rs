@@ -51,7 +51,9 @@ fn trim_trivia_end(input: &str, start: usize, mut end: usize) -> usize {
         while end > start && is_space(bytes.get(end - 1)) {
             end -= 1;
         }
-        let line_start = input.get(..end).and_then(|s| s.rfind('\n')).map_or(0, |i| i + 1).max(start);
+        // Only the span's own text is searched, so that trimming stays linear in the span even
+        // on a very long line.
+        let line_start = input.get(start..end).and_then(|s| s.rfind('\n')).map_or(start, |i| start + i + 1);
         match input.get(line_start..end).and_then(comment_start) {
             Some(offset) => end = line_start + offset,
             None => return end,

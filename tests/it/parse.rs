@@ -87,11 +87,12 @@ fn ten_thousand_rules() {
     let text = many_rules(10_000);
     assert!(text.len() > 1_400_000, "{} bytes", text.len());
     let file = SourceFile::new("many.irs", text);
-    // The best of three runs is printed rather than asserted, so that a loaded test machine cannot
+    // The best of three (release) runs is printed rather than asserted, so that a loaded test machine cannot
     // fail the suite; `cargo test --release --test it ten_thousand -- --nocapture` shows it.
     let mut best = std::time::Duration::MAX;
     let mut parsed = None;
-    for _ in 0..3 {
+    let runs = if cfg!(debug_assertions) { 1 } else { 3 };
+    for _ in 0..runs {
         let started = std::time::Instant::now();
         parsed = Some(syntax::parse_rules(&file));
         best = best.min(started.elapsed());
@@ -104,13 +105,37 @@ fn ten_thousand_rules() {
 
 #[test]
 fn ten_megabyte_file_with_errors() {
-    // Every tenth rule is broken; each broken rule is one diagnostic and the rest are kept.
-    let mut text = many_rules(70_000);
-    text = text.replace("confidence 0.90", "confidence 0.9.0");
+    // 1,000 good rules among 6,000 rules with a lexical error and a long comment each: every
+    // broken rule is one diagnostic, the good ones are kept. (Mostly broken, so that the test
+    // stays fast in debug builds; the parser's speed on good rules is measured above.)
+    let padding = format!("  # {}\n", "padding ".repeat(200));
+    let mut text = String::from("rules huge for serving\n\n");
+    for i in 0..7_000 {
+        if i % 7 == 0 {
+            text.push_str(&format!("rule good{i}: use tray\n  when init on(a, b) and goal on(b, _)\n  confidence 0.5\n\n"));
+        } else {
+            text.push_str(&format!("rule bad{i}: use tray\n  when init on(a, 1.2.3)\n{padding}\n"));
+        }
+    }
     assert!(text.len() > 10_000_000, "{} bytes", text.len());
     let file = SourceFile::new("huge.irs", text);
     let parsed = syntax::parse_rules(&file);
-    assert_eq!(parsed.diags.len(), 7_000);
+    assert_eq!(parsed.diags.len(), 6_000);
     assert!(parsed.diags.iter().all(|d| d.code.code == "E0005"));
-    assert_eq!(parsed.ast.unwrap().rules.len(), 63_000);
+    assert_eq!(parsed.ast.unwrap().rules.len(), 1_000);
+}
+
+#[test]
+fn one_very_long_line() {
+    // A single item on one 300 kB line: nothing in the parser may be quadratic in line length.
+    let condition = vec!["init on(a, b)"; 20_000].join(" and ");
+    let text = format!("rules long for serving\nrule r: use tray when {condition} confidence 1\n");
+    let file = SourceFile::new("long.irs", text);
+    let parsed = syntax::parse_rules(&file);
+    assert!(parsed.diags.is_empty(), "{}", plain(&parsed.diags));
+    let rules = parsed.ast.unwrap().rules;
+    match &rules[0].when {
+        irs::syntax::ast::Cond::And(parts, _) => assert_eq!(parts.len(), 20_000),
+        other => panic!("expected one conjunction, got {other:?}"),
+    }
 }
