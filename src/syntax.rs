@@ -61,7 +61,7 @@ pub fn parse_domain(file: &Arc<SourceFile>) -> Parsed<ast::DomainFile> {
     let items = parse_items(file, FileKind::Domain, &chunks, &mut diags, |text| P::parse(Rule::domain_item_only, text), to_ast::domain_item);
     let ast = header.and_then(|(header, cx)| {
         let name = to_ast::ident(cx, &first_ident(&header)?);
-        let span = file_span(cx, &header, items.iter().map(domain_item_span).last());
+        let span = file_span(cx, &header, items.last().map(domain_item_span));
         Some(ast::DomainFile { name, items, span })
     });
     Parsed { ast, diags }
@@ -83,7 +83,7 @@ pub fn parse_problem(file: &Arc<SourceFile>) -> Parsed<ast::ProblemFile> {
     let items = parse_items(file, FileKind::Problem, &chunks, &mut diags, |text| P::parse(Rule::problem_item_only, text), to_ast::problem_item);
     let ast = header.and_then(|(header, cx)| {
         let (name, domain) = two_idents(cx, &header)?;
-        let span = file_span(cx, &header, items.iter().map(problem_item_span).last());
+        let span = file_span(cx, &header, items.last().map(problem_item_span));
         Some(ast::ProblemFile { name, domain, items, span })
     });
     Parsed { ast, diags }

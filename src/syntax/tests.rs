@@ -1,6 +1,7 @@
 //! Unit tests of the parser through one `check` helper per kind of input.
 //!
 //! ASTs are shown as compact s-expressions (spans are checked separately, by slicing the source).
+#![expect(clippy::expect_used, clippy::panic, clippy::indexing_slicing, reason = "a test fails by panicking")]
 
 use std::fmt::Write as _;
 use std::sync::Arc;

@@ -3,6 +3,7 @@
 //! `tests/fixtures/parse/ok/*` must parse without diagnostics (the snapshot is the AST);
 //! `tests/fixtures/parse/err/*` start with `# expect: CODE`, which must be among the diagnostics
 //! (the snapshot is the rendered diagnostics). The extension selects the language.
+#![expect(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing, reason = "a test fails by panicking")]
 
 use std::path::Path;
 
