@@ -264,6 +264,38 @@ fn hostile_input_never_panics() {
 }
 
 #[test]
+fn failures_deep_inside_nesting_do_not_backtrack_exponentially() {
+    // Each shape nests just below the bound and fails at the innermost point; with exponential
+    // backtracking any of them would run for years.
+    let depth = lex::MAX_NESTING / 2 - 1;
+    let shapes = [
+        (FileKind::Domain, format!("domain d\naction a()\n  pre {}a() and{}\n", "(".repeat(depth), ")".repeat(depth))),
+        (FileKind::Rules, format!("rules r for d\nrule x: use t\n  when {}init a(b) and{}\n", "count(o: t where ".repeat(depth), ") >= 1".repeat(depth))),
+        (FileKind::Rules, format!("rules r for d\nrule x: use t\n  when {}init a(b) or{}\n", "not (".repeat(depth / 2), ")".repeat(depth / 2))),
+        (FileKind::Problem, format!("problem p for d\nbody b: sphere({}1 +{}) at (0, 0, 0)\n", "f((".repeat(depth / 2), "))".repeat(depth / 2))),
+        (FileKind::Problem, format!("problem p for d\nobject {}x +{}: t\n", "a{".repeat(depth), "}".repeat(depth))),
+    ];
+    for (kind, text) in shapes {
+        let parsed = parse(&file(&text), kind);
+        assert_eq!(parsed.diags.len(), 1, "{text}");
+    }
+}
+
+#[test]
+fn diagnostics_of_random_input_stay_inside_the_file() {
+    for seed in 1..100u64 {
+        let bytes = pseudo_random_bytes(seed * 7919, 200);
+        let mut text = String::from_utf8_lossy(&bytes).into_owned();
+        text.insert_str(0, "domain d\ntype ");
+        let source = file(&text);
+        for diag in parse(&source, FileKind::Domain).diags {
+            let span = diag.primary.span;
+            assert!(span.end <= text.len() && text.is_char_boundary(span.start) && text.is_char_boundary(span.end));
+        }
+    }
+}
+
+#[test]
 fn nesting_within_the_bound_parses() {
     let depth = lex::MAX_NESTING - 1;
     let text = format!("domain d\naction a()\n  pre {}a(){}\n", "(".repeat(depth), ")".repeat(depth));
