@@ -206,20 +206,25 @@ pub fn word_end(bytes: &[u8], start: usize) -> usize {
     pos
 }
 
-/// Per bracket level: prefix operators (`not`, unary `-`) still open and quantifiers seen.
+/// Per bracket level: prefix operators (`not`, unary `-`) still open, quantifiers seen, and
+/// binary or postfix operators in the current expression.
 #[derive(Default)]
 struct Level {
     prefixes: usize,
     quants: usize,
+    ops: usize,
 }
 
 /// Scans a chunk for the first lexical problem; spans are relative to `text`.
 ///
-/// The nesting measure is an upper bound on the parser's recursion: every open bracket, plus
-/// every `not`, `forall`, `exists` and unary `-` inside the open brackets. A prefix operator's
-/// operand ends at the next `and`, `or`, `,` or binary operator of its level, so those reset the
-/// level's count, unless a quantifier at that level could still be open: its `where` filter may
-/// contain `and` while its body is still to come.
+/// The nesting measure is an upper bound on the depth of the parse tree and of the AST: every
+/// open bracket, plus every `not`, `forall`, `exists` and unary `-` inside the open brackets, plus
+/// the binary (`+ - * /`) and postfix (`.0`, `[i]`) operators of each open expression, which the
+/// grammar matches in a loop but which build left-nested trees. A prefix operator's operand ends
+/// at the next `and`, `or`, `,` or binary operator of its level, so those reset the level's
+/// prefix count, unless a quantifier at that level could still be open: its `where` filter may
+/// contain `and` while its body is still to come. An expression ends at `,`, which resets the
+/// operator count.
 pub fn check(text: &str) -> Option<LexError> {
     let bytes = text.as_bytes();
     let mut levels: Vec<Level> = vec![Level::default()];
@@ -248,15 +253,31 @@ pub fn check(text: &str) -> Option<LexError> {
             },
             Tok::Punct => match bytes.get(token.start).copied() {
                 Some(b'(' | b'[' | b'{') => {
+                    if bytes.get(token.start) == Some(&b'[') && prev.is_some_and(|p| is_value_end(text, p)) {
+                        operator(&mut levels, &mut depth);
+                    }
                     depth += 1;
                     levels.push(Level::default());
                 }
                 Some(b')' | b']' | b'}') if levels.len() > 1 => {
                     if let Some(level) = levels.pop() {
-                        depth = depth.saturating_sub(1 + level.prefixes + level.quants);
+                        depth = depth.saturating_sub(1 + level.prefixes + level.quants + level.ops);
                     }
                 }
-                Some(b',' | b'+' | b'*' | b'/') => reset(&mut levels, &mut depth),
+                Some(b',') => {
+                    reset(&mut levels, &mut depth);
+                    if let Some(level) = levels.last_mut() {
+                        depth = depth.saturating_sub(level.ops);
+                        level.ops = 0;
+                    }
+                }
+                Some(b'+' | b'*' | b'/') => {
+                    reset(&mut levels, &mut depth);
+                    operator(&mut levels, &mut depth);
+                }
+                Some(b'.') if token.end == token.start + 1 && prev.is_some_and(|p| is_value_end(text, p)) => {
+                    operator(&mut levels, &mut depth);
+                }
                 Some(b'-') => {
                     let after_value = prev.is_some_and(|p| is_value_end(text, p));
                     let next = bytes.get(token.end).copied();
@@ -269,6 +290,7 @@ pub fn check(text: &str) -> Option<LexError> {
                             return Some(LexError::UnspacedMinus(Span::new(left, right)));
                         }
                         reset(&mut levels, &mut depth);
+                        operator(&mut levels, &mut depth);
                     } else if !next.is_some_and(|b| b.is_ascii_digit() || b == b'.') {
                         depth += 1;
                         if let Some(level) = levels.last_mut() {
@@ -287,6 +309,13 @@ pub fn check(text: &str) -> Option<LexError> {
         prev = Some(token);
     }
     None
+}
+
+fn operator(levels: &mut [Level], depth: &mut usize) {
+    if let Some(level) = levels.last_mut() {
+        level.ops += 1;
+        *depth += 1;
+    }
 }
 
 fn reset(levels: &mut [Level], depth: &mut usize) {

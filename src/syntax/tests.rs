@@ -261,6 +261,15 @@ fn hostile_input_never_panics() {
     assert_eq!(parse_problem(&file(&braces)).diags.len(), 1);
     let effects = format!("domain d\naction a()\n  eff {}a()\n", "forall x: t: ".repeat(100_000));
     assert_eq!(parse_domain(&file(&effects)).diags.len(), 1);
+    // Operator and postfix chains are iterative in the grammar but build left-nested trees,
+    // which every later recursive walk (and `Drop`) would descend.
+    for chain in [" + 1".repeat(100_000), ".0".repeat(100_000), "[0]".repeat(100_000), " * 2 - 1".repeat(50_000)] {
+        let text = format!("problem p for d\nbody b: sphere(x{chain}) at (0, 0, 0)\n");
+        let codes: Vec<_> = parse_problem(&file(&text)).diags.iter().map(|d| d.code.code).collect();
+        assert_eq!(codes, ["E0007"]);
+    }
+    let fine = format!("problem p for d\nbody b: sphere(x{}) at (0, 0, 0)\n", " + 1".repeat(lex::MAX_NESTING - 1));
+    assert!(parse_problem(&file(&fine)).diags.is_empty());
 }
 
 #[test]
