@@ -83,7 +83,7 @@ pub static NESTING_TOO_DEEP: Code = Code {
     code: "E0007",
     name: "nesting-too-deep",
     severity: Severity::Error,
-    summary: "brackets, negations or quantifiers are nested more than 100 levels deep",
+    summary: "brackets, negations, quantifiers or operator chains are nested more than 100 levels deep",
     why: "the parser bounds nesting so that no input can exhaust its stack; no hand-written or \
           learned item comes close to the bound",
     example: "domain kitchen\n\naction a()\n  pre not not not ... (100 times) done()\n",
