@@ -249,8 +249,7 @@ pub fn foreign_item(file: &Arc<SourceFile>, kind: FileKind, keyword: &str, forei
 
 fn token_help(expected: &[&str], found: &str, kind: Tok) -> Option<String> {
     const RESERVED: &[&str] = &[
-        "and", "or", "not", "forall", "exists", "where", "true", "count", "distance", "misplaced", "init", "goal", "for",
-        "in",
+        "and", "or", "not", "forall", "exists", "where", "true", "count", "distance", "misplaced", "for", "in",
     ];
     if kind == Tok::Word && expected.contains(&"identifier") && RESERVED.contains(&found) {
         return Some(format!("`{found}` is a reserved keyword and cannot be used as a name"));

@@ -1,7 +1,6 @@
 //! Unit tests of the parser through one `check` helper per kind of input.
 //!
 //! ASTs are shown as compact s-expressions (spans are checked separately, by slicing the source).
-#![expect(clippy::expect_used, clippy::panic, clippy::indexing_slicing, reason = "a test fails by panicking")]
 
 use std::fmt::Write as _;
 use std::sync::Arc;
@@ -185,6 +184,7 @@ fn expression_precedence() {
     check_expr("n - -1", "(Sub n -1)");
     check_expr("obj{i}_top{j + 1}", "obj{i}_top{(Add j 1)}");
     check_expr("{goal_at.0}", "{(. goal_at 0)}");
+    check_expr("{goal.0}_{init}", "{(. goal 0)}_{init}");
     check_expr("(((1)))", "1");
 }
 
