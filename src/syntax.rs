@@ -165,44 +165,97 @@ fn parse_header<'i, L: Lang>(
     }
 }
 
+/// Files at least this large have their items parsed on several threads.
+const PARALLEL_MIN_BYTES: usize = 256 * 1024;
+
+/// The stack of each parsing thread. The nesting bound is sized for 2 MiB; this leaves headroom.
+const THREAD_STACK_BYTES: usize = 8 << 20;
+
 /// Parses every item chunk on its own; broken items are reported and dropped.
-fn parse_items<'i, L: Lang, T>(
+///
+/// Items are independent, so a large file's chunks are split into one contiguous group per core
+/// and parsed in parallel; the results are concatenated in chunk order, so the output is exactly
+/// that of a sequential parse.
+fn parse_items<'i, L: Lang, T: Send>(
     file: &'i Arc<SourceFile>,
     kind: FileKind,
     chunks: &[lex::Chunk],
     diags: &mut Vec<Diag>,
-    parse: impl Fn(&'i str) -> PestResult<'i, L>,
-    convert: impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed>,
+    parse: impl Fn(&'i str) -> PestResult<'i, L> + Sync,
+    convert: impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed> + Sync,
 ) -> Vec<T> {
-    let mut items = Vec::with_capacity(chunks.len());
-    for chunk in chunks {
-        if let Some(foreign) = chunk.foreign {
-            diags.push(errors::foreign_item(file, kind, chunk.keyword, foreign, chunk.start));
-            continue;
-        }
-        let context = errors::Context { file, kind, start: chunk.start, end: chunk.end, keyword: Some(chunk.keyword) };
-        let text = file.text.get(chunk.start..chunk.end).unwrap_or("");
-        if let Some(error) = lex::check(text) {
-            diags.push(errors::from_lex(context, &error));
-            continue;
-        }
-        let cx = Cx { offset: chunk.start };
-        match parse(text) {
-            Ok(mut pairs) => match pairs.next().map(|pair| convert(cx, &pair)) {
-                Some(Ok(item)) => items.push(item),
-                Some(Err(Malformed(span))) => diags.push(errors::malformed(context, span)),
-                None => diags.push(errors::malformed(context, Span::new(chunk.start, chunk.start))),
-            },
-            Err(error) => {
-                let retried = errors::clause_before(text, errors::error_pos(&error)).and_then(|(line_start, clause)| {
-                    let cut = parse(text.get(..line_start)?).err()?;
-                    Some(errors::from_pest(context, &cut, Some(clause)))
-                });
-                diags.push(retried.unwrap_or_else(|| errors::from_pest(context, &error, None)));
-            }
+    let parse_group = |group: &[lex::Chunk]| -> Vec<Result<T, Diag>> {
+        group.iter().map(|chunk| parse_chunk(file, kind, chunk, &parse, &convert)).collect()
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+    let results: Vec<Result<T, Diag>> = if file.text.len() >= PARALLEL_MIN_BYTES && threads > 1 && chunks.len() > 1 {
+        let group_len = chunks.len().div_ceil(threads);
+        std::thread::scope(|scope| {
+            let spawned: Vec<_> = chunks
+                .chunks(group_len)
+                .map(|group| {
+                    let handle = std::thread::Builder::new()
+                        .stack_size(THREAD_STACK_BYTES)
+                        .spawn_scoped(scope, move || parse_group(group));
+                    (group, handle)
+                })
+                .collect();
+            spawned
+                .into_iter()
+                .flat_map(|(group, handle)| {
+                    // A thread that could not be started (or, which cannot happen, panicked)
+                    // leaves its group to this thread.
+                    match handle.map_err(|_| ()).and_then(|h| h.join().map_err(|_| ())) {
+                        Ok(results) => results,
+                        Err(()) => parse_group(group),
+                    }
+                })
+                .collect()
+        })
+    } else {
+        parse_group(chunks)
+    };
+    let mut items = Vec::with_capacity(results.len());
+    for result in results {
+        match result {
+            Ok(item) => items.push(item),
+            Err(diag) => diags.push(diag),
         }
     }
     items
+}
+
+/// Parses one item chunk: the item, or the one diagnostic that drops it.
+fn parse_chunk<'i, L: Lang, T>(
+    file: &'i Arc<SourceFile>,
+    kind: FileKind,
+    chunk: &lex::Chunk,
+    parse: &impl Fn(&'i str) -> PestResult<'i, L>,
+    convert: &impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed>,
+) -> Result<T, Diag> {
+    if let Some(foreign) = chunk.foreign {
+        return Err(errors::foreign_item(file, kind, chunk.keyword, foreign, chunk.start));
+    }
+    let context = errors::Context { file, kind, start: chunk.start, end: chunk.end, keyword: Some(chunk.keyword) };
+    let text = file.text.get(chunk.start..chunk.end).unwrap_or("");
+    if let Some(error) = lex::check(text) {
+        return Err(errors::from_lex(context, &error));
+    }
+    let cx = Cx { offset: chunk.start };
+    match parse(text) {
+        Ok(mut pairs) => match pairs.next().map(|pair| convert(cx, &pair)) {
+            Some(Ok(item)) => Ok(item),
+            Some(Err(Malformed(span))) => Err(errors::malformed(context, span)),
+            None => Err(errors::malformed(context, Span::new(chunk.start, chunk.start))),
+        },
+        Err(error) => {
+            let retried = errors::clause_before(text, errors::error_pos(&error)).and_then(|(line_start, clause)| {
+                let cut = parse(text.get(..line_start)?).err()?;
+                Some(errors::from_pest(context, &cut, Some(clause)))
+            });
+            Err(retried.unwrap_or_else(|| errors::from_pest(context, &error, None)))
+        }
+    }
 }
 
 /// From the header to the end of the last item that was kept.
