@@ -184,11 +184,11 @@ fn parse_items<'i, L: Lang, T: Send>(
     parse: impl Fn(&'i str) -> PestResult<'i, L> + Sync,
     convert: impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed> + Sync,
 ) -> Vec<T> {
-    let parse_group = |group: &[lex::Chunk]| -> Vec<Result<T, Diag>> {
+    let parse_group = |group: &[lex::Chunk]| -> Vec<Result<T, Box<Diag>>> {
         group.iter().map(|chunk| parse_chunk(file, kind, chunk, &parse, &convert)).collect()
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
-    let results: Vec<Result<T, Diag>> = if file.text.len() >= PARALLEL_MIN_BYTES && threads > 1 && chunks.len() > 1 {
+    let results: Vec<Result<T, Box<Diag>>> = if file.text.len() >= PARALLEL_MIN_BYTES && threads > 1 && chunks.len() > 1 {
         let group_len = chunks.len().div_ceil(threads);
         std::thread::scope(|scope| {
             let spawned: Vec<_> = chunks
@@ -219,7 +219,7 @@ fn parse_items<'i, L: Lang, T: Send>(
     for result in results {
         match result {
             Ok(item) => items.push(item),
-            Err(diag) => diags.push(diag),
+            Err(diag) => diags.push(*diag),
         }
     }
     items
@@ -232,28 +232,28 @@ fn parse_chunk<'i, L: Lang, T>(
     chunk: &lex::Chunk,
     parse: &impl Fn(&'i str) -> PestResult<'i, L>,
     convert: &impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed>,
-) -> Result<T, Diag> {
+) -> Result<T, Box<Diag>> {
     if let Some(foreign) = chunk.foreign {
-        return Err(errors::foreign_item(file, kind, chunk.keyword, foreign, chunk.start));
+        return Err(Box::new(errors::foreign_item(file, kind, chunk.keyword, foreign, chunk.start)));
     }
     let context = errors::Context { file, kind, start: chunk.start, end: chunk.end, keyword: Some(chunk.keyword) };
     let text = file.text.get(chunk.start..chunk.end).unwrap_or("");
     if let Some(error) = lex::check(text) {
-        return Err(errors::from_lex(context, &error));
+        return Err(Box::new(errors::from_lex(context, &error)));
     }
     let cx = Cx { offset: chunk.start };
     match parse(text) {
         Ok(mut pairs) => match pairs.next().map(|pair| convert(cx, &pair)) {
             Some(Ok(item)) => Ok(item),
-            Some(Err(Malformed(span))) => Err(errors::malformed(context, span)),
-            None => Err(errors::malformed(context, Span::new(chunk.start, chunk.start))),
+            Some(Err(Malformed(span))) => Err(Box::new(errors::malformed(context, span))),
+            None => Err(Box::new(errors::malformed(context, Span::new(chunk.start, chunk.start)))),
         },
         Err(error) => {
             let retried = errors::clause_before(text, errors::error_pos(&error)).and_then(|(line_start, clause)| {
                 let cut = parse(text.get(..line_start)?).err()?;
                 Some(errors::from_pest(context, &cut, Some(clause)))
             });
-            Err(retried.unwrap_or_else(|| errors::from_pest(context, &error, None)))
+            Err(Box::new(retried.unwrap_or_else(|| errors::from_pest(context, &error, None))))
         }
     }
 }

@@ -122,7 +122,12 @@ fn ten_megabyte_file_with_errors() {
     let parsed = syntax::parse_rules(&file);
     assert_eq!(parsed.diags.len(), 6_000);
     assert!(parsed.diags.iter().all(|d| d.code.code == "E0005"));
-    assert_eq!(parsed.ast.unwrap().rules.len(), 1_000);
+    // Large files are parsed on several threads; the output must still be in file order.
+    assert!(parsed.diags.windows(2).all(|w| w[0].primary.span.start < w[1].primary.span.start));
+    let rules = parsed.ast.unwrap().rules;
+    assert_eq!(rules.len(), 1_000);
+    assert!(rules.windows(2).all(|w| w[0].span.start < w[1].span.start));
+    assert_eq!(rules[999].name.name, "good6993");
 }
 
 #[test]
