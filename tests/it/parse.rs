@@ -12,7 +12,16 @@ use irs::syntax::{self, ast::AnyFile, Parsed};
 
 fn parse_path(path: &Path) -> (std::sync::Arc<SourceFile>, Parsed<AnyFile>) {
     let text = std::fs::read_to_string(path).unwrap();
-    let name = format!("{}/{}", path.parent().unwrap().file_name().unwrap().to_str().unwrap(), path.file_name().unwrap().to_str().unwrap());
+    let name = format!(
+        "{}/{}",
+        path.parent()
+            .unwrap()
+            .file_name()
+            .unwrap()
+            .to_str()
+            .unwrap(),
+        path.file_name().unwrap().to_str().unwrap()
+    );
     let kind = FileKind::from_path(&name).unwrap();
     let file = SourceFile::new(name, text);
     let parsed = syntax::parse(&file, kind);
@@ -23,7 +32,12 @@ fn parse_path(path: &Path) -> (std::sync::Arc<SourceFile>, Parsed<AnyFile>) {
 fn ok_fixtures() {
     insta::glob!("../fixtures/parse", "ok/*.irs*", |path| {
         let (file, parsed) = parse_path(path);
-        assert!(parsed.diags.is_empty(), "{}:\n{}", path.display(), plain(&parsed.diags));
+        assert!(
+            parsed.diags.is_empty(),
+            "{}:\n{}",
+            path.display(),
+            plain(&parsed.diags)
+        );
         let ast = parsed.ast.expect("an ok fixture has an AST");
         check_spans(&file.text, &format!("{ast:?}"));
         insta::assert_snapshot!(format!("{ast:#?}"));
@@ -35,7 +49,10 @@ fn err_fixtures() {
     insta::glob!("../fixtures/parse", "err/*.irs*", |path| {
         let (file, parsed) = parse_path(path);
         let first_line = file.text.lines().next().unwrap_or("");
-        let code = first_line.strip_prefix("# expect: ").unwrap_or_else(|| panic!("{} lacks `# expect: CODE`", path.display())).trim();
+        let code = first_line
+            .strip_prefix("# expect: ")
+            .unwrap_or_else(|| panic!("{} lacks `# expect: CODE`", path.display()))
+            .trim();
         assert!(
             parsed.diags.iter().any(|d| d.code.code == code),
             "{}: expected {code} among:\n{}",
@@ -55,10 +72,19 @@ fn check_spans(text: &str, dump: &str) {
         let (start, rest) = rest.split_once(", end: ").unwrap();
         let end = rest.split_once(' ').unwrap().0;
         let (start, end): (usize, usize) = (start.parse().unwrap(), end.parse().unwrap());
-        let slice = text.get(start..end).unwrap_or_else(|| panic!("span {start}..{end} not on char boundaries"));
+        let slice = text
+            .get(start..end)
+            .unwrap_or_else(|| panic!("span {start}..{end} not on char boundaries"));
         assert!(!slice.is_empty(), "empty span at {start}");
-        assert_eq!(slice.trim(), slice, "span {start}..{end} has surrounding whitespace");
-        assert!(!slice.lines().last().unwrap().contains('#') || slice.contains('"'), "span {start}..{end} ends in a comment: {slice:?}");
+        assert_eq!(
+            slice.trim(),
+            slice,
+            "span {start}..{end} has surrounding whitespace"
+        );
+        assert!(
+            !slice.lines().last().unwrap().contains('#') || slice.contains('"'),
+            "span {start}..{end} ends in a comment: {slice:?}"
+        );
         let before = &dump[..at];
         if let Some(name_at) = before.rfind("Ident { name: \"") {
             let name = before[name_at + 15..].split('"').next().unwrap();
@@ -114,7 +140,9 @@ fn ten_megabyte_file_with_errors() {
         if i % 7 == 0 {
             text.push_str(&format!("rule good{i}: use tray\n  when init on(a, b) and goal on(b, _)\n  confidence 0.5\n\n"));
         } else {
-            text.push_str(&format!("rule bad{i}: use tray\n  when init on(a, 1.2.3)\n{padding}\n"));
+            text.push_str(&format!(
+                "rule bad{i}: use tray\n  when init on(a, 1.2.3)\n{padding}\n"
+            ));
         }
     }
     assert!(text.len() > 10_000_000, "{} bytes", text.len());
@@ -123,7 +151,10 @@ fn ten_megabyte_file_with_errors() {
     assert_eq!(parsed.diags.len(), 6_000);
     assert!(parsed.diags.iter().all(|d| d.code.code == "E0005"));
     // Large files are parsed on several threads; the output must still be in file order.
-    assert!(parsed.diags.windows(2).all(|w| w[0].primary.span.start < w[1].primary.span.start));
+    assert!(parsed
+        .diags
+        .windows(2)
+        .all(|w| w[0].primary.span.start < w[1].primary.span.start));
     let rules = parsed.ast.unwrap().rules;
     assert_eq!(rules.len(), 1_000);
     assert!(rules.windows(2).all(|w| w[0].span.start < w[1].span.start));
