@@ -240,39 +240,54 @@ fn filter<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Option<Box<C
 /// `or` become one chain; a one-operand chain is just the operand).
 pub fn cond<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
     let depth = deeper(cx, pair, depth)?;
-    let mut operands = Vec::new();
+    let mut operands = Operands::None;
     for conj_pair in children(pair, Kind::conj) {
-        let operand = conj(cx, &conj_pair, depth)?;
-        match operand {
-            Cond::Or(inner, _) => operands.extend(inner),
+        match conj(cx, &conj_pair, depth)? {
+            Cond::Or(inner, _) => inner.into_iter().for_each(|c| operands.push(c)),
             other => operands.push(other),
         }
     }
-    chain(cx, pair, operands, Cond::Or)
+    operands.finish(cx.span(pair), Cond::Or)
 }
 
 fn conj<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
     let depth = deeper(cx, pair, depth)?;
-    let mut operands = Vec::new();
+    let mut operands = Operands::None;
     for unary_pair in children(pair, Kind::unary) {
         match unary(cx, &unary_pair, depth)? {
-            Cond::And(inner, _) => operands.extend(inner),
+            Cond::And(inner, _) => inner.into_iter().for_each(|c| operands.push(c)),
             other => operands.push(other),
         }
     }
-    chain(cx, pair, operands, Cond::And)
+    operands.finish(cx.span(pair), Cond::And)
 }
 
-fn chain<L: Lang>(
-    cx: Cx,
-    pair: &Pair<'_, L>,
-    mut operands: Vec<Cond>,
-    make: fn(Vec<Cond>, Span) -> Cond,
-) -> Res<Cond> {
-    if operands.len() > 1 {
-        Ok(make(operands, cx.span(pair)))
-    } else {
-        operands.pop().ok_or_else(|| Malformed(cx.span(pair)))
+/// The operands of an `and` or `or` chain. Most chains have one operand (every `where` filter
+/// and every parenthesised atom goes through both levels), so no vector is allocated for them.
+enum Operands {
+    None,
+    One(Cond),
+    Many(Vec<Cond>),
+}
+
+impl Operands {
+    fn push(&mut self, operand: Cond) {
+        *self = match std::mem::replace(self, Operands::None) {
+            Operands::None => Operands::One(operand),
+            Operands::One(first) => Operands::Many(vec![first, operand]),
+            Operands::Many(mut all) => {
+                all.push(operand);
+                Operands::Many(all)
+            }
+        };
+    }
+
+    fn finish(self, span: Span, make: fn(Vec<Cond>, Span) -> Cond) -> Res<Cond> {
+        match self {
+            Operands::None => Err(Malformed(span)),
+            Operands::One(only) => Ok(only),
+            Operands::Many(all) => Ok(make(all, span)),
+        }
     }
 }
 
