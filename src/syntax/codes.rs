@@ -12,6 +12,7 @@ pub static ALL: &[&Code] = &[
     &UNSPACED_MINUS,
     &NESTING_TOO_DEEP,
     &FOREIGN_ITEM,
+    &INVALID_CHARACTER,
 ];
 
 pub static SYNTAX_ERROR: Code = Code {
@@ -40,7 +41,8 @@ pub static TEXT_BEFORE_FIRST_ITEM: Code = Code {
     name: "text-before-first-item",
     severity: Severity::Error,
     summary: "text between the header and the first item that belongs to no item",
-    why: "every line after the header must be part of an item, and an item starts with its keyword \
+    why:
+        "every line after the header must be part of an item, and an item starts with its keyword \
           at the start of a line; stray text is usually a misspelt item keyword",
     example: "domain kitchen\ntypo item\n",
     fix: "domain kitchen\ntype item\n",
@@ -82,7 +84,8 @@ pub static NESTING_TOO_DEEP: Code = Code {
     code: "E0007",
     name: "nesting-too-deep",
     severity: Severity::Error,
-    summary: "brackets, negations or quantifiers are nested more than 100 levels deep",
+    summary:
+        "brackets, negations, quantifiers or operator chains are nested more than 100 levels deep",
     why: "the parser bounds nesting so that no input can exhaust its stack; no hand-written or \
           learned item comes close to the bound",
     example: "domain kitchen\n\naction a()\n  pre not not not ... (100 times) done()\n",
@@ -98,4 +101,17 @@ pub static FOREIGN_ITEM: Code = Code {
           and auxiliaries; problems (`.irsp`) objects, facts and the scene; rule files (`.irs`) rules",
     example: "domain kitchen\n\nrule r: use tray\n  when init on(a, b)\n",
     fix: "move the rule into a rule file, e.g. `kitchen.irs` starting with `rules starter for kitchen`",
+};
+
+pub static INVALID_CHARACTER: Code = Code {
+    code: "E0009",
+    name: "invalid-character",
+    severity: Severity::Error,
+    summary: "a character that cannot appear outside strings and comments",
+    why:
+        "the languages are written in ASCII: names use letters, digits, `_` and `-`, and only tab, \
+          newline and carriage return count as white space; anything else is usually a typo or a \
+          character pasted from a word processor",
+    example: "domain kitchen\n\ntype café\n",
+    fix: "domain kitchen\n\ntype cafe\n",
 };

@@ -51,7 +51,12 @@ fn trim_trivia_end(input: &str, start: usize, mut end: usize) -> usize {
         while end > start && is_space(bytes.get(end - 1)) {
             end -= 1;
         }
-        let line_start = input.get(..end).and_then(|s| s.rfind('\n')).map_or(0, |i| i + 1).max(start);
+        // Only the span's own text is searched, so that trimming stays linear in the span even
+        // on a very long line.
+        let line_start = input
+            .get(start..end)
+            .and_then(|s| s.rfind('\n'))
+            .map_or(start, |i| start + i + 1);
         match input.get(line_start..end).and_then(comment_start) {
             Some(offset) => end = line_start + offset,
             None => return end,
@@ -81,11 +86,15 @@ fn kind<L: Lang>(pair: &Pair<'_, L>) -> Kind {
 
 /// The children of `pair` of the given kind.
 fn children<'i, L: Lang>(pair: &Pair<'i, L>, wanted: Kind) -> impl Iterator<Item = Pair<'i, L>> {
-    pair.clone().into_inner().filter(move |child| kind(child) == wanted)
+    pair.clone()
+        .into_inner()
+        .filter(move |child| kind(child) == wanted)
 }
 
 fn first<'i, L: Lang>(cx: Cx, pair: &Pair<'i, L>, wanted: Kind) -> Res<Pair<'i, L>> {
-    children(pair, wanted).next().ok_or_else(|| Malformed(cx.span(pair)))
+    children(pair, wanted)
+        .next()
+        .ok_or_else(|| Malformed(cx.span(pair)))
 }
 
 fn has<L: Lang>(pair: &Pair<'_, L>, wanted: Kind) -> bool {
@@ -107,7 +116,10 @@ fn deeper<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<usize> {
 // ---------------------------------------------------------------------------------------------
 
 pub fn ident<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Ident {
-    Ident { name: pair.as_str().to_string(), span: cx.span(pair) }
+    Ident {
+        name: pair.as_str().to_string(),
+        span: cx.span(pair),
+    }
 }
 
 fn idents<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Vec<Ident> {
@@ -115,19 +127,29 @@ fn idents<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Vec<Ident> {
 }
 
 fn nth_ident<L: Lang>(cx: Cx, pair: &Pair<'_, L>, n: usize) -> Res<Ident> {
-    children(pair, Kind::ident).nth(n).map(|p| ident(cx, &p)).ok_or_else(|| Malformed(cx.span(pair)))
+    children(pair, Kind::ident)
+        .nth(n)
+        .map(|p| ident(cx, &p))
+        .ok_or_else(|| Malformed(cx.span(pair)))
 }
 
 pub fn number<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Number> {
     let text = pair.as_str();
     let value: f64 = text.parse().map_err(|_| Malformed(cx.span(pair)))?;
     let int = !text.contains(['.', 'e', 'E']);
-    Ok(Number { value, int, span: cx.span(pair) })
+    Ok(Number {
+        value,
+        int,
+        span: cx.span(pair),
+    })
 }
 
 fn string<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> StrLit {
     let raw = pair.as_str();
-    let inner = raw.strip_prefix('"').and_then(|s| s.strip_suffix('"')).unwrap_or(raw);
+    let inner = raw
+        .strip_prefix('"')
+        .and_then(|s| s.strip_suffix('"'))
+        .unwrap_or(raw);
     let mut value = String::with_capacity(inner.len());
     let mut chars = inner.chars();
     while let Some(c) = chars.next() {
@@ -139,15 +161,28 @@ fn string<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> StrLit {
             value.push(c);
         }
     }
-    StrLit { value, span: cx.span(pair) }
+    StrLit {
+        value,
+        span: cx.span(pair),
+    }
 }
 
 fn typed_var<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<TypedVar> {
-    Ok(TypedVar { name: nth_ident(cx, pair, 0)?, ty: nth_ident(cx, pair, 1)?, span: cx.span(pair) })
+    let mut names = children(pair, Kind::ident);
+    match (names.next(), names.next()) {
+        (Some(name), Some(ty)) => Ok(TypedVar {
+            name: ident(cx, &name),
+            ty: ident(cx, &ty),
+            span: cx.span(pair),
+        }),
+        _ => Err(Malformed(cx.span(pair))),
+    }
 }
 
 fn typed_vars<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<TypedVar>> {
-    children(pair, Kind::typed_var).map(|p| typed_var(cx, &p)).collect()
+    children(pair, Kind::typed_var)
+        .map(|p| typed_var(cx, &p))
+        .collect()
 }
 
 fn term<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Term> {
@@ -168,19 +203,26 @@ fn terms<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<Term>> {
 
 /// `[init|goal] pred(args)`: the first identifier is the predicate, the rest are arguments.
 fn atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Atom> {
-    let qualifier = if has(pair, Kind::kw_init) {
-        Some(Qualifier::Init)
-    } else if has(pair, Kind::kw_goal) {
-        Some(Qualifier::Goal)
-    } else {
-        None
-    };
-    let mut all = terms(cx, pair)?.into_iter();
-    let pred = match all.next() {
-        Some(Term::Name(pred)) => pred,
-        _ => return Err(Malformed(cx.span(pair))),
-    };
-    Ok(Atom { qualifier, pred, args: all.collect(), span: cx.span(pair) })
+    let mut qualifier = None;
+    let mut pred = None;
+    let mut args = Vec::new();
+    for child in pair.clone().into_inner() {
+        match kind(&child) {
+            Kind::kw_init => qualifier = Some(Qualifier::Init),
+            Kind::kw_goal => qualifier = Some(Qualifier::Goal),
+            Kind::ident if pred.is_none() => pred = Some(ident(cx, &child)),
+            Kind::ident => args.push(Term::Name(ident(cx, &child))),
+            Kind::wildcard => args.push(Term::Wildcard(cx.span(&child))),
+            _ => {}
+        }
+    }
+    let pred = pred.ok_or_else(|| Malformed(cx.span(pair)))?;
+    Ok(Atom {
+        qualifier,
+        pred,
+        args,
+        span: cx.span(pair),
+    })
 }
 
 fn filter<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Option<Box<Cond>>> {
@@ -198,34 +240,54 @@ fn filter<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Option<Box<C
 /// `or` become one chain; a one-operand chain is just the operand).
 pub fn cond<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
     let depth = deeper(cx, pair, depth)?;
-    let mut operands = Vec::new();
+    let mut operands = Operands::None;
     for conj_pair in children(pair, Kind::conj) {
-        let operand = conj(cx, &conj_pair, depth)?;
-        match operand {
-            Cond::Or(inner, _) => operands.extend(inner),
+        match conj(cx, &conj_pair, depth)? {
+            Cond::Or(inner, _) => inner.into_iter().for_each(|c| operands.push(c)),
             other => operands.push(other),
         }
     }
-    chain(cx, pair, operands, Cond::Or)
+    operands.finish(cx.span(pair), Cond::Or)
 }
 
 fn conj<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
     let depth = deeper(cx, pair, depth)?;
-    let mut operands = Vec::new();
+    let mut operands = Operands::None;
     for unary_pair in children(pair, Kind::unary) {
         match unary(cx, &unary_pair, depth)? {
-            Cond::And(inner, _) => operands.extend(inner),
+            Cond::And(inner, _) => inner.into_iter().for_each(|c| operands.push(c)),
             other => operands.push(other),
         }
     }
-    chain(cx, pair, operands, Cond::And)
+    operands.finish(cx.span(pair), Cond::And)
 }
 
-fn chain<L: Lang>(cx: Cx, pair: &Pair<'_, L>, mut operands: Vec<Cond>, make: fn(Vec<Cond>, Span) -> Cond) -> Res<Cond> {
-    if operands.len() > 1 {
-        Ok(make(operands, cx.span(pair)))
-    } else {
-        operands.pop().ok_or_else(|| Malformed(cx.span(pair)))
+/// The operands of an `and` or `or` chain. Most chains have one operand (every `where` filter
+/// and every parenthesised atom goes through both levels), so no vector is allocated for them.
+enum Operands {
+    None,
+    One(Cond),
+    Many(Vec<Cond>),
+}
+
+impl Operands {
+    fn push(&mut self, operand: Cond) {
+        *self = match std::mem::replace(self, Operands::None) {
+            Operands::None => Operands::One(operand),
+            Operands::One(first) => Operands::Many(vec![first, operand]),
+            Operands::Many(mut all) => {
+                all.push(operand);
+                Operands::Many(all)
+            }
+        };
+    }
+
+    fn finish(self, span: Span, make: fn(Vec<Cond>, Span) -> Cond) -> Res<Cond> {
+        match self {
+            Operands::None => Err(Malformed(span)),
+            Operands::One(only) => Ok(only),
+            Operands::Many(all) => Ok(make(all, span)),
+        }
     }
 }
 
@@ -244,13 +306,25 @@ fn unary<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
             Ok(Cond::Not(Box::new(unary(cx, &operand, depth)?), span))
         }
         Kind::quant => {
-            let quant = if has(&inner, Kind::kw_forall) { Quantifier::Forall } else { Quantifier::Exists };
-            let body = first(cx, &inner, Kind::unary)?;
+            let mut quant = Quantifier::Exists;
+            let mut vars = Vec::new();
+            let mut filter = None;
+            let mut body = None;
+            for child in inner.clone().into_inner() {
+                match kind(&child) {
+                    Kind::kw_forall => quant = Quantifier::Forall,
+                    Kind::typed_var => vars.push(typed_var(cx, &child)?),
+                    Kind::cond => filter = Some(Box::new(cond(cx, &child, depth)?)),
+                    Kind::unary => body = Some(Box::new(unary(cx, &child, depth)?)),
+                    _ => {}
+                }
+            }
+            let body = body.ok_or(Malformed(span))?;
             Ok(Cond::Quant {
                 quant,
-                vars: typed_vars(cx, &inner)?,
-                filter: filter(cx, &inner, depth)?,
-                body: Box::new(unary(cx, &body, depth)?),
+                vars,
+                filter,
+                body,
                 span,
             })
         }
@@ -261,9 +335,12 @@ fn unary<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
             let sides = terms(cx, &inner)?;
             let mut sides = sides.into_iter();
             match (sides.next(), sides.next()) {
-                (Some(left), Some(right)) => {
-                    Ok(Cond::Equal { left, right, negated: has(&inner, Kind::ne), span })
-                }
+                (Some(left), Some(right)) => Ok(Cond::Equal {
+                    left,
+                    right,
+                    negated: has(&inner, Kind::ne),
+                    span,
+                }),
                 _ => Err(Malformed(span)),
             }
         }
@@ -299,7 +376,12 @@ fn compare<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
         }
     }
     match (left, op, right) {
-        (Some(left), Some(op), Some(right)) => Ok(Cond::Compare { left, op, right, span }),
+        (Some(left), Some(op), Some(right)) => Ok(Cond::Compare {
+            left,
+            op,
+            right,
+            span,
+        }),
         _ => Err(Malformed(span)),
     }
 }
@@ -309,7 +391,16 @@ fn num_expr<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<NumExpr> {
     match kind(pair) {
         Kind::number => Ok(NumExpr::Number(number(cx, pair)?)),
         Kind::count_expr => {
-            Ok(NumExpr::Count { vars: typed_vars(cx, pair)?, filter: filter(cx, pair, depth)?, span })
+            let mut vars = Vec::new();
+            let mut filter = None;
+            for child in pair.clone().into_inner() {
+                match kind(&child) {
+                    Kind::typed_var => vars.push(typed_var(cx, &child)?),
+                    Kind::cond => filter = Some(Box::new(cond(cx, &child, depth)?)),
+                    _ => {}
+                }
+            }
+            Ok(NumExpr::Count { vars, filter, span })
         }
         Kind::distance_expr => {
             let mut sides = terms(cx, pair)?.into_iter();
@@ -333,7 +424,11 @@ pub fn domain_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<DomainItem> {
         Kind::type_decl => {
             let mut names = idents(cx, pair).into_iter();
             let name = names.next().ok_or(Malformed(span))?;
-            Ok(DomainItem::Type(TypeDecl { name, supertypes: names.collect(), span }))
+            Ok(DomainItem::Type(TypeDecl {
+                name,
+                supertypes: names.collect(),
+                span,
+            }))
         }
         Kind::constant_decl => Ok(DomainItem::Constant(ConstantDecl {
             name: nth_ident(cx, pair, 0)?,
@@ -371,7 +466,11 @@ fn action<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ActionDecl> {
                     .map(|m| {
                         let mut all = terms(cx, &m)?.into_iter();
                         match all.next() {
-                            Some(Term::Name(kind)) => Ok(MotionAtom { kind, args: all.collect(), span: cx.span(&m) }),
+                            Some(Term::Name(kind)) => Ok(MotionAtom {
+                                kind,
+                                args: all.collect(),
+                                span: cx.span(&m),
+                            }),
                             _ => Err(Malformed(cx.span(&m))),
                         }
                     })
@@ -385,12 +484,18 @@ fn action<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ActionDecl> {
 
 /// The `effect` children of `pair`.
 fn effects<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Vec<Effect>> {
-    children(pair, Kind::effect).map(|e| effect(cx, &e, depth)).collect()
+    children(pair, Kind::effect)
+        .map(|e| effect(cx, &e, depth))
+        .collect()
 }
 
 fn effect<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Effect> {
     let depth = deeper(cx, pair, depth)?;
-    let inner = pair.clone().into_inner().next().ok_or_else(|| Malformed(cx.span(pair)))?;
+    let inner = pair
+        .clone()
+        .into_inner()
+        .next()
+        .ok_or_else(|| Malformed(cx.span(pair)))?;
     match kind(&inner) {
         Kind::atom => Ok(Effect::Add(atom(cx, &inner)?)),
         Kind::delete_effect => Ok(Effect::Delete(atom(cx, &first(cx, &inner, Kind::atom)?)?)),
@@ -406,7 +511,10 @@ fn effect<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Effect> {
 
 fn auxiliary<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<AuxiliaryDecl> {
     let prepare = first(cx, pair, Kind::prepare_clause)?;
-    let using = children(pair, Kind::using_clause).next().map(|c| idents(cx, &c)).unwrap_or_default();
+    let using = children(pair, Kind::using_clause)
+        .next()
+        .map(|c| idents(cx, &c))
+        .unwrap_or_default();
     Ok(AuxiliaryDecl {
         name: nth_ident(cx, pair, 0)?,
         var: typed_var(cx, &first(cx, pair, Kind::typed_var)?)?,
@@ -427,7 +535,11 @@ pub fn problem_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ProblemItem> {
         Kind::param_decl => {
             let values = if let Some(range) = children(pair, Kind::range).next() {
                 let (lo, hi) = two_exprs(cx, &range)?;
-                ParamValues::Range { lo, hi, span: cx.span(&range) }
+                ParamValues::Range {
+                    lo,
+                    hi,
+                    span: cx.span(&range),
+                }
             } else {
                 let list = first(cx, pair, Kind::param_list)?;
                 let values = children(&list, Kind::param_value)
@@ -441,7 +553,11 @@ pub fn problem_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ProblemItem> {
                     .collect::<Res<_>>()?;
                 ParamValues::List(values, cx.span(&list))
             };
-            Ok(ProblemItem::Param(ParamDecl { name: nth_ident(cx, pair, 0)?, values, span }))
+            Ok(ProblemItem::Param(ParamDecl {
+                name: nth_ident(cx, pair, 0)?,
+                values,
+                span,
+            }))
         }
         Kind::object_decl => Ok(ProblemItem::Object(ObjectDecl {
             name: name(cx, &first(cx, pair, Kind::name)?, 0)?,
@@ -469,7 +585,12 @@ fn comprehensions<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<Comprehension>
     children(pair, Kind::comprehension)
         .map(|c| {
             let (lo, hi) = two_exprs(cx, &c)?;
-            Ok(Comprehension { var: nth_ident(cx, &c, 0)?, lo, hi, span: cx.span(&c) })
+            Ok(Comprehension {
+                var: nth_ident(cx, &c, 0)?,
+                lo,
+                hi,
+                span: cx.span(&c),
+            })
         })
         .collect()
 }
@@ -477,7 +598,11 @@ fn comprehensions<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<Comprehension>
 fn facts<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactsDecl> {
     let facts = children(pair, Kind::fact)
         .map(|f| {
-            let inner = f.clone().into_inner().next().ok_or_else(|| Malformed(cx.span(&f)))?;
+            let inner = f
+                .clone()
+                .into_inner()
+                .next()
+                .ok_or_else(|| Malformed(cx.span(&f)))?;
             match kind(&inner) {
                 Kind::fact_atom => Ok(Fact::Atom(fact_atom(cx, &inner)?)),
                 Kind::fact_forall => Ok(Fact::Forall {
@@ -490,7 +615,11 @@ fn facts<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactsDecl> {
             }
         })
         .collect::<Res<_>>()?;
-    Ok(FactsDecl { facts, comps: comprehensions(cx, pair)?, span: cx.span(pair) })
+    Ok(FactsDecl {
+        facts,
+        comps: comprehensions(cx, pair)?,
+        span: cx.span(pair),
+    })
 }
 
 fn fact_atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactAtom> {
@@ -503,7 +632,9 @@ fn fact_atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactAtom> {
 }
 
 fn exprs<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Vec<Expr>> {
-    children(pair, Kind::expr).map(|e| expr(cx, &e, depth)).collect()
+    children(pair, Kind::expr)
+        .map(|e| expr(cx, &e, depth))
+        .collect()
 }
 
 fn shape<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Shape> {
@@ -514,7 +645,11 @@ fn shape<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Shape> {
     } else {
         ShapeKind::Sphere
     };
-    Ok(Shape { kind, dims: exprs(cx, pair, 0)?, span: cx.span(pair) })
+    Ok(Shape {
+        kind,
+        dims: exprs(cx, pair, 0)?,
+        span: cx.span(pair),
+    })
 }
 
 /// Which keyword an expression child of a clause follows (`at`, `yaw`, `on`, ...).
@@ -597,14 +732,23 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
             }
             Kind::start_clause => {
                 let entries = children(&clause, Kind::start_entry)
-                    .map(|e| Ok((nth_ident(cx, &e, 0)?, expr(cx, &first(cx, &e, Kind::expr)?, 0)?)))
+                    .map(|e| {
+                        Ok((
+                            nth_ident(cx, &e, 0)?,
+                            expr(cx, &first(cx, &e, Kind::expr)?, 0)?,
+                        ))
+                    })
                     .collect::<Res<_>>()?;
                 clauses.push(RobotClause::Start(entries, span));
             }
             _ => {}
         }
     }
-    Ok(RobotDecl { name: nth_ident(cx, pair, 0)?, clauses, span: cx.span(pair) })
+    Ok(RobotDecl {
+        name: nth_ident(cx, pair, 0)?,
+        clauses,
+        span: cx.span(pair),
+    })
 }
 
 fn joint<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<JointDecl> {
@@ -721,7 +865,11 @@ fn expr_atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Expr> {
     let span = cx.span(pair);
     match kind(pair) {
         Kind::number => Ok(Expr::Number(number(cx, pair)?)),
-        Kind::call => Ok(Expr::Call(nth_ident(cx, pair, 0)?, exprs(cx, pair, depth)?, span)),
+        Kind::call => Ok(Expr::Call(
+            nth_ident(cx, pair, 0)?,
+            exprs(cx, pair, depth)?,
+            span,
+        )),
         Kind::name => Ok(Expr::Name(name(cx, pair, depth)?)),
         Kind::paren_expr => {
             let mut items = exprs(cx, pair, depth)?;
@@ -740,11 +888,18 @@ fn name<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<NameTemplate> 
     for part in pair.clone().into_inner() {
         match kind(&part) {
             Kind::ident | Kind::name_tail => parts.push(NamePart::Lit(part.as_str().to_string())),
-            Kind::template => parts.push(NamePart::Expr(expr(cx, &first(cx, &part, Kind::expr)?, depth)?)),
+            Kind::template => parts.push(NamePart::Expr(expr(
+                cx,
+                &first(cx, &part, Kind::expr)?,
+                depth,
+            )?)),
             _ => {}
         }
     }
-    Ok(NameTemplate { parts, span: cx.span(pair) })
+    Ok(NameTemplate {
+        parts,
+        span: cx.span(pair),
+    })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -752,30 +907,51 @@ fn name<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<NameTemplate> 
 // ---------------------------------------------------------------------------------------------
 
 pub fn rule_decl<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RuleDecl> {
-    let mut decl = RuleDecl {
-        name: nth_ident(cx, pair, 0)?,
-        verdict: if has(pair, Kind::kw_avoid) { Verdict::Avoid } else { Verdict::Use },
-        auxiliary: nth_ident(cx, pair, 1)?,
-        when: cond(cx, &first(cx, pair, Kind::cond)?, 0)?,
-        confidence: None,
-        support: None,
-        source: None,
-        span: cx.span(pair),
-    };
+    let span = cx.span(pair);
+    let mut name = None;
+    let mut verdict = Verdict::Use;
+    let mut auxiliary = None;
+    let mut when = None;
+    let mut confidence = None;
+    let mut support = None;
+    let mut source = None;
     for clause in pair.clone().into_inner() {
         match kind(&clause) {
-            Kind::confidence_clause => decl.confidence = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
-            Kind::support_clause => decl.support = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
+            Kind::ident if name.is_none() => name = Some(ident(cx, &clause)),
+            Kind::ident => auxiliary = Some(ident(cx, &clause)),
+            Kind::kw_avoid => verdict = Verdict::Avoid,
+            Kind::cond => when = Some(cond(cx, &clause, 0)?),
+            Kind::confidence_clause => {
+                confidence = Some(number(cx, &first(cx, &clause, Kind::number)?)?)
+            }
+            Kind::support_clause => support = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
             Kind::source_clause => {
-                decl.source = Some(Provenance {
+                source = Some(Provenance {
                     learner: nth_ident(cx, &clause, 0)?,
-                    dataset: children(&clause, Kind::string).next().map(|s| string(cx, &s)),
-                    seed: children(&clause, Kind::number).next().map(|n| number(cx, &n)).transpose()?,
+                    dataset: children(&clause, Kind::string)
+                        .next()
+                        .map(|s| string(cx, &s)),
+                    seed: children(&clause, Kind::number)
+                        .next()
+                        .map(|n| number(cx, &n))
+                        .transpose()?,
                     span: cx.span(&clause),
                 });
             }
             _ => {}
         }
     }
-    Ok(decl)
+    match (name, auxiliary, when) {
+        (Some(name), Some(auxiliary), Some(when)) => Ok(RuleDecl {
+            name,
+            verdict,
+            auxiliary,
+            when,
+            confidence,
+            support,
+            source,
+            span,
+        }),
+        _ => Err(Malformed(span)),
+    }
 }
