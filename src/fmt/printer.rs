@@ -5,8 +5,9 @@
 //! grammar has no parenthesis node, so parentheses the printer adds never change the AST.
 
 use super::trivia::{comment_inside, tighten, Comment};
-use crate::source::Span;
+use crate::source::{FileKind, Span};
 use crate::syntax::ast::*;
+use crate::syntax::lex::item_keywords;
 
 /// Lines longer than this are wrapped where the style allows it (condition chains, effects).
 pub const MAX_WIDTH: usize = 100;
@@ -599,27 +600,7 @@ impl<'a> Printer<'a> {
 
     fn problem_item(&mut self, item: &ProblemItem) -> Block {
         match item {
-            ProblemItem::Param(decl) => {
-                let (values, end) = match &decl.values {
-                    ParamValues::Range { lo, hi, span } => {
-                        (format!("{}..{}", self.expr(lo, 1), self.expr(hi, 1)), *span)
-                    }
-                    ParamValues::List(values, span) => {
-                        let texts: Vec<String> = values
-                            .iter()
-                            .map(|v| {
-                                let value = self.expr(&v.value, 1);
-                                match &v.label {
-                                    Some(label) => format!("{} = {value}", label.name),
-                                    None => value,
-                                }
-                            })
-                            .collect();
-                        (format!("[{}]", texts.join(", ")), *span)
-                    }
-                };
-                one_line("param", format!("param {} in {values}", decl.name.name), head_span(decl.span, end))
-            }
+            ProblemItem::Param(decl) => self.param(decl),
             ProblemItem::Object(decl) => {
                 let text = format!(
                     "object {}: {}{}",
@@ -663,6 +644,45 @@ impl<'a> Printer<'a> {
                 Block { group: None, lines }
             }
         }
+    }
+
+    /// `param NAME in LO..HI` or `param NAME in [VALUE, ...]`; a list too long for one line (or
+    /// with comments between its values) goes one value a line between `[` and `]`.
+    fn param(&mut self, decl: &ParamDecl) -> Block {
+        let head = format!("param {} in ", decl.name.name);
+        let (values, list_span) = match &decl.values {
+            ParamValues::Range { lo, hi, span } => {
+                let text = format!("{head}{}..{}", self.expr(lo, 1), self.expr(hi, 1));
+                return one_line("param", text, head_span(decl.span, *span));
+            }
+            ParamValues::List(values, span) => (values, *span),
+        };
+        let texts: Vec<String> = values
+            .iter()
+            .map(|v| {
+                let value = self.expr(&v.value, 1);
+                match &v.label {
+                    Some(label) => format!("{} = {value}", label.name),
+                    None => value,
+                }
+            })
+            .collect();
+        let text = format!("{head}[{}]", texts.join(", "));
+        let close = Span { start: list_span.end.saturating_sub(1), end: list_span.end };
+        let mut parts: Vec<Span> = values.iter().map(|v| v.span).collect();
+        parts.push(close);
+        let too_long = text.chars().count() > MAX_WIDTH || self.comment_between_parts(&parts);
+        if !too_long || texts.is_empty() || texts.iter().any(|t| starts_with_item_keyword(t)) {
+            return one_line("param", text, head_span(decl.span, list_span));
+        }
+        let mut lines = vec![line(0, format!("{head}["), head_span(decl.span, decl.name.span))];
+        let count = texts.len();
+        for (index, (value, value_text)) in values.iter().zip(texts).enumerate() {
+            let comma = if index + 1 < count { "," } else { "" };
+            lines.push(line(2, format!("{value_text}{comma}"), value.span));
+        }
+        lines.push(line(0, "]".to_string(), close));
+        Block { group: None, lines }
     }
 
     fn facts(&mut self, keyword: &'static str, decl: &FactsDecl) -> Block {
@@ -776,6 +796,14 @@ impl<'a> Printer<'a> {
         }
         Block { group: None, lines }
     }
+}
+
+/// True when a continuation line with this text would be taken for the start of a problem item:
+/// the parser splits a file at lines that start with an item keyword not followed by `(`.
+fn starts_with_item_keyword(text: &str) -> bool {
+    let word_len = text.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-')).unwrap_or(text.len());
+    let (word, rest) = text.split_at(word_len);
+    item_keywords(FileKind::Problem).contains(&word) && !rest.trim_start().starts_with('(')
 }
 
 fn one_line(group: &'static str, text: String, span: Span) -> Block {

@@ -672,7 +672,7 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
             values: ParamValues::Range { lo, hi, span: sp() },
             span: sp()
         })),
-        (name(), prop::collection::vec(param_value, 0..3)).prop_map(|(name, values)| ProblemItem::Param(
+        (name(), prop::collection::vec(param_value, 0..6)).prop_map(|(name, values)| ProblemItem::Param(
             ParamDecl { name, values: ParamValues::List(values, sp()), span: sp() }
         )),
         (template(), name(), comps()).prop_map(|(name, ty, comps)| ProblemItem::Object(ObjectDecl {
