@@ -53,7 +53,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
 /// The human entry: header, summary, then the why, example and fix sections.
 fn describe(code: &Code) -> String {
     let mut text = format!("{} {} ({})\n\n{}\n", code.code, code.name, severity_word(code), code.summary);
-    text.push_str(&format!("\nwhy:\n{}\n", indent(&wrap(code.why, 76))));
+    text.push_str(&format!("\nwhy:\n{}\n", indent(&wrap(&registry::sentence(code.why), 76))));
     text.push_str(&format!("\nexample:\n{}\n", indent(code.example)));
     if !code.fix.is_empty() {
         text.push_str(&format!("\nfix:\n{}\n", indent(code.fix)));

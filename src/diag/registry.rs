@@ -54,8 +54,8 @@ pub fn markdown() -> String {
     for code in &codes {
         out.push_str(&format!("\n## {} {}\n\n", code.code, code.name));
         out.push_str(&format!("Severity: {}.\n\n", severity_word(code)));
-        out.push_str(&format!("{}.\n\n", capitalised(code.summary)));
-        out.push_str(&format!("### Why\n\n{}\n\n", code.why));
+        out.push_str(&format!("{}\n\n", sentence(code.summary)));
+        out.push_str(&format!("### Why\n\n{}\n\n", sentence(code.why)));
         out.push_str(&format!("### Example\n\n```irs\n{}\n```\n", code.example.trim_end()));
         if !code.fix.is_empty() {
             out.push_str(&format!("\n### Fix\n\n```irs\n{}\n```\n", code.fix.trim_end()));
@@ -72,11 +72,17 @@ pub fn severity_word(code: &Code) -> &'static str {
     }
 }
 
-/// Summaries are written lowercase like messages; as a paragraph they start with a capital.
-fn capitalised(text: &str) -> String {
+/// Prose for a paragraph: summaries (and some explanations) are written like messages, lowercase
+/// and without a final period; as a paragraph they start with a capital and end with a period.
+pub fn sentence(text: &str) -> String {
+    let text = text.trim();
     let mut chars = text.chars();
-    match chars.next() {
+    let mut out: String = match chars.next() {
         Some(first) => first.to_uppercase().chain(chars).collect(),
-        None => String::new(),
+        None => return String::new(),
+    };
+    if !out.ends_with(['.', '!', '?', ':']) {
+        out.push('.');
     }
+    out
 }
