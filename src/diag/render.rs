@@ -45,13 +45,13 @@ pub fn plain(diags: &[Diag]) -> String {
 #[derive(Debug)]
 pub struct Miette<'a> {
     diag: &'a Diag,
-    source: miette::NamedSource<String>,
+    source: Windowed<'a>,
 }
 
 impl<'a> Miette<'a> {
-    pub fn new(diag: &'a Diag) -> Self {
-        let source = miette::NamedSource::new(diag.file.path.clone(), diag.file.text.to_string());
-        Miette { diag, source }
+    /// Wraps a diagnostic, indexing its file's lines.
+    pub fn new(diag: &'a Diag, lines: &'a LineStarts) -> Self {
+        Miette { diag, source: Windowed { name: &diag.file.path, text: &diag.file.text, lines } }
     }
 
     fn span(&self, span: Span) -> miette::SourceSpan {
@@ -110,6 +110,84 @@ impl miette::Diagnostic for Miette<'_> {
     }
 }
 
+/// The byte offsets at which the lines of a text start, so that finding the context of a span
+/// does not rescan the file from the beginning (a file with thousands of diagnostics would
+/// otherwise be rendered in quadratic time). Line breaks are counted as miette counts them:
+/// `\n`, `\r\n` and a lone `\r`.
+#[derive(Debug)]
+pub struct LineStarts(Vec<usize>);
+
+impl LineStarts {
+    pub fn new(text: &str) -> Self {
+        let bytes = text.as_bytes();
+        let mut starts = vec![0];
+        for (index, byte) in bytes.iter().enumerate() {
+            let breaks = match byte {
+                b'\n' => true,
+                b'\r' => bytes.get(index + 1) != Some(&b'\n'),
+                _ => false,
+            };
+            if breaks {
+                starts.push(index + 1);
+            }
+        }
+        LineStarts(starts)
+    }
+
+    /// The 0-based line holding byte `offset`.
+    fn line_of(&self, offset: usize) -> usize {
+        self.0.partition_point(|start| *start <= offset).saturating_sub(1)
+    }
+
+    /// The byte offset where 0-based `line` starts, or `None` past the last line.
+    fn start(&self, line: usize) -> Option<usize> {
+        self.0.get(line).copied()
+    }
+}
+
+/// A file's text as a miette source that reads only the lines around a span. It hands a window
+/// of whole lines to miette's own `str` implementation and shifts the result back, so the
+/// rendering is exactly what the whole text would give.
+#[derive(Debug)]
+struct Windowed<'a> {
+    name: &'a str,
+    text: &'a str,
+    lines: &'a LineStarts,
+}
+
+impl miette::SourceCode for Windowed<'_> {
+    fn read_span<'b>(
+        &'b self,
+        span: &miette::SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'b> + 'b>, miette::MietteError> {
+        let start = span.offset();
+        let end = start.saturating_add(span.len());
+        if end > self.text.len() {
+            return Err(miette::MietteError::OutOfBounds);
+        }
+        let first_line = self.lines.line_of(start).saturating_sub(context_lines_before);
+        // One spare line after the context, so the window never ends where miette would have
+        // looked further.
+        let last_line = self.lines.line_of(end).saturating_add(context_lines_after).saturating_add(2);
+        let window_start = self.lines.start(first_line).unwrap_or(0);
+        let window_end = self.lines.start(last_line).unwrap_or(self.text.len()).max(end);
+        let window = self.text.get(window_start..window_end).ok_or(miette::MietteError::OutOfBounds)?;
+        let local = miette::SourceSpan::new((start - window_start).into(), span.len());
+        let inner = window.read_span(&local, context_lines_before, context_lines_after)?;
+        let shifted = miette::SourceSpan::new((inner.span().offset() + window_start).into(), inner.span().len());
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.to_string(),
+            inner.data(),
+            shifted,
+            inner.line() + first_line,
+            inner.column(),
+            inner.line_count() + first_line,
+        )))
+    }
+}
+
 /// How [`human`] draws.
 #[derive(Clone, Copy, Debug)]
 pub struct HumanStyle {
@@ -126,20 +204,27 @@ pub fn human(diags: &[Diag], style: HumanStyle) -> String {
     let theme = if style.fancy { miette::GraphicalTheme::unicode() } else { miette::GraphicalTheme::none() };
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
     let mut out = String::new();
+    // Diagnostics come sorted by file, so one index serves a whole run of them.
+    let mut index: Option<(&std::sync::Arc<crate::source::SourceFile>, LineStarts)> = None;
     for diag in diags {
         if !out.is_empty() {
             out.push('\n');
         }
+        let lines = match index.take() {
+            Some((file, lines)) if std::sync::Arc::ptr_eq(file, &diag.file) => lines,
+            _ => LineStarts::new(&diag.file.text),
+        };
         let mut report = String::new();
         // Rendering into a String cannot fail on the writer's side; if miette itself fails on a
         // malformed span, the plain rendering still shows the diagnostic.
-        if handler.render_report(&mut report, &Miette::new(diag)).is_err() {
+        if handler.render_report(&mut report, &Miette::new(diag, &lines)).is_err() {
             report = plain(std::slice::from_ref(diag));
         }
         out.push_str(&report);
         if !out.ends_with('\n') {
             out.push('\n');
         }
+        index = Some((&diag.file, lines));
     }
     out
 }
@@ -274,6 +359,75 @@ mod tests {
         assert!(text.contains("in rule `r`"), "{text}");
         assert!(text.contains("help: did you mean `holding`?"), "{text}");
         assert!(text.is_ascii(), "no colour or unicode without `fancy`: {text}");
+    }
+
+    /// The same diagnostic with miette reading the whole text, the reference for [`Windowed`].
+    #[derive(Debug)]
+    struct WholeText<'a> {
+        inner: Miette<'a>,
+        source: miette::NamedSource<String>,
+    }
+
+    impl std::fmt::Display for WholeText<'_> {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            self.inner.fmt(f)
+        }
+    }
+
+    impl std::error::Error for WholeText<'_> {}
+
+    impl miette::Diagnostic for WholeText<'_> {
+        fn code<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+            self.inner.code()
+        }
+        fn severity(&self) -> Option<miette::Severity> {
+            self.inner.severity()
+        }
+        fn help<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+            self.inner.help()
+        }
+        fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+            Some(&self.source)
+        }
+        fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+            self.inner.labels()
+        }
+    }
+
+    #[cfg(feature = "fancy")]
+    #[test]
+    fn windowed_source_renders_exactly_like_the_whole_text() {
+        let long: String = (0..60).map(|i| format!("line {i} of the file\n")).collect();
+        let texts = [long.clone(), long.replace('\n', "\r\n"), long.replace('\n', "\r"), long.trim_end().to_string()];
+        let handler = miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::none()).with_width(80);
+        for text in &texts {
+            let file = SourceFile::new("f.irs", text.as_str());
+            let len = text.len();
+            let line = |n: usize| text.find(&format!("line {n} ")).unwrap();
+            let spans = [
+                (Span::new(0, 4), None),
+                (Span::new(line(30), line(30) + 4), Some(Span::new(line(2), line(2) + 4))),
+                (Span::new(line(10), line(13) + 3), Some(Span::new(line(11), line(11) + 2))),
+                (Span::new(line(59), len), Some(Span::new(line(58), line(58) + 1))),
+                (Span::new(len, len), None),
+            ];
+            let lines = LineStarts::new(text);
+            for (primary, secondary) in spans {
+                let mut diag = Diag::new(&TEST_CODE, &file, primary, "m", "primary").with_help("h");
+                if let Some(span) = secondary {
+                    diag = diag.with_label(span, "secondary");
+                }
+                let mut windowed = String::new();
+                handler.render_report(&mut windowed, &Miette::new(&diag, &lines)).unwrap();
+                let whole = WholeText {
+                    inner: Miette::new(&diag, &lines),
+                    source: miette::NamedSource::new("f.irs", text.clone()),
+                };
+                let mut reference = String::new();
+                handler.render_report(&mut reference, &whole).unwrap();
+                assert_eq!(windowed, reference, "span {primary:?} in {:?}", &text[..20]);
+            }
+        }
     }
 
     #[cfg(feature = "fancy")]
