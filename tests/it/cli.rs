@@ -199,6 +199,29 @@ fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
 }
 
 #[test]
+fn check_duplicate_domain_names_are_reported_once_per_extra_file() {
+    let sandbox = Sandbox::new("check-duplicate");
+    sandbox.write("a/tiny.irsd", TINY_DOMAIN);
+    sandbox.write("b/tiny.irsd", TINY_DOMAIN);
+    let run = sandbox.run(&["check", "a", "b"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert_eq!(run.stderr.matches("E0404 duplicate-domain").count(), 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("[b/tiny.irsd:1:8]"), "{}", run.snapshot());
+    assert!(run.stderr.contains("the domain in `a/tiny.irsd` is used"), "{}", run.snapshot());
+}
+
+#[test]
+fn check_reports_syntax_errors_of_a_domain_found_by_lookup() {
+    let sandbox = Sandbox::new("check-lookup-broken");
+    sandbox.write("domains/tiny/domain.irsd", format!("{TINY_DOMAIN}\npredicate broken(o: item\n"));
+    sandbox.write("rules/r.irs", "rules r for tiny\n");
+    let run = sandbox.run(&["check", "rules/r.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("[domains/tiny/domain.irsd:"), "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 1 error, 0 warnings\n"), "{}", run.snapshot());
+}
+
+#[test]
 fn check_syntax_error_exits_1() {
     let sandbox = Sandbox::new("check-syntax");
     sandbox.write("broken.irsd", "domain broken\n\npredicate on(s: surface\n");
@@ -563,6 +586,17 @@ fn kg_triples_are_tab_separated_and_sorted() {
     let dump = sandbox.run(&["kg", "tiny.irsd"]);
     assert_eq!(dump.code, 0, "{}", dump.snapshot());
     assert!(!dump.stdout.is_empty());
+}
+
+#[test]
+fn kg_with_errors_prints_and_writes_nothing() {
+    let sandbox = Sandbox::new("kg-errors");
+    sandbox.write("tiny.irsd", format!("{TINY_DOMAIN}\naction broken(o: item)\n  pre nowhere(o)\n"));
+    let run = sandbox.run(&["kg", "--triples", "-o", "out.tsv", "tiny.irsd"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert_eq!(run.stdout, "");
+    assert!(run.stderr.contains("unknown predicate `nowhere`"), "{}", run.snapshot());
+    assert_eq!(sandbox.listing("."), ["tiny.irsd"]);
 }
 
 // ---------------------------------------------------------------------------------------------
