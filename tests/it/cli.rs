@@ -309,6 +309,13 @@ fn check_garbage_file_is_skipped_with_a_diagnostic() {
     assert_eq!(run.code, 1, "{}", run.snapshot());
     assert!(run.stderr.contains("E0402 invalid-utf8"), "{}", run.snapshot());
     assert!(run.stdout.ends_with("checked 1 file: 1 error, 0 warnings\n"), "{}", run.snapshot());
+    // Control characters and NUL bytes are valid UTF-8: the parser reports them, nothing panics.
+    let control: Vec<u8> = (0..512u32).map(|i| (i % 32) as u8).collect();
+    sandbox.write("control.irs", &control);
+    let run = sandbox.run(&["check", "control.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E00"), "{}", run.snapshot());
+    assert!(!run.stderr.contains("internal error"), "{}", run.snapshot());
 }
 
 #[test]
