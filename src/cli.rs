@@ -108,8 +108,8 @@ impl Ctx {
                     text.push('\n');
                     text
                 })
-                .map_err(|err| {
-                    error(&format!("internal error: cannot serialise diagnostics: {err}"));
+                .map_err(|failure| {
+                    err(&format!("internal error: cannot serialise diagnostics: {failure}\n"));
                     ExitStatus::Error
                 }),
         }

@@ -85,7 +85,7 @@ fn entry(code: &Code) -> serde_json::Value {
 
 fn json(value: &serde_json::Value) -> Result<String, ExitStatus> {
     serde_json::to_string_pretty(value).map(|text| text + "\n").map_err(|failure| {
-        crate::cli::error(&format!("internal error: cannot serialise the entry: {failure}"));
+        err(&format!("internal error: cannot serialise the entry: {failure}\n"));
         ExitStatus::Error
     })
 }
