@@ -51,7 +51,7 @@ pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Er
             units.insert((domain.ast.name.name.clone(), index), unit_for(domain));
         }
     }
-    let mut discovered = Vec::new();
+    let mut discovered = std::mem::take(&mut resolver.discovered);
     for (input, dependent) in dependents {
         let Some(index) = resolver.resolve(&input, dependent.domain(), &mut diags) else {
             continue;
@@ -125,6 +125,8 @@ struct Resolver<'a> {
     forced: Forced,
     /// Every domain name seen, for the did-you-mean of `unknown-domain`.
     names_seen: BTreeSet<String>,
+    /// Display paths of domain files read that were not inputs (so far: the `--domain` file).
+    discovered: Vec<String>,
 }
 
 impl<'a> Resolver<'a> {
@@ -136,6 +138,7 @@ impl<'a> Resolver<'a> {
             loaded: BTreeMap::new(),
             forced: Forced::No,
             names_seen: BTreeSet::new(),
+            discovered: Vec::new(),
         }
     }
 
@@ -173,7 +176,9 @@ impl<'a> Resolver<'a> {
             self.forced = Forced::Domain(*index);
             return Ok(Vec::new());
         }
-        let file = match read_source(path)? {
+        let file = read_source(path)?;
+        self.discovered.push(super::load::display(path));
+        let file = match file {
             Ok(file) => file,
             Err(diag) => {
                 self.forced = Forced::Unusable;

@@ -191,8 +191,12 @@ fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
     let run = sandbox.run(&["check", "rules/other.irs"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert!(run.stdout.starts_with("domain `tiny`"), "{}", run.snapshot());
-    // `--domain` wins, and a file for another domain is a mismatch.
+    // `--domain` wins (and is counted), and a file for another domain is a mismatch.
     sandbox.write("elsewhere/d.irsd", TINY_DOMAIN.replace("domain tiny", "domain small"));
+    sandbox.write("elsewhere/small.irs", "rules small for small\n");
+    let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "elsewhere/small.irs"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
     let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "rules/other.irs"]);
     assert_eq!(run.code, 1, "{}", run.snapshot());
     assert!(run.stderr.contains("E0403 domain-mismatch"), "{}", run.snapshot());
