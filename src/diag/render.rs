@@ -2,7 +2,7 @@
 //! array of `--format json`.
 
 use crate::diag::{Diag, Label, Severity};
-use crate::source::Span;
+use crate::source::{SourceFile, Span};
 
 /// One diagnostic a line, deterministic and colour-free, for tests and logs:
 /// `path:line:col: error[E0101] unknown-predicate: message (help: ...)`, followed by the
@@ -121,17 +121,22 @@ impl LineStarts {
     pub fn new(text: &str) -> Self {
         let bytes = text.as_bytes();
         let mut starts = vec![0];
-        for (index, byte) in bytes.iter().enumerate() {
-            let breaks = match byte {
-                b'\n' => true,
-                b'\r' => bytes.get(index + 1) != Some(&b'\n'),
-                _ => false,
-            };
-            if breaks {
-                starts.push(index + 1);
-            }
-        }
+        starts.extend((0..bytes.len()).filter(|index| Self::breaks_at(bytes, *index)).map(|index| index + 1));
         LineStarts(starts)
+    }
+
+    /// The number of line breaks in `bytes`.
+    fn count_breaks(bytes: &[u8]) -> usize {
+        (0..bytes.len()).filter(|index| Self::breaks_at(bytes, *index)).count()
+    }
+
+    /// Whether a line ends with the byte at `index` (`\r\n` ends at its `\n`).
+    fn breaks_at(bytes: &[u8], index: usize) -> bool {
+        match bytes.get(index) {
+            Some(b'\n') => true,
+            Some(b'\r') => bytes.get(index + 1) != Some(&b'\n'),
+            _ => false,
+        }
     }
 
     /// The 0-based line holding byte `offset`.
@@ -147,7 +152,13 @@ impl LineStarts {
 
 /// A file's text as a miette source that reads only the lines around a span. It hands a window
 /// of whole lines to miette's own `str` implementation and shifts the result back, so the
-/// rendering is exactly what the whole text would give.
+/// snippets are exactly what the whole text would give.
+///
+/// One thing is deliberately different: the line count. miette's `str` source reports the
+/// number of line breaks from the start of the file, while its graphical handler reads it as the
+/// number of lines in the snippet when deciding whether two labels' snippets overlap. With the
+/// absolute count, two labels thousands of lines apart in a large file were drawn as one snippet
+/// with every line in between; with the snippet's own count they are drawn separately.
 #[derive(Debug)]
 struct Windowed<'a> {
     name: &'a str,
@@ -177,13 +188,15 @@ impl miette::SourceCode for Windowed<'_> {
         let local = miette::SourceSpan::new((start - window_start).into(), span.len());
         let inner = window.read_span(&local, context_lines_before, context_lines_after)?;
         let shifted = miette::SourceSpan::new((inner.span().offset() + window_start).into(), inner.span().len());
+        let data = inner.data();
+        let line_count = LineStarts::count_breaks(data);
         Ok(Box::new(miette::MietteSpanContents::new_named(
             self.name.to_string(),
-            inner.data(),
+            data,
             shifted,
             inner.line() + first_line,
             inner.column(),
-            inner.line_count() + first_line,
+            line_count,
         )))
     }
 }
@@ -266,37 +279,68 @@ struct JsonLabel<'a> {
 /// The `--format json` output: one JSON array with an object per diagnostic. Lines and columns
 /// are 1-based, columns count characters, and the end position is exclusive.
 pub fn json(diags: &[Diag]) -> Result<String, serde_json::Error> {
-    let entries: Vec<JsonDiag<'_>> = diags
-        .iter()
-        .map(|diag| {
-            let primary = json_label(diag, &diag.primary, true);
-            let (line, column, end_line, end_column) =
-                (primary.line, primary.column, primary.end_line, primary.end_column);
-            let labels = std::iter::once(primary)
-                .chain(diag.secondary.iter().map(|label| json_label(diag, label, false)))
-                .collect();
-            JsonDiag {
-                code: diag.code.code,
-                name: diag.code.name,
-                severity: diag.severity(),
-                file: &diag.file.path,
-                line,
-                column,
-                end_line,
-                end_column,
-                message: &diag.message,
-                help: diag.help.as_deref(),
-                labels,
-            }
-        })
-        .collect();
+    let mut entries: Vec<JsonDiag<'_>> = Vec::with_capacity(diags.len());
+    // Diagnostics come sorted by file, so one index serves a whole run of them.
+    let mut index: Option<(&std::sync::Arc<SourceFile>, Positions<'_>)> = None;
+    for diag in diags {
+        let positions = match index.take() {
+            Some((file, positions)) if std::sync::Arc::ptr_eq(file, &diag.file) => positions,
+            _ => Positions::new(&diag.file.text),
+        };
+        let primary = json_label(&positions, &diag.primary, true);
+        let (line, column, end_line, end_column) = (primary.line, primary.column, primary.end_line, primary.end_column);
+        let labels = std::iter::once(primary)
+            .chain(diag.secondary.iter().map(|label| json_label(&positions, label, false)))
+            .collect();
+        entries.push(JsonDiag {
+            code: diag.code.code,
+            name: diag.code.name,
+            severity: diag.severity(),
+            file: &diag.file.path,
+            line,
+            column,
+            end_line,
+            end_column,
+            message: &diag.message,
+            help: diag.help.as_deref(),
+            labels,
+        });
+        index = Some((&diag.file, positions));
+    }
     serde_json::to_string_pretty(&entries)
 }
 
-fn json_label<'a>(diag: &Diag, label: &'a Label, primary: bool) -> JsonLabel<'a> {
-    let (line, column) = diag.file.line_col(label.span.start);
-    let (end_line, end_column) = diag.file.line_col(label.span.end);
+fn json_label<'a>(positions: &Positions<'_>, label: &'a Label, primary: bool) -> JsonLabel<'a> {
+    let (line, column) = positions.line_col(label.span.start);
+    let (end_line, end_column) = positions.line_col(label.span.end);
     JsonLabel { primary, line, column, end_line, end_column, text: &label.text }
+}
+
+/// [`SourceFile::line_col`] with the line starts indexed once, for files with many diagnostics
+/// (the plain method scans the text from the beginning on every call).
+struct Positions<'a> {
+    text: &'a str,
+    /// Byte offsets where lines start; lines end at `\n` only, as in `SourceFile::line_col`.
+    starts: Vec<usize>,
+}
+
+impl<'a> Positions<'a> {
+    fn new(text: &'a str) -> Self {
+        let starts = std::iter::once(0).chain(text.match_indices('\n').map(|(at, _)| at + 1)).collect();
+        Positions { text, starts }
+    }
+
+    /// The 1-based line and column (in characters) of a byte offset, clamped to the text.
+    fn line_col(&self, offset: usize) -> (usize, usize) {
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.starts.partition_point(|start| *start <= offset).max(1);
+        let line_start = self.starts.get(line - 1).copied().unwrap_or(0);
+        let column = self.text.get(line_start..offset).map_or(0, |s| s.chars().count()) + 1;
+        (line, column)
+    }
 }
 
 #[cfg(test)]
@@ -329,6 +373,17 @@ mod tests {
         Diag::new(&TEST_CODE, &file, Span::new(start, start + 6), "unknown predicate `holdng`", "not declared")
             .with_label(Span::new(rule, rule + 6), "in rule `r`")
             .with_help("did you mean `holding`?")
+    }
+
+    #[test]
+    fn indexed_positions_agree_with_source_file_line_col() {
+        let file = SourceFile::new("f.irs", "ab\ncafé\r\n\n\rx\n日本語\nlast");
+        let positions = Positions::new(&file.text);
+        for offset in 0..file.text.len() + 3 {
+            assert_eq!(positions.line_col(offset), file.line_col(offset), "offset {offset}");
+        }
+        let empty = SourceFile::new("e.irs", "");
+        assert_eq!(Positions::new(&empty.text).line_col(5), empty.line_col(5));
     }
 
     #[test]
@@ -396,7 +451,7 @@ mod tests {
 
     #[cfg(feature = "fancy")]
     #[test]
-    fn windowed_source_renders_exactly_like_the_whole_text() {
+    fn windowed_source_renders_like_the_whole_text() {
         let long: String = (0..60).map(|i| format!("line {i} of the file\n")).collect();
         let texts = [long.clone(), long.replace('\n', "\r\n"), long.replace('\n', "\r"), long.trim_end().to_string()];
         let handler = miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::none()).with_width(80);
@@ -406,7 +461,7 @@ mod tests {
             let line = |n: usize| text.find(&format!("line {n} ")).unwrap();
             let spans = [
                 (Span::new(0, 4), None),
-                (Span::new(line(30), line(30) + 4), Some(Span::new(line(2), line(2) + 4))),
+                (Span::new(line(40), line(40) + 4), Some(Span::new(line(2), line(2) + 4))),
                 (Span::new(line(10), line(13) + 3), Some(Span::new(line(11), line(11) + 2))),
                 (Span::new(line(59), len), Some(Span::new(line(58), line(58) + 1))),
                 (Span::new(len, len), None),
@@ -428,6 +483,19 @@ mod tests {
                 assert_eq!(windowed, reference, "span {primary:?} in {:?}", &text[..20]);
             }
         }
+    }
+
+    #[cfg(feature = "fancy")]
+    #[test]
+    fn labels_far_apart_get_separate_snippets() {
+        let text: String = (0..60).map(|i| format!("line {i} of the file\n")).collect();
+        let file = SourceFile::new("f.irs", text.as_str());
+        let line = |n: usize| text.find(&format!("line {n} ")).unwrap();
+        let diag = Diag::new(&TEST_CODE, &file, Span::new(line(35), line(35) + 4), "m", "primary")
+            .with_label(Span::new(line(20), line(20) + 4), "secondary");
+        let rendered = human(&[diag], HumanStyle { fancy: false, width: 80 });
+        assert!(rendered.contains("line 20 of") && rendered.contains("line 35 of"), "{rendered}");
+        assert!(!rendered.contains("line 27 of"), "the lines between the labels are drawn: {rendered}");
     }
 
     #[cfg(feature = "fancy")]
