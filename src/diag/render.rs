@@ -344,13 +344,6 @@ impl<'a> Positions<'a> {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing,
-    reason = "tests report failure by panicking"
-)]
 mod tests {
     use super::*;
     use crate::diag::Code;

@@ -171,13 +171,6 @@ fn walk(root: &Path, found: &mut Vec<(PathBuf, FileKind)>) -> Result<(), Error> 
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing,
-    reason = "tests report failure by panicking"
-)]
 mod tests {
     use super::*;
 

@@ -1,12 +1,5 @@
 //! Integration tests of the `irsc` binary (run for real in temporary folders), the generated
 //! diagnostics page, the code registry and the `//!` header rule.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing,
-    reason = "tests report failure by panicking"
-)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
