@@ -18,7 +18,8 @@ pub(crate) struct Grouped {
     pub units: Vec<(String, Unit)>,
     /// Parse diagnostics and lookup diagnostics.
     pub diags: Vec<Diag>,
-    /// Display paths of domain files that were not inputs but were found by lookup and used.
+    /// Display paths of domain files that were not inputs: the `--domain` file, and files found
+    /// by lookup that some problem or rule file uses.
     pub discovered: Vec<String>,
 }
 
