@@ -2,7 +2,7 @@
 //! array of `--format json`.
 
 use crate::diag::{Diag, Label, Severity};
-use crate::source::Span;
+use crate::source::{SourceFile, Span};
 
 /// One diagnostic a line, deterministic and colour-free, for tests and logs:
 /// `path:line:col: error[E0101] unknown-predicate: message (help: ...)`, followed by the
@@ -45,13 +45,13 @@ pub fn plain(diags: &[Diag]) -> String {
 #[derive(Debug)]
 pub struct Miette<'a> {
     diag: &'a Diag,
-    source: miette::NamedSource<String>,
+    source: Windowed<'a>,
 }
 
 impl<'a> Miette<'a> {
-    pub fn new(diag: &'a Diag) -> Self {
-        let source = miette::NamedSource::new(diag.file.path.clone(), diag.file.text.to_string());
-        Miette { diag, source }
+    /// Wraps a diagnostic, indexing its file's lines.
+    pub fn new(diag: &'a Diag, lines: &'a LineStarts) -> Self {
+        Miette { diag, source: Windowed { name: &diag.file.path, text: &diag.file.text, lines } }
     }
 
     fn span(&self, span: Span) -> miette::SourceSpan {
@@ -110,6 +110,97 @@ impl miette::Diagnostic for Miette<'_> {
     }
 }
 
+/// The byte offsets at which the lines of a text start, so that finding the context of a span
+/// does not rescan the file from the beginning (a file with thousands of diagnostics would
+/// otherwise be rendered in quadratic time). Line breaks are counted as miette counts them:
+/// `\n`, `\r\n` and a lone `\r`.
+#[derive(Debug)]
+pub struct LineStarts(Vec<usize>);
+
+impl LineStarts {
+    pub fn new(text: &str) -> Self {
+        let bytes = text.as_bytes();
+        let mut starts = vec![0];
+        starts.extend((0..bytes.len()).filter(|index| Self::breaks_at(bytes, *index)).map(|index| index + 1));
+        LineStarts(starts)
+    }
+
+    /// The number of line breaks in `bytes`.
+    fn count_breaks(bytes: &[u8]) -> usize {
+        (0..bytes.len()).filter(|index| Self::breaks_at(bytes, *index)).count()
+    }
+
+    /// Whether a line ends with the byte at `index` (`\r\n` ends at its `\n`).
+    fn breaks_at(bytes: &[u8], index: usize) -> bool {
+        match bytes.get(index) {
+            Some(b'\n') => true,
+            Some(b'\r') => bytes.get(index + 1) != Some(&b'\n'),
+            _ => false,
+        }
+    }
+
+    /// The 0-based line holding byte `offset`.
+    fn line_of(&self, offset: usize) -> usize {
+        self.0.partition_point(|start| *start <= offset).saturating_sub(1)
+    }
+
+    /// The byte offset where 0-based `line` starts, or `None` past the last line.
+    fn start(&self, line: usize) -> Option<usize> {
+        self.0.get(line).copied()
+    }
+}
+
+/// A file's text as a miette source that reads only the lines around a span. It hands a window
+/// of whole lines to miette's own `str` implementation and shifts the result back, so the
+/// snippets are exactly what the whole text would give.
+///
+/// One thing is deliberately different: the line count. miette's `str` source reports the
+/// number of line breaks from the start of the file, while its graphical handler reads it as the
+/// number of lines in the snippet when deciding whether two labels' snippets overlap. With the
+/// absolute count, two labels thousands of lines apart in a large file were drawn as one snippet
+/// with every line in between; with the snippet's own count they are drawn separately.
+#[derive(Debug)]
+struct Windowed<'a> {
+    name: &'a str,
+    text: &'a str,
+    lines: &'a LineStarts,
+}
+
+impl miette::SourceCode for Windowed<'_> {
+    fn read_span<'b>(
+        &'b self,
+        span: &miette::SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'b> + 'b>, miette::MietteError> {
+        let start = span.offset();
+        let end = start.saturating_add(span.len());
+        if end > self.text.len() {
+            return Err(miette::MietteError::OutOfBounds);
+        }
+        let first_line = self.lines.line_of(start).saturating_sub(context_lines_before);
+        // One spare line after the context, so the window never ends where miette would have
+        // looked further.
+        let last_line = self.lines.line_of(end).saturating_add(context_lines_after).saturating_add(2);
+        let window_start = self.lines.start(first_line).unwrap_or(0);
+        let window_end = self.lines.start(last_line).unwrap_or(self.text.len()).max(end);
+        let window = self.text.get(window_start..window_end).ok_or(miette::MietteError::OutOfBounds)?;
+        let local = miette::SourceSpan::new((start - window_start).into(), span.len());
+        let inner = window.read_span(&local, context_lines_before, context_lines_after)?;
+        let shifted = miette::SourceSpan::new((inner.span().offset() + window_start).into(), inner.span().len());
+        let data = inner.data();
+        let line_count = LineStarts::count_breaks(data);
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.to_string(),
+            data,
+            shifted,
+            inner.line() + first_line,
+            inner.column(),
+            line_count,
+        )))
+    }
+}
+
 /// How [`human`] draws.
 #[derive(Clone, Copy, Debug)]
 pub struct HumanStyle {
@@ -126,20 +217,27 @@ pub fn human(diags: &[Diag], style: HumanStyle) -> String {
     let theme = if style.fancy { miette::GraphicalTheme::unicode() } else { miette::GraphicalTheme::none() };
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
     let mut out = String::new();
+    // Diagnostics come sorted by file, so one index serves a whole run of them.
+    let mut index: Option<(&std::sync::Arc<crate::source::SourceFile>, LineStarts)> = None;
     for diag in diags {
         if !out.is_empty() {
             out.push('\n');
         }
+        let lines = match index.take() {
+            Some((file, lines)) if std::sync::Arc::ptr_eq(file, &diag.file) => lines,
+            _ => LineStarts::new(&diag.file.text),
+        };
         let mut report = String::new();
         // Rendering into a String cannot fail on the writer's side; if miette itself fails on a
         // malformed span, the plain rendering still shows the diagnostic.
-        if handler.render_report(&mut report, &Miette::new(diag)).is_err() {
+        if handler.render_report(&mut report, &Miette::new(diag, &lines)).is_err() {
             report = plain(std::slice::from_ref(diag));
         }
         out.push_str(&report);
         if !out.ends_with('\n') {
             out.push('\n');
         }
+        index = Some((&diag.file, lines));
     }
     out
 }
@@ -181,47 +279,71 @@ struct JsonLabel<'a> {
 /// The `--format json` output: one JSON array with an object per diagnostic. Lines and columns
 /// are 1-based, columns count characters, and the end position is exclusive.
 pub fn json(diags: &[Diag]) -> Result<String, serde_json::Error> {
-    let entries: Vec<JsonDiag<'_>> = diags
-        .iter()
-        .map(|diag| {
-            let primary = json_label(diag, &diag.primary, true);
-            let (line, column, end_line, end_column) =
-                (primary.line, primary.column, primary.end_line, primary.end_column);
-            let labels = std::iter::once(primary)
-                .chain(diag.secondary.iter().map(|label| json_label(diag, label, false)))
-                .collect();
-            JsonDiag {
-                code: diag.code.code,
-                name: diag.code.name,
-                severity: diag.severity(),
-                file: &diag.file.path,
-                line,
-                column,
-                end_line,
-                end_column,
-                message: &diag.message,
-                help: diag.help.as_deref(),
-                labels,
-            }
-        })
-        .collect();
+    let mut entries: Vec<JsonDiag<'_>> = Vec::with_capacity(diags.len());
+    // Diagnostics come sorted by file, so one index serves a whole run of them.
+    let mut index: Option<(&std::sync::Arc<SourceFile>, Positions<'_>)> = None;
+    for diag in diags {
+        let positions = match index.take() {
+            Some((file, positions)) if std::sync::Arc::ptr_eq(file, &diag.file) => positions,
+            _ => Positions::new(&diag.file.text),
+        };
+        let primary = json_label(&positions, &diag.primary, true);
+        let (line, column, end_line, end_column) = (primary.line, primary.column, primary.end_line, primary.end_column);
+        let labels = std::iter::once(primary)
+            .chain(diag.secondary.iter().map(|label| json_label(&positions, label, false)))
+            .collect();
+        entries.push(JsonDiag {
+            code: diag.code.code,
+            name: diag.code.name,
+            severity: diag.severity(),
+            file: &diag.file.path,
+            line,
+            column,
+            end_line,
+            end_column,
+            message: &diag.message,
+            help: diag.help.as_deref(),
+            labels,
+        });
+        index = Some((&diag.file, positions));
+    }
     serde_json::to_string_pretty(&entries)
 }
 
-fn json_label<'a>(diag: &Diag, label: &'a Label, primary: bool) -> JsonLabel<'a> {
-    let (line, column) = diag.file.line_col(label.span.start);
-    let (end_line, end_column) = diag.file.line_col(label.span.end);
+fn json_label<'a>(positions: &Positions<'_>, label: &'a Label, primary: bool) -> JsonLabel<'a> {
+    let (line, column) = positions.line_col(label.span.start);
+    let (end_line, end_column) = positions.line_col(label.span.end);
     JsonLabel { primary, line, column, end_line, end_column, text: &label.text }
 }
 
+/// [`SourceFile::line_col`] with the line starts indexed once, for files with many diagnostics
+/// (the plain method scans the text from the beginning on every call).
+struct Positions<'a> {
+    text: &'a str,
+    /// Byte offsets where lines start; lines end at `\n` only, as in `SourceFile::line_col`.
+    starts: Vec<usize>,
+}
+
+impl<'a> Positions<'a> {
+    fn new(text: &'a str) -> Self {
+        let starts = std::iter::once(0).chain(text.match_indices('\n').map(|(at, _)| at + 1)).collect();
+        Positions { text, starts }
+    }
+
+    /// The 1-based line and column (in characters) of a byte offset, clamped to the text.
+    fn line_col(&self, offset: usize) -> (usize, usize) {
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.starts.partition_point(|start| *start <= offset).max(1);
+        let line_start = self.starts.get(line - 1).copied().unwrap_or(0);
+        let column = self.text.get(line_start..offset).map_or(0, |s| s.chars().count()) + 1;
+        (line, column)
+    }
+}
+
 #[cfg(test)]
-#[allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing,
-    reason = "tests report failure by panicking"
-)]
 mod tests {
     use super::*;
     use crate::diag::Code;
@@ -244,6 +366,17 @@ mod tests {
         Diag::new(&TEST_CODE, &file, Span::new(start, start + 6), "unknown predicate `holdng`", "not declared")
             .with_label(Span::new(rule, rule + 6), "in rule `r`")
             .with_help("did you mean `holding`?")
+    }
+
+    #[test]
+    fn indexed_positions_agree_with_source_file_line_col() {
+        let file = SourceFile::new("f.irs", "ab\ncafé\r\n\n\rx\n日本語\nlast");
+        let positions = Positions::new(&file.text);
+        for offset in 0..file.text.len() + 3 {
+            assert_eq!(positions.line_col(offset), file.line_col(offset), "offset {offset}");
+        }
+        let empty = SourceFile::new("e.irs", "");
+        assert_eq!(Positions::new(&empty.text).line_col(5), empty.line_col(5));
     }
 
     #[test]
@@ -274,6 +407,88 @@ mod tests {
         assert!(text.contains("in rule `r`"), "{text}");
         assert!(text.contains("help: did you mean `holding`?"), "{text}");
         assert!(text.is_ascii(), "no colour or unicode without `fancy`: {text}");
+    }
+
+    /// The same diagnostic with miette reading the whole text, the reference for [`Windowed`].
+    #[derive(Debug)]
+    struct WholeText<'a> {
+        inner: Miette<'a>,
+        source: miette::NamedSource<String>,
+    }
+
+    impl std::fmt::Display for WholeText<'_> {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            self.inner.fmt(f)
+        }
+    }
+
+    impl std::error::Error for WholeText<'_> {}
+
+    impl miette::Diagnostic for WholeText<'_> {
+        fn code<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+            self.inner.code()
+        }
+        fn severity(&self) -> Option<miette::Severity> {
+            self.inner.severity()
+        }
+        fn help<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+            self.inner.help()
+        }
+        fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+            Some(&self.source)
+        }
+        fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+            self.inner.labels()
+        }
+    }
+
+    #[cfg(feature = "fancy")]
+    #[test]
+    fn windowed_source_renders_like_the_whole_text() {
+        let long: String = (0..60).map(|i| format!("line {i} of the file\n")).collect();
+        let texts = [long.clone(), long.replace('\n', "\r\n"), long.replace('\n', "\r"), long.trim_end().to_string()];
+        let handler = miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::none()).with_width(80);
+        for text in &texts {
+            let file = SourceFile::new("f.irs", text.as_str());
+            let len = text.len();
+            let line = |n: usize| text.find(&format!("line {n} ")).unwrap();
+            let spans = [
+                (Span::new(0, 4), None),
+                (Span::new(line(40), line(40) + 4), Some(Span::new(line(2), line(2) + 4))),
+                (Span::new(line(10), line(13) + 3), Some(Span::new(line(11), line(11) + 2))),
+                (Span::new(line(59), len), Some(Span::new(line(58), line(58) + 1))),
+                (Span::new(len, len), None),
+            ];
+            let lines = LineStarts::new(text);
+            for (primary, secondary) in spans {
+                let mut diag = Diag::new(&TEST_CODE, &file, primary, "m", "primary").with_help("h");
+                if let Some(span) = secondary {
+                    diag = diag.with_label(span, "secondary");
+                }
+                let mut windowed = String::new();
+                handler.render_report(&mut windowed, &Miette::new(&diag, &lines)).unwrap();
+                let whole = WholeText {
+                    inner: Miette::new(&diag, &lines),
+                    source: miette::NamedSource::new("f.irs", text.clone()),
+                };
+                let mut reference = String::new();
+                handler.render_report(&mut reference, &whole).unwrap();
+                assert_eq!(windowed, reference, "span {primary:?} in {:?}", &text[..20]);
+            }
+        }
+    }
+
+    #[cfg(feature = "fancy")]
+    #[test]
+    fn labels_far_apart_get_separate_snippets() {
+        let text: String = (0..60).map(|i| format!("line {i} of the file\n")).collect();
+        let file = SourceFile::new("f.irs", text.as_str());
+        let line = |n: usize| text.find(&format!("line {n} ")).unwrap();
+        let diag = Diag::new(&TEST_CODE, &file, Span::new(line(35), line(35) + 4), "m", "primary")
+            .with_label(Span::new(line(20), line(20) + 4), "secondary");
+        let rendered = human(&[diag], HumanStyle { fancy: false, width: 80 });
+        assert!(rendered.contains("line 20 of") && rendered.contains("line 35 of"), "{rendered}");
+        assert!(!rendered.contains("line 27 of"), "the lines between the labels are drawn: {rendered}");
     }
 
     #[cfg(feature = "fancy")]

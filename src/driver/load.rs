@@ -171,13 +171,6 @@ fn walk(root: &Path, found: &mut Vec<(PathBuf, FileKind)>) -> Result<(), Error> 
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing,
-    reason = "tests report failure by panicking"
-)]
 mod tests {
     use super::*;
 
@@ -228,6 +221,19 @@ mod tests {
         let entries: Vec<_> = fs::read_dir(&dir).unwrap().map(|entry| entry.unwrap().file_name()).collect();
         assert_eq!(entries, ["a.irs"]);
         assert!(matches!(write_atomically(&dir.join("no/such/dir.irs"), b"x"), Err(Error::Write { .. })));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn atomic_write_keeps_the_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = scratch("mode");
+        let path = dir.join("a.irs");
+        fs::write(&path, "old").unwrap();
+        fs::set_permissions(&path, fs::Permissions::from_mode(0o640)).unwrap();
+        write_atomically(&path, b"new").unwrap();
+        assert_eq!(fs::metadata(&path).unwrap().permissions().mode() & 0o777, 0o640);
         fs::remove_dir_all(&dir).unwrap();
     }
 

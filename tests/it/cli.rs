@@ -1,12 +1,5 @@
 //! Integration tests of the `irsc` binary (run for real in temporary folders), the generated
 //! diagnostics page, the code registry and the `//!` header rule.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing,
-    reason = "tests report failure by panicking"
-)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -191,11 +184,38 @@ fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
     let run = sandbox.run(&["check", "rules/other.irs"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert!(run.stdout.starts_with("domain `tiny`"), "{}", run.snapshot());
-    // `--domain` wins, and a file for another domain is a mismatch.
+    // `--domain` wins (and is counted), and a file for another domain is a mismatch.
     sandbox.write("elsewhere/d.irsd", TINY_DOMAIN.replace("domain tiny", "domain small"));
+    sandbox.write("elsewhere/small.irs", "rules small for small\n");
+    let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "elsewhere/small.irs"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
     let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "rules/other.irs"]);
     assert_eq!(run.code, 1, "{}", run.snapshot());
     assert!(run.stderr.contains("E0403 domain-mismatch"), "{}", run.snapshot());
+}
+
+#[test]
+fn check_duplicate_domain_names_are_reported_once_per_extra_file() {
+    let sandbox = Sandbox::new("check-duplicate");
+    sandbox.write("a/tiny.irsd", TINY_DOMAIN);
+    sandbox.write("b/tiny.irsd", TINY_DOMAIN);
+    let run = sandbox.run(&["check", "a", "b"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert_eq!(run.stderr.matches("E0404 duplicate-domain").count(), 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("[b/tiny.irsd:1:8]"), "{}", run.snapshot());
+    assert!(run.stderr.contains("the domain in `a/tiny.irsd` is used"), "{}", run.snapshot());
+}
+
+#[test]
+fn check_reports_syntax_errors_of_a_domain_found_by_lookup() {
+    let sandbox = Sandbox::new("check-lookup-broken");
+    sandbox.write("domains/tiny/domain.irsd", format!("{TINY_DOMAIN}\npredicate broken(o: item\n"));
+    sandbox.write("rules/r.irs", "rules r for tiny\n");
+    let run = sandbox.run(&["check", "rules/r.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("[domains/tiny/domain.irsd:"), "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 1 error, 0 warnings\n"), "{}", run.snapshot());
 }
 
 #[test]
@@ -286,6 +306,13 @@ fn check_garbage_file_is_skipped_with_a_diagnostic() {
     assert_eq!(run.code, 1, "{}", run.snapshot());
     assert!(run.stderr.contains("E0402 invalid-utf8"), "{}", run.snapshot());
     assert!(run.stdout.ends_with("checked 1 file: 1 error, 0 warnings\n"), "{}", run.snapshot());
+    // Control characters and NUL bytes are valid UTF-8: the parser reports them, nothing panics.
+    let control: Vec<u8> = (0..512u32).map(|i| (i % 32) as u8).collect();
+    sandbox.write("control.irs", &control);
+    let run = sandbox.run(&["check", "control.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E00"), "{}", run.snapshot());
+    assert!(!run.stderr.contains("internal error"), "{}", run.snapshot());
 }
 
 #[test]
@@ -563,6 +590,17 @@ fn kg_triples_are_tab_separated_and_sorted() {
     let dump = sandbox.run(&["kg", "tiny.irsd"]);
     assert_eq!(dump.code, 0, "{}", dump.snapshot());
     assert!(!dump.stdout.is_empty());
+}
+
+#[test]
+fn kg_with_errors_prints_and_writes_nothing() {
+    let sandbox = Sandbox::new("kg-errors");
+    sandbox.write("tiny.irsd", format!("{TINY_DOMAIN}\naction broken(o: item)\n  pre nowhere(o)\n"));
+    let run = sandbox.run(&["kg", "--triples", "-o", "out.tsv", "tiny.irsd"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert_eq!(run.stdout, "");
+    assert!(run.stderr.contains("unknown predicate `nowhere`"), "{}", run.snapshot());
+    assert_eq!(sandbox.listing("."), ["tiny.irsd"]);
 }
 
 // ---------------------------------------------------------------------------------------------
