@@ -125,7 +125,25 @@ fn round_trip_fixtures() {
 fn round_trip_bundled_domains_and_rules() {
     for dir in ["domains", "rules"] {
         let present = irs_files(&root().join(dir)).len();
+        assert!(present > 0, "{dir}: no bundled files found");
         assert_eq!(round_trip_dir(dir), present, "{dir}: not every file was checked");
+    }
+}
+
+/// The bundled files are the canonical examples: they must already be in the formatter's style
+/// (what `irsc fmt --check domains rules` enforces from the command line).
+#[test]
+fn bundled_domains_and_rules_are_fmt_clean() {
+    for dir in ["domains", "rules"] {
+        for path in irs_files(&root().join(dir)) {
+            let (file, kind) = load(&path);
+            let formatted = format_ok(&file, kind);
+            assert!(
+                formatted == *file.text,
+                "{}: not formatted; run `irsc fmt --write {dir}`",
+                file.path
+            );
+        }
     }
 }
 
