@@ -2,7 +2,7 @@
 //! array of `--format json`.
 
 use crate::diag::{Diag, Label, Severity};
-use crate::source::{SourceFile, Span};
+use crate::source::Span;
 
 /// One diagnostic a line, deterministic and colour-free, for tests and logs:
 /// `path:line:col: error[E0101] unknown-predicate: message (help: ...)`, followed by the
@@ -279,68 +279,37 @@ struct JsonLabel<'a> {
 /// The `--format json` output: one JSON array with an object per diagnostic. Lines and columns
 /// are 1-based, columns count characters, and the end position is exclusive.
 pub fn json(diags: &[Diag]) -> Result<String, serde_json::Error> {
-    let mut entries: Vec<JsonDiag<'_>> = Vec::with_capacity(diags.len());
-    // Diagnostics come sorted by file, so one index serves a whole run of them.
-    let mut index: Option<(&std::sync::Arc<SourceFile>, Positions<'_>)> = None;
-    for diag in diags {
-        let positions = match index.take() {
-            Some((file, positions)) if std::sync::Arc::ptr_eq(file, &diag.file) => positions,
-            _ => Positions::new(&diag.file.text),
-        };
-        let primary = json_label(&positions, &diag.primary, true);
-        let (line, column, end_line, end_column) = (primary.line, primary.column, primary.end_line, primary.end_column);
-        let labels = std::iter::once(primary)
-            .chain(diag.secondary.iter().map(|label| json_label(&positions, label, false)))
-            .collect();
-        entries.push(JsonDiag {
-            code: diag.code.code,
-            name: diag.code.name,
-            severity: diag.severity(),
-            file: &diag.file.path,
-            line,
-            column,
-            end_line,
-            end_column,
-            message: &diag.message,
-            help: diag.help.as_deref(),
-            labels,
-        });
-        index = Some((&diag.file, positions));
-    }
+    let entries: Vec<JsonDiag<'_>> = diags
+        .iter()
+        .map(|diag| {
+            let primary = json_label(diag, &diag.primary, true);
+            let (line, column, end_line, end_column) =
+                (primary.line, primary.column, primary.end_line, primary.end_column);
+            let labels = std::iter::once(primary)
+                .chain(diag.secondary.iter().map(|label| json_label(diag, label, false)))
+                .collect();
+            JsonDiag {
+                code: diag.code.code,
+                name: diag.code.name,
+                severity: diag.severity(),
+                file: &diag.file.path,
+                line,
+                column,
+                end_line,
+                end_column,
+                message: &diag.message,
+                help: diag.help.as_deref(),
+                labels,
+            }
+        })
+        .collect();
     serde_json::to_string_pretty(&entries)
 }
 
-fn json_label<'a>(positions: &Positions<'_>, label: &'a Label, primary: bool) -> JsonLabel<'a> {
-    let (line, column) = positions.line_col(label.span.start);
-    let (end_line, end_column) = positions.line_col(label.span.end);
+fn json_label<'a>(diag: &Diag, label: &'a Label, primary: bool) -> JsonLabel<'a> {
+    let (line, column) = diag.file.line_col(label.span.start);
+    let (end_line, end_column) = diag.file.line_col(label.span.end);
     JsonLabel { primary, line, column, end_line, end_column, text: &label.text }
-}
-
-/// [`SourceFile::line_col`] with the line starts indexed once, for files with many diagnostics
-/// (the plain method scans the text from the beginning on every call).
-struct Positions<'a> {
-    text: &'a str,
-    /// Byte offsets where lines start; lines end at `\n` only, as in `SourceFile::line_col`.
-    starts: Vec<usize>,
-}
-
-impl<'a> Positions<'a> {
-    fn new(text: &'a str) -> Self {
-        let starts = std::iter::once(0).chain(text.match_indices('\n').map(|(at, _)| at + 1)).collect();
-        Positions { text, starts }
-    }
-
-    /// The 1-based line and column (in characters) of a byte offset, clamped to the text.
-    fn line_col(&self, offset: usize) -> (usize, usize) {
-        let mut offset = offset.min(self.text.len());
-        while !self.text.is_char_boundary(offset) {
-            offset -= 1;
-        }
-        let line = self.starts.partition_point(|start| *start <= offset).max(1);
-        let line_start = self.starts.get(line - 1).copied().unwrap_or(0);
-        let column = self.text.get(line_start..offset).map_or(0, |s| s.chars().count()) + 1;
-        (line, column)
-    }
 }
 
 #[cfg(test)]
@@ -366,17 +335,6 @@ mod tests {
         Diag::new(&TEST_CODE, &file, Span::new(start, start + 6), "unknown predicate `holdng`", "not declared")
             .with_label(Span::new(rule, rule + 6), "in rule `r`")
             .with_help("did you mean `holding`?")
-    }
-
-    #[test]
-    fn indexed_positions_agree_with_source_file_line_col() {
-        let file = SourceFile::new("f.irs", "ab\ncafé\r\n\n\rx\n日本語\nlast");
-        let positions = Positions::new(&file.text);
-        for offset in 0..file.text.len() + 3 {
-            assert_eq!(positions.line_col(offset), file.line_col(offset), "offset {offset}");
-        }
-        let empty = SourceFile::new("e.irs", "");
-        assert_eq!(Positions::new(&empty.text).line_col(5), empty.line_col(5));
     }
 
     #[test]
