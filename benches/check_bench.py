@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Benchmark `irsc check` on a generated file of N rules against a bundled domain.
 
-Usage: python3 benches/check_bench.py [--rules 10000] [--runs 10] [--task serving] [--irsc PATH]
+Usage: python3 benches/check_bench.py [--rules 10000] [--runs 10] [--mode clean|random] [--irsc PATH]
 
 It builds irsc in release mode (unless --irsc is given), writes a temporary folder holding the
 task's domain and problem files plus a generated rule file, runs `irsc check` on it --runs times
@@ -91,6 +91,32 @@ def generate_rules(n_rules, domain_name, predicates, names_by_type, constants, a
     return "\n".join(lines)
 
 
+def generate_clean_serving_rules(n_rules, seed):
+    """10,000 realistic rules for the serving family: each holds on some members, none subsumes another.
+
+    Every rule asks about the goal region, where the tray starts and how many items there are (the
+    features learned serving rules use), plus a distance bound that is true on every member and
+    differs from rule to rule, so no rule's conjuncts are a subset of another's. A learned rule set
+    looks like this: check-clean, so the timing measures checking rather than printing warnings.
+    """
+    rng = random.Random(seed)
+    goals = ["kitchen_counter_goal", "kitchen_goal", "dining_goal"]
+    tables = ["kitchen_counter", "kitchen_table", "dining_table"]
+    lines = ["rules generated for serving", ""]
+    for index in range(n_rules):
+        bound = 5 + index / 10000
+        lines.append(f"rule r{index}: {rng.choice(['use', 'avoid'])} tray")
+        lines.append(
+            f"  when goal on({rng.choice(goals)}, _) and init on({rng.choice(tables)}, tray)"
+            f" and count(o: item) >= {rng.randint(1, 5)} and distance(kitchen_counter, dining_table) < {bound}"
+        )
+        lines.append(f"  confidence {rng.randint(1, 1000) / 1000}")
+        lines.append(f"  support {rng.randint(0, 200)}")
+        lines.append(f"  source bench dataset \"generated\" seed {seed}")
+        lines.append("")
+    return "\n".join(lines)
+
+
 def timed_runs(command, runs):
     times = []
     for _ in range(runs):
@@ -109,6 +135,12 @@ def main():
     parser.add_argument("--task", default="serving")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--irsc")
+    parser.add_argument(
+        "--mode",
+        choices=["clean", "random"],
+        default="clean",
+        help="clean: realistic check-clean serving rules; random: random conjunctions (many warnings)",
+    )
     args = parser.parse_args()
 
     irsc = args.irsc
@@ -134,7 +166,10 @@ def main():
                 shutil.copy(os.path.join(task_dir, name), work)
         baseline_times, _, _ = timed_runs([irsc, "check", work], args.runs)
 
-        rules_text = generate_rules(args.rules, domain_name, predicates, names_by_type, constants, auxiliaries, args.seed)
+        if args.mode == "clean":
+            rules_text = generate_clean_serving_rules(args.rules, args.seed)
+        else:
+            rules_text = generate_rules(args.rules, domain_name, predicates, names_by_type, constants, auxiliaries, args.seed)
         rule_path = os.path.join(work, "generated.irs")
         with open(rule_path, "w", encoding="utf-8") as handle:
             handle.write(rules_text)
@@ -144,7 +179,7 @@ def main():
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
-    print(f"task {args.task}: {args.rules} rules, {len(rules_text) / 1e6:.2f} MB, {args.runs} runs, exit code {completed.returncode}, {n_diags} diagnostics")
+    print(f"task {args.task}, {args.mode} rules: {args.rules} rules, {len(rules_text) / 1e6:.2f} MB, {args.runs} runs, exit code {completed.returncode}, {n_diags} diagnostics")
     print(f"domain+problem only : median {statistics.median(baseline_times) * 1000:.1f} ms")
     print(
         f"with the rule file  : median {statistics.median(times) * 1000:.1f} ms"

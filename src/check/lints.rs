@@ -10,7 +10,7 @@ pub mod unreachable_goal;
 pub mod unused_predicate;
 pub mod unused_type;
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
 use crate::diag::{Code, Diag};
@@ -39,7 +39,36 @@ pub struct LintCtx<'a> {
 impl<'a> LintCtx<'a> {
     /// Builds the context, interning every rule's conjuncts once for the rule lints.
     pub fn new(unit: &'a Unit, lowered: &'a Lowered) -> LintCtx<'a> {
-        LintCtx { unit, lowered, rules: RuleTable::new(unit) }
+        // A rule with an error (an unknown predicate, a bad confidence) is left out of the rule
+        // lints: "never matches" or "subsumed" would only restate the error in other words.
+        // Error spans per file path, sorted, so each rule costs one binary search.
+        let mut errors: BTreeMap<&str, Vec<(usize, usize)>> = BTreeMap::new();
+        for diag in lowered.diags.iter().filter(|diag| diag.is_error()) {
+            errors
+                .entry(diag.file.path.as_str())
+                .or_default()
+                .push((diag.primary.span.start, diag.primary.span.end));
+        }
+        for spans in errors.values_mut() {
+            spans.sort_unstable();
+        }
+        let erroneous = |file: &Arc<SourceFile>, rule: &RuleDecl| {
+            let Some(spans) = errors.get(file.path.as_str()) else {
+                return false;
+            };
+            let first = spans.partition_point(|(start, _)| *start < rule.span.start);
+            spans
+                .get(first..)
+                .unwrap_or(&[])
+                .iter()
+                .take_while(|(start, _)| *start <= rule.span.end)
+                .any(|(_, end)| *end <= rule.span.end)
+        };
+        LintCtx {
+            unit,
+            lowered,
+            rules: RuleTable::new(unit, erroneous),
+        }
     }
 }
 
@@ -59,12 +88,15 @@ pub struct RuleEntry<'a> {
 }
 
 impl<'a> RuleTable<'a> {
-    fn new(unit: &'a Unit) -> RuleTable<'a> {
+    fn new(unit: &'a Unit, erroneous: impl Fn(&Arc<SourceFile>, &RuleDecl) -> bool) -> RuleTable<'a> {
         // Only looked up, never iterated, so hash order cannot leak into the output.
         let mut ids: HashMap<String, usize> = HashMap::new();
-        let mut table = RuleTable { rules: Vec::new(), conjuncts: Vec::new() };
+        let mut table = RuleTable {
+            rules: Vec::new(),
+            conjuncts: Vec::new(),
+        };
         for (file, rules) in &unit.rules {
-            for rule in &rules.rules {
+            for rule in rules.rules.iter().filter(|rule| !erroneous(file, rule)) {
                 let mut set: Vec<usize> = conjuncts(&rule.when)
                     .into_iter()
                     .map(|conjunct| {
@@ -78,7 +110,11 @@ impl<'a> RuleTable<'a> {
                     .collect();
                 set.sort_unstable();
                 set.dedup();
-                table.rules.push(RuleEntry { file, rule, conjuncts: set });
+                table.rules.push(RuleEntry {
+                    file,
+                    rule,
+                    conjuncts: set,
+                });
             }
         }
         table

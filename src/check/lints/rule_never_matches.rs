@@ -272,9 +272,10 @@ mod tests {
     fn rules_matching_no_member_are_reported() {
         let found = warnings("count(o: item) > 3", true);
         assert_eq!(found, vec!["its condition is false on all 3 members".to_string()]);
-        // An object no member declares is an error, and the rule also matches nothing.
+        // An object no member declares is an error; the rule then matches nothing, but saying so
+        // again as a warning would only restate the error, so the rule lints skip it.
         let unknown = codes(&check(&[("d.irsd", DOMAIN), ("p.irsp", PROBLEM), ("r.irs", "rules r for d\nrule a: use tray\n  when goal on(dining, o9)\n")]));
-        assert!(unknown.contains(&"E0103") && unknown.contains(&"W0105"), "{unknown:?}");
+        assert!(unknown.contains(&"E0103") && !unknown.contains(&"W0105"), "{unknown:?}");
     }
 
     #[test]
