@@ -9,7 +9,9 @@
 //! A problem or rule file names its domain in its header (`rules starter for serving`). The
 //! domain is looked up in this order: the file given with `--domain`; a loaded `.irsd` file
 //! declaring that name; a `.irsd` file in the same folder; `domains/*/*.irsd` below each
-//! ancestor of the file's folder and below the current directory. Problems that stop a file from
+//! ancestor of the file's folder and below the current directory. A domain that was not an input is
+//! checked with the problems in its folder as context: their errors are reported, their warnings
+//! are not (see docs/reference/cli.md). Problems that stop a file from
 //! being checked (unknown domain, invalid UTF-8) are diagnostics; only IO failures are errors.
 
 pub mod codes;
@@ -136,6 +138,7 @@ pub fn check_embedded(options: &Options) -> Result<Report, Error> {
 pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
     let Loaded { inputs, mut diags, mut paths } = loaded;
     let grouped = resolve::group(inputs, options)?;
+    let grouped_context = grouped.context;
     diags.extend(grouped.diags);
     for path in grouped.discovered {
         if !paths.contains(&path) {
@@ -149,7 +152,9 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         files.extend(unit.problems.iter().map(|(file, _)| file.path.clone()));
         files.extend(unit.rules.iter().map(|(file, _)| file.path.clone()));
         let (lowered, unit_diags) = crate::check::check_unit(&unit);
-        diags.extend(unit_diags);
+        // Files read as context were not asked about: their errors matter (the check of the
+        // asked-for files depends on them), their warnings would only be noise.
+        diags.extend(unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)));
         units.push(UnitReport { domain: name, files, kg: lowered.kg });
     }
     crate::diag::sort_and_dedup(&mut diags);

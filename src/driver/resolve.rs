@@ -21,12 +21,16 @@ pub(crate) struct Grouped {
     /// Display paths of domain files that were not inputs: the `--domain` file, and files found
     /// by lookup that some problem or rule file uses.
     pub discovered: Vec<String>,
+    /// Display paths of files read as context rather than asked for: the domains in
+    /// `discovered` and the problems beside them. Their errors are reported, their warnings not.
+    pub context: BTreeSet<String>,
 }
 
 /// Parses every input and groups problems and rule files with the domain they name.
 pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Error> {
     let mut resolver = Resolver::new(options);
     let mut diags = Vec::new();
+    let input_paths: BTreeSet<PathBuf> = inputs.iter().filter_map(|input| input.disk.as_deref()).map(canonical).collect();
     let mut dependents: Vec<(Input, Dependent)> = Vec::new();
     for input in inputs {
         let parsed = syntax::parse(&input.file, input.kind);
@@ -71,6 +75,17 @@ pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Er
             Dependent::Rules(rules) => unit.rules.push((input.file, rules)),
         }
     }
+    let mut context: BTreeSet<String> = discovered.iter().cloned().collect();
+    for ((name, index), unit) in units.iter_mut() {
+        let Some(folder) = resolver.domains.get(*index).and_then(|d| d.context_disk.as_deref()).and_then(Path::parent)
+        else {
+            continue;
+        };
+        for (file, problem) in context_problems(folder, name, &input_paths, &mut diags) {
+            context.insert(file.path.clone());
+            unit.problems.push((file, problem));
+        }
+    }
     let units = units
         .into_iter()
         .map(|((name, _), mut unit)| {
@@ -79,7 +94,37 @@ pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Er
             (name, unit)
         })
         .collect();
-    Ok(Grouped { units, diags, discovered })
+    Ok(Grouped { units, diags, discovered, context })
+}
+
+/// The problems of domain `name` in the folder of a domain file that was not an input: "the
+/// folder's problems" that the lints (reachability, rules that never match, unused names) need
+/// to judge the domain and its rules. Files that are inputs anyway, cannot be read or do not
+/// parse far enough to name their domain are skipped; syntax errors are kept (they are errors).
+fn context_problems(
+    folder: &Path,
+    name: &str,
+    input_paths: &BTreeSet<PathBuf>,
+    diags: &mut Vec<Diag>,
+) -> Vec<(Arc<SourceFile>, ast::ProblemFile)> {
+    let mut paths: Vec<PathBuf> = list(folder)
+        .into_iter()
+        .filter(|path| path.extension().is_some_and(|ext| ext == "irsp") && path.is_file())
+        .filter(|path| !input_paths.contains(&canonical(path)))
+        .collect();
+    paths.sort();
+    let mut problems = Vec::new();
+    for path in paths {
+        let Ok(Ok(file)) = read_source(&path) else {
+            continue;
+        };
+        let parsed = syntax::parse_problem(&file);
+        if let Some(problem) = parsed.ast.filter(|problem| problem.domain.name == name) {
+            diags.extend(parsed.diags.into_iter().filter(Diag::is_error));
+            problems.push((file, problem));
+        }
+    }
+    problems
 }
 
 /// A parsed file that needs a domain.
@@ -105,6 +150,9 @@ struct Domain {
     diags: Vec<Diag>,
     /// Whether the domain is checked: every loaded domain is, a found one once a file uses it.
     used: bool,
+    /// Where a domain that was not an input lives (the `--domain` file or one found by lookup);
+    /// its folder's problems are checked with it as context.
+    context_disk: Option<PathBuf>,
 }
 
 /// What `--domain` resolved to.
@@ -162,7 +210,13 @@ impl<'a> Resolver<'a> {
                 )),
             );
         }
-        let index = self.push(Domain { file: Arc::clone(&input.file), ast: domain, diags: Vec::new(), used: true });
+        let index = self.push(Domain {
+            file: Arc::clone(&input.file),
+            ast: domain,
+            diags: Vec::new(),
+            used: true,
+            context_disk: None,
+        });
         self.loaded.insert(name, index);
         if let Some(disk) = &input.disk {
             self.by_path.insert(canonical(disk), Some(index));
@@ -190,7 +244,13 @@ impl<'a> Resolver<'a> {
         match parsed.ast {
             Some(domain) => {
                 self.names_seen.insert(domain.name.name.clone());
-                let index = self.push(Domain { file, ast: domain, diags: Vec::new(), used: true });
+                let index = self.push(Domain {
+                    file,
+                    ast: domain,
+                    diags: Vec::new(),
+                    used: true,
+                    context_disk: Some(path.to_path_buf()),
+                });
                 self.by_path.insert(key, Some(index));
                 self.forced = Forced::Domain(index);
             }
@@ -291,7 +351,13 @@ impl<'a> Resolver<'a> {
             return None;
         };
         self.names_seen.insert(domain.name.name.clone());
-        Some(self.push(Domain { file, ast: domain, diags: parsed.diags, used: false }))
+        Some(self.push(Domain {
+            file,
+            ast: domain,
+            diags: parsed.diags,
+            used: false,
+            context_disk: Some(path.to_path_buf()),
+        }))
     }
 
     fn push(&mut self, domain: Domain) -> usize {

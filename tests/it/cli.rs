@@ -195,6 +195,37 @@ fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
     assert!(run.stderr.contains("E0403 domain-mismatch"), "{}", run.snapshot());
 }
 
+/// A domain found by lookup is checked with the problems in its folder ("the folder's problems"),
+/// so lints that need members see them; warnings about those context files are not reported.
+#[test]
+fn check_of_a_rule_file_alone_uses_the_problems_beside_its_domain() {
+    let sandbox = Sandbox::new("check-context");
+    for rel in ["domains/serving/domain.irsd", "domains/serving/serving.irsp", "rules/serving.irs"] {
+        sandbox.copy(rel);
+    }
+    // The type `region` is only used by the problem file: without it as context, the domain
+    // would get an `unused-type` warning the user did not ask about.
+    let run = sandbox.run(&["check", "rules/serving.irs"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.contains("problem `serving`: 45 members"), "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    // The members are really used: a rule no member satisfies is reported in the rule file.
+    sandbox.write(
+        "rules/serving.irs",
+        "rules r for serving\n\nrule many: use tray\n  when count(o: item) > 10\n",
+    );
+    let run = sandbox.run(&["check", "rules/serving.irs"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stderr.contains("W0105 rule-never-matches"), "{}", run.snapshot());
+    assert!(run.stderr.contains("[rules/serving.irs:3:6]"), "{}", run.snapshot());
+    // Errors in a context file are still reported: the check depends on it.
+    let problem = sandbox.read("domains/serving/serving.irsp");
+    sandbox.write("domains/serving/serving.irsp", problem.replace("object tray: tray", "object tray: trayy"));
+    let run = sandbox.run(&["check", "rules/serving.irs"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0101 unknown-type"), "{}", run.snapshot());
+}
+
 #[test]
 fn check_duplicate_domain_names_are_reported_once_per_extra_file() {
     let sandbox = Sandbox::new("check-duplicate");
