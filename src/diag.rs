@@ -127,9 +127,7 @@ pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str
         // Ties go to the alphabetically first candidate so the help line is deterministic.
         let better = match best {
             None => true,
-            Some((best_score, best_name)) => {
-                score > best_score || (score == best_score && candidate < best_name)
-            }
+            Some((best_score, best_name)) => score > best_score || (score == best_score && candidate < best_name),
         };
         if better {
             best = Some((score, candidate));

@@ -154,7 +154,9 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         let (lowered, unit_diags) = crate::check::check_unit(&unit);
         // Files read as context were not asked about: their errors matter (the check of the
         // asked-for files depends on them), their warnings would only be noise.
-        diags.extend(unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)));
+        diags.extend(
+            unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)),
+        );
         units.push(UnitReport { domain: name, files, kg: lowered.kg });
     }
     crate::diag::sort_and_dedup(&mut diags);

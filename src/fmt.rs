@@ -91,21 +91,13 @@ fn render(ast: &ast::AnyFile, comments: &[trivia::Comment], source: &str) -> Opt
 }
 
 /// The soundness check: the output parses cleanly, to the same AST, with the same comments.
-fn verify(
-    file: &Arc<SourceFile>,
-    kind: FileKind,
-    ast: &ast::AnyFile,
-    formatted: &str,
-) -> Result<(), FmtError> {
+fn verify(file: &Arc<SourceFile>, kind: FileKind, ast: &ast::AnyFile, formatted: &str) -> Result<(), FmtError> {
     let unsound = |detail: String| FmtError::Unsound { formatted: formatted.to_string(), detail };
     let reparsed_file = SourceFile::new(file.path.clone(), formatted);
     let reparsed = syntax::parse(&reparsed_file, kind);
     if let Some(diag) = reparsed.diags.iter().find(|d| d.is_error()) {
         let (line, column) = diag.line_col();
-        return Err(unsound(format!(
-            "the formatted text does not parse: {} at {line}:{column}",
-            diag.message
-        )));
+        return Err(unsound(format!("the formatted text does not parse: {} at {line}:{column}", diag.message)));
     }
     match &reparsed.ast {
         Some(again) if again == ast => {}

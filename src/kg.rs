@@ -170,7 +170,8 @@ impl KnowledgeGraph {
 
     /// The outgoing edges of a node: relation and target, sorted by target key then relation.
     pub fn out_edges(&self, id: NodeId) -> Vec<(&Relation, NodeId)> {
-        let mut edges: Vec<(&Relation, NodeId)> = self.graph.edges(id.0).map(|e| (e.weight(), NodeId(e.target()))).collect();
+        let mut edges: Vec<(&Relation, NodeId)> =
+            self.graph.edges(id.0).map(|e| (e.weight(), NodeId(e.target()))).collect();
         edges.sort_by_key(|(relation, target)| (self.key(*target), relation.text()));
         edges
     }

@@ -98,12 +98,7 @@ pub fn parse_problem(file: &Arc<SourceFile>) -> Parsed<ast::ProblemFile> {
     let ast = header.and_then(|(header, cx)| {
         let (name, domain) = two_idents(cx, &header)?;
         let span = file_span(cx, &header, items.last().map(problem_item_span));
-        Some(ast::ProblemFile {
-            name,
-            domain,
-            items,
-            span,
-        })
+        Some(ast::ProblemFile { name, domain, items, span })
     });
     Parsed { ast, diags }
 }
@@ -132,12 +127,7 @@ pub fn parse_rules(file: &Arc<SourceFile>) -> Parsed<ast::RuleFile> {
     let ast = header.and_then(|(header, cx)| {
         let (name, domain) = two_idents(cx, &header)?;
         let span = file_span(cx, &header, rules.last().map(|rule| rule.span));
-        Some(ast::RuleFile {
-            name,
-            domain,
-            rules,
-            span,
-        })
+        Some(ast::RuleFile { name, domain, rules, span })
     });
     Parsed { ast, diags }
 }
@@ -152,10 +142,7 @@ pub fn parse(file: &Arc<SourceFile>, kind: FileKind) -> Parsed<ast::AnyFile> {
 }
 
 fn map<T, U>(parsed: Parsed<T>, f: impl FnOnce(T) -> U) -> Parsed<U> {
-    Parsed {
-        ast: parsed.ast.map(f),
-        diags: parsed.diags,
-    }
+    Parsed { ast: parsed.ast.map(f), diags: parsed.diags }
 }
 
 type PestResult<'i, L> = Result<pest::iterators::Pairs<'i, L>, pest::error::Error<L>>;
@@ -173,13 +160,7 @@ fn parse_header<'i, L: Lang>(
     let text = file.text.get(..header_end).unwrap_or("");
     let cx = Cx { offset: 0 };
     if let Some(error) = lex::check(text) {
-        let context = errors::Context {
-            file,
-            kind,
-            start: 0,
-            end: header_end,
-            keyword: None,
-        };
+        let context = errors::Context { file, kind, start: 0, end: header_end, keyword: None };
         diags.push(errors::from_lex(context, &error));
         return None;
     }
@@ -190,20 +171,12 @@ fn parse_header<'i, L: Lang>(
         Ok(mut pairs) => {
             let pair = pairs.next()?;
             let after = pair.as_span().end();
-            diags.push(errors::text_before_first_item(
-                file, kind, after, header_end,
-            ));
+            diags.push(errors::text_before_first_item(file, kind, after, header_end));
             Some((pair, cx))
         }
         Err(error) => {
             if errors::starts_with_header_keyword(text, kind) {
-                let context = errors::Context {
-                    file,
-                    kind,
-                    start: 0,
-                    end: header_end,
-                    keyword: None,
-                };
+                let context = errors::Context { file, kind, start: 0, end: header_end, keyword: None };
                 diags.push(errors::invalid_header(context, &error));
             } else {
                 diags.push(errors::missing_header(file, kind));
@@ -233,45 +206,37 @@ fn parse_items<'i, L: Lang, T: Send>(
     convert: impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed> + Sync,
 ) -> Vec<T> {
     let parse_group = |group: &[lex::Chunk]| -> Vec<Result<T, Box<Diag>>> {
-        group
-            .iter()
-            .map(|chunk| parse_chunk(file, kind, chunk, &parse, &convert))
-            .collect()
+        group.iter().map(|chunk| parse_chunk(file, kind, chunk, &parse, &convert)).collect()
     };
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(8);
-    let results: Vec<Result<T, Box<Diag>>> =
-        if file.text.len() >= PARALLEL_MIN_BYTES && threads > 1 && chunks.len() > 1 {
-            let group_len = chunks.len().div_ceil(threads);
-            std::thread::scope(|scope| {
-                let spawned: Vec<_> = chunks
-                    .chunks(group_len)
-                    .map(|group| {
-                        let handle = std::thread::Builder::new()
-                            .stack_size(THREAD_STACK_BYTES)
-                            .spawn_scoped(scope, move || parse_group(group));
-                        (group, handle)
-                    })
-                    .collect();
-                spawned
-                    .into_iter()
-                    .flat_map(|(group, handle)| {
-                        // A thread that could not be started (or, which cannot happen, panicked)
-                        // leaves its group to this thread.
-                        match handle
-                            .map_err(|_| ())
-                            .and_then(|h| h.join().map_err(|_| ()))
-                        {
-                            Ok(results) => results,
-                            Err(()) => parse_group(group),
-                        }
-                    })
-                    .collect()
-            })
-        } else {
-            parse_group(chunks)
-        };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
+    let results: Vec<Result<T, Box<Diag>>> = if file.text.len() >= PARALLEL_MIN_BYTES && threads > 1 && chunks.len() > 1
+    {
+        let group_len = chunks.len().div_ceil(threads);
+        std::thread::scope(|scope| {
+            let spawned: Vec<_> = chunks
+                .chunks(group_len)
+                .map(|group| {
+                    let handle = std::thread::Builder::new()
+                        .stack_size(THREAD_STACK_BYTES)
+                        .spawn_scoped(scope, move || parse_group(group));
+                    (group, handle)
+                })
+                .collect();
+            spawned
+                .into_iter()
+                .flat_map(|(group, handle)| {
+                    // A thread that could not be started (or, which cannot happen, panicked)
+                    // leaves its group to this thread.
+                    match handle.map_err(|_| ()).and_then(|h| h.join().map_err(|_| ())) {
+                        Ok(results) => results,
+                        Err(()) => parse_group(group),
+                    }
+                })
+                .collect()
+        })
+    } else {
+        parse_group(chunks)
+    };
     let mut items = Vec::with_capacity(results.len());
     for result in results {
         match result {
@@ -291,47 +256,26 @@ fn parse_chunk<'i, L: Lang, T>(
     convert: &impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed>,
 ) -> Result<T, Box<Diag>> {
     if let Some(foreign) = chunk.foreign {
-        return Err(Box::new(errors::foreign_item(
-            file,
-            kind,
-            chunk.keyword,
-            foreign,
-            chunk.start,
-        )));
+        return Err(Box::new(errors::foreign_item(file, kind, chunk.keyword, foreign, chunk.start)));
     }
-    let context = errors::Context {
-        file,
-        kind,
-        start: chunk.start,
-        end: chunk.end,
-        keyword: Some(chunk.keyword),
-    };
+    let context = errors::Context { file, kind, start: chunk.start, end: chunk.end, keyword: Some(chunk.keyword) };
     let text = file.text.get(chunk.start..chunk.end).unwrap_or("");
     if let Some(error) = lex::check(text) {
         return Err(Box::new(errors::from_lex(context, &error)));
     }
-    let cx = Cx {
-        offset: chunk.start,
-    };
+    let cx = Cx { offset: chunk.start };
     match parse(text) {
         Ok(mut pairs) => match pairs.next().map(|pair| convert(cx, &pair)) {
             Some(Ok(item)) => Ok(item),
             Some(Err(Malformed(span))) => Err(Box::new(errors::malformed(context, span))),
-            None => Err(Box::new(errors::malformed(
-                context,
-                Span::new(chunk.start, chunk.start),
-            ))),
+            None => Err(Box::new(errors::malformed(context, Span::new(chunk.start, chunk.start)))),
         },
         Err(error) => {
-            let retried = errors::clause_before(text, errors::error_pos(&error)).and_then(
-                |(line_start, clause)| {
-                    let cut = parse(text.get(..line_start)?).err()?;
-                    Some(errors::from_pest(context, &cut, Some(clause)))
-                },
-            );
-            Err(Box::new(retried.unwrap_or_else(|| {
-                errors::from_pest(context, &error, None)
-            })))
+            let retried = errors::clause_before(text, errors::error_pos(&error)).and_then(|(line_start, clause)| {
+                let cut = parse(text.get(..line_start)?).err()?;
+                Some(errors::from_pest(context, &cut, Some(clause)))
+            });
+            Err(Box::new(retried.unwrap_or_else(|| errors::from_pest(context, &error, None))))
         }
     }
 }
@@ -363,16 +307,11 @@ fn problem_item_span(item: &ast::ProblemItem) -> Span {
 }
 
 fn first_ident<'i, L: Lang>(pair: &Pair<'i, L>) -> Option<Pair<'i, L>> {
-    pair.clone()
-        .into_inner()
-        .find(|p| p.as_rule().kind() == grammar::Kind::ident)
+    pair.clone().into_inner().find(|p| p.as_rule().kind() == grammar::Kind::ident)
 }
 
 fn two_idents<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Option<(ast::Ident, ast::Ident)> {
-    let mut idents = pair
-        .clone()
-        .into_inner()
-        .filter(|p| p.as_rule().kind() == grammar::Kind::ident);
+    let mut idents = pair.clone().into_inner().filter(|p| p.as_rule().kind() == grammar::Kind::ident);
     let name = idents.next()?;
     let domain = idents.next()?;
     Some((to_ast::ident(cx, &name), to_ast::ident(cx, &domain)))

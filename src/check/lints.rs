@@ -44,10 +44,7 @@ impl<'a> LintCtx<'a> {
         // Error spans per file path, sorted, so each rule costs one binary search.
         let mut errors: BTreeMap<&str, Vec<(usize, usize)>> = BTreeMap::new();
         for diag in lowered.diags.iter().filter(|diag| diag.is_error()) {
-            errors
-                .entry(diag.file.path.as_str())
-                .or_default()
-                .push((diag.primary.span.start, diag.primary.span.end));
+            errors.entry(diag.file.path.as_str()).or_default().push((diag.primary.span.start, diag.primary.span.end));
         }
         for spans in errors.values_mut() {
             spans.sort_unstable();
@@ -64,11 +61,7 @@ impl<'a> LintCtx<'a> {
                 .take_while(|(start, _)| *start <= rule.span.end)
                 .any(|(_, end)| *end <= rule.span.end)
         };
-        LintCtx {
-            unit,
-            lowered,
-            rules: RuleTable::new(unit, erroneous),
-        }
+        LintCtx { unit, lowered, rules: RuleTable::new(unit, erroneous) }
     }
 }
 
@@ -91,10 +84,7 @@ impl<'a> RuleTable<'a> {
     fn new(unit: &'a Unit, erroneous: impl Fn(&Arc<SourceFile>, &RuleDecl) -> bool) -> RuleTable<'a> {
         // Only looked up, never iterated, so hash order cannot leak into the output.
         let mut ids: HashMap<String, usize> = HashMap::new();
-        let mut table = RuleTable {
-            rules: Vec::new(),
-            conjuncts: Vec::new(),
-        };
+        let mut table = RuleTable { rules: Vec::new(), conjuncts: Vec::new() };
         for (file, rules) in &unit.rules {
             for rule in rules.rules.iter().filter(|rule| !erroneous(file, rule)) {
                 let mut set: Vec<usize> = conjuncts(&rule.when)
@@ -110,11 +100,7 @@ impl<'a> RuleTable<'a> {
                     .collect();
                 set.sort_unstable();
                 set.dedup();
-                table.rules.push(RuleEntry {
-                    file,
-                    rule,
-                    conjuncts: set,
-                });
+                table.rules.push(RuleEntry { file, rule, conjuncts: set });
             }
         }
         table

@@ -30,7 +30,8 @@ pub(crate) struct Grouped {
 pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Error> {
     let mut resolver = Resolver::new(options);
     let mut diags = Vec::new();
-    let input_paths: BTreeSet<PathBuf> = inputs.iter().filter_map(|input| input.disk.as_deref()).map(canonical).collect();
+    let input_paths: BTreeSet<PathBuf> =
+        inputs.iter().filter_map(|input| input.disk.as_deref()).map(canonical).collect();
     let mut dependents: Vec<(Input, Dependent)> = Vec::new();
     for input in inputs {
         let parsed = syntax::parse(&input.file, input.kind);

@@ -81,10 +81,7 @@ pub fn assemble(blocks: &[Block], comments: &[Comment], source: &str) -> String 
                 out.push_str(&comment.text);
                 out.push('\n');
                 let next_start = before.get(position + 1).map_or(span.start, |c| c.start).min(span.start);
-                if keep_blanks
-                    && comment.start < span.start
-                    && has_blank_line(gap(source, comment.end, next_start))
-                {
+                if keep_blanks && comment.start < span.start && has_blank_line(gap(source, comment.end, next_start)) {
                     out.push('\n');
                 }
             }
@@ -204,10 +201,7 @@ mod tests {
         let source = "type a\n# about b\ntype b\n";
         let out = lay(
             source,
-            vec![
-                (Some("type"), vec![line(0, "type a", 0, 6)]),
-                (Some("type"), vec![line(0, "type b", 17, 23)]),
-            ],
+            vec![(Some("type"), vec![line(0, "type a", 0, 6)]), (Some("type"), vec![line(0, "type b", 17, 23)])],
         );
         assert_eq!(out, "type a\n# about b\ntype b\n");
     }
@@ -217,10 +211,7 @@ mod tests {
         let source = "type a\n\n\ntype b\n";
         let out = lay(
             source,
-            vec![
-                (Some("type"), vec![line(0, "type a", 0, 6)]),
-                (Some("type"), vec![line(0, "type b", 9, 15)]),
-            ],
+            vec![(Some("type"), vec![line(0, "type a", 0, 6)]), (Some("type"), vec![line(0, "type b", 9, 15)])],
         );
         assert_eq!(out, "type a\n\ntype b\n");
     }
@@ -245,10 +236,7 @@ mod tests {
         let source = "type a  # mine\n# next\ntype b\n";
         let out = lay(
             source,
-            vec![
-                (Some("type"), vec![line(0, "type a", 0, 22)]),
-                (Some("type"), vec![line(0, "type b", 22, 28)]),
-            ],
+            vec![(Some("type"), vec![line(0, "type a", 0, 22)]), (Some("type"), vec![line(0, "type b", 22, 28)])],
         );
         assert_eq!(out, "type a  # mine\n# next\ntype b\n");
     }

@@ -245,12 +245,7 @@ impl<'a> Printer<'a> {
                 format!("{} {} {}", term(left), if *negated { "!=" } else { "=" }, term(right))
             }
             Cond::Compare { left, op, right, .. } => {
-                format!(
-                    "{} {} {}",
-                    self.num_expr(left, depth + 1),
-                    cmp_op(*op),
-                    self.num_expr(right, depth + 1)
-                )
+                format!("{} {} {}", self.num_expr(left, depth + 1), cmp_op(*op), self.num_expr(right, depth + 1))
             }
             Cond::Not(inner, _) => {
                 let text = self.cond(inner, depth + 1);
@@ -432,8 +427,7 @@ impl<'a> Printer<'a> {
                 let left_text = self.expr(left, depth + 1);
                 let right_text = self.expr(right, depth + 1);
                 let left_text = if expr_prec(left) < level { format!("({left_text})") } else { left_text };
-                let right_text =
-                    if expr_prec(right) <= level { format!("({right_text})") } else { right_text };
+                let right_text = if expr_prec(right) <= level { format!("({right_text})") } else { right_text };
                 format!("{left_text} {} {right_text}", bin_op(*op))
             }
         }
@@ -471,12 +465,7 @@ impl<'a> Printer<'a> {
     fn comps(&mut self, comps: &[Comprehension]) -> String {
         let mut out = String::new();
         for comp in comps {
-            out.push_str(&format!(
-                " for {} in {}..{}",
-                comp.var.name,
-                self.expr(&comp.lo, 1),
-                self.expr(&comp.hi, 1)
-            ));
+            out.push_str(&format!(" for {} in {}..{}", comp.var.name, self.expr(&comp.lo, 1), self.expr(&comp.hi, 1)));
         }
         out
     }
@@ -602,12 +591,8 @@ impl<'a> Printer<'a> {
         match item {
             ProblemItem::Param(decl) => self.param(decl),
             ProblemItem::Object(decl) => {
-                let text = format!(
-                    "object {}: {}{}",
-                    self.template(&decl.name, 1),
-                    decl.ty.name,
-                    self.comps(&decl.comps)
-                );
+                let text =
+                    format!("object {}: {}{}", self.template(&decl.name, 1), decl.ty.name, self.comps(&decl.comps));
                 let end = decl.comps.last().map_or(decl.ty.span, |c| c.span);
                 one_line("object", text, head_span(decl.span, end))
             }
@@ -709,8 +694,7 @@ impl<'a> Printer<'a> {
                 line(2, text, join_spans(kind.span, end))
             }
             RobotClause::Joint(joint) => {
-                let mut text =
-                    format!("joint {}: {} parent {}", joint.name.name, joint.kind.name, joint.parent.name);
+                let mut text = format!("joint {}: {} parent {}", joint.name.name, joint.kind.name, joint.parent.name);
                 let mut end = joint.parent.span;
                 for (keyword, value) in [("at", &joint.at), ("rpy", &joint.rpy), ("axis", &joint.axis)] {
                     if let Some(value) = value {
@@ -740,10 +724,8 @@ impl<'a> Printer<'a> {
                 line(2, text, join_spans(name.span, end))
             }
             RobotClause::Start(values, span) => {
-                let texts: Vec<String> = values
-                    .iter()
-                    .map(|(joint, value)| format!("{} = {}", joint.name, self.expr(value, 1)))
-                    .collect();
+                let texts: Vec<String> =
+                    values.iter().map(|(joint, value)| format!("{} = {}", joint.name, self.expr(value, 1))).collect();
                 let range = match (values.first(), values.last()) {
                     (Some((first, _)), Some((_, last))) => join_spans(first.span, last.span()),
                     _ => *span,
@@ -826,10 +808,7 @@ mod tests {
         Cond::Atom(Atom {
             qualifier: None,
             pred: id(pred),
-            args: args
-                .iter()
-                .map(|a| if *a == "_" { Term::Wildcard(sp()) } else { Term::Name(id(a)) })
-                .collect(),
+            args: args.iter().map(|a| if *a == "_" { Term::Wildcard(sp()) } else { Term::Name(id(a)) }).collect(),
             span: sp(),
         })
     }
@@ -869,8 +848,7 @@ mod tests {
 
     #[test]
     fn or_inside_and_is_parenthesised() {
-        let cond =
-            Cond::And(vec![Cond::Or(vec![at("a", &[]), at("b", &[])], sp()), at("c", &["x", "_"])], sp());
+        let cond = Cond::And(vec![Cond::Or(vec![at("a", &[]), at("b", &[])], sp()), at("c", &["x", "_"])], sp());
         assert_eq!(show(&cond), "(a() or b()) and c(x, _)");
         let cond = Cond::Or(vec![Cond::And(vec![at("a", &[]), at("b", &[])], sp()), at("c", &[])], sp());
         assert_eq!(show(&cond), "a() and b() or c()");

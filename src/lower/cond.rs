@@ -250,7 +250,11 @@ impl<'a> Resolver<'a> {
                     if params.len() == 1 { "" } else { "s" },
                     atom.args.len()
                 ),
-                format!("expected `{}({})`", atom.pred.name, params.iter().map(|(n, t)| format!("{n}: {t}")).collect::<Vec<_>>().join(", ")),
+                format!(
+                    "expected `{}({})`",
+                    atom.pred.name,
+                    params.iter().map(|(n, t)| format!("{n}: {t}")).collect::<Vec<_>>().join(", ")
+                ),
                 None,
             );
             return;
@@ -370,7 +374,8 @@ impl<'a> Resolver<'a> {
                 if let Some((ctx_span, kind, name)) = self.context {
                     diag = diag.with_label(ctx_span, format!("in {kind} `{name}`"));
                 }
-                self.diags.push(diag.with_help("remove one of the two conjuncts; as written the condition can never hold"));
+                self.diags
+                    .push(diag.with_help("remove one of the two conjuncts; as written the condition can never hold"));
                 return;
             }
             seen.entry((key, positive)).or_insert(conjunct.span());

@@ -35,11 +35,7 @@ impl Domain {
     /// The constants and objects-to-be: every type's declared constants, by type (subtypes
     /// included), sorted.
     pub fn constants_of(&self, ty: &str) -> Vec<&str> {
-        self.constants
-            .iter()
-            .filter(|(_, t)| self.types.is_subtype(t, ty))
-            .map(|(n, _)| n.as_str())
-            .collect()
+        self.constants.iter().filter(|(_, t)| self.types.is_subtype(t, ty)).map(|(n, _)| n.as_str()).collect()
     }
 }
 
@@ -102,7 +98,8 @@ pub fn lower_domain(file: &Arc<SourceFile>, ast: &DomainFile, diags: &mut Vec<Di
             if known.contains(&sup.name) || sup.name == ROOT_TYPE {
                 supers.push(sup.name.clone());
             } else {
-                let help = did_you_mean(&sup.name, known.iter().map(String::as_str)).map(|n| format!("did you mean `{n}`?"));
+                let help =
+                    did_you_mean(&sup.name, known.iter().map(String::as_str)).map(|n| format!("did you mean `{n}`?"));
                 let mut diag = Diag::new(
                     &codes::UNKNOWN_TYPE,
                     file,
@@ -141,7 +138,10 @@ pub fn lower_domain(file: &Arc<SourceFile>, ast: &DomainFile, diags: &mut Vec<Di
                 file,
                 span,
                 format!("type `{name}` is its own supertype"),
-                format!("the cycle goes through {}", members.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", ")),
+                format!(
+                    "the cycle goes through {}",
+                    members.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", ")
+                ),
             )
             .with_help("types form a DAG: remove one supertype edge of the cycle"),
         );
@@ -269,7 +269,8 @@ fn lower_action(file: &Arc<SourceFile>, domain: &Domain, decl: &ActionDecl, diag
             let help = did_you_mean(&motion.kind.name, MOTION_CONSTRAINTS.iter().map(|(n, _)| *n))
                 .map(|n| format!("did you mean `{n}`?"))
                 .unwrap_or_else(|| {
-                    "the motion constraints are `grasp`, `release`, `rest-on`, `reach`, `pour` and `hand-over`".to_string()
+                    "the motion constraints are `grasp`, `release`, `rest-on`, `reach`, `pour` and `hand-over`"
+                        .to_string()
                 });
             resolver.report(
                 &codes::INVALID_MOTION_CONSTRAINT,

@@ -96,8 +96,7 @@ impl<'a> World<'a> {
                 let Some(facts) = facts else { return false };
                 let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| resolve(t, bindings)).collect();
                 facts.iter().any(|args| {
-                    args.len() == pattern.len()
-                        && args.iter().zip(&pattern).all(|(a, p)| p.map_or(true, |p| p == a))
+                    args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.map_or(true, |p| p == a))
                 })
             }
             Cond::Equal { left, right, negated, .. } => {

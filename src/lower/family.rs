@@ -249,22 +249,20 @@ impl<'a> Family<'a> {
             seen.insert(&decl.name.name, decl.name.span);
             let evaluator = Evaluator { params: &[], locals: Vec::new() };
             let values = match &decl.values {
-                ParamValues::Range { lo, hi, .. } => {
-                    match (evaluator.int(lo), evaluator.int(hi)) {
-                        (Ok(lo), Ok(hi)) => {
-                            if hi >= lo && (hi - lo) as u128 >= MAX_EXPANSION as u128 {
-                                family.diags.push(too_large(file, decl.span));
-                                Vec::new()
-                            } else {
-                                (lo..=hi).map(|v| (v.to_string(), Value::Int(v))).collect()
-                            }
-                        }
-                        (Err(error), _) | (_, Err(error)) => {
-                            family.diags.push(error.into_diag(file));
+                ParamValues::Range { lo, hi, .. } => match (evaluator.int(lo), evaluator.int(hi)) {
+                    (Ok(lo), Ok(hi)) => {
+                        if hi >= lo && (hi - lo) as u128 >= MAX_EXPANSION as u128 {
+                            family.diags.push(too_large(file, decl.span));
                             Vec::new()
+                        } else {
+                            (lo..=hi).map(|v| (v.to_string(), Value::Int(v))).collect()
                         }
                     }
-                }
+                    (Err(error), _) | (_, Err(error)) => {
+                        family.diags.push(error.into_diag(file));
+                        Vec::new()
+                    }
+                },
                 ParamValues::List(values, _) => {
                     let mut out = Vec::new();
                     for (index, value) in values.iter().enumerate() {
@@ -917,8 +915,18 @@ impl<'b> Builder<'b> {
                 &codes::ARITY_MISMATCH,
                 self.file,
                 atom.span,
-                format!("`{}` takes {} argument{}, found {}", atom.pred.name, params.len(), if params.len() == 1 { "" } else { "s" }, args.len()),
-                format!("expected `{}({})`", atom.pred.name, params.iter().map(|(n, t)| format!("{n}: {t}")).collect::<Vec<_>>().join(", ")),
+                format!(
+                    "`{}` takes {} argument{}, found {}",
+                    atom.pred.name,
+                    params.len(),
+                    if params.len() == 1 { "" } else { "s" },
+                    args.len()
+                ),
+                format!(
+                    "expected `{}({})`",
+                    atom.pred.name,
+                    params.iter().map(|(n, t)| format!("{n}: {t}")).collect::<Vec<_>>().join(", ")
+                ),
             ));
             return None;
         }
@@ -994,7 +1002,11 @@ impl<'b> Builder<'b> {
                 &codes::INVALID_SCENE,
                 self.file,
                 shape.span,
-                format!("`{name}` takes {wanted} dimension{}, found {}", if wanted == 1 { "" } else { "s" }, dims.len()),
+                format!(
+                    "`{name}` takes {wanted} dimension{}, found {}",
+                    if wanted == 1 { "" } else { "s" },
+                    dims.len()
+                ),
                 "wrong number of dimensions".to_string(),
             ));
         }
@@ -1084,7 +1096,10 @@ impl<'b> Builder<'b> {
                         "planar" => BaseKind::Planar,
                         "fixed" => BaseKind::Fixed,
                         other => {
-                            scene.push((kind.span, format!("unknown base kind `{other}`; expected `planar` or `fixed`")));
+                            scene.push((
+                                kind.span,
+                                format!("unknown base kind `{other}`; expected `planar` or `fixed`"),
+                            ));
                             BaseKind::Fixed
                         }
                     };
@@ -1111,7 +1126,10 @@ impl<'b> Builder<'b> {
                         }
                     };
                     if !links.contains(&joint.parent.name) {
-                        scene.push((joint.parent.span, format!("unknown parent link `{}` of joint `{}`", joint.parent.name, joint.name.name)));
+                        scene.push((
+                            joint.parent.span,
+                            format!("unknown parent link `{}` of joint `{}`", joint.parent.name, joint.name.name),
+                        ));
                     }
                     let limits = match &joint.limits {
                         None => None,

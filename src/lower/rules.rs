@@ -75,8 +75,15 @@ pub fn lower_rules<'a>(
                 .with_help(help),
             );
         }
-        let mut resolver =
-            Resolver { domain, file, diags, context: Some(lazy_context), place: Place::Rule, objects, scope: Vec::new() };
+        let mut resolver = Resolver {
+            domain,
+            file,
+            diags,
+            context: Some(lazy_context),
+            place: Place::Rule,
+            objects,
+            scope: Vec::new(),
+        };
         resolver.cond(&rule.when);
         if let Some(confidence) = &rule.confidence {
             if !(0.0..=1.0).contains(&confidence.value) {

@@ -48,8 +48,7 @@ impl TypeTable {
             seen.insert(ROOT_TYPE.to_string());
             ancestors.insert(name.clone(), seen);
         }
-        let order: Vec<String> =
-            declared.iter().map(|(n, _)| n.clone()).filter(|n| cyclic.contains(n)).collect();
+        let order: Vec<String> = declared.iter().map(|(n, _)| n.clone()).filter(|n| cyclic.contains(n)).collect();
         (TypeTable { supers, ancestors }, order)
     }
 
@@ -84,17 +83,20 @@ mod tests {
     use super::*;
 
     fn table(pairs: &[(&str, &[&str])]) -> (TypeTable, Vec<String>) {
-        let declared: Vec<(String, Vec<String>)> = pairs
-            .iter()
-            .map(|(n, s)| (n.to_string(), s.iter().map(|x| x.to_string()).collect()))
-            .collect();
+        let declared: Vec<(String, Vec<String>)> =
+            pairs.iter().map(|(n, s)| (n.to_string(), s.iter().map(|x| x.to_string()).collect())).collect();
         TypeTable::new(&declared)
     }
 
     #[test]
     fn subtyping_is_reflexive_transitive_with_multiple_supertypes() {
-        let (types, cyclic) =
-            table(&[("surface", &[]), ("item", &[]), ("table", &["surface"]), ("tray", &["item", "surface"]), ("big_tray", &["tray"])]);
+        let (types, cyclic) = table(&[
+            ("surface", &[]),
+            ("item", &[]),
+            ("table", &["surface"]),
+            ("tray", &["item", "surface"]),
+            ("big_tray", &["tray"]),
+        ]);
         assert!(cyclic.is_empty());
         assert!(types.is_subtype("tray", "tray"));
         assert!(types.is_subtype("tray", "item"));

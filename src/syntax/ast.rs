@@ -88,9 +88,17 @@ pub enum CmpOp {
 pub enum NumExpr {
     Number(Number),
     /// `count(v: T, ... where COND)`: how many bindings of the variables satisfy COND.
-    Count { vars: Vec<TypedVar>, filter: Option<Box<Cond>>, span: Span },
+    Count {
+        vars: Vec<TypedVar>,
+        filter: Option<Box<Cond>>,
+        span: Span,
+    },
     /// `distance(a, b)`: Euclidean distance in metres between two bodies' initial positions.
-    Distance { from: Term, to: Term, span: Span },
+    Distance {
+        from: Term,
+        to: Term,
+        span: Span,
+    },
     /// `misplaced`: the number of items whose goal differs from their start.
     Misplaced(Span),
 }
@@ -101,9 +109,19 @@ pub enum Cond {
     True(Span),
     Atom(Atom),
     /// `a = b` or (with `negated`) `a != b`.
-    Equal { left: Term, right: Term, negated: bool, span: Span },
+    Equal {
+        left: Term,
+        right: Term,
+        negated: bool,
+        span: Span,
+    },
     /// `count(..) >= 2`, `distance(a, b) < 1.5`.
-    Compare { left: NumExpr, op: CmpOp, right: NumExpr, span: Span },
+    Compare {
+        left: NumExpr,
+        op: CmpOp,
+        right: NumExpr,
+        span: Span,
+    },
     Not(Box<Cond>, Span),
     And(Vec<Cond>, Span),
     Or(Vec<Cond>, Span),
@@ -362,7 +380,12 @@ pub struct FactAtom {
 pub enum Fact {
     Atom(FactAtom),
     /// `forall o: item [where COND]: FACT`, expanded over the problem's objects.
-    Forall { vars: Vec<TypedVar>, filter: Option<Box<Cond>>, body: Box<FactAtom>, span: Span },
+    Forall {
+        vars: Vec<TypedVar>,
+        filter: Option<Box<Cond>>,
+        body: Box<FactAtom>,
+        span: Span,
+    },
 }
 
 /// `init a(x), b(y) for i in 0..n - 1` / `goal ...`: the comprehension applies to every fact.
@@ -423,7 +446,8 @@ pub struct RobotDecl {
 pub enum RobotClause {
     /// `base planar|fixed at (x, y, z) [yaw DEG]`.
     Base { kind: Ident, at: Expr, yaw: Option<Expr>, span: Span },
-    Joint(JointDecl),
+    /// Boxed: a joint has many optional parts and would make every clause as large as it.
+    Joint(Box<JointDecl>),
     /// `gripper NAME on LINK [at (x, y, z)] [rpy (r, p, y)]`.
     Gripper { name: Ident, link: Ident, at: Option<Expr>, rpy: Option<Expr>, span: Span },
     /// `start joint = value, ...` (radians for revolute joints, metres for prismatic ones).

@@ -30,7 +30,8 @@ pub static MISSING_HEADER: Code = Code {
     code: "E0002",
     name: "missing-header",
     severity: Severity::Error,
-    summary: "the file does not start with its header (`domain NAME`, `problem NAME for DOMAIN` or `rules NAME for DOMAIN`)",
+    summary:
+        "the file does not start with its header (`domain NAME`, `problem NAME for DOMAIN` or `rules NAME for DOMAIN`)",
     why: "the header names the file's domain; without it nothing else in the file can be resolved",
     example: "type item\n",
     fix: "domain kitchen\n\ntype item\n",
@@ -41,8 +42,7 @@ pub static TEXT_BEFORE_FIRST_ITEM: Code = Code {
     name: "text-before-first-item",
     severity: Severity::Error,
     summary: "text between the header and the first item that belongs to no item",
-    why:
-        "every line after the header must be part of an item, and an item starts with its keyword \
+    why: "every line after the header must be part of an item, and an item starts with its keyword \
           at the start of a line; stray text is usually a misspelt item keyword",
     example: "domain kitchen\ntypo item\n",
     fix: "domain kitchen\ntype item\n",
@@ -84,8 +84,7 @@ pub static NESTING_TOO_DEEP: Code = Code {
     code: "E0007",
     name: "nesting-too-deep",
     severity: Severity::Error,
-    summary:
-        "brackets, negations, quantifiers or operator chains are nested more than 100 levels deep",
+    summary: "brackets, negations, quantifiers or operator chains are nested more than 100 levels deep",
     why: "the parser bounds nesting so that no input can exhaust its stack; no hand-written or \
           learned item comes close to the bound",
     example: "domain kitchen\n\naction a()\n  pre not not not ... (100 times) done()\n",
@@ -108,8 +107,7 @@ pub static INVALID_CHARACTER: Code = Code {
     name: "invalid-character",
     severity: Severity::Error,
     summary: "a character that cannot appear outside strings and comments",
-    why:
-        "the languages are written in ASCII: names use letters, digits, `_` and `-`, and only tab, \
+    why: "the languages are written in ASCII: names use letters, digits, `_` and `-`, and only tab, \
           newline and carriage return count as white space; anything else is usually a typo or a \
           character pasted from a word processor",
     example: "domain kitchen\n\ntype café\n",

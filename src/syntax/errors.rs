@@ -28,8 +28,7 @@ impl Context<'_> {
     }
 
     fn keyword_span(&self) -> Option<Span> {
-        self.keyword
-            .map(|k| Span::new(self.start, self.start + k.len()))
+        self.keyword.map(|k| Span::new(self.start, self.start + k.len()))
     }
 
     fn with_item_label(&self, diag: Diag) -> Diag {
@@ -76,19 +75,14 @@ pub fn error_pos<L: Lang>(error: &Error<L>) -> usize {
 /// as a predicate name and pest fails one token later. Re-parsing the chunk without that line
 /// gives the real expectation, which is then reported at the keyword.
 pub fn clause_before(text: &str, pos: usize) -> Option<(usize, lex::Token)> {
-    let token = lex::Lexer::new(text, 0)
-        .take_while(|t| t.start < pos)
-        .last()?;
+    let token = lex::Lexer::new(text, 0).take_while(|t| t.start < pos).last()?;
     let word = text.get(token.start..token.end)?;
     if token.kind != Tok::Word || !CLAUSE_KEYWORDS.contains(&word) {
         return None;
     }
     let line_start = text.get(..token.start)?.rfind('\n')? + 1;
     let indent = text.get(line_start..token.start)?;
-    indent
-        .chars()
-        .all(|c| c == ' ' || c == '\t')
-        .then_some((line_start, token))
+    indent.chars().all(|c| c == ' ' || c == '\t').then_some((line_start, token))
 }
 
 /// A pest failure as one diagnostic at the failure position. With `clause`, the error came from
@@ -106,17 +100,12 @@ pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>, clause: Option<lex:
             return cx.with_item_label(too_deep(cx.file, span));
         }
     };
-    let mut expected: Vec<&str> = positives
-        .iter()
-        .filter_map(|r| describe(r.kind()))
-        .collect();
+    let mut expected: Vec<&str> = positives.iter().filter_map(|r| describe(r.kind())).collect();
     expected.sort_unstable();
     expected.dedup();
     // Operators that could continue the expression or condition before the error are noise
     // when something else was expected too: `box(1, 2)` should say "expected `,`".
-    const CONTINUATIONS: &[&str] = &[
-        "`*`", "`+`", "`-`", "`/`", "`.`", "`[`", "`(`", "`{`", "name", "`and`", "`or`",
-    ];
+    const CONTINUATIONS: &[&str] = &["`*`", "`+`", "`-`", "`/`", "`.`", "`[`", "`(`", "`{`", "name", "`and`", "`or`"];
     if expected.iter().any(|e| !CONTINUATIONS.contains(e)) {
         expected.retain(|e| !CONTINUATIONS.contains(e));
     }
@@ -126,10 +115,7 @@ pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>, clause: Option<lex:
         (None, false) => "end of header",
         (Some(_), false) => "end of item",
     };
-    let expected: Vec<&str> = expected
-        .into_iter()
-        .map(|e| if e == "end of item" { end_word } else { e })
-        .collect();
+    let expected: Vec<&str> = expected.into_iter().map(|e| if e == "end of item" { end_word } else { e }).collect();
     let list = or_list(&expected);
     let text = cx.text();
     let token = clause.or_else(|| lex::token_at(text, pos));
@@ -142,15 +128,10 @@ pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>, clause: Option<lex:
             } else {
                 format!("expected {list}, found `{found}`")
             };
-            let label = if expected.is_empty() {
-                "unexpected here".to_string()
-            } else {
-                format!("expected {list} here")
-            };
+            let label =
+                if expected.is_empty() { "unexpected here".to_string() } else { format!("expected {list} here") };
             let mut diag = Diag::new(&codes::SYNTAX_ERROR, cx.file, span, message, label);
-            if let Some(help) =
-                token_help(&expected, found, token.kind).or_else(|| synopsis(cx.kind, cx.keyword))
-            {
+            if let Some(help) = token_help(&expected, found, token.kind).or_else(|| synopsis(cx.kind, cx.keyword)) {
                 diag = diag.with_help(help);
             }
             diag
@@ -159,13 +140,8 @@ pub fn from_pest<L: Lang>(cx: Context<'_>, error: &Error<L>, clause: Option<lex:
             let end = cx.start + lex::last_token_end(text, pos);
             let span = Span::new(end, end);
             let message = format!("unexpected {end_word}, expected {list}");
-            let mut diag = Diag::new(
-                &codes::SYNTAX_ERROR,
-                cx.file,
-                span,
-                message,
-                format!("expected {list} after this"),
-            );
+            let mut diag =
+                Diag::new(&codes::SYNTAX_ERROR, cx.file, span, message, format!("expected {list} after this"));
             if let Some(help) = synopsis(cx.kind, cx.keyword) {
                 diag = diag.with_help(help);
             }
@@ -189,8 +165,14 @@ pub fn from_lex(cx: Context<'_>, error: &LexError) -> Diag {
         .with_help("close the string with `\"` on the same line; strings cannot span lines"),
         LexError::InvalidNumber(span) => {
             let text = cx.text().get(span.start..span.end).unwrap_or("");
-            Diag::new(&codes::INVALID_NUMBER, file, span.shifted(cx.start), format!("invalid number `{text}`"), "not a number")
-                .with_help("a number is digits with at most one `.` and an optional exponent, e.g. `1.5` or `2e-3`")
+            Diag::new(
+                &codes::INVALID_NUMBER,
+                file,
+                span.shifted(cx.start),
+                format!("invalid number `{text}`"),
+                "not a number",
+            )
+            .with_help("a number is digits with at most one `.` and an optional exponent, e.g. `1.5` or `2e-3`")
         }
         LexError::UnspacedMinus(span) => {
             let text = cx.text().get(span.start..span.end).unwrap_or("");
@@ -202,9 +184,7 @@ pub fn from_lex(cx: Context<'_>, error: &LexError) -> Diag {
                 format!("`{text}` is not a subtraction"),
                 "minus sign without spaces",
             )
-            .with_help(format!(
-                "write `{spaced}` to subtract; without spaces a `-` joins the parts of a name"
-            ))
+            .with_help(format!("write `{spaced}` to subtract; without spaces a `-` joins the parts of a name"))
         }
         LexError::TooDeep(span) => too_deep(file, span.shifted(cx.start)),
         LexError::InvalidCharacter(span) => {
@@ -242,15 +222,9 @@ pub fn missing_header(file: &Arc<SourceFile>, kind: FileKind) -> Diag {
                 Tok::Word => text.get(token.start..lex::word_end(text.as_bytes(), token.start)),
                 _ => text.get(token.start..token.end),
             };
-            (
-                Span::new(token.start, token.end),
-                format!("found `{}`", word.unwrap_or("")),
-            )
+            (Span::new(token.start, token.end), format!("found `{}`", word.unwrap_or("")))
         }
-        None => (
-            Span::new(text.len(), text.len()),
-            "found end of file".to_string(),
-        ),
+        None => (Span::new(text.len(), text.len()), "found end of file".to_string()),
     };
     let first_word = lex::token_at(text, 0).and_then(|t| text.get(t.start..t.end));
     let help = match (first_word, kind) {
@@ -263,29 +237,14 @@ pub fn missing_header(file: &Arc<SourceFile>, kind: FileKind) -> Diag {
         (Some("domain"), FileKind::Problem | FileKind::Rules) => {
             "this is a domain header; domain files end in `.irsd`".to_string()
         }
-        _ => format!(
-            "a {} file starts with its header, e.g. `{}`",
-            kind_name(kind),
-            header_example(kind)
-        ),
+        _ => format!("a {} file starts with its header, e.g. `{}`", kind_name(kind), header_example(kind)),
     };
-    Diag::new(
-        &codes::MISSING_HEADER,
-        file,
-        span,
-        format!("expected `{header}`, {found}"),
-        "expected the header here",
-    )
-    .with_help(help)
+    Diag::new(&codes::MISSING_HEADER, file, span, format!("expected `{header}`, {found}"), "expected the header here")
+        .with_help(help)
 }
 
 /// The diagnostic for text after a well-formed header and before the first item.
-pub fn text_before_first_item(
-    file: &Arc<SourceFile>,
-    kind: FileKind,
-    at: usize,
-    header_end: usize,
-) -> Diag {
+pub fn text_before_first_item(file: &Arc<SourceFile>, kind: FileKind, at: usize, header_end: usize) -> Diag {
     let text = file.text.get(..header_end).unwrap_or("");
     let token = lex::token_at(text, at);
     let span = token.map_or(Span::new(at, at), |t| Span::new(t.start, t.end));
@@ -295,12 +254,7 @@ pub fn text_before_first_item(
         Some(keyword) => format!("did you mean `{keyword}`?"),
         None => format!(
             "items start with {} at the start of a line",
-            or_list(
-                &keywords
-                    .iter()
-                    .map(|k| format!("`{k}`"))
-                    .collect::<Vec<_>>()
-            )
+            or_list(&keywords.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>())
         ),
     };
     Diag::new(
@@ -314,13 +268,7 @@ pub fn text_before_first_item(
 }
 
 /// The diagnostic for an item keyword of another language.
-pub fn foreign_item(
-    file: &Arc<SourceFile>,
-    kind: FileKind,
-    keyword: &str,
-    foreign: FileKind,
-    start: usize,
-) -> Diag {
+pub fn foreign_item(file: &Arc<SourceFile>, kind: FileKind, keyword: &str, foreign: FileKind, start: usize) -> Diag {
     let span = Span::new(start, start + keyword.len());
     let ext = match foreign {
         FileKind::Domain => ".irsd",
@@ -342,24 +290,10 @@ pub fn foreign_item(
 }
 
 fn token_help(expected: &[&str], found: &str, kind: Tok) -> Option<String> {
-    const RESERVED: &[&str] = &[
-        "and",
-        "or",
-        "not",
-        "forall",
-        "exists",
-        "where",
-        "true",
-        "count",
-        "distance",
-        "misplaced",
-        "for",
-        "in",
-    ];
+    const RESERVED: &[&str] =
+        &["and", "or", "not", "forall", "exists", "where", "true", "count", "distance", "misplaced", "for", "in"];
     if kind == Tok::Word && expected.contains(&"identifier") && RESERVED.contains(&found) {
-        return Some(format!(
-            "`{found}` is a reserved keyword and cannot be used as a name"
-        ));
+        return Some(format!("`{found}` is a reserved keyword and cannot be used as a name"));
     }
     None
 }
@@ -423,14 +357,8 @@ fn or_list<S: AsRef<str>>(items: &[S]) -> String {
 /// A parse tree the converter could not handle: either nesting beyond the converter's bound or a
 /// grammar/converter mismatch. Both are reported as too deep nesting or a syntax error at the node.
 pub fn malformed(cx: Context<'_>, span: Span) -> Diag {
-    let diag = Diag::new(
-        &codes::SYNTAX_ERROR,
-        cx.file,
-        span,
-        "this item could not be read",
-        "here",
-    )
-    .with_help("simplify the item; if it looks correct, please report this as a bug in irs");
+    let diag = Diag::new(&codes::SYNTAX_ERROR, cx.file, span, "this item could not be read", "here")
+        .with_help("simplify the item; if it looks correct, please report this as a bug in irs");
     cx.with_item_label(diag)
 }
 
@@ -439,11 +367,7 @@ pub fn invalid_header<L: Lang>(cx: Context<'_>, error: &Error<L>) -> Diag {
     let mut diag = from_pest(cx, error, None);
     diag.code = &codes::MISSING_HEADER;
     diag.message = format!("invalid header: {}", diag.message);
-    diag.with_help(format!(
-        "the header is `{}`, e.g. `{}`",
-        header_form(cx.kind),
-        header_example(cx.kind)
-    ))
+    diag.with_help(format!("the header is `{}`, e.g. `{}`", header_form(cx.kind), header_example(cx.kind)))
 }
 
 /// Whether `text` starts with the header keyword of `kind`.

@@ -8,10 +8,7 @@
 use pest::RuleType;
 
 /// The grammar rule behind a parse-tree node, independent of the language that produced it.
-#[allow(
-    non_camel_case_types,
-    reason = "the variants are the grammar's rule names, kept verbatim"
-)]
+#[allow(non_camel_case_types, reason = "the variants are the grammar's rule names, kept verbatim")]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Kind {
     EOI,
@@ -510,15 +507,9 @@ pub fn describe(kind: Kind) -> Option<&'static str> {
         K::atom | K::motion_atom => "atom",
         K::term => "name or `_`",
         K::domain_header | K::domain_header_only | K::domain_header_head => "`domain NAME`",
-        K::problem_header | K::problem_header_only | K::problem_header_head => {
-            "`problem NAME for DOMAIN`"
-        }
+        K::problem_header | K::problem_header_only | K::problem_header_head => "`problem NAME for DOMAIN`",
         K::rules_header | K::rules_header_only | K::rules_header_head => "`rules NAME for DOMAIN`",
-        K::domain_item_only
-        | K::domain_item
-        | K::problem_item_only
-        | K::problem_item
-        | K::rules_item_only => "item",
+        K::domain_item_only | K::domain_item | K::problem_item_only | K::problem_item | K::rules_item_only => "item",
         K::type_decl => "`type`",
         K::constant_decl => "`constant`",
         K::predicate_decl => "`predicate`",
@@ -551,13 +542,7 @@ pub fn describe(kind: Kind) -> Option<&'static str> {
         K::gripper_clause => "`gripper`",
         K::start_clause => "`start`",
         K::start_entry => "`joint = value`",
-        K::expr
-        | K::product
-        | K::unary_expr
-        | K::neg
-        | K::postfix
-        | K::expr_atom
-        | K::paren_expr => "expression",
+        K::expr | K::product | K::unary_expr | K::neg | K::postfix | K::expr_atom | K::paren_expr => "expression",
         K::field => "`.`",
         K::index => "`[`",
         K::call => "function call",

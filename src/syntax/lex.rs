@@ -62,13 +62,7 @@ pub struct Lexer<'a> {
 
 impl<'a> Lexer<'a> {
     pub fn new(text: &'a str, pos: usize) -> Lexer<'a> {
-        Lexer {
-            text,
-            bytes: text.as_bytes(),
-            pos,
-            prev_value_end: false,
-            field_dot: false,
-        }
+        Lexer { text, bytes: text.as_bytes(), pos, prev_value_end: false, field_dot: false }
     }
 
     fn byte(&self, at: usize) -> Option<u8> {
@@ -108,11 +102,8 @@ impl<'a> Lexer<'a> {
             self.eat_while(|b| b.is_ascii_digit());
         }
         if matches!(self.byte(self.pos), Some(b'e' | b'E')) {
-            let after_sign = if matches!(self.byte(self.pos + 1), Some(b'+' | b'-')) {
-                self.pos + 2
-            } else {
-                self.pos + 1
-            };
+            let after_sign =
+                if matches!(self.byte(self.pos + 1), Some(b'+' | b'-')) { self.pos + 2 } else { self.pos + 1 };
             if self.is_digit_at(after_sign) {
                 self.pos = after_sign;
                 self.eat_while(|b| b.is_ascii_digit());
@@ -148,9 +139,7 @@ impl<'a> Lexer<'a> {
                     self.pos += 1;
                     return Tok::Str;
                 }
-                Some(b'\\') if matches!(self.byte(self.pos + 1), Some(b'"' | b'\\')) => {
-                    self.pos += 2
-                }
+                Some(b'\\') if matches!(self.byte(self.pos + 1), Some(b'"' | b'\\')) => self.pos += 2,
                 Some(_) => self.pos += 1,
             }
         }
@@ -171,9 +160,7 @@ impl Iterator for Lexer<'_> {
         } else if first.is_ascii_digit() && field_dot {
             self.eat_while(|b| b.is_ascii_digit());
             Tok::Number
-        } else if first.is_ascii_digit()
-            || (first == b'.' && self.is_digit_at(start + 1) && !self.prev_value_end)
-        {
+        } else if first.is_ascii_digit() || (first == b'.' && self.is_digit_at(start + 1) && !self.prev_value_end) {
             self.number()
         } else if first == b'"' {
             self.string()
@@ -188,11 +175,7 @@ impl Iterator for Lexer<'_> {
             }
             Tok::Punct
         } else {
-            let width = self
-                .text
-                .get(start..)
-                .and_then(|rest| rest.chars().next())
-                .map_or(1, char::len_utf8);
+            let width = self.text.get(start..).and_then(|rest| rest.chars().next()).map_or(1, char::len_utf8);
             self.pos += width;
             Tok::Other
         };
@@ -201,11 +184,7 @@ impl Iterator for Lexer<'_> {
             Tok::Punct => matches!(first, b')' | b']' | b'}'),
             _ => false,
         };
-        Some(Token {
-            kind,
-            start,
-            end: self.pos,
-        })
+        Some(Token { kind, start, end: self.pos })
     }
 }
 
@@ -279,9 +258,7 @@ pub fn check(text: &str) -> Option<LexError> {
             },
             Tok::Punct => match bytes.get(token.start).copied() {
                 Some(b'(' | b'[' | b'{') => {
-                    if bytes.get(token.start) == Some(&b'[')
-                        && prev.is_some_and(|p| is_value_end(text, p))
-                    {
+                    if bytes.get(token.start) == Some(&b'[') && prev.is_some_and(|p| is_value_end(text, p)) {
                         operator(&mut levels, &mut depth);
                     }
                     depth += 1;
@@ -303,10 +280,7 @@ pub fn check(text: &str) -> Option<LexError> {
                     reset(&mut levels, &mut depth);
                     operator(&mut levels, &mut depth);
                 }
-                Some(b'.')
-                    if token.end == token.start + 1
-                        && prev.is_some_and(|p| is_value_end(text, p)) =>
-                {
+                Some(b'.') if token.end == token.start + 1 && prev.is_some_and(|p| is_value_end(text, p)) => {
                     operator(&mut levels, &mut depth);
                 }
                 Some(b'-') => {
@@ -314,14 +288,10 @@ pub fn check(text: &str) -> Option<LexError> {
                     let next = bytes.get(token.end).copied();
                     if after_value {
                         let tight = prev.is_some_and(|p| p.end == token.start)
-                            && next.is_some_and(|b| {
-                                b.is_ascii_alphanumeric() || b == b'_' || b == b'.' || b == b'('
-                            });
+                            && next.is_some_and(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'.' || b == b'(');
                         if tight {
                             let left = prev.map_or(token.start, |p| p.start);
-                            let right = Lexer::new(text, token.end)
-                                .next()
-                                .map_or(token.end, |t| t.end);
+                            let right = Lexer::new(text, token.end).next().map_or(token.end, |t| t.end);
                             return Some(LexError::UnspacedMinus(Span::new(left, right)));
                         }
                         reset(&mut levels, &mut depth);
@@ -367,19 +337,7 @@ fn is_value_end(text: &str, token: Token) -> bool {
         Tok::Number => true,
         Tok::Word => !matches!(
             text.get(token.start..token.end),
-            Some(
-                "and"
-                    | "or"
-                    | "not"
-                    | "where"
-                    | "in"
-                    | "for"
-                    | "at"
-                    | "yaw"
-                    | "on"
-                    | "rpy"
-                    | "axis"
-            )
+            Some("and" | "or" | "not" | "where" | "in" | "for" | "at" | "yaw" | "on" | "rpy" | "axis")
         ),
         Tok::Punct => matches!(text.as_bytes().get(token.start), Some(b')' | b']' | b'}')),
         _ => false,
@@ -393,10 +351,7 @@ pub fn token_at(text: &str, pos: usize) -> Option<Token> {
 
 /// The end of the last token that ends at or before `pos` (0 if there is none).
 pub fn last_token_end(text: &str, pos: usize) -> usize {
-    Lexer::new(text, 0)
-        .take_while(|t| t.end <= pos)
-        .last()
-        .map_or(0, |t| t.end)
+    Lexer::new(text, 0).take_while(|t| t.end <= pos).last().map_or(0, |t| t.end)
 }
 
 /// One top-level item: its byte range and the keyword that starts it.
@@ -431,10 +386,7 @@ pub fn split_items(text: &str, kind: FileKind) -> (usize, Vec<Chunk>) {
     let mut chunks: Vec<Chunk> = Vec::new();
     let mut line_start = 0usize;
     while line_start < bytes.len() {
-        let line_end = text
-            .get(line_start..)
-            .and_then(|rest| rest.find('\n'))
-            .map_or(bytes.len(), |i| line_start + i);
+        let line_end = text.get(line_start..).and_then(|rest| rest.find('\n')).map_or(bytes.len(), |i| line_start + i);
         let mut pos = line_start;
         while matches!(bytes.get(pos), Some(b' ' | b'\t')) {
             pos += 1;
@@ -447,34 +399,19 @@ pub fn split_items(text: &str, kind: FileKind) -> (usize, Vec<Chunk>) {
             }
             let word = text.get(pos..end).unwrap_or("");
             if bytes.get(after) != Some(&b'(') {
-                let found = own
-                    .iter()
-                    .find(|k| **k == word)
-                    .map(|k| (*k, None))
-                    .or_else(|| {
-                        if pos != line_start || word == "init" || word == "goal" {
-                            return None;
-                        }
-                        ALL_KINDS
-                            .iter()
-                            .filter(|other| **other != kind)
-                            .find_map(|other| {
-                                item_keywords(*other)
-                                    .iter()
-                                    .find(|k| **k == word)
-                                    .map(|k| (*k, Some(*other)))
-                            })
-                    });
+                let found = own.iter().find(|k| **k == word).map(|k| (*k, None)).or_else(|| {
+                    if pos != line_start || word == "init" || word == "goal" {
+                        return None;
+                    }
+                    ALL_KINDS.iter().filter(|other| **other != kind).find_map(|other| {
+                        item_keywords(*other).iter().find(|k| **k == word).map(|k| (*k, Some(*other)))
+                    })
+                });
                 if let Some((keyword, foreign)) = found {
                     if let Some(last) = chunks.last_mut() {
                         last.end = pos;
                     }
-                    chunks.push(Chunk {
-                        start: pos,
-                        end: bytes.len(),
-                        keyword,
-                        foreign,
-                    });
+                    chunks.push(Chunk { start: pos, end: bytes.len(), keyword, foreign });
                 }
             }
         }
@@ -489,9 +426,7 @@ mod tests {
     use super::*;
 
     fn kinds(text: &str) -> Vec<(Tok, &str)> {
-        Lexer::new(text, 0)
-            .map(|t| (t.kind, text.get(t.start..t.end).unwrap_or("?")))
-            .collect()
+        Lexer::new(text, 0).map(|t| (t.kind, text.get(t.start..t.end).unwrap_or("?"))).collect()
     }
 
     #[test]
@@ -519,28 +454,13 @@ mod tests {
 
     #[test]
     fn finds_lexical_errors() {
-        assert_eq!(
-            check("x = \"abc\n"),
-            Some(LexError::UnterminatedString(Span::new(4, 8)))
-        );
-        assert_eq!(
-            check("at (1.2.3)"),
-            Some(LexError::InvalidNumber(Span::new(4, 9)))
-        );
-        assert_eq!(
-            check("for i in 0..n-1"),
-            Some(LexError::UnspacedMinus(Span::new(12, 15)))
-        );
+        assert_eq!(check("x = \"abc\n"), Some(LexError::UnterminatedString(Span::new(4, 8))));
+        assert_eq!(check("at (1.2.3)"), Some(LexError::InvalidNumber(Span::new(4, 9))));
+        assert_eq!(check("for i in 0..n-1"), Some(LexError::UnspacedMinus(Span::new(12, 15))));
         assert_eq!(check("for i in 0..n - 1, -x, (-0.5)"), None);
         assert_eq!(check("rest-on(a, b)"), None);
-        assert_eq!(
-            check("on(café)"),
-            Some(LexError::InvalidCharacter(Span::new(6, 8)))
-        );
-        assert_eq!(
-            check("a\x0bb"),
-            Some(LexError::InvalidCharacter(Span::new(1, 2)))
-        );
+        assert_eq!(check("on(café)"), Some(LexError::InvalidCharacter(Span::new(6, 8))));
+        assert_eq!(check("a\x0bb"), Some(LexError::InvalidCharacter(Span::new(1, 2))));
         assert_eq!(check("\"café\" # é"), None);
     }
 
@@ -559,20 +479,11 @@ mod tests {
 
     #[test]
     fn splits_items_at_line_start_keywords() {
-        let text =
-            "domain d\n# type x\ntype a\n  type(x)\naction b()\n  pre x\nrule r: use t when true\n";
+        let text = "domain d\n# type x\ntype a\n  type(x)\naction b()\n  pre x\nrule r: use t when true\n";
         let (header_end, chunks) = split_items(text, FileKind::Domain);
         assert_eq!(header_end, 18);
-        let summary: Vec<_> = chunks
-            .iter()
-            .map(|c| {
-                (
-                    c.keyword,
-                    c.foreign,
-                    text.get(c.start..c.end).unwrap_or("?"),
-                )
-            })
-            .collect();
+        let summary: Vec<_> =
+            chunks.iter().map(|c| (c.keyword, c.foreign, text.get(c.start..c.end).unwrap_or("?"))).collect();
         assert_eq!(
             summary,
             vec![
@@ -585,10 +496,7 @@ mod tests {
 
     #[test]
     fn splits_hyphenated_and_longer_words_apart_from_keywords() {
-        let (_, chunks) = split_items(
-            "domain d\ntypes a\ntype-x a\n  init on(a)\n",
-            FileKind::Domain,
-        );
+        let (_, chunks) = split_items("domain d\ntypes a\ntype-x a\n  init on(a)\n", FileKind::Domain);
         assert!(chunks.is_empty());
     }
 }

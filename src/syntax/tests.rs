@@ -30,15 +30,11 @@ fn atom(a: &Atom) -> String {
 }
 
 fn vars(vs: &[TypedVar]) -> String {
-    vs.iter()
-        .map(|v| format!("{}:{}", v.name.name, v.ty.name))
-        .collect::<Vec<_>>()
-        .join(" ")
+    vs.iter().map(|v| format!("{}:{}", v.name.name, v.ty.name)).collect::<Vec<_>>().join(" ")
 }
 
 fn filter(f: &Option<Box<Cond>>) -> String {
-    f.as_ref()
-        .map_or(String::new(), |c| format!(" where {}", cond(c)))
+    f.as_ref().map_or(String::new(), |c| format!(" where {}", cond(c)))
 }
 
 fn num(n: &Number) -> String {
@@ -52,11 +48,7 @@ fn num(n: &Number) -> String {
 fn num_expr(e: &NumExpr) -> String {
     match e {
         NumExpr::Number(n) => num(n),
-        NumExpr::Count {
-            vars: vs,
-            filter: f,
-            ..
-        } => format!("(count {}{})", vars(vs), filter(f)),
+        NumExpr::Count { vars: vs, filter: f, .. } => format!("(count {}{})", vars(vs), filter(f)),
         NumExpr::Distance { from, to, .. } => format!("(distance {} {})", term(from), term(to)),
         NumExpr::Misplaced(_) => "misplaced".to_string(),
     }
@@ -66,38 +58,14 @@ fn cond(c: &Cond) -> String {
     match c {
         Cond::True(_) => "true".to_string(),
         Cond::Atom(a) => atom(a),
-        Cond::Equal {
-            left,
-            right,
-            negated,
-            ..
-        } => {
-            format!(
-                "({} {} {})",
-                if *negated { "!=" } else { "=" },
-                term(left),
-                term(right)
-            )
+        Cond::Equal { left, right, negated, .. } => {
+            format!("({} {} {})", if *negated { "!=" } else { "=" }, term(left), term(right))
         }
-        Cond::Compare {
-            left, op, right, ..
-        } => format!("({op:?} {} {})", num_expr(left), num_expr(right)),
+        Cond::Compare { left, op, right, .. } => format!("({op:?} {} {})", num_expr(left), num_expr(right)),
         Cond::Not(inner, _) => format!("(not {})", cond(inner)),
-        Cond::And(items, _) => format!(
-            "(and {})",
-            items.iter().map(cond).collect::<Vec<_>>().join(" ")
-        ),
-        Cond::Or(items, _) => format!(
-            "(or {})",
-            items.iter().map(cond).collect::<Vec<_>>().join(" ")
-        ),
-        Cond::Quant {
-            quant,
-            vars: vs,
-            filter: f,
-            body,
-            ..
-        } => {
+        Cond::And(items, _) => format!("(and {})", items.iter().map(cond).collect::<Vec<_>>().join(" ")),
+        Cond::Or(items, _) => format!("(or {})", items.iter().map(cond).collect::<Vec<_>>().join(" ")),
+        Cond::Quant { quant, vars: vs, filter: f, body, .. } => {
             format!("({quant:?} {}{}: {})", vars(vs), filter(f), cond(body))
         }
     }
@@ -107,17 +75,10 @@ fn expr(e: &Expr) -> String {
     match e {
         Expr::Number(n) => num(n),
         Expr::Name(t) => template(t),
-        Expr::Tuple(items, _) => format!(
-            "(tuple {})",
-            items.iter().map(expr).collect::<Vec<_>>().join(" ")
-        ),
+        Expr::Tuple(items, _) => format!("(tuple {})", items.iter().map(expr).collect::<Vec<_>>().join(" ")),
         Expr::Field(inner, n, _) => format!("(. {} {})", expr(inner), num(n)),
         Expr::Index(inner, i, _) => format!("([] {} {})", expr(inner), expr(i)),
-        Expr::Call(f, args, _) => format!(
-            "(call {} {})",
-            f.name,
-            args.iter().map(expr).collect::<Vec<_>>().join(" ")
-        ),
+        Expr::Call(f, args, _) => format!("(call {} {})", f.name, args.iter().map(expr).collect::<Vec<_>>().join(" ")),
         Expr::Neg(inner, _) => format!("(neg {})", expr(inner)),
         Expr::Binary(l, op, r, _) => format!("({op:?} {} {})", expr(l), expr(r)),
     }
@@ -142,11 +103,7 @@ fn file(text: &str) -> Arc<SourceFile> {
 fn check_cond(src: &str, expect: &str) {
     let text = format!("domain d\naction a()\n  pre {src}\n");
     let parsed = parse_domain(&file(&text));
-    assert!(
-        parsed.diags.is_empty(),
-        "{}",
-        crate::diag::render::plain(&parsed.diags)
-    );
+    assert!(parsed.diags.is_empty(), "{}", crate::diag::render::plain(&parsed.diags));
     let domain = parsed.ast.expect("header parsed");
     match domain.items.first() {
         Some(DomainItem::Action(ActionDecl { pre: Some(pre), .. })) => {
@@ -161,11 +118,7 @@ fn check_cond(src: &str, expect: &str) {
 fn check_expr(src: &str, expect: &str) {
     let text = format!("problem p for d\nbody b: sphere(1) at {src}\n");
     let parsed = parse_problem(&file(&text));
-    assert!(
-        parsed.diags.is_empty(),
-        "{}",
-        crate::diag::render::plain(&parsed.diags)
-    );
+    assert!(parsed.diags.is_empty(), "{}", crate::diag::render::plain(&parsed.diags));
     match parsed.ast.expect("header parsed").items.first() {
         Some(ProblemItem::Body(body)) => assert_eq!(expr(&body.at), expect),
         other => panic!("expected a body, got {other:?}"),
@@ -180,14 +133,7 @@ fn check_err(kind: FileKind, src: &str, expect: &[&str]) {
     let got: Vec<String> = parsed
         .diags
         .iter()
-        .map(|d| {
-            format!(
-                "{} `{}` {}",
-                d.code.code,
-                source.slice(d.primary.span),
-                d.message
-            )
-        })
+        .map(|d| format!("{} `{}` {}", d.code.code, source.slice(d.primary.span), d.message))
         .collect();
     assert_eq!(got, expect);
 }
@@ -207,48 +153,24 @@ fn condition_precedence() {
 
 #[test]
 fn quantifier_body_is_one_unary() {
-    check_cond(
-        "forall x: t: a(x) and b(x)",
-        "(and (Forall x:t: a(x)) b(x))",
-    );
-    check_cond(
-        "forall x: t: (a(x) and b(x))",
-        "(Forall x:t: (and a(x) b(x)))",
-    );
+    check_cond("forall x: t: a(x) and b(x)", "(and (Forall x:t: a(x)) b(x))");
+    check_cond("forall x: t: (a(x) and b(x))", "(Forall x:t: (and a(x) b(x)))");
     check_cond(
         "exists x: t, y: u where a(x) or b(y): not c(x, y)",
         "(Exists x:t y:u where (or a(x) b(y)): (not c(x y)))",
     );
-    check_cond(
-        "forall x: t: forall y: t: a(x, y)",
-        "(Forall x:t: (Forall y:t: a(x y)))",
-    );
+    check_cond("forall x: t: forall y: t: a(x, y)", "(Forall x:t: (Forall y:t: a(x y)))");
 }
 
 #[test]
 fn atoms_terms_and_comparisons() {
-    check_cond(
-        "init on(_, x) and goal on(x, _)",
-        "(and init on(_ x) goal on(x _))",
-    );
+    check_cond("init on(_, x) and goal on(x, _)", "(and init on(_ x) goal on(x _))");
     check_cond("x != y and x = _", "(and (!= x y) (= x _))");
-    check_cond(
-        "count(o: item where init on(t, o)) >= 2",
-        "(Ge (count o:item where init on(t o)) 2)",
-    );
-    check_cond(
-        "distance(a, b) < 1.5 or misplaced != 0",
-        "(or (Lt (distance a b) 1.5) (Ne misplaced 0))",
-    );
-    check_cond(
-        "2 <= count(o: item, s: surface)",
-        "(Le 2 (count o:item s:surface))",
-    );
+    check_cond("count(o: item where init on(t, o)) >= 2", "(Ge (count o:item where init on(t o)) 2)");
+    check_cond("distance(a, b) < 1.5 or misplaced != 0", "(or (Lt (distance a b) 1.5) (Ne misplaced 0))");
+    check_cond("2 <= count(o: item, s: surface)", "(Le 2 (count o:item s:surface))");
     check_cond("rest-on(a, b)", "rest-on(a b)");
-    check_cond(
-        "pressed(x) and notable(y) and order(z)",
-        "(and pressed(x) notable(y) order(z))",
-    );
+    check_cond("pressed(x) and notable(y) and order(z)", "(and pressed(x) notable(y) order(z))");
 }
 
 #[test]
@@ -280,30 +202,15 @@ fn spans_cover_the_source_text() {
     let parsed = parse_domain(&source);
     let domain = parsed.ast.expect("parsed");
     assert_eq!(source.slice(domain.name.span), "d");
-    let Some(DomainItem::Action(action)) = domain.items.first() else {
-        panic!("no action")
-    };
-    assert_eq!(
-        source.slice(action.span),
-        "action pick(g: gripper)\n  pre on(g, _) and not busy(g)\n  cost 2"
-    );
-    assert_eq!(
-        source.slice(action.params.first().map(|p| p.span).unwrap_or_default()),
-        "g: gripper"
-    );
-    let Some(pre) = &action.pre else {
-        panic!("no pre")
-    };
+    let Some(DomainItem::Action(action)) = domain.items.first() else { panic!("no action") };
+    assert_eq!(source.slice(action.span), "action pick(g: gripper)\n  pre on(g, _) and not busy(g)\n  cost 2");
+    assert_eq!(source.slice(action.params.first().map(|p| p.span).unwrap_or_default()), "g: gripper");
+    let Some(pre) = &action.pre else { panic!("no pre") };
     assert_eq!(source.slice(pre.span()), "on(g, _) and not busy(g)");
-    let Cond::And(parts, _) = pre else {
-        panic!("not an and")
-    };
+    let Cond::And(parts, _) = pre else { panic!("not an and") };
     let spans: Vec<&str> = parts.iter().map(|p| source.slice(p.span())).collect();
     assert_eq!(spans, ["on(g, _)", "not busy(g)"]);
-    assert_eq!(
-        source.slice(action.cost.as_ref().map(|c| c.span).unwrap_or_default()),
-        "2"
-    );
+    assert_eq!(source.slice(action.cost.as_ref().map(|c| c.span).unwrap_or_default()), "2");
 }
 
 #[test]
@@ -327,46 +234,18 @@ fn recovery_keeps_good_items() {
 
 #[test]
 fn errors_point_at_the_offending_token() {
-    check_err(
-        FileKind::Domain,
-        "domain d\npredicate p(x: t y: t)\n",
-        &["E0001 `y` expected `)` or `,`, found `y`"],
-    );
-    check_err(
-        FileKind::Domain,
-        "domain d\ntype for\n",
-        &["E0001 `for` expected identifier, found `for`"],
-    );
+    check_err(FileKind::Domain, "domain d\npredicate p(x: t y: t)\n", &["E0001 `y` expected `)` or `,`, found `y`"]);
+    check_err(FileKind::Domain, "domain d\ntype for\n", &["E0001 `for` expected identifier, found `for`"]);
     check_err(
         FileKind::Rules,
         "rules r for d\nrule x: use t\n  when init a(b) and\n  support 3\n",
         &["E0001 `support` expected condition, found `support`"],
     );
-    check_err(
-        FileKind::Problem,
-        "problem p for d\nobject o{i: t\n",
-        &["E0001 `:` expected `}`, found `:`"],
-    );
-    check_err(
-        FileKind::Domain,
-        "",
-        &["E0002 `` expected `domain NAME`, found end of file"],
-    );
-    check_err(
-        FileKind::Rules,
-        "rules r\n",
-        &["E0002 `` invalid header: unexpected end of file, expected `for`"],
-    );
-    check_err(
-        FileKind::Domain,
-        "domain d x\ntype t\n",
-        &["E0003 `x` unexpected `x` before the first item"],
-    );
-    check_err(
-        FileKind::Problem,
-        "problem p for d\nparam n in 0..n-1\n",
-        &["E0006 `n-1` `n-1` is not a subtraction"],
-    );
+    check_err(FileKind::Problem, "problem p for d\nobject o{i: t\n", &["E0001 `:` expected `}`, found `:`"]);
+    check_err(FileKind::Domain, "", &["E0002 `` expected `domain NAME`, found end of file"]);
+    check_err(FileKind::Rules, "rules r\n", &["E0002 `` invalid header: unexpected end of file, expected `for`"]);
+    check_err(FileKind::Domain, "domain d x\ntype t\n", &["E0003 `x` unexpected `x` before the first item"]);
+    check_err(FileKind::Problem, "problem p for d\nparam n in 0..n-1\n", &["E0006 `n-1` `n-1` is not a subtraction"]);
     check_err(
         FileKind::Problem,
         "problem p for d\nbody b: sphere(2x) at (0, 0, 0)\n",
@@ -381,62 +260,27 @@ fn errors_point_at_the_offending_token() {
 
 #[test]
 fn hostile_input_never_panics() {
-    let deep = format!(
-        "domain d\naction a()\n  pre {}a(){}\n",
-        "(".repeat(100_000),
-        ")".repeat(100_000)
-    );
+    let deep = format!("domain d\naction a()\n  pre {}a(){}\n", "(".repeat(100_000), ")".repeat(100_000));
     let parsed = parse_domain(&file(&deep));
-    assert_eq!(
-        parsed.diags.iter().map(|d| d.code.code).collect::<Vec<_>>(),
-        ["E0007"]
-    );
-    let nots = format!(
-        "domain d\naction a()\n  pre {}a()\n",
-        "not ".repeat(100_000)
-    );
+    assert_eq!(parsed.diags.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0007"]);
+    let nots = format!("domain d\naction a()\n  pre {}a()\n", "not ".repeat(100_000));
     assert_eq!(parse_domain(&file(&nots)).diags.len(), 1);
-    let quants = format!(
-        "domain d\naction a()\n  pre {}a()\n",
-        "forall x: t where a() and b(): ".repeat(50_000)
-    );
+    let quants = format!("domain d\naction a()\n  pre {}a()\n", "forall x: t where a() and b(): ".repeat(50_000));
     assert_eq!(parse_domain(&file(&quants)).diags.len(), 1);
-    let negs = format!(
-        "problem p for d\nbody b: sphere({}1) at (0, 0, 0)\n",
-        "- ".repeat(100_000)
-    );
+    let negs = format!("problem p for d\nbody b: sphere({}1) at (0, 0, 0)\n", "- ".repeat(100_000));
     assert_eq!(parse_problem(&file(&negs)).diags.len(), 1);
-    let braces = format!(
-        "problem p for d\nobject {}x{}: t\n",
-        "{".repeat(100_000),
-        "}".repeat(100_000)
-    );
+    let braces = format!("problem p for d\nobject {}x{}: t\n", "{".repeat(100_000), "}".repeat(100_000));
     assert_eq!(parse_problem(&file(&braces)).diags.len(), 1);
-    let effects = format!(
-        "domain d\naction a()\n  eff {}a()\n",
-        "forall x: t: ".repeat(100_000)
-    );
+    let effects = format!("domain d\naction a()\n  eff {}a()\n", "forall x: t: ".repeat(100_000));
     assert_eq!(parse_domain(&file(&effects)).diags.len(), 1);
     // Operator and postfix chains are iterative in the grammar but build left-nested trees,
     // which every later recursive walk (and `Drop`) would descend.
-    for chain in [
-        " + 1".repeat(100_000),
-        ".0".repeat(100_000),
-        "[0]".repeat(100_000),
-        " * 2 - 1".repeat(50_000),
-    ] {
+    for chain in [" + 1".repeat(100_000), ".0".repeat(100_000), "[0]".repeat(100_000), " * 2 - 1".repeat(50_000)] {
         let text = format!("problem p for d\nbody b: sphere(x{chain}) at (0, 0, 0)\n");
-        let codes: Vec<_> = parse_problem(&file(&text))
-            .diags
-            .iter()
-            .map(|d| d.code.code)
-            .collect();
+        let codes: Vec<_> = parse_problem(&file(&text)).diags.iter().map(|d| d.code.code).collect();
         assert_eq!(codes, ["E0007"]);
     }
-    let fine = format!(
-        "problem p for d\nbody b: sphere(x{}) at (0, 0, 0)\n",
-        " + 1".repeat(lex::MAX_NESTING - 1)
-    );
+    let fine = format!("problem p for d\nbody b: sphere(x{}) at (0, 0, 0)\n", " + 1".repeat(lex::MAX_NESTING - 1));
     assert!(parse_problem(&file(&fine)).diags.is_empty());
 }
 
@@ -446,14 +290,7 @@ fn failures_deep_inside_nesting_do_not_backtrack_exponentially() {
     // backtracking any of them would run for years.
     let depth = lex::MAX_NESTING / 2 - 1;
     let shapes = [
-        (
-            FileKind::Domain,
-            format!(
-                "domain d\naction a()\n  pre {}a() and{}\n",
-                "(".repeat(depth),
-                ")".repeat(depth)
-            ),
-        ),
+        (FileKind::Domain, format!("domain d\naction a()\n  pre {}a() and{}\n", "(".repeat(depth), ")".repeat(depth))),
         (
             FileKind::Rules,
             format!(
@@ -478,14 +315,7 @@ fn failures_deep_inside_nesting_do_not_backtrack_exponentially() {
                 "))".repeat(depth / 2)
             ),
         ),
-        (
-            FileKind::Problem,
-            format!(
-                "problem p for d\nobject {}x +{}: t\n",
-                "a{".repeat(depth),
-                "}".repeat(depth)
-            ),
-        ),
+        (FileKind::Problem, format!("problem p for d\nobject {}x +{}: t\n", "a{".repeat(depth), "}".repeat(depth))),
     ];
     for (kind, text) in shapes {
         let parsed = parse(&file(&text), kind);
@@ -502,11 +332,7 @@ fn diagnostics_of_random_input_stay_inside_the_file() {
         let source = file(&text);
         for diag in parse(&source, FileKind::Domain).diags {
             let span = diag.primary.span;
-            assert!(
-                span.end <= text.len()
-                    && text.is_char_boundary(span.start)
-                    && text.is_char_boundary(span.end)
-            );
+            assert!(span.end <= text.len() && text.is_char_boundary(span.start) && text.is_char_boundary(span.end));
         }
     }
 }
@@ -514,11 +340,7 @@ fn diagnostics_of_random_input_stay_inside_the_file() {
 #[test]
 fn nesting_within_the_bound_parses() {
     let depth = lex::MAX_NESTING - 1;
-    let text = format!(
-        "domain d\naction a()\n  pre {}a(){}\n",
-        "(".repeat(depth),
-        ")".repeat(depth)
-    );
+    let text = format!("domain d\naction a()\n  pre {}a(){}\n", "(".repeat(depth), ")".repeat(depth));
     assert!(parse_domain(&file(&text)).diags.is_empty());
     let text = format!("domain d\naction a()\n  pre {}a()\n", "not ".repeat(depth));
     assert!(parse_domain(&file(&text)).diags.is_empty());
@@ -548,18 +370,9 @@ fn random_bytes_and_truncations_never_panic() {
     }
     // Every prefix of a valid file of each language, and the same text with tokens shuffled in.
     let samples = [
-        (
-            FileKind::Domain,
-            include_str!("../../tests/fixtures/parse/ok/effects.irsd"),
-        ),
-        (
-            FileKind::Problem,
-            include_str!("../../tests/fixtures/parse/ok/robot.irsp"),
-        ),
-        (
-            FileKind::Rules,
-            include_str!("../../tests/fixtures/parse/ok/rules_all.irs"),
-        ),
+        (FileKind::Domain, include_str!("../../tests/fixtures/parse/ok/effects.irsd")),
+        (FileKind::Problem, include_str!("../../tests/fixtures/parse/ok/robot.irsp")),
+        (FileKind::Rules, include_str!("../../tests/fixtures/parse/ok/rules_all.irs")),
     ];
     for (kind, text) in samples {
         for end in (0..text.len()).filter(|i| text.is_char_boundary(*i)) {
@@ -583,10 +396,7 @@ fn empty_and_comment_only_files() {
         for kind in [FileKind::Domain, FileKind::Problem, FileKind::Rules] {
             let parsed = parse(&file(text), kind);
             assert!(parsed.ast.is_none());
-            assert_eq!(
-                parsed.diags.iter().map(|d| d.code.code).collect::<Vec<_>>(),
-                ["E0002"]
-            );
+            assert_eq!(parsed.diags.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0002"]);
         }
     }
 }

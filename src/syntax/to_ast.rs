@@ -53,10 +53,7 @@ fn trim_trivia_end(input: &str, start: usize, mut end: usize) -> usize {
         }
         // Only the span's own text is searched, so that trimming stays linear in the span even
         // on a very long line.
-        let line_start = input
-            .get(start..end)
-            .and_then(|s| s.rfind('\n'))
-            .map_or(start, |i| start + i + 1);
+        let line_start = input.get(start..end).and_then(|s| s.rfind('\n')).map_or(start, |i| start + i + 1);
         match input.get(line_start..end).and_then(comment_start) {
             Some(offset) => end = line_start + offset,
             None => return end,
@@ -86,15 +83,11 @@ fn kind<L: Lang>(pair: &Pair<'_, L>) -> Kind {
 
 /// The children of `pair` of the given kind.
 fn children<'i, L: Lang>(pair: &Pair<'i, L>, wanted: Kind) -> impl Iterator<Item = Pair<'i, L>> {
-    pair.clone()
-        .into_inner()
-        .filter(move |child| kind(child) == wanted)
+    pair.clone().into_inner().filter(move |child| kind(child) == wanted)
 }
 
 fn first<'i, L: Lang>(cx: Cx, pair: &Pair<'i, L>, wanted: Kind) -> Res<Pair<'i, L>> {
-    children(pair, wanted)
-        .next()
-        .ok_or_else(|| Malformed(cx.span(pair)))
+    children(pair, wanted).next().ok_or_else(|| Malformed(cx.span(pair)))
 }
 
 fn has<L: Lang>(pair: &Pair<'_, L>, wanted: Kind) -> bool {
@@ -116,10 +109,7 @@ fn deeper<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<usize> {
 // ---------------------------------------------------------------------------------------------
 
 pub fn ident<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Ident {
-    Ident {
-        name: pair.as_str().to_string(),
-        span: cx.span(pair),
-    }
+    Ident { name: pair.as_str().to_string(), span: cx.span(pair) }
 }
 
 fn idents<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Vec<Ident> {
@@ -127,29 +117,19 @@ fn idents<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Vec<Ident> {
 }
 
 fn nth_ident<L: Lang>(cx: Cx, pair: &Pair<'_, L>, n: usize) -> Res<Ident> {
-    children(pair, Kind::ident)
-        .nth(n)
-        .map(|p| ident(cx, &p))
-        .ok_or_else(|| Malformed(cx.span(pair)))
+    children(pair, Kind::ident).nth(n).map(|p| ident(cx, &p)).ok_or_else(|| Malformed(cx.span(pair)))
 }
 
 pub fn number<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Number> {
     let text = pair.as_str();
     let value: f64 = text.parse().map_err(|_| Malformed(cx.span(pair)))?;
     let int = !text.contains(['.', 'e', 'E']);
-    Ok(Number {
-        value,
-        int,
-        span: cx.span(pair),
-    })
+    Ok(Number { value, int, span: cx.span(pair) })
 }
 
 fn string<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> StrLit {
     let raw = pair.as_str();
-    let inner = raw
-        .strip_prefix('"')
-        .and_then(|s| s.strip_suffix('"'))
-        .unwrap_or(raw);
+    let inner = raw.strip_prefix('"').and_then(|s| s.strip_suffix('"')).unwrap_or(raw);
     let mut value = String::with_capacity(inner.len());
     let mut chars = inner.chars();
     while let Some(c) = chars.next() {
@@ -161,28 +141,19 @@ fn string<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> StrLit {
             value.push(c);
         }
     }
-    StrLit {
-        value,
-        span: cx.span(pair),
-    }
+    StrLit { value, span: cx.span(pair) }
 }
 
 fn typed_var<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<TypedVar> {
     let mut names = children(pair, Kind::ident);
     match (names.next(), names.next()) {
-        (Some(name), Some(ty)) => Ok(TypedVar {
-            name: ident(cx, &name),
-            ty: ident(cx, &ty),
-            span: cx.span(pair),
-        }),
+        (Some(name), Some(ty)) => Ok(TypedVar { name: ident(cx, &name), ty: ident(cx, &ty), span: cx.span(pair) }),
         _ => Err(Malformed(cx.span(pair))),
     }
 }
 
 fn typed_vars<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<TypedVar>> {
-    children(pair, Kind::typed_var)
-        .map(|p| typed_var(cx, &p))
-        .collect()
+    children(pair, Kind::typed_var).map(|p| typed_var(cx, &p)).collect()
 }
 
 fn term<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Term> {
@@ -217,12 +188,7 @@ fn atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Atom> {
         }
     }
     let pred = pred.ok_or_else(|| Malformed(cx.span(pair)))?;
-    Ok(Atom {
-        qualifier,
-        pred,
-        args,
-        span: cx.span(pair),
-    })
+    Ok(Atom { qualifier, pred, args, span: cx.span(pair) })
 }
 
 fn filter<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Option<Box<Cond>>> {
@@ -320,13 +286,7 @@ fn unary<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
                 }
             }
             let body = body.ok_or(Malformed(span))?;
-            Ok(Cond::Quant {
-                quant,
-                vars,
-                filter,
-                body,
-                span,
-            })
+            Ok(Cond::Quant { quant, vars, filter, body, span })
         }
         Kind::kw_true => Ok(Cond::True(span)),
         Kind::cond => cond(cx, &inner, depth),
@@ -335,12 +295,7 @@ fn unary<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
             let sides = terms(cx, &inner)?;
             let mut sides = sides.into_iter();
             match (sides.next(), sides.next()) {
-                (Some(left), Some(right)) => Ok(Cond::Equal {
-                    left,
-                    right,
-                    negated: has(&inner, Kind::ne),
-                    span,
-                }),
+                (Some(left), Some(right)) => Ok(Cond::Equal { left, right, negated: has(&inner, Kind::ne), span }),
                 _ => Err(Malformed(span)),
             }
         }
@@ -376,12 +331,7 @@ fn compare<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Cond> {
         }
     }
     match (left, op, right) {
-        (Some(left), Some(op), Some(right)) => Ok(Cond::Compare {
-            left,
-            op,
-            right,
-            span,
-        }),
+        (Some(left), Some(op), Some(right)) => Ok(Cond::Compare { left, op, right, span }),
         _ => Err(Malformed(span)),
     }
 }
@@ -424,17 +374,11 @@ pub fn domain_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<DomainItem> {
         Kind::type_decl => {
             let mut names = idents(cx, pair).into_iter();
             let name = names.next().ok_or(Malformed(span))?;
-            Ok(DomainItem::Type(TypeDecl {
-                name,
-                supertypes: names.collect(),
-                span,
-            }))
+            Ok(DomainItem::Type(TypeDecl { name, supertypes: names.collect(), span }))
         }
-        Kind::constant_decl => Ok(DomainItem::Constant(ConstantDecl {
-            name: nth_ident(cx, pair, 0)?,
-            ty: nth_ident(cx, pair, 1)?,
-            span,
-        })),
+        Kind::constant_decl => {
+            Ok(DomainItem::Constant(ConstantDecl { name: nth_ident(cx, pair, 0)?, ty: nth_ident(cx, pair, 1)?, span }))
+        }
         Kind::predicate_decl => Ok(DomainItem::Predicate(PredicateDecl {
             name: nth_ident(cx, pair, 0)?,
             params: typed_vars(cx, &first(cx, pair, Kind::params)?)?,
@@ -466,11 +410,7 @@ fn action<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ActionDecl> {
                     .map(|m| {
                         let mut all = terms(cx, &m)?.into_iter();
                         match all.next() {
-                            Some(Term::Name(kind)) => Ok(MotionAtom {
-                                kind,
-                                args: all.collect(),
-                                span: cx.span(&m),
-                            }),
+                            Some(Term::Name(kind)) => Ok(MotionAtom { kind, args: all.collect(), span: cx.span(&m) }),
                             _ => Err(Malformed(cx.span(&m))),
                         }
                     })
@@ -484,18 +424,12 @@ fn action<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ActionDecl> {
 
 /// The `effect` children of `pair`.
 fn effects<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Vec<Effect>> {
-    children(pair, Kind::effect)
-        .map(|e| effect(cx, &e, depth))
-        .collect()
+    children(pair, Kind::effect).map(|e| effect(cx, &e, depth)).collect()
 }
 
 fn effect<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Effect> {
     let depth = deeper(cx, pair, depth)?;
-    let inner = pair
-        .clone()
-        .into_inner()
-        .next()
-        .ok_or_else(|| Malformed(cx.span(pair)))?;
+    let inner = pair.clone().into_inner().next().ok_or_else(|| Malformed(cx.span(pair)))?;
     match kind(&inner) {
         Kind::atom => Ok(Effect::Add(atom(cx, &inner)?)),
         Kind::delete_effect => Ok(Effect::Delete(atom(cx, &first(cx, &inner, Kind::atom)?)?)),
@@ -511,10 +445,7 @@ fn effect<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Effect> {
 
 fn auxiliary<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<AuxiliaryDecl> {
     let prepare = first(cx, pair, Kind::prepare_clause)?;
-    let using = children(pair, Kind::using_clause)
-        .next()
-        .map(|c| idents(cx, &c))
-        .unwrap_or_default();
+    let using = children(pair, Kind::using_clause).next().map(|c| idents(cx, &c)).unwrap_or_default();
     Ok(AuxiliaryDecl {
         name: nth_ident(cx, pair, 0)?,
         var: typed_var(cx, &first(cx, pair, Kind::typed_var)?)?,
@@ -535,11 +466,7 @@ pub fn problem_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ProblemItem> {
         Kind::param_decl => {
             let values = if let Some(range) = children(pair, Kind::range).next() {
                 let (lo, hi) = two_exprs(cx, &range)?;
-                ParamValues::Range {
-                    lo,
-                    hi,
-                    span: cx.span(&range),
-                }
+                ParamValues::Range { lo, hi, span: cx.span(&range) }
             } else {
                 let list = first(cx, pair, Kind::param_list)?;
                 let values = children(&list, Kind::param_value)
@@ -553,11 +480,7 @@ pub fn problem_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ProblemItem> {
                     .collect::<Res<_>>()?;
                 ParamValues::List(values, cx.span(&list))
             };
-            Ok(ProblemItem::Param(ParamDecl {
-                name: nth_ident(cx, pair, 0)?,
-                values,
-                span,
-            }))
+            Ok(ProblemItem::Param(ParamDecl { name: nth_ident(cx, pair, 0)?, values, span }))
         }
         Kind::object_decl => Ok(ProblemItem::Object(ObjectDecl {
             name: name(cx, &first(cx, pair, Kind::name)?, 0)?,
@@ -585,12 +508,7 @@ fn comprehensions<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<Comprehension>
     children(pair, Kind::comprehension)
         .map(|c| {
             let (lo, hi) = two_exprs(cx, &c)?;
-            Ok(Comprehension {
-                var: nth_ident(cx, &c, 0)?,
-                lo,
-                hi,
-                span: cx.span(&c),
-            })
+            Ok(Comprehension { var: nth_ident(cx, &c, 0)?, lo, hi, span: cx.span(&c) })
         })
         .collect()
 }
@@ -598,11 +516,7 @@ fn comprehensions<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<Comprehension>
 fn facts<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactsDecl> {
     let facts = children(pair, Kind::fact)
         .map(|f| {
-            let inner = f
-                .clone()
-                .into_inner()
-                .next()
-                .ok_or_else(|| Malformed(cx.span(&f)))?;
+            let inner = f.clone().into_inner().next().ok_or_else(|| Malformed(cx.span(&f)))?;
             match kind(&inner) {
                 Kind::fact_atom => Ok(Fact::Atom(fact_atom(cx, &inner)?)),
                 Kind::fact_forall => Ok(Fact::Forall {
@@ -615,11 +529,7 @@ fn facts<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactsDecl> {
             }
         })
         .collect::<Res<_>>()?;
-    Ok(FactsDecl {
-        facts,
-        comps: comprehensions(cx, pair)?,
-        span: cx.span(pair),
-    })
+    Ok(FactsDecl { facts, comps: comprehensions(cx, pair)?, span: cx.span(pair) })
 }
 
 fn fact_atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactAtom> {
@@ -632,9 +542,7 @@ fn fact_atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<FactAtom> {
 }
 
 fn exprs<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Vec<Expr>> {
-    children(pair, Kind::expr)
-        .map(|e| expr(cx, &e, depth))
-        .collect()
+    children(pair, Kind::expr).map(|e| expr(cx, &e, depth)).collect()
 }
 
 fn shape<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Shape> {
@@ -645,11 +553,7 @@ fn shape<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Shape> {
     } else {
         ShapeKind::Sphere
     };
-    Ok(Shape {
-        kind,
-        dims: exprs(cx, pair, 0)?,
-        span: cx.span(pair),
-    })
+    Ok(Shape { kind, dims: exprs(cx, pair, 0)?, span: cx.span(pair) })
 }
 
 /// Which keyword an expression child of a clause follows (`at`, `yaw`, `on`, ...).
@@ -711,7 +615,7 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
                     span,
                 });
             }
-            Kind::joint_clause => clauses.push(RobotClause::Joint(joint(cx, &clause)?)),
+            Kind::joint_clause => clauses.push(RobotClause::Joint(Box::new(joint(cx, &clause)?))),
             Kind::gripper_clause => {
                 let mut at = None;
                 let mut rpy = None;
@@ -732,23 +636,14 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
             }
             Kind::start_clause => {
                 let entries = children(&clause, Kind::start_entry)
-                    .map(|e| {
-                        Ok((
-                            nth_ident(cx, &e, 0)?,
-                            expr(cx, &first(cx, &e, Kind::expr)?, 0)?,
-                        ))
-                    })
+                    .map(|e| Ok((nth_ident(cx, &e, 0)?, expr(cx, &first(cx, &e, Kind::expr)?, 0)?)))
                     .collect::<Res<_>>()?;
                 clauses.push(RobotClause::Start(entries, span));
             }
             _ => {}
         }
     }
-    Ok(RobotDecl {
-        name: nth_ident(cx, pair, 0)?,
-        clauses,
-        span: cx.span(pair),
-    })
+    Ok(RobotDecl { name: nth_ident(cx, pair, 0)?, clauses, span: cx.span(pair) })
 }
 
 fn joint<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<JointDecl> {
@@ -865,11 +760,7 @@ fn expr_atom<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<Expr> {
     let span = cx.span(pair);
     match kind(pair) {
         Kind::number => Ok(Expr::Number(number(cx, pair)?)),
-        Kind::call => Ok(Expr::Call(
-            nth_ident(cx, pair, 0)?,
-            exprs(cx, pair, depth)?,
-            span,
-        )),
+        Kind::call => Ok(Expr::Call(nth_ident(cx, pair, 0)?, exprs(cx, pair, depth)?, span)),
         Kind::name => Ok(Expr::Name(name(cx, pair, depth)?)),
         Kind::paren_expr => {
             let mut items = exprs(cx, pair, depth)?;
@@ -888,18 +779,11 @@ fn name<L: Lang>(cx: Cx, pair: &Pair<'_, L>, depth: usize) -> Res<NameTemplate> 
     for part in pair.clone().into_inner() {
         match kind(&part) {
             Kind::ident | Kind::name_tail => parts.push(NamePart::Lit(part.as_str().to_string())),
-            Kind::template => parts.push(NamePart::Expr(expr(
-                cx,
-                &first(cx, &part, Kind::expr)?,
-                depth,
-            )?)),
+            Kind::template => parts.push(NamePart::Expr(expr(cx, &first(cx, &part, Kind::expr)?, depth)?)),
             _ => {}
         }
     }
-    Ok(NameTemplate {
-        parts,
-        span: cx.span(pair),
-    })
+    Ok(NameTemplate { parts, span: cx.span(pair) })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -921,20 +805,13 @@ pub fn rule_decl<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RuleDecl> {
             Kind::ident => auxiliary = Some(ident(cx, &clause)),
             Kind::kw_avoid => verdict = Verdict::Avoid,
             Kind::cond => when = Some(cond(cx, &clause, 0)?),
-            Kind::confidence_clause => {
-                confidence = Some(number(cx, &first(cx, &clause, Kind::number)?)?)
-            }
+            Kind::confidence_clause => confidence = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
             Kind::support_clause => support = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
             Kind::source_clause => {
                 source = Some(Provenance {
                     learner: nth_ident(cx, &clause, 0)?,
-                    dataset: children(&clause, Kind::string)
-                        .next()
-                        .map(|s| string(cx, &s)),
-                    seed: children(&clause, Kind::number)
-                        .next()
-                        .map(|n| number(cx, &n))
-                        .transpose()?,
+                    dataset: children(&clause, Kind::string).next().map(|s| string(cx, &s)),
+                    seed: children(&clause, Kind::number).next().map(|n| number(cx, &n)).transpose()?,
                     span: cx.span(&clause),
                 });
             }
@@ -942,16 +819,9 @@ pub fn rule_decl<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RuleDecl> {
         }
     }
     match (name, auxiliary, when) {
-        (Some(name), Some(auxiliary), Some(when)) => Ok(RuleDecl {
-            name,
-            verdict,
-            auxiliary,
-            when,
-            confidence,
-            support,
-            source,
-            span,
-        }),
+        (Some(name), Some(auxiliary), Some(when)) => {
+            Ok(RuleDecl { name, verdict, auxiliary, when, confidence, support, source, span })
+        }
         _ => Err(Malformed(span)),
     }
 }

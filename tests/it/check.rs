@@ -172,7 +172,8 @@ fn kg_triples_cover_every_edge_kind() {
 
 #[test]
 fn members_are_named_and_ordered_last_fastest() {
-    let text = "#- p.irsp\nproblem p for d\nparam n in 1..2\nparam target in [dining = dining_table, kitchen_table, (a, 1)]\n";
+    let text =
+        "#- p.irsp\nproblem p for d\nparam n in 1..2\nparam target in [dining = dining_table, kitchen_table, (a, 1)]\n";
     let (unit, parse_diags) = unit_from("members", text);
     assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
     let (file, problem) = unit.problems.first().unwrap();
@@ -201,7 +202,10 @@ fn instances_hold_objects_facts_bodies_and_robots() {
     let problem = lowered.problems.first().unwrap();
     assert_eq!(problem.members, 12);
     let instance = problem.instances.iter().find(|i| i.member == "n=3,goal_at=dining,tray_at=kitchen").unwrap();
-    assert_eq!(instance.params, vec![("n".into(), "3".into()), ("goal_at".into(), "dining".into()), ("tray_at".into(), "kitchen".into())]);
+    assert_eq!(
+        instance.params,
+        vec![("n".into(), "3".into()), ("goal_at".into(), "dining".into()), ("tray_at".into(), "kitchen".into())]
+    );
     assert_eq!(instance.objects.get("obj2").map(String::as_str), Some("item"));
     assert_eq!(instance.objects.get("kitchen_counter").map(String::as_str), Some("table"));
     assert!(instance.init.iter().any(|a| a.text() == "on(kitchen_table, tray)"));
@@ -282,7 +286,11 @@ pub fn generated_unit(n_rules: usize) -> String {
                 let b = if next(2) == 0 { "_" } else { "tray" };
                 let qualifier = if next(2) == 0 { "init" } else { "goal" };
                 let literal = format!("{qualifier} on({a}, {b})");
-                if next(5) == 0 { format!("not {literal}") } else { literal }
+                if next(5) == 0 {
+                    format!("not {literal}")
+                } else {
+                    literal
+                }
             } else if kind < 8 {
                 format!("count(o: item) >= {}", 1 + next(5))
             } else if kind < 9 {
@@ -401,7 +409,10 @@ fn code_examples_report_their_code() {
         } else if example.starts_with("problem") {
             ("example.irsp", format!("#- domain.irsd\n{}", serving("domain.irsd")))
         } else if example.starts_with("rules") {
-            ("example.irs", format!("#- domain.irsd\n{}#- serving.irsp\n{}", serving("domain.irsd"), serving("serving.irsp")))
+            (
+                "example.irs",
+                format!("#- domain.irsd\n{}#- serving.irsp\n{}", serving("domain.irsd"), serving("serving.irsp")),
+            )
         } else {
             panic!("{}: the example starts with no header", code.code);
         };
@@ -412,6 +423,11 @@ fn code_examples_report_their_code() {
             continue;
         }
         let (_, diags) = irs::check::check_unit(&unit);
-        assert!(diags.iter().any(|d| d.code.code == code.code), "{}: example reports\n{}", code.code, irs::diag::render::plain(&diags));
+        assert!(
+            diags.iter().any(|d| d.code.code == code.code),
+            "{}: example reports\n{}",
+            code.code,
+            irs::diag::render::plain(&diags)
+        );
     }
 }

@@ -210,10 +210,7 @@ fn check_of_a_rule_file_alone_uses_the_problems_beside_its_domain() {
     assert!(run.stdout.contains("problem `serving`: 45 members"), "{}", run.snapshot());
     assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
     // The members are really used: a rule no member satisfies is reported in the rule file.
-    sandbox.write(
-        "rules/serving.irs",
-        "rules r for serving\n\nrule many: use tray\n  when count(o: item) > 10\n",
-    );
+    sandbox.write("rules/serving.irs", "rules r for serving\n\nrule many: use tray\n  when count(o: item) > 10\n");
     let run = sandbox.run(&["check", "rules/serving.irs"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert!(run.stderr.contains("W0105 rule-never-matches"), "{}", run.snapshot());

@@ -15,8 +15,7 @@ fn root() -> &'static Path {
 
 /// Reads a fixture as the formatter sees it, with its path relative to the crate root.
 fn load(path: &Path) -> (Arc<SourceFile>, FileKind) {
-    let text =
-        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let shown = path.strip_prefix(root()).unwrap_or(path).display().to_string();
     let kind = FileKind::from_path(&shown).unwrap_or_else(|| panic!("{shown}: not an irs file"));
     (SourceFile::new(shown, text), kind)
@@ -116,9 +115,7 @@ fn round_trip_dir(dir: &str) -> usize {
 #[test]
 fn round_trip_fixtures() {
     assert!(round_trip_dir("tests/fixtures/fmt/ok") > 0, "no formatter fixtures found");
-    assert!(
-        round_trip_dir("tests/fixtures/parse/ok") == irs_files(&root().join("tests/fixtures/parse/ok")).len()
-    );
+    assert!(round_trip_dir("tests/fixtures/parse/ok") == irs_files(&root().join("tests/fixtures/parse/ok")).len());
 }
 
 #[test]
@@ -138,11 +135,7 @@ fn bundled_domains_and_rules_are_fmt_clean() {
         for path in irs_files(&root().join(dir)) {
             let (file, kind) = load(&path);
             let formatted = format_ok(&file, kind);
-            assert!(
-                formatted == *file.text,
-                "{}: not formatted; run `irsc fmt --write {dir}`",
-                file.path
-            );
+            assert!(formatted == *file.text, "{}: not formatted; run `irsc fmt --write {dir}`", file.path);
         }
     }
 }
@@ -198,11 +191,7 @@ fn comment_before_item_keeps_its_group() {
 #[test]
 fn several_trailing_comments_on_one_line() {
     // Both comments end up on the same printed line; only one can trail it.
-    check(
-        FileKind::Domain,
-        "domain d\ntype a: b,  # one\n  c  # two\n",
-        "domain d\n\n# one\ntype a: b, c  # two\n",
-    );
+    check(FileKind::Domain, "domain d\ntype a: b,  # one\n  c  # two\n", "domain d\n\n# one\ntype a: b, c  # two\n");
 }
 
 #[test]
@@ -225,11 +214,7 @@ fn syntax_errors_are_reported_not_formatted() {
 
 #[test]
 fn deeply_nested_input_is_an_error_not_a_crash() {
-    let text = format!(
-        "rules r for d\nrule x: use t when {}init p(a){}\n",
-        "(".repeat(100_000),
-        ")".repeat(100_000)
-    );
+    let text = format!("rules r for d\nrule x: use t when {}init p(a){}\n", "(".repeat(100_000), ")".repeat(100_000));
     let file = SourceFile::new("deep.irs", text);
     assert!(matches!(format_source(&file, FileKind::Rules), Err(FmtError::Syntax(_))));
 }
@@ -239,10 +224,7 @@ fn generated_rules_print_canonically() {
     let file = SourceFile::new("gen.irs", "rules g for d\nrule a: use t when   init p(x)  confidence 0.5\n");
     let parsed = syntax::parse_rules(&file);
     let ast = parsed.ast.unwrap_or_else(|| panic!("no AST: {:?}", parsed.diags));
-    assert_eq!(
-        irs::fmt::print_rules(&ast),
-        "rules g for d\n\nrule a: use t\n  when init p(x)\n  confidence 0.5\n"
-    );
+    assert_eq!(irs::fmt::print_rules(&ast), "rules g for d\n\nrule a: use t\n  when init p(x)\n  confidence 0.5\n");
 }
 
 /// The `irs` code blocks of a markdown file.
@@ -277,8 +259,7 @@ fn kind_of(text: &str) -> Option<FileKind> {
 #[test]
 fn formatting_reference_examples_are_canonical() {
     let path = root().join("docs/reference/formatting.md");
-    let markdown =
-        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let markdown = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let blocks = irs_blocks(&markdown);
     assert!(blocks.len() >= 4, "expected the reference's examples, found {}", blocks.len());
     for block in blocks {

@@ -14,12 +14,7 @@ fn parse_path(path: &Path) -> (std::sync::Arc<SourceFile>, Parsed<AnyFile>) {
     let text = std::fs::read_to_string(path).unwrap();
     let name = format!(
         "{}/{}",
-        path.parent()
-            .unwrap()
-            .file_name()
-            .unwrap()
-            .to_str()
-            .unwrap(),
+        path.parent().unwrap().file_name().unwrap().to_str().unwrap(),
         path.file_name().unwrap().to_str().unwrap()
     );
     let kind = FileKind::from_path(&name).unwrap();
@@ -32,12 +27,7 @@ fn parse_path(path: &Path) -> (std::sync::Arc<SourceFile>, Parsed<AnyFile>) {
 fn ok_fixtures() {
     insta::glob!("../fixtures/parse", "ok/*.irs*", |path| {
         let (file, parsed) = parse_path(path);
-        assert!(
-            parsed.diags.is_empty(),
-            "{}:\n{}",
-            path.display(),
-            plain(&parsed.diags)
-        );
+        assert!(parsed.diags.is_empty(), "{}:\n{}", path.display(), plain(&parsed.diags));
         let ast = parsed.ast.expect("an ok fixture has an AST");
         check_spans(&file.text, &format!("{ast:?}"));
         insta::assert_snapshot!(format!("{ast:#?}"));
@@ -72,15 +62,9 @@ fn check_spans(text: &str, dump: &str) {
         let (start, rest) = rest.split_once(", end: ").unwrap();
         let end = rest.split_once(' ').unwrap().0;
         let (start, end): (usize, usize) = (start.parse().unwrap(), end.parse().unwrap());
-        let slice = text
-            .get(start..end)
-            .unwrap_or_else(|| panic!("span {start}..{end} not on char boundaries"));
+        let slice = text.get(start..end).unwrap_or_else(|| panic!("span {start}..{end} not on char boundaries"));
         assert!(!slice.is_empty(), "empty span at {start}");
-        assert_eq!(
-            slice.trim(),
-            slice,
-            "span {start}..{end} has surrounding whitespace"
-        );
+        assert_eq!(slice.trim(), slice, "span {start}..{end} has surrounding whitespace");
         assert!(
             !slice.lines().last().unwrap().contains('#') || slice.contains('"'),
             "span {start}..{end} ends in a comment: {slice:?}"
@@ -138,11 +122,11 @@ fn ten_megabyte_file_with_errors() {
     let mut text = String::from("rules huge for serving\n\n");
     for i in 0..7_000 {
         if i % 7 == 0 {
-            text.push_str(&format!("rule good{i}: use tray\n  when init on(a, b) and goal on(b, _)\n  confidence 0.5\n\n"));
-        } else {
             text.push_str(&format!(
-                "rule bad{i}: use tray\n  when init on(a, 1.2.3)\n{padding}\n"
+                "rule good{i}: use tray\n  when init on(a, b) and goal on(b, _)\n  confidence 0.5\n\n"
             ));
+        } else {
+            text.push_str(&format!("rule bad{i}: use tray\n  when init on(a, 1.2.3)\n{padding}\n"));
         }
     }
     assert!(text.len() > 10_000_000, "{} bytes", text.len());
@@ -151,10 +135,7 @@ fn ten_megabyte_file_with_errors() {
     assert_eq!(parsed.diags.len(), 6_000);
     assert!(parsed.diags.iter().all(|d| d.code.code == "E0005"));
     // Large files are parsed on several threads; the output must still be in file order.
-    assert!(parsed
-        .diags
-        .windows(2)
-        .all(|w| w[0].primary.span.start < w[1].primary.span.start));
+    assert!(parsed.diags.windows(2).all(|w| w[0].primary.span.start < w[1].primary.span.start));
     let rules = parsed.ast.unwrap().rules;
     assert_eq!(rules.len(), 1_000);
     assert!(rules.windows(2).all(|w| w[0].span.start < w[1].span.start));

@@ -34,9 +34,7 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
                 let again = SourceFile::new("prop", formatted.as_str());
                 match format_source(&again, kind) {
                     Ok(twice) => prop_assert_eq!(&twice, &formatted, "not idempotent; input:\n{}", text),
-                    Err(err) => {
-                        return Err(TestCaseError::fail(format!("formatted text fails to format: {err:?}")))
-                    }
+                    Err(err) => return Err(TestCaseError::fail(format!("formatted text fails to format: {err:?}"))),
                 }
                 let before = syntax::parse(&file, kind).ast;
                 let after = syntax::parse(&again, kind).ast;
@@ -191,10 +189,8 @@ fn corpus() -> &'static [String] {
     CORPUS.get_or_init(|| {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let mut files = Vec::new();
-        let mut pending: Vec<PathBuf> = ["tests/fixtures/parse", "tests/fixtures/fmt", "domains", "rules"]
-            .iter()
-            .map(|d| root.join(d))
-            .collect();
+        let mut pending: Vec<PathBuf> =
+            ["tests/fixtures/parse", "tests/fixtures/fmt", "domains", "rules"].iter().map(|d| root.join(d)).collect();
         while let Some(dir) = pending.pop() {
             let Ok(entries) = std::fs::read_dir(&dir) else { continue };
             for entry in entries.flatten() {
@@ -209,9 +205,7 @@ fn corpus() -> &'static [String] {
         files.sort();
         let mut texts: Vec<String> = files.iter().filter_map(|p| std::fs::read_to_string(p).ok()).collect();
         // Keep the property meaningful before any fixture exists.
-        texts.push(
-            "domain d\ntype t\npredicate p(x: t)\naction a(x: t)\n  pre p(x)\n  eff not p(x)\n".to_string(),
-        );
+        texts.push("domain d\ntype t\npredicate p(x: t)\naction a(x: t)\n  pre p(x)\n  eff not p(x)\n".to_string());
         texts
     })
 }
@@ -243,10 +237,7 @@ enum Mutation {
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     let chars = select(
-        &[
-            '(', ')', '[', ']', '{', '}', ',', ':', '.', '=', '!', '<', '-', '#', '"', '\n', ' ', '_', 'a',
-            '1',
-        ][..],
+        &['(', ')', '[', ']', '{', '}', ',', ':', '.', '=', '!', '<', '-', '#', '"', '\n', ' ', '_', 'a', '1'][..],
     );
     prop_oneof![
         any::<Index>().prop_map(Mutation::DeleteChar),
@@ -307,12 +298,8 @@ proptest! {
 fn with_comments(text: &str, places: &[(Index, bool)]) -> String {
     let mut tokens = pieces(text);
     for (number, (place, own_line)) in places.iter().enumerate() {
-        let blanks: Vec<usize> = tokens
-            .iter()
-            .enumerate()
-            .filter(|(_, t)| t.starts_with(char::is_whitespace))
-            .map(|(i, _)| i)
-            .collect();
+        let blanks: Vec<usize> =
+            tokens.iter().enumerate().filter(|(_, t)| t.starts_with(char::is_whitespace)).map(|(i, _)| i).collect();
         let Some(&at) = blanks.get(place.index(blanks.len().max(1))) else { break };
         let comment = if *own_line { format!("\n# c{number}\n") } else { format!("  # c{number}\n") };
         if let Some(token) = tokens.get_mut(at) {
@@ -440,13 +427,11 @@ fn cond(rules: bool) -> impl Strategy<Value = Cond> {
                 body: Box::new(body),
                 span: sp(),
             });
-        let count = (typed_vars(), inner.clone(), cmp_op(), number()).prop_map(|(vars, filter, op, n)| {
-            Cond::Compare {
-                left: NumExpr::Count { vars, filter: Some(Box::new(filter)), span: sp() },
-                op,
-                right: NumExpr::Number(n),
-                span: sp(),
-            }
+        let count = (typed_vars(), inner.clone(), cmp_op(), number()).prop_map(|(vars, filter, op, n)| Cond::Compare {
+            left: NumExpr::Count { vars, filter: Some(Box::new(filter)), span: sp() },
+            op,
+            right: NumExpr::Number(n),
+            span: sp(),
         });
         let base = prop_oneof![
             inner.clone().prop_map(|c| Cond::Not(Box::new(c), sp())),
@@ -485,18 +470,12 @@ fn normalize(cond: Cond) -> Cond {
             body: Box::new(normalize(*body)),
             span,
         },
-        Cond::Compare { left: NumExpr::Count { vars, filter, span: count_span }, op, right, span } => {
-            Cond::Compare {
-                left: NumExpr::Count {
-                    vars,
-                    filter: filter.map(|f| Box::new(normalize(*f))),
-                    span: count_span,
-                },
-                op,
-                right,
-                span,
-            }
-        }
+        Cond::Compare { left: NumExpr::Count { vars, filter, span: count_span }, op, right, span } => Cond::Compare {
+            left: NumExpr::Count { vars, filter: filter.map(|f| Box::new(normalize(*f))), span: count_span },
+            op,
+            right,
+            span,
+        },
         other => other,
     }
 }
@@ -521,15 +500,7 @@ fn dataset() -> impl Strategy<Value = Option<StrLit>> {
 fn rule() -> impl Strategy<Value = RuleDecl> {
     let source = prop::option::of((name(), dataset(), prop::option::of(number())))
         .prop_map(|s| s.map(|(learner, dataset, seed)| Provenance { learner, dataset, seed, span: sp() }));
-    (
-        name(),
-        any::<bool>(),
-        name(),
-        cond(true),
-        prop::option::of(number()),
-        prop::option::of(number()),
-        source,
-    )
+    (name(), any::<bool>(), name(), cond(true), prop::option::of(number()), prop::option::of(number()), source)
         .prop_map(|(name, use_it, auxiliary, when, confidence, support, source)| RuleDecl {
             name,
             verdict: if use_it { Verdict::Use } else { Verdict::Avoid },
@@ -545,9 +516,8 @@ fn rule() -> impl Strategy<Value = RuleDecl> {
 fn effect() -> impl Strategy<Value = Effect> {
     let leaf = prop_oneof![atom(false).prop_map(Effect::Add), atom(false).prop_map(Effect::Delete)];
     leaf.prop_recursive(3, 12, 3, |inner| {
-        (typed_vars(), prop::option::of(cond(false)), prop::collection::vec(inner, 1..3)).prop_map(
-            |(vars, filter, body)| Effect::Forall { vars, filter: filter.map(Box::new), body, span: sp() },
-        )
+        (typed_vars(), prop::option::of(cond(false)), prop::collection::vec(inner, 1..3))
+            .prop_map(|(vars, filter, body)| Effect::Forall { vars, filter: filter.map(Box::new), body, span: sp() })
     })
 }
 
@@ -562,11 +532,7 @@ fn expr() -> impl Strategy<Value = Expr> {
             (inner.clone(), select(&[BinOp::Add, BinOp::Sub, BinOp::Mul, BinOp::Div][..]), inner.clone())
                 .prop_map(|(l, op, r)| Expr::Binary(Box::new(l), op, Box::new(r), sp())),
             prop::collection::vec(inner.clone(), 2..4).prop_map(|items| Expr::Tuple(items, sp())),
-            (inner.clone(), 0..3u8).prop_map(|(e, i)| Expr::Field(
-                Box::new(e),
-                num(f64::from(i), true),
-                sp()
-            )),
+            (inner.clone(), 0..3u8).prop_map(|(e, i)| Expr::Field(Box::new(e), num(f64::from(i), true), sp())),
             (inner.clone(), inner.clone()).prop_map(|(e, i)| Expr::Index(Box::new(e), Box::new(i), sp())),
             inner.clone().prop_map(|e| Expr::Call(ident("len"), vec![e], sp())),
             inner.clone().prop_map(|e| Expr::Name(NameTemplate {
@@ -584,10 +550,8 @@ fn expr() -> impl Strategy<Value = Expr> {
 fn template() -> impl Strategy<Value = NameTemplate> {
     prop_oneof![
         name().prop_map(|n| NameTemplate { parts: vec![NamePart::Lit(n.name)], span: sp() }),
-        expr().prop_map(|e| NameTemplate {
-            parts: vec![NamePart::Lit("b".to_string()), NamePart::Expr(e)],
-            span: sp()
-        }),
+        expr()
+            .prop_map(|e| NameTemplate { parts: vec![NamePart::Lit("b".to_string()), NamePart::Expr(e)], span: sp() }),
         expr().prop_map(|e| NameTemplate {
             parts: vec![NamePart::Expr(e), NamePart::Lit("_top".to_string())],
             span: sp()
@@ -605,11 +569,7 @@ fn comps() -> impl Strategy<Value = Vec<Comprehension>> {
 fn shape() -> impl Strategy<Value = Shape> {
     prop_oneof![
         prop::collection::vec(expr(), 3).prop_map(|dims| Shape { kind: ShapeKind::Box, dims, span: sp() }),
-        prop::collection::vec(expr(), 2).prop_map(|dims| Shape {
-            kind: ShapeKind::Cylinder,
-            dims,
-            span: sp()
-        }),
+        prop::collection::vec(expr(), 2).prop_map(|dims| Shape { kind: ShapeKind::Cylinder, dims, span: sp() }),
         prop::collection::vec(expr(), 1).prop_map(|dims| Shape { kind: ShapeKind::Sphere, dims, span: sp() }),
     ]
 }
@@ -639,19 +599,18 @@ fn robot_clause() -> impl Strategy<Value = RobotClause> {
     let opt = || prop::option::of(expr());
     prop_oneof![
         (name(), expr(), opt()).prop_map(|(kind, at, yaw)| RobotClause::Base { kind, at, yaw, span: sp() }),
-        (
-            name(),
-            name(),
-            name(),
-            opt(),
-            opt(),
-            opt(),
-            prop::option::of((expr(), expr())),
-            prop::option::of(shape())
-        )
-            .prop_map(|(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(
-                JointDecl { name, kind, parent, at, rpy, axis, limits, link, span: sp() }
-            )),
+        (name(), name(), name(), opt(), opt(), opt(), prop::option::of((expr(), expr())), prop::option::of(shape()))
+            .prop_map(|(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(Box::new(JointDecl {
+                name,
+                kind,
+                parent,
+                at,
+                rpy,
+                axis,
+                limits,
+                link,
+                span: sp()
+            }))),
         (name(), name(), opt(), opt()).prop_map(|(name, link, at, rpy)| RobotClause::Gripper {
             name,
             link,
@@ -672,19 +631,27 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
             values: ParamValues::Range { lo, hi, span: sp() },
             span: sp()
         })),
-        (name(), prop::collection::vec(param_value, 0..6)).prop_map(|(name, values)| ProblemItem::Param(
-            ParamDecl { name, values: ParamValues::List(values, sp()), span: sp() }
-        )),
+        (name(), prop::collection::vec(param_value, 0..6)).prop_map(|(name, values)| ProblemItem::Param(ParamDecl {
+            name,
+            values: ParamValues::List(values, sp()),
+            span: sp()
+        })),
         (template(), name(), comps()).prop_map(|(name, ty, comps)| ProblemItem::Object(ObjectDecl {
             name,
             ty,
             comps,
             span: sp()
         })),
-        (prop::collection::vec(fact(), 1..3), comps())
-            .prop_map(|(facts, comps)| ProblemItem::Init(FactsDecl { facts, comps, span: sp() })),
-        (prop::collection::vec(fact(), 1..3), comps())
-            .prop_map(|(facts, comps)| ProblemItem::Goal(FactsDecl { facts, comps, span: sp() })),
+        (prop::collection::vec(fact(), 1..3), comps()).prop_map(|(facts, comps)| ProblemItem::Init(FactsDecl {
+            facts,
+            comps,
+            span: sp()
+        })),
+        (prop::collection::vec(fact(), 1..3), comps()).prop_map(|(facts, comps)| ProblemItem::Goal(FactsDecl {
+            facts,
+            comps,
+            span: sp()
+        })),
         (template(), shape(), expr(), prop::option::of(expr()), prop::option::of(expr()), comps()).prop_map(
             |(name, shape, at, yaw, on, comps)| ProblemItem::Body(BodyDecl {
                 name,
@@ -703,11 +670,7 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
 
 fn domain_item() -> impl Strategy<Value = DomainItem> {
     let motion = prop::collection::vec(
-        (name(), prop::collection::vec(term(), 0..3)).prop_map(|(kind, args)| MotionAtom {
-            kind,
-            args,
-            span: sp(),
-        }),
+        (name(), prop::collection::vec(term(), 0..3)).prop_map(|(kind, args)| MotionAtom { kind, args, span: sp() }),
         0..3,
     );
     let action = (
@@ -723,10 +686,11 @@ fn domain_item() -> impl Strategy<Value = DomainItem> {
         });
     let var = (name(), name()).prop_map(|(name, ty)| TypedVar { name, ty, span: sp() });
     let auxiliary =
-        (name(), var, cond(false), prop::collection::vec(name(), 0..3), prop::collection::vec(name(), 1..3))
-            .prop_map(|(name, var, prepare, using, share)| {
+        (name(), var, cond(false), prop::collection::vec(name(), 0..3), prop::collection::vec(name(), 1..3)).prop_map(
+            |(name, var, prepare, using, share)| {
                 DomainItem::Auxiliary(AuxiliaryDecl { name, var, prepare, using, share, span: sp() })
-            });
+            },
+        );
     prop_oneof![
         1 => (name(), prop::collection::vec(name(), 0..3)).prop_map(|(name, supertypes)| DomainItem::Type(TypeDecl { name, supertypes, span: sp() })),
         1 => (name(), name()).prop_map(|(name, ty)| DomainItem::Constant(ConstantDecl { name, ty, span: sp() })),
@@ -741,12 +705,7 @@ fn domain_item() -> impl Strategy<Value = DomainItem> {
 fn round_trip(text: &str, kind: FileKind, expected: &AnyFile) -> Result<(), TestCaseError> {
     let file = SourceFile::new("generated", text);
     let parsed = syntax::parse(&file, kind);
-    prop_assert!(
-        parsed.diags.is_empty(),
-        "diagnostics on\n{}\n{}",
-        text,
-        irs::diag::render::plain(&parsed.diags)
-    );
+    prop_assert!(parsed.diags.is_empty(), "diagnostics on\n{}\n{}", text, irs::diag::render::plain(&parsed.diags));
     prop_assert_eq!(parsed.ast.as_ref(), Some(expected), "printed as\n{}", text);
     match format_source(&file, kind) {
         Ok(formatted) => prop_assert_eq!(formatted.as_str(), text, "the printer's output is not canonical"),

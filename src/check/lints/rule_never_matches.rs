@@ -150,7 +150,15 @@ struct Range<'c> {
 
 impl Range<'_> {
     fn new(integer: bool) -> Self {
-        Range { integer, lo: 0.0, lo_strict: false, hi: f64::INFINITY, hi_strict: false, excluded: Vec::new(), text: Vec::new() }
+        Range {
+            integer,
+            lo: 0.0,
+            lo_strict: false,
+            hi: f64::INFINITY,
+            hi_strict: false,
+            excluded: Vec::new(),
+            text: Vec::new(),
+        }
     }
 
     /// Adds `feature op value`.
@@ -261,7 +269,13 @@ mod tests {
 
     #[test]
     fn statically_unsatisfiable_conditions_are_reported() {
-        for rule in ["count(o: item) < 0", "misplaced > 2 and misplaced < 3", "1 > 2", "distance(dining, dining) < 0", "count(o: item) = 1 and count(o: item) != 1"] {
+        for rule in [
+            "count(o: item) < 0",
+            "misplaced > 2 and misplaced < 3",
+            "1 > 2",
+            "distance(dining, dining) < 0",
+            "count(o: item) = 1 and count(o: item) != 1",
+        ] {
             let found = warnings(rule, false);
             assert_eq!(found.len(), 1, "{rule}: {found:?}");
             assert!(found.iter().all(|l| l.starts_with("its condition is unsatisfiable")), "{rule}: {found:?}");
@@ -274,13 +288,22 @@ mod tests {
         assert_eq!(found, vec!["its condition is false on all 3 members".to_string()]);
         // An object no member declares is an error; the rule then matches nothing, but saying so
         // again as a warning would only restate the error, so the rule lints skip it.
-        let unknown = codes(&check(&[("d.irsd", DOMAIN), ("p.irsp", PROBLEM), ("r.irs", "rules r for d\nrule a: use tray\n  when goal on(dining, o9)\n")]));
+        let unknown = codes(&check(&[
+            ("d.irsd", DOMAIN),
+            ("p.irsp", PROBLEM),
+            ("r.irs", "rules r for d\nrule a: use tray\n  when goal on(dining, o9)\n"),
+        ]));
         assert!(unknown.contains(&"E0103") && !unknown.contains(&"W0105"), "{unknown:?}");
     }
 
     #[test]
     fn satisfiable_rules_pass() {
-        for rule in ["count(o: item) >= 3", "goal on(dining, o2)", "misplaced >= 1 and misplaced <= 3", "not init on(dining, _)"] {
+        for rule in [
+            "count(o: item) >= 3",
+            "goal on(dining, o2)",
+            "misplaced >= 1 and misplaced <= 3",
+            "not init on(dining, _)",
+        ] {
             assert!(warnings(rule, true).is_empty(), "{rule}");
         }
         assert!(warnings("count(o: item) > 3", false).is_empty());

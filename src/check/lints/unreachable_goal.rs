@@ -49,15 +49,15 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
         for instance in &problem.instances {
             for literal in instance.goal.iter().filter(|l| l.positive) {
                 let key = (literal.span.start, literal.span.end);
-                if added.contains(literal.atom.pred.as_str()) || reported.contains(&key) || instance.init.contains(&literal.atom) {
+                if added.contains(literal.atom.pred.as_str())
+                    || reported.contains(&key)
+                    || instance.init.contains(&literal.atom)
+                {
                     continue;
                 }
                 reported.insert(key);
-                let member = if instance.member.is_empty() {
-                    String::new()
-                } else {
-                    format!(" (member `{}`)", instance.member)
-                };
+                let member =
+                    if instance.member.is_empty() { String::new() } else { format!(" (member `{}`)", instance.member) };
                 diags.push(
                     Diag::new(
                         &UNREACHABLE_GOAL,
@@ -84,7 +84,8 @@ mod tests {
 
     #[test]
     fn reports_a_goal_no_action_adds_once() {
-        let problem = "problem p for d\nparam n in 1..3\nobject o{i}: item for i in 1..n\ngoal clean(o{i}) for i in 1..n\n";
+        let problem =
+            "problem p for d\nparam n in 1..3\nobject o{i}: item for i in 1..n\ngoal clean(o{i}) for i in 1..n\n";
         let diags = check(&[("d.irsd", DOMAIN), ("p.irsp", problem)]);
         let found: Vec<_> = diags.iter().filter(|d| d.code.code == "W0106").collect();
         assert_eq!(found.len(), 1, "{diags:?}");

@@ -33,7 +33,8 @@ pub static UNUSED_PREDICATE: Code = Code {
     severity: Severity::Warning,
     summary: "a predicate that no action, auxiliary, rule or problem mentions",
     why: "an unused predicate is dead vocabulary, usually left over from a rename or forgotten in an action's effects",
-    example: "domain d\ntype item\npredicate held(o: item)\npredicate broken(o: item)\naction pick(o: item)\n  eff held(o)",
+    example:
+        "domain d\ntype item\npredicate held(o: item)\npredicate broken(o: item)\naction pick(o: item)\n  eff held(o)",
     fix: "remove the predicate, or use it in an action's precondition or effects",
 };
 

@@ -168,7 +168,10 @@ mod tests {
 
     #[test]
     fn reports_a_type_nothing_refers_to() {
-        let diags = check(&[("d.irsd", "domain d\ntype item\ntype bowl\npredicate held(o: item)\naction pick(o: item)\n  eff held(o)\n")]);
+        let diags = check(&[(
+            "d.irsd",
+            "domain d\ntype item\ntype bowl\npredicate held(o: item)\naction pick(o: item)\n  eff held(o)\n",
+        )]);
         assert_eq!(codes(&diags), vec!["W0102"]);
         assert!(diags.iter().any(|d| d.message.contains("`bowl`")));
     }
