@@ -101,22 +101,17 @@ impl Diag {
         self.file.line_col(self.primary.span.start)
     }
 
-    /// A sort key that orders diagnostics by file, position, then code (deterministic output).
-    pub fn sort_key(&self) -> (String, usize, usize, &'static str) {
-        (self.file.path.clone(), self.primary.span.start, self.primary.span.end, self.code.code)
+    /// The order of diagnostics: by file, position, code, then message (deterministic output).
+    /// Borrowed, so that sorting tens of thousands of diagnostics allocates nothing.
+    pub fn sort_key(&self) -> (&str, usize, usize, &'static str, &str) {
+        (self.file.path.as_str(), self.primary.span.start, self.primary.span.end, self.code.code, &self.message)
     }
 }
 
-/// Sorts diagnostics deterministically and drops exact duplicates.
+/// Sorts diagnostics deterministically and drops exact duplicates (same key, so adjacent).
 pub fn sort_and_dedup(diags: &mut Vec<Diag>) {
-    diags.sort_by_key(|d| d.sort_key());
-    diags.dedup_by(|a, b| {
-        a.code.code == b.code.code
-            && a.file.path == b.file.path
-            && a.primary.span.start == b.primary.span.start
-            && a.primary.span.end == b.primary.span.end
-            && a.message == b.message
-    });
+    diags.sort_by(|a, b| a.sort_key().cmp(&b.sort_key()));
+    diags.dedup_by(|a, b| a.sort_key() == b.sort_key());
 }
 
 /// The closest candidate to `name` for a "did you mean" help line, if one is close enough.

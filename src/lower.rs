@@ -71,15 +71,6 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
         rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
     }
     let kg = crate::kg::build::build(unit, &domain, &problems);
-    // See `check::check_unit`: presorting on a borrowed key keeps `sort_and_dedup` linear.
-    diags.sort_by(|a, b| {
-        (a.file.path.as_str(), a.primary.span.start, a.primary.span.end, a.code.code).cmp(&(
-            b.file.path.as_str(),
-            b.primary.span.start,
-            b.primary.span.end,
-            b.code.code,
-        ))
-    });
     crate::diag::sort_and_dedup(&mut diags);
     Lowered { kg, diags, domain, problems }
 }
