@@ -631,6 +631,26 @@ impl<'b> Builder<'b> {
         Evaluator { params: self.params, locals: Vec::new() }
     }
 
+    /// Evaluates a declared name (`obj{i}`, `{goal.0}`); anything but a name is reported once.
+    fn eval_name(&mut self, evaluator: &Evaluator<'_>, template: &NameTemplate, what: &str) -> Option<String> {
+        match evaluator.eval(&Expr::Name(template.clone())) {
+            Ok(Value::Name(name)) => Some(name),
+            Ok(other) => {
+                self.report(EvalError::new(
+                    &codes::EXPRESSION_TYPE_ERROR,
+                    template.span,
+                    format!("{what} name must be a name, found `{}`", other.text()),
+                    &format!("this is {}", other.kind()),
+                ));
+                None
+            }
+            Err(error) => {
+                self.report(error);
+                None
+            }
+        }
+    }
+
     fn report(&mut self, error: EvalError) {
         self.diags.push(error.into_diag(self.file));
     }
@@ -642,21 +662,8 @@ impl<'b> Builder<'b> {
                 let ty_known = self.check_object_type(&decl.ty.name, decl.ty.span);
                 for locals in self.expand(&decl.comps, decl.span) {
                     let evaluator = Evaluator { params: self.params, locals };
-                    let name = match evaluator.eval(&Expr::Name(decl.name.clone())) {
-                        Ok(Value::Name(name)) => name,
-                        Ok(other) => {
-                            self.report(EvalError::new(
-                                &codes::EXPRESSION_TYPE_ERROR,
-                                decl.name.span,
-                                format!("an object name must be a name, found `{}`", other.text()),
-                                &format!("this is {}", other.kind()),
-                            ));
-                            continue;
-                        }
-                        Err(error) => {
-                            self.report(error);
-                            continue;
-                        }
+                    let Some(name) = self.eval_name(&evaluator, &decl.name, "an object") else {
+                        continue;
                     };
                     if self.domain.constants.contains_key(&name) || object_spans.contains_key(&name) {
                         let mut diag = Diag::new(
@@ -1016,21 +1023,8 @@ impl<'b> Builder<'b> {
     fn bodies(&mut self, decl: &BodyDecl) {
         for locals in self.expand(&decl.comps, decl.span) {
             let evaluator = Evaluator { params: self.params, locals };
-            let name = match evaluator.eval(&Expr::Name(decl.name.clone())) {
-                Ok(Value::Name(name)) => name,
-                Ok(other) => {
-                    self.report(EvalError::new(
-                        &codes::EXPRESSION_TYPE_ERROR,
-                        decl.name.span,
-                        format!("a body name must be a name, found `{}`", other.text()),
-                        &format!("this is {}", other.kind()),
-                    ));
-                    continue;
-                }
-                Err(error) => {
-                    self.report(error);
-                    continue;
-                }
+            let Some(name) = self.eval_name(&evaluator, &decl.name, "a body") else {
+                continue;
             };
             let Some(shape) = self.shape(&evaluator, &decl.shape) else { continue };
             let position = match evaluator.triple(&decl.at) {
