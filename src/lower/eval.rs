@@ -213,7 +213,7 @@ fn advance(odometer: &mut [usize], domains: &[&[&str]]) -> bool {
 }
 
 /// A term's object: a bound variable's value, else the name itself; `None` for `_`.
-fn resolve<'b>(term: &'b Term, bindings: &'b [(String, String)]) -> Option<&'b str> {
+pub(crate) fn resolve<'b>(term: &'b Term, bindings: &'b [(String, String)]) -> Option<&'b str> {
     match term {
         Term::Wildcard(_) => None,
         Term::Name(ident) => Some(

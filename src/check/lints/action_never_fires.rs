@@ -25,6 +25,7 @@ use std::collections::{BTreeSet, HashMap};
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
+use crate::lower::eval::resolve;
 use crate::lower::eval::World;
 use crate::lower::family::Instance;
 use crate::syntax::ast::{ActionDecl, Cond, DomainItem, Effect, Quantifier, Term, TypedVar};
@@ -263,19 +264,6 @@ fn equal(left: &Term, right: &Term, bindings: &[(String, String)]) -> bool {
     match (resolve(left, bindings), resolve(right, bindings)) {
         (Some(a), Some(b)) => a == b,
         _ => true,
-    }
-}
-
-fn resolve<'b>(term: &'b Term, bindings: &'b [(String, String)]) -> Option<&'b str> {
-    match term {
-        Term::Wildcard(_) => None,
-        Term::Name(ident) => Some(
-            bindings
-                .iter()
-                .rev()
-                .find(|(var, _)| *var == ident.name)
-                .map_or(ident.name.as_str(), |(_, object)| object.as_str()),
-        ),
     }
 }
 
