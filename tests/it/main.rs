@@ -10,6 +10,7 @@
 
 mod check;
 mod cli;
+mod docs;
 mod fmt;
 mod parse;
 mod props;

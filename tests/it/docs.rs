@@ -1,0 +1,91 @@
+//! Integration tests: the tutorial's files and the outputs it shows are what `irsc` really does.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+const TUTORIAL: &str = "docs/tutorial/01-first-domain.md";
+
+fn tutorial() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(TUTORIAL)).unwrap()
+}
+
+/// The fenced blocks with the given info string, in order.
+fn blocks<'t>(markdown: &'t str, info: &str) -> Vec<&'t str> {
+    let fence = format!("```{info}\n");
+    let mut found = Vec::new();
+    let mut rest = markdown;
+    while let Some(start) = rest.find(&fence) {
+        let body = &rest[start + fence.len()..];
+        let end = body.find("```").unwrap();
+        found.push(&body[..end]);
+        rest = &body[end..];
+    }
+    found
+}
+
+/// The files the tutorial asks to save: "Save this as `PATH`:" followed by an `irs` block.
+fn saved_files(markdown: &str) -> Vec<(String, String)> {
+    let mut files = Vec::new();
+    for (index, _) in markdown.match_indices("Save this as `") {
+        let rest = &markdown[index + "Save this as `".len()..];
+        let path = &rest[..rest.find('`').unwrap()];
+        let body = blocks(rest, "irs")[0];
+        files.push((path.to_string(), body.to_string()));
+    }
+    files
+}
+
+/// Runs irsc in `dir`; returns the exit code and what a terminal shows (stderr, then stdout).
+fn irsc(dir: &Path, args: &[&str]) -> (i32, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_irsc"))
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .env_remove("IRSC_FORMAT")
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let shown = format!("{}{}", String::from_utf8_lossy(&output.stderr), String::from_utf8_lossy(&output.stdout));
+    (output.status.code().unwrap_or(-1), shown)
+}
+
+#[test]
+fn tutorial_one_shows_what_irsc_prints() {
+    let markdown = tutorial();
+    let files = saved_files(&markdown);
+    assert_eq!(files.len(), 3, "the tutorial saves a domain, a problem and a rule file");
+    let outputs = blocks(&markdown, "text");
+    assert!(outputs.len() >= 5, "expected the check, misspelt check, hurried, formatted and fmt --check blocks");
+
+    let dir = std::env::temp_dir().join(format!("irsc-it-tutorial-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for (path, text) in &files {
+        let path = dir.join(path);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+
+    // The clean check.
+    let (code, shown) = irsc(&dir, &["check", "toy"]);
+    assert_eq!((code, shown.as_str()), (0, outputs[0]), "first `irsc check toy` output");
+
+    // The misspelt constant in the second rule.
+    let rules = std::fs::read_to_string(dir.join("toy/toy.irs")).unwrap();
+    assert!(rules.contains("init on(shelf, o)"), "the tutorial misspells `shelf` in `init on(shelf, o)`");
+    std::fs::write(dir.join("toy/toy.irs"), rules.replacen("init on(shelf, o)", "init on(shelv, o)", 1)).unwrap();
+    let (code, shown) = irsc(&dir, &["check", "toy"]);
+    assert_eq!((code, shown.as_str()), (1, outputs[1]), "`irsc check toy` output with `shelv`");
+    std::fs::write(dir.join("toy/toy.irs"), rules).unwrap();
+
+    // The hurried `pick` action, formatted.
+    let domain = std::fs::read_to_string(dir.join("toy/domain.irsd")).unwrap();
+    let canonical = outputs[3];
+    assert!(domain.contains(canonical), "the domain holds the canonical `pick` action");
+    std::fs::write(dir.join("toy/domain.irsd"), domain.replacen(canonical, outputs[2], 1)).unwrap();
+    let (code, shown) = irsc(&dir, &["fmt", "toy/domain.irsd"]);
+    assert_eq!((code, shown), (0, domain.clone()), "`irsc fmt` restores the canonical domain");
+    let (code, shown) = irsc(&dir, &["fmt", "--check", "toy"]);
+    assert_eq!((code, shown.as_str()), (1, outputs[4]), "`irsc fmt --check toy` output");
+
+    let _ = std::fs::remove_dir_all(&dir);
+}
