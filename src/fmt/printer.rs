@@ -127,17 +127,6 @@ fn atom(atom: &Atom) -> String {
     format!("{qualifier}{}({})", atom.pred.name, terms(&atom.args))
 }
 
-fn cmp_op(op: CmpOp) -> &'static str {
-    match op {
-        CmpOp::Lt => "<",
-        CmpOp::Le => "<=",
-        CmpOp::Gt => ">",
-        CmpOp::Ge => ">=",
-        CmpOp::Eq => "=",
-        CmpOp::Ne => "!=",
-    }
-}
-
 /// Binding strength of a condition: `or` 0, `and` 1, `not`/quantifier 2, everything else 3.
 fn cond_prec(cond: &Cond) -> u8 {
     match cond {
@@ -245,7 +234,7 @@ impl<'a> Printer<'a> {
                 format!("{} {} {}", term(left), if *negated { "!=" } else { "=" }, term(right))
             }
             Cond::Compare { left, op, right, .. } => {
-                format!("{} {} {}", self.num_expr(left, depth + 1), cmp_op(*op), self.num_expr(right, depth + 1))
+                format!("{} {} {}", self.num_expr(left, depth + 1), op.as_str(), self.num_expr(right, depth + 1))
             }
             Cond::Not(inner, _) => {
                 let text = self.cond(inner, depth + 1);

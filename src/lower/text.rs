@@ -1,6 +1,6 @@
 //! Canonical one-line text of conditions and atoms, used as comparison keys and in messages.
 
-use crate::syntax::ast::{Atom, CmpOp, Cond, NumExpr, Number, Qualifier, Quantifier, Term, TypedVar};
+use crate::syntax::ast::{Atom, Cond, NumExpr, Number, Qualifier, Quantifier, Term, TypedVar};
 
 /// Conditions nested deeper than this print as `...`; the parser bounds nesting well below it.
 const MAX_DEPTH: usize = 128;
@@ -91,17 +91,6 @@ pub fn num_text(num: &NumExpr) -> String {
     out
 }
 
-fn op_text(op: CmpOp) -> &'static str {
-    match op {
-        CmpOp::Lt => "<",
-        CmpOp::Le => "<=",
-        CmpOp::Gt => ">",
-        CmpOp::Ge => ">=",
-        CmpOp::Eq => "=",
-        CmpOp::Ne => "!=",
-    }
-}
-
 fn write_cond(out: &mut String, cond: &Cond, depth: usize) {
     if depth > MAX_DEPTH {
         out.push_str("...");
@@ -116,7 +105,7 @@ fn write_cond(out: &mut String, cond: &Cond, depth: usize) {
         }
         Cond::Compare { left, op, right, .. } => {
             write_num(out, left, depth);
-            out.push_str(&format!(" {} ", op_text(*op)));
+            out.push_str(&format!(" {} ", op.as_str()));
             write_num(out, right, depth);
         }
         Cond::Not(inner, _) => {

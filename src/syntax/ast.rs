@@ -83,6 +83,20 @@ pub enum CmpOp {
     Ne,
 }
 
+impl CmpOp {
+    /// The operator as written: `<`, `<=`, `>`, `>=`, `=`, `!=`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CmpOp::Lt => "<",
+            CmpOp::Le => "<=",
+            CmpOp::Gt => ">",
+            CmpOp::Ge => ">=",
+            CmpOp::Eq => "=",
+            CmpOp::Ne => "!=",
+        }
+    }
+}
+
 /// A numeric feature in a rule condition.
 #[derive(Clone, Debug, PartialEq)]
 pub enum NumExpr {
