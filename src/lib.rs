@@ -14,10 +14,13 @@
 //! the same inputs give byte-identical outputs.
 
 pub mod check;
+pub mod decide;
 pub mod diag;
 pub mod driver;
 pub mod fmt;
 pub mod kg;
 pub mod lower;
+pub mod pddl;
+pub mod plan;
 pub mod source;
 pub mod syntax;

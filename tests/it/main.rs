@@ -10,7 +10,11 @@
 
 mod check;
 mod cli;
+mod decide;
 mod docs;
 mod fmt;
 mod parse;
+mod pddl;
+mod plan;
 mod props;
+mod validate;

@@ -1,0 +1,1 @@
+//! PDDL import: the supported subset of PDDL domains and problems, lowered to our AST.

@@ -1,0 +1,1 @@
+//! Grounding a domain and a problem member into a ground task.

@@ -1,0 +1,1 @@
+//! The plan validator: replays a plan against the lifted domain semantics.
