@@ -1,1 +1,787 @@
 //! Grounding a domain and a problem member into a ground task.
+//!
+//! Facts are interned as `u32` ids. Predicates that no action adds or deletes are static: their
+//! atoms are decided against the initial state while grounding, so groundings whose static
+//! preconditions fail are dropped, most of them before all parameters are bound. A delete-relaxed
+//! reachability fixpoint then removes every action that can never fire. `forall ... where`
+//! effects stay conditional and are evaluated on the state at application, which keeps an action
+//! like the tray carry at one grounding per parameter binding.
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+use crate::lower::family::{GroundAtom, Instance};
+use crate::lower::Domain;
+use crate::syntax::ast::{self, Cond, DomainItem, Effect, Quantifier, Term, TypedVar};
+
+/// Conditions and effects nested deeper than this are rejected; the parser bounds nesting below it.
+const MAX_DEPTH: usize = 128;
+
+/// Grounding stops with an error beyond this many ground actions or quantifier bindings.
+const MAX_GROUND: usize = 5_000_000;
+
+/// A ground condition that is not a plain conjunction of literals, evaluated on the state.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Formula {
+    True,
+    False,
+    Fact(u32),
+    Not(Box<Formula>),
+    And(Vec<Formula>),
+    Or(Vec<Formula>),
+}
+
+impl Formula {
+    /// Evaluates the formula on a state given as a fact-membership test.
+    pub fn holds(&self, has: &dyn Fn(u32) -> bool) -> bool {
+        match self {
+            Formula::True => true,
+            Formula::False => false,
+            Formula::Fact(fact) => has(*fact),
+            Formula::Not(inner) => !inner.holds(has),
+            Formula::And(items) => items.iter().all(|item| item.holds(has)),
+            Formula::Or(items) => items.iter().any(|item| item.holds(has)),
+        }
+    }
+
+    fn and(items: Vec<Formula>) -> Formula {
+        let mut out = Vec::new();
+        for item in items {
+            match item {
+                Formula::True => {}
+                Formula::False => return Formula::False,
+                Formula::And(inner) => out.extend(inner),
+                other => out.push(other),
+            }
+        }
+        match out.len() {
+            0 => Formula::True,
+            1 => out.pop().unwrap_or(Formula::True),
+            _ => Formula::And(out),
+        }
+    }
+
+    fn or(items: Vec<Formula>) -> Formula {
+        let mut out = Vec::new();
+        for item in items {
+            match item {
+                Formula::False => {}
+                Formula::True => return Formula::True,
+                Formula::Or(inner) => out.extend(inner),
+                other => out.push(other),
+            }
+        }
+        match out.len() {
+            0 => Formula::False,
+            1 => out.pop().unwrap_or(Formula::False),
+            _ => Formula::Or(out),
+        }
+    }
+
+    fn not(inner: Formula) -> Formula {
+        match inner {
+            Formula::True => Formula::False,
+            Formula::False => Formula::True,
+            Formula::Not(inner) => *inner,
+            other => Formula::Not(Box::new(other)),
+        }
+    }
+}
+
+/// A conditional effect: when `cond` holds in the state before the action, `del` then `add`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CondEffect {
+    pub cond: Formula,
+    pub add: Vec<u32>,
+    pub del: Vec<u32>,
+}
+
+/// One ground action.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Action {
+    pub name: String,
+    pub args: Vec<String>,
+    /// Facts that must hold, sorted.
+    pub pre_pos: Vec<u32>,
+    /// Facts that must not hold, sorted.
+    pub pre_neg: Vec<u32>,
+    /// The rest of the precondition (disjunctions, nested negations), `True` if none.
+    pub pre_other: Formula,
+    pub add: Vec<u32>,
+    pub del: Vec<u32>,
+    pub cond: Vec<CondEffect>,
+    pub cost: f64,
+}
+
+/// A ground planning task.
+#[derive(Clone, Debug, Default)]
+pub struct Task {
+    /// Fact id → the fact.
+    pub facts: Vec<GroundAtom>,
+    /// Ground actions in domain declaration order, then bindings in object order.
+    pub actions: Vec<Action>,
+    /// The initial state's fluent facts, sorted.
+    pub init: Vec<u32>,
+    pub goal_pos: Vec<u32>,
+    pub goal_neg: Vec<u32>,
+    /// False when a static goal literal is false: no plan exists.
+    pub goal_possible: bool,
+}
+
+/// Why a task could not be grounded.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GroundError {
+    /// A name that is neither a variable in scope nor an object of the member.
+    UnknownName { action: String, name: String },
+    /// A construct the planner does not handle in actions (numeric comparisons, wildcard adds).
+    Unsupported { action: String, what: String },
+    /// More ground actions or bindings than the grounder allows.
+    TooLarge { action: String },
+}
+
+impl std::fmt::Display for GroundError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GroundError::UnknownName { action, name } => write!(f, "unknown name `{name}` in action `{action}`"),
+            GroundError::Unsupported { action, what } => write!(f, "{what} in action `{action}` cannot be planned with"),
+            GroundError::TooLarge { action } => write!(f, "action `{action}` has too many groundings"),
+        }
+    }
+}
+
+impl Task {
+    /// The number of `u64` words of a state bitset.
+    pub fn words(&self) -> usize {
+        self.facts.len().div_ceil(64)
+    }
+
+    /// The initial state as a bitset.
+    pub fn init_state(&self) -> Vec<u64> {
+        let mut state = vec![0u64; self.words()];
+        for fact in &self.init {
+            set(&mut state, *fact, true);
+        }
+        state
+    }
+
+    /// True if the action's precondition holds in `state`.
+    pub fn applicable(&self, action: &Action, state: &[u64]) -> bool {
+        action.pre_pos.iter().all(|f| has(state, *f))
+            && !action.pre_neg.iter().any(|f| has(state, *f))
+            && action.pre_other.holds(&|f| has(state, f))
+    }
+
+    /// The successor state: deletes (conditions read in `state`) before adds.
+    pub fn apply(&self, action: &Action, state: &[u64]) -> Vec<u64> {
+        let mut next = state.to_vec();
+        let fired: Vec<&CondEffect> = action.cond.iter().filter(|c| c.cond.holds(&|f| has(state, f))).collect();
+        for fact in action.del.iter().chain(fired.iter().flat_map(|c| c.del.iter())) {
+            set(&mut next, *fact, false);
+        }
+        for fact in action.add.iter().chain(fired.iter().flat_map(|c| c.add.iter())) {
+            set(&mut next, *fact, true);
+        }
+        next
+    }
+
+    /// True if the goal holds in `state`.
+    pub fn is_goal(&self, state: &[u64]) -> bool {
+        self.goal_possible
+            && self.goal_pos.iter().all(|f| has(state, *f))
+            && !self.goal_neg.iter().any(|f| has(state, *f))
+    }
+
+    /// Replays a plan from the initial state; the cost if every step applies and the goal holds.
+    pub fn replay(&self, plan: &[crate::plan::Step]) -> Option<f64> {
+        let mut state = self.init_state();
+        let mut cost = 0.0;
+        for step in plan {
+            let action = self
+                .actions
+                .iter()
+                .find(|a| a.name == step.action && a.args == step.args && self.applicable(a, &state))?;
+            state = self.apply(action, &state);
+            cost += action.cost;
+        }
+        self.is_goal(&state).then_some(cost)
+    }
+}
+
+/// True if `fact` is set in the bitset.
+pub fn has(state: &[u64], fact: u32) -> bool {
+    state.get((fact / 64) as usize).is_some_and(|word| word & (1u64 << (fact % 64)) != 0)
+}
+
+fn set(state: &mut [u64], fact: u32, on: bool) {
+    if let Some(word) = state.get_mut((fact / 64) as usize) {
+        if on {
+            *word |= 1u64 << (fact % 64);
+        } else {
+            *word &= !(1u64 << (fact % 64));
+        }
+    }
+}
+
+/// Grounds every action of the domain over the member's objects.
+pub fn ground(domain_ast: &ast::DomainFile, domain: &Domain, instance: &Instance) -> Result<Task, GroundError> {
+    let mut g = Grounder::new(domain_ast, domain, instance);
+    let mut actions = Vec::new();
+    for item in &domain_ast.items {
+        if let DomainItem::Action(decl) = item {
+            g.action(decl, &mut actions)?;
+        }
+    }
+    let mut goal_pos = Vec::new();
+    let mut goal_neg = Vec::new();
+    let mut goal_possible = true;
+    for literal in &instance.goal {
+        let atom = &literal.atom;
+        if g.is_static(&atom.pred) {
+            let holds = g.init.contains(&(atom.pred.clone(), atom.args.clone()));
+            goal_possible &= holds == literal.positive;
+            continue;
+        }
+        let Some(args) = atom.args.iter().map(|a| g.object_id(a)).collect::<Option<Vec<u32>>>() else {
+            goal_possible &= !literal.positive;
+            continue;
+        };
+        let fact = g.intern(&atom.pred, &args);
+        if literal.positive {
+            goal_pos.push(fact);
+        } else {
+            goal_neg.push(fact);
+        }
+    }
+    let mut init = Vec::new();
+    for atom in &instance.init {
+        if g.is_static(&atom.pred) {
+            continue;
+        }
+        if let Some(args) = atom.args.iter().map(|a| g.object_id(a)).collect::<Option<Vec<u32>>>() {
+            init.push(g.intern(&atom.pred, &args));
+        }
+    }
+    init.sort_unstable();
+    init.dedup();
+    goal_pos.sort_unstable();
+    goal_pos.dedup();
+    goal_neg.sort_unstable();
+    goal_neg.dedup();
+    let facts = g
+        .fact_list
+        .iter()
+        .map(|(pred, args)| GroundAtom {
+            pred: pred.clone(),
+            args: args.iter().map(|a| g.objects.get(*a as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect(),
+        })
+        .collect();
+    let mut task = Task { facts, actions, init, goal_pos, goal_neg, goal_possible };
+    prune_unreachable(&mut task);
+    Ok(task)
+}
+
+/// Drops the actions a delete-relaxed fixpoint from the initial state never makes applicable.
+/// Negative literals count as satisfiable in the relaxation, so no reachable action is lost.
+fn prune_unreachable(task: &mut Task) {
+    let mut reached = vec![false; task.facts.len()];
+    for fact in &task.init {
+        if let Some(r) = reached.get_mut(*fact as usize) {
+            *r = true;
+        }
+    }
+    let mut usable = vec![false; task.actions.len()];
+    loop {
+        let mut changed = false;
+        for (action, used) in task.actions.iter().zip(usable.iter_mut()) {
+            let is = |f: u32| reached.get(f as usize).copied().unwrap_or(false);
+            if !(action.pre_pos.iter().all(|f| is(*f)) && relaxed(&action.pre_other, &is, 0)) {
+                continue;
+            }
+            let mut new: Vec<u32> = Vec::new();
+            if !*used {
+                *used = true;
+                changed = true;
+            }
+            new.extend(action.add.iter().filter(|f| !is(**f)));
+            for effect in &action.cond {
+                if relaxed(&effect.cond, &is, 0) {
+                    new.extend(effect.add.iter().filter(|f| !is(**f)));
+                }
+            }
+            for fact in new {
+                if let Some(r) = reached.get_mut(fact as usize) {
+                    *r = true;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let mut keep = usable.into_iter();
+    task.actions.retain(|_| keep.next().unwrap_or(false));
+}
+
+/// Delete-relaxed satisfaction: negated parts are assumed achievable.
+pub fn relaxed(formula: &Formula, is: &dyn Fn(u32) -> bool, depth: usize) -> bool {
+    if depth > MAX_DEPTH {
+        return true;
+    }
+    match formula {
+        Formula::True | Formula::Not(_) => true,
+        Formula::False => false,
+        Formula::Fact(fact) => is(*fact),
+        Formula::And(items) => items.iter().all(|item| relaxed(item, is, depth + 1)),
+        Formula::Or(items) => items.iter().any(|item| relaxed(item, is, depth + 1)),
+    }
+}
+
+struct Grounder<'a> {
+    domain: &'a Domain,
+    /// Object id → (name, type), in the member's object order.
+    objects: Vec<(String, String)>,
+    ids: BTreeMap<String, u32>,
+    by_type: BTreeMap<String, Vec<u32>>,
+    fluent: HashSet<String>,
+    init: HashSet<(String, Vec<String>)>,
+    fact_ids: HashMap<(String, Vec<u32>), u32>,
+    fact_list: Vec<(String, Vec<u32>)>,
+}
+
+type Bindings = Vec<(String, u32)>;
+
+impl<'a> Grounder<'a> {
+    fn new(domain_ast: &ast::DomainFile, domain: &'a Domain, instance: &Instance) -> Grounder<'a> {
+        let objects: Vec<(String, String)> = instance.objects.iter().map(|(n, t)| (n.clone(), t.clone())).collect();
+        let ids = objects.iter().enumerate().map(|(i, (n, _))| (n.clone(), i as u32)).collect();
+        let mut fluent = HashSet::new();
+        for item in &domain_ast.items {
+            if let DomainItem::Action(decl) = item {
+                collect_effect_preds(&decl.effects, &mut fluent, 0);
+            }
+        }
+        let init = instance.init.iter().map(|a| (a.pred.clone(), a.args.clone())).collect();
+        Grounder {
+            domain,
+            objects,
+            ids,
+            by_type: BTreeMap::new(),
+            fluent,
+            init,
+            fact_ids: HashMap::new(),
+            fact_list: Vec::new(),
+        }
+    }
+
+    fn is_static(&self, pred: &str) -> bool {
+        !self.fluent.contains(pred)
+    }
+
+    fn object_id(&self, name: &str) -> Option<u32> {
+        self.ids.get(name).copied()
+    }
+
+    fn of_type(&mut self, ty: &str) -> Vec<u32> {
+        if let Some(list) = self.by_type.get(ty) {
+            return list.clone();
+        }
+        let list: Vec<u32> = self
+            .objects
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, t))| self.domain.types.is_subtype(t, ty))
+            .map(|(i, _)| i as u32)
+            .collect();
+        self.by_type.insert(ty.to_string(), list.clone());
+        list
+    }
+
+    fn intern(&mut self, pred: &str, args: &[u32]) -> u32 {
+        let key = (pred.to_string(), args.to_vec());
+        if let Some(id) = self.fact_ids.get(&key) {
+            return *id;
+        }
+        let id = self.fact_list.len() as u32;
+        self.fact_list.push(key.clone());
+        self.fact_ids.insert(key, id);
+        id
+    }
+
+    fn static_holds(&self, pred: &str, args: &[u32]) -> bool {
+        let names: Vec<String> =
+            args.iter().map(|a| self.objects.get(*a as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect();
+        self.init.contains(&(pred.to_string(), names))
+    }
+
+    /// The object a term denotes under `bindings`; `Ok(None)` for `_`.
+    fn term(&self, term: &Term, bindings: &Bindings, action: &str) -> Result<Option<u32>, GroundError> {
+        match term {
+            Term::Wildcard(_) => Ok(None),
+            Term::Name(ident) => {
+                if let Some((_, id)) = bindings.iter().rev().find(|(v, _)| *v == ident.name) {
+                    return Ok(Some(*id));
+                }
+                self.object_id(&ident.name)
+                    .map(Some)
+                    .ok_or_else(|| GroundError::UnknownName { action: action.to_string(), name: ident.name.clone() })
+            }
+        }
+    }
+
+    /// Every argument tuple an atom matches: `_` ranges over the predicate parameter's type.
+    fn atom_args(&mut self, atom: &ast::Atom, bindings: &Bindings, action: &str) -> Result<Vec<Vec<u32>>, GroundError> {
+        let params = self.domain.predicates.get(&atom.pred.name).cloned().unwrap_or_default();
+        let mut tuples: Vec<Vec<u32>> = vec![Vec::new()];
+        for (index, arg) in atom.args.iter().enumerate() {
+            let choices = match self.term(arg, bindings, action)? {
+                Some(id) => vec![id],
+                None => {
+                    let ty = params.get(index).map_or(crate::lower::types::ROOT_TYPE, |(_, t)| t.as_str()).to_string();
+                    self.of_type(&ty)
+                }
+            };
+            tuples = tuples
+                .into_iter()
+                .flat_map(|prefix| {
+                    choices.iter().map(move |c| {
+                        let mut next = prefix.clone();
+                        next.push(*c);
+                        next
+                    })
+                })
+                .collect();
+            if tuples.len() > MAX_GROUND {
+                return Err(GroundError::TooLarge { action: action.to_string() });
+            }
+        }
+        Ok(tuples)
+    }
+
+    fn atom(&mut self, atom: &ast::Atom, bindings: &Bindings, action: &str) -> Result<Formula, GroundError> {
+        let tuples = self.atom_args(atom, bindings, action)?;
+        let pred = atom.pred.name.clone();
+        let mut out = Vec::new();
+        for args in tuples {
+            if self.is_static(&pred) {
+                out.push(if self.static_holds(&pred, &args) { Formula::True } else { Formula::False });
+            } else {
+                out.push(Formula::Fact(self.intern(&pred, &args)));
+            }
+        }
+        Ok(Formula::or(out))
+    }
+
+    /// Grounds a condition; quantifiers expand over the typed objects.
+    fn cond(&mut self, cond: &Cond, bindings: &mut Bindings, action: &str, depth: usize) -> Result<Formula, GroundError> {
+        if depth > MAX_DEPTH {
+            return Err(GroundError::Unsupported { action: action.to_string(), what: "a too deeply nested condition".into() });
+        }
+        Ok(match cond {
+            Cond::True(_) => Formula::True,
+            Cond::Atom(atom) => self.atom(atom, bindings, action)?,
+            Cond::Equal { left, right, negated, .. } => {
+                let same = self.term(left, bindings, action)? == self.term(right, bindings, action)?;
+                if same != *negated {
+                    Formula::True
+                } else {
+                    Formula::False
+                }
+            }
+            Cond::Compare { .. } => {
+                return Err(GroundError::Unsupported { action: action.to_string(), what: "a numeric comparison".into() })
+            }
+            Cond::Not(inner, _) => Formula::not(self.cond(inner, bindings, action, depth + 1)?),
+            Cond::And(items, _) => {
+                let mut out = Vec::new();
+                for item in items {
+                    let f = self.cond(item, bindings, action, depth + 1)?;
+                    if f == Formula::False {
+                        return Ok(Formula::False);
+                    }
+                    out.push(f);
+                }
+                Formula::and(out)
+            }
+            Cond::Or(items, _) => {
+                let mut out = Vec::new();
+                for item in items {
+                    out.push(self.cond(item, bindings, action, depth + 1)?);
+                }
+                Formula::or(out)
+            }
+            Cond::Quant { quant, vars, filter, body, .. } => {
+                let mut parts = Vec::new();
+                for binding in self.bindings_of(vars, action)? {
+                    let base = bindings.len();
+                    bindings.extend(binding);
+                    let pass = match filter {
+                        Some(f) => self.cond(f, bindings, action, depth + 1)?,
+                        None => Formula::True,
+                    };
+                    let inner = self.cond(body, bindings, action, depth + 1)?;
+                    bindings.truncate(base);
+                    parts.push(match quant {
+                        Quantifier::Forall => Formula::or(vec![Formula::not(pass), inner]),
+                        Quantifier::Exists => Formula::and(vec![pass, inner]),
+                    });
+                }
+                match quant {
+                    Quantifier::Forall => Formula::and(parts),
+                    Quantifier::Exists => Formula::or(parts),
+                }
+            }
+        })
+    }
+
+    /// Every binding of typed variables, last variable fastest.
+    fn bindings_of(&mut self, vars: &[TypedVar], action: &str) -> Result<Vec<Bindings>, GroundError> {
+        let mut out: Vec<Bindings> = vec![Vec::new()];
+        for var in vars {
+            let objects = self.of_type(&var.ty.name);
+            out = out
+                .into_iter()
+                .flat_map(|prefix| {
+                    objects.iter().map(move |o| {
+                        let mut next = prefix.clone();
+                        next.push((var.name.name.clone(), *o));
+                        next
+                    })
+                })
+                .collect();
+            if out.len() > MAX_GROUND {
+                return Err(GroundError::TooLarge { action: action.to_string() });
+            }
+        }
+        Ok(out)
+    }
+
+    /// Grounds effects under `guard` into unconditional and conditional parts.
+    #[allow(clippy::too_many_arguments, reason = "the recursion threads the grounding state through")]
+    fn effects(
+        &mut self,
+        effects: &[Effect],
+        bindings: &mut Bindings,
+        guard: &Formula,
+        out: &mut Vec<CondEffect>,
+        action: &str,
+        depth: usize,
+    ) -> Result<(), GroundError> {
+        if depth > MAX_DEPTH {
+            return Err(GroundError::Unsupported { action: action.to_string(), what: "a too deeply nested effect".into() });
+        }
+        let mut here = CondEffect { cond: guard.clone(), add: Vec::new(), del: Vec::new() };
+        for effect in effects {
+            match effect {
+                Effect::Add(atom) | Effect::Delete(atom) => {
+                    let adding = matches!(effect, Effect::Add(_));
+                    if adding && atom.args.iter().any(|a| matches!(a, Term::Wildcard(_))) {
+                        return Err(GroundError::Unsupported { action: action.to_string(), what: "a wildcard in an add effect".into() });
+                    }
+                    for args in self.atom_args(atom, bindings, action)? {
+                        let fact = self.intern(&atom.pred.name, &args);
+                        if adding {
+                            here.add.push(fact);
+                        } else {
+                            here.del.push(fact);
+                        }
+                    }
+                }
+                Effect::Forall { vars, filter, body, .. } => {
+                    for binding in self.bindings_of(vars, action)? {
+                        let base = bindings.len();
+                        bindings.extend(binding);
+                        let pass = match filter {
+                            Some(f) => self.cond(f, bindings, action, depth + 1)?,
+                            None => Formula::True,
+                        };
+                        if pass != Formula::False {
+                            let nested = Formula::and(vec![guard.clone(), pass]);
+                            self.effects(body, bindings, &nested, out, action, depth + 1)?;
+                        }
+                        bindings.truncate(base);
+                    }
+                }
+            }
+        }
+        if !here.add.is_empty() || !here.del.is_empty() {
+            out.push(here);
+        }
+        Ok(())
+    }
+
+    /// Grounds one action over every parameter binding, checking static top-level conjuncts as
+    /// soon as their parameters are bound.
+    fn action(&mut self, decl: &ast::ActionDecl, out: &mut Vec<Action>) -> Result<(), GroundError> {
+        let name = decl.name.name.clone();
+        let params: Vec<(String, Vec<u32>)> =
+            decl.params.iter().map(|p| (p.name.name.clone(), self.of_type(&p.ty.name))).collect();
+        // Top-level conjuncts that only mention parameters and constants, keyed by the position
+        // of the last parameter they need.
+        let mut early: Vec<Vec<&Cond>> = vec![Vec::new(); params.len().max(1)];
+        let mut conjuncts = Vec::new();
+        if let Some(pre) = &decl.pre {
+            flatten(pre, &mut conjuncts, 0);
+        }
+        for conjunct in conjuncts {
+            let terms: Vec<&Term> = match conjunct {
+                Cond::Atom(atom) if self.is_static(&atom.pred.name) => atom.args.iter().collect(),
+                Cond::Equal { left, right, .. } => vec![left, right],
+                _ => continue,
+            };
+            let mut last = 0usize;
+            let mut ok = true;
+            for term in terms {
+                match term {
+                    Term::Wildcard(_) => ok = false,
+                    Term::Name(ident) => {
+                        if let Some(pos) = params.iter().position(|(p, _)| *p == ident.name) {
+                            last = last.max(pos);
+                        } else if self.object_id(&ident.name).is_none() {
+                            ok = false;
+                        }
+                    }
+                }
+            }
+            if ok {
+                if let Some(slot) = early.get_mut(last) {
+                    slot.push(conjunct);
+                }
+            }
+        }
+        let cost = decl.cost.as_ref().map_or(1.0, |c| c.value);
+        let mut choice = vec![0usize; params.len()];
+        let mut depth = 0usize;
+        let mut bindings: Bindings = Vec::new();
+        let mut produced = 0usize;
+        loop {
+            if params.is_empty() {
+                self.emit(decl, &bindings, cost, out)?;
+                return Ok(());
+            }
+            let (Some((var, objects)), Some(index)) = (params.get(depth), choice.get(depth).copied()) else {
+                return Ok(());
+            };
+            let Some(object) = objects.get(index).copied() else {
+                if depth == 0 {
+                    return Ok(());
+                }
+                if let Some(c) = choice.get_mut(depth) {
+                    *c = 0;
+                }
+                depth -= 1;
+                bindings.truncate(depth);
+                if let Some(c) = choice.get_mut(depth) {
+                    *c += 1;
+                }
+                continue;
+            };
+            bindings.truncate(depth);
+            bindings.push((var.clone(), object));
+            let mut pass = true;
+            for conjunct in early.get(depth).map(Vec::as_slice).unwrap_or_default() {
+                if self.cond(conjunct, &mut bindings, &name, 0)? == Formula::False {
+                    pass = false;
+                    break;
+                }
+            }
+            if pass && depth + 1 == params.len() {
+                self.emit(decl, &bindings, cost, out)?;
+                produced += 1;
+                if produced > MAX_GROUND {
+                    return Err(GroundError::TooLarge { action: name });
+                }
+            } else if pass {
+                depth += 1;
+                continue;
+            }
+            if let Some(c) = choice.get_mut(depth) {
+                *c += 1;
+            }
+        }
+    }
+
+    fn emit(&mut self, decl: &ast::ActionDecl, bindings: &Bindings, cost: f64, out: &mut Vec<Action>) -> Result<(), GroundError> {
+        let name = decl.name.name.clone();
+        let mut scope = bindings.clone();
+        let pre = match &decl.pre {
+            Some(pre) => self.cond(pre, &mut scope, &name, 0)?,
+            None => Formula::True,
+        };
+        if pre == Formula::False {
+            return Ok(());
+        }
+        let mut pre_pos = Vec::new();
+        let mut pre_neg = Vec::new();
+        let mut other = Vec::new();
+        let parts = match pre {
+            Formula::And(items) => items,
+            single => vec![single],
+        };
+        for part in parts {
+            match part {
+                Formula::Fact(f) => pre_pos.push(f),
+                Formula::Not(inner) => match *inner {
+                    Formula::Fact(f) => pre_neg.push(f),
+                    complex => other.push(Formula::Not(Box::new(complex))),
+                },
+                Formula::True => {}
+                complex => other.push(complex),
+            }
+        }
+        pre_pos.sort_unstable();
+        pre_pos.dedup();
+        pre_neg.sort_unstable();
+        pre_neg.dedup();
+        if pre_pos.iter().any(|f| pre_neg.binary_search(f).is_ok()) {
+            return Ok(());
+        }
+        let mut effects = Vec::new();
+        self.effects(&decl.effects, &mut scope, &Formula::True, &mut effects, &name, 0)?;
+        let mut add = Vec::new();
+        let mut del = Vec::new();
+        let mut cond = Vec::new();
+        for effect in effects {
+            if effect.cond == Formula::True {
+                add.extend(effect.add);
+                del.extend(effect.del);
+            } else {
+                cond.push(effect);
+            }
+        }
+        add.sort_unstable();
+        add.dedup();
+        del.sort_unstable();
+        del.dedup();
+        let args =
+            bindings.iter().map(|(_, o)| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect();
+        out.push(Action { name, args, pre_pos, pre_neg, pre_other: Formula::and(other), add, del, cond, cost });
+        Ok(())
+    }
+}
+
+/// The top-level conjuncts of a condition.
+fn flatten<'c>(cond: &'c Cond, out: &mut Vec<&'c Cond>, depth: usize) {
+    match cond {
+        Cond::And(items, _) if depth < MAX_DEPTH => {
+            for item in items {
+                flatten(item, out, depth + 1);
+            }
+        }
+        other => out.push(other),
+    }
+}
+
+/// The predicates some effect adds or deletes: the fluent ones.
+fn collect_effect_preds(effects: &[Effect], out: &mut HashSet<String>, depth: usize) {
+    if depth > MAX_DEPTH {
+        return;
+    }
+    for effect in effects {
+        match effect {
+            Effect::Add(atom) | Effect::Delete(atom) => {
+                out.insert(atom.pred.name.clone());
+            }
+            Effect::Forall { body, .. } => collect_effect_preds(body, out, depth + 1),
+        }
+    }
+}

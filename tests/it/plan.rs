@@ -1,1 +1,210 @@
-//! Integration tests: plan.
+//! Integration tests: plan (grounding and search).
+
+use std::path::Path;
+
+use irs::lower::{lower_unit, Instance, Unit};
+use irs::plan::ground::{ground, Task};
+use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
+use irs::plan::Step;
+use irs::source::SourceFile;
+use irs::syntax::ast::DomainFile;
+
+/// Parses and lowers one domain with one problem given as text.
+fn load(domain: &str, problem: &str) -> (DomainFile, irs::lower::Lowered) {
+    let dfile = SourceFile::new("d.irsd", domain);
+    let pfile = SourceFile::new("p.irsp", problem);
+    let d = irs::syntax::parse_domain(&dfile);
+    assert!(d.diags.is_empty(), "{:?}", d.diags);
+    let p = irs::syntax::parse_problem(&pfile);
+    assert!(p.diags.is_empty(), "{:?}", p.diags);
+    let dast = d.ast.unwrap();
+    let unit = Unit { domain: Some((dfile, dast.clone())), problems: vec![(pfile, p.ast.unwrap())], rules: vec![] };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
+    (dast, lowered)
+}
+
+fn bundled(task: &str) -> (DomainFile, irs::lower::Lowered) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains").join(task);
+    let domain = std::fs::read_to_string(dir.join("domain.irsd")).unwrap();
+    let problem = std::fs::read_to_string(dir.join(format!("{task}.irsp"))).unwrap();
+    load(&domain, &problem)
+}
+
+fn task_of(dast: &DomainFile, lowered: &irs::lower::Lowered, instance: &Instance) -> Task {
+    ground(dast, &lowered.domain, instance).unwrap()
+}
+
+fn run(task: &Task, algorithm: Algorithm, heuristic: Heuristic) -> Outcome {
+    search(task, &Options { algorithm, heuristic, budget_nodes: Some(200_000), budget_time: None })
+}
+
+/// The plan of a `Found` outcome, checked by replay on the ground task.
+fn found(task: &Task, outcome: &Outcome) -> (Vec<Step>, f64) {
+    let Outcome::Found { plan, cost, .. } = outcome else { panic!("no plan: {outcome:?}") };
+    assert_eq!(task.replay(plan), Some(*cost), "plan does not replay: {plan:?}");
+    (plan.clone(), *cost)
+}
+
+#[test]
+fn every_bundled_member_grounds() {
+    for name in ["serving", "pouring", "handover"] {
+        let (dast, lowered) = bundled(name);
+        let instances: Vec<&Instance> = lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
+        assert!(!instances.is_empty(), "{name} has members");
+        for instance in instances {
+            let task = task_of(&dast, &lowered, instance);
+            assert!(!task.actions.is_empty(), "{name} {} grounds to no action", instance.member);
+            assert!(task.goal_possible);
+        }
+    }
+}
+
+#[test]
+fn bfs_on_serving_finds_plans_of_length_2n() {
+    let (dast, lowered) = bundled("serving");
+    let mut checked = 0;
+    for instance in lowered.problems.iter().flat_map(|p| p.instances.iter()) {
+        let n: usize = instance.params.iter().find(|(p, _)| p == "n").unwrap().1.parse().unwrap();
+        if n > 3 || !instance.member.contains("tray_at=counter") {
+            continue;
+        }
+        let task = task_of(&dast, &lowered, instance);
+        let (plan, cost) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
+        assert_eq!(plan.len(), 2 * n, "{}: {plan:?}", instance.member);
+        assert_eq!(cost, (2 * n) as f64);
+        checked += 1;
+    }
+    assert!(checked >= 6, "checked {checked} members");
+}
+
+#[test]
+fn astar_and_gbfs_agree_with_bfs_on_serving_cost() {
+    let (dast, lowered) = bundled("serving");
+    let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=2,")).unwrap();
+    let task = task_of(&dast, &lowered, instance);
+    for heuristic in [Heuristic::Blind, Heuristic::Hmax] {
+        let (_, cost) = found(&task, &run(&task, Algorithm::Astar, heuristic));
+        assert_eq!(cost, 4.0, "{heuristic:?}");
+    }
+    for heuristic in [Heuristic::Hadd, Heuristic::Hff] {
+        let (plan, _) = found(&task, &run(&task, Algorithm::Gbfs, heuristic));
+        assert!(plan.len() >= 4);
+        found(&task, &run(&task, Algorithm::Astar, heuristic));
+    }
+}
+
+#[test]
+fn bfs_solves_small_pouring_and_handover_members() {
+    for name in ["pouring", "handover"] {
+        let (dast, lowered) = bundled(name);
+        let instance = lowered.problems[0].instances.first().unwrap();
+        let task = task_of(&dast, &lowered, instance);
+        let outcome = run(&task, Algorithm::Bfs, Heuristic::Blind);
+        let (plan, _) = found(&task, &outcome);
+        assert!(!plan.is_empty(), "{name}");
+    }
+}
+
+const SMALL: &str = "domain small
+type thing
+type place
+predicate at(t: thing, p: place)
+predicate link(a: place, b: place)
+predicate marked(p: place)
+predicate lit(t: thing)
+action move(t: thing, a: place, b: place)
+  pre at(t, a) and link(a, b)
+  eff not at(t, a), at(t, b)
+action jump(t: thing, a: place, b: place)
+  pre at(t, a) and a != b
+  eff not at(t, _), at(t, b)
+  cost 5
+action mark(p: place)
+  pre exists t: thing: at(t, p)
+  eff marked(p), forall t: thing where at(t, p): lit(t)
+";
+
+fn small_problem(goal: &str) -> String {
+    format!(
+        "problem p for small
+object x: thing
+object y: thing
+object a: place
+object b: place
+object c: place
+init at(x, a), at(y, a), link(a, b), link(b, c)
+goal {goal}
+"
+    )
+}
+
+#[test]
+fn costs_make_astar_prefer_cheap_moves() {
+    let (dast, lowered) = load(SMALL, &small_problem("at(x, c)"));
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    // Static pruning: `move` only exists along links, `jump` for every pair of distinct places.
+    assert_eq!(task.actions.iter().filter(|a| a.name == "move").count(), 4);
+    let (plan, cost) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
+    assert_eq!(plan.iter().map(Step::text).collect::<Vec<_>>(), vec!["(jump x a c)"]);
+    assert_eq!(cost, 5.0);
+    for heuristic in [Heuristic::Blind, Heuristic::Hmax] {
+        let (plan, cost) = found(&task, &run(&task, Algorithm::Astar, heuristic));
+        assert_eq!(cost, 2.0, "{heuristic:?}");
+        assert_eq!(plan.iter().map(Step::text).collect::<Vec<_>>(), vec!["(move x a b)", "(move x b c)"]);
+    }
+}
+
+#[test]
+fn conditional_effects_apply_per_binding_on_the_old_state() {
+    let (dast, lowered) = load(SMALL, &small_problem("marked(c), lit(x), not lit(y)"));
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let (plan, _) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
+    let texts: Vec<String> = plan.iter().map(Step::text).collect();
+    assert_eq!(texts.last().map(String::as_str), Some("(mark c)"));
+    assert!(texts.contains(&"(jump x a c)".to_string()) || texts.contains(&"(move x b c)".to_string()));
+}
+
+#[test]
+fn unsolvable_and_budget_outcomes() {
+    let (dast, lowered) = load(SMALL, &small_problem("at(x, a), at(x, b)"));
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    for algorithm in [Algorithm::Bfs, Algorithm::Astar, Algorithm::Gbfs] {
+        assert!(matches!(run(&task, algorithm, Heuristic::Blind), Outcome::Unsolvable { .. }), "{algorithm:?}");
+    }
+    // A static goal that is false is unsolvable before any search.
+    let (dast, lowered) = load(SMALL, &small_problem("link(c, a)"));
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    assert!(!task.goal_possible);
+    assert!(matches!(run(&task, Algorithm::Bfs, Heuristic::Blind), Outcome::Unsolvable { .. }));
+    let (dast, lowered) = load(SMALL, &small_problem("lit(x), lit(y), marked(a), marked(c), at(y, b)"));
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let outcome = search(&task, &Options { budget_nodes: Some(2), ..Options::default() });
+    assert!(matches!(outcome, Outcome::Budget { .. }), "{outcome:?}");
+    assert_eq!(outcome.stats().expanded, 2);
+}
+
+#[test]
+fn wildcard_deletes_remove_every_match() {
+    let (dast, lowered) = load(SMALL, &small_problem("at(x, c)"));
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let jump = task.actions.iter().find(|a| a.name == "jump" && a.args == ["x", "a", "c"]).unwrap();
+    let deleted: Vec<String> = jump.del.iter().map(|f| task.facts[*f as usize].text()).collect();
+    assert_eq!(deleted, vec!["at(x, a)", "at(x, b)", "at(x, c)"]);
+    // Deletes come before adds: the target fact survives.
+    let next = task.apply(jump, &task.init_state());
+    assert!(task.is_goal(&next));
+}
+
+#[test]
+fn search_is_deterministic() {
+    let (dast, lowered) = bundled("serving");
+    let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=3,")).unwrap();
+    let first = found(&task_of(&dast, &lowered, instance), &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind));
+    let second = found(&task_of(&dast, &lowered, instance), &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind));
+    assert_eq!(first, second);
+    let a = run(&task_of(&dast, &lowered, instance), Algorithm::Gbfs, Heuristic::Hff);
+    let b = run(&task_of(&dast, &lowered, instance), Algorithm::Gbfs, Heuristic::Hff);
+    let (Outcome::Found { plan: pa, .. }, Outcome::Found { plan: pb, .. }) = (a, b) else { panic!("not found") };
+    assert_eq!(pa, pb);
+}
