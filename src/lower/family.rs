@@ -202,6 +202,9 @@ pub struct Instance {
     pub params: Vec<(String, String)>,
     /// Every object of the member, domain constants included: name → type.
     pub objects: BTreeMap<String, String>,
+    /// The problem's own objects in declaration order (domain constants are not repeated here);
+    /// breadth-first search tries objects in this order.
+    pub order: Vec<String>,
     /// The initial state, sorted and without duplicates.
     pub init: Vec<GroundAtom>,
     /// The goal conjunction in declaration order, without duplicates.
@@ -333,6 +336,7 @@ impl<'a> Family<'a> {
                 member: member.name.clone(),
                 params: member.values.iter().map(|(p, l, _)| (p.clone(), l.clone())).collect(),
                 objects: domain.constants.clone(),
+                order: Vec::new(),
                 init: Vec::new(),
                 goal: Vec::new(),
                 bodies: Vec::new(),
@@ -686,6 +690,7 @@ impl<'b> Builder<'b> {
                     }
                     object_spans.insert(name.clone(), decl.name.span);
                     let ty = if ty_known { decl.ty.name.clone() } else { crate::lower::types::ROOT_TYPE.to_string() };
+                    self.instance.order.push(name.clone());
                     self.instance.objects.insert(name, ty);
                 }
             }

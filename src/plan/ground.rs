@@ -142,7 +142,9 @@ impl std::fmt::Display for GroundError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             GroundError::UnknownName { action, name } => write!(f, "unknown name `{name}` in action `{action}`"),
-            GroundError::Unsupported { action, what } => write!(f, "{what} in action `{action}` cannot be planned with"),
+            GroundError::Unsupported { action, what } => {
+                write!(f, "{what} in action `{action}` cannot be planned with")
+            }
             GroundError::TooLarge { action } => write!(f, "action `{action}` has too many groundings"),
         }
     }
@@ -352,7 +354,24 @@ type Bindings = Vec<(String, u32)>;
 
 impl<'a> Grounder<'a> {
     fn new(domain_ast: &ast::DomainFile, domain: &'a Domain, instance: &Instance) -> Grounder<'a> {
-        let objects: Vec<(String, String)> = instance.objects.iter().map(|(n, t)| (n.clone(), t.clone())).collect();
+        // Domain constants in declaration order, then the problem's objects in declaration order,
+        // then (for instances built without an order) the rest by name.
+        let mut names: Vec<&str> = Vec::new();
+        let mut listed: HashSet<&str> = HashSet::new();
+        let constants = domain_ast.items.iter().filter_map(|item| match item {
+            DomainItem::Constant(decl) => Some(decl.name.name.as_str()),
+            _ => None,
+        });
+        for name in constants
+            .chain(instance.order.iter().map(String::as_str))
+            .chain(instance.objects.keys().map(String::as_str))
+        {
+            if instance.objects.contains_key(name) && listed.insert(name) {
+                names.push(name);
+            }
+        }
+        let objects: Vec<(String, String)> =
+            names.iter().filter_map(|n| instance.objects.get(*n).map(|t| (n.to_string(), t.clone()))).collect();
         let ids = objects.iter().enumerate().map(|(i, (n, _))| (n.clone(), i as u32)).collect();
         let mut fluent = HashSet::new();
         for item in &domain_ast.items {
@@ -472,9 +491,18 @@ impl<'a> Grounder<'a> {
     }
 
     /// Grounds a condition; quantifiers expand over the typed objects.
-    fn cond(&mut self, cond: &Cond, bindings: &mut Bindings, action: &str, depth: usize) -> Result<Formula, GroundError> {
+    fn cond(
+        &mut self,
+        cond: &Cond,
+        bindings: &mut Bindings,
+        action: &str,
+        depth: usize,
+    ) -> Result<Formula, GroundError> {
         if depth > MAX_DEPTH {
-            return Err(GroundError::Unsupported { action: action.to_string(), what: "a too deeply nested condition".into() });
+            return Err(GroundError::Unsupported {
+                action: action.to_string(),
+                what: "a too deeply nested condition".into(),
+            });
         }
         Ok(match cond {
             Cond::True(_) => Formula::True,
@@ -488,7 +516,10 @@ impl<'a> Grounder<'a> {
                 }
             }
             Cond::Compare { .. } => {
-                return Err(GroundError::Unsupported { action: action.to_string(), what: "a numeric comparison".into() })
+                return Err(GroundError::Unsupported {
+                    action: action.to_string(),
+                    what: "a numeric comparison".into(),
+                })
             }
             Cond::Not(inner, _) => Formula::not(self.cond(inner, bindings, action, depth + 1)?),
             Cond::And(items, _) => {
@@ -567,7 +598,10 @@ impl<'a> Grounder<'a> {
         depth: usize,
     ) -> Result<(), GroundError> {
         if depth > MAX_DEPTH {
-            return Err(GroundError::Unsupported { action: action.to_string(), what: "a too deeply nested effect".into() });
+            return Err(GroundError::Unsupported {
+                action: action.to_string(),
+                what: "a too deeply nested effect".into(),
+            });
         }
         let mut here = CondEffect { cond: guard.clone(), add: Vec::new(), del: Vec::new() };
         for effect in effects {
@@ -575,7 +609,10 @@ impl<'a> Grounder<'a> {
                 Effect::Add(atom) | Effect::Delete(atom) => {
                     let adding = matches!(effect, Effect::Add(_));
                     if adding && atom.args.iter().any(|a| matches!(a, Term::Wildcard(_))) {
-                        return Err(GroundError::Unsupported { action: action.to_string(), what: "a wildcard in an add effect".into() });
+                        return Err(GroundError::Unsupported {
+                            action: action.to_string(),
+                            what: "a wildcard in an add effect".into(),
+                        });
                     }
                     for args in self.atom_args(atom, bindings, action)? {
                         let fact = self.intern(&atom.pred.name, &args);
@@ -700,7 +737,13 @@ impl<'a> Grounder<'a> {
         }
     }
 
-    fn emit(&mut self, decl: &ast::ActionDecl, bindings: &Bindings, cost: f64, out: &mut Vec<Action>) -> Result<(), GroundError> {
+    fn emit(
+        &mut self,
+        decl: &ast::ActionDecl,
+        bindings: &Bindings,
+        cost: f64,
+        out: &mut Vec<Action>,
+    ) -> Result<(), GroundError> {
         let name = decl.name.name.clone();
         let mut scope = bindings.clone();
         let pre = match &decl.pre {
@@ -752,8 +795,10 @@ impl<'a> Grounder<'a> {
         add.dedup();
         del.sort_unstable();
         del.dedup();
-        let args =
-            bindings.iter().map(|(_, o)| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect();
+        let args = bindings
+            .iter()
+            .map(|(_, o)| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default())
+            .collect();
         out.push(Action { name, args, pre_pos, pre_neg, pre_other: Formula::and(other), add, del, cond, cost });
         Ok(())
     }

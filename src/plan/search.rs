@@ -59,10 +59,18 @@ pub struct Stats {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
-    Found { plan: Vec<Step>, cost: f64, stats: Stats },
+    Found {
+        plan: Vec<Step>,
+        cost: f64,
+        stats: Stats,
+    },
     /// The reachable state space (after dead-end pruning by an infinite heuristic) has no goal.
-    Unsolvable { stats: Stats },
-    Budget { stats: Stats },
+    Unsolvable {
+        stats: Stats,
+    },
+    Budget {
+        stats: Stats,
+    },
 }
 
 impl Outcome {

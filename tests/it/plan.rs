@@ -200,8 +200,14 @@ fn wildcard_deletes_remove_every_match() {
 fn search_is_deterministic() {
     let (dast, lowered) = bundled("serving");
     let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=3,")).unwrap();
-    let first = found(&task_of(&dast, &lowered, instance), &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind));
-    let second = found(&task_of(&dast, &lowered, instance), &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind));
+    let first = found(
+        &task_of(&dast, &lowered, instance),
+        &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind),
+    );
+    let second = found(
+        &task_of(&dast, &lowered, instance),
+        &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind),
+    );
     assert_eq!(first, second);
     let a = run(&task_of(&dast, &lowered, instance), Algorithm::Gbfs, Heuristic::Hff);
     let b = run(&task_of(&dast, &lowered, instance), Algorithm::Gbfs, Heuristic::Hff);

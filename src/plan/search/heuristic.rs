@@ -19,7 +19,8 @@ type Supporter = Option<(usize, Option<usize>)>;
 
 /// The relaxed cost of every fact from `state`, with best supporters.
 fn costs(task: &Task, state: &[u64], combine: Combine) -> (Vec<f64>, Vec<Supporter>) {
-    let mut cost: Vec<f64> = (0..task.facts.len() as u32).map(|f| if has(state, f) { 0.0 } else { f64::INFINITY }).collect();
+    let mut cost: Vec<f64> =
+        (0..task.facts.len() as u32).map(|f| if has(state, f) { 0.0 } else { f64::INFINITY }).collect();
     let mut support: Vec<Supporter> = vec![None; task.facts.len()];
     loop {
         let mut changed = false;
@@ -79,7 +80,9 @@ fn formula(cost: &[f64], f: &Formula, combine: Combine, depth: usize) -> f64 {
         Formula::True | Formula::Not(_) => 0.0,
         Formula::False => f64::INFINITY,
         Formula::Fact(fact) => cost.get(*fact as usize).copied().unwrap_or(f64::INFINITY),
-        Formula::And(items) => items.iter().fold(0.0, |acc, i| join(combine, acc, formula(cost, i, combine, depth + 1))),
+        Formula::And(items) => {
+            items.iter().fold(0.0, |acc, i| join(combine, acc, formula(cost, i, combine, depth + 1)))
+        }
         Formula::Or(items) => items.iter().map(|i| formula(cost, i, combine, depth + 1)).fold(f64::INFINITY, f64::min),
     }
 }
@@ -131,9 +134,9 @@ fn cheapest_facts(cost: &[f64], f: &Formula, out: &mut Vec<u32>, depth: usize) {
         Formula::Fact(fact) => out.push(*fact),
         Formula::And(items) => items.iter().for_each(|i| cheapest_facts(cost, i, out, depth + 1)),
         Formula::Or(items) => {
-            let best = items
-                .iter()
-                .min_by(|a, b| formula(cost, a, Combine::Sum, depth + 1).total_cmp(&formula(cost, b, Combine::Sum, depth + 1)));
+            let best = items.iter().min_by(|a, b| {
+                formula(cost, a, Combine::Sum, depth + 1).total_cmp(&formula(cost, b, Combine::Sum, depth + 1))
+            });
             if let Some(best) = best {
                 cheapest_facts(cost, best, out, depth + 1);
             }
