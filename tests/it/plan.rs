@@ -214,3 +214,19 @@ fn search_is_deterministic() {
     let (Outcome::Found { plan: pa, .. }, Outcome::Found { plan: pb, .. }) = (a, b) else { panic!("not found") };
     assert_eq!(pa, pb);
 }
+
+#[test]
+fn ground_actions_follow_declaration_order() {
+    let (dast, lowered) = bundled("serving");
+    let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=2,")).unwrap();
+    assert_eq!(instance.order.first().map(String::as_str), Some("tray"));
+    let task = task_of(&dast, &lowered, instance);
+    let names: Vec<&str> = task.actions.iter().map(|a| a.name.as_str()).collect();
+    let first_place = names.iter().position(|n| *n == "place").unwrap();
+    let first_carry = names.iter().position(|n| *n == "carry").unwrap();
+    assert!(names[..first_place].iter().all(|n| *n == "pick"));
+    assert!(first_place < first_carry);
+    // The tray is declared before the items, so it is tried first.
+    let picks: Vec<String> = task.actions.iter().filter(|a| a.name == "pick").map(|a| a.args.join(" ")).collect();
+    assert_eq!(picks, vec!["pr2R tray", "pr2R obj0", "pr2R obj1"]);
+}
