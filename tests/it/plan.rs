@@ -230,3 +230,75 @@ fn ground_actions_follow_declaration_order() {
     let picks: Vec<String> = task.actions.iter().filter(|a| a.name == "pick").map(|a| a.args.join(" ")).collect();
     assert_eq!(picks, vec!["pr2R tray", "pr2R obj0", "pr2R obj1"]);
 }
+
+/// The IPC check of the planning issue, parameterised by the PDDL readers so that it compiles
+/// before `irs::pddl` exists: every problem parses and grounds; problems with a known optimal
+/// cost that A* with h_max solves within `budget_nodes` expansions get exactly that cost.
+/// Returns `(problems, solved)`.
+#[allow(dead_code, reason = "enabled by a one-line test once the PDDL front end lands")]
+pub fn ipc_check(
+    parse_domain: fn(&std::sync::Arc<SourceFile>) -> irs::syntax::Parsed<DomainFile>,
+    parse_problem: fn(&std::sync::Arc<SourceFile>) -> irs::syntax::Parsed<irs::syntax::ast::ProblemFile>,
+    budget_nodes: u64,
+) -> (usize, usize) {
+    let root = Path::new("/work/shared/benchmarks/ipc");
+    let reference = std::fs::read_to_string(root.join("REFERENCE.tsv")).unwrap();
+    let optimal: std::collections::BTreeMap<(String, String), f64> = reference
+        .lines()
+        .skip(1)
+        .filter_map(|line| {
+            let cols: Vec<&str> = line.split('\t').collect();
+            Some(((cols.first()?.to_string(), cols.get(1)?.to_string()), cols.get(2)?.parse().ok()?))
+        })
+        .collect();
+    let mut dirs: Vec<_> =
+        std::fs::read_dir(root).unwrap().filter_map(|e| e.ok()).filter(|e| e.path().is_dir()).collect();
+    dirs.sort_by_key(|e| e.path());
+    let (mut problems, mut solved) = (0, 0);
+    for dir in dirs {
+        let name = dir.file_name().to_string_lossy().to_string();
+        let mut files: Vec<_> =
+            std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).map(|e| e.path()).collect();
+        files.sort();
+        for path in files.iter().filter(|p| p.extension().is_some_and(|e| e == "pddl")) {
+            let file_name = path.file_name().unwrap().to_string_lossy().to_string();
+            if file_name.contains("domain") {
+                continue;
+            }
+            let domain_path = [format!("domain_{file_name}"), "domain.pddl".to_string()]
+                .into_iter()
+                .map(|d| dir.path().join(d))
+                .find(|d| d.exists())
+                .unwrap_or_else(|| panic!("no domain for {name}/{file_name}"));
+            let dfile = SourceFile::new(
+                domain_path.to_string_lossy().to_string(),
+                std::fs::read_to_string(&domain_path).unwrap(),
+            );
+            let pfile = SourceFile::new(path.to_string_lossy().to_string(), std::fs::read_to_string(path).unwrap());
+            let d = parse_domain(&dfile);
+            let p = parse_problem(&pfile);
+            let (Some(dast), Some(past)) = (d.ast, p.ast) else { panic!("{name}/{file_name} does not parse") };
+            let unit = Unit { domain: Some((dfile, dast.clone())), problems: vec![(pfile, past)], rules: vec![] };
+            let lowered = lower_unit(&unit);
+            let instance = &lowered.problems[0].instances[0];
+            let task = ground(&dast, &lowered.domain, instance).unwrap();
+            problems += 1;
+            let Some(best) = optimal.get(&(name.clone(), file_name.clone())) else { continue };
+            let outcome = search(
+                &task,
+                &Options {
+                    algorithm: Algorithm::Astar,
+                    heuristic: Heuristic::Hmax,
+                    budget_nodes: Some(budget_nodes),
+                    budget_time: None,
+                },
+            );
+            if let Outcome::Found { .. } = outcome {
+                let (_, cost) = found(&task, &outcome);
+                assert_eq!(cost, *best, "{name}/{file_name}");
+                solved += 1;
+            }
+        }
+    }
+    (problems, solved)
+}
