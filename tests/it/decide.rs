@@ -1,1 +1,160 @@
-//! Integration tests: decide.
+//! Integration tests: the IRS decision on the bundled tasks, the baselines and Ψ.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use irs::decide::{decide, Decision, Strategy, SubGoalKind};
+use irs::lower::{lower_unit, Lowered, Unit};
+use irs::source::SourceFile;
+use irs::syntax::{parse_domain, parse_problem, parse_rules};
+
+/// The members whose reference label is 1 (use), as `python3 benches/reference_labels.py
+/// --members` prints them.
+const SERVING_USE: &[&str] = &[
+    "n=2,goal_at=dining,tray_at=counter",
+    "n=2,goal_at=dining,tray_at=kitchen",
+    "n=3,goal_at=dining,tray_at=counter",
+    "n=3,goal_at=dining,tray_at=kitchen",
+    "n=4,goal_at=kitchen,tray_at=kitchen",
+    "n=4,goal_at=dining,tray_at=counter",
+    "n=4,goal_at=dining,tray_at=kitchen",
+    "n=5,goal_at=kitchen,tray_at=kitchen",
+    "n=5,goal_at=dining,tray_at=counter",
+    "n=5,goal_at=dining,tray_at=kitchen",
+];
+const HANDOVER_USE: &[&str] =
+    &["objects_at=s", "objects_at=e", "objects_at=ss", "objects_at=se", "objects_at=sss", "objects_at=ees"];
+
+struct Task {
+    unit: Unit,
+    lowered: Lowered,
+}
+
+fn load(task: &str) -> Task {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let read = |path: &Path| -> Arc<SourceFile> {
+        SourceFile::new(path.display().to_string(), std::fs::read_to_string(root.join(path)).unwrap())
+    };
+    let domain_file = read(&Path::new("domains").join(task).join("domain.irsd"));
+    let problem_file = read(&Path::new("domains").join(task).join(format!("{task}.irsp")));
+    let rules_file = read(&Path::new("rules").join(format!("{task}.irs")));
+    let domain = parse_domain(&domain_file).ast.unwrap();
+    let problem = parse_problem(&problem_file).ast.unwrap();
+    let rules = parse_rules(&rules_file).ast.unwrap();
+    let unit = Unit {
+        domain: Some((domain_file, domain)),
+        problems: vec![(problem_file, problem)],
+        rules: vec![(rules_file, rules)],
+    };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.is_empty(), "{task}: {:?}", lowered.diags);
+    Task { unit, lowered }
+}
+
+impl Task {
+    fn decisions(&self, strategy: Strategy) -> Vec<Decision> {
+        let (_, domain_ast) = self.unit.domain.as_ref().unwrap();
+        let problem = &self.lowered.problems[0];
+        assert_eq!(problem.instances.len(), problem.members);
+        problem
+            .instances
+            .iter()
+            .map(|instance| decide(&self.unit.rules, domain_ast, &self.lowered.domain, instance, strategy))
+            .collect()
+    }
+}
+
+fn used_members(decisions: &[Decision]) -> Vec<&str> {
+    decisions.iter().filter(|d| d.used().count() > 0).map(|d| d.member.as_str()).collect()
+}
+
+#[test]
+fn serving_rules_decide_as_the_reference_labels() {
+    let decisions = load("serving").decisions(Strategy::Irs);
+    assert_eq!(decisions.len(), 45);
+    let mut used = used_members(&decisions);
+    let mut expected = SERVING_USE.to_vec();
+    used.sort_unstable();
+    expected.sort_unstable();
+    assert_eq!(used, expected);
+    for decision in &decisions {
+        assert_eq!(decision.objects.len(), 1, "{}: one tray", decision.member);
+        let tray = &decision.objects[0];
+        if tray.rule.is_none() {
+            assert!(!tray.used, "{}: no match means avoid", decision.member);
+            assert!(tray.reason.contains("no rule"), "{}", tray.reason);
+        }
+    }
+}
+
+#[test]
+fn handover_rules_decide_as_the_reference_labels() {
+    let decisions = load("handover").decisions(Strategy::Irs);
+    assert_eq!(decisions.len(), 15);
+    let mut used = used_members(&decisions);
+    let mut expected = HANDOVER_USE.to_vec();
+    used.sort_unstable();
+    expected.sort_unstable();
+    assert_eq!(used, expected);
+}
+
+#[test]
+fn pouring_rules_decide_as_the_reference_label_counts() {
+    let decisions = load("pouring").decisions(Strategy::Irs);
+    assert_eq!(decisions.len(), 165);
+    let used = used_members(&decisions).len();
+    assert_eq!((used, decisions.len() - used), (139, 26));
+}
+
+#[test]
+fn baselines_use_nothing_or_everything() {
+    for task in ["serving", "pouring", "handover"] {
+        let task_data = load(task);
+        for decision in task_data.decisions(Strategy::Never) {
+            assert!(!decision.objects.is_empty());
+            assert!(decision.objects.iter().all(|o| !o.used && o.rule.is_none()), "{task} {}", decision.member);
+            assert_eq!(decision.psi.len(), 1);
+            assert_eq!(decision.psi[0].kind, SubGoalKind::Goal);
+        }
+        for decision in task_data.decisions(Strategy::Always) {
+            assert!(decision.objects.iter().all(|o| o.used && o.rule.is_none()), "{task} {}", decision.member);
+            assert_eq!(decision.psi.len(), 2 * decision.objects.len());
+        }
+    }
+}
+
+#[test]
+fn serving_explanation_snapshot() {
+    let decisions = load("serving").decisions(Strategy::Irs);
+    let decision = decisions.iter().find(|d| d.member == "n=3,goal_at=dining,tray_at=counter").unwrap();
+    insta::assert_snapshot!("decide_serving_n3_dining_counter", serde_json::to_string_pretty(decision).unwrap());
+}
+
+#[test]
+fn serving_psi_grounds_prepare_over_goal_items() {
+    let decisions = load("serving").decisions(Strategy::Irs);
+    let decision = decisions.iter().find(|d| d.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
+    assert_eq!(decision.psi.len(), 2);
+    let prepare = &decision.psi[0];
+    assert_eq!(prepare.kind, SubGoalKind::Prepare);
+    let literals: Vec<String> = prepare.literals.as_ref().unwrap().iter().map(|l| l.text()).collect();
+    assert_eq!(literals, ["on(tray, obj0)", "on(tray, obj1)"]);
+    assert_eq!(prepare.text, "on(tray, obj0), on(tray, obj1)");
+    assert_eq!(prepare.actions.as_deref(), Some(&["pick".to_string(), "place".to_string()][..]));
+    let share = &decision.psi[1];
+    assert_eq!(share.kind, SubGoalKind::Share);
+    assert_eq!(share.actions, None);
+    let instance = load("serving");
+    let goal_len = instance.lowered.problems[0].instances.iter().find(|i| i.member == decision.member).unwrap().goal.len();
+    assert_eq!(share.literals.as_ref().unwrap().len(), goal_len);
+}
+
+#[test]
+fn pouring_prepare_grounds_its_exists_over_the_one_gripper() {
+    let decisions = load("pouring").decisions(Strategy::Always);
+    let prepare = &decisions[0].psi[0];
+    assert_eq!(prepare.kind, SubGoalKind::Prepare);
+    let literals: Vec<String> = prepare.literals.as_ref().unwrap().iter().map(|l| l.text()).collect();
+    assert_eq!(literals, ["filled(pitcher)", "holding(pr2R, pitcher)"]);
+    assert_eq!(prepare.actions.as_deref(), Some(&["pick".to_string(), "fill".to_string()][..]));
+}
