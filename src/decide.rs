@@ -58,6 +58,71 @@ impl Decision {
     pub fn used(&self) -> impl Iterator<Item = &ObjectDecision> {
         self.objects.iter().filter(|o| o.used)
     }
+
+    /// The decision as plain text: each object's verdict with its explanation, then Ψ.
+    pub fn text(&self) -> String {
+        let mut out = format!("member {} of `{}` (strategy {})\n", self.member, self.problem, self.strategy.as_str());
+        for object in &self.objects {
+            out.push_str(&object.text());
+        }
+        out.push_str("sub-goals:\n");
+        for (index, goal) in self.psi.iter().enumerate() {
+            let kind = match goal.kind {
+                SubGoalKind::Prepare => "prepare",
+                SubGoalKind::Share => "share",
+                SubGoalKind::Goal => "goal",
+            };
+            let about = goal.object.as_ref().map(|o| format!(" `{o}`")).unwrap_or_default();
+            let actions = goal.actions.as_ref().map_or_else(|| "all actions".to_string(), |a| a.join(", "));
+            out.push_str(&format!("  {}. {kind}{about} with {actions}: {}\n", index + 1, goal.text));
+        }
+        out
+    }
+}
+
+impl ObjectDecision {
+    /// The verdict and its explanation as indented plain text.
+    pub fn text(&self) -> String {
+        let verb = if self.used { "use" } else { "avoid" };
+        let mut out = format!("{} `{}`: {verb}\n", self.auxiliary, self.object);
+        if let Some(rule) = &self.rule {
+            let mut line = format!("  rule `{rule}`");
+            if let Some(file) = &self.file {
+                line.push_str(&format!(" in {file}"));
+            }
+            if let Some(confidence) = self.confidence {
+                line.push_str(&format!(", confidence {}", crate::lower::text::float_text(confidence)));
+            }
+            if let Some(support) = self.support {
+                line.push_str(&format!(", support {support}"));
+            }
+            if let Some(source) = &self.provenance {
+                line.push_str(&format!(", source {}", source.learner));
+                if let Some(dataset) = &source.dataset {
+                    line.push_str(&format!(" dataset {dataset:?}"));
+                }
+                if let Some(seed) = source.seed {
+                    line.push_str(&format!(" seed {seed}"));
+                }
+            }
+            out.push_str(&line);
+            out.push('\n');
+        }
+        for condition in &self.conditions {
+            let held = if condition.held { "held" } else { "did not hold" };
+            out.push_str(&format!("    {}: {held}\n", condition.text));
+        }
+        for other in &self.others {
+            let verb = if other.used { "use" } else { "avoid" };
+            out.push_str(&format!(
+                "  also matched: `{}` ({verb}, confidence {})\n",
+                other.rule,
+                crate::lower::text::float_text(other.confidence)
+            ));
+        }
+        out.push_str(&format!("  reason: {}\n", self.reason));
+        out
+    }
 }
 
 /// The verdict on one auxiliary object with its explanation.
@@ -75,7 +140,7 @@ pub struct ObjectDecision {
     pub file: Option<String>,
     /// The deciding rule's confidence (1 when the rule states none).
     pub confidence: Option<f64>,
-    pub support: Option<f64>,
+    pub support: Option<u64>,
     pub provenance: Option<Provenance>,
     /// Each top-level conjunct of the deciding rule's `when` and whether it held.
     pub conditions: Vec<ConditionCheck>,
@@ -90,7 +155,7 @@ pub struct ObjectDecision {
 pub struct Provenance {
     pub learner: String,
     pub dataset: Option<String>,
-    pub seed: Option<f64>,
+    pub seed: Option<u64>,
 }
 
 /// One conjunct of a rule condition and its value on the member.
@@ -199,11 +264,11 @@ fn decide_object(
     decision.rule = Some(rule.name.name.clone());
     decision.file = Some(best.file.path.clone());
     decision.confidence = Some(best.confidence);
-    decision.support = rule.support.as_ref().map(|s| s.value);
+    decision.support = rule.support.as_ref().and_then(count);
     decision.provenance = rule.source.as_ref().map(|p| Provenance {
         learner: p.learner.name.clone(),
         dataset: p.dataset.as_ref().map(|d| d.value.clone()),
-        seed: p.seed.as_ref().map(|s| s.value),
+        seed: p.seed.as_ref().and_then(count),
     });
     decision.conditions = conjuncts(&rule.when)
         .into_iter()
@@ -230,6 +295,11 @@ fn decide_object(
         )
     };
     decision
+}
+
+/// A support or seed as the whole number it must be; the rule lints report any other value.
+fn count(number: &ast::Number) -> Option<u64> {
+    (number.value >= 0.0 && number.value.fract() == 0.0 && number.value < 1e15).then_some(number.value as u64)
 }
 
 /// The deciding match: highest confidence; on equal confidence `avoid` beats `use`, then the

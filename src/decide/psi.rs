@@ -37,7 +37,7 @@ impl Literal {
 /// A `prepare` condition with its quantifiers expanded over the member's objects and its
 /// `init`/`goal` atoms, comparisons and equalities evaluated on the member.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "lowercase", tag = "kind", content = "items")]
+#[serde(rename_all = "lowercase", tag = "kind", content = "of")]
 pub enum GroundCond {
     True,
     False,

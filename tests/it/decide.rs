@@ -31,13 +31,21 @@ struct Task {
 }
 
 fn load(task: &str) -> Task {
+    load_with(task, |text| text, None)
+}
+
+/// Loads a bundled task, the domain text passed through `edit_domain`, the rules replaced by
+/// `rules` when given.
+fn load_with(task: &str, edit_domain: impl Fn(String) -> String, rules: Option<&str>) -> Task {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let read = |path: &Path| -> Arc<SourceFile> {
-        SourceFile::new(path.display().to_string(), std::fs::read_to_string(root.join(path)).unwrap())
-    };
-    let domain_file = read(&Path::new("domains").join(task).join("domain.irsd"));
-    let problem_file = read(&Path::new("domains").join(task).join(format!("{task}.irsp")));
-    let rules_file = read(&Path::new("rules").join(format!("{task}.irs")));
+    let read = |path: &Path| std::fs::read_to_string(root.join(path)).unwrap();
+    let domain_path = Path::new("domains").join(task).join("domain.irsd");
+    let problem_path = Path::new("domains").join(task).join(format!("{task}.irsp"));
+    let rules_path = Path::new("rules").join(format!("{task}.irs"));
+    let domain_file = SourceFile::new(domain_path.display().to_string(), edit_domain(read(&domain_path)));
+    let problem_file = SourceFile::new(problem_path.display().to_string(), read(&problem_path));
+    let rules_text = rules.map_or_else(|| read(&rules_path), str::to_string);
+    let rules_file = SourceFile::new(rules_path.display().to_string(), rules_text);
     let domain = parse_domain(&domain_file).ast.unwrap();
     let problem = parse_problem(&problem_file).ast.unwrap();
     let rules = parse_rules(&rules_file).ast.unwrap();
@@ -127,7 +135,8 @@ fn baselines_use_nothing_or_everything() {
 fn serving_explanation_snapshot() {
     let decisions = load("serving").decisions(Strategy::Irs);
     let decision = decisions.iter().find(|d| d.member == "n=3,goal_at=dining,tray_at=counter").unwrap();
-    insta::assert_snapshot!("decide_serving_n3_dining_counter", serde_json::to_string_pretty(decision).unwrap());
+    insta::assert_snapshot!("decide_serving_n3_dining_counter_text", decision.text());
+    insta::assert_snapshot!("decide_serving_n3_dining_counter", serde_json::to_string_pretty(&decision.objects).unwrap());
 }
 
 #[test]
@@ -157,4 +166,71 @@ fn pouring_prepare_grounds_its_exists_over_the_one_gripper() {
     let literals: Vec<String> = prepare.literals.as_ref().unwrap().iter().map(|l| l.text()).collect();
     assert_eq!(literals, ["filled(pitcher)", "holding(pr2R, pitcher)"]);
     assert_eq!(prepare.actions.as_deref(), Some(&["pick".to_string(), "fill".to_string()][..]));
+}
+
+fn tray_of(task: &Task, member: &str) -> irs::decide::ObjectDecision {
+    let decisions = task.decisions(Strategy::Irs);
+    decisions.into_iter().find(|d| d.member == member).unwrap().objects.into_iter().next().unwrap()
+}
+
+#[test]
+fn equal_confidence_avoid_beats_use_then_file_order() {
+    let rules = "rules ties for serving\n\
+        rule first_use: use tray\n  when goal on(dining_goal, _)\n  confidence 0.9\n\
+        rule second_use: use tray\n  when goal on(dining_goal, _)\n  confidence 0.9\n\
+        rule weak_avoid: avoid tray\n  when goal on(dining_goal, _)\n  confidence 0.5\n";
+    let tray = tray_of(&load_with("serving", |t| t, Some(rules)), "n=2,goal_at=dining,tray_at=counter");
+    assert!(tray.used);
+    assert_eq!(tray.rule.as_deref(), Some("first_use"));
+    let others: Vec<&str> = tray.others.iter().map(|o| o.rule.as_str()).collect();
+    assert_eq!(others, ["second_use", "weak_avoid"]);
+
+    let rules = "rules ties for serving\n\
+        rule use_it: use tray\n  when goal on(dining_goal, _)\n  confidence 0.9\n\
+        rule avoid_it: avoid tray\n  when goal on(dining_goal, _)\n  confidence 0.9\n";
+    let tray = tray_of(&load_with("serving", |t| t, Some(rules)), "n=2,goal_at=dining,tray_at=counter");
+    assert!(!tray.used);
+    assert_eq!(tray.rule.as_deref(), Some("avoid_it"));
+    assert_eq!(tray.confidence, Some(0.9));
+}
+
+#[test]
+fn no_matching_rule_avoids_and_default_confidence_is_one() {
+    let rules = "rules sparse for serving\n\
+        rule dining: use tray\n  when goal on(dining_goal, _)\n\
+        rule weak: avoid tray\n  when goal on(dining_goal, _)\n  confidence 0.99\n";
+    let task = load_with("serving", |t| t, Some(rules));
+    let tray = tray_of(&task, "n=2,goal_at=dining,tray_at=counter");
+    assert!(tray.used);
+    assert_eq!((tray.rule.as_deref(), tray.confidence), (Some("dining"), Some(1.0)));
+    let tray = tray_of(&task, "n=2,goal_at=kitchen,tray_at=counter");
+    assert!(!tray.used);
+    assert_eq!(tray.rule, None);
+    assert!(tray.conditions.is_empty() && tray.others.is_empty());
+}
+
+#[test]
+fn conditions_record_which_conjuncts_held() {
+    let tray = tray_of(&load("serving"), "n=2,goal_at=dining,tray_at=dining");
+    // `close_goal` does not match; `tray_far_from_items` (avoid, 1.0) beats `far_goal` (use, 0.5333).
+    assert!(!tray.used);
+    assert_eq!(tray.rule.as_deref(), Some("tray_far_from_items"));
+    assert_eq!(tray.conditions.len(), 1);
+    assert!(tray.conditions[0].held);
+    assert_eq!(tray.conditions[0].text, "init on(dining_table, tray)");
+    assert_eq!(tray.others.len(), 1);
+    assert_eq!(tray.others[0].rule, "far_goal");
+}
+
+#[test]
+fn prepare_exists_over_two_grippers_grounds_to_a_disjunction() {
+    let task = load_with(
+        "pouring",
+        |t| t.replace("constant pr2R: gripper\n", "constant pr2R: gripper\nconstant pr2X: gripper\n"),
+        None,
+    );
+    let decisions = task.decisions(Strategy::Always);
+    let prepare = &decisions[0].psi[0];
+    assert_eq!(prepare.literals, None);
+    assert_eq!(prepare.text, "filled(pitcher), (holding(pr2R, pitcher) or holding(pr2X, pitcher))");
 }
