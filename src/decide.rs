@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::lower::eval::World;
 use crate::lower::family::Instance;
-use crate::lower::text::{conjuncts, cond_text};
+use crate::lower::text::{cond_text, conjuncts};
 use crate::lower::Domain;
 use crate::source::SourceFile;
 use crate::syntax::ast::{self, DomainItem, Verdict};

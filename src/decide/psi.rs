@@ -70,9 +70,11 @@ impl GroundCond {
             GroundCond::True => "true".to_string(),
             GroundCond::False => "false".to_string(),
             GroundCond::Lit(literal) => literal.text(),
-            GroundCond::And(items) => {
-                items.iter().map(|i| if matches!(i, GroundCond::Or(_)) { format!("({})", i.text()) } else { i.text() }).collect::<Vec<_>>().join(", ")
-            }
+            GroundCond::And(items) => items
+                .iter()
+                .map(|i| if matches!(i, GroundCond::Or(_)) { format!("({})", i.text()) } else { i.text() })
+                .collect::<Vec<_>>()
+                .join(", "),
             GroundCond::Or(items) => items.iter().map(GroundCond::text).collect::<Vec<_>>().join(" or "),
         }
     }
@@ -172,11 +174,8 @@ pub fn sub_goals(
         let mut bindings = vec![(decl.var.name.name.clone(), object.clone())];
         let mut budget = MAX_BINDINGS;
         let cond = ground(&decl.prepare, &mut bindings, domain, world, &mut budget, 0);
-        let actions = if decl.using.is_empty() {
-            None
-        } else {
-            Some(decl.using.iter().map(|a| a.name.clone()).collect())
-        };
+        let actions =
+            if decl.using.is_empty() { None } else { Some(decl.using.iter().map(|a| a.name.clone()).collect()) };
         let literals = cond.literals();
         let names: Vec<String> = literals
             .iter()
@@ -203,7 +202,12 @@ pub fn sub_goals(
     out
 }
 
-fn literal_goal(kind: SubGoalKind, auxiliary: Option<String>, object: Option<String>, literals: Vec<Literal>) -> SubGoal {
+fn literal_goal(
+    kind: SubGoalKind,
+    auxiliary: Option<String>,
+    object: Option<String>,
+    literals: Vec<Literal>,
+) -> SubGoal {
     let cond = GroundCond::and(literals.iter().cloned().map(GroundCond::Lit).collect());
     SubGoal { kind, auxiliary, object, text: cond.text(), cond, literals: Some(literals), actions: None }
 }
@@ -212,7 +216,11 @@ fn literal_goal(kind: SubGoalKind, auxiliary: Option<String>, object: Option<Str
 fn resolve(term: &Term, bindings: &[(String, String)]) -> Option<String> {
     match term {
         Term::Name(ident) => Some(
-            bindings.iter().rev().find(|(v, _)| *v == ident.name).map_or_else(|| ident.name.clone(), |(_, o)| o.clone()),
+            bindings
+                .iter()
+                .rev()
+                .find(|(v, _)| *v == ident.name)
+                .map_or_else(|| ident.name.clone(), |(_, o)| o.clone()),
         ),
         Term::Wildcard(_) => None,
     }

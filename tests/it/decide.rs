@@ -1,7 +1,6 @@
 //! Integration tests: the IRS decision on the bundled tasks, the baselines and Ψ.
 
 use std::path::Path;
-use std::sync::Arc;
 
 use irs::decide::{decide, Decision, Strategy, SubGoalKind};
 use irs::lower::{lower_unit, Lowered, Unit};
@@ -136,7 +135,10 @@ fn serving_explanation_snapshot() {
     let decisions = load("serving").decisions(Strategy::Irs);
     let decision = decisions.iter().find(|d| d.member == "n=3,goal_at=dining,tray_at=counter").unwrap();
     insta::assert_snapshot!("decide_serving_n3_dining_counter_text", decision.text());
-    insta::assert_snapshot!("decide_serving_n3_dining_counter", serde_json::to_string_pretty(&decision.objects).unwrap());
+    insta::assert_snapshot!(
+        "decide_serving_n3_dining_counter",
+        serde_json::to_string_pretty(&decision.objects).unwrap()
+    );
 }
 
 #[test]
@@ -154,7 +156,8 @@ fn serving_psi_grounds_prepare_over_goal_items() {
     assert_eq!(share.kind, SubGoalKind::Share);
     assert_eq!(share.actions, None);
     let instance = load("serving");
-    let goal_len = instance.lowered.problems[0].instances.iter().find(|i| i.member == decision.member).unwrap().goal.len();
+    let goal_len =
+        instance.lowered.problems[0].instances.iter().find(|i| i.member == decision.member).unwrap().goal.len();
     assert_eq!(share.literals.as_ref().unwrap().len(), goal_len);
 }
 
