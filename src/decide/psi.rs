@@ -297,15 +297,16 @@ fn ground(
     }
 }
 
-/// Every combination of one choice per position, in order, at most `budget` of them in total.
+/// Every combination of one choice per position, in order, while `budget` lasts (each partial
+/// combination built costs one); only complete combinations are returned.
 fn product(choices: &[Vec<String>], budget: &mut usize) -> Vec<Vec<String>> {
     let mut out: Vec<Vec<String>> = vec![Vec::new()];
-    for options in choices {
+    for (level, options) in choices.iter().enumerate() {
         let mut next = Vec::new();
         for prefix in &out {
             for option in options {
                 if *budget == 0 {
-                    return next;
+                    return if level + 1 == choices.len() { next } else { Vec::new() };
                 }
                 *budget -= 1;
                 let mut combination = prefix.clone();
@@ -316,4 +317,27 @@ fn product(choices: &[Vec<String>], budget: &mut usize) -> Vec<Vec<String>> {
         out = next;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::product;
+
+    fn names(list: &[&str]) -> Vec<String> {
+        list.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn product_enumerates_in_order_and_never_returns_partial_combinations() {
+        let choices = vec![names(&["a", "b"]), names(&["x", "y"])];
+        let mut budget = 100;
+        let all = product(&choices, &mut budget);
+        assert_eq!(all, vec![names(&["a", "x"]), names(&["a", "y"]), names(&["b", "x"]), names(&["b", "y"])]);
+        // Two partial combinations exhaust the budget on the first level: nothing complete is built.
+        let mut budget = 2;
+        assert!(product(&choices, &mut budget).is_empty());
+        // On the last level the complete combinations built so far are kept.
+        let mut budget = 5;
+        assert_eq!(product(&choices, &mut budget), vec![names(&["a", "x"]), names(&["a", "y"]), names(&["b", "x"])]);
+    }
 }

@@ -237,3 +237,23 @@ fn prepare_exists_over_two_grippers_grounds_to_a_disjunction() {
     assert_eq!(prepare.literals, None);
     assert_eq!(prepare.text, "filled(pitcher), (holding(pr2R, pitcher) or holding(pr2X, pitcher))");
 }
+
+#[test]
+fn prepare_wildcard_expands_over_the_parameter_type_and_not_is_pushed_down() {
+    let task = load_with(
+        "serving",
+        |t| t.replace("prepare forall o: item where goal on(_, o): on(t, o)", "prepare not on(_, t)"),
+        None,
+    );
+    let decisions = task.decisions(Strategy::Always);
+    let instance = &task.lowered.problems[0].instances[0];
+    let surfaces: Vec<String> = instance
+        .objects
+        .iter()
+        .filter(|(_, ty)| task.lowered.domain.types.is_subtype(ty, "surface"))
+        .map(|(name, _)| format!("not on({name}, tray)"))
+        .collect();
+    assert!(surfaces.len() > 3);
+    let literals: Vec<String> = decisions[0].psi[0].literals.as_ref().unwrap().iter().map(|l| l.text()).collect();
+    assert_eq!(literals, surfaces);
+}
