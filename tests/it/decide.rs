@@ -257,3 +257,28 @@ fn prepare_wildcard_expands_over_the_parameter_type_and_not_is_pushed_down() {
     let literals: Vec<String> = decisions[0].psi[0].literals.as_ref().unwrap().iter().map(|l| l.text()).collect();
     assert_eq!(literals, surfaces);
 }
+
+#[test]
+fn psi_has_a_prepare_and_a_share_per_used_object() {
+    let task = load_with(
+        "serving",
+        |t| t.replace("constant pr2R: gripper\n", "constant pr2R: gripper\nconstant spare_tray: tray\n"),
+        None,
+    );
+    let decisions = task.decisions(Strategy::Always);
+    let decision = decisions.iter().find(|d| d.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
+    let objects: Vec<&str> = decision.objects.iter().map(|o| o.object.as_str()).collect();
+    assert_eq!(objects, ["spare_tray", "tray"]);
+    let psi: Vec<(SubGoalKind, Option<&str>, &str)> =
+        decision.psi.iter().map(|g| (g.kind, g.object.as_deref(), g.text.as_str())).collect();
+    let goal = "on(dining_goal, obj0), on(dining_goal, obj1)";
+    assert_eq!(
+        psi,
+        [
+            (SubGoalKind::Prepare, Some("spare_tray"), "on(spare_tray, obj0), on(spare_tray, obj1)"),
+            (SubGoalKind::Share, Some("spare_tray"), goal),
+            (SubGoalKind::Prepare, Some("tray"), "on(tray, obj0), on(tray, obj1)"),
+            (SubGoalKind::Share, Some("tray"), goal),
+        ]
+    );
+}
