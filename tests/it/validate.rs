@@ -1,1 +1,335 @@
-//! Integration tests: validate.
+//! Integration tests: validate (the plan validator and the plan-file reader).
+
+use std::path::Path;
+
+use irs::lower::{lower_unit, Lowered, Unit};
+use irs::plan::validate::{parse_plan, validate, Failure, FailureKind, Validated};
+use irs::plan::Step;
+use irs::source::SourceFile;
+use irs::syntax::ast::DomainFile;
+
+fn load(domain_text: &str, problem_text: &str) -> (DomainFile, Lowered) {
+    let domain_file = SourceFile::new("domain.irsd", domain_text);
+    let problem_file = SourceFile::new("problem.irsp", problem_text);
+    let domain = irs::syntax::parse_domain(&domain_file);
+    assert!(domain.diags.is_empty(), "{:?}", domain.diags);
+    let problem = irs::syntax::parse_problem(&problem_file);
+    assert!(problem.diags.is_empty(), "{:?}", problem.diags);
+    let domain_ast = domain.ast.unwrap();
+    let unit = Unit {
+        domain: Some((domain_file, domain_ast.clone())),
+        problems: vec![(problem_file, problem.ast.unwrap())],
+        rules: Vec::new(),
+    };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
+    (domain_ast, lowered)
+}
+
+fn serving() -> (DomainFile, Lowered) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/serving");
+    let domain = std::fs::read_to_string(root.join("domain.irsd")).unwrap();
+    let problem = std::fs::read_to_string(root.join("serving.irsp")).unwrap();
+    load(&domain, &problem)
+}
+
+fn steps(text: &str) -> Vec<Step> {
+    parse_plan(text).unwrap()
+}
+
+/// Validates `plan` on the serving member named `member`.
+fn run_serving(member: &str, plan: &str) -> Result<Validated, Failure> {
+    let (ast, lowered) = serving();
+    let instance = lowered.problems[0].instances.iter().find(|i| i.member == member).unwrap();
+    // parse_plan lowercases; the validator resolves `pr2r` back to `pr2R`.
+    validate(&ast, &lowered.domain, instance, &steps(plan))
+}
+
+const N2: &str = "n=2,goal_at=dining,tray_at=counter";
+
+const DIRECT: &str = "(pick pr2R obj0)
+(place pr2R obj0 dining_goal)
+(pick pr2R obj1)
+(place pr2R obj1 dining_goal)
+";
+
+const TRAY: &str = "; the tray plan of the thesis
+(pick pr2R obj0)
+(place pr2R obj0 tray)
+(pick pr2R obj1)
+(place pr2R obj1 tray)
+(pick pr2R tray)
+(carry pr2R tray dining_goal)
+; cost = 6 (unit cost)
+";
+
+fn fact(text: &str) -> irs::lower::family::GroundAtom {
+    let (pred, rest) = text.split_once('(').unwrap();
+    let args = rest.trim_end_matches(')').split(", ").filter(|a| !a.is_empty()).map(str::to_string).collect();
+    irs::lower::family::GroundAtom { pred: pred.to_string(), args }
+}
+
+#[test]
+fn serving_member_exists() {
+    let (_, lowered) = serving();
+    assert!(lowered.problems[0].instances.iter().any(|i| i.member == N2));
+}
+
+#[test]
+fn serving_direct_plan_is_valid_with_cost_four() {
+    let done = run_serving(N2, DIRECT).unwrap();
+    assert_eq!(done.cost, 4.0);
+    assert_eq!(done.steps, 4);
+    assert!(done.final_state.contains(&fact("on(dining_goal, obj0)")));
+    assert!(done.final_state.contains(&fact("on(dining_goal, obj1)")));
+    assert!(!done.final_state.contains(&fact("on(kitchen_counter, obj0)")));
+    assert!(!done.final_state.contains(&fact("busy(pr2R)")));
+}
+
+#[test]
+fn serving_tray_plan_is_valid_with_cost_six() {
+    let done = run_serving(N2, TRAY).unwrap();
+    assert_eq!(done.cost, 6.0);
+    assert_eq!(done.steps, 6);
+    let want = [
+        "on(dining_goal, obj0)",
+        "on(dining_goal, obj1)",
+        "on(dining_goal, tray)",
+        "on(tray, obj0)",
+        "on(tray, obj1)",
+    ];
+    let got: Vec<String> = done.final_state.iter().map(|f| f.text()).collect();
+    assert_eq!(got, want);
+}
+
+#[test]
+fn serving_tray_plan_carried_twice_leaves_nothing_behind() {
+    let plan = format!("{TRAY}(pick pr2R tray)\n(carry pr2R tray kitchen_table)\n");
+    // The goal is no longer met, and the items moved with the tray.
+    let err = run_serving(N2, &plan).unwrap_err();
+    assert_eq!(
+        err.kind,
+        FailureKind::GoalNotReached { unmet: vec!["on(dining_goal, obj0)".into(), "on(dining_goal, obj1)".into()] }
+    );
+    assert_eq!(err.step, None);
+    assert_eq!(
+        err.to_string(),
+        "goal not reached after 8 steps: goal literals `on(dining_goal, obj0)`, `on(dining_goal, obj1)` are false"
+    );
+}
+
+#[test]
+fn swapped_steps_fail_at_the_first_with_the_false_conjunct() {
+    let plan = "(place pr2R obj0 dining_goal)\n(pick pr2R obj0)\n(pick pr2R obj1)\n(place pr2R obj1 dining_goal)\n";
+    let err = run_serving(N2, plan).unwrap_err();
+    assert_eq!(err.step, Some(1));
+    assert_eq!(err.action, "(place pr2R obj0 dining_goal)");
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "holding(pr2R, obj0)".into() });
+    assert_eq!(err.to_string(), "step 1 `(place pr2R obj0 dining_goal)`: precondition `holding(pr2R, obj0)` is false");
+}
+
+#[test]
+fn dropped_step_fails_on_the_busy_gripper() {
+    let plan = "(pick pr2R obj0)\n(pick pr2R obj1)\n(place pr2R obj1 dining_goal)\n";
+    let err = run_serving(N2, plan).unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "not busy(pr2R)".into() });
+    assert_eq!(err.to_string(), "step 2 `(pick pr2R obj1)`: precondition `not busy(pr2R)` is false");
+}
+
+#[test]
+fn wrong_object_fails_at_its_step() {
+    let plan = "(pick pr2R obj0)\n(place pr2R obj1 dining_goal)\n";
+    let err = run_serving(N2, plan).unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "holding(pr2R, obj1)".into() });
+}
+
+#[test]
+fn carry_onto_the_tray_itself_fails_on_the_inequality() {
+    let plan = "(pick pr2R tray)\n(carry pr2R tray tray)\n";
+    let err = run_serving(N2, plan).unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "tray != tray".into() });
+}
+
+#[test]
+fn unknown_action_is_reported() {
+    let plan = "(pick pr2R obj0)\n(pik pr2R obj1)\n";
+    let err = run_serving(N2, plan).unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::UnknownAction);
+    assert_eq!(err.to_string(), "step 2 `(pik pr2R obj1)`: unknown action `pik` in domain `serving`");
+}
+
+#[test]
+fn wrong_arity_is_reported() {
+    let err = run_serving(N2, "(pick pr2R)\n").unwrap_err();
+    assert_eq!(err.step, Some(1));
+    assert_eq!(err.kind, FailureKind::BadArguments);
+    assert_eq!(err.detail, "action `pick` takes 2 arguments, the step gives 1");
+}
+
+#[test]
+fn wrong_type_and_unknown_object_are_reported() {
+    let err = run_serving(N2, "(pick pr2R tray)\n(place pr2R tray dining_goal)\n").unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::BadArguments);
+    assert_eq!(err.detail, "object `tray` of type `tray` cannot bind parameter `o` of type `item`");
+    let err = run_serving(N2, "(pick pr2R obj7)\n").unwrap_err();
+    assert_eq!(err.kind, FailureKind::BadArguments);
+    assert_eq!(err.detail, "unknown object `obj7` for parameter `o`");
+}
+
+#[test]
+fn goal_not_reached_lists_the_unmet_literals() {
+    let err = run_serving(N2, "(pick pr2R obj0)\n(place pr2R obj0 dining_goal)\n").unwrap_err();
+    assert_eq!(err.step, None);
+    assert_eq!(err.kind, FailureKind::GoalNotReached { unmet: vec!["on(dining_goal, obj1)".into()] });
+    assert_eq!(err.to_string(), "goal not reached after 2 steps: goal literal `on(dining_goal, obj1)` is false");
+}
+
+#[test]
+fn empty_plan_on_an_unsolved_member_misses_the_goal() {
+    let err = run_serving(N2, "").unwrap_err();
+    assert!(matches!(err.kind, FailureKind::GoalNotReached { ref unmet } if unmet.len() == 2));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Small hand-written domains
+// ---------------------------------------------------------------------------------------------
+
+const TOY: &str = "domain toy
+type block
+type place
+constant home: place
+predicate at(b: block, p: place)
+predicate marked(b: block)
+predicate lit(p: place)
+predicate linked(a: block, b: block)
+
+action move(b: block, from: place, to: place)
+  pre at(b, from) and from != to
+  eff not at(b, _), at(b, to)
+  cost 2
+
+action touch(b: block, p: place)
+  pre at(b, p)
+  eff not at(b, _), at(b, p)
+
+action paint(p: place)
+  pre exists b: block: at(b, p)
+  eff forall b: block where at(b, p): marked(b)
+
+action light(p: place)
+  pre forall b: block: marked(b)
+  eff lit(p)
+
+action tie(a: block, b: block)
+  pre a = b or linked(a, b)
+  eff linked(b, a)
+
+action swap(p: place, q: place)
+  pre p != q
+  eff forall b: block where at(b, p): (not at(b, p), at(b, q)),
+    forall b: block where at(b, q): (not at(b, q), at(b, p))
+";
+
+const TOY_PROBLEM: &str = "problem small for toy
+object a: block
+object b: block
+object yard: place
+init at(a, home), at(b, yard), linked(a, b)
+goal at(a, yard)
+";
+
+fn run_toy(plan: &str) -> Result<Validated, Failure> {
+    let (ast, lowered) = load(TOY, TOY_PROBLEM);
+    validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps(plan))
+}
+
+fn final_facts(plan: &str) -> Vec<String> {
+    let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal linked(a, b)"));
+    let done = validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps(plan)).unwrap();
+    done.final_state.iter().map(|f| f.text()).collect()
+}
+
+#[test]
+fn action_costs_are_summed() {
+    let done = run_toy("(move a home yard)\n(touch a yard)\n").unwrap();
+    assert_eq!(done.cost, 3.0);
+}
+
+#[test]
+fn equality_in_preconditions() {
+    let err = run_toy("(move a home home)\n").unwrap_err();
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "home != home".into() });
+    // `a = b or linked(a, b)`: the first disjunct holds for equal bindings, the second for a, b.
+    assert!(final_facts("(tie a a)\n(tie a b)\n").contains(&"linked(b, a)".to_string()));
+    let err = run_toy("(tie b a)\n").unwrap_err();
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "b = a or linked(b, a)".into() });
+}
+
+#[test]
+fn wildcard_delete_removes_every_match_and_adds_come_after_deletes() {
+    let facts = final_facts("(move b yard home)\n(touch b home)\n");
+    assert!(facts.contains(&"at(b, home)".to_string()));
+    assert!(!facts.contains(&"at(b, yard)".to_string()));
+}
+
+#[test]
+fn exists_and_forall_preconditions() {
+    let err = run_toy("(paint yard)\n(light home)\n(move a home yard)\n").unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "forall b: block: marked(b)".into() });
+    let done = run_toy("(paint yard)\n(paint home)\n(light home)\n(move a home yard)\n").unwrap();
+    assert!(done.final_state.contains(&fact("lit(home)")));
+    assert!(done.final_state.contains(&fact("marked(a)")));
+    let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("init at(a, home), at(b, yard)", "init at(a, home)"));
+    let err = validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps("(paint yard)")).unwrap_err();
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "exists b: block: at(b, yard)".into() });
+}
+
+#[test]
+fn conditional_effects_read_the_state_before_the_step() {
+    // Sequential application would move `a` to the yard and straight back home.
+    let facts = final_facts("(swap home yard)\n");
+    assert!(facts.contains(&"at(a, yard)".to_string()));
+    assert!(facts.contains(&"at(b, home)".to_string()));
+    assert!(!facts.contains(&"at(a, home)".to_string()));
+    assert!(!facts.contains(&"at(b, yard)".to_string()));
+    // A filter that matches nothing applies nothing.
+    let facts = final_facts("(paint home)\n");
+    assert!(facts.contains(&"marked(a)".to_string()));
+    assert!(!facts.contains(&"marked(b)".to_string()));
+}
+
+#[test]
+fn negative_goal_literals_must_be_false() {
+    let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal not at(a, home)"));
+    let instance = &lowered.problems[0].instances[0];
+    let err = validate(&ast, &lowered.domain, instance, &[]).unwrap_err();
+    assert_eq!(err.kind, FailureKind::GoalNotReached { unmet: vec!["not at(a, home)".into()] });
+    assert!(validate(&ast, &lowered.domain, instance, &steps("(move a home yard)")).is_ok());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plan files
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn parse_plan_reads_ipc_plan_files() {
+    let text = "; a comment\n\n(PICK Pr2R obj0)  ; trailing\n0: (place pr2r obj0 tray) [1]\n(noop)\n; cost = 3 (unit cost)\n";
+    let plan = parse_plan(text).unwrap();
+    let texts: Vec<String> = plan.iter().map(Step::text).collect();
+    assert_eq!(texts, ["(pick pr2r obj0)", "(place pr2r obj0 tray)", "(noop)"]);
+}
+
+#[test]
+fn parse_plan_rejects_malformed_lines() {
+    let err = parse_plan("(pick a b)\npick a b\n").unwrap_err();
+    assert_eq!(err.line, 2);
+    assert_eq!(err.to_string(), "line 2: expected a step like `(pick pr2R obj0)`, found `pick a b`");
+    assert_eq!(parse_plan("()").unwrap_err().message, "empty step `()`");
+    assert_eq!(parse_plan("(a (b))").unwrap_err().line, 1);
+}

@@ -1,0 +1,71 @@
+//! Reading plan files in the IPC format: one `(action arg ...)` per line.
+
+use std::fmt;
+
+use crate::plan::Step;
+
+/// A line of a plan file that is not a step, a comment or blank.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PlanParseError {
+    /// 1-based line number.
+    pub line: usize,
+    pub message: String,
+}
+
+impl fmt::Display for PlanParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "line {}: {}", self.line, self.message)
+    }
+}
+
+impl std::error::Error for PlanParseError {}
+
+/// Parses a plan: one `(action arg ...)` per line; `;` starts a comment (so the IPC's trailing
+/// `; cost = N (unit cost)` line is ignored); blank lines are skipped; names are lowercased. A
+/// leading `N:` step index and a trailing `[D]` duration, as temporal planners write them, are
+/// accepted and ignored.
+pub fn parse_plan(text: &str) -> Result<Vec<Step>, PlanParseError> {
+    let mut steps = Vec::new();
+    for (index, raw) in text.lines().enumerate() {
+        let line = index + 1;
+        let err = |message: String| PlanParseError { line, message };
+        let code = raw.split(';').next().unwrap_or_default().trim();
+        if code.is_empty() {
+            continue;
+        }
+        let code = strip_index(code);
+        let code = strip_duration(code);
+        let Some(inner) = code.strip_prefix('(').and_then(|rest| rest.strip_suffix(')')) else {
+            return Err(err(format!("expected a step like `(pick pr2R obj0)`, found `{code}`")));
+        };
+        if inner.contains(['(', ')']) {
+            return Err(err(format!("a step is one flat `(action arg ...)`, found `{code}`")));
+        }
+        let mut words = inner.split_whitespace().map(str::to_lowercase);
+        let Some(action) = words.next() else {
+            return Err(err("empty step `()`".to_string()));
+        };
+        steps.push(Step { action, args: words.collect() });
+    }
+    Ok(steps)
+}
+
+/// `0.001: (pick a b)` → `(pick a b)`; a line without a numeric `N:` prefix is returned as is.
+fn strip_index(code: &str) -> &str {
+    match code.split_once(':') {
+        Some((prefix, rest))
+            if !prefix.trim().is_empty() && prefix.trim().chars().all(|c| c.is_ascii_digit() || c == '.') =>
+        {
+            rest.trim()
+        }
+        _ => code,
+    }
+}
+
+/// `(pick a b) [1]` → `(pick a b)`.
+fn strip_duration(code: &str) -> &str {
+    match code.rfind('[') {
+        Some(at) if code.ends_with(']') => code.get(..at).unwrap_or(code).trim_end(),
+        _ => code,
+    }
+}
