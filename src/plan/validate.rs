@@ -212,6 +212,12 @@ struct Pattern {
 }
 
 impl Pattern {
+    /// The fact itself when the pattern has no `_`, so that it can be looked up directly.
+    fn ground(&self) -> Option<GroundAtom> {
+        let args = self.args.iter().cloned().collect::<Option<Vec<String>>>()?;
+        Some(GroundAtom { pred: self.pred.clone(), args })
+    }
+
     fn matches(&self, fact: &GroundAtom) -> bool {
         fact.pred == self.pred
             && fact.args.len() == self.args.len()
@@ -276,7 +282,10 @@ impl Ctx<'_> {
             Cond::Atom(atom) => {
                 let pattern = self.pattern(atom, env);
                 match atom.qualifier {
-                    None => state.iter().any(|fact| pattern.matches(fact)),
+                    None => match pattern.ground() {
+                        Some(fact) => state.contains(&fact),
+                        None => state.iter().any(|fact| pattern.matches(fact)),
+                    },
                     Some(Qualifier::Init) => self.instance.init.iter().any(|fact| pattern.matches(fact)),
                     Some(Qualifier::Goal) => {
                         self.instance.goal.iter().any(|literal| literal.positive && pattern.matches(&literal.atom))

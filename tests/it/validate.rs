@@ -333,3 +333,31 @@ fn parse_plan_rejects_malformed_lines() {
     assert_eq!(parse_plan("()").unwrap_err().message, "empty step `()`");
     assert_eq!(parse_plan("(a (b))").unwrap_err().line, 1);
 }
+
+#[test]
+fn every_serving_member_accepts_the_direct_and_the_tray_plan() {
+    let (ast, lowered) = serving();
+    let instances = &lowered.problems[0].instances;
+    assert_eq!(instances.len(), 45);
+    for instance in instances {
+        let items: Vec<&String> = instance.objects.iter().filter(|(_, t)| *t == "item").map(|(n, _)| n).collect();
+        let region = instance.objects.iter().find(|(_, t)| *t == "region").map(|(n, _)| n.clone()).unwrap();
+        let mut direct = String::new();
+        let mut tray = String::new();
+        for item in &items {
+            direct.push_str(&format!("(pick pr2R {item})\n(place pr2R {item} {region})\n"));
+            tray.push_str(&format!("(pick pr2R {item})\n(place pr2R {item} tray)\n"));
+        }
+        tray.push_str(&format!("(pick pr2R tray)\n(carry pr2R tray {region})\n"));
+        let n = items.len() as f64;
+        let done = validate(&ast, &lowered.domain, instance, &steps(&direct)).unwrap();
+        assert_eq!(done.cost, 2.0 * n, "{}", instance.member);
+        let done = validate(&ast, &lowered.domain, instance, &steps(&tray)).unwrap();
+        assert_eq!(done.cost, 2.0 * n + 2.0, "{}", instance.member);
+        // Without its last step, neither plan reaches the goal.
+        let mut short = steps(&tray);
+        short.pop();
+        let err = validate(&ast, &lowered.domain, instance, &short).unwrap_err();
+        assert_eq!(err.kind, FailureKind::GoalNotReached { unmet: instance.goal.iter().map(|g| g.atom.text()).collect() });
+    }
+}
