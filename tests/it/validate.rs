@@ -361,3 +361,33 @@ fn every_serving_member_accepts_the_direct_and_the_tray_plan() {
         assert_eq!(err.kind, FailureKind::GoalNotReached { unmet: instance.goal.iter().map(|g| g.atom.text()).collect() });
     }
 }
+
+#[test]
+fn handover_plans_through_the_helper_and_the_zone_rule() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/handover");
+    let (ast, lowered) = load(
+        &std::fs::read_to_string(root.join("domain.irsd")).unwrap(),
+        &std::fs::read_to_string(root.join("handover.irsp")).unwrap(),
+    );
+    let instance = &lowered.problems[0].instances[0];
+    let items: Vec<&String> = instance.objects.iter().filter(|(_, t)| *t == "item").map(|(n, _)| n).collect();
+    let mut plan = String::new();
+    for item in &items {
+        plan.push_str(&format!(
+            "(pick pr2R {item})\n(place pr2R {item} table_panda)\n\
+             (handover_pick panda_gripper {item} table_panda)\n(place panda_gripper {item} goal_area)\n"
+        ));
+    }
+    let done = validate(&ast, &lowered.domain, instance, &steps(&plan)).unwrap();
+    assert_eq!(done.cost, 4.0 * items.len() as f64);
+    // The PR2 may put items on the helper's table but never take them from it.
+    let item = items[0];
+    let bad = format!("(pick pr2R {item})\n(place pr2R {item} table_panda)\n(pick pr2R {item})\n");
+    let err = validate(&ast, &lowered.domain, instance, &steps(&bad)).unwrap_err();
+    assert_eq!(err.step, Some(3));
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: format!("not exists z: zone: on(z, {item})") });
+    // The helper cannot take an item that is not on its table.
+    let bad = format!("(handover_pick panda_gripper {item} table_panda)\n");
+    let err = validate(&ast, &lowered.domain, instance, &steps(&bad)).unwrap_err();
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: format!("on(table_panda, {item})") });
+}
