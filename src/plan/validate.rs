@@ -100,7 +100,8 @@ pub fn validate(
     for (index, step) in plan.iter().enumerate() {
         let number = index + 1;
         let shown = shown_step(&ctx, actions.keys().copied(), step).text();
-        let fail = |kind: FailureKind, detail: String| Failure { step: Some(number), action: shown.clone(), kind, detail };
+        let fail =
+            |kind: FailureKind, detail: String| Failure { step: Some(number), action: shown.clone(), kind, detail };
         let Some(action) = resolve_name(&step.action, actions.keys().copied()).and_then(|name| actions.get(name))
         else {
             return Err(fail(

@@ -9,6 +9,14 @@ use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 
 fn load(domain_text: &str, problem_text: &str) -> (DomainFile, Lowered) {
+    let (ast, lowered) = load_unchecked(domain_text, problem_text);
+    assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
+    (ast, lowered)
+}
+
+/// Parses and lowers without requiring the lowering to be clean: the validator must cope with
+/// domains that `irsc check` would reject.
+fn load_unchecked(domain_text: &str, problem_text: &str) -> (DomainFile, Lowered) {
     let domain_file = SourceFile::new("domain.irsd", domain_text);
     let problem_file = SourceFile::new("problem.irsp", problem_text);
     let domain = irs::syntax::parse_domain(&domain_file);
@@ -21,9 +29,7 @@ fn load(domain_text: &str, problem_text: &str) -> (DomainFile, Lowered) {
         problems: vec![(problem_file, problem.ast.unwrap())],
         rules: Vec::new(),
     };
-    let lowered = lower_unit(&unit);
-    assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
-    (domain_ast, lowered)
+    (domain_ast, lower_unit(&unit))
 }
 
 fn serving() -> (DomainFile, Lowered) {
@@ -91,13 +97,8 @@ fn serving_tray_plan_is_valid_with_cost_six() {
     let done = run_serving(N2, TRAY).unwrap();
     assert_eq!(done.cost, 6.0);
     assert_eq!(done.steps, 6);
-    let want = [
-        "on(dining_goal, obj0)",
-        "on(dining_goal, obj1)",
-        "on(dining_goal, tray)",
-        "on(tray, obj0)",
-        "on(tray, obj1)",
-    ];
+    let want =
+        ["on(dining_goal, obj0)", "on(dining_goal, obj1)", "on(dining_goal, tray)", "on(tray, obj0)", "on(tray, obj1)"];
     let got: Vec<String> = done.final_state.iter().map(|f| f.text()).collect();
     assert_eq!(got, want);
 }
@@ -319,7 +320,8 @@ fn negative_goal_literals_must_be_false() {
 
 #[test]
 fn parse_plan_reads_ipc_plan_files() {
-    let text = "; a comment\n\n(PICK Pr2R obj0)  ; trailing\n0: (place pr2r obj0 tray) [1]\n(noop)\n; cost = 3 (unit cost)\n";
+    let text =
+        "; a comment\n\n(PICK Pr2R obj0)  ; trailing\n0: (place pr2r obj0 tray) [1]\n(noop)\n; cost = 3 (unit cost)\n";
     let plan = parse_plan(text).unwrap();
     let texts: Vec<String> = plan.iter().map(Step::text).collect();
     assert_eq!(texts, ["(pick pr2r obj0)", "(place pr2r obj0 tray)", "(noop)"]);
@@ -358,7 +360,10 @@ fn every_serving_member_accepts_the_direct_and_the_tray_plan() {
         let mut short = steps(&tray);
         short.pop();
         let err = validate(&ast, &lowered.domain, instance, &short).unwrap_err();
-        assert_eq!(err.kind, FailureKind::GoalNotReached { unmet: instance.goal.iter().map(|g| g.atom.text()).collect() });
+        assert_eq!(
+            err.kind,
+            FailureKind::GoalNotReached { unmet: instance.goal.iter().map(|g| g.atom.text()).collect() }
+        );
     }
 }
 
@@ -390,4 +395,34 @@ fn handover_plans_through_the_helper_and_the_zone_rule() {
     let bad = format!("(handover_pick panda_gripper {item} table_panda)\n");
     let err = validate(&ast, &lowered.domain, instance, &steps(&bad)).unwrap_err();
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: format!("on(table_panda, {item})") });
+}
+
+#[test]
+fn count_comparisons_in_preconditions() {
+    let domain = TOY.replace(
+        "action light(p: place)\n  pre forall b: block: marked(b)",
+        "action light(p: place)\n  pre count(b: block where marked(b)) >= 2",
+    );
+    let (ast, lowered) = load(&domain, TOY_PROBLEM);
+    let instance = &lowered.problems[0].instances[0];
+    let err = validate(&ast, &lowered.domain, instance, &steps("(paint yard)\n(light home)")).unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "count(b: block where marked(b)) >= 2".into() });
+    let plan = "(paint yard)\n(paint home)\n(light home)\n(move a home yard)";
+    assert!(validate(&ast, &lowered.domain, instance, &steps(plan)).is_ok());
+}
+
+#[test]
+fn geometric_features_are_reported_as_unsupported() {
+    let domain = TOY.replace(
+        "action light(p: place)\n  pre forall b: block: marked(b)",
+        "action light(p: place)\n  pre distance(a, b) < 1",
+    );
+    // Lowering rejects `distance` in a precondition; the validator must still not guess.
+    let (ast, lowered) = load_unchecked(&domain, TOY_PROBLEM);
+    assert!(!lowered.diags.is_empty());
+    let instance = &lowered.problems[0].instances[0];
+    let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
+    assert_eq!(err.kind, FailureKind::Unsupported);
+    assert_eq!(err.to_string(), "step 1 `(light home)`: `distance` cannot be evaluated on a symbolic state");
 }
