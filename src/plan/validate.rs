@@ -86,14 +86,13 @@ pub fn validate(
     instance: &Instance,
     plan: &[Step],
 ) -> Result<Validated, Failure> {
-    let actions: BTreeMap<&str, &ActionDecl> = domain_ast
-        .items
-        .iter()
-        .filter_map(|item| match item {
-            DomainItem::Action(action) => Some((action.name.name.as_str(), action)),
-            _ => None,
-        })
-        .collect();
+    // The first declaration of a name wins, as in lowering, which reports the duplicate.
+    let mut actions: BTreeMap<&str, &ActionDecl> = BTreeMap::new();
+    for item in &domain_ast.items {
+        if let DomainItem::Action(action) = item {
+            actions.entry(action.name.name.as_str()).or_insert(action);
+        }
+    }
     let ctx = Ctx { domain, instance };
     let mut state: State = instance.init.iter().cloned().collect();
     let mut cost = 0.0;
@@ -226,6 +225,39 @@ impl Pattern {
     }
 }
 
+/// The odometer behind [`Ctx::bindings`].
+struct Bindings<'a> {
+    domains: Vec<(&'a str, Vec<&'a str>)>,
+    indices: Vec<usize>,
+    env: Env,
+    done: bool,
+}
+
+impl Iterator for Bindings<'_> {
+    type Item = Env;
+
+    fn next(&mut self) -> Option<Env> {
+        if self.done {
+            return None;
+        }
+        let mut binding = self.env.clone();
+        for ((name, objects), index) in self.domains.iter().zip(&self.indices) {
+            binding.insert((*name).to_string(), (*objects.get(*index)?).to_string());
+        }
+        // Advance the last variable first; when every position wraps, all bindings are out.
+        self.done = true;
+        for ((_, objects), index) in self.domains.iter().zip(self.indices.iter_mut()).rev() {
+            *index += 1;
+            if *index < objects.len() {
+                self.done = false;
+                break;
+            }
+            *index = 0;
+        }
+        Some(binding)
+    }
+}
+
 struct Ctx<'a> {
     domain: &'a Domain,
     instance: &'a Instance,
@@ -255,22 +287,13 @@ impl Ctx<'_> {
     }
 
     /// Every binding of `vars` to objects of their types, extending `env`, in lexicographic order.
-    fn bindings(&self, vars: &[TypedVar], env: &Env) -> Vec<Env> {
-        let mut out = vec![env.clone()];
-        for var in vars {
-            let objects = self.objects_of(&var.ty.name);
-            out = out
-                .iter()
-                .flat_map(|partial| {
-                    objects.iter().map(move |object| {
-                        let mut next = partial.clone();
-                        next.insert(var.name.name.clone(), (*object).to_string());
-                        next
-                    })
-                })
-                .collect();
-        }
-        out
+    /// Bindings are produced one at a time, so a quantifier over several variables never holds
+    /// the whole product in memory, and `exists` stops at the first witness.
+    fn bindings<'s>(&'s self, vars: &'s [TypedVar], env: &Env) -> Bindings<'s> {
+        let domains: Vec<(&'s str, Vec<&'s str>)> =
+            vars.iter().map(|var| (var.name.name.as_str(), self.objects_of(&var.ty.name))).collect();
+        let done = domains.iter().any(|(_, objects)| objects.is_empty());
+        Bindings { indices: vec![0; domains.len()], domains, env: env.clone(), done }
     }
 
     /// Whether `cond` holds in `state` under `env`.

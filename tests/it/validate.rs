@@ -426,3 +426,24 @@ fn geometric_features_are_reported_as_unsupported() {
     assert_eq!(err.kind, FailureKind::Unsupported);
     assert_eq!(err.to_string(), "step 1 `(light home)`: `distance` cannot be evaluated on a symbolic state");
 }
+
+#[test]
+fn quantifiers_over_several_variables() {
+    let domain = TOY.replace(
+        "action light(p: place)\n  pre forall b: block: marked(b)",
+        "action light(p: place)\n  pre (exists x: block, y: block: linked(y, x)) and forall x: block, y: block where linked(x, y): marked(y)",
+    );
+    let (ast, lowered) = load(&domain, TOY_PROBLEM);
+    let instance = &lowered.problems[0].instances[0];
+    let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
+    assert_eq!(
+        err.kind,
+        FailureKind::PreconditionFalse { conjunct: "forall x: block, y: block where linked(x, y): marked(y)".into() }
+    );
+    // Only `b` needs marking: `linked(a, b)` is the only link.
+    assert!(validate(&ast, &lowered.domain, instance, &steps("(paint yard)\n(light home)\n(move a home yard)")).is_ok());
+    let (ast, lowered) = load(&domain, &TOY_PROBLEM.replace(", linked(a, b)", ""));
+    let instance = &lowered.problems[0].instances[0];
+    let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
+    assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "exists x: block, y: block: linked(y, x)".into() });
+}
