@@ -5,6 +5,7 @@ mod check;
 mod explain;
 mod fmt;
 mod kg;
+mod validate;
 
 use std::io::{IsTerminal, Write};
 
@@ -65,6 +66,8 @@ pub enum Command {
     Explain(explain::Args),
     /// Print the knowledge graph built from files.
     Kg(kg::Args),
+    /// Replay a plan against a domain and a problem member (exit 0 valid, 1 invalid).
+    Validate(validate::Args),
 }
 
 /// Runs `irsc` with the process's arguments.
@@ -83,6 +86,7 @@ pub fn main() -> ExitStatus {
         Command::Fmt(args) => fmt::run(&ctx, args),
         Command::Explain(args) => explain::run(&ctx, args),
         Command::Kg(args) => kg::run(&ctx, args),
+        Command::Validate(args) => validate::run(&ctx, args),
     }
 }
 

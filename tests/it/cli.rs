@@ -712,3 +712,51 @@ fn every_rust_file_starts_with_a_module_doc_line() {
     offenders.sort();
     assert!(offenders.is_empty(), "these files do not start with a `//!` line: {offenders:?}");
 }
+
+#[test]
+fn validate_accepts_a_valid_plan_and_names_the_failing_step_of_an_invalid_one() {
+    let sandbox = Sandbox::new("validate");
+    sandbox.copy("domains/serving/domain.irsd");
+    sandbox.copy("domains/serving/serving.irsp");
+    let args = |plan: &'static str| {
+        [
+            "validate",
+            "domains/serving/domain.irsd",
+            "domains/serving/serving.irsp",
+            plan,
+            "--scenario",
+            "n=2,goal_at=dining",
+        ]
+    };
+    // The reference's tray plan for two items: load both, pick the tray up, carry it.
+    sandbox.write(
+        "tray.plan",
+        "; the tray plan\n(pick pr2R obj0)\n(place pr2R obj0 tray)\n(pick pr2R obj1)\n(place pr2R obj1 tray)\n\
+         (pick pr2R tray)\n(carry pr2R tray dining_goal)\n",
+    );
+    let run = sandbox.run(&args("tray.plan"));
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert_eq!(run.stdout, "plan valid for `n=2,goal_at=dining,tray_at=counter`: 6 steps, cost 6\n");
+    // Placing an item the gripper does not hold fails at that step, naming the false conjunct.
+    sandbox.write("bad.plan", "(pick pr2R obj0)\n(place pr2R obj1 dining_goal)\n");
+    let run = sandbox.run(&args("bad.plan"));
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stdout.contains("step 2 `(place pr2R obj1 dining_goal)`: precondition `holding(pr2R, obj1)` is false"));
+    let run = sandbox.run(&[&["--format", "json"][..], &args("bad.plan")[..]].concat());
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    let value: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!((value["valid"].as_bool(), value["step"].as_u64()), (Some(false), Some(2)));
+    // A plan that never reaches the goal, a member that does not exist, a missing plan file.
+    sandbox.write("short.plan", "(pick pr2R obj0)\n");
+    assert_eq!(sandbox.run(&args("short.plan")).code, 1);
+    let run = sandbox.run(&[
+        "validate",
+        "domains/serving/domain.irsd",
+        "domains/serving/serving.irsp",
+        "tray.plan",
+        "--scenario",
+        "n=9",
+    ]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    assert_eq!(sandbox.run(&args("missing.plan")).code, 2);
+}
