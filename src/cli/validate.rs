@@ -50,7 +50,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
                 unit.domain = Some((input.file, domain));
             }
             (FileKind::Problem, Some(ast::AnyFile::Problem(problem))) => unit.problems.push((input.file, problem)),
-            (kind, _) if kind == FileKind::Rules => {
+            (FileKind::Rules, _) => {
                 error(&format!("`{}` is a rule file; validate takes a domain, a problem and a plan", input.file.path));
                 return Err(ExitStatus::Error);
             }
