@@ -1,1 +1,259 @@
 //! Integration tests: pddl.
+//!
+//! Every IPC benchmark under ../shared/benchmarks/ipc must read without diagnostics and lower
+//! without errors; hand-written inputs check the rejected requirements and constructs, bad
+//! syntax and the nesting bound.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use irs::diag::render::plain;
+use irs::lower::{lower_unit, Unit};
+use irs::pddl;
+use irs::source::SourceFile;
+use irs::syntax::ast::{DomainItem, Effect};
+
+/// The benchmarks sit beside the main checkout (`../shared`); from a worktree under /work/wt
+/// they are one level further up.
+const IPC: &[&str] = &["../shared/benchmarks/ipc", "../../shared/benchmarks/ipc"];
+
+fn load(path: &Path) -> Arc<SourceFile> {
+    SourceFile::new(path.display().to_string(), std::fs::read_to_string(path).unwrap())
+}
+
+/// Each benchmark folder: its domain file and its problems. A folder either has one
+/// `domain.pddl` for all problems, or a domain per problem named `domain_P.pddl`/`P-domain.pddl`.
+fn benchmark_pairs(dir: &Path) -> Vec<(PathBuf, PathBuf)> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "pddl"))
+        .collect();
+    files.sort();
+    let is_domain = |p: &Path| p.file_name().unwrap().to_str().unwrap().contains("domain");
+    let shared = dir.join("domain.pddl");
+    let mut pairs = Vec::new();
+    for problem in files.iter().filter(|p| !is_domain(p)) {
+        let stem = problem.file_stem().unwrap().to_str().unwrap();
+        let candidates =
+            [dir.join(format!("domain_{stem}.pddl")), dir.join(format!("{stem}-domain.pddl")), shared.clone()];
+        let domain = candidates.into_iter().find(|c| c.exists());
+        let domain = domain.unwrap_or_else(|| panic!("no domain file for {}", problem.display()));
+        pairs.push((domain, problem.clone()));
+    }
+    pairs
+}
+
+#[test]
+fn every_ipc_benchmark_reads_and_lowers() {
+    let Some(root) = IPC.iter().map(Path::new).find(|p| p.is_dir()) else {
+        eprintln!("skipping: the IPC benchmark folder ({}) is absent", IPC.join(" or "));
+        return;
+    };
+    let mut dirs: Vec<PathBuf> =
+        std::fs::read_dir(root).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir()).collect();
+    dirs.sort();
+    assert!(dirs.len() >= 10, "expected the IPC folders, found {dirs:?}");
+    let mut problems = 0;
+    let mut rejected = 0;
+    let mut failures = Vec::new();
+    for dir in &dirs {
+        let pairs = benchmark_pairs(dir);
+        assert!(!pairs.is_empty(), "no problems in {}", dir.display());
+        // Elevators charges `(increase (total-cost) (travel-slow ?f1 ?f2))`, a cost read from the
+        // problem's numeric facts; only constant costs are supported (docs/reference/pddl.md),
+        // so its files must be rejected with the numeric-fluent code and nothing else.
+        let numeric_costs = dir.file_name().unwrap().to_str().unwrap().starts_with("elevators");
+        for (domain_path, problem_path) in pairs {
+            let domain_file = load(&domain_path);
+            let domain = pddl::parse_domain(&domain_file);
+            let file = load(&problem_path);
+            let problem = pddl::parse_problem(&file);
+            if numeric_costs {
+                let codes: Vec<_> = domain.diags.iter().chain(&problem.diags).map(|d| d.code.code).collect();
+                if codes.is_empty() || codes.iter().any(|c| *c != "E0505") {
+                    failures.push(format!("{}: expected only E0505, got {codes:?}", problem_path.display()));
+                }
+                rejected += 1;
+                continue;
+            }
+            for (path, diags) in [(&domain_path, &domain.diags), (&problem_path, &problem.diags)] {
+                if !diags.is_empty() {
+                    failures.push(format!("{}:\n{}", path.display(), plain(diags)));
+                }
+            }
+            let (Some(domain), Some(problem)) = (domain.ast, problem.ast) else { continue };
+            if problem.domain.name != domain.name.name {
+                failures.push(format!(
+                    "{}: domain name {} != {}",
+                    problem_path.display(),
+                    problem.domain.name,
+                    domain.name.name
+                ));
+            }
+            let unit = Unit { domain: Some((domain_file, domain)), problems: vec![(file, problem)], rules: Vec::new() };
+            let lowered = lower_unit(&unit);
+            let errors: Vec<_> = lowered.diags.iter().filter(|d| d.is_error()).cloned().collect();
+            if !errors.is_empty() {
+                failures.push(format!("{}:\n{}", problem_path.display(), plain(&errors)));
+            } else if lowered.problems[0].instances.len() != 1 {
+                failures.push(format!("{}: not exactly one instance", problem_path.display()));
+            } else {
+                problems += 1;
+            }
+        }
+    }
+    eprintln!("{problems} IPC problems read and lowered, {rejected} rejected for numeric costs");
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    assert!(problems >= 300, "only {problems} problems found");
+}
+
+fn domain_codes(text: &str) -> Vec<&'static str> {
+    let file = SourceFile::new("t.pddl", text);
+    pddl::parse_domain(&file).diags.iter().map(|d| d.code.code).collect()
+}
+
+fn problem_codes(text: &str) -> Vec<&'static str> {
+    let file = SourceFile::new("t.pddl", text);
+    pddl::parse_problem(&file).diags.iter().map(|d| d.code.code).collect()
+}
+
+#[test]
+fn unsupported_requirements_are_named() {
+    let file = SourceFile::new("t.pddl", "(define (domain d) (:requirements :strips :durative-actions :fluents))");
+    let diags = pddl::parse_domain(&file).diags;
+    let messages: Vec<_> = diags.iter().map(|d| (d.code.code, d.message.clone())).collect();
+    assert_eq!(
+        messages,
+        vec![
+            ("E0502", "unsupported PDDL requirement `:durative-actions`".to_string()),
+            ("E0502", "unsupported PDDL requirement `:fluents`".to_string()),
+        ]
+    );
+    assert!(diags[0].help.as_deref().unwrap().contains(":conditional-effects"));
+    assert!(domain_codes("(define (domain d) (:requirements :adl :typing :action-costs))").is_empty());
+    assert_eq!(problem_codes("(define (problem p) (:domain d) (:requirements :derived-predicates))"), ["E0502"]);
+}
+
+#[test]
+fn bad_syntax_is_reported_with_spans() {
+    let text = "(define (domain d) (:predicates (p ?x))";
+    let file = SourceFile::new("t.pddl", text);
+    let parsed = pddl::parse_domain(&file);
+    assert_eq!(parsed.diags.len(), 1);
+    assert_eq!(parsed.diags[0].code.code, "E0501");
+    assert_eq!(parsed.diags[0].primary.span.start, 0);
+    // The unclosed list is repaired, so the predicate is still read.
+    assert_eq!(parsed.ast.unwrap().items.len(), 1);
+    assert_eq!(domain_codes("(define (domain d)))"), ["E0501"]);
+    assert_eq!(domain_codes("(define (problem d))"), ["E0501"]);
+    assert_eq!(domain_codes(""), ["E0501"]);
+    assert_eq!(domain_codes("(define (domain d) (:derived (p ?x) (q ?x)))"), ["E0503"]);
+    assert_eq!(domain_codes("(define (domain d) (:predicates (p ?x - (either a b))))"), ["E0503"]);
+    assert_eq!(domain_codes("(define (domain d) (:predicates (p x)))"), ["E0501"]);
+    assert_eq!(problem_codes("(define (problem p) (:domain d) (:goal (or (p a) (q b))))"), ["E0503"]);
+    assert_eq!(problem_codes("(define (problem p) (:goal (p a)))"), ["E0501"]);
+}
+
+#[test]
+fn numeric_fluents_are_rejected() {
+    let base = "(define (domain d) (:requirements :action-costs) (:functions (total-cost) - number (fuel ?x)))";
+    assert_eq!(domain_codes(base), ["E0505"]);
+    let computed = "(define (domain d) (:action a :parameters (?x) :effect (increase (total-cost) (f ?x))))";
+    assert_eq!(domain_codes(computed), ["E0505"]);
+    let init =
+        "(define (problem p) (:domain d) (:init (= (total-cost) 0) (= (fuel a) 3)) (:metric minimize (total-cost)))";
+    assert_eq!(problem_codes(init), ["E0505"]);
+    assert_eq!(problem_codes("(define (problem p) (:domain d) (:metric maximize (total-cost)))"), ["E0503"]);
+}
+
+#[test]
+fn deep_nesting_is_rejected_without_crashing() {
+    let depth = 100_000;
+    let text = format!("(define (domain d) (:action a :precondition {}{}))", "(and ".repeat(depth), ")".repeat(depth));
+    assert_eq!(domain_codes(&text), ["E0504"]);
+    let fine = format!("(define (domain d) (:action a :precondition {}(p){}))", "(and ".repeat(100), ")".repeat(100));
+    assert!(domain_codes(&fine).is_empty());
+}
+
+#[test]
+fn actions_map_to_our_ast() {
+    let text = "; a comment\n(DEFINE (DOMAIN Demo)
+      (:requirements :strips :typing :equality :conditional-effects :action-costs)
+      (:types ball room - object heavy - ball either-t - (either ball room))
+      (:constants hall - room)
+      (:predicates (at ?b - ball ?r - room) (in ?b - ball) (lit ?r - room))
+      (:functions (total-cost) - number)
+      (:action Move :parameters (?b - ball ?from ?to - room)
+        :precondition (and (at ?b ?from) (not (= ?from ?to)) (imply (lit ?to) (in ?b)))
+        :effect (and (at ?b ?to) (not (at ?b ?from)) (increase (total-cost) 3)
+                     (when (lit ?to) (not (in ?b)))
+                     (forall (?r - room) (when (lit ?r) (not (lit ?r)))))))";
+    let file = SourceFile::new("t.pddl", text);
+    let parsed = pddl::parse_domain(&file);
+    assert!(parsed.diags.is_empty(), "{}", plain(&parsed.diags));
+    let domain = parsed.ast.unwrap();
+    assert_eq!(domain.name.name, "demo");
+    let types: Vec<_> = domain
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            DomainItem::Type(t) => {
+                Some((t.name.name.clone(), t.supertypes.iter().map(|s| s.name.clone()).collect::<Vec<_>>()))
+            }
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        types,
+        vec![
+            ("ball".to_string(), vec![]),
+            ("room".to_string(), vec![]),
+            ("heavy".to_string(), vec!["ball".to_string()]),
+            ("either-t".to_string(), vec!["ball".to_string(), "room".to_string()]),
+        ]
+    );
+    let preds: Vec<_> = domain
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            DomainItem::Predicate(p) => Some(p.name.name.clone()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(preds, ["at", "in_", "lit"]);
+    let action = domain
+        .items
+        .iter()
+        .find_map(|i| match i {
+            DomainItem::Action(a) => Some(a),
+            _ => None,
+        })
+        .unwrap();
+    assert_eq!(action.name.name, "move");
+    assert_eq!(
+        action.params.iter().map(|p| (p.name.name.as_str(), p.ty.name.as_str())).collect::<Vec<_>>(),
+        [("b", "ball"), ("from", "room"), ("to", "room")]
+    );
+    assert_eq!(action.cost.as_ref().map(|c| (c.value, c.int)), Some((3.0, true)));
+    assert_eq!(action.effects.len(), 4);
+    assert!(matches!(&action.effects[2], Effect::Forall { vars, filter: Some(_), .. } if vars.is_empty()));
+    assert!(matches!(&action.effects[3], Effect::Forall { vars, filter: Some(_), .. } if vars.len() == 1));
+    // The whole thing lowers against a small problem.
+    let problem_text = "(define (problem p1) (:domain demo) (:objects b1 - heavy kitchen - room)
+      (:init (at b1 hall) (lit kitchen) (= (total-cost) 0))
+      (:goal (and (at b1 kitchen) (not (in b1)))) (:metric minimize (total-cost)))";
+    let problem_file = SourceFile::new("p.pddl", problem_text);
+    let parsed = pddl::parse_problem(&problem_file);
+    assert!(parsed.diags.is_empty(), "{}", plain(&parsed.diags));
+    let unit = Unit {
+        domain: Some((Arc::clone(&file), domain)),
+        problems: vec![(problem_file, parsed.ast.unwrap())],
+        rules: Vec::new(),
+    };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.iter().all(|d| !d.is_error()), "{}", plain(&lowered.diags));
+    let instance = &lowered.problems[0].instances[0];
+    assert_eq!(instance.init.len(), 2);
+    assert_eq!(instance.goal.len(), 2);
+}

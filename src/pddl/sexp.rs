@@ -1,0 +1,133 @@
+//! The s-expression reader under the PDDL front-end: tokens to a tree, lowercased, depth-bounded.
+
+use std::sync::Arc;
+
+use super::codes;
+use crate::diag::Diag;
+use crate::source::{SourceFile, Span};
+
+/// Deeper nesting than this is rejected: the converters walk the tree recursively, so bounding
+/// the tree's depth here bounds their stack too.
+pub const MAX_DEPTH: usize = 256;
+
+/// One node: a symbol (lowercased, PDDL is case-insensitive) or a parenthesised list.
+#[derive(Clone, Debug)]
+pub enum Sexp {
+    Atom(String, Span),
+    List(Vec<Sexp>, Span),
+}
+
+impl Sexp {
+    pub fn span(&self) -> Span {
+        match self {
+            Sexp::Atom(_, span) | Sexp::List(_, span) => *span,
+        }
+    }
+
+    /// The symbol, if this is one.
+    pub fn atom(&self) -> Option<&str> {
+        match self {
+            Sexp::Atom(text, _) => Some(text),
+            Sexp::List(..) => None,
+        }
+    }
+
+    /// The elements, if this is a list.
+    pub fn list(&self) -> Option<&[Sexp]> {
+        match self {
+            Sexp::List(items, _) => Some(items),
+            Sexp::Atom(..) => None,
+        }
+    }
+
+    /// The head symbol of a list, e.g. `and` for `(and ...)`.
+    pub fn head(&self) -> Option<&str> {
+        self.list().and_then(|items| items.first()).and_then(Sexp::atom)
+    }
+}
+
+/// Reads every top-level expression of the file. Unbalanced parentheses are reported and
+/// repaired (an unclosed list is closed at the end of the file, a stray `)` is skipped), so a
+/// tree always comes back; `None` only if nesting exceeded [`MAX_DEPTH`].
+pub fn read(file: &Arc<SourceFile>, diags: &mut Vec<Diag>) -> Option<Vec<Sexp>> {
+    let text: &str = &file.text;
+    let bytes = text.as_bytes();
+    // Open lists as (start offset, elements), innermost last; the bottom entry is the file.
+    let mut stack: Vec<(usize, Vec<Sexp>)> = vec![(0, Vec::new())];
+    let mut pos = 0;
+    while let Some(&byte) = bytes.get(pos) {
+        match byte {
+            b';' => {
+                while bytes.get(pos).is_some_and(|&b| b != b'\n') {
+                    pos += 1;
+                }
+            }
+            b'(' => {
+                if stack.len() > MAX_DEPTH {
+                    diags.push(
+                        Diag::new(
+                            &codes::PDDL_NESTING_TOO_DEEP,
+                            file,
+                            Span::new(pos, pos + 1),
+                            format!("parentheses nested more than {MAX_DEPTH} levels deep"),
+                            "this list is too deep",
+                        )
+                        .with_help("flatten the expression; real domains nest a few dozen levels at most"),
+                    );
+                    return None;
+                }
+                stack.push((pos, Vec::new()));
+                pos += 1;
+            }
+            b')' => {
+                if stack.len() > 1 {
+                    if let Some((start, items)) = stack.pop() {
+                        let node = Sexp::List(items, Span::new(start, pos + 1));
+                        if let Some((_, parent)) = stack.last_mut() {
+                            parent.push(node);
+                        }
+                    }
+                } else {
+                    diags.push(Diag::new(
+                        &codes::PDDL_SYNTAX_ERROR,
+                        file,
+                        Span::new(pos, pos + 1),
+                        "unmatched `)`",
+                        "no list is open here",
+                    ));
+                }
+                pos += 1;
+            }
+            byte if byte.is_ascii_whitespace() => pos += 1,
+            _ => {
+                let start = pos;
+                while bytes.get(pos).is_some_and(|&b| !b.is_ascii_whitespace() && b != b'(' && b != b')' && b != b';') {
+                    pos += 1;
+                }
+                let word = text.get(start..pos).unwrap_or_default().to_lowercase();
+                if let Some((_, items)) = stack.last_mut() {
+                    items.push(Sexp::Atom(word, Span::new(start, pos)));
+                }
+            }
+        }
+    }
+    while stack.len() > 1 {
+        if let Some((start, items)) = stack.pop() {
+            diags.push(
+                Diag::new(
+                    &codes::PDDL_SYNTAX_ERROR,
+                    file,
+                    Span::new(start, start + 1),
+                    "unclosed `(`",
+                    "this list is never closed",
+                )
+                .with_help("add the missing `)`"),
+            );
+            let node = Sexp::List(items, Span::new(start, text.len()));
+            if let Some((_, parent)) = stack.last_mut() {
+                parent.push(node);
+            }
+        }
+    }
+    stack.pop().map(|(_, items)| items)
+}
