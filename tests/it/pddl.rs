@@ -257,3 +257,38 @@ fn actions_map_to_our_ast() {
     assert_eq!(instance.init.len(), 2);
     assert_eq!(instance.goal.len(), 2);
 }
+
+#[test]
+fn truncated_benchmarks_never_crash_and_report_errors() {
+    let Some(root) = IPC.iter().map(Path::new).find(|p| p.is_dir()) else {
+        eprintln!("skipping: the IPC benchmark folder ({}) is absent", IPC.join(" or "));
+        return;
+    };
+    let mut checked = 0;
+    for entry in std::fs::read_dir(root).unwrap() {
+        let domain = entry.unwrap().path().join("domain.pddl");
+        if !domain.exists() {
+            continue;
+        }
+        let text = std::fs::read_to_string(&domain).unwrap();
+        // Cutting inside the `define` form always leaves an unclosed list, so every cut must
+        // report at least one diagnostic, and none may panic.
+        let body_start = text.find("(define").unwrap() + 1;
+        for cut in (body_start..text.trim_end().len() - 1).step_by(97) {
+            let Some(prefix) = text.get(..cut) else { continue };
+            let file = SourceFile::new("cut.pddl", prefix);
+            assert!(!pddl::parse_domain(&file).diags.is_empty(), "{} cut at {cut}", domain.display());
+            let _ = pddl::parse_problem(&file);
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "only {checked} cuts checked");
+}
+
+#[test]
+fn pddl_paths_are_recognised() {
+    assert!(pddl::is_pddl_path("ipc/blocks/domain.pddl"));
+    assert!(pddl::is_pddl_path("P01.PDDL"));
+    assert!(!pddl::is_pddl_path("domains/serving/serving.irsd"));
+    assert!(!pddl::is_pddl_path("pddl"));
+}
