@@ -52,7 +52,7 @@ pub static PDDL_NESTING_TOO_DEEP: Code = Code {
     code: "E0504",
     name: "pddl-nesting-too-deep",
     severity: Severity::Error,
-    summary: "parentheses nested more than 256 levels deep",
+    summary: "parentheses nested more than 100 levels deep",
     why: "no real domain nests that deep; the limit keeps the reader's stack bounded on hostile input",
     example: "(define (domain d) (((((((( ... ))))))))\n",
     fix: "(define (domain d) (:predicates (p)))\n",

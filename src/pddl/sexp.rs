@@ -6,9 +6,11 @@ use super::codes;
 use crate::diag::Diag;
 use crate::source::{SourceFile, Span};
 
-/// Deeper nesting than this is rejected: the converters walk the tree recursively, so bounding
-/// the tree's depth here bounds their stack too.
-pub const MAX_DEPTH: usize = 256;
+/// Deeper nesting than this is rejected: the converters (and lowering after them) walk the tree
+/// recursively, so bounding the depth here bounds their stack too. It is our own languages'
+/// limit, so an imported AST is never deeper than one the native parsers accept; 250 levels
+/// overflowed a test thread's stack in a debug build.
+pub const MAX_DEPTH: usize = crate::syntax::lex::MAX_NESTING;
 
 /// One node: a symbol (lowercased, PDDL is case-insensitive) or a parenthesised list.
 #[derive(Clone, Debug)]

@@ -172,8 +172,17 @@ fn deep_nesting_is_rejected_without_crashing() {
     let depth = 100_000;
     let text = format!("(define (domain d) (:action a :precondition {}{}))", "(and ".repeat(depth), ")".repeat(depth));
     assert_eq!(domain_codes(&text), ["E0504"]);
-    let fine = format!("(define (domain d) (:action a :precondition {}(p){}))", "(and ".repeat(100), ")".repeat(100));
-    assert!(domain_codes(&fine).is_empty());
+    let fine = format!(
+        "(define (domain d) (:predicates (p)) (:action a :precondition {}(p){}))",
+        "(not (and ".repeat(47),
+        "))".repeat(47)
+    );
+    let file = SourceFile::new("t.pddl", fine);
+    let parsed = pddl::parse_domain(&file);
+    assert!(parsed.diags.is_empty(), "{}", plain(&parsed.diags));
+    // An AST as deep as the limit allows also lowers without exhausting the stack.
+    let unit = Unit { domain: Some((Arc::clone(&file), parsed.ast.unwrap())), problems: Vec::new(), rules: Vec::new() };
+    assert!(lower_unit(&unit).diags.iter().all(|d| !d.is_error()));
 }
 
 #[test]
