@@ -301,3 +301,64 @@ fn pddl_paths_are_recognised() {
     assert!(!pddl::is_pddl_path("domains/serving/serving.irsd"));
     assert!(!pddl::is_pddl_path("pddl"));
 }
+
+/// Reads a PDDL domain and problem from text, lowers them and validates `plan` (IPC plan format).
+fn validate_pddl(domain: &str, problem: &str, plan: &str) -> Result<f64, String> {
+    let domain_file = SourceFile::new("d.pddl", domain);
+    let problem_file = SourceFile::new("p.pddl", problem);
+    let domain = pddl::parse_domain(&domain_file);
+    let problem = pddl::parse_problem(&problem_file);
+    assert!(domain.diags.is_empty() && problem.diags.is_empty());
+    let domain_ast = domain.ast.unwrap();
+    let unit = Unit {
+        domain: Some((domain_file, domain_ast.clone())),
+        problems: vec![(problem_file, problem.ast.unwrap())],
+        rules: Vec::new(),
+    };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.iter().all(|d| !d.is_error()), "{}", plain(&lowered.diags));
+    let steps = irs::plan::validate::parse_plan(plan).unwrap();
+    irs::plan::validate::validate(&domain_ast, &lowered.domain, &lowered.problems[0].instances[0], &steps)
+        .map(|ok| ok.cost)
+        .map_err(|failure| failure.to_string())
+}
+
+#[test]
+fn an_imported_ipc_task_validates_its_optimal_plan() {
+    let Some(root) = IPC.iter().map(Path::new).find(|p| p.is_dir()) else {
+        eprintln!("skipping: the IPC benchmark folder ({}) is absent", IPC.join(" or "));
+        return;
+    };
+    let domain = std::fs::read_to_string(root.join("gripper/domain.pddl")).unwrap();
+    let problem = std::fs::read_to_string(root.join("gripper/prob01.pddl")).unwrap();
+    // An 11-step plan: REFERENCE.tsv's optimal cost for gripper prob01.
+    let mut plan = String::new();
+    for pair in [["ball1", "ball2"], ["ball3", "ball4"]] {
+        plan.push_str(&format!("(pick {} rooma left)\n(pick {} rooma right)\n", pair[0], pair[1]));
+        plan.push_str("(move rooma roomb)\n");
+        plan.push_str(&format!("(drop {} roomb left)\n(drop {} roomb right)\n", pair[0], pair[1]));
+        if pair[0] == "ball1" {
+            plan.push_str("(move roomb rooma)\n");
+        }
+    }
+    assert_eq!(validate_pddl(&domain, &problem, &plan), Ok(11.0));
+    let wrong = plan.replacen("(pick ball1 rooma left)\n", "", 1);
+    let failure = validate_pddl(&domain, &problem, &wrong).unwrap_err();
+    assert!(failure.starts_with("step 3 `(drop ball1 roomb left)`"), "{failure}");
+}
+
+#[test]
+fn conditional_effects_and_costs_keep_their_pddl_meaning() {
+    let domain = "(define (domain lamp) (:requirements :strips :conditional-effects :action-costs)
+      (:predicates (on ?l) (broken ?l) (lamp ?l))
+      (:functions (total-cost))
+      (:action toggle :parameters (?l)
+        :precondition (and (lamp ?l) (not (broken ?l)))
+        :effect (and (when (on ?l) (not (on ?l))) (when (not (on ?l)) (on ?l)) (increase (total-cost) 2))))";
+    let problem = "(define (problem p) (:domain lamp) (:objects a b)
+      (:init (lamp a) (lamp b) (on b) (= (total-cost) 0))
+      (:goal (and (on a) (not (on b)))) (:metric minimize (total-cost)))";
+    // Both `when` conditions are read in the state before the action, so each toggle flips.
+    assert_eq!(validate_pddl(domain, problem, "(toggle a)\n(toggle b)\n"), Ok(4.0));
+    assert!(validate_pddl(domain, problem, "(toggle a)\n(toggle a)\n(toggle b)\n").is_err());
+}
