@@ -166,7 +166,9 @@ fn action(cx: &mut Cx, section: &Sexp, parts: &[Sexp]) -> Option<ActionDecl> {
         };
         match key.atom() {
             Some(":parameters") => action.params = typed_vars(cx, value.list().unwrap_or_default())?,
-            Some(":precondition") => action.pre = cond(cx, value).filter(|c| !matches!(c, Cond::True(_))),
+            // An unreadable precondition drops the whole action (like an item with a syntax
+            // error): keeping it without one would make it applicable everywhere.
+            Some(":precondition") => action.pre = Some(cond(cx, value)?).filter(|c| !matches!(c, Cond::True(_))),
             Some(":effect") => {
                 let mut cost = 0.0;
                 let mut has_cost = false;

@@ -161,6 +161,12 @@ fn numeric_fluents_are_rejected() {
     assert_eq!(domain_codes(base), ["E0505"]);
     let computed = "(define (domain d) (:action a :parameters (?x) :effect (increase (total-cost) (f ?x))))";
     assert_eq!(domain_codes(computed), ["E0505"]);
+    let compare = "(define (domain d) (:action a :parameters (?x) :precondition (> (f ?x) 1) :effect (p ?x)))";
+    let file = SourceFile::new("t.pddl", compare);
+    let parsed = pddl::parse_domain(&file);
+    assert_eq!(parsed.diags.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0505"]);
+    // The action is dropped rather than kept without its precondition.
+    assert!(parsed.ast.unwrap().items.is_empty());
     let init =
         "(define (problem p) (:domain d) (:init (= (total-cost) 0) (= (fuel a) 3)) (:metric minimize (total-cost)))";
     assert_eq!(problem_codes(init), ["E0505"]);
