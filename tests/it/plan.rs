@@ -46,6 +46,20 @@ fn found(task: &Task, outcome: &Outcome) -> (Vec<Step>, f64) {
     (plan.clone(), *cost)
 }
 
+/// Like [`found`], and the validator accepts the plan at the same cost.
+fn validated(
+    dast: &DomainFile,
+    lowered: &irs::lower::Lowered,
+    instance: &Instance,
+    task: &Task,
+    outcome: &Outcome,
+) -> (Vec<Step>, f64) {
+    let (plan, cost) = found(task, outcome);
+    let checked = irs::plan::validate::validate(dast, &lowered.domain, instance, &plan);
+    assert_eq!(checked.map(|v| v.cost).map_err(|f| format!("{f:?}")), Ok(cost), "validator rejects {plan:?}");
+    (plan, cost)
+}
+
 #[test]
 fn every_bundled_member_grounds() {
     for name in ["serving", "pouring", "handover"] {
@@ -70,7 +84,7 @@ fn bfs_on_serving_finds_plans_of_length_2n() {
             continue;
         }
         let task = task_of(&dast, &lowered, instance);
-        let (plan, cost) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
+        let (plan, cost) = validated(&dast, &lowered, instance, &task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
         assert_eq!(plan.len(), 2 * n, "{}: {plan:?}", instance.member);
         assert_eq!(cost, (2 * n) as f64);
         checked += 1;
@@ -101,7 +115,7 @@ fn bfs_solves_small_pouring_and_handover_members() {
         let instance = lowered.problems[0].instances.first().unwrap();
         let task = task_of(&dast, &lowered, instance);
         let outcome = run(&task, Algorithm::Bfs, Heuristic::Blind);
-        let (plan, _) = found(&task, &outcome);
+        let (plan, _) = validated(&dast, &lowered, instance, &task, &outcome);
         assert!(!plan.is_empty(), "{name}");
     }
 }
@@ -235,11 +249,12 @@ fn ground_actions_follow_declaration_order() {
 /// before `irs::pddl` exists: every problem parses and grounds; problems with a known optimal
 /// cost that A* with h_max solves within `budget_nodes` expansions get exactly that cost.
 /// Returns `(problems, solved)`.
-#[allow(dead_code, reason = "enabled by a one-line test once the PDDL front end lands")]
-pub fn ipc_check(
+fn ipc_check(
     parse_domain: fn(&std::sync::Arc<SourceFile>) -> irs::syntax::Parsed<DomainFile>,
     parse_problem: fn(&std::sync::Arc<SourceFile>) -> irs::syntax::Parsed<irs::syntax::ast::ProblemFile>,
     budget_nodes: u64,
+    domains: &[&str],
+    per_domain: usize,
 ) -> (usize, usize) {
     let root = Path::new("/work/shared/benchmarks/ipc");
     let reference = std::fs::read_to_string(root.join("REFERENCE.tsv")).unwrap();
@@ -257,14 +272,17 @@ pub fn ipc_check(
     let (mut problems, mut solved) = (0, 0);
     for dir in dirs {
         let name = dir.file_name().to_string_lossy().to_string();
+        if !domains.contains(&name.as_str()) {
+            continue;
+        }
         let mut files: Vec<_> =
             std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).map(|e| e.path()).collect();
         files.sort();
-        for path in files.iter().filter(|p| p.extension().is_some_and(|e| e == "pddl")) {
+        let problems_of = files.iter().filter(|p| {
+            p.extension().is_some_and(|e| e == "pddl") && !p.file_name().unwrap().to_string_lossy().contains("domain")
+        });
+        for path in problems_of.take(per_domain) {
             let file_name = path.file_name().unwrap().to_string_lossy().to_string();
-            if file_name.contains("domain") {
-                continue;
-            }
             let domain_path = [format!("domain_{file_name}"), "domain.pddl".to_string()]
                 .into_iter()
                 .map(|d| dir.path().join(d))
@@ -294,11 +312,20 @@ pub fn ipc_check(
                 },
             );
             if let Outcome::Found { .. } = outcome {
-                let (_, cost) = found(&task, &outcome);
+                let (_, cost) = validated(&dast, &lowered, instance, &task, &outcome);
                 assert_eq!(cost, *best, "{name}/{file_name}");
                 solved += 1;
             }
         }
     }
     (problems, solved)
+}
+
+/// The IPC benchmarks with a small budget: a debug build cannot afford more within the suite.
+#[test]
+fn ipc_problems_parse_ground_and_solved_ones_are_optimal() {
+    let domains = ["blocks", "gripper", "logistics00", "miconic"];
+    let (problems, solved) = ipc_check(irs::pddl::parse_domain, irs::pddl::parse_problem, 300, &domains, 3);
+    assert_eq!(problems, 12);
+    assert!(solved >= 3, "{solved} solved");
 }
