@@ -177,34 +177,50 @@ impl<'a> World<'a> {
         bindings: &mut Vec<(String, String)>,
         mut visit: impl FnMut(&Self, &mut Vec<(String, String)>) -> bool,
     ) {
-        let domains: Vec<&[&str]> = vars.iter().map(|v| self.objects_of(&v.ty.name)).collect();
-        if domains.iter().any(|d| d.is_empty()) {
-            return;
-        }
-        let base = bindings.len();
-        let mut odometer = vec![0usize; vars.len()];
-        let mut visited = 0usize;
-        loop {
-            bindings.truncate(base);
-            for ((var, domain), index) in vars.iter().zip(&domains).zip(&odometer) {
-                let object = domain.get(*index).copied().unwrap_or_default();
-                bindings.push((var.name.name.clone(), object.to_string()));
-            }
-            let go_on = visit(self, bindings);
-            visited += 1;
-            if !go_on || visited >= MAX_BINDINGS || !advance(&mut odometer, &domains) {
-                break;
-            }
-        }
-        bindings.truncate(base);
+        each_binding(self, vars, bindings, MAX_BINDINGS, &mut |bindings| visit(self, bindings));
     }
 }
 
+/// Variable → object, innermost last.
+pub(crate) type Bindings = Vec<(String, String)>;
+
+/// Calls `visit` for every binding of `vars` to objects of their types in `world` (pushed onto
+/// `bindings` for the call), at most `limit` of them; `visit` returns false to stop early.
+/// Shared by the evaluator and the lints that enumerate groundings.
+pub(crate) fn each_binding(
+    world: &World<'_>,
+    vars: &[TypedVar],
+    bindings: &mut Vec<(String, String)>,
+    limit: usize,
+    visit: &mut dyn FnMut(&mut Bindings) -> bool,
+) {
+    let domains: Vec<&[&str]> = vars.iter().map(|v| world.objects_of(&v.ty.name)).collect();
+    if domains.iter().any(|d| d.is_empty()) {
+        return;
+    }
+    let base = bindings.len();
+    let mut odometer = vec![0usize; vars.len()];
+    let mut visited = 0usize;
+    loop {
+        bindings.truncate(base);
+        for ((var, domain), index) in vars.iter().zip(&domains).zip(&odometer) {
+            let object = domain.get(*index).copied().unwrap_or_default();
+            bindings.push((var.name.name.clone(), object.to_string()));
+        }
+        let go_on = visit(bindings);
+        visited += 1;
+        if !go_on || visited >= limit || !advance(&mut odometer, &domains) {
+            break;
+        }
+    }
+    bindings.truncate(base);
+}
+
 /// Advances a mixed-radix counter, last position fastest; false when it wraps around.
-fn advance(odometer: &mut [usize], domains: &[&[&str]]) -> bool {
+pub(crate) fn advance<T, D: AsRef<[T]>>(odometer: &mut [usize], domains: &[D]) -> bool {
     for (digit, domain) in odometer.iter_mut().zip(domains).rev() {
         *digit += 1;
-        if *digit < domain.len() {
+        if *digit < domain.as_ref().len() {
             return true;
         }
         *digit = 0;

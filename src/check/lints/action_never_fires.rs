@@ -25,8 +25,8 @@ use std::collections::{BTreeSet, HashMap};
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
-use crate::lower::eval::resolve;
 use crate::lower::eval::World;
+use crate::lower::eval::{advance, each_binding, resolve};
 use crate::lower::family::Instance;
 use crate::syntax::ast::{ActionDecl, Cond, DomainItem, Effect, Quantifier, Term, TypedVar};
 
@@ -212,7 +212,7 @@ impl Reach {
             Cond::Quant { quant: Quantifier::Forall, .. } => true,
             Cond::Quant { quant: Quantifier::Exists, vars, filter, body, .. } => {
                 let mut found = false;
-                each_binding(world, vars, bindings, &mut |bindings| {
+                each_binding(world, vars, bindings, MAX_GROUNDINGS, &mut |bindings| {
                     let passes = filter.as_ref().map_or(true, |f| self.holds(world, f, bindings, depth + 1));
                     found = passes && self.holds(world, body, bindings, depth + 1);
                     !found
@@ -245,7 +245,7 @@ impl Reach {
                 }
                 Effect::Delete(_) => {}
                 Effect::Forall { vars, filter, body, .. } => {
-                    each_binding(world, vars, bindings, &mut |bindings| {
+                    each_binding(world, vars, bindings, MAX_GROUNDINGS, &mut |bindings| {
                         if filter.as_ref().map_or(true, |f| self.holds(world, f, bindings, depth + 1)) {
                             self.adds(world, body, bindings, out, depth + 1);
                         }
@@ -257,54 +257,11 @@ impl Reach {
     }
 }
 
-/// Variable → object, innermost last.
-type Bindings = Vec<(String, String)>;
-
 fn equal(left: &Term, right: &Term, bindings: &[(String, String)]) -> bool {
     match (resolve(left, bindings), resolve(right, bindings)) {
         (Some(a), Some(b)) => a == b,
         _ => true,
     }
-}
-
-/// Calls `visit` for every binding of `vars` (pushed onto `bindings`); `visit` returns false to stop.
-fn each_binding(
-    world: &World<'_>,
-    vars: &[TypedVar],
-    bindings: &mut Vec<(String, String)>,
-    visit: &mut dyn FnMut(&mut Bindings) -> bool,
-) {
-    let domains: Vec<Vec<String>> =
-        vars.iter().map(|v| world.objects_of(&v.ty.name).iter().map(|o| o.to_string()).collect()).collect();
-    if domains.iter().any(Vec::is_empty) {
-        return;
-    }
-    let base = bindings.len();
-    let mut odometer = vec![0usize; vars.len()];
-    let mut visited = 0usize;
-    loop {
-        bindings.truncate(base);
-        for ((var, domain), index) in vars.iter().zip(&domains).zip(&odometer) {
-            bindings.push((var.name.name.clone(), domain.get(*index).cloned().unwrap_or_default()));
-        }
-        let go_on = visit(bindings);
-        visited += 1;
-        if !go_on || visited >= MAX_GROUNDINGS || !advance(&mut odometer, &domains) {
-            break;
-        }
-    }
-    bindings.truncate(base);
-}
-
-fn advance(odometer: &mut [usize], domains: &[Vec<String>]) -> bool {
-    for (digit, domain) in odometer.iter_mut().zip(domains).rev() {
-        *digit += 1;
-        if *digit < domain.len() {
-            return true;
-        }
-        *digit = 0;
-    }
-    false
 }
 
 #[cfg(test)]
