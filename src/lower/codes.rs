@@ -262,3 +262,15 @@ pub static ALL: &[&Code] = &[
     &DUPLICATE_PARAMETER,
     &INVALID_SCENE,
 ];
+
+/// The message of [`ARITY_MISMATCH`]: ``takes 2 arguments, found 3``.
+pub fn arity_message(pred: &str, params: &[(String, String)], found: usize) -> String {
+    let plural = if params.len() == 1 { "" } else { "s" };
+    format!("`{pred}` takes {} argument{plural}, found {found}", params.len())
+}
+
+/// The label of [`ARITY_MISMATCH`]: the predicate's signature, ``expected `on(s: surface, o: item)` ``.
+pub fn arity_label(pred: &str, params: &[(String, String)]) -> String {
+    let params: Vec<String> = params.iter().map(|(name, ty)| format!("{name}: {ty}")).collect();
+    format!("expected `{pred}({})`", params.join(", "))
+}

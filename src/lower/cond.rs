@@ -243,18 +243,8 @@ impl<'a> Resolver<'a> {
             self.report(
                 &codes::ARITY_MISMATCH,
                 atom.span,
-                format!(
-                    "`{}` takes {} argument{}, found {}",
-                    atom.pred.name,
-                    params.len(),
-                    if params.len() == 1 { "" } else { "s" },
-                    atom.args.len()
-                ),
-                format!(
-                    "expected `{}({})`",
-                    atom.pred.name,
-                    params.iter().map(|(n, t)| format!("{n}: {t}")).collect::<Vec<_>>().join(", ")
-                ),
+                codes::arity_message(&atom.pred.name, params, atom.args.len()),
+                codes::arity_label(&atom.pred.name, params),
                 None,
             );
             return;

@@ -927,18 +927,8 @@ impl<'b> Builder<'b> {
                 &codes::ARITY_MISMATCH,
                 self.file,
                 atom.span,
-                format!(
-                    "`{}` takes {} argument{}, found {}",
-                    atom.pred.name,
-                    params.len(),
-                    if params.len() == 1 { "" } else { "s" },
-                    args.len()
-                ),
-                format!(
-                    "expected `{}({})`",
-                    atom.pred.name,
-                    params.iter().map(|(n, t)| format!("{n}: {t}")).collect::<Vec<_>>().join(", ")
-                ),
+                codes::arity_message(&atom.pred.name, params, args.len()),
+                codes::arity_label(&atom.pred.name, params),
             ));
             return None;
         }
