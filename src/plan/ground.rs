@@ -20,8 +20,9 @@ const MAX_DEPTH: usize = 128;
 const MAX_GROUND: usize = 5_000_000;
 
 /// A ground condition that is not a plain conjunction of literals, evaluated on the state.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub enum Formula {
+    #[default]
     True,
     False,
     Fact(u32),
@@ -43,7 +44,7 @@ impl Formula {
         }
     }
 
-    fn and(items: Vec<Formula>) -> Formula {
+    pub fn and(items: Vec<Formula>) -> Formula {
         let mut out = Vec::new();
         for item in items {
             match item {
@@ -60,7 +61,7 @@ impl Formula {
         }
     }
 
-    fn or(items: Vec<Formula>) -> Formula {
+    pub fn or(items: Vec<Formula>) -> Formula {
         let mut out = Vec::new();
         for item in items {
             match item {
@@ -77,7 +78,7 @@ impl Formula {
         }
     }
 
-    fn not(inner: Formula) -> Formula {
+    pub fn not(inner: Formula) -> Formula {
         match inner {
             Formula::True => Formula::False,
             Formula::False => Formula::True,
@@ -123,6 +124,9 @@ pub struct Task {
     pub init: Vec<u32>,
     pub goal_pos: Vec<u32>,
     pub goal_neg: Vec<u32>,
+    /// The rest of the goal (a Ψ sub-goal with `or` or `exists`), `True` for problem goals.
+    /// Heuristics ignore it, which keeps them admissible.
+    pub goal_other: Formula,
     /// False when a static goal literal is false: no plan exists.
     pub goal_possible: bool,
 }
@@ -190,6 +194,7 @@ impl Task {
         self.goal_possible
             && self.goal_pos.iter().all(|f| has(state, *f))
             && !self.goal_neg.iter().any(|f| has(state, *f))
+            && self.goal_other.holds(&|f| has(state, f))
     }
 
     /// Replays a plan from the initial state; the cost if every step applies and the goal holds.
@@ -276,7 +281,7 @@ pub fn ground(domain_ast: &ast::DomainFile, domain: &Domain, instance: &Instance
             args: args.iter().map(|a| g.objects.get(*a as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect(),
         })
         .collect();
-    let mut task = Task { facts, actions, init, goal_pos, goal_neg, goal_possible };
+    let mut task = Task { facts, actions, init, goal_pos, goal_neg, goal_other: Formula::True, goal_possible };
     prune_unreachable(&mut task);
     Ok(task)
 }
