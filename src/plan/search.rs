@@ -1,19 +1,29 @@
 //! Forward state-space search over a ground task: breadth-first, A* and greedy best-first.
 //!
-//! States are fact bitsets. Breadth-first search expands in FIFO order and generates children in
-//! ground action order (domain declaration order, then parameter bindings in object order), so
-//! its plans are deterministic. A* orders by f = g + h, then lower h, then insertion order; greedy
-//! best-first by h, then insertion order.
+//! States are fact bitsets stored in one arena ([`states::States`]); successors come from an
+//! index of actions by one precondition fact ([`successor::Successors`]), always in ground action
+//! order. Breadth-first search expands in FIFO order and generates children in ground action order
+//! (domain declaration order, then parameter bindings in object order), so its plans are
+//! deterministic. A* orders by f = g + h, then lower h, then insertion order. Greedy best-first
+//! with h_FF is lazy (children are queued under their parent's value and evaluated when popped)
+//! and alternates between all successors and the preferred ones (the relaxed plan's actions);
+//! with the other heuristics it evaluates children on generation and orders by h, then insertion
+//! order. docs/reference/planning.md states the tie-breaking.
 
 pub mod heuristic;
+pub mod relaxed;
+mod states;
+mod successor;
 
 use std::cmp::Ordering;
-use std::collections::hash_map::Entry;
-use std::collections::{BinaryHeap, HashMap, VecDeque};
+use std::collections::{BinaryHeap, VecDeque};
 use std::time::{Duration, Instant};
 
-use crate::plan::ground::Task;
+use crate::plan::ground::{has, Action, Task};
 use crate::plan::Step;
+use relaxed::{Combine, Relaxed};
+use states::States;
+use successor::Successors;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Algorithm {
@@ -81,20 +91,19 @@ impl Outcome {
     }
 }
 
-/// A search node: its state, how it was reached and its path cost.
-struct Node {
-    state: Vec<u64>,
-    parent: Option<usize>,
-    action: usize,
-    g: f64,
-}
+/// No parent (the initial state).
+const NONE: u32 = u32::MAX;
 
 /// An open-list entry, ordered so that `BinaryHeap` pops the smallest (key, tie, seq).
 struct Open {
     key: f64,
     tie: f64,
     seq: u64,
-    node: usize,
+    /// The state (eager search) or the parent state (lazy search).
+    node: u32,
+    /// The path cost the entry was queued with (eager) or the action to apply (lazy).
+    g: f64,
+    action: u32,
 }
 
 impl PartialEq for Open {
@@ -136,9 +145,11 @@ pub fn search(task: &Task, options: &Options) -> Outcome {
         finish(&mut stats);
         return Outcome::Unsolvable { stats };
     }
-    let result = match options.algorithm {
-        Algorithm::Bfs => bfs(task, &budget, &mut stats),
-        Algorithm::Astar | Algorithm::Gbfs => best_first(task, options, &budget, &mut stats),
+    let mut space = Space::new(task);
+    let result = match (options.algorithm, options.heuristic) {
+        (Algorithm::Bfs, _) => space.bfs(&budget, &mut stats),
+        (Algorithm::Gbfs, Heuristic::Hff) => space.lazy(&budget, &mut stats),
+        (Algorithm::Astar | Algorithm::Gbfs, _) => space.best_first(options, &budget, &mut stats),
     };
     finish(&mut stats);
     match result {
@@ -150,124 +161,308 @@ pub fn search(task: &Task, options: &Options) -> Outcome {
 
 type Found = Option<Option<(Vec<Step>, f64)>>;
 
-fn extract(task: &Task, nodes: &[Node], mut at: usize) -> (Vec<Step>, f64) {
-    let mut plan = Vec::new();
-    let cost = nodes.get(at).map_or(0.0, |n| n.g);
-    while let Some(node) = nodes.get(at) {
-        let Some(parent) = node.parent else { break };
-        if let Some(action) = task.actions.get(node.action) {
-            plan.push(Step { action: action.name.clone(), args: action.args.clone() });
-        }
-        at = parent;
+/// The successor state: deletes (conditions read in `state`) before adds, written into `next`.
+fn apply_into(action: &Action, state: &[u64], next: &mut Vec<u64>) {
+    next.clear();
+    next.extend_from_slice(state);
+    let holds = |f: u32| has(state, f);
+    for fact in &action.del {
+        set(next, *fact, false);
     }
-    plan.reverse();
-    (plan, cost)
+    for effect in &action.cond {
+        if effect.cond.holds(&holds) {
+            for fact in &effect.del {
+                set(next, *fact, false);
+            }
+        }
+    }
+    for fact in &action.add {
+        set(next, *fact, true);
+    }
+    for effect in &action.cond {
+        if effect.cond.holds(&holds) {
+            for fact in &effect.add {
+                set(next, *fact, true);
+            }
+        }
+    }
 }
 
-/// Breadth-first search with the goal test on generation (equivalent to testing on expansion in
-/// FIFO order, but without expanding the goal's siblings).
-fn bfs(task: &Task, budget: &Budget, stats: &mut Stats) -> Found {
-    let init = task.init_state();
-    let mut nodes = vec![Node { state: init.clone(), parent: None, action: 0, g: 0.0 }];
-    if task.is_goal(&init) {
-        return Some(Some(extract(task, &nodes, 0)));
-    }
-    let mut seen: HashMap<Vec<u64>, ()> = HashMap::new();
-    seen.insert(init, ());
-    let mut queue = VecDeque::from([0usize]);
-    while let Some(at) = queue.pop_front() {
-        if budget.exhausted(stats) {
-            return None;
+fn set(state: &mut [u64], fact: u32, on: bool) {
+    if let Some(word) = state.get_mut((fact / 64) as usize) {
+        if on {
+            *word |= 1u64 << (fact % 64);
+        } else {
+            *word &= !(1u64 << (fact % 64));
         }
-        stats.expanded += 1;
-        let (state, g) = match nodes.get(at) {
-            Some(node) => (node.state.clone(), node.g),
-            None => continue,
-        };
-        for (index, action) in task.actions.iter().enumerate() {
-            if !task.applicable(action, &state) {
-                continue;
+    }
+}
+
+/// The searched space: every state seen, with how it was first (or most cheaply) reached.
+struct Space<'t> {
+    task: &'t Task,
+    states: States,
+    parent: Vec<u32>,
+    action: Vec<u32>,
+    g: Vec<f64>,
+    successors: Successors,
+    relaxed: Option<Relaxed>,
+    /// Scratch buffers: the state being expanded, a successor, the applicable actions.
+    current: Vec<u64>,
+    next: Vec<u64>,
+    applicable: Vec<u32>,
+}
+
+impl<'t> Space<'t> {
+    fn new(task: &'t Task) -> Space<'t> {
+        Space {
+            task,
+            states: States::new(task.words()),
+            parent: Vec::new(),
+            action: Vec::new(),
+            g: Vec::new(),
+            successors: Successors::new(task),
+            relaxed: None,
+            current: Vec::new(),
+            next: Vec::new(),
+            applicable: Vec::new(),
+        }
+    }
+
+    /// Adds the state in `self.next` if it is new; returns its id and whether it was new.
+    fn add_next(&mut self, parent: u32, action: u32, g: f64) -> (u32, bool) {
+        let (id, new) = self.states.insert(&self.next);
+        if new {
+            self.parent.push(parent);
+            self.action.push(action);
+            self.g.push(g);
+        }
+        (id, new)
+    }
+
+    fn load(&mut self, id: u32) {
+        self.current.clear();
+        self.current.extend_from_slice(self.states.get(id));
+    }
+
+    /// The plan to state `at` and its cost, summed along the parent chain (in A* a parent may
+    /// have been reached more cheaply after its child was generated).
+    fn extract(&self, mut at: u32) -> (Vec<Step>, f64) {
+        let mut plan = Vec::new();
+        let mut cost = 0.0;
+        for _ in 0..=self.parent.len() {
+            let Some(parent) = self.parent.get(at as usize).copied().filter(|p| *p != NONE) else { break };
+            if let Some(action) = self.action.get(at as usize).and_then(|a| self.task.actions.get(*a as usize)) {
+                plan.push(Step { action: action.name.clone(), args: action.args.clone() });
+                cost += action.cost;
             }
-            let next = task.apply(action, &state);
-            stats.generated += 1;
-            if let Entry::Vacant(slot) = seen.entry(next.clone()) {
-                slot.insert(());
-                let goal = task.is_goal(&next);
-                nodes.push(Node { state: next, parent: Some(at), action: index, g: g + action.cost });
-                let id = nodes.len() - 1;
-                if goal {
-                    return Some(Some(extract(task, &nodes, id)));
+            at = parent;
+        }
+        plan.reverse();
+        (plan, cost)
+    }
+
+    fn init(&mut self) -> u32 {
+        self.next = self.task.init_state();
+        self.add_next(NONE, NONE, 0.0).0
+    }
+
+    /// Breadth-first search with the goal test on generation (equivalent to testing on expansion
+    /// in FIFO order, but without expanding the goal's siblings).
+    fn bfs(&mut self, budget: &Budget, stats: &mut Stats) -> Found {
+        let init = self.init();
+        if self.task.is_goal(self.states.get(init)) {
+            return Some(Some(self.extract(init)));
+        }
+        let mut queue = VecDeque::from([init]);
+        let mut applicable = std::mem::take(&mut self.applicable);
+        while let Some(at) = queue.pop_front() {
+            if budget.exhausted(stats) {
+                return None;
+            }
+            stats.expanded += 1;
+            self.load(at);
+            let g = self.g.get(at as usize).copied().unwrap_or(0.0);
+            self.successors.applicable(self.task, &self.current, &mut applicable);
+            for index in &applicable {
+                let Some(action) = self.task.actions.get(*index as usize) else { continue };
+                apply_into(action, &self.current, &mut self.next);
+                stats.generated += 1;
+                let (id, new) = self.add_next(at, *index, g + action.cost);
+                if new {
+                    if self.task.is_goal(&self.next) {
+                        return Some(Some(self.extract(id)));
+                    }
+                    queue.push_back(id);
                 }
-                queue.push_back(id);
             }
         }
+        Some(None)
     }
-    Some(None)
-}
 
-fn h(task: &Task, state: &[u64], which: Heuristic) -> f64 {
-    match which {
-        Heuristic::Blind => 0.0,
-        Heuristic::Hmax => heuristic::h_combine(task, state, heuristic::Combine::Max),
-        Heuristic::Hadd => heuristic::h_combine(task, state, heuristic::Combine::Sum),
-        Heuristic::Hff => heuristic::h_ff(task, state),
+    fn h(&mut self, which: Heuristic, state_is_next: bool) -> f64 {
+        if which == Heuristic::Blind {
+            return 0.0;
+        }
+        let task = self.task;
+        let relaxed = self.relaxed.get_or_insert_with(|| Relaxed::new(task));
+        let state = if state_is_next { &self.next } else { &self.current };
+        match which {
+            Heuristic::Blind => 0.0,
+            Heuristic::Hmax => relaxed.h(state, Combine::Max),
+            Heuristic::Hadd => relaxed.h(state, Combine::Sum),
+            Heuristic::Hff => relaxed.h_ff(state),
+        }
     }
-}
 
-/// A* (f = g + h, ties by lower h, then FIFO) or greedy best-first (h, then FIFO). A* reopens
-/// states reached again more cheaply; greedy search keeps the first path to each state.
-fn best_first(task: &Task, options: &Options, budget: &Budget, stats: &mut Stats) -> Found {
-    let astar = options.algorithm == Algorithm::Astar;
-    let init = task.init_state();
-    let h0 = h(task, &init, options.heuristic);
-    if !h0.is_finite() {
-        return Some(None);
+    /// A* (f = g + h, ties by lower h, then FIFO) or greedy best-first (h, then FIFO), evaluating
+    /// children when they are generated. A* reopens states reached again more cheaply; greedy
+    /// search keeps the first path to each state.
+    fn best_first(&mut self, options: &Options, budget: &Budget, stats: &mut Stats) -> Found {
+        let astar = options.algorithm == Algorithm::Astar;
+        let init = self.init();
+        let h0 = self.h(options.heuristic, true);
+        if !h0.is_finite() {
+            return Some(None);
+        }
+        let mut seq = 0u64;
+        let mut open = BinaryHeap::new();
+        open.push(Open { key: h0, tie: if astar { h0 } else { 0.0 }, seq, node: init, g: 0.0, action: NONE });
+        let mut applicable = std::mem::take(&mut self.applicable);
+        while let Some(entry) = open.pop() {
+            let g = entry.g;
+            if self.g.get(entry.node as usize).is_some_and(|best| *best < g) {
+                continue;
+            }
+            self.load(entry.node);
+            if self.task.is_goal(&self.current) {
+                return Some(Some(self.extract(entry.node)));
+            }
+            if budget.exhausted(stats) {
+                return None;
+            }
+            stats.expanded += 1;
+            self.successors.applicable(self.task, &self.current, &mut applicable);
+            for index in &applicable {
+                let Some(action) = self.task.actions.get(*index as usize) else { continue };
+                apply_into(action, &self.current, &mut self.next);
+                stats.generated += 1;
+                let g2 = g + action.cost;
+                let (id, new) = self.add_next(entry.node, *index, g2);
+                if !new {
+                    let better = astar && self.g.get(id as usize).is_some_and(|old| g2 < *old);
+                    if !better {
+                        continue;
+                    }
+                    if let (Some(p), Some(a), Some(old)) = (
+                        self.parent.get_mut(id as usize),
+                        self.action.get_mut(id as usize),
+                        self.g.get_mut(id as usize),
+                    ) {
+                        *p = entry.node;
+                        *a = *index;
+                        *old = g2;
+                    }
+                }
+                let hv = self.h(options.heuristic, true);
+                if !hv.is_finite() {
+                    continue;
+                }
+                seq += 1;
+                let (key, tie) = if astar { (g2 + hv, hv) } else { (hv, 0.0) };
+                open.push(Open { key, tie, seq, node: id, g: g2, action: NONE });
+            }
+        }
+        Some(None)
     }
-    let mut nodes = vec![Node { state: init.clone(), parent: None, action: 0, g: 0.0 }];
-    let mut best: HashMap<Vec<u64>, f64> = HashMap::new();
-    best.insert(init, 0.0);
-    let mut seq = 0u64;
-    let mut open = BinaryHeap::new();
-    open.push(Open { key: h0, tie: if astar { h0 } else { 0.0 }, seq, node: 0 });
-    while let Some(entry) = open.pop() {
-        let (state, g) = match nodes.get(entry.node) {
-            Some(node) => (node.state.clone(), node.g),
-            None => continue,
-        };
-        if best.get(&state).is_some_and(|b| *b < g) {
-            continue;
+
+    /// Lazy greedy best-first search with h_FF and preferred operators, as Fast Downward's
+    /// `lazy_greedy([ff], preferred=[ff])`: a state's successors are queued under the state's own
+    /// h and evaluated only when popped. Two queues alternate, one with every successor and one
+    /// with the preferred ones (the actions of the state's relaxed plan); each pop raises that
+    /// queue's priority counter by one, the lower counter is popped next (the full queue on a
+    /// tie), and every new best h lowers the preferred queue's counter by 1000.
+    fn lazy(&mut self, budget: &Budget, stats: &mut Stats) -> Found {
+        const BOOST: i64 = 1000;
+        let init = self.init();
+        self.next = self.states.get(init).to_vec();
+        let h0 = self.h(Heuristic::Hff, true);
+        if !h0.is_finite() {
+            return Some(None);
         }
-        if task.is_goal(&state) {
-            return Some(Some(extract(task, &nodes, entry.node)));
-        }
-        if budget.exhausted(stats) {
-            return None;
-        }
-        stats.expanded += 1;
-        for (index, action) in task.actions.iter().enumerate() {
-            if !task.applicable(action, &state) {
-                continue;
+        let mut open = [BinaryHeap::new(), BinaryHeap::new()];
+        let mut priority = [0i64, 0i64];
+        let mut best_h = h0;
+        let mut seq = 0u64;
+        let mut preferred = vec![false; self.task.actions.len()];
+        let mut applicable = std::mem::take(&mut self.applicable);
+        let mut at = init;
+        let mut hv = h0;
+        loop {
+            // `self.next` holds the state `at`, just evaluated to `hv`.
+            if self.task.is_goal(&self.next) {
+                return Some(Some(self.extract(at)));
             }
-            let next = task.apply(action, &state);
-            stats.generated += 1;
-            let g2 = g + action.cost;
-            let better = match best.get(&next) {
-                None => true,
-                Some(old) => astar && g2 < *old,
-            };
-            if !better {
-                continue;
+            if budget.exhausted(stats) {
+                return None;
             }
-            let hv = h(task, &next, options.heuristic);
-            best.insert(next.clone(), g2);
-            if !hv.is_finite() {
-                continue;
+            stats.expanded += 1;
+            if hv < best_h {
+                best_h = hv;
+                let [_, pref_priority] = &mut priority;
+                *pref_priority -= BOOST;
             }
-            nodes.push(Node { state: next, parent: Some(entry.node), action: index, g: g2 });
-            seq += 1;
-            let (key, tie) = if astar { (g2 + hv, hv) } else { (hv, 0.0) };
-            open.push(Open { key, tie, seq, node: nodes.len() - 1 });
+            let plan: Vec<u32> = self.relaxed.as_ref().map(|r| r.plan().to_vec()).unwrap_or_default();
+            for a in &plan {
+                if let Some(p) = preferred.get_mut(*a as usize) {
+                    *p = true;
+                }
+            }
+            std::mem::swap(&mut self.current, &mut self.next);
+            self.successors.applicable(self.task, &self.current, &mut applicable);
+            let g = self.g.get(at as usize).copied().unwrap_or(0.0);
+            for index in &applicable {
+                seq += 1;
+                let entry = |seq| Open { key: hv, tie: 0.0, seq, node: at, g, action: *index };
+                let [full, pref] = &mut open;
+                if preferred.get(*index as usize).copied().unwrap_or(false) {
+                    pref.push(entry(seq));
+                }
+                full.push(entry(seq));
+            }
+            for a in &plan {
+                if let Some(p) = preferred.get_mut(*a as usize) {
+                    *p = false;
+                }
+            }
+            // Pop entries until one yields a new, non-dead-end state.
+            loop {
+                let [full, pref] = &mut open;
+                let [full_priority, pref_priority] = &mut priority;
+                let (queue, p) = match (full.is_empty(), pref.is_empty()) {
+                    (true, true) => return Some(None),
+                    (false, true) => (full, full_priority),
+                    (true, false) => (pref, pref_priority),
+                    (false, false) if *pref_priority < *full_priority => (pref, pref_priority),
+                    (false, false) => (full, full_priority),
+                };
+                *p += 1;
+                let Some(entry) = queue.pop() else { continue };
+                let Some(action) = self.task.actions.get(entry.action as usize) else { continue };
+                self.load(entry.node);
+                apply_into(action, &self.current, &mut self.next);
+                stats.generated += 1;
+                let (id, new) = self.add_next(entry.node, entry.action, entry.g + action.cost);
+                if !new {
+                    continue;
+                }
+                let h = self.h(Heuristic::Hff, true);
+                if h.is_finite() {
+                    at = id;
+                    hv = h;
+                    break;
+                }
+            }
         }
     }
-    Some(None)
 }

@@ -329,3 +329,58 @@ fn ipc_problems_parse_ground_and_solved_ones_are_optimal() {
     assert_eq!(problems, 12);
     assert!(solved >= 3, "{solved} solved");
 }
+
+/// Up to `limit` states reachable from the initial state, in breadth-first order.
+fn some_states(task: &Task, limit: usize) -> Vec<Vec<u64>> {
+    let mut seen = std::collections::HashSet::new();
+    let mut queue = std::collections::VecDeque::from([task.init_state()]);
+    let mut out = Vec::new();
+    while let Some(state) = queue.pop_front() {
+        if out.len() >= limit {
+            break;
+        }
+        if !seen.insert(state.clone()) {
+            continue;
+        }
+        for action in task.actions.iter().filter(|a| task.applicable(a, &state)) {
+            queue.push_back(task.apply(action, &state));
+        }
+        out.push(state);
+    }
+    out
+}
+
+/// The fast exploration gives exactly the reference fixpoint's h_max and h_add, on tasks with
+/// disjunctive preconditions, conditional effects and non-unit costs.
+fn check_heuristics_match(task: &Task, limit: usize) -> usize {
+    use irs::plan::search::heuristic::{h_combine, h_combine_fixpoint, h_ff, Combine};
+    let states = some_states(task, limit);
+    for state in &states {
+        for combine in [Combine::Max, Combine::Sum] {
+            assert_eq!(h_combine(task, state, combine), h_combine_fixpoint(task, state, combine), "{combine:?}");
+        }
+        let (hmax, hadd, hff) =
+            (h_combine(task, state, Combine::Max), h_combine(task, state, Combine::Sum), h_ff(task, state));
+        assert_eq!(hff.is_finite(), hadd.is_finite());
+        if hff.is_finite() {
+            assert!(hmax <= hff && hff <= hadd, "{hmax} {hff} {hadd}");
+        }
+    }
+    states.len()
+}
+
+#[test]
+fn fast_heuristics_equal_the_reference_fixpoint() {
+    let mut checked = 0;
+    for goal in ["marked(c), lit(x), not lit(y)", "at(x, c), at(y, b)", "lit(y), marked(b)"] {
+        let (dast, lowered) = load(SMALL, &small_problem(goal));
+        checked += check_heuristics_match(&task_of(&dast, &lowered, &lowered.problems[0].instances[0]), 200);
+    }
+    for name in ["serving", "pouring", "handover"] {
+        let (dast, lowered) = bundled(name);
+        for instance in lowered.problems[0].instances.iter().take(3) {
+            checked += check_heuristics_match(&task_of(&dast, &lowered, instance), 150);
+        }
+    }
+    assert!(checked > 1000, "{checked} states");
+}

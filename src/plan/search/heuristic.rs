@@ -1,18 +1,16 @@
-//! Delete-relaxation heuristics: h_max, h_add and h_FF, computed by a cost fixpoint per state.
+//! Delete-relaxation heuristics as one-call functions, and the reference fixpoint they replace.
+//!
+//! Search uses [`super::relaxed::Relaxed`], which compiles the task once and reuses its buffers.
+//! The functions here compile per call; [`h_combine_fixpoint`] and [`h_ff_fixpoint`] keep the
+//! original formulation (iterate over all actions until no fact cost changes) so that tests can
+//! check the fast exploration against it.
 
 use crate::plan::ground::{has, Formula, Task};
+pub use crate::plan::search::relaxed::Combine;
+use crate::plan::search::relaxed::Relaxed;
 
 /// Formulas nested deeper than this count as free; the grounder bounds nesting below it.
 const MAX_DEPTH: usize = 128;
-
-/// How fact costs combine over a conjunction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Combine {
-    /// h_max: the most expensive conjunct (admissible).
-    Max,
-    /// h_add: the sum (not admissible; also the basis of h_FF).
-    Sum,
-}
 
 /// Which achiever last lowered a fact's cost: action index and conditional effect, if any.
 type Supporter = Option<(usize, Option<usize>)>;
@@ -89,12 +87,24 @@ fn formula(cost: &[f64], f: &Formula, combine: Combine, depth: usize) -> f64 {
 
 /// h_max or h_add of the goal from `state`; infinite when the goal is relaxed-unreachable.
 pub fn h_combine(task: &Task, state: &[u64], combine: Combine) -> f64 {
-    let (cost, _) = costs(task, state, combine);
-    conj(&cost, &task.goal_pos, combine)
+    Relaxed::new(task).h(state, combine)
 }
 
 /// h_FF: the cost of a relaxed plan extracted along h_add's best supporters.
 pub fn h_ff(task: &Task, state: &[u64]) -> f64 {
+    Relaxed::new(task).h_ff(state)
+}
+
+/// [`h_combine`] by the reference fixpoint: the same values, far slower.
+pub fn h_combine_fixpoint(task: &Task, state: &[u64], combine: Combine) -> f64 {
+    let (cost, _) = costs(task, state, combine);
+    conj(&cost, &task.goal_pos, combine)
+}
+
+/// h_FF by the reference fixpoint. Its best supporters break ties differently from
+/// [`h_ff`]'s (last improver in action order rather than first in exploration order), so the two
+/// may extract different relaxed plans.
+pub fn h_ff_fixpoint(task: &Task, state: &[u64]) -> f64 {
     let (cost, support) = costs(task, state, Combine::Sum);
     if !conj(&cost, &task.goal_pos, Combine::Sum).is_finite() {
         return f64::INFINITY;
