@@ -231,19 +231,14 @@ fn set(state: &mut [u64], fact: u32, on: bool) {
 /// Grounds every action of the domain over the member's objects.
 pub fn ground(domain_ast: &ast::DomainFile, domain: &Domain, instance: &Instance) -> Result<Task, GroundError> {
     let mut g = Grounder::new(domain_ast, domain, instance);
-    let mut actions = Vec::new();
-    for item in &domain_ast.items {
-        if let DomainItem::Action(decl) = item {
-            g.action(decl, &mut actions)?;
-        }
-    }
+    let actions = g.actions(domain_ast)?;
     let mut goal_pos = Vec::new();
     let mut goal_neg = Vec::new();
     let mut goal_possible = true;
     for literal in &instance.goal {
         let atom = &literal.atom;
         if g.is_static(&atom.pred) {
-            let holds = g.init.contains(&(atom.pred.clone(), atom.args.clone()));
+            let holds = atom.args.iter().map(|a| g.object_id(a)).collect::<Option<Vec<u32>>>().is_some_and(|args| g.static_holds(&atom.pred, &args));
             goal_possible &= holds == literal.positive;
             continue;
         }
@@ -350,8 +345,9 @@ struct Grounder<'a> {
     ids: BTreeMap<String, u32>,
     by_type: BTreeMap<String, Vec<u32>>,
     fluent: HashSet<String>,
-    init: HashSet<(String, Vec<String>)>,
-    fact_ids: HashMap<(String, Vec<u32>), u32>,
+    /// The initial state's facts, by predicate.
+    init: HashMap<String, HashSet<Vec<u32>>>,
+    fact_ids: HashMap<String, HashMap<Vec<u32>, u32>>,
     fact_list: Vec<(String, Vec<u32>)>,
 }
 
@@ -377,14 +373,19 @@ impl<'a> Grounder<'a> {
         }
         let objects: Vec<(String, String)> =
             names.iter().filter_map(|n| instance.objects.get(*n).map(|t| (n.to_string(), t.clone()))).collect();
-        let ids = objects.iter().enumerate().map(|(i, (n, _))| (n.clone(), i as u32)).collect();
+        let ids: BTreeMap<String, u32> = objects.iter().enumerate().map(|(i, (n, _))| (n.clone(), i as u32)).collect();
         let mut fluent = HashSet::new();
         for item in &domain_ast.items {
             if let DomainItem::Action(decl) = item {
                 collect_effect_preds(&decl.effects, &mut fluent, 0);
             }
         }
-        let init = instance.init.iter().map(|a| (a.pred.clone(), a.args.clone())).collect();
+        let mut init: HashMap<String, HashSet<Vec<u32>>> = HashMap::new();
+        for atom in &instance.init {
+            if let Some(args) = atom.args.iter().map(|a| ids.get(a).copied()).collect::<Option<Vec<u32>>>() {
+                init.entry(atom.pred.clone()).or_default().insert(args);
+            }
+        }
         Grounder {
             domain,
             objects,
@@ -421,20 +422,17 @@ impl<'a> Grounder<'a> {
     }
 
     fn intern(&mut self, pred: &str, args: &[u32]) -> u32 {
-        let key = (pred.to_string(), args.to_vec());
-        if let Some(id) = self.fact_ids.get(&key) {
+        if let Some(id) = self.fact_ids.get(pred).and_then(|ids| ids.get(args)) {
             return *id;
         }
         let id = self.fact_list.len() as u32;
-        self.fact_list.push(key.clone());
-        self.fact_ids.insert(key, id);
+        self.fact_list.push((pred.to_string(), args.to_vec()));
+        self.fact_ids.entry(pred.to_string()).or_default().insert(args.to_vec(), id);
         id
     }
 
     fn static_holds(&self, pred: &str, args: &[u32]) -> bool {
-        let names: Vec<String> =
-            args.iter().map(|a| self.objects.get(*a as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect();
-        self.init.contains(&(pred.to_string(), names))
+        self.init.get(pred).is_some_and(|facts| facts.contains(args))
     }
 
     /// The object a term denotes under `bindings`; `Ok(None)` for `_`.
@@ -651,104 +649,139 @@ impl<'a> Grounder<'a> {
         Ok(())
     }
 
-    /// Grounds one action over every parameter binding, checking static top-level conjuncts as
-    /// soon as their parameters are bound.
-    fn action(&mut self, decl: &ast::ActionDecl, out: &mut Vec<Action>) -> Result<(), GroundError> {
+    /// Grounds every action of the domain, in declaration order and then bindings in object
+    /// order. Bindings are enumerated by joining the top-level positive atoms of each precondition
+    /// against the facts reachable so far (the initial state, static facts included, plus the adds
+    /// of every action grounded so far, conditional ones included), repeated until no new fact
+    /// appears. This over-approximates delete-relaxed reachability, so every action the old
+    /// enumeration over all bindings kept after [`prune_unreachable`] is still produced.
+    fn actions(&mut self, domain_ast: &ast::DomainFile) -> Result<Vec<Action>, GroundError> {
+        let decls: Vec<&ast::ActionDecl> = domain_ast
+            .items
+            .iter()
+            .filter_map(|item| match item {
+                DomainItem::Action(decl) => Some(decl),
+                _ => None,
+            })
+            .collect();
+        let mut reach = Reach::default();
+        for (pred, facts) in &self.init {
+            for args in facts {
+                reach.add(pred, args);
+            }
+        }
+        let mut done: Vec<HashSet<Vec<u32>>> = vec![HashSet::new(); decls.len()];
+        let mut emitted: Vec<(usize, Vec<u32>, Action)> = Vec::new();
+        loop {
+            let mut grew = false;
+            for (index, decl) in decls.iter().enumerate() {
+                let bindings = self.join(decl, &reach)?;
+                let Some(seen) = done.get_mut(index) else { continue };
+                let fresh: Vec<Vec<u32>> = bindings.into_iter().filter(|b| seen.insert(b.clone())).collect();
+                for binding in fresh {
+                    let named: Bindings =
+                        decl.params.iter().map(|p| p.name.name.clone()).zip(binding.iter().copied()).collect();
+                    let cost = decl.cost.as_ref().map_or(1.0, |c| c.value);
+                    let Some(action) = self.emit(decl, &named, cost)? else { continue };
+                    for fact in action.add.iter().chain(action.cond.iter().flat_map(|c| c.add.iter())) {
+                        if let Some((pred, args)) = self.fact_list.get(*fact as usize) {
+                            grew |= reach.add(pred, args);
+                        }
+                    }
+                    emitted.push((index, binding, action));
+                    if emitted.len() > MAX_GROUND {
+                        return Err(GroundError::TooLarge { action: decl.name.name.clone() });
+                    }
+                }
+            }
+            if !grew {
+                break;
+            }
+        }
+        emitted.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
+        Ok(emitted.into_iter().map(|(_, _, action)| action).collect())
+    }
+
+    /// Every parameter binding of `decl` whose top-level positive atoms are all in `reach` and
+    /// whose top-level (in)equalities hold, in no particular order.
+    fn join(&mut self, decl: &ast::ActionDecl, reach: &Reach) -> Result<Vec<Vec<u32>>, GroundError> {
         let name = decl.name.name.clone();
-        let params: Vec<(String, Vec<u32>)> =
-            decl.params.iter().map(|p| (p.name.name.clone(), self.of_type(&p.ty.name))).collect();
-        // Top-level conjuncts that only mention parameters and constants, keyed by the position
-        // of the last parameter they need.
-        let mut early: Vec<Vec<&Cond>> = vec![Vec::new(); params.len().max(1)];
+        if decl.params.len() > MAX_DEPTH {
+            return Err(GroundError::TooLarge { action: name });
+        }
+        let params: Vec<Vec<u32>> = decl.params.iter().map(|p| self.of_type(&p.ty.name)).collect();
         let mut conjuncts = Vec::new();
         if let Some(pre) = &decl.pre {
             flatten(pre, &mut conjuncts, 0);
         }
+        let slot = |ident: &ast::Ident| -> Option<Arg> {
+            match decl.params.iter().position(|p| p.name.name == ident.name) {
+                Some(pos) => Some(Arg::Param(pos)),
+                None => self.object_id(&ident.name).map(Arg::Object),
+            }
+        };
+        let mut atoms: Vec<JoinAtom> = Vec::new();
+        let mut equals: Vec<(Arg, Arg, bool)> = Vec::new();
         for conjunct in conjuncts {
-            let terms: Vec<&Term> = match conjunct {
-                Cond::Atom(atom) if self.is_static(&atom.pred.name) => atom.args.iter().collect(),
-                Cond::Equal { left, right, .. } => vec![left, right],
-                _ => continue,
-            };
-            let mut last = 0usize;
-            let mut ok = true;
-            for term in terms {
-                match term {
-                    Term::Wildcard(_) => ok = false,
-                    Term::Name(ident) => {
-                        if let Some(pos) = params.iter().position(|(p, _)| *p == ident.name) {
-                            last = last.max(pos);
-                        } else if self.object_id(&ident.name).is_none() {
-                            ok = false;
-                        }
+            match conjunct {
+                Cond::Atom(atom) if atom.qualifier.is_none() => {
+                    let args: Option<Vec<Arg>> = atom
+                        .args
+                        .iter()
+                        .map(|t| match t {
+                            Term::Name(ident) => slot(ident),
+                            Term::Wildcard(_) => None,
+                        })
+                        .collect();
+                    if let Some(args) = args {
+                        atoms.push(JoinAtom { pred: atom.pred.name.clone(), args });
                     }
                 }
-            }
-            if ok {
-                if let Some(slot) = early.get_mut(last) {
-                    slot.push(conjunct);
+                Cond::Equal { left: Term::Name(l), right: Term::Name(r), negated, .. } => {
+                    if let (Some(l), Some(r)) = (slot(l), slot(r)) {
+                        equals.push((l, r, *negated));
+                    }
                 }
-            }
-        }
-        let cost = decl.cost.as_ref().map_or(1.0, |c| c.value);
-        let mut choice = vec![0usize; params.len()];
-        let mut depth = 0usize;
-        let mut bindings: Bindings = Vec::new();
-        let mut produced = 0usize;
-        loop {
-            if params.is_empty() {
-                self.emit(decl, &bindings, cost, out)?;
-                return Ok(());
-            }
-            let (Some((var, objects)), Some(index)) = (params.get(depth), choice.get(depth).copied()) else {
-                return Ok(());
-            };
-            let Some(object) = objects.get(index).copied() else {
-                if depth == 0 {
-                    return Ok(());
-                }
-                if let Some(c) = choice.get_mut(depth) {
-                    *c = 0;
-                }
-                depth -= 1;
-                bindings.truncate(depth);
-                if let Some(c) = choice.get_mut(depth) {
-                    *c += 1;
-                }
-                continue;
-            };
-            bindings.truncate(depth);
-            bindings.push((var.clone(), object));
-            let mut pass = true;
-            for conjunct in early.get(depth).map(Vec::as_slice).unwrap_or_default() {
-                if self.cond(conjunct, &mut bindings, &name, 0)? == Formula::False {
-                    pass = false;
-                    break;
-                }
-            }
-            if pass && depth + 1 == params.len() {
-                self.emit(decl, &bindings, cost, out)?;
-                produced += 1;
-                if produced > MAX_GROUND {
-                    return Err(GroundError::TooLarge { action: name });
-                }
-            } else if pass {
-                depth += 1;
-                continue;
-            }
-            if let Some(c) = choice.get_mut(depth) {
-                *c += 1;
+                _ => {}
             }
         }
+        let last = |args: &[Arg]| args.iter().filter_map(|a| a.param()).max();
+        // Atoms and (in)equalities without parameters decide the whole action at once.
+        let bound: Vec<u32> = Vec::new();
+        if atoms.iter().any(|a| last(&a.args).is_none() && !reach.holds(&a.pred, &a.resolve(&bound)))
+            || equals.iter().any(|(l, r, neg)| last(&[*l, *r]).is_none() && (l.get(&bound) == r.get(&bound)) == *neg)
+        {
+            return Ok(Vec::new());
+        }
+        let depth_of = |pos: usize| -> Plan {
+            let here: Vec<usize> =
+                (0..atoms.len()).filter(|i| atoms.get(*i).is_some_and(|a| last(&a.args) == Some(pos))).collect();
+            let generator = here.iter().copied().find_map(|i| {
+                let atom = atoms.get(i)?;
+                let at: Vec<usize> = atom.args.iter().enumerate().filter(|(_, a)| a.param() == Some(pos)).map(|(k, _)| k).collect();
+                match at.as_slice() {
+                    [k] => Some((i, *k)),
+                    _ => None,
+                }
+            });
+            let checks = here.into_iter().filter(|i| generator.is_none_or(|(g, _)| g != *i)).collect();
+            let eqs = equals.iter().filter(|(l, r, _)| last(&[*l, *r]) == Some(pos)).copied().collect();
+            Plan { generator, checks, eqs }
+        };
+        let plans: Vec<Plan> = (0..params.len()).map(depth_of).collect();
+        let members: Vec<HashSet<u32>> = params.iter().map(|objects| objects.iter().copied().collect()).collect();
+        let mut out = Vec::new();
+        let mut binding = Vec::with_capacity(params.len());
+        let cx = JoinCx { atoms: &atoms, plans: &plans, params: &params, members: &members, reach };
+        cx.extend(&mut binding, &mut out);
+        if out.len() > MAX_GROUND {
+            return Err(GroundError::TooLarge { action: name });
+        }
+        Ok(out)
     }
 
-    fn emit(
-        &mut self,
-        decl: &ast::ActionDecl,
-        bindings: &Bindings,
-        cost: f64,
-        out: &mut Vec<Action>,
-    ) -> Result<(), GroundError> {
+    /// The ground action for one binding; `None` when its precondition is statically false.
+    fn emit(&mut self, decl: &ast::ActionDecl, bindings: &Bindings, cost: f64) -> Result<Option<Action>, GroundError> {
         let name = decl.name.name.clone();
         let mut scope = bindings.clone();
         let pre = match &decl.pre {
@@ -756,7 +789,7 @@ impl<'a> Grounder<'a> {
             None => Formula::True,
         };
         if pre == Formula::False {
-            return Ok(());
+            return Ok(None);
         }
         let mut pre_pos = Vec::new();
         let mut pre_neg = Vec::new();
@@ -781,7 +814,7 @@ impl<'a> Grounder<'a> {
         pre_neg.sort_unstable();
         pre_neg.dedup();
         if pre_pos.iter().any(|f| pre_neg.binary_search(f).is_ok()) {
-            return Ok(());
+            return Ok(None);
         }
         let mut effects = Vec::new();
         self.effects(&decl.effects, &mut scope, &Formula::True, &mut effects, &name, 0)?;
@@ -804,8 +837,134 @@ impl<'a> Grounder<'a> {
             .iter()
             .map(|(_, o)| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default())
             .collect();
-        out.push(Action { name, args, pre_pos, pre_neg, pre_other: Formula::and(other), add, del, cond, cost });
-        Ok(())
+        Ok(Some(Action { name, args, pre_pos, pre_neg, pre_other: Formula::and(other), add, del, cond, cost }))
+    }
+}
+
+/// An argument of a join atom: a parameter position or a fixed object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Arg {
+    Param(usize),
+    Object(u32),
+}
+
+impl Arg {
+    fn param(&self) -> Option<usize> {
+        match self {
+            Arg::Param(pos) => Some(*pos),
+            Arg::Object(_) => None,
+        }
+    }
+
+    fn get(&self, binding: &[u32]) -> Option<u32> {
+        match self {
+            Arg::Param(pos) => binding.get(*pos).copied(),
+            Arg::Object(id) => Some(*id),
+        }
+    }
+}
+
+/// A top-level positive precondition atom, as join input.
+struct JoinAtom {
+    pred: String,
+    args: Vec<Arg>,
+}
+
+impl JoinAtom {
+    /// The arguments under a binding (parameters not yet bound read as `u32::MAX`).
+    fn resolve(&self, binding: &[u32]) -> Vec<u32> {
+        self.args.iter().map(|a| a.get(binding).unwrap_or(u32::MAX)).collect()
+    }
+}
+
+/// What to do when parameter `pos` is bound: take candidates from the reach index of atom
+/// `generator.0` at argument `generator.1` (else every object of the type), then check `checks`
+/// (atoms whose last parameter is `pos`) and `eqs`.
+struct Plan {
+    generator: Option<(usize, usize)>,
+    checks: Vec<usize>,
+    eqs: Vec<(Arg, Arg, bool)>,
+}
+
+struct JoinCx<'a> {
+    atoms: &'a [JoinAtom],
+    plans: &'a [Plan],
+    params: &'a [Vec<u32>],
+    members: &'a [HashSet<u32>],
+    reach: &'a Reach,
+}
+
+impl JoinCx<'_> {
+    /// Extends a partial binding by its next parameter; the recursion depth is the number of
+    /// parameters, which the caller bounds by [`MAX_DEPTH`].
+    fn extend(&self, binding: &mut Vec<u32>, out: &mut Vec<Vec<u32>>) {
+        let pos = binding.len();
+        let (Some(plan), Some(objects), Some(members)) = (self.plans.get(pos), self.params.get(pos), self.members.get(pos))
+        else {
+            out.push(binding.clone());
+            return;
+        };
+        if out.len() > MAX_GROUND {
+            return;
+        }
+        let indexed;
+        let candidates: &[u32] = match plan.generator.and_then(|(i, k)| self.atoms.get(i).map(|a| (a, k))) {
+            Some((atom, k)) => {
+                let mut key = atom.resolve(binding);
+                if let Some(slot) = key.get_mut(k) {
+                    *slot = u32::MAX;
+                }
+                indexed = self.reach.values(&atom.pred, k, &key);
+                indexed
+            }
+            None => objects,
+        };
+        for object in candidates {
+            if plan.generator.is_some() && !members.contains(object) {
+                continue;
+            }
+            binding.push(*object);
+            let ok = plan.checks.iter().all(|i| {
+                self.atoms.get(*i).is_some_and(|atom| self.reach.holds(&atom.pred, &atom.resolve(binding)))
+            }) && plan.eqs.iter().all(|(l, r, negated)| (l.get(binding) == r.get(binding)) != *negated);
+            if ok {
+                self.extend(binding, out);
+            }
+            binding.pop();
+        }
+    }
+}
+
+/// The facts reached so far, with an index from (predicate, argument position, the other
+/// arguments) to the values at that position.
+#[derive(Default)]
+struct Reach {
+    facts: HashMap<String, HashSet<Vec<u32>>>,
+    index: HashMap<(String, usize, Vec<u32>), Vec<u32>>,
+}
+
+impl Reach {
+    /// Adds a fact; true if it is new.
+    fn add(&mut self, pred: &str, args: &[u32]) -> bool {
+        if !self.facts.entry(pred.to_string()).or_default().insert(args.to_vec()) {
+            return false;
+        }
+        for (k, value) in args.iter().enumerate() {
+            let mut key = args.to_vec();
+            if let Some(slot) = key.get_mut(k) {
+                *slot = u32::MAX;
+            }
+            self.index.entry((pred.to_string(), k, key)).or_default().push(*value);
+        }
+        true
+    }
+
+    fn holds(&self, pred: &str, args: &[u32]) -> bool {
+        self.facts.get(pred).is_some_and(|facts| facts.contains(args))
+    }
+
+    fn values(&self, pred: &str, k: usize, key: &[u32]) -> &[u32] {
+        self.index.get(&(pred.to_string(), k, key.to_vec())).map_or(&[], Vec::as_slice)
     }
 }
 
