@@ -5,6 +5,7 @@ mod check;
 mod explain;
 mod fmt;
 mod kg;
+mod plan;
 mod validate;
 
 use std::io::{IsTerminal, Write};
@@ -24,9 +25,9 @@ pub enum ExitStatus {
     Findings = 1,
     /// Usage error, IO error or internal error.
     Error = 2,
-    /// Reserved for `irsc plan`: it proved that no plan exists.
+    /// `irsc plan` proved that no plan exists.
     NoPlan = 3,
-    /// Reserved for `irsc plan`: it ran out of budget without an answer.
+    /// `irsc plan` ran out of budget without an answer.
     Budget = 4,
 }
 
@@ -66,6 +67,9 @@ pub enum Command {
     Explain(explain::Args),
     /// Print the knowledge graph built from files.
     Kg(kg::Args),
+    /// Plan a problem member: decide the auxiliary objects, chain the sub-goals Ψ, print the
+    /// validated plan (exit 0 found, 3 proved unsolvable, 4 budget exhausted).
+    Plan(plan::Args),
     /// Replay a plan against a domain and a problem member (exit 0 valid, 1 invalid).
     Validate(validate::Args),
 }
@@ -86,6 +90,7 @@ pub fn main() -> ExitStatus {
         Command::Fmt(args) => fmt::run(&ctx, args),
         Command::Explain(args) => explain::run(&ctx, args),
         Command::Kg(args) => kg::run(&ctx, args),
+        Command::Plan(args) => plan::run(&ctx, args),
         Command::Validate(args) => validate::run(&ctx, args),
     }
 }

@@ -18,6 +18,7 @@ pub mod codes;
 pub mod embedded;
 mod load;
 mod resolve;
+pub mod task;
 
 use std::path::PathBuf;
 use std::sync::Arc;

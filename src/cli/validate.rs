@@ -2,11 +2,8 @@
 
 use std::path::PathBuf;
 
-use irs::driver;
-use irs::lower::{self, Unit};
+use irs::driver::task::{self, Failure, Request};
 use irs::plan::validate::{self, cost_text};
-use irs::source::FileKind;
-use irs::syntax::{self, ast};
 
 use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
 
@@ -35,56 +32,25 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
 }
 
 fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
-    let io_error = |failure: driver::Error| {
-        error(&failure.to_string());
-        ExitStatus::Error
+    let request = Request {
+        files: Some((args.domain.clone(), args.problem.clone())),
+        rules: Vec::new(),
+        scenario: args.scenario.clone(),
+        no_rules: true,
     };
-    let loaded = driver::load(&[args.domain.clone(), args.problem.clone()]).map_err(io_error)?;
-    let mut diags = loaded.diags;
-    let mut unit = Unit::default();
-    for input in loaded.inputs {
-        let parsed = syntax::parse(&input.file, input.kind);
-        diags.extend(parsed.diags);
-        match (input.kind, parsed.ast) {
-            (FileKind::Domain, Some(ast::AnyFile::Domain(domain))) if unit.domain.is_none() => {
-                unit.domain = Some((input.file, domain));
-            }
-            (FileKind::Problem, Some(ast::AnyFile::Problem(problem))) => unit.problems.push((input.file, problem)),
-            (FileKind::Rules, _) => {
-                error(&format!("`{}` is a rule file; validate takes a domain, a problem and a plan", input.file.path));
-                return Err(ExitStatus::Error);
-            }
-            _ => {}
+    let task = match task::load_task(&request) {
+        Ok(task) => task,
+        Err(Failure::Findings(diags)) => {
+            err(&ctx.render_diags(&diags)?);
+            return Ok(ExitStatus::Findings);
         }
-    }
-    let lowered = lower::lower_unit(&unit);
-    diags.extend(lowered.diags.iter().filter(|diag| diag.is_error()).cloned());
-    irs::diag::sort_and_dedup(&mut diags);
-    if diags.iter().any(|diag| diag.is_error()) {
-        err(&ctx.render_diags(&diags)?);
-        return Ok(ExitStatus::Findings);
-    }
-    let (Some((_, domain_ast)), Some(problem)) = (&unit.domain, lowered.problems.first()) else {
-        error("validate needs a domain file (`.irsd`) and a problem file (`.irsp`)");
-        return Err(ExitStatus::Error);
+        Err(Failure::Usage(message)) => {
+            error(&message);
+            return Err(ExitStatus::Error);
+        }
     };
-    let wanted: Vec<(&str, &str)> = match &args.scenario {
-        None => Vec::new(),
-        Some(text) => text
-            .split(',')
-            .filter(|pair| !pair.trim().is_empty())
-            .map(|pair| pair.split_once('=').map(|(k, v)| (k.trim(), v.trim())).ok_or(pair))
-            .collect::<Result<_, _>>()
-            .map_err(|pair| {
-                error(&format!("`{pair}` is not of the form NAME=VALUE in `--scenario`"));
-                ExitStatus::Error
-            })?,
-    };
-    let instance = problem.instances.iter().find(|instance| {
-        wanted.iter().all(|(name, value)| instance.params.iter().any(|(p, label)| p == name && label == value))
-    });
-    let Some(instance) = instance else {
-        error(&format!("no member of problem `{}` matches `{}`", problem.name, args.scenario.as_deref().unwrap_or("")));
+    let Some(instance) = task.instance() else {
+        error("the problem has no member to validate against");
         return Err(ExitStatus::Error);
     };
     let plan_text = std::fs::read_to_string(&args.plan).map_err(|failure| {
@@ -98,8 +64,8 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             return Ok(ExitStatus::Findings);
         }
     };
-    let result = validate::validate(domain_ast, &lowered.domain, instance, &steps);
-    let member = if instance.member.is_empty() { problem.name.clone() } else { instance.member.clone() };
+    let result = validate::validate(&task.domain_ast, &task.lowered.domain, instance, &steps);
+    let member = task.member_name();
     match ctx.format {
         Format::Human => match &result {
             Ok(valid) => {

@@ -1,0 +1,383 @@
+//! `irsc plan DOMAIN PROBLEM`: decide the auxiliary objects, chain Ψ, print the validated plan.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::ValueEnum;
+use serde_json::{json, Value};
+
+use irs::decide::{self, Decision, Strategy};
+use irs::driver::task::{self, Failure, Request, Task};
+use irs::lower::text::float_text;
+use irs::plan::chain::{self, Chained, End};
+use irs::plan::search::{Algorithm, Heuristic, Options};
+use irs::plan::validate::{self, cost_text};
+use irs::plan::{ground, Step};
+
+use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The domain file (`.irsd` or `.pddl`). Without DOMAIN and PROBLEM the bundled serving task
+    /// embedded in irsc is planned, with the bundled serving rules.
+    #[arg(value_name = "DOMAIN", requires = "problem")]
+    pub domain: Option<PathBuf>,
+
+    /// The problem file (`.irsp` or `.pddl`); a family's first member unless `--scenario` picks
+    /// another.
+    #[arg(value_name = "PROBLEM")]
+    pub problem: Option<PathBuf>,
+
+    /// Rule files deciding the auxiliary objects (default: `rules/<domain>.irs` of the nearest
+    /// ancestor folder that has one).
+    #[arg(long, value_name = "FILE")]
+    pub rules: Vec<PathBuf>,
+
+    /// `irs` follows the rules; `never` uses no auxiliary object (plain LGP); `always` uses every
+    /// one (the thesis's Control baseline).
+    #[arg(long, value_enum, default_value_t = StrategyArg::Irs)]
+    pub strategy: StrategyArg,
+
+    /// The family member, by parameter values: `n=3,goal_at=dining,tray_at=counter`.
+    #[arg(long, value_name = "NAME=VALUE,...")]
+    pub scenario: Option<String>,
+
+    /// Breadth-first search (the thesis's; it reproduces the reference's plans), A* or greedy
+    /// best-first.
+    #[arg(long, value_enum, default_value_t = SearchArg::Bfs)]
+    pub search: SearchArg,
+
+    /// The heuristic of `astar` (default `hmax`, admissible) and `gbfs` (default `hff`).
+    #[arg(long, value_enum)]
+    pub heuristic: Option<HeuristicArg>,
+
+    /// Give up after expanding this many nodes (all sub-problems together).
+    #[arg(long, value_name = "N")]
+    pub budget_nodes: Option<u64>,
+
+    /// Give up after this many seconds of search (all sub-problems together).
+    #[arg(long, value_name = "SECONDS")]
+    pub budget_time: Option<f64>,
+
+    /// Also write the plan in the IPC format VAL reads (one `(action arg ...)` a line).
+    #[arg(long, value_name = "FILE")]
+    pub plan_out: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StrategyArg {
+    Irs,
+    Never,
+    Always,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SearchArg {
+    Bfs,
+    Astar,
+    Gbfs,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum HeuristicArg {
+    Blind,
+    Hmax,
+    Hadd,
+    Hff,
+}
+
+pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
+    finish(run_inner(ctx, args))
+}
+
+fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
+    let options = search_options(&args)?;
+    let request = Request {
+        files: args.domain.clone().zip(args.problem.clone()),
+        rules: args.rules.clone(),
+        scenario: args.scenario.clone(),
+        no_rules: false,
+    };
+    let task = match task::load_task(&request) {
+        Ok(task) => task,
+        Err(Failure::Findings(diags)) => {
+            err(&ctx.render_diags(&diags)?);
+            return Ok(ExitStatus::Findings);
+        }
+        Err(Failure::Usage(message)) => {
+            error(&message);
+            return Err(ExitStatus::Error);
+        }
+    };
+    let Some(instance) = task.instance() else {
+        error("the problem has no member to plan");
+        return Err(ExitStatus::Error);
+    };
+    let strategy = match args.strategy {
+        StrategyArg::Irs => Strategy::Irs,
+        StrategyArg::Never => Strategy::Never,
+        StrategyArg::Always => Strategy::Always,
+    };
+    let ground_task = ground::ground(&task.domain_ast, &task.lowered.domain, instance).map_err(|failure| {
+        error(&format!("cannot plan for `{}`: {failure}", task.member_name()));
+        ExitStatus::Findings
+    })?;
+    let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
+    let mut chained = chain::chain(&ground_task, instance, &decision.psi, &options);
+    // Rules are advice: when the sub-goals they chose cannot be reached, IRS falls back to the
+    // plain goal. `always` is the baseline that uses every auxiliary object, so it does not.
+    let mut fallback = None;
+    if strategy == Strategy::Irs && chained.end == End::Unsolvable && decision.used().next().is_some() {
+        let plain = decide::decide(&[], &task.domain_ast, &task.lowered.domain, instance, Strategy::Never);
+        let failed = chained.phases.last().map(|p| p.goal.clone()).unwrap_or_default();
+        let mut again = chain::chain(&ground_task, instance, &plain.psi, &options);
+        again.stats.expanded += chained.stats.expanded;
+        again.stats.generated += chained.stats.generated;
+        again.stats.seconds += chained.stats.seconds;
+        fallback = Some((failed, chained));
+        chained = again;
+    }
+    if chained.end == End::Found {
+        // Nothing is printed that the validator has not accepted: it replays the lifted domain
+        // semantics independently of the grounder and the search.
+        if let Err(failure) = validate::validate(&task.domain_ast, &task.lowered.domain, instance, &chained.plan) {
+            error(&format!(
+                "internal error: the plan found for `{}` does not validate: {failure}; please report this",
+                task.member_name()
+            ));
+            return Err(ExitStatus::Error);
+        }
+        if let Some(path) = &args.plan_out {
+            irs::driver::write_atomically(path, plan_file(&chained.plan, chained.cost).as_bytes()).map_err(
+                |failure| {
+                    error(&failure.to_string());
+                    ExitStatus::Error
+                },
+            )?;
+        }
+    }
+    let effort: Option<Result<f64, String>> = None;
+    let report = Report {
+        task: &task,
+        args: &args,
+        options: &options,
+        decision: &decision,
+        chained: &chained,
+        fallback: fallback.as_ref(),
+        effort: effort.as_ref(),
+    };
+    match ctx.format {
+        Format::Human => out(&report.human())?,
+        Format::Json => out(&format!("{}\n", report.json()))?,
+    }
+    Ok(match chained.end {
+        End::Found => ExitStatus::Clean,
+        End::Unsolvable => ExitStatus::NoPlan,
+        End::Budget => ExitStatus::Budget,
+    })
+}
+
+fn search_options(args: &Args) -> Result<Options, ExitStatus> {
+    let algorithm = match args.search {
+        SearchArg::Bfs => Algorithm::Bfs,
+        SearchArg::Astar => Algorithm::Astar,
+        SearchArg::Gbfs => Algorithm::Gbfs,
+    };
+    let heuristic = match (args.search, args.heuristic) {
+        (SearchArg::Bfs, Some(_)) => {
+            error("`--heuristic` has no effect with `--search bfs`; use `--search astar` or `--search gbfs`");
+            return Err(ExitStatus::Error);
+        }
+        (SearchArg::Bfs, None) => Heuristic::Blind,
+        (SearchArg::Astar, None) => Heuristic::Hmax,
+        (SearchArg::Gbfs, None) => Heuristic::Hff,
+        (_, Some(HeuristicArg::Blind)) => Heuristic::Blind,
+        (_, Some(HeuristicArg::Hmax)) => Heuristic::Hmax,
+        (_, Some(HeuristicArg::Hadd)) => Heuristic::Hadd,
+        (_, Some(HeuristicArg::Hff)) => Heuristic::Hff,
+    };
+    let budget_time = match args.budget_time {
+        None => None,
+        Some(seconds) if seconds.is_finite() && seconds > 0.0 => Some(Duration::from_secs_f64(seconds.min(1e9))),
+        Some(seconds) => {
+            error(&format!("`--budget-time {seconds}` is not a positive number of seconds"));
+            return Err(ExitStatus::Error);
+        }
+    };
+    Ok(Options { algorithm, heuristic, budget_nodes: args.budget_nodes, budget_time })
+}
+
+/// The plan in the IPC format: one step a line, then the cost as a comment, as VAL and Fast
+/// Downward write it.
+pub fn plan_file(plan: &[Step], cost: f64) -> String {
+    let mut text: String = plan.iter().map(|step| format!("{}\n", step.text())).collect();
+    let unit = plan.len() as f64 == cost;
+    text.push_str(&format!("; cost = {} ({} cost)\n", cost_text(cost), if unit { "unit" } else { "general" }));
+    text
+}
+
+/// Everything `irsc plan` reports, rendered for people or as JSON.
+struct Report<'a> {
+    task: &'a Task,
+    args: &'a Args,
+    options: &'a Options,
+    decision: &'a Decision,
+    chained: &'a Chained,
+    /// The sub-goal that could not be reached and the failed chain, when IRS fell back.
+    fallback: Option<&'a (String, Chained)>,
+    effort: Option<&'a Result<f64, String>>,
+}
+
+impl Report<'_> {
+    fn human(&self) -> String {
+        let mut text = self.decision.text();
+        if let Some((goal, _)) = self.fallback {
+            text.push_str(&format!(
+                "fallback: the sub-goal `{goal}` cannot be reached, so the plain goal was planned instead\n"
+            ));
+        }
+        let chained = self.chained;
+        match chained.end {
+            End::Found => {
+                text.push_str(&format!(
+                    "plan for {}: {} steps, cost {}\n",
+                    self.task.member_name(),
+                    chained.plan.len(),
+                    cost_text(chained.cost)
+                ));
+                let mut number = 0;
+                let several = chained.phases.len() > 1;
+                for phase in &chained.phases {
+                    if several {
+                        text.push_str(&format!("  {}:\n", phase_title(phase)));
+                    }
+                    for step in &phase.plan {
+                        number += 1;
+                        text.push_str(&format!("  {number:>4}. {}\n", step.text()));
+                    }
+                }
+            }
+            End::Unsolvable => {
+                let at = chained.phases.last().map(phase_title).unwrap_or_default();
+                text.push_str(&format!("no plan for {}: {at} is unreachable\n", self.task.member_name()));
+            }
+            End::Budget => {
+                let at = chained.phases.last().map(phase_title).unwrap_or_default();
+                text.push_str(&format!(
+                    "no plan for {} within the budget (stopped in {at})\n",
+                    self.task.member_name()
+                ));
+            }
+        }
+        match self.effort {
+            Some(Ok(value)) => text.push_str(&format!("effort (reference): {}\n", effort_text(*value))),
+            Some(Err(failure)) => text.push_str(&format!("effort (reference): not defined ({failure})\n")),
+            None => {}
+        }
+        let stats = &chained.stats;
+        text.push_str(&format!(
+            "search: {}; {} expanded, {} generated, {:.3} s\n",
+            self.search_name(),
+            stats.expanded,
+            stats.generated,
+            stats.seconds
+        ));
+        text
+    }
+
+    fn search_name(&self) -> String {
+        match self.options.algorithm {
+            Algorithm::Bfs => "bfs".to_string(),
+            Algorithm::Astar => format!("astar with {}", heuristic_name(self.options.heuristic)),
+            Algorithm::Gbfs => format!("gbfs with {}", heuristic_name(self.options.heuristic)),
+        }
+    }
+
+    fn json(&self) -> Value {
+        let chained = self.chained;
+        let decision: Vec<Value> = self
+            .decision
+            .objects
+            .iter()
+            .map(|object| {
+                json!({
+                    "auxiliary": object.auxiliary,
+                    "object": object.object,
+                    "use": object.used,
+                    "rule": object.rule,
+                    "file": object.file,
+                    "confidence": object.confidence,
+                    "support": object.support,
+                    "provenance": object.provenance,
+                    "conditions": object.conditions.iter().map(|c| json!({"text": c.text, "held": c.held})).collect::<Vec<_>>(),
+                    "reason": object.reason,
+                })
+            })
+            .collect();
+        let effort = match self.effort {
+            Some(Ok(value)) => json!(value),
+            _ => Value::Null,
+        };
+        json!({
+            "outcome": chained.end.as_str(),
+            "domain": self.task.domain_ast.name.name,
+            "problem": self.task.lowered.problems.first().map(|p| p.name.clone()),
+            "member": self.task.member_name(),
+            "strategy": self.decision.strategy.as_str(),
+            "decision": decision,
+            "psi": self.decision.psi.iter().map(|g| g.text.clone()).collect::<Vec<_>>(),
+            "fallback": self.fallback.map(|(goal, _)| goal.clone()),
+            "phases": chained.phases.iter().map(phase_json).collect::<Vec<_>>(),
+            "plan": chained.plan.iter().map(Step::text).collect::<Vec<_>>(),
+            "cost": (chained.end == End::Found).then_some(chained.cost),
+            "effort": {"reference": effort},
+            "search": {
+                "algorithm": self.args.search.to_possible_value().map(|v| v.get_name().to_string()),
+                "heuristic": heuristic_name(self.options.heuristic),
+                "expanded": chained.stats.expanded,
+                "generated": chained.stats.generated,
+                "seconds": chained.stats.seconds,
+            },
+        })
+    }
+}
+
+fn phase_title(phase: &chain::Phase) -> String {
+    let what = match phase.kind {
+        decide::SubGoalKind::Prepare => "prepare",
+        decide::SubGoalKind::Share => "share",
+        decide::SubGoalKind::Goal => "goal",
+    };
+    match &phase.object {
+        Some(object) => format!("{what} `{object}`"),
+        None => what.to_string(),
+    }
+}
+
+fn phase_json(phase: &chain::Phase) -> Value {
+    json!({
+        "kind": phase_title(phase).split(' ').next(),
+        "object": phase.object,
+        "goal": phase.goal,
+        "actions": phase.actions,
+        "outcome": phase.end.as_str(),
+        "plan": phase.plan.iter().map(Step::text).collect::<Vec<_>>(),
+        "cost": (phase.end == End::Found).then_some(phase.cost),
+        "expanded": phase.stats.expanded,
+        "generated": phase.stats.generated,
+    })
+}
+
+fn heuristic_name(heuristic: Heuristic) -> &'static str {
+    match heuristic {
+        Heuristic::Blind => "blind",
+        Heuristic::Hmax => "hmax",
+        Heuristic::Hadd => "hadd",
+        Heuristic::Hff => "hff",
+    }
+}
+
+/// An effort with three decimals, the precision of the scene coordinates' derived distances.
+fn effort_text(value: f64) -> String {
+    float_text((value * 1000.0).round() / 1000.0)
+}

@@ -1,0 +1,229 @@
+//! Ψ chaining, the task-level Mini-LGP: solve the sub-goals in order, each sub-plan a fixed
+//! prefix of the next search.
+//!
+//! ```text
+//!  Ψ = prepare(tray) ─► share(tray) (the final goal)
+//!      search from init      search from the state prepare reached
+//!      with A_ψ = {pick, place}   with every action
+//! ```
+//!
+//! Each phase is its own search on the ground task with the initial state replaced by the state
+//! the previous phase reached, the goal replaced by the sub-goal, and the actions restricted to
+//! the sub-goal's `using` subset. The node and time budgets are shared by all phases: a phase
+//! gets what the phases before it left.
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use crate::decide::{GroundCond, SubGoal, SubGoalKind};
+use crate::lower::family::{GroundAtom, Instance};
+use crate::plan::ground::{self, Formula, Task};
+use crate::plan::search::{self, Options, Outcome, Stats};
+use crate::plan::Step;
+
+/// How a phase, or the whole chain, ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    Found,
+    /// The phase's sub-goal is unreachable from the state it starts in with its actions.
+    Unsolvable,
+    /// The shared budget ran out during this phase.
+    Budget,
+}
+
+impl End {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            End::Found => "found",
+            End::Unsolvable => "unsolvable",
+            End::Budget => "budget",
+        }
+    }
+}
+
+/// One solved (or failed) sub-problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phase {
+    pub kind: SubGoalKind,
+    /// The auxiliary object the phase belongs to (`None` for the plain goal).
+    pub object: Option<String>,
+    /// The sub-goal as text.
+    pub goal: String,
+    /// The action subset, `None` for every action.
+    pub actions: Option<Vec<String>>,
+    pub end: End,
+    /// The phase's own steps (empty unless found).
+    pub plan: Vec<Step>,
+    pub cost: f64,
+    pub stats: Stats,
+}
+
+/// The chained result: every phase run, and the whole plan when all of them were found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chained {
+    pub end: End,
+    pub phases: Vec<Phase>,
+    /// The concatenated plan (empty unless every phase was found).
+    pub plan: Vec<Step>,
+    pub cost: f64,
+    /// The phases' statistics summed.
+    pub stats: Stats,
+}
+
+/// Solves Ψ in order on `task`, the member's ground task.
+pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], options: &Options) -> Chained {
+    let start = Instant::now();
+    let index: BTreeMap<&GroundAtom, u32> = task.facts.iter().zip(0u32..).collect();
+    let mut state = task.init_state();
+    let mut phases = Vec::new();
+    let mut plan = Vec::new();
+    let mut cost = 0.0;
+    let mut total = Stats::default();
+    let mut end = End::Found;
+    for sub_goal in psi {
+        let used = total.expanded;
+        let phase_options = Options {
+            budget_nodes: options.budget_nodes.map(|n| n.saturating_sub(used)),
+            budget_time: options.budget_time.map(|t| t.saturating_sub(start.elapsed()).max(Duration::from_millis(1))),
+            ..options.clone()
+        };
+        let sub_task = sub_task(task, instance, &index, &state, sub_goal);
+        let outcome = search::search(&sub_task, &phase_options);
+        let stats = outcome.stats().clone();
+        total.expanded += stats.expanded;
+        total.generated += stats.generated;
+        let mut phase = Phase {
+            kind: sub_goal.kind,
+            object: sub_goal.object.clone(),
+            goal: sub_goal.text.clone(),
+            actions: sub_goal.actions.clone(),
+            end: End::Found,
+            plan: Vec::new(),
+            cost: 0.0,
+            stats,
+        };
+        match outcome {
+            Outcome::Found { plan: steps, cost: step_cost, .. } => {
+                for step in &steps {
+                    // The sub-task's actions are the task's, so every step applies; a step that did
+                    // not would be a grounder bug, and the chain stops there rather than go on
+                    // from a wrong state.
+                    let Some(action) = task
+                        .actions
+                        .iter()
+                        .find(|a| a.name == step.action && a.args == step.args && task.applicable(a, &state))
+                    else {
+                        phase.end = End::Unsolvable;
+                        break;
+                    };
+                    state = task.apply(action, &state);
+                }
+                phase.plan = steps;
+                phase.cost = step_cost;
+            }
+            Outcome::Unsolvable { .. } => phase.end = End::Unsolvable,
+            Outcome::Budget { .. } => phase.end = End::Budget,
+        }
+        end = phase.end;
+        if end == End::Found {
+            plan.extend(phase.plan.iter().cloned());
+            cost += phase.cost;
+        }
+        phases.push(phase);
+        if end != End::Found {
+            break;
+        }
+    }
+    total.seconds = start.elapsed().as_secs_f64();
+    if end != End::Found {
+        plan.clear();
+        cost = 0.0;
+    }
+    Chained { end, phases, plan, cost, stats: total }
+}
+
+/// The task with `state` as its initial state, the sub-goal as its goal and only the sub-goal's
+/// actions.
+fn sub_task(
+    task: &Task,
+    instance: &Instance,
+    index: &BTreeMap<&GroundAtom, u32>,
+    state: &[u64],
+    goal: &SubGoal,
+) -> Task {
+    let init = (0..task.facts.len() as u32).filter(|fact| ground::has(state, *fact)).collect();
+    let actions = match &goal.actions {
+        None => task.actions.clone(),
+        Some(names) => task.actions.iter().filter(|a| names.contains(&a.name)).cloned().collect(),
+    };
+    let formula = formula(&goal.cond, instance, index, 0);
+    let mut sub = Task {
+        facts: task.facts.clone(),
+        actions,
+        init,
+        goal_pos: Vec::new(),
+        goal_neg: Vec::new(),
+        goal_other: Formula::True,
+        goal_possible: true,
+    };
+    // A plain conjunction becomes goal facts, which the heuristics see; anything else stays a
+    // formula that only the goal test reads.
+    let parts = match formula {
+        Formula::And(parts) => parts,
+        other => vec![other],
+    };
+    let mut rest = Vec::new();
+    for part in parts {
+        match part {
+            Formula::Fact(fact) => sub.goal_pos.push(fact),
+            Formula::Not(inner) if matches!(*inner, Formula::Fact(_)) => {
+                if let Formula::Fact(fact) = *inner {
+                    sub.goal_neg.push(fact);
+                }
+            }
+            Formula::True => {}
+            Formula::False => sub.goal_possible = false,
+            other => rest.push(other),
+        }
+    }
+    sub.goal_pos.sort_unstable();
+    sub.goal_pos.dedup();
+    sub.goal_neg.sort_unstable();
+    sub.goal_neg.dedup();
+    sub.goal_other = Formula::and(rest);
+    sub
+}
+
+/// Conditions deeper than this are false; Ψ's grounder bounds them well below.
+const MAX_DEPTH: usize = 128;
+
+/// The sub-goal as a formula over the task's facts. An atom the task has no fact for never
+/// changes: no action adds or deletes it, so it is true exactly when the member starts with it.
+fn formula(cond: &GroundCond, instance: &Instance, index: &BTreeMap<&GroundAtom, u32>, depth: usize) -> Formula {
+    if depth > MAX_DEPTH {
+        return Formula::False;
+    }
+    match cond {
+        GroundCond::True => Formula::True,
+        GroundCond::False => Formula::False,
+        GroundCond::Lit(literal) => {
+            let atom = GroundAtom { pred: literal.pred.clone(), args: literal.args.clone() };
+            let positive = match index.get(&atom) {
+                Some(fact) => Formula::Fact(*fact),
+                None if instance.init.contains(&atom) => Formula::True,
+                None => Formula::False,
+            };
+            if literal.positive {
+                positive
+            } else {
+                Formula::not(positive)
+            }
+        }
+        GroundCond::And(items) => {
+            Formula::and(items.iter().map(|item| formula(item, instance, index, depth + 1)).collect())
+        }
+        GroundCond::Or(items) => {
+            Formula::or(items.iter().map(|item| formula(item, instance, index, depth + 1)).collect())
+        }
+    }
+}
