@@ -213,10 +213,11 @@ fn formula(cond: &GroundCond, instance: &Instance, index: &BTreeMap<&GroundAtom,
                 None if instance.init.contains(&atom) => Formula::True,
                 None => Formula::False,
             };
-            if literal.positive {
-                positive
-            } else {
-                Formula::not(positive)
+            match (literal.positive, positive) {
+                (true, positive) => positive,
+                (false, Formula::True) => Formula::False,
+                (false, Formula::False) => Formula::True,
+                (false, positive) => Formula::Not(Box::new(positive)),
             }
         }
         GroundCond::And(items) => {

@@ -78,7 +78,7 @@ impl Formula {
         }
     }
 
-    pub fn not(inner: Formula) -> Formula {
+    fn not(inner: Formula) -> Formula {
         match inner {
             Formula::True => Formula::False,
             Formula::False => Formula::True,
