@@ -21,7 +21,7 @@ pub mod sexp;
 
 use std::sync::Arc;
 
-pub use common::{map_name, SUPPORTED_REQUIREMENTS};
+pub use common::{cost_terms, map_name, object_value, step_cost, value_object, SUPPORTED_REQUIREMENTS, VALUE_TYPE};
 
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast;

@@ -1,6 +1,6 @@
 //! PDDL domain to our domain AST: types, constants, predicates, functions, actions.
 
-use super::common::Cx;
+use super::common::{Cx, VALUE_TYPE};
 use super::sexp::Sexp;
 use crate::lower::types::ROOT_TYPE;
 use crate::source::Span;
@@ -13,6 +13,8 @@ use crate::syntax::ast::{
 pub fn sections(cx: &mut Cx, sections: &[Sexp]) -> Vec<DomainItem> {
     let mut types: Vec<TypeDecl> = Vec::new();
     let mut items = Vec::new();
+    let mut total_cost = false;
+    let mut value_type = false;
     for section in sections {
         let Some(parts) = section.list() else {
             cx.syntax(section.span(), "expected a `(:section ...)`", "not a section");
@@ -36,7 +38,19 @@ pub fn sections(cx: &mut Cx, sections: &[Sexp]) -> Vec<DomainItem> {
                     }
                 }
             }
-            Some(":functions") => functions(cx, rest),
+            Some(":functions") => {
+                let declared = functions(cx, rest);
+                if declared.total_cost {
+                    total_cost = true;
+                }
+                if !declared.predicates.is_empty() && !value_type {
+                    value_type = true;
+                    let span = section.span();
+                    let name = Ident { name: VALUE_TYPE.to_string(), span };
+                    types.push(TypeDecl { name, supertypes: Vec::new(), span });
+                }
+                items.extend(declared.predicates.into_iter().map(DomainItem::Predicate));
+            }
             Some(":action") => {
                 if let Some(action) = action(cx, section, parts) {
                     items.push(DomainItem::Action(action));
@@ -47,6 +61,17 @@ pub fn sections(cx: &mut Cx, sections: &[Sexp]) -> Vec<DomainItem> {
                 cx.unsupported(section.span(), &what, "a domain may hold :requirements, :types, :constants, :predicates, :functions (only total-cost) and :action sections");
             }
             None => cx.syntax(section.span(), "expected a `(:section ...)`", "not a section"),
+        }
+    }
+    // With `(total-cost)` declared, the metric is the sum of the increases: an action without
+    // one is free (PDDL's semantics), not the default cost 1 of our language.
+    if total_cost {
+        for item in &mut items {
+            if let DomainItem::Action(action) = item {
+                if action.cost.is_none() {
+                    action.cost = Some(Number { value: 0.0, int: true, span: action.span });
+                }
+            }
         }
     }
     let mut all: Vec<DomainItem> = types.into_iter().map(DomainItem::Type).collect();
@@ -128,20 +153,42 @@ fn predicate(cx: &mut Cx, pred: &Sexp) -> Option<PredicateDecl> {
     Some(PredicateDecl { name: cx.ident(name, name_span), params, span: pred.span() })
 }
 
-/// Only `(total-cost)` (optionally `- number`) may be declared.
-fn functions(cx: &mut Cx, rest: &[Sexp]) {
+/// What a `:functions` section declares: `total-cost`, and the other functions as predicates
+/// with a trailing `fn-value` parameter (see [`VALUE_TYPE`]).
+struct Functions {
+    total_cost: bool,
+    predicates: Vec<PredicateDecl>,
+}
+
+/// `(total-cost)` and functions of objects with a `number` result (optionally `- number`).
+fn functions(cx: &mut Cx, rest: &[Sexp]) -> Functions {
+    let mut out = Functions { total_cost: false, predicates: Vec::new() };
     let mut iter = rest.iter().peekable();
     while let Some(item) = iter.next() {
         if item.atom() == Some("-") {
-            // The function's result type (`number`) carries nothing for us.
-            iter.next();
+            match iter.next() {
+                Some(ty) if ty.atom() == Some("number") => {}
+                Some(ty) => cx.numeric(ty.span(), "with a result type other than `number`"),
+                None => cx.syntax(item.span(), "expected a type after `-`", "the type is missing"),
+            }
             continue;
         }
-        let is_total_cost = item.head() == Some("total-cost") && item.list().is_some_and(|p| p.len() == 1);
-        if !is_total_cost {
-            cx.numeric(item.span(), "in `:functions`");
+        if item.head() == Some("total-cost") && item.list().is_some_and(|p| p.len() == 1) {
+            out.total_cost = true;
+            continue;
+        }
+        match predicate(cx, item) {
+            Some(mut decl) if !decl.params.is_empty() => {
+                let span = item.span();
+                let value = Ident { name: VALUE_TYPE.to_string(), span };
+                decl.params.push(TypedVar { name: Ident { name: format!("{VALUE_TYPE}-0"), span }, ty: value, span });
+                out.predicates.push(decl);
+            }
+            Some(_) => cx.numeric(item.span(), "in `:functions` (a numeric fluent without arguments)"),
+            None => {}
         }
     }
+    out
 }
 
 fn action(cx: &mut Cx, section: &Sexp, parts: &[Sexp]) -> Option<ActionDecl> {
@@ -158,6 +205,7 @@ fn action(cx: &mut Cx, section: &Sexp, parts: &[Sexp]) -> Option<ActionDecl> {
         motion: Vec::new(),
         span: section.span(),
     };
+    let mut cost_terms: Vec<Atom> = Vec::new();
     let mut iter = parts.iter().skip(2);
     while let Some(key) = iter.next() {
         let Some(value) = iter.next() else {
@@ -170,12 +218,13 @@ fn action(cx: &mut Cx, section: &Sexp, parts: &[Sexp]) -> Option<ActionDecl> {
             // error): keeping it without one would make it applicable everywhere.
             Some(":precondition") => action.pre = Some(cond(cx, value)?).filter(|c| !matches!(c, Cond::True(_))),
             Some(":effect") => {
-                let mut cost = 0.0;
-                let mut has_cost = false;
-                effects(cx, value, &mut action.effects, Some((&mut cost, &mut has_cost)))?;
-                if has_cost {
-                    action.cost = Some(Number { value: cost, int: cost.fract() == 0.0, span: value.span() });
+                let mut cost = Cost::default();
+                effects(cx, value, &mut action.effects, Some(&mut cost))?;
+                if cost.any {
+                    let total = cost.constant;
+                    action.cost = Some(Number { value: total, int: total.fract() == 0.0, span: value.span() });
                 }
+                cost_terms.extend(cost.terms);
             }
             Some(other) => {
                 let what = format!("`{other}`");
@@ -188,7 +237,34 @@ fn action(cx: &mut Cx, section: &Sexp, parts: &[Sexp]) -> Option<ActionDecl> {
             }
         }
     }
+    // Each cost read from a function becomes `exists fn-value-K: fn-value: f(args, fn-value-K)`
+    // (see [`VALUE_TYPE`]), after the precondition proper.
+    if !cost_terms.is_empty() {
+        let span = action.span;
+        let mut conjuncts: Vec<Cond> = action.pre.take().into_iter().collect();
+        for (k, mut atom) in cost_terms.into_iter().enumerate() {
+            let var = Ident { name: format!("{VALUE_TYPE}-{}", k + 1), span };
+            atom.args.push(Term::Name(var.clone()));
+            let ty = Ident { name: VALUE_TYPE.to_string(), span };
+            conjuncts.push(Cond::Quant {
+                quant: Quantifier::Exists,
+                vars: vec![TypedVar { name: var, ty, span }],
+                filter: None,
+                body: Box::new(Cond::Atom(atom)),
+                span,
+            });
+        }
+        action.pre = Some(Cond::And(conjuncts, span));
+    }
     Some(action)
+}
+
+/// The `total-cost` increases of an action's effect: constants add up, function terms are kept.
+#[derive(Default)]
+struct Cost {
+    constant: f64,
+    any: bool,
+    terms: Vec<Atom>,
 }
 
 /// An argument: `?x` is the variable `x`, anything else a constant.
@@ -286,7 +362,7 @@ pub fn cond(cx: &mut Cx, expr: &Sexp) -> Option<Cond> {
 
 /// An effect, flattened into `out`. `cost` collects top-level `(increase (total-cost) N)`; it is
 /// `None` inside `forall`/`when`, where a cost would be conditional, which we do not support.
-fn effects(cx: &mut Cx, expr: &Sexp, out: &mut Vec<Effect>, mut cost: Option<(&mut f64, &mut bool)>) -> Option<()> {
+fn effects(cx: &mut Cx, expr: &Sexp, out: &mut Vec<Effect>, mut cost: Option<&mut Cost>) -> Option<()> {
     let span = expr.span();
     let Some(parts) = expr.list() else {
         cx.syntax(span, "expected an effect in parentheses", "not an effect");
@@ -297,7 +373,7 @@ fn effects(cx: &mut Cx, expr: &Sexp, out: &mut Vec<Effect>, mut cost: Option<(&m
         None if parts.is_empty() => {}
         Some("and") => {
             for part in rest {
-                effects(cx, part, out, cost.as_mut().map(|(c, h)| (&mut **c, &mut **h)))?;
+                effects(cx, part, out, cost.as_deref_mut())?;
             }
         }
         Some("not") => match rest {
@@ -324,25 +400,39 @@ fn effects(cx: &mut Cx, expr: &Sexp, out: &mut Vec<Effect>, mut cost: Option<(&m
             out.push(Effect::Forall { vars: Vec::new(), filter, body, span });
         }
         Some("increase") => {
-            let value = match rest {
-                [target, Sexp::Atom(value, _)]
+            let (value, term) = match rest {
+                [target, amount]
                     if target.head() == Some("total-cost") && target.list().is_some_and(|p| p.len() == 1) =>
                 {
-                    value.parse::<f64>().ok().filter(|v| v.is_finite() && *v >= 0.0)
+                    match amount {
+                        Sexp::Atom(value, _) => {
+                            (value.parse::<f64>().ok().filter(|v| v.is_finite() && *v >= 0.0), None)
+                        }
+                        // Arithmetic (`(+ (f ?x) 1)`) would need numeric expressions.
+                        Sexp::List(..) if matches!(amount.head(), Some("+" | "-" | "*" | "/")) => (None, None),
+                        Sexp::List(..) => (None, atom(cx, amount).filter(|a| !a.args.is_empty())),
+                    }
                 }
-                _ => None,
+                _ => (None, None),
             };
-            match (value, cost) {
-                (Some(value), Some((total, has))) => {
-                    *total += value;
-                    *has = true;
+            match (value, term, cost) {
+                (Some(value), _, Some(total)) => {
+                    total.constant += value;
+                    total.any = true;
                 }
-                (Some(_), None) => {
+                (None, Some(term), Some(total)) => {
+                    total.any = true;
+                    total.terms.push(term);
+                }
+                (Some(_), _, None) | (None, Some(_), None) => {
                     cx.numeric(span, "inside `forall` or `when`");
                     return None;
                 }
-                (None, _) => {
-                    cx.numeric(span, "`increase` with a non-constant amount");
+                (None, None, _) => {
+                    cx.numeric(
+                        span,
+                        "`increase` with an amount that is neither a number nor a function of the parameters",
+                    );
                     return None;
                 }
             }

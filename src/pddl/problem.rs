@@ -1,16 +1,18 @@
 //! PDDL problem to our problem AST: objects, init facts, the goal and the metric.
 
-use super::common::Cx;
+use super::common::{value_object, Cx, VALUE_TYPE};
 use super::domain::single_type;
 use super::sexp::Sexp;
 use crate::source::Span;
-use crate::syntax::ast::{Expr, Fact, FactAtom, FactsDecl, NamePart, NameTemplate, ObjectDecl, ProblemItem};
+use crate::syntax::ast::{Expr, Fact, FactAtom, FactsDecl, Ident, NamePart, NameTemplate, ObjectDecl, ProblemItem};
 
 /// Converts the sections of `(define (problem NAME) ...)`; returns the items and the domain
 /// name from `(:domain D)`, if present.
 pub fn sections(cx: &mut Cx, sections: &[Sexp]) -> (Vec<ProblemItem>, Option<(String, Span)>) {
     let mut items = Vec::new();
     let mut domain = None;
+    // The objects standing for function values, each declared once (see `VALUE_TYPE`).
+    let mut values: Vec<(String, Span)> = Vec::new();
     for section in sections {
         let Some(parts) = section.list() else {
             cx.syntax(section.span(), "expected a `(:section ...)`", "not a section");
@@ -32,7 +34,7 @@ pub fn sections(cx: &mut Cx, sections: &[Sexp]) -> (Vec<ProblemItem>, Option<(St
                 }
             }
             Some(":init") => {
-                let facts = rest.iter().filter_map(|fact| init_fact(cx, fact)).map(Fact::Atom).collect();
+                let facts = rest.iter().filter_map(|fact| init_fact(cx, fact, &mut values)).map(Fact::Atom).collect();
                 items.push(ProblemItem::Init(FactsDecl { facts, comps: Vec::new(), span: section.span() }));
             }
             Some(":goal") => {
@@ -63,6 +65,11 @@ pub fn sections(cx: &mut Cx, sections: &[Sexp]) -> (Vec<ProblemItem>, Option<(St
             None => cx.syntax(section.span(), "expected a `(:section ...)`", "not a section"),
         }
     }
+    for (name, span) in values {
+        let ty = Ident { name: VALUE_TYPE.to_string(), span };
+        let name = NameTemplate { parts: vec![NamePart::Lit(name)], span };
+        items.push(ProblemItem::Object(ObjectDecl { name, ty, comps: Vec::new(), span }));
+    }
     (items, domain)
 }
 
@@ -87,16 +94,35 @@ fn fact_atom(cx: &mut Cx, expr: &Sexp, negated: bool) -> Option<FactAtom> {
     Some(FactAtom { negated, pred: cx.ident(pred, pred_span), args, span: expr.span() })
 }
 
-/// One `:init` element; `(= (total-cost) 0)` is dropped (every plan's cost starts at zero).
-fn init_fact(cx: &mut Cx, fact: &Sexp) -> Option<FactAtom> {
+/// One `:init` element; `(= (total-cost) 0)` is dropped (every plan's cost starts at zero), and
+/// `(= (f a b) 6)` becomes the fact `f(a, b, fn-value-6)` (see `VALUE_TYPE`), its value object
+/// recorded in `values`.
+fn init_fact(cx: &mut Cx, fact: &Sexp, values: &mut Vec<(String, Span)>) -> Option<FactAtom> {
     match fact.head() {
         Some("=") => {
-            let zero_cost = matches!(fact.list(), Some([_, target, Sexp::Atom(value, _)])
-                if target.head() == Some("total-cost") && value.parse::<f64>().is_ok_and(|v| v == 0.0));
-            if !zero_cost {
+            let Some([_, target, Sexp::Atom(value, value_span)]) = fact.list() else {
                 cx.numeric(fact.span(), "in `:init`");
+                return None;
+            };
+            let number = value.parse::<f64>().ok().filter(|v| v.is_finite() && *v >= 0.0);
+            let is_total_cost = target.head() == Some("total-cost") && target.list().is_some_and(|p| p.len() == 1);
+            match number {
+                Some(v) if is_total_cost && v == 0.0 => None,
+                Some(v) if !is_total_cost && target.list().is_some_and(|p| p.len() > 1) => {
+                    let mut atom = fact_atom(cx, target, false)?;
+                    let name = value_object(v);
+                    if !values.iter().any(|(n, _)| *n == name) {
+                        values.push((name.clone(), *value_span));
+                    }
+                    atom.args.push(Expr::Name(NameTemplate { parts: vec![NamePart::Lit(name)], span: *value_span }));
+                    atom.span = fact.span();
+                    Some(atom)
+                }
+                _ => {
+                    cx.numeric(fact.span(), "in `:init`");
+                    None
+                }
             }
-            None
         }
         Some("not") => {
             cx.unsupported(fact.span(), "`not` in `:init`", "the initial state is closed-world: leave the fact out");

@@ -238,7 +238,12 @@ pub fn ground(domain_ast: &ast::DomainFile, domain: &Domain, instance: &Instance
     for literal in &instance.goal {
         let atom = &literal.atom;
         if g.is_static(&atom.pred) {
-            let holds = atom.args.iter().map(|a| g.object_id(a)).collect::<Option<Vec<u32>>>().is_some_and(|args| g.static_holds(&atom.pred, &args));
+            let holds = atom
+                .args
+                .iter()
+                .map(|a| g.object_id(a))
+                .collect::<Option<Vec<u32>>>()
+                .is_some_and(|args| g.static_holds(&atom.pred, &args));
             goal_possible &= holds == literal.positive;
             continue;
         }
@@ -349,6 +354,8 @@ struct Grounder<'a> {
     init: HashMap<String, HashSet<Vec<u32>>>,
     fact_ids: HashMap<String, HashMap<Vec<u32>, u32>>,
     fact_list: Vec<(String, Vec<u32>)>,
+    /// Static numeric function values imported from PDDL: function → arguments → value.
+    values: HashMap<String, HashMap<Vec<u32>, f64>>,
 }
 
 type Bindings = Vec<(String, u32)>;
@@ -381,7 +388,16 @@ impl<'a> Grounder<'a> {
             }
         }
         let mut init: HashMap<String, HashSet<Vec<u32>>> = HashMap::new();
+        let mut values: HashMap<String, HashMap<Vec<u32>, f64>> = HashMap::new();
         for atom in &instance.init {
+            if let Some((last, front)) = atom.args.split_last() {
+                if let (Some(value), Some(args)) = (
+                    crate::pddl::object_value(last),
+                    front.iter().map(|a| ids.get(a).copied()).collect::<Option<Vec<u32>>>(),
+                ) {
+                    values.entry(atom.pred.clone()).or_default().insert(args, value);
+                }
+            }
             if let Some(args) = atom.args.iter().map(|a| ids.get(a).copied()).collect::<Option<Vec<u32>>>() {
                 init.entry(atom.pred.clone()).or_default().insert(args);
             }
@@ -395,6 +411,7 @@ impl<'a> Grounder<'a> {
             init,
             fact_ids: HashMap::new(),
             fact_list: Vec::new(),
+            values,
         }
     }
 
@@ -414,7 +431,11 @@ impl<'a> Grounder<'a> {
             .objects
             .iter()
             .enumerate()
-            .filter(|(_, (_, t))| self.domain.types.is_subtype(t, ty))
+            // Objects standing for numeric values are only of their own type (see
+            // `pddl::VALUE_TYPE`), never parameters or quantified variables of `object`.
+            .filter(|(_, (_, t))| {
+                self.domain.types.is_subtype(t, ty) && (t != crate::pddl::VALUE_TYPE || ty == crate::pddl::VALUE_TYPE)
+            })
             .map(|(i, _)| i as u32)
             .collect();
         self.by_type.insert(ty.to_string(), list.clone());
@@ -681,7 +702,7 @@ impl<'a> Grounder<'a> {
                 for binding in fresh {
                     let named: Bindings =
                         decl.params.iter().map(|p| p.name.name.clone()).zip(binding.iter().copied()).collect();
-                    let cost = decl.cost.as_ref().map_or(1.0, |c| c.value);
+                    let cost = self.cost(decl, &named);
                     let Some(action) = self.emit(decl, &named, cost)? else { continue };
                     for fact in action.add.iter().chain(action.cond.iter().flat_map(|c| c.add.iter())) {
                         if let Some((pred, args)) = self.fact_list.get(*fact as usize) {
@@ -758,7 +779,8 @@ impl<'a> Grounder<'a> {
                 (0..atoms.len()).filter(|i| atoms.get(*i).is_some_and(|a| last(&a.args) == Some(pos))).collect();
             let generator = here.iter().copied().find_map(|i| {
                 let atom = atoms.get(i)?;
-                let at: Vec<usize> = atom.args.iter().enumerate().filter(|(_, a)| a.param() == Some(pos)).map(|(k, _)| k).collect();
+                let at: Vec<usize> =
+                    atom.args.iter().enumerate().filter(|(_, a)| a.param() == Some(pos)).map(|(k, _)| k).collect();
                 match at.as_slice() {
                     [k] => Some((i, *k)),
                     _ => None,
@@ -778,6 +800,26 @@ impl<'a> Grounder<'a> {
             return Err(GroundError::TooLarge { action: name });
         }
         Ok(out)
+    }
+
+    /// The cost of one grounding: the constant cost (default 1) plus every static function value
+    /// the cost reads (`pddl::cost_terms`).
+    fn cost(&self, decl: &ast::ActionDecl, bindings: &Bindings) -> f64 {
+        let mut cost = decl.cost.as_ref().map_or(1.0, |c| c.value);
+        for (function, args) in crate::pddl::cost_terms(decl) {
+            let ids: Option<Vec<u32>> = args
+                .iter()
+                .map(|t| match t {
+                    Term::Name(ident) => match bindings.iter().rev().find(|(v, _)| *v == ident.name) {
+                        Some((_, id)) => Some(*id),
+                        None => self.object_id(&ident.name),
+                    },
+                    Term::Wildcard(_) => None,
+                })
+                .collect();
+            cost += ids.and_then(|ids| self.values.get(function).and_then(|v| v.get(&ids)).copied()).unwrap_or(0.0);
+        }
+        cost
     }
 
     /// The ground action for one binding; `None` when its precondition is statically false.
@@ -899,7 +941,8 @@ impl JoinCx<'_> {
     /// parameters, which the caller bounds by [`MAX_DEPTH`].
     fn extend(&self, binding: &mut Vec<u32>, out: &mut Vec<Vec<u32>>) {
         let pos = binding.len();
-        let (Some(plan), Some(objects), Some(members)) = (self.plans.get(pos), self.params.get(pos), self.members.get(pos))
+        let (Some(plan), Some(objects), Some(members)) =
+            (self.plans.get(pos), self.params.get(pos), self.members.get(pos))
         else {
             out.push(binding.clone());
             return;
@@ -924,9 +967,10 @@ impl JoinCx<'_> {
                 continue;
             }
             binding.push(*object);
-            let ok = plan.checks.iter().all(|i| {
-                self.atoms.get(*i).is_some_and(|atom| self.reach.holds(&atom.pred, &atom.resolve(binding)))
-            }) && plan.eqs.iter().all(|(l, r, negated)| (l.get(binding) == r.get(binding)) != *negated);
+            let ok =
+                plan.checks.iter().all(|i| {
+                    self.atoms.get(*i).is_some_and(|atom| self.reach.holds(&atom.pred, &atom.resolve(binding)))
+                }) && plan.eqs.iter().all(|(l, r, negated)| (l.get(binding) == r.get(binding)) != *negated);
             if ok {
                 self.extend(binding, out);
             }

@@ -55,28 +55,15 @@ fn every_ipc_benchmark_reads_and_lowers() {
     dirs.sort();
     assert!(dirs.len() >= 10, "expected the IPC folders, found {dirs:?}");
     let mut problems = 0;
-    let mut rejected = 0;
     let mut failures = Vec::new();
     for dir in &dirs {
         let pairs = benchmark_pairs(dir);
         assert!(!pairs.is_empty(), "no problems in {}", dir.display());
-        // Elevators charges `(increase (total-cost) (travel-slow ?f1 ?f2))`, a cost read from the
-        // problem's numeric facts; only constant costs are supported (docs/reference/pddl.md),
-        // so its files must be rejected with the numeric-fluent code and nothing else.
-        let numeric_costs = dir.file_name().unwrap().to_str().unwrap().starts_with("elevators");
         for (domain_path, problem_path) in pairs {
             let domain_file = load(&domain_path);
             let domain = pddl::parse_domain(&domain_file);
             let file = load(&problem_path);
             let problem = pddl::parse_problem(&file);
-            if numeric_costs {
-                let codes: Vec<_> = domain.diags.iter().chain(&problem.diags).map(|d| d.code.code).collect();
-                if codes.is_empty() || codes.iter().any(|c| *c != "E0505") {
-                    failures.push(format!("{}: expected only E0505, got {codes:?}", problem_path.display()));
-                }
-                rejected += 1;
-                continue;
-            }
             for (path, diags) in [(&domain_path, &domain.diags), (&problem_path, &problem.diags)] {
                 if !diags.is_empty() {
                     failures.push(format!("{}:\n{}", path.display(), plain(diags)));
@@ -103,9 +90,9 @@ fn every_ipc_benchmark_reads_and_lowers() {
             }
         }
     }
-    eprintln!("{problems} IPC problems read and lowered, {rejected} rejected for numeric costs");
+    eprintln!("{problems} IPC problems read and lowered");
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
-    assert!(problems >= 300, "only {problems} problems found");
+    assert!(problems >= 420, "only {problems} problems found");
 }
 
 fn domain_codes(text: &str) -> Vec<&'static str> {
@@ -156,11 +143,17 @@ fn bad_syntax_is_reported_with_spans() {
 }
 
 #[test]
-fn numeric_fluents_are_rejected() {
+fn numeric_fluents_beyond_static_costs_are_rejected() {
+    // Functions of objects are read as static cost tables (`fn-value` predicates).
     let base = "(define (domain d) (:requirements :action-costs) (:functions (total-cost) - number (fuel ?x)))";
-    assert_eq!(domain_codes(base), ["E0505"]);
+    assert!(domain_codes(base).is_empty());
     let computed = "(define (domain d) (:action a :parameters (?x) :effect (increase (total-cost) (f ?x))))";
-    assert_eq!(domain_codes(computed), ["E0505"]);
+    assert!(domain_codes(computed).is_empty());
+    let arithmetic = "(define (domain d) (:action a :parameters (?x) :effect (increase (total-cost) (+ (f ?x) 1))))";
+    assert_eq!(domain_codes(arithmetic), ["E0505"]);
+    let fluent = "(define (domain d) (:action a :parameters (?x) :effect (increase (fuel ?x) 1)))";
+    assert_eq!(domain_codes(fluent), ["E0505"]);
+    assert_eq!(domain_codes("(define (domain d) (:functions (level)))"), ["E0505"]);
     let compare = "(define (domain d) (:action a :parameters (?x) :precondition (> (f ?x) 1) :effect (p ?x)))";
     let file = SourceFile::new("t.pddl", compare);
     let parsed = pddl::parse_domain(&file);
@@ -169,8 +162,66 @@ fn numeric_fluents_are_rejected() {
     assert!(parsed.ast.unwrap().items.is_empty());
     let init =
         "(define (problem p) (:domain d) (:init (= (total-cost) 0) (= (fuel a) 3)) (:metric minimize (total-cost)))";
-    assert_eq!(problem_codes(init), ["E0505"]);
+    assert!(problem_codes(init).is_empty());
+    assert_eq!(problem_codes("(define (problem p) (:domain d) (:init (= (total-cost) 4)))"), ["E0505"]);
+    assert_eq!(problem_codes("(define (problem p) (:domain d) (:init (= (fuel a) -1)))"), ["E0505"]);
     assert_eq!(problem_codes("(define (problem p) (:domain d) (:metric maximize (total-cost)))"), ["E0503"]);
+}
+
+/// A road network whose drive cost is a static function, plus a free action.
+const ROADS: &str = "(define (domain roads) (:requirements :typing :action-costs)
+  (:types place)
+  (:predicates (at ?p - place) (road ?a ?b - place) (honked))
+  (:functions (total-cost) - number (length ?a ?b - place) - number)
+  (:action drive :parameters (?a ?b - place)
+    :precondition (and (at ?a) (road ?a ?b))
+    :effect (and (not (at ?a)) (at ?b) (increase (total-cost) (length ?a ?b))))
+  (:action honk :parameters () :effect (honked)))";
+
+const ROADS_PROBLEM: &str = "(define (problem trip) (:domain roads) (:objects a b c - place)
+  (:init (at a) (road a b) (road b c) (road a c) (= (length a b) 2) (= (length b c) 3)
+         (= (length a c) 7) (= (total-cost) 0))
+  (:goal (and (at c) (honked))) (:metric minimize (total-cost)))";
+
+#[test]
+fn costs_read_from_static_functions_are_per_grounding() {
+    let domain_file = SourceFile::new("d.pddl", ROADS);
+    let problem_file = SourceFile::new("p.pddl", ROADS_PROBLEM);
+    let domain = pddl::parse_domain(&domain_file);
+    let problem = pddl::parse_problem(&problem_file);
+    assert!(domain.diags.is_empty() && problem.diags.is_empty(), "{}", plain(&domain.diags));
+    let domain_ast = domain.ast.unwrap();
+    let unit = Unit {
+        domain: Some((domain_file, domain_ast.clone())),
+        problems: vec![(problem_file, problem.ast.unwrap())],
+        rules: Vec::new(),
+    };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.iter().all(|d| !d.is_error()), "{}", plain(&lowered.diags));
+    let instance = &lowered.problems[0].instances[0];
+    let task = irs::plan::ground::ground(&domain_ast, &lowered.domain, instance).unwrap();
+    let costs: Vec<(String, f64)> =
+        task.actions.iter().map(|a| (format!("{} {}", a.name, a.args.join(" ")), a.cost)).collect();
+    // No binding of `drive` without a road, and `honk` is free: it has no `increase`.
+    assert_eq!(
+        costs,
+        [
+            ("drive a b".to_string(), 2.0),
+            ("drive a c".to_string(), 7.0),
+            ("drive b c".to_string(), 3.0),
+            ("honk ".to_string(), 0.0)
+        ]
+    );
+    use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
+    let options =
+        Options { algorithm: Algorithm::Astar, heuristic: Heuristic::Hmax, budget_nodes: Some(100), budget_time: None };
+    let Outcome::Found { plan, cost, .. } = search(&task, &options) else { panic!("no plan") };
+    assert_eq!(cost, 5.0);
+    let text: Vec<String> = plan.iter().map(|s| s.text()).collect();
+    assert_eq!(text, ["(drive a b)", "(drive b c)", "(honk)"]);
+    assert_eq!(validate_pddl(ROADS, ROADS_PROBLEM, "(drive a b)\n(drive b c)\n(honk)\n"), Ok(5.0));
+    assert_eq!(validate_pddl(ROADS, ROADS_PROBLEM, "(honk)\n(drive a c)\n"), Ok(7.0));
+    assert!(validate_pddl(ROADS, ROADS_PROBLEM, "(drive b c)\n").is_err());
 }
 
 #[test]
