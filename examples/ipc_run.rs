@@ -51,8 +51,14 @@ fn main() {
         "hadd" => Heuristic::Hadd,
         _ => Heuristic::Hff,
     };
-    let budget = Duration::from_secs_f64(seconds.parse().unwrap_or(10.0));
-    let options = Options { algorithm, heuristic, budget_nodes: None, budget_time: Some(budget) };
+    // `n500` is a budget of 500 expanded nodes, anything else seconds.
+    let options = match seconds.strip_prefix('n') {
+        Some(nodes) => Options { algorithm, heuristic, budget_nodes: nodes.parse().ok(), budget_time: None },
+        None => {
+            let budget = Duration::from_secs_f64(seconds.parse().unwrap_or(10.0));
+            Options { algorithm, heuristic, budget_nodes: None, budget_time: Some(budget) }
+        }
+    };
     let outcome = search(&task, &options);
     let (name, cost) = match &outcome {
         Outcome::Found { cost, .. } => ("found", *cost),

@@ -62,9 +62,11 @@ pub static PDDL_NUMERIC_FLUENT: Code = Code {
     code: "E0505",
     name: "pddl-numeric-fluent",
     severity: Severity::Error,
-    summary: "a numeric function other than a constant `total-cost` increase",
-    why: "irs supports action costs only as constants (`(increase (total-cost) 3)` becomes \
-          `cost 3`); other functions and computed costs need numeric planning, which irs does not do",
-    example: "(:action move :parameters (?a ?b)\n  :effect (increase (total-cost) (distance ?a ?b)))\n",
-    fix: "(:action move :parameters (?a ?b)\n  :effect (increase (total-cost) 1))\n",
+    summary: "a numeric expression beyond static action costs",
+    why: "irs supports action costs as constants (`(increase (total-cost) 3)`) and as static \
+          functions of the parameters (`(increase (total-cost) (distance ?a ?b))` with the values in \
+          `:init`); numeric conditions, arithmetic and functions that actions change need numeric \
+          planning, which irs does not do",
+    example: "(:action move :parameters (?a ?b)\n  :effect (increase (total-cost) (+ (distance ?a ?b) 1)))\n",
+    fix: "(:action move :parameters (?a ?b)\n  :effect (increase (total-cost) (distance ?a ?b)))\n",
 };

@@ -173,23 +173,6 @@ pub fn map_name(raw: &str) -> String {
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::map_name;
-
-    #[test]
-    fn names_map_to_identifiers() {
-        assert_eq!(map_name("rest-on"), "rest-on");
-        assert_eq!(map_name("?x"), "x");
-        assert_eq!(map_name("p-1"), "p_1");
-        assert_eq!(map_name("1st"), "_1st");
-        assert_eq!(map_name("in"), "in_");
-        assert_eq!(map_name("a.b"), "a_b");
-        assert_eq!(map_name("x-"), "x_");
-        assert_eq!(map_name("_"), "_x_");
-    }
-}
-
 /// The type of the objects that stand for the values of static numeric functions. A function
 /// `(f ?x - t) - number` becomes the predicate `f(x: t, value: fn-value)`, an initial value
 /// `(= (f a) 6)` the fact `f(a, fn-value-6)`, and `(increase (total-cost) (f ?x))` the
@@ -257,4 +240,21 @@ pub fn step_cost(decl: &ActionDecl, resolve: &dyn Fn(&str) -> Option<String>, in
         cost += value.unwrap_or(0.0);
     }
     cost
+}
+
+#[cfg(test)]
+mod tests {
+    use super::map_name;
+
+    #[test]
+    fn names_map_to_identifiers() {
+        assert_eq!(map_name("rest-on"), "rest-on");
+        assert_eq!(map_name("?x"), "x");
+        assert_eq!(map_name("p-1"), "p_1");
+        assert_eq!(map_name("1st"), "_1st");
+        assert_eq!(map_name("in"), "in_");
+        assert_eq!(map_name("a.b"), "a_b");
+        assert_eq!(map_name("x-"), "x_");
+        assert_eq!(map_name("_"), "_x_");
+    }
 }

@@ -685,11 +685,14 @@ impl<'a> Grounder<'a> {
                 _ => None,
             })
             .collect();
+        // Sorted, because the order facts enter the index is the order bindings are found, which
+        // decides fact ids and so the heuristics' tie-breaking.
+        let mut initial: Vec<(&String, &Vec<u32>)> =
+            self.init.iter().flat_map(|(pred, facts)| facts.iter().map(move |args| (pred, args))).collect();
+        initial.sort();
         let mut reach = Reach::default();
-        for (pred, facts) in &self.init {
-            for args in facts {
-                reach.add(pred, args);
-            }
+        for (pred, args) in initial {
+            reach.add(pred, args);
         }
         let mut done: Vec<HashSet<Vec<u32>>> = vec![HashSet::new(); decls.len()];
         let mut emitted: Vec<(usize, Vec<u32>, Action)> = Vec::new();
@@ -786,7 +789,7 @@ impl<'a> Grounder<'a> {
                     _ => None,
                 }
             });
-            let checks = here.into_iter().filter(|i| generator.is_none_or(|(g, _)| g != *i)).collect();
+            let checks = here.into_iter().filter(|i| generator.map_or(true, |(g, _)| g != *i)).collect();
             let eqs = equals.iter().filter(|(l, r, _)| last(&[*l, *r]) == Some(pos)).copied().collect();
             Plan { generator, checks, eqs }
         };

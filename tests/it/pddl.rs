@@ -419,3 +419,136 @@ fn conditional_effects_and_costs_keep_their_pddl_meaning() {
     assert_eq!(validate_pddl(domain, problem, "(toggle a)\n(toggle b)\n"), Ok(4.0));
     assert!(validate_pddl(domain, problem, "(toggle a)\n(toggle a)\n(toggle b)\n").is_err());
 }
+
+/// `REFERENCE.tsv`: (domain folder, problem file) → the optimal cost, where LM-cut proved one.
+fn optimal_costs(root: &Path) -> std::collections::BTreeMap<(String, String), f64> {
+    let text = std::fs::read_to_string(root.join("REFERENCE.tsv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split('\t').collect();
+    let column = header.iter().position(|h| *h == "opt_cost_lmcut_8s").unwrap();
+    lines
+        .filter_map(|line| {
+            let cols: Vec<&str> = line.split('\t').collect();
+            Some(((cols[0].to_string(), cols[1].to_string()), cols.get(column)?.parse().ok()?))
+        })
+        .collect()
+}
+
+/// Limits of the IPC check, small enough for a debug build of the whole suite on two cores:
+/// problem files up to this size are grounded (larger ones, the big satellite and rovers
+/// problems, take seconds each unoptimised; they still read and lower above)...
+const MAX_PROBLEM_BYTES: u64 = 6_000;
+/// ...A* runs on tasks up to this many ground actions (its cost is the children's evaluations)...
+const ASTAR_MAX_ACTIONS: usize = 500;
+const ASTAR_NODES: u64 = 500;
+/// ...and lazy greedy search, one evaluation per expansion, on every grounded task.
+const GBFS_NODES: u64 = 500;
+
+/// Every IPC problem up to [`MAX_PROBLEM_BYTES`] grounds; A* with h_max and lazy greedy search with
+/// h_FF, within their node budgets, find plans that the validator (which does not use the
+/// grounder) accepts at the cost the search reports, and A*'s cost is REFERENCE.tsv's optimum.
+/// Returns (problems grounded, A* plans, GBFS plans, A* costs compared with the optimum), or
+/// `None` when the benchmarks are absent.
+fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
+    use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
+    let Some(root) = IPC.iter().map(Path::new).find(|p| p.is_dir()) else {
+        eprintln!("skipping: the IPC benchmark folder ({}) is absent", IPC.join(" or "));
+        return None;
+    };
+    let optimal = optimal_costs(root);
+    let dirs: Vec<PathBuf> = domains.iter().map(|d| root.join(d)).collect();
+    let mut report = Vec::new();
+    let (mut total, mut astar_total, mut gbfs_total, mut optimal_checked) = (0, 0, 0, 0);
+    for dir in &dirs {
+        let name = dir.file_name().unwrap().to_str().unwrap().to_string();
+        let (mut problems, mut astar_solved, mut gbfs_solved) = (0, 0, 0);
+        let started = std::time::Instant::now();
+        for (domain_path, problem_path) in benchmark_pairs(dir) {
+            if std::fs::metadata(&problem_path).unwrap().len() > MAX_PROBLEM_BYTES {
+                continue;
+            }
+            let file_name = problem_path.file_name().unwrap().to_str().unwrap().to_string();
+            let domain_file = load(&domain_path);
+            let problem_file = load(&problem_path);
+            let domain_ast = pddl::parse_domain(&domain_file).ast.unwrap();
+            let problem_ast = pddl::parse_problem(&problem_file).ast.unwrap();
+            let unit = Unit {
+                domain: Some((domain_file, domain_ast.clone())),
+                problems: vec![(problem_file, problem_ast)],
+                rules: Vec::new(),
+            };
+            let lowered = lower_unit(&unit);
+            let instance = &lowered.problems[0].instances[0];
+            let task = irs::plan::ground::ground(&domain_ast, &lowered.domain, instance)
+                .unwrap_or_else(|e| panic!("{name}/{file_name}: {e}"));
+            if problems == 0 {
+                // Grounding is deterministic: fact ids decide the heuristics' tie-breaking.
+                let again = irs::plan::ground::ground(&domain_ast, &lowered.domain, instance).unwrap();
+                assert_eq!(again.facts, task.facts, "{name}/{file_name}: fact order differs");
+            }
+            problems += 1;
+            let runs =
+                [(Algorithm::Astar, Heuristic::Hmax, ASTAR_NODES), (Algorithm::Gbfs, Heuristic::Hff, GBFS_NODES)];
+            for (algorithm, heuristic, nodes) in runs {
+                if algorithm == Algorithm::Astar && task.actions.len() > ASTAR_MAX_ACTIONS {
+                    continue;
+                }
+                let options = Options { algorithm, heuristic, budget_nodes: Some(nodes), budget_time: None };
+                let outcome = search(&task, &options);
+                let Outcome::Found { plan, cost, .. } = outcome else {
+                    assert!(matches!(outcome, Outcome::Budget { .. }), "{name}/{file_name}: {outcome:?}");
+                    continue;
+                };
+                let checked = irs::plan::validate::validate(&domain_ast, &lowered.domain, instance, &plan)
+                    .map(|valid| valid.cost)
+                    .map_err(|failure| failure.to_string());
+                assert_eq!(checked, Ok(cost), "{name}/{file_name} {algorithm:?}: the validator disagrees");
+                let best = optimal.get(&(name.clone(), file_name.clone()));
+                if algorithm == Algorithm::Astar {
+                    astar_solved += 1;
+                    if let Some(best) = best {
+                        assert_eq!(cost, *best, "{name}/{file_name}: A* with h_max is not optimal");
+                        optimal_checked += 1;
+                    }
+                } else {
+                    gbfs_solved += 1;
+                    assert!(best.map_or(true, |b| cost >= *b), "{name}/{file_name}: cheaper than optimal");
+                }
+            }
+        }
+        let seconds = started.elapsed().as_secs_f64();
+        report.push(format!(
+            "{name}: {problems} problems, A* {astar_solved}, GBFS {gbfs_solved} ({seconds:.1} s, {optimal_checked} optimal so far)"
+        ));
+        total += problems;
+        astar_total += astar_solved;
+        gbfs_total += gbfs_solved;
+    }
+    eprintln!("{}", report.join("\n"));
+    Some((total, astar_total, gbfs_total, optimal_checked))
+}
+
+/// Each group checks its counts against what the budgets solve today (node budgets make them
+/// deterministic), so a regression in search or heuristic quality fails here.
+fn ipc_group(domains: &[&str], floor: (usize, usize, usize, usize)) {
+    let Some((total, astar, gbfs, optimal)) = ipc_check(domains) else { return };
+    assert_eq!(total, floor.0, "problems grounded");
+    assert!(astar >= floor.1, "A* solved {astar}, expected at least {}", floor.1);
+    assert!(gbfs >= floor.2, "GBFS solved {gbfs}, expected at least {}", floor.2);
+    assert!(optimal >= floor.3, "{optimal} optimal costs checked, expected at least {}", floor.3);
+}
+
+#[test]
+fn ipc_plans_validate_strips_group() {
+    ipc_group(&["blocks", "gripper", "logistics00", "miconic", "visitall-opt11-strips"], (153, 28, 138, 28));
+}
+
+#[test]
+fn ipc_plans_validate_transport_group() {
+    ipc_group(&["depot", "rovers", "satellite"], (49, 3, 35, 3));
+}
+
+#[test]
+fn ipc_plans_validate_cost_group() {
+    ipc_group(&["barman-opt11-strips", "childsnack-opt14-strips", "elevators-opt08-strips"], (70, 0, 21, 0));
+}
