@@ -132,7 +132,9 @@ struct Budget {
 impl Budget {
     fn exhausted(&self, stats: &Stats) -> bool {
         self.nodes.is_some_and(|n| stats.expanded >= n)
-            || (stats.expanded % 256 == 0 && self.time.is_some_and(|t| self.start.elapsed() >= t))
+            // Checked at every expansion: one evaluation on a task with a million ground actions
+            // takes milliseconds, so checking only every few hundred overshoots by seconds.
+            || self.time.is_some_and(|t| self.start.elapsed() >= t)
     }
 }
 
@@ -384,8 +386,8 @@ impl<'t> Space<'t> {
     /// tie), and every new best h lowers the preferred queue's counter by 1000.
     fn lazy(&mut self, budget: &Budget, stats: &mut Stats) -> Found {
         const BOOST: i64 = 1000;
+        // `init` leaves the initial state in `self.next`.
         let init = self.init();
-        self.next = self.states.get(init).to_vec();
         let h0 = self.h(Heuristic::Hff, true);
         if !h0.is_finite() {
             return Some(None);

@@ -67,9 +67,7 @@ impl Ord for Entry {
 /// The compiled relaxed task and the buffers one evaluation reuses.
 #[derive(Clone, Debug)]
 pub struct Relaxed {
-    /// Real facts are `0..facts`; virtual facts follow.
-    facts: usize,
-    vars: usize,
+    /// Unary operators over facts `0..task.facts.len()` and, after them, the virtual facts.
     ops: Vec<Op>,
     pre: Vec<u32>,
     eff: Vec<u32>,
@@ -216,8 +214,6 @@ impl Relaxed {
             }
         }
         Relaxed {
-            facts,
-            vars,
             ops,
             pre,
             eff,
@@ -361,10 +357,5 @@ impl Relaxed {
     /// The actions of the last relaxed plan [`Relaxed::h_ff`] extracted.
     pub fn plan(&self) -> &[u32] {
         &self.plan
-    }
-
-    /// How many facts and virtual facts the exploration tracks.
-    pub fn size(&self) -> (usize, usize, usize) {
-        (self.facts, self.vars, self.ops.len())
     }
 }
