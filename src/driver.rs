@@ -26,7 +26,7 @@ use crate::diag::Diag;
 use crate::kg::KnowledgeGraph;
 use crate::source::{FileKind, SourceFile};
 
-pub use load::{load, write_atomically};
+pub use load::{load, parse, write_atomically};
 
 /// A failure that stops the driver: the CLI reports it and exits with status 2.
 #[derive(Debug, thiserror::Error)]
@@ -38,7 +38,7 @@ pub enum Error {
     #[error("cannot write `{path}`: {reason}")]
     Write { path: String, reason: String },
     /// A file given explicitly has an extension irs does not know.
-    #[error("`{path}` is not a domain, problem or rule file (expected `.irsd`, `.irsp` or `.irs`)")]
+    #[error("`{path}` is not a domain, problem or rule file (expected `.irsd`, `.irsp`, `.irs` or `.pddl`)")]
     NotSource { path: String },
 }
 

@@ -6,7 +6,7 @@ use irs::driver;
 use irs::lower::{self, Unit};
 use irs::plan::validate::{self, cost_text};
 use irs::source::FileKind;
-use irs::syntax::{self, ast};
+use irs::syntax::ast;
 
 use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
 
@@ -43,7 +43,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     let mut diags = loaded.diags;
     let mut unit = Unit::default();
     for input in loaded.inputs {
-        let parsed = syntax::parse(&input.file, input.kind);
+        let parsed = driver::parse(&input);
         diags.extend(parsed.diags);
         match (input.kind, parsed.ast) {
             (FileKind::Domain, Some(ast::AnyFile::Domain(domain))) if unit.domain.is_none() => {

@@ -1,4 +1,5 @@
-//! Reading files from disk: walking directories, decoding UTF-8, writing files atomically.
+//! Reading files from disk: walking directories, decoding UTF-8, telling PDDL domains from
+//! problems, parsing an input with the right reader, writing files atomically.
 
 use std::collections::BTreeSet;
 use std::fs;
@@ -9,11 +10,15 @@ use std::sync::Arc;
 use crate::diag::Diag;
 use crate::driver::{codes, Error, Input, Loaded};
 use crate::source::{FileKind, SourceFile, Span};
+use crate::syntax::{self, ast, Parsed};
 
 /// Reads every file `paths` name: files as given, directories walked recursively in sorted order
-/// picking `*.irsd`, `*.irsp` and `*.irs`. A file named twice is read once.
+/// picking `*.irsd`, `*.irsp` and `*.irs`. A file named twice is read once. A `.pddl` file is
+/// read only when named explicitly (a folder of IPC benchmarks is not a unit to check); whether
+/// it is a domain or a problem is read from its `(define (domain ...` / `(define (problem ...`.
 pub fn load(paths: &[PathBuf]) -> Result<Loaded, Error> {
-    let mut found: Vec<(PathBuf, FileKind)> = Vec::new();
+    // `None`: a PDDL file, whose kind is known once it is read.
+    let mut found: Vec<(PathBuf, Option<FileKind>)> = Vec::new();
     for path in paths {
         let meta = fs::metadata(path).map_err(|err| read_error(path, &err))?;
         if meta.is_dir() {
@@ -21,10 +26,12 @@ pub fn load(paths: &[PathBuf]) -> Result<Loaded, Error> {
             walk(path, &mut in_dir)?;
             // Paths compare component by component, so this is the order of a sorted tree listing.
             in_dir.sort();
-            found.extend(in_dir);
+            found.extend(in_dir.into_iter().map(|(path, kind)| (path, Some(kind))));
+        } else if crate::pddl::is_pddl_path(&path.to_string_lossy()) {
+            found.push((path.clone(), None));
         } else {
             let kind = kind_of(path).ok_or_else(|| Error::NotSource { path: display(path) })?;
-            found.push((path.clone(), kind));
+            found.push((path.clone(), Some(kind)));
         }
     }
     let mut seen = BTreeSet::new();
@@ -35,11 +42,69 @@ pub fn load(paths: &[PathBuf]) -> Result<Loaded, Error> {
         }
         loaded.paths.push(display(&path));
         match read_source(&path)? {
-            Ok(file) => loaded.inputs.push(Input { file, kind, disk: Some(path) }),
+            Ok(file) => {
+                let kind = kind.unwrap_or_else(|| pddl_kind(&file.text));
+                loaded.inputs.push(Input { file, kind, disk: Some(path) });
+            }
             Err(diag) => loaded.diags.push(*diag),
         }
     }
     Ok(loaded)
+}
+
+/// Parses an input with the reader its path calls for: the PDDL reader for `.pddl` files (as a
+/// domain or a problem, by [`Input::kind`]), the parser of our languages otherwise. Every
+/// command that takes files parses them through here.
+pub fn parse(input: &Input) -> Parsed<ast::AnyFile> {
+    parse_file(&input.file, input.kind)
+}
+
+/// [`parse`] for a file and kind that are not an [`Input`].
+pub(crate) fn parse_file(file: &Arc<SourceFile>, kind: FileKind) -> Parsed<ast::AnyFile> {
+    if !crate::pddl::is_pddl_path(&file.path) {
+        return syntax::parse(file, kind);
+    }
+    match kind {
+        FileKind::Problem => {
+            let Parsed { ast, diags } = crate::pddl::parse_problem(file);
+            Parsed { ast: ast.map(ast::AnyFile::Problem), diags }
+        }
+        // A PDDL file is a domain or a problem; anything else is read as a domain, so that the
+        // reader reports what is wrong with its `define`.
+        FileKind::Domain | FileKind::Rules => {
+            let Parsed { ast, diags } = crate::pddl::parse_domain(file);
+            Parsed { ast: ast.map(ast::AnyFile::Domain), diags }
+        }
+    }
+}
+
+/// Whether PDDL text defines a problem (`(define (problem NAME) ...)`) or, failing that, a
+/// domain. Only the first four tokens are looked at, skipping whitespace and `;` comments.
+pub(crate) fn pddl_kind(text: &str) -> FileKind {
+    let mut tokens: Vec<String> = Vec::new();
+    let mut rest = text;
+    while tokens.len() < 4 {
+        rest = rest.trim_start();
+        if rest.starts_with(';') {
+            rest = rest.find('\n').and_then(|at| rest.get(at..)).unwrap_or_default();
+            continue;
+        }
+        let mut chars = rest.chars();
+        let Some(first) = chars.next() else { break };
+        let len = if first == '(' || first == ')' {
+            1
+        } else {
+            rest.find(|c: char| c.is_whitespace() || c == '(' || c == ')' || c == ';').unwrap_or(rest.len())
+        };
+        tokens.push(rest.get(..len).unwrap_or_default().to_ascii_lowercase());
+        rest = rest.get(len..).unwrap_or_default();
+    }
+    match tokens.as_slice() {
+        [open, define, inner, kind] if open == "(" && define == "define" && inner == "(" && kind == "problem" => {
+            FileKind::Problem
+        }
+        _ => FileKind::Domain,
+    }
 }
 
 /// Reads one file: its text, or an `invalid-utf8` diagnostic if it is not UTF-8.
@@ -180,6 +245,31 @@ mod tests {
         let _ = fs::remove_dir_all(&dir);
         fs::create_dir_all(&dir).unwrap();
         dir
+    }
+
+    #[test]
+    fn pddl_files_are_told_apart_by_their_define() {
+        assert_eq!(pddl_kind("; a comment\n(DEFINE (Problem p1) (:domain d))"), FileKind::Problem);
+        assert_eq!(pddl_kind("(define\n  ;; x\n  (problem p1)"), FileKind::Problem);
+        assert_eq!(pddl_kind("(define (domain d))"), FileKind::Domain);
+        assert_eq!(pddl_kind("(define (problemx p))"), FileKind::Domain);
+        assert_eq!(pddl_kind(""), FileKind::Domain);
+    }
+
+    #[test]
+    fn explicit_pddl_files_are_loaded_but_folders_skip_them() {
+        let dir = scratch("pddl");
+        fs::write(dir.join("domain.pddl"), "(define (domain d))").unwrap();
+        fs::write(dir.join("p1.PDDL"), "(define (problem p1) (:domain d))").unwrap();
+        let loaded = load(&[dir.join("domain.pddl"), dir.join("p1.PDDL")]).unwrap();
+        let kinds: Vec<FileKind> = loaded.inputs.iter().map(|input| input.kind).collect();
+        assert_eq!(kinds, [FileKind::Domain, FileKind::Problem]);
+        for input in &loaded.inputs {
+            assert!(parse(input).diags.is_empty(), "{:?}", parse(input).diags);
+        }
+        assert!(matches!(parse(&loaded.inputs[1]).ast, Some(ast::AnyFile::Problem(_))));
+        assert!(load(&[dir.clone()]).unwrap().inputs.is_empty());
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

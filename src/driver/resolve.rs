@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::diag::{did_you_mean, Diag};
-use crate::driver::load::{canonical, read_source};
+use crate::driver::load::{canonical, parse_file, read_source};
 use crate::driver::{codes, Error, Input, Options};
 use crate::lower::Unit;
+use crate::pddl::is_pddl_path;
 use crate::source::{FileKind, SourceFile};
 use crate::syntax::{self, ast};
 
@@ -34,7 +35,7 @@ pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Er
         inputs.iter().filter_map(|input| input.disk.as_deref()).map(canonical).collect();
     let mut dependents: Vec<(Input, Dependent)> = Vec::new();
     for input in inputs {
-        let parsed = syntax::parse(&input.file, input.kind);
+        let parsed = parse_file(&input.file, input.kind);
         diags.extend(parsed.diags);
         match parsed.ast {
             Some(ast::AnyFile::Domain(domain)) => {
@@ -241,9 +242,9 @@ impl<'a> Resolver<'a> {
                 return Ok(vec![*diag]);
             }
         };
-        let parsed = syntax::parse_domain(&file);
+        let parsed = parse_file(&file, FileKind::Domain);
         match parsed.ast {
-            Some(domain) => {
+            Some(ast::AnyFile::Domain(domain)) => {
                 self.names_seen.insert(domain.name.name.clone());
                 let index = self.push(Domain {
                     file,
@@ -255,7 +256,7 @@ impl<'a> Resolver<'a> {
                 self.by_path.insert(key, Some(index));
                 self.forced = Forced::Domain(index);
             }
-            None => self.forced = Forced::Unusable,
+            _ => self.forced = Forced::Unusable,
         }
         Ok(parsed.diags)
     }
@@ -291,7 +292,7 @@ impl<'a> Resolver<'a> {
         }
         if let Some(disk) = &input.disk {
             let folder = disk.parent().unwrap_or(Path::new(""));
-            for candidate in irsd_files(folder) {
+            for candidate in irsd_files(folder).into_iter().chain(pddl_domain_file(folder)) {
                 if let Some(index) = self.candidate(&candidate, &name.name) {
                     return Some(index);
                 }
@@ -320,6 +321,10 @@ impl<'a> Resolver<'a> {
         );
         diag = match did_you_mean(&name.name, self.names_seen.iter().map(String::as_str)) {
             Some(suggestion) => diag.with_help(format!("did you mean `{suggestion}`?")),
+            None if is_pddl_path(&input.file.path) => diag.with_help(format!(
+                "pass the PDDL file of domain `{}` as well, or put it beside the problem as `domain.pddl`",
+                name.name
+            )),
             None => diag.with_help(format!(
                 "pass the domain file with `--domain PATH`, or put it in `domains/{}/domain.irsd`",
                 name.name
@@ -347,7 +352,7 @@ impl<'a> Resolver<'a> {
     /// meant the `unknown-domain` diagnostic says where the lookup went.
     fn read_candidate(&mut self, path: &Path) -> Option<usize> {
         let file = read_source(path).ok()?.ok()?;
-        let parsed = syntax::parse(&file, FileKind::Domain);
+        let parsed = parse_file(&file, FileKind::Domain);
         let Some(ast::AnyFile::Domain(domain)) = parsed.ast else {
             return None;
         };
@@ -379,6 +384,12 @@ fn irsd_files(folder: &Path) -> Vec<PathBuf> {
         .collect();
     files.sort();
     files
+}
+
+/// `folder/domain.pddl`, if it exists: the IPC layout keeps a domain beside its problems.
+fn pddl_domain_file(folder: &Path) -> Option<PathBuf> {
+    let path = folder.join("domain.pddl");
+    path.is_file().then_some(path)
 }
 
 /// `folder/domains/*/*.irsd`, sorted.
