@@ -5,6 +5,7 @@ mod check;
 mod explain;
 mod fmt;
 mod kg;
+mod pddl;
 mod validate;
 
 use std::io::{IsTerminal, Write};
@@ -68,6 +69,8 @@ pub enum Command {
     Kg(kg::Args),
     /// Replay a plan against a domain and a problem member (exit 0 valid, 1 invalid).
     Validate(validate::Args),
+    /// PDDL interchange: `irsc pddl export DOMAIN [PROBLEM] -o DIR`.
+    Pddl(pddl::Args),
 }
 
 /// Runs `irsc` with the process's arguments.
@@ -87,6 +90,7 @@ pub fn main() -> ExitStatus {
         Command::Explain(args) => explain::run(&ctx, args),
         Command::Kg(args) => kg::run(&ctx, args),
         Command::Validate(args) => validate::run(&ctx, args),
+        Command::Pddl(args) => pddl::run(&ctx, args),
     }
 }
 

@@ -16,6 +16,7 @@
 pub mod codes;
 mod common;
 mod domain;
+pub mod export;
 mod problem;
 pub mod sexp;
 

@@ -10,6 +10,7 @@ pub fn all() -> Vec<&'static Code> {
     codes.extend_from_slice(crate::check::lints::ALL);
     codes.extend_from_slice(crate::driver::codes::ALL);
     codes.extend_from_slice(crate::pddl::codes::ALL);
+    codes.extend_from_slice(crate::pddl::export::codes::ALL);
     codes.sort_by_key(|code| code.code);
     codes
 }

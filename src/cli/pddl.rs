@@ -1,0 +1,202 @@
+//! `irsc pddl export DOMAIN [PROBLEM] -o DIR`: write a domain and problem members as PDDL files.
+
+use std::path::{Path, PathBuf};
+
+use irs::driver;
+use irs::lower::{self, Instance, Unit};
+use irs::pddl::export::{self, member_stem};
+use irs::source::FileKind;
+use irs::syntax::ast;
+
+use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// Write DIR/domain.pddl and one DIR/PROBLEM[-MEMBER].pddl per exported member.
+    Export(ExportArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The domain file (`.irsd` or `.pddl`).
+    #[arg(value_name = "DOMAIN")]
+    pub domain: PathBuf,
+
+    /// The problem file (`.irsp` or `.pddl`); without it only the domain is written.
+    #[arg(value_name = "PROBLEM")]
+    pub problem: Option<PathBuf>,
+
+    /// The family member, by parameter values: `n=2,goal_at=dining` (the first matching member;
+    /// with `--all-members`, every matching member).
+    #[arg(long, value_name = "NAME=VALUE,...")]
+    pub scenario: Option<String>,
+
+    /// Export every member of the family (that matches `--scenario`), not only the first.
+    #[arg(long)]
+    pub all_members: bool,
+
+    /// The folder to write to (created if missing).
+    #[arg(short = 'o', long = "output", value_name = "DIR")]
+    pub output: PathBuf,
+}
+
+pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
+    match args.command {
+        Command::Export(args) => finish(export_inner(ctx, args)),
+    }
+}
+
+fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
+    let io_error = |failure: driver::Error| {
+        error(&failure.to_string());
+        ExitStatus::Error
+    };
+    let mut paths = vec![args.domain.clone()];
+    paths.extend(args.problem.clone());
+    let loaded = driver::load(&paths).map_err(io_error)?;
+    let mut diags = loaded.diags;
+    let mut unit = Unit::default();
+    for input in loaded.inputs {
+        let parsed = driver::parse(&input);
+        diags.extend(parsed.diags);
+        match (input.kind, parsed.ast) {
+            (FileKind::Domain, Some(ast::AnyFile::Domain(domain))) if unit.domain.is_none() => {
+                unit.domain = Some((input.file, domain));
+            }
+            (FileKind::Problem, Some(ast::AnyFile::Problem(problem))) if unit.problems.is_empty() => {
+                unit.problems.push((input.file, problem));
+            }
+            (FileKind::Rules, _) => {
+                error(&format!("`{}` is a rule file; export takes a domain and a problem", input.file.path));
+                return Err(ExitStatus::Error);
+            }
+            _ => {}
+        }
+    }
+    let lowered = lower::lower_unit(&unit);
+    diags.extend(lowered.diags.iter().filter(|diag| diag.is_error()).cloned());
+    irs::diag::sort_and_dedup(&mut diags);
+    if diags.iter().any(|diag| diag.is_error()) {
+        err(&ctx.render_diags(&diags)?);
+        return Ok(ExitStatus::Findings);
+    }
+    let Some((domain_file, domain_ast)) = &unit.domain else {
+        error("export needs a domain file (`.irsd` or `.pddl`) as its first argument");
+        return Err(ExitStatus::Error);
+    };
+    if args.problem.is_some() && lowered.problems.is_empty() {
+        error("the second argument must be a problem file (`.irsp` or `.pddl`)");
+        return Err(ExitStatus::Error);
+    }
+    let members = select(&lowered, args.scenario.as_deref(), args.all_members)?;
+    let exported = match export::export_domain(domain_file, domain_ast, &lowered.domain) {
+        Ok(exported) => exported,
+        Err(export_diags) => {
+            err(&ctx.render_diags(&export_diags)?);
+            return Ok(ExitStatus::Findings);
+        }
+    };
+
+    std::fs::create_dir_all(&args.output).map_err(|failure| {
+        error(&format!("cannot create `{}`: {failure}", args.output.display()));
+        ExitStatus::Error
+    })?;
+    let mut written: Vec<(String, PathBuf)> = Vec::new();
+    let domain_path = args.output.join("domain.pddl");
+    driver::write_atomically(&domain_path, exported.text.as_bytes()).map_err(io_error)?;
+    written.push((String::new(), domain_path));
+    let mut stems: Vec<String> = Vec::new();
+    for instance in members {
+        let stem = unique(&mut stems, file_stem(instance));
+        let problem = export::export_problem(&exported, instance, &stem);
+        let path = args.output.join(format!("{stem}.pddl"));
+        driver::write_atomically(&path, problem.text.as_bytes()).map_err(io_error)?;
+        written.push((instance.member.clone(), path));
+    }
+    match ctx.format {
+        Format::Human => {
+            let mut text = String::new();
+            for (_, path) in &written {
+                text.push_str(&format!("wrote {}\n", path.display()));
+            }
+            out(&text)?;
+        }
+        Format::Json => {
+            let problems: Vec<serde_json::Value> = written
+                .iter()
+                .skip(1)
+                .map(|(member, path)| serde_json::json!({ "member": member, "file": display(path) }))
+                .collect();
+            let domain = written.first().map(|(_, path)| display(path)).unwrap_or_default();
+            let value = serde_json::json!({
+                "domain": domain,
+                "problems": problems,
+                "requirements": exported.requirements,
+            });
+            out(&format!("{value}\n"))?;
+        }
+    }
+    Ok(ExitStatus::Clean)
+}
+
+/// The members to export: the first that matches `--scenario`, or every match with
+/// `--all-members`. No problem file: none.
+fn select<'l>(lowered: &'l lower::Lowered, scenario: Option<&str>, all: bool) -> Result<Vec<&'l Instance>, ExitStatus> {
+    let Some(problem) = lowered.problems.first() else {
+        return Ok(Vec::new());
+    };
+    let wanted: Vec<(&str, &str)> = match scenario {
+        None => Vec::new(),
+        Some(text) => text
+            .split(',')
+            .filter(|pair| !pair.trim().is_empty())
+            .map(|pair| pair.split_once('=').map(|(k, v)| (k.trim(), v.trim())).ok_or(pair))
+            .collect::<Result<_, _>>()
+            .map_err(|pair| {
+                error(&format!("`{pair}` is not of the form NAME=VALUE in `--scenario`"));
+                ExitStatus::Error
+            })?,
+    };
+    let matching = problem.instances.iter().filter(|instance| {
+        wanted.iter().all(|(name, value)| instance.params.iter().any(|(p, label)| p == name && label == value))
+    });
+    let chosen: Vec<&Instance> = if all { matching.collect() } else { matching.take(1).collect() };
+    if chosen.is_empty() {
+        error(&format!("no member of problem `{}` matches `{}`", problem.name, scenario.unwrap_or("")));
+        return Err(ExitStatus::Error);
+    }
+    Ok(chosen)
+}
+
+/// `serving-n3-goal_at-dining-tray_at-counter`, or the problem's name for a problem without
+/// parameters.
+fn file_stem(instance: &Instance) -> String {
+    let member = member_stem(&instance.member);
+    if member.is_empty() {
+        instance.problem.clone()
+    } else {
+        format!("{}-{member}", instance.problem)
+    }
+}
+
+/// `stem`, or `stem-2`, `stem-3`, ... if an earlier member took it.
+fn unique(taken: &mut Vec<String>, stem: String) -> String {
+    let mut name = stem.clone();
+    let mut n = 1;
+    while taken.contains(&name) {
+        n += 1;
+        name = format!("{stem}-{n}");
+    }
+    taken.push(name.clone());
+    name
+}
+
+fn display(path: &Path) -> String {
+    path.display().to_string()
+}
