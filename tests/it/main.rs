@@ -12,6 +12,7 @@ mod check;
 mod cli;
 mod decide;
 mod docs;
+mod export;
 mod fmt;
 mod parse;
 mod pddl;

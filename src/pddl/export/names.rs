@@ -68,6 +68,11 @@ impl Names {
         self.map.get(ours).map(String::as_str)
     }
 
+    /// Our name that was given the PDDL name `pddl`, if any.
+    pub fn original(&self, pddl: &str) -> Option<&str> {
+        self.map.iter().find(|(_, name)| name.as_str() == pddl).map(|(ours, _)| ours.as_str())
+    }
+
     /// The PDDL name of one of our names, or its base mapping if none was assigned (a name the
     /// exporter never saw declared: lowering has reported it already).
     pub fn pddl(&self, ours: &str) -> String {
