@@ -115,21 +115,24 @@ fn unmap(problem: &ProblemExport, plan: &[Step]) -> Vec<Step> {
 
 #[test]
 fn bundled_tasks_plan_the_same_after_export() {
-    for task_name in ["serving", "pouring", "handover"] {
+    // (task, stride): pouring has 165 members, every fourth is enough to cover its glass
+    // positions. Members with more than three items (serving) or four glasses (pouring) take
+    // seconds each in a debug build; the smaller ones already cover every goal region, tray,
+    // glass and jug position.
+    for (task_name, stride) in [("serving", 1), ("pouring", 4), ("handover", 1)] {
         let side = native(task_name);
         let exported = export(&side);
         let mut checked = 0;
-        for member in side.lowered.problems[0].instances.iter() {
-            // Serving's five-item members take long in a debug build; n <= 3 covers every
-            // goal region and tray position.
+        for member in side.lowered.problems[0].instances.iter().step_by(stride) {
             let n = member.params.iter().find(|(p, _)| p == "n").map(|(_, v)| v.parse::<usize>().unwrap());
-            if n.is_some_and(|n| n > 3) {
+            let glasses = member.params.iter().find(|(p, _)| p == "glasses_at").map(|(_, v)| v.len() - 1);
+            if n.is_some_and(|n| n > 3) || glasses.is_some_and(|g| g > 4) {
                 continue;
             }
             assert!(round_trip(&side, &exported, member) > 0, "{task_name} {}", member.member);
             checked += 1;
         }
-        assert!(checked >= 9, "{task_name}: {checked} members");
+        assert!(checked >= 15, "{task_name}: {checked} members");
     }
 }
 
