@@ -268,7 +268,7 @@ mod tests {
             assert!(parse(input).diags.is_empty(), "{:?}", parse(input).diags);
         }
         assert!(matches!(parse(&loaded.inputs[1]).ast, Some(ast::AnyFile::Problem(_))));
-        assert!(load(&[dir.clone()]).unwrap().inputs.is_empty());
+        assert!(load(std::slice::from_ref(&dir)).unwrap().inputs.is_empty());
         fs::remove_dir_all(&dir).unwrap();
     }
 

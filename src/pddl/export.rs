@@ -439,7 +439,7 @@ impl Writer<'_> {
         let params_ty = self.domain.actions.get(&action.name.name).cloned().unwrap_or_default();
         for param in &action.params {
             let ty = params_ty.iter().find(|(p, _)| *p == param.name.name).map_or(param.ty.name.as_str(), |(_, t)| t);
-            let (decl, check) = self.bind(&param.name.name, &ty.to_string());
+            let (decl, check) = self.bind(&param.name.name, ty);
             params.push(decl);
             pre.extend(check);
         }

@@ -760,3 +760,182 @@ fn validate_accepts_a_valid_plan_and_names_the_failing_step_of_an_invalid_one() 
     assert_eq!(run.code, 2, "{}", run.snapshot());
     assert_eq!(sandbox.run(&args("missing.plan")).code, 2);
 }
+
+// ---------------------------------------------------------------------------------------------
+// PDDL files: check, validate, export
+// ---------------------------------------------------------------------------------------------
+
+/// A PDDL domain and problem in the IPC style (untyped gripper with one ball).
+const PDDL_DOMAIN: &str = "(define (domain Mini)
+  (:requirements :strips)
+  (:predicates (room ?r) (ball ?b) (at ?b ?r) (at-robby ?r) (carry ?b))
+  (:action move :parameters (?from ?to)
+    :precondition (and (room ?from) (room ?to) (at-robby ?from))
+    :effect (and (at-robby ?to) (not (at-robby ?from))))
+  (:action pick :parameters (?b ?r)
+    :precondition (and (ball ?b) (at ?b ?r) (at-robby ?r))
+    :effect (and (carry ?b) (not (at ?b ?r))))
+  (:action drop :parameters (?b ?r)
+    :precondition (and (carry ?b) (at-robby ?r))
+    :effect (and (at ?b ?r) (not (carry ?b)))))
+";
+
+const PDDL_PROBLEM: &str = "(define (problem mini-1) (:domain mini)
+  (:objects a b ball1)
+  (:init (room a) (room b) (ball ball1) (at ball1 a) (at-robby a))
+  (:goal (and (at ball1 b))))
+";
+
+#[test]
+fn check_accepts_a_valid_pddl_pair_and_finds_the_domain_beside_a_problem() {
+    let sandbox = Sandbox::new("pddl-check");
+    sandbox.write("mini/domain.pddl", PDDL_DOMAIN).write("mini/p1.pddl", PDDL_PROBLEM);
+    let run = sandbox.run(&["check", "mini/domain.pddl", "mini/p1.pddl"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.contains("problem `mini_1`: 1 member"), "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    // The problem alone: its domain is `domain.pddl` in the same folder.
+    let run = sandbox.run(&["check", "mini/p1.pddl"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    // Without it, the domain is unknown and the help says where it was looked for.
+    sandbox.write("lone/p1.pddl", PDDL_PROBLEM);
+    let run = sandbox.run(&["check", "lone/p1.pddl"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0401") && run.stderr.contains("`domain.pddl`"), "{}", run.snapshot());
+    // A real IPC pair, when the benchmarks are present.
+    let ipc = root().join("../shared/benchmarks/ipc/gripper");
+    let ipc = if ipc.is_dir() { ipc } else { root().join("../../shared/benchmarks/ipc/gripper") };
+    if ipc.is_dir() {
+        let domain = ipc.join("domain.pddl").display().to_string();
+        let problem = ipc.join("prob01.pddl").display().to_string();
+        let run = sandbox.run(&["check", &domain, &problem]);
+        assert_eq!(run.code, 0, "{}", run.snapshot());
+    }
+}
+
+#[test]
+fn check_reports_unsupported_pddl_requirements_and_syntax_errors_with_spans() {
+    let sandbox = Sandbox::new("pddl-errors");
+    sandbox.write("fluents.pddl", "(define (domain d)\n  (:requirements :strips :fluents)\n  (:predicates (p)))\n");
+    let run = sandbox.run(&["check", "fluents.pddl"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0502 pddl-unsupported-requirement"), "{}", run.snapshot());
+    assert!(run.stderr.contains("unsupported PDDL requirement `:fluents`"), "{}", run.snapshot());
+    assert!(run.stderr.contains("[fluents.pddl:2:26]"), "{}", run.snapshot());
+    assert!(run.stderr.contains("help: supported requirements:"), "{}", run.snapshot());
+    let run = sandbox.run(&["--format", "json", "check", "fluents.pddl"]);
+    let diags = run.json();
+    let error = diags.iter().find(|d| d["code"] == "E0502").unwrap();
+    assert_json_diag_shape(error);
+    assert_eq!((error["line"].as_u64(), error["column"].as_u64()), (Some(2), Some(26)));
+
+    sandbox.write("broken.pddl", "(define (domain d)\n  (:predicates (p))\n  (:action a :parameters () :effect (p))\n");
+    let run = sandbox.run(&["check", "broken.pddl"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0501 pddl-syntax-error"), "{}", run.snapshot());
+    assert!(run.stderr.contains("unclosed `(`") && run.stderr.contains("[broken.pddl:1:1]"), "{}", run.snapshot());
+}
+
+#[test]
+fn validate_replays_a_plan_on_pddl_files() {
+    let sandbox = Sandbox::new("pddl-validate");
+    sandbox.write("domain.pddl", PDDL_DOMAIN).write("p1.pddl", PDDL_PROBLEM);
+    sandbox.write("good.plan", "(pick ball1 a)\n(move a b)\n(drop ball1 b)\n");
+    let run = sandbox.run(&["validate", "domain.pddl", "p1.pddl", "good.plan"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert_eq!(run.stdout, "plan valid for `mini_1`: 3 steps, cost 3\n");
+    sandbox.write("bad.plan", "(move a b)\n(pick ball1 a)\n");
+    let run = sandbox.run(&["validate", "domain.pddl", "p1.pddl", "bad.plan"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+}
+
+#[test]
+fn pddl_export_writes_the_domain_and_every_member() {
+    let sandbox = Sandbox::new("pddl-export");
+    sandbox.copy("domains/serving/domain.irsd");
+    sandbox.copy("domains/serving/serving.irsp");
+    let (domain, problem) = ("domains/serving/domain.irsd", "domains/serving/serving.irsp");
+    let run = sandbox.run(&["pddl", "export", domain, problem, "--scenario", "n=2,goal_at=dining", "-o", "out"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert_eq!(run.stdout, "wrote out/domain.pddl\nwrote out/serving-n2-goal_at-dining-tray_at-counter.pddl\n");
+    assert_eq!(sandbox.listing("out"), ["domain.pddl", "serving-n2-goal_at-dining-tray_at-counter.pddl"]);
+    // What was written reads back cleanly, and the reference's tray plan is valid on it.
+    let member = "out/serving-n2-goal_at-dining-tray_at-counter.pddl";
+    let run = sandbox.run(&["check", "out/domain.pddl", member]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    sandbox.write(
+        "tray.plan",
+        "(pick pr2r obj0)\n(place pr2r obj0 tray)\n(pick pr2r obj1)\n(place pr2r obj1 tray)\n\
+         (pick pr2r tray)\n(carry pr2r tray dining_goal)\n",
+    );
+    let run = sandbox.run(&["validate", "out/domain.pddl", member, "tray.plan"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+
+    // Every member matching `n=1`, listed in JSON; the same export twice gives the same bytes.
+    let first = sandbox.read("out/domain.pddl");
+    let run = sandbox.run(&[
+        "--format",
+        "json",
+        "pddl",
+        "export",
+        domain,
+        problem,
+        "--scenario",
+        "n=1",
+        "--all-members",
+        "-o",
+        "out",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    let value: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(value["domain"], "out/domain.pddl");
+    let problems = value["problems"].as_array().unwrap();
+    assert_eq!(problems.len(), 9, "{}", run.stdout);
+    assert_eq!(problems[0]["member"], "n=1,goal_at=counter,tray_at=counter");
+    assert_eq!(problems[0]["file"], "out/serving-n1-goal_at-counter-tray_at-counter.pddl");
+    assert_eq!(sandbox.read("out/domain.pddl"), first);
+    assert_eq!(sandbox.listing("out").len(), 11);
+
+    // The domain alone.
+    let run = sandbox.run(&["pddl", "export", domain, "-o", "only"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert_eq!(sandbox.listing("only"), ["domain.pddl"]);
+}
+
+#[test]
+fn pddl_export_exit_codes() {
+    let sandbox = Sandbox::new("pddl-export-codes");
+    // A numeric precondition has no PDDL counterpart: a finding, nothing written.
+    sandbox.write(
+        "count.irsd",
+        "domain d\ntype item\npredicate held(o: item)\naction drop(o: item)\n  pre count(x: item where held(x)) >= 2\n  eff not held(o)\n",
+    );
+    let run = sandbox.run(&["pddl", "export", "count.irsd", "-o", "out"]);
+    assert_eq!(run.code, 1, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0520 pddl-export-unsupported"), "{}", run.snapshot());
+    assert!(!sandbox.dir.join("out").exists());
+    // An input with errors is a finding too.
+    sandbox.write("bad.irsd", "domain d\npredicate p(x: nosuchtype)\n");
+    assert_eq!(sandbox.run(&["pddl", "export", "bad.irsd", "-o", "out"]).code, 1);
+    // The output folder cannot be created: an IO error.
+    sandbox.write("tiny.irsd", TINY_DOMAIN).write("file", "");
+    let run = sandbox.run(&["pddl", "export", "tiny.irsd", "-o", "file/sub"]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    assert!(run.stderr.starts_with("error: cannot create `file/sub`"), "{}", run.snapshot());
+    // A missing input, a member that does not exist.
+    assert_eq!(sandbox.run(&["pddl", "export", "missing.irsd", "-o", "out"]).code, 2);
+    sandbox.copy("domains/serving/domain.irsd");
+    sandbox.copy("domains/serving/serving.irsp");
+    let run = sandbox.run(&[
+        "pddl",
+        "export",
+        "domains/serving/domain.irsd",
+        "domains/serving/serving.irsp",
+        "--scenario",
+        "n=9",
+        "-o",
+        "out",
+    ]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+}

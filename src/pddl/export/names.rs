@@ -91,9 +91,17 @@ impl Names {
 
 /// Our identifier as a PDDL name, before collisions are resolved.
 pub fn base_name(ours: &str) -> String {
-    let mut name: String = ours
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c.to_ascii_lowercase() } else { '_' })
+    // A `-` must be followed by a letter, as in our identifiers (the PDDL reader maps any other
+    // `-` to `_`, so writing `_` keeps names stable across a round trip).
+    let chars: Vec<char> = ours.chars().collect();
+    let mut name: String = chars
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| match c {
+            '-' if chars.get(i + 1).is_some_and(char::is_ascii_alphabetic) => '-',
+            c if c.is_ascii_alphanumeric() || c == '_' => c.to_ascii_lowercase(),
+            _ => '_',
+        })
         .collect();
     if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
         name.insert(0, 'x');
@@ -144,7 +152,8 @@ mod tests {
         assert_eq!(names.insert("_hidden"), "x_hidden");
         assert_eq!(names.insert("when"), "when_");
         assert_eq!(names.insert("rest-on"), "rest-on");
-        for name in ["pr2r", "pr2r_2", "x_hidden", "when_", "rest-on"] {
+        assert_eq!(names.insert("p-1-x"), "p_1-x");
+        for name in ["pr2r", "pr2r_2", "x_hidden", "when_", "rest-on", "p_1-x"] {
             assert_eq!(crate::pddl::map_name(name), name);
         }
         assert_eq!(var_base("when"), "when");
