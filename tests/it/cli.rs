@@ -10,17 +10,17 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 // ---------------------------------------------------------------------------------------------
 
 /// The repository root.
-fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// A fresh folder under the system temp dir, removed again when the test ends.
-struct Sandbox {
+pub(crate) struct Sandbox {
     dir: PathBuf,
 }
 
 impl Sandbox {
-    fn new(name: &str) -> Sandbox {
+    pub(crate) fn new(name: &str) -> Sandbox {
         static COUNTER: AtomicUsize = AtomicUsize::new(0);
         let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
         let dir = std::env::temp_dir().join(format!("irsc-it-{name}-{}-{unique}", std::process::id()));
@@ -29,7 +29,7 @@ impl Sandbox {
         Sandbox { dir }
     }
 
-    fn write(&self, rel: &str, contents: impl AsRef<[u8]>) -> &Sandbox {
+    pub(crate) fn write(&self, rel: &str, contents: impl AsRef<[u8]>) -> &Sandbox {
         let path = self.dir.join(rel);
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(path, contents).unwrap();
@@ -37,13 +37,13 @@ impl Sandbox {
     }
 
     /// Copies a file of the repository into the sandbox at the same relative path.
-    fn copy(&self, rel: &str) -> String {
+    pub(crate) fn copy(&self, rel: &str) -> String {
         let text = std::fs::read_to_string(root().join(rel)).unwrap();
         self.write(rel, &text);
         text
     }
 
-    fn read(&self, rel: &str) -> String {
+    pub(crate) fn read(&self, rel: &str) -> String {
         std::fs::read_to_string(self.dir.join(rel)).unwrap()
     }
 
@@ -57,7 +57,7 @@ impl Sandbox {
         names
     }
 
-    fn run(&self, args: &[&str]) -> Run {
+    pub(crate) fn run(&self, args: &[&str]) -> Run {
         run_in(&self.dir, args, &[])
     }
 
@@ -73,10 +73,10 @@ impl Drop for Sandbox {
 }
 
 /// What one run of the binary did.
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
+pub(crate) struct Run {
+    pub(crate) code: i32,
+    pub(crate) stdout: String,
+    pub(crate) stderr: String,
 }
 
 impl Run {
@@ -92,7 +92,7 @@ impl Run {
     }
 }
 
-fn run_in(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
+pub(crate) fn run_in(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
     let mut command = Command::new(env!("CARGO_BIN_EXE_irsc"));
     command.args(args).current_dir(dir).env("NO_COLOR", "1").env_remove("IRSC_FORMAT").stdin(Stdio::null());
     for (key, value) in env {

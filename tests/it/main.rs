@@ -16,5 +16,6 @@ mod fmt;
 mod parse;
 mod pddl;
 mod plan;
+mod plan_cli;
 mod props;
 mod validate;

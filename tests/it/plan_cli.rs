@@ -1,0 +1,307 @@
+//! Integration tests: `irsc plan` and Ψ chaining on the bundled tasks and on small hand-made
+//! domains (outcomes, exit codes, output formats, the IRS fallback).
+
+use irs::decide::{self, Strategy};
+use irs::driver::task::{load_task, Request, Task};
+use irs::plan::chain::{chain, Chained, End};
+use irs::plan::ground::ground;
+use irs::plan::search::{Algorithm, Heuristic, Options};
+use irs::plan::validate::{parse_plan, validate};
+
+use crate::cli::{root, Sandbox};
+
+const TASKS: &[(&str, &str)] = &[("serving", "tray"), ("pouring", "pitcher"), ("handover", "panda_gripper")];
+
+fn bundled(task: &str) -> Task {
+    let dir = root().join("domains").join(task);
+    let request = Request {
+        files: Some((dir.join("domain.irsd"), dir.join(format!("{task}.irsp")))),
+        rules: vec![root().join("rules").join(format!("{task}.irs"))],
+        scenario: None,
+        no_rules: false,
+    };
+    load_task(&request).unwrap_or_else(|failure| panic!("{task}: {failure:?}"))
+}
+
+fn bfs() -> Options {
+    Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: Some(1_000_000), budget_time: None }
+}
+
+/// Plans every member of `task` under `strategy` and hands each validated chain to `check`.
+fn plan_members(task: &Task, strategy: Strategy, options: &Options, mut check: impl FnMut(&str, &Chained)) {
+    let problem = &task.lowered.problems[0];
+    for instance in &problem.instances {
+        let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
+        let ground_task = ground(&task.domain_ast, &task.lowered.domain, instance).unwrap();
+        let chained = chain(&ground_task, instance, &decision.psi, options);
+        assert_eq!(chained.end, End::Found, "{} {:?}: {:?}", instance.member, strategy, chained.phases);
+        let valid = validate(&task.domain_ast, &task.lowered.domain, instance, &chained.plan)
+            .unwrap_or_else(|failure| panic!("{} {strategy:?}: {failure}", instance.member));
+        assert_eq!(valid.cost, chained.cost, "{}", instance.member);
+        check(&instance.member, &chained);
+    }
+}
+
+fn mentions(chained: &Chained, object: &str) -> bool {
+    chained.plan.iter().any(|step| step.args.iter().any(|arg| arg == object))
+}
+
+#[test]
+fn every_bundled_member_plans_and_validates_under_every_strategy() {
+    for (name, auxiliary) in TASKS {
+        let task = bundled(name);
+        let members = task.lowered.problems[0].instances.len();
+        let mut counts = [0usize; 3];
+        plan_members(&task, Strategy::Always, &bfs(), |member, chained| {
+            assert!(mentions(chained, auxiliary), "{name} {member}: always does not use `{auxiliary}`");
+            assert_eq!(chained.phases.len(), 2, "{name} {member}: prepare then share");
+            counts[0] += 1;
+        });
+        plan_members(&task, Strategy::Never, &bfs(), |member, chained| {
+            assert!(!mentions(chained, auxiliary), "{name} {member}: never uses `{auxiliary}`: {:?}", chained.plan);
+            assert_eq!(chained.phases.len(), 1);
+            counts[1] += 1;
+        });
+        plan_members(&task, Strategy::Irs, &bfs(), |_, _| counts[2] += 1);
+        assert_eq!(counts, [members; 3], "{name}");
+    }
+}
+
+/// Breadth-first search reproduces the reference's plan shapes (reference-implementation.md
+/// §3.4): items one by one without the tray, and all picks and places onto the tray, then one
+/// pick and one carry with it.
+#[test]
+fn bfs_reproduces_the_reference_serving_plans() {
+    let task = bundled("serving");
+    let problem = &task.lowered.problems[0];
+    let instance =
+        problem.instances.iter().find(|i| i.member == "n=3,goal_at=dining,tray_at=counter").expect("member exists");
+    let ground_task = ground(&task.domain_ast, &task.lowered.domain, instance).unwrap();
+    let texts = |strategy| {
+        let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
+        let chained = chain(&ground_task, instance, &decision.psi, &bfs());
+        chained.plan.iter().map(|s| s.text()).collect::<Vec<_>>()
+    };
+    assert_eq!(
+        texts(Strategy::Never),
+        [
+            "(pick pr2R obj0)",
+            "(place pr2R obj0 dining_goal)",
+            "(pick pr2R obj1)",
+            "(place pr2R obj1 dining_goal)",
+            "(pick pr2R obj2)",
+            "(place pr2R obj2 dining_goal)"
+        ]
+    );
+    assert_eq!(
+        texts(Strategy::Always),
+        [
+            "(pick pr2R obj0)",
+            "(place pr2R obj0 tray)",
+            "(pick pr2R obj1)",
+            "(place pr2R obj1 tray)",
+            "(pick pr2R obj2)",
+            "(place pr2R obj2 tray)",
+            "(pick pr2R tray)",
+            "(carry pr2R tray dining_goal)"
+        ]
+    );
+}
+
+/// The prepare phase only has the `using` actions: with the tray, serving's prepare plan has no
+/// carry, and the share phase starts where prepare stopped.
+#[test]
+fn prepare_phase_uses_only_its_action_subset() {
+    let task = bundled("serving");
+    plan_members(&task, Strategy::Always, &bfs(), |member, chained| {
+        let prepare = &chained.phases[0];
+        assert_eq!(prepare.actions.as_deref(), Some(&["pick".to_string(), "place".to_string()][..]));
+        assert!(prepare.plan.iter().all(|s| s.action == "pick" || s.action == "place"), "{member}");
+        let joined: Vec<_> = chained.phases.iter().flat_map(|p| p.plan.iter().cloned()).collect();
+        assert_eq!(joined, chained.plan);
+    });
+}
+
+#[test]
+fn astar_and_gbfs_plans_validate_and_astar_is_no_costlier_than_bfs() {
+    for (name, _) in TASKS {
+        let task = bundled(name);
+        let mut bfs_costs = Vec::new();
+        plan_members(&task, Strategy::Irs, &bfs(), |_, chained| bfs_costs.push(chained.cost));
+        for heuristic in [Heuristic::Hmax, Heuristic::Blind] {
+            let astar = Options { algorithm: Algorithm::Astar, heuristic, ..bfs() };
+            let mut index = 0;
+            plan_members(&task, Strategy::Irs, &astar, |member, chained| {
+                // Unit costs: BFS is optimal per phase, and so is admissible A*.
+                assert_eq!(chained.cost, bfs_costs[index], "{name} {member} {heuristic:?}");
+                index += 1;
+            });
+        }
+        let gbfs = Options { algorithm: Algorithm::Gbfs, heuristic: Heuristic::Hff, ..bfs() };
+        plan_members(&task, Strategy::Irs, &gbfs, |_, _| {});
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The binary
+// ---------------------------------------------------------------------------------------------
+
+fn json_of(stdout: &str) -> serde_json::Value {
+    serde_json::from_str(stdout).unwrap_or_else(|err| panic!("stdout is not JSON ({err}):\n{stdout}"))
+}
+
+#[test]
+fn plan_without_paths_plans_the_embedded_serving_task() {
+    let sandbox = Sandbox::new("plan-embedded");
+    let run = sandbox.run(&["plan", "--scenario", "n=3,goal_at=dining,tray_at=counter"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("tray `tray`: use"), "{}", run.stdout);
+    assert!(run.stdout.contains("plan for n=3,goal_at=dining,tray_at=counter: 8 steps, cost 8"), "{}", run.stdout);
+    assert!(run.stdout.contains("   8. (carry pr2R tray dining_goal)"), "{}", run.stdout);
+    let first = sandbox.run(&["plan"]);
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    assert!(first.stdout.contains("plan for n=1,goal_at=counter,tray_at=counter: 2 steps"), "{}", first.stdout);
+}
+
+#[test]
+fn plan_json_has_the_documented_fields() {
+    let sandbox = Sandbox::new("plan-json");
+    let domain = root().join("domains/pouring/domain.irsd");
+    let problem = root().join("domains/pouring/pouring.irsp");
+    let run = sandbox.run(&[
+        "plan",
+        domain.to_str().unwrap(),
+        problem.to_str().unwrap(),
+        "--strategy",
+        "always",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let value = json_of(&run.stdout);
+    for key in ["outcome", "decision", "psi", "plan", "cost", "effort", "search", "phases", "member", "strategy"] {
+        assert!(value.get(key).is_some(), "no `{key}` in {value}");
+    }
+    assert_eq!(value["outcome"], "found");
+    assert_eq!(value["strategy"], "always");
+    assert_eq!(value["decision"][0]["auxiliary"], "pitcher");
+    assert_eq!(value["decision"][0]["use"], true);
+    assert_eq!(value["psi"].as_array().unwrap().len(), 2);
+    assert!(value["plan"][0].as_str().unwrap().starts_with('('));
+    for key in ["expanded", "generated", "seconds"] {
+        assert!(value["search"][key].is_number(), "search.{key} in {value}");
+    }
+    assert!(value["effort"].get("reference").is_some());
+}
+
+#[test]
+fn plan_out_writes_an_ipc_plan_that_validate_accepts() {
+    let sandbox = Sandbox::new("plan-out");
+    let domain = root().join("domains/handover/domain.irsd");
+    let problem = root().join("domains/handover/handover.irsp");
+    let (domain, problem) = (domain.to_str().unwrap(), problem.to_str().unwrap());
+    let scenario = ["--scenario", "objects_at=nse"];
+    let run = sandbox.run(&[&["plan", domain, problem, "--plan-out", "out/plan.txt"][..], &scenario[..]].concat());
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let text = sandbox.read("out/plan.txt");
+    assert!(text.ends_with(" (unit cost)\n"), "{text}");
+    let steps = parse_plan(&text).unwrap();
+    assert!(!steps.is_empty());
+    let check = sandbox.run(&[&["validate", domain, problem, "out/plan.txt"][..], &scenario[..]].concat());
+    assert_eq!(check.code, 0, "{}{}", check.stdout, check.stderr);
+}
+
+/// A two-room domain whose goal room is locked: the search proves there is no plan (exit 3). A
+/// node budget of 1 stops a solvable search before the goal (exit 4).
+const ROOMS: &str = "domain rooms
+type room
+predicate at(r: room)
+predicate door(a: room, b: room)
+action move(a: room, b: room)
+  pre at(a) and door(a, b)
+  eff not at(a), at(b)
+";
+
+fn rooms_problem(doors: &str) -> String {
+    format!("problem p for rooms\nobject r1: room\nobject r2: room\nobject r3: room\ninit at(r1)\n{doors}goal at(r3)\n")
+}
+
+#[test]
+fn plan_exit_codes_tell_unsolvable_from_budget() {
+    let sandbox = Sandbox::new("plan-exits");
+    sandbox.write("rooms/domain.irsd", ROOMS);
+    sandbox.write("rooms/locked.irsp", rooms_problem("init door(r1, r2)\ninit door(r2, r1)\n"));
+    sandbox.write("rooms/open.irsp", rooms_problem("init door(r1, r2)\ninit door(r2, r3)\n"));
+    let locked = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/locked.irsp", "--format", "json"]);
+    assert_eq!(locked.code, 3, "{}{}", locked.stdout, locked.stderr);
+    assert_eq!(json_of(&locked.stdout)["outcome"], "unsolvable");
+    let human = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/locked.irsp"]);
+    assert_eq!(human.code, 3);
+    assert!(human.stdout.contains("no plan for p"), "{}", human.stdout);
+    let budget = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/open.irsp", "--budget-nodes", "1", "--format", "json"]);
+    assert_eq!(budget.code, 4, "{}{}", budget.stdout, budget.stderr);
+    assert_eq!(json_of(&budget.stdout)["outcome"], "budget");
+    let open = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/open.irsp", "--search", "astar"]);
+    assert_eq!(open.code, 0, "{}", open.stderr);
+    assert!(open.stdout.contains("   2. (move r2 r3)"), "{}", open.stdout);
+}
+
+#[test]
+fn plan_reports_bad_input_like_check_and_usage_errors_with_2() {
+    let sandbox = Sandbox::new("plan-bad");
+    sandbox.write("rooms/domain.irsd", ROOMS.replace("pre at(a)", "pre att(a)"));
+    sandbox.write("rooms/p.irsp", rooms_problem("init door(r1, r3)\n"));
+    let bad = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp"]);
+    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    assert!(bad.stderr.contains("E0102"), "{}", bad.stderr);
+    sandbox.write("rooms/domain.irsd", ROOMS);
+    let scenario = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp", "--scenario", "n=2"]);
+    assert_eq!(scenario.code, 2);
+    assert!(scenario.stderr.contains("has no parameter `n`"), "{}", scenario.stderr);
+    let heuristic = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp", "--heuristic", "hff"]);
+    assert_eq!(heuristic.code, 2);
+    assert!(heuristic.stderr.contains("no effect with `--search bfs`"), "{}", heuristic.stderr);
+    let missing = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/nope.irsp"]);
+    assert_eq!(missing.code, 2);
+    let time = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp", "--budget-time", "-1"]);
+    assert_eq!(time.code, 2);
+}
+
+/// A crate that can be fetched with a cart only after the cart was prepared, where the rules say
+/// use the cart but preparing it is impossible: IRS falls back to the plain goal, `always` does
+/// not and reports the unreachable sub-goal.
+const CARTS: &str = "domain carts
+type thing
+type cart
+predicate here(t: thing)
+predicate ready(c: cart)
+predicate oiled(c: cart)
+action fetch(t: thing)
+  eff here(t)
+action prime(c: cart)
+  pre oiled(c)
+  eff ready(c)
+auxiliary cart(c: cart)
+  prepare ready(c)
+  using prime
+  share fetch
+";
+
+#[test]
+fn irs_falls_back_to_the_plain_goal_when_a_sub_goal_is_unreachable() {
+    let sandbox = Sandbox::new("plan-fallback");
+    sandbox.write("carts/domain.irsd", CARTS);
+    sandbox.write("carts/p.irsp", "problem p for carts\nobject box: thing\nobject c1: cart\ngoal here(box)\n");
+    sandbox.write(
+        "rules/carts.irs",
+        "rules r for carts\nrule always_cart: use cart\n  when goal here(_)\n  confidence 1.0\n  support 1\n",
+    );
+    let irs = sandbox.run(&["plan", "carts/domain.irsd", "carts/p.irsp", "--format", "json"]);
+    assert_eq!(irs.code, 0, "{}{}", irs.stdout, irs.stderr);
+    let value = json_of(&irs.stdout);
+    assert_eq!(value["fallback"], "ready(c1)");
+    assert_eq!(value["plan"], serde_json::json!(["(fetch box)"]));
+    let always = sandbox.run(&["plan", "carts/domain.irsd", "carts/p.irsp", "--strategy", "always"]);
+    assert_eq!(always.code, 3, "{}{}", always.stdout, always.stderr);
+    assert!(always.stdout.contains("prepare `c1` is unreachable"), "{}", always.stdout);
+}
