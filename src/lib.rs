@@ -18,6 +18,7 @@ pub mod decide;
 pub mod diag;
 pub mod driver;
 pub mod fmt;
+pub mod geom;
 pub mod kg;
 pub mod lower;
 pub mod pddl;

@@ -1,5 +1,6 @@
 //! Task-level planning: grounding, search and plan validation (work in progress for the planning issue).
 
+pub mod effort;
 pub mod ground;
 pub mod search;
 pub mod validate;

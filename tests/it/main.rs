@@ -11,6 +11,7 @@
 mod check;
 mod cli;
 mod decide;
+mod effort;
 mod docs;
 mod fmt;
 mod parse;

@@ -1,0 +1,271 @@
+//! The reference effort of a plan: the distance metric the reference implementation labels its
+//! counterfactual dataset with (reference-implementation.md §3.4), computed from the plan's steps
+//! and the instance's initial scene.
+//!
+//! The metric is a heuristic on purpose and keeps the reference's quirks, so labels computed here
+//! compare with the reference's: steps are visited in reverse, object displacements are measured
+//! from initial positions, the gripper travel is chained backwards from the robot's start.
+//! docs/reference/effort.md states the formulas, the quirks kept and the reference bugs not kept.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::geom::kinematics::{start_poses, KinematicsError};
+use crate::lower::family::Instance;
+use crate::plan::Step;
+
+/// Which of the reference's two cost functions applies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Metric {
+    /// `estimateCost`: one robot, Euclidean distances.
+    Single,
+    /// `estimateCostDual`: more than one robot, Manhattan distances for the first robot and half
+    /// the Euclidean distance from its start for a helper robot's deliveries.
+    Dual,
+}
+
+/// An action's kind, decided by its name's prefix as the reference does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ActionKind {
+    Carry,
+    Place,
+    Reach,
+    Pick,
+    Fill,
+    Pour,
+    Give,
+    Hand,
+    /// No known prefix: the reference charges nothing.
+    Other,
+}
+
+impl ActionKind {
+    /// The kind of an action name: its first five characters `carry`, `place` or `reach`, else
+    /// its first four `pick`, `fill`, `pour`, `give` or `hand`.
+    pub fn of(action: &str) -> ActionKind {
+        match action.get(..5) {
+            Some("carry") => return ActionKind::Carry,
+            Some("place") => return ActionKind::Place,
+            Some("reach") => return ActionKind::Reach,
+            _ => {}
+        }
+        match action.get(..4) {
+            Some("pick") => ActionKind::Pick,
+            Some("fill") => ActionKind::Fill,
+            Some("pour") => ActionKind::Pour,
+            Some("give") => ActionKind::Give,
+            Some("hand") => ActionKind::Hand,
+            _ => ActionKind::Other,
+        }
+    }
+}
+
+/// One step's share of the effort.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Contribution {
+    /// 1-based, in plan order.
+    pub step: usize,
+    /// The step as text, `(pick pr2R obj1)`.
+    pub text: String,
+    pub kind: ActionKind,
+    /// True when the step is a delivery by a helper robot (the dual metric's `0.5 · d₂` term).
+    pub helper: bool,
+    pub cost: f64,
+}
+
+impl Contribution {
+    /// `step 3 (pick pr2R obj1): +0.19`.
+    pub fn line(&self) -> String {
+        format!("step {} {}: +{:.2}", self.step, self.text, self.cost)
+    }
+}
+
+/// The effort of a plan with each step's contribution.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Breakdown {
+    pub metric: Metric,
+    /// The sum of the contributions, added up in reverse plan order as the reference does.
+    pub total: f64,
+    /// One entry per step, in plan order.
+    pub steps: Vec<Contribution>,
+}
+
+/// Why the effort of a plan cannot be computed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EffortError {
+    /// The instance has no robot (a PDDL problem has no scene).
+    NoRobot,
+    /// The first robot has no gripper to start the travel chain from.
+    NoGripper { robot: String },
+    /// A step names an object that has no body in the scene, so it has no position.
+    NoBody { step: usize, object: String },
+    /// A step has fewer arguments than its action kind needs.
+    MissingArgument { step: usize, action: String, position: usize },
+    /// A robot's chain is broken.
+    Kinematics(KinematicsError),
+}
+
+impl EffortError {
+    /// A stable kebab-case name for the error, for machine-readable output.
+    pub fn code(&self) -> &'static str {
+        match self {
+            EffortError::NoRobot => "effort-no-robot",
+            EffortError::NoGripper { .. } => "effort-no-gripper",
+            EffortError::NoBody { .. } => "effort-no-body",
+            EffortError::MissingArgument { .. } => "effort-missing-argument",
+            EffortError::Kinematics(_) => "effort-kinematics",
+        }
+    }
+}
+
+impl fmt::Display for EffortError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EffortError::NoRobot => write!(f, "the problem has no robot, so the plan has no reference effort"),
+            EffortError::NoGripper { robot } => write!(f, "robot `{robot}` has no gripper to measure travel from"),
+            EffortError::NoBody { step, object } => {
+                write!(f, "step {step} names `{object}`, which has no body in the scene")
+            }
+            EffortError::MissingArgument { step, action, position } => {
+                write!(f, "step {step} `{action}` has no argument {position}")
+            }
+            EffortError::Kinematics(error) => write!(f, "{error}"),
+        }
+    }
+}
+
+impl std::error::Error for EffortError {}
+
+impl From<KinematicsError> for EffortError {
+    fn from(error: KinematicsError) -> EffortError {
+        EffortError::Kinematics(error)
+    }
+}
+
+/// The reference effort of `plan` on `instance` (reference-implementation.md §3.4).
+pub fn reference(instance: &Instance, plan: &[Step]) -> Result<f64, EffortError> {
+    breakdown(instance, plan).map(|b| b.total)
+}
+
+/// The reference effort of `plan` with each step's contribution.
+pub fn breakdown(instance: &Instance, plan: &[Step]) -> Result<Breakdown, EffortError> {
+    let scene = Scene::new(instance)?;
+    let metric = if instance.robots.len() > 1 { Metric::Dual } else { Metric::Single };
+    let mut costs = vec![(0.0, false); plan.len()];
+    let mut total = 0.0;
+    let mut rp = scene.start;
+    // The reference walks from the terminal node up to the root: the last step first.
+    for ((index, step), slot) in plan.iter().enumerate().zip(costs.iter_mut()).rev() {
+        let number = index + 1;
+        let arg = |position: usize| -> Result<&str, EffortError> {
+            step.args.get(position - 1).map(String::as_str).ok_or_else(|| EffortError::MissingArgument {
+                step: number,
+                action: step.text(),
+                position,
+            })
+        };
+        let at = |position: usize| -> Result<[f64; 3], EffortError> {
+            let object = arg(position)?;
+            scene.body(object).ok_or_else(|| EffortError::NoBody { step: number, object: object.to_string() })
+        };
+        let travel = |a: [f64; 3], b: [f64; 3]| match metric {
+            Metric::Single => euclidean(a, b),
+            Metric::Dual => manhattan(a, b),
+        };
+        let (cost, helper) = match ActionKind::of(&step.action) {
+            ActionKind::Carry | ActionKind::Place | ActionKind::Give => {
+                let target = at(3)?;
+                match metric {
+                    Metric::Dual => match scene.helper(arg(1)?) {
+                        Some(hp) => (0.5 * euclidean(hp, target), true),
+                        None => (manhattan(at(2)?, target), false),
+                    },
+                    Metric::Single => (euclidean(at(2)?, target), false),
+                }
+            }
+            ActionKind::Pick | ActionKind::Reach => {
+                let object = at(2)?;
+                let cost = travel(rp, object);
+                rp = object;
+                (cost, false)
+            }
+            ActionKind::Fill => {
+                let source = at(3)?;
+                let cost = travel(rp, source);
+                rp = source;
+                (cost, false)
+            }
+            ActionKind::Pour | ActionKind::Hand | ActionKind::Other => (0.0, false),
+        };
+        total += cost;
+        *slot = (cost, helper);
+    }
+    let steps = plan
+        .iter()
+        .zip(costs)
+        .enumerate()
+        .map(|(index, (step, (cost, helper)))| Contribution {
+            step: index + 1,
+            text: step.text(),
+            kind: ActionKind::of(&step.action),
+            helper,
+            cost,
+        })
+        .collect();
+    Ok(Breakdown { metric, total, steps })
+}
+
+/// The initial positions the metric reads.
+struct Scene {
+    bodies: BTreeMap<String, [f64; 3]>,
+    /// The first robot's first gripper at the start: where the travel chain begins.
+    start: [f64; 3],
+    /// Every gripper of the other robots at its start: a delivery by one of them is a helper's.
+    helpers: BTreeMap<String, [f64; 3]>,
+}
+
+impl Scene {
+    fn new(instance: &Instance) -> Result<Scene, EffortError> {
+        let bodies = instance.bodies.iter().map(|b| (b.name.clone(), b.position)).collect();
+        let mut robots = instance.robots.iter();
+        let first = robots.next().ok_or(EffortError::NoRobot)?;
+        let poses = start_poses(first)?;
+        let (_, pose) = poses.grippers.first().ok_or_else(|| EffortError::NoGripper { robot: first.name.clone() })?;
+        let start = point(pose);
+        let mut helpers = BTreeMap::new();
+        for robot in robots {
+            for (name, pose) in start_poses(robot)?.grippers {
+                helpers.insert(name, point(&pose));
+            }
+        }
+        Ok(Scene { bodies, start, helpers })
+    }
+
+    fn body(&self, name: &str) -> Option<[f64; 3]> {
+        self.bodies.get(name).copied()
+    }
+
+    /// The start position of `gripper` if it belongs to a robot other than the first.
+    fn helper(&self, gripper: &str) -> Option<[f64; 3]> {
+        self.helpers.get(gripper).copied()
+    }
+}
+
+fn point(pose: &crate::geom::kinematics::Pose) -> [f64; 3] {
+    let t = pose.translation.vector;
+    [t.x, t.y, t.z]
+}
+
+/// The 3-D Euclidean distance d₂.
+pub fn euclidean(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a.iter().zip(&b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+/// The 3-D Manhattan distance d₁.
+pub fn manhattan(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a.iter().zip(&b).map(|(x, y)| (x - y).abs()).sum()
+}
