@@ -263,10 +263,9 @@ impl Chain {
                 Motion::Rotate(axis) => {
                     Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, *value))
                 }
-                Motion::Slide(axis) => Isometry3::from_parts(
-                    Translation3::from(axis.into_inner() * *value),
-                    UnitQuaternion::identity(),
-                ),
+                Motion::Slide(axis) => {
+                    Isometry3::from_parts(Translation3::from(axis.into_inner() * *value), UnitQuaternion::identity())
+                }
             };
             links.push((joint.name.clone(), parent * joint.origin * motion));
         }

@@ -1,10 +1,20 @@
 //! Integration tests: forward kinematics of the bundled robots and the reference effort of plans.
 
+use std::collections::BTreeMap;
+use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
 
-use irs::geom::kinematics::{start_poses, Chain};
-use irs::lower::family::{Base, BaseKind, Gripper, Joint, JointKind, Robot};
+use nalgebra::Vector3;
+
+use irs::decide::{decide, Strategy};
+use irs::geom::kinematics::{base_pose, start_poses, Chain, Pose};
+use irs::lower::family::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
 use irs::lower::{lower_unit, Instance, Lowered, Unit};
+use irs::plan::chain::{chain, End};
+use irs::plan::effort::{self, ActionKind, EffortError, Metric};
+use irs::plan::ground::ground;
+use irs::plan::search::{Algorithm, Heuristic, Options};
+use irs::plan::Step;
 use irs::source::SourceFile;
 use irs::syntax::{parse_domain, parse_problem, parse_rules};
 
@@ -40,10 +50,6 @@ impl Bundled {
     fn instances(&self) -> &[Instance] {
         &self.lowered.problems[0].instances
     }
-
-    fn member(&self, name: &str) -> &Instance {
-        self.instances().iter().find(|i| i.member == name).unwrap_or_else(|| panic!("no member `{name}`"))
-    }
 }
 
 fn gripper_at(instance: &Instance, robot: &str, gripper: &str) -> [f64; 3] {
@@ -75,4 +81,385 @@ fn panda_gripper_starts_where_the_reference_puts_it() {
     let instance = &handover.instances()[0];
     assert_near(gripper_at(instance, "panda", "panda_gripper"), [2.2101, 0.0, 1.4552], 1e-3, "panda_gripper");
     assert_near(gripper_at(instance, "pr2", "pr2R"), [2.2594, 2.4841, 0.9889], 1e-3, "pr2R handover");
+}
+
+/// The plan Ψ chaining finds under `strategy` with breadth-first search (as `irsc plan --search
+/// bfs --strategy ...`): `never` gives the direct plan, `always` the plan through the prepare
+/// sub-goal with its `using` actions and then the final goal with every action.
+fn bfs_plan(task: &Bundled, instance: &Instance, strategy: Strategy) -> Vec<Step> {
+    let (_, domain_ast) = task.unit.domain.as_ref().unwrap();
+    let ground_task = ground(domain_ast, &task.lowered.domain, instance).unwrap();
+    let decision = decide(&task.unit.rules, domain_ast, &task.lowered.domain, instance, strategy);
+    let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, ..Options::default() };
+    let chained = chain(&ground_task, instance, &decision.psi, &options);
+    assert_eq!(chained.end, End::Found, "{} under {strategy:?}", instance.member);
+    chained.plan
+}
+
+/// The direct plan and the plan with the auxiliary object.
+type Plans = (Vec<Step>, Vec<Step>);
+
+/// ETT = effort with the auxiliary object − effort without it, for every member of a task, from
+/// the plans breadth-first search finds.
+///
+/// With `reuse_from: Some(k)`, members with `k` or more goal objects reuse the plans searched for
+/// the first such member, after checking that they replay on the member's own ground task. This
+/// is for pouring, where a 5-glass search takes seconds in a debug build and where BFS finds the
+/// same steps for every member with the same glass count: which table a glass or the pitcher
+/// starts on is named by no action, so the members' state spaces are the same up to renaming
+/// the tables. The members with fewer glasses are all searched and checked to agree.
+fn ett_rows(task: &Bundled, reuse_from: Option<usize>) -> Vec<(String, f64)> {
+    let (_, domain_ast) = task.unit.domain.as_ref().unwrap();
+    let mut by_count: BTreeMap<usize, Plans> = BTreeMap::new();
+    let mut rows = Vec::new();
+    for instance in task.instances() {
+        let count = instance.goal.len();
+        let plans = match (reuse_from, by_count.get(&count)) {
+            (Some(k), Some(known)) if count >= k => {
+                let ground_task = ground(domain_ast, &task.lowered.domain, instance).unwrap();
+                assert!(ground_task.replay(&known.0).is_some(), "{}: direct plan replays", instance.member);
+                assert!(ground_task.replay(&known.1).is_some(), "{}: auxiliary plan replays", instance.member);
+                known.clone()
+            }
+            (reuse, known) => {
+                let plans = (bfs_plan(task, instance, Strategy::Never), bfs_plan(task, instance, Strategy::Always));
+                if let (Some(_), Some(known)) = (reuse, known) {
+                    assert_eq!(&plans, known, "{}: same plans as the first member with {count}", instance.member);
+                }
+                by_count.entry(count).or_insert_with(|| plans.clone());
+                plans
+            }
+        };
+        let direct = effort::reference(instance, &plans.0).unwrap();
+        let with_aux = effort::reference(instance, &plans.1).unwrap();
+        rows.push((instance.member.clone(), with_aux - direct));
+    }
+    rows
+}
+
+/// The members with ETT < 0 (the auxiliary object lowers the effort: label 1, use).
+fn used(rows: &[(String, f64)]) -> Vec<&str> {
+    let mut used: Vec<&str> = rows.iter().filter(|(_, ett)| *ett < 0.0).map(|(m, _)| m.as_str()).collect();
+    used.sort_unstable();
+    used
+}
+
+fn ett_of(rows: &[(String, f64)], member: &str) -> f64 {
+    rows.iter().find(|(m, _)| m == member).unwrap_or_else(|| panic!("no member `{member}`")).1
+}
+
+/// The ETT `python3 benches/reference_labels.py --members` prints (three decimals).
+fn assert_ett(rows: &[(String, f64)], expected: &[(&str, f64)]) {
+    for (member, value) in expected {
+        let found = ett_of(rows, member);
+        assert!((found - value).abs() <= 0.01, "{member}: ETT {found:+.3}, the closed form gives {value:+.3}");
+    }
+}
+
+/// The serving members with label 1, as the reference script lists them.
+const SERVING_USE: &[&str] = &[
+    "n=2,goal_at=dining,tray_at=counter",
+    "n=2,goal_at=dining,tray_at=kitchen",
+    "n=3,goal_at=dining,tray_at=counter",
+    "n=3,goal_at=dining,tray_at=kitchen",
+    "n=4,goal_at=dining,tray_at=counter",
+    "n=4,goal_at=dining,tray_at=kitchen",
+    "n=4,goal_at=kitchen,tray_at=kitchen",
+    "n=5,goal_at=dining,tray_at=counter",
+    "n=5,goal_at=dining,tray_at=kitchen",
+    "n=5,goal_at=kitchen,tray_at=kitchen",
+];
+
+const HANDOVER_USE: &[&str] =
+    &["objects_at=e", "objects_at=ees", "objects_at=s", "objects_at=se", "objects_at=ss", "objects_at=sss"];
+
+#[test]
+fn serving_ett_and_labels_match_the_reference() {
+    let rows = ett_rows(&bundled("serving"), None);
+    assert_eq!(rows.len(), 45);
+    assert_ett(
+        &rows,
+        &[
+            ("n=1,goal_at=dining,tray_at=counter", 2.793),
+            ("n=2,goal_at=dining,tray_at=counter", -0.198),
+            ("n=3,goal_at=dining,tray_at=counter", -3.045),
+            ("n=4,goal_at=dining,tray_at=counter", -5.756),
+            ("n=5,goal_at=dining,tray_at=counter", -8.337),
+        ],
+    );
+    assert_eq!(used(&rows), SERVING_USE);
+    assert_eq!(rows.len() - used(&rows).len(), 35);
+}
+
+#[test]
+fn pouring_labels_match_the_reference_counts() {
+    let rows = ett_rows(&bundled("pouring"), Some(5));
+    assert_eq!(rows.len(), 165);
+    assert_ett(
+        &rows,
+        &[
+            ("glasses_at=t1,jug_at=t1", 2.483),
+            ("glasses_at=t1,jug_at=t2", 5.215),
+            ("glasses_at=t13,jug_at=t2", 1.670),
+            ("glasses_at=t333,jug_at=t1", -6.921),
+            ("glasses_at=t11223,jug_at=t3", -6.704),
+        ],
+    );
+    let used = used(&rows).len();
+    assert_eq!((used, rows.len() - used), (139, 26));
+}
+
+#[test]
+fn handover_ett_and_labels_match_the_reference() {
+    let rows = ett_rows(&bundled("handover"), None);
+    assert_eq!(rows.len(), 15);
+    assert_ett(
+        &rows,
+        &[
+            ("objects_at=n", 1.640),
+            ("objects_at=s", -0.560),
+            ("objects_at=e", -0.560),
+            ("objects_at=nss", 0.521),
+            ("objects_at=ees", -1.679),
+        ],
+    );
+    assert_eq!(used(&rows), HANDOVER_USE);
+}
+
+fn joint(name: &str, kind: JointKind, parent: &str, origin: [f64; 3], axis: [f64; 3]) -> Joint {
+    Joint {
+        name: name.to_string(),
+        kind,
+        parent: parent.to_string(),
+        origin,
+        rpy_deg: [0.0; 3],
+        axis,
+        limits: None,
+        link: None,
+    }
+}
+
+fn gripper(name: &str, link: &str, origin: [f64; 3], rpy_deg: [f64; 3]) -> Gripper {
+    Gripper { name: name.to_string(), link: link.to_string(), origin, rpy_deg }
+}
+
+/// A planar two-link arm: links of length 1 and 0.5 turning about z, the tip at the second's end.
+fn two_link(base_at: [f64; 3], yaw_deg: f64) -> Robot {
+    Robot {
+        name: "arm".to_string(),
+        base: Base { kind: BaseKind::Fixed, position: base_at, yaw_deg },
+        joints: vec![
+            joint("shoulder", JointKind::Revolute, "base", [0.0; 3], [0.0, 0.0, 1.0]),
+            joint("elbow", JointKind::Revolute, "shoulder", [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        ],
+        grippers: vec![gripper("tip", "elbow", [0.5, 0.0, 0.0], [0.0; 3])],
+        start: vec![("shoulder".to_string(), FRAC_PI_2), ("elbow".to_string(), -FRAC_PI_2)],
+    }
+}
+
+fn xyz(pose: &Pose) -> [f64; 3] {
+    let t = pose.translation.vector;
+    [t.x, t.y, t.z]
+}
+
+#[test]
+fn two_link_planar_arm_matches_the_hand_computation() {
+    let chain = Chain::new(&two_link([0.0; 3], 0.0)).unwrap();
+    // Start: the shoulder at 90° puts the elbow at (0, 1); the elbow at −90° points the forearm
+    // along +x again, so the tip is half a metre further along x.
+    let start = chain.start_poses();
+    assert_near(xyz(start.link("elbow").unwrap()), [0.0, 1.0, 0.0], 1e-12, "elbow at start");
+    assert_near(xyz(start.gripper("tip").unwrap()), [0.5, 1.0, 0.0], 1e-12, "tip at start");
+    let (a, b) = (30f64.to_radians(), 45f64.to_radians());
+    let poses = chain.poses(&[a, b]).unwrap();
+    let expected = [a.cos() + 0.5 * (a + b).cos(), a.sin() + 0.5 * (a + b).sin(), 0.0];
+    assert_near(xyz(poses.gripper("tip").unwrap()), expected, 1e-12, "tip at (30°, 45°)");
+    let (axis, angle) = poses.gripper("tip").unwrap().rotation.axis_angle().unwrap();
+    assert!((angle - (a + b)).abs() < 1e-12 && (axis.z - 1.0).abs() < 1e-12, "turned {angle} about {axis:?}");
+
+    // The base pose is applied first: yaw 90° about z at (2, 3, 0.5) maps (x, y) to (−y, x).
+    let moved = Chain::new(&two_link([2.0, 3.0, 0.5], 90.0)).unwrap();
+    let tip = xyz(moved.poses(&[a, b]).unwrap().gripper("tip").unwrap());
+    assert_near(tip, [2.0 - expected[1], 3.0 + expected[0], 0.5], 1e-12, "tip with the base moved");
+    let base = base_pose([1.0, 1.0, 0.0], 0.0);
+    let tip = xyz(moved.poses_at(&base, &[a, b]).unwrap().gripper("tip").unwrap());
+    assert_near(tip, [1.0 + expected[0], 1.0 + expected[1], 0.0], 1e-12, "tip with the base at a given pose");
+}
+
+#[test]
+fn origin_comes_before_motion_and_rpy_is_roll_then_pitch_then_yaw() {
+    // A prismatic joint whose origin turns the frame 90° about z slides along the turned x axis.
+    let mut robot = two_link([0.0; 3], 0.0);
+    let mut slide = joint("slide", JointKind::Prismatic, "base", [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    slide.rpy_deg = [0.0, 0.0, 90.0];
+    robot.joints.push(slide);
+    // rpy (90, 0, 90): roll about x, then yaw about the original z. The frame's x axis ends up
+    // along world y and its y axis along world z.
+    robot.grippers.push(gripper("turned", "base", [0.0; 3], [90.0, 0.0, 90.0]));
+    robot.start.push(("slide".to_string(), 0.25));
+    let poses = start_poses(&robot).unwrap();
+    assert_near(xyz(poses.link("slide").unwrap()), [0.0, 0.25, 1.0], 1e-12, "slide at 0.25");
+    let rotation = poses.gripper("turned").unwrap().rotation;
+    let x = rotation * Vector3::x();
+    let y = rotation * Vector3::y();
+    assert_near([x.x, x.y, x.z], [0.0, 1.0, 0.0], 1e-12, "turned x axis");
+    assert_near([y.x, y.y, y.z], [0.0, 0.0, 1.0], 1e-12, "turned y axis");
+    // Unlisted joints start at 0, so the elbow is straight only if listed: here it is −90°.
+    let chain = Chain::new(&robot).unwrap();
+    assert_eq!(chain.start, vec![FRAC_PI_2, -FRAC_PI_2, 0.25]);
+}
+
+#[test]
+fn broken_chains_are_errors_with_codes() {
+    let mut later_parent = two_link([0.0; 3], 0.0);
+    later_parent.joints.swap(0, 1);
+    let error = Chain::new(&later_parent).unwrap_err();
+    assert_eq!(error.code(), "unknown-parent-link");
+    assert_eq!(
+        error.to_string(),
+        "joint `elbow` of robot `arm` has parent `shoulder`, which is neither `base` nor an earlier joint"
+    );
+    let mut bad_link = two_link([0.0; 3], 0.0);
+    bad_link.grippers.push(gripper("lost", "wrist", [0.0; 3], [0.0; 3]));
+    assert_eq!(Chain::new(&bad_link).unwrap_err().code(), "unknown-gripper-link");
+    let mut bad_start = two_link([0.0; 3], 0.0);
+    bad_start.start.push(("wrist".to_string(), 1.0));
+    assert_eq!(Chain::new(&bad_start).unwrap_err().code(), "unknown-start-joint");
+    let mut zero = two_link([0.0; 3], 0.0);
+    zero.joints[1].axis = [0.0; 3];
+    assert_eq!(Chain::new(&zero).unwrap_err().code(), "zero-joint-axis");
+    let chain = Chain::new(&two_link([0.0; 3], 0.0)).unwrap();
+    let error = chain.poses(&[0.0]).unwrap_err();
+    assert_eq!(error.code(), "wrong-joint-vector-length");
+    assert_eq!(error.to_string(), "robot `arm` has 2 joints but the joint vector has 1 values");
+}
+
+fn body(name: &str, position: [f64; 3]) -> Body {
+    Body { name: name.to_string(), shape: Shape::Box { size: [0.1; 3] }, position, yaw_deg: 0.0, on: None }
+}
+
+/// A robot standing still with one gripper on its base at `at`.
+fn still(name: &str, gripper_name: &str, at: [f64; 3]) -> Robot {
+    Robot {
+        name: name.to_string(),
+        base: Base { kind: BaseKind::Fixed, position: at, yaw_deg: 0.0 },
+        joints: Vec::new(),
+        grippers: vec![gripper(gripper_name, "base", [0.0; 3], [0.0; 3])],
+        start: Vec::new(),
+    }
+}
+
+fn scene(robots: Vec<Robot>) -> Instance {
+    Instance {
+        problem: "toy".to_string(),
+        member: String::new(),
+        params: Vec::new(),
+        objects: BTreeMap::new(),
+        order: Vec::new(),
+        init: Vec::new(),
+        goal: Vec::new(),
+        bodies: vec![
+            body("a", [1.0, 0.0, 0.0]),
+            body("b", [1.0, 2.0, 0.0]),
+            body("goal", [4.0, 2.0, 0.0]),
+            body("tap", [0.0, 2.0, 2.0]),
+        ],
+        robots,
+    }
+}
+
+fn steps(text: &[&str]) -> Vec<Step> {
+    text.iter()
+        .map(|step| {
+            let mut words = step.split(' ').map(str::to_string);
+            Step { action: words.next().unwrap(), args: words.collect() }
+        })
+        .collect()
+}
+
+fn costs(breakdown: &effort::Breakdown) -> Vec<f64> {
+    breakdown.steps.iter().map(|c| c.cost).collect()
+}
+
+fn assert_costs(found: &[f64], expected: &[f64]) {
+    assert_eq!(found.len(), expected.len(), "{found:?}");
+    for (f, e) in found.iter().zip(expected) {
+        assert!((f - e).abs() < 1e-12, "found {found:?}, expected {expected:?}");
+    }
+}
+
+#[test]
+fn one_robot_charges_euclidean_distances_in_reverse() {
+    let instance = scene(vec![still("r", "hand", [0.0; 3])]);
+    let plan = steps(&[
+        "pick hand a",
+        "place hand a goal",
+        "pick hand b",
+        "carry_tray hand b goal",
+        "fill hand b tap",
+        "reach hand a",
+        "pour hand hand a b",
+        "wave hand",
+    ]);
+    let breakdown = effort::breakdown(&instance, &plan).unwrap();
+    assert_eq!(breakdown.metric, Metric::Single);
+    // In reverse: reach a from the start (1), fill at the tap (0, 2, 2) from a (3), pick b from
+    // the tap (√5), pick a from b (2). The place and the carry are the object's initial position
+    // to the target (√13 and 3); pour and unknown actions cost nothing.
+    let expected = [2.0, 13f64.sqrt(), 5f64.sqrt(), 3.0, 3.0, 1.0, 0.0, 0.0];
+    assert_costs(&costs(&breakdown), &expected);
+    let total: f64 = expected.iter().rev().sum();
+    assert_eq!(breakdown.total, total);
+    assert_eq!(effort::reference(&instance, &plan).unwrap(), total);
+    let kinds: Vec<ActionKind> = breakdown.steps.iter().map(|c| c.kind).collect();
+    assert_eq!(
+        kinds,
+        [
+            ActionKind::Pick,
+            ActionKind::Place,
+            ActionKind::Pick,
+            ActionKind::Carry,
+            ActionKind::Fill,
+            ActionKind::Reach,
+            ActionKind::Pour,
+            ActionKind::Other
+        ]
+    );
+    assert_eq!(breakdown.steps[2].line(), "step 3 (pick hand b): +2.24");
+    assert_eq!(effort::reference(&instance, &[]).unwrap(), 0.0);
+}
+
+#[test]
+fn two_robots_charge_manhattan_and_half_the_helpers_straight_line() {
+    let instance = scene(vec![still("r", "hand", [0.0; 3]), still("h", "helper", [4.0, 0.0, 0.0])]);
+    let plan = steps(&["pick hand a", "give hand a b", "handover_pick helper a b", "place helper a goal"]);
+    let breakdown = effort::breakdown(&instance, &plan).unwrap();
+    assert_eq!(breakdown.metric, Metric::Dual);
+    // The helper's delivery: half the straight line from the helper's start (4, 0, 0) to the goal
+    // (4, 2, 0), whatever the helper is called; the robot's give: d₁ from a to b; the pick: d₁
+    // from the start to a.
+    assert_costs(&costs(&breakdown), &[1.0, 2.0, 0.0, 1.0]);
+    let helpers: Vec<bool> = breakdown.steps.iter().map(|c| c.helper).collect();
+    assert_eq!(helpers, [false, false, false, true]);
+    let manhattan = effort::reference(&instance, &steps(&["pick hand b"])).unwrap();
+    assert_eq!(manhattan, 3.0, "d₁ from the origin to (1, 2, 0)");
+}
+
+#[test]
+fn missing_positions_are_errors_with_codes() {
+    let instance = scene(vec![still("r", "hand", [0.0; 3])]);
+    let error = effort::reference(&instance, &steps(&["pick hand a", "place hand a shelf"])).unwrap_err();
+    assert_eq!(error, EffortError::NoBody { step: 2, object: "shelf".to_string() });
+    assert_eq!(error.code(), "effort-no-body");
+    assert_eq!(error.to_string(), "step 2 names `shelf`, which has no body in the scene");
+    let error = effort::reference(&instance, &steps(&["place hand a"])).unwrap_err();
+    assert_eq!(error.code(), "effort-missing-argument");
+    assert_eq!(error.to_string(), "step 1 `(place hand a)` has no argument 3");
+    let error = effort::reference(&scene(Vec::new()), &steps(&["pick hand a"])).unwrap_err();
+    assert_eq!(error, EffortError::NoRobot);
+    assert_eq!(error.code(), "effort-no-robot");
+    let mut handless = still("r", "hand", [0.0; 3]);
+    handless.grippers.clear();
+    let error = effort::reference(&scene(vec![handless]), &[]).unwrap_err();
+    assert_eq!(error.to_string(), "robot `r` has no gripper to measure travel from");
 }

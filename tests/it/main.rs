@@ -11,8 +11,8 @@
 mod check;
 mod cli;
 mod decide;
-mod effort;
 mod docs;
+mod effort;
 mod fmt;
 mod parse;
 mod pddl;
