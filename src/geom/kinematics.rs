@@ -232,13 +232,7 @@ impl Chain {
 
     /// The poses at the start configuration with the base at its start pose.
     pub fn start_poses(&self) -> Poses {
-        // The start vector has one value per joint by construction, so this cannot fail; fall
-        // back to the base alone rather than panic if that ever changes.
-        self.poses_at(&self.base, &self.start).unwrap_or_else(|_| Poses {
-            base: self.base,
-            links: Vec::new(),
-            grippers: Vec::new(),
-        })
+        self.evaluate(&self.base, &self.start)
     }
 
     /// The poses at joint vector `q` with the base at its start pose.
@@ -255,6 +249,11 @@ impl Chain {
                 found: q.len(),
             });
         }
+        Ok(self.evaluate(base, q))
+    }
+
+    /// The forward pass; `q` has one value per joint (the callers check it).
+    fn evaluate(&self, base: &Pose, q: &[f64]) -> Poses {
         let mut links: Vec<(String, Pose)> = Vec::with_capacity(self.joints.len());
         for (joint, value) in self.joints.iter().zip(q) {
             let parent = link_pose(base, &links, joint.parent);
@@ -274,7 +273,7 @@ impl Chain {
             .iter()
             .map(|gripper| (gripper.name.clone(), link_pose(base, &links, gripper.link) * gripper.origin))
             .collect();
-        Ok(Poses { base: *base, links, grippers })
+        Poses { base: *base, links, grippers }
     }
 }
 
