@@ -158,7 +158,8 @@ pub fn frame(at: [f64; 3], rpy_deg: [f64; 3]) -> Pose {
 
 /// A planar base pose: `at` translated, `yaw` (radians) about world z.
 pub fn base_pose(at: [f64; 3], yaw: f64) -> Pose {
-    frame(at, [0.0, 0.0, yaw.to_degrees()])
+    let [x, y, z] = at;
+    Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(0.0, 0.0, yaw))
 }
 
 impl Chain {
@@ -221,7 +222,7 @@ impl Chain {
                 .ok_or_else(|| KinematicsError::UnknownJoint { robot: name.clone(), joint: joint.clone() })?;
             *slot = *value;
         }
-        let base = base_pose(robot.base.position, robot.base.yaw_deg.to_radians());
+        let base = frame(robot.base.position, [0.0, 0.0, robot.base.yaw_deg]);
         Ok(Chain { robot: name, base, joints, grippers, start })
     }
 
