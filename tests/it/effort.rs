@@ -463,3 +463,26 @@ fn missing_positions_are_errors_with_codes() {
     let error = effort::reference(&scene(vec![handless]), &[]).unwrap_err();
     assert_eq!(error.to_string(), "robot `r` has no gripper to measure travel from");
 }
+
+#[test]
+fn serving_breakdown_shows_the_backward_chain() {
+    let task = bundled("serving");
+    let instance = task.instances().iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
+    let breakdown = effort::breakdown(instance, &bfs_plan(&task, instance, Strategy::Always)).unwrap();
+    let lines: Vec<String> = breakdown.steps.iter().map(effort::Contribution::line).collect();
+    // The tray is picked last, so it is charged from the robot's start (2.86); obj0, picked
+    // first, from obj1 (0.19, the 0.19 m between them); the carry from the tray's initial
+    // position on the counter to the dining goal.
+    assert_eq!(
+        lines,
+        [
+            "step 1 (pick pr2R obj0): +0.19",
+            "step 2 (place pr2R obj0 tray): +1.03",
+            "step 3 (pick pr2R obj1): +1.22",
+            "step 4 (place pr2R obj1 tray): +1.22",
+            "step 5 (pick pr2R tray): +2.86",
+            "step 6 (carry pr2R tray dining_goal): +4.64",
+        ]
+    );
+    assert!((breakdown.total - 11.157).abs() < 1e-3, "{}", breakdown.total);
+}
