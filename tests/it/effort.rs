@@ -471,7 +471,7 @@ fn serving_breakdown_shows_the_backward_chain() {
     let breakdown = effort::breakdown(instance, &bfs_plan(&task, instance, Strategy::Always)).unwrap();
     let lines: Vec<String> = breakdown.steps.iter().map(effort::Contribution::line).collect();
     // The tray is picked last, so it is charged from the robot's start (2.86); obj0, picked
-    // first, from obj1 (0.19, the 0.19 m between them); the carry from the tray's initial
+    // first, from obj1, 0.19 m away; the carry from the tray's initial
     // position on the counter to the dining goal.
     assert_eq!(
         lines,
