@@ -9,10 +9,10 @@ pub static UNKNOWN_DOMAIN: Code = Code {
     severity: Severity::Error,
     summary: "a problem or rule file names a domain that cannot be found",
     why: "A problem or rule file is checked against the domain it names in its header. The \
-          domain is looked up in the file given with `--domain`, then among the loaded files and \
-          the `.irsd` files in the same folder, then in `domains/*/*.irsd` below the current \
-          directory and below each ancestor of the file's folder. Without its domain nothing in \
-          the file can be resolved, so the file is not checked further.",
+          domain is looked up in the file given with `--domain`, then among the loaded files, \
+          the `.irsd` files and a `domain.pddl` in the same folder, then in `domains/*/*.irsd` \
+          below the current directory and below each ancestor of the file's folder. Without its \
+          domain nothing in the file can be resolved, so the file is not checked further.",
     example: "rules starter for servng\n\nrule many: use tray\n  when count(o: item) >= 2",
     fix: "rules starter for serving\n\nrule many: use tray\n  when count(o: item) >= 2",
 };

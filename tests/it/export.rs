@@ -308,6 +308,10 @@ fn ipc_tasks_survive_import_export_import() {
         let member = instance(&first);
         let problem = export_problem(&exported, member, &member.problem);
         let second = import(&exported.text, &problem.text);
+        // Exporting the re-imported task gives the same bytes: the mapping is a fixpoint on PDDL.
+        let again = export(&second);
+        assert_eq!(again.text, exported.text, "{folder}");
+        assert_eq!(export_problem(&again, instance(&second), &member.problem).text, problem.text, "{folder}");
         let (task1, task2) = (task(&first, member), task(&second, instance(&second)));
         assert_eq!(task1.actions.len(), task2.actions.len(), "{folder}: ground actions");
         assert_eq!(task1.facts.len(), task2.facts.len(), "{folder}: facts");
