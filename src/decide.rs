@@ -59,6 +59,12 @@ impl Decision {
         self.objects.iter().filter(|o| o.used)
     }
 
+    /// The names of the auxiliary objects decided against: planning leaves out every ground
+    /// action that names one of them (see `plan::chain`).
+    pub fn avoided(&self) -> Vec<String> {
+        self.objects.iter().filter(|o| !o.used).map(|o| o.object.clone()).collect()
+    }
+
     /// The decision as plain text: each object's verdict with its explanation, then Ψ.
     pub fn text(&self) -> String {
         let mut out = format!("member {} of `{}` (strategy {})\n", self.member, self.problem, self.strategy.as_str());

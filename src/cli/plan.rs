@@ -8,8 +8,8 @@ use serde_json::{json, Value};
 
 use irs::decide::{self, Decision, Strategy};
 use irs::driver::task::{self, Failure, Request, Task};
-use irs::lower::text::float_text;
 use irs::plan::chain::{self, Chained, End};
+use irs::plan::effort::{self, Breakdown};
 use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::validate::{self, cost_text};
 use irs::plan::{ground, Step};
@@ -123,14 +123,14 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         ExitStatus::Findings
     })?;
     let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
-    let mut chained = chain::chain(&ground_task, instance, &decision.psi, &options);
+    let mut chained = chain::chain(&ground_task, instance, &decision.psi, &decision.avoided(), &options);
     // Rules are advice: when the sub-goals they chose cannot be reached, IRS falls back to the
     // plain goal. `always` is the baseline that uses every auxiliary object, so it does not.
     let mut fallback = None;
     if strategy == Strategy::Irs && chained.end == End::Unsolvable && decision.used().next().is_some() {
         let plain = decide::decide(&[], &task.domain_ast, &task.lowered.domain, instance, Strategy::Never);
         let failed = chained.phases.last().map(|p| p.goal.clone()).unwrap_or_default();
-        let mut again = chain::chain(&ground_task, instance, &plain.psi, &options);
+        let mut again = chain::chain(&ground_task, instance, &plain.psi, &plain.avoided(), &options);
         again.stats.expanded += chained.stats.expanded;
         again.stats.generated += chained.stats.generated;
         again.stats.seconds += chained.stats.seconds;
@@ -148,6 +148,13 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             return Err(ExitStatus::Error);
         }
         if let Some(path) = &args.plan_out {
+            // A results folder that does not exist yet is made, as `-o DIR` elsewhere does.
+            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+                std::fs::create_dir_all(parent).map_err(|failure| {
+                    error(&format!("cannot create `{}`: {failure}", parent.display()));
+                    ExitStatus::Error
+                })?;
+            }
             irs::driver::write_atomically(path, plan_file(&chained.plan, chained.cost).as_bytes()).map_err(
                 |failure| {
                     error(&failure.to_string());
@@ -156,7 +163,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             )?;
         }
     }
-    let effort: Option<Result<f64, String>> = None;
+    let effort = (chained.end == End::Found).then(|| effort::breakdown(instance, &chained.plan));
     let report = Report {
         task: &task,
         args: &args,
@@ -225,7 +232,7 @@ struct Report<'a> {
     chained: &'a Chained,
     /// The sub-goal that could not be reached and the failed chain, when IRS fell back.
     fallback: Option<&'a (String, Chained)>,
-    effort: Option<&'a Result<f64, String>>,
+    effort: Option<&'a Result<Breakdown, effort::EffortError>>,
 }
 
 impl Report<'_> {
@@ -253,7 +260,15 @@ impl Report<'_> {
                     }
                     for step in &phase.plan {
                         number += 1;
-                        text.push_str(&format!("  {number:>4}. {}\n", step.text()));
+                        let share = match self.effort {
+                            Some(Ok(breakdown)) => breakdown
+                                .steps
+                                .get(number - 1)
+                                .map(|c| format!("  effort +{}", effort_text(c.cost)))
+                                .unwrap_or_default(),
+                            _ => String::new(),
+                        };
+                        text.push_str(&format!("  {number:>4}. {:<40}{share}\n", step.text()));
                     }
                 }
             }
@@ -270,7 +285,9 @@ impl Report<'_> {
             }
         }
         match self.effort {
-            Some(Ok(value)) => text.push_str(&format!("effort (reference): {}\n", effort_text(*value))),
+            Some(Ok(breakdown)) => {
+                text.push_str(&format!("effort (reference): {}\n", effort_text(breakdown.total)));
+            }
             Some(Err(failure)) => text.push_str(&format!("effort (reference): not defined ({failure})\n")),
             None => {}
         }
@@ -315,7 +332,7 @@ impl Report<'_> {
             })
             .collect();
         let effort = match self.effort {
-            Some(Ok(value)) => json!(value),
+            Some(Ok(breakdown)) => json!(breakdown.total),
             _ => Value::Null,
         };
         json!({
@@ -379,5 +396,5 @@ fn heuristic_name(heuristic: Heuristic) -> &'static str {
 
 /// An effort with three decimals, the precision of the scene coordinates' derived distances.
 fn effort_text(value: f64) -> String {
-    float_text((value * 1000.0).round() / 1000.0)
+    format!("{value:.3}")
 }

@@ -70,8 +70,10 @@ pub struct Chained {
     pub stats: Stats,
 }
 
-/// Solves Ψ in order on `task`, the member's ground task.
-pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], options: &Options) -> Chained {
+/// Solves Ψ in order on `task`, the member's ground task. Ground actions naming an object of
+/// `avoid` (the auxiliary objects decided against) are left out of every phase: an avoided tray
+/// is not picked up on the way either.
+pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], avoid: &[String], options: &Options) -> Chained {
     let start = Instant::now();
     let index: BTreeMap<&GroundAtom, u32> = task.facts.iter().zip(0u32..).collect();
     let mut state = task.init_state();
@@ -87,7 +89,7 @@ pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], options: &Option
             budget_time: options.budget_time.map(|t| t.saturating_sub(start.elapsed()).max(Duration::from_millis(1))),
             ..options.clone()
         };
-        let sub_task = sub_task(task, instance, &index, &state, sub_goal);
+        let sub_task = sub_task(task, instance, &index, &state, sub_goal, avoid);
         let outcome = search::search(&sub_task, &phase_options);
         let stats = outcome.stats().clone();
         total.expanded += stats.expanded;
@@ -143,19 +145,23 @@ pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], options: &Option
 }
 
 /// The task with `state` as its initial state, the sub-goal as its goal and only the sub-goal's
-/// actions.
+/// actions, none of them naming an avoided object.
 fn sub_task(
     task: &Task,
     instance: &Instance,
     index: &BTreeMap<&GroundAtom, u32>,
     state: &[u64],
     goal: &SubGoal,
+    avoid: &[String],
 ) -> Task {
     let init = (0..task.facts.len() as u32).filter(|fact| ground::has(state, *fact)).collect();
-    let actions = match &goal.actions {
-        None => task.actions.clone(),
-        Some(names) => task.actions.iter().filter(|a| names.contains(&a.name)).cloned().collect(),
-    };
+    let actions = task
+        .actions
+        .iter()
+        .filter(|a| goal.actions.as_ref().map_or(true, |names| names.contains(&a.name)))
+        .filter(|a| !a.args.iter().any(|arg| avoid.contains(arg)))
+        .cloned()
+        .collect();
     let formula = formula(&goal.cond, instance, index, 0);
     let mut sub = Task {
         facts: task.facts.clone(),

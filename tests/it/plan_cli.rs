@@ -27,13 +27,26 @@ fn bfs() -> Options {
     Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: Some(1_000_000), budget_time: None }
 }
 
-/// Plans every member of `task` under `strategy` and hands each validated chain to `check`.
-fn plan_members(task: &Task, strategy: Strategy, options: &Options, mut check: impl FnMut(&str, &Chained)) {
+/// Greedy best-first with h_FF: every member in seconds even in a debug build, where
+/// breadth-first search over the five-glass pouring members takes minutes.
+fn gbfs() -> Options {
+    Options { algorithm: Algorithm::Gbfs, heuristic: Heuristic::Hff, ..bfs() }
+}
+
+/// Plans every member of `task` with at most `max_goals` goal literals under `strategy` and hands
+/// each validated chain to `check`.
+fn plan_members(
+    task: &Task,
+    strategy: Strategy,
+    options: &Options,
+    max_goals: usize,
+    mut check: impl FnMut(&str, &Chained),
+) {
     let problem = &task.lowered.problems[0];
-    for instance in &problem.instances {
+    for instance in problem.instances.iter().filter(|i| i.goal.len() <= max_goals) {
         let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
         let ground_task = ground(&task.domain_ast, &task.lowered.domain, instance).unwrap();
-        let chained = chain(&ground_task, instance, &decision.psi, options);
+        let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), options);
         assert_eq!(chained.end, End::Found, "{} {:?}: {:?}", instance.member, strategy, chained.phases);
         let valid = validate(&task.domain_ast, &task.lowered.domain, instance, &chained.plan)
             .unwrap_or_else(|failure| panic!("{} {strategy:?}: {failure}", instance.member));
@@ -52,17 +65,17 @@ fn every_bundled_member_plans_and_validates_under_every_strategy() {
         let task = bundled(name);
         let members = task.lowered.problems[0].instances.len();
         let mut counts = [0usize; 3];
-        plan_members(&task, Strategy::Always, &bfs(), |member, chained| {
+        plan_members(&task, Strategy::Always, &gbfs(), usize::MAX, |member, chained| {
             assert!(mentions(chained, auxiliary), "{name} {member}: always does not use `{auxiliary}`");
             assert_eq!(chained.phases.len(), 2, "{name} {member}: prepare then share");
             counts[0] += 1;
         });
-        plan_members(&task, Strategy::Never, &bfs(), |member, chained| {
+        plan_members(&task, Strategy::Never, &gbfs(), usize::MAX, |member, chained| {
             assert!(!mentions(chained, auxiliary), "{name} {member}: never uses `{auxiliary}`: {:?}", chained.plan);
             assert_eq!(chained.phases.len(), 1);
             counts[1] += 1;
         });
-        plan_members(&task, Strategy::Irs, &bfs(), |_, _| counts[2] += 1);
+        plan_members(&task, Strategy::Irs, &gbfs(), usize::MAX, |_, _| counts[2] += 1);
         assert_eq!(counts, [members; 3], "{name}");
     }
 }
@@ -79,7 +92,7 @@ fn bfs_reproduces_the_reference_serving_plans() {
     let ground_task = ground(&task.domain_ast, &task.lowered.domain, instance).unwrap();
     let texts = |strategy| {
         let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
-        let chained = chain(&ground_task, instance, &decision.psi, &bfs());
+        let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &bfs());
         chained.plan.iter().map(|s| s.text()).collect::<Vec<_>>()
     };
     assert_eq!(
@@ -113,7 +126,7 @@ fn bfs_reproduces_the_reference_serving_plans() {
 #[test]
 fn prepare_phase_uses_only_its_action_subset() {
     let task = bundled("serving");
-    plan_members(&task, Strategy::Always, &bfs(), |member, chained| {
+    plan_members(&task, Strategy::Always, &bfs(), usize::MAX, |member, chained| {
         let prepare = &chained.phases[0];
         assert_eq!(prepare.actions.as_deref(), Some(&["pick".to_string(), "place".to_string()][..]));
         assert!(prepare.plan.iter().all(|s| s.action == "pick" || s.action == "place"), "{member}");
@@ -122,23 +135,25 @@ fn prepare_phase_uses_only_its_action_subset() {
     });
 }
 
+/// Unit costs: breadth-first search is optimal per phase, and so is A* with an admissible
+/// heuristic, so both give the same cost on every member (up to three goal objects: the larger
+/// pouring members take minutes per strategy in a debug build).
 #[test]
-fn astar_and_gbfs_plans_validate_and_astar_is_no_costlier_than_bfs() {
+fn astar_costs_equal_bfs_costs_on_the_bundled_tasks() {
     for (name, _) in TASKS {
         let task = bundled(name);
-        let mut bfs_costs = Vec::new();
-        plan_members(&task, Strategy::Irs, &bfs(), |_, chained| bfs_costs.push(chained.cost));
-        for heuristic in [Heuristic::Hmax, Heuristic::Blind] {
-            let astar = Options { algorithm: Algorithm::Astar, heuristic, ..bfs() };
-            let mut index = 0;
-            plan_members(&task, Strategy::Irs, &astar, |member, chained| {
-                // Unit costs: BFS is optimal per phase, and so is admissible A*.
-                assert_eq!(chained.cost, bfs_costs[index], "{name} {member} {heuristic:?}");
-                index += 1;
-            });
+        for strategy in [Strategy::Never, Strategy::Always] {
+            let mut bfs_costs = Vec::new();
+            plan_members(&task, strategy, &bfs(), 3, |_, chained| bfs_costs.push(chained.cost));
+            for heuristic in [Heuristic::Hmax, Heuristic::Blind] {
+                let astar = Options { algorithm: Algorithm::Astar, heuristic, ..bfs() };
+                let mut index = 0;
+                plan_members(&task, strategy, &astar, 3, |member, chained| {
+                    assert_eq!(chained.cost, bfs_costs[index], "{name} {member} {strategy:?} {heuristic:?}");
+                    index += 1;
+                });
+            }
         }
-        let gbfs = Options { algorithm: Algorithm::Gbfs, heuristic: Heuristic::Hff, ..bfs() };
-        plan_members(&task, Strategy::Irs, &gbfs, |_, _| {});
     }
 }
 
@@ -238,7 +253,8 @@ fn plan_exit_codes_tell_unsolvable_from_budget() {
     let human = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/locked.irsp"]);
     assert_eq!(human.code, 3);
     assert!(human.stdout.contains("no plan for p"), "{}", human.stdout);
-    let budget = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/open.irsp", "--budget-nodes", "1", "--format", "json"]);
+    let budget =
+        sandbox.run(&["plan", "rooms/domain.irsd", "rooms/open.irsp", "--budget-nodes", "1", "--format", "json"]);
     assert_eq!(budget.code, 4, "{}{}", budget.stdout, budget.stderr);
     assert_eq!(json_of(&budget.stdout)["outcome"], "budget");
     let open = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/open.irsp", "--search", "astar"]);
