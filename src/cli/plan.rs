@@ -268,7 +268,9 @@ impl Report<'_> {
                                 .unwrap_or_default(),
                             _ => String::new(),
                         };
-                        text.push_str(&format!("  {number:>4}. {:<40}{share}\n", step.text()));
+                        let line = format!("  {number:>4}. {:<40}{share}", step.text());
+                        text.push_str(line.trim_end());
+                        text.push('\n');
                     }
                 }
             }

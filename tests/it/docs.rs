@@ -89,3 +89,48 @@ fn tutorial_one_shows_what_irsc_prints() {
 
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Tutorial 2's commands, run on tutorial 1's files: each `sh` block's last command prints what
+/// the `text` block after it shows (a block starting at `plan for` shows the end of the output).
+/// Search times differ from run to run, so `generated, T s` is compared as `generated, 0.000 s`.
+#[test]
+fn tutorial_two_shows_what_irsc_prints() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let markdown = std::fs::read_to_string(root.join("docs/tutorial/02-planning.md")).unwrap();
+    let commands = blocks(&markdown, "sh");
+    let outputs = blocks(&markdown, "text");
+    assert_eq!((commands.len(), outputs.len()), (5, 5), "five commands, each with its output");
+
+    let dir = std::env::temp_dir().join(format!("irsc-it-tutorial2-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for (path, text) in saved_files(&tutorial()) {
+        let path = dir.join(path);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+    let seconds = |text: &str| {
+        text.lines()
+            .map(|line| match line.rfind("generated, ") {
+                Some(at) if line.ends_with(" s") => format!("{}generated, 0.000 s", &line[..at]),
+                _ => line.to_string(),
+            })
+            .map(|line| line + "\n")
+            .collect::<String>()
+    };
+    for (block, expected) in commands.iter().zip(&outputs) {
+        let mut shown = String::new();
+        for line in block.lines() {
+            let args: Vec<&str> = line.split_whitespace().collect();
+            assert_eq!(args[0], "irsc", "{line}");
+            let (code, output) = irsc(&dir, &args[1..]);
+            assert_eq!(code, 0, "`{line}`: {output}");
+            shown = seconds(&output);
+        }
+        if expected.starts_with("plan for") {
+            assert!(shown.ends_with(expected), "`{block}` shows:\n{shown}\nnot:\n{expected}");
+        } else {
+            assert_eq!(shown, *expected, "`{block}`");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
