@@ -211,10 +211,26 @@ fn pick_member(lowered: &Lowered, scenario: Option<&str>) -> Result<usize, Failu
             wanted.iter().all(|(name, value)| instance.params.iter().any(|(p, label)| p == name && label == value))
         })
         .ok_or_else(|| {
+            // Name the values each asked-for parameter has, so a typo is easy to see.
+            let values: Vec<String> = wanted
+                .iter()
+                .map(|(name, _)| {
+                    let mut seen: Vec<&str> = Vec::new();
+                    for (p, label) in problem.instances.iter().flat_map(|i| i.params.iter()) {
+                        if p == name && !seen.contains(&label.as_str()) {
+                            seen.push(label);
+                        }
+                    }
+                    let shown: Vec<String> = seen.iter().take(12).map(|v| format!("`{v}`")).collect();
+                    let more = if seen.len() > 12 { format!(", … ({} in all)", seen.len()) } else { String::new() };
+                    format!("`{name}` is one of {}{more}", shown.join(", "))
+                })
+                .collect();
             Failure::Usage(format!(
-                "no member of problem `{}` matches `{}`",
+                "no member of problem `{}` matches `{}` ({})",
                 problem.name,
-                scenario.unwrap_or_default()
+                scenario.unwrap_or_default(),
+                values.join("; ")
             ))
         })
 }
