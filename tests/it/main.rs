@@ -18,5 +18,6 @@ mod parse;
 mod pddl;
 mod plan;
 mod plan_cli;
+mod plan_props;
 mod props;
 mod validate;
