@@ -19,5 +19,6 @@ mod parse;
 mod pddl;
 mod plan;
 mod plan_cli;
+mod plan_props;
 mod props;
 mod validate;
