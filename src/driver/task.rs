@@ -158,16 +158,11 @@ pub fn load_task(request: &Request) -> Result<Task, Failure> {
 
 /// Adds `rules/<domain>.irs` from the nearest ancestor of the domain file's folder, if any.
 fn add_bundled_rules(loaded: &mut Loaded, domain: &std::path::Path) -> Result<(), Error> {
-    let Some(name) =
-        loaded.inputs.iter().find(|input| input.kind == FileKind::Domain).and_then(|input| match crate::driver::parse(
-            input,
-        )
-        .ast
-        {
-            Some(ast::AnyFile::Domain(domain)) => Some(domain.name.name),
-            _ => None,
-        })
-    else {
+    let domain_name = |input: &Input| match crate::driver::parse(input).ast {
+        Some(ast::AnyFile::Domain(domain)) => Some(domain.name.name),
+        _ => None,
+    };
+    let Some(name) = loaded.inputs.iter().find(|input| input.kind == FileKind::Domain).and_then(domain_name) else {
         return Ok(());
     };
     let folder = domain.parent().map(std::path::Path::to_path_buf).unwrap_or_default();
