@@ -161,7 +161,8 @@ pub fn export_domain(
     domain: &Domain,
 ) -> Result<DomainExport, Vec<Diag>> {
     let mut names = Names::default();
-    let name = names.fresh(&names::base_name(&ast.name.name));
+    // The domain's name lives in a namespace of its own: it may equal a type or predicate name.
+    let name = names::base_name(&ast.name.name);
     // Types, constants, predicates and actions claim their names first, in that order, so a
     // clash renames the later, less central name.
     for ty in type_decls(ast) {

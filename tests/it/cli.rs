@@ -907,6 +907,14 @@ fn pddl_export_writes_the_domain_and_every_member() {
     let run = sandbox.run(&["pddl", "export", domain, "-o", "only"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert_eq!(sandbox.listing("only"), ["domain.pddl"]);
+
+    // PDDL in, PDDL out: a problem without parameters is written under its own name.
+    sandbox.write("mini/domain.pddl", PDDL_DOMAIN).write("mini/p1.pddl", PDDL_PROBLEM);
+    let run = sandbox.run(&["pddl", "export", "mini/domain.pddl", "mini/p1.pddl", "-o", "again"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert_eq!(sandbox.listing("again"), ["domain.pddl", "mini_1.pddl"]);
+    let run = sandbox.run(&["check", "again/domain.pddl", "again/mini_1.pddl"]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
 }
 
 #[test]

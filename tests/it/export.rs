@@ -255,6 +255,45 @@ fn names_are_lowercased_and_clashes_renamed() {
     let mapped: Vec<Step> = native_plan.iter().map(|step| problem.names.step(step)).collect();
     assert_eq!(texts(&mapped), texts(&back_plan));
     assert_eq!(texts(&back_plan), ["(fill b1)", "(fill when_)"]);
+    // A negative goal literal needs a requirement this domain does not declare: the problem does.
+    let side = small(domain, "problem Q for Caps\nobject B1: Box\ngoal not Full(B1)\n");
+    let problem = export_problem(&export(&side), instance(&side), "Q");
+    assert!(problem.text.contains("(:requirements :negative-preconditions)"), "{}", problem.text);
+    assert!(problem.text.contains("(not (full b1))"), "{}", problem.text);
+    import(&exported.text, &problem.text);
+}
+
+#[test]
+fn imported_top_level_when_and_costs_round_trip() {
+    let domain = "(define (domain lamp) (:requirements :strips :conditional-effects :action-costs)
+      (:predicates (on ?l) (broken ?l) (lamp ?l))
+      (:functions (total-cost))
+      (:action toggle :parameters (?l)
+        :precondition (and (lamp ?l) (not (broken ?l)))
+        :effect (and (when (on ?l) (not (on ?l))) (when (not (on ?l)) (on ?l)) (increase (total-cost) 2))))";
+    let problem = "(define (problem p) (:domain lamp) (:objects a b)
+      (:init (lamp a) (lamp b) (on b) (= (total-cost) 0))
+      (:goal (and (on a) (not (on b)))) (:metric minimize (total-cost)))";
+    let first = import(domain, problem);
+    let exported = export(&first);
+    assert!(exported.text.contains("(when (on ?l) (not (on ?l)))"), "{}", exported.text);
+    assert!(exported.text.contains("(increase (total-cost) 2)"), "{}", exported.text);
+    // The domain's name may equal a predicate's, the problem's an object's.
+    assert!(
+        exported.text.contains("(define (domain lamp)") && exported.text.contains("(lamp ?l)"),
+        "{}",
+        exported.text
+    );
+    assert!(exported.requirements.contains(&":negative-preconditions"));
+    let written = export_problem(&exported, instance(&first), "a");
+    assert!(written.text.contains("(define (problem a)") && written.text.contains("(lamp a)"), "{}", written.text);
+    assert!(!written.text.contains(":requirements"), "{}", written.text);
+    let second = import(&exported.text, &written.text);
+    let (task1, task2) = (task(&first, instance(&first)), task(&second, instance(&second)));
+    let (plan1, cost1) = plan(&task1, Algorithm::Astar, Heuristic::Blind);
+    let (plan2, cost2) = plan(&task2, Algorithm::Astar, Heuristic::Blind);
+    assert_eq!(texts(&plan1), texts(&plan2));
+    assert_eq!((cost1, cost2), (4.0, 4.0));
 }
 
 #[test]

@@ -22,7 +22,8 @@ pub struct ProblemExport {
 /// finds the same plan on the re-imported task.
 pub fn export_problem(domain: &DomainExport, instance: &Instance, name: &str) -> ProblemExport {
     let mut names = domain.names.clone();
-    let problem_name = names.fresh(&super::names::base_name(name));
+    // Like the domain's, the problem's name has a namespace of its own.
+    let problem_name = super::names::base_name(name);
     let is_constant = |object: &str| domain.constants.iter().any(|(c, _)| c == object);
     let mut objects: Vec<(&str, &str)> = Vec::new();
     for object in &instance.order {
