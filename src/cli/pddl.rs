@@ -151,26 +151,12 @@ fn select<'l>(lowered: &'l lower::Lowered, scenario: Option<&str>, all: bool) ->
     let Some(problem) = lowered.problems.first() else {
         return Ok(Vec::new());
     };
-    let wanted: Vec<(&str, &str)> = match scenario {
-        None => Vec::new(),
-        Some(text) => text
-            .split(',')
-            .filter(|pair| !pair.trim().is_empty())
-            .map(|pair| pair.split_once('=').map(|(k, v)| (k.trim(), v.trim())).ok_or(pair))
-            .collect::<Result<_, _>>()
-            .map_err(|pair| {
-                error(&format!("`{pair}` is not of the form NAME=VALUE in `--scenario`"));
-                ExitStatus::Error
-            })?,
-    };
-    let matching = problem.instances.iter().filter(|instance| {
-        wanted.iter().all(|(name, value)| instance.params.iter().any(|(p, label)| p == name && label == value))
-    });
-    let chosen: Vec<&Instance> = if all { matching.collect() } else { matching.take(1).collect() };
-    if chosen.is_empty() {
-        error(&format!("no member of problem `{}` matches `{}`", problem.name, scenario.unwrap_or("")));
-        return Err(ExitStatus::Error);
-    }
+    let matching = irs::driver::task::matching_members(problem, scenario).map_err(|message| {
+        error(&message);
+        ExitStatus::Error
+    })?;
+    let take = if all { matching.len() } else { 1 };
+    let chosen: Vec<&Instance> = matching.iter().take(take).filter_map(|index| problem.instances.get(*index)).collect();
     Ok(chosen)
 }
 

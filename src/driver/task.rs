@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use crate::diag::Diag;
 use crate::driver::{embedded, load, Error, Input, Loaded};
-use crate::lower::{self, Instance, Lowered, Unit};
+use crate::lower::{self, Instance, Lowered, ProblemInfo, Unit};
 use crate::source::{FileKind, SourceFile};
 use crate::syntax::ast;
 
@@ -178,11 +178,21 @@ fn add_bundled_rules(loaded: &mut Loaded, domain: &std::path::Path) -> Result<()
     Ok(())
 }
 
-/// The member `--scenario` names: every `NAME=VALUE` pair must match one of its parameters.
+/// The member `--scenario` names (the first that matches).
 fn pick_member(lowered: &Lowered, scenario: Option<&str>) -> Result<usize, Failure> {
     let Some(problem) = lowered.problems.first() else {
         return Err(Failure::Usage("no problem to plan".into()));
     };
+    let matching = matching_members(problem, scenario).map_err(Failure::Usage)?;
+    matching.first().copied().ok_or_else(|| Failure::Usage("the problem has no member".into()))
+}
+
+/// The indices of the members whose parameters have the values `--scenario` names
+/// (`n=2,goal_at=dining`; parameters not named may be anything), in family order; never empty.
+/// The error message says what is wrong: a pair that is not `NAME=VALUE`, a parameter the
+/// problem does not have (with the ones it has), or values no member has (with each named
+/// parameter's values).
+pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result<Vec<usize>, String> {
     let wanted: Vec<(&str, &str)> = match scenario {
         None => Vec::new(),
         Some(text) => text
@@ -190,46 +200,46 @@ fn pick_member(lowered: &Lowered, scenario: Option<&str>) -> Result<usize, Failu
             .filter(|pair| !pair.trim().is_empty())
             .map(|pair| pair.split_once('=').map(|(k, v)| (k.trim(), v.trim())).ok_or(pair))
             .collect::<Result<_, _>>()
-            .map_err(|pair| Failure::Usage(format!("`{pair}` is not of the form NAME=VALUE in `--scenario`")))?,
+            .map_err(|pair| format!("`{pair}` is not of the form NAME=VALUE in `--scenario`"))?,
     };
     for (name, value) in &wanted {
         let Some(space) = problem.instances.first().map(|i| &i.params) else { break };
         if !space.iter().any(|(p, _)| p == name) {
             let known: Vec<String> = space.iter().map(|(p, _)| format!("`{p}`")).collect();
             let known = if known.is_empty() { "none".to_string() } else { known.join(", ") };
-            return Err(Failure::Usage(format!(
+            return Err(format!(
                 "problem `{}` has no parameter `{name}` (in `--scenario {name}={value}`); its parameters: {known}",
                 problem.name
-            )));
+            ));
         }
     }
-    problem
+    let matching: Vec<usize> = problem
         .instances
         .iter()
-        .position(|instance| {
+        .enumerate()
+        .filter(|(_, instance)| {
             wanted.iter().all(|(name, value)| instance.params.iter().any(|(p, label)| p == name && label == value))
         })
-        .ok_or_else(|| {
-            // Name the values each asked-for parameter has, so a typo is easy to see.
-            let values: Vec<String> = wanted
-                .iter()
-                .map(|(name, _)| {
-                    let mut seen: Vec<&str> = Vec::new();
-                    for (p, label) in problem.instances.iter().flat_map(|i| i.params.iter()) {
-                        if p == name && !seen.contains(&label.as_str()) {
-                            seen.push(label);
-                        }
-                    }
-                    let shown: Vec<String> = seen.iter().take(12).map(|v| format!("`{v}`")).collect();
-                    let more = if seen.len() > 12 { format!(", … ({} in all)", seen.len()) } else { String::new() };
-                    format!("`{name}` is one of {}{more}", shown.join(", "))
-                })
-                .collect();
-            Failure::Usage(format!(
-                "no member of problem `{}` matches `{}` ({})",
-                problem.name,
-                scenario.unwrap_or_default(),
-                values.join("; ")
-            ))
+        .map(|(index, _)| index)
+        .collect();
+    if !matching.is_empty() {
+        return Ok(matching);
+    }
+    // Name the values each asked-for parameter has, so a typo is easy to see.
+    let values: Vec<String> = wanted
+        .iter()
+        .map(|(name, _)| {
+            let mut seen: Vec<&str> = Vec::new();
+            for (p, label) in problem.instances.iter().flat_map(|i| i.params.iter()) {
+                if p == name && !seen.contains(&label.as_str()) {
+                    seen.push(label);
+                }
+            }
+            let shown: Vec<String> = seen.iter().take(12).map(|v| format!("`{v}`")).collect();
+            let more = if seen.len() > 12 { format!(", … ({} in all)", seen.len()) } else { String::new() };
+            format!("`{name}` is one of {}{more}", shown.join(", "))
         })
+        .collect();
+    let detail = if values.is_empty() { String::new() } else { format!(" ({})", values.join("; ")) };
+    Err(format!("no member of problem `{}` matches `{}`{detail}", problem.name, scenario.unwrap_or_default()))
 }
