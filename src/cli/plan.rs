@@ -290,6 +290,9 @@ impl Report<'_> {
             Some(Ok(breakdown)) => {
                 text.push_str(&format!("effort (reference): {}\n", effort_text(breakdown.total)));
             }
+            // A problem without a scene (any PDDL problem) has nothing to measure; saying so on
+            // every run would only be noise.
+            Some(Err(_)) if self.task.instance().is_some_and(|i| i.bodies.is_empty() && i.robots.is_empty()) => {}
             Some(Err(failure)) => text.push_str(&format!("effort (reference): not defined ({failure})\n")),
             None => {}
         }
