@@ -321,3 +321,22 @@ fn irs_falls_back_to_the_plain_goal_when_a_sub_goal_is_unreachable() {
     assert_eq!(always.code, 3, "{}{}", always.stdout, always.stderr);
     assert!(always.stdout.contains("prepare `c1` is unreachable"), "{}", always.stdout);
 }
+
+/// Same inputs, same output: the plan file byte for byte, and the JSON report but for the search
+/// time.
+#[test]
+fn plan_output_is_deterministic() {
+    let sandbox = Sandbox::new("plan-determinism");
+    let run = |out: &str| {
+        let args = ["plan", "--scenario", "n=4,goal_at=kitchen,tray_at=kitchen", "--search", "gbfs", "--format", "json"];
+        let run = sandbox.run(&[&args[..], &["--plan-out", out]].concat());
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let mut value = json_of(&run.stdout);
+        value["search"]["seconds"] = serde_json::json!(0);
+        (value.to_string(), sandbox.read(out))
+    };
+    let (first_json, first_plan) = run("a.plan");
+    let (second_json, second_plan) = run("b.plan");
+    assert_eq!(first_json, second_json);
+    assert_eq!(first_plan, second_plan);
+}
