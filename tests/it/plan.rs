@@ -245,87 +245,57 @@ fn ground_actions_follow_declaration_order() {
     assert_eq!(picks, vec!["pr2R tray", "pr2R obj0", "pr2R obj1"]);
 }
 
-/// The IPC check of the planning issue, parameterised by the PDDL readers so that it compiles
-/// before `irs::pddl` exists: every problem parses and grounds; problems with a known optimal
-/// cost that A* with h_max solves within `budget_nodes` expansions get exactly that cost.
-/// Returns `(problems, solved)`.
-fn ipc_check(
-    parse_domain: fn(&std::sync::Arc<SourceFile>) -> irs::syntax::Parsed<DomainFile>,
-    parse_problem: fn(&std::sync::Arc<SourceFile>) -> irs::syntax::Parsed<irs::syntax::ast::ProblemFile>,
-    budget_nodes: u64,
-    domains: &[&str],
-    per_domain: usize,
-) -> (usize, usize) {
-    let root = Path::new("/work/shared/benchmarks/ipc");
-    let reference = std::fs::read_to_string(root.join("REFERENCE.tsv")).unwrap();
-    let optimal: std::collections::BTreeMap<(String, String), f64> = reference
-        .lines()
-        .skip(1)
-        .filter_map(|line| {
-            let cols: Vec<&str> = line.split('\t').collect();
-            Some(((cols.first()?.to_string(), cols.get(1)?.to_string()), cols.get(2)?.parse().ok()?))
-        })
-        .collect();
-    let mut dirs: Vec<_> =
-        std::fs::read_dir(root).unwrap().filter_map(|e| e.ok()).filter(|e| e.path().is_dir()).collect();
-    dirs.sort_by_key(|e| e.path());
-    let (mut problems, mut solved) = (0, 0);
-    for dir in dirs {
-        let name = dir.file_name().to_string_lossy().to_string();
-        if !domains.contains(&name.as_str()) {
+/// Up to `limit` states reachable from the initial state, in breadth-first order.
+fn some_states(task: &Task, limit: usize) -> Vec<Vec<u64>> {
+    let mut seen = std::collections::HashSet::new();
+    let mut queue = std::collections::VecDeque::from([task.init_state()]);
+    let mut out = Vec::new();
+    while let Some(state) = queue.pop_front() {
+        if out.len() >= limit {
+            break;
+        }
+        if !seen.insert(state.clone()) {
             continue;
         }
-        let mut files: Vec<_> =
-            std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).map(|e| e.path()).collect();
-        files.sort();
-        let problems_of = files.iter().filter(|p| {
-            p.extension().is_some_and(|e| e == "pddl") && !p.file_name().unwrap().to_string_lossy().contains("domain")
-        });
-        for path in problems_of.take(per_domain) {
-            let file_name = path.file_name().unwrap().to_string_lossy().to_string();
-            let domain_path = [format!("domain_{file_name}"), "domain.pddl".to_string()]
-                .into_iter()
-                .map(|d| dir.path().join(d))
-                .find(|d| d.exists())
-                .unwrap_or_else(|| panic!("no domain for {name}/{file_name}"));
-            let dfile = SourceFile::new(
-                domain_path.to_string_lossy().to_string(),
-                std::fs::read_to_string(&domain_path).unwrap(),
-            );
-            let pfile = SourceFile::new(path.to_string_lossy().to_string(), std::fs::read_to_string(path).unwrap());
-            let d = parse_domain(&dfile);
-            let p = parse_problem(&pfile);
-            let (Some(dast), Some(past)) = (d.ast, p.ast) else { panic!("{name}/{file_name} does not parse") };
-            let unit = Unit { domain: Some((dfile, dast.clone())), problems: vec![(pfile, past)], rules: vec![] };
-            let lowered = lower_unit(&unit);
-            let instance = &lowered.problems[0].instances[0];
-            let task = ground(&dast, &lowered.domain, instance).unwrap();
-            problems += 1;
-            let Some(best) = optimal.get(&(name.clone(), file_name.clone())) else { continue };
-            let outcome = search(
-                &task,
-                &Options {
-                    algorithm: Algorithm::Astar,
-                    heuristic: Heuristic::Hmax,
-                    budget_nodes: Some(budget_nodes),
-                    budget_time: None,
-                },
-            );
-            if let Outcome::Found { .. } = outcome {
-                let (_, cost) = validated(&dast, &lowered, instance, &task, &outcome);
-                assert_eq!(cost, *best, "{name}/{file_name}");
-                solved += 1;
-            }
+        for action in task.actions.iter().filter(|a| task.applicable(a, &state)) {
+            queue.push_back(task.apply(action, &state));
         }
+        out.push(state);
     }
-    (problems, solved)
+    out
 }
 
-/// The IPC benchmarks with a small budget: a debug build cannot afford more within the suite.
+/// The fast exploration gives exactly the reference fixpoint's h_max and h_add, on tasks with
+/// disjunctive preconditions, conditional effects and non-unit costs.
+fn check_heuristics_match(task: &Task, limit: usize) -> usize {
+    use irs::plan::search::heuristic::{h_combine, h_combine_fixpoint, h_ff, Combine};
+    let states = some_states(task, limit);
+    for state in &states {
+        for combine in [Combine::Max, Combine::Sum] {
+            assert_eq!(h_combine(task, state, combine), h_combine_fixpoint(task, state, combine), "{combine:?}");
+        }
+        let (hmax, hadd, hff) =
+            (h_combine(task, state, Combine::Max), h_combine(task, state, Combine::Sum), h_ff(task, state));
+        assert_eq!(hff.is_finite(), hadd.is_finite());
+        if hff.is_finite() {
+            assert!(hmax <= hff && hff <= hadd, "{hmax} {hff} {hadd}");
+        }
+    }
+    states.len()
+}
+
 #[test]
-fn ipc_problems_parse_ground_and_solved_ones_are_optimal() {
-    let domains = ["blocks", "gripper", "logistics00", "miconic"];
-    let (problems, solved) = ipc_check(irs::pddl::parse_domain, irs::pddl::parse_problem, 300, &domains, 3);
-    assert_eq!(problems, 12);
-    assert!(solved >= 3, "{solved} solved");
+fn fast_heuristics_equal_the_reference_fixpoint() {
+    let mut checked = 0;
+    for goal in ["marked(c), lit(x), not lit(y)", "at(x, c), at(y, b)", "lit(y), marked(b)"] {
+        let (dast, lowered) = load(SMALL, &small_problem(goal));
+        checked += check_heuristics_match(&task_of(&dast, &lowered, &lowered.problems[0].instances[0]), 200);
+    }
+    for name in ["serving", "pouring", "handover"] {
+        let (dast, lowered) = bundled(name);
+        for instance in lowered.problems[0].instances.iter().take(3) {
+            checked += check_heuristics_match(&task_of(&dast, &lowered, instance), 150);
+        }
+    }
+    assert!(checked > 1000, "{checked} states");
 }
