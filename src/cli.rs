@@ -5,6 +5,7 @@ mod check;
 mod explain;
 mod fmt;
 mod kg;
+mod pddl;
 mod plan;
 mod validate;
 
@@ -72,6 +73,8 @@ pub enum Command {
     Plan(plan::Args),
     /// Replay a plan against a domain and a problem member (exit 0 valid, 1 invalid).
     Validate(validate::Args),
+    /// PDDL interchange: `irsc pddl export DOMAIN [PROBLEM] -o DIR`.
+    Pddl(pddl::Args),
 }
 
 /// Runs `irsc` with the process's arguments.
@@ -92,6 +95,7 @@ pub fn main() -> ExitStatus {
         Command::Kg(args) => kg::run(&ctx, args),
         Command::Plan(args) => plan::run(&ctx, args),
         Command::Validate(args) => validate::run(&ctx, args),
+        Command::Pddl(args) => pddl::run(&ctx, args),
     }
 }
 
