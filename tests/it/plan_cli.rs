@@ -328,7 +328,8 @@ fn irs_falls_back_to_the_plain_goal_when_a_sub_goal_is_unreachable() {
 fn plan_output_is_deterministic() {
     let sandbox = Sandbox::new("plan-determinism");
     let run = |out: &str| {
-        let args = ["plan", "--scenario", "n=4,goal_at=kitchen,tray_at=kitchen", "--search", "gbfs", "--format", "json"];
+        let args =
+            ["plan", "--scenario", "n=4,goal_at=kitchen,tray_at=kitchen", "--search", "gbfs", "--format", "json"];
         let run = sandbox.run(&[&args[..], &["--plan-out", out]].concat());
         assert_eq!(run.code, 0, "{}", run.stderr);
         let mut value = json_of(&run.stdout);
