@@ -154,6 +154,22 @@ pub fn error(message: &str) {
     err(&format!("error: {message}\n"));
 }
 
+/// Loads a planning task for `plan` and `validate`; errors in the files are reported as by
+/// `check` (status 1), usage and IO problems as an `error:` line (status 2).
+pub fn load_task(ctx: &Ctx, request: &irs::driver::task::Request) -> Result<irs::driver::task::Task, ExitStatus> {
+    match irs::driver::task::load_task(request) {
+        Ok(task) => Ok(task),
+        Err(irs::driver::task::Failure::Findings(diags)) => {
+            err(&ctx.render_diags(&diags)?);
+            Err(ExitStatus::Findings)
+        }
+        Err(irs::driver::task::Failure::Usage(message)) => {
+            error(&message);
+            Err(ExitStatus::Error)
+        }
+    }
+}
+
 /// Collapses a `Result<ExitStatus, ExitStatus>` from the `?`-style helpers above.
 pub fn finish(result: Result<ExitStatus, ExitStatus>) -> ExitStatus {
     result.unwrap_or_else(|status| status)

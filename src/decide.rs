@@ -73,11 +73,7 @@ impl Decision {
         }
         out.push_str("sub-goals:\n");
         for (index, goal) in self.psi.iter().enumerate() {
-            let kind = match goal.kind {
-                SubGoalKind::Prepare => "prepare",
-                SubGoalKind::Share => "share",
-                SubGoalKind::Goal => "goal",
-            };
+            let kind = goal.kind.as_str();
             let about = goal.object.as_ref().map(|o| format!(" `{o}`")).unwrap_or_default();
             let actions = goal.actions.as_ref().map_or_else(|| "all actions".to_string(), |a| a.join(", "));
             out.push_str(&format!("  {}. {kind}{about} with {actions}: {}\n", index + 1, goal.text));

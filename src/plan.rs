@@ -3,6 +3,7 @@
 pub mod chain;
 pub mod effort;
 pub mod ground;
+pub mod member;
 pub mod search;
 pub mod validate;
 

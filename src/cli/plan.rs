@@ -6,15 +6,16 @@ use std::time::Duration;
 use clap::ValueEnum;
 use serde_json::{json, Value};
 
-use irs::decide::{self, Decision, Strategy};
-use irs::driver::task::{self, Failure, Request, Task};
-use irs::plan::chain::{self, Chained, End};
+use irs::decide::Strategy;
+use irs::driver::task::{Request, Task};
+use irs::plan::chain::{self, End};
 use irs::plan::effort::{self, Breakdown};
+use irs::plan::member::{self, PlanError, Planned};
 use irs::plan::search::{Algorithm, Heuristic, Options};
-use irs::plan::validate::{self, cost_text};
-use irs::plan::{ground, Step};
+use irs::plan::validate::{cost_text, plan_text};
+use irs::plan::Step;
 
-use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
+use crate::cli::{error, finish, load_task, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -98,17 +99,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         scenario: args.scenario.clone(),
         no_rules: false,
     };
-    let task = match task::load_task(&request) {
-        Ok(task) => task,
-        Err(Failure::Findings(diags)) => {
-            err(&ctx.render_diags(&diags)?);
-            return Ok(ExitStatus::Findings);
-        }
-        Err(Failure::Usage(message)) => {
-            error(&message);
-            return Err(ExitStatus::Error);
-        }
-    };
+    let task = load_task(ctx, &request)?;
     let Some(instance) = task.instance() else {
         error("the problem has no member to plan");
         return Err(ExitStatus::Error);
@@ -118,35 +109,20 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         StrategyArg::Never => Strategy::Never,
         StrategyArg::Always => Strategy::Always,
     };
-    let ground_task = ground::ground(&task.domain_ast, &task.lowered.domain, instance).map_err(|failure| {
-        error(&format!("cannot plan for `{}`: {failure}", task.member_name()));
-        ExitStatus::Findings
-    })?;
-    let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
-    let mut chained = chain::chain(&ground_task, instance, &decision.psi, &decision.avoided(), &options);
-    // Rules are advice: when the sub-goals they chose cannot be reached, IRS falls back to the
-    // plain goal. `always` is the baseline that uses every auxiliary object, so it does not.
-    let mut fallback = None;
-    if strategy == Strategy::Irs && chained.end == End::Unsolvable && decision.used().next().is_some() {
-        let plain = decide::decide(&[], &task.domain_ast, &task.lowered.domain, instance, Strategy::Never);
-        let failed = chained.phases.last().map(|p| p.goal.clone()).unwrap_or_default();
-        let mut again = chain::chain(&ground_task, instance, &plain.psi, &plain.avoided(), &options);
-        again.stats.expanded += chained.stats.expanded;
-        again.stats.generated += chained.stats.generated;
-        again.stats.seconds += chained.stats.seconds;
-        fallback = Some((failed, chained));
-        chained = again;
-    }
+    let planned =
+        member::plan_member(&task.domain_ast, &task.lowered.domain, &task.rules, instance, strategy, &options)
+            .map_err(|failure| match failure {
+                PlanError::Ground(failure) => {
+                    error(&format!("cannot plan for `{}`: {failure}", task.member_name()));
+                    ExitStatus::Findings
+                }
+                PlanError::Internal(message) => {
+                    error(&format!("internal error: {message} (member `{}`); please report this", task.member_name()));
+                    ExitStatus::Error
+                }
+            })?;
+    let chained = &planned.chained;
     if chained.end == End::Found {
-        // Nothing is printed that the validator has not accepted: it replays the lifted domain
-        // semantics independently of the grounder and the search.
-        if let Err(failure) = validate::validate(&task.domain_ast, &task.lowered.domain, instance, &chained.plan) {
-            error(&format!(
-                "internal error: the plan found for `{}` does not validate: {failure}; please report this",
-                task.member_name()
-            ));
-            return Err(ExitStatus::Error);
-        }
         if let Some(path) = &args.plan_out {
             // A results folder that does not exist yet is made, as `-o DIR` elsewhere does.
             if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
@@ -155,24 +131,15 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
                     ExitStatus::Error
                 })?;
             }
-            irs::driver::write_atomically(path, plan_file(&chained.plan, chained.cost).as_bytes()).map_err(
-                |failure| {
-                    error(&failure.to_string());
-                    ExitStatus::Error
-                },
-            )?;
+            let text = plan_text(&chained.plan, chained.cost, planned.unit_cost);
+            irs::driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
+                error(&failure.to_string());
+                ExitStatus::Error
+            })?;
         }
     }
     let effort = (chained.end == End::Found).then(|| effort::breakdown(instance, &chained.plan));
-    let report = Report {
-        task: &task,
-        args: &args,
-        options: &options,
-        decision: &decision,
-        chained: &chained,
-        fallback: fallback.as_ref(),
-        effort: effort.as_ref(),
-    };
+    let report = Report { task: &task, options: &options, planned: &planned, effort: effort.as_ref() };
     match ctx.format {
         Format::Human => out(&report.human())?,
         Format::Json => out(&format!("{}\n", report.json()))?,
@@ -214,36 +181,23 @@ fn search_options(args: &Args) -> Result<Options, ExitStatus> {
     Ok(Options { algorithm, heuristic, budget_nodes: args.budget_nodes, budget_time })
 }
 
-/// The plan in the IPC format: one step a line, then the cost as a comment, as VAL and Fast
-/// Downward write it.
-pub fn plan_file(plan: &[Step], cost: f64) -> String {
-    let mut text: String = plan.iter().map(|step| format!("{}\n", step.text())).collect();
-    let unit = plan.len() as f64 == cost;
-    text.push_str(&format!("; cost = {} ({} cost)\n", cost_text(cost), if unit { "unit" } else { "general" }));
-    text
-}
-
 /// Everything `irsc plan` reports, rendered for people or as JSON.
 struct Report<'a> {
     task: &'a Task,
-    args: &'a Args,
     options: &'a Options,
-    decision: &'a Decision,
-    chained: &'a Chained,
-    /// The sub-goal that could not be reached and the failed chain, when IRS fell back.
-    fallback: Option<&'a (String, Chained)>,
+    planned: &'a Planned,
     effort: Option<&'a Result<Breakdown, effort::EffortError>>,
 }
 
 impl Report<'_> {
     fn human(&self) -> String {
-        let mut text = self.decision.text();
-        if let Some((goal, _)) = self.fallback {
+        let mut text = self.planned.decision.text();
+        if let Some(goal) = &self.planned.fallback {
             text.push_str(&format!(
                 "fallback: the sub-goal `{goal}` cannot be reached, so the plain goal was planned instead\n"
             ));
         }
-        let chained = self.chained;
+        let chained = &self.planned.chained;
         match chained.end {
             End::Found => {
                 text.push_str(&format!(
@@ -310,14 +264,14 @@ impl Report<'_> {
     fn search_name(&self) -> String {
         match self.options.algorithm {
             Algorithm::Bfs => "bfs".to_string(),
-            Algorithm::Astar => format!("astar with {}", heuristic_name(self.options.heuristic)),
-            Algorithm::Gbfs => format!("gbfs with {}", heuristic_name(self.options.heuristic)),
+            other => format!("{} with {}", algorithm_name(other), heuristic_name(self.options.heuristic)),
         }
     }
 
     fn json(&self) -> Value {
-        let chained = self.chained;
+        let chained = &self.planned.chained;
         let decision: Vec<Value> = self
+            .planned
             .decision
             .objects
             .iter()
@@ -345,16 +299,16 @@ impl Report<'_> {
             "domain": self.task.domain_ast.name.name,
             "problem": self.task.lowered.problems.first().map(|p| p.name.clone()),
             "member": self.task.member_name(),
-            "strategy": self.decision.strategy.as_str(),
+            "strategy": self.planned.decision.strategy.as_str(),
             "decision": decision,
-            "psi": self.decision.psi.iter().map(|g| g.text.clone()).collect::<Vec<_>>(),
-            "fallback": self.fallback.map(|(goal, _)| goal.clone()),
+            "psi": self.planned.decision.psi.iter().map(|g| g.text.clone()).collect::<Vec<_>>(),
+            "fallback": self.planned.fallback,
             "phases": chained.phases.iter().map(phase_json).collect::<Vec<_>>(),
             "plan": chained.plan.iter().map(Step::text).collect::<Vec<_>>(),
             "cost": (chained.end == End::Found).then_some(chained.cost),
             "effort": {"reference": effort},
             "search": {
-                "algorithm": self.args.search.to_possible_value().map(|v| v.get_name().to_string()),
+                "algorithm": algorithm_name(self.options.algorithm),
                 "heuristic": heuristic_name(self.options.heuristic),
                 "expanded": chained.stats.expanded,
                 "generated": chained.stats.generated,
@@ -365,20 +319,15 @@ impl Report<'_> {
 }
 
 fn phase_title(phase: &chain::Phase) -> String {
-    let what = match phase.kind {
-        decide::SubGoalKind::Prepare => "prepare",
-        decide::SubGoalKind::Share => "share",
-        decide::SubGoalKind::Goal => "goal",
-    };
     match &phase.object {
-        Some(object) => format!("{what} `{object}`"),
-        None => what.to_string(),
+        Some(object) => format!("{} `{object}`", phase.kind.as_str()),
+        None => phase.kind.as_str().to_string(),
     }
 }
 
 fn phase_json(phase: &chain::Phase) -> Value {
     json!({
-        "kind": phase_title(phase).split(' ').next(),
+        "kind": phase.kind.as_str(),
         "object": phase.object,
         "goal": phase.goal,
         "actions": phase.actions,
@@ -388,6 +337,14 @@ fn phase_json(phase: &chain::Phase) -> Value {
         "expanded": phase.stats.expanded,
         "generated": phase.stats.generated,
     })
+}
+
+fn algorithm_name(algorithm: Algorithm) -> &'static str {
+    match algorithm {
+        Algorithm::Bfs => "bfs",
+        Algorithm::Astar => "astar",
+        Algorithm::Gbfs => "gbfs",
+    }
 }
 
 fn heuristic_name(heuristic: Heuristic) -> &'static str {

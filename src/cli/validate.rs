@@ -2,10 +2,10 @@
 
 use std::path::PathBuf;
 
-use irs::driver::task::{self, Failure, Request};
+use irs::driver::task::Request;
 use irs::plan::validate::{self, cost_text};
 
-use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
+use crate::cli::{error, finish, load_task, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -38,17 +38,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         scenario: args.scenario.clone(),
         no_rules: true,
     };
-    let task = match task::load_task(&request) {
-        Ok(task) => task,
-        Err(Failure::Findings(diags)) => {
-            err(&ctx.render_diags(&diags)?);
-            return Ok(ExitStatus::Findings);
-        }
-        Err(Failure::Usage(message)) => {
-            error(&message);
-            return Err(ExitStatus::Error);
-        }
-    };
+    let task = load_task(ctx, &request)?;
     let Some(instance) = task.instance() else {
         error("the problem has no member to validate against");
         return Err(ExitStatus::Error);

@@ -136,6 +136,17 @@ pub enum SubGoalKind {
     Goal,
 }
 
+impl SubGoalKind {
+    /// `prepare`, `share` or `goal`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SubGoalKind::Prepare => "prepare",
+            SubGoalKind::Share => "share",
+            SubGoalKind::Goal => "goal",
+        }
+    }
+}
+
 /// One sub-goal of Ψ.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SubGoal {

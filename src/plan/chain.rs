@@ -13,7 +13,7 @@
 //! gets what the phases before it left.
 
 use std::collections::BTreeMap;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use crate::decide::{GroundCond, SubGoal, SubGoalKind};
 use crate::lower::family::{GroundAtom, Instance};
@@ -73,7 +73,13 @@ pub struct Chained {
 /// Solves Ψ in order on `task`, the member's ground task. Ground actions naming an object of
 /// `avoid` (the auxiliary objects decided against) are left out of every phase: an avoided tray
 /// is not picked up on the way either.
-pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], avoid: &[String], options: &Options) -> Chained {
+pub fn chain(
+    task: &Task,
+    instance: &Instance,
+    psi: &[SubGoal],
+    avoid: &[String],
+    options: &Options,
+) -> Result<Chained, StepDoesNotApply> {
     let start = Instant::now();
     let index: BTreeMap<&GroundAtom, u32> = task.facts.iter().zip(0u32..).collect();
     let mut state = task.init_state();
@@ -86,7 +92,7 @@ pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], avoid: &[String]
         let used = total.expanded;
         let phase_options = Options {
             budget_nodes: options.budget_nodes.map(|n| n.saturating_sub(used)),
-            budget_time: options.budget_time.map(|t| t.saturating_sub(start.elapsed()).max(Duration::from_millis(1))),
+            budget_time: options.budget_time.map(|t| t.saturating_sub(start.elapsed())),
             ..options.clone()
         };
         let sub_task = sub_task(task, instance, &index, &state, sub_goal, avoid);
@@ -106,20 +112,12 @@ pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], avoid: &[String]
         };
         match outcome {
             Outcome::Found { plan: steps, cost: step_cost, .. } => {
-                for step in &steps {
-                    // The sub-task's actions are the task's, so every step applies; a step that did
-                    // not would be a grounder bug, and the chain stops there rather than go on
-                    // from a wrong state.
-                    let Some(action) = task
-                        .actions
-                        .iter()
-                        .find(|a| a.name == step.action && a.args == step.args && task.applicable(a, &state))
-                    else {
-                        phase.end = End::Unsolvable;
-                        break;
-                    };
-                    state = task.apply(action, &state);
-                }
+                // The sub-task's actions are the task's, so the steps apply; if they did not, the
+                // grounder or the search has a bug, and going on from a wrong state would hide it.
+                let Some((next, _)) = task.replay_from(&state, &steps) else {
+                    return Err(StepDoesNotApply { goal: sub_goal.text.clone(), plan: steps });
+                };
+                state = next;
                 phase.plan = steps;
                 phase.cost = step_cost;
             }
@@ -141,7 +139,21 @@ pub fn chain(task: &Task, instance: &Instance, psi: &[SubGoal], avoid: &[String]
         plan.clear();
         cost = 0.0;
     }
-    Chained { end, phases, plan, cost, stats: total }
+    Ok(Chained { end, phases, plan, cost, stats: total })
+}
+
+/// A phase's plan that does not replay on the ground task: a bug in the grounder or the search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepDoesNotApply {
+    pub goal: String,
+    pub plan: Vec<Step>,
+}
+
+impl std::fmt::Display for StepDoesNotApply {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let steps: Vec<String> = self.plan.iter().map(Step::text).collect();
+        write!(f, "the plan found for the sub-goal `{}` does not replay: {}", self.goal, steps.join(" "))
+    }
 }
 
 /// The task with `state` as its initial state, the sub-goal as its goal and only the sub-goal's
@@ -162,42 +174,19 @@ fn sub_task(
         .filter(|a| !a.args.iter().any(|arg| avoid.contains(arg)))
         .cloned()
         .collect();
-    let formula = formula(&goal.cond, instance, index, 0);
-    let mut sub = Task {
+    // A plain conjunction becomes goal facts, which the heuristics see; anything else stays a
+    // formula that only the goal test reads.
+    let split = formula(&goal.cond, instance, index, 0).split();
+    let goal_possible = split.other != Formula::False;
+    Task {
         facts: task.facts.clone(),
         actions,
         init,
-        goal_pos: Vec::new(),
-        goal_neg: Vec::new(),
-        goal_other: Formula::True,
-        goal_possible: true,
-    };
-    // A plain conjunction becomes goal facts, which the heuristics see; anything else stays a
-    // formula that only the goal test reads.
-    let parts = match formula {
-        Formula::And(parts) => parts,
-        other => vec![other],
-    };
-    let mut rest = Vec::new();
-    for part in parts {
-        match part {
-            Formula::Fact(fact) => sub.goal_pos.push(fact),
-            Formula::Not(inner) if matches!(*inner, Formula::Fact(_)) => {
-                if let Formula::Fact(fact) = *inner {
-                    sub.goal_neg.push(fact);
-                }
-            }
-            Formula::True => {}
-            Formula::False => sub.goal_possible = false,
-            other => rest.push(other),
-        }
+        goal_pos: split.pos,
+        goal_neg: split.neg,
+        goal_other: split.other,
+        goal_possible,
     }
-    sub.goal_pos.sort_unstable();
-    sub.goal_pos.dedup();
-    sub.goal_neg.sort_unstable();
-    sub.goal_neg.dedup();
-    sub.goal_other = Formula::and(rest);
-    sub
 }
 
 /// Conditions deeper than this are false; Ψ's grounder bounds them well below.

@@ -88,6 +88,42 @@ impl Formula {
     }
 }
 
+/// A condition split the way actions and goals store it: the facts that must hold, the facts
+/// that must not (both sorted, without duplicates) and the rest as one formula (`True` if none).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Split {
+    pub pos: Vec<u32>,
+    pub neg: Vec<u32>,
+    pub other: Formula,
+}
+
+impl Formula {
+    /// Splits a conjunction into its literals and the rest.
+    pub fn split(self) -> Split {
+        let parts = match self {
+            Formula::And(items) => items,
+            single => vec![single],
+        };
+        let (mut pos, mut neg, mut other) = (Vec::new(), Vec::new(), Vec::new());
+        for part in parts {
+            match part {
+                Formula::Fact(f) => pos.push(f),
+                Formula::Not(inner) => match *inner {
+                    Formula::Fact(f) => neg.push(f),
+                    complex => other.push(Formula::Not(Box::new(complex))),
+                },
+                Formula::True => {}
+                complex => other.push(complex),
+            }
+        }
+        pos.sort_unstable();
+        pos.dedup();
+        neg.sort_unstable();
+        neg.dedup();
+        Split { pos, neg, other: Formula::and(other) }
+    }
+}
+
 /// A conditional effect: when `cond` holds in the state before the action, `del` then `add`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CondEffect {
@@ -178,14 +214,8 @@ impl Task {
 
     /// The successor state: deletes (conditions read in `state`) before adds.
     pub fn apply(&self, action: &Action, state: &[u64]) -> Vec<u64> {
-        let mut next = state.to_vec();
-        let fired: Vec<&CondEffect> = action.cond.iter().filter(|c| c.cond.holds(&|f| has(state, f))).collect();
-        for fact in action.del.iter().chain(fired.iter().flat_map(|c| c.del.iter())) {
-            set(&mut next, *fact, false);
-        }
-        for fact in action.add.iter().chain(fired.iter().flat_map(|c| c.add.iter())) {
-            set(&mut next, *fact, true);
-        }
+        let mut next = Vec::with_capacity(state.len());
+        apply_into(action, state, &mut next);
         next
     }
 
@@ -199,7 +229,14 @@ impl Task {
 
     /// Replays a plan from the initial state; the cost if every step applies and the goal holds.
     pub fn replay(&self, plan: &[crate::plan::Step]) -> Option<f64> {
-        let mut state = self.init_state();
+        let (state, cost) = self.replay_from(&self.init_state(), plan)?;
+        self.is_goal(&state).then_some(cost)
+    }
+
+    /// Applies a plan from `state`: the state reached and the cost, or `None` at the first step
+    /// that names no applicable ground action.
+    pub fn replay_from(&self, state: &[u64], plan: &[crate::plan::Step]) -> Option<(Vec<u64>, f64)> {
+        let mut state = state.to_vec();
         let mut cost = 0.0;
         for step in plan {
             let action = self
@@ -209,7 +246,35 @@ impl Task {
             state = self.apply(action, &state);
             cost += action.cost;
         }
-        self.is_goal(&state).then_some(cost)
+        Some((state, cost))
+    }
+}
+
+/// The successor state of `action` in `state`, written into `next` (whose allocation is reused):
+/// deletes, with conditions read in `state`, before adds.
+pub fn apply_into(action: &Action, state: &[u64], next: &mut Vec<u64>) {
+    next.clear();
+    next.extend_from_slice(state);
+    let holds = |f: u32| has(state, f);
+    for fact in &action.del {
+        set(next, *fact, false);
+    }
+    for effect in &action.cond {
+        if effect.cond.holds(&holds) {
+            for fact in &effect.del {
+                set(next, *fact, false);
+            }
+        }
+    }
+    for fact in &action.add {
+        set(next, *fact, true);
+    }
+    for effect in &action.cond {
+        if effect.cond.holds(&holds) {
+            for fact in &effect.add {
+                set(next, *fact, true);
+            }
+        }
     }
 }
 
@@ -836,28 +901,7 @@ impl<'a> Grounder<'a> {
         if pre == Formula::False {
             return Ok(None);
         }
-        let mut pre_pos = Vec::new();
-        let mut pre_neg = Vec::new();
-        let mut other = Vec::new();
-        let parts = match pre {
-            Formula::And(items) => items,
-            single => vec![single],
-        };
-        for part in parts {
-            match part {
-                Formula::Fact(f) => pre_pos.push(f),
-                Formula::Not(inner) => match *inner {
-                    Formula::Fact(f) => pre_neg.push(f),
-                    complex => other.push(Formula::Not(Box::new(complex))),
-                },
-                Formula::True => {}
-                complex => other.push(complex),
-            }
-        }
-        pre_pos.sort_unstable();
-        pre_pos.dedup();
-        pre_neg.sort_unstable();
-        pre_neg.dedup();
+        let Split { pos: pre_pos, neg: pre_neg, other } = pre.split();
         if pre_pos.iter().any(|f| pre_neg.binary_search(f).is_ok()) {
             return Ok(None);
         }
@@ -882,7 +926,7 @@ impl<'a> Grounder<'a> {
             .iter()
             .map(|(_, o)| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default())
             .collect();
-        Ok(Some(Action { name, args, pre_pos, pre_neg, pre_other: Formula::and(other), add, del, cond, cost }))
+        Ok(Some(Action { name, args, pre_pos, pre_neg, pre_other: other, add, del, cond, cost }))
     }
 }
 

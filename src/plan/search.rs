@@ -19,7 +19,7 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
 use std::time::{Duration, Instant};
 
-use crate::plan::ground::{has, Action, Task};
+use crate::plan::ground::{apply_into, Task};
 use crate::plan::Step;
 use relaxed::{Combine, Relaxed};
 use states::States;
@@ -162,43 +162,6 @@ pub fn search(task: &Task, options: &Options) -> Outcome {
 }
 
 type Found = Option<Option<(Vec<Step>, f64)>>;
-
-/// The successor state: deletes (conditions read in `state`) before adds, written into `next`.
-fn apply_into(action: &Action, state: &[u64], next: &mut Vec<u64>) {
-    next.clear();
-    next.extend_from_slice(state);
-    let holds = |f: u32| has(state, f);
-    for fact in &action.del {
-        set(next, *fact, false);
-    }
-    for effect in &action.cond {
-        if effect.cond.holds(&holds) {
-            for fact in &effect.del {
-                set(next, *fact, false);
-            }
-        }
-    }
-    for fact in &action.add {
-        set(next, *fact, true);
-    }
-    for effect in &action.cond {
-        if effect.cond.holds(&holds) {
-            for fact in &effect.add {
-                set(next, *fact, true);
-            }
-        }
-    }
-}
-
-fn set(state: &mut [u64], fact: u32, on: bool) {
-    if let Some(word) = state.get_mut((fact / 64) as usize) {
-        if on {
-            *word |= 1u64 << (fact % 64);
-        } else {
-            *word &= !(1u64 << (fact % 64));
-        }
-    }
-}
 
 /// The searched space: every state seen, with how it was first (or most cheaply) reached.
 struct Space<'t> {
@@ -437,8 +400,13 @@ impl<'t> Space<'t> {
                     *p = false;
                 }
             }
-            // Pop entries until one yields a new, non-dead-end state.
+            // Pop entries until one yields a new, non-dead-end state. Dead ends and duplicates
+            // are not expansions, so the budget is checked here too: on a task full of dead ends
+            // this loop can evaluate h_FF many times between two expansions.
             loop {
+                if budget.exhausted(stats) {
+                    return None;
+                }
                 let [full, pref] = &mut open;
                 let [full_priority, pref_priority] = &mut priority;
                 let (queue, p) = match (full.is_empty(), pref.is_empty()) {

@@ -17,7 +17,7 @@ use crate::lower::Domain;
 use crate::plan::Step;
 use crate::syntax::ast::{self, ActionDecl, Cond, DomainItem, Effect, NumExpr, Qualifier, Quantifier, Term, TypedVar};
 
-pub use plan_file::{parse_plan, PlanParseError};
+pub use plan_file::{parse_plan, plan_text, PlanParseError};
 
 /// Conditions and effects nested deeper than this are rejected instead of risking the stack; the
 /// parser already bounds nesting well below it.

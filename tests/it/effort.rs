@@ -91,7 +91,7 @@ fn bfs_plan(task: &Bundled, instance: &Instance, strategy: Strategy) -> Vec<Step
     let ground_task = ground(domain_ast, &task.lowered.domain, instance).unwrap();
     let decision = decide(&task.unit.rules, domain_ast, &task.lowered.domain, instance, strategy);
     let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, ..Options::default() };
-    let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &options);
+    let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &options).unwrap();
     assert_eq!(chained.end, End::Found, "{} under {strategy:?}", instance.member);
     chained.plan
 }

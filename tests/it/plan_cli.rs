@@ -5,6 +5,7 @@ use irs::decide::{self, Strategy};
 use irs::driver::task::{load_task, Request, Task};
 use irs::plan::chain::{chain, Chained, End};
 use irs::plan::ground::ground;
+use irs::plan::member::plan_member;
 use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::validate::{parse_plan, validate};
 
@@ -44,12 +45,13 @@ fn plan_members(
 ) {
     let problem = &task.lowered.problems[0];
     for instance in problem.instances.iter().filter(|i| i.goal.len() <= max_goals) {
-        let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
-        let ground_task = ground(&task.domain_ast, &task.lowered.domain, instance).unwrap();
-        let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), options);
-        assert_eq!(chained.end, End::Found, "{} {:?}: {:?}", instance.member, strategy, chained.phases);
-        let valid = validate(&task.domain_ast, &task.lowered.domain, instance, &chained.plan)
+        let planned = plan_member(&task.domain_ast, &task.lowered.domain, &task.rules, instance, strategy, options)
             .unwrap_or_else(|failure| panic!("{} {strategy:?}: {failure}", instance.member));
+        let chained = planned.chained;
+        assert_eq!(chained.end, End::Found, "{} {:?}: {:?}", instance.member, strategy, chained.phases);
+        assert_eq!(planned.fallback, None, "{}", instance.member);
+        // plan_member validated the plan; the validator's cost must be the search's.
+        let valid = validate(&task.domain_ast, &task.lowered.domain, instance, &chained.plan).unwrap();
         assert_eq!(valid.cost, chained.cost, "{}", instance.member);
         check(&instance.member, &chained);
     }
@@ -92,7 +94,7 @@ fn bfs_reproduces_the_reference_serving_plans() {
     let ground_task = ground(&task.domain_ast, &task.lowered.domain, instance).unwrap();
     let texts = |strategy| {
         let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
-        let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &bfs());
+        let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &bfs()).unwrap();
         chained.plan.iter().map(|s| s.text()).collect::<Vec<_>>()
     };
     assert_eq!(

@@ -134,7 +134,7 @@ proptest! {
         };
         let psi = [sub_goal(SubGoalKind::Prepare, via), sub_goal(SubGoalKind::Share, rooms - 1)];
         let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: None, budget_time: None };
-        let chained = chain(&task, instance, &psi, &[], &options);
+        let chained = chain(&task, instance, &psi, &[], &options).unwrap();
         let first = distances(rooms, &doors, 0)[via];
         let second = distances(rooms, &doors, via)[rooms - 1];
         match (first, second) {

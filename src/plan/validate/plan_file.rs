@@ -69,3 +69,12 @@ fn strip_duration(code: &str) -> &str {
         _ => code,
     }
 }
+
+/// The plan in the IPC format: one step a line, then the cost as a comment, as VAL and Fast
+/// Downward write it. `unit` says whether every action costs 1.
+pub fn plan_text(plan: &[Step], cost: f64, unit: bool) -> String {
+    let mut text: String = plan.iter().map(|step| format!("{}\n", step.text())).collect();
+    let kind = if unit { "unit" } else { "general" };
+    text.push_str(&format!("; cost = {} ({kind} cost)\n", crate::plan::validate::cost_text(cost)));
+    text
+}
