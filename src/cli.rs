@@ -154,18 +154,25 @@ pub fn error(message: &str) {
     err(&format!("error: {message}\n"));
 }
 
-/// Loads a planning task for `plan` and `validate`; errors in the files are reported as by
-/// `check` (status 1), usage and IO problems as an `error:` line (status 2).
+/// Loads a planning task for `plan` and `validate`; see [`load_failure`] for what a failure prints.
 pub fn load_task(ctx: &Ctx, request: &irs::driver::task::Request) -> Result<irs::driver::task::Task, ExitStatus> {
-    match irs::driver::task::load_task(request) {
-        Ok(task) => Ok(task),
-        Err(irs::driver::task::Failure::Findings(diags)) => {
-            err(&ctx.render_diags(&diags)?);
-            Err(ExitStatus::Findings)
-        }
-        Err(irs::driver::task::Failure::Usage(message)) => {
+    irs::driver::task::load_task(request).map_err(|failure| load_failure(ctx, failure))
+}
+
+/// Reports why files could not be loaded: errors in them as by `check` (status 1), usage and IO
+/// problems as an `error:` line (status 2).
+pub fn load_failure(ctx: &Ctx, failure: irs::driver::task::Failure) -> ExitStatus {
+    match failure {
+        irs::driver::task::Failure::Findings(diags) => match ctx.render_diags(&diags) {
+            Ok(text) => {
+                err(&text);
+                ExitStatus::Findings
+            }
+            Err(status) => status,
+        },
+        irs::driver::task::Failure::Usage(message) => {
             error(&message);
-            Err(ExitStatus::Error)
+            ExitStatus::Error
         }
     }
 }

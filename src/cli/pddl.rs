@@ -3,12 +3,12 @@
 use std::path::{Path, PathBuf};
 
 use irs::driver;
-use irs::lower::{self, Instance, Unit};
+use irs::driver::task;
+use irs::lower::{self, Instance};
 use irs::pddl::export::{self, member_stem};
 use irs::source::FileKind;
-use irs::syntax::ast;
 
-use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, finish, load_failure, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -60,41 +60,17 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
     let mut paths = vec![args.domain.clone()];
     paths.extend(args.problem.clone());
     let loaded = driver::load(&paths).map_err(io_error)?;
-    let mut diags = loaded.diags;
-    let mut unit = Unit::default();
-    for input in loaded.inputs {
-        let parsed = driver::parse(&input);
-        diags.extend(parsed.diags);
-        match (input.kind, parsed.ast) {
-            (FileKind::Domain, Some(ast::AnyFile::Domain(domain))) if unit.domain.is_none() => {
-                unit.domain = Some((input.file, domain));
-            }
-            (FileKind::Problem, Some(ast::AnyFile::Problem(problem))) if unit.problems.is_empty() => {
-                unit.problems.push((input.file, problem));
-            }
-            (FileKind::Rules, _) => {
-                error(&format!("`{}` is a rule file; export takes a domain and a problem", input.file.path));
-                return Err(ExitStatus::Error);
-            }
-            _ => {}
-        }
-    }
-    let lowered = lower::lower_unit(&unit);
-    diags.extend(lowered.diags.iter().filter(|diag| diag.is_error()).cloned());
-    irs::diag::sort_and_dedup(&mut diags);
-    if diags.iter().any(|diag| diag.is_error()) {
-        err(&ctx.render_diags(&diags)?);
-        return Ok(ExitStatus::Findings);
-    }
-    let Some((domain_file, domain_ast)) = &unit.domain else {
-        error("export needs a domain file (`.irsd` or `.pddl`) as its first argument");
+    if let Some(rules) = loaded.inputs.iter().find(|input| input.kind == FileKind::Rules) {
+        error(&format!("`{}` is a rule file; export takes a domain and a problem", rules.file.path));
         return Err(ExitStatus::Error);
-    };
+    }
+    let inputs = task::lower_inputs(loaded, None).map_err(|failure| load_failure(ctx, failure))?;
+    let (domain_file, domain_ast, lowered) = (&inputs.domain_file, &inputs.domain_ast, &inputs.lowered);
     if args.problem.is_some() && lowered.problems.is_empty() {
         error("the second argument must be a problem file (`.irsp` or `.pddl`)");
         return Err(ExitStatus::Error);
     }
-    let members = select(&lowered, args.scenario.as_deref(), args.all_members)?;
+    let members = select(lowered, args.scenario.as_deref(), args.all_members)?;
     let exported = match export::export_domain(domain_file, domain_ast, &lowered.domain) {
         Ok(exported) => exported,
         Err(export_diags) => {

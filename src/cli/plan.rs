@@ -9,7 +9,7 @@ use serde_json::{json, Value};
 use irs::decide::Strategy;
 use irs::driver::task::{Request, Task};
 use irs::plan::chain::{self, End};
-use irs::plan::effort::{self, Breakdown};
+use irs::plan::effort::{self, Breakdown, EffortError};
 use irs::plan::member::{self, PlanError, Planned};
 use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::validate::{cost_text, plan_text};
@@ -246,7 +246,7 @@ impl Report<'_> {
             }
             // A problem without a scene (any PDDL problem) has nothing to measure; saying so on
             // every run would only be noise.
-            Some(Err(_)) if self.task.instance().is_some_and(|i| i.bodies.is_empty() && i.robots.is_empty()) => {}
+            Some(Err(EffortError::NoScene)) => {}
             Some(Err(failure)) => text.push_str(&format!("effort (reference): not defined ({failure})\n")),
             None => {}
         }

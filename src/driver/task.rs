@@ -10,7 +10,7 @@
 //! Only errors stop a task from loading: warnings are `irsc check`'s business, and a plan for a
 //! domain with an unused predicate is still a plan.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::diag::Diag;
@@ -79,39 +79,65 @@ impl From<Error> for Failure {
 
 /// Loads, parses and lowers the task; picks the member.
 pub fn load_task(request: &Request) -> Result<Task, Failure> {
-    let loaded = match &request.files {
+    let find_rules = request.rules.is_empty() && !request.no_rules;
+    let (loaded, near) = match &request.files {
         Some((domain, problem)) => {
             let mut paths = vec![domain.clone(), problem.clone()];
             paths.extend(request.rules.iter().cloned());
-            let mut loaded = load(&paths)?;
-            if request.rules.is_empty() && !request.no_rules {
-                add_bundled_rules(&mut loaded, domain)?;
-            }
-            loaded
+            (load(&paths)?, find_rules.then_some(domain.as_path()))
         }
         None => {
             let mut loaded = Loaded::default();
-            let wanted = |path: &str| {
-                path.starts_with("domains/serving/")
-                    || (request.rules.is_empty() && !request.no_rules && path == "rules/serving.irs")
-            };
-            let inputs: Vec<Input> = embedded::inputs()
+            let wanted =
+                |path: &str| path.starts_with("domains/serving/") || (find_rules && path == "rules/serving.irs");
+            loaded.inputs = embedded::inputs()
                 .into_iter()
-                .filter(|input| input.file.path.strip_prefix(embedded::PREFIX).is_some_and(|p| wanted(&p[1..])))
+                .filter(|input| {
+                    let path = input.file.path.strip_prefix(embedded::PREFIX).and_then(|p| p.strip_prefix('/'));
+                    path.is_some_and(wanted)
+                })
                 .collect();
-            if !request.rules.is_empty() {
-                let rules = load(&request.rules)?;
-                loaded.diags.extend(rules.diags);
-                loaded.inputs.extend(rules.inputs);
-            }
-            loaded.inputs.splice(0..0, inputs);
-            loaded
+            let rules = load(&request.rules)?;
+            loaded.diags.extend(rules.diags);
+            loaded.inputs.extend(rules.inputs);
+            (loaded, None)
         }
     };
+    let inputs = lower_inputs(loaded, near)?;
+    let Some(problem_path) = inputs.problem_path else {
+        return Err(Failure::Usage("the second file is not a problem file".into()));
+    };
+    let member = pick_member(&inputs.lowered, request.scenario.as_deref())?;
+    Ok(Task {
+        domain_file: inputs.domain_file,
+        domain_ast: inputs.domain_ast,
+        rules: inputs.rules,
+        lowered: inputs.lowered,
+        member,
+        problem_path,
+    })
+}
+
+/// Loaded files parsed and lowered: the first domain, the first problem if there is one, and
+/// every rule file.
+#[derive(Debug)]
+pub struct Inputs {
+    pub domain_file: Arc<SourceFile>,
+    pub domain_ast: ast::DomainFile,
+    /// The display path of the problem file, `None` without one.
+    pub problem_path: Option<String>,
+    pub rules: Vec<(Arc<SourceFile>, ast::RuleFile)>,
+    pub lowered: Lowered,
+}
+
+/// Parses and lowers loaded files (`.pddl` through the PDDL reader). With `find_rules_near`
+/// (a domain file's path) and no rule file among the inputs, `rules/<domain>.irs` of the
+/// nearest ancestor folder that has one is added. Errors, not warnings, stop it.
+pub fn lower_inputs(loaded: Loaded, find_rules_near: Option<&Path>) -> Result<Inputs, Failure> {
     let mut diags = loaded.diags;
     let mut unit = Unit::default();
     let mut problem_path = None;
-    for input in loaded.inputs {
+    let mut add = |input: Input, unit: &mut Unit, diags: &mut Vec<Diag>| {
         let parsed = crate::driver::parse(&input);
         diags.extend(parsed.diags);
         match (input.kind, parsed.ast) {
@@ -125,57 +151,38 @@ pub fn load_task(request: &Request) -> Result<Task, Failure> {
             (FileKind::Rules, Some(ast::AnyFile::Rules(rules))) => unit.rules.push((input.file, rules)),
             _ => {}
         }
-    }
-    let (domain_file, domain_ast) = match unit.domain.take() {
-        Some(domain) => domain,
-        None if diags.iter().any(Diag::is_error) => return Err(Failure::Findings(diags)),
-        None => return Err(Failure::Usage("the first file is not a domain file".into())),
     };
-    if unit.problems.is_empty() && !diags.iter().any(Diag::is_error) {
-        return Err(Failure::Usage("the second file is not a problem file".into()));
+    for input in loaded.inputs {
+        add(input, &mut unit, &mut diags);
     }
-    // Lowering needs the domain in the unit; it goes back in and comes out again after.
-    unit.domain = Some((domain_file, domain_ast));
+    if let (Some(near), Some((_, domain)), true) = (find_rules_near, &unit.domain, unit.rules.is_empty()) {
+        if let Some(path) = bundled_rules(near, &domain.name.name) {
+            let rules = load(&[path])?;
+            diags.extend(rules.diags);
+            for input in rules.inputs {
+                add(input, &mut unit, &mut diags);
+            }
+        }
+    }
+    if unit.domain.is_none() && !diags.iter().any(Diag::is_error) {
+        return Err(Failure::Usage("the first file is not a domain file".into()));
+    }
     let lowered = lower::lower_unit(&unit);
     diags.extend(lowered.diags.iter().filter(|diag| diag.is_error()).cloned());
     crate::diag::sort_and_dedup(&mut diags);
+    let Some((domain_file, domain_ast)) = unit.domain.take() else {
+        return Err(Failure::Findings(diags));
+    };
     if diags.iter().any(Diag::is_error) {
         return Err(Failure::Findings(diags));
     }
-    let Some((domain_file, domain_ast)) = unit.domain.take() else {
-        return Err(Failure::Usage("the first file is not a domain file".into()));
-    };
-    let member = pick_member(&lowered, request.scenario.as_deref())?;
-    Ok(Task {
-        domain_file,
-        domain_ast,
-        rules: unit.rules,
-        lowered,
-        member,
-        problem_path: problem_path.unwrap_or_default(),
-    })
+    Ok(Inputs { domain_file, domain_ast, problem_path, rules: unit.rules, lowered })
 }
 
-/// Adds `rules/<domain>.irs` from the nearest ancestor of the domain file's folder, if any.
-fn add_bundled_rules(loaded: &mut Loaded, domain: &std::path::Path) -> Result<(), Error> {
-    let domain_name = |input: &Input| match crate::driver::parse(input).ast {
-        Some(ast::AnyFile::Domain(domain)) => Some(domain.name.name),
-        _ => None,
-    };
-    let Some(name) = loaded.inputs.iter().find(|input| input.kind == FileKind::Domain).and_then(domain_name) else {
-        return Ok(());
-    };
-    let folder = domain.parent().map(std::path::Path::to_path_buf).unwrap_or_default();
-    for ancestor in folder.ancestors() {
-        let candidate = ancestor.join("rules").join(format!("{name}.irs"));
-        if candidate.is_file() {
-            let rules = load(&[candidate])?;
-            loaded.diags.extend(rules.diags);
-            loaded.inputs.extend(rules.inputs);
-            return Ok(());
-        }
-    }
-    Ok(())
+/// `rules/<name>.irs` in the nearest ancestor of the domain file's folder that has one.
+fn bundled_rules(domain: &Path, name: &str) -> Option<PathBuf> {
+    let folder = domain.parent().map(Path::to_path_buf).unwrap_or_default();
+    folder.ancestors().map(|ancestor| ancestor.join("rules").join(format!("{name}.irs"))).find(|c| c.is_file())
 }
 
 /// The member `--scenario` names (the first that matches).
@@ -184,7 +191,7 @@ fn pick_member(lowered: &Lowered, scenario: Option<&str>) -> Result<usize, Failu
         return Err(Failure::Usage("no problem to plan".into()));
     };
     let matching = matching_members(problem, scenario).map_err(Failure::Usage)?;
-    matching.first().copied().ok_or_else(|| Failure::Usage("the problem has no member".into()))
+    matching.first().copied().ok_or_else(|| Failure::Usage(format!("problem `{}` has no members", problem.name)))
 }
 
 /// The indices of the members whose parameters have the values `--scenario` names
@@ -193,6 +200,9 @@ fn pick_member(lowered: &Lowered, scenario: Option<&str>) -> Result<usize, Failu
 /// problem does not have (with the ones it has), or values no member has (with each named
 /// parameter's values).
 pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result<Vec<usize>, String> {
+    if problem.instances.is_empty() {
+        return Err(format!("problem `{}` has no members", problem.name));
+    }
     let wanted: Vec<(&str, &str)> = match scenario {
         None => Vec::new(),
         Some(text) => text

@@ -97,7 +97,9 @@ pub struct Breakdown {
 /// Why the effort of a plan cannot be computed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EffortError {
-    /// The instance has no robot (a PDDL problem has no scene).
+    /// The instance has no scene at all: no bodies and no robots (any PDDL problem).
+    NoScene,
+    /// The scene has bodies but no robot.
     NoRobot,
     /// The first robot has no gripper to start the travel chain from.
     NoGripper { robot: String },
@@ -113,6 +115,7 @@ impl EffortError {
     /// A stable kebab-case name for the error, for machine-readable output.
     pub fn code(&self) -> &'static str {
         match self {
+            EffortError::NoScene => "effort-no-scene",
             EffortError::NoRobot => "effort-no-robot",
             EffortError::NoGripper { .. } => "effort-no-gripper",
             EffortError::NoBody { .. } => "effort-no-body",
@@ -125,6 +128,7 @@ impl EffortError {
 impl fmt::Display for EffortError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            EffortError::NoScene => write!(f, "the problem has no scene, so the plan has no reference effort"),
             EffortError::NoRobot => write!(f, "the problem has no robot, so the plan has no reference effort"),
             EffortError::NoGripper { robot } => write!(f, "robot `{robot}` has no gripper to measure travel from"),
             EffortError::NoBody { step, object } => {
@@ -230,6 +234,9 @@ struct Scene {
 
 impl Scene {
     fn new(instance: &Instance) -> Result<Scene, EffortError> {
+        if instance.bodies.is_empty() && instance.robots.is_empty() {
+            return Err(EffortError::NoScene);
+        }
         let bodies = instance.bodies.iter().map(|b| (b.name.clone(), b.position)).collect();
         let mut robots = instance.robots.iter();
         let first = robots.next().ok_or(EffortError::NoRobot)?;

@@ -458,6 +458,10 @@ fn missing_positions_are_errors_with_codes() {
     let error = effort::reference(&scene(Vec::new()), &steps(&["pick hand a"])).unwrap_err();
     assert_eq!(error, EffortError::NoRobot);
     assert_eq!(error.code(), "effort-no-robot");
+    let mut bare = scene(Vec::new());
+    bare.bodies.clear();
+    let error = effort::reference(&bare, &steps(&["pick hand a"])).unwrap_err();
+    assert_eq!(error, EffortError::NoScene);
     let mut handless = still("r", "hand", [0.0; 3]);
     handless.grippers.clear();
     let error = effort::reference(&scene(vec![handless]), &[]).unwrap_err();
