@@ -2,51 +2,28 @@
 
 use std::collections::BTreeMap;
 use std::f64::consts::FRAC_PI_2;
-use std::path::Path;
 
 use nalgebra::Vector3;
 
 use irs::decide::{decide, Strategy};
+use irs::driver::task::Task;
 use irs::geom::kinematics::{base_pose, start_poses, Chain, Pose};
 use irs::lower::family::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
-use irs::lower::{lower_unit, Instance, Lowered, Unit};
+use irs::lower::Instance;
 use irs::plan::chain::{chain, End};
 use irs::plan::effort::{self, ActionKind, EffortError, Metric};
 use irs::plan::ground::ground;
 use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::Step;
-use irs::source::SourceFile;
-use irs::syntax::{parse_domain, parse_problem, parse_rules};
 
-struct Bundled {
-    unit: Unit,
-    lowered: Lowered,
+use crate::common::bundled;
+
+/// The bundled tasks as `irsc plan` loads them, with their members at hand.
+trait Members {
+    fn instances(&self) -> &[Instance];
 }
 
-/// Parses and lowers a bundled task with its starter rules.
-fn bundled(task: &str) -> Bundled {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let read = |path: &Path| std::fs::read_to_string(root.join(path)).unwrap();
-    let domain_path = Path::new("domains").join(task).join("domain.irsd");
-    let problem_path = Path::new("domains").join(task).join(format!("{task}.irsp"));
-    let rules_path = Path::new("rules").join(format!("{task}.irs"));
-    let domain_file = SourceFile::new(domain_path.display().to_string(), read(&domain_path));
-    let problem_file = SourceFile::new(problem_path.display().to_string(), read(&problem_path));
-    let rules_file = SourceFile::new(rules_path.display().to_string(), read(&rules_path));
-    let domain = parse_domain(&domain_file).ast.unwrap();
-    let problem = parse_problem(&problem_file).ast.unwrap();
-    let rules = parse_rules(&rules_file).ast.unwrap();
-    let unit = Unit {
-        domain: Some((domain_file, domain)),
-        problems: vec![(problem_file, problem)],
-        rules: vec![(rules_file, rules)],
-    };
-    let lowered = lower_unit(&unit);
-    assert!(lowered.diags.is_empty(), "{task}: {:?}", lowered.diags);
-    Bundled { unit, lowered }
-}
-
-impl Bundled {
+impl Members for Task {
     fn instances(&self) -> &[Instance] {
         &self.lowered.problems[0].instances
     }
@@ -86,10 +63,10 @@ fn panda_gripper_starts_where_the_reference_puts_it() {
 /// The plan Ψ chaining finds under `strategy` with breadth-first search (as `irsc plan --search
 /// bfs --strategy ...`): `never` gives the direct plan, `always` the plan through the prepare
 /// sub-goal with its `using` actions and then the final goal with every action.
-fn bfs_plan(task: &Bundled, instance: &Instance, strategy: Strategy) -> Vec<Step> {
-    let (_, domain_ast) = task.unit.domain.as_ref().unwrap();
+fn bfs_plan(task: &Task, instance: &Instance, strategy: Strategy) -> Vec<Step> {
+    let domain_ast = &task.domain_ast;
     let ground_task = ground(domain_ast, &task.lowered.domain, instance).unwrap();
-    let decision = decide(&task.unit.rules, domain_ast, &task.lowered.domain, instance, strategy);
+    let decision = decide(&task.rules, domain_ast, &task.lowered.domain, instance, strategy);
     let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, ..Options::default() };
     let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &options).unwrap();
     assert_eq!(chained.end, End::Found, "{} under {strategy:?}", instance.member);
@@ -108,8 +85,8 @@ type Plans = (Vec<Step>, Vec<Step>);
 /// same steps for every member with the same glass count: which table a glass or the pitcher
 /// starts on is named by no action, so the members' state spaces are the same up to renaming
 /// the tables. The members with fewer glasses are all searched and checked to agree.
-fn ett_rows(task: &Bundled, reuse_from: Option<usize>) -> Vec<(String, f64)> {
-    let (_, domain_ast) = task.unit.domain.as_ref().unwrap();
+fn ett_rows(task: &Task, reuse_from: Option<usize>) -> Vec<(String, f64)> {
+    let domain_ast = &task.domain_ast;
     let mut by_count: BTreeMap<usize, Plans> = BTreeMap::new();
     let mut rows = Vec::new();
     for instance in task.instances() {

@@ -10,6 +10,7 @@
 
 mod check;
 mod cli;
+mod common;
 mod decide;
 mod docs;
 mod effort;

@@ -1,34 +1,16 @@
 //! Integration tests: plan (grounding and search).
 
-use std::path::Path;
-
-use irs::lower::{lower_unit, Instance, Unit};
+use irs::lower::Instance;
 use irs::plan::ground::{ground, Task};
 use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
 use irs::plan::Step;
-use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 
-/// Parses and lowers one domain with one problem given as text.
-fn load(domain: &str, problem: &str) -> (DomainFile, irs::lower::Lowered) {
-    let dfile = SourceFile::new("d.irsd", domain);
-    let pfile = SourceFile::new("p.irsp", problem);
-    let d = irs::syntax::parse_domain(&dfile);
-    assert!(d.diags.is_empty(), "{:?}", d.diags);
-    let p = irs::syntax::parse_problem(&pfile);
-    assert!(p.diags.is_empty(), "{:?}", p.diags);
-    let dast = d.ast.unwrap();
-    let unit = Unit { domain: Some((dfile, dast.clone())), problems: vec![(pfile, p.ast.unwrap())], rules: vec![] };
-    let lowered = lower_unit(&unit);
-    assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
-    (dast, lowered)
-}
+use crate::common::lower_text as load;
 
 fn bundled(task: &str) -> (DomainFile, irs::lower::Lowered) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains").join(task);
-    let domain = std::fs::read_to_string(dir.join("domain.irsd")).unwrap();
-    let problem = std::fs::read_to_string(dir.join(format!("{task}.irsp"))).unwrap();
-    load(&domain, &problem)
+    let task = crate::common::bundled(task);
+    (task.domain_ast, task.lowered)
 }
 
 fn task_of(dast: &DomainFile, lowered: &irs::lower::Lowered, instance: &Instance) -> Task {

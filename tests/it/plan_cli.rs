@@ -2,7 +2,7 @@
 //! domains (outcomes, exit codes, output formats, the IRS fallback).
 
 use irs::decide::{self, Strategy};
-use irs::driver::task::{load_task, Request, Task};
+use irs::driver::task::Task;
 use irs::plan::chain::{chain, Chained, End};
 use irs::plan::ground::ground;
 use irs::plan::member::plan_member;
@@ -10,19 +10,9 @@ use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::validate::{parse_plan, validate};
 
 use crate::cli::{root, Sandbox};
+use crate::common::{bundled, ROOMS};
 
 const TASKS: &[(&str, &str)] = &[("serving", "tray"), ("pouring", "pitcher"), ("handover", "panda_gripper")];
-
-fn bundled(task: &str) -> Task {
-    let dir = root().join("domains").join(task);
-    let request = Request {
-        files: Some((dir.join("domain.irsd"), dir.join(format!("{task}.irsp")))),
-        rules: vec![root().join("rules").join(format!("{task}.irs"))],
-        scenario: None,
-        no_rules: false,
-    };
-    load_task(&request).unwrap_or_else(|failure| panic!("{task}: {failure:?}"))
-}
 
 fn bfs() -> Options {
     Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: Some(1_000_000), budget_time: None }
@@ -228,17 +218,8 @@ fn plan_out_writes_an_ipc_plan_that_validate_accepts() {
     assert_eq!(check.code, 0, "{}{}", check.stdout, check.stderr);
 }
 
-/// A two-room domain whose goal room is locked: the search proves there is no plan (exit 3). A
-/// node budget of 1 stops a solvable search before the goal (exit 4).
-const ROOMS: &str = "domain rooms
-type room
-predicate at(r: room)
-predicate door(a: room, b: room)
-action move(a: room, b: room)
-  pre at(a) and door(a, b)
-  eff not at(a), at(b)
-";
-
+/// A three-room problem with the given doors: with the goal room locked the search proves
+/// there is no plan (exit 3); a node budget of 1 stops a solvable search before the goal (exit 4).
 fn rooms_problem(doors: &str) -> String {
     format!("problem p for rooms\nobject r1: room\nobject r2: room\nobject r3: room\ninit at(r1)\n{doors}goal at(r3)\n")
 }

@@ -3,25 +3,15 @@
 //! intermediate room costs exactly the two legs.
 
 use std::collections::VecDeque;
-use std::sync::Arc;
 
 use irs::decide::{GroundCond, Literal, SubGoal, SubGoalKind};
-use irs::lower::{lower_unit, Unit};
 use irs::plan::chain::{chain, End};
 use irs::plan::ground::ground;
 use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
 use irs::plan::validate::validate;
-use irs::source::SourceFile;
 use proptest::prelude::*;
 
-const DOMAIN: &str = "domain rooms
-type room
-predicate at(r: room)
-predicate door(a: room, b: room)
-action move(a: room, b: room)
-  pre at(a) and door(a, b)
-  eff not at(a), at(b)
-";
+use crate::common::{lower_text, ROOMS};
 
 fn config() -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(128);
@@ -65,18 +55,8 @@ fn distances(rooms: usize, doors: &[(usize, usize)], from: usize) -> Vec<Option<
     dist
 }
 
-fn lowered(
-    rooms: usize,
-    doors: &[(usize, usize)],
-) -> (Arc<SourceFile>, irs::syntax::ast::DomainFile, irs::lower::Lowered) {
-    let dfile = SourceFile::new("rooms.irsd", DOMAIN);
-    let pfile = SourceFile::new("p.irsp", problem(rooms, doors));
-    let dast = irs::syntax::parse_domain(&dfile).ast.unwrap();
-    let past = irs::syntax::parse_problem(&pfile).ast.unwrap();
-    let unit = Unit { domain: Some((dfile.clone(), dast.clone())), problems: vec![(pfile, past)], rules: vec![] };
-    let lowered = lower_unit(&unit);
-    assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
-    (dfile, dast, lowered)
+fn lowered(rooms: usize, doors: &[(usize, usize)]) -> (irs::syntax::ast::DomainFile, irs::lower::Lowered) {
+    lower_text(ROOMS, &problem(rooms, doors))
 }
 
 proptest! {
@@ -84,7 +64,7 @@ proptest! {
 
     #[test]
     fn searches_agree_with_shortest_paths((rooms, doors) in graph()) {
-        let (_, dast, lowered) = lowered(rooms, &doors);
+        let (dast, lowered) = lowered(rooms, &doors);
         let instance = &lowered.problems[0].instances[0];
         let task = ground(&dast, &lowered.domain, instance).unwrap();
         let expected = distances(rooms, &doors, 0)[rooms - 1];
@@ -119,7 +99,7 @@ proptest! {
     #[test]
     fn chaining_through_a_room_costs_both_legs((rooms, doors) in graph(), via in 0usize..9) {
         let via = via % rooms;
-        let (_, dast, lowered) = lowered(rooms, &doors);
+        let (dast, lowered) = lowered(rooms, &doors);
         let instance = &lowered.problems[0].instances[0];
         let task = ground(&dast, &lowered.domain, instance).unwrap();
         let at = |room: usize| Literal { positive: true, pred: "at".into(), args: vec![format!("r{room}")] };

@@ -1,0 +1,46 @@
+//! Helpers shared by the test modules: the bundled tasks, domains given as text, and the small
+//! rooms domain.
+
+use irs::driver::task::{load_task, Request, Task};
+use irs::lower::{lower_unit, Lowered, Unit};
+use irs::source::SourceFile;
+use irs::syntax::ast::DomainFile;
+
+use crate::cli::root;
+
+/// A robot moving between rooms through doors: the smallest domain with a real search.
+pub const ROOMS: &str = "domain rooms
+type room
+predicate at(r: room)
+predicate door(a: room, b: room)
+action move(a: room, b: room)
+  pre at(a) and door(a, b)
+  eff not at(a), at(b)
+";
+
+/// A bundled task (domains/<task>/) with its starter rules, loaded as `irsc plan` loads it.
+pub fn bundled(task: &str) -> Task {
+    let dir = root().join("domains").join(task);
+    let request = Request {
+        files: Some((dir.join("domain.irsd"), dir.join(format!("{task}.irsp")))),
+        rules: vec![root().join("rules").join(format!("{task}.irs"))],
+        scenario: None,
+        no_rules: false,
+    };
+    load_task(&request).unwrap_or_else(|failure| panic!("{task}: {failure:?}"))
+}
+
+/// Parses and lowers one domain with one problem given as text; both must be clean.
+pub fn lower_text(domain: &str, problem: &str) -> (DomainFile, Lowered) {
+    let dfile = SourceFile::new("d.irsd", domain);
+    let pfile = SourceFile::new("p.irsp", problem);
+    let d = irs::syntax::parse_domain(&dfile);
+    assert!(d.diags.is_empty(), "{:?}", d.diags);
+    let p = irs::syntax::parse_problem(&pfile);
+    assert!(p.diags.is_empty(), "{:?}", p.diags);
+    let dast = d.ast.unwrap();
+    let unit = Unit { domain: Some((dfile, dast.clone())), problems: vec![(pfile, p.ast.unwrap())], rules: vec![] };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
+    (dast, lowered)
+}
