@@ -489,7 +489,9 @@ def run_one(planner, task, args, tools, irsc, workdir):
     measured = run_limited(command, rundir, args.time_limit, env)
     result = classify(planner, measured, rundir, plan_path)
     record = {"suite": task["suite"], "domain": task["domain"], "problem": task["problem"],
-              "planner": planner, "time_limit": args.time_limit}
+              "planner": planner, "time_limit": args.time_limit,
+              "at": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
+              "load_average": round(os.getloadavg()[0], 2)}
     record.update(measured)
     record.update(result)
     if result["outcome"] == "solved" and (planner.startswith("irsc-") or args.validate_peers):
