@@ -16,6 +16,7 @@ exported with `irsc pddl export`:
     irsc-astar-hmax      irsc plan D P --search astar --heuristic hmax (admissible)
     fd-lama-first        fast-downward.py --alias lama-first --plan-file F D P
     fd-astar-lmcut       fast-downward.py --plan-file F D P --search "astar(lmcut())"
+    fd-astar-blind       ... --search "astar(blind())" (exported tasks only: lmcut rejects axioms)
     pyperplan-gbf-hff    pyperplan -s gbf -H hff D P
     pyperplan-astar-hff  pyperplan -s astar -H hff D P
 
@@ -54,15 +55,22 @@ PLANNERS = [
     "irsc-astar-hmax",
     "fd-lama-first",
     "fd-astar-lmcut",
+    "fd-astar-blind",
     "pyperplan-gbf-hff",
     "pyperplan-astar-hff",
 ]
+
+# Fast Downward's translator turns the exported tasks' quantified and negated preconditions into
+# axioms, which lmcut rejects; blind A* accepts them and is still optimal, so it is the optimal
+# oracle there. On the IPC set lmcut never needs it, so it only runs on the exported tasks.
+EXPORT_ONLY = {"fd-astar-blind"}
 
 # Pairs compared in the ratio table: each irsc configuration against the peers' closest one.
 PAIRS = [
     ("irsc-gbfs-hff", "fd-lama-first"),
     ("irsc-gbfs-hff", "pyperplan-gbf-hff"),
     ("irsc-astar-hmax", "fd-astar-lmcut"),
+    ("irsc-astar-hmax", "fd-astar-blind"),
     ("irsc-astar-hmax", "pyperplan-astar-hff"),
 ]
 
@@ -379,7 +387,8 @@ def planner_command(planner, task, rundir, tools, irsc):
         if planner == "fd-lama-first":
             command = base + ["--alias", "lama-first", "--plan-file", plan, domain, problem]
         else:
-            command = base + ["--plan-file", plan, domain, problem, "--search", "astar(lmcut())"]
+            heuristic = planner.split("-")[2]
+            command = base + ["--plan-file", plan, domain, problem, "--search", f"astar({heuristic}())"]
         return command, plan, None
     # pyperplan writes PROBLEM.soln beside the problem, so it gets a private copy of both files;
     # and it validates its plan itself when a `validate` binary is on PATH, which would add VAL's
@@ -529,13 +538,16 @@ def cross_checks(runs, reference):
             elif planner.startswith("irsc-") and val["value"] is not None and record["cost"] != val["value"]:
                 flag("val-cost", task, f"{planner} reports cost {record['cost']}, VAL computes {val['value']}")
         optimum = None
-        fd_star = runs_here.get("fd-astar-lmcut")
-        if fd_star and fd_star["outcome"] == "solved":
-            optimum = (fd_star["cost"], "Fast Downward astar(lmcut())")
+        for planner in ("fd-astar-blind", "fd-astar-lmcut"):
+            fd_star = runs_here.get(planner)
+            if fd_star and fd_star["outcome"] == "solved":
+                if optimum and optimum[0] != fd_star["cost"]:
+                    flag("optimal-cost", task, f"Fast Downward A* costs differ: {optimum[1]} {optimum[0]}, {planner} {fd_star['cost']}")
+                optimum = (fd_star["cost"], f"Fast Downward {planner}")
         ref = reference.get((task[1], task[2])) if task[0] == "ipc" else None
         if ref and ref[0] is not None:
             if optimum and optimum[0] != ref[0]:
-                flag("reference", task, f"Fast Downward astar(lmcut()) cost {optimum[0]} but REFERENCE.tsv optimum {ref[0]}")
+                flag("reference", task, f"{optimum[1]} cost {optimum[0]} but REFERENCE.tsv optimum {ref[0]}")
             optimum = optimum or (ref[0], "REFERENCE.tsv")
         irsc_star = runs_here.get("irsc-astar-hmax")
         if optimum and irsc_star and irsc_star["outcome"] == "solved" and irsc_star["cost"] != optimum[0]:
@@ -593,6 +605,8 @@ def markdown(runs, tasks, planners, checks, meta):
     lines.append("|---|---|---|---|---|---|---|---|")
     for group in order:
         for planner in planners:
+            if planner in EXPORT_ONLY and group[0] != "export":
+                continue
             records = groups.get(group, {}).get(planner, [])
             solved = [record for record in records if record["outcome"] == "solved"]
             times = [record["seconds"] for record in solved]
@@ -627,7 +641,7 @@ def markdown(runs, tasks, planners, checks, meta):
             lines.append(f"| {group[0]} | {group[1]} | " + " | ".join(cells) + " |")
         lines.append("| all | all | " + " | ".join(fmt_ratio(overall[pair]) for pair in pairs) + " |")
         lines.append("")
-    if "irsc-gbfs-hff" in planners and "fd-lama-first" in planners:
+    if "irsc-gbfs-hff" in planners and "fd-lama-first" in planners and any(("ipc", d) in groups for d in COVERAGE_DOMAINS):
         lines.append("Coverage target (irsc ≥ Fast Downward lama-first), best irsc configuration:")
         lines.append("")
         lines.append("| domain | irsc gbfs+hff | irsc A* h_max | FD lama-first | met |")
@@ -703,8 +717,9 @@ def parse_args(argv):
     parser.add_argument("--ipc", help="the IPC benchmark folder (default ../shared/benchmarks/ipc)")
     parser.add_argument("--irsc", help="use this irsc binary instead of building it")
     parser.add_argument("--venv", default=os.path.join(ROOT, "target", "bench-venv"))
-    parser.add_argument("--workdir", default=os.path.join(ROOT, "target", "bench-planners"),
-                        help="run folders (plans, logs) and exported tasks")
+    parser.add_argument("--workdir",
+                        help="run folders (plans, logs) and exported tasks (default target/bench-planners, "
+                             "target/bench-smoke with --smoke)")
     parser.add_argument("--out", help="raw results as JSON (default WORKDIR/results.json)")
     parser.add_argument("--markdown", help="also write the Markdown report here")
     parser.add_argument("--resume", action="store_true", help="keep runs already in --out with the same limit")
@@ -715,7 +730,8 @@ def parse_args(argv):
     args = parser.parse_args(argv)
     if args.smoke:
         args.domains, args.limit, args.time_limit, args.no_export = "gripper", 2, 5.0, True
-        args.workdir = os.path.join(ROOT, "target", "bench-smoke")
+    if args.workdir is None:
+        args.workdir = os.path.join(ROOT, "target", "bench-smoke" if args.smoke else "bench-planners")
     args.out = args.out or os.path.join(args.workdir, "results.json")
     return args
 
@@ -763,15 +779,18 @@ def main(argv):
         "jobs": args.jobs,
         "ipc": root,
     }
-    todo, runs = [], dict(previous)
+    todo, runs, planned = [], dict(previous), 0
     for task in tasks:
         for planner in planners:
+            if planner in EXPORT_ONLY and task["suite"] != "export":
+                continue
+            planned += 1
             old = previous.get((task["suite"], task["domain"], task["problem"], planner))
             if old and old.get("time_limit") == args.time_limit and planner not in rerun:
                 continue
             todo.append((planner, task))
-    say(f"{len(tasks)} problems × {len(planners)} planners: {len(todo)} runs to do "
-        f"({len(tasks) * len(planners) - len(todo)} kept from {args.out})")
+    say(f"{len(tasks)} problems, {len(planners)} planners: {len(todo)} runs to do "
+        f"({planned - len(todo)} kept from {args.out})")
 
     lock = threading.Lock()
     done = [0]
