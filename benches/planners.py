@@ -403,6 +403,17 @@ def planner_command(planner, task, rundir, tools, irsc):
     return command, local_problem + ".soln", env
 
 
+def irsc_complaint(text):
+    """The first diagnostic of irsc's JSON output as `CODE message`, else the first line."""
+    try:
+        diags = json.loads(text)
+    except ValueError:
+        return first_line(text)
+    if isinstance(diags, list) and diags and isinstance(diags[0], dict):
+        return f"{diags[0].get('code', '')} {diags[0].get('message', '')}".strip()[:200]
+    return first_line(text)
+
+
 def classify(planner, measured, rundir, plan_path):
     """Outcome (solved, unsolvable, timeout, memory, incomplete, error), cost and plan."""
     stdout = read(os.path.join(rundir, "stdout.txt"))
@@ -428,7 +439,7 @@ def classify(planner, measured, rundir, plan_path):
         elif code == 4:
             result["outcome"] = "budget"
         else:
-            result["detail"] = f"exit {code}: {first_line(stderr) or first_line(stdout)}"
+            result["detail"] = f"exit {code}: {irsc_complaint(stderr) or irsc_complaint(stdout)}"
         return result
     if planner.startswith("fd-"):
         plans = sorted(name for name in os.listdir(rundir) if name.startswith("plan.txt"))
@@ -672,7 +683,7 @@ def markdown(runs, tasks, planners, checks, meta):
         lines.append("")
         lines.append("Runs that ended in an error (planner: message, how many):")
         for (planner, detail), records in sorted(errors.items()):
-            lines.append(f"- {planner}: `{detail}` ({len(records)} runs, e.g. {records[0]['domain']}/{records[0]['problem']})")
+            lines.append(f"- {planner}: {detail} ({len(records)} runs, e.g. {records[0]['domain']}/{records[0]['problem']})")
     return "\n".join(lines) + "\n"
 
 
