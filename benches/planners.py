@@ -41,6 +41,7 @@ import signal
 import statistics
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -253,15 +254,20 @@ def pddl_header(path):
     return None
 
 
-def export_tasks(irsc, workdir, limit):
-    """Export the bundled tasks with `irsc pddl export --all-members` and list the PDDL pairs."""
+def export_tasks(irsc, export_dir, limit):
+    """Export the bundled tasks with `irsc pddl export --all-members` and list the PDDL pairs.
+
+    The export folder lies outside the checkout on purpose: `irsc plan` looks for bundled rules
+    (`rules/<domain>.irs`) in the ancestors of the domain's folder, and the repository's rules name
+    auxiliary objects that the exported PDDL does not declare.
+    """
     if not irsc_has(irsc, "pddl", "export"):
         say("skipping the exported bundled tasks: this irsc has no `irsc pddl export` yet")
         return []
     tasks = []
     for task in BUNDLED:
         source = os.path.join(ROOT, "domains", task)
-        out = os.path.join(workdir, "export", task)
+        out = os.path.join(export_dir, task)
         shutil.rmtree(out, ignore_errors=True)
         os.makedirs(out)
         command = [irsc, "pddl", "export", os.path.join(source, "domain.irsd"),
@@ -496,9 +502,10 @@ def validate(tools, task, plan_path, rundir):
     valid = completed.returncode == 0 and "Plan valid" in completed.stdout
     detail = ""
     if not valid:
+        words = ("unsatisfied", "failed", "error", "unknown", "invalid", "bad")
         advice = [line.strip() for line in completed.stdout.splitlines()
-                  if "unsatisfied" in line.lower() or "failed" in line.lower() or "error" in line.lower()]
-        detail = (advice[0] if advice else first_line(completed.stdout))[:200]
+                  if any(word in line.lower() for word in words) and not line.startswith("Errors:")]
+        detail = ("; ".join(advice[:2]) if advice else first_line(completed.stdout))[:200]
     return {"valid": valid, "value": value, "detail": detail}
 
 
@@ -738,6 +745,8 @@ def parse_args(argv):
     parser.add_argument("--no-ipc", action="store_true", help="only the exported bundled tasks")
     parser.add_argument("--no-export", action="store_true", help="skip the exported bundled tasks")
     parser.add_argument("--export-limit", type=int, default=0, help="first N exported members per task (default: all)")
+    parser.add_argument("--export-dir", default=os.path.join(tempfile.gettempdir(), "irs-bench-export"),
+                        help="where the bundled tasks are exported (outside the checkout; default TMP/irs-bench-export)")
     parser.add_argument("--ipc", help="the IPC benchmark folder (default ../shared/benchmarks/ipc)")
     parser.add_argument("--irsc", help="use this irsc binary instead of building it")
     parser.add_argument("--venv", default=os.path.join(ROOT, "target", "bench-venv"))
@@ -783,7 +792,7 @@ def main(argv):
         domains = [name.strip() for name in args.domains.split(",")] if args.domains else None
         tasks += ipc_tasks(root, domains, args.limit)
     if not args.no_export:
-        tasks += export_tasks(irsc, args.workdir, args.export_limit)
+        tasks += export_tasks(irsc, args.export_dir, args.export_limit)
     reference = reference_costs(root)
 
     previous = {}
