@@ -21,8 +21,8 @@ exported with `irsc pddl export`:
     pyperplan-astar-hff  pyperplan -s astar -H hff D P
 
 Every time is the whole process (start to exit, as a user sees it); peak memory is the largest
-resident set of the process and of every descendant it waited for (`os.wait4`, so Fast
-Downward's translator and search processes count). Cross-checks: VAL accepts every irsc plan and
+resident set of the process and of every descendant it waited for (GNU time's %M where
+/usr/bin/time exists, else `os.wait4`, which is floored at this driver's own resident set). Cross-checks: VAL accepts every irsc plan and
 agrees with its cost; irsc A* cost equals Fast Downward astar(lmcut()) cost where both solve and
 the optimum in REFERENCE.tsv where it is known; no plan is cheaper than a known optimum; irsc
 never proves unsolvable what another planner solved. Disagreements are printed on stderr and,
@@ -327,12 +327,22 @@ def first_line(text):
     return ""
 
 
+# A child forked from this driver starts from the driver's own memory, and Linux carries that
+# high-water mark across exec into the child's ru_maxrss, so `os.wait4` alone cannot report a peak
+# below the driver's resident set (about 14-30 MiB). GNU time forks the planner from its own small
+# process and reports that child's peak, so it is used where it exists.
+GNU_TIME = "/usr/bin/time" if os.access("/usr/bin/time", os.X_OK) else None
+
+
 def run_limited(command, cwd, limit, env=None):
     """Run `command` in its own session; kill the whole session at `limit` seconds.
 
     Returns the exit code (negative: killed by that signal), whether the limit struck, the wall
     time, the CPU time and the peak RSS in KiB of the process and its waited-for descendants.
     """
+    rss_file = os.path.join(cwd, "rss.txt")
+    if GNU_TIME:
+        command = [GNU_TIME, "-f", "%M", "-o", rss_file, *command]
     lock = threading.Lock()
     state = {"done": False, "killed": False}
     with open(os.path.join(cwd, "stdout.txt"), "wb") as out, open(os.path.join(cwd, "stderr.txt"), "wb") as err:
@@ -360,12 +370,18 @@ def run_limited(command, cwd, limit, env=None):
     code = os.waitstatus_to_exitcode(status)
     # The Popen object did not reap the child itself; tell it the process is gone.
     proc.returncode = code
+    peak, source = usage.ru_maxrss, "wait4"
+    if GNU_TIME:
+        numbers = [line.strip() for line in read(rss_file).splitlines() if line.strip().isdigit()]
+        if numbers:
+            peak, source = int(numbers[-1]), "time"
     return {
         "exit": code,
         "timeout": state["killed"] or wall > limit,
         "seconds": round(wall, 4),
         "cpu_seconds": round(usage.ru_utime + usage.ru_stime, 4),
-        "peak_rss_kib": usage.ru_maxrss,
+        "peak_rss_kib": peak,
+        "rss_source": source,
     }
 
 
@@ -620,6 +636,9 @@ def markdown(runs, tasks, planners, checks, meta):
     lines.append(f"Time limit {meta['time_limit']} s per run, {meta['jobs']} job(s) at a time; "
                  f"times are whole-process wall times over the solved problems, peak RSS the median "
                  f"over the solved problems (max in brackets).")
+    if any(record.get("rss_source", "wait4") != "time" for record in runs if record["planner"] in planners):
+        lines.append("Some peak RSS figures come from `os.wait4` alone (no GNU time): those are floored at the "
+                     "driver's own resident set (14–30 MiB), so small values are not resolved.")
     lines.append("")
     lines.append("| suite | domain | planner | solved | not solved | median time | min–max | peak RSS |")
     lines.append("|---|---|---|---|---|---|---|---|")
