@@ -59,6 +59,31 @@ pub fn parse_problem(file: &Arc<SourceFile>) -> Parsed<ast::ProblemFile> {
     Parsed { ast, diags: cx.diags }
 }
 
+/// The PDDL file's own spelling of every name `map_name` changes (`slow0-0` for `slow0_0`),
+/// keyed by our identifier, so that plans are written back in the names Fast Downward and VAL
+/// expect. Atoms are read as the reader reads them (lowercased); a file that does not read gives
+/// an empty table.
+pub fn original_names(file: &Arc<SourceFile>) -> std::collections::BTreeMap<String, String> {
+    let mut table = std::collections::BTreeMap::new();
+    let mut diags = Vec::new();
+    let mut stack: Vec<&Sexp> = Vec::new();
+    let tree = sexp::read(file, &mut diags).unwrap_or_default();
+    stack.extend(tree.iter());
+    while let Some(item) = stack.pop() {
+        match item {
+            Sexp::Atom(text, _) => {
+                let original = text.to_ascii_lowercase();
+                let mapped = map_name(&original);
+                if mapped != original && !original.starts_with('?') && !original.starts_with(':') {
+                    table.entry(mapped).or_insert(original);
+                }
+            }
+            Sexp::List(items, _) => stack.extend(items.iter()),
+        }
+    }
+    table
+}
+
 /// True if the path names a PDDL file (`.pddl`, any case).
 pub fn is_pddl_path(path: &str) -> bool {
     std::path::Path::new(path).extension().is_some_and(|ext| ext.eq_ignore_ascii_case("pddl"))

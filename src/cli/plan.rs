@@ -131,7 +131,8 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
                     ExitStatus::Error
                 })?;
             }
-            let text = plan_text(&chained.plan, chained.cost, planned.unit_cost);
+            let steps: Vec<Step> = chained.plan.iter().map(|step| task.output_step(step)).collect();
+            let text = plan_text(&steps, chained.cost, planned.unit_cost);
             irs::driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
                 error(&failure.to_string());
                 ExitStatus::Error
@@ -222,7 +223,7 @@ impl Report<'_> {
                                 .unwrap_or_default(),
                             _ => String::new(),
                         };
-                        let line = format!("  {number:>4}. {:<40}{share}", step.text());
+                        let line = format!("  {number:>4}. {:<40}{share}", self.task.output_step(step).text());
                         text.push_str(line.trim_end());
                         text.push('\n');
                     }
@@ -303,8 +304,8 @@ impl Report<'_> {
             "decision": decision,
             "psi": self.planned.decision.psi.iter().map(|g| g.text.clone()).collect::<Vec<_>>(),
             "fallback": self.planned.fallback,
-            "phases": chained.phases.iter().map(phase_json).collect::<Vec<_>>(),
-            "plan": chained.plan.iter().map(Step::text).collect::<Vec<_>>(),
+            "phases": chained.phases.iter().map(|phase| phase_json(self.task, phase)).collect::<Vec<_>>(),
+            "plan": chained.plan.iter().map(|step| self.task.output_step(step).text()).collect::<Vec<_>>(),
             "cost": (chained.end == End::Found).then_some(chained.cost),
             "effort": {"reference": effort},
             "search": {
@@ -325,14 +326,14 @@ fn phase_title(phase: &chain::Phase) -> String {
     }
 }
 
-fn phase_json(phase: &chain::Phase) -> Value {
+fn phase_json(task: &Task, phase: &chain::Phase) -> Value {
     json!({
         "kind": phase.kind.as_str(),
         "object": phase.object,
         "goal": phase.goal,
         "actions": phase.actions,
         "outcome": phase.end.as_str(),
-        "plan": phase.plan.iter().map(Step::text).collect::<Vec<_>>(),
+        "plan": phase.plan.iter().map(|step| task.output_step(step).text()).collect::<Vec<_>>(),
         "cost": (phase.end == End::Found).then_some(phase.cost),
         "expanded": phase.stats.expanded,
         "generated": phase.stats.generated,

@@ -48,7 +48,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         ExitStatus::Error
     })?;
     let steps = match validate::parse_plan(&plan_text) {
-        Ok(steps) => steps,
+        Ok(steps) => steps.iter().map(|step| task.input_step(step)).collect::<Vec<_>>(),
         Err(failure) => {
             error(&format!("{}:{failure}", args.plan.display()));
             return Ok(ExitStatus::Findings);

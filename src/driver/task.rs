@@ -10,12 +10,14 @@
 //! Only errors stop a task from loading: warnings are `irsc check`'s business, and a plan for a
 //! domain with an unused predicate is still a plan.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::diag::Diag;
 use crate::driver::{embedded, load, Error, Input, Loaded};
 use crate::lower::{self, Instance, Lowered, ProblemInfo, Unit};
+use crate::plan::Step;
 use crate::source::{FileKind, SourceFile};
 use crate::syntax::ast;
 
@@ -44,9 +46,30 @@ pub struct Task {
     pub member: usize,
     /// The display path of the problem file.
     pub problem_path: String,
+    /// For PDDL inputs, the files' own spelling of each name the reader changed (see
+    /// [`crate::pddl::original_names`]); `None` for our languages.
+    pub pddl_names: Option<BTreeMap<String, String>>,
 }
 
 impl Task {
+    /// A plan step in the input's own names: as is for our languages, with the PDDL files'
+    /// spelling for PDDL inputs (what VAL and Fast Downward read).
+    pub fn output_step(&self, step: &Step) -> Step {
+        let Some(names) = &self.pddl_names else { return step.clone() };
+        let name = |n: &String| names.get(n).cloned().unwrap_or_else(|| n.clone());
+        Step { action: name(&step.action), args: step.args.iter().map(name).collect() }
+    }
+
+    /// A step read from a plan file in the input's own names, in the names planning uses (for
+    /// PDDL inputs, lowercased and mapped as the reader maps them).
+    pub fn input_step(&self, step: &Step) -> Step {
+        if self.pddl_names.is_none() {
+            return step.clone();
+        }
+        let name = |n: &String| crate::pddl::map_name(&n.to_ascii_lowercase());
+        Step { action: name(&step.action), args: step.args.iter().map(name).collect() }
+    }
+
     /// The chosen member.
     pub fn instance(&self) -> Option<&Instance> {
         self.lowered.problems.first().and_then(|problem| problem.instances.get(self.member))
@@ -56,7 +79,10 @@ impl Task {
     pub fn member_name(&self) -> String {
         match (self.instance(), self.lowered.problems.first()) {
             (Some(instance), _) if !instance.member.is_empty() => instance.member.clone(),
-            (_, Some(problem)) => problem.name.clone(),
+            (_, Some(problem)) => match &self.pddl_names {
+                Some(names) => names.get(&problem.name).cloned().unwrap_or_else(|| problem.name.clone()),
+                None => problem.name.clone(),
+            },
             _ => String::new(),
         }
     }
@@ -84,7 +110,10 @@ pub fn load_task(request: &Request) -> Result<Task, Failure> {
         Some((domain, problem)) => {
             let mut paths = vec![domain.clone(), problem.clone()];
             paths.extend(request.rules.iter().cloned());
-            (load(&paths)?, find_rules.then_some(domain.as_path()))
+            // A PDDL domain declares no auxiliary objects, so a rule file about them would only
+            // fail to resolve (an exported `serving` domain beside the bundled rules, say).
+            let pddl = crate::pddl::is_pddl_path(&domain.to_string_lossy());
+            (load(&paths)?, (find_rules && !pddl).then_some(domain.as_path()))
         }
         None => {
             let mut loaded = Loaded::default();
@@ -115,6 +144,7 @@ pub fn load_task(request: &Request) -> Result<Task, Failure> {
         lowered: inputs.lowered,
         member,
         problem_path,
+        pddl_names: inputs.pddl_names,
     })
 }
 
@@ -128,6 +158,8 @@ pub struct Inputs {
     pub problem_path: Option<String>,
     pub rules: Vec<(Arc<SourceFile>, ast::RuleFile)>,
     pub lowered: Lowered,
+    /// For PDDL inputs, the files' own spelling of the names the reader changed.
+    pub pddl_names: Option<BTreeMap<String, String>>,
 }
 
 /// Parses and lowers loaded files (`.pddl` through the PDDL reader). With `find_rules_near`
@@ -176,7 +208,14 @@ pub fn lower_inputs(loaded: Loaded, find_rules_near: Option<&Path>) -> Result<In
     if diags.iter().any(Diag::is_error) {
         return Err(Failure::Findings(diags));
     }
-    Ok(Inputs { domain_file, domain_ast, problem_path, rules: unit.rules, lowered })
+    let pddl_names = crate::pddl::is_pddl_path(&domain_file.path).then(|| {
+        let mut names = crate::pddl::original_names(&domain_file);
+        for (file, _) in &unit.problems {
+            names.extend(crate::pddl::original_names(file));
+        }
+        names
+    });
+    Ok(Inputs { domain_file, domain_ast, problem_path, rules: unit.rules, lowered, pddl_names })
 }
 
 /// `rules/<name>.irs` in the nearest ancestor of the domain file's folder that has one.

@@ -48,7 +48,7 @@ impl Sandbox {
     }
 
     /// The sorted names of every entry of a folder in the sandbox.
-    fn listing(&self, rel: &str) -> Vec<String> {
+    pub(crate) fn listing(&self, rel: &str) -> Vec<String> {
         let mut names: Vec<String> = std::fs::read_dir(self.dir.join(rel))
             .unwrap()
             .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
@@ -844,7 +844,8 @@ fn validate_and_plan_read_pddl_files() {
     sandbox.write("good.plan", "(pick ball1 a)\n(move a b)\n(drop ball1 b)\n");
     let run = sandbox.run(&["validate", "domain.pddl", "p1.pddl", "good.plan"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
-    assert_eq!(run.stdout, "plan valid for `mini_1`: 3 steps, cost 3\n");
+    // Names are shown as the PDDL file spells them.
+    assert_eq!(run.stdout, "plan valid for `mini-1`: 3 steps, cost 3\n");
     sandbox.write("bad.plan", "(move a b)\n(pick ball1 a)\n");
     let run = sandbox.run(&["validate", "domain.pddl", "p1.pddl", "bad.plan"]);
     assert_eq!(run.code, 1, "{}", run.snapshot());

@@ -324,3 +324,38 @@ fn plan_output_is_deterministic() {
     assert_eq!(first_json, second_json);
     assert_eq!(first_plan, second_plan);
 }
+
+/// PDDL names our identifiers cannot spell (`slow0-0`) are read as `slow0_0` but written back as
+/// the files spell them, so VAL and Fast Downward read irsc's plans, and irsc reads theirs.
+#[test]
+fn pddl_plans_use_the_pddl_files_own_names() {
+    let sandbox = Sandbox::new("plan-pddl-names");
+    let dir = root().join("../shared/benchmarks/ipc/elevators-opt08-strips");
+    let (domain, problem) = (dir.join("domain.pddl"), dir.join("p01.pddl"));
+    let (domain, problem) = (domain.to_str().unwrap(), problem.to_str().unwrap());
+    let run = sandbox.run(&["plan", domain, problem, "--search", "gbfs", "--plan-out", "p01.plan", "--format", "json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let value = json_of(&run.stdout);
+    assert_eq!(value["member"], "elevators-sequencedstrips-p8_3_1");
+    let text = sandbox.read("p01.plan");
+    assert!(text.contains(" slow0-0 ") && !text.contains("slow0_0"), "{text}");
+    assert!(text.ends_with(" (general cost)\n"), "{text}");
+    let check = sandbox.run(&["validate", domain, problem, "p01.plan"]);
+    assert_eq!(check.code, 0, "{}{}", check.stdout, check.stderr);
+}
+
+/// An exported domain beside the bundled rules (same domain name, no auxiliary declarations)
+/// plans without looking the rules up.
+#[test]
+fn a_pddl_domain_does_not_pick_up_bundled_rules() {
+    let sandbox = Sandbox::new("plan-pddl-rules");
+    sandbox.copy("domains/serving/domain.irsd");
+    sandbox.copy("domains/serving/serving.irsp");
+    sandbox.copy("rules/serving.irs");
+    let export =
+        sandbox.run(&["pddl", "export", "domains/serving/domain.irsd", "domains/serving/serving.irsp", "-o", "out"]);
+    assert_eq!(export.code, 0, "{}", export.stderr);
+    let problem = sandbox.listing("out").into_iter().find(|name| name != "domain.pddl").unwrap();
+    let run = sandbox.run(&["plan", "out/domain.pddl", &format!("out/{problem}")]);
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+}
