@@ -325,22 +325,41 @@ fn plan_output_is_deterministic() {
     assert_eq!(first_plan, second_plan);
 }
 
-/// PDDL names our identifiers cannot spell (`slow0-0`) are read as `slow0_0` but written back as
+/// A PDDL lift whose floors are named as elevators names its cars (`car0-0`): a `-` before a
+/// digit, which our identifiers cannot spell.
+const LIFT_DOMAIN: &str = "(define (domain lift-1)
+  (:requirements :strips :typing)
+  (:types car floor)
+  (:predicates (at ?c - car ?f - floor) (above ?f1 - floor ?f2 - floor))
+  (:action move-up
+    :parameters (?c - car ?f1 - floor ?f2 - floor)
+    :precondition (and (at ?c ?f1) (above ?f2 ?f1))
+    :effect (and (not (at ?c ?f1)) (at ?c ?f2))))
+";
+const LIFT_PROBLEM: &str = "(define (problem lift-p0_1) (:domain lift-1)
+  (:objects car0-0 - car f-0 f-1 f-2 - floor)
+  (:init (at car0-0 f-0) (above f-1 f-0) (above f-2 f-1))
+  (:goal (at car0-0 f-2)))
+";
+
+/// PDDL names our identifiers cannot spell (`car0-0`) are read as `car0_0` but written back as
 /// the files spell them, so VAL and Fast Downward read irsc's plans, and irsc reads theirs.
 #[test]
 fn pddl_plans_use_the_pddl_files_own_names() {
     let sandbox = Sandbox::new("plan-pddl-names");
-    let dir = root().join("../shared/benchmarks/ipc/elevators-opt08-strips");
-    let (domain, problem) = (dir.join("domain.pddl"), dir.join("p01.pddl"));
-    let (domain, problem) = (domain.to_str().unwrap(), problem.to_str().unwrap());
-    let run = sandbox.run(&["plan", domain, problem, "--search", "gbfs", "--plan-out", "p01.plan", "--format", "json"]);
+    sandbox.write("domain.pddl", LIFT_DOMAIN).write("p0.pddl", LIFT_PROBLEM);
+    let run = sandbox.run(&["plan", "domain.pddl", "p0.pddl", "--plan-out", "p0.plan", "--format", "json"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     let value = json_of(&run.stdout);
-    assert_eq!(value["member"], "elevators-sequencedstrips-p8_3_1");
-    let text = sandbox.read("p01.plan");
-    assert!(text.contains(" slow0-0 ") && !text.contains("slow0_0"), "{text}");
-    assert!(text.ends_with(" (general cost)\n"), "{text}");
-    let check = sandbox.run(&["validate", domain, problem, "p01.plan"]);
+    assert_eq!(value["member"], "lift-p0_1");
+    assert_eq!(value["plan"], serde_json::json!(["(move-up car0-0 f-0 f-1)", "(move-up car0-0 f-1 f-2)"]));
+    let text = sandbox.read("p0.plan");
+    assert_eq!(text, "(move-up car0-0 f-0 f-1)\n(move-up car0-0 f-1 f-2)\n; cost = 2 (unit cost)\n");
+    let check = sandbox.run(&["validate", "domain.pddl", "p0.pddl", "p0.plan"]);
+    assert_eq!(check.code, 0, "{}{}", check.stdout, check.stderr);
+    // A plan in upper case (PDDL is case-insensitive) reads too.
+    sandbox.write("upper.plan", "(MOVE-UP CAR0-0 F-0 F-1)\n(MOVE-UP CAR0-0 F-1 F-2)\n");
+    let check = sandbox.run(&["validate", "domain.pddl", "p0.pddl", "upper.plan"]);
     assert_eq!(check.code, 0, "{}{}", check.stdout, check.stderr);
 }
 
