@@ -44,3 +44,17 @@ pub fn lower_text(domain: &str, problem: &str) -> (DomainFile, Lowered) {
     assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
     (dast, lowered)
 }
+
+/// A PDDL lamp that a toggle turns on or off: a top-level conditional effect on each branch and
+/// an action cost of 2.
+pub const LAMP_DOMAIN: &str = "(define (domain lamp) (:requirements :strips :conditional-effects :action-costs)
+  (:predicates (on ?l) (broken ?l) (lamp ?l))
+  (:functions (total-cost))
+  (:action toggle :parameters (?l)
+    :precondition (and (lamp ?l) (not (broken ?l)))
+    :effect (and (when (on ?l) (not (on ?l))) (when (not (on ?l)) (on ?l)) (increase (total-cost) 2))))";
+
+/// Two lamps, `b` on: the goal turns `a` on and `b` off.
+pub const LAMP_PROBLEM: &str = "(define (problem p) (:domain lamp) (:objects a b)
+  (:init (lamp a) (lamp b) (on b) (= (total-cost) 0))
+  (:goal (and (on a) (not (on b)))) (:metric minimize (total-cost)))";

@@ -15,6 +15,8 @@ use irs::plan::Step;
 use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 
+use crate::common::{LAMP_DOMAIN, LAMP_PROBLEM};
+
 /// A domain with one problem, parsed and lowered without errors.
 struct Side {
     domain_file: Arc<SourceFile>,
@@ -265,15 +267,7 @@ fn names_are_lowercased_and_clashes_renamed() {
 
 #[test]
 fn imported_top_level_when_and_costs_round_trip() {
-    let domain = "(define (domain lamp) (:requirements :strips :conditional-effects :action-costs)
-      (:predicates (on ?l) (broken ?l) (lamp ?l))
-      (:functions (total-cost))
-      (:action toggle :parameters (?l)
-        :precondition (and (lamp ?l) (not (broken ?l)))
-        :effect (and (when (on ?l) (not (on ?l))) (when (not (on ?l)) (on ?l)) (increase (total-cost) 2))))";
-    let problem = "(define (problem p) (:domain lamp) (:objects a b)
-      (:init (lamp a) (lamp b) (on b) (= (total-cost) 0))
-      (:goal (and (on a) (not (on b)))) (:metric minimize (total-cost)))";
+    let (domain, problem) = (LAMP_DOMAIN, LAMP_PROBLEM);
     let first = import(domain, problem);
     let exported = export(&first);
     assert!(exported.text.contains("(when (on ?l) (not (on ?l)))"), "{}", exported.text);

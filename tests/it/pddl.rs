@@ -13,6 +13,8 @@ use irs::pddl;
 use irs::source::SourceFile;
 use irs::syntax::ast::{DomainItem, Effect};
 
+use crate::common::{LAMP_DOMAIN, LAMP_PROBLEM};
+
 /// The benchmarks sit beside the main checkout (`../shared`); from a worktree under /work/wt
 /// they are one level further up.
 const IPC: &[&str] = &["../shared/benchmarks/ipc", "../../shared/benchmarks/ipc"];
@@ -406,15 +408,7 @@ fn an_imported_ipc_task_validates_its_optimal_plan() {
 
 #[test]
 fn conditional_effects_and_costs_keep_their_pddl_meaning() {
-    let domain = "(define (domain lamp) (:requirements :strips :conditional-effects :action-costs)
-      (:predicates (on ?l) (broken ?l) (lamp ?l))
-      (:functions (total-cost))
-      (:action toggle :parameters (?l)
-        :precondition (and (lamp ?l) (not (broken ?l)))
-        :effect (and (when (on ?l) (not (on ?l))) (when (not (on ?l)) (on ?l)) (increase (total-cost) 2))))";
-    let problem = "(define (problem p) (:domain lamp) (:objects a b)
-      (:init (lamp a) (lamp b) (on b) (= (total-cost) 0))
-      (:goal (and (on a) (not (on b)))) (:metric minimize (total-cost)))";
+    let (domain, problem) = (LAMP_DOMAIN, LAMP_PROBLEM);
     // Both `when` conditions are read in the state before the action, so each toggle flips.
     assert_eq!(validate_pddl(domain, problem, "(toggle a)\n(toggle b)\n"), Ok(4.0));
     assert!(validate_pddl(domain, problem, "(toggle a)\n(toggle a)\n(toggle b)\n").is_err());
