@@ -45,6 +45,26 @@ pub fn lower_text(domain: &str, problem: &str) -> (DomainFile, Lowered) {
     (dast, lowered)
 }
 
+/// Reads a PDDL domain and problem from text and lowers them; the reader must report nothing and
+/// lowering no error.
+pub fn lower_pddl(domain: &str, problem: &str) -> (DomainFile, Lowered) {
+    let domain_file = SourceFile::new("d.pddl", domain);
+    let problem_file = SourceFile::new("p.pddl", problem);
+    let domain = irs::pddl::parse_domain(&domain_file);
+    let problem = irs::pddl::parse_problem(&problem_file);
+    let plain = irs::diag::render::plain;
+    assert!(domain.diags.is_empty() && problem.diags.is_empty(), "{}{}", plain(&domain.diags), plain(&problem.diags));
+    let domain_ast = domain.ast.unwrap();
+    let unit = Unit {
+        domain: Some((domain_file, domain_ast.clone())),
+        problems: vec![(problem_file, problem.ast.unwrap())],
+        rules: Vec::new(),
+    };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.iter().all(|d| !d.is_error()), "{}", plain(&lowered.diags));
+    (domain_ast, lowered)
+}
+
 /// A PDDL lamp that a toggle turns on or off: a top-level conditional effect on each branch and
 /// an action cost of 2.
 pub const LAMP_DOMAIN: &str = "(define (domain lamp) (:requirements :strips :conditional-effects :action-costs)

@@ -13,7 +13,7 @@ use irs::pddl;
 use irs::source::SourceFile;
 use irs::syntax::ast::{DomainItem, Effect};
 
-use crate::common::{LAMP_DOMAIN, LAMP_PROBLEM};
+use crate::common::{lower_pddl, LAMP_DOMAIN, LAMP_PROBLEM};
 
 /// The benchmarks sit beside the main checkout (`../shared`); from a worktree under /work/wt
 /// they are one level further up.
@@ -187,19 +187,7 @@ const ROADS_PROBLEM: &str = "(define (problem trip) (:domain roads) (:objects a 
 
 #[test]
 fn costs_read_from_static_functions_are_per_grounding() {
-    let domain_file = SourceFile::new("d.pddl", ROADS);
-    let problem_file = SourceFile::new("p.pddl", ROADS_PROBLEM);
-    let domain = pddl::parse_domain(&domain_file);
-    let problem = pddl::parse_problem(&problem_file);
-    assert!(domain.diags.is_empty() && problem.diags.is_empty(), "{}", plain(&domain.diags));
-    let domain_ast = domain.ast.unwrap();
-    let unit = Unit {
-        domain: Some((domain_file, domain_ast.clone())),
-        problems: vec![(problem_file, problem.ast.unwrap())],
-        rules: Vec::new(),
-    };
-    let lowered = lower_unit(&unit);
-    assert!(lowered.diags.iter().all(|d| !d.is_error()), "{}", plain(&lowered.diags));
+    let (domain_ast, lowered) = lower_pddl(ROADS, ROADS_PROBLEM);
     let instance = &lowered.problems[0].instances[0];
     let task = irs::plan::ground::ground(&domain_ast, &lowered.domain, instance).unwrap();
     let costs: Vec<(String, f64)> =
@@ -363,19 +351,7 @@ fn pddl_paths_are_recognised() {
 
 /// Reads a PDDL domain and problem from text, lowers them and validates `plan` (IPC plan format).
 fn validate_pddl(domain: &str, problem: &str, plan: &str) -> Result<f64, String> {
-    let domain_file = SourceFile::new("d.pddl", domain);
-    let problem_file = SourceFile::new("p.pddl", problem);
-    let domain = pddl::parse_domain(&domain_file);
-    let problem = pddl::parse_problem(&problem_file);
-    assert!(domain.diags.is_empty() && problem.diags.is_empty());
-    let domain_ast = domain.ast.unwrap();
-    let unit = Unit {
-        domain: Some((domain_file, domain_ast.clone())),
-        problems: vec![(problem_file, problem.ast.unwrap())],
-        rules: Vec::new(),
-    };
-    let lowered = lower_unit(&unit);
-    assert!(lowered.diags.iter().all(|d| !d.is_error()), "{}", plain(&lowered.diags));
+    let (domain_ast, lowered) = lower_pddl(domain, problem);
     let steps = irs::plan::validate::parse_plan(plan).unwrap();
     irs::plan::validate::validate(&domain_ast, &lowered.domain, &lowered.problems[0].instances[0], &steps)
         .map(|ok| ok.cost)
