@@ -14,6 +14,7 @@
 //! the same inputs give byte-identical outputs.
 
 pub mod check;
+pub mod cpg;
 pub mod decide;
 pub mod diag;
 pub mod driver;

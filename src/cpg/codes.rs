@@ -1,0 +1,56 @@
+//! Diagnostic codes of dataset files (E06xx): the JSON lines `irsc cpg` writes and `export` and
+//! `merge` read.
+
+use crate::diag::{Code, Severity};
+
+pub static INVALID_ROW: Code = Code {
+    code: "E0601",
+    name: "dataset-invalid-row",
+    severity: Severity::Error,
+    summary: "a line of a dataset file is not a dataset row",
+    why: "Every line of a dataset file is one JSON object with the fields docs/reference/dataset.md \
+          lists, as `irsc cpg` writes them. A line that is not JSON, or lacks a field, or has a \
+          field of the wrong kind, cannot be exported or merged; guessing what it meant would put \
+          a wrong row into the data a rule learner trusts.",
+    example: "{\"id\": \"serving/n=1,goal_at=counter,tray_at=counter\", \"label\": 1}",
+    fix: "# regenerate the file, or the rows, with irsc cpg",
+};
+
+pub static TORN_ROW: Code = Code {
+    code: "E0602",
+    name: "dataset-torn-row",
+    severity: Severity::Error,
+    summary: "a dataset file ends in the middle of a row",
+    why: "`irsc cpg` appends each row as one line ending in a newline. A last line without its \
+          newline is what a run killed while writing leaves behind: the row may be cut short, so \
+          it is not read. `irsc cpg --resume` with the same arguments removes the torn line and \
+          computes the row again.",
+    example: "{\"id\": \"serving/n=1,goal_at=counter,tray_at=counter\", \"seq\": 0, \"ta",
+    fix: "# irsc cpg DOMAIN FAMILY... -o FILE.jsonl --resume",
+};
+
+pub static CONFLICTING_ROWS: Code = Code {
+    code: "E0603",
+    name: "dataset-conflicting-rows",
+    severity: Severity::Error,
+    summary: "two dataset rows have the same id but different contents",
+    why: "A row's id names its scenario, and generation is deterministic, so two rows with one id \
+          are either copies (kept once) or come from runs with different inputs, seeds or effort \
+          kinds. Merging those would mix datasets silently.",
+    example: "# shard 1 of a run with --seed 0 and shard 2 of a run with --seed 1",
+    fix: "# merge the shards of one run: the same DOMAIN, FAMILY files and options in every shard",
+};
+
+pub static UNSUPPORTED_VERSION: Code = Code {
+    code: "E0604",
+    name: "dataset-unsupported-version",
+    severity: Severity::Error,
+    summary: "a dataset row has a schema version this irsc does not know",
+    why: "The meaning of a row's fields is fixed per schema version (docs/reference/dataset.md). \
+          A row from a newer irsc may use fields differently, so it is not read as if it were \
+          the version this irsc writes.",
+    example: "{\"id\": \"serving/n=1,goal_at=counter,tray_at=counter\", \"version\": 99, ...}",
+    fix: "# read the file with the irsc that wrote it, or regenerate it",
+};
+
+pub static ALL: &[&Code] = &[&INVALID_ROW, &TORN_ROW, &CONFLICTING_ROWS, &UNSUPPORTED_VERSION];

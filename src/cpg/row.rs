@@ -1,0 +1,171 @@
+//! One dataset row: a scenario, its two plans, their efforts and the label, as one JSON line.
+//!
+//! docs/reference/dataset.md is the schema's specification. The field order of [`Row`] is the
+//! order of the keys on the line, and [`Ordered`] keeps `params` and `features` in the order
+//! they were computed, so that a row written, read and written again is byte-identical.
+
+use std::fmt;
+
+use serde::de::{MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// The schema version written in every row; bumped when a field changes meaning.
+pub const VERSION: u32 = 1;
+
+/// One scenario of the counterfactual dataset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// `<problem>/<member>`, e.g. `serving/n=3,goal_at=dining,tray_at=counter`: stable across
+    /// runs, machines and versions, since it is built from names in the problem file only.
+    pub id: String,
+    /// The row's position in the run's enumeration (families in command-line order, members in
+    /// family order); `irsc cpg merge` restores this order from shards.
+    pub seq: u64,
+    /// The domain's name.
+    pub task: String,
+    /// The problem (family) name.
+    pub problem: String,
+    /// Parameter → value label, in declaration order.
+    pub params: Ordered<String>,
+    /// The auxiliary objects the `with` plan uses.
+    pub auxiliary: Vec<String>,
+    /// The initial state, one fact a line, as in the problem language: `on(kitchen_counter, obj0)`.
+    pub init: Vec<String>,
+    /// The goal conjunction; negative literals start with `not `.
+    pub goal: Vec<String>,
+    /// Named features in a fixed order: the reference schema's binary features first, then the
+    /// ones derived from the knowledge graph (see [`crate::cpg::features`]).
+    pub features: Ordered<Feature>,
+    /// `found`, `unsolvable` or `budget`, for the plan without and with the auxiliary objects.
+    pub outcome_without: String,
+    pub outcome_with: String,
+    /// The plans, one `(action arg ...)` per step; empty when no plan was found.
+    pub plan_without: Vec<String>,
+    pub plan_with: Vec<String>,
+    /// `None` when the corresponding plan was not found.
+    pub effort_without: Option<f64>,
+    pub effort_with: Option<f64>,
+    /// effort_with − effort_without (the thesis's individual treatment effect).
+    pub ite: Option<f64>,
+    /// 1 when the auxiliary objects lower the effort (ITE < 0, strictly), 0 otherwise; `None`
+    /// without both plans.
+    pub label: Option<u8>,
+    /// `reference` (the reference implementation's formulas) or `trajectory`.
+    pub effort_kind: String,
+    /// The search both plans were found with (`bfs`, `astar`, `gbfs`).
+    pub search: String,
+    pub seed: u64,
+    pub version: u32,
+}
+
+/// A feature's value: a fact that holds or not, or a measured number (a count, a distance in
+/// metres). JSON keeps them apart as `true`/`false` and numbers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Feature {
+    Binary(bool),
+    Number(f64),
+}
+
+impl Feature {
+    /// The value as a number: binary features are 0 or 1.
+    pub fn as_f64(self) -> f64 {
+        match self {
+            Feature::Binary(value) => f64::from(u8::from(value)),
+            Feature::Number(value) => value,
+        }
+    }
+}
+
+impl Serialize for Feature {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match *self {
+            Feature::Binary(value) => serializer.serialize_bool(value),
+            Feature::Number(value) => serializer.serialize_f64(value),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Feature {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct FeatureVisitor;
+        impl Visitor<'_> for FeatureVisitor {
+            type Value = Feature;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("true, false or a number")
+            }
+            fn visit_bool<E>(self, value: bool) -> Result<Feature, E> {
+                Ok(Feature::Binary(value))
+            }
+            fn visit_f64<E>(self, value: f64) -> Result<Feature, E> {
+                Ok(Feature::Number(value))
+            }
+            // Integral numbers arrive as integers; they stay numbers, never binary features.
+            #[allow(clippy::cast_precision_loss, reason = "counts are far below 2^53")]
+            fn visit_u64<E>(self, value: u64) -> Result<Feature, E> {
+                Ok(Feature::Number(value as f64))
+            }
+            #[allow(clippy::cast_precision_loss, reason = "counts are far below 2^53")]
+            fn visit_i64<E>(self, value: i64) -> Result<Feature, E> {
+                Ok(Feature::Number(value as f64))
+            }
+        }
+        deserializer.deserialize_any(FeatureVisitor)
+    }
+}
+
+/// A JSON object whose key order is kept, both ways: serde_json's own map sorts its keys.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Ordered<V>(pub Vec<(String, V)>);
+
+impl<V> Ordered<V> {
+    pub fn get(&self, key: &str) -> Option<&V> {
+        self.0.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &V)> {
+        self.0.iter().map(|(k, v)| (k.as_str(), v))
+    }
+}
+
+impl<V: Serialize> Serialize for Ordered<V> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (key, value) in &self.0 {
+            map.serialize_entry(key, value)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for Ordered<V> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct OrderedVisitor<V>(std::marker::PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> Visitor<'de> for OrderedVisitor<V> {
+            type Value = Ordered<V>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("an object")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<Ordered<V>, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(entry) = access.next_entry::<String, V>()? {
+                    entries.push(entry);
+                }
+                Ok(Ordered(entries))
+            }
+        }
+        deserializer.deserialize_map(OrderedVisitor(std::marker::PhantomData))
+    }
+}
+
+impl Row {
+    /// The row as one line of JSON, without the newline.
+    pub fn to_line(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
+    }
+
+    /// Reads one line written by [`Row::to_line`].
+    pub fn from_line(line: &str) -> Result<Row, serde_json::Error> {
+        serde_json::from_str(line)
+    }
+}

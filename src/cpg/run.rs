@@ -1,0 +1,227 @@
+//! Generating rows: both plans of a scenario, their efforts and the label, on a thread pool,
+//! handed to the caller in enumeration order.
+//!
+//! ```text
+//!  scenario ─┬─► plan_member(never)  ─► effort_without ─┐
+//!            └─► plan_member(always) ─► effort_with ────┴─► ITE = with − without ─► label = ITE < 0
+//! ```
+//!
+//! Workers take scenarios in order from a shared counter, so the rows finished at any moment
+//! are close to a prefix of the enumeration; the caller receives them strictly in order. That
+//! is what makes the output byte-identical for any `--jobs`, and a resumed run's file equal to
+//! an uninterrupted one.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+use crate::cpg::features::features;
+use crate::cpg::row::{Ordered, Row, VERSION};
+use crate::decide::Strategy;
+use crate::lower::family::Instance;
+use crate::lower::problem::ProblemInfo;
+use crate::lower::Domain;
+use crate::plan::chain::End;
+use crate::plan::effort::{self, EffortError};
+use crate::plan::member::{plan_member, PlanError, Planned};
+use crate::plan::search::{Algorithm, Options};
+use crate::syntax::ast;
+
+/// The domain every scenario of a run belongs to.
+#[derive(Clone, Copy, Debug)]
+pub struct Inputs<'a> {
+    pub domain_ast: &'a ast::DomainFile,
+    pub domain: &'a Domain,
+}
+
+/// One member of a family, at its position in the run.
+#[derive(Clone, Copy, Debug)]
+pub struct Scenario<'a> {
+    pub seq: u64,
+    pub problem: &'a str,
+    pub instance: &'a Instance,
+}
+
+impl Scenario<'_> {
+    /// The row id: `<problem>/<member>`, or the problem's name for a problem without parameters.
+    pub fn id(&self) -> String {
+        if self.instance.member.is_empty() {
+            self.problem.to_string()
+        } else {
+            format!("{}/{}", self.problem, self.instance.member)
+        }
+    }
+}
+
+/// How the rows are computed; all of it is recorded in every row.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// The search both plans use; breadth-first search by default, as in the reference, whose
+    /// effort formulas assume the plans it finds first.
+    pub search: Options,
+    /// Recorded in every row. Reference effort draws no random numbers, so it changes nothing
+    /// else; it is the seed of the stochastic parts to come (trajectory effort).
+    pub seed: u64,
+}
+
+/// Every member of the families, in order, numbered across families.
+pub fn scenarios<'a>(families: &[&'a ProblemInfo]) -> Vec<Scenario<'a>> {
+    let mut out = Vec::new();
+    for family in families {
+        for instance in &family.instances {
+            out.push(Scenario { seq: out.len() as u64, problem: &family.name, instance });
+        }
+    }
+    out
+}
+
+/// The scenarios of shard `index` of `count` (1-based): every `count`-th one, so that shards of a
+/// family whose members grow in size get equal shares of the work.
+pub fn shard<'a>(scenarios: &[Scenario<'a>], index: u64, count: u64) -> Vec<Scenario<'a>> {
+    scenarios.iter().filter(|s| count > 0 && s.seq % count == index.saturating_sub(1)).copied().collect()
+}
+
+/// Why a scenario has no row.
+#[derive(Debug)]
+pub enum RowError {
+    /// The member cannot be planned at all, or a plan failed validation.
+    Plan { id: String, error: PlanError },
+    /// A plan was found but its reference effort cannot be computed.
+    Effort { id: String, error: EffortError },
+}
+
+impl fmt::Display for RowError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RowError::Plan { id, error } => write!(f, "cannot plan `{id}`: {error}"),
+            RowError::Effort { id, error } => write!(f, "cannot compute the effort of `{id}` ({}): {error}", error.code()),
+        }
+    }
+}
+
+/// The name of a search algorithm as `--search` spells it.
+pub fn algorithm_name(algorithm: Algorithm) -> &'static str {
+    match algorithm {
+        Algorithm::Bfs => "bfs",
+        Algorithm::Astar => "astar",
+        Algorithm::Gbfs => "gbfs",
+    }
+}
+
+/// Computes one scenario's row: the plan without the auxiliary objects (strategy `never`), the
+/// plan with all of them (strategy `always`, Ψ chained), both reference efforts, ITE and label.
+pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> Result<Row, RowError> {
+    let id = scenario.id();
+    let instance = scenario.instance;
+    let plan = |strategy| {
+        plan_member(inputs.domain_ast, inputs.domain, &[], instance, strategy, &settings.search)
+            .map_err(|error| RowError::Plan { id: id.clone(), error })
+    };
+    let without = plan(Strategy::Never)?;
+    let with = plan(Strategy::Always)?;
+    let effort_of = |planned: &Planned| -> Result<Option<f64>, RowError> {
+        if planned.chained.end != End::Found {
+            return Ok(None);
+        }
+        effort::reference(instance, &planned.chained.plan)
+            .map(Some)
+            .map_err(|error| RowError::Effort { id: id.clone(), error })
+    };
+    let effort_without = effort_of(&without)?;
+    let effort_with = effort_of(&with)?;
+    let ite = effort_with.zip(effort_without).map(|(w, wo)| w - wo);
+    let auxiliary: Vec<String> = with.decision.used().map(|d| d.object.clone()).collect();
+    let steps = |planned: &Planned| planned.chained.plan.iter().map(|step| step.text()).collect();
+    Ok(Row {
+        id: id.clone(),
+        seq: scenario.seq,
+        task: inputs.domain.name.clone(),
+        problem: scenario.problem.to_string(),
+        params: Ordered(instance.params.clone()),
+        features: features(inputs.domain_ast, inputs.domain, instance, &auxiliary),
+        auxiliary,
+        init: instance.init.iter().map(|fact| fact.text()).collect(),
+        goal: instance
+            .goal
+            .iter()
+            .map(|literal| if literal.positive { literal.atom.text() } else { format!("not {}", literal.atom.text()) })
+            .collect(),
+        outcome_without: without.chained.end.as_str().to_string(),
+        outcome_with: with.chained.end.as_str().to_string(),
+        plan_without: steps(&without),
+        plan_with: steps(&with),
+        effort_without,
+        effort_with,
+        ite,
+        label: ite.map(|ite| u8::from(ite < 0.0)),
+        effort_kind: "reference".into(),
+        search: algorithm_name(settings.search.algorithm).into(),
+        seed: settings.seed,
+        version: VERSION,
+    })
+}
+
+/// Why a run stopped early.
+#[derive(Debug)]
+pub enum GenerateError<E> {
+    /// A scenario has no row; rows before it in the enumeration have been handed over.
+    Row(RowError),
+    /// The caller's sink refused a row.
+    Sink(E),
+    /// The thread pool could not be built.
+    Pool(String),
+}
+
+/// Computes the rows of `todo` on `jobs` threads and hands each to `sink` in the order of
+/// `todo`. The first error stops the run: workers finish the scenario they are on and take no
+/// new one.
+pub fn generate<E: Send>(
+    inputs: Inputs<'_>,
+    todo: &[Scenario<'_>],
+    settings: &Settings,
+    jobs: usize,
+    mut sink: impl FnMut(Row) -> Result<(), E>,
+) -> Result<(), GenerateError<E>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .thread_name(|i| format!("irsc-cpg-{i}"))
+        .build()
+        .map_err(|error| GenerateError::Pool(error.to_string()))?;
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let (sender, receiver) = mpsc::channel::<(usize, Result<Row, RowError>)>();
+    std::thread::scope(|scope| {
+        let (next, stop) = (&next, &stop);
+        scope.spawn(move || {
+            let sender = sender;
+            pool.broadcast(|_| {
+                while !stop.load(Ordering::Relaxed) {
+                    let index = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(scenario) = todo.get(index) else { break };
+                    if sender.send((index, row(inputs, scenario, settings))).is_err() {
+                        break;
+                    }
+                }
+            });
+        });
+        // Rows arrive in any order; they leave in enumeration order.
+        let mut pending = BTreeMap::new();
+        let mut wanted = 0;
+        let result = (|| {
+            for (index, result) in &receiver {
+                pending.insert(index, result);
+                while let Some(result) = pending.remove(&wanted) {
+                    wanted += 1;
+                    sink(result.map_err(GenerateError::Row)?).map_err(GenerateError::Sink)?;
+                }
+            }
+            Ok(())
+        })();
+        if result.is_err() {
+            stop.store(true, Ordering::Relaxed);
+        }
+        drop(receiver);
+        result
+    })
+}
