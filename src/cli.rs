@@ -2,11 +2,13 @@
 //! the subcommands (one file each under `cli/`).
 
 mod check;
+mod cpg;
 mod explain;
 mod fmt;
 mod kg;
 mod pddl;
 mod plan;
+mod search;
 mod validate;
 
 use std::io::{IsTerminal, Write};
@@ -75,6 +77,9 @@ pub enum Command {
     Validate(validate::Args),
     /// PDDL interchange: `irsc pddl export DOMAIN [PROBLEM] -o DIR`.
     Pddl(pddl::Args),
+    /// Counterfactual Plan Generation: plan every scenario without and with the auxiliary
+    /// objects, and write their efforts and labels as a dataset (`export`, `merge` convert it).
+    Cpg(cpg::Args),
 }
 
 /// Runs `irsc` with the process's arguments.
@@ -96,6 +101,7 @@ pub fn main() -> ExitStatus {
         Command::Plan(args) => plan::run(&ctx, args),
         Command::Validate(args) => validate::run(&ctx, args),
         Command::Pddl(args) => pddl::run(&ctx, args),
+        Command::Cpg(args) => cpg::run(&ctx, args),
     }
 }
 

@@ -1,7 +1,6 @@
 //! `irsc plan DOMAIN PROBLEM`: decide the auxiliary objects, chain Ψ, print the validated plan.
 
 use std::path::PathBuf;
-use std::time::Duration;
 
 use clap::ValueEnum;
 use serde_json::{json, Value};
@@ -11,10 +10,11 @@ use irs::driver::task::{Request, Task};
 use irs::plan::chain::{self, End};
 use irs::plan::effort::{self, Breakdown, EffortError};
 use irs::plan::member::{self, PlanError, Planned};
-use irs::plan::search::{Algorithm, Heuristic, Options};
+use irs::plan::search::{Algorithm, Options};
 use irs::plan::validate::{cost_text, plan_text};
 use irs::plan::Step;
 
+use crate::cli::search::SearchArgs;
 use crate::cli::{error, finish, load_task, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
@@ -43,22 +43,8 @@ pub struct Args {
     #[arg(long, value_name = "NAME=VALUE,...")]
     pub scenario: Option<String>,
 
-    /// Breadth-first search (the thesis's; it reproduces the reference's plans), A* or greedy
-    /// best-first.
-    #[arg(long, value_enum, default_value_t = SearchArg::Bfs)]
-    pub search: SearchArg,
-
-    /// The heuristic of `astar` (default `hmax`, admissible) and `gbfs` (default `hff`).
-    #[arg(long, value_enum)]
-    pub heuristic: Option<HeuristicArg>,
-
-    /// Give up after expanding this many nodes (all sub-problems together).
-    #[arg(long, value_name = "N")]
-    pub budget_nodes: Option<u64>,
-
-    /// Give up after this many seconds of search (all sub-problems together).
-    #[arg(long, value_name = "SECONDS")]
-    pub budget_time: Option<f64>,
+    #[command(flatten)]
+    pub search: SearchArgs,
 
     /// Also write the plan in the IPC format VAL reads (one `(action arg ...)` a line).
     #[arg(long, value_name = "FILE")]
@@ -72,27 +58,12 @@ pub enum StrategyArg {
     Always,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SearchArg {
-    Bfs,
-    Astar,
-    Gbfs,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum HeuristicArg {
-    Blind,
-    Hmax,
-    Hadd,
-    Hff,
-}
-
 pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
     finish(run_inner(ctx, args))
 }
 
 fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
-    let options = search_options(&args)?;
+    let options = args.search.options()?;
     let request = Request {
         files: args.domain.clone().zip(args.problem.clone()),
         rules: args.rules.clone(),
@@ -150,36 +121,6 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         End::Unsolvable => ExitStatus::NoPlan,
         End::Budget => ExitStatus::Budget,
     })
-}
-
-fn search_options(args: &Args) -> Result<Options, ExitStatus> {
-    let algorithm = match args.search {
-        SearchArg::Bfs => Algorithm::Bfs,
-        SearchArg::Astar => Algorithm::Astar,
-        SearchArg::Gbfs => Algorithm::Gbfs,
-    };
-    let heuristic = match (args.search, args.heuristic) {
-        (SearchArg::Bfs, Some(_)) => {
-            error("`--heuristic` has no effect with `--search bfs`; use `--search astar` or `--search gbfs`");
-            return Err(ExitStatus::Error);
-        }
-        (SearchArg::Bfs, None) => Heuristic::Blind,
-        (SearchArg::Astar, None) => Heuristic::Hmax,
-        (SearchArg::Gbfs, None) => Heuristic::Hff,
-        (_, Some(HeuristicArg::Blind)) => Heuristic::Blind,
-        (_, Some(HeuristicArg::Hmax)) => Heuristic::Hmax,
-        (_, Some(HeuristicArg::Hadd)) => Heuristic::Hadd,
-        (_, Some(HeuristicArg::Hff)) => Heuristic::Hff,
-    };
-    let budget_time = match args.budget_time {
-        None => None,
-        Some(seconds) if seconds.is_finite() && seconds > 0.0 => Some(Duration::from_secs_f64(seconds.min(1e9))),
-        Some(seconds) => {
-            error(&format!("`--budget-time {seconds}` is not a positive number of seconds"));
-            return Err(ExitStatus::Error);
-        }
-    };
-    Ok(Options { algorithm, heuristic, budget_nodes: args.budget_nodes, budget_time })
 }
 
 /// Everything `irsc plan` reports, rendered for people or as JSON.
@@ -265,7 +206,7 @@ impl Report<'_> {
     fn search_name(&self) -> String {
         match self.options.algorithm {
             Algorithm::Bfs => "bfs".to_string(),
-            other => format!("{} with {}", algorithm_name(other), heuristic_name(self.options.heuristic)),
+            other => format!("{} with {}", other.as_str(), self.options.heuristic.as_str()),
         }
     }
 
@@ -309,8 +250,8 @@ impl Report<'_> {
             "cost": (chained.end == End::Found).then_some(chained.cost),
             "effort": {"reference": effort},
             "search": {
-                "algorithm": algorithm_name(self.options.algorithm),
-                "heuristic": heuristic_name(self.options.heuristic),
+                "algorithm": self.options.algorithm.as_str(),
+                "heuristic": self.options.heuristic.as_str(),
                 "expanded": chained.stats.expanded,
                 "generated": chained.stats.generated,
                 "seconds": chained.stats.seconds,
@@ -338,23 +279,6 @@ fn phase_json(task: &Task, phase: &chain::Phase) -> Value {
         "expanded": phase.stats.expanded,
         "generated": phase.stats.generated,
     })
-}
-
-fn algorithm_name(algorithm: Algorithm) -> &'static str {
-    match algorithm {
-        Algorithm::Bfs => "bfs",
-        Algorithm::Astar => "astar",
-        Algorithm::Gbfs => "gbfs",
-    }
-}
-
-fn heuristic_name(heuristic: Heuristic) -> &'static str {
-    match heuristic {
-        Heuristic::Blind => "blind",
-        Heuristic::Hmax => "hmax",
-        Heuristic::Hadd => "hadd",
-        Heuristic::Hff => "hff",
-    }
 }
 
 /// An effort with three decimals, the precision of the scene coordinates' derived distances.

@@ -150,8 +150,11 @@ fn derived(
         .iter()
         .filter_map(|o| instance.bodies.iter().find(|b| b.name == *o).map(|b| (*o, b.position)))
         .collect();
+    // Two domain constants are furniture every member has; their distance tells members apart
+    // only if the scene moves furniture, and then a member's own objects still measure it.
+    let constant = |name: &str| domain.constants.contains_key(name);
     for (i, (a, pa)) in bodies.iter().enumerate() {
-        for (b, pb) in bodies.iter().skip(i + 1) {
+        for (b, pb) in bodies.iter().skip(i + 1).filter(|(b, _)| !(constant(a) && constant(b))) {
             let squared: f64 = pa.iter().zip(pb).map(|(x, y)| (x - y) * (x - y)).sum();
             out.push((format!("distance({a}, {b})"), Feature::Number(round(squared.sqrt()))));
         }

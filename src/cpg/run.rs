@@ -25,7 +25,7 @@ use crate::lower::Domain;
 use crate::plan::chain::End;
 use crate::plan::effort::{self, EffortError};
 use crate::plan::member::{plan_member, PlanError, Planned};
-use crate::plan::search::{Algorithm, Options};
+use crate::plan::search::Options;
 use crate::syntax::ast;
 
 /// The domain every scenario of a run belongs to.
@@ -100,15 +100,6 @@ impl fmt::Display for RowError {
     }
 }
 
-/// The name of a search algorithm as `--search` spells it.
-pub fn algorithm_name(algorithm: Algorithm) -> &'static str {
-    match algorithm {
-        Algorithm::Bfs => "bfs",
-        Algorithm::Astar => "astar",
-        Algorithm::Gbfs => "gbfs",
-    }
-}
-
 /// Computes one scenario's row: the plan without the auxiliary objects (strategy `never`), the
 /// plan with all of them (strategy `always`, Ψ chained), both reference efforts, ITE and label.
 pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> Result<Row, RowError> {
@@ -156,7 +147,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         ite,
         label: ite.map(|ite| u8::from(ite < 0.0)),
         effort_kind: "reference".into(),
-        search: algorithm_name(settings.search.algorithm).into(),
+        search: settings.search.algorithm.as_str().into(),
         seed: settings.seed,
         version: VERSION,
     })

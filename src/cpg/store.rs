@@ -185,12 +185,13 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
     }
 }
 
-/// Merges the rows of several files (shards of one run, in any order) into the order of an
-/// unsharded run: by `seq`. Copies of a row are kept once; two different rows with one id, or
-/// two ids at one position, are an error (E0603).
+/// Merges the rows of several files into one order: by task, then by `seq`. Shards of one run
+/// (one task) come out in the order of the unsharded run; the datasets of several tasks come out
+/// one task after the other. Copies of a row are kept once; two different rows with one id, or
+/// two ids at one position of one task, are an error (E0603).
 pub fn merge(files: &[(Arc<SourceFile>, Parsed)]) -> Result<Vec<Row>, StoreError> {
     let mut by_id: BTreeMap<&str, (&Row, &Arc<SourceFile>, Span)> = BTreeMap::new();
-    let mut by_seq: BTreeMap<u64, &str> = BTreeMap::new();
+    let mut by_seq: BTreeMap<(&str, u64), &str> = BTreeMap::new();
     let mut diags = Vec::new();
     for (file, parsed) in files {
         for (row, span) in parsed.rows.iter().zip(&parsed.spans) {
@@ -200,12 +201,12 @@ pub fn merge(files: &[(Arc<SourceFile>, Parsed)]) -> Result<Vec<Row>, StoreError
                 }
                 continue;
             }
-            if let Some(other) = by_seq.get(&row.seq) {
+            if let Some(other) = by_seq.get(&(row.task.as_str(), row.seq)) {
                 diags.push(conflict(file, *span, &row.id, &format!("row `{other}` has the same position {}", row.seq)));
                 continue;
             }
             by_id.insert(&row.id, (row, file, *span));
-            by_seq.insert(row.seq, &row.id);
+            by_seq.insert((&row.task, row.seq), &row.id);
         }
     }
     if !diags.is_empty() {

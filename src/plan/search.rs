@@ -44,6 +44,29 @@ pub enum Heuristic {
     Hff,
 }
 
+impl Algorithm {
+    /// The name `--search` spells it with.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Algorithm::Bfs => "bfs",
+            Algorithm::Astar => "astar",
+            Algorithm::Gbfs => "gbfs",
+        }
+    }
+}
+
+impl Heuristic {
+    /// The name `--heuristic` spells it with.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Heuristic::Blind => "blind",
+            Heuristic::Hmax => "hmax",
+            Heuristic::Hadd => "hadd",
+            Heuristic::Hff => "hff",
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     pub algorithm: Algorithm,

@@ -43,6 +43,11 @@ impl Sandbox {
         text
     }
 
+    /// The path of a file in the sandbox.
+    pub(crate) fn path(&self, rel: &str) -> PathBuf {
+        self.dir.join(rel)
+    }
+
     pub(crate) fn read(&self, rel: &str) -> String {
         std::fs::read_to_string(self.dir.join(rel)).unwrap()
     }

@@ -134,7 +134,7 @@ fn assert_ett(rows: &[(String, f64)], expected: &[(&str, f64)]) {
 }
 
 /// The serving members with label 1, as the reference script lists them.
-const SERVING_USE: &[&str] = &[
+pub(crate) const SERVING_USE: &[&str] = &[
     "n=2,goal_at=dining,tray_at=counter",
     "n=2,goal_at=dining,tray_at=kitchen",
     "n=3,goal_at=dining,tray_at=counter",
@@ -147,7 +147,7 @@ const SERVING_USE: &[&str] = &[
     "n=5,goal_at=kitchen,tray_at=kitchen",
 ];
 
-const HANDOVER_USE: &[&str] =
+pub(crate) const HANDOVER_USE: &[&str] =
     &["objects_at=e", "objects_at=ees", "objects_at=s", "objects_at=se", "objects_at=ss", "objects_at=sss"];
 
 #[test]

@@ -10,6 +10,7 @@
 
 mod check;
 mod cli;
+mod cpg;
 mod common;
 mod decide;
 mod docs;

@@ -1,0 +1,453 @@
+//! `irsc cpg`: generate the counterfactual dataset, and `export` and `merge` dataset files.
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::ValueEnum;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::json;
+
+use irs::cpg::export::{self, Format as ExportFormat};
+use irs::cpg::run::{self, GenerateError, Inputs, RowError, Settings};
+use irs::cpg::store::{self, Appender, Existing, StoreError};
+use irs::driver::task::{self, Request};
+use irs::plan::member::PlanError;
+
+use crate::cli::search::SearchArgs;
+use crate::cli::{err, error, finish, load_task, out, Ctx, ExitStatus, Format};
+
+#[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+
+    #[command(flatten)]
+    pub generate: GenerateArgs,
+}
+
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// Convert a dataset file for a learner: CSV (pandas, scikit-learn), RRL's .data/.info, or
+    /// knowledge-graph triples (CARL).
+    Export(ExportArgs),
+    /// Merge dataset files (the shards of one run) into one, in the order of an unsharded run.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct GenerateArgs {
+    /// The domain file (`.irsd`).
+    #[arg(value_name = "DOMAIN", required = true)]
+    pub domain: Option<PathBuf>,
+
+    /// One or more problem files; every member of each family is a scenario.
+    #[arg(value_name = "FAMILY", required = true)]
+    pub families: Vec<PathBuf>,
+
+    /// The dataset file to write (JSON lines, one row per scenario).
+    #[arg(short = 'o', long = "output", value_name = "FILE.jsonl", required = true)]
+    pub output: Option<PathBuf>,
+
+    /// How effort is measured: `reference` (the reference implementation's formulas on the
+    /// symbolic plan) or `trajectory` (needs the motion planner).
+    #[arg(long, value_enum, default_value_t = EffortArg::Reference)]
+    pub effort: EffortArg,
+
+    /// Worker threads (default: the number of cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+
+    /// Compute only every N-th scenario, starting with the I-th (1-based): `--shard 2/8`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+
+    /// Keep the rows FILE already has and compute the missing ones (after a crash or a kill).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+
+    /// Overwrite FILE if it exists.
+    #[arg(long)]
+    pub force: bool,
+
+    /// Recorded in every row (reference effort uses no randomness).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+
+    /// Only the members whose parameters have these values: `n=3,goal_at=dining`.
+    #[arg(long, value_name = "NAME=VALUE,...")]
+    pub scenario: Option<String>,
+
+    #[command(flatten)]
+    pub search: SearchArgs,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EffortArg {
+    Reference,
+    Trajectory,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The dataset file.
+    #[arg(value_name = "FILE.jsonl")]
+    pub input: PathBuf,
+
+    /// The format to write.
+    #[arg(long, value_enum)]
+    pub to: ExportArg,
+
+    /// The folder to write to (created if missing).
+    #[arg(short = 'o', long = "output", value_name = "DIR")]
+    pub output: PathBuf,
+
+    /// The seed of the knowledge graph's train/valid/test split.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExportArg {
+    Csv,
+    Rrl,
+    Kg,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The dataset files to merge.
+    #[arg(value_name = "FILE.jsonl", required = true)]
+    pub inputs: Vec<PathBuf>,
+
+    /// The merged file (written atomically).
+    #[arg(short = 'o', long = "output", value_name = "FILE.jsonl")]
+    pub output: PathBuf,
+}
+
+pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
+    match args.command {
+        Some(Command::Export(args)) => finish(export_inner(ctx, args)),
+        Some(Command::Merge(args)) => finish(merge_inner(ctx, args)),
+        None => finish(generate_inner(ctx, args.generate)),
+    }
+}
+
+/// Reports a dataset file problem: findings as diagnostics (1), the rest as an error line (2).
+fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
+    match failure {
+        StoreError::Findings(diags) => match ctx.render_diags(&diags) {
+            Ok(text) => {
+                err(&text);
+                ExitStatus::Findings
+            }
+            Err(status) => status,
+        },
+        StoreError::Exists { path } => {
+            error(&format!("`{}` already exists", path.display()));
+            err("help: pass `--resume` to keep its rows and compute the missing ones, or `--force` to start it again\n");
+            ExitStatus::Error
+        }
+        other @ StoreError::Io { .. } => {
+            error(&other.to_string());
+            ExitStatus::Error
+        }
+    }
+}
+
+/// `I/N` with 1 ≤ I ≤ N.
+fn parse_shard(text: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("`--shard {text}` is not I/N with 1 <= I <= N (for example `--shard 2/8`)");
+    let (index, count) = text.split_once('/').ok_or_else(bad)?;
+    let index: u64 = index.trim().parse().map_err(|_| bad())?;
+    let count: u64 = count.trim().parse().map_err(|_| bad())?;
+    if index == 0 || count == 0 || index > count {
+        return Err(bad());
+    }
+    Ok((index, count))
+}
+
+fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatus> {
+    let usage = |message: &str| {
+        error(message);
+        ExitStatus::Error
+    };
+    let (Some(domain), Some(output)) = (args.domain.clone(), args.output.clone()) else {
+        return Err(usage("`irsc cpg` needs DOMAIN, at least one FAMILY and `-o FILE.jsonl`"));
+    };
+    if args.effort == EffortArg::Trajectory {
+        error("`--effort trajectory` needs the motion planner, which this irsc does not have yet");
+        err("help: use `--effort reference`, the reference implementation's effort formulas on the symbolic plans\n");
+        return Err(ExitStatus::Error);
+    }
+    let shard = args.shard.as_deref().map(parse_shard).transpose().map_err(|m| usage(&m))?;
+    let search = args.search.options()?;
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    if jobs == 0 {
+        return Err(usage("`--jobs 0`: at least one worker is needed"));
+    }
+
+    // Each family is loaded on its own, with no rules: `never` and `always` do not consult them.
+    let mut tasks = Vec::new();
+    for family in &args.families {
+        let request = Request { files: Some((domain.clone(), family.clone())), rules: Vec::new(), scenario: None, no_rules: true };
+        tasks.push(load_task(ctx, &request)?);
+    }
+    let mut names: BTreeMap<&str, &Path> = BTreeMap::new();
+    let mut families = Vec::new();
+    let mut selected = Vec::new();
+    for (task, path) in tasks.iter().zip(&args.families) {
+        let Some(problem) = task.lowered.problems.first() else {
+            return Err(usage(&format!("`{}` is not a problem file", path.display())));
+        };
+        if problem.members > problem.instances.len() {
+            return Err(usage(&format!(
+                "family `{}` has {} members; `irsc cpg` takes families of at most {} (split it into several problem files)",
+                problem.name,
+                problem.members,
+                problem.instances.len()
+            )));
+        }
+        if let Some(first) = names.insert(&problem.name, path) {
+            return Err(usage(&format!(
+                "`{}` and `{}` both define problem `{}`; row ids would collide",
+                first.display(),
+                path.display(),
+                problem.name
+            )));
+        }
+        let matching = task::matching_members(problem, args.scenario.as_deref()).unwrap_or_default();
+        families.push(problem);
+        selected.push(matching);
+    }
+    if args.scenario.is_some() && selected.iter().all(Vec::is_empty) {
+        let message = tasks
+            .first()
+            .and_then(|t| t.lowered.problems.first())
+            .and_then(|p| task::matching_members(p, args.scenario.as_deref()).err())
+            .unwrap_or_else(|| "no member matches `--scenario`".into());
+        return Err(usage(&message));
+    }
+    let Some(first) = tasks.first() else {
+        return Err(usage("`irsc cpg` needs at least one FAMILY"));
+    };
+    let inputs = Inputs { domain_ast: &first.domain_ast, domain: &first.lowered.domain };
+
+    let mut scenarios = run::scenarios(&families);
+    let mut offset = 0;
+    let mut keep = Vec::new();
+    for (family, wanted) in families.iter().zip(&selected) {
+        keep.extend(wanted.iter().map(|i| offset + i));
+        offset += family.instances.len();
+    }
+    scenarios.retain(|s| usize::try_from(s.seq).is_ok_and(|seq| keep.binary_search(&seq).is_ok()));
+    if let Some((index, count)) = shard {
+        scenarios = run::shard(&scenarios, index, count);
+    }
+
+    let existing = match (args.resume, args.force) {
+        (true, _) => Existing::Resume,
+        (false, true) => Existing::Overwrite,
+        (false, false) => Existing::Refuse,
+    };
+    let mut appender = Appender::open(&output, existing).map_err(|f| store_failure(ctx, f))?;
+    if appender.repaired > 0 {
+        err(&format!(
+            "note: cut off a torn last line ({} bytes) from `{}`; its row is computed again\n",
+            appender.repaired,
+            output.display()
+        ));
+    }
+    let todo: Vec<_> = scenarios.iter().filter(|s| !appender.done.contains(&s.id())).copied().collect();
+    let skipped = scenarios.len() - todo.len();
+    let settings = Settings { search, seed: args.seed };
+
+    let progress = if std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} rows, {elapsed} (eta {eta}) {msg}") {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let start = Instant::now();
+    let mut summary = Summary::default();
+    let result = run::generate(inputs, &todo, &settings, jobs, |row| {
+        appender.append(&row)?;
+        summary.add(&row);
+        progress.set_message(row.id);
+        progress.inc(1);
+        Ok::<(), StoreError>(())
+    });
+    progress.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    if let Err(failure) = appender.sync() {
+        return Err(store_failure(ctx, failure));
+    }
+    match result {
+        Ok(()) => {}
+        Err(GenerateError::Sink(failure)) => return Err(store_failure(ctx, failure)),
+        Err(GenerateError::Pool(message)) => return Err(usage(&format!("cannot start the worker threads: {message}"))),
+        Err(GenerateError::Row(failure)) => {
+            error(&failure.to_string());
+            err(&format!(
+                "note: the {} rows before it are in `{}`; `--resume` continues from there\n",
+                summary.rows,
+                output.display()
+            ));
+            return Err(match failure {
+                RowError::Plan { error: PlanError::Internal(_), .. } => ExitStatus::Error,
+                RowError::Plan { .. } | RowError::Effort { .. } => ExitStatus::Findings,
+            });
+        }
+    }
+    summary.print(ctx, &output, skipped, seconds)?;
+    Ok(if summary.budget > 0 {
+        ExitStatus::Budget
+    } else if summary.unsolvable > 0 {
+        ExitStatus::NoPlan
+    } else {
+        ExitStatus::Clean
+    })
+}
+
+/// What a run wrote.
+#[derive(Debug, Default)]
+struct Summary {
+    rows: usize,
+    /// Task → (rows, positives).
+    tasks: BTreeMap<String, (usize, usize)>,
+    unlabelled: usize,
+    unsolvable: usize,
+    budget: usize,
+}
+
+impl Summary {
+    fn add(&mut self, row: &irs::cpg::row::Row) {
+        self.rows += 1;
+        let entry = self.tasks.entry(row.task.clone()).or_default();
+        entry.0 += 1;
+        entry.1 += usize::from(row.label == Some(1));
+        if row.label.is_none() {
+            self.unlabelled += 1;
+        }
+        let outcomes = [row.outcome_without.as_str(), row.outcome_with.as_str()];
+        if outcomes.contains(&"budget") {
+            self.budget += 1;
+        } else if outcomes.contains(&"unsolvable") {
+            self.unsolvable += 1;
+        }
+    }
+
+    fn print(&self, ctx: &Ctx, output: &Path, skipped: usize, seconds: f64) -> Result<(), ExitStatus> {
+        match ctx.format {
+            Format::Json => {
+                let tasks: serde_json::Map<String, serde_json::Value> = self
+                    .tasks
+                    .iter()
+                    .map(|(task, (rows, positives))| (task.clone(), json!({"rows": rows, "positives": positives})))
+                    .collect();
+                let value = json!({
+                    "output": output.display().to_string(),
+                    "rows": self.rows,
+                    "skipped": skipped,
+                    "tasks": tasks,
+                    "unlabelled": self.unlabelled,
+                    "seconds": seconds,
+                });
+                out(&format!("{value}\n"))
+            }
+            Format::Human => {
+                let mut text = format!("wrote {} rows to `{}` in {seconds:.2} s", self.rows, output.display());
+                if skipped > 0 {
+                    text.push_str(&format!(" ({skipped} already there)"));
+                }
+                text.push('\n');
+                for (task, (rows, positives)) in &self.tasks {
+                    text.push_str(&format!("  {task}: {rows} rows, {positives} use the auxiliary objects (label 1)\n"));
+                }
+                if self.unlabelled > 0 {
+                    text.push_str(&format!(
+                        "  {} rows have no label: no plan was found ({} out of budget, {} unsolvable)\n",
+                        self.unlabelled, self.budget, self.unsolvable
+                    ));
+                }
+                out(&text)
+            }
+        }
+    }
+}
+
+fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
+    let (_, parsed) = store::read(&args.input).map_err(|f| store_failure(ctx, f))?;
+    let format = match args.to {
+        ExportArg::Csv => ExportFormat::Csv,
+        ExportArg::Rrl => ExportFormat::Rrl,
+        ExportArg::Kg => ExportFormat::Kg,
+    };
+    let stem = args.input.file_stem().map_or_else(|| "dataset".into(), |s| s.to_string_lossy().into_owned());
+    let exported = export::export(&parsed.rows, format, &stem, args.seed).map_err(|failure| {
+        error(&failure.to_string());
+        ExitStatus::Findings
+    })?;
+    std::fs::create_dir_all(&args.output).map_err(|failure| {
+        error(&format!("cannot create `{}`: {failure}", args.output.display()));
+        ExitStatus::Error
+    })?;
+    let mut names = Vec::new();
+    for file in &exported.files {
+        let path = args.output.join(&file.name);
+        irs::driver::write_atomically(&path, file.text.as_bytes()).map_err(|failure| {
+            error(&failure.to_string());
+            ExitStatus::Error
+        })?;
+        names.push(path.display().to_string());
+    }
+    match ctx.format {
+        Format::Json => out(&format!(
+            "{}\n",
+            json!({"files": names, "rows": exported.rows, "skipped": exported.skipped})
+        ))?,
+        Format::Human => {
+            let mut text = format!("exported {} rows", exported.rows);
+            if exported.skipped > 0 {
+                text.push_str(&format!(" ({} without a label left out)", exported.skipped));
+            }
+            text.push_str(":\n");
+            for name in &names {
+                text.push_str(&format!("  {name}\n"));
+            }
+            out(&text)?;
+        }
+    }
+    Ok(ExitStatus::Clean)
+}
+
+fn merge_inner(ctx: &Ctx, args: MergeArgs) -> Result<ExitStatus, ExitStatus> {
+    let mut files = Vec::new();
+    for input in &args.inputs {
+        files.push(store::read(input).map_err(|f| store_failure(ctx, f))?);
+    }
+    let rows = store::merge(&files).map_err(|f| store_failure(ctx, f))?;
+    let mut text = String::new();
+    for row in &rows {
+        let line = row.to_line().map_err(|failure| {
+            error(&format!("internal error: cannot serialise row `{}`: {failure}", row.id));
+            ExitStatus::Error
+        })?;
+        text.push_str(&line);
+        text.push('\n');
+    }
+    irs::driver::write_atomically(&args.output, text.as_bytes()).map_err(|failure| {
+        error(&failure.to_string());
+        ExitStatus::Error
+    })?;
+    match ctx.format {
+        Format::Json => out(&format!("{}\n", json!({"output": args.output.display().to_string(), "rows": rows.len()})))?,
+        Format::Human => out(&format!("merged {} rows into `{}`\n", rows.len(), args.output.display()))?,
+    }
+    Ok(ExitStatus::Clean)
+}

@@ -1,0 +1,403 @@
+//! Integration tests: `irsc cpg` and the bundled dataset (regeneration, labels against the
+//! reference formulas, durability, sharding, merging, exit codes).
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use irs::cpg::row::{Feature, Row};
+use irs::cpg::run::{self, Inputs, Settings};
+use irs::plan::effort;
+use irs::plan::search::Options;
+use irs::plan::validate::{parse_plan, validate};
+
+use crate::cli::{root, Sandbox};
+use crate::common::bundled;
+use crate::effort::{HANDOVER_USE, SERVING_USE};
+
+const TASKS: &[&str] = &["serving", "pouring", "handover"];
+
+/// The committed dataset of a bundled task.
+fn data_path(task: &str) -> PathBuf {
+    root().join(format!("domains/{task}/data/{task}.jsonl"))
+}
+
+fn committed(task: &str) -> Vec<Row> {
+    let text = std::fs::read_to_string(data_path(task)).unwrap();
+    text.lines().map(|line| Row::from_line(line).unwrap()).collect()
+}
+
+/// The dataset of a bundled task as `irsc cpg DOMAIN FAMILY -o FILE` computes it (reference
+/// effort, breadth-first search, seed 0, two workers), as file text.
+fn generate(task: &str) -> String {
+    let loaded = bundled(task);
+    let inputs = Inputs { domain_ast: &loaded.domain_ast, domain: &loaded.lowered.domain };
+    let families = [&loaded.lowered.problems[0]];
+    let scenarios = run::scenarios(&families);
+    let settings = Settings { search: Options::default(), seed: 0 };
+    let mut text = String::new();
+    run::generate(inputs, &scenarios, &settings, 2, |row| {
+        text.push_str(&row.to_line().unwrap());
+        text.push('\n');
+        Ok::<(), ()>(())
+    })
+    .unwrap();
+    text
+}
+
+/// Regenerates every bundled dataset and compares it byte for byte with the committed file
+/// (`IRS_UPDATE_DATA=1 cargo test bundled_dataset` rewrites them instead). In a debug build the
+/// 63 five-glass pouring members take most of this test's half a minute.
+#[test]
+fn bundled_dataset_regenerates_byte_identically() {
+    for task in TASKS {
+        let text = generate(task);
+        let path = data_path(task);
+        if std::env::var_os("IRS_UPDATE_DATA").is_some() {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, &text).unwrap();
+            continue;
+        }
+        let old = std::fs::read_to_string(&path).unwrap_or_default();
+        let what = format!("{} (regenerate with `IRS_UPDATE_DATA=1 cargo test bundled_dataset`)", path.display());
+        assert_same(&text, &old, &what);
+    }
+}
+
+/// Compares two dataset texts, naming the first differing line instead of printing both.
+fn assert_same(found: &str, expected: &str, what: &str) {
+    if found != expected {
+        let line = found.lines().zip(expected.lines()).position(|(a, b)| a != b);
+        panic!(
+            "{what}: the texts differ (first differing line: {line:?}; {} vs {} lines)",
+            found.lines().count(),
+            expected.lines().count()
+        );
+    }
+}
+
+fn used(rows: &[Row]) -> Vec<&str> {
+    let mut used: Vec<&str> =
+        rows.iter().filter(|row| row.label == Some(1)).map(|row| row.id.split_once('/').unwrap().1).collect();
+    used.sort_unstable();
+    used
+}
+
+/// The committed labels are the reference formulas' (benches/reference_labels.py evaluates the
+/// closed forms of reference-implementation.md §3.4 on the reference coordinates): the same
+/// member sets as tests/it/effort.rs, and the pouring counts on our 165 members.
+#[test]
+fn bundled_labels_are_the_reference_formulas() {
+    let serving = committed("serving");
+    assert_eq!(serving.len(), 45);
+    assert_eq!(used(&serving), SERVING_USE);
+    let pouring = committed("pouring");
+    assert_eq!(pouring.len(), 165);
+    assert_eq!(used(&pouring).len(), 139);
+    let handover = committed("handover");
+    assert_eq!(handover.len(), 15);
+    assert_eq!(used(&handover), HANDOVER_USE);
+    let ett: BTreeMap<&str, f64> = serving.iter().map(|row| (row.id.as_str(), row.ite.unwrap())).collect();
+    for (n, expected) in [(1, 2.793), (2, -0.198), (3, -3.045), (4, -5.756), (5, -8.337)] {
+        let found = ett[format!("serving/n={n},goal_at=dining,tray_at=counter").as_str()];
+        assert!((found - expected).abs() < 0.001, "n={n}: ITE {found}, the closed form gives {expected}");
+    }
+}
+
+/// Every committed row is consistent on its own terms, checked with the independent validator
+/// and a fresh effort computation: both plans are valid for the member, the one without the
+/// auxiliary objects never names them and the other does, the efforts are those of the plans,
+/// ITE is their difference and the label its sign.
+#[test]
+fn bundled_rows_are_consistent_with_their_plans() {
+    for task in TASKS {
+        let loaded = bundled(task);
+        let instances = &loaded.lowered.problems[0].instances;
+        for row in committed(task) {
+            let instance = instances.iter().find(|i| row.id == format!("{}/{}", row.problem, i.member)).unwrap();
+            assert_eq!(row.params.0, instance.params, "{}", row.id);
+            assert!(!row.auxiliary.is_empty(), "{}", row.id);
+            let mut efforts = Vec::new();
+            for (plan, with) in [(&row.plan_without, false), (&row.plan_with, true)] {
+                let steps = parse_plan(&plan.join("\n")).unwrap();
+                validate(&loaded.domain_ast, &loaded.lowered.domain, instance, &steps)
+                    .unwrap_or_else(|failure| panic!("{} (with: {with}): {failure}", row.id));
+                let names = steps.iter().any(|s| s.args.iter().any(|a| row.auxiliary.contains(a)));
+                assert_eq!(names, with, "{}: the plan with: {with} names the auxiliary objects: {names}", row.id);
+                efforts.push(effort::reference(instance, &steps).unwrap());
+            }
+            assert_eq!((row.effort_without, row.effort_with), (Some(efforts[0]), Some(efforts[1])), "{}", row.id);
+            let ite = efforts[1] - efforts[0];
+            assert_eq!(row.ite, Some(ite), "{}", row.id);
+            assert_eq!(row.label, Some(u8::from(ite < 0.0)), "{}", row.id);
+            assert_eq!((row.outcome_without.as_str(), row.outcome_with.as_str()), ("found", "found"));
+            assert_eq!((row.effort_kind.as_str(), row.search.as_str(), row.seed), ("reference", "bfs", 0));
+        }
+    }
+}
+
+#[test]
+fn committed_rows_round_trip_byte_identically() {
+    for task in TASKS {
+        let text = std::fs::read_to_string(data_path(task)).unwrap();
+        for line in text.lines() {
+            let again = Row::from_line(line).unwrap().to_line().unwrap();
+            assert!(again == line, "{task}: a row does not round trip: {}", &line[..80]);
+        }
+    }
+}
+
+fn feature(row: &Row, name: &str) -> Feature {
+    *row.features.get(name).unwrap_or_else(|| panic!("{}: no feature `{name}`", row.id))
+}
+
+fn row_of<'a>(rows: &'a [Row], id: &str) -> &'a Row {
+    rows.iter().find(|row| row.id == id).unwrap_or_else(|| panic!("no row `{id}`"))
+}
+
+/// The reference schema's features, in its vocabulary through the scenes' `alias` items, and
+/// the features read off the knowledge graph.
+#[test]
+fn features_follow_the_reference_schema() {
+    let serving = committed("serving");
+    let row = row_of(&serving, "serving/n=3,goal_at=dining,tray_at=kitchen");
+    for (name, value) in [
+        ("obj0 on table_south", true),
+        ("obj2 on table_south", true),
+        ("obj2 on table_north", false),
+        ("tray on table_east", true),
+        ("tray on table_south", false),
+        ("goal at table_north", true),
+        ("goal at table_south", false),
+        ("is_helper_exist", false),
+        ("action_carry", true),
+        ("init on(kitchen_table, tray)", true),
+        ("goal on(dining_goal, obj1)", true),
+    ] {
+        assert_eq!(feature(row, name), Feature::Binary(value), "{name}");
+    }
+    assert_eq!(feature(row, "count(o: item)"), Feature::Number(3.0));
+    assert!(row.features.get("obj3 on table_south").is_none(), "only the member's own objects have features");
+    let Feature::Number(distance) = feature(row, "distance(tray, dining_goal)") else { panic!() };
+    assert!((distance - 3.8).abs() < 0.5, "{distance}");
+
+    let pouring = committed("pouring");
+    let row = row_of(&pouring, "pouring/glasses_at=t13,jug_at=t2");
+    for (name, value) in [
+        ("obj0 on table_south", true),
+        ("obj1 on table_west", true),
+        ("obj1 on table_south", false),
+        ("jug on table_north", true),
+        ("action_fill", true),
+        ("action_carry", false),
+    ] {
+        if name == "action_carry" {
+            assert!(row.features.get(name).is_none(), "pouring has no carry action");
+            continue;
+        }
+        assert_eq!(feature(row, name), Feature::Binary(value), "{name}");
+    }
+
+    let handover = committed("handover");
+    let row = row_of(&handover, "handover/objects_at=se");
+    assert_eq!(feature(row, "is_helper_exist"), Feature::Binary(true));
+    assert_eq!(feature(row, "obj0 on table_south"), Feature::Binary(true));
+    assert_eq!(feature(row, "obj1 on table_east"), Feature::Binary(true));
+    assert_eq!(feature(row, "count(o: item)"), Feature::Number(2.0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command line
+// ---------------------------------------------------------------------------------------------
+
+fn cpg_args<'a>(task: &'a str, extra: &[&'a str]) -> Vec<String> {
+    let mut args = vec![
+        "cpg".to_string(),
+        root().join(format!("domains/{task}/domain.irsd")).display().to_string(),
+        root().join(format!("domains/{task}/{task}.irsp")).display().to_string(),
+    ];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    args
+}
+
+fn run(sandbox: &Sandbox, args: &[String]) -> crate::cli::Run {
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    sandbox.run(&args)
+}
+
+#[test]
+fn cpg_writes_the_bundled_dataset_with_any_number_of_jobs() {
+    let sandbox = Sandbox::new("cpg-jobs");
+    for jobs in ["1", "3"] {
+        let out = run(&sandbox, &cpg_args("handover", &["-o", &format!("h{jobs}.jsonl"), "--jobs", jobs]));
+        assert_eq!(out.code, 0, "{}", out.stderr);
+        assert!(out.stdout.contains("wrote 15 rows"), "{}", out.stdout);
+        assert!(out.stdout.contains("handover: 15 rows, 6 use the auxiliary objects"), "{}", out.stdout);
+        assert_same(&sandbox.read(&format!("h{jobs}.jsonl")), &std::fs::read_to_string(data_path("handover")).unwrap(), jobs);
+    }
+    // Nothing but the summary on a pipe: no progress bar.
+    let out = run(&sandbox, &cpg_args("handover", &["-o", "h1.jsonl", "--force", "--format", "json"]));
+    let summary: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+    assert_eq!(summary["rows"], 15);
+    assert_eq!(summary["tasks"]["handover"]["positives"], 6);
+    assert_eq!(out.stderr, "");
+}
+
+#[test]
+fn cpg_refuses_to_overwrite_without_resume_or_force() {
+    let sandbox = Sandbox::new("cpg-refuse");
+    sandbox.write("h.jsonl", "keep me\n");
+    let out = run(&sandbox, &cpg_args("handover", &["-o", "h.jsonl"]));
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("`h.jsonl` already exists") && out.stderr.contains("--resume"), "{}", out.stderr);
+    assert_eq!(sandbox.read("h.jsonl"), "keep me\n");
+    // Resuming a file that is not a dataset is refused too, with the line's diagnostic.
+    let out = run(&sandbox, &cpg_args("handover", &["-o", "h.jsonl", "--resume"]));
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0601"), "{}", out.stderr);
+    assert_eq!(sandbox.read("h.jsonl"), "keep me\n");
+    let out = run(&sandbox, &cpg_args("handover", &["-o", "h.jsonl", "--force"]));
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_eq!(sandbox.read("h.jsonl").lines().count(), 15);
+}
+
+/// A file cut in the middle of a row, as a killed run leaves it, is repaired by `--resume`: the
+/// torn line is cut off and the missing rows computed, giving the uninterrupted run's bytes.
+#[test]
+fn resume_repairs_a_torn_line_and_completes_the_file() {
+    let sandbox = Sandbox::new("cpg-resume");
+    let full = std::fs::read_to_string(data_path("serving")).unwrap();
+    let lines: Vec<&str> = full.lines().collect();
+    let mut partial: String = lines[..20].iter().map(|line| format!("{line}\n")).collect();
+    partial.push_str(&lines[20][..lines[20].len() / 2]);
+    sandbox.write("s.jsonl", &partial);
+    // Readers refuse the torn line rather than guess.
+    let out = sandbox.run(&["cpg", "export", "s.jsonl", "--to", "csv", "-o", "csv"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0602"), "{}", out.stderr);
+    let out = run(&sandbox, &cpg_args("serving", &["-o", "s.jsonl", "--resume"]));
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stderr.contains("cut off a torn last line"), "{}", out.stderr);
+    assert!(out.stdout.contains("wrote 25 rows") && out.stdout.contains("(20 already there)"), "{}", out.stdout);
+    assert_same(&sandbox.read("s.jsonl"), &full, "resumed");
+    // Resuming a complete file computes nothing.
+    let out = run(&sandbox, &cpg_args("serving", &["-o", "s.jsonl", "--resume"]));
+    assert!(out.stdout.contains("wrote 0 rows"), "{}", out.stdout);
+    assert_same(&sandbox.read("s.jsonl"), &full, "resumed");
+}
+
+/// Killed for real while it works, a run leaves only whole rows, and `--resume` finishes the
+/// file as if nothing had happened.
+#[test]
+fn a_killed_run_leaves_whole_rows_and_resumes() {
+    let sandbox = Sandbox::new("cpg-kill");
+    // Three five-glass members: slow enough in any build to be killed after the first row.
+    let args = cpg_args("pouring", &["-o", "p.jsonl", "--scenario", "glasses_at=t11111", "--jobs", "1"]);
+    let path = sandbox.path("p.jsonl");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_irsc"))
+        .args(&args)
+        .current_dir(path.parent().unwrap())
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while std::fs::read_to_string(&path).map_or(0, |text| text.lines().count()) < 1 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no row after two minutes");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.ends_with('\n'), "a torn line was left behind");
+    for line in text.lines() {
+        Row::from_line(line).unwrap();
+    }
+    let out = run(&sandbox, &args.iter().cloned().chain(["--resume".to_string()]).collect::<Vec<_>>());
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let expected: String = std::fs::read_to_string(data_path("pouring"))
+        .unwrap()
+        .lines()
+        .filter(|line| line.contains("\"glasses_at\":\"t11111\""))
+        .map(|line| format!("{line}\n"))
+        .collect();
+    assert_eq!(expected.lines().count(), 3);
+    assert_same(&std::fs::read_to_string(&path).unwrap(), &expected, "resumed after the kill");
+}
+
+/// Shards computed apart and merged give the unsharded file; the three tasks' files merge into
+/// one pooled dataset, task by task.
+#[test]
+fn shards_merge_into_the_unsharded_file() {
+    let sandbox = Sandbox::new("cpg-shards");
+    for shard in ["1/3", "2/3", "3/3"] {
+        let name = format!("s{}.jsonl", &shard[..1]);
+        let out = run(&sandbox, &cpg_args("serving", &["-o", &name, "--shard", shard]));
+        assert_eq!(out.code, 0, "{}", out.stderr);
+        assert!(out.stdout.contains("wrote 15 rows"), "{}", out.stdout);
+    }
+    let out = sandbox.run(&["cpg", "merge", "s3.jsonl", "s1.jsonl", "s2.jsonl", "s1.jsonl", "-o", "all.jsonl"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stdout.contains("merged 45 rows"), "{}", out.stdout);
+    assert_same(&sandbox.read("all.jsonl"), &std::fs::read_to_string(data_path("serving")).unwrap(), "merged");
+
+    let paths: Vec<String> = TASKS.iter().map(|task| data_path(task).display().to_string()).collect();
+    let mut args = vec!["cpg", "merge"];
+    args.extend(paths.iter().map(String::as_str));
+    args.extend(["-o", "pooled.jsonl"]);
+    let out = sandbox.run(&args);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let tasks: Vec<String> =
+        sandbox.read("pooled.jsonl").lines().map(|line| Row::from_line(line).unwrap().task).collect();
+    assert_eq!(tasks.len(), 225);
+    assert!(tasks.windows(2).all(|pair| pair[0] <= pair[1]), "task by task");
+
+    for bad in ["0/3", "4/3", "1/0", "two"] {
+        let out = run(&sandbox, &cpg_args("serving", &["-o", "x.jsonl", "--shard", bad]));
+        assert_eq!(out.code, 2, "--shard {bad}: {}", out.stderr);
+        assert!(out.stderr.contains("is not I/N"), "{}", out.stderr);
+    }
+}
+
+#[test]
+fn merge_refuses_conflicting_rows() {
+    let sandbox = Sandbox::new("cpg-conflict");
+    let line = std::fs::read_to_string(data_path("handover")).unwrap().lines().next().unwrap().to_string();
+    sandbox.write("a.jsonl", format!("{line}\n"));
+    sandbox.write("b.jsonl", format!("{}\n", line.replace("\"seed\":0", "\"seed\":1")));
+    let out = sandbox.run(&["cpg", "merge", "a.jsonl", "b.jsonl", "-o", "m.jsonl"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0603") && out.stderr.contains("conflicts"), "{}", out.stderr);
+    sandbox.write("c.jsonl", "{\"id\": \"x\"}\n");
+    let out = sandbox.run(&["cpg", "merge", "a.jsonl", "c.jsonl", "-o", "m.jsonl"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0601"), "{}", out.stderr);
+    sandbox.write("d.jsonl", format!("{}\n", line.replace("\"version\":1", "\"version\":7")));
+    let out = sandbox.run(&["cpg", "merge", "d.jsonl", "-o", "m.jsonl"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0604"), "{}", out.stderr);
+    assert!(!sandbox.path("m.jsonl").exists(), "nothing written on failure");
+}
+
+#[test]
+fn trajectory_effort_is_a_clear_usage_error() {
+    let sandbox = Sandbox::new("cpg-trajectory");
+    let out = run(&sandbox, &cpg_args("serving", &["-o", "t.jsonl", "--effort", "trajectory"]));
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("needs the motion planner") && out.stderr.contains("--effort reference"));
+    assert!(!sandbox.path("t.jsonl").exists());
+}
+
+/// Out of budget, a scenario still gets a row, without a label, and the run says so and exits 4.
+#[test]
+fn budget_exhausted_rows_have_no_label_and_exit_4() {
+    let sandbox = Sandbox::new("cpg-budget");
+    let out = run(&sandbox, &cpg_args("serving", &["-o", "b.jsonl", "--budget-nodes", "3", "--scenario", "n=5"]));
+    assert_eq!(out.code, 4, "{}", out.stderr);
+    assert!(out.stdout.contains("have no label"), "{}", out.stdout);
+    let rows: Vec<Row> = sandbox.read("b.jsonl").lines().map(|line| Row::from_line(line).unwrap()).collect();
+    assert_eq!(rows.len(), 9);
+    assert!(rows.iter().all(|row| row.label.is_none() && row.outcome_without == "budget" && row.plan_without.is_empty()));
+}
