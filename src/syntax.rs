@@ -303,6 +303,7 @@ fn problem_item_span(item: &ast::ProblemItem) -> Span {
         ast::ProblemItem::Init(decl) | ast::ProblemItem::Goal(decl) => decl.span,
         ast::ProblemItem::Body(decl) => decl.span,
         ast::ProblemItem::Robot(decl) => decl.span,
+        ast::ProblemItem::Alias(decl) => decl.span,
     }
 }
 

@@ -27,8 +27,8 @@ pub struct Line {
 #[derive(Clone, Debug)]
 pub struct Block {
     /// The item keyword for items that may stand in a group without blank lines between them
-    /// (`type`, `constant`, `predicate`, `param`, `object`, `init`, `goal`, `body`), when the item
-    /// fits on one line; `None` for every other block.
+    /// (`type`, `constant`, `predicate`, `param`, `object`, `init`, `goal`, `body`, `alias`),
+    /// when the item fits on one line; `None` for every other block.
     pub group: Option<&'static str>,
     pub lines: Vec<Line>,
 }
@@ -608,6 +608,16 @@ impl<'a> Printer<'a> {
                     end = comp.span;
                 }
                 one_line("body", text, head_span(decl.span, end))
+            }
+            ProblemItem::Alias(decl) => {
+                let text = format!(
+                    "alias {} as {}{}",
+                    self.template(&decl.name, 1),
+                    self.template(&decl.alias, 1),
+                    self.comps(&decl.comps)
+                );
+                let end = decl.comps.last().map_or(decl.alias.span, |c| c.span);
+                one_line("alias", text, head_span(decl.span, end))
             }
             ProblemItem::Robot(decl) => {
                 let mut lines =

@@ -236,6 +236,46 @@ pub static INVALID_SCENE: Code = Code {
     fix: "use the shapes, joint kinds and links the problem language documents",
 };
 
+pub static UNKNOWN_ALIAS_TARGET: Code = Code {
+    code: "E0307",
+    name: "unknown-alias-target",
+    severity: Severity::Error,
+    summary: "an `alias` names something that is neither an object nor a body of the member",
+    why: "an alias renames an object or body in datasets and feature names; an alias of nothing renames nothing and is usually a misspelt name",
+    example: "problem p for serving\nobject mug: item\nalias mugg as obj0",
+    fix: "alias a declared object, domain constant or body, or correct the spelling",
+};
+
+pub static DUPLICATE_ALIAS: Code = Code {
+    code: "E0308",
+    name: "duplicate-alias",
+    severity: Severity::Error,
+    summary: "an object or body is given two aliases in one member",
+    why: "datasets name every object by its alias; with two aliases its name in a feature would be ambiguous",
+    example: "problem p for serving\nobject mug: item\nalias mug as obj0\nalias mug as obj1",
+    fix: "remove one of the aliases, or check the comprehension ranges that produce them",
+};
+
+pub static SHARED_ALIAS: Code = Code {
+    code: "E0309",
+    name: "shared-alias",
+    severity: Severity::Error,
+    summary: "two objects or bodies are given the same alias in one member",
+    why: "a feature such as `obj0 on table_south` must name exactly one object of the scene; an alias shared by two names cannot be mapped back",
+    example: "problem p for serving\nobject mug: item\nobject cup: item\nalias mug as obj0\nalias cup as obj0",
+    fix: "give every object or body its own alias",
+};
+
+pub static ALIAS_SHADOWS_NAME: Code = Code {
+    code: "E0310",
+    name: "alias-shadows-name",
+    severity: Severity::Error,
+    summary: "an alias is the own name of another object or body of the member",
+    why: "feature names may use both names and aliases; an alias spelt like another object's name makes them ambiguous",
+    example: "problem p for serving\nobject mug: item\nobject cup: item\nalias mug as cup",
+    fix: "choose an alias that no object or body of the member is called",
+};
+
 /// Every code this stage can report.
 pub static ALL: &[&Code] = &[
     &UNKNOWN_TYPE,
@@ -261,6 +301,10 @@ pub static ALL: &[&Code] = &[
     &DUPLICATE_OBJECT,
     &DUPLICATE_PARAMETER,
     &INVALID_SCENE,
+    &UNKNOWN_ALIAS_TARGET,
+    &DUPLICATE_ALIAS,
+    &SHARED_ALIAS,
+    &ALIAS_SHADOWS_NAME,
 ];
 
 /// The message of [`ARITY_MISMATCH`]: ``takes 2 arguments, found 3``.

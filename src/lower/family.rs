@@ -24,7 +24,7 @@ use crate::lower::eval::World;
 use crate::lower::text::float_text;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{
-    BinOp, BodyDecl, Comprehension, Expr, Fact, FactAtom, NamePart, NameTemplate, ParamValues, ProblemFile,
+    AliasDecl, BinOp, BodyDecl, Comprehension, Expr, Fact, FactAtom, NamePart, NameTemplate, ParamValues, ProblemFile,
     ProblemItem, RobotClause, RobotDecl, Shape as AstShape, ShapeKind, TypedVar,
 };
 
@@ -211,6 +211,9 @@ pub struct Instance {
     pub goal: Vec<GoalLiteral>,
     pub bodies: Vec<Body>,
     pub robots: Vec<Robot>,
+    /// The names objects and bodies have in datasets and feature names (`alias` items):
+    /// own name → alias. Names without an alias are absent.
+    pub aliases: BTreeMap<String, String>,
 }
 
 /// A problem file's parameters, evaluated once; members are decoded from their index on demand.
@@ -341,6 +344,7 @@ impl<'a> Family<'a> {
                 goal: Vec::new(),
                 bodies: Vec::new(),
                 robots: Vec::new(),
+                aliases: BTreeMap::new(),
             },
             body_spans: Vec::new(),
         };
@@ -724,7 +728,11 @@ impl<'b> Builder<'b> {
             match item {
                 ProblemItem::Body(decl) => self.bodies(decl),
                 ProblemItem::Robot(decl) => self.robot(decl),
-                ProblemItem::Param(_) | ProblemItem::Object(_) | ProblemItem::Init(_) | ProblemItem::Goal(_) => {}
+                ProblemItem::Param(_)
+                | ProblemItem::Object(_)
+                | ProblemItem::Init(_)
+                | ProblemItem::Goal(_)
+                | ProblemItem::Alias(_) => {}
             }
         }
         let names: BTreeSet<String> = self.instance.bodies.iter().map(|b| b.name.clone()).collect();
@@ -750,6 +758,109 @@ impl<'b> Builder<'b> {
             }
             self.diags.push(diag);
         }
+        self.aliases(problem);
+    }
+
+    /// Expands the `alias` items once the member's objects and bodies are known.
+    fn aliases(&mut self, problem: &ProblemFile) {
+        let bodies: BTreeSet<String> = self.instance.bodies.iter().map(|b| b.name.clone()).collect();
+        // For every aliased name and every alias: the span of the declaration that gave it and the
+        // other side, for the second label of a clash.
+        let mut by_name: BTreeMap<String, (Span, String)> = BTreeMap::new();
+        let mut by_alias: BTreeMap<String, (Span, String)> = BTreeMap::new();
+        for item in &problem.items {
+            let ProblemItem::Alias(decl) = item else { continue };
+            for locals in self.expand(&decl.comps, decl.span) {
+                let evaluator = Evaluator { params: self.params, locals };
+                let Some(name) = self.eval_name(&evaluator, &decl.name, "an aliased") else { continue };
+                let Some(alias) = self.eval_name(&evaluator, &decl.alias, "an alias") else { continue };
+                if let Some(diag) = self.alias_error(decl, &bodies, &by_name, &by_alias, &name, &alias) {
+                    self.diags.push(diag);
+                    continue;
+                }
+                by_name.insert(name.clone(), (decl.name.span, alias.clone()));
+                by_alias.insert(alias.clone(), (decl.alias.span, name.clone()));
+                self.instance.aliases.insert(name, alias);
+            }
+        }
+    }
+
+    /// The first thing wrong with aliasing `name` as `alias`, given the aliases so far.
+    fn alias_error(
+        &self,
+        decl: &AliasDecl,
+        bodies: &BTreeSet<String>,
+        by_name: &BTreeMap<String, (Span, String)>,
+        by_alias: &BTreeMap<String, (Span, String)>,
+        name: &str,
+        alias: &str,
+    ) -> Option<Diag> {
+        let objects = &self.instance.objects;
+        let member = if self.instance.member.is_empty() {
+            String::new()
+        } else {
+            format!(" (in member `{}`)", self.instance.member)
+        };
+        if !objects.contains_key(name) && !bodies.contains(name) {
+            let candidates = objects.keys().chain(bodies.iter()).map(String::as_str);
+            let help = match did_you_mean(name, candidates) {
+                Some(close) => format!("did you mean `{close}`?"),
+                None => "an alias renames a declared object, domain constant or body".to_string(),
+            };
+            return Some(
+                Diag::new(
+                    &codes::UNKNOWN_ALIAS_TARGET,
+                    self.file,
+                    decl.name.span,
+                    format!("cannot alias unknown name `{name}`"),
+                    format!("neither an object nor a body of problem `{}`{member}", self.instance.problem),
+                )
+                .with_help(help),
+            );
+        }
+        if let Some((first, earlier)) = by_name.get(name) {
+            return Some(
+                Diag::new(
+                    &codes::DUPLICATE_ALIAS,
+                    self.file,
+                    decl.name.span,
+                    format!("`{name}` is given two aliases, `{earlier}` and `{alias}`"),
+                    format!("aliased again here{member}"),
+                )
+                .with_label(*first, format!("first aliased as `{earlier}` here"))
+                .with_help("give every object or body at most one alias"),
+            );
+        }
+        if let Some((first, earlier)) = by_alias.get(alias) {
+            return Some(
+                Diag::new(
+                    &codes::SHARED_ALIAS,
+                    self.file,
+                    decl.alias.span,
+                    format!("alias `{alias}` is given to both `{earlier}` and `{name}`"),
+                    format!("used again here{member}"),
+                )
+                .with_label(*first, format!("first given to `{earlier}` here"))
+                .with_help("give every object or body its own alias"),
+            );
+        }
+        let is_object = objects.contains_key(alias);
+        if alias != name && (is_object || bodies.contains(alias)) {
+            let what = if is_object { "an object" } else { "a body" };
+            return Some(
+                Diag::new(
+                    &codes::ALIAS_SHADOWS_NAME,
+                    self.file,
+                    decl.alias.span,
+                    format!("alias `{alias}` of `{name}` is the name of another object or body"),
+                    format!("`{alias}` is {what} of problem `{}`{member}", self.instance.problem),
+                )
+                .with_help(
+                    "choose an alias that no object or body of the member is called, so feature names stay unambiguous",
+                ),
+            );
+        }
+        None
     }
 
     fn check_object_type(&mut self, ty: &str, span: Span) -> bool {

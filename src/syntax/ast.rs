@@ -283,6 +283,7 @@ pub enum ProblemItem {
     Goal(FactsDecl),
     Body(BodyDecl),
     Robot(RobotDecl),
+    Alias(AliasDecl),
 }
 
 /// A value expression in a problem file (parameters, counts, poses, sizes).
@@ -377,6 +378,16 @@ pub struct ParamValue {
 pub struct ObjectDecl {
     pub name: NameTemplate,
     pub ty: Ident,
+    pub comps: Vec<Comprehension>,
+    pub span: Span,
+}
+
+/// `alias glass{i} as obj{i} for i in 0..n - 1`: in datasets and feature names the object or
+/// body `name` is called `alias`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AliasDecl {
+    pub name: NameTemplate,
+    pub alias: NameTemplate,
     pub comps: Vec<Comprehension>,
     pub span: Span,
 }

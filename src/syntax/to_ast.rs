@@ -492,6 +492,18 @@ pub fn problem_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ProblemItem> {
         Kind::goal_decl => Ok(ProblemItem::Goal(facts(cx, pair)?)),
         Kind::body_decl => body(cx, pair).map(ProblemItem::Body),
         Kind::robot_decl => robot(cx, pair).map(ProblemItem::Robot),
+        Kind::alias_decl => {
+            let mut names = children(pair, Kind::name);
+            let (Some(own), Some(alias)) = (names.next(), names.next()) else {
+                return Err(Malformed(span));
+            };
+            Ok(ProblemItem::Alias(AliasDecl {
+                name: name(cx, &own, 0)?,
+                alias: name(cx, &alias, 0)?,
+                comps: comprehensions(cx, pair)?,
+                span,
+            }))
+        }
         _ => Err(Malformed(span)),
     }
 }

@@ -342,6 +342,7 @@ fn scene(robots: Vec<Robot>) -> Instance {
             body("tap", [0.0, 2.0, 2.0]),
         ],
         robots,
+        aliases: BTreeMap::new(),
     }
 }
 

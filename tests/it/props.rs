@@ -665,6 +665,12 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
         ),
         (name(), prop::collection::vec(robot_clause(), 0..4))
             .prop_map(|(name, clauses)| ProblemItem::Robot(RobotDecl { name, clauses, span: sp() })),
+        (template(), template(), comps()).prop_map(|(name, alias, comps)| ProblemItem::Alias(AliasDecl {
+            name,
+            alias,
+            comps,
+            span: sp()
+        })),
     ]
 }
 

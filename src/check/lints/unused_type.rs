@@ -108,7 +108,7 @@ fn used_types<'a>(ctx: &LintCtx<'a>) -> BTreeSet<&'a str> {
                         }
                     }
                 }
-                ProblemItem::Param(_) | ProblemItem::Body(_) | ProblemItem::Robot(_) => {}
+                ProblemItem::Param(_) | ProblemItem::Body(_) | ProblemItem::Robot(_) | ProblemItem::Alias(_) => {}
             }
         }
     }
