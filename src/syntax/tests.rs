@@ -410,3 +410,40 @@ fn every_code_is_documented() {
         }
     }
 }
+
+#[test]
+fn alias_items_parse_with_templates_and_comprehensions() {
+    let text = "problem p for d\nalias kitchen_counter as table_south\nalias glass{i} as obj{i} for i in 0..n - 1\n\
+                alias as as alias\n";
+    let source = file(text);
+    let parsed = parse_problem(&source);
+    assert!(parsed.diags.is_empty(), "{}", crate::diag::render::plain(&parsed.diags));
+    let items = parsed.ast.expect("parsed").items;
+    let got: Vec<String> = items
+        .iter()
+        .map(|item| match item {
+            ProblemItem::Alias(decl) => {
+                let comps: Vec<String> =
+                    decl.comps.iter().map(|c| format!(" {} {} {}", c.var.name, expr(&c.lo), expr(&c.hi))).collect();
+                format!("{} -> {}{}", template(&decl.name), template(&decl.alias), comps.concat())
+            }
+            other => format!("{other:?}"),
+        })
+        .collect();
+    // `alias` and `as` are contextual keywords: both still work as names.
+    assert_eq!(got, ["kitchen_counter -> table_south", "glass{i} -> obj{i} i 0 (Sub n 1)", "as -> alias"]);
+    let Some(ProblemItem::Alias(decl)) = items.get(1) else { panic!("no alias") };
+    assert_eq!(source.slice(decl.span), "alias glass{i} as obj{i} for i in 0..n - 1");
+    assert_eq!(source.slice(decl.name.span), "glass{i}");
+    assert_eq!(source.slice(decl.alias.span), "obj{i}");
+}
+
+#[test]
+fn broken_alias_items_are_reported_and_skipped() {
+    check_err(
+        FileKind::Problem,
+        "problem p for d\nalias a table_south\nobject o: t\n",
+        &["E0001 `table_south` expected `as`, found `table_south`"],
+    );
+    check_err(FileKind::Problem, "problem p for d\nalias a as\n", &["E0001 `` unexpected end of file, expected name"]);
+}

@@ -431,3 +431,39 @@ fn code_examples_report_their_code() {
         );
     }
 }
+
+/// The bundled scenes name their objects and tables in the reference dataset's vocabulary through
+/// `alias` items, expanded per member.
+#[test]
+fn bundled_members_carry_the_dataset_aliases() {
+    let aliases = |task: &str, member: &str| -> Vec<(String, String)> {
+        let task = crate::common::bundled(task);
+        let problem = task.lowered.problems.first().unwrap();
+        let instance = problem.instances.iter().find(|i| i.member == member).unwrap();
+        instance.aliases.iter().map(|(n, a)| (n.clone(), a.clone())).collect()
+    };
+    let pairs = |list: &[(&str, &str)]| -> Vec<(String, String)> {
+        list.iter().map(|(n, a)| (n.to_string(), a.to_string())).collect()
+    };
+    assert_eq!(
+        aliases("pouring", "glasses_at=t123,jug_at=t2"),
+        pairs(&[
+            ("glass0", "obj0"),
+            ("glass1", "obj1"),
+            ("glass2", "obj2"),
+            ("pitcher", "jug"),
+            ("table_1", "table_south"),
+            ("table_2", "table_north"),
+            ("table_3", "table_west"),
+            ("water_source", "table_watersource"),
+        ])
+    );
+    // One glass fewer, one alias fewer: the comprehension follows the member.
+    assert_eq!(aliases("pouring", "glasses_at=t1,jug_at=t3").iter().filter(|(n, _)| n.starts_with("glass")).count(), 1);
+    assert_eq!(
+        aliases("serving", "n=2,goal_at=dining,tray_at=counter"),
+        pairs(&[("dining_table", "table_north"), ("kitchen_counter", "table_south"), ("kitchen_table", "table_east")])
+    );
+    // The handover scene already uses the dataset's names.
+    assert!(aliases("handover", &crate::common::bundled("handover").member_name()).is_empty());
+}
