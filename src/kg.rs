@@ -35,6 +35,8 @@ pub enum NodeKind {
     Problem,
     /// A reified fact of arity 3 or more (binary and unary facts are plain edges).
     Fact,
+    /// A dataset name given by a problem's `alias` item (`alias:table_south`).
+    Alias,
 }
 
 impl NodeKind {
@@ -50,6 +52,7 @@ impl NodeKind {
             NodeKind::Rule => "rule",
             NodeKind::Problem => "problem",
             NodeKind::Fact => "fact",
+            NodeKind::Alias => "alias",
         }
     }
 }
@@ -101,6 +104,8 @@ pub enum Relation {
     Mentions,
     /// problem → an object of its default member.
     Declares,
+    /// constant or object → its alias in the problem's default member.
+    AliasedAs,
 }
 
 impl Relation {
@@ -122,6 +127,7 @@ impl Relation {
             Relation::Decides(verdict) => format!("decides:{verdict}"),
             Relation::Mentions => "mentions".to_string(),
             Relation::Declares => "declares".to_string(),
+            Relation::AliasedAs => "aliased_as".to_string(),
         }
     }
 }

@@ -90,6 +90,19 @@ pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledg
             kg.add_edge(object, Relation::HasType, target);
             kg.add_edge(node, Relation::Declares, object);
         }
+        // Aliases of bodies that are neither objects nor constants have no node to start from;
+        // the graph holds no bodies.
+        for (name, alias) in &instance.aliases {
+            let source = if domain.constants.contains_key(name) {
+                kg.node(NodeKind::Constant, name)
+            } else {
+                kg.node(NodeKind::Object, name)
+            };
+            if let Some(source) = source {
+                let target = kg.add_node(NodeKind::Alias, alias);
+                kg.add_edge(source, Relation::AliasedAs, target);
+            }
+        }
         let init = instance.init.iter().map(|atom| (Relation::Init(atom.pred.clone()), "init", atom));
         let goal = instance.goal.iter().map(|literal| {
             if literal.positive {

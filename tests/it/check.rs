@@ -162,6 +162,8 @@ fn kg_triples_cover_every_edge_kind() {
     assert!(has("rule:many", "decides:use", "aux:tray"));
     assert!(has("rule:many", "mentions", "pred:on"));
     assert!(has("rule:many", "mentions", "const:counter"));
+    assert!(has("const:counter", "aliased_as", "alias:table_south"));
+    assert!(has("object:cup0", "aliased_as", "alias:obj0"));
     let mut sorted = triples.clone();
     sorted.sort();
     assert_eq!(sorted, triples, "triples are sorted");
