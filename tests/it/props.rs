@@ -365,7 +365,7 @@ fn number() -> impl Strategy<Value = Number> {
 }
 
 fn name() -> impl Strategy<Value = Ident> {
-    select(&["a", "b", "x", "obj", "rest-on", "type", "on", "at", "yaw", "pre", "when", "link", "object"][..])
+    select(&["a", "b", "x", "obj", "rest-on", "type", "on", "at", "yaw", "pre", "when", "link", "object", "alias", "as"][..])
         .prop_map(ident)
 }
 
