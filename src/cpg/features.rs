@@ -40,8 +40,7 @@ fn object_order<'a>(domain_ast: &'a ast::DomainFile, instance: &'a Instance) -> 
 
 /// The dataset name of an object or body: its alias, or its own name.
 fn named<'a>(instance: &'a Instance, name: &'a str) -> &'a str {
-    let _ = instance; // ALIAS-PENDING
-    name
+    instance.aliases.get(name).map_or(name, String::as_str)
 }
 
 fn binary(out: &mut Vec<(String, Feature)>, name: String, value: bool) {

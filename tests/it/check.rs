@@ -466,6 +466,9 @@ fn bundled_members_carry_the_dataset_aliases() {
         aliases("serving", "n=2,goal_at=dining,tray_at=counter"),
         pairs(&[("dining_table", "table_north"), ("kitchen_counter", "table_south"), ("kitchen_table", "table_east")])
     );
-    // The handover scene already uses the dataset's names.
-    assert!(aliases("handover", &crate::common::bundled("handover").member_name()).is_empty());
+    // The handover tables already carry the dataset's compass names; only the roles are renamed.
+    assert_eq!(
+        aliases("handover", &crate::common::bundled("handover").member_name()),
+        pairs(&[("table_obs", "table_obstacle"), ("table_panda", "table_handover")])
+    );
 }

@@ -204,6 +204,8 @@ fn features_follow_the_reference_schema() {
     assert_eq!(feature(row, "is_helper_exist"), Feature::Binary(true));
     assert_eq!(feature(row, "obj0 on table_south"), Feature::Binary(true));
     assert_eq!(feature(row, "obj1 on table_east"), Feature::Binary(true));
+    assert_eq!(feature(row, "obj0 on table_handover"), Feature::Binary(false));
+    assert_eq!(feature(row, "goal at goal_area"), Feature::Binary(true));
     assert_eq!(feature(row, "count(o: item)"), Feature::Number(2.0));
 }
 
