@@ -1,26 +1,37 @@
 //! The set of visited states: fixed-width bitsets in one arena, found by open addressing.
 //!
-//! A state costs its words in the arena plus one `u32` slot, with no allocation per state, and a
-//! lookup hashes the candidate's words once.
+//! A state costs its words in the arena plus one `u64` slot, with no allocation per state. A
+//! lookup hashes the candidate's words once; each slot keeps the upper half of its state's hash
+//! beside the id, so probing past other states compares one integer instead of whole bitsets
+//! (comparing bitsets was half of breadth-first search's time on the five-glass pouring tasks).
 
 /// An empty slot.
-const EMPTY: u32 = u32::MAX;
+const EMPTY: u64 = u64::MAX;
 
 pub struct States {
     words: usize,
     arena: Vec<u64>,
     len: u32,
-    /// State ids by hash; the length is a power of two, at most half full.
-    slots: Vec<u32>,
+    /// `hash's upper 32 bits << 32 | id` by hash; the length is a power of two, at most half full.
+    slots: Vec<u64>,
 }
 
-/// A fast multiplicative hash over the words (states are not adversarial input).
+/// A multiplicative hash over the words, finished with splitmix64's mixer so that every bit of
+/// every word reaches the low bits that pick the slot (states are not adversarial input).
 fn hash(state: &[u64]) -> u64 {
     let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
     for word in state {
         h = (h.rotate_left(5) ^ word).wrapping_mul(0x517c_c1b7_2722_0a95);
     }
-    h ^ (h >> 29)
+    h ^= h >> 30;
+    h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    h ^= h >> 27;
+    h = h.wrapping_mul(0x94d0_49bb_1331_11eb);
+    h ^ (h >> 31)
+}
+
+fn slot(hash: u64, id: u32) -> u64 {
+    (hash & 0xffff_ffff_0000_0000) | u64::from(id)
 }
 
 impl States {
@@ -40,21 +51,25 @@ impl States {
             self.grow();
         }
         let mask = self.slots.len() - 1;
-        let mut at = hash(state) as usize & mask;
+        let hash = hash(state);
+        let tag = hash & 0xffff_ffff_0000_0000;
+        let mut at = hash as usize & mask;
         loop {
             match self.slots.get(at).copied() {
                 Some(EMPTY) => {
                     let id = self.len;
                     self.len += 1;
                     self.arena.extend_from_slice(state);
-                    if let Some(slot) = self.slots.get_mut(at) {
-                        *slot = id;
+                    if let Some(entry) = self.slots.get_mut(at) {
+                        *entry = slot(hash, id);
                     }
                     return (id, true);
                 }
-                Some(id) if self.get(id) == state => return (id, false),
+                Some(entry) if entry & 0xffff_ffff_0000_0000 == tag && self.get(entry as u32) == state => {
+                    return (entry as u32, false);
+                }
                 Some(_) => at = (at + 1) & mask,
-                None => return (EMPTY, false),
+                None => return (u32::MAX, false),
             }
         }
     }
@@ -64,12 +79,13 @@ impl States {
         let mut slots = vec![EMPTY; size];
         let mask = size - 1;
         for id in 0..self.len {
-            let mut at = hash(self.get(id)) as usize & mask;
+            let hash = hash(self.get(id));
+            let mut at = hash as usize & mask;
             while slots.get(at).is_some_and(|s| *s != EMPTY) {
                 at = (at + 1) & mask;
             }
-            if let Some(slot) = slots.get_mut(at) {
-                *slot = id;
+            if let Some(entry) = slots.get_mut(at) {
+                *entry = slot(hash, id);
             }
         }
         self.slots = slots;
