@@ -11,6 +11,7 @@
 mod check;
 mod cli;
 mod common;
+mod cpg_export;
 mod decide;
 mod docs;
 mod effort;

@@ -1,0 +1,159 @@
+//! The knowledge-graph export in CARL's layout: one entity per scenario, features as relations
+//! from it to per-feature value entities, and the label held out of the facts, split into
+//! train/valid/test.
+//!
+//! ```text
+//!  serving/n=2,…  ─obj0_on_table_south─►  obj0_on_table_south=1
+//!                 ─count_o_item────────►  count_o_item=2
+//!                 ─label───────────────►  positive            (labels.txt → train|valid|test)
+//! ```
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use crate::cpg::export::{number, sanitised_names, Column, ExportError, ExportFile, Kind, Table};
+
+/// The relation from a scenario to its label.
+const LABEL: &str = "label";
+/// The prefix CARL gives inverse relations; a feature named with it would be read as one.
+const INVERSE: &str = "inv_";
+
+pub(super) fn files(table: &Table<'_>, seed: u64) -> Result<(Vec<ExportFile>, Vec<String>), ExportError> {
+    // Counts take few values, so `count_o_item=2` is an entity many scenarios share; distances
+    // are continuous and would give every scenario entities of its own, which no path crosses.
+    let (kept, left_out): (Vec<&Column>, Vec<&Column>) =
+        table.columns.iter().partition(|column| column.kind == Kind::Binary || column.name.starts_with("count("));
+    let relations = sanitised_names(&kept, &[LABEL])?;
+    let known: BTreeSet<&str> = relations.iter().map(String::as_str).collect();
+    for (column, relation) in kept.iter().zip(&relations) {
+        if relation.strip_prefix(INVERSE).is_some_and(|base| known.contains(base)) {
+            return Err(ExportError::ReservedName { feature: column.name.clone(), name: relation.clone() });
+        }
+    }
+
+    let mut scenarios: BTreeMap<String, &str> = BTreeMap::new();
+    let mut values: BTreeSet<String> = BTreeSet::new();
+    let mut facts: Vec<[String; 3]> = Vec::new();
+    let mut labels: Vec<[String; 3]> = Vec::new();
+    for labelled in &table.rows {
+        let id = labelled.row.id.as_str();
+        let scenario = entity(id);
+        if let Some(first) = scenarios.insert(scenario.clone(), id) {
+            return Err(ExportError::EntityCollision {
+                first: first.to_string(),
+                second: id.to_string(),
+                entity: scenario,
+            });
+        }
+        for (column, relation) in kept.iter().zip(&relations) {
+            let value = match column.kind {
+                Kind::Binary => Some(String::from(if labelled.holds(column) { "1" } else { "0" })),
+                Kind::Number => labelled.number(column).map(number),
+            };
+            if let Some(value) = value {
+                let tail = format!("{relation}={value}");
+                values.insert(tail.clone());
+                facts.push([scenario.clone(), relation.clone(), tail]);
+            }
+        }
+        let label = if labelled.positive { "positive" } else { "negative" };
+        values.insert(label.to_string());
+        labels.push([scenario, LABEL.to_string(), label.to_string()]);
+    }
+    for value in &values {
+        if let Some(id) = scenarios.get(value) {
+            return Err(ExportError::EntityCollision {
+                first: id.to_string(),
+                second: value.clone(),
+                entity: value.clone(),
+            });
+        }
+    }
+
+    let mut inverse = String::new();
+    for [head, relation, tail] in &facts {
+        inverse.push_str(&triple(head, relation, tail));
+        inverse.push_str(&triple(tail, &format!("{INVERSE}{relation}"), head));
+    }
+    let entities: BTreeSet<&str> = scenarios.keys().chain(&values).map(String::as_str).collect();
+    let mut used: BTreeSet<&str> = facts.iter().map(|[_, relation, _]| relation.as_str()).collect();
+    if !labels.is_empty() {
+        used.insert(LABEL);
+    }
+    let [train, valid, test] = split(labels.len(), seed);
+    let lines = |triples: &[[String; 3]]| -> String { triples.iter().map(|[h, r, t]| triple(h, r, t)).collect() };
+    let pick = |indices: &[usize]| -> String {
+        indices.iter().filter_map(|&i| labels.get(i)).map(|[h, r, t]| triple(h, r, t)).collect()
+    };
+    let names = |set: &BTreeSet<&str>| -> String { set.iter().map(|name| format!("{name}\n")).collect() };
+    let files = vec![
+        ExportFile { name: "facts.txt".to_string(), text: lines(&facts) },
+        ExportFile { name: "facts.txt.inv".to_string(), text: inverse },
+        ExportFile { name: "entities.txt".to_string(), text: names(&entities) },
+        ExportFile { name: "relations.txt".to_string(), text: names(&used) },
+        ExportFile { name: "labels.txt".to_string(), text: lines(&labels) },
+        ExportFile { name: "train.txt".to_string(), text: pick(&train) },
+        ExportFile { name: "valid.txt".to_string(), text: pick(&valid) },
+        ExportFile { name: "test.txt".to_string(), text: pick(&test) },
+    ];
+    Ok((files, left_out.iter().map(|column| column.name.clone()).collect()))
+}
+
+/// A row id as an entity: every character other than an ASCII letter, digit or one of
+/// `_ - . = , / +` becomes `_` (so no entity has a tab or a space), and the empty id is `_`.
+pub fn entity(id: &str) -> String {
+    if id.is_empty() {
+        return "_".to_string();
+    }
+    id.chars().map(|c| if c.is_ascii_alphanumeric() || "_-.=,/+".contains(c) { c } else { '_' }).collect()
+}
+
+fn triple(head: &str, relation: &str, tail: &str) -> String {
+    format!("{head}\t{relation}\t{tail}\n")
+}
+
+/// The positions `0..n` shuffled by `seed` and cut into train (the first half, rounded up),
+/// valid (half the rest, rounded up) and test (the rest); each part in ascending order, so a
+/// split file lists its rows in the dataset's order.
+fn split(n: usize, seed: u64) -> [Vec<usize>; 3] {
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut random = SplitMix64(seed);
+    // Fisher–Yates, from the end.
+    for i in (1..n).rev() {
+        let bound = u64::try_from(i + 1).unwrap_or(u64::MAX);
+        let j = usize::try_from(random.next() % bound).unwrap_or(0);
+        order.swap(i, j);
+    }
+    let train = n.div_ceil(2);
+    let valid = (n - train).div_ceil(2);
+    let mut parts = [Vec::new(), Vec::new(), Vec::new()];
+    for (position, index) in order.into_iter().enumerate() {
+        let part = if position < train {
+            0
+        } else if position < train + valid {
+            1
+        } else {
+            2
+        };
+        if let Some(list) = parts.get_mut(part) {
+            list.push(index);
+        }
+    }
+    for list in &mut parts {
+        list.sort_unstable();
+    }
+    parts
+}
+
+/// Steele, Lea and Flood's SplitMix64: a tiny, fast generator whose stream is fixed by its
+/// seed on every platform, which is all a reproducible split needs.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+}
