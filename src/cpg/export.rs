@@ -63,8 +63,8 @@ pub enum ExportError {
     EmptyName { feature: String },
     /// Two features' names become one name once sanitised.
     NameCollision { first: String, second: String, sanitised: String },
-    /// A feature's (sanitised) name is one the format uses for something else.
-    ReservedName { feature: String, name: String },
+    /// A feature's sanitised name would be read as something else: `why` says what.
+    ReservedName { feature: String, name: String, why: &'static str },
     /// Two rows, or a row and a value, become one entity of the graph.
     EntityCollision { first: String, second: String, entity: String },
     /// A label other than 0 and 1.
@@ -78,13 +78,13 @@ impl fmt::Display for ExportError {
                 write!(f, "feature `{feature}` is a number in some rows and true or false in others")
             }
             ExportError::EmptyName { feature } => {
-                write!(f, "feature `{feature}` has no letter, digit, `_`, `-` or `.` to name it by")
+                write!(f, "feature `{feature}` has no letter or digit to name it by")
             }
             ExportError::NameCollision { first, second, sanitised } => {
                 write!(f, "features `{first}` and `{second}` both become `{sanitised}`")
             }
-            ExportError::ReservedName { feature, name } => {
-                write!(f, "feature `{feature}` would be named `{name}`, which the export uses itself")
+            ExportError::ReservedName { feature, name, why } => {
+                write!(f, "feature `{feature}` would be named `{name}`, {why}")
             }
             ExportError::EntityCollision { first, second, entity } if first == second => {
                 write!(f, "`{first}` occurs twice, as entity `{entity}`")
@@ -195,13 +195,15 @@ impl<'a> Table<'a> {
     }
 }
 
-/// A feature name as RRL and CARL can read it: every character other than an ASCII letter,
-/// digit, `-` or `.` becomes `_`, runs of `_` become one, and `_` at either end is dropped, so
-/// `init on(kitchen_counter, obj0)` becomes `init_on_kitchen_counter_obj0`.
+/// A feature name as RRL and CARL can read it: every character other than an ASCII letter or
+/// digit becomes `_`, runs of `_` become one, and `_` at either end is dropped, so
+/// `init on(kitchen_counter, obj0)` becomes `init_on_kitchen_counter_obj0`. RRL splits `.info`
+/// lines at spaces and `.data` lines at commas; CARL joins a rule's relations with `|` and its
+/// body to its head with `-`, and splits them there again, so none of these may stay.
 pub fn sanitise(name: &str) -> String {
     let mut out = String::with_capacity(name.len());
     for c in name.chars() {
-        let c = if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' };
+        let c = if c.is_ascii_alphanumeric() { c } else { '_' };
         if c == '_' && (out.is_empty() || out.ends_with('_')) {
             continue;
         }
@@ -214,8 +216,11 @@ pub fn sanitise(name: &str) -> String {
 }
 
 /// Sanitises the names of `columns`, refusing empty names, names that collide with each other
-/// and names in `reserved`.
-fn sanitised_names(columns: &[&Column], reserved: &[&str]) -> Result<Vec<String>, ExportError> {
+/// and names `reserved` says why it refuses.
+fn sanitised_names(
+    columns: &[&Column],
+    reserved: impl Fn(&str) -> Option<&'static str>,
+) -> Result<Vec<String>, ExportError> {
     let mut seen: BTreeMap<String, &str> = BTreeMap::new();
     let mut names = Vec::with_capacity(columns.len());
     for column in columns {
@@ -223,8 +228,8 @@ fn sanitised_names(columns: &[&Column], reserved: &[&str]) -> Result<Vec<String>
         if name.is_empty() {
             return Err(ExportError::EmptyName { feature: column.name.clone() });
         }
-        if reserved.contains(&name.as_str()) {
-            return Err(ExportError::ReservedName { feature: column.name.clone(), name });
+        if let Some(why) = reserved(&name) {
+            return Err(ExportError::ReservedName { feature: column.name.clone(), name, why });
         }
         if let Some(first) = seen.insert(name.clone(), &column.name) {
             return Err(ExportError::NameCollision {

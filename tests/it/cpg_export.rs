@@ -211,6 +211,7 @@ fn sanitising() {
     assert_eq!(sanitise("goal not on(a, b)"), "goal_not_on_a_b");
     assert_eq!(sanitise("distance(obj0, tray)"), "distance_obj0_tray");
     assert_eq!(sanitise("action_pick"), "action_pick");
+    assert_eq!(sanitise("goal at pick-up.zone"), "goal_at_pick_up_zone");
     assert_eq!(entity("serving/n=3,goal_at=dining"), "serving/n=3,goal_at=dining");
     assert_eq!(entity("p/x=a b\tc"), "p/x=a_b_c");
 }
@@ -247,7 +248,15 @@ fn other_errors() {
     assert!(matches!(export(&empty, Format::Rrl, "p", 0), Err(ExportError::EmptyName { .. })));
 
     let reserved = vec![row("p/a=1", "p", vec![bin("label", true)], Some((1.0, 2.0)))];
-    assert!(matches!(export(&reserved, Format::Kg, "p", 0), Err(ExportError::ReservedName { .. })));
+    let error = export(&reserved, Format::Kg, "p", 0).unwrap_err();
+    assert_eq!(error.to_string(), "feature `label` would be named `label`, the relation the graph gives the labels");
+    let inverse = vec![row("p/a=1", "p", vec![bin("goal at inv box", true)], Some((1.0, 2.0)))];
+    let error = export(&inverse, Format::Kg, "p", 0).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "feature `goal at inv box` would be named `goal_at_inv_box`, which CARL would read as an inverse relation"
+    );
+    assert!(export(&inverse, Format::Rrl, "p", 0).is_ok());
 
     let mut twice = rows();
     twice.truncate(1);

@@ -14,7 +14,8 @@ use crate::cpg::export::{number, sanitised_names, Column, ExportError, ExportFil
 
 /// The relation from a scenario to its label.
 const LABEL: &str = "label";
-/// The prefix CARL gives inverse relations; a feature named with it would be read as one.
+/// The prefix CARL gives inverse relations; it takes any relation whose name contains it for
+/// one, so no feature's relation may.
 const INVERSE: &str = "inv_";
 
 pub(super) fn files(table: &Table<'_>, seed: u64) -> Result<(Vec<ExportFile>, Vec<String>), ExportError> {
@@ -22,13 +23,15 @@ pub(super) fn files(table: &Table<'_>, seed: u64) -> Result<(Vec<ExportFile>, Ve
     // are continuous and would give every scenario entities of its own, which no path crosses.
     let (kept, left_out): (Vec<&Column>, Vec<&Column>) =
         table.columns.iter().partition(|column| column.kind == Kind::Binary || column.name.starts_with("count("));
-    let relations = sanitised_names(&kept, &[LABEL])?;
-    let known: BTreeSet<&str> = relations.iter().map(String::as_str).collect();
-    for (column, relation) in kept.iter().zip(&relations) {
-        if relation.strip_prefix(INVERSE).is_some_and(|base| known.contains(base)) {
-            return Err(ExportError::ReservedName { feature: column.name.clone(), name: relation.clone() });
+    let relations = sanitised_names(&kept, |name| {
+        if name == LABEL {
+            Some("the relation the graph gives the labels")
+        } else if name.contains(INVERSE) {
+            Some("which CARL would read as an inverse relation")
+        } else {
+            None
         }
-    }
+    })?;
 
     let mut scenarios: BTreeMap<String, &str> = BTreeMap::new();
     let mut values: BTreeSet<String> = BTreeSet::new();

@@ -14,7 +14,7 @@ pub(super) fn files(table: &Table<'_>, stem: &str) -> Result<(Vec<ExportFile>, V
     // for rows of tasks that do not have the feature at all; such numbers are left out.
     let (kept, left_out): (Vec<&Column>, Vec<&Column>) =
         table.columns.iter().partition(|column| column.kind == Kind::Binary || column.present == table.rows.len());
-    let names = sanitised_names(&kept, &[])?;
+    let names = sanitised_names(&kept, |_| None)?;
 
     let mut data = String::new();
     for labelled in &table.rows {
