@@ -34,6 +34,24 @@ pub enum Format {
     Kg,
 }
 
+impl Format {
+    /// The names `--to` takes, in the order of the variants.
+    pub const NAMES: [&'static str; 3] = ["csv", "rrl", "kg"];
+}
+
+impl std::str::FromStr for Format {
+    type Err = String;
+
+    fn from_str(name: &str) -> Result<Format, String> {
+        match name {
+            "csv" => Ok(Format::Csv),
+            "rrl" => Ok(Format::Rrl),
+            "kg" => Ok(Format::Kg),
+            _ => Err(format!("unknown export format `{name}`; the formats are `csv`, `rrl` and `kg`")),
+        }
+    }
+}
+
 /// One file of an export: its name inside the output directory and its whole text.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ExportFile {
@@ -65,8 +83,10 @@ pub enum ExportError {
     NameCollision { first: String, second: String, sanitised: String },
     /// A feature's sanitised name would be read as something else: `why` says what.
     ReservedName { feature: String, name: String, why: &'static str },
-    /// Two rows, or a row and a value, become one entity of the graph.
+    /// Two rows become one entity of the graph.
     EntityCollision { first: String, second: String, entity: String },
+    /// A row becomes the entity of a value (`positive`, `count_o_item=2`).
+    ValueEntity { id: String, entity: String },
     /// A label other than 0 and 1.
     InvalidLabel { id: String, label: u8 },
 }
@@ -86,11 +106,14 @@ impl fmt::Display for ExportError {
             ExportError::ReservedName { feature, name, why } => {
                 write!(f, "feature `{feature}` would be named `{name}`, {why}")
             }
-            ExportError::EntityCollision { first, second, entity } if first == second => {
-                write!(f, "`{first}` occurs twice, as entity `{entity}`")
+            ExportError::EntityCollision { first, second, .. } if first == second => {
+                write!(f, "two rows have the id `{first}`")
             }
             ExportError::EntityCollision { first, second, entity } => {
                 write!(f, "`{first}` and `{second}` both become entity `{entity}`")
+            }
+            ExportError::ValueEntity { id, entity } => {
+                write!(f, "row `{id}` would be entity `{entity}`, which the graph uses for a value")
             }
             ExportError::InvalidLabel { id, label } => write!(f, "row `{id}` has label `{label}`, not 0 or 1"),
         }

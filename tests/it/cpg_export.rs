@@ -262,7 +262,7 @@ fn other_errors() {
     twice.truncate(1);
     twice.push(twice[0].clone());
     let error = export(&twice, Format::Kg, "p", 0).unwrap_err();
-    assert_eq!(error.to_string(), "`serving/n=2,goal_at=dining` occurs twice, as entity `serving/n=2,goal_at=dining`");
+    assert_eq!(error.to_string(), "two rows have the id `serving/n=2,goal_at=dining`");
 
     let mut bad = rows();
     bad[0].label = Some(2);
@@ -382,6 +382,17 @@ fn kg_splits_are_disjoint_cover_the_labels_and_follow_the_seed() {
         assert_eq!(sizes.iter().sum::<usize>(), labels.len(), "{n}");
         assert_eq!(sizes[0], n.div_ceil(2), "{n}");
     }
+}
+
+#[test]
+fn format_names() {
+    for (name, format) in Format::NAMES.into_iter().zip([Format::Csv, Format::Rrl, Format::Kg]) {
+        assert_eq!(name.parse::<Format>(), Ok(format));
+    }
+    assert_eq!(
+        "json".parse::<Format>(),
+        Err("unknown export format `json`; the formats are `csv`, `rrl` and `kg`".to_string())
+    );
 }
 
 #[test]
