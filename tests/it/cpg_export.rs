@@ -264,6 +264,10 @@ fn other_errors() {
     let error = export(&twice, Format::Kg, "p", 0).unwrap_err();
     assert_eq!(error.to_string(), "two rows have the id `serving/n=2,goal_at=dining`");
 
+    let value = vec![row("positive", "p", vec![bin("x", true)], Some((2.0, 1.0)))];
+    let error = export(&value, Format::Kg, "p", 0).unwrap_err();
+    assert_eq!(error.to_string(), "row `positive` would be entity `positive`, which the graph uses for a value");
+
     let mut bad = rows();
     bad[0].label = Some(2);
     let error = export(&bad, Format::Csv, "p", 0).unwrap_err();

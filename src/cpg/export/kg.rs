@@ -64,11 +64,7 @@ pub(super) fn files(table: &Table<'_>, seed: u64) -> Result<(Vec<ExportFile>, Ve
     }
     for value in &values {
         if let Some(id) = scenarios.get(value) {
-            return Err(ExportError::EntityCollision {
-                first: id.to_string(),
-                second: value.clone(),
-                entity: value.clone(),
-            });
+            return Err(ExportError::ValueEntity { id: id.to_string(), entity: value.clone() });
         }
     }
 
