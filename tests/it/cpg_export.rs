@@ -205,6 +205,49 @@ fn rrl_info_lines_split_into_two_tokens_and_data_has_no_commas_in_values() {
 }
 
 #[test]
+fn rrl_reads_into_pandas_as_rrl_does() {
+    let dir = std::env::temp_dir().join(format!("irs-cpg-export-rrl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for exported in export(&rows(), Format::Rrl, "serving", 0).unwrap().files {
+        std::fs::write(dir.join(&exported.name), exported.text).unwrap();
+    }
+    // RRL's reader: the `.data` file without a header, the columns named by the first token
+    // of each `.info` line but the last, whose last token is the class column's position.
+    let script = r##"
+import sys, os
+try:
+    import pandas as pd
+except ImportError:
+    print("no pandas")
+    sys.exit(0)
+d = sys.argv[1]
+info = [line.split() for line in open(os.path.join(d, "serving.info"))]
+columns, label_pos = [t[0] for t in info[:-1]], int(info[-1][-1])
+df = pd.read_csv(os.path.join(d, "serving.data"), header=None)
+df.columns = columns
+assert df.shape == (3, 6), df.shape
+assert df.iloc[:, label_pos].tolist() == ["positive", "negative", "positive"]
+kinds = dict(t for t in info[:-1])
+assert df["4"].dtype.kind in "if" and kinds["4"] == "continuous"
+assert set(df["1"]) == {"obj0_on_kitchen_counter", "inv_obj0_on_kitchen_counter"}
+tsv = pd.read_csv(os.path.join(d, "serving.features.tsv"), sep="\t", comment="#")
+assert tsv["column"].tolist() == [1, 2, 3, 4, 5]
+assert tsv["feature"][3] == "count(o: item)"
+print("pandas")
+"##;
+    match std::process::Command::new("python3").arg("-c").arg(script).arg(&dir).output() {
+        Err(error) => eprintln!("note: python3 is not available ({error}); the RRL reading check is skipped"),
+        Ok(output) => {
+            assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+            if String::from_utf8_lossy(&output.stdout).trim() != "pandas" {
+                eprintln!("note: pandas is not installed; the RRL reading check is skipped");
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn sanitising() {
     assert_eq!(sanitise("init on(kitchen_counter, obj0)"), "init_on_kitchen_counter_obj0");
     assert_eq!(sanitise("count(o: item)"), "count_o_item");
