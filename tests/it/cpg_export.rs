@@ -7,6 +7,8 @@ use std::collections::BTreeSet;
 use irs::cpg::export::{entity, export, sanitise, ExportError, Exported, Format};
 use irs::cpg::row::{Feature, Ordered, Row};
 
+use crate::cli::{root, Sandbox};
+
 fn bin(name: &str, value: bool) -> (String, Feature) {
     (name.to_string(), Feature::Binary(value))
 }
@@ -463,4 +465,31 @@ fn no_rows_gives_headers_and_empty_files() {
         let kg = export(&input, Format::Kg, "s", 0).unwrap();
         assert!(kg.files.iter().all(|f| f.text.is_empty()), "{:?}", kg.files);
     }
+}
+
+/// `irsc cpg export` on a dataset `irsc cpg` generated (the bundled handover task, 15 members)
+/// writes into the folder exactly the files the library returns, for every format.
+#[test]
+fn cli_exports_a_generated_dataset() {
+    let sandbox = Sandbox::new("cpg-export");
+    let domain = root().join("domains/handover/domain.irsd").display().to_string();
+    let problem = root().join("domains/handover/handover.irsp").display().to_string();
+    let out = sandbox.run(&["cpg", &domain, &problem, "-o", "handover.jsonl"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let rows: Vec<Row> = sandbox.read("handover.jsonl").lines().map(|line| Row::from_line(line).unwrap()).collect();
+    assert_eq!(rows.len(), 15);
+    for (name, format) in Format::NAMES.into_iter().zip([Format::Csv, Format::Rrl, Format::Kg]) {
+        let out = sandbox.run(&["cpg", "export", "handover.jsonl", "--to", name, "-o", name, "--seed", "3"]);
+        assert_eq!(out.code, 0, "{}", out.stderr);
+        assert!(out.stdout.contains("exported 15 rows"), "{}", out.stdout);
+        let expected = export(&rows, format, "handover", 3).unwrap();
+        let mut names: Vec<String> = expected.files.iter().map(|file| file.name.clone()).collect();
+        names.sort();
+        assert_eq!(sandbox.listing(name), names);
+        for file in &expected.files {
+            assert_eq!(sandbox.read(&format!("{name}/{}", file.name)), file.text, "{name}/{}", file.name);
+        }
+    }
+    assert!(sandbox.read("csv/handover.csv").starts_with("id,task,obj0 on table_north,"));
+    assert_eq!(sandbox.read("kg/labels.txt").lines().count(), 15);
 }
