@@ -12,6 +12,7 @@ mod check;
 mod cli;
 mod cpg;
 mod common;
+mod cpg_export;
 mod decide;
 mod docs;
 mod effort;
