@@ -147,7 +147,9 @@ fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
         },
         StoreError::Exists { path } => {
             error(&format!("`{}` already exists", path.display()));
-            err("help: pass `--resume` to keep its rows and compute the missing ones, or `--force` to start it again\n");
+            err(
+                "help: pass `--resume` to keep its rows and compute the missing ones, or `--force` to start it again\n",
+            );
             ExitStatus::Error
         }
         other @ StoreError::Io { .. } => {
@@ -192,7 +194,12 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     // Each family is loaded on its own, with no rules: `never` and `always` do not consult them.
     let mut tasks = Vec::new();
     for family in &args.families {
-        let request = Request { files: Some((domain.clone(), family.clone())), rules: Vec::new(), scenario: None, no_rules: true };
+        let request = Request {
+            files: Some((domain.clone(), family.clone())),
+            rules: Vec::new(),
+            scenario: None,
+            no_rules: true,
+        };
         tasks.push(load_task(ctx, &request)?);
     }
     let mut names: BTreeMap<&str, &Path> = BTreeMap::new();
@@ -409,7 +416,7 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
     match ctx.format {
         Format::Json => out(&format!(
             "{}\n",
-            json!({"files": names, "rows": exported.rows, "skipped": exported.skipped})
+            json!({"files": names, "rows": exported.rows, "skipped": exported.skipped, "left_out": exported.left_out})
         ))?,
         Format::Human => {
             let mut text = format!("exported {} rows", exported.rows);
@@ -419,6 +426,17 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
             text.push_str(":\n");
             for name in &names {
                 text.push_str(&format!("  {name}\n"));
+            }
+            if !exported.left_out.is_empty() {
+                // The list can run to hundreds of distances; `--format json` has all of it.
+                let shown: Vec<String> = exported.left_out.iter().take(3).map(|f| format!("`{f}`")).collect();
+                let more = exported.left_out.len().saturating_sub(shown.len());
+                text.push_str(&format!(
+                    "left out {} features the format cannot hold: {}{} (docs/reference/dataset.md#exports)\n",
+                    exported.left_out.len(),
+                    shown.join(", "),
+                    if more > 0 { format!(" and {more} more") } else { String::new() }
+                ));
             }
             out(&text)?;
         }
@@ -446,7 +464,9 @@ fn merge_inner(ctx: &Ctx, args: MergeArgs) -> Result<ExitStatus, ExitStatus> {
         ExitStatus::Error
     })?;
     match ctx.format {
-        Format::Json => out(&format!("{}\n", json!({"output": args.output.display().to_string(), "rows": rows.len()})))?,
+        Format::Json => {
+            out(&format!("{}\n", json!({"output": args.output.display().to_string(), "rows": rows.len()})))?
+        }
         Format::Human => out(&format!("merged {} rows into `{}`\n", rows.len(), args.output.display()))?,
     }
     Ok(ExitStatus::Clean)

@@ -21,7 +21,12 @@ const ON: &str = "on";
 
 /// The features of one member, in their fixed order. `auxiliary` lists the member's auxiliary
 /// objects (the ones strategy `always` uses).
-pub fn features(domain_ast: &ast::DomainFile, domain: &Domain, instance: &Instance, auxiliary: &[String]) -> Ordered<Feature> {
+pub fn features(
+    domain_ast: &ast::DomainFile,
+    domain: &Domain,
+    instance: &Instance,
+    auxiliary: &[String],
+) -> Ordered<Feature> {
     let mut out = Vec::new();
     let objects = object_order(domain_ast, instance);
     schema(domain_ast, domain, instance, auxiliary, &objects, &mut out);
@@ -80,11 +85,8 @@ fn schema(
         let ty = instance.objects.get(object);
         matches!((ty, surface_type), (Some(ty), Some(surface)) if domain.types.is_subtype(ty, surface))
     };
-    let surfaces: Vec<&str> = objects
-        .iter()
-        .copied()
-        .filter(|o| of_type(o) && !placed.contains(o) && !goal_targets.contains(o))
-        .collect();
+    let surfaces: Vec<&str> =
+        objects.iter().copied().filter(|o| of_type(o) && !placed.contains(o) && !goal_targets.contains(o)).collect();
     for object in &placed {
         for surface in &surfaces {
             let value = starts.contains(&(*surface, *object));

@@ -95,7 +95,9 @@ impl fmt::Display for RowError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RowError::Plan { id, error } => write!(f, "cannot plan `{id}`: {error}"),
-            RowError::Effort { id, error } => write!(f, "cannot compute the effort of `{id}` ({}): {error}", error.code()),
+            RowError::Effort { id, error } => {
+                write!(f, "cannot compute the effort of `{id}` ({}): {error}", error.code())
+            }
         }
     }
 }

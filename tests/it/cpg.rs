@@ -236,7 +236,11 @@ fn cpg_writes_the_bundled_dataset_with_any_number_of_jobs() {
         assert_eq!(out.code, 0, "{}", out.stderr);
         assert!(out.stdout.contains("wrote 15 rows"), "{}", out.stdout);
         assert!(out.stdout.contains("handover: 15 rows, 6 use the auxiliary objects"), "{}", out.stdout);
-        assert_same(&sandbox.read(&format!("h{jobs}.jsonl")), &std::fs::read_to_string(data_path("handover")).unwrap(), jobs);
+        assert_same(
+            &sandbox.read(&format!("h{jobs}.jsonl")),
+            &std::fs::read_to_string(data_path("handover")).unwrap(),
+            jobs,
+        );
     }
     // Nothing but the summary on a pipe: no progress bar.
     let out = run(&sandbox, &cpg_args("handover", &["-o", "h1.jsonl", "--force", "--format", "json"]));
@@ -401,5 +405,7 @@ fn budget_exhausted_rows_have_no_label_and_exit_4() {
     assert!(out.stdout.contains("have no label"), "{}", out.stdout);
     let rows: Vec<Row> = sandbox.read("b.jsonl").lines().map(|line| Row::from_line(line).unwrap()).collect();
     assert_eq!(rows.len(), 9);
-    assert!(rows.iter().all(|row| row.label.is_none() && row.outcome_without == "budget" && row.plan_without.is_empty()));
+    assert!(rows
+        .iter()
+        .all(|row| row.label.is_none() && row.outcome_without == "budget" && row.plan_without.is_empty()));
 }

@@ -134,3 +134,65 @@ fn tutorial_two_shows_what_irsc_prints() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Tutorial 3's commands, run on copies of the bundled serving files: each `sh` block's commands
+/// succeed and the last one prints what the `text` block after it shows (run times compared as
+/// `in 0.00 s`), the row excerpt agrees with the generated row field by field, and the merged
+/// shards equal the whole file. The first `sh` block (copying the files) is done by the test.
+#[test]
+fn tutorial_three_shows_what_irsc_prints() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let markdown = std::fs::read_to_string(root.join("docs/tutorial/03-dataset.md")).unwrap();
+    let commands = blocks(&markdown, "sh");
+    let outputs = blocks(&markdown, "text");
+    assert_eq!((commands.len(), outputs.len()), (5, 4), "a copy, then four commands with outputs");
+
+    let dir = std::env::temp_dir().join(format!("irsc-it-tutorial3-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("serving")).unwrap();
+    for file in ["domain.irsd", "serving.irsp"] {
+        std::fs::copy(root.join("domains/serving").join(file), dir.join("serving").join(file)).unwrap();
+    }
+    let seconds = |text: &str| {
+        text.lines()
+            .map(|line| match (line.find(" in "), line.find(" s")) {
+                (Some(at), Some(end)) if line.starts_with("wrote ") && end > at => {
+                    format!("{} in 0.00 s{}", &line[..at], &line[end + 2..])
+                }
+                _ => line.to_string(),
+            })
+            .map(|line| line + "\n")
+            .collect::<String>()
+    };
+    for (block, expected) in commands[1..].iter().zip(&outputs) {
+        let mut shown = String::new();
+        for line in block.lines() {
+            let args: Vec<&str> = line.split_whitespace().collect();
+            assert_eq!(args[0], "irsc", "{line}");
+            let (code, output) = irsc(&dir, &args[1..]);
+            assert_eq!(code, 0, "`{line}`: {output}");
+            shown = seconds(&output);
+        }
+        assert_eq!(shown, seconds(expected), "`{block}`");
+    }
+    let whole = std::fs::read_to_string(dir.join("serving.jsonl")).unwrap();
+    assert_eq!(std::fs::read_to_string(dir.join("merged.jsonl")).unwrap(), whole, "merged shards");
+
+    let excerpt: serde_json::Value = serde_json::from_str(blocks(&markdown, "json")[0]).unwrap();
+    let id = excerpt["id"].as_str().unwrap();
+    let row: serde_json::Value = whole
+        .lines()
+        .map(|line| serde_json::from_str::<serde_json::Value>(line).unwrap())
+        .find(|row| row["id"] == id)
+        .unwrap();
+    for (key, value) in excerpt.as_object().unwrap() {
+        if key == "features" {
+            for (name, value) in value.as_object().unwrap() {
+                assert_eq!(&row["features"][name], value, "feature `{name}`");
+            }
+        } else {
+            assert_eq!(&row[key], value, "`{key}`");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -10,8 +10,8 @@
 
 mod check;
 mod cli;
-mod cpg;
 mod common;
+mod cpg;
 mod cpg_export;
 mod decide;
 mod docs;
