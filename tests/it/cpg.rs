@@ -152,6 +152,13 @@ fn feature(row: &Row, name: &str) -> Feature {
     *row.features.get(name).unwrap_or_else(|| panic!("{}: no feature `{name}`", row.id))
 }
 
+/// Checks the binary features of a row.
+fn assert_binary(row: &Row, expected: &[(&str, bool)]) {
+    for (name, value) in expected {
+        assert_eq!(feature(row, name), Feature::Binary(*value), "{}: `{name}`", row.id);
+    }
+}
+
 fn row_of<'a>(rows: &'a [Row], id: &str) -> &'a Row {
     rows.iter().find(|row| row.id == id).unwrap_or_else(|| panic!("no row `{id}`"))
 }
@@ -162,50 +169,54 @@ fn row_of<'a>(rows: &'a [Row], id: &str) -> &'a Row {
 fn features_follow_the_reference_schema() {
     let serving = committed("serving");
     let row = row_of(&serving, "serving/n=3,goal_at=dining,tray_at=kitchen");
-    for (name, value) in [
-        ("obj0 on table_south", true),
-        ("obj2 on table_south", true),
-        ("obj2 on table_north", false),
-        ("tray on table_east", true),
-        ("tray on table_south", false),
-        ("goal at table_north", true),
-        ("goal at table_south", false),
-        ("is_helper_exist", false),
-        ("action_carry", true),
-        ("init on(kitchen_table, tray)", true),
-        ("goal on(dining_goal, obj1)", true),
-    ] {
-        assert_eq!(feature(row, name), Feature::Binary(value), "{name}");
-    }
+    assert_binary(
+        row,
+        &[
+            ("obj0 on table_south", true),
+            ("obj2 on table_south", true),
+            ("obj2 on table_north", false),
+            ("tray on table_east", true),
+            ("tray on table_south", false),
+            ("goal at table_north", true),
+            ("goal at table_south", false),
+            ("is_helper_exist", false),
+            ("action_carry", true),
+            ("init on(kitchen_table, tray)", true),
+            ("goal on(dining_goal, obj1)", true),
+        ],
+    );
     assert_eq!(feature(row, "count(o: item)"), Feature::Number(3.0));
     assert!(row.features.get("obj3 on table_south").is_none(), "only the member's own objects have features");
+    // The tray at (1.9, 1.9, 0.75) and the dining goal at (-1.7, 0, 0.67) in serving.irsp.
     let Feature::Number(distance) = feature(row, "distance(tray, dining_goal)") else { panic!() };
-    assert!((distance - 3.8).abs() < 0.5, "{distance}");
+    assert!((distance - (3.6f64 * 3.6 + 1.9 * 1.9 + 0.08 * 0.08).sqrt()).abs() < 1e-6, "{distance}");
 
     let pouring = committed("pouring");
     let row = row_of(&pouring, "pouring/glasses_at=t13,jug_at=t2");
-    for (name, value) in [
-        ("obj0 on table_south", true),
-        ("obj1 on table_west", true),
-        ("obj1 on table_south", false),
-        ("jug on table_north", true),
-        ("action_fill", true),
-        ("action_carry", false),
-    ] {
-        if name == "action_carry" {
-            assert!(row.features.get(name).is_none(), "pouring has no carry action");
-            continue;
-        }
-        assert_eq!(feature(row, name), Feature::Binary(value), "{name}");
-    }
+    assert_binary(
+        row,
+        &[
+            ("obj0 on table_south", true),
+            ("obj1 on table_west", true),
+            ("obj1 on table_south", false),
+            ("jug on table_north", true),
+            ("action_fill", true),
+        ],
+    );
+    assert!(row.features.get("action_carry").is_none(), "pouring has no carry action");
 
     let handover = committed("handover");
     let row = row_of(&handover, "handover/objects_at=se");
-    assert_eq!(feature(row, "is_helper_exist"), Feature::Binary(true));
-    assert_eq!(feature(row, "obj0 on table_south"), Feature::Binary(true));
-    assert_eq!(feature(row, "obj1 on table_east"), Feature::Binary(true));
-    assert_eq!(feature(row, "obj0 on table_handover"), Feature::Binary(false));
-    assert_eq!(feature(row, "goal at goal_area"), Feature::Binary(true));
+    assert_binary(
+        row,
+        &[
+            ("is_helper_exist", true),
+            ("obj0 on table_south", true),
+            ("obj1 on table_east", true),
+            ("obj0 on table_handover", false),
+            ("goal at goal_area", true),
+        ],
+    );
     assert_eq!(feature(row, "count(o: item)"), Feature::Number(2.0));
 }
 

@@ -90,6 +90,20 @@ fn tutorial_one_shows_what_irsc_prints() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Runs the `irsc` commands of a `sh` block in `dir` (each must succeed) and returns what the
+/// last one printed, each line passed through `normalise` (run times differ from run to run).
+fn run_block(dir: &Path, block: &str, normalise: impl Fn(&str) -> String) -> String {
+    let mut shown = String::new();
+    for line in block.lines() {
+        let args: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(args[0], "irsc", "{line}");
+        let (code, output) = irsc(dir, &args[1..]);
+        assert_eq!(code, 0, "`{line}`: {output}");
+        shown = output.lines().map(|line| normalise(line) + "\n").collect();
+    }
+    shown
+}
+
 /// Tutorial 2's commands, run on tutorial 1's files: each `sh` block's last command prints what
 /// the `text` block after it shows (a block starting at `plan for` shows the end of the output).
 /// Search times differ from run to run, so `generated, T s` is compared as `generated, 0.000 s`.
@@ -108,24 +122,12 @@ fn tutorial_two_shows_what_irsc_prints() {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(path, text).unwrap();
     }
-    let seconds = |text: &str| {
-        text.lines()
-            .map(|line| match line.rfind("generated, ") {
-                Some(at) if line.ends_with(" s") => format!("{}generated, 0.000 s", &line[..at]),
-                _ => line.to_string(),
-            })
-            .map(|line| line + "\n")
-            .collect::<String>()
+    let seconds = |line: &str| match line.rfind("generated, ") {
+        Some(at) if line.ends_with(" s") => format!("{}generated, 0.000 s", &line[..at]),
+        _ => line.to_string(),
     };
     for (block, expected) in commands.iter().zip(&outputs) {
-        let mut shown = String::new();
-        for line in block.lines() {
-            let args: Vec<&str> = line.split_whitespace().collect();
-            assert_eq!(args[0], "irsc", "{line}");
-            let (code, output) = irsc(&dir, &args[1..]);
-            assert_eq!(code, 0, "`{line}`: {output}");
-            shown = seconds(&output);
-        }
+        let shown = run_block(&dir, block, seconds);
         if expected.starts_with("plan for") {
             assert!(shown.ends_with(expected), "`{block}` shows:\n{shown}\nnot:\n{expected}");
         } else {
@@ -153,27 +155,16 @@ fn tutorial_three_shows_what_irsc_prints() {
     for file in ["domain.irsd", "serving.irsp"] {
         std::fs::copy(root.join("domains/serving").join(file), dir.join("serving").join(file)).unwrap();
     }
-    let seconds = |text: &str| {
-        text.lines()
-            .map(|line| match (line.find(" in "), line.find(" s")) {
-                (Some(at), Some(end)) if line.starts_with("wrote ") && end > at => {
-                    format!("{} in 0.00 s{}", &line[..at], &line[end + 2..])
-                }
-                _ => line.to_string(),
-            })
-            .map(|line| line + "\n")
-            .collect::<String>()
+    let seconds = |line: &str| match (line.find(" in "), line.find(" s")) {
+        (Some(at), Some(end)) if line.starts_with("wrote ") && end > at => {
+            format!("{} in 0.00 s{}", &line[..at], &line[end + 2..])
+        }
+        _ => line.to_string(),
     };
     for (block, expected) in commands[1..].iter().zip(&outputs) {
-        let mut shown = String::new();
-        for line in block.lines() {
-            let args: Vec<&str> = line.split_whitespace().collect();
-            assert_eq!(args[0], "irsc", "{line}");
-            let (code, output) = irsc(&dir, &args[1..]);
-            assert_eq!(code, 0, "`{line}`: {output}");
-            shown = seconds(&output);
-        }
-        assert_eq!(shown, seconds(expected), "`{block}`");
+        let shown = run_block(&dir, block, seconds);
+        let expected: String = expected.lines().map(|line| seconds(line) + "\n").collect();
+        assert_eq!(shown, expected, "`{block}`");
     }
     let whole = std::fs::read_to_string(dir.join("serving.jsonl")).unwrap();
     assert_eq!(std::fs::read_to_string(dir.join("merged.jsonl")).unwrap(), whole, "merged shards");
