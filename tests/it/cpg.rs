@@ -420,3 +420,29 @@ fn budget_exhausted_rows_have_no_label_and_exit_4() {
         .iter()
         .all(|row| row.label.is_none() && row.outcome_without == "budget" && row.plan_without.is_empty()));
 }
+
+/// A scenario whose goal cannot be reached gets a row without a label, and the run exits 3; a
+/// scenario without a scene has no reference effort, which stops the run with exit 1.
+#[test]
+fn unsolvable_scenarios_exit_3_and_sceneless_ones_exit_1() {
+    let sandbox = Sandbox::new("cpg-rooms");
+    sandbox.write("rooms.irsd", crate::common::ROOMS);
+    let problem = |goal: &str| {
+        format!(
+            "problem walk for rooms\nobject hall: room\nobject den: room\nobject attic: room\ninit at(hall), door(hall, den), door(den, hall)\ngoal at({goal})\n"
+        )
+    };
+    sandbox.write("stuck.irsp", problem("attic"));
+    let out = sandbox.run(&["cpg", "rooms.irsd", "stuck.irsp", "-o", "stuck.jsonl"]);
+    assert_eq!(out.code, 3, "{}{}", out.stdout, out.stderr);
+    assert!(out.stdout.contains("1 rows have no label") && out.stdout.contains("1 unsolvable"), "{}", out.stdout);
+    let row = Row::from_line(sandbox.read("stuck.jsonl").trim_end()).unwrap();
+    assert_eq!((row.id.as_str(), row.outcome_without.as_str(), row.label), ("walk", "unsolvable", None));
+
+    sandbox.write("walk.irsp", problem("den"));
+    let out = sandbox.run(&["cpg", "rooms.irsd", "walk.irsp", "-o", "walk.jsonl"]);
+    assert_eq!(out.code, 1, "{}{}", out.stdout, out.stderr);
+    assert!(out.stderr.contains("effort-no-robot") || out.stderr.contains("effort-no-scene"), "{}", out.stderr);
+    assert!(out.stderr.contains("`walk`") && out.stderr.contains("--resume"), "{}", out.stderr);
+    assert_eq!(sandbox.read("walk.jsonl"), "", "no row for the scenario that failed");
+}
