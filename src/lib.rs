@@ -5,7 +5,8 @@
 //!
 //! ```text
 //!  source ─► syntax ─► AST ─► lower ─► kg::KnowledgeGraph ─┬─► check ─► diagnostics
-//!                 │                                         └─► (plan, cpg, learn: later stages)
+//!                 │                 │                       └─► (learn: a later stage)
+//!                 │                 └─► decide ─► plan ─► cpg (the counterfactual dataset)
 //!                 └─► fmt ─► canonical text (re-parsed and compared before it is returned)
 //! ```
 //!
