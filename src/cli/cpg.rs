@@ -273,7 +273,7 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
 
     let progress = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} rows, {elapsed} (eta {eta}) {msg}") {
+        if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} rows {elapsed}, eta {eta} {wide_msg}") {
             bar.set_style(style);
         }
         bar
