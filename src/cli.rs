@@ -169,18 +169,29 @@ pub fn load_task(ctx: &Ctx, request: &irs::driver::task::Request) -> Result<irs:
 /// problems as an `error:` line (status 2).
 pub fn load_failure(ctx: &Ctx, failure: irs::driver::task::Failure) -> ExitStatus {
     match failure {
-        irs::driver::task::Failure::Findings(diags) => match ctx.render_diags(&diags) {
-            Ok(text) => {
-                err(&text);
-                ExitStatus::Findings
-            }
-            Err(status) => status,
-        },
+        irs::driver::task::Failure::Findings(diags) => findings(ctx, &diags),
         irs::driver::task::Failure::Usage(message) => {
             error(&message);
             ExitStatus::Error
         }
     }
+}
+
+/// Prints diagnostics on stderr (as `check` does): status 1.
+pub fn findings(ctx: &Ctx, diags: &[Diag]) -> ExitStatus {
+    match ctx.render_diags(diags) {
+        Ok(text) => {
+            err(&text);
+            ExitStatus::Findings
+        }
+        Err(status) => status,
+    }
+}
+
+/// Prints `error: MESSAGE` and `help: HELP` to stderr: a usage error (status 2).
+pub fn usage(message: &str, help: &str) -> ExitStatus {
+    err(&format!("error: {message}\nhelp: {help}\n"));
+    ExitStatus::Error
 }
 
 /// Collapses a `Result<ExitStatus, ExitStatus>` from the `?`-style helpers above.

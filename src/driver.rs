@@ -27,7 +27,7 @@ use crate::diag::Diag;
 use crate::kg::KnowledgeGraph;
 use crate::source::{FileKind, SourceFile};
 
-pub use load::{load, parse, write_atomically};
+pub use load::{load, parse, write_atomically, write_atomically_with};
 
 /// A failure that stops the driver: the CLI reports it and exits with status 2.
 #[derive(Debug, thiserror::Error)]

@@ -1,10 +1,11 @@
 //! `irsc cpg`: generate the counterfactual dataset, and `export` and `merge` dataset files.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use clap::builder::PossibleValuesParser;
 use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
@@ -16,7 +17,7 @@ use irs::driver::task::{self, Request};
 use irs::plan::member::PlanError;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{err, error, finish, load_task, out, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, findings, finish, load_task, out, usage, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -96,9 +97,9 @@ pub struct ExportArgs {
     #[arg(value_name = "FILE.jsonl")]
     pub input: PathBuf,
 
-    /// The format to write.
-    #[arg(long, value_enum)]
-    pub to: ExportArg,
+    /// The format to write: `csv`, `rrl` or `kg`.
+    #[arg(long, value_parser = PossibleValuesParser::new(ExportFormat::NAMES))]
+    pub to: String,
 
     /// The folder to write to (created if missing).
     #[arg(short = 'o', long = "output", value_name = "DIR")]
@@ -107,13 +108,6 @@ pub struct ExportArgs {
     /// The seed of the knowledge graph's train/valid/test split.
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ExportArg {
-    Csv,
-    Rrl,
-    Kg,
 }
 
 #[derive(Debug, clap::Args)]
@@ -127,6 +121,10 @@ pub struct MergeArgs {
     pub output: PathBuf,
 }
 
+/// More worker threads than this are refused: the work is CPU-bound, and thousands of threads
+/// only spend their time starting.
+const MAX_JOBS: usize = 1024;
+
 pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
     match args.command {
         Some(Command::Export(args)) => finish(export_inner(ctx, args)),
@@ -138,20 +136,11 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
 /// Reports a dataset file problem: findings as diagnostics (1), the rest as an error line (2).
 fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
     match failure {
-        StoreError::Findings(diags) => match ctx.render_diags(&diags) {
-            Ok(text) => {
-                err(&text);
-                ExitStatus::Findings
-            }
-            Err(status) => status,
-        },
-        StoreError::Exists { path } => {
-            error(&format!("`{}` already exists", path.display()));
-            err(
-                "help: pass `--resume` to keep its rows and compute the missing ones, or `--force` to start it again\n",
-            );
-            ExitStatus::Error
-        }
+        StoreError::Findings(diags) => findings(ctx, &diags),
+        StoreError::Exists { path } => usage(
+            &format!("`{}` already exists", path.display()),
+            "pass `--resume` to keep its rows and compute the missing ones, or `--force` to start it again",
+        ),
         other @ StoreError::Io { .. } => {
             error(&other.to_string());
             ExitStatus::Error
@@ -172,23 +161,27 @@ fn parse_shard(text: &str) -> Result<(u64, u64), String> {
 }
 
 fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatus> {
-    let usage = |message: &str| {
+    let plain = |message: &str| {
         error(message);
         ExitStatus::Error
     };
     let (Some(domain), Some(output)) = (args.domain.clone(), args.output.clone()) else {
-        return Err(usage("`irsc cpg` needs DOMAIN, at least one FAMILY and `-o FILE.jsonl`"));
+        return Err(plain("`irsc cpg` needs DOMAIN, at least one FAMILY and `-o FILE.jsonl`"));
     };
     if args.effort == EffortArg::Trajectory {
-        error("`--effort trajectory` needs the motion planner, which this irsc does not have yet");
-        err("help: use `--effort reference`, the reference implementation's effort formulas on the symbolic plans\n");
-        return Err(ExitStatus::Error);
+        return Err(usage(
+            "`--effort trajectory` needs the motion planner, which this irsc does not have yet",
+            "use `--effort reference`, the reference implementation's effort formulas on the symbolic plans",
+        ));
     }
-    let shard = args.shard.as_deref().map(parse_shard).transpose().map_err(|m| usage(&m))?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose().map_err(|m| plain(&m))?;
     let search = args.search.options()?;
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
-    if jobs == 0 {
-        return Err(usage("`--jobs 0`: at least one worker is needed"));
+    if jobs == 0 || jobs > MAX_JOBS {
+        return Err(usage(
+            &format!("`--jobs {jobs}` is not a number of workers from 1 to {MAX_JOBS}"),
+            "the work is CPU-bound: more workers than cores do not make it faster",
+        ));
     }
 
     // Each family is loaded on its own, with no rules: `never` and `always` do not consult them.
@@ -207,23 +200,24 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     let mut selected = Vec::new();
     for (task, path) in tasks.iter().zip(&args.families) {
         let Some(problem) = task.lowered.problems.first() else {
-            return Err(usage(&format!("`{}` is not a problem file", path.display())));
+            return Err(plain(&format!("`{}` is not a problem file", path.display())));
         };
         if problem.members > problem.instances.len() {
-            return Err(usage(&format!(
-                "family `{}` has {} members; `irsc cpg` takes families of at most {} (split it into several problem files)",
-                problem.name,
-                problem.members,
-                problem.instances.len()
-            )));
+            return Err(usage(
+                &format!(
+                    "family `{}` has {} members, more than the {} `irsc cpg` takes",
+                    problem.name,
+                    problem.members,
+                    problem.instances.len()
+                ),
+                "split its parameter space into several problem files and pass them all",
+            ));
         }
         if let Some(first) = names.insert(&problem.name, path) {
-            return Err(usage(&format!(
-                "`{}` and `{}` both define problem `{}`; row ids would collide",
-                first.display(),
-                path.display(),
-                problem.name
-            )));
+            return Err(usage(
+                &format!("`{}` and `{}` both define problem `{}`", first.display(), path.display(), problem.name),
+                "row ids are `<problem>/<member>`, so every family needs its own problem name",
+            ));
         }
         let matching = task::matching_members(problem, args.scenario.as_deref()).unwrap_or_default();
         families.push(problem);
@@ -235,10 +229,10 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
             .and_then(|t| t.lowered.problems.first())
             .and_then(|p| task::matching_members(p, args.scenario.as_deref()).err())
             .unwrap_or_else(|| "no member matches `--scenario`".into());
-        return Err(usage(&message));
+        return Err(plain(&message));
     }
     let Some(first) = tasks.first() else {
-        return Err(usage("`irsc cpg` needs at least one FAMILY"));
+        return Err(plain("`irsc cpg` needs at least one FAMILY"));
     };
     let inputs = Inputs { domain_ast: &first.domain_ast, domain: &first.lowered.domain };
 
@@ -267,9 +261,39 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
             output.display()
         ));
     }
+    let settings = Settings { search, seed: args.seed };
+    // A resumed file must be this run's: the same settings, and only scenarios it computes
+    // (the same families, `--shard` and `--scenario`); otherwise it would mix two datasets.
+    let wanted: BTreeSet<String> = scenarios.iter().map(|s| s.id()).collect();
+    let current = settings.text();
+    for kept in &appender.kept {
+        if kept.settings != current {
+            return Err(usage(
+                &format!(
+                    "line {} of `{}` was computed with other settings: {}",
+                    kept.line,
+                    output.display(),
+                    kept.settings
+                ),
+                &format!(
+                    "this run uses {current}; resume with the options of the run that wrote the file, or use `--force`"
+                ),
+            ));
+        }
+        if !wanted.contains(&kept.id) {
+            return Err(usage(
+                &format!(
+                    "row `{}` on line {} of `{}` is not a scenario of this run",
+                    kept.id,
+                    kept.line,
+                    output.display()
+                ),
+                "resume with the DOMAIN, FAMILY files, `--shard` and `--scenario` of the run that wrote the file",
+            ));
+        }
+    }
     let todo: Vec<_> = scenarios.iter().filter(|s| !appender.done.contains(&s.id())).copied().collect();
     let skipped = scenarios.len() - todo.len();
-    let settings = Settings { search, seed: args.seed };
 
     let progress = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
@@ -281,7 +305,12 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
         ProgressBar::hidden()
     };
     let start = Instant::now();
+    // The summary and the exit status describe the whole file, rows kept by `--resume` included.
     let mut summary = Summary::default();
+    for kept in &appender.kept {
+        summary.count(&kept.task, kept.label, [kept.outcomes[0].as_str(), kept.outcomes[1].as_str()]);
+    }
+    summary.written = 0;
     let result = run::generate(inputs, &todo, &settings, jobs, |row| {
         appender.append(&row)?;
         summary.add(&row);
@@ -297,17 +326,17 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     match result {
         Ok(()) => {}
         Err(GenerateError::Sink(failure)) => return Err(store_failure(ctx, failure)),
-        Err(GenerateError::Pool(message)) => return Err(usage(&format!("cannot start the worker threads: {message}"))),
+        Err(GenerateError::Pool(message)) => return Err(plain(&format!("cannot start the worker threads: {message}"))),
         Err(GenerateError::Row(failure)) => {
             error(&failure.to_string());
             err(&format!(
                 "note: the {} rows before it are in `{}`; `--resume` continues from there\n",
-                summary.rows,
+                appender.kept.len() + summary.written,
                 output.display()
             ));
             return Err(match failure {
                 RowError::Plan { error: PlanError::Internal(_), .. } => ExitStatus::Error,
-                RowError::Plan { .. } | RowError::Effort { .. } => ExitStatus::Findings,
+                RowError::Plan { .. } | RowError::Effort { .. } | RowError::NotFinite { .. } => ExitStatus::Findings,
             });
         }
     }
@@ -321,11 +350,12 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     })
 }
 
-/// What a run wrote.
+/// What the output file holds at the end of a run.
 #[derive(Debug, Default)]
 struct Summary {
-    rows: usize,
-    /// Task → (rows, positives).
+    /// Rows this run wrote.
+    written: usize,
+    /// Task → (rows, positives), over the whole file.
     tasks: BTreeMap<String, (usize, usize)>,
     unlabelled: usize,
     unsolvable: usize,
@@ -334,14 +364,17 @@ struct Summary {
 
 impl Summary {
     fn add(&mut self, row: &irs::cpg::row::Row) {
-        self.rows += 1;
-        let entry = self.tasks.entry(row.task.clone()).or_default();
+        self.count(&row.task, row.label, [row.outcome_without.as_str(), row.outcome_with.as_str()]);
+    }
+
+    fn count(&mut self, task: &str, label: Option<u8>, outcomes: [&str; 2]) {
+        self.written += 1;
+        let entry = self.tasks.entry(task.to_string()).or_default();
         entry.0 += 1;
-        entry.1 += usize::from(row.label == Some(1));
-        if row.label.is_none() {
+        entry.1 += usize::from(label == Some(1));
+        if label.is_none() {
             self.unlabelled += 1;
         }
-        let outcomes = [row.outcome_without.as_str(), row.outcome_with.as_str()];
         if outcomes.contains(&"budget") {
             self.budget += 1;
         } else if outcomes.contains(&"unsolvable") {
@@ -359,7 +392,7 @@ impl Summary {
                     .collect();
                 let value = json!({
                     "output": output.display().to_string(),
-                    "rows": self.rows,
+                    "rows": self.written,
                     "skipped": skipped,
                     "tasks": tasks,
                     "unlabelled": self.unlabelled,
@@ -368,7 +401,7 @@ impl Summary {
                 out(&format!("{value}\n"))
             }
             Format::Human => {
-                let mut text = format!("wrote {} rows to `{}` in {seconds:.2} s", self.rows, output.display());
+                let mut text = format!("wrote {} rows to `{}` in {seconds:.2} s", self.written, output.display());
                 if skipped > 0 {
                     text.push_str(&format!(" ({skipped} already there)"));
                 }
@@ -378,7 +411,7 @@ impl Summary {
                 }
                 if self.unlabelled > 0 {
                     text.push_str(&format!(
-                        "  {} rows have no label: no plan was found ({} out of budget, {} unsolvable)\n",
+                        "  {} rows have no label: a plan was not found ({} out of budget, {} unsolvable)\n",
                         self.unlabelled, self.budget, self.unsolvable
                     ));
                 }
@@ -390,11 +423,10 @@ impl Summary {
 
 fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
     let (_, parsed) = store::read(&args.input).map_err(|f| store_failure(ctx, f))?;
-    let format = match args.to {
-        ExportArg::Csv => ExportFormat::Csv,
-        ExportArg::Rrl => ExportFormat::Rrl,
-        ExportArg::Kg => ExportFormat::Kg,
-    };
+    let format: ExportFormat = args.to.parse().map_err(|message: String| {
+        error(&message);
+        ExitStatus::Error
+    })?;
     let stem = args.input.file_stem().map_or_else(|| "dataset".into(), |s| s.to_string_lossy().into_owned());
     let exported = export::export(&parsed.rows, format, &stem, args.seed).map_err(|failure| {
         error(&failure.to_string());
@@ -449,20 +481,8 @@ fn merge_inner(ctx: &Ctx, args: MergeArgs) -> Result<ExitStatus, ExitStatus> {
     for input in &args.inputs {
         files.push(store::read(input).map_err(|f| store_failure(ctx, f))?);
     }
-    let rows = store::merge(&files).map_err(|f| store_failure(ctx, f))?;
-    let mut text = String::new();
-    for row in &rows {
-        let line = row.to_line().map_err(|failure| {
-            error(&format!("internal error: cannot serialise row `{}`: {failure}", row.id));
-            ExitStatus::Error
-        })?;
-        text.push_str(&line);
-        text.push('\n');
-    }
-    irs::driver::write_atomically(&args.output, text.as_bytes()).map_err(|failure| {
-        error(&failure.to_string());
-        ExitStatus::Error
-    })?;
+    let rows = store::merge(files).map_err(|f| store_failure(ctx, f))?;
+    store::write(&args.output, &rows).map_err(|f| store_failure(ctx, f))?;
     match ctx.format {
         Format::Json => {
             out(&format!("{}\n", json!({"output": args.output.display().to_string(), "rows": rows.len()})))?

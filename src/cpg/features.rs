@@ -136,7 +136,6 @@ fn derived(
         if let ast::DomainItem::Type(decl) = item {
             let ty = decl.name.name.as_str();
             let count = instance.objects.values().filter(|t| domain.types.is_subtype(t, ty)).count();
-            #[allow(clippy::cast_precision_loss, reason = "object counts are far below 2^53")]
             out.push((format!("count(o: {ty})"), Feature::Number(count as f64)));
         }
     }

@@ -13,8 +13,11 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 /// The schema version written in every row; bumped when a field changes meaning.
 pub const VERSION: u32 = 1;
 
-/// One scenario of the counterfactual dataset.
+/// One scenario of the counterfactual dataset. Every field is required when a row is read, the
+/// `Option` ones too (as `null`), and no other field is accepted: a row that lacks a field or
+/// has one more is not a row this version wrote.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Row {
     /// `<problem>/<member>`, e.g. `serving/n=3,goal_at=dining,tray_at=counter`: stable across
     /// runs, machines and versions, since it is built from names in the problem file only.
@@ -44,17 +47,29 @@ pub struct Row {
     pub plan_without: Vec<String>,
     pub plan_with: Vec<String>,
     /// `None` when the corresponding plan was not found.
+    #[serde(deserialize_with = "Option::deserialize")]
     pub effort_without: Option<f64>,
+    #[serde(deserialize_with = "Option::deserialize")]
     pub effort_with: Option<f64>,
     /// effort_with − effort_without (the thesis's individual treatment effect).
+    #[serde(deserialize_with = "Option::deserialize")]
     pub ite: Option<f64>,
     /// 1 when the auxiliary objects lower the effort (ITE < 0, strictly), 0 otherwise; `None`
     /// without both plans.
+    #[serde(deserialize_with = "Option::deserialize")]
     pub label: Option<u8>,
     /// `reference` (the reference implementation's formulas) or `trajectory`.
     pub effort_kind: String,
-    /// The search both plans were found with (`bfs`, `astar`, `gbfs`).
+    /// The search both plans were found with (`bfs`, `astar`, `gbfs`) and its heuristic
+    /// (`blind` for `bfs`).
     pub search: String,
+    pub heuristic: String,
+    /// The search budget of each plan: expanded nodes and seconds (`None`: unlimited). A time
+    /// budget makes outcomes depend on the machine and its load, so a row records it.
+    #[serde(deserialize_with = "Option::deserialize")]
+    pub budget_nodes: Option<u64>,
+    #[serde(deserialize_with = "Option::deserialize")]
+    pub budget_seconds: Option<f64>,
     pub seed: u64,
     pub version: u32,
 }
@@ -101,11 +116,9 @@ impl<'de> Deserialize<'de> for Feature {
                 Ok(Feature::Number(value))
             }
             // Integral numbers arrive as integers; they stay numbers, never binary features.
-            #[allow(clippy::cast_precision_loss, reason = "counts are far below 2^53")]
             fn visit_u64<E>(self, value: u64) -> Result<Feature, E> {
                 Ok(Feature::Number(value as f64))
             }
-            #[allow(clippy::cast_precision_loss, reason = "counts are far below 2^53")]
             fn visit_i64<E>(self, value: i64) -> Result<Feature, E> {
                 Ok(Feature::Number(value as f64))
             }
@@ -158,7 +171,33 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for Ordered<V> {
     }
 }
 
+/// The settings a row is computed with, in one line: a resumed run must use the same ones.
+pub fn settings_text(
+    effort_kind: &str,
+    search: &str,
+    heuristic: &str,
+    budget_nodes: Option<u64>,
+    budget_seconds: Option<f64>,
+    seed: u64,
+) -> String {
+    let nodes = budget_nodes.map_or_else(|| "none".into(), |n| n.to_string());
+    let seconds = budget_seconds.map_or_else(|| "none".into(), |t| format!("{t} s"));
+    format!("effort {effort_kind}, search {search} with {heuristic}, node budget {nodes}, time budget {seconds}, seed {seed}")
+}
+
 impl Row {
+    /// The settings the row was computed with (see [`settings_text`]).
+    pub fn settings(&self) -> String {
+        settings_text(
+            &self.effort_kind,
+            &self.search,
+            &self.heuristic,
+            self.budget_nodes,
+            self.budget_seconds,
+            self.seed,
+        )
+    }
+
     /// The row as one line of JSON, without the newline.
     pub fn to_line(&self) -> Result<String, serde_json::Error> {
         serde_json::to_string(self)

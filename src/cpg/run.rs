@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 use crate::cpg::features::features;
-use crate::cpg::row::{Ordered, Row, VERSION};
+use crate::cpg::row::{Feature, Ordered, Row, VERSION};
 use crate::decide::Strategy;
 use crate::lower::family::Instance;
 use crate::lower::problem::ProblemInfo;
@@ -54,7 +54,8 @@ impl Scenario<'_> {
     }
 }
 
-/// How the rows are computed; all of it is recorded in every row.
+/// How the rows are computed; all of it is recorded in every row (`search`, `heuristic`,
+/// `budget_nodes`, `budget_seconds`, `seed`).
 #[derive(Clone, Debug)]
 pub struct Settings {
     /// The search both plans use; breadth-first search by default, as in the reference, whose
@@ -63,6 +64,20 @@ pub struct Settings {
     /// Recorded in every row. Reference effort draws no random numbers, so it changes nothing
     /// else; it is the seed of the stochastic parts to come (trajectory effort).
     pub seed: u64,
+}
+
+impl Settings {
+    /// The settings as rows record them (see [`crate::cpg::row::settings_text`]).
+    pub fn text(&self) -> String {
+        crate::cpg::row::settings_text(
+            "reference",
+            self.search.algorithm.as_str(),
+            self.search.heuristic.as_str(),
+            self.search.budget_nodes,
+            self.search.budget_time.map(|t| t.as_secs_f64()),
+            self.seed,
+        )
+    }
 }
 
 /// Every member of the families, in order, numbered across families.
@@ -89,6 +104,9 @@ pub enum RowError {
     Plan { id: String, error: PlanError },
     /// A plan was found but its reference effort cannot be computed.
     Effort { id: String, error: EffortError },
+    /// An effort, ITE or distance is infinite or not a number (a scene coordinate out of
+    /// range): JSON cannot hold it, and a label from it would be meaningless.
+    NotFinite { id: String, what: String },
 }
 
 impl fmt::Display for RowError {
@@ -98,6 +116,7 @@ impl fmt::Display for RowError {
             RowError::Effort { id, error } => {
                 write!(f, "cannot compute the effort of `{id}` ({}): {error}", error.code())
             }
+            RowError::NotFinite { id, what } => write!(f, "{what} is not a finite number in scenario `{id}`"),
         }
     }
 }
@@ -124,7 +143,21 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
     let effort_without = effort_of(&without)?;
     let effort_with = effort_of(&with)?;
     let ite = effort_with.zip(effort_without).map(|(w, wo)| w - wo);
+    let not_finite = |what: &str| RowError::NotFinite { id: id.clone(), what: what.to_string() };
+    for (what, value) in [
+        ("the effort without the auxiliary objects", effort_without),
+        ("the effort with the auxiliary objects", effort_with),
+        ("the ITE", ite),
+    ] {
+        if value.is_some_and(|v| !v.is_finite()) {
+            return Err(not_finite(what));
+        }
+    }
     let auxiliary: Vec<String> = with.decision.used().map(|d| d.object.clone()).collect();
+    let features = features(inputs.domain_ast, inputs.domain, instance, &auxiliary);
+    if let Some((name, _)) = features.iter().find(|(_, v)| matches!(v, Feature::Number(n) if !n.is_finite())) {
+        return Err(not_finite(&format!("feature `{name}`")));
+    }
     let steps = |planned: &Planned| planned.chained.plan.iter().map(|step| step.text()).collect();
     Ok(Row {
         id: id.clone(),
@@ -132,7 +165,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         task: inputs.domain.name.clone(),
         problem: scenario.problem.to_string(),
         params: Ordered(instance.params.clone()),
-        features: features(inputs.domain_ast, inputs.domain, instance, &auxiliary),
+        features,
         auxiliary,
         init: instance.init.iter().map(|fact| fact.text()).collect(),
         goal: instance
@@ -150,6 +183,9 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         label: ite.map(|ite| u8::from(ite < 0.0)),
         effort_kind: "reference".into(),
         search: settings.search.algorithm.as_str().into(),
+        heuristic: settings.search.heuristic.as_str().into(),
+        budget_nodes: settings.search.budget_nodes,
+        budget_seconds: settings.search.budget_time.map(|t| t.as_secs_f64()),
         seed: settings.seed,
         version: VERSION,
     })
@@ -166,9 +202,9 @@ pub enum GenerateError<E> {
     Pool(String),
 }
 
-/// Computes the rows of `todo` on `jobs` threads and hands each to `sink` in the order of
-/// `todo`. The first error stops the run: workers finish the scenario they are on and take no
-/// new one.
+/// Computes the rows of `todo` on `jobs` threads (never more than there are scenarios) and hands
+/// each to `sink` in the order of `todo`. The first error stops the run: workers finish the
+/// scenario they are on and take no new one.
 pub fn generate<E: Send>(
     inputs: Inputs<'_>,
     todo: &[Scenario<'_>],
@@ -177,7 +213,7 @@ pub fn generate<E: Send>(
     mut sink: impl FnMut(Row) -> Result<(), E>,
 ) -> Result<(), GenerateError<E>> {
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
+        .num_threads(jobs.min(todo.len()).max(1))
         .thread_name(|i| format!("irsc-cpg-{i}"))
         .build()
         .map_err(|error| GenerateError::Pool(error.to_string()))?;

@@ -52,6 +52,33 @@ pub enum Existing {
     Overwrite,
 }
 
+/// What a resumed run needs to know of a row already in the file: its id, what it was computed
+/// with (a resumed run must use the same) and its outcome (for the run's summary).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Kept {
+    pub id: String,
+    pub task: String,
+    /// `effort_kind`, `search`, `heuristic`, budgets and `seed`, as text.
+    pub settings: String,
+    pub label: Option<u8>,
+    pub outcomes: [String; 2],
+    /// The line it is on (1-based), for messages.
+    pub line: usize,
+}
+
+impl Kept {
+    fn of(row: &Row, line: usize) -> Kept {
+        Kept {
+            id: row.id.clone(),
+            task: row.task.clone(),
+            settings: row.settings(),
+            label: row.label,
+            outcomes: [row.outcome_without.clone(), row.outcome_with.clone()],
+            line,
+        }
+    }
+}
+
 /// An open dataset file rows are appended to.
 #[derive(Debug)]
 pub struct Appender {
@@ -59,6 +86,8 @@ pub struct Appender {
     path: PathBuf,
     /// The ids of the rows already in the file.
     pub done: BTreeSet<String>,
+    /// The rows already in the file when it was resumed, in file order.
+    pub kept: Vec<Kept>,
     /// Bytes of a torn last line that resuming cut off (0 when there was none).
     pub repaired: usize,
 }
@@ -69,6 +98,7 @@ impl Appender {
     pub fn open(path: &Path, existing: Existing) -> Result<Appender, StoreError> {
         let exists = path.exists();
         let mut done = BTreeSet::new();
+        let mut kept = Vec::new();
         let mut repaired = 0;
         match (exists, existing) {
             (true, Existing::Refuse) => return Err(StoreError::Exists { path: path.to_path_buf() }),
@@ -77,8 +107,10 @@ impl Appender {
                 let keep = text.rfind('\n').map_or(0, |end| end + 1);
                 repaired = text.len() - keep;
                 let file = SourceFile::new(path.display().to_string(), text.get(..keep).unwrap_or_default());
-                for row in parse(&file)?.rows {
-                    done.insert(row.id);
+                let parsed = parse(&file)?;
+                for (row, span) in parsed.rows.iter().zip(&parsed.spans) {
+                    kept.push(Kept::of(row, file.line_col(span.start).0));
+                    done.insert(row.id.clone());
                 }
                 if repaired > 0 {
                     let file = OpenOptions::new().write(true).open(path).map_err(io_error(path))?;
@@ -97,7 +129,7 @@ impl Appender {
             options.append(true).create(true);
         }
         let file = options.open(path).map_err(io_error(path))?;
-        Ok(Appender { file, path: path.to_path_buf(), done, repaired })
+        Ok(Appender { file, path: path.to_path_buf(), done, kept, repaired })
     }
 
     /// Appends one row as one line, in one write: after it returns, the row survives the process
@@ -133,10 +165,15 @@ pub fn read(path: &Path) -> Result<(Arc<SourceFile>, Parsed), StoreError> {
     Ok((file, parsed))
 }
 
+/// At most this many invalid lines are reported per file: a file that is not a dataset at all
+/// (a CSV passed by mistake) would otherwise print one report per line.
+const MAX_REPORTED: usize = 10;
+
 /// Parses dataset text (see [`read`]).
 pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
     let text: &str = &file.text;
     let mut diags = Vec::new();
+    let mut invalid = 0usize;
     let mut parsed = Parsed { rows: Vec::new(), spans: Vec::new() };
     let mut start = 0;
     while start < text.len() {
@@ -144,7 +181,7 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
         let (line, next) = match rest.find('\n') {
             Some(end) => (rest.get(..end).unwrap_or_default(), start + end + 1),
             None => {
-                let span = Span::new(start, text.len());
+                let span = head(text, start, text.len());
                 diags.push(
                     Diag::new(&codes::TORN_ROW, file, span, "the last line has no newline", "cut short here?")
                         .with_help("a run was killed while writing this row; `irsc cpg ... --resume` repairs the file"),
@@ -153,29 +190,43 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
             }
         };
         let span = Span::new(start, start + line.len());
+        let line_start = start;
         start = next;
         if line.trim().is_empty() {
             continue;
         }
-        match Row::from_line(line) {
-            Ok(row) if row.version > VERSION => diags.push(
-                Diag::new(
-                    &codes::UNSUPPORTED_VERSION,
-                    file,
-                    span,
-                    format!("row `{}` has schema version {}", row.id, row.version),
-                    format!("this irsc reads versions up to {VERSION}"),
-                )
-                .with_help("read the file with the irsc that wrote it, or regenerate it"),
-            ),
+        let diag = match Row::from_line(line) {
+            Ok(row) if row.version > VERSION => Diag::new(
+                &codes::UNSUPPORTED_VERSION,
+                file,
+                head(text, line_start, span.end),
+                format!("row `{}` has schema version {}", row.id, row.version),
+                format!("this irsc reads versions up to {VERSION}"),
+            )
+            .with_help("read the file with the irsc that wrote it, or regenerate it"),
             Ok(row) => {
                 parsed.rows.push(row);
                 parsed.spans.push(span);
+                continue;
             }
-            Err(error) => diags.push(
-                Diag::new(&codes::INVALID_ROW, file, span, "this line is not a dataset row", error.to_string())
-                    .with_help("every line is one row as `irsc cpg` writes it (docs/reference/dataset.md)"),
-            ),
+            Err(error) => {
+                // serde_json counts lines and columns within the one line it was given.
+                let at = line_start + error.column().saturating_sub(1).min(line.len());
+                let message = error.to_string();
+                let label = message.split(" at line ").next().unwrap_or(&message).to_string();
+                Diag::new(&codes::INVALID_ROW, file, head(text, at, span.end), "this line is not a dataset row", label)
+                    .with_help("every line is one row as `irsc cpg` writes it (docs/reference/dataset.md)")
+            }
+        };
+        invalid += 1;
+        if invalid <= MAX_REPORTED {
+            diags.push(diag);
+        }
+    }
+    if invalid > MAX_REPORTED {
+        if let Some(last) = diags.iter_mut().rev().find(|d| d.code.code != codes::TORN_ROW.code) {
+            let help = last.help.take().unwrap_or_default();
+            last.help = Some(format!("{help}; {} more invalid lines are not reported", invalid - MAX_REPORTED));
         }
     }
     if diags.is_empty() {
@@ -185,37 +236,75 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
     }
 }
 
-/// Merges the rows of several files into one order: by task, then by `seq`. Shards of one run
-/// (one task) come out in the order of the unsharded run; the datasets of several tasks come out
-/// one task after the other. Copies of a row are kept once; two different rows with one id, or
-/// two ids at one position of one task, are an error (E0603).
-pub fn merge(files: &[(Arc<SourceFile>, Parsed)]) -> Result<Vec<Row>, StoreError> {
-    let mut by_id: BTreeMap<&str, (&Row, &Arc<SourceFile>, Span)> = BTreeMap::new();
-    let mut by_seq: BTreeMap<(&str, u64), &str> = BTreeMap::new();
+/// A span from `start` of at most 60 bytes, ending on a character boundary before `end`: rows
+/// are kilobytes long, and a report that underlines all of one prints it twice.
+fn head(text: &str, start: usize, end: usize) -> Span {
+    let mut stop = end.min(start + 60);
+    while stop > start && !text.is_char_boundary(stop) {
+        stop -= 1;
+    }
+    Span::new(start, stop.max(start))
+}
+
+/// Merges the rows of several files into one order: by task, then by `seq`, then by problem.
+/// Shards of one run (one task) come out in the order of the unsharded run; runs of one task with
+/// other families interleave by position; the datasets of several tasks come out one task after
+/// the other. Copies of a row are kept once; two different rows with one id, or two ids at one
+/// position of one problem, are an error (E0603).
+pub fn merge(files: Vec<(Arc<SourceFile>, Parsed)>) -> Result<Vec<Row>, StoreError> {
+    type Key = (String, u64, String);
+    let mut by_key: BTreeMap<Key, (Row, Arc<SourceFile>)> = BTreeMap::new();
+    let mut by_id: BTreeMap<String, Key> = BTreeMap::new();
     let mut diags = Vec::new();
     for (file, parsed) in files {
-        for (row, span) in parsed.rows.iter().zip(&parsed.spans) {
-            if let Some((first, first_file, _)) = by_id.get(row.id.as_str()) {
-                if *first != row {
-                    diags.push(conflict(file, *span, &row.id, &format!("the row in `{}` differs", first_file.path)));
+        for (row, span) in parsed.rows.into_iter().zip(parsed.spans) {
+            let span = head(&file.text, span.start, span.end);
+            if let Some(key) = by_id.get(&row.id) {
+                if let Some((first, first_file)) = by_key.get(key) {
+                    if *first != row {
+                        let label = format!("the row with this id in `{}` differs", first_file.path);
+                        diags.push(conflict(
+                            &file,
+                            span,
+                            &format!("row `{}` has the id of another row", row.id),
+                            &label,
+                        ));
+                    }
                 }
                 continue;
             }
-            if let Some(other) = by_seq.get(&(row.task.as_str(), row.seq)) {
-                diags.push(conflict(file, *span, &row.id, &format!("row `{other}` has the same position {}", row.seq)));
+            let key = (row.task.clone(), row.seq, row.problem.clone());
+            if let Some((other, _)) = by_key.get(&key) {
+                let message = format!(
+                    "rows `{}` and `{}` have the same position {} of problem `{}`",
+                    other.id, row.id, row.seq, row.problem
+                );
+                diags.push(conflict(&file, span, &message, "the second of the two"));
                 continue;
             }
-            by_id.insert(&row.id, (row, file, *span));
-            by_seq.insert((&row.task, row.seq), &row.id);
+            by_id.insert(row.id.clone(), key.clone());
+            by_key.insert(key, (row, file.clone()));
         }
     }
     if !diags.is_empty() {
         return Err(StoreError::Findings(diags));
     }
-    Ok(by_seq.values().filter_map(|id| by_id.get(id).map(|(row, _, _)| (*row).clone())).collect())
+    Ok(by_key.into_values().map(|(row, _)| row).collect())
 }
 
-fn conflict(file: &Arc<SourceFile>, span: Span, id: &str, label: &str) -> Diag {
-    Diag::new(&codes::CONFLICTING_ROWS, file, span, format!("row `{id}` conflicts with a row read before"), label)
+fn conflict(file: &Arc<SourceFile>, span: Span, message: &str, label: &str) -> Diag {
+    Diag::new(&codes::CONFLICTING_ROWS, file, span, message, label)
         .with_help("merge the shards of one run: the same domain, families and options in every shard")
+}
+
+/// Writes rows as a dataset file, atomically and without building the whole text in memory.
+pub fn write(path: &Path, rows: &[Row]) -> Result<(), StoreError> {
+    crate::driver::write_atomically_with(path, |out| {
+        for row in rows {
+            serde_json::to_writer(&mut *out, row)?;
+            out.write_all(b"\n")?;
+        }
+        Ok(())
+    })
+    .map_err(|error| StoreError::Io { path: path.to_path_buf(), error: io::Error::other(error.to_string()) })
 }

@@ -142,6 +142,15 @@ pub(crate) fn decode(path: String, bytes: Vec<u8>) -> Result<Arc<SourceFile>, Bo
 /// flushed to disk and renamed over `path`, so readers see the old or the new file, never a
 /// partial one. The original file's permissions are kept.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), Error> {
+    write_atomically_with(path, |out| out.write_all(contents))
+}
+
+/// [`write_atomically`] for contents too large to hold in memory at once: `write` streams them
+/// into the temporary file (buffered), which replaces `path` only when all of it is written.
+pub fn write_atomically_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), Error> {
     let write_error = |err: std::io::Error| Error::Write { path: display(path), reason: describe(&err) };
     let dir = match path.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
@@ -150,8 +159,9 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), Error> {
     let name = path.file_name().map_or_else(|| "out".into(), |name| name.to_string_lossy().into_owned());
     let tmp = dir.join(format!(".{name}.irsc-tmp-{}", std::process::id()));
     let result = (|| {
-        let mut out = fs::File::create(&tmp)?;
-        out.write_all(contents)?;
+        let mut out = std::io::BufWriter::new(fs::File::create(&tmp)?);
+        write(&mut out)?;
+        let out = out.into_inner().map_err(std::io::IntoInnerError::into_error)?;
         if let Ok(meta) = fs::metadata(path) {
             out.set_permissions(meta.permissions())?;
         }

@@ -328,12 +328,14 @@ fn a_killed_run_leaves_whole_rows_and_resumes() {
     child.kill().unwrap();
     child.wait().unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.lines().count() < 3, "the run finished before it was killed; the test proves nothing");
     assert!(text.ends_with('\n'), "a torn line was left behind");
     for line in text.lines() {
         Row::from_line(line).unwrap();
     }
     let out = run(&sandbox, &args.iter().cloned().chain(["--resume".to_string()]).collect::<Vec<_>>());
     assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(!out.stdout.starts_with("wrote 0 rows"), "{}", out.stdout);
     let expected: String = std::fs::read_to_string(data_path("pouring"))
         .unwrap()
         .lines()
@@ -386,11 +388,22 @@ fn merge_refuses_conflicting_rows() {
     sandbox.write("b.jsonl", format!("{}\n", line.replace("\"seed\":0", "\"seed\":1")));
     let out = sandbox.run(&["cpg", "merge", "a.jsonl", "b.jsonl", "-o", "m.jsonl"]);
     assert_eq!(out.code, 1, "{}", out.stderr);
-    assert!(out.stderr.contains("E0603") && out.stderr.contains("conflicts"), "{}", out.stderr);
+    assert!(out.stderr.contains("E0603") && out.stderr.contains("has the id of another row"), "{}", out.stderr);
     sandbox.write("c.jsonl", "{\"id\": \"x\"}\n");
     let out = sandbox.run(&["cpg", "merge", "a.jsonl", "c.jsonl", "-o", "m.jsonl"]);
     assert_eq!(out.code, 1, "{}", out.stderr);
     assert!(out.stderr.contains("E0601"), "{}", out.stderr);
+    // A row that lacks a field, even one that may be null, is not a row.
+    sandbox.write("e.jsonl", format!("{}\n", line.replace(",\"ite\":1.6402027182531551", "")));
+    let out = sandbox.run(&["cpg", "merge", "e.jsonl", "-o", "m.jsonl"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0601") && out.stderr.contains("missing field `ite`"), "{}", out.stderr);
+    // A file that is not a dataset at all gets a bounded report.
+    sandbox.write("f.jsonl", "a,b,c\n".repeat(500));
+    let out = sandbox.run(&["cpg", "merge", "f.jsonl", "-o", "m.jsonl"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert_eq!(out.stderr.matches("E0601").count(), 10, "{}", out.stderr);
+    assert!(out.stderr.contains("490 more invalid lines"), "{}", out.stderr);
     sandbox.write("d.jsonl", format!("{}\n", line.replace("\"version\":1", "\"version\":7")));
     let out = sandbox.run(&["cpg", "merge", "d.jsonl", "-o", "m.jsonl"]);
     assert_eq!(out.code, 1, "{}", out.stderr);
@@ -445,4 +458,112 @@ fn unsolvable_scenarios_exit_3_and_sceneless_ones_exit_1() {
     assert!(out.stderr.contains("effort-no-robot") || out.stderr.contains("effort-no-scene"), "{}", out.stderr);
     assert!(out.stderr.contains("`walk`") && out.stderr.contains("--resume"), "{}", out.stderr);
     assert_eq!(sandbox.read("walk.jsonl"), "", "no row for the scenario that failed");
+}
+
+/// Several families in one run are numbered across families; two runs of one task with
+/// different families merge without clashing; two families with one problem name are refused.
+#[test]
+fn several_families_number_and_merge() {
+    let sandbox = Sandbox::new("cpg-families");
+    let serving = std::fs::read_to_string(root().join("domains/serving/serving.irsp")).unwrap();
+    sandbox.write(
+        "near.irsp",
+        serving
+            .replacen("problem serving for serving", "problem near for serving", 1)
+            .replace("param n in 1..5", "param n in 1..2"),
+    );
+    sandbox.write(
+        "far.irsp",
+        serving
+            .replacen("problem serving for serving", "problem far for serving", 1)
+            .replace("param n in 1..5", "param n in 4..5"),
+    );
+    let domain = root().join("domains/serving/domain.irsd").display().to_string();
+    let out = sandbox.run(&["cpg", &domain, "near.irsp", "far.irsp", "-o", "both.jsonl"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let rows: Vec<Row> = sandbox.read("both.jsonl").lines().map(|line| Row::from_line(line).unwrap()).collect();
+    assert_eq!(rows.len(), 36);
+    assert_eq!((rows[17].id.as_str(), rows[17].seq), ("near/n=2,goal_at=dining,tray_at=dining", 17));
+    assert_eq!((rows[18].id.as_str(), rows[18].seq), ("far/n=4,goal_at=counter,tray_at=counter", 18));
+    // The same rows as the bundled family's, apart from the problem name and the position.
+    let bundled = committed("serving");
+    let same = bundled.iter().find(|row| row.id == "serving/n=4,goal_at=counter,tray_at=counter").unwrap();
+    assert_eq!((&rows[18].plan_with, rows[18].ite), (&same.plan_with, same.ite));
+
+    for family in ["near", "far"] {
+        let out = sandbox.run(&["cpg", &domain, &format!("{family}.irsp"), "-o", &format!("{family}.jsonl")]);
+        assert_eq!(out.code, 0, "{}", out.stderr);
+    }
+    let out = sandbox.run(&["cpg", "merge", "far.jsonl", "near.jsonl", "-o", "merged.jsonl"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stdout.contains("merged 36 rows"), "{}", out.stdout);
+
+    sandbox.write("twin.irsp", sandbox.read("near.irsp"));
+    let out = sandbox.run(&["cpg", &domain, "near.irsp", "twin.irsp", "-o", "twins.jsonl"]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("both define problem `near`") && out.stderr.contains("help:"), "{}", out.stderr);
+}
+
+/// `--resume` refuses a file computed with other settings or for other scenarios, and the
+/// summary and exit status after a resume describe the whole file.
+#[test]
+fn resume_keeps_to_the_run_that_wrote_the_file() {
+    let sandbox = Sandbox::new("cpg-resume-settings");
+    let out = run(&sandbox, &cpg_args("serving", &["-o", "s.jsonl", "--scenario", "n=1"]));
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let before = sandbox.read("s.jsonl");
+    for (extra, says) in [
+        (vec!["--seed", "7"], "seed 0"),
+        (vec!["--search", "astar"], "search bfs with blind"),
+        (vec!["--budget-nodes", "100000"], "node budget none"),
+        (vec!["--shard", "1/2"], "is not a scenario of this run"),
+    ] {
+        let mut args = vec!["-o", "s.jsonl", "--scenario", "n=1", "--resume"];
+        args.extend(extra.iter().copied());
+        let out = run(&sandbox, &cpg_args("serving", &args));
+        assert_eq!(out.code, 2, "{extra:?}: {}", out.stderr);
+        assert!(out.stderr.contains(says) && out.stderr.contains("help:"), "{extra:?}: {}", out.stderr);
+        assert_eq!(sandbox.read("s.jsonl"), before, "{extra:?}: the file is untouched");
+    }
+
+    // Out of budget, then resumed: still exit 4, and the summary counts the kept rows.
+    let args = ["-o", "b.jsonl", "--budget-nodes", "3", "--scenario", "n=5,goal_at=dining"];
+    let out = run(&sandbox, &cpg_args("serving", &args));
+    assert_eq!(out.code, 4, "{}", out.stderr);
+    let out = run(&sandbox, &cpg_args("serving", &[&args[..], &["--resume"]].concat()));
+    assert_eq!(out.code, 4, "{}", out.stderr);
+    assert!(out.stdout.contains("wrote 0 rows") && out.stdout.contains("serving: 3 rows"), "{}", out.stdout);
+    assert!(out.stdout.contains("3 rows have no label"), "{}", out.stdout);
+}
+
+#[test]
+fn jobs_must_be_a_sensible_number_of_workers() {
+    let sandbox = Sandbox::new("cpg-jobs-range");
+    for jobs in ["0", "5000"] {
+        let out = run(&sandbox, &cpg_args("handover", &["-o", "h.jsonl", "--jobs", jobs]));
+        assert_eq!(out.code, 2, "--jobs {jobs}: {}", out.stderr);
+        assert!(out.stderr.contains("is not a number of workers from 1 to 1024"), "{}", out.stderr);
+    }
+    // More workers than scenarios: as many as there are scenarios.
+    let out = run(&sandbox, &cpg_args("handover", &["-o", "h.jsonl", "--jobs", "1024", "--scenario", "objects_at=n"]));
+    assert_eq!(out.code, 0, "{}", out.stderr);
+}
+
+/// A scene coordinate so large that a distance overflows gives no row with `null` numbers and a
+/// label made up from them, but an error naming the scenario and the number.
+#[test]
+fn non_finite_numbers_stop_the_run() {
+    let sandbox = Sandbox::new("cpg-finite");
+    let serving = std::fs::read_to_string(root().join("domains/serving/serving.irsp")).unwrap();
+    let far = serving.replace("dining = (dining_table, -1.6, 0.6)", "dining = (dining_table, -1.6e200, 0.6)");
+    assert_ne!(far, serving);
+    sandbox.write("far.irsp", far);
+    let domain = root().join("domains/serving/domain.irsd").display().to_string();
+    let out = sandbox.run(&["cpg", &domain, "far.irsp", "-o", "far.jsonl", "--scenario", "n=1,tray_at=dining"]);
+    assert_eq!(out.code, 1, "{}{}", out.stdout, out.stderr);
+    assert!(
+        out.stderr.contains("is not a finite number") && out.stderr.contains("n=1,goal_at=counter,tray_at=dining"),
+        "{}",
+        out.stderr
+    );
 }

@@ -40,6 +40,9 @@ fn row(id: &str, task: &str, features: Vec<(String, Feature)>, efforts: Option<(
         label: ite.map(|ite| u8::from(ite < 0.0)),
         effort_kind: "reference".to_string(),
         search: "bfs".to_string(),
+        heuristic: "blind".to_string(),
+        budget_nodes: None,
+        budget_seconds: None,
         seed: 0,
         version: 1,
     }
