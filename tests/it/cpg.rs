@@ -567,3 +567,35 @@ fn non_finite_numbers_stop_the_run() {
         out.stderr
     );
 }
+
+/// Shards of a `--scenario` selection merge into the selection's file; a family larger than
+/// `irsc cpg` takes is refused with a help line.
+#[test]
+fn shards_of_a_selection_and_family_size() {
+    let sandbox = Sandbox::new("cpg-selection");
+    let select = ["--scenario", "goal_at=dining"];
+    let out = run(&sandbox, &cpg_args("serving", &[&["-o", "all.jsonl"][..], &select].concat()));
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    for shard in ["1/2", "2/2"] {
+        let name = format!("part{}.jsonl", &shard[..1]);
+        let out = run(&sandbox, &cpg_args("serving", &[&["-o", &name, "--shard", shard][..], &select].concat()));
+        assert_eq!(out.code, 0, "{}", out.stderr);
+    }
+    let out = sandbox.run(&["cpg", "merge", "part2.jsonl", "part1.jsonl", "-o", "merged.jsonl"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_same(&sandbox.read("merged.jsonl"), &sandbox.read("all.jsonl"), "merged selection");
+    assert_eq!(sandbox.read("all.jsonl").lines().count(), 15);
+
+    sandbox.write("rooms.irsd", crate::common::ROOMS);
+    sandbox.write(
+        "big.irsp",
+        "problem big for rooms\nparam a in 1..101\nparam b in 1..100\nobject hall: room\ninit at(hall)\ngoal at(hall)\n",
+    );
+    let out = sandbox.run(&["cpg", "rooms.irsd", "big.irsp", "-o", "big.jsonl"]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("has 10100 members, more than the 10000") && out.stderr.contains("help:"),
+        "{}",
+        out.stderr
+    );
+}
