@@ -8,14 +8,22 @@ and whether every file equals the committed dataset byte for byte.
 
     python3 benches/cpg.py                      # --jobs 1 and 2, 5 repeats
     python3 benches/cpg.py --jobs 2 --repeat 10 --markdown target/bench-cpg.md
+    python3 benches/cpg.py --peer               # and Fast Downward on the same scenarios
 
-There is no peer to run on the same input: no other tool generates counterfactual plan pairs,
-and the reference implementation (rai, KOMO) has no driver and hard-coded paths. Its documented
-cost is one geometric optimisation per plan with a 400 s budget each.
+No other tool generates counterfactual plan pairs, and the reference implementation (rai, KOMO)
+has no driver and hard-coded paths; its documented cost is one geometric optimisation per plan
+with a 400 s budget each. With `--peer` the script measures, in the same run, the part of the
+work a classical planner can do on the same input: Fast Downward (`astar(blind())`, optimal like
+breadth-first search; the venv of planners.py, created if missing) solves every scenario's plain
+problem, exported by `irsc pddl export --all-members` — one of the two plans per scenario that
+`irsc cpg` computes (the reference's baseline: the shortest plan in the same world). Each run is
+its own process, one at a time; the script reports the summed wall time and Fast Downward's own
+summed "Planner time", the largest peak RSS, and the ratio of irsc cpg's time to each.
 """
 
 import argparse
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -46,12 +54,39 @@ def run(irsc, task, jobs, out):
     return seconds, usage.ru_maxrss / 1024
 
 
+def peer(irsc, tmp, venv):
+    """Fast Downward on every exported bundled member: (wall s, planner s, peak MiB, solved, total)."""
+    sys.path.insert(0, str(ROOT / "benches"))
+    import planners  # the venv, the export and the run helpers are planners.py's
+
+    tools, versions = planners.ensure_venv(venv)
+    tasks = planners.export_tasks(str(irsc), str(Path(tmp) / "export"), None)
+    wall = planner = peak = 0.0
+    solved = 0
+    for index, task in enumerate(tasks):
+        rundir = Path(tmp) / "fd" / str(index)
+        rundir.mkdir(parents=True)
+        command = [tools["python"], tools["fast-downward"], "--plan-file", str(rundir / "plan"),
+                   task["domain_file"], task["problem_file"], "--search", "astar(blind())"]
+        start = time.perf_counter()
+        child = subprocess.Popen(command, cwd=rundir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        output = child.stdout.read().decode() if child.stdout else ""
+        _, status, usage = os.wait4(child.pid, 0)
+        wall += time.perf_counter() - start
+        peak = max(peak, usage.ru_maxrss / 1024)
+        solved += int(os.waitstatus_to_exitcode(status) == 0 and (rundir / "plan").exists())
+        planner += sum(float(t) for t in re.findall(r"Planner time: ([0-9.]+)s", output))
+    return wall, planner, peak, solved, len(tasks), versions.get("fast-downward")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--irsc", help="the irsc binary (default: build it in release mode)")
     parser.add_argument("--jobs", default="1,2", help="comma-separated --jobs values (default 1,2)")
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--markdown", help="also write the table to this file")
+    parser.add_argument("--peer", action="store_true", help="also run Fast Downward on the exported scenarios")
+    parser.add_argument("--venv", default=str(ROOT / "target" / "bench-venv"), help="the peers' venv (planners.py's)")
     args = parser.parse_args()
 
     target = os.environ.get("CARGO_TARGET_DIR", str(ROOT / "target"))
@@ -64,6 +99,7 @@ def main():
         "| --jobs | dataset best (s) | dataset median (s) | serving (s) | pouring (s) | handover (s) | peak RSS (MiB) | equals committed |",
         "|---|---|---|---|---|---|---|---|",
     ]
+    best = {}
     with tempfile.TemporaryDirectory(prefix="irs-bench-cpg-") as tmp:
         for jobs in [int(j) for j in args.jobs.split(",")]:
             totals, per_task, peak, same = [], {t: [] for t in TASKS}, 0.0, True
@@ -79,11 +115,26 @@ def main():
                     same = same and out.read_bytes() == committed.read_bytes()
                 totals.append(total)
             medians = [statistics.median(per_task[t]) for t in TASKS]
+            best[jobs] = statistics.median(totals)
             lines.append(
                 f"| {jobs} | {min(totals):.2f} | {statistics.median(totals):.2f} | "
                 + " | ".join(f"{m:.2f}" for m in medians)
                 + f" | {peak:.0f} | {'yes' if same else 'NO'} |"
             )
+        if args.peer:
+            wall, planner, peak, solved, total, version = peer(irsc, tmp, args.venv)
+            lines += [
+                "",
+                f"Fast Downward {version}, astar(blind()), the plain problem of each scenario, one process each:",
+                "",
+                "| solved | wall, summed (s) | planner time, summed (s) | peak RSS (MiB) | irsc cpg median / FD wall | irsc cpg median / FD planner time |",
+                "|---|---|---|---|---|---|",
+                f"| {solved}/{total} | {wall:.2f} | {planner:.2f} | {peak:.0f} | "
+                + ", ".join(f"{best[j] / wall:.2f} (--jobs {j})" for j in sorted(best))
+                + " | "
+                + ", ".join(f"{best[j] / planner:.2f} (--jobs {j})" for j in sorted(best) if planner > 0)
+                + " |",
+            ]
     text = "\n".join(lines) + "\n"
     print(text, end="")
     if args.markdown:
