@@ -254,13 +254,6 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
         (false, false) => Existing::Refuse,
     };
     let mut appender = Appender::open(&output, existing).map_err(|f| store_failure(ctx, f))?;
-    if appender.repaired > 0 {
-        err(&format!(
-            "note: cut off a torn last line ({} bytes) from `{}`; its row is computed again\n",
-            appender.repaired,
-            output.display()
-        ));
-    }
     let settings = Settings { search, seed: args.seed };
     // A resumed file must be this run's: the same settings, and only scenarios it computes
     // (the same families, `--shard` and `--scenario`); otherwise it would mix two datasets.
@@ -291,6 +284,14 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
                 "resume with the DOMAIN, FAMILY files, `--shard` and `--scenario` of the run that wrote the file",
             ));
         }
+    }
+    if appender.repaired > 0 {
+        let bytes = appender.repaired;
+        appender.repair().map_err(|f| store_failure(ctx, f))?;
+        err(&format!(
+            "note: cut off a torn last line ({bytes} bytes) from `{}`; its row is computed again\n",
+            output.display()
+        ));
     }
     let todo: Vec<_> = scenarios.iter().filter(|s| !appender.done.contains(&s.id())).copied().collect();
     let skipped = scenarios.len() - todo.len();

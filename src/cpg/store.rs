@@ -88,33 +88,36 @@ pub struct Appender {
     pub done: BTreeSet<String>,
     /// The rows already in the file when it was resumed, in file order.
     pub kept: Vec<Kept>,
-    /// Bytes of a torn last line that resuming cut off (0 when there was none).
+    /// Bytes of a torn last line that resuming cuts off (0 when there is none); see
+    /// [`Appender::repair`].
     pub repaired: usize,
+    /// The length of the file's complete lines.
+    keep: u64,
 }
 
 impl Appender {
     /// Opens `path` for appending; with [`Existing::Resume`] the rows already there are read
-    /// (and must all be valid) and a torn last line is cut off.
+    /// (and must all be valid). A torn last line is only measured here, so that the caller can
+    /// still refuse the file untouched; [`Appender::repair`] cuts it off before anything is
+    /// appended.
     pub fn open(path: &Path, existing: Existing) -> Result<Appender, StoreError> {
         let exists = path.exists();
         let mut done = BTreeSet::new();
         let mut kept = Vec::new();
         let mut repaired = 0;
+        let mut keep = 0;
         match (exists, existing) {
             (true, Existing::Refuse) => return Err(StoreError::Exists { path: path.to_path_buf() }),
             (true, Existing::Resume) => {
                 let text = fs::read_to_string(path).map_err(io_error(path))?;
-                let keep = text.rfind('\n').map_or(0, |end| end + 1);
-                repaired = text.len() - keep;
-                let file = SourceFile::new(path.display().to_string(), text.get(..keep).unwrap_or_default());
+                let complete = text.rfind('\n').map_or(0, |end| end + 1);
+                repaired = text.len() - complete;
+                keep = complete as u64;
+                let file = SourceFile::new(path.display().to_string(), text.get(..complete).unwrap_or_default());
                 let parsed = parse(&file)?;
                 for (row, span) in parsed.rows.iter().zip(&parsed.spans) {
                     kept.push(Kept::of(row, file.line_col(span.start).0));
                     done.insert(row.id.clone());
-                }
-                if repaired > 0 {
-                    let file = OpenOptions::new().write(true).open(path).map_err(io_error(path))?;
-                    file.set_len(keep as u64).map_err(io_error(path))?;
                 }
             }
             _ => {}
@@ -129,12 +132,22 @@ impl Appender {
             options.append(true).create(true);
         }
         let file = options.open(path).map_err(io_error(path))?;
-        Ok(Appender { file, path: path.to_path_buf(), done, kept, repaired })
+        Ok(Appender { file, path: path.to_path_buf(), done, kept, repaired, keep })
+    }
+
+    /// Cuts off the torn last line [`Appender::open`] found, if any.
+    pub fn repair(&mut self) -> Result<(), StoreError> {
+        if self.repaired > 0 {
+            self.file.set_len(self.keep).map_err(io_error(&self.path))?;
+            self.repaired = 0;
+        }
+        Ok(())
     }
 
     /// Appends one row as one line, in one write: after it returns, the row survives the process
     /// being killed (it is in the operating system's hands).
     pub fn append(&mut self, row: &Row) -> Result<(), StoreError> {
+        self.repair()?;
         let mut line = row.to_line().map_err(|e| StoreError::Io { path: self.path.clone(), error: e.into() })?;
         line.push('\n');
         self.file.write_all(line.as_bytes()).map_err(io_error(&self.path))?;

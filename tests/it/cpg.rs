@@ -511,7 +511,9 @@ fn resume_keeps_to_the_run_that_wrote_the_file() {
     let sandbox = Sandbox::new("cpg-resume-settings");
     let out = run(&sandbox, &cpg_args("serving", &["-o", "s.jsonl", "--scenario", "n=1"]));
     assert_eq!(out.code, 0, "{}", out.stderr);
-    let before = sandbox.read("s.jsonl");
+    // A torn last line stays too while the file is refused: nothing is changed before the checks.
+    let before = format!("{}{{\"id\":\"serving/n=1,go", sandbox.read("s.jsonl"));
+    sandbox.write("s.jsonl", &before);
     for (extra, says) in [
         (vec!["--seed", "7"], "seed 0"),
         (vec!["--search", "astar"], "search bfs with blind"),
