@@ -34,7 +34,8 @@ pub enum Command {
     /// Convert a dataset file for a learner: CSV (pandas, scikit-learn), RRL's .data/.info, or
     /// knowledge-graph triples (CARL).
     Export(ExportArgs),
-    /// Merge dataset files (the shards of one run) into one, in the order of an unsharded run.
+    /// Merge dataset files (the shards of one run, or the datasets of several tasks) into one,
+    /// in the order of an unsharded run, task by task.
     Merge(MergeArgs),
 }
 
@@ -57,7 +58,7 @@ pub struct GenerateArgs {
     #[arg(long, value_enum, default_value_t = EffortArg::Reference)]
     pub effort: EffortArg,
 
-    /// Worker threads (default: the number of cores).
+    /// Worker threads, 1 to 1024 (default: the number of cores).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
 
