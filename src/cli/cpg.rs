@@ -1,6 +1,6 @@
 //! `irsc cpg`: generate the counterfactual dataset, and `export` and `merge` dataset files.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -142,7 +142,7 @@ fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
             &format!("`{}` already exists", path.display()),
             "pass `--resume` to keep its rows and compute the missing ones, or `--force` to start it again",
         ),
-        other @ StoreError::Io { .. } => {
+        other @ (StoreError::Io { .. } | StoreError::Write(_)) => {
             error(&other.to_string());
             ExitStatus::Error
         }
@@ -151,7 +151,7 @@ fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
 
 /// `I/N` with 1 ≤ I ≤ N.
 fn parse_shard(text: &str) -> Result<(u64, u64), String> {
-    let bad = || format!("`--shard {text}` is not I/N with 1 <= I <= N (for example `--shard 2/8`)");
+    let bad = || format!("`--shard {text}` is not I/N with 1 <= I <= N");
     let (index, count) = text.split_once('/').ok_or_else(bad)?;
     let index: u64 = index.trim().parse().map_err(|_| bad())?;
     let count: u64 = count.trim().parse().map_err(|_| bad())?;
@@ -175,15 +175,21 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
             "use `--effort reference`, the reference implementation's effort formulas on the symbolic plans",
         ));
     }
-    let shard = args.shard.as_deref().map(parse_shard).transpose().map_err(|m| plain(&m))?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose().map_err(|m| {
+        usage(&m, "`--shard 2/8` is the second of eight shards: every eighth scenario from the second on")
+    })?;
     let search = args.search.options()?;
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
-    if jobs == 0 || jobs > MAX_JOBS {
-        return Err(usage(
-            &format!("`--jobs {jobs}` is not a number of workers from 1 to {MAX_JOBS}"),
-            "the work is CPU-bound: more workers than cores do not make it faster",
-        ));
-    }
+    let cores = || std::thread::available_parallelism().map_or(1, usize::from).min(MAX_JOBS);
+    let jobs = match args.jobs {
+        None => cores(),
+        Some(jobs) if (1..=MAX_JOBS).contains(&jobs) => jobs,
+        Some(jobs) => {
+            return Err(usage(
+                &format!("`--jobs {jobs}` is not a number of workers from 1 to {MAX_JOBS}"),
+                "leave `--jobs` out for one worker per core; the work is CPU-bound, so more do not help",
+            ))
+        }
+    };
 
     // Each family is loaded on its own, with no rules: `never` and `always` do not consult them.
     let mut tasks = Vec::new();
@@ -230,7 +236,7 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
             .and_then(|t| t.lowered.problems.first())
             .and_then(|p| task::matching_members(p, args.scenario.as_deref()).err())
             .unwrap_or_else(|| "no member matches `--scenario`".into());
-        return Err(plain(&message));
+        return Err(usage(&message, "`--scenario` names parameter values: `n=3,goal_at=dining`"));
     }
     let Some(first) = tasks.first() else {
         return Err(plain("`irsc cpg` needs at least one FAMILY"));
@@ -256,11 +262,12 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     };
     let mut appender = Appender::open(&output, existing).map_err(|f| store_failure(ctx, f))?;
     let settings = Settings { search, seed: args.seed };
-    // A resumed file must be this run's: the same settings, and only scenarios it computes
-    // (the same families, `--shard` and `--scenario`); otherwise it would mix two datasets.
-    let wanted: BTreeSet<String> = scenarios.iter().map(|s| s.id()).collect();
+    // A resumed file must be this run's: the same settings, and a prefix of its scenarios in its
+    // order (rows are written strictly in order), which other families, another family order,
+    // `--shard` or `--scenario`, or a repeated row would all break. Anything else would mix two
+    // datasets in one file.
     let current = settings.text();
-    for kept in &appender.kept {
+    for (index, kept) in appender.kept.iter().enumerate() {
         if kept.settings != current {
             return Err(usage(
                 &format!(
@@ -274,15 +281,19 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
                 ),
             ));
         }
-        if !wanted.contains(&kept.id) {
+        let expected = scenarios.get(index);
+        if expected.map_or(true, |s| s.id() != kept.id || s.seq != kept.seq) {
+            let wanted =
+                expected.map_or_else(|| "no further row".to_string(), |s| format!("row `{}` ({})", s.id(), s.seq));
             return Err(usage(
                 &format!(
-                    "row `{}` on line {} of `{}` is not a scenario of this run",
+                    "row `{}` ({}) on line {} of `{}` is not where this run puts its rows: it expects {wanted}",
                     kept.id,
+                    kept.seq,
                     kept.line,
                     output.display()
                 ),
-                "resume with the DOMAIN, FAMILY files, `--shard` and `--scenario` of the run that wrote the file",
+                "resume with the DOMAIN, FAMILY files in the same order, `--shard` and `--scenario` of the run that wrote the file",
             ));
         }
     }
@@ -331,6 +342,9 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
         Err(GenerateError::Pool(message)) => return Err(plain(&format!("cannot start the worker threads: {message}"))),
         Err(GenerateError::Row(failure)) => {
             error(&failure.to_string());
+            if let RowError::NotFinite { .. } = failure {
+                err("help: a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies\n");
+            }
             err(&format!(
                 "note: the {} rows before it are in `{}`; `--resume` continues from there\n",
                 appender.kept.len() + summary.written,

@@ -6,7 +6,7 @@ use clap::ValueEnum;
 
 use irs::plan::search::{Algorithm, Heuristic, Options};
 
-use crate::cli::{error, ExitStatus};
+use crate::cli::{usage, ExitStatus};
 
 #[derive(Debug, clap::Args)]
 pub struct SearchArgs {
@@ -54,8 +54,10 @@ impl SearchArgs {
         };
         let heuristic = match (self.search, self.heuristic) {
             (SearchArg::Bfs, Some(_)) => {
-                error("`--heuristic` has no effect with `--search bfs`; use `--search astar` or `--search gbfs`");
-                return Err(ExitStatus::Error);
+                return Err(usage(
+                    "`--heuristic` has no effect with `--search bfs`",
+                    "use `--search astar` or `--search gbfs` with a heuristic",
+                ));
             }
             (SearchArg::Bfs, None) => Heuristic::Blind,
             (SearchArg::Astar, None) => Heuristic::Hmax,
@@ -69,8 +71,10 @@ impl SearchArgs {
             None => None,
             Some(seconds) if seconds.is_finite() && seconds > 0.0 => Some(Duration::from_secs_f64(seconds.min(1e9))),
             Some(seconds) => {
-                error(&format!("`--budget-time {seconds}` is not a positive number of seconds"));
-                return Err(ExitStatus::Error);
+                return Err(usage(
+                    &format!("`--budget-time {seconds}` is not a positive number of seconds"),
+                    "give the seconds all searches of one plan may take together, e.g. `--budget-time 30`",
+                ));
             }
         };
         Ok(Options { algorithm, heuristic, budget_nodes: self.budget_nodes, budget_time })

@@ -191,6 +191,12 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
     })
 }
 
+/// The number of worker threads for `jobs` asked for and `scenarios` to compute: a thread
+/// without a scenario would only be started and stopped.
+pub fn workers(jobs: usize, scenarios: usize) -> usize {
+    jobs.min(scenarios).max(1)
+}
+
 /// Why a run stopped early.
 #[derive(Debug)]
 pub enum GenerateError<E> {
@@ -213,7 +219,7 @@ pub fn generate<E: Send>(
     mut sink: impl FnMut(Row) -> Result<(), E>,
 ) -> Result<(), GenerateError<E>> {
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.min(todo.len()).max(1))
+        .num_threads(workers(jobs, todo.len()))
         .thread_name(|i| format!("irsc-cpg-{i}"))
         .build()
         .map_err(|error| GenerateError::Pool(error.to_string()))?;
@@ -253,4 +259,17 @@ pub fn generate<E: Send>(
         drop(receiver);
         result
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::workers;
+
+    #[test]
+    fn never_more_workers_than_scenarios_and_always_one() {
+        assert_eq!(workers(1024, 15), 15);
+        assert_eq!(workers(2, 15), 2);
+        assert_eq!(workers(8, 0), 1);
+        assert_eq!(workers(0, 5), 1);
+    }
 }

@@ -25,6 +25,8 @@ pub enum StoreError {
     Exists { path: PathBuf },
     /// The file's contents are not rows (exit 1).
     Findings(Vec<Diag>),
+    /// Writing a whole file atomically failed (exit 2); the message names the path.
+    Write(String),
 }
 
 impl std::fmt::Display for StoreError {
@@ -33,6 +35,7 @@ impl std::fmt::Display for StoreError {
             StoreError::Io { path, error } => write!(f, "cannot access `{}`: {error}", path.display()),
             StoreError::Exists { path } => write!(f, "`{}` already exists", path.display()),
             StoreError::Findings(diags) => write!(f, "{} invalid dataset lines", diags.len()),
+            StoreError::Write(message) => f.write_str(message),
         }
     }
 }
@@ -57,6 +60,7 @@ pub enum Existing {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Kept {
     pub id: String,
+    pub seq: u64,
     pub task: String,
     /// `effort_kind`, `search`, `heuristic`, budgets and `seed`, as text.
     pub settings: String,
@@ -70,6 +74,7 @@ impl Kept {
     fn of(row: &Row, line: usize) -> Kept {
         Kept {
             id: row.id.clone(),
+            seq: row.seq,
             task: row.task.clone(),
             settings: row.settings(),
             label: row.label,
@@ -112,6 +117,22 @@ impl Appender {
                 let text = fs::read_to_string(path).map_err(io_error(path))?;
                 let complete = text.rfind('\n').map_or(0, |end| end + 1);
                 repaired = text.len() - complete;
+                // Only the start of a row is a torn row; any other last line is not this
+                // command's to delete.
+                let tail = text.get(complete..).unwrap_or_default();
+                if repaired > 0 && !(tail.starts_with(ROW_START) || ROW_START.starts_with(tail)) {
+                    let file = SourceFile::new(path.display().to_string(), text.clone());
+                    let span = head(&text, complete, text.len());
+                    let diag = Diag::new(
+                        &codes::INVALID_ROW,
+                        &file,
+                        span,
+                        "this line is not a dataset row",
+                        "not the start of a row",
+                    )
+                    .with_help("`--resume` cuts off only a row cut short; is this the right output file?");
+                    return Err(StoreError::Findings(vec![diag]));
+                }
                 keep = complete as u64;
                 let file = SourceFile::new(path.display().to_string(), text.get(..complete).unwrap_or_default());
                 let parsed = parse(&file)?;
@@ -177,6 +198,9 @@ pub fn read(path: &Path) -> Result<(Arc<SourceFile>, Parsed), StoreError> {
     let parsed = parse(&file)?;
     Ok((file, parsed))
 }
+
+/// How every row's line starts.
+const ROW_START: &str = "{\"id\":\"";
 
 /// At most this many invalid lines are reported per file: a file that is not a dataset at all
 /// (a CSV passed by mistake) would otherwise print one report per line.
@@ -270,18 +294,22 @@ pub fn merge(files: Vec<(Arc<SourceFile>, Parsed)>) -> Result<Vec<Row>, StoreErr
     let mut by_id: BTreeMap<String, Key> = BTreeMap::new();
     let mut diags = Vec::new();
     for (file, parsed) in files {
+        let reported = diags.len();
+        let mut conflicts = 0usize;
+        let mut report = |diags: &mut Vec<Diag>, diag: Diag| {
+            conflicts += 1;
+            if conflicts <= MAX_REPORTED {
+                diags.push(diag);
+            }
+        };
         for (row, span) in parsed.rows.into_iter().zip(parsed.spans) {
             let span = head(&file.text, span.start, span.end);
             if let Some(key) = by_id.get(&row.id) {
                 if let Some((first, first_file)) = by_key.get(key) {
                     if *first != row {
                         let label = format!("the row with this id in `{}` differs", first_file.path);
-                        diags.push(conflict(
-                            &file,
-                            span,
-                            &format!("row `{}` has the id of another row", row.id),
-                            &label,
-                        ));
+                        let message = format!("row `{}` has the id of another row", row.id);
+                        report(&mut diags, conflict(&file, span, &message, &label));
                     }
                 }
                 continue;
@@ -292,11 +320,18 @@ pub fn merge(files: Vec<(Arc<SourceFile>, Parsed)>) -> Result<Vec<Row>, StoreErr
                     "rows `{}` and `{}` have the same position {} of problem `{}`",
                     other.id, row.id, row.seq, row.problem
                 );
-                diags.push(conflict(&file, span, &message, "the second of the two"));
+                report(&mut diags, conflict(&file, span, &message, "the second of the two"));
                 continue;
             }
             by_id.insert(row.id.clone(), key.clone());
             by_key.insert(key, (row, file.clone()));
+        }
+        if conflicts > MAX_REPORTED {
+            if let Some(last) = diags.get_mut(reported..).and_then(|d| d.last_mut()) {
+                let help = last.help.take().unwrap_or_default();
+                last.help =
+                    Some(format!("{help}; {} more conflicting rows are not reported", conflicts - MAX_REPORTED));
+            }
         }
     }
     if !diags.is_empty() {
@@ -319,5 +354,5 @@ pub fn write(path: &Path, rows: &[Row]) -> Result<(), StoreError> {
         }
         Ok(())
     })
-    .map_err(|error| StoreError::Io { path: path.to_path_buf(), error: io::Error::other(error.to_string()) })
+    .map_err(|error| StoreError::Write(error.to_string()))
 }

@@ -389,6 +389,14 @@ fn merge_refuses_conflicting_rows() {
     let out = sandbox.run(&["cpg", "merge", "a.jsonl", "b.jsonl", "-o", "m.jsonl"]);
     assert_eq!(out.code, 1, "{}", out.stderr);
     assert!(out.stderr.contains("E0603") && out.stderr.contains("has the id of another row"), "{}", out.stderr);
+    // Conflicts are reported for ten rows of a file at most.
+    let serving = std::fs::read_to_string(data_path("serving")).unwrap();
+    sandbox.write("s0.jsonl", &serving);
+    sandbox.write("s1.jsonl", serving.replace("\"seed\":0", "\"seed\":1"));
+    let out = sandbox.run(&["cpg", "merge", "s0.jsonl", "s1.jsonl", "-o", "m.jsonl"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert_eq!(out.stderr.matches("E0603").count(), 10, "{}", out.stderr);
+    assert!(out.stderr.contains("35 more conflicting rows are not reported"), "{}", out.stderr);
     sandbox.write("c.jsonl", "{\"id\": \"x\"}\n");
     let out = sandbox.run(&["cpg", "merge", "a.jsonl", "c.jsonl", "-o", "m.jsonl"]);
     assert_eq!(out.code, 1, "{}", out.stderr);
@@ -498,6 +506,17 @@ fn several_families_number_and_merge() {
     assert_eq!(out.code, 0, "{}", out.stderr);
     assert!(out.stdout.contains("merged 36 rows"), "{}", out.stdout);
 
+    // Resuming a prefix of `near far` as `far near` would mix two orders in one file.
+    let prefix: String = sandbox.read("both.jsonl").lines().take(20).map(|line| format!("{line}\n")).collect();
+    sandbox.write("prefix.jsonl", &prefix);
+    let out = sandbox.run(&["cpg", &domain, "far.irsp", "near.irsp", "-o", "prefix.jsonl", "--resume"]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("is not where this run puts its rows"), "{}", out.stderr);
+    assert_eq!(sandbox.read("prefix.jsonl"), prefix);
+    let out = sandbox.run(&["cpg", &domain, "near.irsp", "far.irsp", "-o", "prefix.jsonl", "--resume"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_same(&sandbox.read("prefix.jsonl"), &sandbox.read("both.jsonl"), "resumed in the right order");
+
     sandbox.write("twin.irsp", sandbox.read("near.irsp"));
     let out = sandbox.run(&["cpg", &domain, "near.irsp", "twin.irsp", "-o", "twins.jsonl"]);
     assert_eq!(out.code, 2, "{}", out.stderr);
@@ -518,7 +537,7 @@ fn resume_keeps_to_the_run_that_wrote_the_file() {
         (vec!["--seed", "7"], "seed 0"),
         (vec!["--search", "astar"], "search bfs with blind"),
         (vec!["--budget-nodes", "100000"], "node budget none"),
-        (vec!["--shard", "1/2"], "is not a scenario of this run"),
+        (vec!["--shard", "1/2"], "is not where this run puts its rows"),
     ] {
         let mut args = vec!["-o", "s.jsonl", "--scenario", "n=1", "--resume"];
         args.extend(extra.iter().copied());
@@ -527,6 +546,13 @@ fn resume_keeps_to_the_run_that_wrote_the_file() {
         assert!(out.stderr.contains(says) && out.stderr.contains("help:"), "{extra:?}: {}", out.stderr);
         assert_eq!(sandbox.read("s.jsonl"), before, "{extra:?}: the file is untouched");
     }
+
+    // A last line that is not the start of a row is not this command's to cut off.
+    sandbox.write("notes.jsonl", "my notes, no newline");
+    let out = run(&sandbox, &cpg_args("serving", &["-o", "notes.jsonl", "--resume"]));
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0601") && out.stderr.contains("not the start of a row"), "{}", out.stderr);
+    assert_eq!(sandbox.read("notes.jsonl"), "my notes, no newline");
 
     // Out of budget, then resumed: still exit 4, and the summary counts the kept rows.
     let args = ["-o", "b.jsonl", "--budget-nodes", "3", "--scenario", "n=5,goal_at=dining"];
@@ -546,7 +572,8 @@ fn jobs_must_be_a_sensible_number_of_workers() {
         assert_eq!(out.code, 2, "--jobs {jobs}: {}", out.stderr);
         assert!(out.stderr.contains("is not a number of workers from 1 to 1024"), "{}", out.stderr);
     }
-    // More workers than scenarios: as many as there are scenarios.
+    // The largest number accepted (the pool is capped at the number of scenarios: see the unit
+    // test of `cpg::run::workers`).
     let out = run(&sandbox, &cpg_args("handover", &["-o", "h.jsonl", "--jobs", "1024", "--scenario", "objects_at=n"]));
     assert_eq!(out.code, 0, "{}", out.stderr);
 }
