@@ -149,12 +149,7 @@ fn file_stem(instance: &Instance) -> String {
 
 /// `stem`, or `stem-2`, `stem-3`, ... if an earlier member took it.
 fn unique(taken: &mut Vec<String>, stem: String) -> String {
-    let mut name = stem.clone();
-    let mut n = 1;
-    while taken.contains(&name) {
-        n += 1;
-        name = format!("{stem}-{n}");
-    }
+    let name = export::first_free(&stem, "-", |name| taken.iter().any(|t| t == name));
     taken.push(name.clone());
     name
 }

@@ -162,22 +162,27 @@ pub fn base_pose(at: [f64; 3], yaw: f64) -> Pose {
     Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(0.0, 0.0, yaw))
 }
 
+/// The link a joint or gripper is mounted on: `Some(None)` for the base, `Some(Some(i))` for
+/// joint `i` declared before it, `None` for a name that is neither.
+fn link_of(joints: &[ChainJoint], link: &str) -> Option<Option<usize>> {
+    if link == "base" {
+        Some(None)
+    } else {
+        joints.iter().position(|j| j.name == link).map(Some)
+    }
+}
+
 impl Chain {
     /// Builds the chain of a lowered robot and checks its links and start configuration.
     pub fn new(robot: &Robot) -> Result<Chain, KinematicsError> {
         let name = robot.name.clone();
         let mut joints: Vec<ChainJoint> = Vec::with_capacity(robot.joints.len());
         for joint in &robot.joints {
-            let parent = if joint.parent == "base" {
-                None
-            } else {
-                let index = joints.iter().position(|j| j.name == joint.parent);
-                Some(index.ok_or_else(|| KinematicsError::UnknownParent {
-                    robot: name.clone(),
-                    joint: joint.name.clone(),
-                    parent: joint.parent.clone(),
-                })?)
-            };
+            let parent = link_of(&joints, &joint.parent).ok_or_else(|| KinematicsError::UnknownParent {
+                robot: name.clone(),
+                joint: joint.name.clone(),
+                parent: joint.parent.clone(),
+            })?;
             let axis = || {
                 Unit::try_new(Vector3::from(joint.axis), 1e-12)
                     .ok_or_else(|| KinematicsError::ZeroAxis { robot: name.clone(), joint: joint.name.clone() })
@@ -197,16 +202,11 @@ impl Chain {
         }
         let mut grippers = Vec::with_capacity(robot.grippers.len());
         for gripper in &robot.grippers {
-            let link = if gripper.link == "base" {
-                None
-            } else {
-                let index = joints.iter().position(|j| j.name == gripper.link);
-                Some(index.ok_or_else(|| KinematicsError::UnknownLink {
-                    robot: name.clone(),
-                    gripper: gripper.name.clone(),
-                    link: gripper.link.clone(),
-                })?)
-            };
+            let link = link_of(&joints, &gripper.link).ok_or_else(|| KinematicsError::UnknownLink {
+                robot: name.clone(),
+                gripper: gripper.name.clone(),
+                link: gripper.link.clone(),
+            })?;
             grippers.push(ChainGripper {
                 name: gripper.name.clone(),
                 link,

@@ -22,7 +22,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::sync::Arc;
 
-pub use names::{member_stem, Names};
+pub use names::{first_free, member_stem, Names};
 pub use problem::{export_problem, ProblemExport};
 
 use crate::diag::Diag;
@@ -322,13 +322,7 @@ fn pddl_type(names: &Names, ty: &str) -> String {
 
 /// A variable name not yet used in `used` (without the `?`).
 fn fresh_var(used: &mut BTreeSet<String>, ours: &str) -> String {
-    let base = names::var_base(ours);
-    let mut name = base.clone();
-    let mut n = 1;
-    while used.contains(&name) {
-        n += 1;
-        name = format!("{base}_{n}");
-    }
+    let name = names::first_free(&names::var_base(ours), "_", |name| used.contains(name));
     used.insert(name.clone());
     name
 }

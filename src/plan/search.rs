@@ -25,6 +25,18 @@ use relaxed::{Combine, Relaxed};
 use states::States;
 use successor::Successors;
 
+/// The start of each bucket in a flat array holding `counts[i]` entries for bucket `i`, and the
+/// array's length: the index layout the successor generator and the relaxed exploration share.
+fn bucket_starts(counts: &[u32]) -> (Vec<u32>, u32) {
+    let mut starts = Vec::with_capacity(counts.len());
+    let mut total = 0u32;
+    for c in counts {
+        starts.push(total);
+        total += c;
+    }
+    (starts, total)
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Algorithm {
     Bfs,

@@ -121,6 +121,17 @@ pub fn var_base(ours: &str) -> String {
     }
 }
 
+/// `base`, or `base` + `separator` + 2, 3, ... : the first of them `taken` refuses.
+pub fn first_free(base: &str, separator: &str, taken: impl Fn(&str) -> bool) -> String {
+    let mut name = base.to_string();
+    let mut n = 1;
+    while taken(&name) {
+        n += 1;
+        name = format!("{base}{separator}{n}");
+    }
+    name
+}
+
 /// A family member's name as a file-name part: `n=3,goal_at=dining,tray_at=counter` becomes
 /// `n3-goal_at-dining-tray_at-counter`. Each `name=value` pair becomes `name` and `value` joined by
 /// `-`, or glued together when the value starts with a digit; pairs are joined by `-`; any

@@ -188,12 +188,7 @@ impl Relaxed {
             eff.extend(e);
             ops.push(Op { pre_start, pre_end: pre.len() as u32, eff_start, eff_end: eff.len() as u32, cost, action });
         }
-        let mut watch_start = Vec::with_capacity(vars + 1);
-        let mut total = 0u32;
-        for c in &watch_count {
-            watch_start.push(total);
-            total += c;
-        }
+        let (watch_start, total) = super::bucket_starts(&watch_count);
         let mut fill = watch_start.clone();
         let mut watch = vec![0u32; total as usize];
         for (id, op) in ops.iter().enumerate() {

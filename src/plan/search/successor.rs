@@ -40,12 +40,7 @@ impl Successors {
             }
             key.push(best);
         }
-        let mut start = Vec::with_capacity(facts + 1);
-        let mut total = 0u32;
-        for c in &count {
-            start.push(total);
-            total += c;
-        }
+        let (start, total) = super::bucket_starts(&count);
         let mut fill = start.clone();
         let mut listed = vec![0u32; total as usize];
         for (index, fact) in key.iter().enumerate() {
