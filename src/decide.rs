@@ -9,9 +9,9 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use crate::lower::eval::World;
-use crate::lower::family::Instance;
 use crate::lower::text::{cond_text, conjuncts};
 use crate::lower::Domain;
+use crate::model::Instance;
 use crate::source::SourceFile;
 use crate::syntax::ast::{self, DomainItem, Verdict};
 

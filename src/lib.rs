@@ -23,6 +23,7 @@ pub mod fmt;
 pub mod geom;
 pub mod kg;
 pub mod lower;
+pub mod model;
 pub mod pddl;
 pub mod plan;
 pub mod source;

@@ -33,7 +33,7 @@ use crate::source::SourceFile;
 use crate::syntax::ast;
 
 pub use domain::Domain;
-pub use family::{Family, Instance, Member};
+pub use family::{Family, Member};
 pub use problem::ProblemInfo;
 
 /// One domain with the problems and rule files naming it: the unit that is lowered and checked.

@@ -4,7 +4,8 @@ use std::path::{Path, PathBuf};
 
 use irs::driver;
 use irs::driver::task;
-use irs::lower::{self, Instance};
+use irs::lower;
+use irs::model::Instance;
 use irs::pddl::export::{self, member_stem};
 use irs::source::FileKind;
 

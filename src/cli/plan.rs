@@ -7,12 +7,12 @@ use serde_json::{json, Value};
 
 use irs::decide::Strategy;
 use irs::driver::task::{Request, Task};
+use irs::model::Step;
 use irs::plan::chain::{self, End};
 use irs::plan::effort::{self, Breakdown, EffortError};
 use irs::plan::member::{self, PlanError, Planned};
 use irs::plan::search::{Algorithm, Options};
 use irs::plan::validate::{cost_text, plan_text};
-use irs::plan::Step;
 
 use crate::cli::search::SearchArgs;
 use crate::cli::{error, finish, load_task, out, Ctx, ExitStatus, Format};

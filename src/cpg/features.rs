@@ -12,8 +12,8 @@
 use std::collections::BTreeSet;
 
 use crate::cpg::row::{Feature, Ordered};
-use crate::lower::family::Instance;
 use crate::lower::Domain;
+use crate::model::Instance;
 use crate::syntax::ast;
 
 /// The predicate the reference schema is stated in: `on(surface, object)`.

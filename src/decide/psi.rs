@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use crate::lower::eval::World;
-use crate::lower::family::Instance;
 use crate::lower::Domain;
+use crate::model::Instance;
 use crate::syntax::ast::{self, Cond, Quantifier, Term};
 
 /// Conditions nested deeper than this ground to false; the parser bounds nesting well below it.

@@ -16,8 +16,9 @@ use std::sync::Arc;
 
 use crate::diag::Diag;
 use crate::driver::{embedded, load, Error, Input, Loaded};
-use crate::lower::{self, Instance, Lowered, ProblemInfo, Unit};
-use crate::plan::Step;
+use crate::lower::{self, Lowered, ProblemInfo, Unit};
+use crate::model::Instance;
+use crate::model::Step;
 use crate::source::{FileKind, SourceFile};
 use crate::syntax::ast;
 

@@ -18,7 +18,7 @@ use std::fmt;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::lower::family::{JointKind, Robot};
+use crate::model::{JointKind, Robot};
 
 /// A rigid transform in world coordinates (metres, radians).
 pub type Pose = Isometry3<f64>;

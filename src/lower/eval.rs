@@ -3,8 +3,8 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use crate::lower::family::Instance;
 use crate::lower::types::TypeTable;
+use crate::model::Instance;
 use crate::syntax::ast::{CmpOp, Cond, NumExpr, Qualifier, Quantifier, Term, TypedVar};
 
 /// Conditions nested deeper than this evaluate to false; the parser bounds nesting well below it.
@@ -51,8 +51,8 @@ impl<'a> World<'a> {
 
     /// Builds a world from loose parts (used while a member is still being instantiated).
     pub fn from_parts(
-        init: &'a [crate::lower::family::GroundAtom],
-        goal: &'a [crate::lower::family::GroundAtom],
+        init: &'a [crate::model::GroundAtom],
+        goal: &'a [crate::model::GroundAtom],
         objects: &'a BTreeMap<String, String>,
         types: &'a TypeTable,
     ) -> World<'a> {

@@ -22,6 +22,7 @@ use crate::lower::cond::{Place, Resolver};
 use crate::lower::domain::Domain;
 use crate::lower::eval::World;
 use crate::lower::text::float_text;
+use crate::model::{Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, Robot, Shape};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{
     AliasDecl, BinOp, BodyDecl, Comprehension, Expr, Fact, FactAtom, NamePart, NameTemplate, ParamValues, ProblemFile,
@@ -88,132 +89,6 @@ pub struct Member {
     pub name: String,
     /// `(parameter, label, value)` in declaration order.
     pub values: Vec<(String, String, Value)>,
-}
-
-/// A fact over concrete objects: `on(kitchen_counter, obj0)`.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub struct GroundAtom {
-    pub pred: String,
-    pub args: Vec<String>,
-}
-
-impl GroundAtom {
-    /// `on(kitchen_counter, obj0)`.
-    pub fn text(&self) -> String {
-        format!("{}({})", self.pred, self.args.join(", "))
-    }
-}
-
-/// One conjunct of a member's goal: a fact that must hold (or, negated, must not).
-#[derive(Clone, Debug, PartialEq)]
-pub struct GoalLiteral {
-    pub positive: bool,
-    pub atom: GroundAtom,
-    /// The goal fact in the problem file it was instantiated from.
-    pub span: Span,
-}
-
-/// A body's shape and dimensions in metres.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Shape {
-    Box { size: [f64; 3] },
-    Cylinder { radius: f64, height: f64 },
-    Sphere { radius: f64 },
-}
-
-/// A rigid body of the scene in its initial pose.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Body {
-    pub name: String,
-    pub shape: Shape,
-    /// The centre in world coordinates (metres).
-    pub position: [f64; 3],
-    pub yaw_deg: f64,
-    /// The body it rests on.
-    pub on: Option<String>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BaseKind {
-    /// x, y and heading move.
-    Planar,
-    Fixed,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Base {
-    pub kind: BaseKind,
-    pub position: [f64; 3],
-    pub yaw_deg: f64,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointKind {
-    Revolute,
-    Continuous,
-    Prismatic,
-    Fixed,
-}
-
-/// One joint of a robot; its child link has the joint's name.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Joint {
-    pub name: String,
-    pub kind: JointKind,
-    /// `base` or the name of an earlier joint.
-    pub parent: String,
-    /// The joint frame relative to the parent link (metres); default the origin.
-    pub origin: [f64; 3],
-    /// Roll, pitch, yaw in degrees; default zero.
-    pub rpy_deg: [f64; 3],
-    /// Default `(0, 0, 1)`.
-    pub axis: [f64; 3],
-    /// Radians (revolute) or metres (prismatic); `None` means unlimited.
-    pub limits: Option<(f64, f64)>,
-    pub link: Option<Shape>,
-}
-
-/// A named gripper frame on a link.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Gripper {
-    pub name: String,
-    pub link: String,
-    pub origin: [f64; 3],
-    pub rpy_deg: [f64; 3],
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Robot {
-    pub name: String,
-    pub base: Base,
-    pub joints: Vec<Joint>,
-    pub grippers: Vec<Gripper>,
-    /// Start values of the listed joints (unlisted joints start at 0).
-    pub start: Vec<(String, f64)>,
-}
-
-/// One concrete member of a problem family: what the planner works on.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Instance {
-    pub problem: String,
-    /// The member's name, e.g. `n=3,goal=dining,tray=counter`.
-    pub member: String,
-    /// `(parameter, label)` in declaration order.
-    pub params: Vec<(String, String)>,
-    /// Every object of the member, domain constants included: name → type.
-    pub objects: BTreeMap<String, String>,
-    /// The problem's own objects in declaration order (domain constants are not repeated here);
-    /// breadth-first search tries objects in this order.
-    pub order: Vec<String>,
-    /// The initial state, sorted and without duplicates.
-    pub init: Vec<GroundAtom>,
-    /// The goal conjunction in declaration order, without duplicates.
-    pub goal: Vec<GoalLiteral>,
-    pub bodies: Vec<Body>,
-    pub robots: Vec<Robot>,
-    /// The names objects and bodies have in datasets and feature names (`alias` items):
-    /// own name → alias. Names without an alias are absent.
-    pub aliases: BTreeMap<String, String>,
 }
 
 /// A problem file's parameters, evaluated once; members are decoded from their index on demand.

@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use crate::diag::Diag;
 use crate::lower::domain::Domain;
-use crate::lower::family::{Family, Instance};
+use crate::lower::family::Family;
+use crate::model::Instance;
 use crate::source::SourceFile;
 use crate::syntax::ast::ProblemFile;
 

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::codes;
 use super::sexp::Sexp;
 use crate::diag::Diag;
-use crate::lower::family::GroundAtom;
+use crate::model::GroundAtom;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{ActionDecl, Cond, Ident, Quantifier, Term};
 

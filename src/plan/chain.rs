@@ -16,10 +16,10 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use crate::decide::{GroundCond, SubGoal, SubGoalKind};
-use crate::lower::family::{GroundAtom, Instance};
+use crate::model::Step;
+use crate::model::{GroundAtom, Instance};
 use crate::plan::ground::{self, Formula, Task};
 use crate::plan::search::{self, Options, Outcome, Stats};
-use crate::plan::Step;
 
 /// How a phase, or the whole chain, ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -13,8 +13,8 @@ use std::fmt;
 use serde::Serialize;
 
 use crate::geom::kinematics::{start_poses, KinematicsError};
-use crate::lower::family::Instance;
-use crate::plan::Step;
+use crate::model::Instance;
+use crate::model::Step;
 
 /// Which of the reference's two cost functions applies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

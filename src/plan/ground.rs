@@ -9,8 +9,8 @@
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
-use crate::lower::family::{GroundAtom, Instance};
 use crate::lower::Domain;
+use crate::model::{GroundAtom, Instance};
 use crate::syntax::ast::{self, Cond, DomainItem, Effect, Quantifier, Term, TypedVar};
 
 /// Conditions and effects nested deeper than this are rejected; the parser bounds nesting below it.
@@ -228,14 +228,14 @@ impl Task {
     }
 
     /// Replays a plan from the initial state; the cost if every step applies and the goal holds.
-    pub fn replay(&self, plan: &[crate::plan::Step]) -> Option<f64> {
+    pub fn replay(&self, plan: &[crate::model::Step]) -> Option<f64> {
         let (state, cost) = self.replay_from(&self.init_state(), plan)?;
         self.is_goal(&state).then_some(cost)
     }
 
     /// Applies a plan from `state`: the state reached and the cost, or `None` at the first step
     /// that names no applicable ground action.
-    pub fn replay_from(&self, state: &[u64], plan: &[crate::plan::Step]) -> Option<(Vec<u64>, f64)> {
+    pub fn replay_from(&self, state: &[u64], plan: &[crate::model::Step]) -> Option<(Vec<u64>, f64)> {
         let mut state = state.to_vec();
         let mut cost = 0.0;
         for step in plan {

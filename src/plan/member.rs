@@ -11,8 +11,8 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use crate::decide::{self, Decision, Strategy};
-use crate::lower::family::Instance;
 use crate::lower::Domain;
+use crate::model::Instance;
 use crate::plan::chain::{self, Chained, End, StepDoesNotApply};
 use crate::plan::ground::{self, GroundError};
 use crate::plan::search::Options;

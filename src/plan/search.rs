@@ -19,8 +19,8 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
 use std::time::{Duration, Instant};
 
+use crate::model::Step;
 use crate::plan::ground::{apply_into, Task};
-use crate::plan::Step;
 use relaxed::{Combine, Relaxed};
 use states::States;
 use successor::Successors;

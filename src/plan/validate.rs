@@ -11,10 +11,10 @@ pub mod plan_file;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
-use crate::lower::family::{GroundAtom, Instance};
 use crate::lower::text::{cond_text, float_text};
 use crate::lower::Domain;
-use crate::plan::Step;
+use crate::model::Step;
+use crate::model::{GroundAtom, Instance};
 use crate::syntax::ast::{self, ActionDecl, Cond, DomainItem, Effect, NumExpr, Qualifier, Quantifier, Term, TypedVar};
 
 pub use plan_file::{parse_plan, plan_text, PlanParseError};

@@ -219,7 +219,7 @@ fn instances_hold_objects_facts_bodies_and_robots() {
     let obj2 = instance.bodies.iter().find(|b| b.name == "obj2").unwrap();
     assert!((obj2.position[1] - (0.4 + 0.19 * 2.0)).abs() < 1e-9);
     let robot = instance.robots.first().unwrap();
-    assert_eq!(robot.base.kind, irs::lower::family::BaseKind::Planar);
+    assert_eq!(robot.base.kind, irs::model::BaseKind::Planar);
     assert_eq!(robot.joints.first().map(|j| j.name.as_str()), Some("torso_lift"));
     assert_eq!(robot.joints.first().and_then(|j| j.limits), Some((0.0, 0.31)));
     assert_eq!(robot.grippers.first().map(|g| g.link.as_str()), Some("torso_lift"));

@@ -8,13 +8,13 @@ use nalgebra::Vector3;
 use irs::decide::{decide, Strategy};
 use irs::driver::task::Task;
 use irs::geom::kinematics::{base_pose, start_poses, Chain, Pose};
-use irs::lower::family::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
-use irs::lower::Instance;
+use irs::model::Instance;
+use irs::model::Step;
+use irs::model::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
 use irs::plan::chain::{chain, End};
 use irs::plan::effort::{self, ActionKind, EffortError, Metric};
 use irs::plan::ground::ground;
 use irs::plan::search::{Algorithm, Heuristic, Options};
-use irs::plan::Step;
 
 use crate::common::bundled;
 

@@ -7,11 +7,12 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use irs::diag::render::plain;
-use irs::lower::{lower_unit, Instance, Lowered, Unit};
+use irs::lower::{lower_unit, Lowered, Unit};
+use irs::model::Instance;
+use irs::model::Step;
 use irs::pddl::export::{export_domain, export_problem, member_stem, DomainExport, ProblemExport};
 use irs::plan::ground::{ground, Task};
 use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
-use irs::plan::Step;
 use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 

@@ -1,9 +1,9 @@
 //! Integration tests: plan (grounding and search).
 
-use irs::lower::Instance;
+use irs::model::Instance;
+use irs::model::Step;
 use irs::plan::ground::{ground, Task};
 use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
-use irs::plan::Step;
 use irs::syntax::ast::DomainFile;
 
 use crate::common::lower_text as load;

@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use irs::lower::{lower_unit, Lowered, Unit};
+use irs::model::Step;
 use irs::plan::validate::{parse_plan, validate, Failure, FailureKind, Validated};
-use irs::plan::Step;
 use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 
@@ -69,10 +69,10 @@ const TRAY: &str = "; the tray plan of the thesis
 ; cost = 6 (unit cost)
 ";
 
-fn fact(text: &str) -> irs::lower::family::GroundAtom {
+fn fact(text: &str) -> irs::model::GroundAtom {
     let (pred, rest) = text.split_once('(').unwrap();
     let args = rest.trim_end_matches(')').split(", ").filter(|a| !a.is_empty()).map(str::to_string).collect();
-    irs::lower::family::GroundAtom { pred: pred.to_string(), args }
+    irs::model::GroundAtom { pred: pred.to_string(), args }
 }
 
 #[test]

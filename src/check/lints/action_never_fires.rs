@@ -27,7 +27,7 @@ use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
 use crate::lower::eval::World;
 use crate::lower::eval::{advance, each_binding, resolve};
-use crate::lower::family::Instance;
+use crate::model::Instance;
 use crate::syntax::ast::{ActionDecl, Cond, DomainItem, Effect, Quantifier, Term, TypedVar};
 
 pub static ACTION_NEVER_FIRES: Code = Code {

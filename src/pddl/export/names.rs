@@ -81,8 +81,8 @@ impl Names {
 
     /// A plan step with our names mapped to the exported ones: what the same plan looks like
     /// when found on the re-imported task.
-    pub fn step(&self, step: &crate::plan::Step) -> crate::plan::Step {
-        crate::plan::Step {
+    pub fn step(&self, step: &crate::model::Step) -> crate::model::Step {
+        crate::model::Step {
             action: self.pddl(&step.action),
             args: step.args.iter().map(|arg| self.pddl(arg)).collect(),
         }

@@ -3,8 +3,7 @@
 use std::fmt::Write as _;
 
 use super::{pddl_type, DomainExport, Names};
-use crate::lower::family::GroundAtom;
-use crate::lower::Instance;
+use crate::model::{GroundAtom, Instance};
 
 /// An exported problem: its PDDL name, its text, and every name it uses.
 #[derive(Clone, Debug)]

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::plan::Step;
+use crate::model::Step;
 
 /// A line of a plan file that is not a step, a comment or blank.
 #[derive(Clone, Debug, PartialEq, Eq)]

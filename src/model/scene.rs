@@ -1,0 +1,81 @@
+//! The scene of a member: rigid bodies and robots (bases, joint chains, grippers) as lowered from
+//! a problem file's `body` and `robot` items.
+
+/// A body's shape and dimensions in metres.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    Box { size: [f64; 3] },
+    Cylinder { radius: f64, height: f64 },
+    Sphere { radius: f64 },
+}
+
+/// A rigid body of the scene in its initial pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    pub name: String,
+    pub shape: Shape,
+    /// The centre in world coordinates (metres).
+    pub position: [f64; 3],
+    pub yaw_deg: f64,
+    /// The body it rests on.
+    pub on: Option<String>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaseKind {
+    /// x, y and heading move.
+    Planar,
+    Fixed,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Base {
+    pub kind: BaseKind,
+    pub position: [f64; 3],
+    pub yaw_deg: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    Revolute,
+    Continuous,
+    Prismatic,
+    Fixed,
+}
+
+/// One joint of a robot; its child link has the joint's name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    /// `base` or the name of an earlier joint.
+    pub parent: String,
+    /// The joint frame relative to the parent link (metres); default the origin.
+    pub origin: [f64; 3],
+    /// Roll, pitch, yaw in degrees; default zero.
+    pub rpy_deg: [f64; 3],
+    /// Default `(0, 0, 1)`.
+    pub axis: [f64; 3],
+    /// Radians (revolute) or metres (prismatic); `None` means unlimited.
+    pub limits: Option<(f64, f64)>,
+    pub link: Option<Shape>,
+}
+
+/// A named gripper frame on a link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gripper {
+    pub name: String,
+    pub link: String,
+    pub origin: [f64; 3],
+    pub rpy_deg: [f64; 3],
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    pub name: String,
+    pub base: Base,
+    pub joints: Vec<Joint>,
+    pub grippers: Vec<Gripper>,
+    /// Start values of the listed joints (unlisted joints start at 0).
+    pub start: Vec<(String, f64)>,
+}
