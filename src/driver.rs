@@ -158,7 +158,8 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         diags.extend(
             unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)),
         );
-        units.push(UnitReport { domain: name, files, kg: lowered.kg });
+        let kg = crate::kg::build::build(&unit, &lowered.domain, &lowered.problems);
+        units.push(UnitReport { domain: name, files, kg });
     }
     crate::diag::sort_and_dedup(&mut diags);
     Ok(Report { files: paths, diags, units })

@@ -1,10 +1,10 @@
-//! Lowering: resolve names and types across a domain, its problems and rule files, and build the
-//! knowledge graph.
+//! Lowering: resolve names and types across a domain, its problems and rule files.
 //!
 //! A [`Unit`] is one domain with the problems and rule files that name it. Lowering resolves the
 //! domain's vocabulary ([`domain::Domain`]), instantiates every member of every problem family
-//! ([`family`]), checks the rules against both, and builds the [`KnowledgeGraph`]. It never stops
-//! at the first error: every item is checked and every problem reported, once.
+//! ([`family`]), and checks the rules against both. It never stops at the first error: every item is
+//! checked and every problem reported, once. The knowledge graph is built from the unit and its
+//! [`Lowered`] result by `kg`, a layer above this one.
 //!
 //! ```irs
 //! domain serving
@@ -28,7 +28,6 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 
 use crate::diag::Diag;
-use crate::kg::KnowledgeGraph;
 use crate::source::SourceFile;
 use crate::syntax::ast;
 
@@ -47,7 +46,6 @@ pub struct Unit {
 /// The result of lowering a unit.
 #[derive(Debug, Default)]
 pub struct Lowered {
-    pub kg: KnowledgeGraph,
     /// Every lowering error, sorted and deduplicated.
     pub diags: Vec<Diag>,
     /// The domain's resolved vocabulary (empty, with `declared == false`, without a domain).
@@ -56,7 +54,7 @@ pub struct Lowered {
     pub problems: Vec<ProblemInfo>,
 }
 
-/// Resolves names and types and builds the knowledge graph.
+/// Resolves names and types.
 pub fn lower_unit(unit: &Unit) -> Lowered {
     let mut diags = Vec::new();
     let domain = match &unit.domain {
@@ -70,9 +68,8 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
     for (file, ast) in &unit.rules {
         rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
     }
-    let kg = crate::kg::build::build(unit, &domain, &problems);
     crate::diag::sort_and_dedup(&mut diags);
-    Lowered { kg, diags, domain, problems }
+    Lowered { diags, domain, problems }
 }
 
 /// Every object of every instantiated member with the types it has, or `None` without problems.
