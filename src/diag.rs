@@ -6,7 +6,6 @@
 //! JSON ([`render`]). Message style follows Cedar's guide: lowercase, no trailing period, user
 //! identifiers in backticks, the explanation in `help`, the location in labels.
 
-pub mod registry;
 pub mod render;
 
 use std::sync::Arc;

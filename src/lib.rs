@@ -26,5 +26,6 @@ pub mod lower;
 pub mod model;
 pub mod pddl;
 pub mod plan;
+pub mod registry;
 pub mod source;
 pub mod syntax;

@@ -1,7 +1,7 @@
 //! `irsc explain`: print the documentation of a diagnostic code.
 
-use irs::diag::registry::{self, severity_word};
 use irs::diag::{did_you_mean, Code};
+use irs::registry::{self, severity_word};
 
 use crate::cli::{err, finish, out, Ctx, ExitStatus, Format};
 

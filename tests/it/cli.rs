@@ -503,7 +503,7 @@ fn explain_all_lists_every_registered_code() {
     let sandbox = Sandbox::new("explain-all");
     let run = sandbox.run(&["explain", "--all"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
-    let codes = irs::diag::registry::all();
+    let codes = irs::registry::all();
     assert_eq!(run.stdout.lines().count(), codes.len());
     for (line, code) in run.stdout.lines().zip(&codes) {
         assert!(line.starts_with(&format!("{}  {} ", code.code, code.name)), "{line}");
@@ -643,7 +643,7 @@ fn kg_with_errors_prints_and_writes_nothing() {
 #[test]
 fn diagnostics_page_is_up_to_date() {
     let path = root().join("docs/diagnostics.md");
-    let expected = irs::diag::registry::markdown();
+    let expected = irs::registry::markdown();
     if std::env::var_os("IRS_UPDATE_DOCS").is_some() {
         std::fs::write(&path, &expected).unwrap();
         return;
@@ -657,7 +657,7 @@ fn diagnostics_page_is_up_to_date() {
 
 #[test]
 fn registry_codes_are_unique_well_formed_and_documented() {
-    let codes = irs::diag::registry::all();
+    let codes = irs::registry::all();
     let mut seen_codes = std::collections::BTreeSet::new();
     let mut seen_names = std::collections::BTreeSet::new();
     for code in &codes {
@@ -685,8 +685,8 @@ fn registry_codes_are_unique_well_formed_and_documented() {
         {
             assert!(!text.trim().is_empty(), "{} has an empty `{field}`", code.code);
         }
-        assert!(irs::diag::registry::lookup(code.code).is_some_and(|found| std::ptr::eq(found, *code)));
-        assert!(irs::diag::registry::lookup(code.name).is_some_and(|found| std::ptr::eq(found, *code)));
+        assert!(irs::registry::lookup(code.code).is_some_and(|found| std::ptr::eq(found, *code)));
+        assert!(irs::registry::lookup(code.name).is_some_and(|found| std::ptr::eq(found, *code)));
     }
     let mut sorted = codes.iter().map(|code| code.code).collect::<Vec<_>>();
     sorted.sort();

@@ -1,6 +1,9 @@
 //! The registry of every diagnostic code: the source of `irsc explain` and docs/diagnostics.md.
+//!
+//! It sits above every stage because it collects each stage's codes file; `diag` itself depends
+//! only on `source`, so any stage can report diagnostics without depending on the others.
 
-use crate::diag::Code;
+use crate::diag::{Code, Severity};
 
 /// Every registered code, sorted by code.
 pub fn all() -> Vec<&'static Code> {
@@ -28,7 +31,7 @@ pub fn markdown() -> String {
     let mut out = String::new();
     out.push_str("# Diagnostics\n\n");
     out.push_str(
-        "<!-- Generated from the code registry by `irs::diag::registry::markdown()`; do not edit.\n     \
+        "<!-- Generated from the code registry by `irs::registry::markdown()`; do not edit.\n     \
          Regenerate with `IRS_UPDATE_DOCS=1 cargo test`. -->\n\n",
     );
     out.push_str(
@@ -70,8 +73,8 @@ pub fn markdown() -> String {
 /// `error` or `warning`.
 pub fn severity_word(code: &Code) -> &'static str {
     match code.severity {
-        crate::diag::Severity::Error => "error",
-        crate::diag::Severity::Warning => "warning",
+        Severity::Error => "error",
+        Severity::Warning => "warning",
     }
 }
 
