@@ -24,6 +24,7 @@ pub mod geom;
 pub mod kg;
 pub mod lower;
 pub mod model;
+pub mod numeric;
 pub mod pddl;
 pub mod plan;
 pub mod registry;

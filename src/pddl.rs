@@ -22,7 +22,7 @@ pub mod sexp;
 
 use std::sync::Arc;
 
-pub use common::{cost_terms, map_name, object_value, step_cost, value_object, SUPPORTED_REQUIREMENTS, VALUE_TYPE};
+pub use common::{map_name, SUPPORTED_REQUIREMENTS};
 
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast;

@@ -1,8 +1,9 @@
 //! PDDL domain to our domain AST: types, constants, predicates, functions, actions.
 
-use super::common::{Cx, VALUE_TYPE};
+use super::common::Cx;
 use super::sexp::Sexp;
 use crate::lower::types::ROOT_TYPE;
+use crate::numeric::VALUE_TYPE;
 use crate::source::Span;
 use crate::syntax::ast::{
     ActionDecl, Atom, Cond, ConstantDecl, DomainItem, Effect, Ident, Number, PredicateDecl, Quantifier, Term, TypeDecl,

@@ -1,8 +1,9 @@
 //! PDDL problem to our problem AST: objects, init facts, the goal and the metric.
 
-use super::common::{value_object, Cx, VALUE_TYPE};
+use super::common::Cx;
 use super::domain::single_type;
 use super::sexp::Sexp;
+use crate::numeric::{value_object, VALUE_TYPE};
 use crate::source::Span;
 use crate::syntax::ast::{Expr, Fact, FactAtom, FactsDecl, Ident, NamePart, NameTemplate, ObjectDecl, ProblemItem};
 

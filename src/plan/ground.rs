@@ -457,7 +457,7 @@ impl<'a> Grounder<'a> {
         for atom in &instance.init {
             if let Some((last, front)) = atom.args.split_last() {
                 if let (Some(value), Some(args)) = (
-                    crate::pddl::object_value(last),
+                    crate::numeric::object_value(last),
                     front.iter().map(|a| ids.get(a).copied()).collect::<Option<Vec<u32>>>(),
                 ) {
                     values.entry(atom.pred.clone()).or_default().insert(args, value);
@@ -497,9 +497,10 @@ impl<'a> Grounder<'a> {
             .iter()
             .enumerate()
             // Objects standing for numeric values are only of their own type (see
-            // `pddl::VALUE_TYPE`), never parameters or quantified variables of `object`.
+            // `numeric::VALUE_TYPE`), never parameters or quantified variables of `object`.
             .filter(|(_, (_, t))| {
-                self.domain.types.is_subtype(t, ty) && (t != crate::pddl::VALUE_TYPE || ty == crate::pddl::VALUE_TYPE)
+                self.domain.types.is_subtype(t, ty)
+                    && (t != crate::numeric::VALUE_TYPE || ty == crate::numeric::VALUE_TYPE)
             })
             .map(|(i, _)| i as u32)
             .collect();
@@ -871,10 +872,10 @@ impl<'a> Grounder<'a> {
     }
 
     /// The cost of one grounding: the constant cost (default 1) plus every static function value
-    /// the cost reads (`pddl::cost_terms`).
+    /// the cost reads (`numeric::cost_terms`).
     fn cost(&self, decl: &ast::ActionDecl, bindings: &Bindings) -> f64 {
         let mut cost = decl.cost.as_ref().map_or(1.0, |c| c.value);
-        for (function, args) in crate::pddl::cost_terms(decl) {
+        for (function, args) in crate::numeric::cost_terms(decl) {
             let ids: Option<Vec<u32>> = args
                 .iter()
                 .map(|t| match t {

@@ -131,7 +131,7 @@ pub fn validate(
         // All deletes of the step go first, then all adds: a fact both deleted and added holds.
         state.retain(|fact| !deletes.iter().any(|pattern| pattern.matches(fact)));
         state.extend(adds);
-        cost += crate::pddl::step_cost(action, &|var| env.get(var).cloned(), &instance.init);
+        cost += crate::numeric::step_cost(action, &|var| env.get(var).cloned(), &instance.init);
     }
     let unmet: Vec<String> = instance
         .goal
