@@ -21,6 +21,7 @@ pub mod diag;
 pub mod driver;
 pub mod fmt;
 pub mod geom;
+pub mod ir;
 pub mod kg;
 pub mod lower;
 pub mod pddl;

@@ -22,7 +22,7 @@ pub mod family;
 pub mod problem;
 pub mod rules;
 pub mod text;
-pub mod types;
+pub mod to_ir;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
@@ -54,6 +54,11 @@ pub struct Lowered {
     pub domain: Domain,
     /// The unit's problems in order, with their instantiated members.
     pub problems: Vec<ProblemInfo>,
+    /// The domain in the IR: actions, auxiliaries and predicates with resolved names (empty
+    /// without a domain file).
+    pub ir: crate::ir::Domain,
+    /// The unit's rule files in the IR, in unit order.
+    pub rules: Vec<crate::ir::RuleSet>,
 }
 
 /// Resolves names and types and builds the knowledge graph.
@@ -70,9 +75,14 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
     for (file, ast) in &unit.rules {
         rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
     }
+    let ir = match &unit.domain {
+        Some((_, ast)) => to_ir::domain_to_ir(ast, &domain),
+        None => crate::ir::Domain::default(),
+    };
+    let rules = unit.rules.iter().map(|(file, ast)| to_ir::rules_to_ir(file, ast, &ir)).collect();
     let kg = crate::kg::build::build(unit, &domain, &problems);
     crate::diag::sort_and_dedup(&mut diags);
-    Lowered { kg, diags, domain, problems }
+    Lowered { kg, diags, domain, problems, ir, rules }
 }
 
 /// Every object of every instantiated member with the types it has, or `None` without problems.

@@ -3,7 +3,7 @@
 use crate::kg::{KnowledgeGraph, NodeId, NodeKind, Relation};
 use crate::lower::domain::Domain;
 use crate::lower::problem::ProblemInfo;
-use crate::lower::types::ROOT_TYPE;
+use crate::ir::types::ROOT_TYPE;
 use crate::lower::Unit;
 use crate::syntax::ast::{Cond, DomainItem, Effect, NumExpr, Term, Verdict};
 

@@ -4,7 +4,7 @@
 use std::collections::{BTreeMap, HashMap};
 
 use crate::lower::family::Instance;
-use crate::lower::types::TypeTable;
+use crate::ir::types::TypeTable;
 use crate::syntax::ast::{CmpOp, Cond, NumExpr, Qualifier, Quantifier, Term, TypedVar};
 
 /// Conditions nested deeper than this evaluate to false; the parser bounds nesting well below it.

@@ -693,7 +693,7 @@ impl<'b> Builder<'b> {
                         continue;
                     }
                     object_spans.insert(name.clone(), decl.name.span);
-                    let ty = if ty_known { decl.ty.name.clone() } else { crate::lower::types::ROOT_TYPE.to_string() };
+                    let ty = if ty_known { decl.ty.name.clone() } else { crate::ir::types::ROOT_TYPE.to_string() };
                     self.instance.order.push(name.clone());
                     self.instance.objects.insert(name, ty);
                 }

@@ -2,7 +2,7 @@
 
 use super::common::{Cx, VALUE_TYPE};
 use super::sexp::Sexp;
-use crate::lower::types::ROOT_TYPE;
+use crate::ir::types::ROOT_TYPE;
 use crate::source::Span;
 use crate::syntax::ast::{
     ActionDecl, Atom, Cond, ConstantDecl, DomainItem, Effect, Ident, Number, PredicateDecl, Quantifier, Term, TypeDecl,

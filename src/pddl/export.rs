@@ -27,7 +27,7 @@ pub use problem::{export_problem, ProblemExport};
 
 use crate::diag::Diag;
 use crate::lower::text::float_text;
-use crate::lower::types::ROOT_TYPE;
+use crate::ir::types::ROOT_TYPE;
 use crate::lower::Domain;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{self, Cond, Effect, Quantifier, Term};

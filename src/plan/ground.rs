@@ -544,7 +544,7 @@ impl<'a> Grounder<'a> {
             let choices = match self.term(arg, bindings, action)? {
                 Some(id) => vec![id],
                 None => {
-                    let ty = params.get(index).map_or(crate::lower::types::ROOT_TYPE, |(_, t)| t.as_str()).to_string();
+                    let ty = params.get(index).map_or(crate::ir::types::ROOT_TYPE, |(_, t)| t.as_str()).to_string();
                     self.of_type(&ty)
                 }
             };

@@ -9,7 +9,7 @@ pub const ROOT_TYPE: &str = "object";
 ///
 /// INVARIANT: every key of `ancestors` is a known type, `object` included, and its set contains
 /// the type itself and `object`; cycles are reported during lowering and leave finite sets.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct TypeTable {
     supers: BTreeMap<String, Vec<String>>,
     ancestors: BTreeMap<String, BTreeSet<String>>,
