@@ -32,7 +32,7 @@ fn main() {
         println!("lower-error");
         return;
     };
-    let task = match ground(&dast, &lowered.domain, instance) {
+    let task = match ground(&lowered.ir, instance) {
         Ok(task) => task,
         Err(e) => {
             println!("ground-error\t{e}");

@@ -8,12 +8,11 @@ use std::sync::Arc;
 
 use serde::Serialize;
 
+use crate::ir;
 use crate::lower::eval::World;
 use crate::lower::family::Instance;
-use crate::lower::text::{cond_text, conjuncts};
-use crate::lower::Domain;
 use crate::source::SourceFile;
-use crate::syntax::ast::{self, DomainItem, Verdict};
+use crate::syntax::ast::Verdict;
 
 pub use psi::{GroundCond, Literal, SubGoal, SubGoalKind};
 
@@ -180,32 +179,25 @@ pub struct OtherRule {
 /// A rule that matched, with where it sits, for choosing the deciding one.
 struct Match<'a> {
     file: &'a Arc<SourceFile>,
-    rule: &'a ast::RuleDecl,
-    confidence: f64,
+    rule: &'a ir::Rule,
 }
 
 /// Decides every auxiliary object of a member under a strategy and derives Ψ.
-pub fn decide(
-    rules: &[(Arc<SourceFile>, ast::RuleFile)],
-    domain_ast: &ast::DomainFile,
-    domain: &Domain,
-    instance: &Instance,
-    strategy: Strategy,
-) -> Decision {
+pub fn decide(rules: &[ir::RuleSet], domain: &ir::Domain, instance: &Instance, strategy: Strategy) -> Decision {
     let world = World::new(instance, &domain.types);
     let mut objects = Vec::new();
-    let mut used_aux: Vec<(&ast::AuxiliaryDecl, String)> = Vec::new();
-    for item in &domain_ast.items {
-        let DomainItem::Auxiliary(decl) = item else { continue };
+    let mut used_aux: Vec<(&ir::Auxiliary, String)> = Vec::new();
+    for (index, auxiliary) in domain.auxiliaries.iter().enumerate() {
+        let id = ir::AuxId(index as u32);
         // `Instance.objects` is a map sorted by name: it keeps no declaration order, so objects
         // are decided in name order.
         for (object, ty) in &instance.objects {
-            if !domain.types.is_subtype(ty, &decl.var.ty.name) {
+            if !domain.types.is_subtype(ty, &auxiliary.var.ty) {
                 continue;
             }
-            let decision = decide_object(rules, decl, object, &world, strategy);
+            let decision = decide_object(rules, domain, id, auxiliary, object, &world, strategy);
             if decision.used {
-                used_aux.push((decl, object.clone()));
+                used_aux.push((auxiliary, object.clone()));
             }
             objects.push(decision);
         }
@@ -214,15 +206,23 @@ pub fn decide(
     Decision { strategy, problem: instance.problem.clone(), member: instance.member.clone(), objects, psi }
 }
 
+/// Whether a rule condition holds with the auxiliary's variable (slot 0) bound to `object`. A
+/// condition too large to evaluate (see `World::truth`) does not hold: the rule does not match.
+fn rule_holds(world: &World<'_>, domain: &ir::Domain, cond: &ir::Cond, object: &str) -> bool {
+    world.truth(domain, cond, &mut vec![object]).unwrap_or(false)
+}
+
 fn decide_object(
-    rules: &[(Arc<SourceFile>, ast::RuleFile)],
-    decl: &ast::AuxiliaryDecl,
+    rules: &[ir::RuleSet],
+    domain: &ir::Domain,
+    id: ir::AuxId,
+    auxiliary: &ir::Auxiliary,
     object: &str,
     world: &World<'_>,
     strategy: Strategy,
 ) -> ObjectDecision {
     let mut decision = ObjectDecision {
-        auxiliary: decl.name.name.clone(),
+        auxiliary: auxiliary.name.clone(),
         object: object.to_string(),
         used: false,
         rule: None,
@@ -246,62 +246,53 @@ fn decide_object(
         }
         Strategy::Irs => {}
     }
-    // The auxiliary's variable is bound to the object, so a rule may name it (`init on(_, t)`).
-    let mut bindings = vec![(decl.var.name.name.clone(), object.to_string())];
     let mut matches: Vec<Match<'_>> = Vec::new();
-    for (file, rule_file) in rules {
-        for rule in rule_file.rules.iter().filter(|r| r.auxiliary.name == decl.name.name) {
-            if world.holds(&rule.when, &mut bindings) {
-                let confidence = rule.confidence.as_ref().map_or(1.0, |c| c.value);
-                matches.push(Match { file, rule, confidence });
+    for set in rules {
+        for rule in set.rules.iter().filter(|r| r.auxiliary == id) {
+            if rule_holds(world, domain, &rule.when, object) {
+                matches.push(Match { file: &set.file, rule });
             }
         }
     }
     let Some(best) = best_match(&matches) else {
-        decision.reason = format!("no rule about `{}` matched: the plain plan avoids it", decl.name.name);
+        decision.reason = format!("no rule about `{}` matched: the plain plan avoids it", auxiliary.name);
         return decision;
     };
     let rule = best.rule;
     decision.used = rule.verdict == Verdict::Use;
-    decision.rule = Some(rule.name.name.clone());
+    decision.rule = Some(rule.name.clone());
     decision.file = Some(best.file.path.clone());
-    decision.confidence = Some(best.confidence);
-    decision.support = rule.support.as_ref().and_then(count);
-    decision.provenance = rule.source.as_ref().map(|p| Provenance {
-        learner: p.learner.name.clone(),
-        dataset: p.dataset.as_ref().map(|d| d.value.clone()),
-        seed: p.seed.as_ref().and_then(count),
+    decision.confidence = Some(rule.confidence);
+    decision.support = rule.support;
+    decision.provenance = rule.provenance.as_ref().map(|p| Provenance {
+        learner: p.learner.clone(),
+        dataset: p.dataset.clone(),
+        seed: p.seed,
     });
-    decision.conditions = conjuncts(&rule.when)
+    decision.conditions = rule
+        .when
+        .conjuncts()
         .into_iter()
-        .map(|c| ConditionCheck { text: cond_text(c), held: world.holds(c, &mut bindings) })
+        .zip(&rule.conjuncts)
+        .map(|(c, text)| ConditionCheck { text: text.clone(), held: rule_holds(world, domain, c, object) })
         .collect();
     decision.others = matches
         .iter()
         .filter(|m| !std::ptr::eq(m.rule, rule))
         .map(|m| OtherRule {
-            rule: m.rule.name.name.clone(),
+            rule: m.rule.name.clone(),
             file: m.file.path.clone(),
             used: m.rule.verdict == Verdict::Use,
-            confidence: m.confidence,
+            confidence: m.rule.confidence,
         })
         .collect();
     let verb = if decision.used { "use" } else { "avoid" };
     decision.reason = if matches.len() == 1 {
-        format!("rule `{}` is the only matching rule and says {verb}", rule.name.name)
+        format!("rule `{}` is the only matching rule and says {verb}", rule.name)
     } else {
-        format!(
-            "rule `{}` has the highest confidence of {} matching rules and says {verb}",
-            rule.name.name,
-            matches.len()
-        )
+        format!("rule `{}` has the highest confidence of {} matching rules and says {verb}", rule.name, matches.len())
     };
     decision
-}
-
-/// A support or seed as the whole number it must be; the rule lints report any other value.
-fn count(number: &ast::Number) -> Option<u64> {
-    (number.value >= 0.0 && number.value.fract() == 0.0 && number.value < 1e15).then_some(number.value as u64)
 }
 
 /// The deciding match: highest confidence; on equal confidence `avoid` beats `use`, then the
@@ -312,8 +303,8 @@ fn best_match<'m, 'a>(matches: &'m [Match<'a>]) -> Option<&'m Match<'a>> {
         let better = match best {
             None => true,
             Some(current) => {
-                candidate.confidence > current.confidence
-                    || (candidate.confidence == current.confidence
+                candidate.rule.confidence > current.rule.confidence
+                    || (candidate.rule.confidence == current.rule.confidence
                         && candidate.rule.verdict == Verdict::Avoid
                         && current.rule.verdict == Verdict::Use)
             }

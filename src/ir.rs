@@ -12,6 +12,7 @@
 
 pub mod action;
 pub mod cond;
+pub mod enumerate;
 pub mod rule;
 pub mod types;
 

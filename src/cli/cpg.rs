@@ -241,7 +241,7 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     let Some(first) = tasks.first() else {
         return Err(plain("`irsc cpg` needs at least one FAMILY"));
     };
-    let inputs = Inputs { domain_ast: &first.domain_ast, domain: &first.lowered.domain };
+    let inputs = Inputs { domain_ast: &first.domain_ast, domain: &first.lowered.domain, ir: &first.lowered.ir };
 
     let mut scenarios = run::scenarios(&families);
     let mut offset = 0;

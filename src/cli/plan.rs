@@ -80,18 +80,25 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         StrategyArg::Never => Strategy::Never,
         StrategyArg::Always => Strategy::Always,
     };
-    let planned =
-        member::plan_member(&task.domain_ast, &task.lowered.domain, &task.rules, instance, strategy, &options)
-            .map_err(|failure| match failure {
-                PlanError::Ground(failure) => {
-                    error(&format!("cannot plan for `{}`: {failure}", task.member_name()));
-                    ExitStatus::Findings
-                }
-                PlanError::Internal(message) => {
-                    error(&format!("internal error: {message} (member `{}`); please report this", task.member_name()));
-                    ExitStatus::Error
-                }
-            })?;
+    let planned = member::plan_member(
+        &task.domain_ast,
+        &task.lowered.domain,
+        &task.lowered.ir,
+        &task.lowered.rules,
+        instance,
+        strategy,
+        &options,
+    )
+    .map_err(|failure| match failure {
+        PlanError::Ground(failure) => {
+            error(&format!("cannot plan for `{}`: {failure}", task.member_name()));
+            ExitStatus::Findings
+        }
+        PlanError::Internal(message) => {
+            error(&format!("internal error: {message} (member `{}`); please report this", task.member_name()));
+            ExitStatus::Error
+        }
+    })?;
     let chained = &planned.chained;
     if chained.end == End::Found {
         if let Some(path) = &args.plan_out {

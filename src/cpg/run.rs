@@ -33,6 +33,7 @@ use crate::syntax::ast;
 pub struct Inputs<'a> {
     pub domain_ast: &'a ast::DomainFile,
     pub domain: &'a Domain,
+    pub ir: &'a crate::ir::Domain,
 }
 
 /// One member of a family, at its position in the run.
@@ -127,7 +128,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
     let id = scenario.id();
     let instance = scenario.instance;
     let plan = |strategy| {
-        plan_member(inputs.domain_ast, inputs.domain, &[], instance, strategy, &settings.search)
+        plan_member(inputs.domain_ast, inputs.domain, inputs.ir, &[], instance, strategy, &settings.search)
             .map_err(|error| RowError::Plan { id: id.clone(), error })
     };
     let without = plan(Strategy::Never)?;

@@ -3,15 +3,16 @@
 
 use serde::Serialize;
 
-use crate::lower::eval::World;
+use crate::ir;
+use crate::ir::enumerate::{each_combination, Enumerated, Overflow};
+use crate::lower::eval::{Env, World};
 use crate::lower::family::Instance;
-use crate::lower::Domain;
-use crate::syntax::ast::{self, Cond, Quantifier, Term};
+use crate::syntax::ast::Quantifier;
 
 /// Conditions nested deeper than this ground to false; the parser bounds nesting well below it.
 const MAX_DEPTH: usize = 128;
 
-/// Quantifiers expanding to more bindings than this stop early (a guard against runaway members).
+/// A `prepare` condition grounding to more literals and bindings than this is an overflow.
 const MAX_BINDINGS: usize = 100_000;
 
 /// A ground literal of a sub-goal: `on(tray, obj0)` or, negated, `not on(tray, obj0)`.
@@ -166,8 +167,8 @@ pub struct SubGoal {
 /// Ψ for the used objects, in order: `prepare_i` then `share_i` per object, where `share_i` is
 /// the final-goal literals naming an object of `prepare_i` and the last `share` is the whole goal.
 pub fn sub_goals(
-    used: &[(&ast::AuxiliaryDecl, String)],
-    domain: &Domain,
+    used: &[(&ir::Auxiliary, String)],
+    domain: &ir::Domain,
     instance: &Instance,
     world: &World<'_>,
 ) -> Vec<SubGoal> {
@@ -181,24 +182,36 @@ pub fn sub_goals(
         out.push(literal_goal(SubGoalKind::Goal, None, None, goal));
         return out;
     }
-    for (index, (decl, object)) in used.iter().enumerate() {
-        let mut bindings = vec![(decl.var.name.name.clone(), object.clone())];
+    for (index, (auxiliary, object)) in used.iter().enumerate() {
+        let mut env: Env<'_> = vec![object.as_str()];
         let mut budget = MAX_BINDINGS;
-        let cond = ground(&decl.prepare, &mut bindings, domain, world, &mut budget, 0);
-        let actions =
-            if decl.using.is_empty() { None } else { Some(decl.using.iter().map(|a| a.name.clone()).collect()) };
+        // A sub-goal too large to ground is unreachable, and says so in its text, rather than
+        // being planned as a part of itself.
+        let (cond, text) = match ground(&auxiliary.prepare, &mut env, domain, world, &mut budget, 0) {
+            Ok(cond) => {
+                let text = cond.text();
+                (cond, text)
+            }
+            Err(overflow) => {
+                (GroundCond::False, format!("false (the sub-goal grounds to more than {} literals)", overflow.limit))
+            }
+        };
+        let actions = auxiliary
+            .using
+            .as_ref()
+            .map(|ids| ids.iter().filter_map(|id| domain.action(*id).map(|a| a.name.clone())).collect::<Vec<String>>());
         let literals = cond.literals();
         let names: Vec<String> = literals
             .iter()
             .flatten()
             .flat_map(|l| l.args.iter().cloned())
-            .filter(|a| a != object && !domain.constants.contains_key(a))
+            .filter(|a| a != object && !domain.constants.iter().any(|(c, _)| c == a))
             .collect();
         out.push(SubGoal {
             kind: SubGoalKind::Prepare,
-            auxiliary: Some(decl.name.name.clone()),
+            auxiliary: Some(auxiliary.name.clone()),
             object: Some(object.clone()),
-            text: cond.text(),
+            text,
             cond,
             literals,
             actions,
@@ -208,7 +221,7 @@ pub fn sub_goals(
         } else {
             goal.iter().filter(|l| l.args.iter().any(|a| names.contains(a))).cloned().collect()
         };
-        out.push(literal_goal(SubGoalKind::Share, Some(decl.name.name.clone()), Some(object.clone()), share));
+        out.push(literal_goal(SubGoalKind::Share, Some(auxiliary.name.clone()), Some(object.clone()), share));
     }
     out
 }
@@ -223,132 +236,125 @@ fn literal_goal(
     SubGoal { kind, auxiliary, object, text: cond.text(), cond, literals: Some(literals), actions: None }
 }
 
-/// The name a term stands for under the bindings (innermost last); `None` for `_`.
-fn resolve(term: &Term, bindings: &[(String, String)]) -> Option<String> {
+/// The object a term stands for under `env`; `None` for `_`.
+fn resolve(term: &ir::Term, env: &[&str]) -> Option<String> {
     match term {
-        Term::Name(ident) => Some(
-            bindings
-                .iter()
-                .rev()
-                .find(|(v, _)| *v == ident.name)
-                .map_or_else(|| ident.name.clone(), |(_, o)| o.clone()),
-        ),
-        Term::Wildcard(_) => None,
+        ir::Term::Var(var, _) => env.get(var.slot as usize).map(|o| o.to_string()),
+        ir::Term::Object(name, _) => Some(name.clone()),
+        ir::Term::Wildcard(_) => None,
     }
 }
 
-fn ground(
-    cond: &Cond,
-    bindings: &mut Vec<(String, String)>,
-    domain: &Domain,
-    world: &World<'_>,
+/// Grounds a `prepare` condition: bare atoms become literals to achieve, everything the member
+/// decides (`init`/`goal` atoms, comparisons, equalities, quantifier filters) is evaluated.
+/// `budget` bounds the literals and bindings built over the whole condition.
+fn ground<'e>(
+    cond: &'e ir::Cond,
+    env: &mut Env<'e>,
+    domain: &ir::Domain,
+    world: &World<'e>,
     budget: &mut usize,
     depth: usize,
-) -> GroundCond {
+) -> Result<GroundCond, Overflow> {
     if depth > MAX_DEPTH {
-        return GroundCond::False;
+        return Ok(GroundCond::False);
     }
-    let static_value = |bindings: &mut Vec<(String, String)>| {
-        if world.holds(cond, bindings) {
-            GroundCond::True
-        } else {
-            GroundCond::False
-        }
+    let static_value = |env: &mut Env<'e>| -> Result<GroundCond, Overflow> {
+        Ok(if world.truth(domain, cond, env)? { GroundCond::True } else { GroundCond::False })
     };
-    match cond {
-        Cond::True(_) => GroundCond::True,
-        Cond::Atom(atom) if atom.qualifier.is_some() => static_value(bindings),
-        Cond::Atom(atom) => {
+    Ok(match cond {
+        ir::Cond::True(_) => GroundCond::True,
+        ir::Cond::Atom(atom) if atom.qualifier.is_some() => static_value(env)?,
+        ir::Cond::Atom(atom) => {
             // A `_` argument of a fact to achieve stands for any object of the parameter's type.
-            let params = domain.predicates.get(&atom.pred.name);
+            let params = domain.predicate(atom.pred).map(|p| p.params.as_slice()).unwrap_or_default();
             let mut choices: Vec<Vec<String>> = Vec::new();
             for (position, term) in atom.args.iter().enumerate() {
-                match resolve(term, bindings) {
+                match resolve(term, env) {
                     Some(name) => choices.push(vec![name]),
                     None => {
-                        let ty = params.and_then(|p| p.get(position)).map_or("object", |(_, t)| t.as_str());
+                        let ty = params.get(position).map_or(ir::ROOT_TYPE, |p| p.ty.as_str());
                         choices.push(world.objects_of(ty).iter().map(|o| o.to_string()).collect());
                     }
                 }
             }
+            let domains: Vec<&[String]> = choices.iter().map(Vec::as_slice).collect();
+            let indices: Vec<Vec<usize>> = domains.iter().map(|d| (0..d.len()).collect()).collect();
+            let index_domains: Vec<&[usize]> = indices.iter().map(Vec::as_slice).collect();
+            let pred = domain.pred_name(atom.pred).to_string();
             let mut alternatives = Vec::new();
-            for args in product(&choices, budget) {
-                alternatives.push(GroundCond::Lit(Literal { positive: true, pred: atom.pred.name.clone(), args }));
-            }
+            let end = each_combination(&index_domains, *budget, &mut |picked| {
+                let args = picked.iter().zip(&domains).filter_map(|(i, d)| d.get(*i).cloned()).collect();
+                alternatives.push(GroundCond::Lit(Literal { positive: true, pred: pred.clone(), args }));
+                true
+            });
+            spend(budget, alternatives.len(), end)?;
             GroundCond::or(alternatives)
         }
-        Cond::Equal { .. } | Cond::Compare { .. } => static_value(bindings),
-        Cond::Not(inner, _) => ground(inner, bindings, domain, world, budget, depth + 1).negate(),
-        Cond::And(items, _) => {
-            GroundCond::and(items.iter().map(|i| ground(i, bindings, domain, world, budget, depth + 1)).collect())
-        }
-        Cond::Or(items, _) => {
-            GroundCond::or(items.iter().map(|i| ground(i, bindings, domain, world, budget, depth + 1)).collect())
-        }
-        Cond::Quant { quant, vars, filter, body, .. } => {
-            let choices: Vec<Vec<String>> =
-                vars.iter().map(|v| world.objects_of(&v.ty.name).iter().map(|o| o.to_string()).collect()).collect();
+        ir::Cond::Equal { .. } | ir::Cond::Compare { .. } => static_value(env)?,
+        ir::Cond::Not(inner, _) => ground(inner, env, domain, world, budget, depth + 1)?.negate(),
+        ir::Cond::And(items, _) => {
             let mut parts = Vec::new();
-            for values in product(&choices, budget) {
-                let before = bindings.len();
-                bindings.extend(vars.iter().map(|v| v.name.name.clone()).zip(values));
+            for item in items {
+                parts.push(ground(item, env, domain, world, budget, depth + 1)?);
+            }
+            GroundCond::and(parts)
+        }
+        ir::Cond::Or(items, _) => {
+            let mut parts = Vec::new();
+            for item in items {
+                parts.push(ground(item, env, domain, world, budget, depth + 1)?);
+            }
+            GroundCond::or(parts)
+        }
+        ir::Cond::Quant { quant, vars, first_slot, filter, body, .. } => {
+            let domains: Vec<&[&'e str]> = vars.iter().map(|v| world.objects_of(&v.ty)).collect();
+            let base = *first_slot as usize;
+            let mut parts = Vec::new();
+            let mut failure = None;
+            let mut visited = 0usize;
+            let end = each_combination(&domains, *budget, &mut |objects| {
+                visited += 1;
+                env.truncate(base);
+                env.extend(objects.iter().copied());
                 // The filter selects bindings on the member (its `init`/`goal` atoms), so it is
                 // evaluated, not grounded.
-                let passes = filter.as_ref().map_or(true, |f| world.holds(f, bindings));
-                if passes {
-                    parts.push(ground(body, bindings, domain, world, budget, depth + 1));
+                let step = (|| {
+                    let passes = match filter {
+                        Some(f) => world.truth(domain, f, env)?,
+                        None => true,
+                    };
+                    if passes {
+                        parts.push(ground(body, env, domain, world, budget, depth + 1)?);
+                    }
+                    Ok(())
+                })();
+                match step {
+                    Ok(()) => true,
+                    Err(overflow) => {
+                        failure = Some(overflow);
+                        false
+                    }
                 }
-                bindings.truncate(before);
+            });
+            env.truncate(base);
+            if let Some(overflow) = failure {
+                return Err(overflow);
             }
+            spend(budget, visited, end)?;
             match quant {
                 Quantifier::Forall => GroundCond::and(parts),
                 Quantifier::Exists => GroundCond::or(parts),
             }
         }
-    }
+    })
 }
 
-/// Every combination of one choice per position, in order, while `budget` lasts (each partial
-/// combination built costs one); only complete combinations are returned.
-fn product(choices: &[Vec<String>], budget: &mut usize) -> Vec<Vec<String>> {
-    let mut out: Vec<Vec<String>> = vec![Vec::new()];
-    for (level, options) in choices.iter().enumerate() {
-        let mut next = Vec::new();
-        for prefix in &out {
-            for option in options {
-                if *budget == 0 {
-                    return if level + 1 == choices.len() { next } else { Vec::new() };
-                }
-                *budget -= 1;
-                let mut combination = prefix.clone();
-                combination.push(option.clone());
-                next.push(combination);
-            }
-        }
-        out = next;
+/// Takes `used` off the budget; an enumeration that hit the budget is an overflow.
+fn spend(budget: &mut usize, used: usize, end: Enumerated) -> Result<(), Overflow> {
+    if end == Enumerated::Overflow {
+        return Err(Overflow { limit: MAX_BINDINGS });
     }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::product;
-
-    fn names(list: &[&str]) -> Vec<String> {
-        list.iter().map(|s| s.to_string()).collect()
-    }
-
-    #[test]
-    fn product_enumerates_in_order_and_never_returns_partial_combinations() {
-        let choices = vec![names(&["a", "b"]), names(&["x", "y"])];
-        let mut budget = 100;
-        let all = product(&choices, &mut budget);
-        assert_eq!(all, vec![names(&["a", "x"]), names(&["a", "y"]), names(&["b", "x"]), names(&["b", "y"])]);
-        // Two partial combinations exhaust the budget on the first level: nothing complete is built.
-        let mut budget = 2;
-        assert!(product(&choices, &mut budget).is_empty());
-        // On the last level the complete combinations built so far are kept.
-        let mut budget = 5;
-        assert_eq!(product(&choices, &mut budget), vec![names(&["a", "x"]), names(&["a", "y"]), names(&["b", "x"])]);
-    }
+    *budget = budget.saturating_sub(used);
+    Ok(())
 }

@@ -14,7 +14,13 @@ pub enum Effect {
     /// Deletes every matching fact; `_` matches any object.
     Delete(Atom),
     /// The variables take the slots `first_slot..first_slot + vars.len()`.
-    Forall { vars: Vec<Param>, first_slot: u32, filter: Option<Cond>, body: Vec<Effect>, span: Span },
+    Forall {
+        vars: Vec<Param>,
+        first_slot: u32,
+        filter: Option<Box<Cond>>,
+        body: Vec<Effect>,
+        span: Span,
+    },
 }
 
 /// Calls `visit` for every add (`true`) and delete (`false`) atom, nested ones included.
@@ -64,8 +70,14 @@ pub enum MotionKind {
 
 impl MotionKind {
     /// Every kind, in the order the reference lists them.
-    pub const ALL: [MotionKind; 6] =
-        [MotionKind::Grasp, MotionKind::Release, MotionKind::RestOn, MotionKind::Reach, MotionKind::Pour, MotionKind::HandOver];
+    pub const ALL: [MotionKind; 6] = [
+        MotionKind::Grasp,
+        MotionKind::Release,
+        MotionKind::RestOn,
+        MotionKind::Reach,
+        MotionKind::Pour,
+        MotionKind::HandOver,
+    ];
 
     /// The constraint as the domain language writes it.
     pub fn as_str(self) -> &'static str {

@@ -42,9 +42,18 @@ pub struct Atom {
 pub enum Num {
     Number(f64, Span),
     /// How many bindings of the variables satisfy the filter.
-    Count { vars: Vec<Param>, first_slot: u32, filter: Option<Box<Cond>>, span: Span },
+    Count {
+        vars: Vec<Param>,
+        first_slot: u32,
+        filter: Option<Box<Cond>>,
+        span: Span,
+    },
     /// The Euclidean distance in metres between two bodies' initial positions.
-    Distance { from: Term, to: Term, span: Span },
+    Distance {
+        from: Term,
+        to: Term,
+        span: Span,
+    },
     /// The number of items whose goal differs from their start.
     Misplaced(Span),
 }
@@ -55,13 +64,30 @@ pub enum Cond {
     True(Span),
     Atom(Atom),
     /// `a = b` or (with `negated`) `a != b`.
-    Equal { left: Term, right: Term, negated: bool, span: Span },
-    Compare { left: Num, op: CmpOp, right: Num, span: Span },
+    Equal {
+        left: Term,
+        right: Term,
+        negated: bool,
+        span: Span,
+    },
+    Compare {
+        left: Num,
+        op: CmpOp,
+        right: Num,
+        span: Span,
+    },
     Not(Box<Cond>, Span),
     And(Vec<Cond>, Span),
     Or(Vec<Cond>, Span),
     /// The variables take the slots `first_slot..first_slot + vars.len()`.
-    Quant { quant: Quantifier, vars: Vec<Param>, first_slot: u32, filter: Option<Box<Cond>>, body: Box<Cond>, span: Span },
+    Quant {
+        quant: Quantifier,
+        vars: Vec<Param>,
+        first_slot: u32,
+        filter: Option<Box<Cond>>,
+        body: Box<Cond>,
+        span: Span,
+    },
 }
 
 impl Cond {
@@ -73,7 +99,7 @@ impl Cond {
         }
     }
 
-    /// The top-level conjuncts (a non-conjunction is its own single conjunct).
+    /// The top-level conjuncts without `true` (a non-conjunction is its own single conjunct).
     pub fn conjuncts(&self) -> Vec<&Cond> {
         let mut out = Vec::new();
         let mut stack = vec![self];
@@ -81,6 +107,7 @@ impl Cond {
         while let Some(cond) = stack.pop() {
             match cond {
                 Cond::And(items, _) => stack.extend(items.iter().rev()),
+                Cond::True(_) => {}
                 other => out.push(other),
             }
         }

@@ -1,9 +1,9 @@
 //! Building the knowledge graph of a lowered unit.
 
+use crate::ir::types::ROOT_TYPE;
 use crate::kg::{KnowledgeGraph, NodeId, NodeKind, Relation};
 use crate::lower::domain::Domain;
 use crate::lower::problem::ProblemInfo;
-use crate::ir::types::ROOT_TYPE;
 use crate::lower::Unit;
 use crate::syntax::ast::{Cond, DomainItem, Effect, NumExpr, Term, Verdict};
 

@@ -4,9 +4,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 
 use crate::diag::{did_you_mean, Diag};
+use crate::ir::types::{TypeTable, ROOT_TYPE};
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
-use crate::ir::types::{TypeTable, ROOT_TYPE};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{ActionDecl, AuxiliaryDecl, DomainFile, DomainItem, Ident, Term, TypedVar};
 

@@ -3,8 +3,12 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use crate::lower::family::Instance;
 use crate::ir::types::TypeTable;
+use crate::ir::{
+    self,
+    enumerate::{each_combination, Enumerated, Overflow},
+};
+use crate::lower::family::Instance;
 use crate::syntax::ast::{CmpOp, Cond, NumExpr, Qualifier, Quantifier, Term, TypedVar};
 
 /// Conditions nested deeper than this evaluate to false; the parser bounds nesting well below it.
@@ -268,4 +272,197 @@ pub fn misplaced(instance: &Instance) -> usize {
         }
     }
     objects.len()
+}
+
+/// The objects bound to a condition's slots, in slot order.
+pub type Env<'e> = Vec<&'e str>;
+
+impl<'a> World<'a> {
+    /// Evaluates an IR condition with `env` holding the objects of the slots in scope. Bare atoms
+    /// ask the initial state, as in rule conditions and problem filters. A quantifier or count
+    /// over more than `MAX_BINDINGS` bindings has no defined value: that is an [`Overflow`], never a
+    /// guess.
+    pub fn truth<'e>(&self, domain: &ir::Domain, cond: &'e ir::Cond, env: &mut Env<'e>) -> Result<bool, Overflow>
+    where
+        'a: 'e,
+    {
+        self.truth_at(domain, cond, env, 0)
+    }
+
+    fn truth_at<'e>(
+        &self,
+        domain: &ir::Domain,
+        cond: &'e ir::Cond,
+        env: &mut Env<'e>,
+        depth: usize,
+    ) -> Result<bool, Overflow>
+    where
+        'a: 'e,
+    {
+        if depth > MAX_DEPTH {
+            return Ok(false);
+        }
+        Ok(match cond {
+            ir::Cond::True(_) => true,
+            ir::Cond::Atom(atom) => {
+                let pred = domain.pred_name(atom.pred);
+                let facts = match atom.qualifier {
+                    Some(Qualifier::Goal) => self.goal.get(pred),
+                    Some(Qualifier::Init) | None => self.init.get(pred),
+                };
+                let Some(facts) = facts else { return Ok(false) };
+                let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| slot_value(t, env)).collect();
+                facts.iter().any(|args| {
+                    args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.map_or(true, |p| p == a))
+                })
+            }
+            ir::Cond::Equal { left, right, negated, .. } => {
+                let equal = match (slot_value(left, env), slot_value(right, env)) {
+                    (Some(a), Some(b)) => a == b,
+                    _ => true,
+                };
+                equal != *negated
+            }
+            ir::Cond::Compare { left, op, right, .. } => {
+                match (self.value_at(domain, left, env, depth)?, self.value_at(domain, right, env, depth)?) {
+                    (Some(a), Some(b)) => compare(a, *op, b),
+                    _ => false,
+                }
+            }
+            ir::Cond::Not(inner, _) => !self.truth_at(domain, inner, env, depth + 1)?,
+            ir::Cond::And(items, _) => {
+                for item in items {
+                    if !self.truth_at(domain, item, env, depth + 1)? {
+                        return Ok(false);
+                    }
+                }
+                true
+            }
+            ir::Cond::Or(items, _) => {
+                for item in items {
+                    if self.truth_at(domain, item, env, depth + 1)? {
+                        return Ok(true);
+                    }
+                }
+                false
+            }
+            ir::Cond::Quant { quant, vars, first_slot, filter, body, .. } => {
+                let forall = matches!(quant, Quantifier::Forall);
+                // The result once a binding decides the quantifier: a counterexample of `forall`,
+                // a witness of `exists`.
+                let mut decided = false;
+                let end = self.each_env(vars, *first_slot, env, &mut |env| {
+                    if let Some(filter) = filter {
+                        if !self.truth_at(domain, filter, env, depth + 1)? {
+                            return Ok(true);
+                        }
+                    }
+                    let go_on = self.truth_at(domain, body, env, depth + 1)? == forall;
+                    decided |= !go_on;
+                    Ok(go_on)
+                })?;
+                if decided {
+                    !forall
+                } else if end == Enumerated::Overflow {
+                    return Err(Overflow { limit: MAX_BINDINGS });
+                } else {
+                    forall
+                }
+            }
+        })
+    }
+
+    /// The value of a numeric feature; `Ok(None)` when it is undefined (distance to a missing body).
+    pub fn value<'e>(&self, domain: &ir::Domain, num: &'e ir::Num, env: &mut Env<'e>) -> Result<Option<f64>, Overflow>
+    where
+        'a: 'e,
+    {
+        self.value_at(domain, num, env, 0)
+    }
+
+    fn value_at<'e>(
+        &self,
+        domain: &ir::Domain,
+        num: &'e ir::Num,
+        env: &mut Env<'e>,
+        depth: usize,
+    ) -> Result<Option<f64>, Overflow>
+    where
+        'a: 'e,
+    {
+        Ok(match num {
+            ir::Num::Number(value, _) => Some(*value),
+            ir::Num::Misplaced(_) => Some(self.misplaced as f64),
+            ir::Num::Distance { from, to, .. } => {
+                let body = |term: &ir::Term| slot_value(term, env).and_then(|name| self.bodies.get(name));
+                match (body(from), body(to)) {
+                    (Some(a), Some(b)) => {
+                        let squared: f64 = a.iter().zip(b.iter()).map(|(x, y)| (x - y) * (x - y)).sum();
+                        Some(squared.sqrt())
+                    }
+                    _ => None,
+                }
+            }
+            ir::Num::Count { vars, first_slot, filter, .. } => {
+                if filter.is_none() {
+                    if let [var] = vars.as_slice() {
+                        return Ok(Some(self.objects_of(&var.ty).len() as f64));
+                    }
+                }
+                let mut count = 0usize;
+                let end = self.each_env(vars, *first_slot, env, &mut |env| {
+                    count +=
+                        usize::from(filter.as_ref().map_or(Ok(true), |f| self.truth_at(domain, f, env, depth + 1))?);
+                    Ok(true)
+                })?;
+                if end == Enumerated::Overflow {
+                    return Err(Overflow { limit: MAX_BINDINGS });
+                }
+                Some(count as f64)
+            }
+        })
+    }
+
+    /// Calls `visit` with `env` extended by every binding of `vars` (slots from `first_slot`) to
+    /// objects of their types, until it returns `Ok(false)`; `env` is restored afterwards. An error
+    /// from `visit` ends the enumeration and is returned.
+    fn each_env<'e>(
+        &self,
+        vars: &[ir::Param],
+        first_slot: u32,
+        env: &mut Env<'e>,
+        visit: &mut dyn FnMut(&mut Env<'e>) -> Result<bool, Overflow>,
+    ) -> Result<Enumerated, Overflow>
+    where
+        'a: 'e,
+    {
+        let domains: Vec<&[&'a str]> = vars.iter().map(|v| self.objects_of(&v.ty)).collect();
+        let base = first_slot as usize;
+        let saved: Vec<&'e str> = env.get(base..).map(<[&str]>::to_vec).unwrap_or_default();
+        let mut failure = None;
+        let end = each_combination(&domains, MAX_BINDINGS, &mut |objects| {
+            env.truncate(base);
+            env.extend(objects.iter().map(|o| -> &'e str { o }));
+            visit(env).unwrap_or_else(|overflow| {
+                failure = Some(overflow);
+                false
+            })
+        });
+        env.truncate(base);
+        env.extend(saved);
+        match failure {
+            Some(overflow) => Err(overflow),
+            None => Ok(end),
+        }
+    }
+}
+
+/// The object a term stands for: a slot's object, or the named object; `None` for `_` (and for a
+/// slot out of scope, which lowering never produces).
+fn slot_value<'e>(term: &'e ir::Term, env: &[&'e str]) -> Option<&'e str> {
+    match term {
+        ir::Term::Var(var, _) => env.get(var.slot as usize).copied(),
+        ir::Term::Object(name, _) => Some(name.as_str()),
+        ir::Term::Wildcard(_) => None,
+    }
 }

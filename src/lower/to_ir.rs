@@ -7,10 +7,10 @@
 
 use std::sync::Arc;
 
+use crate::ir::types::ROOT_TYPE;
 use crate::ir::{self, ActionId, Param};
 use crate::lower::domain::Domain as Vocabulary;
 use crate::lower::text::cond_text;
-use crate::ir::types::ROOT_TYPE;
 use crate::source::SourceFile;
 use crate::syntax::ast::{self, DomainItem, Quantifier};
 
@@ -243,12 +243,9 @@ impl<'d> Cx<'d> {
             ast::Cond::Equal { left, right, negated, span } => {
                 ir::Cond::Equal { left: self.term(left), right: self.term(right), negated: *negated, span: *span }
             }
-            ast::Cond::Compare { left, op, right, span } => ir::Cond::Compare {
-                left: self.num(left, depth),
-                op: *op,
-                right: self.num(right, depth),
-                span: *span,
-            },
+            ast::Cond::Compare { left, op, right, span } => {
+                ir::Cond::Compare { left: self.num(left, depth), op: *op, right: self.num(right, depth), span: *span }
+            }
             ast::Cond::Not(inner, span) => ir::Cond::Not(Box::new(self.cond(inner, depth + 1)), *span),
             ast::Cond::And(items, span) => {
                 ir::Cond::And(items.iter().map(|i| self.cond(i, depth + 1)).collect(), *span)
@@ -294,7 +291,7 @@ impl<'d> Cx<'d> {
                 ast::Effect::Forall { vars, filter, body, span } => {
                     let base = self.scope.len();
                     let (vars, first_slot) = self.bind(vars);
-                    let filter = filter.as_ref().map(|f| self.cond(f, depth + 1));
+                    let filter = filter.as_ref().map(|f| Box::new(self.cond(f, depth + 1)));
                     let body = self.effects(body, depth + 1);
                     self.scope.truncate(base);
                     out.push(ir::Effect::Forall { vars, first_slot, filter, body, span: *span });

@@ -26,8 +26,8 @@ pub use names::{first_free, member_stem, Names};
 pub use problem::{export_problem, ProblemExport};
 
 use crate::diag::Diag;
-use crate::lower::text::float_text;
 use crate::ir::types::ROOT_TYPE;
+use crate::lower::text::float_text;
 use crate::lower::Domain;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{self, Cond, Effect, Quantifier, Term};

@@ -9,9 +9,9 @@
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
+use crate::ir;
 use crate::lower::family::{GroundAtom, Instance};
-use crate::lower::Domain;
-use crate::syntax::ast::{self, Cond, DomainItem, Effect, Quantifier, Term, TypedVar};
+use crate::syntax::ast::Quantifier;
 
 /// Conditions and effects nested deeper than this are rejected; the parser bounds nesting below it.
 const MAX_DEPTH: usize = 128;
@@ -294,9 +294,9 @@ fn set(state: &mut [u64], fact: u32, on: bool) {
 }
 
 /// Grounds every action of the domain over the member's objects.
-pub fn ground(domain_ast: &ast::DomainFile, domain: &Domain, instance: &Instance) -> Result<Task, GroundError> {
-    let mut g = Grounder::new(domain_ast, domain, instance);
-    let actions = g.actions(domain_ast)?;
+pub fn ground(domain: &ir::Domain, instance: &Instance) -> Result<Task, GroundError> {
+    let mut g = Grounder::new(domain, instance);
+    let actions = g.actions()?;
     let mut goal_pos = Vec::new();
     let mut goal_neg = Vec::new();
     let mut goal_possible = true;
@@ -409,7 +409,7 @@ pub fn relaxed(formula: &Formula, is: &dyn Fn(u32) -> bool, depth: usize) -> boo
 }
 
 struct Grounder<'a> {
-    domain: &'a Domain,
+    domain: &'a ir::Domain,
     /// Object id → (name, type), in the member's object order.
     objects: Vec<(String, String)>,
     ids: BTreeMap<String, u32>,
@@ -423,19 +423,19 @@ struct Grounder<'a> {
     values: HashMap<String, HashMap<Vec<u32>, f64>>,
 }
 
-type Bindings = Vec<(String, u32)>;
+/// The objects bound to an item's slots (action parameters, then quantified variables).
+type Env = Vec<u32>;
 
 impl<'a> Grounder<'a> {
-    fn new(domain_ast: &ast::DomainFile, domain: &'a Domain, instance: &Instance) -> Grounder<'a> {
+    fn new(domain: &'a ir::Domain, instance: &Instance) -> Grounder<'a> {
         // Domain constants in declaration order, then the problem's objects in declaration order,
         // then (for instances built without an order) the rest by name.
         let mut names: Vec<&str> = Vec::new();
         let mut listed: HashSet<&str> = HashSet::new();
-        let constants = domain_ast.items.iter().filter_map(|item| match item {
-            DomainItem::Constant(decl) => Some(decl.name.name.as_str()),
-            _ => None,
-        });
-        for name in constants
+        for name in domain
+            .constants
+            .iter()
+            .map(|(n, _)| n.as_str())
             .chain(instance.order.iter().map(String::as_str))
             .chain(instance.objects.keys().map(String::as_str))
         {
@@ -446,12 +446,13 @@ impl<'a> Grounder<'a> {
         let objects: Vec<(String, String)> =
             names.iter().filter_map(|n| instance.objects.get(*n).map(|t| (n.to_string(), t.clone()))).collect();
         let ids: BTreeMap<String, u32> = objects.iter().enumerate().map(|(i, (n, _))| (n.clone(), i as u32)).collect();
-        let mut fluent = HashSet::new();
-        for item in &domain_ast.items {
-            if let DomainItem::Action(decl) = item {
-                collect_effect_preds(&decl.effects, &mut fluent, 0);
-            }
-        }
+        let fluent: HashSet<String> = domain
+            .fluents()
+            .iter()
+            .enumerate()
+            .filter(|(_, fluent)| **fluent)
+            .map(|(id, _)| domain.pred_name(ir::PredId(id as u32)).to_string())
+            .collect();
         let mut init: HashMap<String, HashSet<Vec<u32>>> = HashMap::new();
         let mut values: HashMap<String, HashMap<Vec<u32>, f64>> = HashMap::new();
         for atom in &instance.init {
@@ -497,10 +498,8 @@ impl<'a> Grounder<'a> {
             .iter()
             .enumerate()
             // Objects standing for numeric values are only of their own type (see
-            // `pddl::VALUE_TYPE`), never parameters or quantified variables of `object`.
-            .filter(|(_, (_, t))| {
-                self.domain.types.is_subtype(t, ty) && (t != crate::pddl::VALUE_TYPE || ty == crate::pddl::VALUE_TYPE)
-            })
+            // `ir::VALUE_TYPE`), never parameters or quantified variables of `object`.
+            .filter(|(_, (_, t))| self.domain.types.is_subtype(t, ty) && (t != ir::VALUE_TYPE || ty == ir::VALUE_TYPE))
             .map(|(i, _)| i as u32)
             .collect();
         self.by_type.insert(ty.to_string(), list.clone());
@@ -521,30 +520,35 @@ impl<'a> Grounder<'a> {
         self.init.get(pred).is_some_and(|facts| facts.contains(args))
     }
 
-    /// The object a term denotes under `bindings`; `Ok(None)` for `_`.
-    fn term(&self, term: &Term, bindings: &Bindings, action: &str) -> Result<Option<u32>, GroundError> {
+    /// The object a term denotes under `env`; `Ok(None)` for `_`.
+    fn term(&self, term: &ir::Term, env: &Env, action: &str) -> Result<Option<u32>, GroundError> {
         match term {
-            Term::Wildcard(_) => Ok(None),
-            Term::Name(ident) => {
-                if let Some((_, id)) = bindings.iter().rev().find(|(v, _)| *v == ident.name) {
-                    return Ok(Some(*id));
-                }
-                self.object_id(&ident.name)
-                    .map(Some)
-                    .ok_or_else(|| GroundError::UnknownName { action: action.to_string(), name: ident.name.clone() })
-            }
+            ir::Term::Wildcard(_) => Ok(None),
+            ir::Term::Var(var, _) => env
+                .get(var.slot as usize)
+                .copied()
+                .map(Some)
+                .ok_or_else(|| GroundError::UnknownName { action: action.to_string(), name: var.name.clone() }),
+            ir::Term::Object(name, _) => self
+                .object_id(name)
+                .map(Some)
+                .ok_or_else(|| GroundError::UnknownName { action: action.to_string(), name: name.clone() }),
         }
     }
 
     /// Every argument tuple an atom matches: `_` ranges over the predicate parameter's type.
-    fn atom_args(&mut self, atom: &ast::Atom, bindings: &Bindings, action: &str) -> Result<Vec<Vec<u32>>, GroundError> {
-        let params = self.domain.predicates.get(&atom.pred.name).cloned().unwrap_or_default();
+    fn atom_args(&mut self, atom: &ir::Atom, env: &Env, action: &str) -> Result<Vec<Vec<u32>>, GroundError> {
+        let param_types: Vec<String> = self
+            .domain
+            .predicate(atom.pred)
+            .map(|p| p.params.iter().map(|param| param.ty.clone()).collect())
+            .unwrap_or_default();
         let mut tuples: Vec<Vec<u32>> = vec![Vec::new()];
         for (index, arg) in atom.args.iter().enumerate() {
-            let choices = match self.term(arg, bindings, action)? {
+            let choices = match self.term(arg, env, action)? {
                 Some(id) => vec![id],
                 None => {
-                    let ty = params.get(index).map_or(crate::ir::types::ROOT_TYPE, |(_, t)| t.as_str()).to_string();
+                    let ty = param_types.get(index).map_or(ir::ROOT_TYPE, String::as_str).to_string();
                     self.of_type(&ty)
                 }
             };
@@ -565,9 +569,9 @@ impl<'a> Grounder<'a> {
         Ok(tuples)
     }
 
-    fn atom(&mut self, atom: &ast::Atom, bindings: &Bindings, action: &str) -> Result<Formula, GroundError> {
-        let tuples = self.atom_args(atom, bindings, action)?;
-        let pred = atom.pred.name.clone();
+    fn atom(&mut self, atom: &ir::Atom, env: &Env, action: &str) -> Result<Formula, GroundError> {
+        let tuples = self.atom_args(atom, env, action)?;
+        let pred = self.domain.pred_name(atom.pred).to_string();
         let mut out = Vec::new();
         for args in tuples {
             if self.is_static(&pred) {
@@ -580,13 +584,7 @@ impl<'a> Grounder<'a> {
     }
 
     /// Grounds a condition; quantifiers expand over the typed objects.
-    fn cond(
-        &mut self,
-        cond: &Cond,
-        bindings: &mut Bindings,
-        action: &str,
-        depth: usize,
-    ) -> Result<Formula, GroundError> {
+    fn cond(&mut self, cond: &ir::Cond, env: &mut Env, action: &str, depth: usize) -> Result<Formula, GroundError> {
         if depth > MAX_DEPTH {
             return Err(GroundError::Unsupported {
                 action: action.to_string(),
@@ -594,27 +592,27 @@ impl<'a> Grounder<'a> {
             });
         }
         Ok(match cond {
-            Cond::True(_) => Formula::True,
-            Cond::Atom(atom) => self.atom(atom, bindings, action)?,
-            Cond::Equal { left, right, negated, .. } => {
-                let same = self.term(left, bindings, action)? == self.term(right, bindings, action)?;
+            ir::Cond::True(_) => Formula::True,
+            ir::Cond::Atom(atom) => self.atom(atom, env, action)?,
+            ir::Cond::Equal { left, right, negated, .. } => {
+                let same = self.term(left, env, action)? == self.term(right, env, action)?;
                 if same != *negated {
                     Formula::True
                 } else {
                     Formula::False
                 }
             }
-            Cond::Compare { .. } => {
+            ir::Cond::Compare { .. } => {
                 return Err(GroundError::Unsupported {
                     action: action.to_string(),
                     what: "a numeric comparison".into(),
                 })
             }
-            Cond::Not(inner, _) => Formula::not(self.cond(inner, bindings, action, depth + 1)?),
-            Cond::And(items, _) => {
+            ir::Cond::Not(inner, _) => Formula::not(self.cond(inner, env, action, depth + 1)?),
+            ir::Cond::And(items, _) => {
                 let mut out = Vec::new();
                 for item in items {
-                    let f = self.cond(item, bindings, action, depth + 1)?;
+                    let f = self.cond(item, env, action, depth + 1)?;
                     if f == Formula::False {
                         return Ok(Formula::False);
                     }
@@ -622,29 +620,29 @@ impl<'a> Grounder<'a> {
                 }
                 Formula::and(out)
             }
-            Cond::Or(items, _) => {
+            ir::Cond::Or(items, _) => {
                 let mut out = Vec::new();
                 for item in items {
-                    out.push(self.cond(item, bindings, action, depth + 1)?);
+                    out.push(self.cond(item, env, action, depth + 1)?);
                 }
                 Formula::or(out)
             }
-            Cond::Quant { quant, vars, filter, body, .. } => {
+            ir::Cond::Quant { quant, vars, first_slot, filter, body, .. } => {
                 let mut parts = Vec::new();
                 for binding in self.bindings_of(vars, action)? {
-                    let base = bindings.len();
-                    bindings.extend(binding);
+                    env.truncate(*first_slot as usize);
+                    env.extend(binding);
                     let pass = match filter {
-                        Some(f) => self.cond(f, bindings, action, depth + 1)?,
+                        Some(f) => self.cond(f, env, action, depth + 1)?,
                         None => Formula::True,
                     };
-                    let inner = self.cond(body, bindings, action, depth + 1)?;
-                    bindings.truncate(base);
+                    let inner = self.cond(body, env, action, depth + 1)?;
                     parts.push(match quant {
                         Quantifier::Forall => Formula::or(vec![Formula::not(pass), inner]),
                         Quantifier::Exists => Formula::and(vec![pass, inner]),
                     });
                 }
+                env.truncate(*first_slot as usize);
                 match quant {
                     Quantifier::Forall => Formula::and(parts),
                     Quantifier::Exists => Formula::or(parts),
@@ -654,16 +652,16 @@ impl<'a> Grounder<'a> {
     }
 
     /// Every binding of typed variables, last variable fastest.
-    fn bindings_of(&mut self, vars: &[TypedVar], action: &str) -> Result<Vec<Bindings>, GroundError> {
-        let mut out: Vec<Bindings> = vec![Vec::new()];
+    fn bindings_of(&mut self, vars: &[ir::Param], action: &str) -> Result<Vec<Env>, GroundError> {
+        let mut out: Vec<Env> = vec![Vec::new()];
         for var in vars {
-            let objects = self.of_type(&var.ty.name);
+            let objects = self.of_type(&var.ty);
             out = out
                 .into_iter()
                 .flat_map(|prefix| {
                     objects.iter().map(move |o| {
                         let mut next = prefix.clone();
-                        next.push((var.name.name.clone(), *o));
+                        next.push(*o);
                         next
                     })
                 })
@@ -679,8 +677,8 @@ impl<'a> Grounder<'a> {
     #[allow(clippy::too_many_arguments, reason = "the recursion threads the grounding state through")]
     fn effects(
         &mut self,
-        effects: &[Effect],
-        bindings: &mut Bindings,
+        effects: &[ir::Effect],
+        env: &mut Env,
         guard: &Formula,
         out: &mut Vec<CondEffect>,
         action: &str,
@@ -695,16 +693,17 @@ impl<'a> Grounder<'a> {
         let mut here = CondEffect { cond: guard.clone(), add: Vec::new(), del: Vec::new() };
         for effect in effects {
             match effect {
-                Effect::Add(atom) | Effect::Delete(atom) => {
-                    let adding = matches!(effect, Effect::Add(_));
-                    if adding && atom.args.iter().any(|a| matches!(a, Term::Wildcard(_))) {
+                ir::Effect::Add(atom) | ir::Effect::Delete(atom) => {
+                    let adding = matches!(effect, ir::Effect::Add(_));
+                    if adding && atom.args.iter().any(|a| matches!(a, ir::Term::Wildcard(_))) {
                         return Err(GroundError::Unsupported {
                             action: action.to_string(),
                             what: "a wildcard in an add effect".into(),
                         });
                     }
-                    for args in self.atom_args(atom, bindings, action)? {
-                        let fact = self.intern(&atom.pred.name, &args);
+                    let pred = self.domain.pred_name(atom.pred).to_string();
+                    for args in self.atom_args(atom, env, action)? {
+                        let fact = self.intern(&pred, &args);
                         if adding {
                             here.add.push(fact);
                         } else {
@@ -712,20 +711,20 @@ impl<'a> Grounder<'a> {
                         }
                     }
                 }
-                Effect::Forall { vars, filter, body, .. } => {
+                ir::Effect::Forall { vars, first_slot, filter, body, .. } => {
                     for binding in self.bindings_of(vars, action)? {
-                        let base = bindings.len();
-                        bindings.extend(binding);
+                        env.truncate(*first_slot as usize);
+                        env.extend(binding);
                         let pass = match filter {
-                            Some(f) => self.cond(f, bindings, action, depth + 1)?,
+                            Some(f) => self.cond(f, env, action, depth + 1)?,
                             None => Formula::True,
                         };
                         if pass != Formula::False {
                             let nested = Formula::and(vec![guard.clone(), pass]);
-                            self.effects(body, bindings, &nested, out, action, depth + 1)?;
+                            self.effects(body, env, &nested, out, action, depth + 1)?;
                         }
-                        bindings.truncate(base);
                     }
+                    env.truncate(*first_slot as usize);
                 }
             }
         }
@@ -741,15 +740,8 @@ impl<'a> Grounder<'a> {
     /// of every action grounded so far, conditional ones included), repeated until no new fact
     /// appears. This over-approximates delete-relaxed reachability, so every action the old
     /// enumeration over all bindings kept after [`prune_unreachable`] is still produced.
-    fn actions(&mut self, domain_ast: &ast::DomainFile) -> Result<Vec<Action>, GroundError> {
-        let decls: Vec<&ast::ActionDecl> = domain_ast
-            .items
-            .iter()
-            .filter_map(|item| match item {
-                DomainItem::Action(decl) => Some(decl),
-                _ => None,
-            })
-            .collect();
+    fn actions(&mut self) -> Result<Vec<Action>, GroundError> {
+        let decls: &'a [ir::Action] = &self.domain.actions;
         // Sorted, because the order facts enter the index is the order bindings are found, which
         // decides fact ids and so the heuristics' tie-breaking.
         let mut initial: Vec<(&String, &Vec<u32>)> =
@@ -768,10 +760,8 @@ impl<'a> Grounder<'a> {
                 let Some(seen) = done.get_mut(index) else { continue };
                 let fresh: Vec<Vec<u32>> = bindings.into_iter().filter(|b| seen.insert(b.clone())).collect();
                 for binding in fresh {
-                    let named: Bindings =
-                        decl.params.iter().map(|p| p.name.name.clone()).zip(binding.iter().copied()).collect();
-                    let cost = self.cost(decl, &named);
-                    let Some(action) = self.emit(decl, &named, cost)? else { continue };
+                    let cost = self.cost(decl, &binding);
+                    let Some(action) = self.emit(decl, &binding, cost)? else { continue };
                     for fact in action.add.iter().chain(action.cond.iter().flat_map(|c| c.add.iter())) {
                         if let Some((pred, args)) = self.fact_list.get(*fact as usize) {
                             grew |= reach.add(pred, args);
@@ -779,7 +769,7 @@ impl<'a> Grounder<'a> {
                     }
                     emitted.push((index, binding, action));
                     if emitted.len() > MAX_GROUND {
-                        return Err(GroundError::TooLarge { action: decl.name.name.clone() });
+                        return Err(GroundError::TooLarge { action: decl.name.clone() });
                     }
                 }
             }
@@ -793,41 +783,36 @@ impl<'a> Grounder<'a> {
 
     /// Every parameter binding of `decl` whose top-level positive atoms are all in `reach` and
     /// whose top-level (in)equalities hold, in no particular order.
-    fn join(&mut self, decl: &ast::ActionDecl, reach: &Reach) -> Result<Vec<Vec<u32>>, GroundError> {
-        let name = decl.name.name.clone();
+    fn join(&mut self, decl: &ir::Action, reach: &Reach) -> Result<Vec<Vec<u32>>, GroundError> {
+        let name = decl.name.clone();
         if decl.params.len() > MAX_DEPTH {
             return Err(GroundError::TooLarge { action: name });
         }
-        let params: Vec<Vec<u32>> = decl.params.iter().map(|p| self.of_type(&p.ty.name)).collect();
-        let mut conjuncts = Vec::new();
-        if let Some(pre) = &decl.pre {
-            flatten(pre, &mut conjuncts, 0);
-        }
-        let slot = |ident: &ast::Ident| -> Option<Arg> {
-            match decl.params.iter().position(|p| p.name.name == ident.name) {
-                Some(pos) => Some(Arg::Param(pos)),
-                None => self.object_id(&ident.name).map(Arg::Object),
+        let params: Vec<Vec<u32>> = decl.params.iter().map(|p| self.of_type(&p.ty)).collect();
+        let slot = |term: &ir::Term| -> Option<Arg> {
+            match term {
+                ir::Term::Var(var, _) => Some(Arg::Param(var.slot as usize)),
+                ir::Term::Object(name, _) => self.object_id(name).map(Arg::Object),
+                ir::Term::Wildcard(_) => None,
             }
         };
         let mut atoms: Vec<JoinAtom> = Vec::new();
         let mut equals: Vec<(Arg, Arg, bool)> = Vec::new();
-        for conjunct in conjuncts {
+        for conjunct in decl.pre.conjuncts() {
             match conjunct {
-                Cond::Atom(atom) if atom.qualifier.is_none() => {
-                    let args: Option<Vec<Arg>> = atom
-                        .args
-                        .iter()
-                        .map(|t| match t {
-                            Term::Name(ident) => slot(ident),
-                            Term::Wildcard(_) => None,
-                        })
-                        .collect();
+                ir::Cond::Atom(atom) if atom.qualifier.is_none() => {
+                    let args: Option<Vec<Arg>> = atom.args.iter().map(slot).collect();
                     if let Some(args) = args {
-                        atoms.push(JoinAtom { pred: atom.pred.name.clone(), args });
+                        atoms.push(JoinAtom { pred: self.domain.pred_name(atom.pred).to_string(), args });
                     }
                 }
-                Cond::Equal { left: Term::Name(l), right: Term::Name(r), negated, .. } => {
-                    if let (Some(l), Some(r)) = (slot(l), slot(r)) {
+                ir::Cond::Equal {
+                    left: left @ (ir::Term::Var(..) | ir::Term::Object(..)),
+                    right: right @ (ir::Term::Var(..) | ir::Term::Object(..)),
+                    negated,
+                    ..
+                } => {
+                    if let (Some(l), Some(r)) = (slot(left), slot(right)) {
                         equals.push((l, r, *negated));
                     }
                 }
@@ -871,33 +856,30 @@ impl<'a> Grounder<'a> {
     }
 
     /// The cost of one grounding: the constant cost (default 1) plus every static function value
-    /// the cost reads (`pddl::cost_terms`).
-    fn cost(&self, decl: &ast::ActionDecl, bindings: &Bindings) -> f64 {
-        let mut cost = decl.cost.as_ref().map_or(1.0, |c| c.value);
-        for (function, args) in crate::pddl::cost_terms(decl) {
-            let ids: Option<Vec<u32>> = args
+    /// the cost reads.
+    fn cost(&self, decl: &ir::Action, binding: &[u32]) -> f64 {
+        let mut cost = decl.cost.constant;
+        for term in &decl.cost.terms {
+            let ids: Option<Vec<u32>> = term
+                .args
                 .iter()
                 .map(|t| match t {
-                    Term::Name(ident) => match bindings.iter().rev().find(|(v, _)| *v == ident.name) {
-                        Some((_, id)) => Some(*id),
-                        None => self.object_id(&ident.name),
-                    },
-                    Term::Wildcard(_) => None,
+                    ir::Term::Var(var, _) => binding.get(var.slot as usize).copied(),
+                    ir::Term::Object(name, _) => self.object_id(name),
+                    ir::Term::Wildcard(_) => None,
                 })
                 .collect();
+            let function = self.domain.pred_name(term.function);
             cost += ids.and_then(|ids| self.values.get(function).and_then(|v| v.get(&ids)).copied()).unwrap_or(0.0);
         }
         cost
     }
 
     /// The ground action for one binding; `None` when its precondition is statically false.
-    fn emit(&mut self, decl: &ast::ActionDecl, bindings: &Bindings, cost: f64) -> Result<Option<Action>, GroundError> {
-        let name = decl.name.name.clone();
-        let mut scope = bindings.clone();
-        let pre = match &decl.pre {
-            Some(pre) => self.cond(pre, &mut scope, &name, 0)?,
-            None => Formula::True,
-        };
+    fn emit(&mut self, decl: &ir::Action, binding: &[u32], cost: f64) -> Result<Option<Action>, GroundError> {
+        let name = decl.name.clone();
+        let mut env: Env = binding.to_vec();
+        let pre = self.cond(&decl.pre, &mut env, &name, 0)?;
         if pre == Formula::False {
             return Ok(None);
         }
@@ -906,7 +888,8 @@ impl<'a> Grounder<'a> {
             return Ok(None);
         }
         let mut effects = Vec::new();
-        self.effects(&decl.effects, &mut scope, &Formula::True, &mut effects, &name, 0)?;
+        env.truncate(binding.len());
+        self.effects(&decl.effects, &mut env, &Formula::True, &mut effects, &name, 0)?;
         let mut add = Vec::new();
         let mut del = Vec::new();
         let mut cond = Vec::new();
@@ -922,10 +905,8 @@ impl<'a> Grounder<'a> {
         add.dedup();
         del.sort_unstable();
         del.dedup();
-        let args = bindings
-            .iter()
-            .map(|(_, o)| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default())
-            .collect();
+        let args =
+            binding.iter().map(|o| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect();
         Ok(Some(Action { name, args, pre_pos, pre_neg, pre_other: other, add, del, cond, cost }))
     }
 }
@@ -1056,32 +1037,5 @@ impl Reach {
 
     fn values(&self, pred: &str, k: usize, key: &[u32]) -> &[u32] {
         self.index.get(&(pred.to_string(), k, key.to_vec())).map_or(&[], Vec::as_slice)
-    }
-}
-
-/// The top-level conjuncts of a condition.
-fn flatten<'c>(cond: &'c Cond, out: &mut Vec<&'c Cond>, depth: usize) {
-    match cond {
-        Cond::And(items, _) if depth < MAX_DEPTH => {
-            for item in items {
-                flatten(item, out, depth + 1);
-            }
-        }
-        other => out.push(other),
-    }
-}
-
-/// The predicates some effect adds or deletes: the fluent ones.
-fn collect_effect_preds(effects: &[Effect], out: &mut HashSet<String>, depth: usize) {
-    if depth > MAX_DEPTH {
-        return;
-    }
-    for effect in effects {
-        match effect {
-            Effect::Add(atom) | Effect::Delete(atom) => {
-                out.insert(atom.pred.name.clone());
-            }
-            Effect::Forall { body, .. } => collect_effect_preds(body, out, depth + 1),
-        }
     }
 }

@@ -7,17 +7,16 @@
 //! ```
 
 use std::fmt;
-use std::sync::Arc;
 use std::time::Instant;
 
 use crate::decide::{self, Decision, Strategy};
+use crate::ir;
 use crate::lower::family::Instance;
 use crate::lower::Domain;
 use crate::plan::chain::{self, Chained, End, StepDoesNotApply};
 use crate::plan::ground::{self, GroundError};
 use crate::plan::search::Options;
 use crate::plan::validate;
-use crate::source::SourceFile;
 use crate::syntax::ast;
 
 /// A planned member: the decision, the chain that gave the answer and, when IRS fell back to the
@@ -63,21 +62,23 @@ impl From<StepDoesNotApply> for PlanError {
 /// `always` is the baseline that uses every auxiliary object, so it reports the unreachable
 /// sub-goal instead. Every plan returned has passed the validator, which replays the lifted
 /// domain semantics independently of the grounder and the search.
+#[allow(clippy::too_many_arguments, reason = "the validator still reads the AST until it is ported to the IR")]
 pub fn plan_member(
     domain_ast: &ast::DomainFile,
     domain: &Domain,
-    rules: &[(Arc<SourceFile>, ast::RuleFile)],
+    ir: &ir::Domain,
+    rules: &[ir::RuleSet],
     instance: &Instance,
     strategy: Strategy,
     options: &Options,
 ) -> Result<Planned, PlanError> {
     let start = Instant::now();
-    let task = ground::ground(domain_ast, domain, instance).map_err(PlanError::Ground)?;
-    let decision = decide::decide(rules, domain_ast, domain, instance, strategy);
+    let task = ground::ground(ir, instance).map_err(PlanError::Ground)?;
+    let decision = decide::decide(rules, ir, instance, strategy);
     let mut chained = chain::chain(&task, instance, &decision.psi, &decision.avoided(), options)?;
     let mut fallback = None;
     if strategy == Strategy::Irs && chained.end == End::Unsolvable && decision.used().next().is_some() {
-        let plain = decide::decide(&[], domain_ast, domain, instance, Strategy::Never);
+        let plain = decide::decide(&[], ir, instance, Strategy::Never);
         let rest = Options {
             budget_nodes: options.budget_nodes.map(|n| n.saturating_sub(chained.stats.expanded)),
             budget_time: options.budget_time.map(|t| t.saturating_sub(start.elapsed())),

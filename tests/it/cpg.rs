@@ -32,7 +32,7 @@ fn committed(task: &str) -> Vec<Row> {
 /// effort, breadth-first search, seed 0, two workers), as file text.
 fn generate(task: &str) -> String {
     let loaded = bundled(task);
-    let inputs = Inputs { domain_ast: &loaded.domain_ast, domain: &loaded.lowered.domain };
+    let inputs = Inputs { domain_ast: &loaded.domain_ast, domain: &loaded.lowered.domain, ir: &loaded.lowered.ir };
     let families = [&loaded.lowered.problems[0]];
     let scenarios = run::scenarios(&families);
     let settings = Settings { search: Options::default(), seed: 0 };

@@ -25,7 +25,6 @@ const HANDOVER_USE: &[&str] =
     &["objects_at=s", "objects_at=e", "objects_at=ss", "objects_at=se", "objects_at=sss", "objects_at=ees"];
 
 struct Task {
-    unit: Unit,
     lowered: Lowered,
 }
 
@@ -55,18 +54,17 @@ fn load_with(task: &str, edit_domain: impl Fn(String) -> String, rules: Option<&
     };
     let lowered = lower_unit(&unit);
     assert!(lowered.diags.is_empty(), "{task}: {:?}", lowered.diags);
-    Task { unit, lowered }
+    Task { lowered }
 }
 
 impl Task {
     fn decisions(&self, strategy: Strategy) -> Vec<Decision> {
-        let (_, domain_ast) = self.unit.domain.as_ref().unwrap();
         let problem = &self.lowered.problems[0];
         assert_eq!(problem.instances.len(), problem.members);
         problem
             .instances
             .iter()
-            .map(|instance| decide(&self.unit.rules, domain_ast, &self.lowered.domain, instance, strategy))
+            .map(|instance| decide(&self.lowered.rules, &self.lowered.ir, instance, strategy))
             .collect()
     }
 }

@@ -64,9 +64,8 @@ fn panda_gripper_starts_where_the_reference_puts_it() {
 /// bfs --strategy ...`): `never` gives the direct plan, `always` the plan through the prepare
 /// sub-goal with its `using` actions and then the final goal with every action.
 fn bfs_plan(task: &Task, instance: &Instance, strategy: Strategy) -> Vec<Step> {
-    let domain_ast = &task.domain_ast;
-    let ground_task = ground(domain_ast, &task.lowered.domain, instance).unwrap();
-    let decision = decide(&task.rules, domain_ast, &task.lowered.domain, instance, strategy);
+    let ground_task = ground(&task.lowered.ir, instance).unwrap();
+    let decision = decide(&task.lowered.rules, &task.lowered.ir, instance, strategy);
     let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, ..Options::default() };
     let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &options).unwrap();
     assert_eq!(chained.end, End::Found, "{} under {strategy:?}", instance.member);
@@ -86,14 +85,13 @@ type Plans = (Vec<Step>, Vec<Step>);
 /// starts on is named by no action, so the members' state spaces are the same up to renaming
 /// the tables. The members with fewer glasses are all searched and checked to agree.
 fn ett_rows(task: &Task, reuse_from: Option<usize>) -> Vec<(String, f64)> {
-    let domain_ast = &task.domain_ast;
     let mut by_count: BTreeMap<usize, Plans> = BTreeMap::new();
     let mut rows = Vec::new();
     for instance in task.instances() {
         let count = instance.goal.len();
         let plans = match (reuse_from, by_count.get(&count)) {
             (Some(k), Some(known)) if count >= k => {
-                let ground_task = ground(domain_ast, &task.lowered.domain, instance).unwrap();
+                let ground_task = ground(&task.lowered.ir, instance).unwrap();
                 assert!(ground_task.replay(&known.0).is_some(), "{}: direct plan replays", instance.member);
                 assert!(ground_task.replay(&known.1).is_some(), "{}: auxiliary plan replays", instance.member);
                 known.clone()

@@ -71,7 +71,7 @@ fn instance(side: &Side) -> &Instance {
 }
 
 fn task(side: &Side, instance: &Instance) -> Task {
-    ground(&side.dast, &side.lowered.domain, instance).unwrap()
+    ground(&side.lowered.ir, instance).unwrap()
 }
 
 fn plan(task: &Task, algorithm: Algorithm, heuristic: Heuristic) -> (Vec<Step>, f64) {

@@ -187,9 +187,9 @@ const ROADS_PROBLEM: &str = "(define (problem trip) (:domain roads) (:objects a 
 
 #[test]
 fn costs_read_from_static_functions_are_per_grounding() {
-    let (domain_ast, lowered) = lower_pddl(ROADS, ROADS_PROBLEM);
+    let (_, lowered) = lower_pddl(ROADS, ROADS_PROBLEM);
     let instance = &lowered.problems[0].instances[0];
-    let task = irs::plan::ground::ground(&domain_ast, &lowered.domain, instance).unwrap();
+    let task = irs::plan::ground::ground(&lowered.ir, instance).unwrap();
     let costs: Vec<(String, f64)> =
         task.actions.iter().map(|a| (format!("{} {}", a.name, a.args.join(" ")), a.cost)).collect();
     // No binding of `drive` without a road, and `honk` is free: it has no `increase`.
@@ -449,11 +449,11 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
             };
             let lowered = lower_unit(&unit);
             let instance = &lowered.problems[0].instances[0];
-            let task = irs::plan::ground::ground(&domain_ast, &lowered.domain, instance)
-                .unwrap_or_else(|e| panic!("{name}/{file_name}: {e}"));
+            let task =
+                irs::plan::ground::ground(&lowered.ir, instance).unwrap_or_else(|e| panic!("{name}/{file_name}: {e}"));
             if problems == 0 {
                 // Grounding is deterministic: fact ids decide the heuristics' tie-breaking.
-                let again = irs::plan::ground::ground(&domain_ast, &lowered.domain, instance).unwrap();
+                let again = irs::plan::ground::ground(&lowered.ir, instance).unwrap();
                 assert_eq!(again.facts, task.facts, "{name}/{file_name}: fact order differs");
             }
             problems += 1;

@@ -13,8 +13,8 @@ fn bundled(task: &str) -> (DomainFile, irs::lower::Lowered) {
     (task.domain_ast, task.lowered)
 }
 
-fn task_of(dast: &DomainFile, lowered: &irs::lower::Lowered, instance: &Instance) -> Task {
-    ground(dast, &lowered.domain, instance).unwrap()
+fn task_of(_dast: &DomainFile, lowered: &irs::lower::Lowered, instance: &Instance) -> Task {
+    ground(&lowered.ir, instance).unwrap()
 }
 
 fn run(task: &Task, algorithm: Algorithm, heuristic: Heuristic) -> Outcome {

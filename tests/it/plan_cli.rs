@@ -35,8 +35,16 @@ fn plan_members(
 ) {
     let problem = &task.lowered.problems[0];
     for instance in problem.instances.iter().filter(|i| i.goal.len() <= max_goals) {
-        let planned = plan_member(&task.domain_ast, &task.lowered.domain, &task.rules, instance, strategy, options)
-            .unwrap_or_else(|failure| panic!("{} {strategy:?}: {failure}", instance.member));
+        let planned = plan_member(
+            &task.domain_ast,
+            &task.lowered.domain,
+            &task.lowered.ir,
+            &task.lowered.rules,
+            instance,
+            strategy,
+            options,
+        )
+        .unwrap_or_else(|failure| panic!("{} {strategy:?}: {failure}", instance.member));
         let chained = planned.chained;
         assert_eq!(chained.end, End::Found, "{} {:?}: {:?}", instance.member, strategy, chained.phases);
         assert_eq!(planned.fallback, None, "{}", instance.member);
@@ -81,9 +89,9 @@ fn bfs_reproduces_the_reference_serving_plans() {
     let problem = &task.lowered.problems[0];
     let instance =
         problem.instances.iter().find(|i| i.member == "n=3,goal_at=dining,tray_at=counter").expect("member exists");
-    let ground_task = ground(&task.domain_ast, &task.lowered.domain, instance).unwrap();
+    let ground_task = ground(&task.lowered.ir, instance).unwrap();
     let texts = |strategy| {
-        let decision = decide::decide(&task.rules, &task.domain_ast, &task.lowered.domain, instance, strategy);
+        let decision = decide::decide(&task.lowered.rules, &task.lowered.ir, instance, strategy);
         let chained = chain(&ground_task, instance, &decision.psi, &decision.avoided(), &bfs()).unwrap();
         chained.plan.iter().map(|s| s.text()).collect::<Vec<_>>()
     };

@@ -66,7 +66,7 @@ proptest! {
     fn searches_agree_with_shortest_paths((rooms, doors) in graph()) {
         let (dast, lowered) = lowered(rooms, &doors);
         let instance = &lowered.problems[0].instances[0];
-        let task = ground(&dast, &lowered.domain, instance).unwrap();
+        let task = ground(&lowered.ir, instance).unwrap();
         let expected = distances(rooms, &doors, 0)[rooms - 1];
         let runs = [
             (Algorithm::Bfs, Heuristic::Blind, true),
@@ -101,7 +101,7 @@ proptest! {
         let via = via % rooms;
         let (dast, lowered) = lowered(rooms, &doors);
         let instance = &lowered.problems[0].instances[0];
-        let task = ground(&dast, &lowered.domain, instance).unwrap();
+        let task = ground(&lowered.ir, instance).unwrap();
         let at = |room: usize| Literal { positive: true, pred: "at".into(), args: vec![format!("r{room}")] };
         let sub_goal = |kind, room: usize| SubGoal {
             kind,
