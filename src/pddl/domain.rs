@@ -2,7 +2,7 @@
 
 use super::common::Cx;
 use super::sexp::Sexp;
-use crate::lower::types::ROOT_TYPE;
+use crate::ir::types::ROOT_TYPE;
 use crate::numeric::VALUE_TYPE;
 use crate::source::Span;
 use crate::syntax::ast::{
