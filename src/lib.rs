@@ -4,11 +4,17 @@
 //! problems `.irsp`, rules `.irs`) plus the planner that uses them. Data flows one way:
 //!
 //! ```text
-//!  source ─► syntax ─► AST ─► lower ─► kg::KnowledgeGraph ─┬─► check ─► diagnostics
-//!                 │                 │                       └─► (learn: a later stage)
-//!                 │                 └─► decide ─► plan ─► cpg (the counterfactual dataset)
+//!  source ─► syntax ─► AST ─► lower ─► Lowered ─┬─► check ─► diagnostics
+//!                 │                             ├─► kg::build ─► kg::KnowledgeGraph
+//!                 │                             └─► decide ─► plan ─► cpg (the counterfactual dataset)
 //!                 └─► fmt ─► canonical text (re-parsed and compared before it is returned)
 //! ```
+//!
+//! The modules are layered, and a module uses only the layers below its own: at the bottom
+//! `source` and [`model`] (ground atoms, instances, scene types, plan steps, which every stage
+//! shares and none owns), then `diag` (depending on `source` only), the stages, and at the top
+//! [`registry`] (every stage's diagnostic codes) and the binary's `cli`. docs/dev/architecture.md,
+//! section "Layers", lists every module's layer; a test reads that list and every `crate::` path.
 //!
 //! Architecture invariants (docs/dev/architecture.md): parsing never panics and never fails
 //! outright; every diagnostic has a stable code and a doc entry; the library does no terminal IO;

@@ -700,18 +700,10 @@ fn registry_codes_are_unique_well_formed_and_documented() {
 #[test]
 fn every_rust_file_starts_with_a_module_doc_line() {
     let mut offenders = Vec::new();
-    let mut stack = vec![root().join("src"), root().join("tests")];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|ext| ext == "rs") {
-                let text = std::fs::read_to_string(&path).unwrap();
-                if !text.starts_with("//!") {
-                    offenders.push(path.strip_prefix(root()).unwrap().display().to_string());
-                }
-            }
+    for path in crate::common::rust_files(&[root().join("src"), root().join("tests")]) {
+        let text = std::fs::read_to_string(&path).unwrap();
+        if !text.starts_with("//!") {
+            offenders.push(path.strip_prefix(root()).unwrap().display().to_string());
         }
     }
     offenders.sort();

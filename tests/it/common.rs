@@ -1,12 +1,32 @@
 //! Helpers shared by the test modules: the bundled tasks, domains given as text, and the small
 //! rooms domain.
 
+use std::path::PathBuf;
+
 use irs::driver::task::{load_task, Request, Task};
 use irs::lower::{lower_unit, Lowered, Unit};
 use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 
 use crate::cli::root;
+
+/// Every `.rs` file under `dirs`, recursively, sorted.
+pub fn rust_files(dirs: &[PathBuf]) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut stack: Vec<PathBuf> = dirs.to_vec();
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|ext| ext == "rs") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
 
 /// A robot moving between rooms through doors: the smallest domain with a real search.
 pub const ROOMS: &str = "domain rooms
