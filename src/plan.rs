@@ -4,6 +4,7 @@ pub mod chain;
 pub mod effort;
 pub mod ground;
 pub mod member;
+pub mod report;
 pub mod search;
 pub mod validate;
 

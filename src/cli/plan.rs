@@ -1,17 +1,15 @@
-//! `irsc plan DOMAIN PROBLEM`: decide the auxiliary objects, chain Ψ, print the validated plan.
+//! `irsc plan DOMAIN PROBLEM`: parse the arguments, plan with [`irs::plan::report::plan`], print
+//! the report.
 
 use std::path::PathBuf;
 
 use clap::ValueEnum;
-use serde_json::{json, Value};
 
 use irs::decide::Strategy;
-use irs::driver::task::{Request, Task};
-use irs::plan::chain::{self, End};
-use irs::plan::effort::{self, Breakdown, EffortError};
-use irs::plan::member::{self, PlanError, Planned};
-use irs::plan::search::{Algorithm, Options};
-use irs::plan::validate::{cost_text, plan_text};
+use irs::driver::task::Request;
+use irs::plan::chain::End;
+use irs::plan::member::PlanError;
+use irs::plan::report;
 use irs::plan::Step;
 
 use crate::cli::search::SearchArgs;
@@ -80,208 +78,56 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         StrategyArg::Never => Strategy::Never,
         StrategyArg::Always => Strategy::Always,
     };
-    let planned =
-        member::plan_member(&task.domain_ast, &task.lowered.domain, &task.rules, instance, strategy, &options)
-            .map_err(|failure| match failure {
-                PlanError::Ground(failure) => {
-                    error(&format!("cannot plan for `{}`: {failure}", task.member_name()));
-                    ExitStatus::Findings
-                }
-                PlanError::Internal(message) => {
-                    error(&format!("internal error: {message} (member `{}`); please report this", task.member_name()));
-                    ExitStatus::Error
-                }
-            })?;
-    let chained = &planned.chained;
-    if chained.end == End::Found {
-        if let Some(path) = &args.plan_out {
-            // A results folder that does not exist yet is made, as `-o DIR` elsewhere does.
-            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-                std::fs::create_dir_all(parent).map_err(|failure| {
-                    error(&format!("cannot create `{}`: {failure}", parent.display()));
-                    ExitStatus::Error
-                })?;
-            }
-            let steps: Vec<Step> = chained.plan.iter().map(|step| task.output_step(step)).collect();
-            let text = plan_text(&steps, chained.cost, planned.unit_cost);
-            irs::driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
-                error(&failure.to_string());
+    let member_name = task.member_name();
+    let rename = |step: &Step| task.output_step(step);
+    let planning = report::plan(&report::Request {
+        domain_ast: &task.domain_ast,
+        domain: &task.lowered.domain,
+        rules: &task.rules,
+        instance,
+        strategy,
+        options: &options,
+        domain_name: &task.domain_ast.name.name,
+        problem_name: task.lowered.problems.first().map(|p| p.name.as_str()),
+        member_name: &member_name,
+        rename: &rename,
+    })
+    .map_err(|failure| match failure {
+        PlanError::Ground(failure) => {
+            error(&format!("cannot plan for `{member_name}`: {failure}"));
+            ExitStatus::Findings
+        }
+        PlanError::Internal(message) => {
+            error(&format!("internal error: {message} (member `{member_name}`); please report this"));
+            ExitStatus::Error
+        }
+    })?;
+    if let (Some(path), Some(text)) = (&args.plan_out, planning.ipc_text()) {
+        // A results folder that does not exist yet is made, as `-o DIR` elsewhere does.
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(|failure| {
+                error(&format!("cannot create `{}`: {failure}", parent.display()));
                 ExitStatus::Error
             })?;
         }
+        irs::driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
+            error(&failure.to_string());
+            ExitStatus::Error
+        })?;
     }
-    let effort = (chained.end == End::Found).then(|| effort::breakdown(instance, &chained.plan));
-    let report = Report { task: &task, options: &options, planned: &planned, effort: effort.as_ref() };
     match ctx.format {
-        Format::Human => out(&report.human())?,
-        Format::Json => out(&format!("{}\n", report.json()))?,
+        Format::Human => out(&planning.human())?,
+        Format::Json => {
+            let json = planning.report.to_json().map_err(|failure| {
+                error(&format!("internal error: cannot serialise the plan report: {failure}"));
+                ExitStatus::Error
+            })?;
+            out(&format!("{json}\n"))?;
+        }
     }
-    Ok(match chained.end {
+    Ok(match planning.report.outcome {
         End::Found => ExitStatus::Clean,
         End::Unsolvable => ExitStatus::NoPlan,
         End::Budget => ExitStatus::Budget,
     })
-}
-
-/// Everything `irsc plan` reports, rendered for people or as JSON.
-struct Report<'a> {
-    task: &'a Task,
-    options: &'a Options,
-    planned: &'a Planned,
-    effort: Option<&'a Result<Breakdown, effort::EffortError>>,
-}
-
-impl Report<'_> {
-    fn human(&self) -> String {
-        let mut text = self.planned.decision.text();
-        if let Some(goal) = &self.planned.fallback {
-            text.push_str(&format!(
-                "fallback: the sub-goal `{goal}` cannot be reached, so the plain goal was planned instead\n"
-            ));
-        }
-        let chained = &self.planned.chained;
-        match chained.end {
-            End::Found => {
-                text.push_str(&format!(
-                    "plan for {}: {} steps, cost {}\n",
-                    self.task.member_name(),
-                    chained.plan.len(),
-                    cost_text(chained.cost)
-                ));
-                let mut number = 0;
-                let several = chained.phases.len() > 1;
-                for phase in &chained.phases {
-                    if several {
-                        text.push_str(&format!("  {}:\n", phase_title(phase)));
-                    }
-                    for step in &phase.plan {
-                        number += 1;
-                        let share = match self.effort {
-                            Some(Ok(breakdown)) => breakdown
-                                .steps
-                                .get(number - 1)
-                                .map(|c| format!("  effort +{}", effort_text(c.cost)))
-                                .unwrap_or_default(),
-                            _ => String::new(),
-                        };
-                        let line = format!("  {number:>4}. {:<40}{share}", self.task.output_step(step).text());
-                        text.push_str(line.trim_end());
-                        text.push('\n');
-                    }
-                }
-            }
-            End::Unsolvable => {
-                let at = chained.phases.last().map(phase_title).unwrap_or_default();
-                text.push_str(&format!("no plan for {}: {at} is unreachable\n", self.task.member_name()));
-            }
-            End::Budget => {
-                let at = chained.phases.last().map(phase_title).unwrap_or_default();
-                text.push_str(&format!(
-                    "no plan for {} within the budget (stopped in {at})\n",
-                    self.task.member_name()
-                ));
-            }
-        }
-        match self.effort {
-            Some(Ok(breakdown)) => {
-                text.push_str(&format!("effort (reference): {}\n", effort_text(breakdown.total)));
-            }
-            // A problem without a scene (any PDDL problem) has nothing to measure; saying so on
-            // every run would only be noise.
-            Some(Err(EffortError::NoScene)) => {}
-            Some(Err(failure)) => text.push_str(&format!("effort (reference): not defined ({failure})\n")),
-            None => {}
-        }
-        let stats = &chained.stats;
-        text.push_str(&format!(
-            "search: {}; {} expanded, {} generated, {:.3} s\n",
-            self.search_name(),
-            stats.expanded,
-            stats.generated,
-            stats.seconds
-        ));
-        text
-    }
-
-    fn search_name(&self) -> String {
-        match self.options.algorithm {
-            Algorithm::Bfs => "bfs".to_string(),
-            other => format!("{} with {}", other.as_str(), self.options.heuristic.as_str()),
-        }
-    }
-
-    fn json(&self) -> Value {
-        let chained = &self.planned.chained;
-        let decision: Vec<Value> = self
-            .planned
-            .decision
-            .objects
-            .iter()
-            .map(|object| {
-                json!({
-                    "auxiliary": object.auxiliary,
-                    "object": object.object,
-                    "use": object.used,
-                    "rule": object.rule,
-                    "file": object.file,
-                    "confidence": object.confidence,
-                    "support": object.support,
-                    "provenance": object.provenance,
-                    "conditions": object.conditions.iter().map(|c| json!({"text": c.text, "held": c.held})).collect::<Vec<_>>(),
-                    "reason": object.reason,
-                })
-            })
-            .collect();
-        let effort = match self.effort {
-            Some(Ok(breakdown)) => json!(breakdown.total),
-            _ => Value::Null,
-        };
-        json!({
-            "outcome": chained.end.as_str(),
-            "domain": self.task.domain_ast.name.name,
-            "problem": self.task.lowered.problems.first().map(|p| p.name.clone()),
-            "member": self.task.member_name(),
-            "strategy": self.planned.decision.strategy.as_str(),
-            "decision": decision,
-            "psi": self.planned.decision.psi.iter().map(|g| g.text.clone()).collect::<Vec<_>>(),
-            "fallback": self.planned.fallback,
-            "phases": chained.phases.iter().map(|phase| phase_json(self.task, phase)).collect::<Vec<_>>(),
-            "plan": chained.plan.iter().map(|step| self.task.output_step(step).text()).collect::<Vec<_>>(),
-            "cost": (chained.end == End::Found).then_some(chained.cost),
-            "effort": {"reference": effort},
-            "search": {
-                "algorithm": self.options.algorithm.as_str(),
-                "heuristic": self.options.heuristic.as_str(),
-                "expanded": chained.stats.expanded,
-                "generated": chained.stats.generated,
-                "seconds": chained.stats.seconds,
-            },
-        })
-    }
-}
-
-fn phase_title(phase: &chain::Phase) -> String {
-    match &phase.object {
-        Some(object) => format!("{} `{object}`", phase.kind.as_str()),
-        None => phase.kind.as_str().to_string(),
-    }
-}
-
-fn phase_json(task: &Task, phase: &chain::Phase) -> Value {
-    json!({
-        "kind": phase.kind.as_str(),
-        "object": phase.object,
-        "goal": phase.goal,
-        "actions": phase.actions,
-        "outcome": phase.end.as_str(),
-        "plan": phase.plan.iter().map(|step| task.output_step(step).text()).collect::<Vec<_>>(),
-        "cost": (phase.end == End::Found).then_some(phase.cost),
-        "expanded": phase.stats.expanded,
-        "generated": phase.stats.generated,
-    })
-}
-
-/// An effort with three decimals, the precision of the scene coordinates' derived distances.
-fn effort_text(value: f64) -> String {
-    format!("{value:.3}")
 }

@@ -15,14 +15,18 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+use serde::{Deserialize, Serialize};
+
 use crate::decide::{GroundCond, SubGoal, SubGoalKind};
 use crate::lower::family::{GroundAtom, Instance};
 use crate::plan::ground::{self, Formula, Task};
 use crate::plan::search::{self, Options, Outcome, Stats};
 use crate::plan::Step;
 
-/// How a phase, or the whole chain, ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How a phase, or the whole chain, ended; serialised as `found`, `unsolvable` or `budget`
+/// (plan reports and dataset rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum End {
     Found,
     /// The phase's sub-goal is unreachable from the state it starts in with its actions.

@@ -19,6 +19,8 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
 use std::time::{Duration, Instant};
 
+use serde::{Deserialize, Serialize};
+
 use crate::plan::ground::{apply_into, Task};
 use crate::plan::Step;
 use relaxed::{Combine, Relaxed};
@@ -37,14 +39,18 @@ fn bucket_starts(counts: &[u32]) -> (Vec<u32>, u32) {
     (starts, total)
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A search algorithm; serialised as `--search` spells it (plan reports and dataset rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Algorithm {
     Bfs,
     Astar,
     Gbfs,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A heuristic; serialised as `--heuristic` spells it (plan reports and dataset rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Heuristic {
     /// 0 everywhere (A* becomes uniform-cost search; admissible).
     Blind,

@@ -9,7 +9,7 @@ use irs::plan::member::plan_member;
 use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::validate::{parse_plan, validate};
 
-use crate::cli::{root, Sandbox};
+use crate::cli::{root, run_in, Sandbox};
 use crate::common::{bundled, ROOMS};
 
 const TASKS: &[(&str, &str)] = &[("serving", "tray"), ("pouring", "pitcher"), ("handover", "panda_gripper")];
@@ -305,24 +305,209 @@ fn irs_falls_back_to_the_plain_goal_when_a_sub_goal_is_unreachable() {
     assert!(always.stdout.contains("prepare `c1` is unreachable"), "{}", always.stdout);
 }
 
-/// Same inputs, same output: the plan file byte for byte, and the JSON report but for the search
-/// time.
+/// The report without what docs/reference/cli.md allows to differ between two runs:
+/// `search.seconds` and anything under a `timing` key, at any depth.
+fn without_run_dependent(mut value: serde_json::Value) -> serde_json::Value {
+    fn strip(value: &mut serde_json::Value) {
+        match value {
+            serde_json::Value::Object(map) => {
+                map.remove("timing");
+                map.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(items) => items.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    strip(&mut value);
+    let seconds = value.get_mut("search").and_then(|s| s.as_object_mut()).and_then(|s| s.remove("seconds"));
+    assert!(seconds.is_some_and(|s| s.is_number()), "no `search.seconds` in {value}");
+    value
+}
+
+/// Same inputs, same output: the plan file byte for byte, and the JSON report but for the fields
+/// the documentation names as run-dependent (search time, `timing`), for a plan found with an
+/// auxiliary object, an IRS decision with a rule, and a run out of budget.
 #[test]
 fn plan_output_is_deterministic() {
     let sandbox = Sandbox::new("plan-determinism");
-    let run = |out: &str| {
-        let args =
-            ["plan", "--scenario", "n=4,goal_at=kitchen,tray_at=kitchen", "--search", "gbfs", "--format", "json"];
-        let run = sandbox.run(&[&args[..], &["--plan-out", out]].concat());
-        assert_eq!(run.code, 0, "{}", run.stderr);
-        let mut value = json_of(&run.stdout);
-        value["search"]["seconds"] = serde_json::json!(0);
-        (value.to_string(), sandbox.read(out))
+    let run = |extra: &[&str], out: &str| {
+        let args = ["plan", "--search", "gbfs", "--format", "json", "--plan-out", out];
+        let run = sandbox.run(&[&args[..], extra].concat());
+        assert!(run.code == 0 || run.code == 4, "{}", run.stderr);
+        let plan = if run.code == 0 { sandbox.read(out) } else { String::new() };
+        (without_run_dependent(json_of(&run.stdout)), plan)
     };
-    let (first_json, first_plan) = run("a.plan");
-    let (second_json, second_plan) = run("b.plan");
-    assert_eq!(first_json, second_json);
-    assert_eq!(first_plan, second_plan);
+    for extra in [
+        &["--scenario", "n=4,goal_at=kitchen,tray_at=kitchen"][..],
+        &["--scenario", "n=3,goal_at=dining,tray_at=counter", "--strategy", "always"][..],
+        &["--scenario", "n=5,goal_at=dining,tray_at=counter", "--budget-nodes", "5"][..],
+    ] {
+        let (first_json, first_plan) = run(extra, "a.plan");
+        let (second_json, second_plan) = run(extra, "b.plan");
+        assert_eq!(first_json, second_json, "{extra:?}");
+        assert_eq!(first_plan, second_plan, "{extra:?}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The report's JSON Schema (docs/reference/plan-report.schema.json)
+// ---------------------------------------------------------------------------------------------
+
+/// The committed schema, compiled as draft 2020-12.
+struct Schema {
+    schemas: boon::Schemas,
+    index: boon::SchemaIndex,
+}
+
+impl Schema {
+    fn load() -> Schema {
+        let path = root().join("docs/reference/plan-report.schema.json");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(value["$schema"], "https://json-schema.org/draft/2020-12/schema");
+        let mut schemas = boon::Schemas::new();
+        let mut compiler = boon::Compiler::new();
+        compiler.set_default_draft(boon::Draft::V2020_12);
+        let url = "file:///plan-report.schema.json";
+        compiler.add_resource(url, value).unwrap();
+        let index = compiler.compile(url, &mut schemas).unwrap_or_else(|e| panic!("{e:#}"));
+        Schema { schemas, index }
+    }
+
+    /// `Err` with the validator's explanation when `value` is not a plan report.
+    fn check(&self, value: &serde_json::Value) -> Result<(), String> {
+        self.schemas.validate(value, self.index).map_err(|e| format!("{e:#}"))
+    }
+}
+
+/// `irsc plan --format json` run in the repository, as a user runs it there.
+fn plan_json(args: &[&str]) -> (i32, serde_json::Value) {
+    let run = run_in(&root(), &[&["plan", "--format", "json"][..], args].concat(), &[]);
+    assert!([0, 3, 4].contains(&run.code), "{args:?}: exit {}: {}", run.code, run.stderr);
+    (run.code, json_of(&run.stdout))
+}
+
+/// The real output for every bundled member under every strategy validates against the schema
+/// (greedy search keeps the debug build's run short; the report's shape does not depend on it).
+#[test]
+fn plan_json_of_every_bundled_member_and_strategy_matches_the_schema() {
+    let schema = Schema::load();
+    let mut runs: Vec<Vec<String>> = Vec::new();
+    for (name, _) in TASKS {
+        let task = bundled(name);
+        for instance in &task.lowered.problems[0].instances {
+            for strategy in ["irs", "never", "always"] {
+                runs.push(
+                    [
+                        format!("domains/{name}/domain.irsd"),
+                        format!("domains/{name}/{name}.irsp"),
+                        "--scenario".into(),
+                        instance.member.clone(),
+                        "--strategy".into(),
+                        strategy.into(),
+                        "--search".into(),
+                        "gbfs".into(),
+                    ]
+                    .into(),
+                );
+            }
+        }
+    }
+    assert_eq!(runs.len(), (45 + 165 + 15) * 3);
+    let threads = std::thread::available_parallelism().map_or(2, usize::from).clamp(2, 4);
+    let chunk = runs.len().div_ceil(threads);
+    let checked = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for part in runs.chunks(chunk) {
+            let (schema, checked) = (&schema, &checked);
+            scope.spawn(move || {
+                for args in part {
+                    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+                    let (code, value) = plan_json(&args);
+                    assert_eq!(code, 0, "{args:?}");
+                    assert_eq!(value["member"], args[3], "{args:?}");
+                    schema.check(&value).unwrap_or_else(|e| panic!("{args:?}: {e}\n{value}"));
+                    checked.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                }
+            });
+        }
+    });
+    assert_eq!(checked.into_inner(), runs.len());
+}
+
+/// Reports that are not found plans validate too: proved unsolvable, out of budget, the IRS
+/// fallback, a PDDL task (no scene, so no effort) and A* with a heuristic.
+#[test]
+fn plan_json_of_failed_searches_and_pddl_tasks_matches_the_schema() {
+    let schema = Schema::load();
+    let sandbox = Sandbox::new("plan-schema");
+    sandbox.write("rooms/domain.irsd", ROOMS);
+    sandbox.write("rooms/locked.irsp", rooms_problem("init door(r1, r2)\ninit door(r2, r1)\n"));
+    sandbox.write("carts/domain.irsd", CARTS);
+    sandbox.write("carts/p.irsp", "problem p for carts\nobject box: thing\nobject c1: cart\ngoal here(box)\n");
+    sandbox.write("rules/carts.irs", "rules r for carts\nrule always_cart: use cart\n  when goal here(_)\n");
+    sandbox.write("domain.pddl", LIFT_DOMAIN).write("p0.pddl", LIFT_PROBLEM);
+    let cases: &[(&[&str], i32, &str)] = &[
+        (&["rooms/domain.irsd", "rooms/locked.irsp"], 3, "unsolvable"),
+        (&["--scenario", "n=5,goal_at=dining,tray_at=counter", "--budget-nodes", "3"], 4, "budget"),
+        (&["carts/domain.irsd", "carts/p.irsp"], 0, "found"),
+        (&["carts/domain.irsd", "carts/p.irsp", "--strategy", "always"], 3, "unsolvable"),
+        (&["domain.pddl", "p0.pddl"], 0, "found"),
+        (&["--search", "astar", "--heuristic", "hadd"], 0, "found"),
+    ];
+    for (args, code, outcome) in cases {
+        let run = sandbox.run(&[&["plan", "--format", "json"][..], args].concat());
+        assert_eq!(run.code, *code, "{args:?}: {}", run.stderr);
+        let value = json_of(&run.stdout);
+        assert_eq!(value["outcome"], *outcome, "{args:?}");
+        schema.check(&value).unwrap_or_else(|e| panic!("{args:?}: {e}\n{value}"));
+    }
+}
+
+/// The object at `path` (keys, and indexes into arrays) inside `value`.
+fn object_at<'v>(
+    value: &'v mut serde_json::Value,
+    path: &[&str],
+) -> &'v mut serde_json::Map<String, serde_json::Value> {
+    let mut at = value;
+    for step in path {
+        at = match step.parse::<usize>() {
+            Ok(index) => &mut at[index],
+            Err(_) => &mut at[*step],
+        };
+    }
+    at.as_object_mut().unwrap_or_else(|| panic!("no object at {path:?}"))
+}
+
+/// The schema holds the stable keys to their names: a real report with any of them removed or
+/// renamed fails to validate, and so does one with a key the schema does not know.
+#[test]
+fn the_schema_rejects_a_report_without_a_stable_key() {
+    let schema = Schema::load();
+    let (_, report) = plan_json(&["--scenario", "n=3,goal_at=dining,tray_at=counter"]);
+    schema.check(&report).unwrap();
+    assert!(report["decision"][0]["rule"].is_string(), "{report}");
+    // Each stable key as (path to its object, key).
+    let stable: &[(&[&str], &str)] = &[
+        (&[], "outcome"),
+        (&["decision", "0"], "use"),
+        (&["decision", "0"], "rule"),
+        (&[], "psi"),
+        (&[], "plan"),
+        (&[], "cost"),
+        (&["effort"], "reference"),
+    ];
+    for (path, key) in stable {
+        let mut removed = report.clone();
+        let held = object_at(&mut removed, path).remove(*key).unwrap_or_else(|| panic!("no `{key}` at {path:?}"));
+        assert!(schema.check(&removed).is_err(), "`{key}` removed at {path:?} still validates");
+        let mut renamed = removed.clone();
+        object_at(&mut renamed, path).insert(format!("{key}s"), held);
+        assert!(schema.check(&renamed).is_err(), "`{key}` renamed at {path:?} still validates");
+    }
+    let mut wrong = report.clone();
+    wrong["outcome"] = serde_json::json!("solved");
+    assert!(schema.check(&wrong).is_err(), "an unknown outcome validates");
 }
 
 /// A PDDL lift whose floors are named as elevators names its cars (`car0-0`): a `-` before a

@@ -1,0 +1,380 @@
+//! The plan report: everything `irsc plan` prints about one member, as a library value.
+//!
+//! ```text
+//!  Request ─► plan_member ─► effort::breakdown (found plans) ─► Planning ─┬─ .report: PlanReport ─► JSON
+//!                                                                         └─ .human() ─────────────► text
+//! ```
+//!
+//! `irsc plan --format json` prints [`PlanReport`] serialised, and nothing else;
+//! docs/reference/plan-report.schema.json is its JSON Schema. The keys scripts read (`outcome`,
+//! `decision[].use`, `decision[].rule`, `psi`, `plan`, `cost`, `effort.reference`) are stable:
+//! later versions add keys, never remove or rename one. Every field of every report type is
+//! declared in alphabetical order, so the JSON's keys come out sorted, as the reference promises.
+
+use std::sync::Arc;
+
+use serde::Serialize;
+
+use crate::decide::{ObjectDecision, Strategy, SubGoalKind};
+use crate::lower::family::Instance;
+use crate::lower::Domain;
+use crate::plan::chain::{End, Phase};
+use crate::plan::effort::{self, Breakdown, EffortError};
+use crate::plan::member::{self, PlanError, Planned};
+use crate::plan::search::{Algorithm, Heuristic, Options};
+use crate::plan::validate::{cost_text, plan_text};
+use crate::plan::Step;
+use crate::source::SourceFile;
+use crate::syntax::ast;
+
+/// What to plan, and the names the report gives it.
+pub struct Request<'a> {
+    pub domain_ast: &'a ast::DomainFile,
+    pub domain: &'a Domain,
+    pub rules: &'a [(Arc<SourceFile>, ast::RuleFile)],
+    pub instance: &'a Instance,
+    pub strategy: Strategy,
+    pub options: &'a Options,
+    /// The domain's, the problem's and the member's names as the input spells them.
+    pub domain_name: &'a str,
+    pub problem_name: Option<&'a str>,
+    pub member_name: &'a str,
+    /// A step in the input's own names: PDDL inputs print the files' spelling (the planner's
+    /// names are lowercased and mapped), so that VAL and Fast Downward read the plans.
+    pub rename: &'a dyn Fn(&Step) -> Step,
+}
+
+/// A planned member with everything its report is made of.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Planning {
+    pub planned: Planned,
+    /// The reference effort of the plan found (`None` without a plan).
+    pub effort: Option<Result<Breakdown, EffortError>>,
+    /// The whole plan in the input's own names.
+    pub steps: Vec<Step>,
+    pub report: PlanReport,
+}
+
+/// The JSON `irsc plan --format json` prints (docs/reference/cli.md lists the keys).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlanReport {
+    /// The plan's cost, `None` unless found.
+    pub cost: Option<f64>,
+    pub decision: Vec<DecisionReport>,
+    pub domain: String,
+    pub effort: EffortReport,
+    /// The sub-goal IRS could not reach and fell back from to the plain goal.
+    pub fallback: Option<String>,
+    /// The parameter values, or the problem's name for a problem without parameters.
+    pub member: String,
+    pub outcome: End,
+    pub phases: Vec<PhaseReport>,
+    /// The whole plan, one `(action arg ...)` a step; empty unless found.
+    pub plan: Vec<String>,
+    pub problem: Option<String>,
+    /// The sub-goals Ψ as text, in order.
+    pub psi: Vec<String>,
+    pub search: SearchReport,
+    pub strategy: Strategy,
+}
+
+/// The verdict on one auxiliary object and why.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DecisionReport {
+    pub auxiliary: String,
+    pub conditions: Vec<ConditionReport>,
+    pub confidence: Option<f64>,
+    pub file: Option<String>,
+    pub object: String,
+    pub provenance: Option<ProvenanceReport>,
+    pub reason: String,
+    pub rule: Option<String>,
+    pub support: Option<u64>,
+    #[serde(rename = "use")]
+    pub used: bool,
+}
+
+/// One top-level conjunct of the deciding rule's condition.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConditionReport {
+    pub held: bool,
+    pub text: String,
+}
+
+/// The deciding rule's `source` clause.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ProvenanceReport {
+    pub dataset: Option<String>,
+    pub learner: String,
+    pub seed: Option<u64>,
+}
+
+/// One sub-problem of the chain.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PhaseReport {
+    /// The action subset, `None` for every action.
+    pub actions: Option<Vec<String>>,
+    pub cost: Option<f64>,
+    pub expanded: u64,
+    pub generated: u64,
+    pub goal: String,
+    pub kind: SubGoalKind,
+    pub object: Option<String>,
+    pub outcome: End,
+    pub plan: Vec<String>,
+}
+
+/// The plan's effort measures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EffortReport {
+    /// The reference effort; `None` without a plan or without a scene (PDDL problems).
+    pub reference: Option<f64>,
+}
+
+/// The search, its statistics summed over the phases.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SearchReport {
+    pub algorithm: Algorithm,
+    pub expanded: u64,
+    pub generated: u64,
+    pub heuristic: Heuristic,
+    /// Wall-clock time: with any `timing` key, the only thing that differs between two runs.
+    pub seconds: f64,
+}
+
+/// Plans the member (see [`member::plan_member`]), measures the effort of a plan found and builds
+/// its report.
+pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
+    let planned = member::plan_member(
+        request.domain_ast,
+        request.domain,
+        request.rules,
+        request.instance,
+        request.strategy,
+        request.options,
+    )?;
+    let chained = &planned.chained;
+    let found = chained.end == End::Found;
+    let effort = found.then(|| effort::breakdown(request.instance, &chained.plan));
+    let rename = request.rename;
+    let texts = |plan: &[Step]| plan.iter().map(|step| rename(step).text()).collect::<Vec<_>>();
+    let steps: Vec<Step> = chained.plan.iter().map(rename).collect();
+    let report = PlanReport {
+        cost: found.then_some(chained.cost),
+        decision: planned.decision.objects.iter().map(decision_report).collect(),
+        domain: request.domain_name.to_string(),
+        effort: EffortReport { reference: effort.as_ref().and_then(|e| e.as_ref().ok()).map(|b| b.total) },
+        fallback: planned.fallback.clone(),
+        member: request.member_name.to_string(),
+        outcome: chained.end,
+        phases: chained
+            .phases
+            .iter()
+            .map(|phase| PhaseReport {
+                actions: phase.actions.clone(),
+                cost: (phase.end == End::Found).then_some(phase.cost),
+                expanded: phase.stats.expanded,
+                generated: phase.stats.generated,
+                goal: phase.goal.clone(),
+                kind: phase.kind,
+                object: phase.object.clone(),
+                outcome: phase.end,
+                plan: texts(&phase.plan),
+            })
+            .collect(),
+        plan: steps.iter().map(Step::text).collect(),
+        problem: request.problem_name.map(str::to_string),
+        psi: planned.decision.psi.iter().map(|goal| goal.text.clone()).collect(),
+        search: SearchReport {
+            algorithm: request.options.algorithm,
+            expanded: chained.stats.expanded,
+            generated: chained.stats.generated,
+            heuristic: request.options.heuristic,
+            seconds: chained.stats.seconds,
+        },
+        strategy: planned.decision.strategy,
+    };
+    Ok(Planning { planned, effort, steps, report })
+}
+
+fn decision_report(object: &ObjectDecision) -> DecisionReport {
+    DecisionReport {
+        auxiliary: object.auxiliary.clone(),
+        conditions: object.conditions.iter().map(|c| ConditionReport { held: c.held, text: c.text.clone() }).collect(),
+        confidence: object.confidence,
+        file: object.file.clone(),
+        object: object.object.clone(),
+        provenance: object.provenance.as_ref().map(|p| ProvenanceReport {
+            dataset: p.dataset.clone(),
+            learner: p.learner.clone(),
+            seed: p.seed,
+        }),
+        reason: object.reason.clone(),
+        rule: object.rule.clone(),
+        support: object.support,
+        used: object.used,
+    }
+}
+
+impl PlanReport {
+    /// The report as one line of JSON, what `irsc plan --format json` prints before its newline.
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
+    }
+
+    /// `bfs`, or the algorithm with its heuristic: `astar with hmax`.
+    fn search_name(&self) -> String {
+        match self.search.algorithm {
+            Algorithm::Bfs => "bfs".to_string(),
+            other => format!("{} with {}", other.as_str(), self.search.heuristic.as_str()),
+        }
+    }
+}
+
+impl Planning {
+    /// The plan in the IPC format VAL reads, for `--plan-out` (`None` without a plan).
+    pub fn ipc_text(&self) -> Option<String> {
+        let chained = &self.planned.chained;
+        (chained.end == End::Found).then(|| plan_text(&self.steps, chained.cost, self.planned.unit_cost))
+    }
+
+    /// The report for people: the decision with its explanation, the plan with each step's share
+    /// of the effort (grouped by phase when there are several), the effort and the search.
+    pub fn human(&self) -> String {
+        let report = &self.report;
+        let mut text = self.planned.decision.text();
+        if let Some(goal) = &report.fallback {
+            text.push_str(&format!(
+                "fallback: the sub-goal `{goal}` cannot be reached, so the plain goal was planned instead\n"
+            ));
+        }
+        let chained = &self.planned.chained;
+        match chained.end {
+            End::Found => {
+                text.push_str(&format!(
+                    "plan for {}: {} steps, cost {}\n",
+                    report.member,
+                    report.plan.len(),
+                    cost_text(chained.cost)
+                ));
+                let mut number = 0;
+                let several = report.phases.len() > 1;
+                for (phase, phase_report) in chained.phases.iter().zip(&report.phases) {
+                    if several {
+                        text.push_str(&format!("  {}:\n", phase_title(phase)));
+                    }
+                    for step in &phase_report.plan {
+                        number += 1;
+                        let share = match &self.effort {
+                            Some(Ok(breakdown)) => breakdown
+                                .steps
+                                .get(number - 1)
+                                .map(|c| format!("  effort +{}", effort_text(c.cost)))
+                                .unwrap_or_default(),
+                            _ => String::new(),
+                        };
+                        let line = format!("  {number:>4}. {step:<40}{share}");
+                        text.push_str(line.trim_end());
+                        text.push('\n');
+                    }
+                }
+            }
+            End::Unsolvable => {
+                let at = chained.phases.last().map(phase_title).unwrap_or_default();
+                text.push_str(&format!("no plan for {}: {at} is unreachable\n", report.member));
+            }
+            End::Budget => {
+                let at = chained.phases.last().map(phase_title).unwrap_or_default();
+                text.push_str(&format!("no plan for {} within the budget (stopped in {at})\n", report.member));
+            }
+        }
+        match &self.effort {
+            Some(Ok(breakdown)) => {
+                text.push_str(&format!("effort (reference): {}\n", effort_text(breakdown.total)));
+            }
+            // A problem without a scene (any PDDL problem) has nothing to measure; saying so on
+            // every run would only be noise.
+            Some(Err(EffortError::NoScene)) | None => {}
+            Some(Err(failure)) => text.push_str(&format!("effort (reference): not defined ({failure})\n")),
+        }
+        let search = &report.search;
+        text.push_str(&format!(
+            "search: {}; {} expanded, {} generated, {:.3} s\n",
+            report.search_name(),
+            search.expanded,
+            search.generated,
+            search.seconds
+        ));
+        text
+    }
+}
+
+fn phase_title(phase: &Phase) -> String {
+    match &phase.object {
+        Some(object) => format!("{} `{object}`", phase.kind.as_str()),
+        None => phase.kind.as_str().to_string(),
+    }
+}
+
+/// An effort with three decimals, the precision of the scene coordinates' derived distances.
+fn effort_text(value: f64) -> String {
+    format!("{value:.3}")
+}
+
+#[cfg(test)]
+mod tests {
+    use serde_json::Value;
+
+    use super::*;
+
+    #[test]
+    fn report_keys_are_sorted_at_every_depth() {
+        let report = PlanReport {
+            cost: Some(2.0),
+            decision: vec![DecisionReport {
+                auxiliary: "tray".into(),
+                conditions: vec![ConditionReport { held: true, text: "goal on(g, _)".into() }],
+                confidence: Some(0.5),
+                file: Some("rules/serving.irs".into()),
+                object: "tray".into(),
+                provenance: Some(ProvenanceReport { dataset: Some("d".into()), learner: "hand".into(), seed: Some(0) }),
+                reason: "r".into(),
+                rule: Some("far".into()),
+                support: Some(3),
+                used: true,
+            }],
+            domain: "serving".into(),
+            effort: EffortReport { reference: Some(1.5) },
+            fallback: None,
+            member: "n=1".into(),
+            outcome: End::Found,
+            phases: vec![PhaseReport {
+                actions: None,
+                cost: Some(2.0),
+                expanded: 1,
+                generated: 2,
+                goal: "on(g, obj0)".into(),
+                kind: SubGoalKind::Goal,
+                object: None,
+                outcome: End::Found,
+                plan: vec!["(pick r obj0)".into()],
+            }],
+            plan: vec!["(pick r obj0)".into()],
+            problem: Some("serving".into()),
+            psi: vec!["on(g, obj0)".into()],
+            search: SearchReport {
+                algorithm: Algorithm::Bfs,
+                expanded: 1,
+                generated: 2,
+                heuristic: Heuristic::Blind,
+                seconds: 0.0,
+            },
+            strategy: Strategy::Irs,
+        };
+        // The serialiser keeps declaration order and serde_json's own map sorts its keys, so
+        // the text equals its re-print through a map exactly when every object's keys are sorted.
+        let text = report.to_json().unwrap();
+        let sorted = serde_json::to_string(&serde_json::from_str::<Value>(&text).unwrap()).unwrap();
+        assert_eq!(text, sorted);
+    }
+}
