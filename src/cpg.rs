@@ -13,6 +13,7 @@
 pub mod codes;
 pub mod export;
 pub mod features;
+pub mod job;
 pub mod row;
 pub mod run;
 pub mod store;

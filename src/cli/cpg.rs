@@ -1,9 +1,8 @@
-//! `irsc cpg`: generate the counterfactual dataset, and `export` and `merge` dataset files.
+//! `irsc cpg`: generate the counterfactual dataset (arguments parsed into an
+//! [`irs::cpg::job::Job`], run by the library), and `export` and `merge` dataset files.
 
-use std::collections::BTreeMap;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::path::PathBuf;
 
 use clap::builder::PossibleValuesParser;
 use clap::ValueEnum;
@@ -11,13 +10,13 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
 use irs::cpg::export::{self, Format as ExportFormat};
-use irs::cpg::run::{self, GenerateError, Inputs, RowError, Settings};
-use irs::cpg::store::{self, Appender, Existing, StoreError};
-use irs::driver::task::{self, Request};
+use irs::cpg::job::{self, Event, Job, JobError, Shard, Summary};
+use irs::cpg::run::{RowError, Settings};
+use irs::cpg::store::{self, Existing, StoreError};
 use irs::plan::member::PlanError;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{err, error, findings, finish, load_task, out, usage, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, findings, finish, load_failure, out, usage, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -149,18 +148,6 @@ fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
     }
 }
 
-/// `I/N` with 1 ≤ I ≤ N.
-fn parse_shard(text: &str) -> Result<(u64, u64), String> {
-    let bad = || format!("`--shard {text}` is not I/N with 1 <= I <= N");
-    let (index, count) = text.split_once('/').ok_or_else(bad)?;
-    let index: u64 = index.trim().parse().map_err(|_| bad())?;
-    let count: u64 = count.trim().parse().map_err(|_| bad())?;
-    if index == 0 || count == 0 || index > count {
-        return Err(bad());
-    }
-    Ok((index, count))
-}
-
 fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatus> {
     let plain = |message: &str| {
         error(message);
@@ -175,7 +162,7 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
             "use `--effort reference`, the reference implementation's effort formulas on the symbolic plans",
         ));
     }
-    let shard = args.shard.as_deref().map(parse_shard).transpose().map_err(|m| {
+    let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose().map_err(|m| {
         usage(&m, "`--shard 2/8` is the second of eight shards: every eighth scenario from the second on")
     })?;
     let search = args.search.options()?;
@@ -190,173 +177,66 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
             ))
         }
     };
-
-    // Each family is loaded on its own, with no rules: `never` and `always` do not consult them.
-    let mut tasks = Vec::new();
-    for family in &args.families {
-        let request = Request {
-            files: Some((domain.clone(), family.clone())),
-            rules: Vec::new(),
-            scenario: None,
-            no_rules: true,
-        };
-        tasks.push(load_task(ctx, &request)?);
-    }
-    let mut names: BTreeMap<&str, &Path> = BTreeMap::new();
-    let mut families = Vec::new();
-    let mut selected = Vec::new();
-    for (task, path) in tasks.iter().zip(&args.families) {
-        let Some(problem) = task.lowered.problems.first() else {
-            return Err(plain(&format!("`{}` is not a problem file", path.display())));
-        };
-        if problem.members > problem.instances.len() {
-            return Err(usage(
-                &format!(
-                    "family `{}` has {} members, more than the {} `irsc cpg` takes",
-                    problem.name,
-                    problem.members,
-                    problem.instances.len()
-                ),
-                "split its parameter space into several problem files and pass them all",
-            ));
-        }
-        if let Some(first) = names.insert(&problem.name, path) {
-            return Err(usage(
-                &format!("`{}` and `{}` both define problem `{}`", first.display(), path.display(), problem.name),
-                "row ids are `<problem>/<member>`, so every family needs its own problem name",
-            ));
-        }
-        let matching = task::matching_members(problem, args.scenario.as_deref()).unwrap_or_default();
-        families.push(problem);
-        selected.push(matching);
-    }
-    if args.scenario.is_some() && selected.iter().all(Vec::is_empty) {
-        let message = tasks
-            .first()
-            .and_then(|t| t.lowered.problems.first())
-            .and_then(|p| task::matching_members(p, args.scenario.as_deref()).err())
-            .unwrap_or_else(|| "no member matches `--scenario`".into());
-        return Err(usage(&message, "`--scenario` names parameter values: `n=3,goal_at=dining`"));
-    }
-    let Some(first) = tasks.first() else {
-        return Err(plain("`irsc cpg` needs at least one FAMILY"));
-    };
-    let inputs = Inputs { domain_ast: &first.domain_ast, domain: &first.lowered.domain };
-
-    let mut scenarios = run::scenarios(&families);
-    let mut offset = 0;
-    let mut keep = Vec::new();
-    for (family, wanted) in families.iter().zip(&selected) {
-        keep.extend(wanted.iter().map(|i| offset + i));
-        offset += family.instances.len();
-    }
-    scenarios.retain(|s| usize::try_from(s.seq).is_ok_and(|seq| keep.binary_search(&seq).is_ok()));
-    if let Some((index, count)) = shard {
-        scenarios = run::shard(&scenarios, index, count);
-    }
-
     let existing = match (args.resume, args.force) {
         (true, _) => Existing::Resume,
         (false, true) => Existing::Overwrite,
         (false, false) => Existing::Refuse,
     };
-    let mut appender = Appender::open(&output, existing).map_err(|f| store_failure(ctx, f))?;
-    let settings = Settings { search, seed: args.seed };
-    // A resumed file must be this run's: the same settings, and a prefix of its scenarios in its
-    // order (rows are written strictly in order), which other families, another family order,
-    // `--shard` or `--scenario`, or a repeated row would all break. Anything else would mix two
-    // datasets in one file.
-    let current = settings.text();
-    for (index, kept) in appender.kept.iter().enumerate() {
-        if kept.settings != current {
-            return Err(usage(
-                &format!(
-                    "line {} of `{}` was computed with other settings: {}",
-                    kept.line,
-                    output.display(),
-                    kept.settings
-                ),
-                &format!(
-                    "this run uses {current}; resume with the options of the run that wrote the file, or use `--force`"
-                ),
-            ));
-        }
-        let expected = scenarios.get(index);
-        if expected.map_or(true, |s| s.id() != kept.id || s.seq != kept.seq) {
-            let wanted =
-                expected.map_or_else(|| "no further row".to_string(), |s| format!("row `{}` ({})", s.id(), s.seq));
-            return Err(usage(
-                &format!(
-                    "row `{}` ({}) on line {} of `{}` is not where this run puts its rows: it expects {wanted}",
-                    kept.id,
-                    kept.seq,
-                    kept.line,
-                    output.display()
-                ),
-                "resume with the DOMAIN, FAMILY files in the same order, `--shard` and `--scenario` of the run that wrote the file",
-            ));
-        }
-    }
-    if appender.repaired > 0 {
-        let bytes = appender.repaired;
-        appender.repair().map_err(|f| store_failure(ctx, f))?;
-        err(&format!(
-            "note: cut off a torn last line ({bytes} bytes) from `{}`; its row is computed again\n",
-            output.display()
-        ));
-    }
-    let todo: Vec<_> = scenarios.iter().filter(|s| !appender.done.contains(&s.id())).copied().collect();
-    let skipped = scenarios.len() - todo.len();
-
-    let progress = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} rows {elapsed}, eta {eta} {wide_msg}") {
-            bar.set_style(style);
-        }
-        bar
-    } else {
-        ProgressBar::hidden()
+    let job = Job {
+        domain,
+        families: args.families,
+        output,
+        scenario: args.scenario,
+        shard,
+        existing,
+        settings: Settings { search, seed: args.seed },
+        jobs,
     };
-    let start = Instant::now();
-    // The summary and the exit status describe the whole file, rows kept by `--resume` included.
-    let mut summary = Summary::default();
-    for kept in &appender.kept {
-        summary.count(&kept.task, kept.label, [kept.outcomes[0].as_str(), kept.outcomes[1].as_str()]);
-    }
-    summary.written = 0;
-    let result = run::generate(inputs, &todo, &settings, jobs, |row| {
-        appender.append(&row)?;
-        summary.add(&row);
-        progress.set_message(row.id);
-        progress.inc(1);
-        Ok::<(), StoreError>(())
+
+    let mut progress = ProgressBar::hidden();
+    let result = job::run(&job, |event| match event {
+        Event::Repaired { bytes } => err(&format!(
+            "note: cut off a torn last line ({bytes} bytes) from `{}`; its row is computed again\n",
+            job.output.display()
+        )),
+        Event::Started { todo } => {
+            if std::io::stderr().is_terminal() {
+                progress = ProgressBar::with_draw_target(Some(todo as u64), ProgressDrawTarget::stderr());
+                if let Ok(style) =
+                    ProgressStyle::with_template("{bar:30} {pos}/{len} rows {elapsed}, eta {eta} {wide_msg}")
+                {
+                    progress.set_style(style);
+                }
+            }
+        }
+        Event::Row(row) => {
+            progress.set_message(row.id.clone());
+            progress.inc(1);
+        }
     });
     progress.finish_and_clear();
-    let seconds = start.elapsed().as_secs_f64();
-    if let Err(failure) = appender.sync() {
-        return Err(store_failure(ctx, failure));
-    }
-    match result {
-        Ok(()) => {}
-        Err(GenerateError::Sink(failure)) => return Err(store_failure(ctx, failure)),
-        Err(GenerateError::Pool(message)) => return Err(plain(&format!("cannot start the worker threads: {message}"))),
-        Err(GenerateError::Row(failure)) => {
+    let summary = match result {
+        Ok(summary) => summary,
+        Err(JobError::Load(failure)) => return Err(load_failure(ctx, failure)),
+        Err(JobError::Usage { message, help }) => return Err(usage(&message, &help)),
+        Err(failure @ (JobError::Input(_) | JobError::Pool(_))) => return Err(plain(&failure.to_string())),
+        Err(JobError::Store(failure)) => return Err(store_failure(ctx, failure)),
+        Err(JobError::Row { error: failure, before }) => {
             error(&failure.to_string());
             if let RowError::NotFinite { .. } = failure {
                 err("help: a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies\n");
             }
             err(&format!(
-                "note: the {} rows before it are in `{}`; `--resume` continues from there\n",
-                appender.kept.len() + summary.written,
-                output.display()
+                "note: the {before} rows before it are in `{}`; `--resume` continues from there\n",
+                job.output.display()
             ));
             return Err(match failure {
                 RowError::Plan { error: PlanError::Internal(_), .. } => ExitStatus::Error,
                 RowError::Plan { .. } | RowError::Effort { .. } | RowError::NotFinite { .. } => ExitStatus::Findings,
             });
         }
-    }
-    summary.print(ctx, &output, skipped, seconds)?;
+    };
+    print_summary(ctx, &summary)?;
     Ok(if summary.budget > 0 {
         ExitStatus::Budget
     } else if summary.unsolvable > 0 {
@@ -366,73 +246,35 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     })
 }
 
-/// What the output file holds at the end of a run.
-#[derive(Debug, Default)]
-struct Summary {
-    /// Rows this run wrote.
-    written: usize,
-    /// Task → (rows, positives), over the whole file.
-    tasks: BTreeMap<String, (usize, usize)>,
-    unlabelled: usize,
-    unsolvable: usize,
-    budget: usize,
-}
-
-impl Summary {
-    fn add(&mut self, row: &irs::cpg::row::Row) {
-        self.count(&row.task, row.label, [row.outcome_without.as_str(), row.outcome_with.as_str()]);
-    }
-
-    fn count(&mut self, task: &str, label: Option<u8>, outcomes: [&str; 2]) {
-        self.written += 1;
-        let entry = self.tasks.entry(task.to_string()).or_default();
-        entry.0 += 1;
-        entry.1 += usize::from(label == Some(1));
-        if label.is_none() {
-            self.unlabelled += 1;
+/// The summary of a run: `irsc cpg --format json` prints it serialised.
+fn print_summary(ctx: &Ctx, summary: &Summary) -> Result<(), ExitStatus> {
+    match ctx.format {
+        Format::Json => {
+            let json = serde_json::to_string(summary).map_err(|failure| {
+                error(&format!("internal error: cannot serialise the summary: {failure}"));
+                ExitStatus::Error
+            })?;
+            out(&format!("{json}\n"))
         }
-        if outcomes.contains(&"budget") {
-            self.budget += 1;
-        } else if outcomes.contains(&"unsolvable") {
-            self.unsolvable += 1;
-        }
-    }
-
-    fn print(&self, ctx: &Ctx, output: &Path, skipped: usize, seconds: f64) -> Result<(), ExitStatus> {
-        match ctx.format {
-            Format::Json => {
-                let tasks: serde_json::Map<String, serde_json::Value> = self
-                    .tasks
-                    .iter()
-                    .map(|(task, (rows, positives))| (task.clone(), json!({"rows": rows, "positives": positives})))
-                    .collect();
-                let value = json!({
-                    "output": output.display().to_string(),
-                    "rows": self.written,
-                    "skipped": skipped,
-                    "tasks": tasks,
-                    "unlabelled": self.unlabelled,
-                    "seconds": seconds,
-                });
-                out(&format!("{value}\n"))
+        Format::Human => {
+            let mut text = format!("wrote {} rows to `{}` in {:.2} s", summary.rows, summary.output, summary.seconds);
+            if summary.skipped > 0 {
+                text.push_str(&format!(" ({} already there)", summary.skipped));
             }
-            Format::Human => {
-                let mut text = format!("wrote {} rows to `{}` in {seconds:.2} s", self.written, output.display());
-                if skipped > 0 {
-                    text.push_str(&format!(" ({skipped} already there)"));
-                }
-                text.push('\n');
-                for (task, (rows, positives)) in &self.tasks {
-                    text.push_str(&format!("  {task}: {rows} rows, {positives} use the auxiliary objects (label 1)\n"));
-                }
-                if self.unlabelled > 0 {
-                    text.push_str(&format!(
-                        "  {} rows have no label: a plan was not found ({} out of budget, {} unsolvable)\n",
-                        self.unlabelled, self.budget, self.unsolvable
-                    ));
-                }
-                out(&text)
+            text.push('\n');
+            for (task, count) in &summary.tasks {
+                text.push_str(&format!(
+                    "  {task}: {} rows, {} use the auxiliary objects (label 1)\n",
+                    count.rows, count.positives
+                ));
             }
+            if summary.unlabelled > 0 {
+                text.push_str(&format!(
+                    "  {} rows have no label: a plan was not found ({} out of budget, {} unsolvable)\n",
+                    summary.unlabelled, summary.budget, summary.unsolvable
+                ));
+            }
+            out(&text)
         }
     }
 }

@@ -10,6 +10,9 @@ use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use crate::plan::chain::End;
+use crate::plan::search::{Algorithm, Heuristic};
+
 /// The schema version written in every row; bumped when a field changes meaning.
 pub const VERSION: u32 = 1;
 
@@ -41,8 +44,8 @@ pub struct Row {
     /// ones derived from the knowledge graph (see [`crate::cpg::features`]).
     pub features: Ordered<Feature>,
     /// `found`, `unsolvable` or `budget`, for the plan without and with the auxiliary objects.
-    pub outcome_without: String,
-    pub outcome_with: String,
+    pub outcome_without: End,
+    pub outcome_with: End,
     /// The plans, one `(action arg ...)` per step; empty when no plan was found.
     pub plan_without: Vec<String>,
     pub plan_with: Vec<String>,
@@ -59,11 +62,11 @@ pub struct Row {
     #[serde(deserialize_with = "Option::deserialize")]
     pub label: Option<u8>,
     /// `reference` (the reference implementation's formulas) or `trajectory`.
-    pub effort_kind: String,
+    pub effort_kind: EffortKind,
     /// The search both plans were found with (`bfs`, `astar`, `gbfs`) and its heuristic
     /// (`blind` for `bfs`).
-    pub search: String,
-    pub heuristic: String,
+    pub search: Algorithm,
+    pub heuristic: Heuristic,
     /// The search budget of each plan: expanded nodes and seconds (`None`: unlimited). A time
     /// budget makes outcomes depend on the machine and its load, so a row records it.
     #[serde(deserialize_with = "Option::deserialize")]
@@ -171,31 +174,72 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for Ordered<V> {
     }
 }
 
-/// The settings a row is computed with, in one line: a resumed run must use the same ones.
-pub fn settings_text(
-    effort_kind: &str,
-    search: &str,
-    heuristic: &str,
-    budget_nodes: Option<u64>,
-    budget_seconds: Option<f64>,
-    seed: u64,
-) -> String {
-    let nodes = budget_nodes.map_or_else(|| "none".into(), |n| n.to_string());
-    let seconds = budget_seconds.map_or_else(|| "none".into(), |t| format!("{t} s"));
-    format!("effort {effort_kind}, search {search} with {heuristic}, node budget {nodes}, time budget {seconds}, seed {seed}")
+/// How a row's efforts are measured; the JSON text is the name `--effort` spells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EffortKind {
+    /// The reference implementation's formulas on the symbolic plan.
+    Reference,
+    /// Measured on the motion planner's trajectories.
+    Trajectory,
+}
+
+impl EffortKind {
+    /// `reference` or `trajectory`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EffortKind::Reference => "reference",
+            EffortKind::Trajectory => "trajectory",
+        }
+    }
+}
+
+/// The settings a row is computed with: a resumed run must use the same ones, compared as
+/// values. Its text (for messages) is one line:
+/// `effort reference, search bfs with blind, node budget none, time budget none, seed 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RowSettings {
+    pub effort_kind: EffortKind,
+    pub search: Algorithm,
+    pub heuristic: Heuristic,
+    pub budget_nodes: Option<u64>,
+    pub budget_seconds: Option<f64>,
+    pub seed: u64,
+}
+
+impl fmt::Display for RowSettings {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "effort {}, search {} with {}, node budget ",
+            self.effort_kind.as_str(),
+            self.search.as_str(),
+            self.heuristic.as_str()
+        )?;
+        match self.budget_nodes {
+            Some(nodes) => write!(f, "{nodes}")?,
+            None => f.write_str("none")?,
+        }
+        f.write_str(", time budget ")?;
+        match self.budget_seconds {
+            Some(seconds) => write!(f, "{seconds} s")?,
+            None => f.write_str("none")?,
+        }
+        write!(f, ", seed {}", self.seed)
+    }
 }
 
 impl Row {
-    /// The settings the row was computed with (see [`settings_text`]).
-    pub fn settings(&self) -> String {
-        settings_text(
-            &self.effort_kind,
-            &self.search,
-            &self.heuristic,
-            self.budget_nodes,
-            self.budget_seconds,
-            self.seed,
-        )
+    /// The settings the row was computed with.
+    pub fn settings(&self) -> RowSettings {
+        RowSettings {
+            effort_kind: self.effort_kind,
+            search: self.search,
+            heuristic: self.heuristic,
+            budget_nodes: self.budget_nodes,
+            budget_seconds: self.budget_seconds,
+            seed: self.seed,
+        }
     }
 
     /// The row as one line of JSON, without the newline.
@@ -206,5 +250,46 @@ impl Row {
     /// Reads one line written by [`Row::to_line`].
     pub fn from_line(line: &str) -> Result<Row, serde_json::Error> {
         serde_json::from_str(line)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_text_names_every_setting() {
+        // The defaults of `irsc cpg`: breadth-first search, no budgets, seed 0.
+        let defaults = crate::cpg::run::Settings { search: Default::default(), seed: 0 };
+        let mut settings = defaults.recorded();
+        assert_eq!(
+            settings.to_string(),
+            "effort reference, search bfs with blind, node budget none, time budget none, seed 0"
+        );
+        settings = RowSettings {
+            search: Algorithm::Astar,
+            heuristic: Heuristic::Hmax,
+            budget_nodes: Some(500),
+            budget_seconds: Some(2.5),
+            seed: 7,
+            ..settings
+        };
+        assert_eq!(
+            settings.to_string(),
+            "effort reference, search astar with hmax, node budget 500, time budget 2.5 s, seed 7"
+        );
+    }
+
+    #[test]
+    fn vocabularies_are_written_as_today_and_unknown_words_are_refused() {
+        fn json(value: impl Serialize) -> String {
+            serde_json::to_string(&value).unwrap()
+        }
+        assert_eq!(json(End::Unsolvable), "\"unsolvable\"");
+        assert_eq!(json(EffortKind::Trajectory), "\"trajectory\"");
+        assert_eq!(json(Algorithm::Gbfs), "\"gbfs\"");
+        assert_eq!(json(Heuristic::Hff), "\"hff\"");
+        assert!(serde_json::from_str::<End>("\"solved\"").is_err());
+        assert!(serde_json::from_str::<Algorithm>("\"dfs\"").is_err());
     }
 }

@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 use crate::cpg::features::features;
-use crate::cpg::row::{Feature, Ordered, Row, VERSION};
+use crate::cpg::row::{EffortKind, Feature, Ordered, Row, RowSettings, VERSION};
 use crate::decide::Strategy;
 use crate::lower::family::Instance;
 use crate::lower::problem::ProblemInfo;
@@ -67,16 +67,16 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// The settings as rows record them (see [`crate::cpg::row::settings_text`]).
-    pub fn text(&self) -> String {
-        crate::cpg::row::settings_text(
-            "reference",
-            self.search.algorithm.as_str(),
-            self.search.heuristic.as_str(),
-            self.search.budget_nodes,
-            self.search.budget_time.map(|t| t.as_secs_f64()),
-            self.seed,
-        )
+    /// The settings as rows record them.
+    pub fn recorded(&self) -> RowSettings {
+        RowSettings {
+            effort_kind: EffortKind::Reference,
+            search: self.search.algorithm,
+            heuristic: self.search.heuristic,
+            budget_nodes: self.search.budget_nodes,
+            budget_seconds: self.search.budget_time.map(|t| t.as_secs_f64()),
+            seed: self.seed,
+        }
     }
 }
 
@@ -159,6 +159,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         return Err(not_finite(&format!("feature `{name}`")));
     }
     let steps = |planned: &Planned| planned.chained.plan.iter().map(|step| step.text()).collect();
+    let recorded = settings.recorded();
     Ok(Row {
         id: id.clone(),
         seq: scenario.seq,
@@ -173,20 +174,20 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
             .iter()
             .map(|literal| if literal.positive { literal.atom.text() } else { format!("not {}", literal.atom.text()) })
             .collect(),
-        outcome_without: without.chained.end.as_str().to_string(),
-        outcome_with: with.chained.end.as_str().to_string(),
+        outcome_without: without.chained.end,
+        outcome_with: with.chained.end,
         plan_without: steps(&without),
         plan_with: steps(&with),
         effort_without,
         effort_with,
         ite,
         label: ite.map(|ite| u8::from(ite < 0.0)),
-        effort_kind: "reference".into(),
-        search: settings.search.algorithm.as_str().into(),
-        heuristic: settings.search.heuristic.as_str().into(),
-        budget_nodes: settings.search.budget_nodes,
-        budget_seconds: settings.search.budget_time.map(|t| t.as_secs_f64()),
-        seed: settings.seed,
+        effort_kind: recorded.effort_kind,
+        search: recorded.search,
+        heuristic: recorded.heuristic,
+        budget_nodes: recorded.budget_nodes,
+        budget_seconds: recorded.budget_seconds,
+        seed: recorded.seed,
         version: VERSION,
     })
 }

@@ -12,8 +12,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::cpg::codes;
-use crate::cpg::row::{Row, VERSION};
+use crate::cpg::row::{Row, RowSettings, VERSION};
 use crate::diag::Diag;
+use crate::plan::chain::End;
 use crate::source::{SourceFile, Span};
 
 /// Why a dataset file could not be opened, read or written.
@@ -62,10 +63,11 @@ pub struct Kept {
     pub id: String,
     pub seq: u64,
     pub task: String,
-    /// `effort_kind`, `search`, `heuristic`, budgets and `seed`, as text.
-    pub settings: String,
+    /// `effort_kind`, `search`, `heuristic`, budgets and `seed`.
+    pub settings: RowSettings,
     pub label: Option<u8>,
-    pub outcomes: [String; 2],
+    /// Without and with the auxiliary objects.
+    pub outcomes: [End; 2],
     /// The line it is on (1-based), for messages.
     pub line: usize,
 }
@@ -78,7 +80,7 @@ impl Kept {
             task: row.task.clone(),
             settings: row.settings(),
             label: row.label,
-            outcomes: [row.outcome_without.clone(), row.outcome_with.clone()],
+            outcomes: [row.outcome_without, row.outcome_with],
             line,
         }
     }

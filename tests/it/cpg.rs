@@ -439,7 +439,7 @@ fn budget_exhausted_rows_have_no_label_and_exit_4() {
     assert_eq!(rows.len(), 9);
     assert!(rows
         .iter()
-        .all(|row| row.label.is_none() && row.outcome_without == "budget" && row.plan_without.is_empty()));
+        .all(|row| row.label.is_none() && row.outcome_without.as_str() == "budget" && row.plan_without.is_empty()));
 }
 
 /// A scenario whose goal cannot be reached gets a row without a label, and the run exits 3; a
@@ -627,4 +627,79 @@ fn shards_of_a_selection_and_family_size() {
         "{}",
         out.stderr
     );
+}
+
+/// The library's dataset job (what `irsc cpg` calls): its events in order, the committed rows'
+/// bytes, a resumed run that only counts, and settings compared as values — an equal time
+/// budget resumes, another one is refused with both settings in the message.
+#[test]
+fn the_dataset_job_runs_resumes_and_compares_settings_as_values() {
+    use irs::cpg::job::{self, Event, Job, JobError};
+    use irs::cpg::store::Existing;
+
+    let sandbox = Sandbox::new("cpg-job");
+    let dir = root().join("domains/serving");
+    let job = Job {
+        domain: dir.join("domain.irsd"),
+        families: vec![dir.join("serving.irsp")],
+        output: sandbox.path("j.jsonl"),
+        scenario: Some("n=1,goal_at=counter".into()),
+        shard: None,
+        existing: Existing::Refuse,
+        settings: Settings { search: Options::default(), seed: 0 },
+        jobs: 2,
+    };
+    let run_job = |job: &Job| {
+        let mut events = Vec::new();
+        let result = job::run(job, |event| {
+            events.push(match event {
+                Event::Repaired { bytes } => format!("repaired {bytes}"),
+                Event::Started { todo } => format!("started {todo}"),
+                Event::Row(row) => row.id.clone(),
+            })
+        });
+        (result, events)
+    };
+    let (summary, events) = run_job(&job);
+    let summary = summary.unwrap();
+    let wanted: Vec<Row> =
+        committed("serving").into_iter().filter(|r| r.id.starts_with("serving/n=1,goal_at=counter,")).collect();
+    assert_eq!(wanted.len(), 3);
+    let mut expected = vec!["started 3".to_string()];
+    expected.extend(wanted.iter().map(|r| r.id.clone()));
+    assert_eq!(events, expected);
+    let lines: String = wanted.iter().map(|r| format!("{}\n", r.to_line().unwrap())).collect();
+    assert_eq!(sandbox.read("j.jsonl"), lines);
+    assert_eq!((summary.rows, summary.skipped, summary.unlabelled), (3, 0, 0));
+    assert_eq!(summary.tasks["serving"].rows, 3);
+
+    let resumed = Job { existing: Existing::Resume, ..job.clone() };
+    let (summary, events) = run_job(&resumed);
+    let summary = summary.unwrap();
+    assert_eq!(events, ["started 0"]);
+    assert_eq!((summary.rows, summary.skipped, summary.tasks["serving"].rows), (0, 3, 3));
+
+    let timed = |seconds: f64, existing| {
+        let search = Options { budget_time: Some(Duration::from_secs_f64(seconds)), ..Options::default() };
+        Job {
+            output: sandbox.path("t.jsonl"),
+            scenario: Some("n=1,goal_at=counter,tray_at=counter".into()),
+            existing,
+            settings: Settings { search, seed: 0 },
+            ..job.clone()
+        }
+    };
+    run_job(&timed(2.5, Existing::Refuse)).0.unwrap();
+    let (summary, _) = run_job(&timed(2.5, Existing::Resume));
+    assert_eq!(summary.unwrap().skipped, 1);
+    match run_job(&timed(0.25, Existing::Resume)).0 {
+        Err(JobError::Usage { message, help }) => {
+            assert!(
+                message.contains("was computed with other settings") && message.contains("time budget 2.5 s"),
+                "{message}"
+            );
+            assert!(help.starts_with("this run uses ") && help.contains("time budget 0.25 s"), "{help}");
+        }
+        other => panic!("a resume with another time budget: {other:?}"),
+    }
 }

@@ -5,7 +5,9 @@
 use std::collections::BTreeSet;
 
 use irs::cpg::export::{entity, export, sanitise, ExportError, Exported, Format};
-use irs::cpg::row::{Feature, Ordered, Row};
+use irs::cpg::row::{EffortKind, Feature, Ordered, Row};
+use irs::plan::chain::End;
+use irs::plan::search::{Algorithm, Heuristic};
 
 use crate::cli::{root, Sandbox};
 
@@ -30,17 +32,17 @@ fn row(id: &str, task: &str, features: Vec<(String, Feature)>, efforts: Option<(
         init: Vec::new(),
         goal: Vec::new(),
         features: Ordered(features),
-        outcome_without: "found".to_string(),
-        outcome_with: if efforts.is_some() { "found" } else { "budget" }.to_string(),
+        outcome_without: End::Found,
+        outcome_with: if efforts.is_some() { End::Found } else { End::Budget },
         plan_without: Vec::new(),
         plan_with: Vec::new(),
         effort_without: efforts.map(|(without, _)| without),
         effort_with: efforts.map(|(_, with)| with),
         ite,
         label: ite.map(|ite| u8::from(ite < 0.0)),
-        effort_kind: "reference".to_string(),
-        search: "bfs".to_string(),
-        heuristic: "blind".to_string(),
+        effort_kind: EffortKind::Reference,
+        search: Algorithm::Bfs,
+        heuristic: Heuristic::Blind,
         budget_nodes: None,
         budget_seconds: None,
         seed: 0,
