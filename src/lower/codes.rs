@@ -190,10 +190,10 @@ pub static EXPRESSION_TYPE_ERROR: Code = Code {
     code: "E0302",
     name: "expression-type-error",
     severity: Severity::Error,
-    summary: "an expression of a problem file cannot be evaluated: wrong kind of value, field out of range, non-integer bound or division by zero",
-    why: "every member of a scenario family must evaluate to concrete objects, facts and poses",
-    example: "problem p for serving\nparam t in [(kitchen_counter, 1, 2)]\nobject x: item\ninit on(t.3, x)",
-    fix: "use a tuple field that exists, integer range bounds and numbers where arithmetic is done",
+    summary: "an expression of a problem file has the wrong kind of value: a name where a number or tuple is needed, a fraction where an integer is, or a number where a name is",
+    why: "every member of a scenario family must evaluate to concrete objects, facts and poses; arithmetic needs numbers, range bounds and indices integers, positions `(x, y, z)`, and objects, facts and bodies names",
+    example: "problem p for serving\nparam t in [(kitchen_counter, 1, 2)]\nobject cup{i}: item for i in 0..t.1 / 2",
+    fix: "use integer range bounds, numbers where arithmetic is done and names where objects are named",
 };
 
 pub static UNKNOWN_OBJECT: Code = Code {
@@ -226,14 +226,14 @@ pub static DUPLICATE_PARAMETER: Code = Code {
     fix: "remove or rename one of the parameters",
 };
 
-pub static INVALID_SCENE: Code = Code {
+pub static SHAPE_DIMENSION_MISMATCH: Code = Code {
     code: "E0306",
-    name: "invalid-scene",
+    name: "shape-dimension-mismatch",
     severity: Severity::Error,
-    summary: "a body or robot of the scene is malformed: wrong number of dimensions, unknown joint kind or link, or a body resting on an unknown body",
-    why: "the motion planner builds its collision and kinematic model from these declarations",
-    example: "problem p for serving\nrobot r\n  base planar at (0, 0, 0)\n  joint j: sliding parent base",
-    fix: "use the shapes, joint kinds and links the problem language documents",
+    summary: "a shape has the wrong number of dimensions for its kind",
+    why: "the motion planner builds its collision model from the shapes: a `box` has three sizes, a `cylinder` a radius and a height, a `sphere` a radius; a dimension too many or too few is usually a shape of another kind",
+    example: "problem p for serving\nbody mug: cylinder(0.04) at (0, 0, 0.8)",
+    fix: "problem p for serving\nbody mug: cylinder(0.04, 0.1) at (0, 0, 0.8)",
 };
 
 pub static UNKNOWN_ALIAS_TARGET: Code = Code {
@@ -276,6 +276,116 @@ pub static ALIAS_SHADOWS_NAME: Code = Code {
     fix: "choose an alias that no object or body of the member is called",
 };
 
+pub static TUPLE_INDEX_OUT_OF_RANGE: Code = Code {
+    code: "E0311",
+    name: "tuple-index-out-of-range",
+    severity: Severity::Error,
+    summary: "a tuple field `.k` or index `[i]` is past the end of the tuple",
+    why: "fields and indices are numbered from 0; a position the tuple does not have has no value, so the member cannot be built",
+    example: "problem p for serving\nparam t in [(kitchen_counter, 1, 2)]\nobject x: item\ninit on(t.3, x)",
+    fix: "use a position from 0 to the tuple's length minus 1, e.g. `t.0`",
+};
+
+pub static UNKNOWN_FUNCTION: Code = Code {
+    code: "E0312",
+    name: "unknown-function",
+    severity: Severity::Error,
+    summary: "an expression calls a function that is not built in",
+    why: "problem files have one built-in function, `len`; any other call has no meaning",
+    example: "problem p for serving\nparam t in [(1, 2)]\nobject x{i}: item for i in 0..size(t)",
+    fix: "use `len(t)`",
+};
+
+pub static FUNCTION_ARITY_MISMATCH: Code = Code {
+    code: "E0313",
+    name: "function-arity-mismatch",
+    severity: Severity::Error,
+    summary: "a built-in function is called with the wrong number of arguments",
+    why: "`len` takes exactly one tuple and counts its elements; with no or several arguments it is unclear what to count",
+    example: "problem p for serving\nparam t in [(1, 2)]\nobject x{i}: item for i in 0..len(t, t)",
+    fix: "pass one tuple: `len(t)`",
+};
+
+pub static DIVISION_BY_ZERO: Code = Code {
+    code: "E0314",
+    name: "division-by-zero",
+    severity: Severity::Error,
+    summary: "an expression of a problem file divides by zero",
+    why: "a quotient by zero has no value, so the position, bound or dimension it computes does not exist",
+    example: "problem p for serving\nparam k in 0..2\nbody mug: sphere(0.1 / k) at (0, 0, 0.8)",
+    fix: "make sure the divisor cannot be 0 for any member, e.g. `param k in 1..2`",
+};
+
+pub static RANGE_TOO_LARGE: Code = Code {
+    code: "E0315",
+    name: "range-too-large",
+    severity: Severity::Error,
+    summary: "a parameter range or comprehension expands to more values than irs enumerates",
+    why: "families and comprehensions are enumerated value by value; a range of more than 100,000 values is almost always a typo in a bound and would take too long to build",
+    example: "problem p for serving\nparam n in 1..1000000",
+    fix: "use a smaller range, e.g. `param n in 1..10`",
+};
+
+pub static UNKNOWN_SUPPORT_BODY: Code = Code {
+    code: "E0316",
+    name: "unknown-support-body",
+    severity: Severity::Error,
+    summary: "a body rests `on` a body the scene does not have",
+    why: "`on` names the body a body stands on, which the motion planner keeps it in contact with; a body that does not exist is usually a misspelt name",
+    example: "problem p for serving\nbody mug: cylinder(0.04, 0.1) at (0, 0, 0.8) on countr",
+    fix: "name a body of the scene, or correct the spelling",
+};
+
+pub static UNKNOWN_BASE_KIND: Code = Code {
+    code: "E0317",
+    name: "unknown-base-kind",
+    severity: Severity::Error,
+    summary: "a robot's base is neither `planar` nor `fixed`",
+    why: "the base kind says whether the motion planner may move the robot over the floor; another word has no meaning",
+    example: "problem p for serving\nrobot r\n  base mobile at (0, 0, 0)",
+    fix: "write `base planar at ...` or `base fixed at ...`",
+};
+
+pub static UNKNOWN_JOINT_KIND: Code = Code {
+    code: "E0318",
+    name: "unknown-joint-kind",
+    severity: Severity::Error,
+    summary: "a joint's kind is not `revolute`, `continuous`, `prismatic` or `fixed`",
+    why: "the joint kind says how the joint moves its child link, which forward kinematics needs; these are URDF's kinds, where the bundled chains come from",
+    example: "problem p for serving\nrobot r\n  base planar at (0, 0, 0)\n  joint j: sliding parent base",
+    fix: "use `prismatic` for a sliding joint",
+};
+
+pub static UNKNOWN_PARENT_LINK: Code = Code {
+    code: "E0319",
+    name: "unknown-parent-link",
+    severity: Severity::Error,
+    summary: "a joint's parent is neither `base` nor a joint declared before it",
+    why: "forward kinematics computes every link in one pass in declaration order, so a joint's parent link must come first; a later or unknown parent is usually an order mistake or a misspelling",
+    example: "problem p for serving\nrobot r\n  base planar at (0, 0, 0)\n  joint elbow: revolute parent shoulder\n  joint shoulder: revolute parent base",
+    fix: "declare the parent joint first, or correct the spelling",
+};
+
+pub static UNKNOWN_GRIPPER_LINK: Code = Code {
+    code: "E0320",
+    name: "unknown-gripper-link",
+    severity: Severity::Error,
+    summary: "a gripper sits on a link that is neither `base` nor a joint of the robot",
+    why: "a gripper's pose is its link's pose composed with its own origin; a link the robot does not have has no pose",
+    example: "problem p for serving\nrobot r\n  base planar at (0, 0, 0)\n  gripper hand on wrist",
+    fix: "name `base` or a joint of the robot, or correct the spelling",
+};
+
+pub static UNKNOWN_START_JOINT: Code = Code {
+    code: "E0321",
+    name: "unknown-start-joint",
+    severity: Severity::Error,
+    summary: "a robot's `start` line names a joint the robot does not have",
+    why: "the start configuration sets the listed joints and leaves the others at 0; a misspelt joint would leave the intended one at 0 silently",
+    example: "problem p for serving\nrobot r\n  base planar at (0, 0, 0)\n  joint j: revolute parent base\n  start k = 0.5",
+    fix: "name a joint of the robot, or correct the spelling",
+};
+
 /// Every code this stage can report.
 pub static ALL: &[&Code] = &[
     &UNKNOWN_TYPE,
@@ -300,11 +410,22 @@ pub static ALL: &[&Code] = &[
     &UNKNOWN_OBJECT,
     &DUPLICATE_OBJECT,
     &DUPLICATE_PARAMETER,
-    &INVALID_SCENE,
+    &SHAPE_DIMENSION_MISMATCH,
     &UNKNOWN_ALIAS_TARGET,
     &DUPLICATE_ALIAS,
     &SHARED_ALIAS,
     &ALIAS_SHADOWS_NAME,
+    &TUPLE_INDEX_OUT_OF_RANGE,
+    &UNKNOWN_FUNCTION,
+    &FUNCTION_ARITY_MISMATCH,
+    &DIVISION_BY_ZERO,
+    &RANGE_TOO_LARGE,
+    &UNKNOWN_SUPPORT_BODY,
+    &UNKNOWN_BASE_KIND,
+    &UNKNOWN_JOINT_KIND,
+    &UNKNOWN_PARENT_LINK,
+    &UNKNOWN_GRIPPER_LINK,
+    &UNKNOWN_START_JOINT,
 ];
 
 /// The message of [`ARITY_MISMATCH`]: ``takes 2 arguments, found 3``.

@@ -355,7 +355,7 @@ impl<'a> Family<'a> {
 
 fn too_large(file: &Arc<SourceFile>, span: Span) -> Diag {
     Diag::new(
-        &codes::EXPRESSION_TYPE_ERROR,
+        &codes::RANGE_TOO_LARGE,
         file,
         span,
         format!("range expands to more than {MAX_EXPANSION} values"),
@@ -411,8 +411,10 @@ impl Evaluator<'_> {
 
     fn eval_at(&self, expr: &Expr, depth: usize) -> Result<Value, EvalError> {
         if depth > MAX_DEPTH {
+            // The same limit as the parser's nesting bound (E0007), which normally stops such an
+            // expression first; this guard keeps evaluation's own recursion bounded regardless.
             return Err(EvalError::new(
-                &codes::EXPRESSION_TYPE_ERROR,
+                &crate::syntax::codes::NESTING_TOO_DEEP,
                 expr.span(),
                 "expression nested too deeply".to_string(),
                 "too deep to evaluate",
@@ -433,7 +435,7 @@ impl Evaluator<'_> {
                 let index = field.value as usize;
                 items.get(index).cloned().ok_or_else(|| {
                     let mut error = EvalError::new(
-                        &codes::EXPRESSION_TYPE_ERROR,
+                        &codes::TUPLE_INDEX_OUT_OF_RANGE,
                         *span,
                         format!("tuple field `.{index}` out of range"),
                         &format!("the tuple has {} field{}", items.len(), if items.len() == 1 { "" } else { "s" }),
@@ -447,7 +449,7 @@ impl Evaluator<'_> {
                 let position = self.int_at(index, depth + 1)?;
                 usize::try_from(position).ok().and_then(|p| items.get(p)).cloned().ok_or_else(|| {
                     EvalError::new(
-                        &codes::EXPRESSION_TYPE_ERROR,
+                        &codes::TUPLE_INDEX_OUT_OF_RANGE,
                         *span,
                         format!("index `{position}` out of range"),
                         &format!("the tuple has {} element{}", items.len(), if items.len() == 1 { "" } else { "s" }),
@@ -457,7 +459,7 @@ impl Evaluator<'_> {
             Expr::Call(function, args, span) => {
                 if function.name != "len" {
                     let mut error = EvalError::new(
-                        &codes::EXPRESSION_TYPE_ERROR,
+                        &codes::UNKNOWN_FUNCTION,
                         function.span,
                         format!("unknown function `{}`", function.name),
                         "not a built-in function",
@@ -467,7 +469,7 @@ impl Evaluator<'_> {
                 }
                 let [arg] = args.as_slice() else {
                     return Err(EvalError::new(
-                        &codes::EXPRESSION_TYPE_ERROR,
+                        &codes::FUNCTION_ARITY_MISMATCH,
                         *span,
                         format!("`len` takes 1 argument, found {}", args.len()),
                         "wrong number of arguments",
@@ -494,7 +496,7 @@ impl Evaluator<'_> {
                             BinOp::Sub => Ok(Value::Num(a - b)),
                             BinOp::Mul => Ok(Value::Num(a * b)),
                             BinOp::Div if b == 0.0 => Err(EvalError::new(
-                                &codes::EXPRESSION_TYPE_ERROR,
+                                &codes::DIVISION_BY_ZERO,
                                 *span,
                                 "division by zero".to_string(),
                                 "the divisor is 0",
@@ -747,7 +749,7 @@ impl<'b> Builder<'b> {
         for (span, body, on) in unknown_on {
             let help = did_you_mean(&on, names.iter().map(String::as_str)).map(|n| format!("did you mean `{n}`?"));
             let mut diag = Diag::new(
-                &codes::INVALID_SCENE,
+                &codes::UNKNOWN_SUPPORT_BODY,
                 self.file,
                 span,
                 format!("body `{body}` rests on unknown body `{on}`"),
@@ -1112,7 +1114,7 @@ impl<'b> Builder<'b> {
                 ShapeKind::Sphere => "sphere",
             };
             self.diags.push(Diag::new(
-                &codes::INVALID_SCENE,
+                &codes::SHAPE_DIMENSION_MISMATCH,
                 self.file,
                 shape.span,
                 format!(
@@ -1172,7 +1174,7 @@ impl<'b> Builder<'b> {
     fn robot(&mut self, decl: &RobotDecl) {
         let evaluator = self.evaluator();
         let mut errors: Vec<EvalError> = Vec::new();
-        let mut scene: Vec<(Span, String)> = Vec::new();
+        let mut scene: Vec<(&'static Code, Span, String)> = Vec::new();
         let mut shapes: Vec<(usize, &AstShape)> = Vec::new();
         let mut robot = Robot {
             name: decl.name.name.clone(),
@@ -1197,6 +1199,7 @@ impl<'b> Builder<'b> {
                         "fixed" => BaseKind::Fixed,
                         other => {
                             scene.push((
+                                &codes::UNKNOWN_BASE_KIND,
                                 kind.span,
                                 format!("unknown base kind `{other}`; expected `planar` or `fixed`"),
                             ));
@@ -1219,6 +1222,7 @@ impl<'b> Builder<'b> {
                         "fixed" => JointKind::Fixed,
                         other => {
                             scene.push((
+                                &codes::UNKNOWN_JOINT_KIND,
                                 joint.kind.span,
                                 format!("unknown joint kind `{other}`; expected `revolute`, `continuous`, `prismatic` or `fixed`"),
                             ));
@@ -1227,6 +1231,7 @@ impl<'b> Builder<'b> {
                     };
                     if !links.contains(&joint.parent.name) {
                         scene.push((
+                            &codes::UNKNOWN_PARENT_LINK,
                             joint.parent.span,
                             format!("unknown parent link `{}` of joint `{}`", joint.parent.name, joint.name.name),
                         ));
@@ -1258,7 +1263,11 @@ impl<'b> Builder<'b> {
                 }
                 RobotClause::Gripper { name, link, at, rpy, .. } => {
                     if !links.contains(&link.name) {
-                        scene.push((link.span, format!("unknown link `{}` for gripper `{}`", link.name, name.name)));
+                        scene.push((
+                            &codes::UNKNOWN_GRIPPER_LINK,
+                            link.span,
+                            format!("unknown link `{}` for gripper `{}`", link.name, name.name),
+                        ));
                     }
                     robot.grippers.push(Gripper {
                         name: name.name.clone(),
@@ -1270,7 +1279,11 @@ impl<'b> Builder<'b> {
                 RobotClause::Start(values, _) => {
                     for (joint, value) in values {
                         if !robot.joints.iter().any(|j| j.name == joint.name) {
-                            scene.push((joint.span, format!("unknown joint `{}` in `start`", joint.name)));
+                            scene.push((
+                                &codes::UNKNOWN_START_JOINT,
+                                joint.span,
+                                format!("unknown joint `{}` in `start`", joint.name),
+                            ));
                         }
                         match evaluator.float(value) {
                             Ok(value) => robot.start.push((joint.name.clone(), value)),
@@ -1289,9 +1302,9 @@ impl<'b> Builder<'b> {
         for error in errors {
             self.report(error);
         }
-        for (span, message) in scene {
+        for (code, span, message) in scene {
             self.diags.push(
-                Diag::new(&codes::INVALID_SCENE, self.file, span, message, "in this robot".to_string())
+                Diag::new(code, self.file, span, message, "in this robot".to_string())
                     .with_label(decl.name.span, format!("in robot `{}`", decl.name.name)),
             );
         }
