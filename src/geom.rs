@@ -4,4 +4,5 @@
 //! radians. The problem language writes angles in degrees; the conversion happens once, when a
 //! chain is built from a lowered robot.
 
+pub mod codes;
 pub mod kinematics;

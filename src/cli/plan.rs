@@ -87,8 +87,14 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
                     error(&format!("cannot plan for `{}`: {failure}", task.member_name()));
                     ExitStatus::Findings
                 }
-                PlanError::Internal(message) => {
-                    error(&format!("internal error: {message} (member `{}`); please report this", task.member_name()));
+                PlanError::Internal(failure) => {
+                    let code = failure.code();
+                    error(&format!(
+                        "internal error[{} {}]: {failure} (member `{}`); please report this",
+                        code.code,
+                        code.name,
+                        task.member_name()
+                    ));
                     ExitStatus::Error
                 }
             })?;

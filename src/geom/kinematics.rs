@@ -18,6 +18,8 @@ use std::fmt;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use crate::diag::Code;
+use crate::geom::codes;
 use crate::lower::family::{JointKind, Robot};
 
 /// A rigid transform in world coordinates (metres, radians).
@@ -39,14 +41,14 @@ pub enum KinematicsError {
 }
 
 impl KinematicsError {
-    /// A stable kebab-case name for the error, for machine-readable output.
-    pub fn code(&self) -> &'static str {
+    /// The registered code of the error (E08xx), which `irsc explain` documents.
+    pub fn code(&self) -> &'static Code {
         match self {
-            KinematicsError::UnknownParent { .. } => "unknown-parent-link",
-            KinematicsError::UnknownLink { .. } => "unknown-gripper-link",
-            KinematicsError::ZeroAxis { .. } => "zero-joint-axis",
-            KinematicsError::UnknownJoint { .. } => "unknown-start-joint",
-            KinematicsError::WrongLength { .. } => "wrong-joint-vector-length",
+            KinematicsError::UnknownParent { .. } => &codes::UNKNOWN_PARENT,
+            KinematicsError::UnknownLink { .. } => &codes::UNKNOWN_LINK,
+            KinematicsError::ZeroAxis { .. } => &codes::ZERO_AXIS,
+            KinematicsError::UnknownJoint { .. } => &codes::UNKNOWN_JOINT,
+            KinematicsError::WrongLength { .. } => &codes::WRONG_LENGTH,
         }
     }
 }

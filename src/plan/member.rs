@@ -11,9 +11,11 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use crate::decide::{self, Decision, Strategy};
+use crate::diag::Code;
 use crate::lower::family::Instance;
 use crate::lower::Domain;
 use crate::plan::chain::{self, Chained, End, StepDoesNotApply};
+use crate::plan::codes;
 use crate::plan::ground::{self, GroundError};
 use crate::plan::search::Options;
 use crate::plan::validate;
@@ -38,21 +40,49 @@ pub enum PlanError {
     /// The domain uses something the grounder cannot plan with (a user-facing finding).
     Ground(GroundError),
     /// A found plan does not replay or does not validate: a bug in irs.
-    Internal(String),
+    Internal(InternalError),
+}
+
+/// A plan the search found that irs cannot trust: always a bug in irs, never the input's fault.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InternalError {
+    /// A sub-goal's plan does not replay on the ground task (E0701).
+    DoesNotReplay(StepDoesNotApply),
+    /// The independent validator rejects the plan (E0702).
+    DoesNotValidate(validate::Failure),
+}
+
+impl InternalError {
+    /// The registered code of the error, which `irsc explain` documents.
+    pub fn code(&self) -> &'static Code {
+        match self {
+            InternalError::DoesNotReplay(_) => &codes::PLAN_DOES_NOT_REPLAY,
+            InternalError::DoesNotValidate(_) => &codes::PLAN_DOES_NOT_VALIDATE,
+        }
+    }
+}
+
+impl fmt::Display for InternalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            InternalError::DoesNotReplay(failure) => failure.fmt(f),
+            InternalError::DoesNotValidate(failure) => write!(f, "the plan found does not validate: {failure}"),
+        }
+    }
 }
 
 impl fmt::Display for PlanError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             PlanError::Ground(failure) => failure.fmt(f),
-            PlanError::Internal(message) => f.write_str(message),
+            PlanError::Internal(failure) => failure.fmt(f),
         }
     }
 }
 
 impl From<StepDoesNotApply> for PlanError {
     fn from(failure: StepDoesNotApply) -> PlanError {
-        PlanError::Internal(failure.to_string())
+        PlanError::Internal(InternalError::DoesNotReplay(failure))
     }
 }
 
@@ -92,7 +122,7 @@ pub fn plan_member(
     }
     if chained.end == End::Found {
         validate::validate(domain_ast, domain, instance, &chained.plan)
-            .map_err(|failure| PlanError::Internal(format!("the plan found does not validate: {failure}")))?;
+            .map_err(|failure| PlanError::Internal(InternalError::DoesNotValidate(failure)))?;
     }
     let unit_cost = task.actions.iter().all(|action| action.cost == 1.0);
     Ok(Planned { decision, chained, fallback, unit_cost })

@@ -286,28 +286,34 @@ fn origin_comes_before_motion_and_rpy_is_roll_then_pitch_then_yaw() {
     assert_eq!(chain.start, vec![FRAC_PI_2, -FRAC_PI_2, 0.25]);
 }
 
+/// A registered code as `(code, name)`, the pair `irsc explain` looks up.
+fn code_of(code: &irs::diag::Code) -> (&'static str, &'static str) {
+    assert!(irs::diag::registry::lookup(code.code).is_some_and(|found| std::ptr::eq(found, code)), "{}", code.code);
+    (code.code, code.name)
+}
+
 #[test]
 fn broken_chains_are_errors_with_codes() {
     let mut later_parent = two_link([0.0; 3], 0.0);
     later_parent.joints.swap(0, 1);
     let error = Chain::new(&later_parent).unwrap_err();
-    assert_eq!(error.code(), "unknown-parent-link");
+    assert_eq!(code_of(error.code()), ("E0801", "kinematics-unknown-parent"));
     assert_eq!(
         error.to_string(),
         "joint `elbow` of robot `arm` has parent `shoulder`, which is neither `base` nor an earlier joint"
     );
     let mut bad_link = two_link([0.0; 3], 0.0);
     bad_link.grippers.push(gripper("lost", "wrist", [0.0; 3], [0.0; 3]));
-    assert_eq!(Chain::new(&bad_link).unwrap_err().code(), "unknown-gripper-link");
+    assert_eq!(code_of(Chain::new(&bad_link).unwrap_err().code()), ("E0802", "kinematics-unknown-link"));
     let mut bad_start = two_link([0.0; 3], 0.0);
     bad_start.start.push(("wrist".to_string(), 1.0));
-    assert_eq!(Chain::new(&bad_start).unwrap_err().code(), "unknown-start-joint");
+    assert_eq!(code_of(Chain::new(&bad_start).unwrap_err().code()), ("E0804", "kinematics-unknown-joint"));
     let mut zero = two_link([0.0; 3], 0.0);
     zero.joints[1].axis = [0.0; 3];
-    assert_eq!(Chain::new(&zero).unwrap_err().code(), "zero-joint-axis");
+    assert_eq!(code_of(Chain::new(&zero).unwrap_err().code()), ("E0803", "kinematics-zero-axis"));
     let chain = Chain::new(&two_link([0.0; 3], 0.0)).unwrap();
     let error = chain.poses(&[0.0]).unwrap_err();
-    assert_eq!(error.code(), "wrong-joint-vector-length");
+    assert_eq!(code_of(error.code()), ("E0805", "kinematics-wrong-vector-length"));
     assert_eq!(error.to_string(), "robot `arm` has 2 joints but the joint vector has 1 values");
 }
 
