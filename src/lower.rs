@@ -20,6 +20,7 @@ pub mod domain;
 pub mod eval;
 pub mod family;
 pub mod problem;
+pub mod roles;
 pub mod rules;
 pub mod text;
 pub mod types;

@@ -116,7 +116,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             })?;
         }
     }
-    let effort = (chained.end == End::Found).then(|| effort::breakdown(instance, &chained.plan));
+    let effort = (chained.end == End::Found).then(|| effort::breakdown(&task.lowered.domain, instance, &chained.plan));
     let report = Report { task: &task, options: &options, planned: &planned, effort: effort.as_ref() };
     match ctx.format {
         Format::Human => out(&report.human())?,

@@ -114,7 +114,8 @@ impl fmt::Display for RowError {
         match self {
             RowError::Plan { id, error } => write!(f, "cannot plan `{id}`: {error}"),
             RowError::Effort { id, error } => {
-                write!(f, "cannot compute the effort of `{id}` ({}): {error}", error.code())
+                let code = error.code();
+                write!(f, "cannot compute the effort of `{id}` ({} {}): {error}", code.code, code.name)
             }
             RowError::NotFinite { id, what } => write!(f, "{what} is not a finite number in scenario `{id}`"),
         }
@@ -136,7 +137,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         if planned.chained.end != End::Found {
             return Ok(None);
         }
-        effort::reference(instance, &planned.chained.plan)
+        effort::reference(inputs.domain, instance, &planned.chained.plan)
             .map(Some)
             .map_err(|error| RowError::Effort { id: id.clone(), error })
     };

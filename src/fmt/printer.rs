@@ -543,6 +543,9 @@ impl<'a> Printer<'a> {
                     let span = list_span(&decl.motion, decl.span, |m| m.span);
                     lines.push(line(2, format!("motion {}", texts.join(", ")), span));
                 }
+                if let Some(role) = &decl.effort {
+                    lines.push(line(2, format!("effort {}", role.name), role.span));
+                }
                 Block { group: None, lines }
             }
             DomainItem::Auxiliary(decl) => {

@@ -126,6 +126,16 @@ pub static INVALID_MOTION_CONSTRAINT: Code = Code {
     fix: "use one of `grasp`, `release`, `rest-on`, `reach`, `pour`, `hand-over` with the action's parameters",
 };
 
+pub static UNKNOWN_EFFORT_ROLE: Code = Code {
+    code: "E0113",
+    name: "unknown-effort-role",
+    severity: Severity::Error,
+    summary: "an action's `effort` clause names a role the reference effort does not know",
+    why: "the reference effort charges each step by its action's role (docs/reference/effort.md); an unknown role would silently charge nothing",
+    example: "domain d\ntype gripper\ntype item\naction pick(g: gripper, o: item)\n  effort pik",
+    fix: "use one of `carry`, `place`, `give`, `pick`, `reach`, `fill`, `pour`, `hand`, or remove the clause",
+};
+
 pub static UNKNOWN_AUXILIARY: Code = Code {
     code: "E0201",
     name: "unknown-auxiliary",
@@ -400,6 +410,7 @@ pub static ALL: &[&Code] = &[
     &WILDCARD_IN_ADD,
     &CONTRADICTORY_CONDITION,
     &INVALID_MOTION_CONSTRAINT,
+    &UNKNOWN_EFFORT_ROLE,
     &UNKNOWN_AUXILIARY,
     &CONFIDENCE_OUT_OF_RANGE,
     &UNQUALIFIED_ATOM_IN_RULE,

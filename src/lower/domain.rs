@@ -6,6 +6,7 @@ use std::sync::Arc;
 use crate::diag::{did_you_mean, Diag};
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
+use crate::lower::roles::{self, EffortRole};
 use crate::lower::types::{TypeTable, ROOT_TYPE};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{ActionDecl, AuxiliaryDecl, DomainFile, DomainItem, Ident, Term, TypedVar};
@@ -29,6 +30,8 @@ pub struct Domain {
     pub actions: BTreeMap<String, Vec<(String, String)>>,
     /// Auxiliary name → the type of its variable.
     pub auxiliaries: BTreeMap<String, String>,
+    /// Action name → its `effort` role; actions without one are absent (they charge nothing).
+    pub effort: BTreeMap<String, EffortRole>,
 }
 
 impl Domain {
@@ -172,6 +175,9 @@ pub fn lower_domain(file: &Arc<SourceFile>, ast: &DomainFile, diags: &mut Vec<Di
                 }
                 let params = typed_params(file, &domain, &decl.params, &decl.name, "action", diags);
                 domain.actions.insert(decl.name.name.clone(), params);
+                if let Some(role) = roles::lower_role(file, decl, diags) {
+                    domain.effort.insert(decl.name.name.clone(), role);
+                }
             }
             DomainItem::Auxiliary(decl) => {
                 if duplicate(diags, "auxiliary", &decl.name) {

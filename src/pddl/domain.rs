@@ -203,6 +203,8 @@ fn action(cx: &mut Cx, section: &Sexp, parts: &[Sexp]) -> Option<ActionDecl> {
         effects: Vec::new(),
         cost: None,
         motion: Vec::new(),
+        // PDDL has no effort roles: an imported action charges nothing (docs/reference/effort.md).
+        effort: None,
         span: section.span(),
     };
     let mut cost_terms: Vec<Atom> = Vec::new();

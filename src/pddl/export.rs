@@ -11,7 +11,7 @@
 //! forall o: item where C: E        (forall (?o - item) (when C E))
 //! ```
 //!
-//! Auxiliary declarations and motion clauses have no PDDL counterpart and are dropped. Output is
+//! Auxiliary declarations, motion and effort clauses have no PDDL counterpart and are dropped. Output is
 //! deterministic: declaration order, then sorted.
 
 pub mod codes;
@@ -204,11 +204,13 @@ pub fn export_domain(
     let mut diags = Vec::new();
     let mut actions = String::new();
     let mut dropped_motion = false;
+    let mut dropped_effort = false;
     let mut dropped_aux = false;
     for item in &ast.items {
         match item {
             ast::DomainItem::Action(action) => {
                 dropped_motion |= !action.motion.is_empty();
+                dropped_effort |= action.effort.is_some();
                 let mut writer = Writer {
                     file,
                     domain,
@@ -235,12 +237,18 @@ pub fn export_domain(
 
     let mut out = String::new();
     let _ = writeln!(out, "; Exported by irsc from domain `{}`.", ast.name.name);
-    if dropped_aux || dropped_motion {
-        let what = match (dropped_aux, dropped_motion) {
-            (true, true) => "Auxiliary declarations and motion clauses",
-            (true, false) => "Auxiliary declarations",
-            _ => "Motion clauses",
-        };
+    let dropped: Vec<&str> = [
+        (dropped_aux, "auxiliary declarations"),
+        (dropped_motion, "motion clauses"),
+        (dropped_effort, "effort clauses"),
+    ]
+    .into_iter()
+    .filter_map(|(dropped, what)| dropped.then_some(what))
+    .collect();
+    if let Some((last, rest)) = dropped.split_last() {
+        let what = if rest.is_empty() { (*last).to_string() } else { format!("{} and {last}", rest.join(", ")) };
+        let mut chars = what.chars();
+        let what: String = chars.next().map(|c| c.to_ascii_uppercase()).into_iter().chain(chars).collect();
         let _ = writeln!(out, "; {what} have no PDDL counterpart and are dropped.");
     }
     for (ty, pred) in &types.predicate {

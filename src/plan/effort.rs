@@ -1,6 +1,7 @@
 //! The reference effort of a plan: the distance metric the reference implementation labels its
-//! counterfactual dataset with (reference-implementation.md §3.4), computed from the plan's steps
-//! and the instance's initial scene.
+//! counterfactual dataset with (reference-implementation.md §3.4), computed from the plan's steps,
+//! the instance's initial scene and the domain's effort roles (`effort ROLE` clauses; the
+//! reference reads them from action-name prefixes instead).
 //!
 //! The metric is a heuristic on purpose and keeps the reference's quirks, so labels computed here
 //! compare with the reference's: steps are visited in reverse, object displacements are measured
@@ -12,8 +13,12 @@ use std::fmt;
 
 use serde::Serialize;
 
+use crate::diag::Code;
 use crate::geom::kinematics::{start_poses, KinematicsError};
 use crate::lower::family::Instance;
+use crate::lower::roles::EffortRole;
+use crate::lower::Domain;
+use crate::plan::codes;
 use crate::plan::Step;
 
 /// Which of the reference's two cost functions applies.
@@ -27,43 +32,6 @@ pub enum Metric {
     Dual,
 }
 
-/// An action's kind, decided by its name's prefix as the reference does.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ActionKind {
-    Carry,
-    Place,
-    Reach,
-    Pick,
-    Fill,
-    Pour,
-    Give,
-    Hand,
-    /// No known prefix: the reference charges nothing.
-    Other,
-}
-
-impl ActionKind {
-    /// The kind of an action name: its first five characters `carry`, `place` or `reach`, else
-    /// its first four `pick`, `fill`, `pour`, `give` or `hand`.
-    pub fn of(action: &str) -> ActionKind {
-        match action.get(..5) {
-            Some("carry") => return ActionKind::Carry,
-            Some("place") => return ActionKind::Place,
-            Some("reach") => return ActionKind::Reach,
-            _ => {}
-        }
-        match action.get(..4) {
-            Some("pick") => ActionKind::Pick,
-            Some("fill") => ActionKind::Fill,
-            Some("pour") => ActionKind::Pour,
-            Some("give") => ActionKind::Give,
-            Some("hand") => ActionKind::Hand,
-            _ => ActionKind::Other,
-        }
-    }
-}
-
 /// One step's share of the effort.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Contribution {
@@ -71,7 +39,8 @@ pub struct Contribution {
     pub step: usize,
     /// The step as text, `(pick pr2R obj1)`.
     pub text: String,
-    pub kind: ActionKind,
+    /// The action's `effort` role; `None` for an action without one, which charges nothing.
+    pub role: Option<EffortRole>,
     /// True when the step is a delivery by a helper robot (the dual metric's `0.5 · d₂` term).
     pub helper: bool,
     pub cost: f64,
@@ -112,15 +81,16 @@ pub enum EffortError {
 }
 
 impl EffortError {
-    /// A stable kebab-case name for the error, for machine-readable output.
-    pub fn code(&self) -> &'static str {
+    /// The registered code of the error (E07xx, or the chain's E08xx), which `irsc explain`
+    /// documents.
+    pub fn code(&self) -> &'static Code {
         match self {
-            EffortError::NoScene => "effort-no-scene",
-            EffortError::NoRobot => "effort-no-robot",
-            EffortError::NoGripper { .. } => "effort-no-gripper",
-            EffortError::NoBody { .. } => "effort-no-body",
-            EffortError::MissingArgument { .. } => "effort-missing-argument",
-            EffortError::Kinematics(_) => "effort-kinematics",
+            EffortError::NoScene => &codes::EFFORT_NO_SCENE,
+            EffortError::NoRobot => &codes::EFFORT_NO_ROBOT,
+            EffortError::NoGripper { .. } => &codes::EFFORT_NO_GRIPPER,
+            EffortError::NoBody { .. } => &codes::EFFORT_NO_BODY,
+            EffortError::MissingArgument { .. } => &codes::EFFORT_MISSING_ARGUMENT,
+            EffortError::Kinematics(error) => error.code(),
         }
     }
 }
@@ -150,13 +120,14 @@ impl From<KinematicsError> for EffortError {
     }
 }
 
-/// The reference effort of `plan` on `instance` (reference-implementation.md §3.4).
-pub fn reference(instance: &Instance, plan: &[Step]) -> Result<f64, EffortError> {
-    breakdown(instance, plan).map(|b| b.total)
+/// The reference effort of `plan` on `instance` (reference-implementation.md §3.4), each step
+/// charged by its action's role in `domain`.
+pub fn reference(domain: &Domain, instance: &Instance, plan: &[Step]) -> Result<f64, EffortError> {
+    breakdown(domain, instance, plan).map(|b| b.total)
 }
 
 /// The reference effort of `plan` with each step's contribution.
-pub fn breakdown(instance: &Instance, plan: &[Step]) -> Result<Breakdown, EffortError> {
+pub fn breakdown(domain: &Domain, instance: &Instance, plan: &[Step]) -> Result<Breakdown, EffortError> {
     let scene = Scene::new(instance)?;
     let metric = if instance.robots.len() > 1 { Metric::Dual } else { Metric::Single };
     let mut costs = vec![(0.0, false); plan.len()];
@@ -180,8 +151,8 @@ pub fn breakdown(instance: &Instance, plan: &[Step]) -> Result<Breakdown, Effort
             Metric::Single => euclidean(a, b),
             Metric::Dual => manhattan(a, b),
         };
-        let (cost, helper) = match ActionKind::of(&step.action) {
-            ActionKind::Carry | ActionKind::Place | ActionKind::Give => {
+        let (cost, helper) = match domain.effort.get(&step.action) {
+            Some(EffortRole::Carry | EffortRole::Place | EffortRole::Give) => {
                 let target = at(3)?;
                 match metric {
                     Metric::Dual => match scene.helper(arg(1)?) {
@@ -191,19 +162,19 @@ pub fn breakdown(instance: &Instance, plan: &[Step]) -> Result<Breakdown, Effort
                     Metric::Single => (euclidean(at(2)?, target), false),
                 }
             }
-            ActionKind::Pick | ActionKind::Reach => {
+            Some(EffortRole::Pick | EffortRole::Reach) => {
                 let object = at(2)?;
                 let cost = travel(rp, object);
                 rp = object;
                 (cost, false)
             }
-            ActionKind::Fill => {
+            Some(EffortRole::Fill) => {
                 let source = at(3)?;
                 let cost = travel(rp, source);
                 rp = source;
                 (cost, false)
             }
-            ActionKind::Pour | ActionKind::Hand | ActionKind::Other => (0.0, false),
+            Some(EffortRole::Pour | EffortRole::Hand) | None => (0.0, false),
         };
         total += cost;
         *slot = (cost, helper);
@@ -215,7 +186,7 @@ pub fn breakdown(instance: &Instance, plan: &[Step]) -> Result<Breakdown, Effort
         .map(|(index, (step, (cost, helper)))| Contribution {
             step: index + 1,
             text: step.text(),
-            kind: ActionKind::of(&step.action),
+            role: domain.effort.get(&step.action).copied(),
             helper,
             cost,
         })

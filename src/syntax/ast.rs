@@ -231,6 +231,7 @@ pub struct MotionAtom {
 ///   eff holding(g, o), busy(g), not on(s, o)
 ///   cost 1
 ///   motion grasp(g, o)
+///   effort pick
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct ActionDecl {
@@ -240,6 +241,9 @@ pub struct ActionDecl {
     pub effects: Vec<Effect>,
     pub cost: Option<Number>,
     pub motion: Vec<MotionAtom>,
+    /// `effort pick`: the action's role in the reference effort, resolved by lowering
+    /// (docs/reference/effort.md); `None` when the action has no `effort` clause.
+    pub effort: Option<Ident>,
     pub span: Span,
 }
 

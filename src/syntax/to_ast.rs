@@ -398,6 +398,7 @@ fn action<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ActionDecl> {
         effects: Vec::new(),
         cost: None,
         motion: Vec::new(),
+        effort: None,
         span: cx.span(pair),
     };
     for clause in pair.clone().into_inner() {
@@ -416,6 +417,7 @@ fn action<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ActionDecl> {
                     })
                     .collect::<Res<_>>()?;
             }
+            Kind::effort_clause => decl.effort = Some(nth_ident(cx, &clause, 0)?),
             _ => {}
         }
     }

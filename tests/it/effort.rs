@@ -9,9 +9,11 @@ use irs::decide::{decide, Strategy};
 use irs::driver::task::Task;
 use irs::geom::kinematics::{base_pose, start_poses, Chain, Pose};
 use irs::lower::family::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
+use irs::lower::roles::EffortRole;
+use irs::lower::Domain;
 use irs::lower::Instance;
 use irs::plan::chain::{chain, End};
-use irs::plan::effort::{self, ActionKind, EffortError, Metric};
+use irs::plan::effort::{self, EffortError, Metric};
 use irs::plan::ground::ground;
 use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::Step;
@@ -107,8 +109,8 @@ fn ett_rows(task: &Task, reuse_from: Option<usize>) -> Vec<(String, f64)> {
                 plans
             }
         };
-        let direct = effort::reference(instance, &plans.0).unwrap();
-        let with_aux = effort::reference(instance, &plans.1).unwrap();
+        let direct = effort::reference(&task.lowered.domain, instance, &plans.0).unwrap();
+        let with_aux = effort::reference(&task.lowered.domain, instance, &plans.1).unwrap();
         rows.push((instance.member.clone(), with_aux - direct));
     }
     rows
@@ -361,6 +363,25 @@ fn steps(text: &[&str]) -> Vec<Step> {
         .collect()
 }
 
+/// A domain that gives the toy plans' actions the roles of their names; `carry_tray`'s shows that
+/// the role, not the name, decides, and `wave` has none.
+fn roles() -> Domain {
+    let mut domain = Domain::default();
+    for (action, role) in [
+        ("pick", EffortRole::Pick),
+        ("place", EffortRole::Place),
+        ("carry_tray", EffortRole::Carry),
+        ("fill", EffortRole::Fill),
+        ("reach", EffortRole::Reach),
+        ("pour", EffortRole::Pour),
+        ("give", EffortRole::Give),
+        ("handover_pick", EffortRole::Hand),
+    ] {
+        domain.effort.insert(action.to_string(), role);
+    }
+    domain
+}
+
 fn costs(breakdown: &effort::Breakdown) -> Vec<f64> {
     breakdown.steps.iter().map(|c| c.cost).collect()
 }
@@ -385,7 +406,7 @@ fn one_robot_charges_euclidean_distances_in_reverse() {
         "pour hand hand a b",
         "wave hand",
     ]);
-    let breakdown = effort::breakdown(&instance, &plan).unwrap();
+    let breakdown = effort::breakdown(&roles(), &instance, &plan).unwrap();
     assert_eq!(breakdown.metric, Metric::Single);
     // In reverse: reach a from the start (1), fill at the tap (0, 2, 2) from a (3), pick b from
     // the tap (√5), pick a from b (2). The place and the carry are the object's initial position
@@ -394,30 +415,30 @@ fn one_robot_charges_euclidean_distances_in_reverse() {
     assert_costs(&costs(&breakdown), &expected);
     let total: f64 = expected.iter().rev().sum();
     assert_eq!(breakdown.total, total);
-    assert_eq!(effort::reference(&instance, &plan).unwrap(), total);
-    let kinds: Vec<ActionKind> = breakdown.steps.iter().map(|c| c.kind).collect();
+    assert_eq!(effort::reference(&roles(), &instance, &plan).unwrap(), total);
+    let found: Vec<Option<EffortRole>> = breakdown.steps.iter().map(|c| c.role).collect();
     assert_eq!(
-        kinds,
+        found,
         [
-            ActionKind::Pick,
-            ActionKind::Place,
-            ActionKind::Pick,
-            ActionKind::Carry,
-            ActionKind::Fill,
-            ActionKind::Reach,
-            ActionKind::Pour,
-            ActionKind::Other
+            Some(EffortRole::Pick),
+            Some(EffortRole::Place),
+            Some(EffortRole::Pick),
+            Some(EffortRole::Carry),
+            Some(EffortRole::Fill),
+            Some(EffortRole::Reach),
+            Some(EffortRole::Pour),
+            None
         ]
     );
     assert_eq!(breakdown.steps[2].line(), "step 3 (pick hand b): +2.24");
-    assert_eq!(effort::reference(&instance, &[]).unwrap(), 0.0);
+    assert_eq!(effort::reference(&roles(), &instance, &[]).unwrap(), 0.0);
 }
 
 #[test]
 fn two_robots_charge_manhattan_and_half_the_helpers_straight_line() {
     let instance = scene(vec![still("r", "hand", [0.0; 3]), still("h", "helper", [4.0, 0.0, 0.0])]);
     let plan = steps(&["pick hand a", "give hand a b", "handover_pick helper a b", "place helper a goal"]);
-    let breakdown = effort::breakdown(&instance, &plan).unwrap();
+    let breakdown = effort::breakdown(&roles(), &instance, &plan).unwrap();
     assert_eq!(breakdown.metric, Metric::Dual);
     // The helper's delivery: half the straight line from the helper's start (4, 0, 0) to the goal
     // (4, 2, 0), whatever the helper is called; the robot's give: d₁ from a to b; the pick: d₁
@@ -425,38 +446,47 @@ fn two_robots_charge_manhattan_and_half_the_helpers_straight_line() {
     assert_costs(&costs(&breakdown), &[1.0, 2.0, 0.0, 1.0]);
     let helpers: Vec<bool> = breakdown.steps.iter().map(|c| c.helper).collect();
     assert_eq!(helpers, [false, false, false, true]);
-    let manhattan = effort::reference(&instance, &steps(&["pick hand b"])).unwrap();
+    let manhattan = effort::reference(&roles(), &instance, &steps(&["pick hand b"])).unwrap();
     assert_eq!(manhattan, 3.0, "d₁ from the origin to (1, 2, 0)");
 }
 
 #[test]
 fn missing_positions_are_errors_with_codes() {
     let instance = scene(vec![still("r", "hand", [0.0; 3])]);
-    let error = effort::reference(&instance, &steps(&["pick hand a", "place hand a shelf"])).unwrap_err();
+    let error = effort::reference(&roles(), &instance, &steps(&["pick hand a", "place hand a shelf"])).unwrap_err();
     assert_eq!(error, EffortError::NoBody { step: 2, object: "shelf".to_string() });
-    assert_eq!(error.code(), "effort-no-body");
+    assert_eq!(code_of(error.code()), ("E0714", "effort-no-body"));
     assert_eq!(error.to_string(), "step 2 names `shelf`, which has no body in the scene");
-    let error = effort::reference(&instance, &steps(&["place hand a"])).unwrap_err();
-    assert_eq!(error.code(), "effort-missing-argument");
+    let error = effort::reference(&roles(), &instance, &steps(&["place hand a"])).unwrap_err();
+    assert_eq!(code_of(error.code()), ("E0715", "effort-missing-argument"));
     assert_eq!(error.to_string(), "step 1 `(place hand a)` has no argument 3");
-    let error = effort::reference(&scene(Vec::new()), &steps(&["pick hand a"])).unwrap_err();
+    let error = effort::reference(&roles(), &scene(Vec::new()), &steps(&["pick hand a"])).unwrap_err();
     assert_eq!(error, EffortError::NoRobot);
-    assert_eq!(error.code(), "effort-no-robot");
+    assert_eq!(code_of(error.code()), ("E0712", "effort-no-robot"));
     let mut bare = scene(Vec::new());
     bare.bodies.clear();
-    let error = effort::reference(&bare, &steps(&["pick hand a"])).unwrap_err();
+    let error = effort::reference(&roles(), &bare, &steps(&["pick hand a"])).unwrap_err();
     assert_eq!(error, EffortError::NoScene);
+    assert_eq!(code_of(error.code()), ("E0711", "effort-no-scene"));
     let mut handless = still("r", "hand", [0.0; 3]);
     handless.grippers.clear();
-    let error = effort::reference(&scene(vec![handless]), &[]).unwrap_err();
+    let error = effort::reference(&roles(), &scene(vec![handless]), &[]).unwrap_err();
     assert_eq!(error.to_string(), "robot `r` has no gripper to measure travel from");
+    assert_eq!(code_of(error.code()), ("E0713", "effort-no-gripper"));
+    // A broken chain keeps the chain's own code: it is the same problem wherever it shows.
+    let mut broken = still("r", "hand", [0.0; 3]);
+    broken.grippers[0].link = "wrist".to_string();
+    let error = effort::reference(&roles(), &scene(vec![broken]), &[]).unwrap_err();
+    assert!(matches!(error, EffortError::Kinematics(_)), "{error:?}");
+    assert_eq!(code_of(error.code()), ("E0802", "kinematics-unknown-link"));
 }
 
 #[test]
 fn serving_breakdown_shows_the_backward_chain() {
     let task = bundled("serving");
     let instance = task.instances().iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
-    let breakdown = effort::breakdown(instance, &bfs_plan(&task, instance, Strategy::Always)).unwrap();
+    let breakdown =
+        effort::breakdown(&task.lowered.domain, instance, &bfs_plan(&task, instance, Strategy::Always)).unwrap();
     let lines: Vec<String> = breakdown.steps.iter().map(effort::Contribution::line).collect();
     // The tray is picked last, so it is charged from the robot's start (2.86); obj0, picked
     // first, from obj1, 0.19 m away; the carry from the tray's initial
@@ -473,4 +503,46 @@ fn serving_breakdown_shows_the_backward_chain() {
         ]
     );
     assert!((breakdown.total - 11.157).abs() < 1e-3, "{}", breakdown.total);
+}
+
+#[test]
+fn an_action_without_a_role_costs_nothing_whatever_its_name() {
+    let instance = scene(vec![still("r", "hand", [0.0; 3])]);
+    // `pick` and `place` without `effort` clauses: the names alone charge nothing any more.
+    let plan = steps(&["pick hand a", "place hand a goal"]);
+    let breakdown = effort::breakdown(&Domain::default(), &instance, &plan).unwrap();
+    assert_costs(&costs(&breakdown), &[0.0, 0.0]);
+    assert!(breakdown.steps.iter().all(|c| c.role.is_none()));
+    // Nor does a role-less step move the hand: in reverse, `grab a` leaves `rp` at the start, so
+    // the pick of b is charged from there (√5), not from a (2) as a second `pick` would be.
+    let unmoved = effort::breakdown(&roles(), &instance, &steps(&["pick hand b", "grab hand a"])).unwrap();
+    assert_costs(&costs(&unmoved), &[5f64.sqrt(), 0.0]);
+    let moved = effort::breakdown(&roles(), &instance, &steps(&["pick hand b", "pick hand a"])).unwrap();
+    assert_costs(&costs(&moved), &[2.0, 1.0]);
+}
+
+#[test]
+fn bundled_domains_declare_the_roles_their_action_names_imply() {
+    let expected: [(&str, &[(&str, EffortRole)]); 3] = [
+        ("serving", &[("carry", EffortRole::Carry), ("pick", EffortRole::Pick), ("place", EffortRole::Place)]),
+        (
+            "pouring",
+            &[
+                ("fill", EffortRole::Fill),
+                ("pick", EffortRole::Pick),
+                ("place", EffortRole::Place),
+                ("pour", EffortRole::Pour),
+                ("reach", EffortRole::Reach),
+            ],
+        ),
+        ("handover", &[("handover_pick", EffortRole::Hand), ("pick", EffortRole::Pick), ("place", EffortRole::Place)]),
+    ];
+    for (task, roles) in expected {
+        let loaded = bundled(task);
+        let found: Vec<(&str, EffortRole)> =
+            loaded.lowered.domain.effort.iter().map(|(action, role)| (action.as_str(), *role)).collect();
+        assert_eq!(found, roles, "{task}");
+        // Every action has a role, so no step of a bundled plan is charged nothing by omission.
+        assert_eq!(loaded.lowered.domain.effort.len(), loaded.lowered.domain.actions.len(), "{task}");
+    }
 }

@@ -686,9 +686,10 @@ fn domain_item() -> impl Strategy<Value = DomainItem> {
         prop::collection::vec(effect(), 0..4),
         prop::option::of(number()),
         motion,
+        prop::option::of(name()),
     )
-        .prop_map(|(name, params, pre, effects, cost, motion)| {
-            DomainItem::Action(ActionDecl { name, params, pre, effects, cost, motion, span: sp() })
+        .prop_map(|(name, params, pre, effects, cost, motion, effort)| {
+            DomainItem::Action(ActionDecl { name, params, pre, effects, cost, motion, effort, span: sp() })
         });
     let var = (name(), name()).prop_map(|(name, ty)| TypedVar { name, ty, span: sp() });
     let auxiliary =
