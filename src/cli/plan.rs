@@ -98,8 +98,12 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             error(&format!("cannot plan for `{member_name}`: {failure}"));
             ExitStatus::Findings
         }
-        PlanError::Internal(message) => {
-            error(&format!("internal error: {message} (member `{member_name}`); please report this"));
+        PlanError::Internal(failure) => {
+            let code = failure.code();
+            error(&format!(
+                "internal error[{} {}]: {failure} (member `{member_name}`); please report this",
+                code.code, code.name
+            ));
             ExitStatus::Error
         }
     })?;
