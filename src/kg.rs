@@ -6,6 +6,7 @@
 //! over petgraph indices so that ids of different graphs are not mixed up with plain integers.
 
 pub mod build;
+pub mod dataset;
 
 use std::collections::BTreeMap;
 

@@ -15,7 +15,7 @@ mod csv;
 mod kg;
 mod rrl;
 
-pub use kg::entity;
+pub use crate::kg::dataset::entity;
 
 use std::collections::BTreeMap;
 use std::fmt;

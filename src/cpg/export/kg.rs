@@ -1,6 +1,7 @@
-//! The knowledge-graph export in CARL's layout: one entity per scenario, features as relations
-//! from it to per-feature value entities, and the label held out of the facts, split into
-//! train/valid/test.
+//! The knowledge-graph export in CARL's layout: the dataset-level graph of
+//! [`crate::kg::dataset`] (one entity per scenario, features as relations from it to per-feature
+//! value entities, the label held out of the facts) written as CARL's files, the labels split
+//! into train/valid/test.
 //!
 //! ```text
 //!  serving/n=2,…  ─obj0_on_table_south─►  obj0_on_table_south=1
@@ -8,12 +9,11 @@
 //!                 ─label───────────────►  positive            (labels.txt → train|valid|test)
 //! ```
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 
 use crate::cpg::export::{number, sanitised_names, Column, ExportError, ExportFile, Kind, Table};
+use crate::kg::dataset::{self, DatasetError, Scenario, LABEL};
 
-/// The relation from a scenario to its label.
-const LABEL: &str = "label";
 /// The prefix CARL gives inverse relations; it takes any relation whose name contains it for
 /// one, so no feature's relation may.
 const INVERSE: &str = "inv_";
@@ -33,51 +33,36 @@ pub(super) fn files(table: &Table<'_>, seed: u64) -> Result<(Vec<ExportFile>, Ve
         }
     })?;
 
-    let mut scenarios: BTreeMap<String, &str> = BTreeMap::new();
-    let mut values: BTreeSet<String> = BTreeSet::new();
-    let mut facts: Vec<[String; 3]> = Vec::new();
-    let mut labels: Vec<[String; 3]> = Vec::new();
-    for labelled in &table.rows {
-        let id = labelled.row.id.as_str();
-        let scenario = entity(id);
-        if let Some(first) = scenarios.insert(scenario.clone(), id) {
-            return Err(ExportError::EntityCollision {
-                first: first.to_string(),
-                second: id.to_string(),
-                entity: scenario,
-            });
+    let scenarios = table.rows.iter().map(|labelled| Scenario {
+        id: labelled.row.id.as_str(),
+        features: kept
+            .iter()
+            .zip(&relations)
+            .filter_map(|(column, relation)| {
+                let value = match column.kind {
+                    Kind::Binary => Some(String::from(if labelled.holds(column) { "1" } else { "0" })),
+                    Kind::Number => labelled.number(column).map(number),
+                };
+                value.map(|value| (relation.as_str(), value))
+            })
+            .collect(),
+        positive: labelled.positive,
+    });
+    let graph = dataset::build(scenarios).map_err(|failure| match failure {
+        DatasetError::EntityCollision { first, second, entity } => {
+            ExportError::EntityCollision { first, second, entity }
         }
-        for (column, relation) in kept.iter().zip(&relations) {
-            let value = match column.kind {
-                Kind::Binary => Some(String::from(if labelled.holds(column) { "1" } else { "0" })),
-                Kind::Number => labelled.number(column).map(number),
-            };
-            if let Some(value) = value {
-                let tail = format!("{relation}={value}");
-                values.insert(tail.clone());
-                facts.push([scenario.clone(), relation.clone(), tail]);
-            }
-        }
-        let label = if labelled.positive { "positive" } else { "negative" };
-        values.insert(label.to_string());
-        labels.push([scenario, LABEL.to_string(), label.to_string()]);
-    }
-    for value in &values {
-        if let Some(id) = scenarios.get(value) {
-            return Err(ExportError::ValueEntity { id: id.to_string(), entity: value.clone() });
-        }
-    }
+        DatasetError::ValueEntity { id, entity } => ExportError::ValueEntity { id, entity },
+    })?;
+    let (facts, labels) = (&graph.facts, &graph.labels);
 
     let mut inverse = String::new();
-    for [head, relation, tail] in &facts {
+    for [head, relation, tail] in facts {
         inverse.push_str(&triple(head, relation, tail));
         inverse.push_str(&triple(tail, &format!("{INVERSE}{relation}"), head));
     }
-    let entities: BTreeSet<&str> = scenarios.keys().chain(&values).map(String::as_str).collect();
-    let mut used: BTreeSet<&str> = facts.iter().map(|[_, relation, _]| relation.as_str()).collect();
-    if !labels.is_empty() {
-        used.insert(LABEL);
-    }
+    let entities = graph.entities();
+    let used = graph.relations();
     let [train, valid, test] = split(labels.len(), seed);
     let lines = |triples: &[[String; 3]]| -> String { triples.iter().map(|[h, r, t]| triple(h, r, t)).collect() };
     let pick = |indices: &[usize]| -> String {
@@ -85,25 +70,16 @@ pub(super) fn files(table: &Table<'_>, seed: u64) -> Result<(Vec<ExportFile>, Ve
     };
     let names = |set: &BTreeSet<&str>| -> String { set.iter().map(|name| format!("{name}\n")).collect() };
     let files = vec![
-        ExportFile { name: "facts.txt".to_string(), text: lines(&facts) },
+        ExportFile { name: "facts.txt".to_string(), text: lines(facts) },
         ExportFile { name: "facts.txt.inv".to_string(), text: inverse },
         ExportFile { name: "entities.txt".to_string(), text: names(&entities) },
         ExportFile { name: "relations.txt".to_string(), text: names(&used) },
-        ExportFile { name: "labels.txt".to_string(), text: lines(&labels) },
+        ExportFile { name: "labels.txt".to_string(), text: lines(labels) },
         ExportFile { name: "train.txt".to_string(), text: pick(&train) },
         ExportFile { name: "valid.txt".to_string(), text: pick(&valid) },
         ExportFile { name: "test.txt".to_string(), text: pick(&test) },
     ];
     Ok((files, left_out.iter().map(|column| column.name.clone()).collect()))
-}
-
-/// A row id as an entity: every character other than an ASCII letter, digit or one of
-/// `_ - . = , / +` becomes `_` (so no entity has a tab or a space), and the empty id is `_`.
-pub fn entity(id: &str) -> String {
-    if id.is_empty() {
-        return "_".to_string();
-    }
-    id.chars().map(|c| if c.is_ascii_alphanumeric() || "_-.=,/+".contains(c) { c } else { '_' }).collect()
 }
 
 fn triple(head: &str, relation: &str, tail: &str) -> String {
