@@ -90,7 +90,10 @@ pub struct UnitReport {
     pub domain: String,
     /// Display paths of the unit's files: the domain first, then problems, then rule files.
     pub files: Vec<String>,
+    /// The unit's graph, without members ([`crate::kg::build::member`] adds one).
     pub kg: KnowledgeGraph,
+    /// The unit's problems with their instantiated members.
+    pub problems: Vec<crate::lower::ProblemInfo>,
 }
 
 impl Report {
@@ -158,7 +161,8 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         diags.extend(
             unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)),
         );
-        units.push(UnitReport { domain: name, files, kg: lowered.kg });
+        let crate::lower::Lowered { kg, problems, .. } = lowered;
+        units.push(UnitReport { domain: name, files, kg, problems });
     }
     crate::diag::sort_and_dedup(&mut diags);
     Ok(Report { files: paths, diags, units })

@@ -1,9 +1,12 @@
 //! The knowledge graph: entities, types, predicates, facts, actions, auxiliaries and rules.
 //!
-//! Nodes are typed ([`NodeKind`]) and named; edges carry a [`Relation`]. The graph holds the
-//! domain's vocabulary, the default (first) member of every problem family and the rules; the
-//! node and edge kinds are documented in docs/reference/knowledge-graph.md. Ids are newtypes
-//! over petgraph indices so that ids of different graphs are not mixed up with plain integers.
+//! Nodes are typed ([`NodeKind`]) and named; edges carry a [`Relation`]. A unit's graph
+//! ([`build::unit`]) holds the domain's vocabulary, the actions, auxiliaries, rules and problems;
+//! a member's graph ([`build::member`]) adds one family member's objects, facts, bodies and
+//! aliases to it, for any member of any problem. The CARL export's dataset-level graph is
+//! [`dataset::DatasetGraph`]. The node and edge kinds are documented in
+//! docs/reference/knowledge-graph.md. Ids are newtypes over petgraph indices so that ids of
+//! different graphs are not mixed up with plain integers.
 
 pub mod build;
 pub mod dataset;
@@ -12,6 +15,7 @@ use std::collections::BTreeMap;
 
 use petgraph::stable_graph::{EdgeIndex, NodeIndex, StableGraph};
 use petgraph::visit::EdgeRef;
+use serde::Serialize;
 
 /// A node of a [`KnowledgeGraph`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -27,7 +31,7 @@ pub enum NodeKind {
     Type,
     /// A domain constant (exists in every problem).
     Constant,
-    /// An object declared by a problem (its default member).
+    /// An object declared by a problem (in the member the graph holds).
     Object,
     Predicate,
     Action,
@@ -38,10 +42,27 @@ pub enum NodeKind {
     Fact,
     /// A dataset name given by a problem's `alias` item (`alias:table_south`).
     Alias,
+    /// A rigid body of a member's scene (`body:dining_table`).
+    Body,
 }
 
 impl NodeKind {
-    /// The prefix of the node's name in dumps and triples.
+    /// Every kind, in the order of the documentation's table.
+    pub const ALL: [NodeKind; 11] = [
+        NodeKind::Type,
+        NodeKind::Constant,
+        NodeKind::Object,
+        NodeKind::Predicate,
+        NodeKind::Action,
+        NodeKind::Auxiliary,
+        NodeKind::Rule,
+        NodeKind::Problem,
+        NodeKind::Fact,
+        NodeKind::Alias,
+        NodeKind::Body,
+    ];
+
+    /// The prefix of the node's name in dumps, triples and JSON.
     pub fn prefix(self) -> &'static str {
         match self {
             NodeKind::Type => "type",
@@ -54,6 +75,7 @@ impl NodeKind {
             NodeKind::Problem => "problem",
             NodeKind::Fact => "fact",
             NodeKind::Alias => "alias",
+            NodeKind::Body => "body",
         }
     }
 }
@@ -72,8 +94,26 @@ impl Node {
     }
 }
 
-/// What an edge says.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+/// A rule's verdict about its auxiliary, as the graph records it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Verdict {
+    Use,
+    Avoid,
+}
+
+impl Verdict {
+    /// `use`, `avoid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Use => "use",
+            Verdict::Avoid => "avoid",
+        }
+    }
+}
+
+/// What an edge says: a closed set of relations, named by [`Relation::name`]; a fact relation
+/// also carries its predicate, an argument its position and a decision its verdict.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Relation {
     /// type → direct supertype (root types → `object`).
     IsA,
@@ -85,7 +125,8 @@ pub enum Relation {
     Goal(String),
     /// A negated goal fact, shaped like [`Relation::Init`].
     GoalNot(String),
-    /// reified fact → its argument at this 1-based position.
+    /// reified fact → its argument at this 1-based position; predicate or action → the type of
+    /// its parameter at this position.
     Arg(usize),
     /// action → a predicate its precondition (or an effect filter) mentions.
     Pre,
@@ -100,45 +141,114 @@ pub enum Relation {
     /// auxiliary → a predicate its preparing sub-goal mentions.
     Prepares,
     /// rule → the auxiliary it decides about, with the verdict (`decides:use`).
-    Decides(&'static str),
-    /// rule → a predicate, constant or object its condition mentions.
+    Decides(Verdict),
+    /// rule → a predicate, constant or object its condition mentions; problem → a predicate its
+    /// facts mention (in any member).
     Mentions,
-    /// problem → an object of its default member.
+    /// problem → an object of the member the graph holds.
     Declares,
-    /// constant or object → its alias in the problem's default member.
+    /// problem → the type of objects an `object` item declares (in any member).
+    DeclaresType,
+    /// action, auxiliary, rule or problem → the type of a variable it quantifies over
+    /// (`forall`, `exists`, `count`).
+    Binds,
+    /// constant or object → its alias in the member; a body → its alias when no object or
+    /// constant has the body's name.
     AliasedAs,
+    /// object or constant → the body of the same name in the member's scene.
+    HasBody,
+    /// body → the body it rests on.
+    RestsOn,
 }
 
 impl Relation {
-    /// The relation as written in dumps and triples.
-    pub fn text(&self) -> String {
+    /// The relation's name: the whole text of a plain relation, the part before `:` of a fact
+    /// or decision (`init:on`, `decides:use`), the part before the position of an argument.
+    /// Every relation name of dumps, triples and JSON is spelled here and only here.
+    pub fn name(&self) -> &'static str {
         match self {
-            Relation::IsA => "is_a".to_string(),
-            Relation::HasType => "has_type".to_string(),
-            Relation::Init(pred) => format!("init:{pred}"),
-            Relation::Goal(pred) => format!("goal:{pred}"),
-            Relation::GoalNot(pred) => format!("goal_not:{pred}"),
-            Relation::Arg(position) => format!("arg{position}"),
-            Relation::Pre => "pre".to_string(),
-            Relation::Adds => "adds".to_string(),
-            Relation::Deletes => "deletes".to_string(),
-            Relation::Uses => "uses".to_string(),
-            Relation::Shares => "shares".to_string(),
-            Relation::Prepares => "prepares".to_string(),
-            Relation::Decides(verdict) => format!("decides:{verdict}"),
-            Relation::Mentions => "mentions".to_string(),
-            Relation::Declares => "declares".to_string(),
-            Relation::AliasedAs => "aliased_as".to_string(),
+            Relation::IsA => "is_a",
+            Relation::HasType => "has_type",
+            Relation::Init(_) => "init",
+            Relation::Goal(_) => "goal",
+            Relation::GoalNot(_) => "goal_not",
+            Relation::Arg(_) => "arg",
+            Relation::Pre => "pre",
+            Relation::Adds => "adds",
+            Relation::Deletes => "deletes",
+            Relation::Uses => "uses",
+            Relation::Shares => "shares",
+            Relation::Prepares => "prepares",
+            Relation::Decides(_) => "decides",
+            Relation::Mentions => "mentions",
+            Relation::Declares => "declares",
+            Relation::DeclaresType => "declares_type",
+            Relation::Binds => "binds",
+            Relation::AliasedAs => "aliased_as",
+            Relation::HasBody => "has_body",
+            Relation::RestsOn => "rests_on",
+        }
+    }
+
+    /// The relation as written in dumps and triples: `is_a`, `init:on`, `arg2`, `decides:use`.
+    pub fn text(&self) -> String {
+        let name = self.name();
+        match self {
+            Relation::Init(pred) | Relation::Goal(pred) | Relation::GoalNot(pred) => format!("{name}:{pred}"),
+            Relation::Arg(position) => format!("{name}{position}"),
+            Relation::Decides(verdict) => format!("{name}:{}", verdict.name()),
+            _ => name.to_string(),
         }
     }
 }
 
-/// The knowledge graph of one domain together with its problems and rule files.
-#[derive(Debug, Default)]
+/// The knowledge graph of one domain together with its problems and rule files, and of the
+/// family members added to it.
+#[derive(Clone, Debug, Default)]
 pub struct KnowledgeGraph {
     graph: StableGraph<Node, Relation>,
     index: BTreeMap<NodeKind, BTreeMap<String, NodeId>>,
     summary: Vec<String>,
+    /// Names rule conditions mention that are no constant, with their rule: whether such a
+    /// name is an object depends on the member, so adding a member links the rule to it.
+    rule_names: Vec<(NodeId, String)>,
+}
+
+/// The JSON form of a graph: nodes sorted by key, edges sorted as [`KnowledgeGraph::triples`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GraphJson {
+    pub nodes: Vec<NodeJson>,
+    pub edges: Vec<EdgeJson>,
+}
+
+/// One node of [`GraphJson`]: `{"id": "type:item", "kind": "type", "name": "item"}`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NodeJson {
+    /// `KIND:NAME`, as in dumps; edges refer to nodes by it.
+    pub id: String,
+    /// The kind's prefix (`type`, `const`, `pred`, …).
+    pub kind: &'static str,
+    pub name: String,
+}
+
+/// One edge of [`GraphJson`]: the relation's text and, apart, its kind and parameter.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EdgeJson {
+    pub from: String,
+    /// As in dumps and triples: `init:on`, `arg2`, `decides:use`.
+    pub relation: String,
+    /// The relation's name without its predicate, position or verdict: `init`, `arg`, `decides`, …
+    pub kind: &'static str,
+    /// The predicate of a fact relation (`init`, `goal`, `goal_not`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicate: Option<String>,
+    /// The 1-based position of an `arg` relation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position: Option<usize>,
+    /// The verdict of a `decides` relation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verdict: Option<&'static str>,
+    pub to: String,
 }
 
 impl KnowledgeGraph {
@@ -194,6 +304,14 @@ impl KnowledgeGraph {
         edges
     }
 
+    /// Whether the node of this kind and name exists and has an incoming edge whose relation
+    /// `refers` accepts (the lints' question "does anything refer to it?").
+    pub fn is_referred_to(&self, kind: NodeKind, name: &str, refers: impl Fn(&Relation) -> bool) -> bool {
+        self.node(kind, name).is_some_and(|id| {
+            self.graph.edges_directed(id.0, petgraph::Direction::Incoming).any(|edge| refers(edge.weight()))
+        })
+    }
+
     /// The number of nodes and edges.
     pub fn size(&self) -> (usize, usize) {
         (self.graph.node_count(), self.graph.edge_count())
@@ -227,18 +345,59 @@ impl KnowledgeGraph {
 
     /// head/relation/tail triples, sorted.
     pub fn triples(&self) -> Vec<(String, String, String)> {
-        let mut triples: Vec<(String, String, String)> = self
-            .graph
+        let mut triples: Vec<(String, String, String)> =
+            self.edges().into_iter().map(|(head, relation, tail)| (head, relation.text(), tail)).collect();
+        triples.sort();
+        triples.dedup();
+        triples
+    }
+
+    /// Every edge as (head key, relation, tail key), unsorted.
+    fn edges(&self) -> Vec<(String, &Relation, String)> {
+        self.graph
             .edge_indices()
             .filter_map(|e| {
                 let (source, target) = self.graph.edge_endpoints(e)?;
                 let relation = self.graph.edge_weight(e)?;
-                Some((self.key(NodeId(source)), relation.text(), self.key(NodeId(target))))
+                Some((self.key(NodeId(source)), relation, self.key(NodeId(target))))
+            })
+            .collect()
+    }
+
+    /// The graph as JSON data: the nodes sorted by key, the edges in the order of
+    /// [`KnowledgeGraph::triples`].
+    pub fn json(&self) -> GraphJson {
+        let mut nodes: Vec<NodeJson> = self
+            .graph
+            .node_weights()
+            .map(|node| NodeJson { id: node.key(), kind: node.kind.prefix(), name: node.name.clone() })
+            .collect();
+        nodes.sort_by(|a, b| a.id.cmp(&b.id));
+        let mut edges: Vec<EdgeJson> = self
+            .edges()
+            .into_iter()
+            .map(|(from, relation, to)| EdgeJson {
+                from,
+                relation: relation.text(),
+                kind: relation.name(),
+                predicate: match relation {
+                    Relation::Init(pred) | Relation::Goal(pred) | Relation::GoalNot(pred) => Some(pred.clone()),
+                    _ => None,
+                },
+                position: match relation {
+                    Relation::Arg(position) => Some(*position),
+                    _ => None,
+                },
+                verdict: match relation {
+                    Relation::Decides(verdict) => Some(verdict.name()),
+                    _ => None,
+                },
+                to,
             })
             .collect();
-        triples.sort();
-        triples.dedup();
-        triples
+        edges.sort_by(|a, b| (&a.from, &a.relation, &a.to).cmp(&(&b.from, &b.relation, &b.to)));
+        edges.dedup();
+        GraphJson { nodes, edges }
     }
 
     /// A short human summary: counts of types, predicates, actions, auxiliaries, members, rules.

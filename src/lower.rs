@@ -70,7 +70,7 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
     for (file, ast) in &unit.rules {
         rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
     }
-    let kg = crate::kg::build::build(unit, &domain, &problems);
+    let kg = crate::kg::build::unit(unit, &domain, &problems);
     crate::diag::sort_and_dedup(&mut diags);
     Lowered { kg, diags, domain, problems }
 }

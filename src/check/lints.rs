@@ -14,6 +14,7 @@ use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
 use crate::diag::{Code, Diag};
+use crate::kg::KnowledgeGraph;
 use crate::lower::text::{cond_text, conjuncts};
 use crate::lower::{Lowered, Unit};
 use crate::source::SourceFile;
@@ -29,10 +30,13 @@ pub static ALL: &[&Code] = &[
     &unreachable_goal::UNREACHABLE_GOAL,
 ];
 
-/// What a lint sees: the unit as parsed, the unit as lowered, and the rules' conjuncts.
+/// What a lint sees: the unit as parsed, the unit as lowered, its knowledge graph, and the
+/// rules' conjuncts.
 pub struct LintCtx<'a> {
     pub unit: &'a Unit,
     pub lowered: &'a Lowered,
+    /// The unit's graph (no member): the lints that are graph questions query it.
+    pub kg: &'a KnowledgeGraph,
     pub rules: RuleTable<'a>,
 }
 
@@ -61,7 +65,7 @@ impl<'a> LintCtx<'a> {
                 .take_while(|(start, _)| *start <= rule.span.end)
                 .any(|(_, end)| *end <= rule.span.end)
         };
-        LintCtx { unit, lowered, rules: RuleTable::new(unit, erroneous) }
+        LintCtx { unit, lowered, kg: &lowered.kg, rules: RuleTable::new(unit, erroneous) }
     }
 }
 

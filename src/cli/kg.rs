@@ -1,10 +1,14 @@
-//! `irsc kg`: print the knowledge graph of files, as a dump or as head/relation/tail triples.
+//! `irsc kg`: print the knowledge graph of files, as a dump, as head/relation/tail triples or as
+//! JSON; of each problem's default member, or of the member `--scenario` names.
 
 use std::path::PathBuf;
 
-use irs::driver::{self, Options};
+use serde::Serialize;
 
-use crate::cli::{err, error, finish, out, Ctx, ExitStatus};
+use irs::driver::{self, task, Options, UnitReport};
+use irs::kg::{build, GraphJson, KnowledgeGraph};
+
+use crate::cli::{err, error, finish, out, usage, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -20,9 +24,40 @@ pub struct Args {
     #[arg(long)]
     pub triples: bool,
 
+    /// The graph of this member of the (one) problem, by parameter values:
+    /// `n=3,goal_at=dining,tray_at=counter` (default: each problem's first member).
+    #[arg(long, value_name = "NAME=VALUE,...")]
+    pub scenario: Option<String>,
+
     /// Write to FILE (atomically) instead of stdout.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
+}
+
+/// The JSON document of `irsc kg --format json`.
+#[derive(Serialize)]
+struct Document<'a> {
+    units: Vec<UnitJson<'a>>,
+}
+
+/// One unit's graph in the JSON document.
+#[derive(Serialize)]
+struct UnitJson<'a> {
+    domain: &'a str,
+    /// The problem and member of `--scenario`; absent for the default members.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    problem: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    member: Option<&'a str>,
+    #[serde(flatten)]
+    graph: GraphJson,
+}
+
+/// A graph to print, with the unit it belongs to and, for `--scenario`, its member.
+struct Shown<'a> {
+    unit: &'a UnitReport,
+    member: Option<(&'a str, &'a str)>,
+    graph: KnowledgeGraph,
 }
 
 pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
@@ -30,12 +65,18 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
 }
 
 fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
+    if args.triples && ctx.format == Format::Json {
+        return Err(usage(
+            "`--triples` and `--format json` are two forms of the graph",
+            "pick one: `--triples` for tab-separated lines, `--format json` for nodes and edges",
+        ));
+    }
     let options = Options { domain: args.domain, cwd: std::env::current_dir().ok() };
     let report = driver::check_paths(&args.paths, &options).map_err(|failure| {
         error(&failure.to_string());
         ExitStatus::Error
     })?;
-    // The graph goes to stdout, so diagnostics go to stderr in either format.
+    // The graph goes to stdout, so diagnostics go to stderr in every format.
     if !report.diags.is_empty() {
         err(&ctx.render_diags(&report.diags)?);
     }
@@ -43,23 +84,22 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         err("the knowledge graph was not written because of the errors above\n");
         return Ok(ExitStatus::Findings);
     }
-    let mut text = String::new();
-    let several = report.units.len() > 1;
-    for unit in &report.units {
-        if args.triples {
-            for (head, relation, tail) in unit.kg.triples() {
-                text.push_str(&format!("{head}\t{relation}\t{tail}\n"));
-            }
-        } else {
-            if several {
-                text.push_str(&format!("# domain {}\n", unit.domain));
-            }
-            text.push_str(&unit.kg.dump());
-            if !text.ends_with('\n') && !text.is_empty() {
-                text.push('\n');
-            }
-        }
-    }
+    let shown = match &args.scenario {
+        None => report
+            .units
+            .iter()
+            .map(|unit| Shown {
+                unit,
+                member: None,
+                graph: build::with_members(&unit.kg, build::default_members(&unit.problems)),
+            })
+            .collect(),
+        Some(scenario) => vec![scenario_graph(&report.units, scenario)?],
+    };
+    let text = match ctx.format {
+        Format::Json => json(&shown)?,
+        Format::Human => text(&shown, args.triples),
+    };
     match &args.output {
         Some(path) => driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
             error(&failure.to_string());
@@ -68,4 +108,83 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         None => out(&text)?,
     }
     Ok(ExitStatus::Clean)
+}
+
+/// The graph of the member `--scenario` names, selected as `irsc plan --scenario` selects it
+/// (the same syntax, the same errors); the files must hold exactly one problem.
+fn scenario_graph<'a>(units: &'a [UnitReport], scenario: &str) -> Result<Shown<'a>, ExitStatus> {
+    let problems: Vec<(&UnitReport, &irs::lower::ProblemInfo)> =
+        units.iter().flat_map(|unit| unit.problems.iter().map(move |problem| (unit, problem))).collect();
+    let (unit, problem) = match problems.as_slice() {
+        [one] => *one,
+        [] => {
+            return Err(usage(
+                "`--scenario` names a member of a problem, but the paths hold no problem file",
+                "add the problem file (`.irsp`) to the paths",
+            ))
+        }
+        several => {
+            let names: Vec<String> = several.iter().map(|(_, problem)| format!("`{}`", problem.name)).collect();
+            return Err(usage(
+                &format!("`--scenario` needs exactly one problem, but the paths hold {}", names.join(", ")),
+                "give only the problem file whose member you want (its domain is found as `irsc check` finds it)",
+            ));
+        }
+    };
+    let instance = task::matching_members(problem, Some(scenario))
+        .map_err(|message| {
+            error(&message);
+            ExitStatus::Error
+        })?
+        .first()
+        .and_then(|&index| problem.instances.get(index))
+        .ok_or_else(|| {
+            error(&format!("problem `{}` has no members", problem.name));
+            ExitStatus::Error
+        })?;
+    Ok(Shown {
+        unit,
+        member: Some((problem.name.as_str(), instance.member.as_str())),
+        graph: build::member(&unit.kg, instance),
+    })
+}
+
+/// The dump (preceded by `# domain NAME` when there are several graphs) or the triples.
+fn text(shown: &[Shown<'_>], triples: bool) -> String {
+    let mut text = String::new();
+    for one in shown {
+        if triples {
+            for (head, relation, tail) in one.graph.triples() {
+                text.push_str(&format!("{head}\t{relation}\t{tail}\n"));
+            }
+        } else {
+            if shown.len() > 1 {
+                text.push_str(&format!("# domain {}\n", one.unit.domain));
+            }
+            text.push_str(&one.graph.dump());
+            if !text.ends_with('\n') && !text.is_empty() {
+                text.push('\n');
+            }
+        }
+    }
+    text
+}
+
+/// `{"units": [{"domain", ["problem", "member",] "nodes", "edges"}, …]}` and a newline.
+fn json(shown: &[Shown<'_>]) -> Result<String, ExitStatus> {
+    let units: Vec<UnitJson<'_>> = shown
+        .iter()
+        .map(|one| UnitJson {
+            domain: &one.unit.domain,
+            problem: one.member.map(|(problem, _)| problem),
+            member: one.member.map(|(_, member)| member),
+            graph: one.graph.json(),
+        })
+        .collect();
+    let mut text = serde_json::to_string(&Document { units }).map_err(|failure| {
+        error(&format!("internal error: cannot write the graph as JSON: {failure}; please report this"));
+        ExitStatus::Error
+    })?;
+    text.push('\n');
+    Ok(text)
 }

@@ -1,17 +1,27 @@
-//! Building the knowledge graph of a lowered unit.
+//! Building knowledge graphs: a unit's graph from its lowered vocabulary (and, for what lowering
+//! does not keep yet, its syntax tree), and a member's graph from a lowered member.
+//!
+//! ```text
+//!  Unit + Domain + [ProblemInfo] ─► unit(..)   ─► types, constants, predicates, actions,
+//!                                                 auxiliaries, rules, problems
+//!  unit graph + Instance         ─► member(..) ─► + the member's objects, facts, bodies, aliases
+//! ```
 
-use crate::kg::{KnowledgeGraph, NodeId, NodeKind, Relation};
+use crate::kg::{KnowledgeGraph, NodeId, NodeKind, Relation, Verdict};
 use crate::lower::domain::Domain;
+use crate::lower::family::Instance;
 use crate::lower::problem::ProblemInfo;
 use crate::lower::types::ROOT_TYPE;
 use crate::lower::Unit;
-use crate::syntax::ast::{Cond, DomainItem, Effect, NumExpr, Term, Verdict};
+use crate::syntax::ast::{self, ActionDecl, Cond, DomainItem, Effect, Fact, NumExpr, ProblemFile, ProblemItem, Term};
 
 /// Conditions nested deeper than this are not walked; the parser bounds nesting well below it.
 const MAX_DEPTH: usize = 128;
 
-/// Builds the graph: the domain's vocabulary, each problem's default member and the rules.
-pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> KnowledgeGraph {
+/// The graph of a unit: the domain's vocabulary, the actions, auxiliaries and rules, and the
+/// problems (what their `object` items and facts refer to in any member). It holds no member;
+/// [`member`] adds one.
+pub fn unit(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> KnowledgeGraph {
     let mut kg = KnowledgeGraph::default();
     let mut summary = Vec::new();
     for ty in domain.types.names() {
@@ -31,23 +41,23 @@ pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledg
         let target = kg.add_node(NodeKind::Type, ty);
         kg.add_edge(node, Relation::HasType, target);
     }
-    for name in domain.predicates.keys() {
-        kg.add_node(NodeKind::Predicate, name);
+    for (name, params) in &domain.predicates {
+        let node = kg.add_node(NodeKind::Predicate, name);
+        link_params(&mut kg, domain, node, params);
     }
     if let Some((_, ast)) = &unit.domain {
         for item in &ast.items {
             match item {
                 DomainItem::Action(action) => {
                     let node = kg.add_node(NodeKind::Action, &action.name.name);
-                    let mut preds = Vec::new();
-                    if let Some(pre) = &action.pre {
-                        cond_preds(pre, &mut preds, 0);
+                    if let Some(params) = domain.actions.get(&action.name.name) {
+                        link_params(&mut kg, domain, node, params);
                     }
-                    let (mut adds, mut deletes) = (Vec::new(), Vec::new());
-                    effect_preds(&action.effects, &mut adds, &mut deletes, &mut preds, 0);
-                    link_preds(&mut kg, domain, node, Relation::Pre, &preds);
-                    link_preds(&mut kg, domain, node, Relation::Adds, &adds);
-                    link_preds(&mut kg, domain, node, Relation::Deletes, &deletes);
+                    let body = action_body(action);
+                    link_preds(&mut kg, domain, node, Relation::Pre, &body.pre.preds);
+                    link_preds(&mut kg, domain, node, Relation::Adds, &body.adds);
+                    link_preds(&mut kg, domain, node, Relation::Deletes, &body.deletes);
+                    link_types(&mut kg, domain, node, Relation::Binds, &body.pre.types);
                 }
                 DomainItem::Auxiliary(aux) => {
                     let node = kg.add_node(NodeKind::Auxiliary, &aux.name.name);
@@ -61,9 +71,10 @@ pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledg
                             kg.add_edge(node, relation.clone(), target);
                         }
                     }
-                    let mut preds = Vec::new();
-                    cond_preds(&aux.prepare, &mut preds, 0);
-                    link_preds(&mut kg, domain, node, Relation::Prepares, &preds);
+                    let mut prepare = Mentions::default();
+                    prepare.cond(&aux.prepare, 0);
+                    link_preds(&mut kg, domain, node, Relation::Prepares, &prepare.preds);
+                    link_types(&mut kg, domain, node, Relation::Binds, &prepare.types);
                 }
                 DomainItem::Type(_) | DomainItem::Constant(_) | DomainItem::Predicate(_) => {}
             }
@@ -78,65 +89,15 @@ pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledg
         ));
     }
     for problem in problems {
-        let node = kg.add_node(NodeKind::Problem, &problem.name);
+        kg.add_node(NodeKind::Problem, &problem.name);
         summary.push(format!("problem `{}`: {}", problem.name, plural(problem.members, "member", "members")));
-        let Some(instance) = problem.instances.first() else { continue };
-        for (name, ty) in &instance.objects {
-            if domain.constants.contains_key(name) {
-                continue;
-            }
-            let object = kg.add_node(NodeKind::Object, name);
-            let target = kg.add_node(NodeKind::Type, ty);
-            kg.add_edge(object, Relation::HasType, target);
-            kg.add_edge(node, Relation::Declares, object);
-        }
-        // Aliases of bodies that are neither objects nor constants have no node to start from;
-        // the graph holds no bodies.
-        for (name, alias) in &instance.aliases {
-            let source = if domain.constants.contains_key(name) {
-                kg.node(NodeKind::Constant, name)
-            } else {
-                kg.node(NodeKind::Object, name)
-            };
-            if let Some(source) = source {
-                let target = kg.add_node(NodeKind::Alias, alias);
-                kg.add_edge(source, Relation::AliasedAs, target);
-            }
-        }
-        let init = instance.init.iter().map(|atom| (Relation::Init(atom.pred.clone()), "init", atom));
-        let goal = instance.goal.iter().map(|literal| {
-            if literal.positive {
-                (Relation::Goal(literal.atom.pred.clone()), "goal", &literal.atom)
-            } else {
-                (Relation::GoalNot(literal.atom.pred.clone()), "goal_not", &literal.atom)
-            }
-        });
-        let facts: Vec<_> = init.chain(goal).collect();
-        for (relation, section, atom) in facts {
-            let pred = kg.add_node(NodeKind::Predicate, &atom.pred);
-            match atom.args.as_slice() {
-                [] => {
-                    kg.add_edge(node, relation, pred);
-                }
-                [arg] => {
-                    let arg = entity(&mut kg, domain, arg);
-                    kg.add_edge(arg, relation, pred);
-                }
-                [a, b] => {
-                    let a = entity(&mut kg, domain, a);
-                    let b = entity(&mut kg, domain, b);
-                    kg.add_edge(a, relation, b);
-                }
-                args => {
-                    let fact = kg.add_node(NodeKind::Fact, &format!("{}/{section}/{}", problem.name, atom.text()));
-                    kg.add_edge(fact, relation, pred);
-                    for (position, arg) in args.iter().enumerate() {
-                        let arg = entity(&mut kg, domain, arg);
-                        kg.add_edge(fact, Relation::Arg(position + 1), arg);
-                    }
-                }
-            }
-        }
+    }
+    for (_, ast) in &unit.problems {
+        let node = kg.add_node(NodeKind::Problem, &ast.name.name);
+        let (mentions, declared) = problem_vocabulary(ast);
+        link_preds(&mut kg, domain, node, Relation::Mentions, &mentions.preds);
+        link_types(&mut kg, domain, node, Relation::Binds, &mentions.types);
+        link_types(&mut kg, domain, node, Relation::DeclaresType, &declared);
     }
     for (_, file) in &unit.rules {
         summary.push(format!("rules `{}`: {}", file.name.name, plural(file.rules.len(), "rule", "rules")));
@@ -145,25 +106,24 @@ pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledg
             if domain.auxiliaries.contains_key(&rule.auxiliary.name) {
                 let aux = kg.add_node(NodeKind::Auxiliary, &rule.auxiliary.name);
                 let verdict = match rule.verdict {
-                    Verdict::Use => "use",
-                    Verdict::Avoid => "avoid",
+                    ast::Verdict::Use => Verdict::Use,
+                    ast::Verdict::Avoid => Verdict::Avoid,
                 };
                 kg.add_edge(node, Relation::Decides(verdict), aux);
             }
-            let mut preds = Vec::new();
-            let mut names = Vec::new();
-            cond_mentions(&rule.when, &mut preds, &mut names, 0);
-            link_preds(&mut kg, domain, node, Relation::Mentions, &preds);
+            let mut when = Mentions::default();
+            when.cond(&rule.when, 0);
+            link_preds(&mut kg, domain, node, Relation::Mentions, &when.preds);
+            link_types(&mut kg, domain, node, Relation::Binds, &when.types);
+            let mut names = when.names;
             names.sort_unstable();
             names.dedup();
             for name in names {
-                let target = if domain.constants.contains_key(name) {
-                    kg.node(NodeKind::Constant, name)
-                } else {
-                    kg.node(NodeKind::Object, name)
-                };
-                if let Some(target) = target {
+                if let Some(target) = kg.node(NodeKind::Constant, name) {
                     kg.add_edge(node, Relation::Mentions, target);
+                } else {
+                    // Whether the name is an object depends on the member: `member` links it.
+                    kg.rule_names.push((node, name.to_string()));
                 }
             }
         }
@@ -172,19 +132,125 @@ pub fn build(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledg
     kg
 }
 
+/// The unit's graph with one member added: its objects, facts, bodies and aliases.
+pub fn member(unit: &KnowledgeGraph, instance: &Instance) -> KnowledgeGraph {
+    with_members(unit, [instance])
+}
+
+/// The unit's graph with several members added (`irsc kg` without `--scenario` adds each
+/// problem's default member, see [`default_members`]). Members of one problem share its
+/// `problem:` node; objects of the same name are one node.
+pub fn with_members<'a>(unit: &KnowledgeGraph, members: impl IntoIterator<Item = &'a Instance>) -> KnowledgeGraph {
+    let mut kg = unit.clone();
+    for instance in members {
+        add_member(&mut kg, instance);
+    }
+    kg
+}
+
+/// The default (first) member of every problem, in the problems' order.
+pub fn default_members(problems: &[ProblemInfo]) -> impl Iterator<Item = &Instance> {
+    problems.iter().filter_map(|problem| problem.instances.first())
+}
+
+fn add_member(kg: &mut KnowledgeGraph, instance: &Instance) {
+    let problem = kg.add_node(NodeKind::Problem, &instance.problem);
+    for (name, ty) in &instance.objects {
+        if kg.node(NodeKind::Constant, name).is_some() {
+            continue;
+        }
+        let object = kg.add_node(NodeKind::Object, name);
+        let target = kg.add_node(NodeKind::Type, ty);
+        kg.add_edge(object, Relation::HasType, target);
+        kg.add_edge(problem, Relation::Declares, object);
+    }
+    let init = instance.init.iter().map(|atom| (Relation::Init(atom.pred.clone()), "init", atom));
+    let goal = instance.goal.iter().map(|literal| {
+        if literal.positive {
+            (Relation::Goal(literal.atom.pred.clone()), "goal", &literal.atom)
+        } else {
+            (Relation::GoalNot(literal.atom.pred.clone()), "goal_not", &literal.atom)
+        }
+    });
+    let facts: Vec<_> = init.chain(goal).collect();
+    for (relation, section, atom) in facts {
+        let pred = kg.add_node(NodeKind::Predicate, &atom.pred);
+        match atom.args.as_slice() {
+            [] => {
+                kg.add_edge(problem, relation, pred);
+            }
+            [arg] => {
+                let arg = entity(kg, arg);
+                kg.add_edge(arg, relation, pred);
+            }
+            [a, b] => {
+                let a = entity(kg, a);
+                let b = entity(kg, b);
+                kg.add_edge(a, relation, b);
+            }
+            args => {
+                let fact = kg.add_node(NodeKind::Fact, &format!("{}/{section}/{}", instance.problem, atom.text()));
+                kg.add_edge(fact, relation, pred);
+                for (position, arg) in args.iter().enumerate() {
+                    let arg = entity(kg, arg);
+                    kg.add_edge(fact, Relation::Arg(position + 1), arg);
+                }
+            }
+        }
+    }
+    for body in &instance.bodies {
+        let node = kg.add_node(NodeKind::Body, &body.name);
+        if let Some(owner) = named(kg, &body.name) {
+            kg.add_edge(owner, Relation::HasBody, node);
+        }
+        if let Some(below) = &body.on {
+            let below = kg.add_node(NodeKind::Body, below);
+            kg.add_edge(node, Relation::RestsOn, below);
+        }
+    }
+    for (name, alias) in &instance.aliases {
+        let source = named(kg, name).or_else(|| kg.node(NodeKind::Body, name));
+        if let Some(source) = source {
+            let target = kg.add_node(NodeKind::Alias, alias);
+            kg.add_edge(source, Relation::AliasedAs, target);
+        }
+    }
+    let pending: Vec<(NodeId, String)> = kg.rule_names.clone();
+    for (rule, name) in pending {
+        if let Some(target) = kg.node(NodeKind::Object, &name) {
+            kg.add_edge(rule, Relation::Mentions, target);
+        }
+    }
+}
+
 fn plural(count: usize, one: &str, many: &str) -> String {
     format!("{count} {}", if count == 1 { one } else { many })
 }
 
+/// The constant, else the object, of this name if the graph has one.
+fn named(kg: &KnowledgeGraph, name: &str) -> Option<NodeId> {
+    kg.node(NodeKind::Constant, name).or_else(|| kg.node(NodeKind::Object, name))
+}
+
 /// The node of a fact argument: a constant, else an object.
-fn entity(kg: &mut KnowledgeGraph, domain: &Domain, name: &str) -> NodeId {
-    if domain.constants.contains_key(name) {
-        kg.add_node(NodeKind::Constant, name)
-    } else {
-        kg.add_node(NodeKind::Object, name)
+fn entity(kg: &mut KnowledgeGraph, name: &str) -> NodeId {
+    match kg.node(NodeKind::Constant, name) {
+        Some(constant) => constant,
+        None => kg.add_node(NodeKind::Object, name),
     }
 }
 
+/// `argN` edges from a predicate or action to the types of its parameters.
+fn link_params(kg: &mut KnowledgeGraph, domain: &Domain, from: NodeId, params: &[(String, String)]) {
+    for (position, (_, ty)) in params.iter().enumerate() {
+        if domain.types.contains(ty) {
+            let target = kg.add_node(NodeKind::Type, ty);
+            kg.add_edge(from, Relation::Arg(position + 1), target);
+        }
+    }
+}
+
+/// Edges to the declared predicates among `preds`; unknown names get none (lowering reports them).
 fn link_preds(kg: &mut KnowledgeGraph, domain: &Domain, from: NodeId, relation: Relation, preds: &[&str]) {
     let mut preds = preds.to_vec();
     preds.sort_unstable();
@@ -195,62 +261,157 @@ fn link_preds(kg: &mut KnowledgeGraph, domain: &Domain, from: NodeId, relation: 
     }
 }
 
-/// Every predicate a condition mentions.
-pub fn cond_preds<'a>(cond: &'a Cond, out: &mut Vec<&'a str>, depth: usize) {
-    let mut names = Vec::new();
-    cond_mentions(cond, out, &mut names, depth);
+/// Edges to the declared types among `types`; unknown names get none (lowering reports them).
+fn link_types(kg: &mut KnowledgeGraph, domain: &Domain, from: NodeId, relation: Relation, types: &[&str]) {
+    let mut types = types.to_vec();
+    types.sort_unstable();
+    types.dedup();
+    for ty in types.into_iter().filter(|t| domain.types.contains(t)) {
+        let target = kg.add_node(NodeKind::Type, ty);
+        kg.add_edge(from, relation.clone(), target);
+    }
 }
 
-/// Every predicate and every argument name (variables included) a condition mentions.
-pub fn cond_mentions<'a>(cond: &'a Cond, preds: &mut Vec<&'a str>, names: &mut Vec<&'a str>, depth: usize) {
-    if depth > MAX_DEPTH {
-        return;
+/// What an action's body refers to.
+#[derive(Default)]
+struct ActionBody<'a> {
+    /// The precondition and effect filters: their predicates and quantified variables' types.
+    pre: Mentions<'a>,
+    adds: Vec<&'a str>,
+    deletes: Vec<&'a str>,
+}
+
+/// What an action's precondition and effects mention. This walks the syntax tree because
+/// lowering keeps only the action's parameters today; the typed IR of actions (resolved
+/// preconditions and effects) replaces this function, and nothing else here reads an action's
+/// body.
+fn action_body(action: &ActionDecl) -> ActionBody<'_> {
+    let mut body = ActionBody::default();
+    if let Some(pre) = &action.pre {
+        body.pre.cond(pre, 0);
     }
-    let term = |term: &'a Term, names: &mut Vec<&'a str>| {
-        if let Term::Name(ident) = term {
-            names.push(ident.name.as_str());
+    body.pre.effects(&action.effects, &mut body.adds, &mut body.deletes, 0);
+    body
+}
+
+/// What a problem's items refer to in any member: the predicates of its facts (`forall` bodies
+/// and filters included) and the types its variables quantify over, then the types its `object`
+/// items declare. Read from the syntax tree because a lowered member holds only its own
+/// expansion, and a fact or object a member does not expand still refers to its predicate or type.
+fn problem_vocabulary(ast: &ProblemFile) -> (Mentions<'_>, Vec<&str>) {
+    let mut mentions = Mentions::default();
+    let mut declared = Vec::new();
+    for item in &ast.items {
+        match item {
+            ProblemItem::Object(decl) => declared.push(decl.ty.name.as_str()),
+            ProblemItem::Init(decl) | ProblemItem::Goal(decl) => {
+                for fact in &decl.facts {
+                    match fact {
+                        Fact::Atom(atom) => mentions.preds.push(atom.pred.name.as_str()),
+                        Fact::Forall { vars, filter, body, .. } => {
+                            mentions.preds.push(body.pred.name.as_str());
+                            mentions.types.extend(vars.iter().map(|v| v.ty.name.as_str()));
+                            if let Some(filter) = filter {
+                                mentions.cond(filter, 0);
+                            }
+                        }
+                    }
+                }
+            }
+            ProblemItem::Param(_) | ProblemItem::Body(_) | ProblemItem::Robot(_) | ProblemItem::Alias(_) => {}
         }
-    };
-    match cond {
-        Cond::True(_) => {}
-        Cond::Atom(atom) => {
-            preds.push(atom.pred.name.as_str());
-            for arg in &atom.args {
-                term(arg, names);
+    }
+    (mentions, declared)
+}
+
+/// The predicates, argument names (variables included) and quantified variables' types a
+/// condition mentions.
+#[derive(Default)]
+struct Mentions<'a> {
+    preds: Vec<&'a str>,
+    names: Vec<&'a str>,
+    types: Vec<&'a str>,
+}
+
+impl<'a> Mentions<'a> {
+    fn term(&mut self, term: &'a Term) {
+        if let Term::Name(ident) = term {
+            self.names.push(ident.name.as_str());
+        }
+    }
+
+    fn cond(&mut self, cond: &'a Cond, depth: usize) {
+        if depth > MAX_DEPTH {
+            return;
+        }
+        match cond {
+            Cond::True(_) => {}
+            Cond::Atom(atom) => {
+                self.preds.push(atom.pred.name.as_str());
+                for arg in &atom.args {
+                    self.term(arg);
+                }
+            }
+            Cond::Equal { left, right, .. } => {
+                self.term(left);
+                self.term(right);
+            }
+            Cond::Compare { left, right, .. } => {
+                for side in [left, right] {
+                    match side {
+                        NumExpr::Count { vars, filter, .. } => {
+                            self.types.extend(vars.iter().map(|v| v.ty.name.as_str()));
+                            if let Some(filter) = filter {
+                                self.cond(filter, depth + 1);
+                            }
+                        }
+                        NumExpr::Distance { from, to, .. } => {
+                            self.term(from);
+                            self.term(to);
+                        }
+                        NumExpr::Number(_) | NumExpr::Misplaced(_) => {}
+                    }
+                }
+            }
+            Cond::Not(inner, _) => self.cond(inner, depth + 1),
+            Cond::And(items, _) | Cond::Or(items, _) => {
+                for item in items {
+                    self.cond(item, depth + 1);
+                }
+            }
+            Cond::Quant { vars, filter, body, .. } => {
+                self.types.extend(vars.iter().map(|v| v.ty.name.as_str()));
+                if let Some(filter) = filter {
+                    self.cond(filter, depth + 1);
+                }
+                self.cond(body, depth + 1);
             }
         }
-        Cond::Equal { left, right, .. } => {
-            term(left, names);
-            term(right, names);
+    }
+
+    /// The predicates effects add and delete; effect filters and `forall` variables count as
+    /// the precondition's.
+    fn effects(&mut self, effects: &'a [Effect], adds: &mut Vec<&'a str>, deletes: &mut Vec<&'a str>, depth: usize) {
+        if depth > MAX_DEPTH {
+            return;
         }
-        Cond::Compare { left, right, .. } => {
-            for side in [left, right] {
-                match side {
-                    NumExpr::Count { filter: Some(filter), .. } => cond_mentions(filter, preds, names, depth + 1),
-                    NumExpr::Distance { from, to, .. } => {
-                        term(from, names);
-                        term(to, names);
+        for effect in effects {
+            match effect {
+                Effect::Add(atom) => adds.push(atom.pred.name.as_str()),
+                Effect::Delete(atom) => deletes.push(atom.pred.name.as_str()),
+                Effect::Forall { vars, filter, body, .. } => {
+                    self.types.extend(vars.iter().map(|v| v.ty.name.as_str()));
+                    if let Some(filter) = filter {
+                        self.cond(filter, depth + 1);
                     }
-                    NumExpr::Count { filter: None, .. } | NumExpr::Number(_) | NumExpr::Misplaced(_) => {}
+                    self.effects(body, adds, deletes, depth + 1);
                 }
             }
         }
-        Cond::Not(inner, _) => cond_mentions(inner, preds, names, depth + 1),
-        Cond::And(items, _) | Cond::Or(items, _) => {
-            for item in items {
-                cond_mentions(item, preds, names, depth + 1);
-            }
-        }
-        Cond::Quant { filter, body, .. } => {
-            if let Some(filter) = filter {
-                cond_mentions(filter, preds, names, depth + 1);
-            }
-            cond_mentions(body, preds, names, depth + 1);
-        }
     }
 }
 
-/// The predicates effects add and delete; effect filters count as preconditions.
+/// The predicates effects add and delete; the predicates of effect filters go to `pre`.
 pub fn effect_preds<'a>(
     effects: &'a [Effect],
     adds: &mut Vec<&'a str>,
@@ -258,19 +419,7 @@ pub fn effect_preds<'a>(
     pre: &mut Vec<&'a str>,
     depth: usize,
 ) {
-    if depth > MAX_DEPTH {
-        return;
-    }
-    for effect in effects {
-        match effect {
-            Effect::Add(atom) => adds.push(atom.pred.name.as_str()),
-            Effect::Delete(atom) => deletes.push(atom.pred.name.as_str()),
-            Effect::Forall { filter, body, .. } => {
-                if let Some(filter) = filter {
-                    cond_preds(filter, pre, depth + 1);
-                }
-                effect_preds(body, adds, deletes, pre, depth + 1);
-            }
-        }
-    }
+    let mut mentions = Mentions::default();
+    mentions.effects(effects, adds, deletes, depth);
+    pre.extend(mentions.preds);
 }

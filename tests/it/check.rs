@@ -131,14 +131,16 @@ fn fixture_unit(name: &str) -> Unit {
 fn kg_dump_of_a_small_unit() {
     let unit = fixture_unit("kg_small");
     let lowered = irs::lower::lower_unit(&unit);
-    insta::assert_snapshot!(format!("{}\n{}", lowered.kg.summary(), lowered.kg.dump()));
+    let kg = irs::kg::build::with_members(&lowered.kg, irs::kg::build::default_members(&lowered.problems));
+    insta::assert_snapshot!(format!("{}\n{}", kg.summary(), kg.dump()));
 }
 
 #[test]
 fn kg_triples_cover_every_edge_kind() {
     let unit = fixture_unit("kg_small");
     let lowered = irs::lower::lower_unit(&unit);
-    let triples = lowered.kg.triples();
+    let kg = irs::kg::build::with_members(&lowered.kg, irs::kg::build::default_members(&lowered.problems));
+    let triples = kg.triples();
     let has = |h: &str, r: &str, t: &str| triples.iter().any(|(a, b, c)| a == h && b == r && c == t);
     assert!(has("type:tray", "is_a", "type:item"));
     assert!(has("type:tray", "is_a", "type:surface"));
@@ -169,7 +171,7 @@ fn kg_triples_cover_every_edge_kind() {
     assert_eq!(sorted, triples, "triples are sorted");
     // The default member is the first one: `n=1` has only `cup0`.
     assert!(!triples.iter().any(|(a, _, _)| a == "object:cup1"));
-    assert_eq!(lowered.kg.summary(), "domain `small`: 5 types, 4 predicates, 3 actions, 1 auxiliary\nproblem `small`: 2 members\nrules `small_rules`: 1 rule");
+    assert_eq!(kg.summary(), "domain `small`: 5 types, 4 predicates, 3 actions, 1 auxiliary\nproblem `small`: 2 members\nrules `small_rules`: 1 rule");
 }
 
 #[test]

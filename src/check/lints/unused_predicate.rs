@@ -20,12 +20,10 @@
 //! ## Use instead
 //! Remove the predicate, or use it in an action's precondition or effects.
 
-use std::collections::BTreeSet;
-
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
-use crate::kg::build::{cond_mentions, cond_preds, effect_preds};
-use crate::syntax::ast::{DomainItem, Fact, ProblemItem};
+use crate::kg::{NodeKind, Relation};
+use crate::syntax::ast::DomainItem;
 
 pub static UNUSED_PREDICATE: Code = Code {
     code: "W0101",
@@ -38,13 +36,20 @@ pub static UNUSED_PREDICATE: Code = Code {
     fix: "remove the predicate, or use it in an action's precondition or effects",
 };
 
-/// Reports every declared predicate that is mentioned nowhere in the unit.
+/// The relations by which something mentions a predicate in the unit's graph: an action's
+/// precondition (`pre`) or effects (`adds`, `deletes`), an auxiliary's preparing sub-goal
+/// (`prepares`), a rule's condition or a problem's facts (`mentions`).
+fn mentions(relation: &Relation) -> bool {
+    matches!(relation, Relation::Pre | Relation::Adds | Relation::Deletes | Relation::Prepares | Relation::Mentions)
+}
+
+/// Reports every declared predicate the unit's graph has no mention of: a predicate node
+/// without an incoming edge [`mentions`] accepts.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let Some((file, domain)) = &ctx.unit.domain else { return };
-    let used = used_predicates(ctx);
     for item in &domain.items {
         let DomainItem::Predicate(decl) = item else { continue };
-        if used.contains(decl.name.name.as_str()) {
+        if ctx.kg.is_referred_to(NodeKind::Predicate, &decl.name.name, mentions) {
             continue;
         }
         diags.push(
@@ -58,50 +63,6 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
             .with_help("remove it, or use it in an action's precondition or effects"),
         );
     }
-}
-
-fn used_predicates<'a>(ctx: &LintCtx<'a>) -> BTreeSet<&'a str> {
-    let mut preds: Vec<&'a str> = Vec::new();
-    if let Some((_, domain)) = &ctx.unit.domain {
-        for item in &domain.items {
-            match item {
-                DomainItem::Action(action) => {
-                    if let Some(pre) = &action.pre {
-                        cond_preds(pre, &mut preds, 0);
-                    }
-                    let (mut adds, mut deletes) = (Vec::new(), Vec::new());
-                    effect_preds(&action.effects, &mut adds, &mut deletes, &mut preds, 0);
-                    preds.extend(adds);
-                    preds.extend(deletes);
-                }
-                DomainItem::Auxiliary(aux) => cond_preds(&aux.prepare, &mut preds, 0),
-                DomainItem::Type(_) | DomainItem::Constant(_) | DomainItem::Predicate(_) => {}
-            }
-        }
-    }
-    for (_, rules) in &ctx.unit.rules {
-        for rule in &rules.rules {
-            let mut names = Vec::new();
-            cond_mentions(&rule.when, &mut preds, &mut names, 0);
-        }
-    }
-    for (_, problem) in &ctx.unit.problems {
-        for item in &problem.items {
-            let (ProblemItem::Init(decl) | ProblemItem::Goal(decl)) = item else { continue };
-            for fact in &decl.facts {
-                match fact {
-                    Fact::Atom(atom) => preds.push(atom.pred.name.as_str()),
-                    Fact::Forall { filter, body, .. } => {
-                        preds.push(body.pred.name.as_str());
-                        if let Some(filter) = filter {
-                            cond_preds(filter, &mut preds, 0);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    preds.into_iter().collect()
 }
 
 #[cfg(test)]

@@ -19,11 +19,10 @@
 //! ## Use instead
 //! Remove the type, or use it (`object b: bowl`, `type bowl: item`).
 
-use std::collections::BTreeSet;
-
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
-use crate::syntax::ast::{Cond, DomainItem, Effect, Fact, NumExpr, ProblemItem, TypedVar};
+use crate::kg::{NodeKind, Relation};
+use crate::syntax::ast::DomainItem;
 
 pub static UNUSED_TYPE: Code = Code {
     code: "W0102",
@@ -35,16 +34,20 @@ pub static UNUSED_TYPE: Code = Code {
     fix: "remove the type, or use it as a supertype, parameter type or object type",
 };
 
-/// Conditions nested deeper than this are not walked; the parser bounds nesting well below it.
-const MAX_DEPTH: usize = 128;
+/// The relations by which something refers to a type in the unit's graph: a subtype's `is_a`,
+/// a constant's, auxiliary's or object's `has_type`, a predicate's or action's parameter
+/// (`argN`), a quantified variable (`binds`), a problem's `object` item (`declares_type`).
+fn refers(relation: &Relation) -> bool {
+    matches!(relation, Relation::IsA | Relation::HasType | Relation::Arg(_) | Relation::Binds | Relation::DeclaresType)
+}
 
-/// Reports every declared type whose name is used nowhere else in the unit.
+/// Reports every declared type the unit's graph has no reference to: a type node without an
+/// incoming edge [`refers`] accepts.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let Some((file, domain)) = &ctx.unit.domain else { return };
-    let used = used_types(ctx);
     for item in &domain.items {
         let DomainItem::Type(decl) = item else { continue };
-        if used.contains(decl.name.name.as_str()) {
+        if ctx.kg.is_referred_to(NodeKind::Type, &decl.name.name, refers) {
             continue;
         }
         diags.push(
@@ -57,108 +60,6 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
             )
             .with_help("remove it, or use it as the type of a parameter or object"),
         );
-    }
-}
-
-fn used_types<'a>(ctx: &LintCtx<'a>) -> BTreeSet<&'a str> {
-    let mut used = BTreeSet::new();
-    let vars = |vars: &'a [TypedVar], used: &mut BTreeSet<&'a str>| {
-        used.extend(vars.iter().map(|v| v.ty.name.as_str()));
-    };
-    if let Some((_, domain)) = &ctx.unit.domain {
-        for item in &domain.items {
-            match item {
-                DomainItem::Type(decl) => used.extend(decl.supertypes.iter().map(|s| s.name.as_str())),
-                DomainItem::Constant(decl) => {
-                    used.insert(decl.ty.name.as_str());
-                }
-                DomainItem::Predicate(decl) => vars(&decl.params, &mut used),
-                DomainItem::Action(action) => {
-                    vars(&action.params, &mut used);
-                    if let Some(pre) = &action.pre {
-                        cond_types(pre, &mut used, 0);
-                    }
-                    effect_types(&action.effects, &mut used, 0);
-                }
-                DomainItem::Auxiliary(aux) => {
-                    used.insert(aux.var.ty.name.as_str());
-                    cond_types(&aux.prepare, &mut used, 0);
-                }
-            }
-        }
-    }
-    for (_, rules) in &ctx.unit.rules {
-        for rule in &rules.rules {
-            cond_types(&rule.when, &mut used, 0);
-        }
-    }
-    for (_, problem) in &ctx.unit.problems {
-        for item in &problem.items {
-            match item {
-                ProblemItem::Object(decl) => {
-                    used.insert(decl.ty.name.as_str());
-                }
-                ProblemItem::Init(decl) | ProblemItem::Goal(decl) => {
-                    for fact in &decl.facts {
-                        if let Fact::Forall { vars: bound, filter, .. } = fact {
-                            vars(bound, &mut used);
-                            if let Some(filter) = filter {
-                                cond_types(filter, &mut used, 0);
-                            }
-                        }
-                    }
-                }
-                ProblemItem::Param(_) | ProblemItem::Body(_) | ProblemItem::Robot(_) | ProblemItem::Alias(_) => {}
-            }
-        }
-    }
-    used
-}
-
-fn cond_types<'a>(cond: &'a Cond, used: &mut BTreeSet<&'a str>, depth: usize) {
-    if depth > MAX_DEPTH {
-        return;
-    }
-    match cond {
-        Cond::True(_) | Cond::Atom(_) | Cond::Equal { .. } => {}
-        Cond::Compare { left, right, .. } => {
-            for side in [left, right] {
-                if let NumExpr::Count { vars, filter, .. } = side {
-                    used.extend(vars.iter().map(|v| v.ty.name.as_str()));
-                    if let Some(filter) = filter {
-                        cond_types(filter, used, depth + 1);
-                    }
-                }
-            }
-        }
-        Cond::Not(inner, _) => cond_types(inner, used, depth + 1),
-        Cond::And(items, _) | Cond::Or(items, _) => {
-            for item in items {
-                cond_types(item, used, depth + 1);
-            }
-        }
-        Cond::Quant { vars, filter, body, .. } => {
-            used.extend(vars.iter().map(|v| v.ty.name.as_str()));
-            if let Some(filter) = filter {
-                cond_types(filter, used, depth + 1);
-            }
-            cond_types(body, used, depth + 1);
-        }
-    }
-}
-
-fn effect_types<'a>(effects: &'a [Effect], used: &mut BTreeSet<&'a str>, depth: usize) {
-    if depth > MAX_DEPTH {
-        return;
-    }
-    for effect in effects {
-        if let Effect::Forall { vars, filter, body, .. } = effect {
-            used.extend(vars.iter().map(|v| v.ty.name.as_str()));
-            if let Some(filter) = filter {
-                cond_types(filter, used, depth + 1);
-            }
-            effect_types(body, used, depth + 1);
-        }
     }
 }
 
