@@ -405,3 +405,88 @@ impl KnowledgeGraph {
         self.summary.join("\n")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DOC: &str = include_str!("../docs/reference/knowledge-graph.md");
+
+    /// One of each relation; the match makes a new variant fail to compile until it is listed.
+    fn every_relation() -> Vec<Relation> {
+        let all = vec![
+            Relation::IsA,
+            Relation::HasType,
+            Relation::Init("on".into()),
+            Relation::Goal("on".into()),
+            Relation::GoalNot("on".into()),
+            Relation::Arg(2),
+            Relation::Pre,
+            Relation::Adds,
+            Relation::Deletes,
+            Relation::Uses,
+            Relation::Shares,
+            Relation::Prepares,
+            Relation::Decides(Verdict::Use),
+            Relation::Mentions,
+            Relation::Declares,
+            Relation::DeclaresType,
+            Relation::Binds,
+            Relation::AliasedAs,
+            Relation::HasBody,
+            Relation::RestsOn,
+        ];
+        for relation in &all {
+            match relation {
+                Relation::IsA
+                | Relation::HasType
+                | Relation::Init(_)
+                | Relation::Goal(_)
+                | Relation::GoalNot(_)
+                | Relation::Arg(_)
+                | Relation::Pre
+                | Relation::Adds
+                | Relation::Deletes
+                | Relation::Uses
+                | Relation::Shares
+                | Relation::Prepares
+                | Relation::Decides(_)
+                | Relation::Mentions
+                | Relation::Declares
+                | Relation::DeclaresType
+                | Relation::Binds
+                | Relation::AliasedAs
+                | Relation::HasBody
+                | Relation::RestsOn => {}
+            }
+        }
+        all
+    }
+
+    #[test]
+    fn relation_texts_are_the_name_and_its_parameter() {
+        let texts: Vec<String> = every_relation().iter().map(Relation::text).collect();
+        assert_eq!(texts[2], "init:on");
+        assert_eq!(texts[4], "goal_not:on");
+        assert_eq!(texts[5], "arg2");
+        assert_eq!(texts[12], "decides:use");
+        assert_eq!(Relation::Decides(Verdict::Avoid).text(), "decides:avoid");
+        let names: std::collections::BTreeSet<&str> = every_relation().iter().map(Relation::name).collect();
+        assert_eq!(names.len(), every_relation().len(), "two relations share a name");
+    }
+
+    #[test]
+    fn every_kind_and_relation_is_documented() {
+        for kind in NodeKind::ALL {
+            assert!(DOC.contains(&format!("`{}:", kind.prefix())), "node kind `{}` is not documented", kind.prefix());
+        }
+        for relation in every_relation() {
+            let written = match relation {
+                Relation::Init(_) | Relation::Goal(_) | Relation::GoalNot(_) => format!("`{}:P`", relation.name()),
+                Relation::Arg(_) => "`argN`".to_string(),
+                _ => format!("`{}", relation.text()),
+            };
+            assert!(DOC.contains(&written), "relation {written} is not documented");
+        }
+    }
+}

@@ -18,6 +18,7 @@ mod docs;
 mod effort;
 mod export;
 mod fmt;
+mod kg;
 mod parse;
 mod pddl;
 mod plan;
