@@ -90,7 +90,10 @@ pub struct UnitReport {
     pub domain: String,
     /// Display paths of the unit's files: the domain first, then problems, then rule files.
     pub files: Vec<String>,
+    /// The unit's graph, without members ([`crate::kg::build::member`] adds one).
     pub kg: KnowledgeGraph,
+    /// The unit's problems with their instantiated members.
+    pub problems: Vec<crate::lower::ProblemInfo>,
 }
 
 impl Report {
@@ -152,14 +155,15 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         files.extend(unit.domain.iter().map(|(file, _)| file.path.clone()));
         files.extend(unit.problems.iter().map(|(file, _)| file.path.clone()));
         files.extend(unit.rules.iter().map(|(file, _)| file.path.clone()));
-        let (lowered, unit_diags) = crate::check::check_unit(&unit);
+        let lowered = crate::lower::lower_unit(&unit);
+        let kg = crate::kg::build::unit(&unit, &lowered.domain, &lowered.problems);
+        let unit_diags = crate::check::check_lowered(&unit, &lowered, &kg);
         // Files read as context were not asked about: their errors matter (the check of the
         // asked-for files depends on them), their warnings would only be noise.
         diags.extend(
             unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)),
         );
-        let kg = crate::kg::build::build(&unit, &lowered.domain, &lowered.problems);
-        units.push(UnitReport { domain: name, files, kg });
+        units.push(UnitReport { domain: name, files, kg, problems: lowered.problems });
     }
     crate::diag::sort_and_dedup(&mut diags);
     Ok(Report { files: paths, diags, units })

@@ -131,7 +131,10 @@ fn fixture_unit(name: &str) -> Unit {
 fn kg_dump_of_a_small_unit() {
     let unit = fixture_unit("kg_small");
     let lowered = irs::lower::lower_unit(&unit);
-    let kg = irs::kg::build::build(&unit, &lowered.domain, &lowered.problems);
+    let kg = irs::kg::build::with_members(
+        &irs::kg::build::unit(&unit, &lowered.domain, &lowered.problems),
+        irs::kg::build::default_members(&lowered.problems),
+    );
     insta::assert_snapshot!(format!("{}\n{}", kg.summary(), kg.dump()));
 }
 
@@ -139,7 +142,10 @@ fn kg_dump_of_a_small_unit() {
 fn kg_triples_cover_every_edge_kind() {
     let unit = fixture_unit("kg_small");
     let lowered = irs::lower::lower_unit(&unit);
-    let kg = irs::kg::build::build(&unit, &lowered.domain, &lowered.problems);
+    let kg = irs::kg::build::with_members(
+        &irs::kg::build::unit(&unit, &lowered.domain, &lowered.problems),
+        irs::kg::build::default_members(&lowered.problems),
+    );
     let triples = kg.triples();
     let has = |h: &str, r: &str, t: &str| triples.iter().any(|(a, b, c)| a == h && b == r && c == t);
     assert!(has("type:tray", "is_a", "type:item"));
