@@ -5,7 +5,8 @@
 //!
 //! ```text
 //!  source ─► syntax ─► AST ─► lower ─► Lowered ─┬─► check ─► diagnostics
-//!                 │                             ├─► kg::build ─► kg::KnowledgeGraph
+//!                 │   (the IR: ir::Domain, ir::RuleSet;
+//!                 │    members as model::Instance) ├─► kg::build ─► kg::KnowledgeGraph
 //!                 │                             └─► decide ─► plan ─► cpg (the counterfactual dataset)
 //!                 └─► fmt ─► canonical text (re-parsed and compared before it is returned)
 //! ```
