@@ -5,11 +5,13 @@
 //!
 //! ```text
 //!  source ─► syntax ─► AST ─► lower ─► Lowered ─┬─► check ─► diagnostics
-//!                 │   (the IR: ir::Domain, ir::RuleSet;
-//!                 │    members as model::Instance) ├─► kg::build ─► kg::KnowledgeGraph
+//!                 │                             ├─► kg::build ─► kg::KnowledgeGraph
 //!                 │                             └─► decide ─► plan ─► cpg (the counterfactual dataset)
 //!                 └─► fmt ─► canonical text (re-parsed and compared before it is returned)
 //! ```
+//!
+//! `Lowered` holds the typed IR ([`ir::Domain`], [`ir::RuleSet`]) and the problems' members
+//! ([`model::Instance`]); nothing after `lower` reads the syntax tree for planning.
 //!
 //! The modules are layered, and a module uses only the layers below its own: at the bottom
 //! `source` and [`model`] (ground atoms, instances, scene types, plan steps, which every stage
