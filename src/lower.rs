@@ -67,17 +67,18 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
         Some((file, ast)) => domain::lower_domain(file, ast, &mut diags),
         None => Domain::default(),
     };
+    // The domain's IR comes first: members evaluate their goal filters with it.
+    let ir = match &unit.domain {
+        Some((_, ast)) => to_ir::domain_to_ir(ast, &domain),
+        None => crate::ir::Domain::default(),
+    };
     let problems: Vec<ProblemInfo> =
-        unit.problems.iter().map(|(file, ast)| problem::lower_problem(file, ast, &domain, &mut diags)).collect();
+        unit.problems.iter().map(|(file, ast)| problem::lower_problem(file, ast, &domain, &ir, &mut diags)).collect();
     let objects = problem_objects(&problems);
     let mut seen = rules::SeenRules::new();
     for (file, ast) in &unit.rules {
         rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
     }
-    let ir = match &unit.domain {
-        Some((_, ast)) => to_ir::domain_to_ir(ast, &domain),
-        None => crate::ir::Domain::default(),
-    };
     let rules = unit.rules.iter().map(|(file, ast)| to_ir::rules_to_ir(file, ast, &ir)).collect();
     crate::diag::sort_and_dedup(&mut diags);
     Lowered { diags, domain, problems, ir, rules }

@@ -1,7 +1,7 @@
 //! The lint registry: one file per lint under `lints/`.
 //!
-//! Every lint is a function `check(ctx, diags)` over a [`LintCtx`] (the unit's ASTs and what
-//! lowering resolved) next to its registered [`Code`] and its pass/fail tests.
+//! Every lint is a function `check(ctx, diags)` over a [`LintCtx`] (the unit, what lowering
+//! resolved and its IR) next to its registered [`Code`] and its pass/fail tests.
 
 pub mod action_never_fires;
 pub mod rule_never_matches;
@@ -14,11 +14,10 @@ use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
 use crate::diag::{Code, Diag};
+use crate::ir::{AuxId, Cond, Rule, RuleSet};
 use crate::kg::KnowledgeGraph;
-use crate::lower::text::{cond_text, conjuncts};
 use crate::lower::{Lowered, Unit};
 use crate::source::SourceFile;
-use crate::syntax::ast::{Cond, RuleDecl};
 
 /// Every lint code.
 pub static ALL: &[&Code] = &[
@@ -53,7 +52,7 @@ impl<'a> LintCtx<'a> {
         for spans in errors.values_mut() {
             spans.sort_unstable();
         }
-        let erroneous = |file: &Arc<SourceFile>, rule: &RuleDecl| {
+        let erroneous = |file: &Arc<SourceFile>, rule: &Rule| {
             let Some(spans) = errors.get(file.path.as_str()) else {
                 return false;
             };
@@ -65,46 +64,52 @@ impl<'a> LintCtx<'a> {
                 .take_while(|(start, _)| *start <= rule.span.end)
                 .any(|(_, end)| *end <= rule.span.end)
         };
-        LintCtx { unit, lowered, kg, rules: RuleTable::new(unit, erroneous) }
+        LintCtx { unit, lowered, kg, rules: RuleTable::new(&lowered.rules, erroneous) }
     }
 }
 
-/// Every rule of the unit with its top-level conjuncts interned: two conjuncts with the same
-/// canonical text share an id, so the rule lints compare and evaluate each distinct conjunct once.
+/// Every lowered rule of the unit with its top-level conjuncts interned: two conjuncts of rules
+/// about the same auxiliary with the same canonical text share an id, so the rule lints compare
+/// and evaluate each distinct conjunct once.
 pub struct RuleTable<'a> {
     pub rules: Vec<RuleEntry<'a>>,
-    /// One representative condition per conjunct id.
-    pub conjuncts: Vec<&'a Cond>,
+    /// One representative condition per conjunct id, with the auxiliary its slot 0 stands for.
+    pub conjuncts: Vec<(AuxId, &'a Cond)>,
 }
 
 /// One rule and its conjunct ids (sorted, without duplicates).
 pub struct RuleEntry<'a> {
     pub file: &'a Arc<SourceFile>,
-    pub rule: &'a RuleDecl,
+    pub rule: &'a Rule,
     pub conjuncts: Vec<usize>,
 }
 
 impl<'a> RuleTable<'a> {
-    fn new(unit: &'a Unit, erroneous: impl Fn(&Arc<SourceFile>, &RuleDecl) -> bool) -> RuleTable<'a> {
-        // Only looked up, never iterated, so hash order cannot leak into the output.
-        let mut ids: HashMap<String, usize> = HashMap::new();
+    fn new(sets: &'a [RuleSet], erroneous: impl Fn(&Arc<SourceFile>, &Rule) -> bool) -> RuleTable<'a> {
+        // Only looked up, never iterated, so hash order cannot leak into the output. The
+        // auxiliary is part of the key: slot 0 is its variable, so the same text about two
+        // auxiliaries is two conditions.
+        let mut ids: HashMap<(AuxId, &'a str), usize> = HashMap::new();
         let mut table = RuleTable { rules: Vec::new(), conjuncts: Vec::new() };
-        for (file, rules) in &unit.rules {
-            for rule in rules.rules.iter().filter(|rule| !erroneous(file, rule)) {
-                let mut set: Vec<usize> = conjuncts(&rule.when)
+        for set in sets {
+            for rule in set.rules.iter().filter(|rule| !erroneous(&set.file, rule)) {
+                let mut ids_of_rule: Vec<usize> = rule
+                    .when
+                    .conjuncts()
                     .into_iter()
-                    .map(|conjunct| {
+                    .zip(&rule.conjuncts)
+                    .map(|(conjunct, text)| {
                         let next = table.conjuncts.len();
-                        let id = *ids.entry(cond_text(conjunct)).or_insert(next);
+                        let id = *ids.entry((rule.auxiliary, text.as_str())).or_insert(next);
                         if id == next {
-                            table.conjuncts.push(conjunct);
+                            table.conjuncts.push((rule.auxiliary, conjunct));
                         }
                         id
                     })
                     .collect();
-                set.sort_unstable();
-                set.dedup();
-                table.rules.push(RuleEntry { file, rule, conjuncts: set });
+                ids_of_rule.sort_unstable();
+                ids_of_rule.dedup();
+                table.rules.push(RuleEntry { file: &set.file, rule, conjuncts: ids_of_rule });
             }
         }
         table

@@ -126,6 +126,8 @@ pub struct Action {
     pub cost: Cost,
     pub motion: Vec<Motion>,
     pub span: Span,
+    /// The action's name where it is declared, where lints point.
+    pub name_span: Span,
 }
 
 /// An auxiliary declaration: the object type that can share the work, how to prepare it and

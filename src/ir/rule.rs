@@ -30,6 +30,8 @@ pub struct Rule {
     pub support: Option<u64>,
     pub provenance: Option<Provenance>,
     pub span: Span,
+    /// The rule's name, where lints point.
+    pub name_span: Span,
 }
 
 /// The rules of one file, in file order.

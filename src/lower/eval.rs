@@ -1,5 +1,5 @@
-//! Evaluating conditions on a concrete problem: rule conditions, `prepare` queries and problem
-//! goal filters, over a member's initial state, goal and scene.
+//! The one condition evaluator: rule conditions, `prepare` queries, features, lints and problem
+//! goal filters, all lowered to the IR, over a member's initial state, goal and scene.
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -9,7 +9,7 @@ use crate::ir::{
     enumerate::{each_combination, Enumerated, Overflow},
 };
 use crate::model::Instance;
-use crate::syntax::ast::{CmpOp, Cond, NumExpr, Qualifier, Quantifier, Term, TypedVar};
+use crate::syntax::ast::{CmpOp, Qualifier, Quantifier};
 
 /// Conditions nested deeper than this evaluate to false; the parser bounds nesting well below it.
 const MAX_DEPTH: usize = 128;
@@ -78,171 +78,6 @@ impl<'a> World<'a> {
     /// The member's objects (constants included) of a type, subtypes included, sorted by name.
     pub fn objects_of(&self, ty: &str) -> &[&'a str] {
         self.by_type.get(ty).map_or(&[], Vec::as_slice)
-    }
-
-    /// Evaluates a condition; `bindings` maps variable names to objects (innermost last).
-    /// Bare atoms ask the initial state, as in rule conditions and problem filters.
-    pub fn holds(&self, cond: &Cond, bindings: &mut Vec<(String, String)>) -> bool {
-        self.eval(cond, bindings, 0)
-    }
-
-    fn eval(&self, cond: &Cond, bindings: &mut Vec<(String, String)>, depth: usize) -> bool {
-        if depth > MAX_DEPTH {
-            return false;
-        }
-        match cond {
-            Cond::True(_) => true,
-            Cond::Atom(atom) => {
-                let facts = match atom.qualifier {
-                    Some(Qualifier::Goal) => self.goal.get(atom.pred.name.as_str()),
-                    Some(Qualifier::Init) | None => self.init.get(atom.pred.name.as_str()),
-                };
-                let Some(facts) = facts else { return false };
-                let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| resolve(t, bindings)).collect();
-                facts.iter().any(|args| {
-                    args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.map_or(true, |p| p == a))
-                })
-            }
-            Cond::Equal { left, right, negated, .. } => {
-                let equal = match (resolve(left, bindings), resolve(right, bindings)) {
-                    (Some(a), Some(b)) => a == b,
-                    _ => true,
-                };
-                equal != *negated
-            }
-            Cond::Compare { left, op, right, .. } => {
-                match (self.num(left, bindings, depth), self.num(right, bindings, depth)) {
-                    (Some(a), Some(b)) => compare(a, *op, b),
-                    _ => false,
-                }
-            }
-            Cond::Not(inner, _) => !self.eval(inner, bindings, depth + 1),
-            Cond::And(items, _) => items.iter().all(|item| self.eval(item, bindings, depth + 1)),
-            Cond::Or(items, _) => items.iter().any(|item| self.eval(item, bindings, depth + 1)),
-            Cond::Quant { quant, vars, filter, body, .. } => {
-                let mut result = matches!(quant, Quantifier::Forall);
-                self.each_binding(vars, bindings, |world, bindings| {
-                    let passes = filter.as_ref().map_or(true, |f| world.eval(f, bindings, depth + 1));
-                    if !passes {
-                        return true;
-                    }
-                    let body_holds = world.eval(body, bindings, depth + 1);
-                    match quant {
-                        Quantifier::Forall if !body_holds => {
-                            result = false;
-                            false
-                        }
-                        Quantifier::Exists if body_holds => {
-                            result = true;
-                            false
-                        }
-                        Quantifier::Forall | Quantifier::Exists => true,
-                    }
-                });
-                result
-            }
-        }
-    }
-
-    /// The value of a numeric feature; `None` when it is undefined (distance to a missing body).
-    pub fn num(&self, num: &NumExpr, bindings: &mut Vec<(String, String)>, depth: usize) -> Option<f64> {
-        match num {
-            NumExpr::Number(number) => Some(number.value),
-            NumExpr::Misplaced(_) => Some(self.misplaced as f64),
-            NumExpr::Distance { from, to, .. } => {
-                let a = self.bodies.get(resolve(from, bindings)?)?;
-                let b = self.bodies.get(resolve(to, bindings)?)?;
-                let squared: f64 = a.iter().zip(b.iter()).map(|(x, y)| (x - y) * (x - y)).sum();
-                Some(squared.sqrt())
-            }
-            NumExpr::Count { vars, filter, .. } => {
-                if filter.is_none() {
-                    if let [var] = vars.as_slice() {
-                        return Some(self.objects_of(&var.ty.name).len() as f64);
-                    }
-                }
-                let mut count = 0usize;
-                self.each_binding(vars, bindings, |world, bindings| {
-                    if filter.as_ref().map_or(true, |f| world.eval(f, bindings, depth + 1)) {
-                        count += 1;
-                    }
-                    true
-                });
-                Some(count as f64)
-            }
-        }
-    }
-
-    /// Calls `visit` for every binding of `vars` to objects of their types (pushed onto
-    /// `bindings` for the call); `visit` returns false to stop early.
-    fn each_binding(
-        &self,
-        vars: &[TypedVar],
-        bindings: &mut Vec<(String, String)>,
-        mut visit: impl FnMut(&Self, &mut Vec<(String, String)>) -> bool,
-    ) {
-        each_binding(self, vars, bindings, MAX_BINDINGS, &mut |bindings| visit(self, bindings));
-    }
-}
-
-/// Variable → object, innermost last.
-pub(crate) type Bindings = Vec<(String, String)>;
-
-/// Calls `visit` for every binding of `vars` to objects of their types in `world` (pushed onto
-/// `bindings` for the call), at most `limit` of them; `visit` returns false to stop early.
-/// Shared by the evaluator and the lints that enumerate groundings.
-pub(crate) fn each_binding(
-    world: &World<'_>,
-    vars: &[TypedVar],
-    bindings: &mut Vec<(String, String)>,
-    limit: usize,
-    visit: &mut dyn FnMut(&mut Bindings) -> bool,
-) {
-    let domains: Vec<&[&str]> = vars.iter().map(|v| world.objects_of(&v.ty.name)).collect();
-    if domains.iter().any(|d| d.is_empty()) {
-        return;
-    }
-    let base = bindings.len();
-    let mut odometer = vec![0usize; vars.len()];
-    let mut visited = 0usize;
-    loop {
-        bindings.truncate(base);
-        for ((var, domain), index) in vars.iter().zip(&domains).zip(&odometer) {
-            let object = domain.get(*index).copied().unwrap_or_default();
-            bindings.push((var.name.name.clone(), object.to_string()));
-        }
-        let go_on = visit(bindings);
-        visited += 1;
-        if !go_on || visited >= limit || !advance(&mut odometer, &domains) {
-            break;
-        }
-    }
-    bindings.truncate(base);
-}
-
-/// Advances a mixed-radix counter, last position fastest; false when it wraps around.
-pub(crate) fn advance<T, D: AsRef<[T]>>(odometer: &mut [usize], domains: &[D]) -> bool {
-    for (digit, domain) in odometer.iter_mut().zip(domains).rev() {
-        *digit += 1;
-        if *digit < domain.as_ref().len() {
-            return true;
-        }
-        *digit = 0;
-    }
-    false
-}
-
-/// A term's object: a bound variable's value, else the name itself; `None` for `_`.
-pub(crate) fn resolve<'b>(term: &'b Term, bindings: &'b [(String, String)]) -> Option<&'b str> {
-    match term {
-        Term::Wildcard(_) => None,
-        Term::Name(ident) => Some(
-            bindings
-                .iter()
-                .rev()
-                .find(|(var, _)| *var == ident.name)
-                .map_or(ident.name.as_str(), |(_, object)| object.as_str()),
-        ),
     }
 }
 

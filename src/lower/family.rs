@@ -17,6 +17,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 
 use crate::diag::{did_you_mean, Code, Diag};
+use crate::ir::enumerate::{each_combination, Enumerated};
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
 use crate::lower::domain::Domain;
@@ -202,11 +203,12 @@ impl<'a> Family<'a> {
 
     /// Instantiates one member. Diagnostics are per member; callers checking many members
     /// dedupe them by span and code.
-    pub fn instantiate(&self, domain: &Domain, member: &Member) -> (Instance, Vec<Diag>) {
+    pub fn instantiate(&self, domain: &Domain, ir: &crate::ir::Domain, member: &Member) -> (Instance, Vec<Diag>) {
         let params: Vec<(String, Value)> = member.values.iter().map(|(p, _, v)| (p.clone(), v.clone())).collect();
         let mut builder = Builder {
             file: self.file,
             domain,
+            ir,
             params: &params,
             diags: Vec::new(),
             instance: Instance {
@@ -503,6 +505,8 @@ impl Evaluator<'_> {
 struct Builder<'b> {
     file: &'b Arc<SourceFile>,
     domain: &'b Domain,
+    /// The domain in the IR, for evaluating goal filters.
+    ir: &'b crate::ir::Domain,
     params: &'b [(String, Value)],
     diags: Vec<Diag>,
     instance: Instance,
@@ -785,6 +789,77 @@ impl<'b> Builder<'b> {
         out
     }
 
+    /// The objects each `forall` variable takes where the filter holds, in enumeration order
+    /// (the last variable fastest). The filter is lowered to the IR and evaluated by the one
+    /// condition evaluator, with the member's name-valued parameters and loop variables in scope
+    /// before the quantified variables; bare atoms ask the initial state built so far, `goal`
+    /// atoms the goal facts before this one. More than [`MAX_EXPANSION`] bindings, or a filter
+    /// too large to evaluate, is an error rather than a partial expansion.
+    fn forall_bindings(
+        &mut self,
+        vars: &[TypedVar],
+        filter: Option<&crate::syntax::ast::Cond>,
+        span: Span,
+        locals: &[(String, Value)],
+        init: &BTreeSet<GroundAtom>,
+        goal: &[GoalLiteral],
+    ) -> Vec<Vec<String>> {
+        let init_facts: Vec<GroundAtom> = init.iter().cloned().collect();
+        let goal_facts: Vec<GroundAtom> = goal.iter().filter(|g| g.positive).map(|g| g.atom.clone()).collect();
+        let world = World::from_parts(&init_facts, &goal_facts, &self.instance.objects, &self.domain.types);
+        // Innermost last, as the resolver scopes them: parameters, then loop variables.
+        let names: Vec<(&str, &str)> = self
+            .params
+            .iter()
+            .chain(locals.iter())
+            .filter_map(|(n, v)| match v {
+                Value::Name(name) => Some((n.as_str(), name.as_str())),
+                Value::Int(_) | Value::Num(_) | Value::Tuple(_) => None,
+            })
+            .collect();
+        let mut scope: Vec<String> = names.iter().map(|(n, _)| n.to_string()).collect();
+        scope.extend(vars.iter().map(|v| v.name.name.clone()));
+        let filter = filter.map(|f| crate::lower::to_ir::cond_to_ir(f, self.ir, scope));
+        let domains: Vec<&[&str]> = vars.iter().map(|v| world.objects_of(&v.ty.name)).collect();
+        let mut out: Vec<Vec<String>> = Vec::new();
+        let mut overflow = None;
+        let end = each_combination(&domains, MAX_EXPANSION, &mut |objects| {
+            let passes = match &filter {
+                None => Ok(true),
+                Some(filter) => {
+                    let mut env: Vec<&str> = names.iter().map(|(_, o)| *o).collect();
+                    env.extend_from_slice(objects);
+                    world.truth(self.ir, filter, &mut env)
+                }
+            };
+            match passes {
+                Ok(true) => out.push(objects.iter().map(|o| o.to_string()).collect()),
+                Ok(false) => {}
+                Err(error) => {
+                    overflow = Some(error.limit);
+                    return false;
+                }
+            }
+            true
+        });
+        let limit = match (end, overflow) {
+            (_, Some(limit)) => limit,
+            (Enumerated::Overflow, None) => MAX_EXPANSION,
+            (Enumerated::Complete | Enumerated::Stopped, None) => return out,
+        };
+        self.diags.push(
+            Diag::new(
+                &codes::RANGE_TOO_LARGE,
+                self.file,
+                span,
+                format!("`forall` expands to more than {limit} bindings"),
+                "too large to enumerate".to_string(),
+            )
+            .with_help("quantify over fewer objects or narrow the filter"),
+        );
+        Vec::new()
+    }
+
     /// The ground literals of one fact (several for a `forall` fact), checked against the domain.
     fn facts(
         &mut self,
@@ -795,51 +870,15 @@ impl<'b> Builder<'b> {
     ) -> Vec<(bool, GroundAtom, Span)> {
         match fact {
             Fact::Atom(atom) => self.fact_atom(atom, locals).into_iter().collect(),
-            Fact::Forall { vars, filter, body, .. } => {
-                let init_facts: Vec<GroundAtom> = init.iter().cloned().collect();
-                let goal_facts: Vec<GroundAtom> = goal.iter().filter(|g| g.positive).map(|g| g.atom.clone()).collect();
+            Fact::Forall { vars, filter, body, span } => {
                 if self.domain.declared {
                     self.check_filter_vars(vars, filter.as_deref());
                 }
-                let objects = self.instance.objects.clone();
-                let bindings = {
-                    let world = World::from_parts(&init_facts, &goal_facts, &objects, &self.domain.types);
-                    let mut out: Vec<Vec<(String, String)>> = vec![Vec::new()];
-                    for var in vars {
-                        let mut next = Vec::new();
-                        for partial in &out {
-                            for object in world.objects_of(&var.ty.name) {
-                                let mut bound = partial.clone();
-                                bound.push((var.name.name.clone(), object.to_string()));
-                                next.push(bound);
-                            }
-                        }
-                        out = next;
-                        if out.len() > MAX_EXPANSION {
-                            out.truncate(MAX_EXPANSION);
-                        }
-                    }
-                    let names: Vec<(String, String)> = self
-                        .params
-                        .iter()
-                        .chain(locals.iter())
-                        .filter_map(|(n, v)| match v {
-                            Value::Name(name) => Some((n.clone(), name.clone())),
-                            Value::Int(_) | Value::Num(_) | Value::Tuple(_) => None,
-                        })
-                        .collect();
-                    out.into_iter()
-                        .filter(|bound| {
-                            let mut scope = names.clone();
-                            scope.extend(bound.iter().cloned());
-                            filter.as_ref().map_or(true, |f| world.holds(f, &mut scope))
-                        })
-                        .collect::<Vec<_>>()
-                };
+                let bindings = self.forall_bindings(vars, filter.as_deref(), *span, locals, init, goal);
                 let mut result = Vec::new();
                 for bound in bindings {
                     let mut scope: Vec<(String, Value)> = locals.to_vec();
-                    scope.extend(bound.into_iter().map(|(n, o)| (n, Value::Name(o))));
+                    scope.extend(vars.iter().zip(bound).map(|(v, o)| (v.name.name.clone(), Value::Name(o))));
                     result.extend(self.fact_atom(body, &scope));
                 }
                 result

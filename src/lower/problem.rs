@@ -27,13 +27,19 @@ pub struct ProblemInfo {
 }
 
 /// Instantiates every member of a problem file, reporting each error once (by span and code).
-pub fn lower_problem(file: &Arc<SourceFile>, ast: &ProblemFile, domain: &Domain, diags: &mut Vec<Diag>) -> ProblemInfo {
+pub fn lower_problem(
+    file: &Arc<SourceFile>,
+    ast: &ProblemFile,
+    domain: &Domain,
+    ir: &crate::ir::Domain,
+    diags: &mut Vec<Diag>,
+) -> ProblemInfo {
     let family = Family::new(file, ast);
     diags.extend(family.diags.iter().cloned());
     let mut seen: BTreeMap<(usize, usize, &'static str), ()> = BTreeMap::new();
     let mut instances = Vec::new();
     for member in family.members().take(MEMBER_LIMIT) {
-        let (instance, member_diags) = family.instantiate(domain, &member);
+        let (instance, member_diags) = family.instantiate(domain, ir, &member);
         for diag in member_diags {
             let key = (diag.primary.span.start, diag.primary.span.end, diag.code.code);
             if seen.insert(key, ()).is_none() {

@@ -81,6 +81,7 @@ pub fn rules_to_ir(file: &Arc<SourceFile>, ast: &ast::RuleFile, domain: &ir::Dom
                 seed: p.seed.as_ref().and_then(count),
             }),
             span: rule.span,
+            name_span: rule.name.span,
         });
     }
     ir::RuleSet { file: Arc::clone(file), name: ast.name.name.clone(), rules }
@@ -146,7 +147,16 @@ fn action_to_ir(decl: &ast::ActionDecl, vocab: &Vocabulary, domain: &ir::Domain)
             (args.len() == kind.arity()).then_some(ir::Motion { kind, args, span: m.span })
         })
         .collect();
-    ir::Action { name: decl.name.name.clone(), params, pre, effects, cost, motion, span: decl.span }
+    ir::Action {
+        name: decl.name.name.clone(),
+        params,
+        pre,
+        effects,
+        cost,
+        motion,
+        span: decl.span,
+        name_span: decl.name.span,
+    }
 }
 
 /// The cost terms of a precondition: every top-level conjunct `exists v: fn-value: f(args, v)`

@@ -349,8 +349,9 @@ fn bundled_tasks_check_clean() {
     }
 }
 
-/// The bundled rule files document `support` as the number of members a rule matches; the rule
-/// evaluator must agree on every rule of every task.
+/// The bundled rule files document `support` as the number of members a rule matches (for
+/// some object of its auxiliary's type, as the decision binds it); the rule evaluator must agree
+/// on every rule of every task.
 #[test]
 fn bundled_rule_support_is_the_number_of_matching_members() {
     for task in ["serving", "pouring", "handover"] {
@@ -360,14 +361,18 @@ fn bundled_rule_support_is_the_number_of_matching_members() {
             .problems
             .iter()
             .flat_map(|p| p.instances.iter())
-            .map(|i| irs::lower::eval::World::new(i, &lowered.domain.types))
+            .map(|i| irs::lower::eval::World::new(i, &lowered.ir.types))
             .collect();
-        for (_, rules) in &unit.rules {
-            for rule in &rules.rules {
-                let matching = worlds.iter().filter(|w| w.holds(&rule.when, &mut Vec::new())).count();
-                let support = rule.support.as_ref().map(|s| s.value as usize);
-                assert_eq!(Some(matching), support, "{task}: rule `{}`", rule.name.name);
-            }
+        let rules: Vec<&irs::ir::Rule> = lowered.rules.iter().flat_map(|set| set.rules.iter()).collect();
+        assert_eq!(rules.len(), unit.rules.iter().map(|(_, file)| file.rules.len()).sum::<usize>(), "{task}");
+        for (rule, written) in rules.iter().zip(unit.rules.iter().flat_map(|(_, file)| file.rules.iter())) {
+            let ty = &lowered.ir.auxiliary(rule.auxiliary).unwrap().var.ty;
+            let matching = worlds
+                .iter()
+                .filter(|w| w.objects_of(ty).iter().any(|o| w.truth(&lowered.ir, &rule.when, &mut vec![*o]).unwrap()))
+                .count();
+            let support = written.support.as_ref().map(|s| s.value as usize);
+            assert_eq!(Some(matching), support, "{task}: rule `{}`", rule.name);
         }
     }
 }
@@ -479,4 +484,36 @@ fn bundled_members_carry_the_dataset_aliases() {
         aliases("handover", &crate::common::bundled("handover").member_name()),
         pairs(&[("table_obs", "table_obstacle"), ("table_panda", "table_handover")])
     );
+}
+
+/// Parses a multi-file text that must parse cleanly and lowers it.
+fn lowered_from(case: &str, text: &str) -> irs::lower::Lowered {
+    let (unit, parse_diags) = unit_from(case, text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    irs::lower::lower_unit(&unit)
+}
+
+/// `goal forall` filters are evaluated by the IR evaluator: a name-valued parameter is in scope
+/// and bare atoms ask the member's initial state.
+#[test]
+fn goal_filters_see_parameters_and_the_initial_state() {
+    let text = "#- d.irsd\ndomain d\ntype item\ntype place\npredicate on(s: place, o: item)\npredicate dirty(o: item)\npredicate clean(o: item)\n#- p.irsp\nproblem p for d\nparam to in [a, b]\nobject a: place\nobject b: place\nobject o{i}: item for i in 1..4\ninit dirty(o{i}) for i in 1..2\ninit on(a, o4)\ngoal clean(o3)\ngoal forall o: item where dirty(o): clean(o)\ngoal forall o: item where not dirty(o) and not on(to, o): on(to, o)\n";
+    let lowered = lowered_from("filters", text);
+    assert!(lowered.diags.is_empty(), "{}", irs::diag::render::plain(&lowered.diags));
+    let problem = lowered.problems.first().unwrap();
+    let goals =
+        |member: usize| -> Vec<String> { problem.instances[member].goal.iter().map(|g| g.atom.text()).collect() };
+    assert_eq!(goals(0), ["clean(o3)", "clean(o1)", "clean(o2)", "on(a, o3)"]);
+    assert_eq!(goals(1), ["clean(o3)", "clean(o1)", "clean(o2)", "on(b, o3)", "on(b, o4)"]);
+}
+
+/// A `forall` fact over more bindings than lowering expands is an error, not a silently partial
+/// goal.
+#[test]
+fn a_forall_fact_too_large_to_expand_is_an_error() {
+    let text = "#- d.irsd\ndomain d\ntype item\npredicate near(a: item, b: item)\n#- p.irsp\nproblem p for d\nobject o{i}: item for i in 1..400\ngoal forall a: item, b: item where a != b: near(a, b)\n";
+    let lowered = lowered_from("forall_overflow", text);
+    let messages: Vec<(&str, &str)> = lowered.diags.iter().map(|d| (d.code.code, d.message.as_str())).collect();
+    assert_eq!(messages, [("E0315", "`forall` expands to more than 100000 bindings")]);
+    assert!(lowered.problems[0].instances[0].goal.is_empty());
 }

@@ -25,10 +25,11 @@ use std::collections::{BTreeSet, HashMap};
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
+use crate::ir::enumerate::{each_combination, Enumerated};
+use crate::ir::{self, Action, Cond, Effect, Param, Term};
 use crate::lower::eval::World;
-use crate::lower::eval::{advance, each_binding, resolve};
 use crate::model::Instance;
-use crate::syntax::ast::{ActionDecl, Cond, DomainItem, Effect, Quantifier, Term, TypedVar};
+use crate::syntax::ast::Quantifier;
 
 pub static ACTION_NEVER_FIRES: Code = Code {
     code: "W0103",
@@ -43,25 +44,20 @@ pub static ACTION_NEVER_FIRES: Code = Code {
 /// Conditions nested deeper than this count as satisfiable; the parser bounds nesting far below.
 const MAX_DEPTH: usize = 128;
 
-/// An action with more groundings than this in one member is assumed to fire there.
+/// An action with more groundings than this in one member is assumed to fire there; an
+/// `exists` or effect `forall` over more bindings than this ends the member's analysis with
+/// every action assumed to fire (the lint then stays silent rather than guess).
 const MAX_GROUNDINGS: usize = 200_000;
 
 /// Reports every action that is applicable in no relaxed-reachable state of any member.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
-    let Some((file, domain_ast)) = &ctx.unit.domain else { return };
-    let domain = &ctx.lowered.domain;
+    let Some((file, _)) = &ctx.unit.domain else { return };
+    let domain = &ctx.lowered.ir;
     let instances: Vec<&Instance> = ctx.lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
     if instances.is_empty() {
         return;
     }
-    let actions: Vec<&ActionDecl> = domain_ast
-        .items
-        .iter()
-        .filter_map(|item| match item {
-            DomainItem::Action(action) if domain.actions.contains_key(&action.name.name) => Some(action),
-            _ => None,
-        })
-        .collect();
+    let actions: &[Action] = &domain.actions;
     let mut fired: Vec<bool> = vec![false; actions.len()];
     let mut ever_reached: BTreeSet<String> = BTreeSet::new();
     for instance in instances.iter() {
@@ -69,15 +65,20 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
             break;
         }
         let world = World::new(instance, &domain.types);
-        let mut reach = Reach::default();
+        let mut reach =
+            Reach { domain, world: &world, facts: BTreeSet::new(), by_pred: HashMap::new(), overflow: false };
         for atom in &instance.init {
             reach.insert(&atom.pred, &atom.args);
         }
         loop {
             let before = reach.len();
             for (action, fired) in actions.iter().zip(fired.iter_mut()) {
-                let fires = reach.apply_action(&world, action, &action.params);
+                let fires = reach.apply_action(action);
                 *fired |= fires;
+            }
+            if reach.overflow {
+                fired.iter_mut().for_each(|f| *f = true);
+                break;
             }
             if reach.len() == before {
                 break;
@@ -91,14 +92,14 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
         if *fired {
             continue;
         }
-        let missing: Vec<String> = action
+        let missing: Vec<&str> = action
             .pre
-            .as_ref()
-            .map(|pre| crate::lower::text::conjuncts(pre))
-            .unwrap_or_default()
+            .conjuncts()
             .into_iter()
             .filter_map(|c| match c {
-                Cond::Atom(atom) if !ever_reached.contains(&atom.pred.name) => Some(atom.pred.name.clone()),
+                Cond::Atom(atom) if !ever_reached.contains(domain.pred_name(atom.pred)) => {
+                    Some(domain.pred_name(atom.pred))
+                }
                 _ => None,
             })
             .collect();
@@ -110,8 +111,8 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
             Diag::new(
                 &ACTION_NEVER_FIRES,
                 file,
-                action.name.span,
-                format!("action `{}` can never fire", action.name.name),
+                action.name_span,
+                format!("action `{}` can never fire", action.name),
                 format!(
                     "its precondition holds in no reachable state of problem{} {} ({} member{})",
                     if problems.len() == 1 { "" } else { "s" },
@@ -125,14 +126,17 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     }
 }
 
-/// The relaxed-reachable facts of one member, indexed by predicate.
-#[derive(Default)]
-struct Reach {
+/// The relaxed-reachable facts of one member, indexed by predicate name.
+struct Reach<'r, 'w> {
+    domain: &'r ir::Domain,
+    world: &'r World<'w>,
     facts: BTreeSet<(String, Vec<String>)>,
     by_pred: HashMap<String, Vec<Vec<String>>>,
+    /// An enumeration hit [`MAX_GROUNDINGS`]: the member's reachable set is not known.
+    overflow: bool,
 }
 
-impl Reach {
+impl<'r, 'w> Reach<'r, 'w> {
     fn len(&self) -> usize {
         self.facts.len()
     }
@@ -151,11 +155,15 @@ impl Reach {
         self.facts.iter().map(|(p, _)| p.clone()).collect()
     }
 
+    /// The objects each variable ranges over in the member.
+    fn domains(&self, vars: &[Param]) -> Vec<&'r [&'w str]> {
+        vars.iter().map(|v| self.world.objects_of(&v.ty)).collect()
+    }
+
     /// Applies every grounding of an action whose relaxed precondition holds; true if any does.
-    fn apply_action(&mut self, world: &World<'_>, action: &ActionDecl, params: &[TypedVar]) -> bool {
-        let domains: Vec<Vec<String>> =
-            params.iter().map(|p| world.objects_of(&p.ty.name).iter().map(|o| o.to_string()).collect()).collect();
-        if domains.iter().any(Vec::is_empty) {
+    fn apply_action(&mut self, action: &Action) -> bool {
+        let domains = self.domains(&action.params);
+        if domains.iter().any(|d| d.is_empty()) {
             return false;
         }
         let total = domains.iter().fold(1usize, |acc, d| acc.saturating_mul(d.len()));
@@ -163,74 +171,84 @@ impl Reach {
             return true;
         }
         let mut fires = false;
-        let mut odometer = vec![0usize; params.len()];
-        loop {
-            let mut bindings: Vec<(String, String)> = params
-                .iter()
-                .zip(&domains)
-                .zip(&odometer)
-                .map(|((p, d), i)| (p.name.name.clone(), d.get(*i).cloned().unwrap_or_default()))
-                .collect();
-            let holds = action.pre.as_ref().map_or(true, |pre| self.holds(world, pre, &mut bindings, 0));
-            if holds {
+        let mut adds = Vec::new();
+        each_combination(&domains, MAX_GROUNDINGS, &mut |objects| {
+            let mut env: Vec<&str> = objects.to_vec();
+            if self.holds(&action.pre, &mut env, 0) {
                 fires = true;
-                let mut adds = Vec::new();
-                self.adds(world, &action.effects, &mut bindings, &mut adds, 0);
-                for (pred, args) in adds {
-                    self.insert(&pred, &args);
-                }
+                self.adds(&action.effects, &mut env, &mut adds, 0);
             }
-            if !advance(&mut odometer, &domains) {
-                break;
-            }
+            true
+        });
+        for (pred, args) in adds {
+            self.insert(&pred, &args);
         }
         fires
     }
 
+    /// Calls `visit` with `env` extended by every binding of `vars` from `first_slot`, until it
+    /// returns false; `env` is restored afterwards. An overflow marks the member.
+    fn each_env(
+        &mut self,
+        vars: &[Param],
+        first_slot: u32,
+        env: &mut Vec<&'w str>,
+        visit: &mut dyn FnMut(&mut Self, &mut Vec<&'w str>) -> bool,
+    ) {
+        let domains = self.domains(vars);
+        let base = first_slot as usize;
+        let saved: Vec<&'w str> = env.get(base..).map(<[&str]>::to_vec).unwrap_or_default();
+        let end = each_combination(&domains, MAX_GROUNDINGS, &mut |objects| {
+            env.truncate(base);
+            env.extend_from_slice(objects);
+            visit(self, env)
+        });
+        env.truncate(base);
+        env.extend(saved);
+        if end == Enumerated::Overflow {
+            self.overflow = true;
+        }
+    }
+
     /// The delete-relaxed truth of a condition: optimistic wherever the relaxation loses
     /// information (negations of atoms, `forall`, numeric comparisons).
-    fn holds(&self, world: &World<'_>, cond: &Cond, bindings: &mut Vec<(String, String)>, depth: usize) -> bool {
+    fn holds(&mut self, cond: &Cond, env: &mut Vec<&'w str>, depth: usize) -> bool {
         if depth > MAX_DEPTH {
             return true;
         }
         match cond {
             Cond::True(_) | Cond::Compare { .. } => true,
             Cond::Atom(atom) => {
-                let Some(facts) = self.by_pred.get(&atom.pred.name) else { return false };
-                let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| resolve(t, bindings)).collect();
+                let Some(facts) = self.by_pred.get(self.domain.pred_name(atom.pred)) else { return false };
+                let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| value(t, env)).collect();
                 facts.iter().any(|args| {
                     args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.map_or(true, |p| p == a))
                 })
             }
-            Cond::Equal { left, right, negated, .. } => equal(left, right, bindings) != *negated,
+            Cond::Equal { left, right, negated, .. } => equal(left, right, env) != *negated,
             Cond::Not(inner, _) => match inner.as_ref() {
-                Cond::Equal { left, right, negated, .. } => equal(left, right, bindings) == *negated,
+                Cond::Equal { left, right, negated, .. } => equal(left, right, env) == *negated,
                 _ => true,
             },
-            Cond::And(items, _) => items.iter().all(|item| self.holds(world, item, bindings, depth + 1)),
-            Cond::Or(items, _) => items.iter().any(|item| self.holds(world, item, bindings, depth + 1)),
+            Cond::And(items, _) => items.iter().all(|item| self.holds(item, env, depth + 1)),
+            Cond::Or(items, _) => items.iter().any(|item| self.holds(item, env, depth + 1)),
             Cond::Quant { quant: Quantifier::Forall, .. } => true,
-            Cond::Quant { quant: Quantifier::Exists, vars, filter, body, .. } => {
+            Cond::Quant { quant: Quantifier::Exists, vars, first_slot, filter, body, .. } => {
                 let mut found = false;
-                each_binding(world, vars, bindings, MAX_GROUNDINGS, &mut |bindings| {
-                    let passes = filter.as_ref().map_or(true, |f| self.holds(world, f, bindings, depth + 1));
-                    found = passes && self.holds(world, body, bindings, depth + 1);
+                self.each_env(vars, *first_slot, env, &mut |reach, env| {
+                    let passes = filter.as_ref().map_or(true, |f| reach.holds(f, env, depth + 1));
+                    found = passes && reach.holds(body, env, depth + 1);
                     !found
                 });
-                found
+                // Over the limit nothing is known; the member's analysis is given up (see
+                // `overflow`), and optimism keeps this evaluation consistent with that.
+                found || self.overflow
             }
         }
     }
 
-    /// The facts the effects add under `bindings` (conditional effects where their filter holds).
-    fn adds(
-        &self,
-        world: &World<'_>,
-        effects: &[Effect],
-        bindings: &mut Vec<(String, String)>,
-        out: &mut Vec<(String, Vec<String>)>,
-        depth: usize,
-    ) {
+    /// The facts the effects add under `env` (conditional effects where their filter holds).
+    fn adds(&mut self, effects: &[Effect], env: &mut Vec<&'w str>, out: &mut Vec<(String, Vec<String>)>, depth: usize) {
         if depth > MAX_DEPTH {
             return;
         }
@@ -238,16 +256,16 @@ impl Reach {
             match effect {
                 Effect::Add(atom) => {
                     let args: Option<Vec<String>> =
-                        atom.args.iter().map(|t| resolve(t, bindings).map(str::to_string)).collect();
+                        atom.args.iter().map(|t| value(t, env).map(str::to_string)).collect();
                     if let Some(args) = args {
-                        out.push((atom.pred.name.clone(), args));
+                        out.push((self.domain.pred_name(atom.pred).to_string(), args));
                     }
                 }
                 Effect::Delete(_) => {}
-                Effect::Forall { vars, filter, body, .. } => {
-                    each_binding(world, vars, bindings, MAX_GROUNDINGS, &mut |bindings| {
-                        if filter.as_ref().map_or(true, |f| self.holds(world, f, bindings, depth + 1)) {
-                            self.adds(world, body, bindings, out, depth + 1);
+                Effect::Forall { vars, first_slot, filter, body, .. } => {
+                    self.each_env(vars, *first_slot, env, &mut |reach, env| {
+                        if filter.as_ref().map_or(true, |f| reach.holds(f, env, depth + 1)) {
+                            reach.adds(body, env, out, depth + 1);
                         }
                         true
                     });
@@ -257,8 +275,17 @@ impl Reach {
     }
 }
 
-fn equal(left: &Term, right: &Term, bindings: &[(String, String)]) -> bool {
-    match (resolve(left, bindings), resolve(right, bindings)) {
+/// A term's object: a slot's object or the named object; `None` for `_`.
+fn value<'e>(term: &'e Term, env: &[&'e str]) -> Option<&'e str> {
+    match term {
+        Term::Var(var, _) => env.get(var.slot as usize).copied(),
+        Term::Object(name, _) => Some(name.as_str()),
+        Term::Wildcard(_) => None,
+    }
+}
+
+fn equal(left: &Term, right: &Term, env: &[&str]) -> bool {
+    match (value(left, env), value(right, env)) {
         (Some(a), Some(b)) => a == b,
         _ => true,
     }

@@ -23,10 +23,9 @@ use std::collections::BTreeMap;
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
-use crate::lower::cond::literal_key;
+use crate::ir::{self, AuxId};
 use crate::lower::eval::World;
-use crate::lower::text::{cond_text, conjuncts};
-use crate::syntax::ast::{CmpOp, Cond, NumExpr};
+use crate::syntax::ast::{CmpOp, Qualifier};
 
 pub static RULE_NEVER_MATCHES: Code = Code {
     code: "W0105",
@@ -43,29 +42,38 @@ pub static RULE_NEVER_MATCHES: Code = Code {
 const MAX_MEMO_CELLS: usize = 1 << 24;
 
 /// Reports every rule that can never match, saying whether statically or on the members.
+///
+/// A rule's condition is judged on the member alone, as written: the auxiliary's variable
+/// (slot 0) stands for an object of its own name, so a conjunct about the member holds or not
+/// whatever object the decision later binds. A condition too large to evaluate (see
+/// `World::truth`) counts as matching, so the lint never claims what it could not compute.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
-    let types = &ctx.lowered.domain.types;
+    let domain = &ctx.lowered.ir;
+    let types = &domain.types;
     let instances: Vec<_> = ctx.lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
     let worlds: Vec<World<'_>> = instances.iter().map(|i| World::new(i, types)).collect();
     let problems: Vec<String> = ctx.lowered.problems.iter().map(|p| format!("`{}`", p.name)).collect();
+    let holds = |world: &World<'_>, aux: AuxId, cond: &ir::Cond| {
+        let var = domain.auxiliary(aux).map_or("", |a| a.var.name.as_str());
+        world.truth(domain, cond, &mut vec![var]).unwrap_or(true)
+    };
     // Rules share most of their conjuncts, so each (conjunct, member) truth value is computed
     // once: 0 = not yet known, 1 = false, 2 = true.
     let n_cells = ctx.rules.conjuncts.len().saturating_mul(worlds.len());
     let mut memo: Vec<u8> = if n_cells <= MAX_MEMO_CELLS { vec![0; n_cells] } else { Vec::new() };
-    let mut bindings = Vec::new();
     for entry in &ctx.rules.rules {
         let (file, rule) = (entry.file, entry.rule);
         if has_contradiction(&rule.when) {
             // Already an error (E0111); a warning would say the same thing again.
             continue;
         }
-        if let Some(reason) = unsatisfiable(&rule.when) {
+        if let Some(reason) = unsatisfiable(rule) {
             diags.push(
                 Diag::new(
                     &RULE_NEVER_MATCHES,
                     file,
-                    rule.name.span,
-                    format!("rule `{}` can never match", rule.name.name),
+                    rule.name_span,
+                    format!("rule `{}` can never match", rule.name),
                     format!("its condition is unsatisfiable: {reason}"),
                 )
                 .with_help("fix the numbers in the condition, or remove the rule"),
@@ -77,7 +85,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
         }
         let matches_some = worlds.iter().enumerate().any(|(member, world)| {
             if memo.is_empty() {
-                return world.holds(&rule.when, &mut bindings);
+                return holds(world, rule.auxiliary, &rule.when);
             }
             entry.conjuncts.iter().all(|id| {
                 let cell = id * worlds.len() + member;
@@ -85,11 +93,11 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                     Some(1) => false,
                     Some(2) => true,
                     _ => {
-                        let holds = ctx.rules.conjuncts.get(*id).is_some_and(|c| world.holds(c, &mut bindings));
+                        let value = ctx.rules.conjuncts.get(*id).is_some_and(|(aux, c)| holds(world, *aux, c));
                         if let Some(slot) = memo.get_mut(cell) {
-                            *slot = if holds { 2 } else { 1 };
+                            *slot = if value { 2 } else { 1 };
                         }
-                        holds
+                        value
                     }
                 }
             })
@@ -101,10 +109,10 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
             Diag::new(
                 &RULE_NEVER_MATCHES,
                 file,
-                rule.name.span,
+                rule.name_span,
                 format!(
                     "rule `{}` matches no member of problem{} {}",
-                    rule.name.name,
+                    rule.name,
                     if problems.len() == 1 { "" } else { "s" },
                     problems.join(", ")
                 ),
@@ -119,13 +127,71 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     }
 }
 
-fn has_contradiction(cond: &Cond) -> bool {
-    let all = conjuncts(cond);
-    let negative = |c: &&Cond| matches!(c, Cond::Not(..) | Cond::Equal { negated: true, .. });
+/// A term as a comparable key: variables by slot, objects by name.
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord)]
+enum TermKey {
+    Var(u32),
+    Object(String),
+    Wildcard,
+}
+
+impl TermKey {
+    fn of(term: &ir::Term) -> TermKey {
+        match term {
+            ir::Term::Var(var, _) => TermKey::Var(var.slot),
+            ir::Term::Object(name, _) => TermKey::Object(name.clone()),
+            ir::Term::Wildcard(_) => TermKey::Wildcard,
+        }
+    }
+}
+
+/// What a literal conjunct says, without its polarity: an atom, or an (in)equality whose
+/// sides are sorted so `x = y` and `y = x` share a key.
+#[derive(PartialEq, Eq, PartialOrd, Ord)]
+enum LiteralKey {
+    Atom { qualifier: u8, pred: ir::PredId, args: Vec<TermKey> },
+    Equal(TermKey, TermKey),
+}
+
+fn atom_key(atom: &ir::Atom) -> LiteralKey {
+    let qualifier = match atom.qualifier {
+        None => 0,
+        Some(Qualifier::Init) => 1,
+        Some(Qualifier::Goal) => 2,
+    };
+    LiteralKey::Atom { qualifier, pred: atom.pred, args: atom.args.iter().map(TermKey::of).collect() }
+}
+
+fn equal_key(left: &ir::Term, right: &ir::Term) -> LiteralKey {
+    let (a, b) = (TermKey::of(left), TermKey::of(right));
+    if a <= b {
+        LiteralKey::Equal(a, b)
+    } else {
+        LiteralKey::Equal(b, a)
+    }
+}
+
+/// The key and polarity of a literal conjunct: atoms, negated atoms and (in)equalities.
+fn literal_key(cond: &ir::Cond) -> Option<(LiteralKey, bool)> {
+    match cond {
+        ir::Cond::Atom(atom) => Some((atom_key(atom), true)),
+        ir::Cond::Equal { left, right, negated, .. } => Some((equal_key(left, right), !negated)),
+        ir::Cond::Not(inner, _) => match inner.as_ref() {
+            ir::Cond::Atom(atom) => Some((atom_key(atom), false)),
+            ir::Cond::Equal { left, right, negated, .. } => Some((equal_key(left, right), *negated)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn has_contradiction(cond: &ir::Cond) -> bool {
+    let all = cond.conjuncts();
+    let negative = |c: &&ir::Cond| matches!(c, ir::Cond::Not(..) | ir::Cond::Equal { negated: true, .. });
     if all.len() < 2 || !all.iter().any(negative) {
         return false;
     }
-    let mut seen: BTreeMap<String, bool> = BTreeMap::new();
+    let mut seen: BTreeMap<LiteralKey, bool> = BTreeMap::new();
     for conjunct in all {
         if let Some((key, positive)) = literal_key(conjunct) {
             if seen.get(&key).is_some_and(|p| *p != positive) {
@@ -145,7 +211,7 @@ struct Range<'c> {
     hi: f64,
     hi_strict: bool,
     excluded: Vec<f64>,
-    text: Vec<&'c Cond>,
+    text: Vec<&'c str>,
 }
 
 impl Range<'_> {
@@ -219,32 +285,39 @@ fn flip(op: CmpOp) -> CmpOp {
     }
 }
 
-/// Why a condition is statically unsatisfiable, if it is: a false comparison of two numbers, or
-/// a numeric feature (`count`, `misplaced`: non-negative integers; `distance`: non-negative)
-/// bounded to an empty range by the conjunction.
-pub fn unsatisfiable(cond: &Cond) -> Option<String> {
-    let mut ranges: BTreeMap<String, Range<'_>> = BTreeMap::new();
-    for conjunct in conjuncts(cond) {
-        let Cond::Compare { left, op, right, .. } = conjunct else { continue };
+/// Why a rule's condition is statically unsatisfiable, if it is: a false comparison of two
+/// numbers, or a numeric feature (`count`, `misplaced`: non-negative integers; `distance`:
+/// non-negative) bounded to an empty range by the conjunction. Features are compared as lowered
+/// (spans aside), conjuncts shown by their canonical text.
+fn unsatisfiable(rule: &ir::Rule) -> Option<String> {
+    // Few features per rule: a linear search keeps the IR free of an ordering on conditions.
+    let mut ranges: Vec<(&ir::Num, Range<'_>)> = Vec::new();
+    for (conjunct, text) in rule.when.conjuncts().into_iter().zip(&rule.conjuncts) {
+        let ir::Cond::Compare { left, op, right, .. } = conjunct else { continue };
         let (feature, op, value) = match (left, right) {
-            (NumExpr::Number(a), NumExpr::Number(b)) => {
-                if !crate::lower::eval::compare(a.value, *op, b.value) {
-                    return Some(format!("`{}` is false", cond_text(conjunct)));
+            (ir::Num::Number(a, _), ir::Num::Number(b, _)) => {
+                if !crate::lower::eval::compare(*a, *op, *b) {
+                    return Some(format!("`{text}` is false"));
                 }
                 continue;
             }
-            (feature, NumExpr::Number(b)) => (feature, *op, b.value),
-            (NumExpr::Number(a), feature) => (feature, flip(*op), a.value),
+            (feature, ir::Num::Number(b, _)) => (feature, *op, *b),
+            (ir::Num::Number(a, _), feature) => (feature, flip(*op), *a),
             _ => continue,
         };
-        let integer = !matches!(feature, NumExpr::Distance { .. });
-        let key = crate::lower::text::num_text(feature);
-        let range = ranges.entry(key).or_insert_with(|| Range::new(integer));
+        let position = match ranges.iter().position(|(f, _)| *f == feature) {
+            Some(position) => position,
+            None => {
+                ranges.push((feature, Range::new(!matches!(feature, ir::Num::Distance { .. }))));
+                ranges.len() - 1
+            }
+        };
+        let Some((_, range)) = ranges.get_mut(position) else { continue };
         range.constrain(op, value);
-        range.text.push(conjunct);
+        range.text.push(text);
         if range.is_empty() {
             let what = if range.text.len() == 1 { "can never hold" } else { "cannot all hold" };
-            let shown: Vec<String> = range.text.iter().map(|c| format!("`{}`", cond_text(c))).collect();
+            let shown: Vec<String> = range.text.iter().map(|c| format!("`{c}`")).collect();
             return Some(format!("{} {what}", shown.join(" and ")));
         }
     }

@@ -32,6 +32,7 @@ use std::sync::Arc;
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
+use crate::ir::AuxId;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::Verdict;
 
@@ -60,16 +61,16 @@ const MAX_SUBSET_BITS: usize = 10;
 
 /// Reports every rule subsumed by another rule of the unit.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
-    let mut groups: BTreeMap<(&str, bool), Vec<RuleFacts<'_>>> = BTreeMap::new();
+    let mut groups: BTreeMap<(AuxId, bool), Vec<RuleFacts<'_>>> = BTreeMap::new();
     for entry in &ctx.rules.rules {
         let rule = entry.rule;
-        let key = (rule.auxiliary.name.as_str(), matches!(rule.verdict, Verdict::Use));
+        let key = (rule.auxiliary, matches!(rule.verdict, Verdict::Use));
         groups.entry(key).or_default().push(RuleFacts {
             file: entry.file,
-            name: &rule.name.name,
-            span: rule.name.span,
+            name: &rule.name,
+            span: rule.name_span,
             conjuncts: &entry.conjuncts,
-            confidence: rule.confidence.as_ref().map_or(1.0, |c| c.value),
+            confidence: rule.confidence,
         });
     }
     for rules in groups.values() {

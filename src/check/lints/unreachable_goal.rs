@@ -20,8 +20,7 @@ use std::collections::BTreeSet;
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
-use crate::kg::build::effect_preds;
-use crate::syntax::ast::DomainItem;
+use crate::ir::action::each_effect_atom;
 
 pub static UNREACHABLE_GOAL: Code = Code {
     code: "W0106",
@@ -35,15 +34,18 @@ pub static UNREACHABLE_GOAL: Code = Code {
 
 /// Reports, once per goal fact, every positive goal no action can achieve.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
-    let Some((_, domain)) = &ctx.unit.domain else { return };
-    let mut added: Vec<&str> = Vec::new();
-    for item in &domain.items {
-        if let DomainItem::Action(action) = item {
-            let (mut deletes, mut pre) = (Vec::new(), Vec::new());
-            effect_preds(&action.effects, &mut added, &mut deletes, &mut pre, 0);
-        }
+    if ctx.unit.domain.is_none() {
+        return;
     }
-    let added: BTreeSet<&str> = added.into_iter().collect();
+    let domain = &ctx.lowered.ir;
+    let mut added: BTreeSet<&str> = BTreeSet::new();
+    for action in &domain.actions {
+        each_effect_atom(&action.effects, &mut |atom, add| {
+            if add {
+                added.insert(domain.pred_name(atom.pred));
+            }
+        });
+    }
     let mut reported: BTreeSet<(usize, usize)> = BTreeSet::new();
     for problem in &ctx.lowered.problems {
         for instance in &problem.instances {
