@@ -12,7 +12,7 @@ use crate::lower::Unit;
 /// warnings), sorted by file, position and code, without duplicates.
 pub fn check_unit(unit: &Unit) -> (crate::lower::Lowered, Vec<Diag>) {
     let lowered = crate::lower::lower_unit(unit);
-    let kg = crate::kg::build::unit(unit, &lowered.domain, &lowered.problems);
+    let kg = crate::kg::build::unit(unit, &lowered);
     let diags = check_lowered(unit, &lowered, &kg);
     (lowered, diags)
 }

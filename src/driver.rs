@@ -156,7 +156,7 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         files.extend(unit.problems.iter().map(|(file, _)| file.path.clone()));
         files.extend(unit.rules.iter().map(|(file, _)| file.path.clone()));
         let lowered = crate::lower::lower_unit(&unit);
-        let kg = crate::kg::build::unit(&unit, &lowered.domain, &lowered.problems);
+        let kg = crate::kg::build::unit(&unit, &lowered);
         let unit_diags = crate::check::check_lowered(&unit, &lowered, &kg);
         // Files read as context were not asked about: their errors matter (the check of the
         // asked-for files depends on them), their warnings would only be noise.

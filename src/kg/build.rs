@@ -1,19 +1,21 @@
-//! Building knowledge graphs: a unit's graph from its lowered vocabulary (and, for what lowering
-//! does not keep yet, its syntax tree), and a member's graph from a lowered member.
+//! Building knowledge graphs: a unit's graph from its lowered vocabulary and IR (and, for what
+//! lowering does not keep, the rule files' and problems' syntax trees), and a member's graph from
+//! a lowered member.
 //!
 //! ```text
-//!  Unit + Domain + [ProblemInfo] ─► unit(..)   ─► types, constants, predicates, actions,
+//!  Unit + Lowered                ─► unit(..)   ─► types, constants, predicates, actions,
 //!                                                 auxiliaries, rules, problems
 //!  unit graph + Instance         ─► member(..) ─► + the member's objects, facts, bodies, aliases
 //! ```
 
+use crate::ir;
 use crate::ir::types::ROOT_TYPE;
 use crate::kg::{KnowledgeGraph, NodeId, NodeKind, Relation, Verdict};
 use crate::lower::domain::Domain;
 use crate::lower::problem::ProblemInfo;
-use crate::lower::Unit;
+use crate::lower::{Lowered, Unit};
 use crate::model::Instance;
-use crate::syntax::ast::{self, ActionDecl, Cond, DomainItem, Effect, Fact, NumExpr, ProblemFile, ProblemItem, Term};
+use crate::syntax::ast::{self, Cond, Fact, NumExpr, ProblemFile, ProblemItem, Term};
 
 /// Conditions nested deeper than this are not walked; the parser bounds nesting well below it.
 const MAX_DEPTH: usize = 128;
@@ -21,7 +23,8 @@ const MAX_DEPTH: usize = 128;
 /// The graph of a unit: the domain's vocabulary, the actions, auxiliaries and rules, and the
 /// problems (what their `object` items and facts refer to in any member). It holds no member;
 /// [`member`] adds one.
-pub fn unit(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> KnowledgeGraph {
+pub fn unit(unit: &Unit, lowered: &Lowered) -> KnowledgeGraph {
+    let (domain, problems) = (&lowered.domain, lowered.problems.as_slice());
     let mut kg = KnowledgeGraph::default();
     let mut summary = Vec::new();
     for ty in domain.types.names() {
@@ -45,39 +48,36 @@ pub fn unit(unit: &Unit, domain: &Domain, problems: &[ProblemInfo]) -> Knowledge
         let node = kg.add_node(NodeKind::Predicate, name);
         link_params(&mut kg, domain, node, params);
     }
-    if let Some((_, ast)) = &unit.domain {
-        for item in &ast.items {
-            match item {
-                DomainItem::Action(action) => {
-                    let node = kg.add_node(NodeKind::Action, &action.name.name);
-                    if let Some(params) = domain.actions.get(&action.name.name) {
-                        link_params(&mut kg, domain, node, params);
-                    }
-                    let body = action_body(action);
-                    link_preds(&mut kg, domain, node, Relation::Pre, &body.pre.preds);
-                    link_preds(&mut kg, domain, node, Relation::Adds, &body.adds);
-                    link_preds(&mut kg, domain, node, Relation::Deletes, &body.deletes);
-                    link_types(&mut kg, domain, node, Relation::Binds, &body.pre.types);
-                }
-                DomainItem::Auxiliary(aux) => {
-                    let node = kg.add_node(NodeKind::Auxiliary, &aux.name.name);
-                    if let Some(ty) = domain.auxiliaries.get(&aux.name.name) {
-                        let target = kg.add_node(NodeKind::Type, ty);
-                        kg.add_edge(node, Relation::HasType, target);
-                    }
-                    for (relation, actions) in [(Relation::Uses, &aux.using), (Relation::Shares, &aux.share)] {
-                        for action in actions.iter().filter(|a| domain.actions.contains_key(&a.name)) {
-                            let target = kg.add_node(NodeKind::Action, &action.name);
-                            kg.add_edge(node, relation.clone(), target);
-                        }
-                    }
-                    let mut prepare = Mentions::default();
-                    prepare.cond(&aux.prepare, 0);
-                    link_preds(&mut kg, domain, node, Relation::Prepares, &prepare.preds);
-                    link_types(&mut kg, domain, node, Relation::Binds, &prepare.types);
-                }
-                DomainItem::Type(_) | DomainItem::Constant(_) | DomainItem::Predicate(_) => {}
+    if unit.domain.is_some() {
+        let ir = &lowered.ir;
+        for action in &ir.actions {
+            let node = kg.add_node(NodeKind::Action, &action.name);
+            if let Some(params) = domain.actions.get(&action.name) {
+                link_params(&mut kg, domain, node, params);
             }
+            let body = action_body(ir, action);
+            link_preds(&mut kg, domain, node, Relation::Pre, &body.pre.preds);
+            link_preds(&mut kg, domain, node, Relation::Adds, &body.adds);
+            link_preds(&mut kg, domain, node, Relation::Deletes, &body.deletes);
+            link_types(&mut kg, domain, node, Relation::Binds, &body.pre.types);
+        }
+        for aux in &ir.auxiliaries {
+            let node = kg.add_node(NodeKind::Auxiliary, &aux.name);
+            if let Some(ty) = domain.auxiliaries.get(&aux.name) {
+                let target = kg.add_node(NodeKind::Type, ty);
+                kg.add_edge(node, Relation::HasType, target);
+            }
+            let using = aux.using.as_deref().unwrap_or(&[]);
+            for (relation, actions) in [(Relation::Uses, using), (Relation::Shares, aux.share.as_slice())] {
+                for action in actions.iter().filter_map(|id| ir.action(*id)) {
+                    let target = kg.add_node(NodeKind::Action, &action.name);
+                    kg.add_edge(node, relation.clone(), target);
+                }
+            }
+            let mut prepare = IrMentions::new(ir);
+            prepare.cond(&aux.prepare, 0);
+            link_preds(&mut kg, domain, node, Relation::Prepares, &prepare.preds);
+            link_types(&mut kg, domain, node, Relation::Binds, &prepare.types);
         }
         summary.push(format!(
             "domain `{}`: {}, {}, {}, {}",
@@ -273,25 +273,92 @@ fn link_types(kg: &mut KnowledgeGraph, domain: &Domain, from: NodeId, relation: 
 }
 
 /// What an action's body refers to.
-#[derive(Default)]
 struct ActionBody<'a> {
     /// The precondition and effect filters: their predicates and quantified variables' types.
-    pre: Mentions<'a>,
+    pre: IrMentions<'a>,
     adds: Vec<&'a str>,
     deletes: Vec<&'a str>,
 }
 
-/// What an action's precondition and effects mention. This walks the syntax tree because
-/// lowering keeps only the action's parameters today; the typed IR of actions (resolved
-/// preconditions and effects) replaces this function, and nothing else here reads an action's
-/// body.
-fn action_body(action: &ActionDecl) -> ActionBody<'_> {
-    let mut body = ActionBody::default();
-    if let Some(pre) = &action.pre {
-        body.pre.cond(pre, 0);
-    }
+/// What a lowered action's precondition and effects mention.
+fn action_body<'a>(ir: &'a ir::Domain, action: &'a ir::Action) -> ActionBody<'a> {
+    let mut body = ActionBody { pre: IrMentions::new(ir), adds: Vec::new(), deletes: Vec::new() };
+    body.pre.cond(&action.pre, 0);
     body.pre.effects(&action.effects, &mut body.adds, &mut body.deletes, 0);
     body
+}
+
+/// The predicates and quantified variables' types a lowered condition or effect list mentions.
+struct IrMentions<'a> {
+    ir: &'a ir::Domain,
+    preds: Vec<&'a str>,
+    types: Vec<&'a str>,
+}
+
+impl<'a> IrMentions<'a> {
+    fn new(ir: &'a ir::Domain) -> IrMentions<'a> {
+        IrMentions { ir, preds: Vec::new(), types: Vec::new() }
+    }
+
+    fn cond(&mut self, cond: &'a ir::Cond, depth: usize) {
+        if depth > MAX_DEPTH {
+            return;
+        }
+        match cond {
+            ir::Cond::True(_) | ir::Cond::Equal { .. } => {}
+            ir::Cond::Atom(atom) => self.preds.push(self.ir.pred_name(atom.pred)),
+            ir::Cond::Compare { left, right, .. } => {
+                for side in [left, right] {
+                    if let ir::Num::Count { vars, filter, .. } = side {
+                        self.types.extend(vars.iter().map(|v| v.ty.as_str()));
+                        if let Some(filter) = filter {
+                            self.cond(filter, depth + 1);
+                        }
+                    }
+                }
+            }
+            ir::Cond::Not(inner, _) => self.cond(inner, depth + 1),
+            ir::Cond::And(items, _) | ir::Cond::Or(items, _) => {
+                for item in items {
+                    self.cond(item, depth + 1);
+                }
+            }
+            ir::Cond::Quant { vars, filter, body, .. } => {
+                self.types.extend(vars.iter().map(|v| v.ty.as_str()));
+                if let Some(filter) = filter {
+                    self.cond(filter, depth + 1);
+                }
+                self.cond(body, depth + 1);
+            }
+        }
+    }
+
+    /// The predicates effects add and delete; effect filters and `forall` variables count as
+    /// the precondition's.
+    fn effects(
+        &mut self,
+        effects: &'a [ir::Effect],
+        adds: &mut Vec<&'a str>,
+        deletes: &mut Vec<&'a str>,
+        depth: usize,
+    ) {
+        if depth > MAX_DEPTH {
+            return;
+        }
+        for effect in effects {
+            match effect {
+                ir::Effect::Add(atom) => adds.push(self.ir.pred_name(atom.pred)),
+                ir::Effect::Delete(atom) => deletes.push(self.ir.pred_name(atom.pred)),
+                ir::Effect::Forall { vars, filter, body, .. } => {
+                    self.types.extend(vars.iter().map(|v| v.ty.as_str()));
+                    if let Some(filter) = filter {
+                        self.cond(filter, depth + 1);
+                    }
+                    self.effects(body, adds, deletes, depth + 1);
+                }
+            }
+        }
+    }
 }
 
 /// What a problem's items refer to in any member: the predicates of its facts (`forall` bodies
@@ -388,38 +455,4 @@ impl<'a> Mentions<'a> {
             }
         }
     }
-
-    /// The predicates effects add and delete; effect filters and `forall` variables count as
-    /// the precondition's.
-    fn effects(&mut self, effects: &'a [Effect], adds: &mut Vec<&'a str>, deletes: &mut Vec<&'a str>, depth: usize) {
-        if depth > MAX_DEPTH {
-            return;
-        }
-        for effect in effects {
-            match effect {
-                Effect::Add(atom) => adds.push(atom.pred.name.as_str()),
-                Effect::Delete(atom) => deletes.push(atom.pred.name.as_str()),
-                Effect::Forall { vars, filter, body, .. } => {
-                    self.types.extend(vars.iter().map(|v| v.ty.name.as_str()));
-                    if let Some(filter) = filter {
-                        self.cond(filter, depth + 1);
-                    }
-                    self.effects(body, adds, deletes, depth + 1);
-                }
-            }
-        }
-    }
-}
-
-/// The predicates effects add and delete; the predicates of effect filters go to `pre`.
-pub fn effect_preds<'a>(
-    effects: &'a [Effect],
-    adds: &mut Vec<&'a str>,
-    deletes: &mut Vec<&'a str>,
-    pre: &mut Vec<&'a str>,
-    depth: usize,
-) {
-    let mut mentions = Mentions::default();
-    mentions.effects(effects, adds, deletes, depth);
-    pre.extend(mentions.preds);
 }

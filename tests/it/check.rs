@@ -132,7 +132,7 @@ fn kg_dump_of_a_small_unit() {
     let unit = fixture_unit("kg_small");
     let lowered = irs::lower::lower_unit(&unit);
     let kg = irs::kg::build::with_members(
-        &irs::kg::build::unit(&unit, &lowered.domain, &lowered.problems),
+        &irs::kg::build::unit(&unit, &lowered),
         irs::kg::build::default_members(&lowered.problems),
     );
     insta::assert_snapshot!(format!("{}\n{}", kg.summary(), kg.dump()));
@@ -143,7 +143,7 @@ fn kg_triples_cover_every_edge_kind() {
     let unit = fixture_unit("kg_small");
     let lowered = irs::lower::lower_unit(&unit);
     let kg = irs::kg::build::with_members(
-        &irs::kg::build::unit(&unit, &lowered.domain, &lowered.problems),
+        &irs::kg::build::unit(&unit, &lowered),
         irs::kg::build::default_members(&lowered.problems),
     );
     let triples = kg.triples();

@@ -138,7 +138,7 @@ fn every_member_of_a_family_has_its_own_graph() {
     let (unit, diags) = unit_from("members", &format!("#- d.irsd\n{domain}#- p.irsp\n{problem}"));
     assert!(diags.is_empty());
     let lowered = irs::lower::lower_unit(&unit);
-    let unit_graph = build::unit(&unit, &lowered.domain, &lowered.problems);
+    let unit_graph = build::unit(&unit, &lowered);
     let problem = lowered.problems.first().unwrap();
     assert_eq!(problem.instances.len(), 3);
     // The unit graph holds no member.
@@ -163,7 +163,7 @@ fn the_unit_graph_answers_the_unused_lints() {
     let (unit, diags) = unit_from("lints", &format!("#- d.irsd\n{domain}#- p.irsp\n{problem}"));
     assert!(diags.is_empty());
     let lowered = irs::lower::lower_unit(&unit);
-    let kg = &build::unit(&unit, &lowered.domain, &lowered.problems);
+    let kg = &build::unit(&unit, &lowered);
     let problem = kg.node(NodeKind::Problem, "p").unwrap();
     let edges = kg.out_edges(problem);
     let has = |relation: Relation, kind: NodeKind, name: &str| {
