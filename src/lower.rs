@@ -1,8 +1,9 @@
 //! Lowering: resolve names and types across a domain, its problems and rule files.
 //!
 //! A [`Unit`] is one domain with the problems and rule files that name it. Lowering resolves the
-//! domain's vocabulary ([`domain::Domain`]), instantiates every member of every problem family
-//! ([`family`]), and checks the rules against both. It never stops at the first error: every item is
+//! domain's vocabulary ([`domain::Domain`]) and its IR, lowers every problem to a lazy family
+//! whose members are built on demand ([`problem`]; a bounded sample is instantiated and checked),
+//! and checks the rules against both. It never stops at the first error: every item is
 //! checked and every problem reported, once. The knowledge graph is built from the unit and its
 //! [`Lowered`] result by `kg`, a layer above this one.
 //!
@@ -51,7 +52,7 @@ pub struct Lowered {
     pub diags: Vec<Diag>,
     /// The domain's resolved vocabulary (empty, with `declared == false`, without a domain).
     pub domain: Domain,
-    /// The unit's problems in order, with their instantiated members.
+    /// The unit's problems in order: lazy families with their checked samples.
     pub problems: Vec<ProblemInfo>,
     /// The domain in the IR: actions, auxiliaries and predicates with resolved names (empty
     /// without a domain file).
@@ -72,8 +73,13 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
         Some((_, ast)) => to_ir::domain_to_ir(ast, &domain),
         None => crate::ir::Domain::default(),
     };
-    let problems: Vec<ProblemInfo> =
-        unit.problems.iter().map(|(file, ast)| problem::lower_problem(file, ast, &domain, &ir, &mut diags)).collect();
+    // Families build members on demand, so each problem keeps the domain (one shared copy).
+    let (shared, shared_ir) = (Arc::new(domain.clone()), Arc::new(ir.clone()));
+    let problems: Vec<ProblemInfo> = unit
+        .problems
+        .iter()
+        .map(|(file, ast)| problem::lower_problem(file, ast, &shared, &shared_ir, &mut diags))
+        .collect();
     let objects = problem_objects(&problems);
     let mut seen = rules::SeenRules::new();
     for (file, ast) in &unit.rules {
@@ -84,7 +90,7 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
     Lowered { diags, domain, problems, ir, rules }
 }
 
-/// Every object of every instantiated member with the types it has, or `None` without problems.
+/// Every object of every checked member with the types it has, or `None` without problems.
 fn problem_objects(problems: &[ProblemInfo]) -> Option<BTreeMap<String, BTreeSet<String>>> {
     if problems.is_empty() {
         return None;

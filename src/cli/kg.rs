@@ -56,7 +56,7 @@ struct UnitJson<'a> {
 /// A graph to print, with the unit it belongs to and, for `--scenario`, its member.
 struct Shown<'a> {
     unit: &'a UnitReport,
-    member: Option<(&'a str, &'a str)>,
+    member: Option<(&'a str, String)>,
     graph: KnowledgeGraph,
 }
 
@@ -94,7 +94,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
                 graph: build::with_members(&unit.kg, build::default_members(&unit.problems)),
             })
             .collect(),
-        Some(scenario) => vec![scenario_graph(&report.units, scenario)?],
+        Some(scenario) => vec![scenario_graph(ctx, &report.units, scenario)?],
     };
     let text = match ctx.format {
         Format::Json => json(&shown)?,
@@ -112,7 +112,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
 
 /// The graph of the member `--scenario` names, selected as `irsc plan --scenario` selects it
 /// (the same syntax, the same errors); the files must hold exactly one problem.
-fn scenario_graph<'a>(units: &'a [UnitReport], scenario: &str) -> Result<Shown<'a>, ExitStatus> {
+fn scenario_graph<'a>(ctx: &Ctx, units: &'a [UnitReport], scenario: &str) -> Result<Shown<'a>, ExitStatus> {
     let problems: Vec<(&UnitReport, &irs::lower::ProblemInfo)> =
         units.iter().flat_map(|unit| unit.problems.iter().map(move |problem| (unit, problem))).collect();
     let (unit, problem) = match problems.as_slice() {
@@ -137,15 +137,24 @@ fn scenario_graph<'a>(units: &'a [UnitReport], scenario: &str) -> Result<Shown<'
             ExitStatus::Error
         })?
         .first()
-        .and_then(|&index| problem.instances.get(index))
+        .and_then(|&index| problem.instance_or_build(index))
         .ok_or_else(|| {
             error(&format!("problem `{}` has no members", problem.name));
             ExitStatus::Error
         })?;
+    // A member beyond the checked sample is built here, with its own errors.
+    let instance = match instance {
+        Ok(instance) => instance,
+        Err(diags) => {
+            err(&ctx.render_diags(&diags)?);
+            err("the knowledge graph was not written because of the errors above\n");
+            return Err(ExitStatus::Findings);
+        }
+    };
     Ok(Shown {
         unit,
-        member: Some((problem.name.as_str(), instance.member.as_str())),
-        graph: build::member(&unit.kg, instance),
+        member: Some((problem.name.as_str(), instance.member.clone())),
+        graph: build::member(&unit.kg, &instance),
     })
 }
 
@@ -176,8 +185,8 @@ fn json(shown: &[Shown<'_>]) -> Result<String, ExitStatus> {
         .iter()
         .map(|one| UnitJson {
             domain: &one.unit.domain,
-            problem: one.member.map(|(problem, _)| problem),
-            member: one.member.map(|(_, member)| member),
+            problem: one.member.as_ref().map(|(problem, _)| *problem),
+            member: one.member.as_ref().map(|(_, member)| member.as_str()),
             graph: one.graph.json(),
         })
         .collect();

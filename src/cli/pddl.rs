@@ -1,5 +1,6 @@
 //! `irsc pddl export DOMAIN [PROBLEM] -o DIR`: write a domain and problem members as PDDL files.
 
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use irs::driver;
@@ -71,7 +72,7 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
         error("the second argument must be a problem file (`.irsp` or `.pddl`)");
         return Err(ExitStatus::Error);
     }
-    let members = select(lowered, args.scenario.as_deref(), args.all_members)?;
+    let members = select(ctx, lowered, args.scenario.as_deref(), args.all_members)?;
     let exported = match export::export_domain(domain_file, domain_ast, &lowered.domain) {
         Ok(exported) => exported,
         Err(export_diags) => {
@@ -89,7 +90,7 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
     driver::write_atomically(&domain_path, exported.text.as_bytes()).map_err(io_error)?;
     written.push((String::new(), domain_path));
     let mut stems: Vec<String> = Vec::new();
-    for instance in members {
+    for instance in &members {
         let stem = unique(&mut stems, file_stem(instance));
         let problem = export::export_problem(&exported, instance, &stem);
         let path = args.output.join(format!("{stem}.pddl"));
@@ -124,7 +125,13 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
 
 /// The members to export: the first that matches `--scenario`, or every match with
 /// `--all-members`. No problem file: none.
-fn select<'l>(lowered: &'l lower::Lowered, scenario: Option<&str>, all: bool) -> Result<Vec<&'l Instance>, ExitStatus> {
+/// A member beyond lowering's checked sample is built here; one with errors stops the export.
+fn select<'l>(
+    ctx: &Ctx,
+    lowered: &'l lower::Lowered,
+    scenario: Option<&str>,
+    all: bool,
+) -> Result<Vec<Cow<'l, Instance>>, ExitStatus> {
     let Some(problem) = lowered.problems.first() else {
         return Ok(Vec::new());
     };
@@ -133,7 +140,17 @@ fn select<'l>(lowered: &'l lower::Lowered, scenario: Option<&str>, all: bool) ->
         ExitStatus::Error
     })?;
     let take = if all { matching.len() } else { 1 };
-    let chosen: Vec<&Instance> = matching.iter().take(take).filter_map(|index| problem.instances.get(*index)).collect();
+    let mut chosen = Vec::new();
+    for index in matching.iter().take(take) {
+        match problem.instance_or_build(*index) {
+            Some(Ok(instance)) => chosen.push(instance),
+            Some(Err(diags)) => {
+                err(&ctx.render_diags(&diags)?);
+                return Err(ExitStatus::Findings);
+            }
+            None => {}
+        }
+    }
     Ok(chosen)
 }
 

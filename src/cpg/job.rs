@@ -158,6 +158,11 @@ impl Summary {
     }
 }
 
+/// The most members one family of a dataset job may have: `irsc cpg` refuses a larger family
+/// (a stated error, never a truncated dataset). The job plans the members lowering has built and
+/// checked, so the limit is lowering's checked sample, which then holds every member.
+pub const MAX_MEMBERS: usize = crate::lower::problem::CHECK_SAMPLE;
+
 /// Runs the job: every selected scenario without a row in the output gets one, appended in
 /// enumeration order. The summary describes the whole file, rows kept by `--resume` included.
 pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobError> {
@@ -179,13 +184,11 @@ pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobEr
         let Some(problem) = task.lowered.problems.first() else {
             return Err(JobError::Input(format!("`{}` is not a problem file", path.display())));
         };
-        if problem.members > problem.instances.len() {
+        if problem.members > MAX_MEMBERS {
             return Err(usage(
                 format!(
-                    "family `{}` has {} members, more than the {} `irsc cpg` takes",
-                    problem.name,
-                    problem.members,
-                    problem.instances.len()
+                    "family `{}` has {} members, more than the {MAX_MEMBERS} `irsc cpg` takes",
+                    problem.name, problem.members
                 ),
                 "split its parameter space into several problem files and pass them all",
             ));

@@ -43,7 +43,8 @@ pub struct Task {
     pub domain_ast: ast::DomainFile,
     pub rules: Vec<(Arc<SourceFile>, ast::RuleFile)>,
     pub lowered: Lowered,
-    /// Index of the chosen member in the problem's instances (`lowered.problems[0]`).
+    /// Index of the chosen member in its family (`lowered.problems[0]`); built if it is beyond the
+    /// checked sample.
     pub member: usize,
     /// The display path of the problem file.
     pub problem_path: String,
@@ -73,7 +74,7 @@ impl Task {
 
     /// The chosen member.
     pub fn instance(&self) -> Option<&Instance> {
-        self.lowered.problems.first().and_then(|problem| problem.instances.get(self.member))
+        self.lowered.problems.first().and_then(|problem| problem.instance(self.member))
     }
 
     /// The member's display name: its parameter values, or the problem's name for a plain problem.
@@ -137,12 +138,13 @@ pub fn load_task(request: &Request) -> Result<Task, Failure> {
     let Some(problem_path) = inputs.problem_path else {
         return Err(Failure::Usage("the second file is not a problem file".into()));
     };
-    let member = pick_member(&inputs.lowered, request.scenario.as_deref())?;
+    let mut lowered = inputs.lowered;
+    let member = pick_member(&mut lowered, request.scenario.as_deref())?;
     Ok(Task {
         domain_file: inputs.domain_file,
         domain_ast: inputs.domain_ast,
         rules: inputs.rules,
-        lowered: inputs.lowered,
+        lowered,
         member,
         problem_path,
         pddl_names: inputs.pddl_names,
@@ -225,13 +227,22 @@ fn bundled_rules(domain: &Path, name: &str) -> Option<PathBuf> {
     folder.ancestors().map(|ancestor| ancestor.join("rules").join(format!("{name}.irs"))).find(|c| c.is_file())
 }
 
-/// The member `--scenario` names (the first that matches).
-fn pick_member(lowered: &Lowered, scenario: Option<&str>) -> Result<usize, Failure> {
-    let Some(problem) = lowered.problems.first() else {
+/// The member `--scenario` names (the first that matches), built if it is beyond the checked
+/// sample; its errors, if it has any, are the task's findings.
+fn pick_member(lowered: &mut Lowered, scenario: Option<&str>) -> Result<usize, Failure> {
+    let Some(problem) = lowered.problems.first_mut() else {
         return Err(Failure::Usage("no problem to plan".into()));
     };
     let matching = matching_members(problem, scenario).map_err(Failure::Usage)?;
-    matching.first().copied().ok_or_else(|| Failure::Usage(format!("problem `{}` has no members", problem.name)))
+    let index = matching
+        .first()
+        .copied()
+        .ok_or_else(|| Failure::Usage(format!("problem `{}` has no members", problem.name)))?;
+    match problem.materialize(index) {
+        Ok(true) => Ok(index),
+        Ok(false) => Err(Failure::Usage(format!("problem `{}` has no members", problem.name))),
+        Err(diags) => Err(Failure::Findings(diags)),
+    }
 }
 
 /// The indices of the members whose parameters have the values `--scenario` names
@@ -240,7 +251,7 @@ fn pick_member(lowered: &Lowered, scenario: Option<&str>) -> Result<usize, Failu
 /// problem does not have (with the ones it has), or values no member has (with each named
 /// parameter's values).
 pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result<Vec<usize>, String> {
-    if problem.instances.is_empty() {
+    if problem.members == 0 {
         return Err(format!("problem `{}` has no members", problem.name));
     }
     let wanted: Vec<(&str, &str)> = match scenario {
@@ -253,9 +264,8 @@ pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result
             .map_err(|pair| format!("`{pair}` is not of the form NAME=VALUE in `--scenario`"))?,
     };
     for (name, value) in &wanted {
-        let Some(space) = problem.instances.first().map(|i| &i.params) else { break };
-        if !space.iter().any(|(p, _)| p == name) {
-            let known: Vec<String> = space.iter().map(|(p, _)| format!("`{p}`")).collect();
+        if !problem.params.iter().any(|p| p.name == *name) {
+            let known: Vec<String> = problem.params.iter().map(|p| format!("`{}`", p.name)).collect();
             let known = if known.is_empty() { "none".to_string() } else { known.join(", ") };
             return Err(format!(
                 "problem `{}` has no parameter `{name}` (in `--scenario {name}={value}`); its parameters: {known}",
@@ -263,15 +273,31 @@ pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result
             ));
         }
     }
-    let matching: Vec<usize> = problem
-        .instances
+    // Decoded from the parameters, not by enumerating members, so a family of any size answers
+    // at once: the allowed value positions of each parameter, then their mixed-radix indices.
+    let allowed: Vec<Vec<usize>> = problem
+        .params
         .iter()
-        .enumerate()
-        .filter(|(_, instance)| {
-            wanted.iter().all(|(name, value)| instance.params.iter().any(|(p, label)| p == name && label == value))
+        .map(|param| {
+            (0..param.values.len())
+                .filter(|position| {
+                    let label = param.values.get(*position).map(|(label, _)| label.as_str());
+                    wanted.iter().all(|(name, value)| *name != param.name || label == Some(*value))
+                })
+                .collect()
         })
-        .map(|(index, _)| index)
         .collect();
+    let domains: Vec<&[usize]> = allowed.iter().map(Vec::as_slice).collect();
+    let mut matching: Vec<usize> = Vec::new();
+    // At most every member matches, so the limit is never reached.
+    crate::ir::enumerate::each_combination(&domains, problem.members, &mut |positions| {
+        let index =
+            problem.params.iter().zip(positions).fold(0usize, |acc, (param, position)| {
+                acc.saturating_mul(param.values.len()).saturating_add(*position)
+            });
+        matching.push(index);
+        true
+    });
     if !matching.is_empty() {
         return Ok(matching);
     }
@@ -280,9 +306,11 @@ pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result
         .iter()
         .map(|(name, _)| {
             let mut seen: Vec<&str> = Vec::new();
-            for (p, label) in problem.instances.iter().flat_map(|i| i.params.iter()) {
-                if p == name && !seen.contains(&label.as_str()) {
-                    seen.push(label);
+            for param in problem.params.iter().filter(|p| p.name == *name) {
+                for (label, _) in &param.values {
+                    if !seen.contains(&label.as_str()) {
+                        seen.push(label);
+                    }
                 }
             }
             let shown: Vec<String> = seen.iter().take(12).map(|v| format!("`{v}`")).collect();

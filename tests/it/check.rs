@@ -517,3 +517,37 @@ fn a_forall_fact_too_large_to_expand_is_an_error() {
     assert_eq!(messages, [("E0315", "`forall` expands to more than 100000 bindings")]);
     assert!(lowered.problems[0].instances[0].goal.is_empty());
 }
+
+/// A family of 10^6 members: `irsc check` instantiates only its checked sample (the first
+/// `CHECK_SAMPLE` members), `irsc plan --scenario` and `irsc kg --scenario` build the member they
+/// name, however late, and a late member's own errors are reported when it is built.
+#[test]
+fn a_million_member_family_checks_a_sample_and_plans_any_member() {
+    let domain =
+        "domain d\ntype item\npredicate held(o: item)\naction pick(o: item)\n  pre not held(o)\n  eff held(o)\n";
+    let problem =
+        "problem p for d\nparam a in 1..1000\nparam b in 1..1000\nobject o{i}: item for i in 1..a\ngoal held(o{a})\n";
+    let late_error = "problem q for d\nparam a in 1..1000\nparam b in 1..1000\nobject o{i}: item for i in 1..a\ngoal held(o{(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11)[a - 1]})\n";
+    let (unit, _) = unit_from("million", &format!("#- d.irsd\n{domain}#- p.irsp\n{problem}"));
+    let lowered = irs::lower::lower_unit(&unit);
+    let family = &lowered.problems[0];
+    assert_eq!((family.members, family.instances.len()), (1_000_000, irs::lower::problem::CHECK_SAMPLE));
+    assert_eq!(family.member(999_999).unwrap().name, "a=1000,b=1000");
+
+    let sandbox = crate::cli::Sandbox::new("million");
+    sandbox.write("d.irsd", domain).write("p.irsp", problem).write("q.irsp", late_error);
+    let check = sandbox.run(&["check", "d.irsd", "p.irsp", "q.irsp"]);
+    assert_eq!(check.code, 0, "{}{}", check.stdout, check.stderr);
+    let plan = sandbox.run(&["plan", "d.irsd", "p.irsp", "--scenario", "a=1000,b=1000"]);
+    assert_eq!(plan.code, 0, "{}{}", plan.stdout, plan.stderr);
+    assert!(plan.stdout.contains("(pick o1000)"), "{}", plan.stdout);
+    let kg = sandbox.run(&["kg", "d.irsd", "p.irsp", "--scenario", "a=999,b=3"]);
+    assert_eq!(kg.code, 0, "{}{}", kg.stdout, kg.stderr);
+    assert!(kg.stdout.contains("object:o999") && !kg.stdout.contains("object:o1000"), "{}", kg.stdout);
+    // Members up to `a=11` are fine; `a=12` indexes past the tuple, an error of that member only.
+    let fine = sandbox.run(&["plan", "d.irsd", "q.irsp", "--scenario", "a=11,b=1"]);
+    assert_eq!(fine.code, 0, "{}{}", fine.stdout, fine.stderr);
+    let late = sandbox.run(&["plan", "d.irsd", "q.irsp", "--scenario", "a=12,b=1"]);
+    assert_eq!(late.code, 1, "{}{}", late.stdout, late.stderr);
+    assert!(late.stderr.contains("E0311"), "{}", late.stderr);
+}
