@@ -1,66 +1,198 @@
-//! The named features of a scenario: the reference dataset's binary schema, then features read
-//! off the scene and its knowledge graph (counts, facts, distances), each named by the rule
-//! condition that tests it.
+//! The features of a scenario as typed keys: the reference dataset's binary schema (the thesis'
+//! export vocabulary), then rule conditions (counts, initial and goal facts, distances) whose
+//! values are the decision's own evaluation of them on the member.
 //!
 //! The reference schema (reference-implementation.md §4) describes a scenario by where things
 //! start (`obj0 on table_south`), whether a helper robot exists, where the goal is
 //! (`goal at table_north`) and which actions the domain has (`action_pick`). It names things in
 //! its own vocabulary; a problem file maps its names onto that vocabulary with `alias` items,
-//! and names without an alias stand for themselves. Everything here is a function of the member
-//! alone, so shards of a run compute the same features as the whole run.
+//! and names without an alias stand for themselves. These keys are kept for the exports that
+//! compare with the thesis and are no rule conditions (docs/reference/dataset.md says why).
+//!
+//! Every other key is a rule condition: [`FeatureKey::condition`] builds it as an IR condition
+//! (or a numeric feature of one), its dataset name is the condition's `.irs` text, and its value
+//! in the row is what `lower::eval::World` — the decision's evaluator — gives on the member, so
+//! a rule a learner writes from a feature decides exactly as the feature's value says.
+//! Everything here is a function of the member alone, so shards of a run compute the same
+//! features as the whole run.
 
 use std::collections::BTreeSet;
+use std::fmt;
 
 use crate::cpg::row::{Feature, Ordered};
-use crate::lower::Domain;
-use crate::model::Instance;
-use crate::syntax::ast;
+use crate::ir;
+use crate::lower::eval::World;
+use crate::model::{GroundAtom, Instance};
+use crate::source::Span;
+use crate::syntax::ast::Qualifier;
 
 /// The predicate the reference schema is stated in: `on(surface, object)`.
 const ON: &str = "on";
 
-/// The features of one member, in their fixed order. `auxiliary` lists the member's auxiliary
-/// objects (the ones strategy `always` uses).
-pub fn features(
-    domain_ast: &ast::DomainFile,
-    domain: &Domain,
-    instance: &Instance,
-    auxiliary: &[String],
-) -> Ordered<Feature> {
+/// The variable of a count feature, `o` in `count(o: item)`.
+const COUNT_VAR: &str = "o";
+
+/// What a dataset feature is. The dataset name of a key is its `Display` text, the one place
+/// that spells it; for a rule condition that text is the condition in the rule language.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum FeatureKey {
+    /// Reference schema: `X on S`, the object starts on the surface. Both names are dataset
+    /// names (aliases where the problem gives one).
+    StartsOn { object: String, surface: String },
+    /// Reference schema: `is_helper_exist`, an auxiliary object is a robot's gripper.
+    HelperExists,
+    /// Reference schema: `goal at S`, a goal target is S or rests on S (a dataset name).
+    GoalAt { place: String },
+    /// Reference schema: `action_A`, the domain has action A.
+    HasAction { action: String },
+    /// `count(o: T)`: the member's objects of type T, subtypes and constants included.
+    Count { ty: String },
+    /// `init F`: the initial state holds F.
+    Init(GroundAtom),
+    /// `goal F`: the goal holds F.
+    Goal(GroundAtom),
+    /// `goal not F`: the goal requires F to be false. Recorded for the exports, but no rule
+    /// condition: `goal p(..)` asks the positive goal facts only, and `not goal p(..)` means
+    /// "p(..) is not a goal", which is not the same.
+    GoalNot(GroundAtom),
+    /// `distance(a, b)`: metres between two bodies' centres in their initial poses.
+    Distance { from: String, to: String },
+}
+
+/// The rule condition a key stands for: a condition (binary features) or the numeric feature a
+/// threshold compares (`count(o: item) >= 2`, `distance(a, b) <= 1.5`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Condition {
+    Holds(ir::Cond),
+    Value(ir::Num),
+}
+
+impl FeatureKey {
+    /// True for the reference schema's keys: the thesis' export vocabulary, named through the
+    /// problem's aliases, which has no rule condition.
+    pub fn is_reference_schema(&self) -> bool {
+        matches!(
+            self,
+            FeatureKey::StartsOn { .. }
+                | FeatureKey::HelperExists
+                | FeatureKey::GoalAt { .. }
+                | FeatureKey::HasAction { .. }
+        )
+    }
+
+    /// The key's rule condition over `domain`, as a rule's `when` holds it (the auxiliary's
+    /// variable in slot 0, so a count's variable takes slot 1). `None` for the keys that are no
+    /// rule condition (the reference schema, a negative goal literal) and for a fact over a
+    /// predicate `domain` lacks (which lowering reports, so no dataset meets one).
+    pub fn condition(&self, domain: &ir::Domain) -> Option<Condition> {
+        let span = Span::default();
+        let object = |name: &str| ir::Term::Object(name.to_string(), span);
+        let atom = |qualifier, fact: &GroundAtom| -> Option<Condition> {
+            let pred = domain.pred_id(&fact.pred)?;
+            let args = fact.args.iter().map(|arg| object(arg)).collect();
+            Some(Condition::Holds(ir::Cond::Atom(ir::Atom { qualifier: Some(qualifier), pred, args, span })))
+        };
+        match self {
+            FeatureKey::StartsOn { .. }
+            | FeatureKey::HelperExists
+            | FeatureKey::GoalAt { .. }
+            | FeatureKey::HasAction { .. }
+            | FeatureKey::GoalNot(_) => None,
+            FeatureKey::Count { ty } => Some(Condition::Value(ir::Num::Count {
+                vars: vec![ir::Param { name: COUNT_VAR.to_string(), ty: ty.clone(), span }],
+                first_slot: 1,
+                filter: None,
+                span,
+            })),
+            FeatureKey::Init(fact) => atom(Qualifier::Init, fact),
+            FeatureKey::Goal(fact) => atom(Qualifier::Goal, fact),
+            FeatureKey::Distance { from, to } => {
+                Some(Condition::Value(ir::Num::Distance { from: object(from), to: object(to), span }))
+            }
+        }
+    }
+}
+
+impl fmt::Display for FeatureKey {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FeatureKey::StartsOn { object, surface } => write!(f, "{object} on {surface}"),
+            FeatureKey::HelperExists => f.write_str("is_helper_exist"),
+            FeatureKey::GoalAt { place } => write!(f, "goal at {place}"),
+            FeatureKey::HasAction { action } => write!(f, "action_{action}"),
+            FeatureKey::Count { ty } => write!(f, "count({COUNT_VAR}: {ty})"),
+            FeatureKey::Init(fact) => write!(f, "init {}", fact.text()),
+            FeatureKey::Goal(fact) => write!(f, "goal {}", fact.text()),
+            FeatureKey::GoalNot(fact) => write!(f, "goal not {}", fact.text()),
+            FeatureKey::Distance { from, to } => write!(f, "distance({from}, {to})"),
+        }
+    }
+}
+
+impl Condition {
+    /// The condition's value on a member, as the decision evaluates a rule's `when` with its
+    /// auxiliary's variable bound to `subject`: a binary feature, or a number. `None` when it has
+    /// none: a distance to an object without a body, or a quantifier too large to evaluate.
+    pub fn value(&self, domain: &ir::Domain, world: &World<'_>, subject: &str) -> Option<Feature> {
+        let mut env = vec![subject];
+        match self {
+            Condition::Holds(cond) => world.truth(domain, cond, &mut env).ok().map(Feature::Binary),
+            Condition::Value(num) => world.value(domain, num, &mut env).ok().flatten().map(Feature::Number),
+        }
+    }
+}
+
+/// The features of one member, named, in their fixed order. `auxiliary` lists the member's
+/// auxiliary objects (the ones strategy `always` uses).
+pub fn features(domain: &ir::Domain, instance: &Instance, auxiliary: &[String]) -> Ordered<Feature> {
+    Ordered(keyed(domain, instance, auxiliary).into_iter().map(|(key, value)| (key.to_string(), value)).collect())
+}
+
+/// The features of one member with their keys, in their fixed order: the reference schema, then
+/// the rule conditions. The value of a rule condition is [`Condition::value`] with the first
+/// auxiliary object as the subject; no key's condition names the subject, so any would do.
+pub fn keyed(domain: &ir::Domain, instance: &Instance, auxiliary: &[String]) -> Vec<(FeatureKey, Feature)> {
     let mut out = Vec::new();
-    let objects = object_order(domain_ast, instance);
-    schema(domain_ast, domain, instance, auxiliary, &objects, &mut out);
-    derived(domain_ast, domain, instance, &objects, &mut out);
-    Ordered(out)
+    let objects = object_order(domain, instance);
+    schema(domain, instance, auxiliary, &objects, &mut out);
+    let world = World::new(instance, &domain.types);
+    let subject = auxiliary.first().map_or("", String::as_str);
+    for key in conditions(domain, instance, &objects) {
+        match key.condition(domain) {
+            // A negative goal literal is listed because the member's goal has it.
+            None => out.push((key, Feature::Binary(true))),
+            // INVARIANT: every condition built here has a value: its facts' predicates are the
+            // domain's, its distances join objects with bodies, and its counts have no filter,
+            // so no quantifier can overflow.
+            Some(condition) => {
+                if let Some(value) = condition.value(domain, &world, subject) {
+                    out.push((key, value));
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Domain constants in declaration order, then the problem's objects in declaration order.
-fn object_order<'a>(domain_ast: &'a ast::DomainFile, instance: &'a Instance) -> Vec<&'a str> {
-    let constants = domain_ast.items.iter().filter_map(|item| match item {
-        ast::DomainItem::Constant(decl) => Some(decl.name.name.as_str()),
-        _ => None,
-    });
+fn object_order<'a>(domain: &'a ir::Domain, instance: &'a Instance) -> Vec<&'a str> {
+    let constants = domain.constants.iter().map(|(name, _)| name.as_str());
     constants.chain(instance.order.iter().map(String::as_str)).collect()
 }
 
 /// The dataset name of an object or body: its alias, or its own name.
-fn named<'a>(instance: &'a Instance, name: &'a str) -> &'a str {
-    instance.aliases.get(name).map_or(name, String::as_str)
-}
-
-fn binary(out: &mut Vec<(String, Feature)>, name: String, value: bool) {
-    out.push((name, Feature::Binary(value)));
+fn named(instance: &Instance, name: &str) -> String {
+    instance.aliases.get(name).map_or(name, String::as_str).to_string()
 }
 
 /// The reference schema: `X on S` for every object X that starts on something and every
 /// surface S it could start on; `is_helper_exist`; `goal at S`; `action_A`.
 fn schema(
-    domain_ast: &ast::DomainFile,
-    domain: &Domain,
+    domain: &ir::Domain,
     instance: &Instance,
     auxiliary: &[String],
     objects: &[&str],
-    out: &mut Vec<(String, Feature)>,
+    out: &mut Vec<(FeatureKey, Feature)>,
 ) {
     let starts: BTreeSet<(&str, &str)> = instance
         .init
@@ -80,7 +212,11 @@ fn schema(
     let placed: Vec<&str> = objects.iter().copied().filter(|o| starts.iter().any(|(_, x)| x == o)).collect();
     // The places objects can start on: objects of the type `on` takes first that are neither
     // placed themselves (the tray) nor goal regions, which have features of their own.
-    let surface_type = domain.predicates.get(ON).and_then(|params| params.first()).map(|(_, ty)| ty.as_str());
+    let surface_type = domain
+        .pred_id(ON)
+        .and_then(|id| domain.predicate(id))
+        .and_then(|pred| pred.params.first())
+        .map(|param| param.ty.as_str());
     let of_type = |object: &str| -> bool {
         let ty = instance.objects.get(object);
         matches!((ty, surface_type), (Some(ty), Some(surface)) if domain.types.is_subtype(ty, surface))
@@ -89,13 +225,13 @@ fn schema(
         objects.iter().copied().filter(|o| of_type(o) && !placed.contains(o) && !goal_targets.contains(o)).collect();
     for object in &placed {
         for surface in &surfaces {
-            let value = starts.contains(&(*surface, *object));
-            binary(out, format!("{} on {}", named(instance, object), named(instance, surface)), value);
+            let key = FeatureKey::StartsOn { object: named(instance, object), surface: named(instance, surface) };
+            out.push((key, Feature::Binary(starts.contains(&(*surface, *object)))));
         }
     }
 
     let helper = auxiliary.iter().any(|aux| instance.robots.iter().any(|r| r.grippers.iter().any(|g| &g.name == aux)));
-    binary(out, "is_helper_exist".into(), helper);
+    out.push((FeatureKey::HelperExists, Feature::Binary(helper)));
 
     // A goal region counts as being at the table its body rests on; a target that rests on no
     // start surface (the handover goal area) stands for itself.
@@ -111,57 +247,38 @@ fn schema(
     }
     for place in at {
         let value = goal_targets.iter().any(|target| *target == place || support(target) == Some(place));
-        binary(out, format!("goal at {}", named(instance, place)), value);
+        out.push((FeatureKey::GoalAt { place: named(instance, place) }, Feature::Binary(value)));
     }
 
-    for item in &domain_ast.items {
-        if let ast::DomainItem::Action(action) = item {
-            binary(out, format!("action_{}", action.name.name), true);
-        }
+    for action in &domain.actions {
+        out.push((FeatureKey::HasAction { action: action.name.clone() }, Feature::Binary(true)));
     }
 }
 
-/// Features from the scene and its knowledge graph, each named by the rule condition that
-/// tests it (docs/reference/rules-language.md): `count(o: T)` for every type, `init F` for
-/// every initial fact, `goal F` for every goal fact, and `distance(a, b)` between every two
-/// objects with bodies.
-fn derived(
-    domain_ast: &ast::DomainFile,
-    domain: &Domain,
-    instance: &Instance,
-    objects: &[&str],
-    out: &mut Vec<(String, Feature)>,
-) {
-    for item in &domain_ast.items {
-        if let ast::DomainItem::Type(decl) = item {
-            let ty = decl.name.name.as_str();
-            let count = instance.objects.values().filter(|t| domain.types.is_subtype(t, ty)).count();
-            out.push((format!("count(o: {ty})"), Feature::Number(count as f64)));
+/// The rule-condition keys of a member (and its negative goal literals), in order: `count(o: T)`
+/// for every declared type, `init F` for every initial fact, `goal F` for every goal literal,
+/// and `distance(a, b)` between every two objects with bodies. They are named in the problem's
+/// own names, as rules are written.
+fn conditions(domain: &ir::Domain, instance: &Instance, objects: &[&str]) -> Vec<FeatureKey> {
+    let mut keys: Vec<FeatureKey> =
+        domain.types.declared().map(|ty| FeatureKey::Count { ty: ty.to_string() }).collect();
+    keys.extend(instance.init.iter().map(|fact| FeatureKey::Init(fact.clone())));
+    keys.extend(instance.goal.iter().map(|literal| {
+        if literal.positive {
+            FeatureKey::Goal(literal.atom.clone())
+        } else {
+            FeatureKey::GoalNot(literal.atom.clone())
         }
-    }
-    for fact in &instance.init {
-        binary(out, format!("init {}", fact.text()), true);
-    }
-    for literal in &instance.goal {
-        let not = if literal.positive { "" } else { "not " };
-        binary(out, format!("goal {not}{}", literal.atom.text()), true);
-    }
-    let bodies: Vec<(&str, [f64; 3])> = objects
-        .iter()
-        .filter_map(|o| instance.bodies.iter().find(|b| b.name == *o).map(|b| (*o, b.position)))
-        .collect();
+    }));
+    let bodies: Vec<&str> =
+        objects.iter().copied().filter(|o| instance.bodies.iter().any(|body| body.name == *o)).collect();
     // Two domain constants are furniture every member has; their distance tells members apart
     // only if the scene moves furniture, and then a member's own objects still measure it.
-    let constant = |name: &str| domain.constants.contains_key(name);
-    for (i, (a, pa)) in bodies.iter().enumerate() {
-        for (b, pb) in bodies.iter().skip(i + 1).filter(|(b, _)| !(constant(a) && constant(b))) {
-            let squared: f64 = pa.iter().zip(pb).map(|(x, y)| (x - y) * (x - y)).sum();
-            out.push((format!("distance({a}, {b})"), Feature::Number(round(squared.sqrt()))));
+    let constant = |name: &str| domain.constants.iter().any(|(c, _)| c == name);
+    for (i, a) in bodies.iter().enumerate() {
+        for b in bodies.iter().skip(i + 1).filter(|b| !(constant(a) && constant(b))) {
+            keys.push(FeatureKey::Distance { from: a.to_string(), to: b.to_string() });
         }
     }
-}
-
-/// Distances to the micrometre: enough for any threshold a rule states, and short on the line.
-fn round(value: f64) -> f64 {
-    (value * 1e6).round() / 1e6
+    keys
 }

@@ -156,7 +156,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         }
     }
     let auxiliary: Vec<String> = with.decision.used().map(|d| d.object.clone()).collect();
-    let features = features(inputs.domain_ast, inputs.domain, instance, &auxiliary);
+    let features = features(inputs.ir, instance, &auxiliary);
     if let Some((name, _)) = features.iter().find(|(_, v)| matches!(v, Feature::Number(n) if !n.is_finite())) {
         return Err(not_finite(&format!("feature `{name}`")));
     }

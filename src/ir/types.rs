@@ -11,6 +11,9 @@ pub const ROOT_TYPE: &str = "object";
 /// the type itself and `object`; cycles are reported during lowering and leave finite sets.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TypeTable {
+    /// The declared types in declaration order (`object` only if declared), for output whose
+    /// order follows the file: the dataset's count features.
+    declared: Vec<String>,
     supers: BTreeMap<String, Vec<String>>,
     ancestors: BTreeMap<String, BTreeSet<String>>,
 }
@@ -49,7 +52,8 @@ impl TypeTable {
             ancestors.insert(name.clone(), seen);
         }
         let order: Vec<String> = declared.iter().map(|(n, _)| n.clone()).filter(|n| cyclic.contains(n)).collect();
-        (TypeTable { supers, ancestors }, order)
+        let declared = declared.iter().map(|(n, _)| n.clone()).collect();
+        (TypeTable { declared, supers, ancestors }, order)
     }
 
     /// True if `name` is a declared type or `object`.
@@ -65,6 +69,11 @@ impl TypeTable {
     /// Every known type, sorted, `object` included.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.supers.keys().map(String::as_str)
+    }
+
+    /// The declared types in declaration order, as given to [`TypeTable::new`].
+    pub fn declared(&self) -> impl Iterator<Item = &str> {
+        self.declared.iter().map(String::as_str)
     }
 
     /// The direct supertypes of a type as declared (empty for root types).
