@@ -113,6 +113,62 @@ impl FeatureKey {
     }
 }
 
+impl FeatureKey {
+    /// The key a dataset name spells: the inverse of `Display`, for readers of rows (a learner
+    /// picking the features that are rule conditions). `None` for a name no key prints.
+    pub fn from_name(name: &str) -> Option<FeatureKey> {
+        if name == "is_helper_exist" {
+            return Some(FeatureKey::HelperExists);
+        }
+        if let Some(inner) = call(name, "count") {
+            let ty = inner.strip_prefix(COUNT_VAR)?.strip_prefix(": ")?;
+            return identifier(ty).then(|| FeatureKey::Count { ty: ty.to_string() });
+        }
+        if let Some(inner) = call(name, "distance") {
+            let (from, to) = inner.split_once(", ")?;
+            return (identifier(from) && identifier(to))
+                .then(|| FeatureKey::Distance { from: from.to_string(), to: to.to_string() });
+        }
+        if let Some(fact) = name.strip_prefix("init ") {
+            return ground_atom(fact).map(FeatureKey::Init);
+        }
+        if let Some(fact) = name.strip_prefix("goal not ") {
+            return ground_atom(fact).map(FeatureKey::GoalNot);
+        }
+        if let Some(place) = name.strip_prefix("goal at ") {
+            return identifier(place).then(|| FeatureKey::GoalAt { place: place.to_string() });
+        }
+        if let Some(fact) = name.strip_prefix("goal ") {
+            return ground_atom(fact).map(FeatureKey::Goal);
+        }
+        if let Some((object, surface)) = name.split_once(" on ") {
+            return (identifier(object) && identifier(surface))
+                .then(|| FeatureKey::StartsOn { object: object.to_string(), surface: surface.to_string() });
+        }
+        let action = name.strip_prefix("action_")?;
+        identifier(action).then(|| FeatureKey::HasAction { action: action.to_string() })
+    }
+}
+
+/// The arguments of `head(...)`, without the parentheses.
+fn call<'n>(name: &'n str, head: &str) -> Option<&'n str> {
+    name.strip_prefix(head)?.strip_prefix('(')?.strip_suffix(')')
+}
+
+/// A name as the languages spell objects, types, predicates and actions (hyphens included, as
+/// in `rest-on`): no space, comma, parenthesis or colon that would make a name ambiguous.
+fn identifier(text: &str) -> bool {
+    !text.is_empty() && text.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-')
+}
+
+/// `on(a, b)` as [`GroundAtom::text`] writes it.
+fn ground_atom(text: &str) -> Option<GroundAtom> {
+    let (pred, rest) = text.split_once('(')?;
+    let inner = rest.strip_suffix(')')?;
+    let args: Vec<String> = if inner.is_empty() { Vec::new() } else { inner.split(", ").map(str::to_string).collect() };
+    (identifier(pred) && args.iter().all(|arg| identifier(arg))).then(|| GroundAtom { pred: pred.to_string(), args })
+}
+
 impl fmt::Display for FeatureKey {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -281,4 +337,59 @@ fn conditions(domain: &ir::Domain, instance: &Instance, objects: &[&str]) -> Vec
         }
     }
     keys
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn atom(pred: &str, args: &[&str]) -> GroundAtom {
+        GroundAtom { pred: pred.to_string(), args: args.iter().map(|a| a.to_string()).collect() }
+    }
+
+    #[test]
+    fn names_read_back_as_their_keys() {
+        let keys = [
+            FeatureKey::StartsOn { object: "obj0".into(), surface: "table_south".into() },
+            FeatureKey::HelperExists,
+            FeatureKey::GoalAt { place: "goal_area".into() },
+            FeatureKey::HasAction { action: "handover_pick".into() },
+            FeatureKey::Count { ty: "support_hand".into() },
+            FeatureKey::Init(atom("on", &["kitchen_counter", "obj0"])),
+            FeatureKey::Goal(atom("filled", &["glass0"])),
+            FeatureKey::GoalNot(atom("on", &["a", "b"])),
+            FeatureKey::Goal(atom("done", &[])),
+            FeatureKey::Distance { from: "table_1".into(), to: "glass0".into() },
+        ];
+        for key in keys {
+            assert_eq!(FeatureKey::from_name(&key.to_string()), Some(key.clone()), "{key}");
+        }
+        assert_eq!(FeatureKey::Goal(atom("on", &["a", "b"])).to_string(), "goal on(a, b)");
+        assert_eq!(FeatureKey::GoalNot(atom("on", &["a", "b"])).to_string(), "goal not on(a, b)");
+        for name in ["", "count(x: item)", "distance(a,b)", "init on(a b)", "goal at (x)", "a on b c", "speed"] {
+            assert_eq!(FeatureKey::from_name(name), None, "{name:?}");
+        }
+    }
+
+    #[test]
+    fn only_rule_condition_keys_have_a_condition() {
+        let mut domain = ir::Domain::new("d");
+        domain.declare_pred("on", Vec::new(), Span::default());
+        let conditions = [
+            (FeatureKey::HelperExists, false),
+            (FeatureKey::StartsOn { object: "a".into(), surface: "b".into() }, false),
+            (FeatureKey::GoalAt { place: "b".into() }, false),
+            (FeatureKey::HasAction { action: "pick".into() }, false),
+            (FeatureKey::GoalNot(atom("on", &["a", "b"])), false),
+            (FeatureKey::Init(atom("on", &["a", "b"])), true),
+            (FeatureKey::Goal(atom("on", &["a", "b"])), true),
+            (FeatureKey::Count { ty: "item".into() }, true),
+            (FeatureKey::Distance { from: "a".into(), to: "b".into() }, true),
+        ];
+        for (key, has) in conditions {
+            assert_eq!(key.condition(&domain).is_some(), has, "{key}");
+        }
+        // A fact over a predicate the domain lacks has none.
+        assert_eq!(FeatureKey::Init(atom("at", &["a"])).condition(&domain), None);
+    }
 }

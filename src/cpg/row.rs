@@ -41,7 +41,7 @@ pub struct Row {
     /// The goal conjunction; negative literals start with `not `.
     pub goal: Vec<String>,
     /// Named features in a fixed order: the reference schema's binary features first, then the
-    /// ones derived from the knowledge graph (see [`crate::cpg::features`]).
+    /// rule conditions; each name is a [`crate::cpg::features::FeatureKey`]'s text.
     pub features: Ordered<Feature>,
     /// `found`, `unsolvable` or `budget`, for the plan without and with the auxiliary objects.
     pub outcome_without: End,
