@@ -6,11 +6,19 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use irs::cpg::features;
 use irs::cpg::row::{Feature, Row};
 use irs::cpg::run::{self, Inputs, Settings};
+use irs::decide::{decide, Strategy};
+use irs::fmt::print_rules;
+use irs::ir::RuleSet;
+use irs::lower::eval::World;
+use irs::lower::{lower_unit, Lowered, Unit};
 use irs::plan::effort;
 use irs::plan::search::Options;
 use irs::plan::validate::{parse_plan, validate};
+use irs::source::SourceFile;
+use irs::syntax::{parse_domain, parse_problem, parse_rules};
 
 use crate::cli::{root, Sandbox};
 use crate::common::bundled;
@@ -218,6 +226,145 @@ fn features_follow_the_reference_schema() {
         ],
     );
     assert_eq!(feature(row, "count(o: item)"), Feature::Number(2.0));
+}
+
+/// A bundled task's domain and family lowered with `rules` as its only rule file; clean.
+fn lower_with_rules(task: &str, rules: &str) -> Lowered {
+    let read = |path: PathBuf| (path.display().to_string(), std::fs::read_to_string(&path).unwrap());
+    let (domain_path, domain_text) = read(root().join(format!("domains/{task}/domain.irsd")));
+    let (problem_path, problem_text) = read(root().join(format!("domains/{task}/{task}.irsp")));
+    let domain_file = SourceFile::new(domain_path, domain_text);
+    let problem_file = SourceFile::new(problem_path, problem_text);
+    let rules_file = SourceFile::new("features.irs", rules);
+    let unit = Unit {
+        domain: Some((domain_file.clone(), parse_domain(&domain_file).ast.unwrap())),
+        problems: vec![(problem_file.clone(), parse_problem(&problem_file).ast.unwrap())],
+        rules: vec![(rules_file.clone(), parse_rules(&rules_file).ast.unwrap())],
+    };
+    let lowered = lower_unit(&unit);
+    assert!(lowered.diags.is_empty(), "{task}: {}", irs::diag::render::plain(&lowered.diags));
+    lowered
+}
+
+/// A number as a rule writes a threshold: integers without a fraction, others in the shortest
+/// text that reads back as the same `f64`.
+fn threshold(value: f64) -> String {
+    if value.fract() == 0.0 {
+        format!("{value:.0}")
+    } else {
+        format!("{value:?}")
+    }
+}
+
+/// What a rule about a row's feature must do on the row's member.
+struct Expect {
+    rule: String,
+    fires: bool,
+    why: String,
+}
+
+/// Features are conditions: every feature of every bundled row is checked against the rule a
+/// learner would write from it. The member's keys are recomputed (names and order equal the
+/// row's, and each name reads back as its key; each value is the key's IR condition evaluated as the decision evaluates, equal to the
+/// row's to the bit); exactly the reference schema has no condition. Then every rule-condition
+/// feature becomes rules, printed by the formatter, parsed and lowered back, each run alone
+/// through `decide` on the member: `use AUX when F` fires exactly when a binary F is true, and
+/// for a number v both `F <= v` fires and `F < v` does not, so the decision compares the very
+/// `f64` the row holds. A feature other rows of the task have and this row lacks evaluates as
+/// the exports read it: a binary one is false, a number has no value (`F >= 0` does not fire).
+#[test]
+fn every_feature_is_its_rule_condition_as_the_decision_evaluates_it() {
+    for task in TASKS {
+        let loaded = bundled(task);
+        let domain = &loaded.lowered.ir;
+        let instances = &loaded.lowered.problems[0].instances;
+        let rows = committed(task);
+        let [auxiliary] = domain.auxiliaries.as_slice() else { panic!("{task}: one auxiliary declaration") };
+        let mut binary: Vec<String> = Vec::new();
+        let mut numeric: Vec<String> = Vec::new();
+        let mut per_row: Vec<Vec<Expect>> = Vec::new();
+        for row in &rows {
+            let instance = instances.iter().find(|i| row.id == format!("{}/{}", row.problem, i.member)).unwrap();
+            let keyed = features::keyed(domain, instance, &row.auxiliary);
+            let names: Vec<String> = keyed.iter().map(|(key, _)| key.to_string()).collect();
+            let row_names: Vec<&str> = row.features.iter().map(|(name, _)| name).collect();
+            assert_eq!(names, row_names, "{}", row.id);
+            let world = World::new(instance, &domain.types);
+            let mut expect = Vec::new();
+            for ((key, _), (name, value)) in keyed.iter().zip(row.features.iter()) {
+                assert_eq!(features::FeatureKey::from_name(name).as_ref(), Some(key), "{}: `{name}`", row.id);
+                let Some(condition) = key.condition(domain) else {
+                    assert!(key.is_reference_schema(), "{}: `{name}` is no rule condition", row.id);
+                    continue;
+                };
+                assert!(!key.is_reference_schema(), "{}: `{name}`", row.id);
+                let evaluated = condition.value(domain, &world, &row.auxiliary[0]).unwrap();
+                let bits = |f: Feature| (matches!(f, Feature::Binary(_)), f.as_f64().to_bits());
+                assert_eq!(bits(evaluated), bits(*value), "{}: `{name}`", row.id);
+                let why = |what: &str| format!("{}: `{name}` = {value:?}, rule `{what}`", row.id);
+                match *value {
+                    Feature::Binary(holds) => {
+                        if !binary.contains(&name.to_string()) {
+                            binary.push(name.to_string());
+                        }
+                        expect.push(Expect { rule: name.to_string(), fires: holds, why: why(name) });
+                    }
+                    Feature::Number(v) => {
+                        if !numeric.contains(&name.to_string()) {
+                            numeric.push(name.to_string());
+                        }
+                        for (op, fires) in [("<=", true), ("<", false)] {
+                            let rule = format!("{name} {op} {}", threshold(v));
+                            expect.push(Expect { why: why(&rule), rule, fires });
+                        }
+                    }
+                }
+            }
+            per_row.push(expect);
+        }
+        for (row, expect) in rows.iter().zip(&mut per_row) {
+            let has = |name: &str| row.features.get(name).is_some();
+            for name in binary.iter().filter(|name| !has(name)) {
+                expect.push(Expect { rule: name.clone(), fires: false, why: format!("{}: `{name}` absent", row.id) });
+            }
+            for name in &numeric {
+                let rule = format!("{name} >= 0");
+                expect.push(Expect { fires: has(name), why: format!("{}: `{rule}`", row.id), rule });
+            }
+        }
+
+        // One file holds every rule; the formatter prints it as a learner's file would be
+        // written, and the printed text is what is parsed and lowered.
+        let mut text = format!("rules features_{task} for {task}\n");
+        let mut conditions: Vec<&str> = Vec::new();
+        for expect in per_row.iter().flatten() {
+            if !conditions.contains(&expect.rule.as_str()) {
+                conditions.push(&expect.rule);
+            }
+        }
+        for (index, condition) in conditions.iter().enumerate() {
+            text.push_str(&format!("\nrule f{index}: use {} when {condition}\n", auxiliary.name));
+        }
+        let printed = print_rules(&parse_rules(&SourceFile::new("features.irs", text.as_str())).ast.unwrap());
+        for condition in &conditions {
+            assert!(printed.contains(&format!(" when {condition}\n")), "{task}: the formatter respells `{condition}`");
+        }
+        let lowered = lower_with_rules(task, &printed);
+        let [set] = lowered.rules.as_slice() else { panic!("{task}: one rule file") };
+        assert_eq!(set.rules.len(), conditions.len());
+        let instances = &lowered.problems[0].instances;
+        for (row, expect) in rows.iter().zip(&per_row) {
+            let instance = instances.iter().find(|i| row.id == format!("{}/{}", row.problem, i.member)).unwrap();
+            for expect in expect {
+                let index = conditions.iter().position(|c| *c == expect.rule).unwrap();
+                let rule = set.rules[index].clone();
+                let one = RuleSet { file: set.file.clone(), name: set.name.clone(), rules: vec![rule] };
+                let decision = decide(&[one], &lowered.ir, instance, Strategy::Irs);
+                let used = decision.used().any(|object| row.auxiliary.contains(&object.object));
+                assert_eq!(used, expect.fires, "{}", expect.why);
+            }
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
