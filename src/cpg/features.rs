@@ -117,36 +117,42 @@ impl FeatureKey {
     /// The key a dataset name spells: the inverse of `Display`, for readers of rows (a learner
     /// picking the features that are rule conditions). `None` for a name no key prints.
     pub fn from_name(name: &str) -> Option<FeatureKey> {
-        if name == "is_helper_exist" {
-            return Some(FeatureKey::HelperExists);
-        }
-        if let Some(inner) = call(name, "count") {
-            let ty = inner.strip_prefix(COUNT_VAR)?.strip_prefix(": ")?;
-            return identifier(ty).then(|| FeatureKey::Count { ty: ty.to_string() });
-        }
-        if let Some(inner) = call(name, "distance") {
-            let (from, to) = inner.split_once(", ")?;
-            return (identifier(from) && identifier(to))
-                .then(|| FeatureKey::Distance { from: from.to_string(), to: to.to_string() });
-        }
-        if let Some(fact) = name.strip_prefix("init ") {
-            return ground_atom(fact).map(FeatureKey::Init);
-        }
-        if let Some(fact) = name.strip_prefix("goal not ") {
-            return ground_atom(fact).map(FeatureKey::GoalNot);
-        }
-        if let Some(place) = name.strip_prefix("goal at ") {
-            return identifier(place).then(|| FeatureKey::GoalAt { place: place.to_string() });
-        }
-        if let Some(fact) = name.strip_prefix("goal ") {
-            return ground_atom(fact).map(FeatureKey::Goal);
-        }
-        if let Some((object, surface)) = name.split_once(" on ") {
-            return (identifier(object) && identifier(surface))
-                .then(|| FeatureKey::StartsOn { object: object.to_string(), surface: surface.to_string() });
-        }
-        let action = name.strip_prefix("action_")?;
-        identifier(action).then(|| FeatureKey::HasAction { action: action.to_string() })
+        // Names are unambiguous: a fact or a count has parentheses, the reference schema's have
+        // spaces only around `on` or after `goal at`, and no identifier holds a space. Each form
+        // is tried in turn, so an object called `goal` or `init` still reads as `goal on table`.
+        let both = |a: &str, b: &str| identifier(a) && identifier(b);
+        let count = || {
+            let ty = call(name, "count")?.strip_prefix(COUNT_VAR)?.strip_prefix(": ")?;
+            identifier(ty).then(|| FeatureKey::Count { ty: ty.to_string() })
+        };
+        let distance = || {
+            let (from, to) = call(name, "distance")?.split_once(", ")?;
+            both(from, to).then(|| FeatureKey::Distance { from: from.to_string(), to: to.to_string() })
+        };
+        let fact = |prefix: &str| name.strip_prefix(prefix).and_then(ground_atom);
+        let goal_at = || {
+            let place = name.strip_prefix("goal at ")?;
+            identifier(place).then(|| FeatureKey::GoalAt { place: place.to_string() })
+        };
+        let starts_on = || {
+            let (object, surface) = name.split_once(" on ")?;
+            both(object, surface)
+                .then(|| FeatureKey::StartsOn { object: object.to_string(), surface: surface.to_string() })
+        };
+        let action = || {
+            let action = name.strip_prefix("action_")?;
+            identifier(action).then(|| FeatureKey::HasAction { action: action.to_string() })
+        };
+        (name == "is_helper_exist")
+            .then_some(FeatureKey::HelperExists)
+            .or_else(count)
+            .or_else(distance)
+            .or_else(|| fact("init ").map(FeatureKey::Init))
+            .or_else(|| fact("goal not ").map(FeatureKey::GoalNot))
+            .or_else(|| fact("goal ").map(FeatureKey::Goal))
+            .or_else(goal_at)
+            .or_else(starts_on)
+            .or_else(action)
     }
 }
 
@@ -155,10 +161,10 @@ fn call<'n>(name: &'n str, head: &str) -> Option<&'n str> {
     name.strip_prefix(head)?.strip_prefix('(')?.strip_suffix(')')
 }
 
-/// A name as the languages spell objects, types, predicates and actions (hyphens included, as
-/// in `rest-on`): no space, comma, parenthesis or colon that would make a name ambiguous.
+/// A name of an object, type, predicate or action: no space, comma, parenthesis or colon, which
+/// the languages' identifiers never hold and which would make a feature name ambiguous.
 fn identifier(text: &str) -> bool {
-    !text.is_empty() && text.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-')
+    !text.is_empty() && !text.chars().any(|c| c.is_whitespace() || matches!(c, ',' | '(' | ')' | ':'))
 }
 
 /// `on(a, b)` as [`GroundAtom::text`] writes it.
@@ -359,6 +365,9 @@ mod tests {
             FeatureKey::Goal(atom("filled", &["glass0"])),
             FeatureKey::GoalNot(atom("on", &["a", "b"])),
             FeatureKey::Goal(atom("done", &[])),
+            FeatureKey::StartsOn { object: "goal".into(), surface: "init".into() },
+            FeatureKey::StartsOn { object: "init".into(), surface: "table".into() },
+            FeatureKey::GoalAt { place: "at".into() },
             FeatureKey::Distance { from: "table_1".into(), to: "glass0".into() },
         ];
         for key in keys {
