@@ -80,6 +80,16 @@ impl FeatureKey {
         )
     }
 
+    /// True for the keys that are rule conditions (counts, positive initial and goal facts,
+    /// distances): the features a learner may write a rule from. Decided by the key alone, so a
+    /// reader of rows can tell from [`FeatureKey::from_name`] without the domain.
+    pub fn is_rule_condition(&self) -> bool {
+        matches!(
+            self,
+            FeatureKey::Count { .. } | FeatureKey::Init(_) | FeatureKey::Goal(_) | FeatureKey::Distance { .. }
+        )
+    }
+
     /// The key's rule condition over `domain`, as a rule's `when` holds it (the auxiliary's
     /// variable in slot 0, so a count's variable takes slot 1). `None` for the keys that are no
     /// rule condition (the reference schema, a negative goal literal) and for a fact over a
@@ -397,6 +407,8 @@ mod tests {
         ];
         for (key, has) in conditions {
             assert_eq!(key.condition(&domain).is_some(), has, "{key}");
+            assert_eq!(key.is_rule_condition(), has, "{key}");
+            assert!(!(has && key.is_reference_schema()), "{key}");
         }
         // A fact over a predicate the domain lacks has none.
         assert_eq!(FeatureKey::Init(atom("at", &["a"])).condition(&domain), None);

@@ -293,11 +293,11 @@ fn every_feature_is_its_rule_condition_as_the_decision_evaluates_it() {
             let mut expect = Vec::new();
             for ((key, _), (name, value)) in keyed.iter().zip(row.features.iter()) {
                 assert_eq!(features::FeatureKey::from_name(name).as_ref(), Some(key), "{}: `{name}`", row.id);
+                assert_eq!(key.is_rule_condition(), !key.is_reference_schema(), "{}: `{name}`", row.id);
                 let Some(condition) = key.condition(domain) else {
                     assert!(key.is_reference_schema(), "{}: `{name}` is no rule condition", row.id);
                     continue;
                 };
-                assert!(!key.is_reference_schema(), "{}: `{name}`", row.id);
                 let evaluated = condition.value(domain, &world, &row.auxiliary[0]).unwrap();
                 let bits = |f: Feature| (matches!(f, Feature::Binary(_)), f.as_f64().to_bits());
                 assert_eq!(bits(evaluated), bits(*value), "{}: `{name}`", row.id);
