@@ -231,7 +231,9 @@ pub fn keyed(domain: &ir::Domain, instance: &Instance, auxiliary: &[String]) -> 
     let subject = auxiliary.first().map_or("", String::as_str);
     for key in conditions(domain, instance, &objects) {
         match key.condition(domain) {
-            // A negative goal literal is listed because the member's goal has it.
+            // A negative goal literal, no rule condition, is listed because the member's goal
+            // has it (as would be a fact over a predicate the domain lacks, which lowering
+            // reports, so that no dataset has one).
             None => out.push((key, Feature::Binary(true))),
             // INVARIANT: every condition built here has a value: its facts' predicates are the
             // domain's, its distances join objects with bodies, and its counts have no filter,
