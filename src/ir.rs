@@ -18,7 +18,7 @@ pub mod types;
 
 use std::collections::BTreeMap;
 
-pub use action::{Action, Auxiliary, Cost, CostTerm, Effect, Motion, MotionKind};
+pub use action::{Action, Auxiliary, Cost, CostTerm, Effect, EffortRole, Motion, MotionKind};
 pub use cond::{Atom, Cond, Num, Term, Var};
 pub use rule::{Rule, RuleSet};
 pub use types::{TypeTable, ROOT_TYPE};

@@ -138,7 +138,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         if planned.chained.end != End::Found {
             return Ok(None);
         }
-        effort::reference(inputs.domain, instance, &planned.chained.plan)
+        effort::reference(inputs.ir, instance, &planned.chained.plan)
             .map(Some)
             .map_err(|error| RowError::Effort { id: id.clone(), error })
     };

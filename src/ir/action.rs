@@ -1,5 +1,9 @@
 //! Actions, their effects, costs and motion constraints, and auxiliary declarations.
 
+use std::fmt;
+
+use serde::Serialize;
+
 use crate::ir::cond::{Atom, Cond, Term};
 use crate::ir::{ActionId, Param, PredId};
 use crate::source::Span;
@@ -125,7 +129,71 @@ pub struct Action {
     pub effects: Vec<Effect>,
     pub cost: Cost,
     pub motion: Vec<Motion>,
+    /// The `effort ROLE` clause's role; `None` without one (or for an unknown role, which lowering
+    /// reports): the step charges nothing in the reference effort.
+    pub effort: Option<EffortRole>,
     pub span: Span,
+}
+
+/// An action's role in the reference effort; the names are the reference's action prefixes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EffortRole {
+    /// Moves an object (argument 2) to a target (argument 3), e.g. a loaded tray.
+    Carry,
+    /// Puts an object (argument 2) down on a target (argument 3).
+    Place,
+    /// Hands an object (argument 2) over at a target (argument 3); charged like `place`.
+    Give,
+    /// Moves the hand to an object (argument 2) and takes it.
+    Pick,
+    /// Moves the hand to an object (argument 2) without taking it.
+    Reach,
+    /// Moves the hand to a source (argument 3) to fill what it holds.
+    Fill,
+    /// Pours; the reference charges nothing.
+    Pour,
+    /// A helper takes an object over; the reference charges nothing.
+    Hand,
+}
+
+impl EffortRole {
+    /// Every role, in the order the reference lists its prefixes.
+    pub const ALL: [EffortRole; 8] = [
+        EffortRole::Carry,
+        EffortRole::Place,
+        EffortRole::Reach,
+        EffortRole::Pick,
+        EffortRole::Fill,
+        EffortRole::Pour,
+        EffortRole::Give,
+        EffortRole::Hand,
+    ];
+
+    /// The role's word in the domain language.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EffortRole::Carry => "carry",
+            EffortRole::Place => "place",
+            EffortRole::Give => "give",
+            EffortRole::Pick => "pick",
+            EffortRole::Reach => "reach",
+            EffortRole::Fill => "fill",
+            EffortRole::Pour => "pour",
+            EffortRole::Hand => "hand",
+        }
+    }
+
+    /// The role a word names, if any.
+    pub fn from_name(name: &str) -> Option<EffortRole> {
+        EffortRole::ALL.into_iter().find(|role| role.as_str() == name)
+    }
+}
+
+impl fmt::Display for EffortRole {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// An auxiliary declaration: the object type that can share the work, how to prepare it and

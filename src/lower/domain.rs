@@ -7,7 +7,7 @@ use crate::diag::{did_you_mean, Diag};
 use crate::ir::types::{TypeTable, ROOT_TYPE};
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
-use crate::lower::roles::{self, EffortRole};
+use crate::lower::roles;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{ActionDecl, AuxiliaryDecl, DomainFile, DomainItem, Ident, Term, TypedVar};
 
@@ -30,8 +30,6 @@ pub struct Domain {
     pub actions: BTreeMap<String, Vec<(String, String)>>,
     /// Auxiliary name → the type of its variable.
     pub auxiliaries: BTreeMap<String, String>,
-    /// Action name → its `effort` role; actions without one are absent (they charge nothing).
-    pub effort: BTreeMap<String, EffortRole>,
 }
 
 impl Domain {
@@ -175,9 +173,7 @@ pub fn lower_domain(file: &Arc<SourceFile>, ast: &DomainFile, diags: &mut Vec<Di
                 }
                 let params = typed_params(file, &domain, &decl.params, &decl.name, "action", diags);
                 domain.actions.insert(decl.name.name.clone(), params);
-                if let Some(role) = roles::lower_role(file, decl, diags) {
-                    domain.effort.insert(decl.name.name.clone(), role);
-                }
+                roles::check_role(file, decl, diags);
             }
             DomainItem::Auxiliary(decl) => {
                 if duplicate(diags, "auxiliary", &decl.name) {

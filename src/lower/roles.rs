@@ -5,83 +5,26 @@
 //! `place` are both `release, rest-on`, `handover_pick` and `pick` are both `grasp`, and each pair
 //! is charged differently. docs/reference/effort.md gives each role's formula.
 
-use std::fmt;
 use std::sync::Arc;
 
-use serde::Serialize;
-
 use crate::diag::{did_you_mean, Diag};
+use crate::ir::EffortRole;
 use crate::lower::codes;
 use crate::source::SourceFile;
 use crate::syntax::ast::ActionDecl;
 
-/// An action's role in the reference effort; the names are the reference's action prefixes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum EffortRole {
-    /// Moves an object (argument 2) to a target (argument 3), e.g. a loaded tray.
-    Carry,
-    /// Puts an object (argument 2) down on a target (argument 3).
-    Place,
-    /// Hands an object (argument 2) over at a target (argument 3); charged like `place`.
-    Give,
-    /// Moves the hand to an object (argument 2) and takes it.
-    Pick,
-    /// Moves the hand to an object (argument 2) without taking it.
-    Reach,
-    /// Moves the hand to a source (argument 3) to fill what it holds.
-    Fill,
-    /// Pours; the reference charges nothing.
-    Pour,
-    /// A helper takes an object over; the reference charges nothing.
-    Hand,
+/// The role an action's `effort` clause names; `None` without the clause or for an unknown role,
+/// which [`check_role`] reports, so the action charges nothing, like one without the clause.
+/// `lower::to_ir` puts it on `ir::Action::effort`.
+pub fn declared_role(decl: &ActionDecl) -> Option<EffortRole> {
+    decl.effort.as_ref().and_then(|role| EffortRole::from_name(&role.name))
 }
 
-impl EffortRole {
-    /// Every role, in the order the reference lists its prefixes.
-    pub const ALL: [EffortRole; 8] = [
-        EffortRole::Carry,
-        EffortRole::Place,
-        EffortRole::Reach,
-        EffortRole::Pick,
-        EffortRole::Fill,
-        EffortRole::Pour,
-        EffortRole::Give,
-        EffortRole::Hand,
-    ];
-
-    /// The role's word in the domain language.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            EffortRole::Carry => "carry",
-            EffortRole::Place => "place",
-            EffortRole::Give => "give",
-            EffortRole::Pick => "pick",
-            EffortRole::Reach => "reach",
-            EffortRole::Fill => "fill",
-            EffortRole::Pour => "pour",
-            EffortRole::Hand => "hand",
-        }
-    }
-
-    /// The role a word names, if any.
-    pub fn from_name(name: &str) -> Option<EffortRole> {
-        EffortRole::ALL.into_iter().find(|role| role.as_str() == name)
-    }
-}
-
-impl fmt::Display for EffortRole {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-/// The role of an action's `effort` clause; an unknown role is reported (E0113) and dropped, so
-/// the action charges nothing, like an action without the clause.
-pub fn lower_role(file: &Arc<SourceFile>, decl: &ActionDecl, diags: &mut Vec<Diag>) -> Option<EffortRole> {
-    let role = decl.effort.as_ref()?;
-    if let Some(known) = EffortRole::from_name(&role.name) {
-        return Some(known);
+/// Reports an `effort` clause naming no role (E0113).
+pub fn check_role(file: &Arc<SourceFile>, decl: &ActionDecl, diags: &mut Vec<Diag>) {
+    let Some(role) = decl.effort.as_ref() else { return };
+    if EffortRole::from_name(&role.name).is_some() {
+        return;
     }
     let words: Vec<&str> = EffortRole::ALL.iter().map(|r| r.as_str()).collect();
     let help = match did_you_mean(&role.name, words.iter().copied()) {
@@ -101,5 +44,4 @@ pub fn lower_role(file: &Arc<SourceFile>, decl: &ActionDecl, diags: &mut Vec<Dia
         .with_label(decl.name.span, format!("in action `{}`", decl.name.name))
         .with_help(help),
     );
-    None
 }

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use crate::ir::types::ROOT_TYPE;
 use crate::ir::{self, ActionId, Param};
 use crate::lower::domain::Domain as Vocabulary;
+use crate::lower::roles;
 use crate::lower::text::cond_text;
 use crate::source::SourceFile;
 use crate::syntax::ast::{self, DomainItem, Quantifier};
@@ -146,7 +147,8 @@ fn action_to_ir(decl: &ast::ActionDecl, vocab: &Vocabulary, domain: &ir::Domain)
             (args.len() == kind.arity()).then_some(ir::Motion { kind, args, span: m.span })
         })
         .collect();
-    ir::Action { name: decl.name.name.clone(), params, pre, effects, cost, motion, span: decl.span }
+    let effort = roles::declared_role(decl);
+    ir::Action { name: decl.name.name.clone(), params, pre, effects, cost, motion, effort, span: decl.span }
 }
 
 /// The cost terms of a precondition: every top-level conjunct `exists v: fn-value: f(args, v)`

@@ -15,8 +15,7 @@ use serde::Serialize;
 
 use crate::diag::Code;
 use crate::geom::kinematics::{start_poses, KinematicsError};
-use crate::lower::roles::EffortRole;
-use crate::lower::Domain;
+use crate::ir::{Domain, EffortRole};
 use crate::model::{Instance, Step};
 use crate::plan::codes;
 
@@ -150,7 +149,7 @@ pub fn breakdown(domain: &Domain, instance: &Instance, plan: &[Step]) -> Result<
             Metric::Single => euclidean(a, b),
             Metric::Dual => manhattan(a, b),
         };
-        let (cost, helper) = match domain.effort.get(&step.action) {
+        let (cost, helper) = match role_of(domain, step) {
             Some(EffortRole::Carry | EffortRole::Place | EffortRole::Give) => {
                 let target = at(3)?;
                 match metric {
@@ -185,12 +184,17 @@ pub fn breakdown(domain: &Domain, instance: &Instance, plan: &[Step]) -> Result<
         .map(|(index, (step, (cost, helper)))| Contribution {
             step: index + 1,
             text: step.text(),
-            role: domain.effort.get(&step.action).copied(),
+            role: role_of(domain, step),
             helper,
             cost,
         })
         .collect();
     Ok(Breakdown { metric, total, steps })
+}
+
+/// The `effort` role of a step's action; `None` for an action without one or not in the domain.
+fn role_of(domain: &Domain, step: &Step) -> Option<EffortRole> {
+    domain.action_named(&step.action).and_then(|(_, action)| action.effort)
 }
 
 /// The initial positions the metric reads.

@@ -155,7 +155,7 @@ pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
     )?;
     let chained = &planned.chained;
     let found = chained.end == End::Found;
-    let effort = found.then(|| effort::breakdown(request.domain, request.instance, &chained.plan));
+    let effort = found.then(|| effort::breakdown(request.ir, request.instance, &chained.plan));
     let rename = request.rename;
     let texts = |plan: &[Step]| plan.iter().map(|step| rename(step).text()).collect::<Vec<_>>();
     let steps: Vec<Step> = chained.plan.iter().map(rename).collect();

@@ -125,7 +125,7 @@ fn bundled_rows_are_consistent_with_their_plans() {
                     .unwrap_or_else(|failure| panic!("{} (with: {with}): {failure}", row.id));
                 let names = steps.iter().any(|s| s.args.iter().any(|a| row.auxiliary.contains(a)));
                 assert_eq!(names, with, "{}: the plan with: {with} names the auxiliary objects: {names}", row.id);
-                efforts.push(effort::reference(&loaded.lowered.domain, instance, &steps).unwrap());
+                efforts.push(effort::reference(&loaded.lowered.ir, instance, &steps).unwrap());
             }
             assert_eq!((row.effort_without, row.effort_with), (Some(efforts[0]), Some(efforts[1])), "{}", row.id);
             let ite = efforts[1] - efforts[0];

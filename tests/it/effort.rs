@@ -8,13 +8,13 @@ use nalgebra::Vector3;
 use irs::decide::{decide, Strategy};
 use irs::driver::task::Task;
 use irs::geom::kinematics::{base_pose, start_poses, Chain, Pose};
-use irs::lower::roles::EffortRole;
-use irs::lower::Domain;
+use irs::ir::{self, Domain, EffortRole};
 use irs::model::{Base, BaseKind, Body, Gripper, Instance, Joint, JointKind, Robot, Shape, Step};
 use irs::plan::chain::{chain, End};
 use irs::plan::effort::{self, EffortError, Metric};
 use irs::plan::ground::ground;
 use irs::plan::search::{Algorithm, Heuristic, Options};
+use irs::source::Span;
 
 use crate::common::bundled;
 
@@ -105,8 +105,8 @@ fn ett_rows(task: &Task, reuse_from: Option<usize>) -> Vec<(String, f64)> {
                 plans
             }
         };
-        let direct = effort::reference(&task.lowered.domain, instance, &plans.0).unwrap();
-        let with_aux = effort::reference(&task.lowered.domain, instance, &plans.1).unwrap();
+        let direct = effort::reference(&task.lowered.ir, instance, &plans.0).unwrap();
+        let with_aux = effort::reference(&task.lowered.ir, instance, &plans.1).unwrap();
         rows.push((instance.member.clone(), with_aux - direct));
     }
     rows
@@ -373,7 +373,16 @@ fn roles() -> Domain {
         ("give", EffortRole::Give),
         ("handover_pick", EffortRole::Hand),
     ] {
-        domain.effort.insert(action.to_string(), role);
+        domain.actions.push(ir::Action {
+            name: action.to_string(),
+            params: Vec::new(),
+            pre: ir::Cond::True(Span::default()),
+            effects: Vec::new(),
+            cost: ir::Cost { constant: 1.0, terms: Vec::new(), span: None },
+            motion: Vec::new(),
+            effort: Some(role),
+            span: Span::default(),
+        });
     }
     domain
 }
@@ -482,7 +491,7 @@ fn serving_breakdown_shows_the_backward_chain() {
     let task = bundled("serving");
     let instance = task.instances().iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
     let breakdown =
-        effort::breakdown(&task.lowered.domain, instance, &bfs_plan(&task, instance, Strategy::Always)).unwrap();
+        effort::breakdown(&task.lowered.ir, instance, &bfs_plan(&task, instance, Strategy::Always)).unwrap();
     let lines: Vec<String> = breakdown.steps.iter().map(effort::Contribution::line).collect();
     // The tray is picked last, so it is charged from the robot's start (2.86); obj0, picked
     // first, from obj1, 0.19 m away; the carry from the tray's initial
@@ -535,10 +544,16 @@ fn bundled_domains_declare_the_roles_their_action_names_imply() {
     ];
     for (task, roles) in expected {
         let loaded = bundled(task);
-        let found: Vec<(&str, EffortRole)> =
-            loaded.lowered.domain.effort.iter().map(|(action, role)| (action.as_str(), *role)).collect();
+        let mut found: Vec<(&str, EffortRole)> = loaded
+            .lowered
+            .ir
+            .actions
+            .iter()
+            .filter_map(|action| action.effort.map(|role| (action.name.as_str(), role)))
+            .collect();
+        found.sort();
         assert_eq!(found, roles, "{task}");
         // Every action has a role, so no step of a bundled plan is charged nothing by omission.
-        assert_eq!(loaded.lowered.domain.effort.len(), loaded.lowered.domain.actions.len(), "{task}");
+        assert_eq!(found.len(), loaded.lowered.ir.actions.len(), "{task}");
     }
 }
