@@ -14,7 +14,7 @@ use crate::model::Instance;
 use crate::source::SourceFile;
 use crate::syntax::ast::Verdict;
 
-pub use psi::{GroundCond, Literal, SubGoal, SubGoalKind};
+pub use psi::{SubGoal, SubGoalKind};
 
 /// How auxiliary objects are chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

@@ -1,4 +1,5 @@
-//! The model every stage shares: ground atoms, goal literals, instances, scene types and plan steps.
+//! The model every stage shares: ground atoms, literals and formulas, instances, scene types and
+//! plan steps.
 //!
 //! This is the bottom layer: it imports nothing but `std`, `serde` and [`crate::source`], so any
 //! stage may use it and none of its types drags a stage in. Lowering produces these values
@@ -6,11 +7,13 @@
 //! validation, the decision, effort, kinematics, the dataset and the PDDL export read them.
 
 mod atom;
+mod formula;
 mod instance;
 mod scene;
 mod step;
 
-pub use atom::{GoalLiteral, GroundAtom};
+pub use atom::{GoalLiteral, GroundAtom, Literal};
+pub use formula::Formula;
 pub use instance::Instance;
 pub use scene::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
 pub use step::Step;

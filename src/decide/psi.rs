@@ -6,7 +6,7 @@ use serde::Serialize;
 use crate::ir;
 use crate::ir::enumerate::{each_combination, Enumerated, Overflow};
 use crate::lower::eval::{Env, World};
-use crate::model::Instance;
+use crate::model::{Formula, GroundAtom, Instance, Literal};
 use crate::syntax::ast::Quantifier;
 
 /// Conditions nested deeper than this ground to false; the parser bounds nesting well below it.
@@ -14,116 +14,6 @@ const MAX_DEPTH: usize = 128;
 
 /// A `prepare` condition grounding to more literals and bindings than this is an overflow.
 const MAX_BINDINGS: usize = 100_000;
-
-/// A ground literal of a sub-goal: `on(tray, obj0)` or, negated, `not on(tray, obj0)`.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-pub struct Literal {
-    pub positive: bool,
-    pub pred: String,
-    pub args: Vec<String>,
-}
-
-impl Literal {
-    /// `on(tray, obj0)` / `not on(tray, obj0)`.
-    pub fn text(&self) -> String {
-        let atom = format!("{}({})", self.pred, self.args.join(", "));
-        if self.positive {
-            atom
-        } else {
-            format!("not {atom}")
-        }
-    }
-}
-
-/// A `prepare` condition with its quantifiers expanded over the member's objects and its
-/// `init`/`goal` atoms, comparisons and equalities evaluated on the member.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "lowercase", tag = "kind", content = "of")]
-pub enum GroundCond {
-    True,
-    False,
-    Lit(Literal),
-    And(Vec<GroundCond>),
-    Or(Vec<GroundCond>),
-}
-
-impl GroundCond {
-    /// The literals of a plain conjunction, or `None` when the condition has a disjunction (an
-    /// `exists` or `or` over state facts) or is unsatisfiable.
-    pub fn literals(&self) -> Option<Vec<Literal>> {
-        match self {
-            GroundCond::True => Some(Vec::new()),
-            GroundCond::False | GroundCond::Or(_) => None,
-            GroundCond::Lit(literal) => Some(vec![literal.clone()]),
-            GroundCond::And(items) => {
-                let mut out = Vec::new();
-                for item in items {
-                    out.extend(item.literals()?);
-                }
-                Some(out)
-            }
-        }
-    }
-
-    /// The condition as text: literals joined by `and`/`or`, disjunctions parenthesised.
-    pub fn text(&self) -> String {
-        match self {
-            GroundCond::True => "true".to_string(),
-            GroundCond::False => "false".to_string(),
-            GroundCond::Lit(literal) => literal.text(),
-            GroundCond::And(items) => items
-                .iter()
-                .map(|i| if matches!(i, GroundCond::Or(_)) { format!("({})", i.text()) } else { i.text() })
-                .collect::<Vec<_>>()
-                .join(", "),
-            GroundCond::Or(items) => items.iter().map(GroundCond::text).collect::<Vec<_>>().join(" or "),
-        }
-    }
-
-    fn and(items: Vec<GroundCond>) -> GroundCond {
-        let mut out = Vec::new();
-        for item in items {
-            match item {
-                GroundCond::True => {}
-                GroundCond::False => return GroundCond::False,
-                GroundCond::And(inner) => out.extend(inner),
-                other => out.push(other),
-            }
-        }
-        if out.len() <= 1 {
-            out.pop().unwrap_or(GroundCond::True)
-        } else {
-            GroundCond::And(out)
-        }
-    }
-
-    fn or(items: Vec<GroundCond>) -> GroundCond {
-        let mut out = Vec::new();
-        for item in items {
-            match item {
-                GroundCond::False => {}
-                GroundCond::True => return GroundCond::True,
-                GroundCond::Or(inner) => out.extend(inner),
-                other => out.push(other),
-            }
-        }
-        if out.len() <= 1 {
-            out.pop().unwrap_or(GroundCond::False)
-        } else {
-            GroundCond::Or(out)
-        }
-    }
-
-    fn negate(self) -> GroundCond {
-        match self {
-            GroundCond::True => GroundCond::False,
-            GroundCond::False => GroundCond::True,
-            GroundCond::Lit(literal) => GroundCond::Lit(Literal { positive: !literal.positive, ..literal }),
-            GroundCond::And(items) => GroundCond::or(items.into_iter().map(GroundCond::negate).collect()),
-            GroundCond::Or(items) => GroundCond::and(items.into_iter().map(GroundCond::negate).collect()),
-        }
-    }
-}
 
 /// Which part of Ψ a sub-goal is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -157,7 +47,8 @@ pub struct SubGoal {
     pub object: Option<String>,
     /// The sub-goal as text, e.g. `on(tray, obj0), on(tray, obj1)`.
     pub text: String,
-    pub cond: GroundCond,
+    /// The sub-goal's formula: literals under `and`/`or`, negation kept in the literals.
+    pub cond: Formula<Literal>,
     /// The ground literals when the sub-goal is a plain conjunction.
     pub literals: Option<Vec<Literal>>,
     /// The action subset; `None` means every action of the domain.
@@ -172,11 +63,7 @@ pub fn sub_goals(
     instance: &Instance,
     world: &World<'_>,
 ) -> Vec<SubGoal> {
-    let goal: Vec<Literal> = instance
-        .goal
-        .iter()
-        .map(|l| Literal { positive: l.positive, pred: l.atom.pred.clone(), args: l.atom.args.clone() })
-        .collect();
+    let goal: Vec<Literal> = instance.goal.iter().map(|l| l.literal.clone()).collect();
     let mut out = Vec::new();
     if used.is_empty() {
         out.push(literal_goal(SubGoalKind::Goal, None, None, goal));
@@ -193,7 +80,7 @@ pub fn sub_goals(
                 (cond, text)
             }
             Err(overflow) => {
-                (GroundCond::False, format!("false (the sub-goal grounds to more than {} literals)", overflow.limit))
+                (Formula::False, format!("false (the sub-goal grounds to more than {} literals)", overflow.limit))
             }
         };
         let actions = auxiliary
@@ -204,7 +91,7 @@ pub fn sub_goals(
         let names: Vec<String> = literals
             .iter()
             .flatten()
-            .flat_map(|l| l.args.iter().cloned())
+            .flat_map(|l| l.atom.args.iter().cloned())
             .filter(|a| a != object && !domain.constants.iter().any(|(c, _)| c == a))
             .collect();
         out.push(SubGoal {
@@ -219,7 +106,7 @@ pub fn sub_goals(
         let share = if index + 1 == used.len() {
             goal.clone()
         } else {
-            goal.iter().filter(|l| l.args.iter().any(|a| names.contains(a))).cloned().collect()
+            goal.iter().filter(|l| l.atom.args.iter().any(|a| names.contains(a))).cloned().collect()
         };
         out.push(literal_goal(SubGoalKind::Share, Some(auxiliary.name.clone()), Some(object.clone()), share));
     }
@@ -232,7 +119,7 @@ fn literal_goal(
     object: Option<String>,
     literals: Vec<Literal>,
 ) -> SubGoal {
-    let cond = GroundCond::and(literals.iter().cloned().map(GroundCond::Lit).collect());
+    let cond = Formula::and(literals.iter().cloned().map(Formula::Atom).collect());
     SubGoal { kind, auxiliary, object, text: cond.text(), cond, literals: Some(literals), actions: None }
 }
 
@@ -255,15 +142,15 @@ fn ground<'e>(
     world: &World<'e>,
     budget: &mut usize,
     depth: usize,
-) -> Result<GroundCond, Overflow> {
+) -> Result<Formula<Literal>, Overflow> {
     if depth > MAX_DEPTH {
-        return Ok(GroundCond::False);
+        return Ok(Formula::False);
     }
-    let static_value = |env: &mut Env<'e>| -> Result<GroundCond, Overflow> {
-        Ok(if world.truth(domain, cond, env)? { GroundCond::True } else { GroundCond::False })
+    let static_value = |env: &mut Env<'e>| -> Result<Formula<Literal>, Overflow> {
+        Ok(if world.truth(domain, cond, env)? { Formula::True } else { Formula::False })
     };
     Ok(match cond {
-        ir::Cond::True(_) => GroundCond::True,
+        ir::Cond::True(_) => Formula::True,
         ir::Cond::Atom(atom) if atom.qualifier.is_some() => static_value(env)?,
         ir::Cond::Atom(atom) => {
             // A `_` argument of a fact to achieve stands for any object of the parameter's type.
@@ -285,11 +172,12 @@ fn ground<'e>(
             let mut alternatives = Vec::new();
             let end = each_combination(&index_domains, *budget, &mut |picked| {
                 let args = picked.iter().zip(&domains).filter_map(|(i, d)| d.get(*i).cloned()).collect();
-                alternatives.push(GroundCond::Lit(Literal { positive: true, pred: pred.clone(), args }));
+                alternatives
+                    .push(Formula::Atom(Literal { positive: true, atom: GroundAtom { pred: pred.clone(), args } }));
                 true
             });
             spend(budget, alternatives.len(), end)?;
-            GroundCond::or(alternatives)
+            Formula::or(alternatives)
         }
         ir::Cond::Equal { .. } | ir::Cond::Compare { .. } => static_value(env)?,
         ir::Cond::Not(inner, _) => ground(inner, env, domain, world, budget, depth + 1)?.negate(),
@@ -298,14 +186,14 @@ fn ground<'e>(
             for item in items {
                 parts.push(ground(item, env, domain, world, budget, depth + 1)?);
             }
-            GroundCond::and(parts)
+            Formula::and(parts)
         }
         ir::Cond::Or(items, _) => {
             let mut parts = Vec::new();
             for item in items {
                 parts.push(ground(item, env, domain, world, budget, depth + 1)?);
             }
-            GroundCond::or(parts)
+            Formula::or(parts)
         }
         ir::Cond::Quant { quant, vars, first_slot, filter, body, .. } => {
             let domains: Vec<&[&'e str]> = vars.iter().map(|v| world.objects_of(&v.ty)).collect();
@@ -343,8 +231,8 @@ fn ground<'e>(
             }
             spend(budget, visited, end)?;
             match quant {
-                Quantifier::Forall => GroundCond::and(parts),
-                Quantifier::Exists => GroundCond::or(parts),
+                Quantifier::Forall => Formula::and(parts),
+                Quantifier::Exists => Formula::or(parts),
             }
         }
     })

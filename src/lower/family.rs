@@ -22,7 +22,9 @@ use crate::lower::cond::{Place, Resolver};
 use crate::lower::domain::Domain;
 use crate::lower::eval::World;
 use crate::lower::text::float_text;
-use crate::model::{Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, Robot, Shape};
+use crate::model::{
+    Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, Literal, Robot, Shape,
+};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{
     AliasDecl, BinOp, BodyDecl, Comprehension, Expr, Fact, FactAtom, NamePart, NameTemplate, ParamValues, ProblemFile,
@@ -589,7 +591,7 @@ impl<'b> Builder<'b> {
                         for (positive, atom, span) in self.facts(fact, &locals, &init, &goal) {
                             if pass_goal {
                                 if !goal.iter().any(|g| g.positive == positive && g.atom == atom) {
-                                    goal.push(GoalLiteral { positive, atom, span });
+                                    goal.push(GoalLiteral { literal: Literal { positive, atom }, span });
                                 }
                             } else if positive {
                                 init.insert(atom);

@@ -17,10 +17,9 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::decide::{GroundCond, SubGoal, SubGoalKind};
-use crate::model::Step;
-use crate::model::{GroundAtom, Instance};
-use crate::plan::ground::{self, Formula, Task};
+use crate::decide::{SubGoal, SubGoalKind};
+use crate::model::{Formula, GroundAtom, Instance, Literal, Step};
+use crate::plan::ground::{self, Task};
 use crate::plan::search::{self, Options, Outcome, Stats};
 
 /// How a phase, or the whole chain, ended; serialised as `found`, `unsolvable` or `budget`
@@ -180,7 +179,7 @@ fn sub_task(
         .collect();
     // A plain conjunction becomes goal facts, which the heuristics see; anything else stays a
     // formula that only the goal test reads.
-    let split = formula(&goal.cond, instance, index, 0).split();
+    let split = goal.cond.map(&mut |literal| fact_formula(literal, instance, index)).split();
     let goal_possible = split.other != Formula::False;
     Task {
         facts: task.facts.clone(),
@@ -193,37 +192,17 @@ fn sub_task(
     }
 }
 
-/// Conditions deeper than this are false; Ψ's grounder bounds them well below.
-const MAX_DEPTH: usize = 128;
-
-/// The sub-goal as a formula over the task's facts. An atom the task has no fact for never
-/// changes: no action adds or deletes it, so it is true exactly when the member starts with it.
-fn formula(cond: &GroundCond, instance: &Instance, index: &BTreeMap<&GroundAtom, u32>, depth: usize) -> Formula {
-    if depth > MAX_DEPTH {
-        return Formula::False;
-    }
-    match cond {
-        GroundCond::True => Formula::True,
-        GroundCond::False => Formula::False,
-        GroundCond::Lit(literal) => {
-            let atom = GroundAtom { pred: literal.pred.clone(), args: literal.args.clone() };
-            let positive = match index.get(&atom) {
-                Some(fact) => Formula::Fact(*fact),
-                None if instance.init.contains(&atom) => Formula::True,
-                None => Formula::False,
-            };
-            match (literal.positive, positive) {
-                (true, positive) => positive,
-                (false, Formula::True) => Formula::False,
-                (false, Formula::False) => Formula::True,
-                (false, positive) => Formula::Not(Box::new(positive)),
-            }
-        }
-        GroundCond::And(items) => {
-            Formula::and(items.iter().map(|item| formula(item, instance, index, depth + 1)).collect())
-        }
-        GroundCond::Or(items) => {
-            Formula::or(items.iter().map(|item| formula(item, instance, index, depth + 1)).collect())
-        }
+/// The sub-goal's literal as a formula over the task's facts. An atom the task has no fact for
+/// never changes: no action adds or deletes it, so it is true exactly when the member starts with it.
+fn fact_formula(literal: &Literal, instance: &Instance, index: &BTreeMap<&GroundAtom, u32>) -> Formula<u32> {
+    let atom = match index.get(&literal.atom) {
+        Some(fact) => Formula::Atom(*fact),
+        None if instance.init.contains(&literal.atom) => Formula::True,
+        None => Formula::False,
+    };
+    if literal.positive {
+        atom
+    } else {
+        !atom
     }
 }

@@ -10,7 +10,7 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::ir;
-use crate::model::{GroundAtom, Instance};
+use crate::model::{Formula, GroundAtom, Instance};
 use crate::syntax::ast::Quantifier;
 
 /// Conditions and effects nested deeper than this are rejected; the parser bounds nesting below it.
@@ -19,86 +19,17 @@ const MAX_DEPTH: usize = 128;
 /// Grounding stops with an error beyond this many ground actions or quantifier bindings.
 const MAX_GROUND: usize = 5_000_000;
 
-/// A ground condition that is not a plain conjunction of literals, evaluated on the state.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub enum Formula {
-    #[default]
-    True,
-    False,
-    Fact(u32),
-    Not(Box<Formula>),
-    And(Vec<Formula>),
-    Or(Vec<Formula>),
-}
-
-impl Formula {
-    /// Evaluates the formula on a state given as a fact-membership test.
-    pub fn holds(&self, has: &dyn Fn(u32) -> bool) -> bool {
-        match self {
-            Formula::True => true,
-            Formula::False => false,
-            Formula::Fact(fact) => has(*fact),
-            Formula::Not(inner) => !inner.holds(has),
-            Formula::And(items) => items.iter().all(|item| item.holds(has)),
-            Formula::Or(items) => items.iter().any(|item| item.holds(has)),
-        }
-    }
-
-    pub fn and(items: Vec<Formula>) -> Formula {
-        let mut out = Vec::new();
-        for item in items {
-            match item {
-                Formula::True => {}
-                Formula::False => return Formula::False,
-                Formula::And(inner) => out.extend(inner),
-                other => out.push(other),
-            }
-        }
-        match out.len() {
-            0 => Formula::True,
-            1 => out.pop().unwrap_or(Formula::True),
-            _ => Formula::And(out),
-        }
-    }
-
-    pub fn or(items: Vec<Formula>) -> Formula {
-        let mut out = Vec::new();
-        for item in items {
-            match item {
-                Formula::False => {}
-                Formula::True => return Formula::True,
-                Formula::Or(inner) => out.extend(inner),
-                other => out.push(other),
-            }
-        }
-        match out.len() {
-            0 => Formula::False,
-            1 => out.pop().unwrap_or(Formula::False),
-            _ => Formula::Or(out),
-        }
-    }
-
-    fn not(inner: Formula) -> Formula {
-        match inner {
-            Formula::True => Formula::False,
-            Formula::False => Formula::True,
-            Formula::Not(inner) => *inner,
-            other => Formula::Not(Box::new(other)),
-        }
-    }
-}
-
 /// A condition split the way actions and goals store it: the facts that must hold, the facts
 /// that must not (both sorted, without duplicates) and the rest as one formula (`True` if none).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Split {
     pub pos: Vec<u32>,
     pub neg: Vec<u32>,
-    pub other: Formula,
+    pub other: Formula<u32>,
 }
 
-impl Formula {
-    /// Splits a conjunction into its literals and the rest.
+impl Formula<u32> {
+    /// Splits a conjunction over fact ids into its literals and the rest.
     pub fn split(self) -> Split {
         let parts = match self {
             Formula::And(items) => items,
@@ -107,9 +38,9 @@ impl Formula {
         let (mut pos, mut neg, mut other) = (Vec::new(), Vec::new(), Vec::new());
         for part in parts {
             match part {
-                Formula::Fact(f) => pos.push(f),
+                Formula::Atom(f) => pos.push(f),
                 Formula::Not(inner) => match *inner {
-                    Formula::Fact(f) => neg.push(f),
+                    Formula::Atom(f) => neg.push(f),
                     complex => other.push(Formula::Not(Box::new(complex))),
                 },
                 Formula::True => {}
@@ -127,7 +58,7 @@ impl Formula {
 /// A conditional effect: when `cond` holds in the state before the action, `del` then `add`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CondEffect {
-    pub cond: Formula,
+    pub cond: Formula<u32>,
     pub add: Vec<u32>,
     pub del: Vec<u32>,
 }
@@ -142,7 +73,7 @@ pub struct Action {
     /// Facts that must not hold, sorted.
     pub pre_neg: Vec<u32>,
     /// The rest of the precondition (disjunctions, nested negations), `True` if none.
-    pub pre_other: Formula,
+    pub pre_other: Formula<u32>,
     pub add: Vec<u32>,
     pub del: Vec<u32>,
     pub cond: Vec<CondEffect>,
@@ -162,7 +93,7 @@ pub struct Task {
     pub goal_neg: Vec<u32>,
     /// The rest of the goal (a Ψ sub-goal with `or` or `exists`), `True` for problem goals.
     /// Heuristics ignore it, which keeps them admissible.
-    pub goal_other: Formula,
+    pub goal_other: Formula<u32>,
     /// False when a static goal literal is false: no plan exists.
     pub goal_possible: bool,
 }
@@ -209,7 +140,7 @@ impl Task {
     pub fn applicable(&self, action: &Action, state: &[u64]) -> bool {
         action.pre_pos.iter().all(|f| has(state, *f))
             && !action.pre_neg.iter().any(|f| has(state, *f))
-            && action.pre_other.holds(&|f| has(state, f))
+            && action.pre_other.holds(&|f: &u32| has(state, *f))
     }
 
     /// The successor state: deletes (conditions read in `state`) before adds.
@@ -224,7 +155,7 @@ impl Task {
         self.goal_possible
             && self.goal_pos.iter().all(|f| has(state, *f))
             && !self.goal_neg.iter().any(|f| has(state, *f))
-            && self.goal_other.holds(&|f| has(state, f))
+            && self.goal_other.holds(&|f: &u32| has(state, *f))
     }
 
     /// Replays a plan from the initial state; the cost if every step applies and the goal holds.
@@ -255,7 +186,7 @@ impl Task {
 pub fn apply_into(action: &Action, state: &[u64], next: &mut Vec<u64>) {
     next.clear();
     next.extend_from_slice(state);
-    let holds = |f: u32| has(state, f);
+    let holds = |f: &u32| has(state, *f);
     for fact in &action.del {
         set(next, *fact, false);
     }
@@ -395,14 +326,14 @@ fn prune_unreachable(task: &mut Task) {
 }
 
 /// Delete-relaxed satisfaction: negated parts are assumed achievable.
-pub fn relaxed(formula: &Formula, is: &dyn Fn(u32) -> bool, depth: usize) -> bool {
+pub fn relaxed(formula: &Formula<u32>, is: &dyn Fn(u32) -> bool, depth: usize) -> bool {
     if depth > MAX_DEPTH {
         return true;
     }
     match formula {
         Formula::True | Formula::Not(_) => true,
         Formula::False => false,
-        Formula::Fact(fact) => is(*fact),
+        Formula::Atom(fact) => is(*fact),
         Formula::And(items) => items.iter().all(|item| relaxed(item, is, depth + 1)),
         Formula::Or(items) => items.iter().any(|item| relaxed(item, is, depth + 1)),
     }
@@ -572,7 +503,7 @@ impl<'a> Grounder<'a> {
         Ok(tuples)
     }
 
-    fn atom(&mut self, atom: &ir::Atom, env: &Env, action: &str) -> Result<Formula, GroundError> {
+    fn atom(&mut self, atom: &ir::Atom, env: &Env, action: &str) -> Result<Formula<u32>, GroundError> {
         let tuples = self.atom_args(atom, env, action)?;
         let pred = self.domain.pred_name(atom.pred).to_string();
         let mut out = Vec::new();
@@ -580,14 +511,20 @@ impl<'a> Grounder<'a> {
             if self.is_static(&pred) {
                 out.push(if self.static_holds(&pred, &args) { Formula::True } else { Formula::False });
             } else {
-                out.push(Formula::Fact(self.intern(&pred, &args)));
+                out.push(Formula::Atom(self.intern(&pred, &args)));
             }
         }
         Ok(Formula::or(out))
     }
 
     /// Grounds a condition; quantifiers expand over the typed objects.
-    fn cond(&mut self, cond: &ir::Cond, env: &mut Env, action: &str, depth: usize) -> Result<Formula, GroundError> {
+    fn cond(
+        &mut self,
+        cond: &ir::Cond,
+        env: &mut Env,
+        action: &str,
+        depth: usize,
+    ) -> Result<Formula<u32>, GroundError> {
         if depth > MAX_DEPTH {
             return Err(GroundError::Unsupported {
                 action: action.to_string(),
@@ -611,7 +548,7 @@ impl<'a> Grounder<'a> {
                     what: "a numeric comparison".into(),
                 })
             }
-            ir::Cond::Not(inner, _) => Formula::not(self.cond(inner, env, action, depth + 1)?),
+            ir::Cond::Not(inner, _) => !self.cond(inner, env, action, depth + 1)?,
             ir::Cond::And(items, _) => {
                 let mut out = Vec::new();
                 for item in items {
@@ -641,7 +578,7 @@ impl<'a> Grounder<'a> {
                     };
                     let inner = self.cond(body, env, action, depth + 1)?;
                     parts.push(match quant {
-                        Quantifier::Forall => Formula::or(vec![Formula::not(pass), inner]),
+                        Quantifier::Forall => Formula::or(vec![!pass, inner]),
                         Quantifier::Exists => Formula::and(vec![pass, inner]),
                     });
                 }
@@ -682,7 +619,7 @@ impl<'a> Grounder<'a> {
         &mut self,
         effects: &[ir::Effect],
         env: &mut Env,
-        guard: &Formula,
+        guard: &Formula<u32>,
         out: &mut Vec<CondEffect>,
         action: &str,
         depth: usize,

@@ -4,7 +4,8 @@
 
 use std::collections::VecDeque;
 
-use irs::decide::{GroundCond, Literal, SubGoal, SubGoalKind};
+use irs::decide::{SubGoal, SubGoalKind};
+use irs::model::{Formula, GroundAtom, Literal};
 use irs::plan::chain::{chain, End};
 use irs::plan::ground::ground;
 use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
@@ -102,13 +103,13 @@ proptest! {
         let (dast, lowered) = lowered(rooms, &doors);
         let instance = &lowered.problems[0].instances[0];
         let task = ground(&lowered.ir, instance).unwrap();
-        let at = |room: usize| Literal { positive: true, pred: "at".into(), args: vec![format!("r{room}")] };
+        let at = |room: usize| Literal { positive: true, atom: GroundAtom { pred: "at".into(), args: vec![format!("r{room}")] } };
         let sub_goal = |kind, room: usize| SubGoal {
             kind,
             auxiliary: None,
             object: None,
             text: at(room).text(),
-            cond: GroundCond::Lit(at(room)),
+            cond: Formula::Atom(at(room)),
             literals: Some(vec![at(room)]),
             actions: None,
         };

@@ -5,7 +5,8 @@
 //! original formulation (iterate over all actions until no fact cost changes) so that tests can
 //! check the fast exploration against it.
 
-use crate::plan::ground::{has, Formula, Task};
+use crate::model::Formula;
+use crate::plan::ground::{has, Task};
 pub use crate::plan::search::relaxed::Combine;
 use crate::plan::search::relaxed::Relaxed;
 
@@ -70,14 +71,14 @@ fn conj(cost: &[f64], facts: &[u32], combine: Combine) -> f64 {
 }
 
 /// The relaxed cost of a formula: negated parts are free, disjunctions take their cheapest branch.
-fn formula(cost: &[f64], f: &Formula, combine: Combine, depth: usize) -> f64 {
+fn formula(cost: &[f64], f: &Formula<u32>, combine: Combine, depth: usize) -> f64 {
     if depth > MAX_DEPTH {
         return 0.0;
     }
     match f {
         Formula::True | Formula::Not(_) => 0.0,
         Formula::False => f64::INFINITY,
-        Formula::Fact(fact) => cost.get(*fact as usize).copied().unwrap_or(f64::INFINITY),
+        Formula::Atom(fact) => cost.get(*fact as usize).copied().unwrap_or(f64::INFINITY),
         Formula::And(items) => {
             items.iter().fold(0.0, |acc, i| join(combine, acc, formula(cost, i, combine, depth + 1)))
         }
@@ -136,12 +137,12 @@ pub fn h_ff_fixpoint(task: &Task, state: &[u64]) -> f64 {
 }
 
 /// The positive facts a formula needs along its cheapest disjuncts.
-fn cheapest_facts(cost: &[f64], f: &Formula, out: &mut Vec<u32>, depth: usize) {
+fn cheapest_facts(cost: &[f64], f: &Formula<u32>, out: &mut Vec<u32>, depth: usize) {
     if depth > MAX_DEPTH {
         return;
     }
     match f {
-        Formula::Fact(fact) => out.push(*fact),
+        Formula::Atom(fact) => out.push(*fact),
         Formula::And(items) => items.iter().for_each(|i| cheapest_facts(cost, i, out, depth + 1)),
         Formula::Or(items) => {
             let best = items.iter().min_by(|a, b| {

@@ -11,7 +11,8 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use crate::plan::ground::{Formula, Task};
+use crate::model::Formula;
+use crate::plan::ground::Task;
 
 /// Formulas nested deeper than this count as free; the grounder bounds nesting below it.
 const MAX_DEPTH: usize = 128;
@@ -99,14 +100,14 @@ struct Compiler {
 }
 
 impl Compiler {
-    fn needs(&mut self, f: &Formula, out: &mut Vec<u32>, depth: usize) -> bool {
+    fn needs(&mut self, f: &Formula<u32>, out: &mut Vec<u32>, depth: usize) -> bool {
         if depth > MAX_DEPTH {
             return true;
         }
         match f {
             Formula::True | Formula::Not(_) => true,
             Formula::False => false,
-            Formula::Fact(fact) => {
+            Formula::Atom(fact) => {
                 out.push(*fact);
                 true
             }
