@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::ir;
 use crate::lower::eval::World;
-use crate::model::Instance;
+use crate::model::{Instance, ObjectId};
 use crate::source::SourceFile;
 use crate::syntax::ast::Verdict;
 
@@ -58,10 +58,10 @@ impl Decision {
         self.objects.iter().filter(|o| o.used)
     }
 
-    /// The names of the auxiliary objects decided against: planning leaves out every ground
-    /// action that names one of them (see `plan::chain`).
-    pub fn avoided(&self) -> Vec<String> {
-        self.objects.iter().filter(|o| !o.used).map(|o| o.object.clone()).collect()
+    /// The auxiliary objects decided against: planning leaves out every ground action that
+    /// binds one of them (see `plan::chain`).
+    pub fn avoided(&self) -> Vec<ObjectId> {
+        self.objects.iter().filter(|o| !o.used).map(|o| o.id).collect()
     }
 
     /// The decision as plain text: each object's verdict with its explanation, then Ψ.
@@ -133,6 +133,9 @@ pub struct ObjectDecision {
     pub auxiliary: String,
     /// The object, e.g. `tray`.
     pub object: String,
+    /// The object's id in the member (not serialised: the name says it).
+    #[serde(skip)]
+    pub id: ObjectId,
     #[serde(rename = "use")]
     pub used: bool,
     /// The deciding rule; `None` when no rule matched or the strategy overrode the rules.
@@ -191,11 +194,11 @@ pub fn decide(rules: &[ir::RuleSet], domain: &ir::Domain, instance: &Instance, s
         let id = ir::AuxId(index as u32);
         // `Instance.objects` is a map sorted by name: it keeps no declaration order, so objects
         // are decided in name order.
-        for (object, ty) in &instance.objects {
+        for ((object, ty), (_, object_id)) in instance.objects.iter().zip(instance.object_ids()) {
             if !domain.types.is_subtype(ty, &auxiliary.var.ty) {
                 continue;
             }
-            let decision = decide_object(rules, domain, id, auxiliary, object, &world, strategy);
+            let decision = decide_object(rules, domain, id, auxiliary, (object, object_id), &world, strategy);
             if decision.used {
                 used_aux.push((auxiliary, object.clone()));
             }
@@ -217,13 +220,14 @@ fn decide_object(
     domain: &ir::Domain,
     id: ir::AuxId,
     auxiliary: &ir::Auxiliary,
-    object: &str,
+    (object, object_id): (&str, ObjectId),
     world: &World<'_>,
     strategy: Strategy,
 ) -> ObjectDecision {
     let mut decision = ObjectDecision {
         auxiliary: auxiliary.name.clone(),
         object: object.to_string(),
+        id: object_id,
         used: false,
         rule: None,
         file: None,

@@ -14,6 +14,6 @@ mod step;
 
 pub use atom::{GoalLiteral, GroundAtom, Literal};
 pub use formula::Formula;
-pub use instance::Instance;
+pub use instance::{Instance, ObjectId};
 pub use scene::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
 pub use step::Step;

@@ -203,4 +203,14 @@ mod tests {
         assert_eq!(negated.literals(), None);
         assert_eq!(lit(false, "p").negate().literals().map(|l| l.len()), Some(1));
     }
+
+    #[test]
+    fn serialises_as_the_sub_goals_always_have() {
+        let f = Formula::and(vec![lit(true, "p"), lit(false, "q")]);
+        assert_eq!(
+            serde_json::to_string(&f).unwrap(),
+            r#"{"kind":"and","of":[{"kind":"lit","of":{"positive":true,"pred":"p","args":["a"]}},{"kind":"lit","of":{"positive":false,"pred":"q","args":["a"]}}]}"#
+        );
+        assert_eq!(serde_json::to_string(&Formula::<Literal>::True).unwrap(), r#"{"kind":"true"}"#);
+    }
 }

@@ -4,6 +4,12 @@ use std::collections::BTreeMap;
 
 use crate::model::{Body, GoalLiteral, GroundAtom, Robot};
 
+/// An object of a member by its position in [`Instance::objects`] (name order, domain constants
+/// included): how the decision names the auxiliary objects it avoids and grounding the objects a
+/// ground action binds, so planning leaves avoided objects out without comparing names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ObjectId(pub u32);
+
 /// One concrete member of a problem family: what the planner works on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Instance {
@@ -26,4 +32,16 @@ pub struct Instance {
     /// The names objects and bodies have in datasets and feature names (`alias` items):
     /// own name → alias. Names without an alias are absent.
     pub aliases: BTreeMap<String, String>,
+}
+
+impl Instance {
+    /// The ids of the member's objects, `(name, id)` in name order.
+    pub fn object_ids(&self) -> impl Iterator<Item = (&str, ObjectId)> {
+        self.objects.keys().zip(0u32..).map(|(name, id)| (name.as_str(), ObjectId(id)))
+    }
+
+    /// The name of the object with id `id`.
+    pub fn object_name(&self, id: ObjectId) -> Option<&str> {
+        self.objects.keys().nth(id.0 as usize).map(String::as_str)
+    }
 }

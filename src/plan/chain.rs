@@ -18,7 +18,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::decide::{SubGoal, SubGoalKind};
-use crate::model::{Formula, GroundAtom, Instance, Literal, Step};
+use crate::model::{Formula, GroundAtom, Instance, Literal, ObjectId, Step};
 use crate::plan::ground::{self, Task};
 use crate::plan::search::{self, Options, Outcome, Stats};
 
@@ -73,14 +73,14 @@ pub struct Chained {
     pub stats: Stats,
 }
 
-/// Solves Ψ in order on `task`, the member's ground task. Ground actions naming an object of
+/// Solves Ψ in order on `task`, the member's ground task. Ground actions binding an object of
 /// `avoid` (the auxiliary objects decided against) are left out of every phase: an avoided tray
 /// is not picked up on the way either.
 pub fn chain(
     task: &Task,
     instance: &Instance,
     psi: &[SubGoal],
-    avoid: &[String],
+    avoid: &[ObjectId],
     options: &Options,
 ) -> Result<Chained, StepDoesNotApply> {
     let start = Instant::now();
@@ -160,21 +160,21 @@ impl std::fmt::Display for StepDoesNotApply {
 }
 
 /// The task with `state` as its initial state, the sub-goal as its goal and only the sub-goal's
-/// actions, none of them naming an avoided object.
+/// actions, none of them binding an avoided object.
 fn sub_task(
     task: &Task,
     instance: &Instance,
     index: &BTreeMap<&GroundAtom, u32>,
     state: &[u64],
     goal: &SubGoal,
-    avoid: &[String],
+    avoid: &[ObjectId],
 ) -> Task {
     let init = (0..task.facts.len() as u32).filter(|fact| ground::has(state, *fact)).collect();
     let actions = task
         .actions
         .iter()
         .filter(|a| goal.actions.as_ref().map_or(true, |names| names.contains(&a.name)))
-        .filter(|a| !a.args.iter().any(|arg| avoid.contains(arg)))
+        .filter(|a| !a.objects.iter().any(|object| avoid.contains(object)))
         .cloned()
         .collect();
     // A plain conjunction becomes goal facts, which the heuristics see; anything else stays a

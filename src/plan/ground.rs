@@ -10,7 +10,7 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::ir;
-use crate::model::{Formula, GroundAtom, Instance};
+use crate::model::{Formula, GroundAtom, Instance, ObjectId};
 use crate::syntax::ast::Quantifier;
 
 /// Conditions and effects nested deeper than this are rejected; the parser bounds nesting below it.
@@ -68,6 +68,8 @@ pub struct CondEffect {
 pub struct Action {
     pub name: String,
     pub args: Vec<String>,
+    /// The arguments as the member's objects, for leaving out actions on avoided objects.
+    pub objects: Vec<ObjectId>,
     /// Facts that must hold, sorted.
     pub pre_pos: Vec<u32>,
     /// Facts that must not hold, sorted.
@@ -343,6 +345,8 @@ struct Grounder<'a> {
     domain: &'a ir::Domain,
     /// Object id → (name, type), in the member's object order.
     objects: Vec<(String, String)>,
+    /// Object id → the member's id of the object.
+    member_ids: Vec<ObjectId>,
     ids: BTreeMap<String, u32>,
     by_type: BTreeMap<String, Vec<u32>>,
     fluent: HashSet<String>,
@@ -352,6 +356,15 @@ struct Grounder<'a> {
     fact_list: Vec<(String, Vec<u32>)>,
     /// Static numeric function values imported from PDDL: function → arguments → value.
     values: HashMap<String, HashMap<Vec<u32>, f64>>,
+}
+
+/// The member's id of each object, by the grounder's object id (`ids`, a renumbering of the
+/// member's objects in the order bindings are tried).
+fn member_ids(ids: &BTreeMap<String, u32>, instance: &Instance) -> Vec<ObjectId> {
+    let mut out: Vec<(u32, ObjectId)> =
+        instance.object_ids().filter_map(|(name, member)| ids.get(name).map(|own| (*own, member))).collect();
+    out.sort_unstable();
+    out.into_iter().map(|(_, member)| member).collect()
 }
 
 /// The objects bound to an item's slots (action parameters, then quantified variables).
@@ -399,9 +412,11 @@ impl<'a> Grounder<'a> {
                 init.entry(atom.pred.clone()).or_default().insert(args);
             }
         }
+        let member_ids = member_ids(&ids, instance);
         Grounder {
             domain,
             objects,
+            member_ids,
             ids,
             by_type: BTreeMap::new(),
             fluent,
@@ -847,7 +862,8 @@ impl<'a> Grounder<'a> {
         del.dedup();
         let args =
             binding.iter().map(|o| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect();
-        Ok(Some(Action { name, args, pre_pos, pre_neg, pre_other: other, add, del, cond, cost }))
+        let objects = binding.iter().filter_map(|o| self.member_ids.get(*o as usize).copied()).collect();
+        Ok(Some(Action { name, args, objects, pre_pos, pre_neg, pre_other: other, add, del, cond, cost }))
     }
 }
 

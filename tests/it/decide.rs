@@ -4,6 +4,9 @@ use std::path::Path;
 
 use irs::decide::{decide, Decision, Strategy, SubGoalKind};
 use irs::lower::{lower_unit, Lowered, Unit};
+use irs::plan::chain::{chain, End};
+use irs::plan::ground::ground;
+use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::source::SourceFile;
 use irs::syntax::{parse_domain, parse_problem, parse_rules};
 
@@ -279,4 +282,37 @@ fn psi_has_a_prepare_and_a_share_per_used_object() {
             (SubGoalKind::Share, Some("tray"), goal),
         ]
     );
+}
+
+#[test]
+fn avoided_objects_are_ids_and_planning_leaves_out_the_actions_binding_them() {
+    let task = load("serving");
+    let problem = &task.lowered.problems[0];
+    let instance = problem.instances.iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
+    for strategy in [Strategy::Irs, Strategy::Never, Strategy::Always] {
+        let decision = decide(&task.lowered.rules, &task.lowered.ir, instance, strategy);
+        let avoided: Vec<&str> = decision.avoided().iter().map(|id| instance.object_name(*id).unwrap()).collect();
+        let expected: Vec<&str> = decision.objects.iter().filter(|o| !o.used).map(|o| o.object.as_str()).collect();
+        assert_eq!(avoided, expected, "{strategy:?}");
+    }
+    // Every ground action's object ids are its arguments.
+    let ground_task = ground(&task.lowered.ir, instance).unwrap();
+    assert!(ground_task.actions.iter().any(|a| a.args.iter().any(|arg| arg == "tray")));
+    for action in &ground_task.actions {
+        let names: Vec<&str> = action.objects.iter().map(|id| instance.object_name(*id).unwrap()).collect();
+        assert_eq!(names, action.args, "{}", action.name);
+    }
+    // The plain plan never touches the avoided tray; asked to prepare the tray while avoiding it,
+    // no action can reach the sub-goal.
+    let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, ..Options::default() };
+    let never = decide(&task.lowered.rules, &task.lowered.ir, instance, Strategy::Never);
+    let plain = chain(&ground_task, instance, &never.psi, &never.avoided(), &options).unwrap();
+    assert_eq!(plain.end, End::Found);
+    assert!(plain.plan.iter().all(|step| !step.args.iter().any(|arg| arg == "tray")));
+    let always = decide(&task.lowered.rules, &task.lowered.ir, instance, Strategy::Always);
+    let used = chain(&ground_task, instance, &always.psi, &[], &options).unwrap();
+    assert_eq!(used.end, End::Found);
+    let blocked = chain(&ground_task, instance, &always.psi, &never.avoided(), &options).unwrap();
+    assert_eq!(blocked.end, End::Unsolvable);
+    assert_eq!(blocked.phases.len(), 1);
 }
