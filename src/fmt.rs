@@ -76,6 +76,35 @@ pub fn print_rules(file: &ast::RuleFile) -> String {
     render(&ast::AnyFile::Rules(file.clone()), &[], "").unwrap_or_default()
 }
 
+/// The canonical one-line text of a condition, used in messages, as the conjunct texts of rules
+/// and as comparison keys: the printer in its one-line mode ([`printer::Mode::Line`]). Numbers
+/// print as the formatter writes them (`3`, `3.0`, `0.5`); conditions nested deeper than 128
+/// print as `...`.
+pub fn cond_text(cond: &ast::Cond) -> String {
+    printer::Printer::one_line().cond(cond, 0)
+}
+
+/// The one-line text of a numeric expression: `count(o: item where ...)`, `misplaced`, `2.5`.
+pub fn num_text(num: &ast::NumExpr) -> String {
+    printer::Printer::one_line().num_expr(num, 0)
+}
+
+/// `init on(a, _)`.
+pub fn atom_text(atom: &ast::Atom) -> String {
+    printer::atom(atom)
+}
+
+/// The text of a term: the name, or `_`.
+pub fn term_text(term: &ast::Term) -> String {
+    printer::term(term)
+}
+
+/// A number as written: integers (`3`) without a fraction, other numbers (`3.0`, `0.5`) in the
+/// shortest form that reads back the same.
+pub fn number_text(number: &ast::Number) -> String {
+    printer::number(number)
+}
+
 /// Prints `ast` with `comments` (taken from `source`) put back; `None` if nesting is too deep.
 fn render(ast: &ast::AnyFile, comments: &[trivia::Comment], source: &str) -> Option<String> {
     let mut printer = printer::Printer::new(source, comments);

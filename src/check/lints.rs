@@ -14,8 +14,9 @@ use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
 use crate::diag::{Code, Diag};
+use crate::fmt::cond_text;
 use crate::kg::KnowledgeGraph;
-use crate::lower::text::{cond_text, conjuncts};
+use crate::lower::text::conjuncts;
 use crate::lower::{Lowered, Unit};
 use crate::source::SourceFile;
 use crate::syntax::ast::{Cond, RuleDecl};

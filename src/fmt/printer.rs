@@ -15,6 +15,21 @@ pub const MAX_WIDTH: usize = 100;
 /// Nesting beyond this depth is not printed; the parser bounds nesting far below it.
 const MAX_DEPTH: usize = 512;
 
+/// In the one-line mode, conditions nested deeper than this print as `...`.
+const MAX_LINE_DEPTH: usize = 128;
+
+/// What the printer writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Source files: the output re-parses to the same tree, chains wrap, comments stay.
+    File,
+    /// The canonical one-line text of a condition, for messages, the conjunct texts of rules and
+    /// comparison keys: parentheses around every `or` inside `and`, around `and` inside `or`,
+    /// around a negated or quantified comparison, none that only guard a quantifier's open end.
+    /// Nested `and`s print flat, so the text names the conjunction, not how it was grouped.
+    Line,
+}
+
 /// One output line: indentation, text and the source range of what it prints.
 #[derive(Clone, Debug)]
 pub struct Line {
@@ -39,6 +54,7 @@ pub struct Block {
 pub struct Printer<'a> {
     source: &'a str,
     comments: &'a [Comment],
+    mode: Mode,
     /// Set when the AST was nested deeper than [`MAX_DEPTH`]; the output is then incomplete.
     pub too_deep: bool,
 }
@@ -107,7 +123,8 @@ fn idents(names: &[Ident]) -> String {
     names.iter().map(|n| n.name.as_str()).collect::<Vec<_>>().join(", ")
 }
 
-fn term(term: &Term) -> String {
+/// `obj0`, or `_`.
+pub fn term(term: &Term) -> String {
     match term {
         Term::Name(ident) => ident.name.clone(),
         Term::Wildcard(_) => "_".to_string(),
@@ -118,7 +135,8 @@ fn terms(args: &[Term]) -> String {
     args.iter().map(term).collect::<Vec<_>>().join(", ")
 }
 
-fn atom(atom: &Atom) -> String {
+/// `init on(a, _)`.
+pub fn atom(atom: &Atom) -> String {
     let qualifier = match atom.qualifier {
         None => "",
         Some(Qualifier::Init) => "init ",
@@ -180,14 +198,31 @@ fn bin_op(op: BinOp) -> &'static str {
 
 impl<'a> Printer<'a> {
     pub fn new(source: &'a str, comments: &'a [Comment]) -> Printer<'a> {
-        Printer { source, comments, too_deep: false }
+        Printer { source, comments, mode: Mode::File, too_deep: false }
+    }
+
+    /// A printer in the one-line mode ([`Mode::Line`]); it has no comments to keep.
+    pub fn one_line() -> Printer<'static> {
+        Printer { source: "", comments: &[], mode: Mode::Line, too_deep: false }
     }
 
     fn deep(&mut self, depth: usize) -> bool {
-        if depth > MAX_DEPTH {
+        let limit = match self.mode {
+            Mode::File => MAX_DEPTH,
+            Mode::Line => MAX_LINE_DEPTH,
+        };
+        if depth > limit {
             self.too_deep = true;
         }
         self.too_deep
+    }
+
+    /// True when the operand of a `not` or the body of a quantifier prints without parentheses.
+    fn binds_tightly(&self, operand: &Cond) -> bool {
+        match self.mode {
+            Mode::File => cond_prec(operand) >= 2,
+            Mode::Line => cond_prec(operand) >= 2 && !matches!(operand, Cond::Equal { .. } | Cond::Compare { .. }),
+        }
     }
 
     /// True when a chain printed one part a line (parts spanning `parts`) would hold a comment
@@ -225,7 +260,10 @@ impl<'a> Printer<'a> {
 
     pub fn cond(&mut self, cond: &Cond, depth: usize) -> String {
         if self.deep(depth) {
-            return String::new();
+            return match self.mode {
+                Mode::File => String::new(),
+                Mode::Line => "...".to_string(),
+            };
         }
         match cond {
             Cond::True(_) => "true".to_string(),
@@ -238,10 +276,10 @@ impl<'a> Printer<'a> {
             }
             Cond::Not(inner, _) => {
                 let text = self.cond(inner, depth + 1);
-                if cond_prec(inner) < 2 {
-                    format!("not ({text})")
-                } else {
+                if self.binds_tightly(inner) {
                     format!("not {text}")
+                } else {
+                    format!("not ({text})")
                 }
             }
             Cond::And(ops, _) => self.chain_operands(ops, 1, depth).join(" and "),
@@ -253,7 +291,7 @@ impl<'a> Printer<'a> {
                 };
                 let filter = self.filter(filter.as_deref(), depth);
                 let body_text = self.cond(body, depth + 1);
-                let body_text = if cond_prec(body) < 2 { format!("({body_text})") } else { body_text };
+                let body_text = if self.binds_tightly(body) { body_text } else { format!("({body_text})") };
                 format!("{keyword} {}{filter}: {body_text}", typed_vars(vars))
             }
         }
@@ -267,7 +305,12 @@ impl<'a> Printer<'a> {
             .map(|(index, op)| {
                 let text = self.cond(op, depth + 1);
                 let is_last = index + 1 == count;
-                if cond_prec(op) <= level || (!is_last && ends_open(op)) {
+                let parenthesised = match self.mode {
+                    Mode::File => cond_prec(op) <= level || (!is_last && ends_open(op)),
+                    // `or` operands in any chain, `and` operands in an `or` chain.
+                    Mode::Line => cond_prec(op) + level <= 1,
+                };
+                if parenthesised {
                     format!("({text})")
                 } else {
                     text
@@ -284,7 +327,7 @@ impl<'a> Printer<'a> {
                 let text = self.cond(cond, depth + 1);
                 // The filter is followed by `:`; a quantifier at its end would read as if the
                 // `:` belonged to it.
-                if ends_open(cond) {
+                if self.mode == Mode::File && ends_open(cond) {
                     format!(" where ({text})")
                 } else {
                     format!(" where {text}")
@@ -293,7 +336,7 @@ impl<'a> Printer<'a> {
         }
     }
 
-    fn num_expr(&mut self, num: &NumExpr, depth: usize) -> String {
+    pub fn num_expr(&mut self, num: &NumExpr, depth: usize) -> String {
         match num {
             NumExpr::Number(n) => number(n),
             NumExpr::Count { vars, filter, .. } => {

@@ -92,7 +92,7 @@ pub fn lower_rules<'a>(
                         &codes::CONFIDENCE_OUT_OF_RANGE,
                         file,
                         confidence.span,
-                        format!("confidence `{}` is outside [0, 1]", crate::lower::text::number_text(confidence)),
+                        format!("confidence `{}` is outside [0, 1]", crate::fmt::number_text(confidence)),
                         "a confidence is a probability".to_string(),
                     )
                     .with_label(rule.name.span, in_rule())
@@ -107,7 +107,7 @@ pub fn lower_rules<'a>(
                         &codes::INVALID_SUPPORT,
                         file,
                         support.span,
-                        format!("support `{}` is not a non-negative integer", crate::lower::text::number_text(support)),
+                        format!("support `{}` is not a non-negative integer", crate::fmt::number_text(support)),
                         "support counts training rows".to_string(),
                     )
                     .with_label(rule.name.span, in_rule())

@@ -11,7 +11,8 @@ pub mod plan_file;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
-use crate::lower::text::{cond_text, float_text};
+use crate::fmt::cond_text;
+use crate::lower::text::float_text;
 use crate::lower::Domain;
 use crate::model::Step;
 use crate::model::{GroundAtom, Instance};

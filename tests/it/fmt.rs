@@ -267,3 +267,54 @@ fn formatting_reference_examples_are_canonical() {
         assert_eq!(reformat(&block, "formatting.md", kind), block, "example is not in the canonical style");
     }
 }
+
+/// The `when` condition of each rule of a rule file, in order.
+fn rule_conditions(text: &str) -> Vec<syntax::ast::Cond> {
+    let file = SourceFile::new("t.irs", text);
+    let parsed = syntax::parse_rules(&file);
+    assert!(parsed.diags.is_empty(), "{:?}", parsed.diags);
+    parsed.ast.unwrap().rules.into_iter().map(|rule| rule.when).collect()
+}
+
+#[test]
+fn one_line_mode_prints_the_canonical_condition_text() {
+    let conditions = [
+        // An `and` inside an `or` is parenthesised on one line; files rely on precedence.
+        ("init a(x) or init b(x) and init c(x)", "init a(x) or (init b(x) and init c(x))"),
+        ("(init a(x) or init b(x)) and init c(x)", "(init a(x) or init b(x)) and init c(x)"),
+        // A negated or quantified comparison is parenthesised.
+        ("not (x = y)", "not (x = y)"),
+        ("forall o: item: (count(p: item) > 1)", "forall o: item: (count(p: item) > 1)"),
+        ("not init a(x)", "not init a(x)"),
+        // A quantifier before further operands is not guarded either.
+        ("(forall o: item: init a(o)) and init b(x)", "forall o: item: init a(o) and init b(x)"),
+        // A quantifier in a filter needs no guard on one line.
+        (
+            "exists o: item where (exists p: item: init on(p, o)): goal on(o, x)",
+            "exists o: item where exists p: item: init on(p, o): goal on(o, x)",
+        ),
+        // Numbers keep their kind: `2.0` was written with a fraction, `3` without.
+        (
+            "count(o: item where init on(_, o)) >= 2.0 and count(o: item) < 3",
+            "count(o: item where init on(_, o)) >= 2.0 and count(o: item) < 3",
+        ),
+        ("distance(x, y) <= 0.25 and misplaced > 1e-7", "distance(x, y) <= 0.25 and misplaced > 1e-7"),
+    ];
+    let mut text = String::from("rules r for serving\n");
+    for (index, (written, _)) in conditions.iter().enumerate() {
+        text.push_str(&format!("rule r{index}: use tray\n  when {written}\n"));
+    }
+    let parsed = rule_conditions(&text);
+    assert_eq!(parsed.len(), conditions.len());
+    for (cond, (written, expected)) in parsed.iter().zip(conditions) {
+        assert_eq!(irs::fmt::cond_text(cond), expected, "{written}");
+    }
+    // The file mode of the same printer differs where the one-line mode says it does: the `and`
+    // inside an `or` stands bare.
+    let file = SourceFile::new("t.irs", text.clone());
+    let formatted = format_ok(&file, FileKind::Rules);
+    assert!(formatted.contains("when init a(x) or init b(x) and init c(x)\n"), "{formatted}");
+    assert!(formatted.contains(">= 2.0 and count(o: item) < 3\n"), "{formatted}");
+    assert!(formatted.contains("when not x = y\n"), "{formatted}");
+    assert!(formatted.contains("when (forall o: item: init a(o)) and init b(x)\n"), "{formatted}");
+}

@@ -23,9 +23,10 @@ use std::collections::BTreeMap;
 
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
+use crate::fmt::cond_text;
 use crate::lower::cond::literal_key;
 use crate::lower::eval::World;
-use crate::lower::text::{cond_text, conjuncts};
+use crate::lower::text::conjuncts;
 use crate::syntax::ast::{CmpOp, Cond, NumExpr};
 
 pub static RULE_NEVER_MATCHES: Code = Code {
@@ -238,7 +239,7 @@ pub fn unsatisfiable(cond: &Cond) -> Option<String> {
             _ => continue,
         };
         let integer = !matches!(feature, NumExpr::Distance { .. });
-        let key = crate::lower::text::num_text(feature);
+        let key = crate::fmt::num_text(feature);
         let range = ranges.entry(key).or_insert_with(|| Range::new(integer));
         range.constrain(op, value);
         range.text.push(conjunct);
