@@ -77,7 +77,7 @@ pub fn print_rules(file: &ast::RuleFile) -> String {
 }
 
 /// The canonical one-line text of a condition, used in messages, as the conjunct texts of rules
-/// and as comparison keys: the printer in its one-line mode ([`printer::Mode::Line`]). Numbers
+/// and as comparison keys: the printer in its one-line mode (`printer::Mode::Line`). Numbers
 /// print as the formatter writes them (`3`, `3.0`, `0.5`); conditions nested deeper than 128
 /// print as `...`.
 pub fn cond_text(cond: &ast::Cond) -> String {

@@ -80,7 +80,7 @@ impl<A> Formula<A> {
     }
 
     /// The formula with every atom replaced by the formula `atom` gives for it, simplified on the
-    /// way up. Parts nested deeper than [`MAX_DEPTH`] become `False`.
+    /// way up. Parts nested deeper than `MAX_DEPTH` (128) become `False`.
     pub fn map<B>(&self, atom: &mut impl FnMut(&A) -> Formula<B>) -> Formula<B> {
         self.map_at(atom, 0)
     }
