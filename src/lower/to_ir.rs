@@ -7,10 +7,11 @@
 
 use std::sync::Arc;
 
+use crate::fmt::cond_text;
 use crate::ir::types::ROOT_TYPE;
 use crate::ir::{self, ActionId, Param};
 use crate::lower::domain::Domain as Vocabulary;
-use crate::lower::text::cond_text;
+use crate::lower::roles;
 use crate::source::SourceFile;
 use crate::syntax::ast::{self, DomainItem, Quantifier};
 
@@ -147,6 +148,7 @@ fn action_to_ir(decl: &ast::ActionDecl, vocab: &Vocabulary, domain: &ir::Domain)
             (args.len() == kind.arity()).then_some(ir::Motion { kind, args, span: m.span })
         })
         .collect();
+    let effort = roles::declared_role(decl);
     ir::Action {
         name: decl.name.name.clone(),
         params,
@@ -154,6 +156,7 @@ fn action_to_ir(decl: &ast::ActionDecl, vocab: &Vocabulary, domain: &ir::Domain)
         effects,
         cost,
         motion,
+        effort,
         span: decl.span,
         name_span: decl.name.span,
     }
