@@ -11,6 +11,6 @@ mod scene;
 mod step;
 
 pub use atom::{GoalLiteral, GroundAtom};
-pub use instance::Instance;
+pub use instance::{Instance, NumericTable};
 pub use scene::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
 pub use step::Step;

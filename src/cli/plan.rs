@@ -81,14 +81,13 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     let member_name = task.member_name();
     let rename = |step: &Step| task.output_step(step);
     let planning = report::plan(&report::Request {
-        domain_ast: &task.domain_ast,
         domain: &task.lowered.domain,
         ir: &task.lowered.ir,
         rules: &task.lowered.rules,
         instance,
         strategy,
         options: &options,
-        domain_name: &task.domain_ast.name.name,
+        domain_name: &task.lowered.ir.name,
         problem_name: task.lowered.problems.first().map(|p| p.name.as_str()),
         member_name: &member_name,
         rename: &rename,

@@ -54,7 +54,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             return Ok(ExitStatus::Findings);
         }
     };
-    let result = validate::validate(&task.domain_ast, &task.lowered.domain, instance, &steps);
+    let result = validate::validate(&task.lowered.ir, instance, &steps);
     let member = task.member_name();
     match ctx.format {
         Format::Human => match &result {

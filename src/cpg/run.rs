@@ -31,6 +31,8 @@ use crate::syntax::ast;
 /// The domain every scenario of a run belongs to.
 #[derive(Clone, Copy, Debug)]
 pub struct Inputs<'a> {
+    /// Read only by the dataset features (`cpg::features`), which still walk the syntax tree;
+    /// planning reads `domain` and `ir`.
     pub domain_ast: &'a ast::DomainFile,
     pub domain: &'a Domain,
     pub ir: &'a crate::ir::Domain,
@@ -129,7 +131,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
     let id = scenario.id();
     let instance = scenario.instance;
     let plan = |strategy| {
-        plan_member(inputs.domain_ast, inputs.domain, inputs.ir, &[], instance, strategy, &settings.search)
+        plan_member(inputs.ir, &[], instance, strategy, &settings.search)
             .map_err(|error| RowError::Plan { id: id.clone(), error })
     };
     let without = plan(Strategy::Never)?;

@@ -40,6 +40,8 @@ pub struct Request {
 #[derive(Debug)]
 pub struct Task {
     pub domain_file: Arc<SourceFile>,
+    /// The domain's syntax tree: planning and validation read `lowered.ir`; only the dataset
+    /// features (`cpg::features`, through `cpg::run::Inputs`) still read this.
     pub domain_ast: ast::DomainFile,
     pub rules: Vec<(Arc<SourceFile>, ast::RuleFile)>,
     pub lowered: Lowered,

@@ -22,7 +22,9 @@ use crate::lower::cond::{Place, Resolver};
 use crate::lower::domain::Domain;
 use crate::lower::eval::World;
 use crate::lower::text::float_text;
-use crate::model::{Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, Robot, Shape};
+use crate::model::{
+    Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, NumericTable, Robot, Shape,
+};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{
     AliasDecl, BinOp, BodyDecl, Comprehension, Expr, Fact, FactAtom, NamePart, NameTemplate, ParamValues, ProblemFile,
@@ -220,10 +222,12 @@ impl<'a> Family<'a> {
                 bodies: Vec::new(),
                 robots: Vec::new(),
                 aliases: BTreeMap::new(),
+                values: NumericTable::default(),
             },
             body_spans: Vec::new(),
         };
         builder.build(self.problem);
+        builder.instance.values = crate::numeric::values_of(&builder.instance);
         (builder.instance, builder.diags)
     }
 }

@@ -26,4 +26,36 @@ pub struct Instance {
     /// The names objects and bodies have in datasets and feature names (`alias` items):
     /// own name → alias. Names without an alias are absent.
     pub aliases: BTreeMap<String, String>,
+    /// Static numeric function values (PDDL's `(= (f a) 6)`), which action costs read.
+    pub values: NumericTable,
+}
+
+/// Static numeric function values: function → argument objects → value.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NumericTable {
+    values: BTreeMap<String, BTreeMap<Vec<String>, f64>>,
+}
+
+impl NumericTable {
+    /// Sets the value of `function(args)`; a second value for the same arguments replaces the first.
+    pub fn insert(&mut self, function: &str, args: Vec<String>, value: f64) {
+        self.values.entry(function.to_string()).or_default().insert(args, value);
+    }
+
+    /// The value of `function(args)`, if it has one.
+    pub fn get(&self, function: &str, args: &[String]) -> Option<f64> {
+        self.values.get(function)?.get(args).copied()
+    }
+
+    /// Every `(function, args, value)`, sorted by function, then arguments.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &[String], f64)> {
+        self.values.iter().flat_map(|(function, by_args)| {
+            by_args.iter().map(move |(args, value)| (function.as_str(), args.as_slice(), *value))
+        })
+    }
+
+    /// True when no function has a value.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
 }

@@ -455,15 +455,12 @@ impl<'a> Grounder<'a> {
             .collect();
         let mut init: HashMap<String, HashSet<Vec<u32>>> = HashMap::new();
         let mut values: HashMap<String, HashMap<Vec<u32>, f64>> = HashMap::new();
-        for atom in &instance.init {
-            if let Some((last, front)) = atom.args.split_last() {
-                if let (Some(value), Some(args)) = (
-                    crate::numeric::object_value(last),
-                    front.iter().map(|a| ids.get(a).copied()).collect::<Option<Vec<u32>>>(),
-                ) {
-                    values.entry(atom.pred.clone()).or_default().insert(args, value);
-                }
+        for (function, args, value) in instance.values.iter() {
+            if let Some(args) = args.iter().map(|a| ids.get(a).copied()).collect::<Option<Vec<u32>>>() {
+                values.entry(function.to_string()).or_default().insert(args, value);
             }
+        }
+        for atom in &instance.init {
             if let Some(args) = atom.args.iter().map(|a| ids.get(a).copied()).collect::<Option<Vec<u32>>>() {
                 init.entry(atom.pred.clone()).or_default().insert(args);
             }

@@ -12,14 +12,12 @@ use std::time::Instant;
 use crate::decide::{self, Decision, Strategy};
 use crate::diag::Code;
 use crate::ir;
-use crate::lower::Domain;
 use crate::model::Instance;
 use crate::plan::chain::{self, Chained, End, StepDoesNotApply};
 use crate::plan::codes;
 use crate::plan::ground::{self, GroundError};
 use crate::plan::search::Options;
 use crate::plan::validate;
-use crate::syntax::ast;
 
 /// A planned member: the decision, the chain that gave the answer and, when IRS fell back to the
 /// plain goal, the sub-goal that could not be reached.
@@ -92,10 +90,7 @@ impl From<StepDoesNotApply> for PlanError {
 /// `always` is the baseline that uses every auxiliary object, so it reports the unreachable
 /// sub-goal instead. Every plan returned has passed the validator, which replays the lifted
 /// domain semantics independently of the grounder and the search.
-#[allow(clippy::too_many_arguments, reason = "the validator still reads the AST until it is ported to the IR")]
 pub fn plan_member(
-    domain_ast: &ast::DomainFile,
-    domain: &Domain,
     ir: &ir::Domain,
     rules: &[ir::RuleSet],
     instance: &Instance,
@@ -122,7 +117,7 @@ pub fn plan_member(
         chained = again;
     }
     if chained.end == End::Found {
-        validate::validate(domain_ast, domain, instance, &chained.plan)
+        validate::validate(ir, instance, &chained.plan)
             .map_err(|failure| PlanError::Internal(InternalError::DoesNotValidate(failure)))?;
     }
     let unit_cost = task.actions.iter().all(|action| action.cost == 1.0);

@@ -23,11 +23,9 @@ use crate::plan::effort::{self, Breakdown, EffortError};
 use crate::plan::member::{self, PlanError, Planned};
 use crate::plan::search::{Algorithm, Heuristic, Options};
 use crate::plan::validate::{cost_text, plan_text};
-use crate::syntax::ast;
 
 /// What to plan, and the names the report gives it.
 pub struct Request<'a> {
-    pub domain_ast: &'a ast::DomainFile,
     pub domain: &'a Domain,
     pub ir: &'a ir::Domain,
     pub rules: &'a [ir::RuleSet],
@@ -144,15 +142,7 @@ pub struct SearchReport {
 /// Plans the member (see [`member::plan_member`]), measures the effort of a plan found and builds
 /// its report.
 pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
-    let planned = member::plan_member(
-        request.domain_ast,
-        request.domain,
-        request.ir,
-        request.rules,
-        request.instance,
-        request.strategy,
-        request.options,
-    )?;
+    let planned = member::plan_member(request.ir, request.rules, request.instance, request.strategy, request.options)?;
     let chained = &planned.chained;
     let found = chained.end == End::Found;
     let effort = found.then(|| effort::breakdown(request.domain, request.instance, &chained.plan));

@@ -1,8 +1,9 @@
 //! The plan validator: replays a plan against the lifted domain semantics.
 //!
-//! The validator is deliberately independent of the grounder and the search: it reads the action
-//! bodies from the domain's AST and evaluates them directly on the instance's objects and a set
-//! of ground facts, so a bug in grounding cannot hide itself by also being in the check.
+//! The validator is deliberately independent of the grounder and the search: it reads the lifted
+//! actions of the IR (`ir::Domain`: parameters, `pre` and effects over slots, typed costs) and
+//! evaluates them directly on the instance's objects and a set of ground facts, without grounding
+//! anything, so a bug in grounding cannot hide itself by also being in the check.
 //! docs/reference/validation.md states the semantics and the messages.
 //! Integration tests: validate.
 
@@ -11,17 +12,23 @@ pub mod plan_file;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
+use crate::ir::enumerate::{each_combination, Enumerated};
+use crate::ir::{self, Action, Cond, Effect, Num, Term};
 use crate::lower::text::{cond_text, float_text};
-use crate::lower::Domain;
 use crate::model::Step;
 use crate::model::{GroundAtom, Instance};
-use crate::syntax::ast::{self, ActionDecl, Cond, DomainItem, Effect, NumExpr, Qualifier, Quantifier, Term, TypedVar};
+use crate::source::Span;
+use crate::syntax::ast::{self, Qualifier, Quantifier};
 
 pub use plan_file::{parse_plan, plan_text, PlanParseError};
 
 /// Conditions and effects nested deeper than this are rejected instead of risking the stack; the
 /// parser already bounds nesting well below it.
 const MAX_DEPTH: usize = 256;
+
+/// A quantifier, count or `forall` effect ranging over more bindings than this fails the step
+/// with [`FailureKind::TooManyBindings`] instead of running for hours or answering from a part.
+pub const MAX_BINDINGS: usize = 1_000_000;
 
 /// A ground state: the facts that hold (closed world: every other fact is false).
 pub type State = BTreeSet<GroundAtom>;
@@ -51,6 +58,9 @@ pub enum FailureKind {
     GoalNotReached { unmet: Vec<String> },
     /// The action uses a construct the validator cannot evaluate on a state (e.g. `distance`).
     Unsupported,
+    /// A quantifier, count or `forall` effect of the step has more than [`MAX_BINDINGS`]
+    /// bindings: the step's truth is not decided, so the plan is not accepted.
+    TooManyBindings,
 }
 
 /// The first thing wrong with a plan.
@@ -76,22 +86,34 @@ impl fmt::Display for Failure {
 
 impl std::error::Error for Failure {}
 
+/// Why evaluating a step stopped: a failure kind for the step and its message.
+struct Stop {
+    kind: FailureKind,
+    detail: String,
+}
+
+impl Stop {
+    fn unsupported(detail: &str) -> Stop {
+        Stop { kind: FailureKind::Unsupported, detail: detail.to_string() }
+    }
+
+    fn overflow() -> Stop {
+        Stop {
+            kind: FailureKind::TooManyBindings,
+            detail: format!("a quantifier ranges over more than {MAX_BINDINGS} bindings"),
+        }
+    }
+}
+
 /// Replays `plan` from the instance's initial state and checks that it reaches the goal.
 ///
-/// `domain_ast` supplies the action bodies, `domain` the type hierarchy, `instance` the objects,
-/// the initial state and the goal.
-pub fn validate(
-    domain_ast: &ast::DomainFile,
-    domain: &Domain,
-    instance: &Instance,
-    plan: &[Step],
-) -> Result<Validated, Failure> {
+/// `domain` supplies the lifted actions and the type hierarchy, `instance` the objects, the
+/// initial state, the numeric values and the goal.
+pub fn validate(domain: &ir::Domain, instance: &Instance, plan: &[Step]) -> Result<Validated, Failure> {
     // The first declaration of a name wins, as in lowering, which reports the duplicate.
-    let mut actions: BTreeMap<&str, &ActionDecl> = BTreeMap::new();
-    for item in &domain_ast.items {
-        if let DomainItem::Action(action) = item {
-            actions.entry(action.name.name.as_str()).or_insert(action);
-        }
+    let mut actions: BTreeMap<&str, &Action> = BTreeMap::new();
+    for action in &domain.actions {
+        actions.entry(action.name.as_str()).or_insert(action);
     }
     let ctx = Ctx { domain, instance };
     let mut state: State = instance.init.iter().cloned().collect();
@@ -105,33 +127,31 @@ pub fn validate(
         else {
             return Err(fail(
                 FailureKind::UnknownAction,
-                format!("unknown action `{}` in domain `{}`", step.action, domain_ast.name.name),
+                format!("unknown action `{}` in domain `{}`", step.action, domain.name),
             ));
         };
-        let env = bind_arguments(&ctx, action, step).map_err(|detail| fail(FailureKind::BadArguments, detail))?;
-        if let Some(pre) = &action.pre {
-            for conjunct in crate::lower::text::conjuncts(pre) {
-                match ctx.holds(&state, conjunct, &env, 0) {
-                    Ok(true) => {}
-                    Ok(false) => {
-                        let text = ground_text(conjunct, &env);
-                        return Err(fail(
-                            FailureKind::PreconditionFalse { conjunct: text.clone() },
-                            format!("precondition `{text}` is false"),
-                        ));
-                    }
-                    Err(why) => return Err(fail(FailureKind::Unsupported, why)),
+        let mut env = bind_arguments(&ctx, action, step).map_err(|detail| fail(FailureKind::BadArguments, detail))?;
+        for conjunct in action.pre.conjuncts() {
+            match ctx.holds(&state, conjunct, &mut env, 0) {
+                Ok(true) => {}
+                Ok(false) => {
+                    let text = ground_text(domain, conjunct, &env);
+                    return Err(fail(
+                        FailureKind::PreconditionFalse { conjunct: text.clone() },
+                        format!("precondition `{text}` is false"),
+                    ));
                 }
+                Err(stop) => return Err(fail(stop.kind, stop.detail)),
             }
         }
         let mut deletes = Vec::new();
         let mut adds = Vec::new();
-        ctx.collect_effects(&state, &action.effects, &env, &mut deletes, &mut adds, 0)
-            .map_err(|why| fail(FailureKind::Unsupported, why))?;
+        ctx.collect_effects(&state, &action.effects, &mut env, &mut deletes, &mut adds, 0)
+            .map_err(|stop| fail(stop.kind, stop.detail))?;
         // All deletes of the step go first, then all adds: a fact both deleted and added holds.
         state.retain(|fact| !deletes.iter().any(|pattern| pattern.matches(fact)));
         state.extend(adds);
-        cost += crate::numeric::step_cost(action, &|var| env.get(var).cloned(), &instance.init);
+        cost += ctx.step_cost(action, &env);
     }
     let unmet: Vec<String> = instance
         .goal
@@ -175,35 +195,38 @@ fn shown_step<'a>(ctx: &Ctx<'_>, actions: impl Iterator<Item = &'a str> + Clone,
     }
 }
 
-/// Binds the action's parameters to the step's arguments, checking arity, objects and types.
-fn bind_arguments(ctx: &Ctx<'_>, action: &ActionDecl, step: &Step) -> Result<Env, String> {
+/// Binds the action's parameters to the step's arguments, checking arity, objects and types; the
+/// result holds the object of each parameter slot.
+fn bind_arguments<'i>(ctx: &Ctx<'i>, action: &Action, step: &Step) -> Result<Env<'i>, String> {
     if action.params.len() != step.args.len() {
         return Err(format!(
             "action `{}` takes {} arguments, the step gives {}",
-            action.name.name,
+            action.name,
             action.params.len(),
             step.args.len()
         ));
     }
     let mut env = Env::new();
     for (param, arg) in action.params.iter().zip(&step.args) {
-        let Some(object) = resolve_name(arg, ctx.instance.objects.keys().map(String::as_str)) else {
-            return Err(format!("unknown object `{arg}` for parameter `{}`", param.name.name));
+        let Some((object, ty)) = resolve_name(arg, ctx.instance.objects.keys().map(String::as_str))
+            .and_then(|name| ctx.instance.objects.get_key_value(name))
+        else {
+            return Err(format!("unknown object `{arg}` for parameter `{}`", param.name));
         };
-        let ty = ctx.instance.objects.get(object).map_or("", String::as_str);
-        if !ctx.domain.types.is_subtype(ty, &param.ty.name) {
+        if !ctx.domain.types.is_subtype(ty, &param.ty) {
             return Err(format!(
                 "object `{object}` of type `{ty}` cannot bind parameter `{}` of type `{}`",
-                param.name.name, param.ty.name
+                param.name, param.ty
             ));
         }
-        env.insert(param.name.name.clone(), object.to_string());
+        env.push(object.as_str());
     }
     Ok(env)
 }
 
-/// Variable name → object name.
-type Env = BTreeMap<String, String>;
+/// The objects bound to the slots in scope: the action's parameters, then the variables of the
+/// quantifiers around the node being evaluated.
+type Env<'i> = Vec<&'i str>;
 
 /// A delete pattern: `None` arguments are `_` and match any object.
 struct Pattern {
@@ -225,59 +248,31 @@ impl Pattern {
     }
 }
 
-/// The odometer behind [`Ctx::bindings`].
-struct Bindings<'a> {
-    domains: Vec<(&'a str, Vec<&'a str>)>,
-    indices: Vec<usize>,
-    env: Env,
-    done: bool,
+struct Ctx<'i> {
+    domain: &'i ir::Domain,
+    instance: &'i Instance,
 }
 
-impl Iterator for Bindings<'_> {
-    type Item = Env;
-
-    fn next(&mut self) -> Option<Env> {
-        if self.done {
-            return None;
-        }
-        let mut binding = self.env.clone();
-        for ((name, objects), index) in self.domains.iter().zip(&self.indices) {
-            binding.insert((*name).to_string(), (*objects.get(*index)?).to_string());
-        }
-        // Advance the last variable first; when every position wraps, all bindings are out.
-        self.done = true;
-        for ((_, objects), index) in self.domains.iter().zip(self.indices.iter_mut()).rev() {
-            *index += 1;
-            if *index < objects.len() {
-                self.done = false;
-                break;
-            }
-            *index = 0;
-        }
-        Some(binding)
-    }
-}
-
-struct Ctx<'a> {
-    domain: &'a Domain,
-    instance: &'a Instance,
-}
-
-impl Ctx<'_> {
-    /// The object a term denotes: a bound variable, else a constant or object name as written.
-    fn term(&self, term: &Term, env: &Env) -> Option<String> {
+impl<'i> Ctx<'i> {
+    /// The object a term denotes: the object in the variable's slot, or the named object; `None`
+    /// for `_` (and for a slot out of scope, which lowering never produces).
+    fn term(&self, term: &Term, env: &Env<'i>) -> Option<String> {
         match term {
-            Term::Name(ident) => Some(env.get(&ident.name).cloned().unwrap_or_else(|| ident.name.clone())),
+            Term::Var(var, _) => env.get(var.slot as usize).map(|object| (*object).to_string()),
+            Term::Object(name, _) => Some(name.clone()),
             Term::Wildcard(_) => None,
         }
     }
 
-    fn pattern(&self, atom: &ast::Atom, env: &Env) -> Pattern {
-        Pattern { pred: atom.pred.name.clone(), args: atom.args.iter().map(|arg| self.term(arg, env)).collect() }
+    fn pattern(&self, atom: &ir::Atom, env: &Env<'i>) -> Pattern {
+        Pattern {
+            pred: self.domain.pred_name(atom.pred).to_string(),
+            args: atom.args.iter().map(|arg| self.term(arg, env)).collect(),
+        }
     }
 
     /// The instance's objects of `ty` or a subtype, in name order.
-    fn objects_of(&self, ty: &str) -> Vec<&str> {
+    fn objects_of(&self, ty: &str) -> Vec<&'i str> {
         self.instance
             .objects
             .iter()
@@ -286,20 +281,42 @@ impl Ctx<'_> {
             .collect()
     }
 
-    /// Every binding of `vars` to objects of their types, extending `env`, in lexicographic order.
-    /// Bindings are produced one at a time, so a quantifier over several variables never holds
-    /// the whole product in memory, and `exists` stops at the first witness.
-    fn bindings<'s>(&'s self, vars: &'s [TypedVar], env: &Env) -> Bindings<'s> {
-        let domains: Vec<(&'s str, Vec<&'s str>)> =
-            vars.iter().map(|var| (var.name.name.as_str(), self.objects_of(&var.ty.name))).collect();
-        let done = domains.iter().any(|(_, objects)| objects.is_empty());
-        Bindings { indices: vec![0; domains.len()], domains, env: env.clone(), done }
+    /// Calls `visit` with `env` extended by every binding of `vars` (from slot `first_slot`), in
+    /// lexicographic order, through the one binding enumerator; `visit` returns whether to go on.
+    /// More than [`MAX_BINDINGS`] bindings are an overflow: the evaluation has no result.
+    fn each_binding(
+        &self,
+        vars: &[ir::Param],
+        first_slot: u32,
+        env: &mut Env<'i>,
+        visit: &mut dyn FnMut(&mut Env<'i>) -> Result<bool, Stop>,
+    ) -> Result<(), Stop> {
+        let domains: Vec<Vec<&'i str>> = vars.iter().map(|var| self.objects_of(&var.ty)).collect();
+        let slices: Vec<&[&'i str]> = domains.iter().map(Vec::as_slice).collect();
+        let mut stopped = None;
+        let end = each_combination(&slices, MAX_BINDINGS, &mut |binding| {
+            env.truncate(first_slot as usize);
+            env.extend_from_slice(binding);
+            match visit(env) {
+                Ok(go_on) => go_on,
+                Err(stop) => {
+                    stopped = Some(stop);
+                    false
+                }
+            }
+        });
+        env.truncate(first_slot as usize);
+        match (stopped, end) {
+            (Some(stop), _) => Err(stop),
+            (None, Enumerated::Overflow) => Err(Stop::overflow()),
+            (None, Enumerated::Complete | Enumerated::Stopped) => Ok(()),
+        }
     }
 
     /// Whether `cond` holds in `state` under `env`.
-    fn holds(&self, state: &State, cond: &Cond, env: &Env, depth: usize) -> Result<bool, String> {
+    fn holds(&self, state: &State, cond: &Cond, env: &mut Env<'i>, depth: usize) -> Result<bool, Stop> {
         if depth > MAX_DEPTH {
-            return Err("condition nested too deeply to evaluate".to_string());
+            return Err(Stop::unsupported("condition nested too deeply to evaluate"));
         }
         Ok(match cond {
             Cond::True(_) => true,
@@ -353,45 +370,46 @@ impl Ctx<'_> {
                 }
                 false
             }
-            Cond::Quant { quant, vars, filter, body, .. } => {
-                for binding in self.bindings(vars, env) {
+            Cond::Quant { quant, vars, first_slot, filter, body, .. } => {
+                let forall = matches!(quant, Quantifier::Forall);
+                // Set when a binding decides the quantifier: a counterexample of `forall`, a
+                // witness of `exists`.
+                let mut decided = false;
+                self.each_binding(vars, *first_slot, env, &mut |env| {
                     let selected = match filter {
-                        Some(filter) => self.holds(state, filter, &binding, depth + 1)?,
+                        Some(filter) => self.holds(state, filter, env, depth + 1)?,
                         None => true,
                     };
-                    if !selected {
-                        continue;
+                    if selected && self.holds(state, body, env, depth + 1)? != forall {
+                        decided = true;
+                        return Ok(false);
                     }
-                    let body_holds = self.holds(state, body, &binding, depth + 1)?;
-                    match quant {
-                        Quantifier::Forall if !body_holds => return Ok(false),
-                        Quantifier::Exists if body_holds => return Ok(true),
-                        _ => {}
-                    }
-                }
-                matches!(quant, Quantifier::Forall)
+                    Ok(true)
+                })?;
+                forall != decided
             }
         })
     }
 
-    fn number(&self, state: &State, num: &NumExpr, env: &Env, depth: usize) -> Result<f64, String> {
+    fn number(&self, state: &State, num: &Num, env: &mut Env<'i>, depth: usize) -> Result<f64, Stop> {
         match num {
-            NumExpr::Number(number) => Ok(number.value),
-            NumExpr::Count { vars, filter, .. } => {
+            Num::Number(value, _) => Ok(*value),
+            Num::Count { vars, first_slot, filter, .. } => {
                 let mut count = 0.0;
-                for binding in self.bindings(vars, env) {
+                self.each_binding(vars, *first_slot, env, &mut |env| {
                     let selected = match filter {
-                        Some(filter) => self.holds(state, filter, &binding, depth + 1)?,
+                        Some(filter) => self.holds(state, filter, env, depth + 1)?,
                         None => true,
                     };
                     if selected {
                         count += 1.0;
                     }
-                }
+                    Ok(true)
+                })?;
                 Ok(count)
             }
-            NumExpr::Distance { .. } => Err("`distance` cannot be evaluated on a symbolic state".to_string()),
-            NumExpr::Misplaced(_) => Err("`misplaced` cannot be evaluated on a symbolic state".to_string()),
+            Num::Distance { .. } => Err(Stop::unsupported("`distance` cannot be evaluated on a symbolic state")),
+            Num::Misplaced(_) => Err(Stop::unsupported("`misplaced` cannot be evaluated on a symbolic state")),
         }
     }
 
@@ -401,109 +419,156 @@ impl Ctx<'_> {
         &self,
         state: &State,
         effects: &[Effect],
-        env: &Env,
+        env: &mut Env<'i>,
         deletes: &mut Vec<Pattern>,
         adds: &mut Vec<GroundAtom>,
         depth: usize,
-    ) -> Result<(), String> {
+    ) -> Result<(), Stop> {
         if depth > MAX_DEPTH {
-            return Err("effect nested too deeply to apply".to_string());
+            return Err(Stop::unsupported("effect nested too deeply to apply"));
         }
         for effect in effects {
             match effect {
                 Effect::Add(atom) => {
+                    let pred = self.domain.pred_name(atom.pred);
                     let mut args = Vec::new();
                     for arg in &atom.args {
                         match self.term(arg, env) {
                             Some(object) => args.push(object),
-                            None => return Err(format!("`_` in the added fact `{}`", atom.pred.name)),
+                            None => {
+                                return Err(Stop {
+                                    kind: FailureKind::Unsupported,
+                                    detail: format!("`_` in the added fact `{pred}`"),
+                                })
+                            }
                         }
                     }
-                    adds.push(GroundAtom { pred: atom.pred.name.clone(), args });
+                    adds.push(GroundAtom { pred: pred.to_string(), args });
                 }
                 Effect::Delete(atom) => deletes.push(self.pattern(atom, env)),
-                Effect::Forall { vars, filter, body, .. } => {
-                    for binding in self.bindings(vars, env) {
+                Effect::Forall { vars, first_slot, filter, body, .. } => {
+                    self.each_binding(vars, *first_slot, env, &mut |env| {
                         let selected = match filter {
-                            Some(filter) => self.holds(state, filter, &binding, depth + 1)?,
+                            Some(filter) => self.holds(state, filter, env, depth + 1)?,
                             None => true,
                         };
                         if selected {
-                            self.collect_effects(state, body, &binding, deletes, adds, depth + 1)?;
+                            self.collect_effects(state, body, env, deletes, adds, depth + 1)?;
                         }
-                    }
+                        Ok(true)
+                    })?;
                 }
             }
         }
         Ok(())
     }
-}
 
-/// The text of a condition with its free variables replaced by their objects: `not busy(pr2R)`.
-fn ground_text(cond: &Cond, env: &Env) -> String {
-    let mut ground = cond.clone();
-    substitute(&mut ground, env, 0);
-    cond_text(&ground)
-}
-
-fn substitute_term(term: &mut Term, env: &Env) {
-    if let Term::Name(ident) = term {
-        if let Some(object) = env.get(&ident.name) {
-            ident.name.clone_from(object);
+    /// The cost of one step: the action's constant cost plus the instance's value of every
+    /// function its cost reads. A term without a value adds nothing: lowering makes the step
+    /// inapplicable then (see docs/reference/pddl.md, "Action costs").
+    fn step_cost(&self, action: &Action, env: &Env<'i>) -> f64 {
+        let mut cost = action.cost.constant;
+        for term in &action.cost.terms {
+            let args: Option<Vec<String>> = term.args.iter().map(|arg| self.term(arg, env)).collect();
+            let function = self.domain.pred_name(term.function);
+            cost += args.and_then(|args| self.instance.values.get(function, &args)).unwrap_or(0.0);
         }
+        cost
     }
 }
 
-/// Replaces free variables in place; a quantifier's own variables shadow the outer binding.
-fn substitute(cond: &mut Cond, env: &Env, depth: usize) {
-    if depth > MAX_DEPTH {
-        return;
+/// The text of a condition with the slots bound in `env` replaced by their objects:
+/// `not busy(pr2R)`. A quantifier's own variables keep their names.
+fn ground_text(domain: &ir::Domain, cond: &Cond, env: &Env<'_>) -> String {
+    cond_text(&Resugar { domain, env }.cond(cond, 0))
+}
+
+/// Turns an IR condition back into the syntax the one condition printer prints, with bound
+/// slots replaced by their objects. Spans are kept from the IR.
+struct Resugar<'a, 'e> {
+    domain: &'a ir::Domain,
+    env: &'a Env<'e>,
+}
+
+impl Resugar<'_, '_> {
+    fn ident(name: &str, span: Span) -> ast::Ident {
+        ast::Ident { name: name.to_string(), span }
     }
-    match cond {
-        Cond::True(_) => {}
-        Cond::Atom(atom) => atom.args.iter_mut().for_each(|arg| substitute_term(arg, env)),
-        Cond::Equal { left, right, .. } => {
-            substitute_term(left, env);
-            substitute_term(right, env);
-        }
-        Cond::Compare { left, right, .. } => {
-            substitute_num(left, env, depth + 1);
-            substitute_num(right, env, depth + 1);
-        }
-        Cond::Not(inner, _) => substitute(inner, env, depth + 1),
-        Cond::And(items, _) | Cond::Or(items, _) => {
-            items.iter_mut().for_each(|item| substitute(item, env, depth + 1));
-        }
-        Cond::Quant { vars, filter, body, .. } => {
-            let inner = shadowed(env, vars);
-            if let Some(filter) = filter {
-                substitute(filter, &inner, depth + 1);
+
+    fn term(&self, term: &Term) -> ast::Term {
+        match term {
+            Term::Var(var, span) => {
+                let name = self.env.get(var.slot as usize).copied().unwrap_or(var.name.as_str());
+                ast::Term::Name(Self::ident(name, *span))
             }
-            substitute(body, &inner, depth + 1);
+            Term::Object(name, span) => ast::Term::Name(Self::ident(name, *span)),
+            Term::Wildcard(span) => ast::Term::Wildcard(*span),
         }
     }
-}
 
-fn substitute_num(num: &mut NumExpr, env: &Env, depth: usize) {
-    match num {
-        NumExpr::Count { vars, filter: Some(filter), .. } => {
-            let inner = shadowed(env, vars);
-            substitute(filter, &inner, depth + 1);
-        }
-        NumExpr::Distance { from, to, .. } => {
-            substitute_term(from, env);
-            substitute_term(to, env);
-        }
-        NumExpr::Number(_) | NumExpr::Count { .. } | NumExpr::Misplaced(_) => {}
+    fn vars(vars: &[ir::Param]) -> Vec<ast::TypedVar> {
+        vars.iter()
+            .map(|var| ast::TypedVar {
+                name: Self::ident(&var.name, var.span),
+                ty: Self::ident(&var.ty, var.span),
+                span: var.span,
+            })
+            .collect()
     }
-}
 
-fn shadowed(env: &Env, vars: &[TypedVar]) -> Env {
-    let mut inner = env.clone();
-    for var in vars {
-        inner.remove(&var.name.name);
+    fn filter(&self, filter: &Option<Box<Cond>>, depth: usize) -> Option<Box<ast::Cond>> {
+        filter.as_ref().map(|filter| Box::new(self.cond(filter, depth + 1)))
     }
-    inner
+
+    fn num(&self, num: &Num, depth: usize) -> ast::NumExpr {
+        match num {
+            Num::Number(value, span) => {
+                ast::NumExpr::Number(ast::Number { value: *value, int: value.fract() == 0.0, span: *span })
+            }
+            Num::Count { vars, filter, span, .. } => {
+                ast::NumExpr::Count { vars: Self::vars(vars), filter: self.filter(filter, depth), span: *span }
+            }
+            Num::Distance { from, to, span } => {
+                ast::NumExpr::Distance { from: self.term(from), to: self.term(to), span: *span }
+            }
+            Num::Misplaced(span) => ast::NumExpr::Misplaced(*span),
+        }
+    }
+
+    fn cond(&self, cond: &Cond, depth: usize) -> ast::Cond {
+        // The printer shows `...` below its own depth bound; the same bound keeps this finite.
+        if depth > MAX_DEPTH {
+            return ast::Cond::True(cond.span());
+        }
+        match cond {
+            Cond::True(span) => ast::Cond::True(*span),
+            Cond::Atom(atom) => ast::Cond::Atom(ast::Atom {
+                qualifier: atom.qualifier,
+                pred: Self::ident(self.domain.pred_name(atom.pred), atom.span),
+                args: atom.args.iter().map(|arg| self.term(arg)).collect(),
+                span: atom.span,
+            }),
+            Cond::Equal { left, right, negated, span } => {
+                ast::Cond::Equal { left: self.term(left), right: self.term(right), negated: *negated, span: *span }
+            }
+            Cond::Compare { left, op, right, span } => ast::Cond::Compare {
+                left: self.num(left, depth + 1),
+                op: *op,
+                right: self.num(right, depth + 1),
+                span: *span,
+            },
+            Cond::Not(inner, span) => ast::Cond::Not(Box::new(self.cond(inner, depth + 1)), *span),
+            Cond::And(items, span) => ast::Cond::And(items.iter().map(|c| self.cond(c, depth + 1)).collect(), *span),
+            Cond::Or(items, span) => ast::Cond::Or(items.iter().map(|c| self.cond(c, depth + 1)).collect(), *span),
+            Cond::Quant { quant, vars, filter, body, span, .. } => ast::Cond::Quant {
+                quant: *quant,
+                vars: Self::vars(vars),
+                filter: self.filter(filter, depth),
+                body: Box::new(self.cond(body, depth + 1)),
+                span: *span,
+            },
+        }
+    }
 }
 
 /// The cost as the CLI prints it: `4`, `2.5`.

@@ -121,7 +121,7 @@ fn bundled_rows_are_consistent_with_their_plans() {
             let mut efforts = Vec::new();
             for (plan, with) in [(&row.plan_without, false), (&row.plan_with, true)] {
                 let steps = parse_plan(&plan.join("\n")).unwrap();
-                validate(&loaded.domain_ast, &loaded.lowered.domain, instance, &steps)
+                validate(&loaded.lowered.ir, instance, &steps)
                     .unwrap_or_else(|failure| panic!("{} (with: {with}): {failure}", row.id));
                 let names = steps.iter().any(|s| s.args.iter().any(|a| row.auxiliary.contains(a)));
                 assert_eq!(names, with, "{}: the plan with: {with} names the auxiliary objects: {names}", row.id);

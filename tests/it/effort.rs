@@ -347,6 +347,7 @@ fn scene(robots: Vec<Robot>) -> Instance {
         ],
         robots,
         aliases: BTreeMap::new(),
+        values: Default::default(),
     }
 }
 

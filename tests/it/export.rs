@@ -100,9 +100,9 @@ fn round_trip(side: &Side, exported: &DomainExport, member: &Instance) -> usize 
     // The re-imported plan, named back, is valid for the native task at the same cost, and
     // valid for the re-imported task too.
     let unmapped = unmap(&problem, &back_plan);
-    let native_check = irs::plan::validate::validate(&side.dast, &side.lowered.domain, member, &unmapped);
+    let native_check = irs::plan::validate::validate(&side.lowered.ir, member, &unmapped);
     assert_eq!(native_check.map(|v| v.cost).map_err(|f| f.to_string()), Ok(native_cost), "{}", member.member);
-    let back_check = irs::plan::validate::validate(&back.dast, &back.lowered.domain, back_instance, &back_plan);
+    let back_check = irs::plan::validate::validate(&back.lowered.ir, back_instance, &back_plan);
     assert_eq!(back_check.map(|v| v.cost).map_err(|f| f.to_string()), Ok(back_cost), "{}", member.member);
     back_plan.len()
 }

@@ -146,7 +146,7 @@ fn bad_syntax_is_reported_with_spans() {
 
 #[test]
 fn numeric_fluents_beyond_static_costs_are_rejected() {
-    // Functions of objects are read as static cost tables (`fn-value` predicates).
+    // Functions of objects are read as static cost tables (a member's numeric table).
     let base = "(define (domain d) (:requirements :action-costs) (:functions (total-cost) - number (fuel ?x)))";
     assert!(domain_codes(base).is_empty());
     let computed = "(define (domain d) (:action a :parameters (?x) :effect (increase (total-cost) (f ?x))))";
@@ -212,6 +212,39 @@ fn costs_read_from_static_functions_are_per_grounding() {
     assert_eq!(validate_pddl(ROADS, ROADS_PROBLEM, "(drive a b)\n(drive b c)\n(honk)\n"), Ok(5.0));
     assert_eq!(validate_pddl(ROADS, ROADS_PROBLEM, "(honk)\n(drive a c)\n"), Ok(7.0));
     assert!(validate_pddl(ROADS, ROADS_PROBLEM, "(drive b c)\n").is_err());
+}
+
+#[test]
+fn function_values_are_in_the_members_numeric_table() {
+    let (_, lowered) = lower_pddl(ROADS, ROADS_PROBLEM);
+    let instance = &lowered.problems[0].instances[0];
+    let names = |args: &[&str]| args.iter().map(|a| a.to_string()).collect::<Vec<_>>();
+    let table: Vec<(String, Vec<String>, f64)> =
+        instance.values.iter().map(|(f, args, v)| (f.to_string(), args.to_vec(), v)).collect();
+    assert_eq!(
+        table,
+        [
+            ("length".to_string(), names(&["a", "b"]), 2.0),
+            ("length".to_string(), names(&["a", "c"]), 7.0),
+            ("length".to_string(), names(&["b", "c"]), 3.0),
+        ]
+    );
+    assert_eq!(instance.values.get("length", &names(&["c", "a"])), None);
+    // The grounder and the validator charge from the table, not from the `fn-value` object names:
+    // a table that says otherwise changes both costs alike.
+    let mut changed = instance.clone();
+    changed.values.insert("length", names(&["a", "c"]), 1.5);
+    let task = irs::plan::ground::ground(&lowered.ir, &changed).unwrap();
+    let drive_ac = task.actions.iter().find(|a| a.name == "drive" && a.args == names(&["a", "c"])).unwrap();
+    assert_eq!(drive_ac.cost, 1.5);
+    let plan = irs::plan::validate::parse_plan("(honk)\n(drive a c)\n").unwrap();
+    assert_eq!(irs::plan::validate::validate(&lowered.ir, &changed, &plan).map(|v| v.cost), Ok(1.5));
+    // Our own languages have no function values.
+    let (_, native) = crate::common::lower_text(
+        crate::common::ROOMS,
+        "problem p for rooms\nobject r1: room\ninit at(r1)\ngoal at(r1)\n",
+    );
+    assert!(native.problems[0].instances[0].values.is_empty());
 }
 
 #[test]
@@ -351,9 +384,9 @@ fn pddl_paths_are_recognised() {
 
 /// Reads a PDDL domain and problem from text, lowers them and validates `plan` (IPC plan format).
 fn validate_pddl(domain: &str, problem: &str, plan: &str) -> Result<f64, String> {
-    let (domain_ast, lowered) = lower_pddl(domain, problem);
+    let (_, lowered) = lower_pddl(domain, problem);
     let steps = irs::plan::validate::parse_plan(plan).unwrap();
-    irs::plan::validate::validate(&domain_ast, &lowered.domain, &lowered.problems[0].instances[0], &steps)
+    irs::plan::validate::validate(&lowered.ir, &lowered.problems[0].instances[0], &steps)
         .map(|ok| ok.cost)
         .map_err(|failure| failure.to_string())
 }
@@ -469,7 +502,7 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
                     assert!(matches!(outcome, Outcome::Budget { .. }), "{name}/{file_name}: {outcome:?}");
                     continue;
                 };
-                let checked = irs::plan::validate::validate(&domain_ast, &lowered.domain, instance, &plan)
+                let checked = irs::plan::validate::validate(&lowered.ir, instance, &plan)
                     .map(|valid| valid.cost)
                     .map_err(|failure| failure.to_string());
                 assert_eq!(checked, Ok(cost), "{name}/{file_name} {algorithm:?}: the validator disagrees");

@@ -4,16 +4,14 @@ use irs::model::Instance;
 use irs::model::Step;
 use irs::plan::ground::{ground, Task};
 use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
-use irs::syntax::ast::DomainFile;
 
 use crate::common::lower_text as load;
 
-fn bundled(task: &str) -> (DomainFile, irs::lower::Lowered) {
-    let task = crate::common::bundled(task);
-    (task.domain_ast, task.lowered)
+fn bundled(task: &str) -> irs::lower::Lowered {
+    crate::common::bundled(task).lowered
 }
 
-fn task_of(_dast: &DomainFile, lowered: &irs::lower::Lowered, instance: &Instance) -> Task {
+fn task_of(lowered: &irs::lower::Lowered, instance: &Instance) -> Task {
     ground(&lowered.ir, instance).unwrap()
 }
 
@@ -29,15 +27,9 @@ fn found(task: &Task, outcome: &Outcome) -> (Vec<Step>, f64) {
 }
 
 /// Like [`found`], and the validator accepts the plan at the same cost.
-fn validated(
-    dast: &DomainFile,
-    lowered: &irs::lower::Lowered,
-    instance: &Instance,
-    task: &Task,
-    outcome: &Outcome,
-) -> (Vec<Step>, f64) {
+fn validated(lowered: &irs::lower::Lowered, instance: &Instance, task: &Task, outcome: &Outcome) -> (Vec<Step>, f64) {
     let (plan, cost) = found(task, outcome);
-    let checked = irs::plan::validate::validate(dast, &lowered.domain, instance, &plan);
+    let checked = irs::plan::validate::validate(&lowered.ir, instance, &plan);
     assert_eq!(checked.map(|v| v.cost).map_err(|f| format!("{f:?}")), Ok(cost), "validator rejects {plan:?}");
     (plan, cost)
 }
@@ -45,11 +37,11 @@ fn validated(
 #[test]
 fn every_bundled_member_grounds() {
     for name in ["serving", "pouring", "handover"] {
-        let (dast, lowered) = bundled(name);
+        let lowered = bundled(name);
         let instances: Vec<&Instance> = lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
         assert!(!instances.is_empty(), "{name} has members");
         for instance in instances {
-            let task = task_of(&dast, &lowered, instance);
+            let task = task_of(&lowered, instance);
             assert!(!task.actions.is_empty(), "{name} {} grounds to no action", instance.member);
             assert!(task.goal_possible);
         }
@@ -58,15 +50,15 @@ fn every_bundled_member_grounds() {
 
 #[test]
 fn bfs_on_serving_finds_plans_of_length_2n() {
-    let (dast, lowered) = bundled("serving");
+    let lowered = bundled("serving");
     let mut checked = 0;
     for instance in lowered.problems.iter().flat_map(|p| p.instances.iter()) {
         let n: usize = instance.params.iter().find(|(p, _)| p == "n").unwrap().1.parse().unwrap();
         if n > 3 || !instance.member.contains("tray_at=counter") {
             continue;
         }
-        let task = task_of(&dast, &lowered, instance);
-        let (plan, cost) = validated(&dast, &lowered, instance, &task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
+        let task = task_of(&lowered, instance);
+        let (plan, cost) = validated(&lowered, instance, &task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
         assert_eq!(plan.len(), 2 * n, "{}: {plan:?}", instance.member);
         assert_eq!(cost, (2 * n) as f64);
         checked += 1;
@@ -76,9 +68,9 @@ fn bfs_on_serving_finds_plans_of_length_2n() {
 
 #[test]
 fn astar_and_gbfs_agree_with_bfs_on_serving_cost() {
-    let (dast, lowered) = bundled("serving");
+    let lowered = bundled("serving");
     let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=2,")).unwrap();
-    let task = task_of(&dast, &lowered, instance);
+    let task = task_of(&lowered, instance);
     for heuristic in [Heuristic::Blind, Heuristic::Hmax] {
         let (_, cost) = found(&task, &run(&task, Algorithm::Astar, heuristic));
         assert_eq!(cost, 4.0, "{heuristic:?}");
@@ -93,11 +85,11 @@ fn astar_and_gbfs_agree_with_bfs_on_serving_cost() {
 #[test]
 fn bfs_solves_small_pouring_and_handover_members() {
     for name in ["pouring", "handover"] {
-        let (dast, lowered) = bundled(name);
+        let lowered = bundled(name);
         let instance = lowered.problems[0].instances.first().unwrap();
-        let task = task_of(&dast, &lowered, instance);
+        let task = task_of(&lowered, instance);
         let outcome = run(&task, Algorithm::Bfs, Heuristic::Blind);
-        let (plan, _) = validated(&dast, &lowered, instance, &task, &outcome);
+        let (plan, _) = validated(&lowered, instance, &task, &outcome);
         assert!(!plan.is_empty(), "{name}");
     }
 }
@@ -137,8 +129,8 @@ goal {goal}
 
 #[test]
 fn costs_make_astar_prefer_cheap_moves() {
-    let (dast, lowered) = load(SMALL, &small_problem("at(x, c)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let (_, lowered) = load(SMALL, &small_problem("at(x, c)"));
+    let task = task_of(&lowered, &lowered.problems[0].instances[0]);
     // Static pruning: `move` only exists along links, `jump` for every pair of distinct places.
     assert_eq!(task.actions.iter().filter(|a| a.name == "move").count(), 4);
     let (plan, cost) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
@@ -153,8 +145,8 @@ fn costs_make_astar_prefer_cheap_moves() {
 
 #[test]
 fn conditional_effects_apply_per_binding_on_the_old_state() {
-    let (dast, lowered) = load(SMALL, &small_problem("marked(c), lit(x), not lit(y)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let (_, lowered) = load(SMALL, &small_problem("marked(c), lit(x), not lit(y)"));
+    let task = task_of(&lowered, &lowered.problems[0].instances[0]);
     let (plan, _) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
     let texts: Vec<String> = plan.iter().map(Step::text).collect();
     assert_eq!(texts.last().map(String::as_str), Some("(mark c)"));
@@ -163,18 +155,18 @@ fn conditional_effects_apply_per_binding_on_the_old_state() {
 
 #[test]
 fn unsolvable_and_budget_outcomes() {
-    let (dast, lowered) = load(SMALL, &small_problem("at(x, a), at(x, b)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let (_, lowered) = load(SMALL, &small_problem("at(x, a), at(x, b)"));
+    let task = task_of(&lowered, &lowered.problems[0].instances[0]);
     for algorithm in [Algorithm::Bfs, Algorithm::Astar, Algorithm::Gbfs] {
         assert!(matches!(run(&task, algorithm, Heuristic::Blind), Outcome::Unsolvable { .. }), "{algorithm:?}");
     }
     // A static goal that is false is unsolvable before any search.
-    let (dast, lowered) = load(SMALL, &small_problem("link(c, a)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let (_, lowered) = load(SMALL, &small_problem("link(c, a)"));
+    let task = task_of(&lowered, &lowered.problems[0].instances[0]);
     assert!(!task.goal_possible);
     assert!(matches!(run(&task, Algorithm::Bfs, Heuristic::Blind), Outcome::Unsolvable { .. }));
-    let (dast, lowered) = load(SMALL, &small_problem("lit(x), lit(y), marked(a), marked(c), at(y, b)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let (_, lowered) = load(SMALL, &small_problem("lit(x), lit(y), marked(a), marked(c), at(y, b)"));
+    let task = task_of(&lowered, &lowered.problems[0].instances[0]);
     let outcome = search(&task, &Options { budget_nodes: Some(2), ..Options::default() });
     assert!(matches!(outcome, Outcome::Budget { .. }), "{outcome:?}");
     assert_eq!(outcome.stats().expanded, 2);
@@ -182,8 +174,8 @@ fn unsolvable_and_budget_outcomes() {
 
 #[test]
 fn wildcard_deletes_remove_every_match() {
-    let (dast, lowered) = load(SMALL, &small_problem("at(x, c)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let (_, lowered) = load(SMALL, &small_problem("at(x, c)"));
+    let task = task_of(&lowered, &lowered.problems[0].instances[0]);
     let jump = task.actions.iter().find(|a| a.name == "jump" && a.args == ["x", "a", "c"]).unwrap();
     let deleted: Vec<String> = jump.del.iter().map(|f| task.facts[*f as usize].text()).collect();
     assert_eq!(deleted, vec!["at(x, a)", "at(x, b)", "at(x, c)"]);
@@ -194,29 +186,25 @@ fn wildcard_deletes_remove_every_match() {
 
 #[test]
 fn search_is_deterministic() {
-    let (dast, lowered) = bundled("serving");
+    let lowered = bundled("serving");
     let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=3,")).unwrap();
-    let first = found(
-        &task_of(&dast, &lowered, instance),
-        &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind),
-    );
-    let second = found(
-        &task_of(&dast, &lowered, instance),
-        &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind),
-    );
+    let first =
+        found(&task_of(&lowered, instance), &run(&task_of(&lowered, instance), Algorithm::Bfs, Heuristic::Blind));
+    let second =
+        found(&task_of(&lowered, instance), &run(&task_of(&lowered, instance), Algorithm::Bfs, Heuristic::Blind));
     assert_eq!(first, second);
-    let a = run(&task_of(&dast, &lowered, instance), Algorithm::Gbfs, Heuristic::Hff);
-    let b = run(&task_of(&dast, &lowered, instance), Algorithm::Gbfs, Heuristic::Hff);
+    let a = run(&task_of(&lowered, instance), Algorithm::Gbfs, Heuristic::Hff);
+    let b = run(&task_of(&lowered, instance), Algorithm::Gbfs, Heuristic::Hff);
     let (Outcome::Found { plan: pa, .. }, Outcome::Found { plan: pb, .. }) = (a, b) else { panic!("not found") };
     assert_eq!(pa, pb);
 }
 
 #[test]
 fn ground_actions_follow_declaration_order() {
-    let (dast, lowered) = bundled("serving");
+    let lowered = bundled("serving");
     let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=2,")).unwrap();
     assert_eq!(instance.order.first().map(String::as_str), Some("tray"));
-    let task = task_of(&dast, &lowered, instance);
+    let task = task_of(&lowered, instance);
     let names: Vec<&str> = task.actions.iter().map(|a| a.name.as_str()).collect();
     let first_place = names.iter().position(|n| *n == "place").unwrap();
     let first_carry = names.iter().position(|n| *n == "carry").unwrap();
@@ -270,13 +258,13 @@ fn check_heuristics_match(task: &Task, limit: usize) -> usize {
 fn fast_heuristics_equal_the_reference_fixpoint() {
     let mut checked = 0;
     for goal in ["marked(c), lit(x), not lit(y)", "at(x, c), at(y, b)", "lit(y), marked(b)"] {
-        let (dast, lowered) = load(SMALL, &small_problem(goal));
-        checked += check_heuristics_match(&task_of(&dast, &lowered, &lowered.problems[0].instances[0]), 200);
+        let (_, lowered) = load(SMALL, &small_problem(goal));
+        checked += check_heuristics_match(&task_of(&lowered, &lowered.problems[0].instances[0]), 200);
     }
     for name in ["serving", "pouring", "handover"] {
-        let (dast, lowered) = bundled(name);
+        let lowered = bundled(name);
         for instance in lowered.problems[0].instances.iter().take(3) {
-            checked += check_heuristics_match(&task_of(&dast, &lowered, instance), 150);
+            checked += check_heuristics_match(&task_of(&lowered, instance), 150);
         }
     }
     assert!(checked > 1000, "{checked} states");

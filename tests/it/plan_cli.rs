@@ -35,21 +35,13 @@ fn plan_members(
 ) {
     let problem = &task.lowered.problems[0];
     for instance in problem.instances.iter().filter(|i| i.goal.len() <= max_goals) {
-        let planned = plan_member(
-            &task.domain_ast,
-            &task.lowered.domain,
-            &task.lowered.ir,
-            &task.lowered.rules,
-            instance,
-            strategy,
-            options,
-        )
-        .unwrap_or_else(|failure| panic!("{} {strategy:?}: {failure}", instance.member));
+        let planned = plan_member(&task.lowered.ir, &task.lowered.rules, instance, strategy, options)
+            .unwrap_or_else(|failure| panic!("{} {strategy:?}: {failure}", instance.member));
         let chained = planned.chained;
         assert_eq!(chained.end, End::Found, "{} {:?}: {:?}", instance.member, strategy, chained.phases);
         assert_eq!(planned.fallback, None, "{}", instance.member);
         // plan_member validated the plan; the validator's cost must be the search's.
-        let valid = validate(&task.domain_ast, &task.lowered.domain, instance, &chained.plan).unwrap();
+        let valid = validate(&task.lowered.ir, instance, &chained.plan).unwrap();
         assert_eq!(valid.cost, chained.cost, "{}", instance.member);
         check(&instance.member, &chained);
     }

@@ -64,7 +64,7 @@ proptest! {
 
     #[test]
     fn searches_agree_with_shortest_paths((rooms, doors) in graph()) {
-        let (dast, lowered) = lowered(rooms, &doors);
+        let (_, lowered) = lowered(rooms, &doors);
         let instance = &lowered.problems[0].instances[0];
         let task = ground(&lowered.ir, instance).unwrap();
         let expected = distances(rooms, &doors, 0)[rooms - 1];
@@ -79,7 +79,7 @@ proptest! {
             let options = Options { algorithm, heuristic, budget_nodes: None, budget_time: None };
             match (search(&task, &options), expected) {
                 (Outcome::Found { plan, cost, .. }, Some(length)) => {
-                    let valid = validate(&dast, &lowered.domain, instance, &plan);
+                    let valid = validate(&lowered.ir, instance, &plan);
                     prop_assert!(valid.is_ok(), "{algorithm:?}: {:?}", valid);
                     prop_assert_eq!(cost, plan.len() as f64);
                     if optimal {
@@ -99,7 +99,7 @@ proptest! {
     #[test]
     fn chaining_through_a_room_costs_both_legs((rooms, doors) in graph(), via in 0usize..9) {
         let via = via % rooms;
-        let (dast, lowered) = lowered(rooms, &doors);
+        let (_, lowered) = lowered(rooms, &doors);
         let instance = &lowered.problems[0].instances[0];
         let task = ground(&lowered.ir, instance).unwrap();
         let at = |room: usize| Literal { positive: true, pred: "at".into(), args: vec![format!("r{room}")] };
@@ -122,7 +122,7 @@ proptest! {
                 prop_assert_eq!(chained.end, End::Found);
                 prop_assert_eq!(chained.phases[0].plan.len(), a);
                 prop_assert_eq!(chained.plan.len(), a + b);
-                prop_assert!(validate(&dast, &lowered.domain, instance, &chained.plan).is_ok());
+                prop_assert!(validate(&lowered.ir, instance, &chained.plan).is_ok());
             }
             (first, _) => {
                 prop_assert_eq!(chained.end, End::Unsolvable);

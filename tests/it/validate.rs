@@ -6,33 +6,31 @@ use irs::lower::{lower_unit, Lowered, Unit};
 use irs::model::Step;
 use irs::plan::validate::{parse_plan, validate, Failure, FailureKind, Validated};
 use irs::source::SourceFile;
-use irs::syntax::ast::DomainFile;
 
-fn load(domain_text: &str, problem_text: &str) -> (DomainFile, Lowered) {
-    let (ast, lowered) = load_unchecked(domain_text, problem_text);
+fn load(domain_text: &str, problem_text: &str) -> Lowered {
+    let lowered = load_unchecked(domain_text, problem_text);
     assert!(lowered.diags.is_empty(), "{:?}", lowered.diags);
-    (ast, lowered)
+    lowered
 }
 
 /// Parses and lowers without requiring the lowering to be clean: the validator must cope with
 /// domains that `irsc check` would reject.
-fn load_unchecked(domain_text: &str, problem_text: &str) -> (DomainFile, Lowered) {
+fn load_unchecked(domain_text: &str, problem_text: &str) -> Lowered {
     let domain_file = SourceFile::new("domain.irsd", domain_text);
     let problem_file = SourceFile::new("problem.irsp", problem_text);
     let domain = irs::syntax::parse_domain(&domain_file);
     assert!(domain.diags.is_empty(), "{:?}", domain.diags);
     let problem = irs::syntax::parse_problem(&problem_file);
     assert!(problem.diags.is_empty(), "{:?}", problem.diags);
-    let domain_ast = domain.ast.unwrap();
     let unit = Unit {
-        domain: Some((domain_file, domain_ast.clone())),
+        domain: Some((domain_file, domain.ast.unwrap())),
         problems: vec![(problem_file, problem.ast.unwrap())],
         rules: Vec::new(),
     };
-    (domain_ast, lower_unit(&unit))
+    lower_unit(&unit)
 }
 
-fn serving() -> (DomainFile, Lowered) {
+fn serving() -> Lowered {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/serving");
     let domain = std::fs::read_to_string(root.join("domain.irsd")).unwrap();
     let problem = std::fs::read_to_string(root.join("serving.irsp")).unwrap();
@@ -45,10 +43,10 @@ fn steps(text: &str) -> Vec<Step> {
 
 /// Validates `plan` on the serving member named `member`.
 fn run_serving(member: &str, plan: &str) -> Result<Validated, Failure> {
-    let (ast, lowered) = serving();
+    let lowered = serving();
     let instance = lowered.problems[0].instances.iter().find(|i| i.member == member).unwrap();
     // parse_plan lowercases; the validator resolves `pr2r` back to `pr2R`.
-    validate(&ast, &lowered.domain, instance, &steps(plan))
+    validate(&lowered.ir, instance, &steps(plan))
 }
 
 const N2: &str = "n=2,goal_at=dining,tray_at=counter";
@@ -77,7 +75,7 @@ fn fact(text: &str) -> irs::model::GroundAtom {
 
 #[test]
 fn serving_member_exists() {
-    let (_, lowered) = serving();
+    let lowered = serving();
     assert!(lowered.problems[0].instances.iter().any(|i| i.member == N2));
 }
 
@@ -245,13 +243,13 @@ goal at(a, yard)
 ";
 
 fn run_toy(plan: &str) -> Result<Validated, Failure> {
-    let (ast, lowered) = load(TOY, TOY_PROBLEM);
-    validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps(plan))
+    let lowered = load(TOY, TOY_PROBLEM);
+    validate(&lowered.ir, &lowered.problems[0].instances[0], &steps(plan))
 }
 
 fn final_facts(plan: &str) -> Vec<String> {
-    let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal linked(a, b)"));
-    let done = validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps(plan)).unwrap();
+    let lowered = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal linked(a, b)"));
+    let done = validate(&lowered.ir, &lowered.problems[0].instances[0], &steps(plan)).unwrap();
     done.final_state.iter().map(|f| f.text()).collect()
 }
 
@@ -286,8 +284,8 @@ fn exists_and_forall_preconditions() {
     let done = run_toy("(paint yard)\n(paint home)\n(light home)\n(move a home yard)\n").unwrap();
     assert!(done.final_state.contains(&fact("lit(home)")));
     assert!(done.final_state.contains(&fact("marked(a)")));
-    let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("init at(a, home), at(b, yard)", "init at(a, home)"));
-    let err = validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps("(paint yard)")).unwrap_err();
+    let lowered = load(TOY, &TOY_PROBLEM.replace("init at(a, home), at(b, yard)", "init at(a, home)"));
+    let err = validate(&lowered.ir, &lowered.problems[0].instances[0], &steps("(paint yard)")).unwrap_err();
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "exists b: block: at(b, yard)".into() });
 }
 
@@ -307,11 +305,11 @@ fn conditional_effects_read_the_state_before_the_step() {
 
 #[test]
 fn negative_goal_literals_must_be_false() {
-    let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal not at(a, home)"));
+    let lowered = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal not at(a, home)"));
     let instance = &lowered.problems[0].instances[0];
-    let err = validate(&ast, &lowered.domain, instance, &[]).unwrap_err();
+    let err = validate(&lowered.ir, instance, &[]).unwrap_err();
     assert_eq!(err.kind, FailureKind::GoalNotReached { unmet: vec!["not at(a, home)".into()] });
-    assert!(validate(&ast, &lowered.domain, instance, &steps("(move a home yard)")).is_ok());
+    assert!(validate(&lowered.ir, instance, &steps("(move a home yard)")).is_ok());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -338,7 +336,7 @@ fn parse_plan_rejects_malformed_lines() {
 
 #[test]
 fn every_serving_member_accepts_the_direct_and_the_tray_plan() {
-    let (ast, lowered) = serving();
+    let lowered = serving();
     let instances = &lowered.problems[0].instances;
     assert_eq!(instances.len(), 45);
     for instance in instances {
@@ -352,14 +350,14 @@ fn every_serving_member_accepts_the_direct_and_the_tray_plan() {
         }
         tray.push_str(&format!("(pick pr2R tray)\n(carry pr2R tray {region})\n"));
         let n = items.len() as f64;
-        let done = validate(&ast, &lowered.domain, instance, &steps(&direct)).unwrap();
+        let done = validate(&lowered.ir, instance, &steps(&direct)).unwrap();
         assert_eq!(done.cost, 2.0 * n, "{}", instance.member);
-        let done = validate(&ast, &lowered.domain, instance, &steps(&tray)).unwrap();
+        let done = validate(&lowered.ir, instance, &steps(&tray)).unwrap();
         assert_eq!(done.cost, 2.0 * n + 2.0, "{}", instance.member);
         // Without its last step, neither plan reaches the goal.
         let mut short = steps(&tray);
         short.pop();
-        let err = validate(&ast, &lowered.domain, instance, &short).unwrap_err();
+        let err = validate(&lowered.ir, instance, &short).unwrap_err();
         assert_eq!(
             err.kind,
             FailureKind::GoalNotReached { unmet: instance.goal.iter().map(|g| g.atom.text()).collect() }
@@ -370,7 +368,7 @@ fn every_serving_member_accepts_the_direct_and_the_tray_plan() {
 #[test]
 fn handover_plans_through_the_helper_and_the_zone_rule() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/handover");
-    let (ast, lowered) = load(
+    let lowered = load(
         &std::fs::read_to_string(root.join("domain.irsd")).unwrap(),
         &std::fs::read_to_string(root.join("handover.irsp")).unwrap(),
     );
@@ -383,17 +381,17 @@ fn handover_plans_through_the_helper_and_the_zone_rule() {
              (handover_pick panda_gripper {item} table_panda)\n(place panda_gripper {item} goal_area)\n"
         ));
     }
-    let done = validate(&ast, &lowered.domain, instance, &steps(&plan)).unwrap();
+    let done = validate(&lowered.ir, instance, &steps(&plan)).unwrap();
     assert_eq!(done.cost, 4.0 * items.len() as f64);
     // The PR2 may put items on the helper's table but never take them from it.
     let item = items[0];
     let bad = format!("(pick pr2R {item})\n(place pr2R {item} table_panda)\n(pick pr2R {item})\n");
-    let err = validate(&ast, &lowered.domain, instance, &steps(&bad)).unwrap_err();
+    let err = validate(&lowered.ir, instance, &steps(&bad)).unwrap_err();
     assert_eq!(err.step, Some(3));
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: format!("not exists z: zone: on(z, {item})") });
     // The helper cannot take an item that is not on its table.
     let bad = format!("(handover_pick panda_gripper {item} table_panda)\n");
-    let err = validate(&ast, &lowered.domain, instance, &steps(&bad)).unwrap_err();
+    let err = validate(&lowered.ir, instance, &steps(&bad)).unwrap_err();
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: format!("on(table_panda, {item})") });
 }
 
@@ -403,13 +401,13 @@ fn count_comparisons_in_preconditions() {
         "action light(p: place)\n  pre forall b: block: marked(b)",
         "action light(p: place)\n  pre count(b: block where marked(b)) >= 2",
     );
-    let (ast, lowered) = load(&domain, TOY_PROBLEM);
+    let lowered = load(&domain, TOY_PROBLEM);
     let instance = &lowered.problems[0].instances[0];
-    let err = validate(&ast, &lowered.domain, instance, &steps("(paint yard)\n(light home)")).unwrap_err();
+    let err = validate(&lowered.ir, instance, &steps("(paint yard)\n(light home)")).unwrap_err();
     assert_eq!(err.step, Some(2));
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "count(b: block where marked(b)) >= 2".into() });
     let plan = "(paint yard)\n(paint home)\n(light home)\n(move a home yard)";
-    assert!(validate(&ast, &lowered.domain, instance, &steps(plan)).is_ok());
+    assert!(validate(&lowered.ir, instance, &steps(plan)).is_ok());
 }
 
 #[test]
@@ -419,10 +417,10 @@ fn geometric_features_are_reported_as_unsupported() {
         "action light(p: place)\n  pre distance(a, b) < 1",
     );
     // Lowering rejects `distance` in a precondition; the validator must still not guess.
-    let (ast, lowered) = load_unchecked(&domain, TOY_PROBLEM);
+    let lowered = load_unchecked(&domain, TOY_PROBLEM);
     assert!(!lowered.diags.is_empty());
     let instance = &lowered.problems[0].instances[0];
-    let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
+    let err = validate(&lowered.ir, instance, &steps("(light home)")).unwrap_err();
     assert_eq!(err.kind, FailureKind::Unsupported);
     assert_eq!(err.to_string(), "step 1 `(light home)`: `distance` cannot be evaluated on a symbolic state");
 }
@@ -433,17 +431,48 @@ fn quantifiers_over_several_variables() {
         "action light(p: place)\n  pre forall b: block: marked(b)",
         "action light(p: place)\n  pre (exists x: block, y: block: linked(y, x)) and forall x: block, y: block where linked(x, y): marked(y)",
     );
-    let (ast, lowered) = load(&domain, TOY_PROBLEM);
+    let lowered = load(&domain, TOY_PROBLEM);
     let instance = &lowered.problems[0].instances[0];
-    let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
+    let err = validate(&lowered.ir, instance, &steps("(light home)")).unwrap_err();
     assert_eq!(
         err.kind,
         FailureKind::PreconditionFalse { conjunct: "forall x: block, y: block where linked(x, y): marked(y)".into() }
     );
     // Only `b` needs marking: `linked(a, b)` is the only link.
-    assert!(validate(&ast, &lowered.domain, instance, &steps("(paint yard)\n(light home)\n(move a home yard)")).is_ok());
-    let (ast, lowered) = load(&domain, &TOY_PROBLEM.replace(", linked(a, b)", ""));
+    assert!(validate(&lowered.ir, instance, &steps("(paint yard)\n(light home)\n(move a home yard)")).is_ok());
+    let lowered = load(&domain, &TOY_PROBLEM.replace(", linked(a, b)", ""));
     let instance = &lowered.problems[0].instances[0];
-    let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
+    let err = validate(&lowered.ir, instance, &steps("(light home)")).unwrap_err();
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "exists x: block, y: block: linked(y, x)".into() });
+}
+
+#[test]
+fn a_quantifier_over_too_many_bindings_fails_the_step_instead_of_guessing() {
+    // 32 places and four variables: 32^4 = 1,048,576 bindings, past the validator's limit.
+    let domain = TOY.replace(
+        "action light(p: place)\n  pre forall b: block: marked(b)",
+        "action light(p: place)\n  pre forall w: place, x: place, y: place, z: place: w = w",
+    );
+    let places: String = (0..30).map(|i| format!("object extra{i}: place\n")).collect();
+    let problem = TOY_PROBLEM.replace("object yard: place\n", &format!("object yard: place\n{places}"));
+    let lowered = load(&domain, &problem);
+    let instance = &lowered.problems[0].instances[0];
+    assert_eq!(instance.objects.values().filter(|t| *t == "place").count(), 32);
+    let err = validate(&lowered.ir, instance, &steps("(light home)")).unwrap_err();
+    assert_eq!(err.step, Some(1));
+    assert_eq!(err.kind, FailureKind::TooManyBindings);
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "step 1 `(light home)`: a quantifier ranges over more than {} bindings",
+            irs::plan::validate::MAX_BINDINGS
+        )
+    );
+    // Three variables (32,768 bindings) are within the limit, and the condition holds.
+    let three = domain
+        .replace("forall w: place, x: place, y: place, z: place: w = w", "forall x: place, y: place, z: place: x = x");
+    let lowered = load(&three, &problem);
+    let instance = &lowered.problems[0].instances[0];
+    let err = validate(&lowered.ir, instance, &steps("(light home)")).unwrap_err();
+    assert!(matches!(err.kind, FailureKind::GoalNotReached { .. }), "{err}");
 }
