@@ -13,7 +13,7 @@ use irs::plan::member::PlanError;
 use irs::plan::report;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{error, finish, load_task, out, Ctx, ExitStatus, Format};
+use crate::cli::{error, findings, finish, load_task, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -93,10 +93,8 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         rename: &rename,
     })
     .map_err(|failure| match failure {
-        PlanError::Ground(failure) => {
-            error(&format!("cannot plan for `{member_name}`: {failure}"));
-            ExitStatus::Findings
-        }
+        // The domain is what cannot be grounded: a diagnostic at the action's offending node.
+        PlanError::Ground(failure) => findings(ctx, &[failure.to_diag(&task.domain_file)]),
         PlanError::Internal(failure) => {
             let code = failure.code();
             error(&format!(

@@ -1,9 +1,9 @@
-//! Error codes of planning (E07xx): internal plan failures (E0701–E0709) and the reference effort
-//! (E0711–E0719).
+//! Error codes of planning (E07xx): internal plan failures (E0701–E0709), the reference effort
+//! (E0711–E0719) and grounding (E0721–E0729).
 //!
-//! These errors happen at run time, after checking, on a plan the search found; they have no span
-//! because a found plan has no source text. `irsc explain` and docs/diagnostics.md document them
-//! like every other code.
+//! These errors happen at run time, after checking. Plan and effort failures have no span because
+//! a found plan has no source text; grounding errors point at the action's node that cannot be
+//! grounded. `irsc explain` and docs/diagnostics.md document them like every other code.
 
 use crate::diag::{Code, Severity};
 
@@ -91,6 +91,78 @@ pub static EFFORT_MISSING_ARGUMENT: Code = Code {
         "domain d\ntype gripper\ntype item\ntype surface\naction place(g: gripper, o: item, s: surface)\n  effort place",
 };
 
+pub static GROUND_UNKNOWN_NAME: Code = Code {
+    code: "E0721",
+    name: "ground-unknown-name",
+    severity: Severity::Error,
+    summary: "an action names something that is no object of the member being planned",
+    why: "Grounding replaces an action's variables by objects of the member and looks up every \
+          named object. Lowering reports names that resolve to nothing (E0103), so checked input \
+          does not reach this error; a domain built without lowering's checks can.",
+    example: "# irsc plan domain.irsd problem.irsp\n# error[E0721]: unknown name `yard` in grounding",
+    fix: "# declare the name as a `constant` of the domain, or use a parameter",
+};
+
+pub static GROUND_NUMERIC_COMPARISON: Code = Code {
+    code: "E0722",
+    name: "ground-numeric-comparison",
+    severity: Severity::Error,
+    summary: "an action's precondition or effect filter compares numbers, which the planner cannot ground",
+    why: "The planner's states are sets of facts; `count`, `distance` and `misplaced` are \
+          features of a member's initial scene for rules, not conditions on a state the search \
+          can track, so an action that compares them cannot be planned with.",
+    example: "domain d\ntype block\npredicate marked(b: block)\naction paint(b: block)\n  pre count(x: block where marked(x)) >= 2\n  eff marked(b)",
+    fix: "domain d\ntype block\npredicate marked(b: block)\naction paint(b: block)\n  pre not marked(b)\n  eff marked(b)",
+};
+
+pub static GROUND_WILDCARD_ADD: Code = Code {
+    code: "E0723",
+    name: "ground-wildcard-add",
+    severity: Severity::Error,
+    summary: "an add effect has a `_` argument, which names no fact",
+    why: "An add effect makes one fact true, so every argument must be an object. Lowering \
+          reports this first (E0110), so checked input does not reach this error; a domain built \
+          without lowering's checks can.",
+    example: "action wild(b: block)\n  eff at(_, home)",
+    fix: "action wild(b: block)\n  eff at(b, home)",
+};
+
+pub static GROUND_TOO_DEEP: Code = Code {
+    code: "E0724",
+    name: "ground-too-deep",
+    severity: Severity::Error,
+    summary: "an action's condition or effect is nested too deeply to ground",
+    why: "The grounder walks conditions and effects recursively and bounds the depth so that no \
+          input can overflow its stack. The parsers bound nesting below this limit, so text does \
+          not reach it; a domain built in code can.",
+    example: "# a precondition of more than 128 nested `not`s",
+    fix: "# flatten the condition: `not not p` is `p`",
+};
+
+pub static GROUND_TOO_MANY_PARAMETERS: Code = Code {
+    code: "E0725",
+    name: "ground-too-many-parameters",
+    severity: Severity::Error,
+    summary: "an action has more parameters than the grounder binds",
+    why: "The grounder binds an action's parameters one at a time, recursing once per parameter; \
+          the recursion is bounded at 128 parameters so that no input can overflow its stack.",
+    example: "action huge(p1: block, p2: block, ..., p129: block)",
+    fix: "# split the action into actions with fewer parameters",
+};
+
+pub static GROUND_TOO_LARGE: Code = Code {
+    code: "E0726",
+    name: "ground-too-large",
+    severity: Severity::Error,
+    summary: "an action has more groundings than the grounder allows",
+    why: "Grounding enumerates the bindings of an action's parameters, its quantified variables \
+          and the `_` arguments of its atoms. Beyond 5,000,000 of them (ground actions, bindings \
+          of one quantifier or matches of one atom) the task would not fit in memory, so \
+          grounding stops with this error instead of a partial task.",
+    example: "action spread(a: block, b: block, c: block, d: block)\n  eff marked(a)",
+    fix: "action spread(a: block, b: block, c: block, d: block)\n  pre linked(a, b), linked(b, c), linked(c, d)\n  eff marked(a)",
+};
+
 /// Every code this stage can report.
 pub static ALL: &[&Code] = &[
     &PLAN_DOES_NOT_REPLAY,
@@ -100,4 +172,10 @@ pub static ALL: &[&Code] = &[
     &EFFORT_NO_GRIPPER,
     &EFFORT_NO_BODY,
     &EFFORT_MISSING_ARGUMENT,
+    &GROUND_UNKNOWN_NAME,
+    &GROUND_NUMERIC_COMPARISON,
+    &GROUND_WILDCARD_ADD,
+    &GROUND_TOO_DEEP,
+    &GROUND_TOO_MANY_PARAMETERS,
+    &GROUND_TOO_LARGE,
 ];

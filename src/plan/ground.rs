@@ -9,8 +9,13 @@
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
+use std::sync::Arc;
+
+use crate::diag::{Code, Diag};
 use crate::ir;
 use crate::model::{GroundAtom, Instance};
+use crate::plan::codes;
+use crate::source::{SourceFile, Span};
 use crate::syntax::ast::Quantifier;
 
 /// Conditions and effects nested deeper than this are rejected; the parser bounds nesting below it.
@@ -167,26 +172,104 @@ pub struct Task {
     pub goal_possible: bool,
 }
 
-/// Why a task could not be grounded.
+/// Why a task could not be grounded: what went wrong, in which action, and where.
 #[derive(Clone, Debug, PartialEq)]
-pub enum GroundError {
-    /// A name that is neither a variable in scope nor an object of the member.
-    UnknownName { action: String, name: String },
-    /// A construct the planner does not handle in actions (numeric comparisons, wildcard adds).
-    Unsupported { action: String, what: String },
-    /// More ground actions or bindings than the grounder allows.
-    TooLarge { action: String },
+pub struct GroundError {
+    pub kind: GroundErrorKind,
+    /// The action being grounded.
+    pub action: String,
+    /// The action's declaration in the domain file.
+    pub action_span: Span,
+    /// The offending node of the action (the IR keeps the spans of the text it was lowered from).
+    pub span: Span,
+}
+
+/// What the grounder cannot handle.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GroundErrorKind {
+    /// A name that is neither a variable in scope nor an object of the member (lowering
+    /// reports this first for checked input).
+    UnknownName { name: String },
+    /// A numeric comparison (`count`, `distance`, `misplaced`) in a precondition or effect filter.
+    NumericComparison,
+    /// `_` in an add effect (lowering reports this first for checked input).
+    WildcardInAdd,
+    /// A condition or effect nested deeper than `limit` levels.
+    TooDeep { limit: usize },
+    /// An action with more than `limit` parameters.
+    TooManyParameters { limit: usize },
+    /// More than `limit` ground actions, quantifier bindings or `_` matches.
+    TooLarge { limit: usize },
+}
+
+impl GroundError {
+    fn new(kind: GroundErrorKind, action: &ir::Action, span: Span) -> GroundError {
+        GroundError { kind, action: action.name.clone(), action_span: action.span, span }
+    }
+
+    /// The registered code of the error, which `irsc explain` documents.
+    pub fn code(&self) -> &'static Code {
+        match self.kind {
+            GroundErrorKind::UnknownName { .. } => &codes::GROUND_UNKNOWN_NAME,
+            GroundErrorKind::NumericComparison => &codes::GROUND_NUMERIC_COMPARISON,
+            GroundErrorKind::WildcardInAdd => &codes::GROUND_WILDCARD_ADD,
+            GroundErrorKind::TooDeep { .. } => &codes::GROUND_TOO_DEEP,
+            GroundErrorKind::TooManyParameters { .. } => &codes::GROUND_TOO_MANY_PARAMETERS,
+            GroundErrorKind::TooLarge { .. } => &codes::GROUND_TOO_LARGE,
+        }
+    }
+
+    /// The error as a diagnostic in `file`, the domain file the action was lowered from.
+    pub fn to_diag(&self, file: &Arc<SourceFile>) -> Diag {
+        let (label, help) = match &self.kind {
+            GroundErrorKind::UnknownName { .. } => (
+                "not a variable in scope or an object of the member",
+                "declare it as a `constant` of the domain".to_string(),
+            ),
+            GroundErrorKind::NumericComparison => (
+                "compares numbers",
+                "the planner's states are sets of facts: state the condition with atoms, or move it into a rule"
+                    .to_string(),
+            ),
+            GroundErrorKind::WildcardInAdd => {
+                ("an add effect must name the fact it makes true", "name every argument".to_string())
+            }
+            GroundErrorKind::TooDeep { limit } => {
+                ("nested too deeply", format!("flatten the condition to at most {limit} levels"))
+            }
+            GroundErrorKind::TooManyParameters { limit } => {
+                ("too many parameters", format!("split the action into actions of at most {limit} parameters"))
+            }
+            GroundErrorKind::TooLarge { limit } => (
+                "expands to too many groundings",
+                format!(
+                    "bind the variables by preconditions or use fewer objects: the grounder builds at most {limit}"
+                ),
+            ),
+        };
+        Diag::new(self.code(), file, self.span, self.message(), label)
+            .with_label(self.action_span, format!("in action `{}`", self.action))
+            .with_help(help)
+    }
+
+    /// The message without the action, which the diagnostic's label names.
+    fn message(&self) -> String {
+        match &self.kind {
+            GroundErrorKind::UnknownName { name } => format!("unknown name `{name}` in grounding"),
+            GroundErrorKind::NumericComparison => "a numeric comparison cannot be planned with".to_string(),
+            GroundErrorKind::WildcardInAdd => "a wildcard in an add effect cannot be planned with".to_string(),
+            GroundErrorKind::TooDeep { .. } => "a too deeply nested condition cannot be planned with".to_string(),
+            GroundErrorKind::TooManyParameters { limit } => {
+                format!("an action with more than {limit} parameters cannot be grounded")
+            }
+            GroundErrorKind::TooLarge { limit } => format!("the action has more than {limit} groundings"),
+        }
+    }
 }
 
 impl std::fmt::Display for GroundError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            GroundError::UnknownName { action, name } => write!(f, "unknown name `{name}` in action `{action}`"),
-            GroundError::Unsupported { action, what } => {
-                write!(f, "{what} in action `{action}` cannot be planned with")
-            }
-            GroundError::TooLarge { action } => write!(f, "action `{action}` has too many groundings"),
-        }
+        write!(f, "{} (action `{}`)", self.message(), self.action)
     }
 }
 
@@ -521,23 +604,21 @@ impl<'a> Grounder<'a> {
     }
 
     /// The object a term denotes under `env`; `Ok(None)` for `_`.
-    fn term(&self, term: &ir::Term, env: &Env, action: &str) -> Result<Option<u32>, GroundError> {
+    fn term(&self, term: &ir::Term, env: &Env, action: &ir::Action) -> Result<Option<u32>, GroundError> {
         match term {
             ir::Term::Wildcard(_) => Ok(None),
-            ir::Term::Var(var, _) => env
-                .get(var.slot as usize)
-                .copied()
-                .map(Some)
-                .ok_or_else(|| GroundError::UnknownName { action: action.to_string(), name: var.name.clone() }),
-            ir::Term::Object(name, _) => self
+            ir::Term::Var(var, span) => env.get(var.slot as usize).copied().map(Some).ok_or_else(|| {
+                GroundError::new(GroundErrorKind::UnknownName { name: var.name.clone() }, action, *span)
+            }),
+            ir::Term::Object(name, span) => self
                 .object_id(name)
                 .map(Some)
-                .ok_or_else(|| GroundError::UnknownName { action: action.to_string(), name: name.clone() }),
+                .ok_or_else(|| GroundError::new(GroundErrorKind::UnknownName { name: name.clone() }, action, *span)),
         }
     }
 
     /// Every argument tuple an atom matches: `_` ranges over the predicate parameter's type.
-    fn atom_args(&mut self, atom: &ir::Atom, env: &Env, action: &str) -> Result<Vec<Vec<u32>>, GroundError> {
+    fn atom_args(&mut self, atom: &ir::Atom, env: &Env, action: &ir::Action) -> Result<Vec<Vec<u32>>, GroundError> {
         let param_types: Vec<String> = self
             .domain
             .predicate(atom.pred)
@@ -563,13 +644,13 @@ impl<'a> Grounder<'a> {
                 })
                 .collect();
             if tuples.len() > MAX_GROUND {
-                return Err(GroundError::TooLarge { action: action.to_string() });
+                return Err(GroundError::new(GroundErrorKind::TooLarge { limit: MAX_GROUND }, action, atom.span));
             }
         }
         Ok(tuples)
     }
 
-    fn atom(&mut self, atom: &ir::Atom, env: &Env, action: &str) -> Result<Formula, GroundError> {
+    fn atom(&mut self, atom: &ir::Atom, env: &Env, action: &ir::Action) -> Result<Formula, GroundError> {
         let tuples = self.atom_args(atom, env, action)?;
         let pred = self.domain.pred_name(atom.pred).to_string();
         let mut out = Vec::new();
@@ -584,12 +665,15 @@ impl<'a> Grounder<'a> {
     }
 
     /// Grounds a condition; quantifiers expand over the typed objects.
-    fn cond(&mut self, cond: &ir::Cond, env: &mut Env, action: &str, depth: usize) -> Result<Formula, GroundError> {
+    fn cond(
+        &mut self,
+        cond: &ir::Cond,
+        env: &mut Env,
+        action: &ir::Action,
+        depth: usize,
+    ) -> Result<Formula, GroundError> {
         if depth > MAX_DEPTH {
-            return Err(GroundError::Unsupported {
-                action: action.to_string(),
-                what: "a too deeply nested condition".into(),
-            });
+            return Err(GroundError::new(GroundErrorKind::TooDeep { limit: MAX_DEPTH }, action, cond.span()));
         }
         Ok(match cond {
             ir::Cond::True(_) => Formula::True,
@@ -602,11 +686,8 @@ impl<'a> Grounder<'a> {
                     Formula::False
                 }
             }
-            ir::Cond::Compare { .. } => {
-                return Err(GroundError::Unsupported {
-                    action: action.to_string(),
-                    what: "a numeric comparison".into(),
-                })
+            ir::Cond::Compare { span, .. } => {
+                return Err(GroundError::new(GroundErrorKind::NumericComparison, action, *span))
             }
             ir::Cond::Not(inner, _) => Formula::not(self.cond(inner, env, action, depth + 1)?),
             ir::Cond::And(items, _) => {
@@ -627,9 +708,9 @@ impl<'a> Grounder<'a> {
                 }
                 Formula::or(out)
             }
-            ir::Cond::Quant { quant, vars, first_slot, filter, body, .. } => {
+            ir::Cond::Quant { quant, vars, first_slot, filter, body, span } => {
                 let mut parts = Vec::new();
-                for binding in self.bindings_of(vars, action)? {
+                for binding in self.bindings_of(vars, action, *span)? {
                     env.truncate(*first_slot as usize);
                     env.extend(binding);
                     let pass = match filter {
@@ -652,7 +733,7 @@ impl<'a> Grounder<'a> {
     }
 
     /// Every binding of typed variables, last variable fastest.
-    fn bindings_of(&mut self, vars: &[ir::Param], action: &str) -> Result<Vec<Env>, GroundError> {
+    fn bindings_of(&mut self, vars: &[ir::Param], action: &ir::Action, span: Span) -> Result<Vec<Env>, GroundError> {
         let mut out: Vec<Env> = vec![Vec::new()];
         for var in vars {
             let objects = self.of_type(&var.ty);
@@ -667,7 +748,7 @@ impl<'a> Grounder<'a> {
                 })
                 .collect();
             if out.len() > MAX_GROUND {
-                return Err(GroundError::TooLarge { action: action.to_string() });
+                return Err(GroundError::new(GroundErrorKind::TooLarge { limit: MAX_GROUND }, action, span));
             }
         }
         Ok(out)
@@ -681,14 +762,12 @@ impl<'a> Grounder<'a> {
         env: &mut Env,
         guard: &Formula,
         out: &mut Vec<CondEffect>,
-        action: &str,
+        action: &ir::Action,
         depth: usize,
     ) -> Result<(), GroundError> {
         if depth > MAX_DEPTH {
-            return Err(GroundError::Unsupported {
-                action: action.to_string(),
-                what: "a too deeply nested effect".into(),
-            });
+            let span = effects.first().map_or(action.span, effect_span);
+            return Err(GroundError::new(GroundErrorKind::TooDeep { limit: MAX_DEPTH }, action, span));
         }
         let mut here = CondEffect { cond: guard.clone(), add: Vec::new(), del: Vec::new() };
         for effect in effects {
@@ -696,10 +775,7 @@ impl<'a> Grounder<'a> {
                 ir::Effect::Add(atom) | ir::Effect::Delete(atom) => {
                     let adding = matches!(effect, ir::Effect::Add(_));
                     if adding && atom.args.iter().any(|a| matches!(a, ir::Term::Wildcard(_))) {
-                        return Err(GroundError::Unsupported {
-                            action: action.to_string(),
-                            what: "a wildcard in an add effect".into(),
-                        });
+                        return Err(GroundError::new(GroundErrorKind::WildcardInAdd, action, atom.span));
                     }
                     let pred = self.domain.pred_name(atom.pred).to_string();
                     for args in self.atom_args(atom, env, action)? {
@@ -711,8 +787,8 @@ impl<'a> Grounder<'a> {
                         }
                     }
                 }
-                ir::Effect::Forall { vars, first_slot, filter, body, .. } => {
-                    for binding in self.bindings_of(vars, action)? {
+                ir::Effect::Forall { vars, first_slot, filter, body, span } => {
+                    for binding in self.bindings_of(vars, action, *span)? {
                         env.truncate(*first_slot as usize);
                         env.extend(binding);
                         let pass = match filter {
@@ -769,7 +845,7 @@ impl<'a> Grounder<'a> {
                     }
                     emitted.push((index, binding, action));
                     if emitted.len() > MAX_GROUND {
-                        return Err(GroundError::TooLarge { action: decl.name.clone() });
+                        return Err(GroundError::new(GroundErrorKind::TooLarge { limit: MAX_GROUND }, decl, decl.span));
                     }
                 }
             }
@@ -784,9 +860,10 @@ impl<'a> Grounder<'a> {
     /// Every parameter binding of `decl` whose top-level positive atoms are all in `reach` and
     /// whose top-level (in)equalities hold, in no particular order.
     fn join(&mut self, decl: &ir::Action, reach: &Reach) -> Result<Vec<Vec<u32>>, GroundError> {
-        let name = decl.name.clone();
         if decl.params.len() > MAX_DEPTH {
-            return Err(GroundError::TooLarge { action: name });
+            // The join recurses once per parameter: the bound keeps the stack finite.
+            let span = decl.params.get(MAX_DEPTH).map_or(decl.span, |param| param.span);
+            return Err(GroundError::new(GroundErrorKind::TooManyParameters { limit: MAX_DEPTH }, decl, span));
         }
         let params: Vec<Vec<u32>> = decl.params.iter().map(|p| self.of_type(&p.ty)).collect();
         let slot = |term: &ir::Term| -> Option<Arg> {
@@ -850,7 +927,7 @@ impl<'a> Grounder<'a> {
         let cx = JoinCx { atoms: &atoms, plans: &plans, params: &params, members: &members, reach };
         cx.extend(&mut binding, &mut out);
         if out.len() > MAX_GROUND {
-            return Err(GroundError::TooLarge { action: name });
+            return Err(GroundError::new(GroundErrorKind::TooLarge { limit: MAX_GROUND }, decl, decl.span));
         }
         Ok(out)
     }
@@ -879,7 +956,7 @@ impl<'a> Grounder<'a> {
     fn emit(&mut self, decl: &ir::Action, binding: &[u32], cost: f64) -> Result<Option<Action>, GroundError> {
         let name = decl.name.clone();
         let mut env: Env = binding.to_vec();
-        let pre = self.cond(&decl.pre, &mut env, &name, 0)?;
+        let pre = self.cond(&decl.pre, &mut env, decl, 0)?;
         if pre == Formula::False {
             return Ok(None);
         }
@@ -889,7 +966,7 @@ impl<'a> Grounder<'a> {
         }
         let mut effects = Vec::new();
         env.truncate(binding.len());
-        self.effects(&decl.effects, &mut env, &Formula::True, &mut effects, &name, 0)?;
+        self.effects(&decl.effects, &mut env, &Formula::True, &mut effects, decl, 0)?;
         let mut add = Vec::new();
         let mut del = Vec::new();
         let mut cond = Vec::new();
@@ -908,6 +985,14 @@ impl<'a> Grounder<'a> {
         let args =
             binding.iter().map(|o| self.objects.get(*o as usize).map(|(n, _)| n.clone()).unwrap_or_default()).collect();
         Ok(Some(Action { name, args, pre_pos, pre_neg, pre_other: other, add, del, cond, cost }))
+    }
+}
+
+/// The span of an effect: its atom's, or the `forall`'s.
+fn effect_span(effect: &ir::Effect) -> Span {
+    match effect {
+        ir::Effect::Add(atom) | ir::Effect::Delete(atom) => atom.span,
+        ir::Effect::Forall { span, .. } => *span,
     }
 }
 

@@ -34,8 +34,9 @@ pub struct Planned {
 /// Why a member could not be planned at all.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PlanError {
-    /// The domain uses something the grounder cannot plan with (a user-facing finding).
-    Ground(GroundError),
+    /// The domain uses something the grounder cannot plan with (a user-facing finding). Boxed:
+    /// the error carries names and spans, and every planning result would otherwise carry its size.
+    Ground(Box<GroundError>),
     /// A found plan does not replay or does not validate: a bug in irs.
     Internal(InternalError),
 }
@@ -98,7 +99,7 @@ pub fn plan_member(
     options: &Options,
 ) -> Result<Planned, PlanError> {
     let start = Instant::now();
-    let task = ground::ground(ir, instance).map_err(PlanError::Ground)?;
+    let task = ground::ground(ir, instance).map_err(|failure| PlanError::Ground(Box::new(failure)))?;
     let decision = decide::decide(rules, ir, instance, strategy);
     let mut chained = chain::chain(&task, instance, &decision.psi, &decision.avoided(), options)?;
     let mut fallback = None;

@@ -563,3 +563,44 @@ fn a_pddl_domain_does_not_pick_up_bundled_rules() {
     let run = sandbox.run(&["plan", "out/domain.pddl", &format!("out/{problem}")]);
     assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
 }
+
+/// Every domain under tests/fixtures/ground/ lowers cleanly but cannot be grounded: `irsc plan`
+/// prints the grounding error as a diagnostic with the code of its `# expect:` header, the
+/// offending node's position, the enclosing action and a help line, and exits with 1; the code
+/// is one `irsc explain` documents.
+#[test]
+fn plan_reports_what_cannot_be_grounded_as_a_diagnostic() {
+    let fixtures = root().join("tests/fixtures/ground");
+    let problem = std::fs::read_to_string(fixtures.join("problem.irsp")).unwrap();
+    let mut domains: Vec<_> = std::fs::read_dir(&fixtures)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "irsd"))
+        .collect();
+    domains.sort();
+    assert!(domains.len() >= 2, "{domains:?}");
+    for path in domains {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let code = text.lines().next().and_then(|line| line.strip_prefix("# expect: ")).unwrap().trim();
+        let sandbox = Sandbox::new("plan-ground");
+        sandbox.write("d.irsd", &text);
+        sandbox.write("p.irsp", &problem);
+        let check = sandbox.run(&["check", "d.irsd", "p.irsp"]);
+        assert_eq!(check.code, 0, "{}: {}", path.display(), check.stderr);
+        let run = sandbox.run(&["plan", "d.irsd", "p.irsp"]);
+        assert_eq!(run.code, 1, "{}: {}{}", path.display(), run.stdout, run.stderr);
+        assert!(run.stderr.contains(code), "{}: {}", path.display(), run.stderr);
+        // The diagnostic points into the action (line 5 or 6 of the fixture), not at the file's start.
+        let position = run.stderr.lines().find_map(|line| line.split("[d.irsd:").nth(1)).unwrap();
+        let line: usize = position.split(':').next().unwrap().parse().unwrap();
+        assert!((5..=6).contains(&line), "{}: {}", path.display(), run.stderr);
+        assert!(run.stderr.contains("in action `"), "{}: {}", path.display(), run.stderr);
+        assert!(run.stderr.contains("help: "), "{}: {}", path.display(), run.stderr);
+        let json = sandbox.run(&["--format", "json", "plan", "d.irsd", "p.irsp"]);
+        assert_eq!(json.code, 1, "{}", json.stderr);
+        assert!(format!("{}{}", json.stdout, json.stderr).contains(&format!("\"{code}\"")), "{}", json.stderr);
+        let explain = sandbox.run(&["explain", code]);
+        assert_eq!(explain.code, 0, "{}", explain.stderr);
+        assert!(explain.stdout.starts_with(code), "{}", explain.stdout);
+    }
+}
