@@ -13,7 +13,7 @@ use irs::plan::member::PlanError;
 use irs::plan::report;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{error, finish, load_task, out, Ctx, ExitStatus, Format};
+use crate::cli::{error, findings, finish, load_task, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -81,23 +81,20 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     let member_name = task.member_name();
     let rename = |step: &Step| task.output_step(step);
     let planning = report::plan(&report::Request {
-        domain_ast: &task.domain_ast,
         domain: &task.lowered.domain,
         ir: &task.lowered.ir,
         rules: &task.lowered.rules,
         instance,
         strategy,
         options: &options,
-        domain_name: &task.domain_ast.name.name,
+        domain_name: &task.lowered.ir.name,
         problem_name: task.lowered.problems.first().map(|p| p.name.as_str()),
         member_name: &member_name,
         rename: &rename,
     })
     .map_err(|failure| match failure {
-        PlanError::Ground(failure) => {
-            error(&format!("cannot plan for `{member_name}`: {failure}"));
-            ExitStatus::Findings
-        }
+        // The domain is what cannot be grounded: a diagnostic at the action's offending node.
+        PlanError::Ground(failure) => findings(ctx, &[failure.to_diag(&task.domain_file)]),
         PlanError::Internal(failure) => {
             let code = failure.code();
             error(&format!(

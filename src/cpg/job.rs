@@ -214,7 +214,7 @@ pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobEr
     let Some(first) = tasks.first() else {
         return Err(JobError::Input("`irsc cpg` needs at least one FAMILY".into()));
     };
-    let inputs = Inputs { domain_ast: &first.domain_ast, domain: &first.lowered.domain, ir: &first.lowered.ir };
+    let inputs = Inputs { ir: &first.lowered.ir };
 
     let mut scenarios = run::scenarios(&families);
     let mut offset = 0;

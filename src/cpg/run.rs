@@ -20,19 +20,16 @@ use crate::cpg::features::features;
 use crate::cpg::row::{EffortKind, Feature, Ordered, Row, RowSettings, VERSION};
 use crate::decide::Strategy;
 use crate::lower::problem::ProblemInfo;
-use crate::lower::Domain;
 use crate::model::Instance;
 use crate::plan::chain::End;
 use crate::plan::effort::{self, EffortError};
 use crate::plan::member::{plan_member, PlanError, Planned};
 use crate::plan::search::Options;
-use crate::syntax::ast;
 
 /// The domain every scenario of a run belongs to.
 #[derive(Clone, Copy, Debug)]
 pub struct Inputs<'a> {
-    pub domain_ast: &'a ast::DomainFile,
-    pub domain: &'a Domain,
+    /// The lowered domain: planning, effort and features read it.
     pub ir: &'a crate::ir::Domain,
 }
 
@@ -129,7 +126,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
     let id = scenario.id();
     let instance = scenario.instance;
     let plan = |strategy| {
-        plan_member(inputs.domain_ast, inputs.domain, inputs.ir, &[], instance, strategy, &settings.search)
+        plan_member(inputs.ir, &[], instance, strategy, &settings.search)
             .map_err(|error| RowError::Plan { id: id.clone(), error })
     };
     let without = plan(Strategy::Never)?;
@@ -165,7 +162,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
     Ok(Row {
         id: id.clone(),
         seq: scenario.seq,
-        task: inputs.domain.name.clone(),
+        task: inputs.ir.name.clone(),
         problem: scenario.problem.to_string(),
         params: Ordered(instance.params.clone()),
         features,

@@ -24,7 +24,8 @@ use crate::lower::domain::Domain;
 use crate::lower::eval::World;
 use crate::lower::text::float_text;
 use crate::model::{
-    Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, Literal, Robot, Shape,
+    Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, Literal, NumericTable, Robot,
+    Shape,
 };
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{
@@ -224,10 +225,12 @@ impl<'a> Family<'a> {
                 bodies: Vec::new(),
                 robots: Vec::new(),
                 aliases: BTreeMap::new(),
+                values: NumericTable::default(),
             },
             body_spans: Vec::new(),
         };
         builder.build(self.problem);
+        builder.instance.values = crate::numeric::values_of(&builder.instance);
         (builder.instance, builder.diags)
     }
 }

@@ -40,7 +40,7 @@ fn committed(task: &str) -> Vec<Row> {
 /// effort, breadth-first search, seed 0, two workers), as file text.
 fn generate(task: &str) -> String {
     let loaded = bundled(task);
-    let inputs = Inputs { domain_ast: &loaded.domain_ast, domain: &loaded.lowered.domain, ir: &loaded.lowered.ir };
+    let inputs = Inputs { ir: &loaded.lowered.ir };
     let families = [&loaded.lowered.problems[0]];
     let scenarios = run::scenarios(&families);
     let settings = Settings { search: Options::default(), seed: 0 };
@@ -129,7 +129,7 @@ fn bundled_rows_are_consistent_with_their_plans() {
             let mut efforts = Vec::new();
             for (plan, with) in [(&row.plan_without, false), (&row.plan_with, true)] {
                 let steps = parse_plan(&plan.join("\n")).unwrap();
-                validate(&loaded.domain_ast, &loaded.lowered.domain, instance, &steps)
+                validate(&loaded.lowered.ir, instance, &steps)
                     .unwrap_or_else(|failure| panic!("{} (with: {with}): {failure}", row.id));
                 let names = steps.iter().any(|s| s.args.iter().any(|a| row.auxiliary.contains(a)));
                 assert_eq!(names, with, "{}: the plan with: {with} names the auxiliary objects: {names}", row.id);
