@@ -223,14 +223,14 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
         Err(JobError::Store(failure)) => return Err(store_failure(ctx, failure)),
         Err(JobError::Row { error: failure, before }) => {
             error(&failure.to_string());
-            if let RowError::NotFinite { .. } = failure {
+            if let RowError::NotFinite { .. } = *failure {
                 err("help: a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies\n");
             }
             err(&format!(
                 "note: the {before} rows before it are in `{}`; `--resume` continues from there\n",
                 job.output.display()
             ));
-            return Err(match failure {
+            return Err(match *failure {
                 RowError::Plan { error: PlanError::Internal(_), .. } => ExitStatus::Error,
                 RowError::Plan { .. } | RowError::Effort { .. } | RowError::NotFinite { .. } => ExitStatus::Findings,
             });

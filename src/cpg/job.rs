@@ -90,7 +90,7 @@ pub enum JobError {
     /// The worker threads could not be started (exit 2).
     Pool(String),
     /// A scenario has no row; the `before` rows ahead of it are in the file.
-    Row { error: RowError, before: usize },
+    Row { error: Box<RowError>, before: usize },
 }
 
 impl fmt::Display for JobError {
@@ -250,7 +250,7 @@ pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobEr
             ));
         }
         let expected = scenarios.get(index);
-        if expected.map_or(true, |s| s.id() != kept.id || s.seq != kept.seq) {
+        if expected.is_none_or(|s| s.id() != kept.id || s.seq != kept.seq) {
             let wanted =
                 expected.map_or_else(|| "no further row".to_string(), |s| format!("row `{}` ({})", s.id(), s.seq));
             return Err(usage(
@@ -292,7 +292,9 @@ pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobEr
         Ok(()) => Ok(summary),
         Err(GenerateError::Sink(failure)) => Err(JobError::Store(failure)),
         Err(GenerateError::Pool(message)) => Err(JobError::Pool(message)),
-        Err(GenerateError::Row(error)) => Err(JobError::Row { error, before: appender.kept.len() + summary.rows }),
+        Err(GenerateError::Row(error)) => {
+            Err(JobError::Row { error: Box::new(error), before: appender.kept.len() + summary.rows })
+        }
     }
 }
 

@@ -148,7 +148,7 @@ impl<'a> World<'a> {
                 let Some(facts) = facts else { return Ok(false) };
                 let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| slot_value(t, env)).collect();
                 facts.iter().any(|args| {
-                    args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.map_or(true, |p| p == a))
+                    args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.is_none_or(|p| p == a))
                 })
             }
             ir::Cond::Equal { left, right, negated, .. } => {

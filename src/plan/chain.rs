@@ -173,7 +173,7 @@ fn sub_task(
     let actions = task
         .actions
         .iter()
-        .filter(|a| goal.actions.as_ref().map_or(true, |names| names.contains(&a.name)))
+        .filter(|a| goal.actions.as_ref().is_none_or(|names| names.contains(&a.name)))
         .filter(|a| !a.objects.iter().any(|object| avoid.contains(object)))
         .cloned()
         .collect();

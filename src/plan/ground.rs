@@ -862,7 +862,7 @@ impl<'a> Grounder<'a> {
                     _ => None,
                 }
             });
-            let checks = here.into_iter().filter(|i| generator.map_or(true, |(g, _)| g != *i)).collect();
+            let checks = here.into_iter().filter(|i| generator.is_none_or(|(g, _)| g != *i)).collect();
             let eqs = equals.iter().filter(|(l, r, _)| last(&[*l, *r]) == Some(pos)).copied().collect();
             Plan { generator, checks, eqs }
         };

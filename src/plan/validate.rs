@@ -245,7 +245,7 @@ impl Pattern {
     fn matches(&self, fact: &GroundAtom) -> bool {
         fact.pred == self.pred
             && fact.args.len() == self.args.len()
-            && fact.args.iter().zip(&self.args).all(|(have, want)| want.as_ref().map_or(true, |want| want == have))
+            && fact.args.iter().zip(&self.args).all(|(have, want)| want.as_ref().is_none_or(|want| want == have))
     }
 }
 

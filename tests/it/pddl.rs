@@ -515,7 +515,7 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
                     }
                 } else {
                     gbfs_solved += 1;
-                    assert!(best.map_or(true, |b| cost >= *b), "{name}/{file_name}: cheaper than optimal");
+                    assert!(best.is_none_or(|b| cost >= *b), "{name}/{file_name}: cheaper than optimal");
                 }
             }
         }

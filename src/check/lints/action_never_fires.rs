@@ -222,7 +222,7 @@ impl<'r, 'w> Reach<'r, 'w> {
                 let Some(facts) = self.by_pred.get(self.domain.pred_name(atom.pred)) else { return false };
                 let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| value(t, env)).collect();
                 facts.iter().any(|args| {
-                    args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.map_or(true, |p| p == a))
+                    args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.is_none_or(|p| p == a))
                 })
             }
             Cond::Equal { left, right, negated, .. } => equal(left, right, env) != *negated,
@@ -236,7 +236,7 @@ impl<'r, 'w> Reach<'r, 'w> {
             Cond::Quant { quant: Quantifier::Exists, vars, first_slot, filter, body, .. } => {
                 let mut found = false;
                 self.each_env(vars, *first_slot, env, &mut |reach, env| {
-                    let passes = filter.as_ref().map_or(true, |f| reach.holds(f, env, depth + 1));
+                    let passes = filter.as_ref().is_none_or(|f| reach.holds(f, env, depth + 1));
                     found = passes && reach.holds(body, env, depth + 1);
                     !found
                 });
@@ -264,7 +264,7 @@ impl<'r, 'w> Reach<'r, 'w> {
                 Effect::Delete(_) => {}
                 Effect::Forall { vars, first_slot, filter, body, .. } => {
                     self.each_env(vars, *first_slot, env, &mut |reach, env| {
-                        if filter.as_ref().map_or(true, |f| reach.holds(f, env, depth + 1)) {
+                        if filter.as_ref().is_none_or(|f| reach.holds(f, env, depth + 1)) {
                             reach.adds(body, env, out, depth + 1);
                         }
                         true

@@ -171,7 +171,7 @@ trait WeakerThan {
 
 impl WeakerThan for Option<usize> {
     fn is_none_or_weaker(&self, rules: &[RuleFacts<'_>], candidate: usize) -> bool {
-        self.map_or(true, |current| stronger(rules, candidate, current))
+        self.is_none_or(|current| stronger(rules, candidate, current))
     }
 }
 
