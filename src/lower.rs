@@ -25,6 +25,7 @@ pub mod roles;
 pub mod rules;
 pub mod text;
 pub mod to_ir;
+pub mod vocab;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
@@ -33,9 +34,9 @@ use crate::diag::Diag;
 use crate::source::SourceFile;
 use crate::syntax::ast;
 
-pub use domain::Domain;
 pub use family::{Family, Member};
 pub use problem::ProblemInfo;
+pub use vocab::Domain;
 
 /// One domain with the problems and rule files naming it: the unit that is lowered and checked.
 #[derive(Debug, Default)]

@@ -11,8 +11,8 @@
 use crate::ir;
 use crate::ir::types::ROOT_TYPE;
 use crate::kg::{KnowledgeGraph, NodeId, NodeKind, Relation, Verdict};
-use crate::lower::domain::Domain;
 use crate::lower::problem::ProblemInfo;
+use crate::lower::vocab::Domain;
 use crate::lower::{Lowered, Unit};
 use crate::model::Instance;
 use crate::syntax::ast::{self, Cond, Fact, NumExpr, ProblemFile, ProblemItem, Term};

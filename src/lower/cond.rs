@@ -7,8 +7,8 @@ use std::sync::Arc;
 use crate::diag::{did_you_mean, Code, Diag};
 use crate::fmt::{atom_text, cond_text, term_text};
 use crate::lower::codes;
-use crate::lower::domain::Domain;
 use crate::lower::text::conjuncts;
+use crate::lower::vocab::Domain;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{Atom, Cond, Effect, NumExpr, Qualifier, Term, TypedVar};
 

@@ -5,40 +5,13 @@ use std::sync::Arc;
 
 use crate::diag::{did_you_mean, Diag};
 use crate::ir::types::{TypeTable, ROOT_TYPE};
+use crate::ir::MotionKind;
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
 use crate::lower::roles;
+use crate::lower::vocab::Domain;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{ActionDecl, AuxiliaryDecl, DomainFile, DomainItem, Ident, Term, TypedVar};
-
-/// The motion constraints the motion planner implements, with their arities.
-pub const MOTION_CONSTRAINTS: &[(&str, usize)] =
-    &[("grasp", 2), ("release", 2), ("rest-on", 2), ("reach", 2), ("pour", 2), ("hand-over", 3)];
-
-/// The resolved vocabulary of a domain: what problems and rules are checked against.
-#[derive(Clone, Debug, Default)]
-pub struct Domain {
-    pub name: String,
-    /// False when the unit has no domain file: then names cannot be checked at all.
-    pub declared: bool,
-    pub types: TypeTable,
-    /// Constant name → type.
-    pub constants: BTreeMap<String, String>,
-    /// Predicate name → parameters `(name, type)`.
-    pub predicates: BTreeMap<String, Vec<(String, String)>>,
-    /// Action name → parameters `(name, type)`.
-    pub actions: BTreeMap<String, Vec<(String, String)>>,
-    /// Auxiliary name → the type of its variable.
-    pub auxiliaries: BTreeMap<String, String>,
-}
-
-impl Domain {
-    /// The constants and objects-to-be: every type's declared constants, by type (subtypes
-    /// included), sorted.
-    pub fn constants_of(&self, ty: &str) -> Vec<&str> {
-        self.constants.iter().filter(|(_, t)| self.types.is_subtype(t, ty)).map(|(n, _)| n.as_str()).collect()
-    }
-}
 
 /// Lowers a domain file into its vocabulary, reporting every resolution error.
 pub fn lower_domain(file: &Arc<SourceFile>, ast: &DomainFile, diags: &mut Vec<Diag>) -> Domain {
@@ -267,8 +240,8 @@ fn lower_action(file: &Arc<SourceFile>, domain: &Domain, decl: &ActionDecl, diag
     }
     resolver.effects(&decl.effects);
     for motion in &decl.motion {
-        let Some((_, arity)) = MOTION_CONSTRAINTS.iter().find(|(name, _)| *name == motion.kind.name) else {
-            let help = did_you_mean(&motion.kind.name, MOTION_CONSTRAINTS.iter().map(|(n, _)| *n))
+        let Some(arity) = MotionKind::from_name(&motion.kind.name).map(MotionKind::arity) else {
+            let help = did_you_mean(&motion.kind.name, MotionKind::ALL.iter().map(|k| k.as_str()))
                 .map(|n| format!("did you mean `{n}`?"))
                 .unwrap_or_else(|| {
                     "the motion constraints are `grasp`, `release`, `rest-on`, `reach`, `pour` and `hand-over`"
@@ -283,7 +256,7 @@ fn lower_action(file: &Arc<SourceFile>, domain: &Domain, decl: &ActionDecl, diag
             );
             continue;
         };
-        if motion.args.len() != *arity {
+        if motion.args.len() != arity {
             resolver.report(
                 &codes::ARITY_MISMATCH,
                 motion.span,

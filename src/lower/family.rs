@@ -20,9 +20,9 @@ use crate::diag::{did_you_mean, Code, Diag};
 use crate::ir::enumerate::{each_combination, Enumerated};
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
-use crate::lower::domain::Domain;
 use crate::lower::eval::World;
 use crate::lower::text::float_text;
+use crate::lower::vocab::Domain;
 use crate::model::{
     Base, BaseKind, Body, GoalLiteral, Gripper, GroundAtom, Instance, Joint, JointKind, Literal, NumericTable, Robot,
     Shape,

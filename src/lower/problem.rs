@@ -13,8 +13,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 
 use crate::diag::Diag;
-use crate::lower::domain::Domain;
 use crate::lower::family::{Family, Member, ParamSpace};
+use crate::lower::vocab::Domain;
 use crate::model::Instance;
 use crate::source::SourceFile;
 use crate::syntax::ast::ProblemFile;

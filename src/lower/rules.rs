@@ -6,7 +6,7 @@ use std::sync::Arc;
 use crate::diag::{did_you_mean, Diag};
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
-use crate::lower::domain::Domain;
+use crate::lower::vocab::Domain;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::RuleFile;
 

@@ -10,8 +10,8 @@ use std::sync::Arc;
 use crate::fmt::cond_text;
 use crate::ir::types::ROOT_TYPE;
 use crate::ir::{self, ActionId, Param};
-use crate::lower::domain::Domain as Vocabulary;
 use crate::lower::roles;
+use crate::lower::vocab::Domain as Vocabulary;
 use crate::source::SourceFile;
 use crate::syntax::ast::{self, DomainItem, Quantifier};
 
