@@ -20,11 +20,14 @@ pub mod cond;
 pub mod domain;
 pub mod eval;
 pub mod family;
+pub mod instance;
 pub mod problem;
 pub mod roles;
 pub mod rules;
+pub mod scene;
 pub mod text;
 pub mod to_ir;
+pub mod value;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;

@@ -196,6 +196,25 @@ fn group_items(text: &str, at: usize) -> Vec<(usize, String)> {
     items
 }
 
+/// Every path starting with `root` (`crate::`) in `code` that is not the tail of a longer path:
+/// `push(name, at, path)` with the identifier after `root`, or once per item of a `{...}` group.
+fn each_path(code: &str, root: &str, push: &mut impl FnMut(&str, usize, String)) {
+    let bytes = code.as_bytes();
+    for (at, _) in code.match_indices(root) {
+        if at > 0 && (bytes[at - 1].is_ascii_alphanumeric() || bytes[at - 1] == b'_' || bytes[at - 1] == b':') {
+            continue;
+        }
+        let after = at + root.len();
+        if code[after..].starts_with('{') {
+            for (item_at, name) in group_items(code, after + 1) {
+                push(&name, item_at, format!("{root}{{{}}}", path_text(code, item_at)));
+            }
+        } else {
+            push(ident_at(code, after), after, path_text(code, at));
+        }
+    }
+}
+
 /// The edges one file's text gives: `rel` is its path under `src/`.
 fn file_edges(rel: &str, text: &str) -> Vec<Edge> {
     let Some((from, depth, binary)) = module_of(rel) else { return Vec::new() };
@@ -213,19 +232,7 @@ fn file_edges(rel: &str, text: &str) -> Vec<Edge> {
     // `crate::` is the binary, which is `cli` as a whole).
     let roots: &[&str] = if binary { &["irs::"] } else { &["crate::"] };
     for root in roots {
-        for (at, _) in code.match_indices(root) {
-            if at > 0 && (is_ident(bytes[at - 1]) || bytes[at - 1] == b':') {
-                continue;
-            }
-            let after = at + root.len();
-            if code[after..].starts_with('{') {
-                for (item_at, name) in group_items(&code, after + 1) {
-                    push(&name, item_at, format!("{root}{{{}}}", path_text(&code, item_at)));
-                }
-            } else {
-                push(ident_at(&code, after), after, path_text(&code, at));
-            }
-        }
+        each_path(&code, root, &mut push);
     }
     // `super::` chains: one that climbs as many levels as the file (plus its inline modules)
     // is deep reaches the crate root, and the identifier after it is a top-level module.
@@ -515,4 +522,79 @@ mod tests {
 fn the_layer_list_is_read_line_by_line() {
     let doc = "# A\n\n## Layers\n\nBottom to top:\n\n1. `source` — spans\n2. `model`, `diag` — shared types, `not_a_module` in prose\n\n## Next\n\n3. `x`\n";
     assert_eq!(doc_layers(doc), [vec!["source".to_string()], vec!["model".to_string(), "diag".to_string()]]);
+}
+
+/// The edges among the submodules of top-level module `module` (`lower` → `lower/family.rs` is
+/// `family`): every `crate::MODULE::X` path (each item of a group) and every single `super::X`
+/// in a file directly under `src/MODULE/`, where `X` is one of its submodules. A name the parent
+/// re-exports (`crate::lower::Domain`) is no edge: it is an item of the parent, not a sibling.
+fn submodule_edges(src: &Path, module: &str) -> Vec<Edge> {
+    let folder = src.join(module);
+    let rel = |path: &Path| path.strip_prefix(&folder).unwrap().to_string_lossy().replace('\\', "/");
+    let files = crate::common::rust_files(std::slice::from_ref(&folder));
+    let submodule = |rel: &str| rel.split('/').next().unwrap_or_default().trim_end_matches(".rs").to_string();
+    let names: BTreeSet<String> = files.iter().map(|path| submodule(&rel(path))).collect();
+    let mut edges = Vec::new();
+    for path in &files {
+        let file = rel(path);
+        let from = submodule(&file);
+        let code = blank_literals(&std::fs::read_to_string(path).unwrap());
+        let line_of = |at: usize| code[..at].matches('\n').count() + 1;
+        let mut push = |to: &str, at: usize, path: String| {
+            if to != from && names.contains(to) {
+                edges.push(Edge {
+                    from: from.clone(),
+                    to: to.to_string(),
+                    at: format!("src/{module}/{file}:{}", line_of(at)),
+                    path,
+                });
+            }
+        };
+        each_path(&code, &format!("crate::{module}::"), &mut push);
+        // `super::X` from a file directly under the folder names a sibling; deeper files and
+        // longer chains are covered by the `crate::` paths the crate's style prefers.
+        if !file.contains('/') {
+            for (at, _) in code.match_indices("super::") {
+                let starts_word = at == 0 || !code.as_bytes()[at - 1].is_ascii_alphanumeric();
+                if starts_word && !code[at + "super::".len()..].starts_with("super::") {
+                    push(ident_at(&code, at + "super::".len()), at, path_text(&code, at));
+                }
+            }
+        }
+    }
+    edges.sort();
+    edges.dedup();
+    edges
+}
+
+#[test]
+fn lower_submodules_form_no_cycle_but_the_known_one() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let edges = submodule_edges(&src, "lower");
+    // The extraction must see the split of families, instances, scenes and values.
+    for (from, to) in [("family", "value"), ("family", "instance"), ("instance", "scene"), ("scene", "value")] {
+        assert!(edges.iter().any(|e| e.from == from && e.to == to), "no `{from}` → `{to}` edge found in {edges:#?}");
+    }
+    // `lower::cond` ↔ `lower::domain` is the one cycle docs/dev/architecture.md admits (the
+    // resolver and the domain's vocabulary use each other); any other is a regression.
+    let found = cycles(&edges);
+    let unexpected: Vec<&String> = found.iter().filter(|c| !c.starts_with("cycle among `cond`, `domain`:")).collect();
+    assert!(unexpected.is_empty(), "cycles among `lower`'s submodules:\n{unexpected:#?}");
+}
+
+#[test]
+fn submodule_edges_are_read_and_a_cycle_among_them_is_reported() {
+    let dir = std::env::temp_dir().join(format!("irs-layers-sub-{}", std::process::id()));
+    let folder = dir.join("m");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join("a.rs"), "//! a\nuse crate::m::{b, Item};\n// crate::m::c in a comment\n").unwrap();
+    std::fs::write(folder.join("b.rs"), "//! b\nuse super::c::f;\n").unwrap();
+    std::fs::write(folder.join("c.rs"), "//! c\nfn g() { crate::m::a::h(); let _ = \"crate::m::b\"; }\n").unwrap();
+    let edges = submodule_edges(&dir, "m");
+    std::fs::remove_dir_all(&dir).unwrap();
+    let pairs: Vec<(&str, &str)> = edges.iter().map(|e| (e.from.as_str(), e.to.as_str())).collect();
+    assert_eq!(pairs, [("a", "b"), ("b", "c"), ("c", "a")]);
+    let found = cycles(&edges);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(found[0].starts_with("cycle among `a`, `b`, `c`:"), "{}", found[0]);
 }
