@@ -28,11 +28,11 @@ fn main() {
     };
     let unit = Unit { domain: Some((dfile, dast.clone())), problems: vec![(pfile, past)], rules: vec![] };
     let lowered = lower_unit(&unit);
-    let Some(instance) = lowered.problems.first().and_then(|p| p.instances.first()) else {
+    let Some((instance, _)) = lowered.problems.first().and_then(|p| p.build(0)) else {
         println!("lower-error");
         return;
     };
-    let task = match ground(&lowered.ir, instance) {
+    let task = match ground(&lowered.ir, &instance) {
         Ok(task) => task,
         Err(e) => {
             println!("ground-error\t{e}");

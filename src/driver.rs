@@ -92,8 +92,10 @@ pub struct UnitReport {
     pub files: Vec<String>,
     /// The unit's graph, without members ([`crate::kg::build::member`] adds one).
     pub kg: KnowledgeGraph,
-    /// The unit's problems with their instantiated members.
+    /// The unit's problems, with the members the check built.
     pub problems: Vec<crate::lower::ProblemInfo>,
+    /// How much of each family the check covered (see [`crate::check::MEMBER_LIMIT`]).
+    pub families: Vec<crate::check::FamilyCheck>,
 }
 
 impl Report {
@@ -105,6 +107,22 @@ impl Report {
     /// The number of warning diagnostics.
     pub fn warnings(&self) -> usize {
         self.diags.len() - self.errors()
+    }
+
+    /// One note per family larger than [`crate::check::MEMBER_LIMIT`], saying how many of its
+    /// members were checked: ``note: checked the first 10000 of the 1000000 members of problem `big` ``.
+    pub fn notes(&self) -> Vec<String> {
+        self.units
+            .iter()
+            .flat_map(|unit| &unit.families)
+            .filter(|family| family.is_partial())
+            .map(|family| {
+                format!(
+                    "note: checked the first {} of the {} members of problem `{}`",
+                    family.checked, family.members, family.problem
+                )
+            })
+            .collect()
     }
 
     /// The final line of `irsc check`, e.g. `checked 9 files: 0 errors, 0 warnings`.
@@ -155,15 +173,13 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         files.extend(unit.domain.iter().map(|(file, _)| file.path.clone()));
         files.extend(unit.problems.iter().map(|(file, _)| file.path.clone()));
         files.extend(unit.rules.iter().map(|(file, _)| file.path.clone()));
-        let lowered = crate::lower::lower_unit(&unit);
-        let kg = crate::kg::build::unit(&unit, &lowered);
-        let unit_diags = crate::check::check_lowered(&unit, &lowered, &kg);
+        let crate::check::Checked { lowered, kg, diags: unit_diags, families } = crate::check::check(&unit);
         // Files read as context were not asked about: their errors matter (the check of the
         // asked-for files depends on them), their warnings would only be noise.
         diags.extend(
             unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)),
         );
-        units.push(UnitReport { domain: name, files, kg, problems: lowered.problems });
+        units.push(UnitReport { domain: name, files, kg, problems: lowered.problems, families });
     }
     crate::diag::sort_and_dedup(&mut diags);
     Ok(Report { files: paths, diags, units })

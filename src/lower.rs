@@ -2,8 +2,8 @@
 //!
 //! A [`Unit`] is one domain with the problems and rule files that name it. Lowering resolves the
 //! domain's vocabulary ([`domain::Domain`]) and its IR, lowers every problem to a lazy family
-//! whose members are built on demand ([`problem`]; a bounded sample is instantiated and checked),
-//! and checks the rules against both. It never stops at the first error: every item is
+//! whose members are built on demand ([`problem`]; lowering builds none), and checks the rules
+//! against the domain and, when a caller built members ([`lower_unit_with`]), their objects. It never stops at the first error: every item is
 //! checked and every problem reported, once. The knowledge graph is built from the unit and its
 //! [`Lowered`] result by `kg`, a layer above this one.
 //!
@@ -55,7 +55,7 @@ pub struct Lowered {
     pub diags: Vec<Diag>,
     /// The domain's resolved vocabulary (empty, with `declared == false`, without a domain).
     pub domain: Domain,
-    /// The unit's problems in order: lazy families with their checked samples.
+    /// The unit's problems in order: lazy families, with the members the caller built.
     pub problems: Vec<ProblemInfo>,
     /// The domain in the IR: actions, auxiliaries and predicates with resolved names (empty
     /// without a domain file).
@@ -64,8 +64,17 @@ pub struct Lowered {
     pub rules: Vec<crate::ir::RuleSet>,
 }
 
-/// Resolves names and types.
+/// Resolves names and types, building no member: rule files may name any object (they are
+/// checked against the objects of members by [`lower_unit_with`], which `irsc check` uses).
 pub fn lower_unit(unit: &Unit) -> Lowered {
+    lower_unit_with(unit, |_| false)
+}
+
+/// Resolves names and types like [`lower_unit`]; `build` is handed the lazy families before the
+/// rule files are resolved and may build members ([`ProblemInfo::build_first`]). When it returns
+/// true, the rule files are checked against the objects of every member it built (with the
+/// types each has); a name no built member has is then unknown.
+pub fn lower_unit_with(unit: &Unit, build: impl FnOnce(&mut [ProblemInfo]) -> bool) -> Lowered {
     let mut diags = Vec::new();
     let domain = match &unit.domain {
         Some((file, ast)) => domain::lower_domain(file, ast, &mut diags),
@@ -78,12 +87,12 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
     };
     // Families build members on demand, so each problem keeps the domain (one shared copy).
     let (shared, shared_ir) = (Arc::new(domain.clone()), Arc::new(ir.clone()));
-    let problems: Vec<ProblemInfo> = unit
+    let mut problems: Vec<ProblemInfo> = unit
         .problems
         .iter()
         .map(|(file, ast)| problem::lower_problem(file, ast, &shared, &shared_ir, &mut diags))
         .collect();
-    let objects = problem_objects(&problems);
+    let objects = build(&mut problems).then(|| problem_objects(&problems));
     let mut seen = rules::SeenRules::new();
     for (file, ast) in &unit.rules {
         rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
@@ -93,18 +102,15 @@ pub fn lower_unit(unit: &Unit) -> Lowered {
     Lowered { diags, domain, problems, ir, rules }
 }
 
-/// Every object of every checked member with the types it has, or `None` without problems.
-fn problem_objects(problems: &[ProblemInfo]) -> Option<BTreeMap<String, BTreeSet<String>>> {
-    if problems.is_empty() {
-        return None;
-    }
+/// Every object of every built member with the types it has.
+fn problem_objects(problems: &[ProblemInfo]) -> BTreeMap<String, BTreeSet<String>> {
     let mut objects: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    for instance in problems.iter().flat_map(|p| p.instances.iter()) {
+    for instance in problems.iter().flat_map(|p| p.built.values()) {
         for (name, ty) in &instance.objects {
             if !objects.get(name).is_some_and(|types| types.contains(ty)) {
                 objects.entry(name.clone()).or_default().insert(ty.clone());
             }
         }
     }
-    Some(objects)
+    objects
 }

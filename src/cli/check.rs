@@ -45,6 +45,10 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             for unit in &report.units {
                 summary.push_str(&unit_line(unit));
             }
+            for note in report.notes() {
+                summary.push_str(&note);
+                summary.push('\n');
+            }
             summary.push_str(&report.summary_line());
             summary.push('\n');
             out(&summary)?;

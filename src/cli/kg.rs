@@ -91,7 +91,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             .map(|unit| Shown {
                 unit,
                 member: None,
-                graph: build::with_members(&unit.kg, build::default_members(&unit.problems)),
+                graph: build::with_members(&unit.kg, &build::default_members(&unit.problems)),
             })
             .collect(),
         Some(scenario) => vec![scenario_graph(ctx, &report.units, scenario)?],
@@ -142,7 +142,7 @@ fn scenario_graph<'a>(ctx: &Ctx, units: &'a [UnitReport], scenario: &str) -> Res
             error(&format!("problem `{}` has no members", problem.name));
             ExitStatus::Error
         })?;
-    // A member beyond the checked sample is built here, with its own errors.
+    // The member is built here (unless the check built it), with its own errors.
     let instance = match instance {
         Ok(instance) => instance,
         Err(diags) => {

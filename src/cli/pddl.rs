@@ -125,7 +125,7 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
 
 /// The members to export: the first that matches `--scenario`, or every match with
 /// `--all-members`. No problem file: none.
-/// A member beyond lowering's checked sample is built here; one with errors stops the export.
+/// Each member is built here (lowering builds none); one with errors stops the export.
 fn select<'l>(
     ctx: &Ctx,
     lowered: &'l lower::Lowered,

@@ -19,6 +19,7 @@ use serde::Serialize;
 use crate::cpg::row::Row;
 use crate::cpg::run::{self, GenerateError, Inputs, RowError, Settings};
 use crate::cpg::store::{Appender, Existing, StoreError};
+use crate::diag::Diag;
 use crate::driver::task::{self, Failure, Request};
 use crate::plan::chain::End;
 
@@ -159,9 +160,8 @@ impl Summary {
 }
 
 /// The most members one family of a dataset job may have: `irsc cpg` refuses a larger family
-/// (a stated error, never a truncated dataset). The job plans the members lowering has built and
-/// checked, so the limit is lowering's checked sample, which then holds every member.
-pub const MAX_MEMBERS: usize = crate::lower::problem::CHECK_SAMPLE;
+/// (a stated error, never a truncated dataset), since it builds every member before it plans.
+pub const MAX_MEMBERS: usize = 10_000;
 
 /// Runs the job: every selected scenario without a row in the output gets one, appended in
 /// enumeration order. The summary describes the whole file, rows kept by `--resume` included.
@@ -176,6 +176,18 @@ pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobEr
             no_rules: true,
         };
         tasks.push(task::load_task(&request).map_err(JobError::Load)?);
+    }
+    // Lowering builds no member; the job needs all of them, and an error in any is the job's.
+    for task in &mut tasks {
+        let Some(problem) = task.lowered.problems.first_mut() else { continue };
+        if problem.members > MAX_MEMBERS {
+            continue;
+        }
+        let mut errors: Vec<Diag> = problem.build_first(MAX_MEMBERS).into_iter().filter(Diag::is_error).collect();
+        if !errors.is_empty() {
+            crate::diag::sort_and_dedup(&mut errors);
+            return Err(JobError::Load(Failure::Findings(errors)));
+        }
     }
     let mut names: BTreeMap<&str, &Path> = BTreeMap::new();
     let mut families = Vec::new();
@@ -221,7 +233,7 @@ pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobEr
     let mut keep = Vec::new();
     for (family, wanted) in families.iter().zip(&selected) {
         keep.extend(wanted.iter().map(|i| offset + i));
-        offset += family.instances.len();
+        offset += family.members;
     }
     scenarios.retain(|s| usize::try_from(s.seq).is_ok_and(|seq| keep.binary_search(&seq).is_ok()));
     if let Some(shard) = job.shard {

@@ -85,7 +85,7 @@ impl Settings {
 pub fn scenarios<'a>(families: &[&'a ProblemInfo]) -> Vec<Scenario<'a>> {
     let mut out = Vec::new();
     for family in families {
-        for instance in &family.instances {
+        for instance in family.built.values() {
             out.push(Scenario { seq: out.len() as u64, problem: &family.name, instance });
         }
     }

@@ -43,8 +43,8 @@ pub struct Task {
     pub domain_ast: ast::DomainFile,
     pub rules: Vec<(Arc<SourceFile>, ast::RuleFile)>,
     pub lowered: Lowered,
-    /// Index of the chosen member in its family (`lowered.problems[0]`); built if it is beyond the
-    /// checked sample.
+    /// Index of the chosen member in its family (`lowered.problems[0]`), built when it was picked
+    /// (lowering builds none).
     pub member: usize,
     /// The display path of the problem file.
     pub problem_path: String,
@@ -227,8 +227,8 @@ fn bundled_rules(domain: &Path, name: &str) -> Option<PathBuf> {
     folder.ancestors().map(|ancestor| ancestor.join("rules").join(format!("{name}.irs"))).find(|c| c.is_file())
 }
 
-/// The member `--scenario` names (the first that matches), built if it is beyond the checked
-/// sample; its errors, if it has any, are the task's findings.
+/// The member `--scenario` names (the first that matches), built here (lowering builds none);
+/// its errors, if it has any, are the task's findings.
 fn pick_member(lowered: &mut Lowered, scenario: Option<&str>) -> Result<usize, Failure> {
     let Some(problem) = lowered.problems.first_mut() else {
         return Err(Failure::Usage("no problem to plan".into()));

@@ -148,9 +148,10 @@ pub fn with_members<'a>(unit: &KnowledgeGraph, members: impl IntoIterator<Item =
     kg
 }
 
-/// The default (first) member of every problem, in the problems' order.
-pub fn default_members(problems: &[ProblemInfo]) -> impl Iterator<Item = &Instance> {
-    problems.iter().filter_map(|problem| problem.instances.first())
+/// The default (first) member of every problem, in the problems' order, built on demand (with
+/// or without errors: the graph shows what resolved).
+pub fn default_members(problems: &[ProblemInfo]) -> Vec<Instance> {
+    problems.iter().filter_map(|problem| problem.build(0).map(|(instance, _)| instance)).collect()
 }
 
 fn add_member(kg: &mut KnowledgeGraph, instance: &Instance) {

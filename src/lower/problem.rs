@@ -1,12 +1,11 @@
-//! Lowering problem files into lazy families: the parameters are evaluated once, members are
-//! built on demand, and lowering checks a bounded sample of them, reporting each distinct error
-//! once.
+//! Lowering problem files into lazy families: the parameters are evaluated once and members
+//! are built on demand, each with its own errors.
 //!
 //! A family may have any number of members (a product of parameter ranges grows fast); nothing
-//! here enumerates all of them. Lowering instantiates and checks the first [`CHECK_SAMPLE`]
-//! members (every member of a family no larger than that); any other member is built when a
-//! command asks for it ([`ProblemInfo::build`], [`ProblemInfo::materialize`]), with its own
-//! errors. A command that must enumerate a whole family states its own limit.
+//! here enumerates them, and lowering builds none. A command that needs members builds them
+//! ([`ProblemInfo::build`], [`ProblemInfo::materialize`], [`ProblemInfo::build_first`]); one that
+//! must enumerate a whole family states its own limit (`irsc check` checks the first
+//! `check::MEMBER_LIMIT` members, `irsc cpg` refuses a family larger than `cpg::job::MAX_MEMBERS`).
 
 use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet};
@@ -19,31 +18,25 @@ use crate::model::Instance;
 use crate::source::SourceFile;
 use crate::syntax::ast::ProblemFile;
 
-/// How many members of each family lowering instantiates and checks (and the lints see): the
-/// first ones, in family order. The bundled families have at most a few hundred members.
-pub const CHECK_SAMPLE: usize = 10_000;
-
-/// A lowered problem file: a lazy family with its checked sample.
+/// A lowered problem file: a lazy family, with the members a command built.
 #[derive(Clone, Debug)]
 pub struct ProblemInfo {
     pub name: String,
     pub file: Arc<SourceFile>,
-    /// The number of members of the family (any size; may exceed `instances.len()`).
+    /// The number of members of the family (any size).
     pub members: usize,
-    /// The first [`CHECK_SAMPLE`] members, instantiated and checked, in order; the first is the
-    /// default member. A family of at most [`CHECK_SAMPLE`] members has all of them here.
-    pub instances: Vec<Instance>,
     /// The parameters, evaluated once: members are decoded from their index.
     pub params: Vec<ParamSpace>,
-    /// Members beyond the sample that a command built ([`ProblemInfo::materialize`]), by index.
+    /// The members a command built and kept ([`ProblemInfo::materialize`],
+    /// [`ProblemInfo::build_first`]), by index; empty after lowering.
     pub built: BTreeMap<usize, Instance>,
     ast: ProblemFile,
     domain: Arc<Domain>,
     ir: Arc<crate::ir::Domain>,
 }
 
-/// Lowers a problem file: evaluates its parameters and instantiates the sample, reporting each
-/// error once (by span and code).
+/// Lowers a problem file: evaluates its parameters (their errors go to `diags`) and builds no
+/// member.
 pub fn lower_problem(
     file: &Arc<SourceFile>,
     ast: &ProblemFile,
@@ -53,22 +46,10 @@ pub fn lower_problem(
 ) -> ProblemInfo {
     let family = Family::new(file, ast);
     diags.extend(family.diags.iter().cloned());
-    let mut seen: BTreeSet<(usize, usize, &'static str)> = BTreeSet::new();
-    let mut instances = Vec::new();
-    for member in family.members().take(CHECK_SAMPLE) {
-        let (instance, member_diags) = family.instantiate(domain, ir, &member);
-        for diag in member_diags {
-            if seen.insert((diag.primary.span.start, diag.primary.span.end, diag.code.code)) {
-                diags.push(diag);
-            }
-        }
-        instances.push(instance);
-    }
     ProblemInfo {
         name: ast.name.name.clone(),
         file: Arc::clone(file),
         members: family.len(),
-        instances,
         params: family.params.clone(),
         built: BTreeMap::new(),
         ast: ast.clone(),
@@ -87,8 +68,7 @@ impl ProblemInfo {
         self.family().member(index)
     }
 
-    /// Instantiates any member, with the errors of that member (the sample's were reported by
-    /// lowering, a later member's only here).
+    /// Instantiates any member, with the errors of that member.
     pub fn build(&self, index: usize) -> Option<(Instance, Vec<Diag>)> {
         let family = self.family();
         let member = family.member(index)?;
@@ -97,9 +77,9 @@ impl ProblemInfo {
         Some((instance, diags))
     }
 
-    /// The member with this index if it is built: in the sample, or materialized.
+    /// The member with this index if a command built and kept it.
     pub fn instance(&self, index: usize) -> Option<&Instance> {
-        self.instances.get(index).or_else(|| self.built.get(&index))
+        self.built.get(&index)
     }
 
     /// The member with this index, borrowed when it is built, else built now: `Err` with the
@@ -112,8 +92,8 @@ impl ProblemInfo {
         Some(if diags.iter().any(Diag::is_error) { Err(diags) } else { Ok(Cow::Owned(instance)) })
     }
 
-    /// Makes [`ProblemInfo::instance`] answer for this member, building it if it is beyond the
-    /// sample. A member with errors is not kept: its errors are returned. `Ok(false)`: no such
+    /// Makes [`ProblemInfo::instance`] answer for this member, building it if it is not built
+    /// yet. A member with errors is not kept: its errors are returned. `Ok(false)`: no such
     /// member.
     pub fn materialize(&mut self, index: usize) -> Result<bool, Vec<Diag>> {
         if self.instance(index).is_some() {
@@ -125,5 +105,26 @@ impl ProblemInfo {
         }
         self.built.insert(index, instance);
         Ok(true)
+    }
+
+    /// Builds and keeps the first `limit` members (every member of a family no larger), in
+    /// order, each kept with or without errors, so a check sees what did resolve. Returns their
+    /// errors and warnings, each distinct one (by span and code) once, in the order found.
+    pub fn build_first(&mut self, limit: usize) -> Vec<Diag> {
+        let family = self.family();
+        let mut seen: BTreeSet<(usize, usize, &'static str)> = BTreeSet::new();
+        let mut diags = Vec::new();
+        let mut built = Vec::new();
+        for member in family.members().take(limit) {
+            let (instance, member_diags) = family.instantiate(&self.domain, &self.ir, &member);
+            for diag in member_diags {
+                if seen.insert((diag.primary.span.start, diag.primary.span.end, diag.code.code)) {
+                    diags.push(diag);
+                }
+            }
+            built.push((member.index, instance));
+        }
+        self.built.extend(built);
+        diags
     }
 }

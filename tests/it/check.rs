@@ -10,6 +10,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use crate::common::Built;
 use irs::diag::Diag;
 use irs::lower::Unit;
 use irs::source::{FileKind, SourceFile};
@@ -133,7 +134,7 @@ fn kg_dump_of_a_small_unit() {
     let lowered = irs::lower::lower_unit(&unit);
     let kg = irs::kg::build::with_members(
         &irs::kg::build::unit(&unit, &lowered),
-        irs::kg::build::default_members(&lowered.problems),
+        &irs::kg::build::default_members(&lowered.problems),
     );
     insta::assert_snapshot!(format!("{}\n{}", kg.summary(), kg.dump()));
 }
@@ -144,7 +145,7 @@ fn kg_triples_cover_every_edge_kind() {
     let lowered = irs::lower::lower_unit(&unit);
     let kg = irs::kg::build::with_members(
         &irs::kg::build::unit(&unit, &lowered),
-        irs::kg::build::default_members(&lowered.problems),
+        &irs::kg::build::default_members(&lowered.problems),
     );
     let triples = kg.triples();
     let has = |h: &str, r: &str, t: &str| triples.iter().any(|(a, b, c)| a == h && b == r && c == t);
@@ -211,7 +212,7 @@ fn instances_hold_objects_facts_bodies_and_robots() {
     let lowered = irs::lower::lower_unit(&unit);
     let problem = lowered.problems.first().unwrap();
     assert_eq!(problem.members, 12);
-    let instance = problem.instances.iter().find(|i| i.member == "n=3,goal_at=dining,tray_at=kitchen").unwrap();
+    let instance = &problem.instances().into_iter().find(|i| i.member == "n=3,goal_at=dining,tray_at=kitchen").unwrap();
     assert_eq!(
         instance.params,
         vec![("n".into(), "3".into()), ("goal_at".into(), "dining".into()), ("tray_at".into(), "kitchen".into())]
@@ -357,12 +358,9 @@ fn bundled_rule_support_is_the_number_of_matching_members() {
     for task in ["serving", "pouring", "handover"] {
         let unit = bundled_unit(task);
         let lowered = irs::lower::lower_unit(&unit);
-        let worlds: Vec<irs::lower::eval::World<'_>> = lowered
-            .problems
-            .iter()
-            .flat_map(|p| p.instances.iter())
-            .map(|i| irs::lower::eval::World::new(i, &lowered.ir.types))
-            .collect();
+        let instances: Vec<_> = lowered.problems.iter().flat_map(|p| p.instances()).collect();
+        let worlds: Vec<irs::lower::eval::World<'_>> =
+            instances.iter().map(|i| irs::lower::eval::World::new(i, &lowered.ir.types)).collect();
         let rules: Vec<&irs::ir::Rule> = lowered.rules.iter().flat_map(|set| set.rules.iter()).collect();
         assert_eq!(rules.len(), unit.rules.iter().map(|(_, file)| file.rules.len()).sum::<usize>(), "{task}");
         for (rule, written) in rules.iter().zip(unit.rules.iter().flat_map(|(_, file)| file.rules.iter())) {
@@ -390,7 +388,7 @@ fn empty_parameter_ranges_give_no_members_and_comprehensions_nest() {
     assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
     let lowered = irs::lower::lower_unit(&unit);
     assert!(lowered.diags.is_empty(), "{}", irs::diag::render::plain(&lowered.diags));
-    let instance = lowered.problems.first().unwrap().instances.first().unwrap();
+    let instance = &lowered.problems.first().unwrap().instances().into_iter().next().unwrap();
     assert_eq!(instance.member, "k=2");
     let objects: Vec<&str> = instance.objects.keys().map(String::as_str).collect();
     assert_eq!(objects, vec!["o1_1", "o1_2", "o2_2"]);
@@ -403,9 +401,10 @@ fn member_errors_are_reported_once_with_did_you_mean() {
     let text = "#- d.irsd\ndomain d\ntype item\npredicate held(o: item)\n#- p.irsp\nproblem p for d\nparam total in 1..20\nobject o{i}: item for i in 1..totl\n";
     let (unit, parse_diags) = unit_from("once", text);
     assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
-    let lowered = irs::lower::lower_unit(&unit);
-    let found: Vec<&irs::diag::Diag> = lowered.diags.iter().filter(|d| d.code.code == "E0301").collect();
-    assert_eq!(found.len(), 1, "{}", irs::diag::render::plain(&lowered.diags));
+    // Member errors are found by the check, which builds the members.
+    let (_, diags) = irs::check::check_unit(&unit);
+    let found: Vec<&irs::diag::Diag> = diags.iter().filter(|d| d.code.code == "E0301").collect();
+    assert_eq!(found.len(), 1, "{}", irs::diag::render::plain(&diags));
     assert_eq!(found[0].help.as_deref(), Some("did you mean `total`?"));
 }
 
@@ -454,7 +453,7 @@ fn bundled_members_carry_the_dataset_aliases() {
     let aliases = |task: &str, member: &str| -> Vec<(String, String)> {
         let task = crate::common::bundled(task);
         let problem = task.lowered.problems.first().unwrap();
-        let instance = problem.instances.iter().find(|i| i.member == member).unwrap();
+        let instance = &problem.instances().into_iter().find(|i| i.member == member).unwrap();
         instance.aliases.iter().map(|(n, a)| (n.clone(), a.clone())).collect()
     };
     let pairs = |list: &[(&str, &str)]| -> Vec<(String, String)> {
@@ -502,7 +501,7 @@ fn goal_filters_see_parameters_and_the_initial_state() {
     assert!(lowered.diags.is_empty(), "{}", irs::diag::render::plain(&lowered.diags));
     let problem = lowered.problems.first().unwrap();
     let goals =
-        |member: usize| -> Vec<String> { problem.instances[member].goal.iter().map(|g| g.atom.text()).collect() };
+        |member: usize| -> Vec<String> { problem.instances()[member].goal.iter().map(|g| g.atom.text()).collect() };
     assert_eq!(goals(0), ["clean(o3)", "clean(o1)", "clean(o2)", "on(a, o3)"]);
     assert_eq!(goals(1), ["clean(o3)", "clean(o1)", "clean(o2)", "on(b, o3)", "on(b, o4)"]);
 }
@@ -513,16 +512,21 @@ fn goal_filters_see_parameters_and_the_initial_state() {
 fn a_forall_fact_too_large_to_expand_is_an_error() {
     let text = "#- d.irsd\ndomain d\ntype item\npredicate near(a: item, b: item)\n#- p.irsp\nproblem p for d\nobject o{i}: item for i in 1..400\ngoal forall a: item, b: item where a != b: near(a, b)\n";
     let lowered = lowered_from("forall_overflow", text);
-    let messages: Vec<(&str, &str)> = lowered.diags.iter().map(|d| (d.code.code, d.message.as_str())).collect();
+    assert!(lowered.diags.is_empty(), "lowering builds no member: {}", irs::diag::render::plain(&lowered.diags));
+    let (unit, _) = unit_from("forall_overflow", text);
+    let (_, diags) = irs::check::check_unit(&unit);
+    let messages: Vec<(&str, &str)> =
+        diags.iter().filter(|d| d.is_error()).map(|d| (d.code.code, d.message.as_str())).collect();
     assert_eq!(messages, [("E0315", "`forall` expands to more than 100000 bindings")]);
-    assert!(lowered.problems[0].instances[0].goal.is_empty());
+    assert!(lowered.problems[0].instances()[0].goal.is_empty());
 }
 
-/// A family of 10^6 members: `irsc check` instantiates only its checked sample (the first
-/// `CHECK_SAMPLE` members), `irsc plan --scenario` and `irsc kg --scenario` build the member they
-/// name, however late, and a late member's own errors are reported when it is built.
+/// A family of 10^6 members: lowering builds no member, `irsc check` checks the first
+/// `check::MEMBER_LIMIT` members and says so, `irsc plan --scenario` and `irsc kg --scenario`
+/// build the member they name, however late, and a late member's own errors are reported when it
+/// is built.
 #[test]
-fn a_million_member_family_checks_a_sample_and_plans_any_member() {
+fn a_million_member_family_checks_its_first_members_and_plans_any_member() {
     let domain =
         "domain d\ntype item\npredicate held(o: item)\naction pick(o: item)\n  pre not held(o)\n  eff held(o)\n";
     let problem =
@@ -531,13 +535,23 @@ fn a_million_member_family_checks_a_sample_and_plans_any_member() {
     let (unit, _) = unit_from("million", &format!("#- d.irsd\n{domain}#- p.irsp\n{problem}"));
     let lowered = irs::lower::lower_unit(&unit);
     let family = &lowered.problems[0];
-    assert_eq!((family.members, family.instances.len()), (1_000_000, irs::lower::problem::CHECK_SAMPLE));
+    assert_eq!((family.members, family.built.len()), (1_000_000, 0));
     assert_eq!(family.member(999_999).unwrap().name, "a=1000,b=1000");
+    let checked = irs::check::check(&unit);
+    let limit = irs::check::MEMBER_LIMIT;
+    assert_eq!(checked.families, [irs::check::FamilyCheck { problem: "p".into(), members: 1_000_000, checked: limit }]);
+    assert_eq!(checked.lowered.problems[0].built.keys().copied().collect::<Vec<_>>(), (0..limit).collect::<Vec<_>>());
 
     let sandbox = crate::cli::Sandbox::new("million");
     sandbox.write("d.irsd", domain).write("p.irsp", problem).write("q.irsp", late_error);
     let check = sandbox.run(&["check", "d.irsd", "p.irsp", "q.irsp"]);
     assert_eq!(check.code, 0, "{}{}", check.stdout, check.stderr);
+    // The first 10,000 members are `a` = 1 to 10, so `q`'s error at `a=12` is not among them.
+    for name in ["p", "q"] {
+        let note = format!("note: checked the first 10000 of the 1000000 members of problem `{name}`\n");
+        assert!(check.stdout.contains(&note), "{}", check.stdout);
+    }
+    assert!(check.stdout.ends_with("checked 3 files: 0 errors, 0 warnings\n"), "{}", check.stdout);
     let plan = sandbox.run(&["plan", "d.irsd", "p.irsp", "--scenario", "a=1000,b=1000"]);
     assert_eq!(plan.code, 0, "{}{}", plan.stdout, plan.stderr);
     assert!(plan.stdout.contains("(pick o1000)"), "{}", plan.stdout);

@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 
 use irs::driver::task::{load_task, Request, Task};
-use irs::lower::{lower_unit, Lowered, Unit};
+use irs::lower::{lower_unit, Lowered, ProblemInfo, Unit};
+use irs::model::Instance;
 use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 
@@ -98,3 +99,15 @@ pub const LAMP_DOMAIN: &str = "(define (domain lamp) (:requirements :strips :con
 pub const LAMP_PROBLEM: &str = "(define (problem p) (:domain lamp) (:objects a b)
   (:init (lamp a) (lamp b) (on b) (= (total-cost) 0))
   (:goal (and (on a) (not (on b)))) (:metric minimize (total-cost)))";
+
+/// Every member of a lazy family, built now, in order (with or without errors): lowering builds
+/// none, the tests look at all of them.
+pub trait Built {
+    fn instances(&self) -> Vec<Instance>;
+}
+
+impl Built for ProblemInfo {
+    fn instances(&self) -> Vec<Instance> {
+        (0..self.members).filter_map(|index| self.build(index)).map(|(instance, _)| instance).collect()
+    }
+}

@@ -14,6 +14,7 @@ use irs::plan::validate::{parse_plan, validate};
 
 use crate::cli::{root, Sandbox};
 use crate::common::bundled;
+use crate::common::Built;
 use crate::effort::{HANDOVER_USE, SERVING_USE};
 
 const TASKS: &[&str] = &["serving", "pouring", "handover"];
@@ -31,7 +32,9 @@ fn committed(task: &str) -> Vec<Row> {
 /// The dataset of a bundled task as `irsc cpg DOMAIN FAMILY -o FILE` computes it (reference
 /// effort, breadth-first search, seed 0, two workers), as file text.
 fn generate(task: &str) -> String {
-    let loaded = bundled(task);
+    let mut loaded = bundled(task);
+    // Lowering builds no member; the job builds every one before it plans, and so does this.
+    assert!(loaded.lowered.problems[0].build_first(irs::cpg::job::MAX_MEMBERS).is_empty());
     let inputs = Inputs { domain_ast: &loaded.domain_ast, domain: &loaded.lowered.domain, ir: &loaded.lowered.ir };
     let families = [&loaded.lowered.problems[0]];
     let scenarios = run::scenarios(&families);
@@ -113,7 +116,7 @@ fn bundled_labels_are_the_reference_formulas() {
 fn bundled_rows_are_consistent_with_their_plans() {
     for task in TASKS {
         let loaded = bundled(task);
-        let instances = &loaded.lowered.problems[0].instances;
+        let instances = &loaded.lowered.problems[0].instances();
         for row in committed(task) {
             let instance = instances.iter().find(|i| row.id == format!("{}/{}", row.problem, i.member)).unwrap();
             assert_eq!(row.params.0, instance.params, "{}", row.id);
@@ -702,4 +705,20 @@ fn the_dataset_job_runs_resumes_and_compares_settings_as_values() {
         }
         other => panic!("a resume with another time budget: {other:?}"),
     }
+}
+
+/// Lowering builds no member, so an error that only a later member has is found by the job,
+/// which builds every member before it plans: the run stops with that error and writes nothing.
+#[test]
+fn an_error_in_a_later_member_stops_the_job_before_any_row() {
+    let sandbox = Sandbox::new("cpg-late-error");
+    sandbox.write("rooms.irsd", crate::common::ROOMS);
+    sandbox.write(
+        "late.irsp",
+        "problem late for rooms\nparam k in 1..3\nobject r{i}: room for i in 1..2\ninit at(r1)\ngoal at(r{(1, 2)[k - 1]})\n",
+    );
+    let out = sandbox.run(&["cpg", "rooms.irsd", "late.irsp", "-o", "late.jsonl"]);
+    assert_eq!(out.code, 1, "{}{}", out.stdout, out.stderr);
+    assert!(out.stderr.contains("E0311") && out.stderr.contains("index `2` out of range"), "{}", out.stderr);
+    assert!(!sandbox.path("late.jsonl").exists(), "no dataset is written");
 }

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use crate::common::Built;
 use irs::decide::{decide, Decision, Strategy, SubGoalKind};
 use irs::lower::{lower_unit, Lowered, Unit};
 use irs::source::SourceFile;
@@ -60,9 +61,9 @@ fn load_with(task: &str, edit_domain: impl Fn(String) -> String, rules: Option<&
 impl Task {
     fn decisions(&self, strategy: Strategy) -> Vec<Decision> {
         let problem = &self.lowered.problems[0];
-        assert_eq!(problem.instances.len(), problem.members);
+        assert_eq!(problem.instances().len(), problem.members);
         problem
-            .instances
+            .instances()
             .iter()
             .map(|instance| decide(&self.lowered.rules, &self.lowered.ir, instance, strategy))
             .collect()
@@ -155,7 +156,7 @@ fn serving_psi_grounds_prepare_over_goal_items() {
     assert_eq!(share.actions, None);
     let instance = load("serving");
     let goal_len =
-        instance.lowered.problems[0].instances.iter().find(|i| i.member == decision.member).unwrap().goal.len();
+        instance.lowered.problems[0].instances().into_iter().find(|i| i.member == decision.member).unwrap().goal.len();
     assert_eq!(share.literals.as_ref().unwrap().len(), goal_len);
 }
 
@@ -244,7 +245,7 @@ fn prepare_wildcard_expands_over_the_parameter_type_and_not_is_pushed_down() {
         None,
     );
     let decisions = task.decisions(Strategy::Always);
-    let instance = &task.lowered.problems[0].instances[0];
+    let instance = &task.lowered.problems[0].instances()[0];
     let surfaces: Vec<String> = instance
         .objects
         .iter()

@@ -17,15 +17,16 @@ use irs::plan::ground::ground;
 use irs::plan::search::{Algorithm, Heuristic, Options};
 
 use crate::common::bundled;
+use crate::common::Built;
 
 /// The bundled tasks as `irsc plan` loads them, with their members at hand.
 trait Members {
-    fn instances(&self) -> &[Instance];
+    fn instances(&self) -> Vec<Instance>;
 }
 
 impl Members for Task {
-    fn instances(&self) -> &[Instance] {
-        &self.lowered.problems[0].instances
+    fn instances(&self) -> Vec<Instance> {
+        Built::instances(&self.lowered.problems[0])
     }
 }
 
@@ -87,7 +88,7 @@ type Plans = (Vec<Step>, Vec<Step>);
 fn ett_rows(task: &Task, reuse_from: Option<usize>) -> Vec<(String, f64)> {
     let mut by_count: BTreeMap<usize, Plans> = BTreeMap::new();
     let mut rows = Vec::new();
-    for instance in task.instances() {
+    for instance in &task.instances() {
         let count = instance.goal.len();
         let plans = match (reuse_from, by_count.get(&count)) {
             (Some(k), Some(known)) if count >= k => {
@@ -480,7 +481,7 @@ fn missing_positions_are_errors_with_codes() {
 #[test]
 fn serving_breakdown_shows_the_backward_chain() {
     let task = bundled("serving");
-    let instance = task.instances().iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
+    let instance = &task.instances().into_iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
     let breakdown =
         effort::breakdown(&task.lowered.domain, instance, &bfs_plan(&task, instance, Strategy::Always)).unwrap();
     let lines: Vec<String> = breakdown.steps.iter().map(effort::Contribution::line).collect();

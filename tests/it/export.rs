@@ -16,7 +16,7 @@ use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
 use irs::source::SourceFile;
 use irs::syntax::ast::DomainFile;
 
-use crate::common::{LAMP_DOMAIN, LAMP_PROBLEM};
+use crate::common::{Built, LAMP_DOMAIN, LAMP_PROBLEM};
 
 /// A domain with one problem, parsed and lowered without errors.
 struct Side {
@@ -67,8 +67,8 @@ fn export(side: &Side) -> DomainExport {
     export_domain(&side.domain_file, &side.dast, &side.lowered.domain).unwrap_or_else(|d| panic!("{}", plain(&d)))
 }
 
-fn instance(side: &Side) -> &Instance {
-    &side.lowered.problems[0].instances[0]
+fn instance(side: &Side) -> Instance {
+    side.lowered.problems[0].build(0).unwrap().0
 }
 
 fn task(side: &Side, instance: &Instance) -> Task {
@@ -89,7 +89,7 @@ fn texts(plan: &[Step]) -> Vec<String> {
 fn round_trip(side: &Side, exported: &DomainExport, member: &Instance) -> usize {
     let problem = export_problem(exported, member, &format!("{}-{}", member.problem, member_stem(&member.member)));
     let back = import(&exported.text, &problem.text);
-    let back_instance = instance(&back);
+    let back_instance = &instance(&back);
     let (native_task, back_task) = (task(side, member), task(&back, back_instance));
     assert_eq!(native_task.actions.len(), back_task.actions.len(), "{}: ground actions", member.member);
     let (native_plan, native_cost) = plan(&native_task, Algorithm::Bfs, Heuristic::Blind);
@@ -126,7 +126,7 @@ fn bundled_tasks_plan_the_same_after_export() {
         let side = native(task_name);
         let exported = export(&side);
         let mut checked = 0;
-        for member in side.lowered.problems[0].instances.iter().step_by(stride) {
+        for member in side.lowered.problems[0].instances().iter().step_by(stride) {
             let n = member.params.iter().find(|(p, _)| p == "n").map(|(_, v)| v.parse::<usize>().unwrap());
             let glasses = member.params.iter().find(|(p, _)| p == "glasses_at").map(|(_, v)| v.len() - 1);
             if n.is_some_and(|n| n > 3) || glasses.is_some_and(|g| g > 4) {
@@ -143,8 +143,11 @@ fn bundled_tasks_plan_the_same_after_export() {
 fn serving_export_snapshots() {
     let side = native("serving");
     let exported = export(&side);
-    let member =
-        side.lowered.problems[0].instances.iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
+    let member = &side.lowered.problems[0]
+        .instances()
+        .into_iter()
+        .find(|i| i.member == "n=2,goal_at=dining,tray_at=counter")
+        .unwrap();
     let problem = export_problem(&exported, member, "serving-n2-goal_at-dining-tray_at-counter");
     insta::assert_snapshot!("serving_domain_pddl", exported.text);
     insta::assert_snapshot!("serving_problem_pddl", problem.text);
@@ -168,7 +171,7 @@ fn export_is_deterministic() {
     let a = export(&side);
     let b = export(&native("pouring"));
     assert_eq!(a.text, b.text);
-    let member = instance(&side);
+    let member = &instance(&side);
     assert_eq!(export_problem(&a, member, "p").text, export_problem(&b, member, "p").text);
 }
 
@@ -219,13 +222,13 @@ fn split_types_costs_quantifiers_and_nested_foralls_survive_export() {
     assert!(text.contains("(is-thing ?x - object)"), "{text}");
     assert!(text.contains("(increase (total-cost) 3)") && text.contains("(increase (total-cost) 1)"), "{text}");
     assert!(text.contains(":action-costs") && text.contains(":universal-preconditions"), "{text}");
-    let member = instance(&side);
+    let member = &instance(&side);
     let problem = export_problem(&exported, member, "p");
     assert!(problem.text.contains("(is-thing s)") && problem.text.contains("(is-thing x)"), "{}", problem.text);
     assert!(problem.text.contains("(:metric minimize (total-cost))"), "{}", problem.text);
     assert!(!problem.text.contains("(is-thing a)"), "{}", problem.text);
     let back = import(text, &problem.text);
-    let (native_task, back_task) = (task(&side, member), task(&back, instance(&back)));
+    let (native_task, back_task) = (task(&side, member), task(&back, &instance(&back)));
     assert_eq!(native_task.actions.len(), back_task.actions.len());
     for algorithm in [Algorithm::Bfs, Algorithm::Astar] {
         let (native_plan, native_cost) = plan(&native_task, algorithm, Heuristic::Blind);
@@ -248,19 +251,19 @@ fn names_are_lowercased_and_clashes_renamed() {
         "{}",
         exported.text
     );
-    let member = instance(&side);
+    let member = &instance(&side);
     let problem = export_problem(&exported, member, "P");
     assert!(problem.text.contains("(define (problem p)"), "{}", problem.text);
     assert!(problem.text.contains("when_ - box"), "{}", problem.text);
     let back = import(&exported.text, &problem.text);
     let (native_plan, _) = plan(&task(&side, member), Algorithm::Bfs, Heuristic::Blind);
-    let (back_plan, _) = plan(&task(&back, instance(&back)), Algorithm::Bfs, Heuristic::Blind);
+    let (back_plan, _) = plan(&task(&back, &instance(&back)), Algorithm::Bfs, Heuristic::Blind);
     let mapped: Vec<Step> = native_plan.iter().map(|step| problem.names.step(step)).collect();
     assert_eq!(texts(&mapped), texts(&back_plan));
     assert_eq!(texts(&back_plan), ["(fill b1)", "(fill when_)"]);
     // A negative goal literal needs a requirement this domain does not declare: the problem does.
     let side = small(domain, "problem Q for Caps\nobject B1: Box\ngoal not Full(B1)\n");
-    let problem = export_problem(&export(&side), instance(&side), "Q");
+    let problem = export_problem(&export(&side), &instance(&side), "Q");
     assert!(problem.text.contains("(:requirements :negative-preconditions)"), "{}", problem.text);
     assert!(problem.text.contains("(not (full b1))"), "{}", problem.text);
     import(&exported.text, &problem.text);
@@ -280,11 +283,11 @@ fn imported_top_level_when_and_costs_round_trip() {
         exported.text
     );
     assert!(exported.requirements.contains(&":negative-preconditions"));
-    let written = export_problem(&exported, instance(&first), "a");
+    let written = export_problem(&exported, &instance(&first), "a");
     assert!(written.text.contains("(define (problem a)") && written.text.contains("(lamp a)"), "{}", written.text);
     assert!(!written.text.contains(":requirements"), "{}", written.text);
     let second = import(&exported.text, &written.text);
-    let (task1, task2) = (task(&first, instance(&first)), task(&second, instance(&second)));
+    let (task1, task2) = (task(&first, &instance(&first)), task(&second, &instance(&second)));
     let (plan1, cost1) = plan(&task1, Algorithm::Astar, Heuristic::Blind);
     let (plan2, cost2) = plan(&task2, Algorithm::Astar, Heuristic::Blind);
     assert_eq!(texts(&plan1), texts(&plan2));
@@ -339,14 +342,14 @@ fn ipc_tasks_survive_import_export_import() {
             &std::fs::read_to_string(&problem_path).unwrap(),
         );
         let exported = export(&first);
-        let member = instance(&first);
+        let member = &instance(&first);
         let problem = export_problem(&exported, member, &member.problem);
         let second = import(&exported.text, &problem.text);
         // Exporting the re-imported task gives the same bytes: the mapping is a fixpoint on PDDL.
         let again = export(&second);
         assert_eq!(again.text, exported.text, "{folder}");
-        assert_eq!(export_problem(&again, instance(&second), &member.problem).text, problem.text, "{folder}");
-        let (task1, task2) = (task(&first, member), task(&second, instance(&second)));
+        assert_eq!(export_problem(&again, &instance(&second), &member.problem).text, problem.text, "{folder}");
+        let (task1, task2) = (task(&first, member), task(&second, &instance(&second)));
         assert_eq!(task1.actions.len(), task2.actions.len(), "{folder}: ground actions");
         assert_eq!(task1.facts.len(), task2.facts.len(), "{folder}: facts");
         let names = |task: &Task| {

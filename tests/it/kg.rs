@@ -8,6 +8,7 @@ use irs::kg::{build, NodeKind, Relation};
 
 use crate::check::unit_from;
 use crate::cli::Sandbox;
+use crate::common::Built;
 
 const DOMAIN: &str = "domains/serving/domain.irsd";
 const PROBLEM: &str = "domains/serving/serving.irsp";
@@ -140,10 +141,10 @@ fn every_member_of_a_family_has_its_own_graph() {
     let lowered = irs::lower::lower_unit(&unit);
     let unit_graph = build::unit(&unit, &lowered);
     let problem = lowered.problems.first().unwrap();
-    assert_eq!(problem.instances.len(), 3);
+    assert_eq!(problem.instances().len(), 3);
     // The unit graph holds no member.
     assert!(unit_graph.nodes_of(NodeKind::Object).next().is_none());
-    for (index, instance) in problem.instances.iter().enumerate() {
+    for (index, instance) in problem.instances().iter().enumerate() {
         let kg = build::member(&unit_graph, instance);
         let objects: Vec<&str> = kg.nodes_of(NodeKind::Object).map(|(_, name)| name).collect();
         let expected: Vec<String> = (0..=index).map(|i| format!("cup{i}")).collect();

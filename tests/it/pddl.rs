@@ -13,6 +13,7 @@ use irs::pddl;
 use irs::source::SourceFile;
 use irs::syntax::ast::{DomainItem, Effect};
 
+use crate::common::Built;
 use crate::common::{lower_pddl, LAMP_DOMAIN, LAMP_PROBLEM};
 
 /// The benchmarks sit beside the main checkout (`../shared`); from a worktree under /work/wt
@@ -85,7 +86,7 @@ fn every_ipc_benchmark_reads_and_lowers() {
             let errors: Vec<_> = lowered.diags.iter().filter(|d| d.is_error()).cloned().collect();
             if !errors.is_empty() {
                 failures.push(format!("{}:\n{}", problem_path.display(), plain(&errors)));
-            } else if lowered.problems[0].instances.len() != 1 {
+            } else if lowered.problems[0].instances().len() != 1 {
                 failures.push(format!("{}: not exactly one instance", problem_path.display()));
             } else {
                 problems += 1;
@@ -188,7 +189,7 @@ const ROADS_PROBLEM: &str = "(define (problem trip) (:domain roads) (:objects a 
 #[test]
 fn costs_read_from_static_functions_are_per_grounding() {
     let (_, lowered) = lower_pddl(ROADS, ROADS_PROBLEM);
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     let task = irs::plan::ground::ground(&lowered.ir, instance).unwrap();
     let costs: Vec<(String, f64)> =
         task.actions.iter().map(|a| (format!("{} {}", a.name, a.args.join(" ")), a.cost)).collect();
@@ -309,7 +310,7 @@ fn actions_map_to_our_ast() {
     };
     let lowered = lower_unit(&unit);
     assert!(lowered.diags.iter().all(|d| !d.is_error()), "{}", plain(&lowered.diags));
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     assert_eq!(instance.init.len(), 2);
     assert_eq!(instance.goal.len(), 2);
 }
@@ -353,7 +354,7 @@ fn pddl_paths_are_recognised() {
 fn validate_pddl(domain: &str, problem: &str, plan: &str) -> Result<f64, String> {
     let (domain_ast, lowered) = lower_pddl(domain, problem);
     let steps = irs::plan::validate::parse_plan(plan).unwrap();
-    irs::plan::validate::validate(&domain_ast, &lowered.domain, &lowered.problems[0].instances[0], &steps)
+    irs::plan::validate::validate(&domain_ast, &lowered.domain, &lowered.problems[0].instances()[0], &steps)
         .map(|ok| ok.cost)
         .map_err(|failure| failure.to_string())
 }
@@ -448,7 +449,7 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
                 rules: Vec::new(),
             };
             let lowered = lower_unit(&unit);
-            let instance = &lowered.problems[0].instances[0];
+            let instance = &lowered.problems[0].instances()[0];
             let task =
                 irs::plan::ground::ground(&lowered.ir, instance).unwrap_or_else(|e| panic!("{name}/{file_name}: {e}"));
             if problems == 0 {

@@ -7,6 +7,7 @@ use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
 use irs::syntax::ast::DomainFile;
 
 use crate::common::lower_text as load;
+use crate::common::Built;
 
 fn bundled(task: &str) -> (DomainFile, irs::lower::Lowered) {
     let task = crate::common::bundled(task);
@@ -46,9 +47,9 @@ fn validated(
 fn every_bundled_member_grounds() {
     for name in ["serving", "pouring", "handover"] {
         let (dast, lowered) = bundled(name);
-        let instances: Vec<&Instance> = lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
+        let instances: Vec<Instance> = lowered.problems.iter().flat_map(|p| p.instances()).collect();
         assert!(!instances.is_empty(), "{name} has members");
-        for instance in instances {
+        for instance in &instances {
             let task = task_of(&dast, &lowered, instance);
             assert!(!task.actions.is_empty(), "{name} {} grounds to no action", instance.member);
             assert!(task.goal_possible);
@@ -60,7 +61,7 @@ fn every_bundled_member_grounds() {
 fn bfs_on_serving_finds_plans_of_length_2n() {
     let (dast, lowered) = bundled("serving");
     let mut checked = 0;
-    for instance in lowered.problems.iter().flat_map(|p| p.instances.iter()) {
+    for instance in &lowered.problems.iter().flat_map(|p| p.instances()).collect::<Vec<_>>() {
         let n: usize = instance.params.iter().find(|(p, _)| p == "n").unwrap().1.parse().unwrap();
         if n > 3 || !instance.member.contains("tray_at=counter") {
             continue;
@@ -77,7 +78,7 @@ fn bfs_on_serving_finds_plans_of_length_2n() {
 #[test]
 fn astar_and_gbfs_agree_with_bfs_on_serving_cost() {
     let (dast, lowered) = bundled("serving");
-    let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=2,")).unwrap();
+    let instance = &lowered.problems[0].instances().into_iter().find(|i| i.member.starts_with("n=2,")).unwrap();
     let task = task_of(&dast, &lowered, instance);
     for heuristic in [Heuristic::Blind, Heuristic::Hmax] {
         let (_, cost) = found(&task, &run(&task, Algorithm::Astar, heuristic));
@@ -94,7 +95,7 @@ fn astar_and_gbfs_agree_with_bfs_on_serving_cost() {
 fn bfs_solves_small_pouring_and_handover_members() {
     for name in ["pouring", "handover"] {
         let (dast, lowered) = bundled(name);
-        let instance = lowered.problems[0].instances.first().unwrap();
+        let instance = &lowered.problems[0].instances().into_iter().next().unwrap();
         let task = task_of(&dast, &lowered, instance);
         let outcome = run(&task, Algorithm::Bfs, Heuristic::Blind);
         let (plan, _) = validated(&dast, &lowered, instance, &task, &outcome);
@@ -138,7 +139,7 @@ goal {goal}
 #[test]
 fn costs_make_astar_prefer_cheap_moves() {
     let (dast, lowered) = load(SMALL, &small_problem("at(x, c)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances()[0]);
     // Static pruning: `move` only exists along links, `jump` for every pair of distinct places.
     assert_eq!(task.actions.iter().filter(|a| a.name == "move").count(), 4);
     let (plan, cost) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
@@ -154,7 +155,7 @@ fn costs_make_astar_prefer_cheap_moves() {
 #[test]
 fn conditional_effects_apply_per_binding_on_the_old_state() {
     let (dast, lowered) = load(SMALL, &small_problem("marked(c), lit(x), not lit(y)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances()[0]);
     let (plan, _) = found(&task, &run(&task, Algorithm::Bfs, Heuristic::Blind));
     let texts: Vec<String> = plan.iter().map(Step::text).collect();
     assert_eq!(texts.last().map(String::as_str), Some("(mark c)"));
@@ -164,17 +165,17 @@ fn conditional_effects_apply_per_binding_on_the_old_state() {
 #[test]
 fn unsolvable_and_budget_outcomes() {
     let (dast, lowered) = load(SMALL, &small_problem("at(x, a), at(x, b)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances()[0]);
     for algorithm in [Algorithm::Bfs, Algorithm::Astar, Algorithm::Gbfs] {
         assert!(matches!(run(&task, algorithm, Heuristic::Blind), Outcome::Unsolvable { .. }), "{algorithm:?}");
     }
     // A static goal that is false is unsolvable before any search.
     let (dast, lowered) = load(SMALL, &small_problem("link(c, a)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances()[0]);
     assert!(!task.goal_possible);
     assert!(matches!(run(&task, Algorithm::Bfs, Heuristic::Blind), Outcome::Unsolvable { .. }));
     let (dast, lowered) = load(SMALL, &small_problem("lit(x), lit(y), marked(a), marked(c), at(y, b)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances()[0]);
     let outcome = search(&task, &Options { budget_nodes: Some(2), ..Options::default() });
     assert!(matches!(outcome, Outcome::Budget { .. }), "{outcome:?}");
     assert_eq!(outcome.stats().expanded, 2);
@@ -183,7 +184,7 @@ fn unsolvable_and_budget_outcomes() {
 #[test]
 fn wildcard_deletes_remove_every_match() {
     let (dast, lowered) = load(SMALL, &small_problem("at(x, c)"));
-    let task = task_of(&dast, &lowered, &lowered.problems[0].instances[0]);
+    let task = task_of(&dast, &lowered, &lowered.problems[0].instances()[0]);
     let jump = task.actions.iter().find(|a| a.name == "jump" && a.args == ["x", "a", "c"]).unwrap();
     let deleted: Vec<String> = jump.del.iter().map(|f| task.facts[*f as usize].text()).collect();
     assert_eq!(deleted, vec!["at(x, a)", "at(x, b)", "at(x, c)"]);
@@ -195,7 +196,7 @@ fn wildcard_deletes_remove_every_match() {
 #[test]
 fn search_is_deterministic() {
     let (dast, lowered) = bundled("serving");
-    let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=3,")).unwrap();
+    let instance = &lowered.problems[0].instances().into_iter().find(|i| i.member.starts_with("n=3,")).unwrap();
     let first = found(
         &task_of(&dast, &lowered, instance),
         &run(&task_of(&dast, &lowered, instance), Algorithm::Bfs, Heuristic::Blind),
@@ -214,7 +215,7 @@ fn search_is_deterministic() {
 #[test]
 fn ground_actions_follow_declaration_order() {
     let (dast, lowered) = bundled("serving");
-    let instance = lowered.problems[0].instances.iter().find(|i| i.member.starts_with("n=2,")).unwrap();
+    let instance = &lowered.problems[0].instances().into_iter().find(|i| i.member.starts_with("n=2,")).unwrap();
     assert_eq!(instance.order.first().map(String::as_str), Some("tray"));
     let task = task_of(&dast, &lowered, instance);
     let names: Vec<&str> = task.actions.iter().map(|a| a.name.as_str()).collect();
@@ -271,11 +272,11 @@ fn fast_heuristics_equal_the_reference_fixpoint() {
     let mut checked = 0;
     for goal in ["marked(c), lit(x), not lit(y)", "at(x, c), at(y, b)", "lit(y), marked(b)"] {
         let (dast, lowered) = load(SMALL, &small_problem(goal));
-        checked += check_heuristics_match(&task_of(&dast, &lowered, &lowered.problems[0].instances[0]), 200);
+        checked += check_heuristics_match(&task_of(&dast, &lowered, &lowered.problems[0].instances()[0]), 200);
     }
     for name in ["serving", "pouring", "handover"] {
         let (dast, lowered) = bundled(name);
-        for instance in lowered.problems[0].instances.iter().take(3) {
+        for instance in lowered.problems[0].instances().iter().take(3) {
             checked += check_heuristics_match(&task_of(&dast, &lowered, instance), 150);
         }
     }

@@ -10,6 +10,7 @@ use irs::plan::search::{Algorithm, Heuristic, Options};
 use irs::plan::validate::{parse_plan, validate};
 
 use crate::cli::{root, run_in, Sandbox};
+use crate::common::Built;
 use crate::common::{bundled, ROOMS};
 
 const TASKS: &[(&str, &str)] = &[("serving", "tray"), ("pouring", "pitcher"), ("handover", "panda_gripper")];
@@ -34,7 +35,7 @@ fn plan_members(
     mut check: impl FnMut(&str, &Chained),
 ) {
     let problem = &task.lowered.problems[0];
-    for instance in problem.instances.iter().filter(|i| i.goal.len() <= max_goals) {
+    for instance in problem.instances().iter().filter(|i| i.goal.len() <= max_goals) {
         let planned = plan_member(
             &task.domain_ast,
             &task.lowered.domain,
@@ -63,7 +64,7 @@ fn mentions(chained: &Chained, object: &str) -> bool {
 fn every_bundled_member_plans_and_validates_under_every_strategy() {
     for (name, auxiliary) in TASKS {
         let task = bundled(name);
-        let members = task.lowered.problems[0].instances.len();
+        let members = task.lowered.problems[0].instances().len();
         let mut counts = [0usize; 3];
         plan_members(&task, Strategy::Always, &gbfs(), usize::MAX, |member, chained| {
             assert!(mentions(chained, auxiliary), "{name} {member}: always does not use `{auxiliary}`");
@@ -87,8 +88,11 @@ fn every_bundled_member_plans_and_validates_under_every_strategy() {
 fn bfs_reproduces_the_reference_serving_plans() {
     let task = bundled("serving");
     let problem = &task.lowered.problems[0];
-    let instance =
-        problem.instances.iter().find(|i| i.member == "n=3,goal_at=dining,tray_at=counter").expect("member exists");
+    let instance = &problem
+        .instances()
+        .into_iter()
+        .find(|i| i.member == "n=3,goal_at=dining,tray_at=counter")
+        .expect("member exists");
     let ground_task = ground(&task.lowered.ir, instance).unwrap();
     let texts = |strategy| {
         let decision = decide::decide(&task.lowered.rules, &task.lowered.ir, instance, strategy);
@@ -403,7 +407,7 @@ fn plan_json_of_every_bundled_member_and_strategy_matches_the_schema() {
     let mut runs: Vec<Vec<String>> = Vec::new();
     for (name, _) in TASKS {
         let task = bundled(name);
-        for instance in &task.lowered.problems[0].instances {
+        for instance in &task.lowered.problems[0].instances() {
             for strategy in ["irs", "never", "always"] {
                 runs.push(
                     [

@@ -11,6 +11,7 @@ use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
 use irs::plan::validate::validate;
 use proptest::prelude::*;
 
+use crate::common::Built;
 use crate::common::{lower_text, ROOMS};
 
 fn config() -> ProptestConfig {
@@ -65,7 +66,7 @@ proptest! {
     #[test]
     fn searches_agree_with_shortest_paths((rooms, doors) in graph()) {
         let (dast, lowered) = lowered(rooms, &doors);
-        let instance = &lowered.problems[0].instances[0];
+        let instance = &lowered.problems[0].instances()[0];
         let task = ground(&lowered.ir, instance).unwrap();
         let expected = distances(rooms, &doors, 0)[rooms - 1];
         let runs = [
@@ -100,7 +101,7 @@ proptest! {
     fn chaining_through_a_room_costs_both_legs((rooms, doors) in graph(), via in 0usize..9) {
         let via = via % rooms;
         let (dast, lowered) = lowered(rooms, &doors);
-        let instance = &lowered.problems[0].instances[0];
+        let instance = &lowered.problems[0].instances()[0];
         let task = ground(&lowered.ir, instance).unwrap();
         let at = |room: usize| Literal { positive: true, pred: "at".into(), args: vec![format!("r{room}")] };
         let sub_goal = |kind, room: usize| SubGoal {

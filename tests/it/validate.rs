@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use crate::common::Built;
 use irs::lower::{lower_unit, Lowered, Unit};
 use irs::model::Step;
 use irs::plan::validate::{parse_plan, validate, Failure, FailureKind, Validated};
@@ -46,7 +47,7 @@ fn steps(text: &str) -> Vec<Step> {
 /// Validates `plan` on the serving member named `member`.
 fn run_serving(member: &str, plan: &str) -> Result<Validated, Failure> {
     let (ast, lowered) = serving();
-    let instance = lowered.problems[0].instances.iter().find(|i| i.member == member).unwrap();
+    let instance = &lowered.problems[0].instances().into_iter().find(|i| i.member == member).unwrap();
     // parse_plan lowercases; the validator resolves `pr2r` back to `pr2R`.
     validate(&ast, &lowered.domain, instance, &steps(plan))
 }
@@ -78,7 +79,7 @@ fn fact(text: &str) -> irs::model::GroundAtom {
 #[test]
 fn serving_member_exists() {
     let (_, lowered) = serving();
-    assert!(lowered.problems[0].instances.iter().any(|i| i.member == N2));
+    assert!(lowered.problems[0].instances().iter().any(|i| i.member == N2));
 }
 
 #[test]
@@ -246,12 +247,12 @@ goal at(a, yard)
 
 fn run_toy(plan: &str) -> Result<Validated, Failure> {
     let (ast, lowered) = load(TOY, TOY_PROBLEM);
-    validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps(plan))
+    validate(&ast, &lowered.domain, &lowered.problems[0].instances()[0], &steps(plan))
 }
 
 fn final_facts(plan: &str) -> Vec<String> {
     let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal linked(a, b)"));
-    let done = validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps(plan)).unwrap();
+    let done = validate(&ast, &lowered.domain, &lowered.problems[0].instances()[0], &steps(plan)).unwrap();
     done.final_state.iter().map(|f| f.text()).collect()
 }
 
@@ -287,7 +288,7 @@ fn exists_and_forall_preconditions() {
     assert!(done.final_state.contains(&fact("lit(home)")));
     assert!(done.final_state.contains(&fact("marked(a)")));
     let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("init at(a, home), at(b, yard)", "init at(a, home)"));
-    let err = validate(&ast, &lowered.domain, &lowered.problems[0].instances[0], &steps("(paint yard)")).unwrap_err();
+    let err = validate(&ast, &lowered.domain, &lowered.problems[0].instances()[0], &steps("(paint yard)")).unwrap_err();
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "exists b: block: at(b, yard)".into() });
 }
 
@@ -308,7 +309,7 @@ fn conditional_effects_read_the_state_before_the_step() {
 #[test]
 fn negative_goal_literals_must_be_false() {
     let (ast, lowered) = load(TOY, &TOY_PROBLEM.replace("goal at(a, yard)", "goal not at(a, home)"));
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     let err = validate(&ast, &lowered.domain, instance, &[]).unwrap_err();
     assert_eq!(err.kind, FailureKind::GoalNotReached { unmet: vec!["not at(a, home)".into()] });
     assert!(validate(&ast, &lowered.domain, instance, &steps("(move a home yard)")).is_ok());
@@ -339,7 +340,7 @@ fn parse_plan_rejects_malformed_lines() {
 #[test]
 fn every_serving_member_accepts_the_direct_and_the_tray_plan() {
     let (ast, lowered) = serving();
-    let instances = &lowered.problems[0].instances;
+    let instances = &lowered.problems[0].instances();
     assert_eq!(instances.len(), 45);
     for instance in instances {
         let items: Vec<&String> = instance.objects.iter().filter(|(_, t)| *t == "item").map(|(n, _)| n).collect();
@@ -374,7 +375,7 @@ fn handover_plans_through_the_helper_and_the_zone_rule() {
         &std::fs::read_to_string(root.join("domain.irsd")).unwrap(),
         &std::fs::read_to_string(root.join("handover.irsp")).unwrap(),
     );
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     let items: Vec<&String> = instance.objects.iter().filter(|(_, t)| *t == "item").map(|(n, _)| n).collect();
     let mut plan = String::new();
     for item in &items {
@@ -404,7 +405,7 @@ fn count_comparisons_in_preconditions() {
         "action light(p: place)\n  pre count(b: block where marked(b)) >= 2",
     );
     let (ast, lowered) = load(&domain, TOY_PROBLEM);
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     let err = validate(&ast, &lowered.domain, instance, &steps("(paint yard)\n(light home)")).unwrap_err();
     assert_eq!(err.step, Some(2));
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "count(b: block where marked(b)) >= 2".into() });
@@ -421,7 +422,7 @@ fn geometric_features_are_reported_as_unsupported() {
     // Lowering rejects `distance` in a precondition; the validator must still not guess.
     let (ast, lowered) = load_unchecked(&domain, TOY_PROBLEM);
     assert!(!lowered.diags.is_empty());
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
     assert_eq!(err.kind, FailureKind::Unsupported);
     assert_eq!(err.to_string(), "step 1 `(light home)`: `distance` cannot be evaluated on a symbolic state");
@@ -434,7 +435,7 @@ fn quantifiers_over_several_variables() {
         "action light(p: place)\n  pre (exists x: block, y: block: linked(y, x)) and forall x: block, y: block where linked(x, y): marked(y)",
     );
     let (ast, lowered) = load(&domain, TOY_PROBLEM);
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
     assert_eq!(
         err.kind,
@@ -443,7 +444,7 @@ fn quantifiers_over_several_variables() {
     // Only `b` needs marking: `linked(a, b)` is the only link.
     assert!(validate(&ast, &lowered.domain, instance, &steps("(paint yard)\n(light home)\n(move a home yard)")).is_ok());
     let (ast, lowered) = load(&domain, &TOY_PROBLEM.replace(", linked(a, b)", ""));
-    let instance = &lowered.problems[0].instances[0];
+    let instance = &lowered.problems[0].instances()[0];
     let err = validate(&ast, &lowered.domain, instance, &steps("(light home)")).unwrap_err();
     assert_eq!(err.kind, FailureKind::PreconditionFalse { conjunct: "exists x: block, y: block: linked(y, x)".into() });
 }

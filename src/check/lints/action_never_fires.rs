@@ -53,7 +53,7 @@ const MAX_GROUNDINGS: usize = 200_000;
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let Some((file, _)) = &ctx.unit.domain else { return };
     let domain = &ctx.lowered.ir;
-    let instances: Vec<&Instance> = ctx.lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
+    let instances: Vec<&Instance> = ctx.lowered.problems.iter().flat_map(|p| p.built.values()).collect();
     if instances.is_empty() {
         return;
     }

@@ -50,7 +50,7 @@ const MAX_MEMO_CELLS: usize = 1 << 24;
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let domain = &ctx.lowered.ir;
     let types = &domain.types;
-    let instances: Vec<_> = ctx.lowered.problems.iter().flat_map(|p| p.instances.iter()).collect();
+    let instances: Vec<_> = ctx.lowered.problems.iter().flat_map(|p| p.built.values()).collect();
     let worlds: Vec<World<'_>> = instances.iter().map(|i| World::new(i, types)).collect();
     let problems: Vec<String> = ctx.lowered.problems.iter().map(|p| format!("`{}`", p.name)).collect();
     let holds = |world: &World<'_>, aux: AuxId, cond: &ir::Cond| {

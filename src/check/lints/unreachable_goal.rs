@@ -48,7 +48,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     }
     let mut reported: BTreeSet<(usize, usize)> = BTreeSet::new();
     for problem in &ctx.lowered.problems {
-        for instance in &problem.instances {
+        for instance in problem.built.values() {
             for literal in instance.goal.iter().filter(|l| l.positive) {
                 let key = (literal.span.start, literal.span.end);
                 if added.contains(literal.atom.pred.as_str())
