@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use crate::common::Built;
 use irs::decide::{decide, Decision, Strategy, SubGoalKind};
 use irs::lower::{lower_unit, Lowered, Unit};
 use irs::plan::chain::{chain, End};
@@ -63,9 +64,9 @@ fn load_with(task: &str, edit_domain: impl Fn(String) -> String, rules: Option<&
 impl Task {
     fn decisions(&self, strategy: Strategy) -> Vec<Decision> {
         let problem = &self.lowered.problems[0];
-        assert_eq!(problem.instances.len(), problem.members);
+        assert_eq!(problem.instances().len(), problem.members);
         problem
-            .instances
+            .instances()
             .iter()
             .map(|instance| decide(&self.lowered.rules, &self.lowered.ir, instance, strategy))
             .collect()
@@ -158,7 +159,7 @@ fn serving_psi_grounds_prepare_over_goal_items() {
     assert_eq!(share.actions, None);
     let instance = load("serving");
     let goal_len =
-        instance.lowered.problems[0].instances.iter().find(|i| i.member == decision.member).unwrap().goal.len();
+        instance.lowered.problems[0].instances().into_iter().find(|i| i.member == decision.member).unwrap().goal.len();
     assert_eq!(share.literals.as_ref().unwrap().len(), goal_len);
 }
 
@@ -247,7 +248,7 @@ fn prepare_wildcard_expands_over_the_parameter_type_and_not_is_pushed_down() {
         None,
     );
     let decisions = task.decisions(Strategy::Always);
-    let instance = &task.lowered.problems[0].instances[0];
+    let instance = &task.lowered.problems[0].instances()[0];
     let surfaces: Vec<String> = instance
         .objects
         .iter()
@@ -288,7 +289,7 @@ fn psi_has_a_prepare_and_a_share_per_used_object() {
 fn avoided_objects_are_ids_and_planning_leaves_out_the_actions_binding_them() {
     let task = load("serving");
     let problem = &task.lowered.problems[0];
-    let instance = problem.instances.iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
+    let instance = &problem.instances().into_iter().find(|i| i.member == "n=2,goal_at=dining,tray_at=counter").unwrap();
     for strategy in [Strategy::Irs, Strategy::Never, Strategy::Always] {
         let decision = decide(&task.lowered.rules, &task.lowered.ir, instance, strategy);
         let avoided: Vec<&str> = decision.avoided().iter().map(|id| instance.object_name(*id).unwrap()).collect();
