@@ -98,6 +98,7 @@ def compare_plan(args):
     times = {"old": [], "new": []}
     ratios = []
     same = 0
+    budget = 0
     differ = []
     for domain in domains:
         folder = os.path.join(root, domain)
@@ -110,21 +111,31 @@ def compare_plan(args):
                 seconds, _, out = run(command, timeout=args.seconds + 20)
                 fields = out.decode("utf-8", "replace").strip().split("\t")
                 # outcome, cost, expanded, grounding s, search s, ground actions, facts
-                key = tuple(fields[:3] + fields[5:7])
-                result[side] = (seconds, key)
-                times[side].append(seconds)
-            ratios.append(result["new"][0] / result["old"][0])
-            if result["old"][1] == result["new"][1]:
+                result[side] = (seconds, fields)
+            old, new = result["old"][1], result["new"][1]
+            if old[:1] == ["budget"] and new[:1] == ["budget"]:
+                # A time budget ends the search after a machine-dependent number of expansions:
+                # only the outcome and the ground task can be compared, and the time is the budget.
+                budget += 1
+                if old[5:7] != new[5:7]:
+                    differ.append((domain, problem, old, new))
+                continue
+            key = lambda f: f[:3] + f[5:7]
+            if key(old) == key(new):
                 same += 1
             else:
-                differ.append((domain, problem, result["old"][1], result["new"][1]))
-    total = same + len(differ)
+                differ.append((domain, problem, old, new))
+            for side in ("old", "new"):
+                times[side].append(result[side][0])
+            ratios.append(result["new"][0] / result["old"][0])
+    total = same + budget + len(differ)
     print(f"examples/ipc_run {args.search}+{args.heuristic}, {args.seconds} s, first {args.limit} problems of {len(domains)} domains: {total} problems, old and new alternately")
-    print(f"same outcome, cost, expanded, actions and facts: {same}/{total}")
+    print(f"same outcome, cost, expanded, actions and facts: {same}/{total - budget}; out of budget in both (same ground task: compared by outcome): {budget}")
     for domain, problem, old, new in differ:
         print(f"  differs: {domain}/{problem}: old {old}, new {new}")
-    print(f"total time: old {sum(times['old']):.2f} s, new {sum(times['new']):.2f} s, new/old {sum(times['new']) / sum(times['old']):.3f}")
-    print(f"median per-problem new/old: {statistics.median(ratios):.3f} (min {min(ratios):.3f}, max {max(ratios):.3f})")
+    if ratios:
+        print(f"total time over the {len(ratios)} problems that ended within the budget: old {sum(times['old']):.2f} s, new {sum(times['new']):.2f} s, new/old {sum(times['new']) / sum(times['old']):.3f}")
+        print(f"median per-problem new/old: {statistics.median(ratios):.3f} (min {min(ratios):.3f}, max {max(ratios):.3f})")
     return 0 if not differ else 1
 
 
