@@ -63,32 +63,51 @@ def ratio_line(name, old, new):
     return f"{name}: old median {statistics.median(old) * 1000:.1f} ms, new median {statistics.median(new) * 1000:.1f} ms, new/old {statistics.median(new) / statistics.median(old):.3f}"
 
 
-def compare_check(args):
+def task_folder(strip_effort, rules_text):
+    """The bundled serving task and the rule file in a new temporary folder; `strip_effort`
+    drops the domain's `effort ROLE` clauses for a build older than that clause."""
     task_dir = os.path.join(ROOT, "domains", "serving")
     work = tempfile.mkdtemp(prefix="irs-compare-check-")
+    for name in os.listdir(task_dir):
+        if name.endswith((".irsd", ".irsp")):
+            with open(os.path.join(task_dir, name), encoding="utf-8") as handle:
+                text = handle.read()
+            if strip_effort and name.endswith(".irsd"):
+                text = "".join(line for line in text.splitlines(True) if not line.lstrip().startswith("effort "))
+            with open(os.path.join(work, name), "w", encoding="utf-8") as handle:
+                handle.write(text)
+    with open(os.path.join(work, "generated.irs"), "w", encoding="utf-8") as handle:
+        handle.write(rules_text)
+    return work
+
+
+def compare_check(args):
+    rules_text = check_bench.generate_clean_serving_rules(args.rules, args.seed)
+    folders = {"old": task_folder(args.old_without_effort, rules_text), "new": task_folder(False, rules_text)}
     try:
-        for name in os.listdir(task_dir):
-            if name.endswith((".irsd", ".irsp")):
-                shutil.copy(os.path.join(task_dir, name), work)
-        with open(os.path.join(work, "generated.irs"), "w", encoding="utf-8") as handle:
-            handle.write(check_bench.generate_clean_serving_rules(args.rules, args.seed))
         times = {"old": [], "new": []}
         codes = {"old": set(), "new": set()}
         outputs = {"old": set(), "new": set()}
         for _ in range(args.runs):
             for side in ("old", "new"):
-                seconds, code, out = run([getattr(args, side), "check", work])
+                seconds, code, out = run([getattr(args, side), "check", folders[side]])
                 times[side].append(seconds)
                 codes[side].add(code)
-                outputs[side].add(out)
-        peaks = {side: peak([getattr(args, side), "check", work]) for side in ("old", "new")}
+                # The folder's name is in the output; compare what follows it.
+                outputs[side].add(out.replace(folders[side].encode(), b"DIR"))
+        peaks = {side: peak([getattr(args, side), "check", folders[side]]) for side in ("old", "new")}
     finally:
-        shutil.rmtree(work, ignore_errors=True)
+        for folder in folders.values():
+            shutil.rmtree(folder, ignore_errors=True)
     print(f"irsc check, bundled serving task + {args.rules} generated clean rules, {args.runs} runs each, interleaved")
     print(ratio_line("check", times["old"], times["new"]))
-    print(f"peak RSS: old {peaks['old'] / 1024:.1f} MiB, new {peaks['new'] / 1024:.1f} MiB")
+    print(f"peak RSS: old {peaks['old'] / 1024:.1f} MiB, new {peaks['new'] / 1024:.1f} MiB, new/old {peaks['new'] / peaks['old']:.3f}")
     same = outputs["old"] == outputs["new"] and codes["old"] == codes["new"]
     print(f"exit codes old {sorted(codes['old'])}, new {sorted(codes['new'])}; same output: {same}")
+    if not same:
+        for side in ("old", "new"):
+            print(f"--- {side} output (first 600 bytes)")
+            print(next(iter(outputs[side]))[:600].decode("utf-8", "replace"))
     return 0
 
 
@@ -148,6 +167,8 @@ def main():
     check.add_argument("--rules", type=int, default=10000)
     check.add_argument("--runs", type=int, default=10)
     check.add_argument("--seed", type=int, default=0)
+    check.add_argument("--old-without-effort", action="store_true",
+                       help="drop the domain's `effort` clauses for the old build (older than that clause)")
     plan = sub.add_parser("plan")
     plan.add_argument("--old", required=True)
     plan.add_argument("--new", required=True)

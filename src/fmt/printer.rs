@@ -132,7 +132,23 @@ pub fn term(term: &Term) -> String {
 }
 
 fn terms(args: &[Term]) -> String {
-    args.iter().map(term).collect::<Vec<_>>().join(", ")
+    let mut out = String::new();
+    push_terms(&mut out, args);
+    out
+}
+
+/// Appends `a, _, b`; atoms are printed for every message and rule conjunct, so this writes
+/// into one buffer instead of joining a vector of strings.
+fn push_terms(out: &mut String, args: &[Term]) {
+    for (index, arg) in args.iter().enumerate() {
+        if index > 0 {
+            out.push_str(", ");
+        }
+        match arg {
+            Term::Name(ident) => out.push_str(&ident.name),
+            Term::Wildcard(_) => out.push('_'),
+        }
+    }
 }
 
 /// `init on(a, _)`.
@@ -142,7 +158,13 @@ pub fn atom(atom: &Atom) -> String {
         Some(Qualifier::Init) => "init ",
         Some(Qualifier::Goal) => "goal ",
     };
-    format!("{qualifier}{}({})", atom.pred.name, terms(&atom.args))
+    let mut out = String::with_capacity(qualifier.len() + atom.pred.name.len() + 2 + 8 * atom.args.len());
+    out.push_str(qualifier);
+    out.push_str(&atom.pred.name);
+    out.push('(');
+    push_terms(&mut out, &atom.args);
+    out.push(')');
+    out
 }
 
 /// Binding strength of a condition: `or` 0, `and` 1, `not`/quantifier 2, everything else 3.

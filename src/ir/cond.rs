@@ -70,10 +70,11 @@ pub enum Cond {
         negated: bool,
         span: Span,
     },
+    /// The operands are boxed: a number is large, and most conditions are no comparison.
     Compare {
-        left: Num,
+        left: Box<Num>,
         op: CmpOp,
-        right: Num,
+        right: Box<Num>,
         span: Span,
     },
     Not(Box<Cond>, Span),

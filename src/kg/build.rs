@@ -310,7 +310,7 @@ impl<'a> IrMentions<'a> {
             ir::Cond::Atom(atom) => self.preds.push(self.ir.pred_name(atom.pred)),
             ir::Cond::Compare { left, right, .. } => {
                 for side in [left, right] {
-                    if let ir::Num::Count { vars, filter, .. } = side {
+                    if let ir::Num::Count { vars, filter, .. } = &**side {
                         self.types.extend(vars.iter().map(|v| v.ty.as_str()));
                         if let Some(filter) = filter {
                             self.cond(filter, depth + 1);

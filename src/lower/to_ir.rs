@@ -256,9 +256,12 @@ impl<'d> Cx<'d> {
             ast::Cond::Equal { left, right, negated, span } => {
                 ir::Cond::Equal { left: self.term(left), right: self.term(right), negated: *negated, span: *span }
             }
-            ast::Cond::Compare { left, op, right, span } => {
-                ir::Cond::Compare { left: self.num(left, depth), op: *op, right: self.num(right, depth), span: *span }
-            }
+            ast::Cond::Compare { left, op, right, span } => ir::Cond::Compare {
+                left: Box::new(self.num(left, depth)),
+                op: *op,
+                right: Box::new(self.num(right, depth)),
+                span: *span,
+            },
             ast::Cond::Not(inner, span) => ir::Cond::Not(Box::new(self.cond(inner, depth + 1)), *span),
             ast::Cond::And(items, span) => {
                 ir::Cond::And(items.iter().map(|i| self.cond(i, depth + 1)).collect(), *span)

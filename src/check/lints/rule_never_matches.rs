@@ -294,7 +294,7 @@ fn unsatisfiable(rule: &ir::Rule) -> Option<String> {
     let mut ranges: Vec<(&ir::Num, Range<'_>)> = Vec::new();
     for (conjunct, text) in rule.when.conjuncts().into_iter().zip(&rule.conjuncts) {
         let ir::Cond::Compare { left, op, right, .. } = conjunct else { continue };
-        let (feature, op, value) = match (left, right) {
+        let (feature, op, value) = match (left.as_ref(), right.as_ref()) {
             (ir::Num::Number(a, _), ir::Num::Number(b, _)) => {
                 if !crate::lower::eval::compare(*a, *op, *b) {
                     return Some(format!("`{text}` is false"));
