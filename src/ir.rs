@@ -37,12 +37,16 @@ pub struct ActionId(pub u32);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct AuxId(pub u32);
 
+/// A name the IR repeats many times (variables, objects, types): shared, not copied, so 10,000
+/// rules naming the same objects hold one string per name.
+pub type Name = std::sync::Arc<str>;
+
 /// A typed parameter or quantified variable: `o: item`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Param {
-    pub name: String,
+    pub name: Name,
     /// The declared type (the root type when the declared one is unknown, which lowering reports).
-    pub ty: String,
+    pub ty: Name,
     pub span: Span,
 }
 

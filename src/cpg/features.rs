@@ -96,7 +96,7 @@ impl FeatureKey {
     /// predicate `domain` lacks (which lowering reports, so no dataset meets one).
     pub fn condition(&self, domain: &ir::Domain) -> Option<Condition> {
         let span = Span::default();
-        let object = |name: &str| ir::Term::Object(name.to_string(), span);
+        let object = |name: &str| ir::Term::Object(name.into(), span);
         let atom = |qualifier, fact: &GroundAtom| -> Option<Condition> {
             let pred = domain.pred_id(&fact.pred)?;
             let args = fact.args.iter().map(|arg| object(arg)).collect();
@@ -109,7 +109,7 @@ impl FeatureKey {
             | FeatureKey::HasAction { .. }
             | FeatureKey::GoalNot(_) => None,
             FeatureKey::Count { ty } => Some(Condition::Value(ir::Num::Count {
-                vars: vec![ir::Param { name: COUNT_VAR.to_string(), ty: ty.clone(), span }],
+                vars: vec![ir::Param { name: COUNT_VAR.into(), ty: ty.as_str().into(), span }],
                 first_slot: 1,
                 filter: None,
                 span,
@@ -290,7 +290,7 @@ fn schema(
         .pred_id(ON)
         .and_then(|id| domain.predicate(id))
         .and_then(|pred| pred.params.first())
-        .map(|param| param.ty.as_str());
+        .map(|param| &*param.ty);
     let of_type = |object: &str| -> bool {
         let ty = instance.objects.get(object);
         matches!((ty, surface_type), (Some(ty), Some(surface)) if domain.types.is_subtype(ty, surface))

@@ -127,7 +127,7 @@ fn literal_goal(
 fn resolve(term: &ir::Term, env: &[&str]) -> Option<String> {
     match term {
         ir::Term::Var(var, _) => env.get(var.slot as usize).map(|o| o.to_string()),
-        ir::Term::Object(name, _) => Some(name.clone()),
+        ir::Term::Object(name, _) => Some(name.to_string()),
         ir::Term::Wildcard(_) => None,
     }
 }
@@ -160,7 +160,7 @@ fn ground<'e>(
                 match resolve(term, env) {
                     Some(name) => choices.push(vec![name]),
                     None => {
-                        let ty = params.get(position).map_or(ir::ROOT_TYPE, |p| p.ty.as_str());
+                        let ty = params.get(position).map_or(ir::ROOT_TYPE, |p| &*p.ty);
                         choices.push(world.objects_of(ty).iter().map(|o| o.to_string()).collect());
                     }
                 }

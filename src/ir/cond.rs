@@ -1,6 +1,6 @@
 //! Conditions over resolved symbols: preconditions, sub-goals, rule conditions and filters.
 
-use crate::ir::{Param, PredId};
+use crate::ir::{Name, Param, PredId};
 use crate::source::Span;
 use crate::syntax::ast::{CmpOp, Qualifier, Quantifier};
 
@@ -8,14 +8,14 @@ use crate::syntax::ast::{CmpOp, Qualifier, Quantifier};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Var {
     pub slot: u32,
-    pub name: String,
+    pub name: Name,
 }
 
 /// An argument: a variable, a named object (a constant or a problem object), or `_`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Term {
     Var(Var, Span),
-    Object(String, Span),
+    Object(Name, Span),
     /// Any object: allowed in delete effects and in `init`/`goal` queries.
     Wildcard(Span),
 }

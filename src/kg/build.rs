@@ -311,7 +311,7 @@ impl<'a> IrMentions<'a> {
             ir::Cond::Compare { left, right, .. } => {
                 for side in [left, right] {
                     if let ir::Num::Count { vars, filter, .. } = &**side {
-                        self.types.extend(vars.iter().map(|v| v.ty.as_str()));
+                        self.types.extend(vars.iter().map(|v| &*v.ty));
                         if let Some(filter) = filter {
                             self.cond(filter, depth + 1);
                         }
@@ -325,7 +325,7 @@ impl<'a> IrMentions<'a> {
                 }
             }
             ir::Cond::Quant { vars, filter, body, .. } => {
-                self.types.extend(vars.iter().map(|v| v.ty.as_str()));
+                self.types.extend(vars.iter().map(|v| &*v.ty));
                 if let Some(filter) = filter {
                     self.cond(filter, depth + 1);
                 }
@@ -351,7 +351,7 @@ impl<'a> IrMentions<'a> {
                 ir::Effect::Add(atom) => adds.push(self.ir.pred_name(atom.pred)),
                 ir::Effect::Delete(atom) => deletes.push(self.ir.pred_name(atom.pred)),
                 ir::Effect::Forall { vars, filter, body, .. } => {
-                    self.types.extend(vars.iter().map(|v| v.ty.as_str()));
+                    self.types.extend(vars.iter().map(|v| &*v.ty));
                     if let Some(filter) = filter {
                         self.cond(filter, depth + 1);
                     }

@@ -297,7 +297,7 @@ impl<'a> World<'a> {
 fn slot_value<'e>(term: &'e ir::Term, env: &[&'e str]) -> Option<&'e str> {
     match term {
         ir::Term::Var(var, _) => env.get(var.slot as usize).copied(),
-        ir::Term::Object(name, _) => Some(name.as_str()),
+        ir::Term::Object(name, _) => Some(&**name),
         ir::Term::Wildcard(_) => None,
     }
 }

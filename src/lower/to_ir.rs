@@ -5,6 +5,7 @@
 //! (an atom over an unknown predicate becomes an empty disjunction, an effect on one is dropped)
 //! and the unit is not planned anyway, because it has errors.
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::fmt::cond_text;
@@ -23,11 +24,12 @@ const MAX_DEPTH: usize = 128;
 pub fn domain_to_ir(ast: &ast::DomainFile, vocab: &Vocabulary) -> ir::Domain {
     let mut domain = ir::Domain::new(&ast.name.name);
     domain.types = vocab.types.clone();
+    let mut names = Names::default();
     for item in &ast.items {
         match item {
             DomainItem::Predicate(decl) => {
                 if domain.pred_id(&decl.name.name).is_none() {
-                    let params = params_of(vocab.predicates.get(&decl.name.name), &decl.params);
+                    let params = params_of(vocab.predicates.get(&decl.name.name), &decl.params, &mut names);
                     domain.declare_pred(&decl.name.name, params, decl.name.span);
                 }
             }
@@ -63,10 +65,12 @@ pub fn domain_to_ir(ast: &ast::DomainFile, vocab: &Vocabulary) -> ir::Domain {
 /// (the resolver reported them).
 pub fn rules_to_ir(file: &Arc<SourceFile>, ast: &ast::RuleFile, domain: &ir::Domain) -> ir::RuleSet {
     let mut rules = Vec::new();
+    // One context for the whole file, so that its names are shared by every rule.
+    let mut cx = Cx::new(domain, Vec::new());
     for rule in &ast.rules {
         let Some(aux_id) = domain.auxiliary_named(&rule.auxiliary.name) else { continue };
         let Some(auxiliary) = domain.auxiliary(aux_id) else { continue };
-        let mut cx = Cx::new(domain, vec![auxiliary.var.name.clone()]);
+        cx.scope = vec![auxiliary.var.name.to_string()];
         let when = cx.cond(&rule.when, 0);
         rules.push(ir::Rule {
             name: rule.name.name.clone(),
@@ -100,25 +104,40 @@ fn count(number: &ast::Number) -> Option<u64> {
 }
 
 /// Typed parameters with their resolved types (the root type where the resolver found none).
-fn params_of(resolved: Option<&Vec<(String, String)>>, written: &[ast::TypedVar]) -> Vec<Param> {
+fn params_of(resolved: Option<&Vec<(String, String)>>, written: &[ast::TypedVar], names: &mut Names) -> Vec<Param> {
     written
         .iter()
         .map(|var| {
             let ty = resolved
                 .and_then(|params| params.iter().find(|(n, _)| *n == var.name.name))
-                .map_or_else(|| var.ty.name.clone(), |(_, t)| t.clone());
-            Param { name: var.name.name.clone(), ty, span: var.span }
+                .map_or(var.ty.name.as_str(), |(_, t)| t.as_str());
+            Param { name: names.get(&var.name.name), ty: names.get(ty), span: var.span }
         })
         .collect()
+}
+
+/// Interned names: every name the IR repeats (variables, objects, types) is one shared string.
+#[derive(Default)]
+struct Names(HashMap<String, ir::Name>);
+
+impl Names {
+    fn get(&mut self, name: &str) -> ir::Name {
+        if let Some(shared) = self.0.get(name) {
+            return ir::Name::clone(shared);
+        }
+        let shared: ir::Name = ir::Name::from(name);
+        self.0.insert(name.to_string(), ir::Name::clone(&shared));
+        shared
+    }
 }
 
 fn action_to_ir(decl: &ast::ActionDecl, vocab: &Vocabulary, domain: &ir::Domain) -> ir::Action {
     // A duplicate parameter name keeps its first declaration in scope (as the resolver does),
     // but every written parameter keeps its slot, so slots equal parameter positions.
-    let params = params_of(vocab.actions.get(&decl.name.name), &decl.params);
     let mut cx = Cx::new(domain, Vec::new());
+    let params = params_of(vocab.actions.get(&decl.name.name), &decl.params, &mut cx.names);
     for param in &params {
-        let name = if cx.scope.contains(&param.name) { String::new() } else { param.name.clone() };
+        let name = if cx.scope.iter().any(|n| **n == *param.name) { String::new() } else { param.name.to_string() };
         cx.scope.push(name);
     }
     let pre = match &decl.pre {
@@ -171,7 +190,7 @@ fn cost_terms(pre: &ir::Cond) -> Vec<ir::CostTerm> {
             continue;
         };
         let ([var], ir::Cond::Atom(atom)) = (vars.as_slice(), body.as_ref()) else { continue };
-        if var.ty != crate::numeric::VALUE_TYPE {
+        if &*var.ty != crate::numeric::VALUE_TYPE {
             continue;
         }
         if let Some((ir::Term::Var(last, _), args)) = atom.args.split_last() {
@@ -184,9 +203,9 @@ fn cost_terms(pre: &ir::Cond) -> Vec<ir::CostTerm> {
 }
 
 fn auxiliary_to_ir(decl: &ast::AuxiliaryDecl, vocab: &Vocabulary, domain: &ir::Domain) -> ir::Auxiliary {
-    let ty = vocab.auxiliaries.get(&decl.name.name).cloned().unwrap_or_else(|| decl.var.ty.name.clone());
-    let var = Param { name: decl.var.name.name.clone(), ty, span: decl.var.span };
-    let mut cx = Cx::new(domain, vec![var.name.clone()]);
+    let ty = vocab.auxiliaries.get(&decl.name.name).map_or(decl.var.ty.name.as_str(), String::as_str);
+    let mut cx = Cx::new(domain, vec![decl.var.name.name.clone()]);
+    let var = Param { name: cx.names.get(&decl.var.name.name), ty: cx.names.get(ty), span: decl.var.span };
     let prepare = cx.cond(&decl.prepare, 0);
     let ids = |names: &[ast::Ident]| -> Vec<ActionId> {
         names.iter().filter_map(|n| domain.action_named(&n.name).map(|(id, _)| id)).collect()
@@ -206,24 +225,27 @@ struct Cx<'d> {
     domain: &'d ir::Domain,
     /// Slot → variable name; an empty name is a slot no name reaches (a shadowed duplicate).
     scope: Vec<String>,
+    names: Names,
 }
 
 impl<'d> Cx<'d> {
     fn new(domain: &'d ir::Domain, scope: Vec<String>) -> Cx<'d> {
-        Cx { domain, scope }
+        Cx { domain, scope, names: Names::default() }
     }
 
-    fn term(&self, term: &ast::Term) -> ir::Term {
+    fn term(&mut self, term: &ast::Term) -> ir::Term {
         match term {
             ast::Term::Wildcard(span) => ir::Term::Wildcard(*span),
             ast::Term::Name(ident) => match self.scope.iter().rposition(|n| *n == ident.name) {
-                Some(slot) => ir::Term::Var(ir::Var { slot: slot as u32, name: ident.name.clone() }, ident.span),
-                None => ir::Term::Object(ident.name.clone(), ident.span),
+                Some(slot) => {
+                    ir::Term::Var(ir::Var { slot: slot as u32, name: self.names.get(&ident.name) }, ident.span)
+                }
+                None => ir::Term::Object(self.names.get(&ident.name), ident.span),
             },
         }
     }
 
-    fn atom(&self, atom: &ast::Atom) -> Option<ir::Atom> {
+    fn atom(&mut self, atom: &ast::Atom) -> Option<ir::Atom> {
         let pred = self.domain.pred_id(&atom.pred.name)?;
         Some(ir::Atom {
             qualifier: atom.qualifier,
@@ -239,7 +261,7 @@ impl<'d> Cx<'d> {
             .iter()
             .map(|v| {
                 self.scope.push(v.name.name.clone());
-                Param { name: v.name.name.clone(), ty: v.ty.name.clone(), span: v.span }
+                Param { name: self.names.get(&v.name.name), ty: self.names.get(&v.ty.name), span: v.span }
             })
             .collect();
         (params, first)

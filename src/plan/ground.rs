@@ -554,12 +554,11 @@ impl<'a> Grounder<'a> {
         match term {
             ir::Term::Wildcard(_) => Ok(None),
             ir::Term::Var(var, span) => env.get(var.slot as usize).copied().map(Some).ok_or_else(|| {
-                GroundError::new(GroundErrorKind::UnknownName { name: var.name.clone() }, action, *span)
+                GroundError::new(GroundErrorKind::UnknownName { name: var.name.to_string() }, action, *span)
             }),
-            ir::Term::Object(name, span) => self
-                .object_id(name)
-                .map(Some)
-                .ok_or_else(|| GroundError::new(GroundErrorKind::UnknownName { name: name.clone() }, action, *span)),
+            ir::Term::Object(name, span) => self.object_id(name).map(Some).ok_or_else(|| {
+                GroundError::new(GroundErrorKind::UnknownName { name: name.to_string() }, action, *span)
+            }),
         }
     }
 
@@ -568,7 +567,7 @@ impl<'a> Grounder<'a> {
         let param_types: Vec<String> = self
             .domain
             .predicate(atom.pred)
-            .map(|p| p.params.iter().map(|param| param.ty.clone()).collect())
+            .map(|p| p.params.iter().map(|param| param.ty.to_string()).collect())
             .unwrap_or_default();
         let mut tuples: Vec<Vec<u32>> = vec![Vec::new()];
         for (index, arg) in atom.args.iter().enumerate() {

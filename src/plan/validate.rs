@@ -260,7 +260,7 @@ impl<'i> Ctx<'i> {
     fn term(&self, term: &Term, env: &Env<'i>) -> Option<String> {
         match term {
             Term::Var(var, _) => env.get(var.slot as usize).map(|object| (*object).to_string()),
-            Term::Object(name, _) => Some(name.clone()),
+            Term::Object(name, _) => Some(name.to_string()),
             Term::Wildcard(_) => None,
         }
     }
@@ -499,7 +499,7 @@ impl Resugar<'_, '_> {
     fn term(&self, term: &Term) -> ast::Term {
         match term {
             Term::Var(var, span) => {
-                let name = self.env.get(var.slot as usize).copied().unwrap_or(var.name.as_str());
+                let name = self.env.get(var.slot as usize).copied().unwrap_or(&*var.name);
                 ast::Term::Name(Self::ident(name, *span))
             }
             Term::Object(name, span) => ast::Term::Name(Self::ident(name, *span)),

@@ -279,7 +279,7 @@ impl<'r, 'w> Reach<'r, 'w> {
 fn value<'e>(term: &'e Term, env: &[&'e str]) -> Option<&'e str> {
     match term {
         Term::Var(var, _) => env.get(var.slot as usize).copied(),
-        Term::Object(name, _) => Some(name.as_str()),
+        Term::Object(name, _) => Some(&**name),
         Term::Wildcard(_) => None,
     }
 }

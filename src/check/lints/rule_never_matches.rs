@@ -54,7 +54,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let worlds: Vec<World<'_>> = instances.iter().map(|i| World::new(i, types)).collect();
     let problems: Vec<String> = ctx.lowered.problems.iter().map(|p| format!("`{}`", p.name)).collect();
     let holds = |world: &World<'_>, aux: AuxId, cond: &ir::Cond| {
-        let var = domain.auxiliary(aux).map_or("", |a| a.var.name.as_str());
+        let var = domain.auxiliary(aux).map_or("", |a| &*a.var.name);
         world.truth(domain, cond, &mut vec![var]).unwrap_or(true)
     };
     // Rules share most of their conjuncts, so each (conjunct, member) truth value is computed
@@ -139,7 +139,7 @@ impl TermKey {
     fn of(term: &ir::Term) -> TermKey {
         match term {
             ir::Term::Var(var, _) => TermKey::Var(var.slot),
-            ir::Term::Object(name, _) => TermKey::Object(name.clone()),
+            ir::Term::Object(name, _) => TermKey::Object(name.to_string()),
             ir::Term::Wildcard(_) => TermKey::Wildcard,
         }
     }
