@@ -54,13 +54,14 @@ pub struct Unit {
 pub struct Lowered {
     /// Every lowering error, sorted and deduplicated.
     pub diags: Vec<Diag>,
-    /// The domain's resolved vocabulary (empty, with `declared == false`, without a domain).
-    pub domain: Domain,
+    /// The domain's resolved vocabulary (empty, with `declared == false`, without a domain);
+    /// shared with the problems, which build members from it.
+    pub domain: Arc<Domain>,
     /// The unit's problems in order: lazy families, with the members the caller built.
     pub problems: Vec<ProblemInfo>,
     /// The domain in the IR: actions, auxiliaries and predicates with resolved names (empty
-    /// without a domain file).
-    pub ir: crate::ir::Domain,
+    /// without a domain file); shared with the problems like `domain`.
+    pub ir: Arc<crate::ir::Domain>,
     /// The unit's rule files in the IR, in unit order.
     pub rules: Vec<crate::ir::RuleSet>,
 }
@@ -86,13 +87,10 @@ pub fn lower_unit_with(unit: &Unit, build: impl FnOnce(&mut [ProblemInfo]) -> bo
         Some((_, ast)) => to_ir::domain_to_ir(ast, &domain),
         None => crate::ir::Domain::default(),
     };
-    // Families build members on demand, so each problem keeps the domain (one shared copy).
-    let (shared, shared_ir) = (Arc::new(domain.clone()), Arc::new(ir.clone()));
-    let mut problems: Vec<ProblemInfo> = unit
-        .problems
-        .iter()
-        .map(|(file, ast)| problem::lower_problem(file, ast, &shared, &shared_ir, &mut diags))
-        .collect();
+    // Families build members on demand, so each problem shares the domain.
+    let (domain, ir) = (Arc::new(domain), Arc::new(ir));
+    let mut problems: Vec<ProblemInfo> =
+        unit.problems.iter().map(|(file, ast)| problem::lower_problem(file, ast, &domain, &ir, &mut diags)).collect();
     let objects = build(&mut problems).then(|| problem_objects(&problems));
     let mut seen = rules::SeenRules::new();
     for (file, ast) in &unit.rules {

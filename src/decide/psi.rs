@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::ir;
 use crate::ir::enumerate::{each_combination, Enumerated, Overflow};
-use crate::lower::eval::{Env, World};
+use crate::lower::eval::{slot_value, Env, World};
 use crate::model::{Formula, GroundAtom, Instance, Literal};
 use crate::syntax::ast::Quantifier;
 
@@ -123,15 +123,6 @@ fn literal_goal(
     SubGoal { kind, auxiliary, object, text: cond.text(), cond, literals: Some(literals), actions: None }
 }
 
-/// The object a term stands for under `env`; `None` for `_`.
-fn resolve(term: &ir::Term, env: &[&str]) -> Option<String> {
-    match term {
-        ir::Term::Var(var, _) => env.get(var.slot as usize).map(|o| o.to_string()),
-        ir::Term::Object(name, _) => Some(name.to_string()),
-        ir::Term::Wildcard(_) => None,
-    }
-}
-
 /// Grounds a `prepare` condition: bare atoms become literals to achieve, everything the member
 /// decides (`init`/`goal` atoms, comparisons, equalities, quantifier filters) is evaluated.
 /// `budget` bounds the literals and bindings built over the whole condition.
@@ -155,23 +146,21 @@ fn ground<'e>(
         ir::Cond::Atom(atom) => {
             // A `_` argument of a fact to achieve stands for any object of the parameter's type.
             let params = domain.predicate(atom.pred).map(|p| p.params.as_slice()).unwrap_or_default();
-            let mut choices: Vec<Vec<String>> = Vec::new();
+            let mut choices: Vec<Vec<&'e str>> = Vec::new();
             for (position, term) in atom.args.iter().enumerate() {
-                match resolve(term, env) {
+                match slot_value(term, env) {
                     Some(name) => choices.push(vec![name]),
                     None => {
                         let ty = params.get(position).map_or(ir::ROOT_TYPE, |p| &*p.ty);
-                        choices.push(world.objects_of(ty).iter().map(|o| o.to_string()).collect());
+                        choices.push(world.objects_of(ty).to_vec());
                     }
                 }
             }
-            let domains: Vec<&[String]> = choices.iter().map(Vec::as_slice).collect();
-            let indices: Vec<Vec<usize>> = domains.iter().map(|d| (0..d.len()).collect()).collect();
-            let index_domains: Vec<&[usize]> = indices.iter().map(Vec::as_slice).collect();
+            let domains: Vec<&[&'e str]> = choices.iter().map(Vec::as_slice).collect();
             let pred = domain.pred_name(atom.pred).to_string();
             let mut alternatives = Vec::new();
-            let end = each_combination(&index_domains, *budget, &mut |picked| {
-                let args = picked.iter().zip(&domains).filter_map(|(i, d)| d.get(*i).cloned()).collect();
+            let end = each_combination(&domains, *budget, &mut |picked| {
+                let args = picked.iter().map(|name| name.to_string()).collect();
                 alternatives
                     .push(Formula::Atom(Literal { positive: true, atom: GroundAtom { pred: pred.clone(), args } }));
                 true

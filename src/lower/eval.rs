@@ -294,7 +294,7 @@ impl<'a> World<'a> {
 
 /// The object a term stands for: a slot's object, or the named object; `None` for `_` (and for a
 /// slot out of scope, which lowering never produces).
-fn slot_value<'e>(term: &'e ir::Term, env: &[&'e str]) -> Option<&'e str> {
+pub(crate) fn slot_value<'e>(term: &'e ir::Term, env: &[&'e str]) -> Option<&'e str> {
     match term {
         ir::Term::Var(var, _) => env.get(var.slot as usize).copied(),
         ir::Term::Object(name, _) => Some(&**name),

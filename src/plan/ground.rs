@@ -13,6 +13,7 @@ use std::sync::Arc;
 
 use crate::diag::{Code, Diag};
 use crate::ir;
+use crate::ir::enumerate::{each_combination, Enumerated};
 use crate::model::{Formula, GroundAtom, Instance, ObjectId};
 use crate::plan::codes;
 use crate::source::{SourceFile, Span};
@@ -569,30 +570,17 @@ impl<'a> Grounder<'a> {
             .predicate(atom.pred)
             .map(|p| p.params.iter().map(|param| param.ty.to_string()).collect())
             .unwrap_or_default();
-        let mut tuples: Vec<Vec<u32>> = vec![Vec::new()];
+        let mut choices = Vec::with_capacity(atom.args.len());
         for (index, arg) in atom.args.iter().enumerate() {
-            let choices = match self.term(arg, env, action)? {
+            choices.push(match self.term(arg, env, action)? {
                 Some(id) => vec![id],
                 None => {
                     let ty = param_types.get(index).map_or(ir::ROOT_TYPE, String::as_str).to_string();
                     self.of_type(&ty)
                 }
-            };
-            tuples = tuples
-                .into_iter()
-                .flat_map(|prefix| {
-                    choices.iter().map(move |c| {
-                        let mut next = prefix.clone();
-                        next.push(*c);
-                        next
-                    })
-                })
-                .collect();
-            if tuples.len() > MAX_GROUND {
-                return Err(GroundError::new(GroundErrorKind::TooLarge { limit: MAX_GROUND }, action, atom.span));
-            }
+            });
         }
-        Ok(tuples)
+        combinations(&choices, action, atom.span)
     }
 
     fn atom(&mut self, atom: &ir::Atom, env: &Env, action: &ir::Action) -> Result<Formula<u32>, GroundError> {
@@ -679,24 +667,8 @@ impl<'a> Grounder<'a> {
 
     /// Every binding of typed variables, last variable fastest.
     fn bindings_of(&mut self, vars: &[ir::Param], action: &ir::Action, span: Span) -> Result<Vec<Env>, GroundError> {
-        let mut out: Vec<Env> = vec![Vec::new()];
-        for var in vars {
-            let objects = self.of_type(&var.ty);
-            out = out
-                .into_iter()
-                .flat_map(|prefix| {
-                    objects.iter().map(move |o| {
-                        let mut next = prefix.clone();
-                        next.push(*o);
-                        next
-                    })
-                })
-                .collect();
-            if out.len() > MAX_GROUND {
-                return Err(GroundError::new(GroundErrorKind::TooLarge { limit: MAX_GROUND }, action, span));
-            }
-        }
-        Ok(out)
+        let choices: Vec<Vec<u32>> = vars.iter().map(|var| self.of_type(&var.ty)).collect();
+        combinations(&choices, action, span)
     }
 
     /// Grounds effects under `guard` into unconditional and conditional parts.
@@ -939,6 +911,20 @@ fn effect_span(effect: &ir::Effect) -> Span {
     match effect {
         ir::Effect::Add(atom) | ir::Effect::Delete(atom) => atom.span,
         ir::Effect::Forall { span, .. } => *span,
+    }
+}
+
+/// Every combination of one object per position, the last position fastest, through the one
+/// binding enumerator; more than [`MAX_GROUND`] of them is an error at `span`.
+fn combinations(choices: &[Vec<u32>], action: &ir::Action, span: Span) -> Result<Vec<Vec<u32>>, GroundError> {
+    let domains: Vec<&[u32]> = choices.iter().map(Vec::as_slice).collect();
+    let mut out = Vec::new();
+    match each_combination(&domains, MAX_GROUND, &mut |combination| {
+        out.push(combination.to_vec());
+        true
+    }) {
+        Enumerated::Overflow => Err(GroundError::new(GroundErrorKind::TooLarge { limit: MAX_GROUND }, action, span)),
+        Enumerated::Complete | Enumerated::Stopped => Ok(out),
     }
 }
 

@@ -345,14 +345,7 @@ impl<'i> Ctx<'i> {
             Cond::Compare { left, op, right, .. } => {
                 let left = self.number(state, left, env, depth + 1)?;
                 let right = self.number(state, right, env, depth + 1)?;
-                match op {
-                    ast::CmpOp::Lt => left < right,
-                    ast::CmpOp::Le => left <= right,
-                    ast::CmpOp::Gt => left > right,
-                    ast::CmpOp::Ge => left >= right,
-                    ast::CmpOp::Eq => left == right,
-                    ast::CmpOp::Ne => left != right,
-                }
+                crate::lower::eval::compare(left, *op, right)
             }
             Cond::Not(inner, _) => !self.holds(state, inner, env, depth + 1)?,
             Cond::And(items, _) => {
