@@ -71,11 +71,14 @@ pub fn check(unit: &Unit) -> Checked {
         .iter()
         .map(|p| FamilyCheck { problem: p.name.clone(), members: p.members, checked: p.built.len() })
         .collect();
-    let kg = crate::kg::build::unit(unit, &lowered);
+    // The graph and the rule table are independent and each a large share of checking many
+    // rules: built on two threads (the results do not depend on which finishes first).
+    let (kg, rules) = rayon::join(|| crate::kg::build::unit(unit, &lowered), || lints::RuleTable::of(&lowered));
     let mut diags = lowered.diags.clone();
     diags.extend(member_diags);
-    let ctx = lints::LintCtx::new(unit, &lowered, &kg);
+    let ctx = lints::LintCtx { unit, lowered: &lowered, kg: &kg, rules };
     lints::run(&ctx, &mut diags);
+    drop(ctx);
     crate::diag::sort_and_dedup(&mut diags);
     Checked { lowered, kg, diags, families }
 }

@@ -276,9 +276,8 @@ fn decide_object(
     decision.conditions = rule
         .when
         .conjuncts()
-        .into_iter()
-        .zip(&rule.conjuncts)
-        .map(|(c, text)| ConditionCheck { text: text.clone(), held: rule_holds(world, domain, c, object) })
+        .zip(rule.conjuncts.iter())
+        .map(|(c, text)| ConditionCheck { text: text.to_string(), held: rule_holds(world, domain, c, object) })
         .collect();
     decision.others = matches
         .iter()

@@ -30,6 +30,7 @@ pub mod diag;
 pub mod driver;
 pub mod fmt;
 pub mod geom;
+pub mod hash;
 pub mod ir;
 pub mod kg;
 pub mod lower;

@@ -92,11 +92,21 @@ pub fn lower_unit_with(unit: &Unit, build: impl FnOnce(&mut [ProblemInfo]) -> bo
     let mut problems: Vec<ProblemInfo> =
         unit.problems.iter().map(|(file, ast)| problem::lower_problem(file, ast, &domain, &ir, &mut diags)).collect();
     let objects = build(&mut problems).then(|| problem_objects(&problems));
-    let mut seen = rules::SeenRules::new();
-    for (file, ast) in &unit.rules {
-        rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut diags);
-    }
-    let rules = unit.rules.iter().map(|(file, ast)| to_ir::rules_to_ir(file, ast, &ir)).collect();
+    // Resolving the rules (their diagnostics) and lowering them to the IR read the same syntax
+    // tree and nothing of each other: with many rules they are the largest part of lowering,
+    // so they run on two threads. Each half's output is in file order either way.
+    let (rule_diags, rules) = rayon::join(
+        || {
+            let mut rule_diags = Vec::new();
+            let mut seen = rules::SeenRules::new();
+            for (file, ast) in &unit.rules {
+                rules::lower_rules(file, ast, &domain, objects.as_ref(), &mut seen, &mut rule_diags);
+            }
+            rule_diags
+        },
+        || unit.rules.iter().map(|(file, ast)| to_ir::rules_to_ir(file, ast, &ir)).collect(),
+    );
+    diags.extend(rule_diags);
     crate::diag::sort_and_dedup(&mut diags);
     Lowered { diags, domain, problems, ir, rules }
 }

@@ -10,7 +10,7 @@ pub mod unreachable_goal;
 pub mod unused_predicate;
 pub mod unused_type;
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use crate::diag::{Code, Diag};
@@ -42,6 +42,14 @@ pub struct LintCtx<'a> {
 impl<'a> LintCtx<'a> {
     /// Builds the context, interning every rule's conjuncts once for the rule lints.
     pub fn new(unit: &'a Unit, lowered: &'a Lowered, kg: &'a KnowledgeGraph) -> LintCtx<'a> {
+        LintCtx { unit, lowered, kg, rules: RuleTable::of(lowered) }
+    }
+}
+
+impl<'a> RuleTable<'a> {
+    /// The lowered rules without those that have an error, their conjuncts interned. Needs no
+    /// graph, so [`crate::check::check`] builds it while the unit's graph is built.
+    pub fn of(lowered: &'a Lowered) -> RuleTable<'a> {
         // A rule with an error (an unknown predicate, a bad confidence) is left out of the rule
         // lints: "never matches" or "subsumed" would only restate the error in other words.
         // Error spans per file path, sorted, so each rule costs one binary search.
@@ -64,7 +72,7 @@ impl<'a> LintCtx<'a> {
                 .take_while(|(start, _)| *start <= rule.span.end)
                 .any(|(_, end)| *end <= rule.span.end)
         };
-        LintCtx { unit, lowered, kg, rules: RuleTable::new(&lowered.rules, erroneous) }
+        RuleTable::new(&lowered.rules, erroneous)
     }
 }
 
@@ -89,18 +97,17 @@ impl<'a> RuleTable<'a> {
         // Only looked up, never iterated, so hash order cannot leak into the output. The
         // auxiliary is part of the key: slot 0 is its variable, so the same text about two
         // auxiliaries is two conditions.
-        let mut ids: HashMap<(AuxId, &'a str), usize> = HashMap::new();
+        let mut ids: crate::hash::Map<(AuxId, &'a str), usize> = crate::hash::Map::default();
         let mut table = RuleTable { rules: Vec::new(), conjuncts: Vec::new() };
         for set in sets {
             for rule in set.rules.iter().filter(|rule| !erroneous(&set.file, rule)) {
                 let mut ids_of_rule: Vec<usize> = rule
                     .when
                     .conjuncts()
-                    .into_iter()
-                    .zip(&rule.conjuncts)
+                    .zip(rule.conjuncts.iter())
                     .map(|(conjunct, text)| {
                         let next = table.conjuncts.len();
-                        let id = *ids.entry((rule.auxiliary, text.as_str())).or_insert(next);
+                        let id = *ids.entry((rule.auxiliary, text)).or_insert(next);
                         if id == next {
                             table.conjuncts.push((rule.auxiliary, conjunct));
                         }

@@ -56,6 +56,9 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         Format::Json => out(&rendered)?,
     }
     let failed = report.errors() > 0 || (args.deny_warnings && report.warnings() > 0);
+    // The process ends right after this: the operating system takes the memory back at once,
+    // while freeing the graphs piece by piece was a few percent of checking 10,000 rules.
+    std::mem::forget(report);
     Ok(if failed { ExitStatus::Findings } else { ExitStatus::Clean })
 }
 

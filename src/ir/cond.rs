@@ -63,10 +63,11 @@ pub enum Num {
 pub enum Cond {
     True(Span),
     Atom(Atom),
-    /// `a = b` or (with `negated`) `a != b`.
+    /// `a = b` or (with `negated`) `a != b`. The terms are boxed: an equality is rare in rules
+    /// and actions, and two inline terms made it the largest variant, the size of every `Cond`.
     Equal {
-        left: Term,
-        right: Term,
+        left: Box<Term>,
+        right: Box<Term>,
         negated: bool,
         span: Span,
     },
@@ -100,18 +101,44 @@ impl Cond {
         }
     }
 
-    /// The top-level conjuncts without `true` (a non-conjunction is its own single conjunct).
-    pub fn conjuncts(&self) -> Vec<&Cond> {
-        let mut out = Vec::new();
-        let mut stack = vec![self];
-        // Iterative, so no depth bound is needed; the order is the written order.
-        while let Some(cond) = stack.pop() {
-            match cond {
-                Cond::And(items, _) => stack.extend(items.iter().rev()),
-                Cond::True(_) => {}
-                other => out.push(other),
+    /// The top-level conjuncts without `true` (a non-conjunction is its own single conjunct), in
+    /// the written order. An iterator, not a list: the lints and the decision walk every rule's
+    /// conjuncts, and a list per walk was a measurable share of checking 10,000 rules.
+    pub fn conjuncts(&self) -> Conjuncts<'_> {
+        match self {
+            Cond::And(items, _) => Conjuncts { single: None, current: items.iter(), outer: Vec::new() },
+            Cond::True(_) => Conjuncts { single: None, current: [].iter(), outer: Vec::new() },
+            other => Conjuncts { single: Some(other), current: [].iter(), outer: Vec::new() },
+        }
+    }
+}
+
+/// The iterator of [`Cond::conjuncts`]: nested `and`s are flattened with a stack of the outer
+/// lists, which stays empty (allocates nothing) unless a conjunct is itself an `and`.
+#[derive(Clone, Debug)]
+pub struct Conjuncts<'c> {
+    single: Option<&'c Cond>,
+    current: std::slice::Iter<'c, Cond>,
+    outer: Vec<std::slice::Iter<'c, Cond>>,
+}
+
+impl<'c> Iterator for Conjuncts<'c> {
+    type Item = &'c Cond;
+
+    fn next(&mut self) -> Option<&'c Cond> {
+        if let Some(single) = self.single.take() {
+            return Some(single);
+        }
+        loop {
+            match self.current.next() {
+                Some(Cond::And(items, _)) => {
+                    let outer = std::mem::replace(&mut self.current, items.iter());
+                    self.outer.push(outer);
+                }
+                Some(Cond::True(_)) => {}
+                Some(other) => return Some(other),
+                None => self.current = self.outer.pop()?,
             }
         }
-        out
     }
 }

@@ -24,14 +24,39 @@ pub struct Rule {
     /// Slot 0 is the auxiliary's variable, bound to the object decided on.
     pub when: Cond,
     /// The canonical one-line text of each top-level conjunct of `when`, for explanations.
-    pub conjuncts: Vec<String>,
+    pub conjuncts: ConjunctTexts,
     /// 1 when the rule states none.
     pub confidence: f64,
     pub support: Option<u64>,
-    pub provenance: Option<Provenance>,
+    /// Boxed: most hand-written rules have none, and the rule is stored 10,000 times over.
+    pub provenance: Option<Box<Provenance>>,
     pub span: Span,
     /// The rule's name, where lints point.
     pub name_span: Span,
+}
+
+/// The one-line texts of a condition's conjuncts in one string, a line each: one allocation
+/// per rule instead of one per conjunct (a one-line text never holds a line break).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ConjunctTexts(Box<str>);
+
+impl ConjunctTexts {
+    pub fn new<S: AsRef<str>>(texts: impl IntoIterator<Item = S>) -> ConjunctTexts {
+        let mut joined = String::new();
+        for (i, text) in texts.into_iter().enumerate() {
+            if i > 0 {
+                joined.push('\n');
+            }
+            joined.push_str(text.as_ref());
+        }
+        ConjunctTexts(joined.into_boxed_str())
+    }
+
+    /// The texts in the order of [`Cond::conjuncts`]; none for a condition without conjuncts.
+    pub fn iter(&self) -> impl Iterator<Item = &str> + '_ {
+        // `split` of an empty string would yield one empty text.
+        (!self.0.is_empty()).then(|| self.0.split('\n')).into_iter().flatten()
+    }
 }
 
 /// The rules of one file, in file order.

@@ -5,7 +5,6 @@
 //! (an atom over an unknown predicate becomes an empty disjunction, an effect on one is dropped)
 //! and the unit is not planned anyway, because it has errors.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::fmt::cond_text;
@@ -64,26 +63,31 @@ pub fn domain_to_ir(ast: &ast::DomainFile, vocab: &Vocabulary) -> ir::Domain {
 /// Lowers a rule file against a lowered domain; rules about an unknown auxiliary are left out
 /// (the resolver reported them).
 pub fn rules_to_ir(file: &Arc<SourceFile>, ast: &ast::RuleFile, domain: &ir::Domain) -> ir::RuleSet {
-    let mut rules = Vec::new();
+    let mut rules = Vec::with_capacity(ast.rules.len());
     // One context for the whole file, so that its names are shared by every rule.
     let mut cx = Cx::new(domain, Vec::new());
     for rule in &ast.rules {
         let Some(aux_id) = domain.auxiliary_named(&rule.auxiliary.name) else { continue };
         let Some(auxiliary) = domain.auxiliary(aux_id) else { continue };
-        cx.scope = vec![auxiliary.var.name.to_string()];
+        cx.scope.clear();
+        cx.scope.push(ir::Name::clone(&auxiliary.var.name));
         let when = cx.cond(&rule.when, 0);
         rules.push(ir::Rule {
             name: rule.name.name.clone(),
             verdict: rule.verdict,
             auxiliary: aux_id,
-            conjuncts: crate::lower::text::conjuncts(&rule.when).into_iter().map(cond_text).collect(),
+            conjuncts: ir::rule::ConjunctTexts::new(
+                crate::lower::text::conjuncts(&rule.when).into_iter().map(cond_text),
+            ),
             when,
             confidence: rule.confidence.as_ref().map_or(1.0, |c| c.value),
             support: rule.support.as_ref().and_then(count),
-            provenance: rule.source.as_ref().map(|p| ir::rule::Provenance {
-                learner: p.learner.name.clone(),
-                dataset: p.dataset.as_ref().map(|d| d.value.clone()),
-                seed: p.seed.as_ref().and_then(count),
+            provenance: rule.source.as_ref().map(|p| {
+                Box::new(ir::rule::Provenance {
+                    learner: p.learner.name.clone(),
+                    dataset: p.dataset.as_ref().map(|d| d.value.clone()),
+                    seed: p.seed.as_ref().and_then(count),
+                })
             }),
             span: rule.span,
             name_span: rule.name.span,
@@ -118,7 +122,7 @@ fn params_of(resolved: Option<&Vec<(String, String)>>, written: &[ast::TypedVar]
 
 /// Interned names: every name the IR repeats (variables, objects, types) is one shared string.
 #[derive(Default)]
-struct Names(HashMap<String, ir::Name>);
+struct Names(crate::hash::Map<Box<str>, ir::Name>);
 
 impl Names {
     fn get(&mut self, name: &str) -> ir::Name {
@@ -126,7 +130,7 @@ impl Names {
             return ir::Name::clone(shared);
         }
         let shared: ir::Name = ir::Name::from(name);
-        self.0.insert(name.to_string(), ir::Name::clone(&shared));
+        self.0.insert(Box::from(name), ir::Name::clone(&shared));
         shared
     }
 }
@@ -137,7 +141,8 @@ fn action_to_ir(decl: &ast::ActionDecl, vocab: &Vocabulary, domain: &ir::Domain)
     let mut cx = Cx::new(domain, Vec::new());
     let params = params_of(vocab.actions.get(&decl.name.name), &decl.params, &mut cx.names);
     for param in &params {
-        let name = if cx.scope.iter().any(|n| **n == *param.name) { String::new() } else { param.name.to_string() };
+        let name =
+            if cx.scope.iter().any(|n| **n == *param.name) { cx.names.get("") } else { ir::Name::clone(&param.name) };
         cx.scope.push(name);
     }
     let pre = match &decl.pre {
@@ -224,19 +229,22 @@ fn auxiliary_to_ir(decl: &ast::AuxiliaryDecl, vocab: &Vocabulary, domain: &ir::D
 struct Cx<'d> {
     domain: &'d ir::Domain,
     /// Slot → variable name; an empty name is a slot no name reaches (a shadowed duplicate).
-    scope: Vec<String>,
+    /// Shared names, so that binding a variable allocates nothing.
+    scope: Vec<ir::Name>,
     names: Names,
 }
 
 impl<'d> Cx<'d> {
     fn new(domain: &'d ir::Domain, scope: Vec<String>) -> Cx<'d> {
-        Cx { domain, scope, names: Names::default() }
+        let mut names = Names::default();
+        let scope = scope.iter().map(|name| names.get(name)).collect();
+        Cx { domain, scope, names }
     }
 
     fn term(&mut self, term: &ast::Term) -> ir::Term {
         match term {
             ast::Term::Wildcard(span) => ir::Term::Wildcard(*span),
-            ast::Term::Name(ident) => match self.scope.iter().rposition(|n| *n == ident.name) {
+            ast::Term::Name(ident) => match self.scope.iter().rposition(|n| **n == *ident.name) {
                 Some(slot) => {
                     ir::Term::Var(ir::Var { slot: slot as u32, name: self.names.get(&ident.name) }, ident.span)
                 }
@@ -260,8 +268,9 @@ impl<'d> Cx<'d> {
         let params = vars
             .iter()
             .map(|v| {
-                self.scope.push(v.name.name.clone());
-                Param { name: self.names.get(&v.name.name), ty: self.names.get(&v.ty.name), span: v.span }
+                let name = self.names.get(&v.name.name);
+                self.scope.push(ir::Name::clone(&name));
+                Param { name, ty: self.names.get(&v.ty.name), span: v.span }
             })
             .collect();
         (params, first)
@@ -275,9 +284,12 @@ impl<'d> Cx<'d> {
         match cond {
             ast::Cond::True(span) => ir::Cond::True(*span),
             ast::Cond::Atom(atom) => self.atom(atom).map_or_else(|| never(atom.span), ir::Cond::Atom),
-            ast::Cond::Equal { left, right, negated, span } => {
-                ir::Cond::Equal { left: self.term(left), right: self.term(right), negated: *negated, span: *span }
-            }
+            ast::Cond::Equal { left, right, negated, span } => ir::Cond::Equal {
+                left: Box::new(self.term(left)),
+                right: Box::new(self.term(right)),
+                negated: *negated,
+                span: *span,
+            },
             ast::Cond::Compare { left, op, right, span } => ir::Cond::Compare {
                 left: Box::new(self.num(left, depth)),
                 op: *op,

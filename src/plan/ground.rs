@@ -800,12 +800,8 @@ impl<'a> Grounder<'a> {
                         atoms.push(JoinAtom { pred: self.domain.pred_name(atom.pred).to_string(), args });
                     }
                 }
-                ir::Cond::Equal {
-                    left: left @ (ir::Term::Var(..) | ir::Term::Object(..)),
-                    right: right @ (ir::Term::Var(..) | ir::Term::Object(..)),
-                    negated,
-                    ..
-                } => {
+                // A wildcard has no slot, so `slot` drops an equality that mentions one.
+                ir::Cond::Equal { left, right, negated, .. } => {
                     if let (Some(l), Some(r)) = (slot(left), slot(right)) {
                         equals.push((l, r, *negated));
                     }

@@ -95,7 +95,6 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
         let missing: Vec<&str> = action
             .pre
             .conjuncts()
-            .into_iter()
             .filter_map(|c| match c {
                 Cond::Atom(atom) if !ever_reached.contains(domain.pred_name(atom.pred)) => {
                     Some(domain.pred_name(atom.pred))

@@ -187,8 +187,8 @@ fn literal_key(cond: &ir::Cond) -> Option<(LiteralKey, bool)> {
 
 fn has_contradiction(cond: &ir::Cond) -> bool {
     let all = cond.conjuncts();
-    let negative = |c: &&ir::Cond| matches!(c, ir::Cond::Not(..) | ir::Cond::Equal { negated: true, .. });
-    if all.len() < 2 || !all.iter().any(negative) {
+    let negative = |c: &ir::Cond| matches!(c, ir::Cond::Not(..) | ir::Cond::Equal { negated: true, .. });
+    if all.clone().nth(1).is_none() || !all.clone().any(negative) {
         return false;
     }
     let mut seen: BTreeMap<LiteralKey, bool> = BTreeMap::new();
@@ -292,7 +292,7 @@ fn flip(op: CmpOp) -> CmpOp {
 fn unsatisfiable(rule: &ir::Rule) -> Option<String> {
     // Few features per rule: a linear search keeps the IR free of an ordering on conditions.
     let mut ranges: Vec<(&ir::Num, Range<'_>)> = Vec::new();
-    for (conjunct, text) in rule.when.conjuncts().into_iter().zip(&rule.conjuncts) {
+    for (conjunct, text) in rule.when.conjuncts().zip(rule.conjuncts.iter()) {
         let ir::Cond::Compare { left, op, right, .. } = conjunct else { continue };
         let (feature, op, value) = match (left.as_ref(), right.as_ref()) {
             (ir::Num::Number(a, _), ir::Num::Number(b, _)) => {

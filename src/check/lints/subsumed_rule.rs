@@ -94,7 +94,7 @@ fn check_group(rules: &[RuleFacts<'_>], diags: &mut Vec<Diag>) {
     // Rule `g` subsumes `s` only if g's conjunct set is a subset of s's, so it is enough to look
     // at the best rules of each subset of s's conjuncts. Exact sets are looked up, never
     // iterated, so hash order cannot leak into the output.
-    let mut by_set: std::collections::HashMap<&[usize], Best> = std::collections::HashMap::new();
+    let mut by_set: crate::hash::Map<&[usize], Best> = crate::hash::Map::default();
     for (position, rule) in rules.iter().enumerate() {
         let best = by_set.entry(rule.conjuncts).or_default();
         match best.first {
