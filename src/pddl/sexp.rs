@@ -1,4 +1,4 @@
-//! The s-expression reader under the PDDL front-end: tokens to a tree, lowercased, depth-bounded.
+//! The s-expression reader under the PDDL front-end: words and lists, lowercased, depth-bounded, split as Fast Downward and VAL split them.
 
 use std::sync::Arc;
 
@@ -60,7 +60,8 @@ pub fn read(file: &Arc<SourceFile>, diags: &mut Vec<Diag>) -> Option<Vec<Sexp>> 
     while let Some(&byte) = bytes.get(pos) {
         match byte {
             b';' => {
-                while bytes.get(pos).is_some_and(|&b| b != b'\n') {
+                // A comment runs to the end of the line, whichever line break ends it.
+                while bytes.get(pos).is_some_and(|&b| b != b'\n' && b != b'\r') {
                     pos += 1;
                 }
             }
@@ -100,15 +101,39 @@ pub fn read(file: &Arc<SourceFile>, diags: &mut Vec<Diag>) -> Option<Vec<Sexp>> 
                 }
                 pos += 1;
             }
-            byte if byte.is_ascii_whitespace() => pos += 1,
+            byte if is_space(byte) => pos += 1,
             _ => {
                 let start = pos;
-                while bytes.get(pos).is_some_and(|&b| !b.is_ascii_whitespace() && b != b'(' && b != b')' && b != b';') {
+                // A `?` always starts a token of its own, even inside a word: `(aircraft?a)` is
+                // `aircraft` and `?a`, as Fast Downward and VAL read it.
+                pos += 1;
+                while bytes.get(pos).is_some_and(|&b| !is_delimiter(b) && b != b'?') {
                     pos += 1;
                 }
-                let word = text.get(start..pos).unwrap_or_default().to_lowercase();
+                let glued_type = byte == b'-' && bytes.get(start + 1).is_some_and(u8::is_ascii_alphabetic);
+                if glued_type {
+                    // `-t`: VAL reads the separator `-` and the type `t`, Fast Downward a name
+                    // `-t`. PDDL names start with a letter, so the file is wrong either way; it is
+                    // reported and read as VAL reads it, so the rest of the typed list survives.
+                    diags.push(
+                        Diag::new(
+                            &codes::PDDL_SYNTAX_ERROR,
+                            file,
+                            Span::new(start, pos),
+                            "a `-` glued to the name after it",
+                            "PDDL readers disagree on this token",
+                        )
+                        .with_help("write the type separator apart from the type: `?x - t`"),
+                    );
+                }
+                let split = if glued_type { start + 1 } else { pos };
                 if let Some((_, items)) = stack.last_mut() {
-                    items.push(Sexp::Atom(word, Span::new(start, pos)));
+                    for (from, to) in [(start, split), (split, pos)] {
+                        if from < to {
+                            let word = text.get(from..to).unwrap_or_default().to_lowercase();
+                            items.push(Sexp::Atom(word, Span::new(from, to)));
+                        }
+                    }
                 }
             }
         }
@@ -132,4 +157,15 @@ pub fn read(file: &Arc<SourceFile>, diags: &mut Vec<Diag>) -> Option<Vec<Sexp>> 
         }
     }
     stack.pop().map(|(_, items)| items)
+}
+
+/// PDDL's blanks: ASCII space, tab, line feed, vertical tab, form feed and carriage return (a
+/// lone CR is a line break, as it is for Fast Downward's line reader).
+fn is_space(byte: u8) -> bool {
+    matches!(byte, b' ' | b'\t' | b'\n' | 0x0b | 0x0c | b'\r')
+}
+
+/// A byte that ends a word: a blank, a parenthesis or the start of a comment.
+fn is_delimiter(byte: u8) -> bool {
+    is_space(byte) || matches!(byte, b'(' | b')' | b';')
 }

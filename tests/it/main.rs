@@ -22,6 +22,7 @@ mod kg;
 mod layers;
 mod parse;
 mod pddl;
+mod pddl_lex;
 mod plan;
 mod plan_cli;
 mod plan_props;
