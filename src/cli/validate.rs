@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use irs::driver::task::Request;
 use irs::plan::validate::{self, cost_text};
 
-use crate::cli::{error, finish, load_task, out, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, finish, load_task, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -47,8 +47,8 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         error(&format!("cannot read `{}`: {failure}", args.plan.display()));
         ExitStatus::Error
     })?;
-    let steps = match validate::parse_plan(&plan_text) {
-        Ok(steps) => steps.iter().map(|step| task.input_step(step)).collect::<Vec<_>>(),
+    let (steps, spans): (Vec<_>, Vec<_>) = match validate::parse_plan_located(&plan_text) {
+        Ok(located) => located.iter().map(|(step, span)| (task.input_step(step), *span)).unzip(),
         Err(failure) => {
             error(&format!("{}:{failure}", args.plan.display()));
             return Ok(ExitStatus::Findings);
@@ -56,6 +56,12 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     };
     let result = validate::validate(&task.lowered.ir, instance, &steps);
     let member = task.member_name();
+    // A failure with a code (an ambiguous name) is also a finding on the plan file's text.
+    let plan_file = irs::source::SourceFile::new(args.plan.display().to_string(), plan_text.as_str());
+    let diag = result.as_ref().err().and_then(|failure| failure.diag(&plan_file, &spans));
+    if let (Some(diag), Format::Human) = (&diag, ctx.format) {
+        err(&ctx.render_diags(std::slice::from_ref(diag))?);
+    }
     match ctx.format {
         Format::Human => match &result {
             Ok(valid) => {
@@ -70,7 +76,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
                 }),
                 Err(failure) => serde_json::json!({
                     "valid": false, "member": member, "step": failure.step, "action": failure.action,
-                    "message": failure.to_string(),
+                    "message": failure.to_string(), "code": failure.code().map(|code| code.code),
                 }),
             };
             out(&format!("{value}\n"))?;

@@ -1,5 +1,5 @@
 //! Error codes of planning (E07xx): internal plan failures (E0701–E0709), the reference effort
-//! (E0711–E0719) and grounding (E0721–E0729).
+//! (E0711–E0719), grounding (E0721–E0729) and plan validation (E0731–E0739).
 //!
 //! These errors happen at run time, after checking. Plan and effort failures have no span because
 //! a found plan has no source text; grounding errors point at the action's node that cannot be
@@ -164,6 +164,19 @@ pub static GROUND_TOO_LARGE: Code = Code {
 };
 
 /// Every code this stage can report.
+pub static PLAN_NAME_AMBIGUOUS: Code = Code {
+    code: "E0731",
+    name: "plan-name-ambiguous",
+    severity: Severity::Error,
+    summary: "a plan step names an action or object that several declarations equal only ignoring case",
+    why: "`irsc validate` matches a plan's names exactly first, and falls back to ignoring case only \
+          when exactly one declaration matches that way (IPC plans are often lowercased). When the \
+          task declares both `A` and `a` and the plan writes neither spelling, which one it means is \
+          not decided, so the plan is not accepted (docs/reference/validation.md).",
+    example: "# objects `Box` and `box`; the plan says:\n(pick BOX)",
+    fix: "(pick Box)",
+};
+
 pub static ALL: &[&Code] = &[
     &PLAN_DOES_NOT_REPLAY,
     &PLAN_DOES_NOT_VALIDATE,
@@ -178,4 +191,5 @@ pub static ALL: &[&Code] = &[
     &GROUND_TOO_DEEP,
     &GROUND_TOO_MANY_PARAMETERS,
     &GROUND_TOO_LARGE,
+    &PLAN_NAME_AMBIGUOUS,
 ];

@@ -11,17 +11,19 @@ pub mod plan_file;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
+use std::sync::Arc;
 
+use crate::diag::Diag;
 use crate::fmt::cond_text;
 use crate::ir::enumerate::{each_combination, Enumerated};
 use crate::ir::{self, Action, Cond, Effect, Num, Term};
 use crate::lower::text::float_text;
 use crate::model::Step;
 use crate::model::{GroundAtom, Instance};
-use crate::source::Span;
+use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{self, Qualifier, Quantifier};
 
-pub use plan_file::{parse_plan, plan_text, PlanParseError};
+pub use plan_file::{parse_plan, parse_plan_located, plan_text, PlanParseError};
 
 /// Conditions and effects nested deeper than this are rejected instead of risking the stack; the
 /// parser already bounds nesting well below it.
@@ -62,6 +64,9 @@ pub enum FailureKind {
     /// A quantifier, count or `forall` effect of the step has more than [`MAX_BINDINGS`]
     /// bindings: the step's truth is not decided, so the plan is not accepted.
     TooManyBindings,
+    /// The step names an action or object that no declaration spells exactly and that several
+    /// declarations equal ignoring case: which one the plan means is not decided.
+    AmbiguousName { candidates: Vec<String> },
 }
 
 /// The first thing wrong with a plan.
@@ -86,6 +91,30 @@ impl fmt::Display for Failure {
 }
 
 impl std::error::Error for Failure {}
+
+impl Failure {
+    /// The registered code of a failure that is a finding about the plan file's text rather than
+    /// about the plan's semantics (so far only [`FailureKind::AmbiguousName`]).
+    pub fn code(&self) -> Option<&'static crate::diag::Code> {
+        match self.kind {
+            FailureKind::AmbiguousName { .. } => Some(&crate::plan::codes::PLAN_NAME_AMBIGUOUS),
+            _ => None,
+        }
+    }
+
+    /// The failure as a diagnostic on the plan file, if it has a [`code`](Self::code): it points
+    /// at the failing step, whose span is `spans[step - 1]` ([`parse_plan_located`]).
+    pub fn diag(&self, plan: &Arc<SourceFile>, spans: &[Span]) -> Option<Diag> {
+        let code = self.code()?;
+        let span = self.step.and_then(|step| spans.get(step.checked_sub(1)?)).copied()?;
+        let FailureKind::AmbiguousName { candidates } = &self.kind else { return None };
+        let spelled = candidates.iter().map(|c| format!("`{c}`")).collect::<Vec<_>>().join(" or ");
+        Some(
+            Diag::new(code, plan, span, self.detail.clone(), "no declaration is spelled exactly so")
+                .with_help(format!("write the name exactly as the task declares it: {spelled}")),
+        )
+    }
+}
 
 /// Why evaluating a step stopped: a failure kind for the step and its message.
 struct Stop {
@@ -124,14 +153,20 @@ pub fn validate(domain: &ir::Domain, instance: &Instance, plan: &[Step]) -> Resu
         let shown = shown_step(&ctx, actions.keys().copied(), step).text();
         let fail =
             |kind: FailureKind, detail: String| Failure { step: Some(number), action: shown.clone(), kind, detail };
-        let Some(action) = resolve_name(&step.action, actions.keys().copied()).and_then(|name| actions.get(name))
-        else {
-            return Err(fail(
-                FailureKind::UnknownAction,
-                format!("unknown action `{}` in domain `{}`", step.action, domain.name),
-            ));
+        let action = match resolve_name(&step.action, actions.keys().copied()).map(|name| actions.get(name)) {
+            Ok(Some(action)) => *action,
+            Err(Resolve::Ambiguous(candidates)) => {
+                let stop = ambiguous("action", &step.action, &candidates);
+                return Err(fail(stop.kind, stop.detail));
+            }
+            Ok(None) | Err(Resolve::Unknown) => {
+                return Err(fail(
+                    FailureKind::UnknownAction,
+                    format!("unknown action `{}` in domain `{}`", step.action, domain.name),
+                ))
+            }
         };
-        let mut env = bind_arguments(&ctx, action, step).map_err(|detail| fail(FailureKind::BadArguments, detail))?;
+        let mut env = bind_arguments(&ctx, action, step).map_err(|stop| fail(stop.kind, stop.detail))?;
         for conjunct in action.pre.conjuncts() {
             match ctx.holds(&state, conjunct, &mut env, 0) {
                 Ok(true) => {}
@@ -173,16 +208,39 @@ pub fn validate(domain: &ir::Domain, instance: &Instance, plan: &[Step]) -> Resu
     Ok(Validated { cost, steps: plan.len(), final_state: state })
 }
 
-/// The name itself if it is known, else the one known name equal to it ignoring case (IPC plans
-/// are often written in a different case than the domain).
-fn resolve_name<'a>(name: &str, known: impl Iterator<Item = &'a str> + Clone) -> Option<&'a str> {
-    if let Some(exact) = known.clone().find(|candidate| *candidate == name) {
-        return Some(exact);
+/// Why a plan's name resolves to no declaration.
+enum Resolve<'a> {
+    /// No declaration spells it, even ignoring case.
+    Unknown,
+    /// No declaration spells it exactly, and these (two or more) equal it ignoring case.
+    Ambiguous(Vec<&'a str>),
+}
+
+/// The step failure for a name that several declarations equal only ignoring case.
+fn ambiguous(what: &str, name: &str, candidates: &[&str]) -> Stop {
+    let quoted: Vec<String> = candidates.iter().map(|c| format!("`{c}`")).collect();
+    let listed = match quoted.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => quoted.join(""),
+    };
+    Stop {
+        detail: format!("{what} `{name}` matches {listed} only ignoring case, and none exactly"),
+        kind: FailureKind::AmbiguousName { candidates: candidates.iter().map(|c| c.to_string()).collect() },
     }
-    let mut folded = known.filter(|candidate| candidate.eq_ignore_ascii_case(name));
-    match (folded.next(), folded.next()) {
-        (Some(only), None) => Some(only),
-        _ => None,
+}
+
+/// The name itself if it is known, else the one known name equal to it ignoring case (IPC plans
+/// are often written in a different case than the domain). Exact spelling wins, so a task with
+/// both `A` and `a` validates its own plans; several case-insensitive matches are ambiguous.
+fn resolve_name<'a>(name: &str, known: impl Iterator<Item = &'a str> + Clone) -> Result<&'a str, Resolve<'a>> {
+    if let Some(exact) = known.clone().find(|candidate| *candidate == name) {
+        return Ok(exact);
+    }
+    let folded: Vec<&str> = known.filter(|candidate| candidate.eq_ignore_ascii_case(name)).collect();
+    match folded.as_slice() {
+        [] => Err(Resolve::Unknown),
+        [only] => Ok(only),
+        _ => Err(Resolve::Ambiguous(folded)),
     }
 }
 
@@ -198,27 +256,32 @@ fn shown_step<'a>(ctx: &Ctx<'_>, actions: impl Iterator<Item = &'a str> + Clone,
 
 /// Binds the action's parameters to the step's arguments, checking arity, objects and types; the
 /// result holds the object of each parameter slot.
-fn bind_arguments<'i>(ctx: &Ctx<'i>, action: &Action, step: &Step) -> Result<Env<'i>, String> {
+fn bind_arguments<'i>(ctx: &Ctx<'i>, action: &Action, step: &Step) -> Result<Env<'i>, Stop> {
+    let bad = |detail: String| Stop { kind: FailureKind::BadArguments, detail };
     if action.params.len() != step.args.len() {
-        return Err(format!(
+        return Err(bad(format!(
             "action `{}` takes {} arguments, the step gives {}",
             action.name,
             action.params.len(),
             step.args.len()
-        ));
+        )));
     }
     let mut env = Env::new();
     for (param, arg) in action.params.iter().zip(&step.args) {
-        let Some((object, ty)) = resolve_name(arg, ctx.instance.objects.keys().map(String::as_str))
-            .and_then(|name| ctx.instance.objects.get_key_value(name))
-        else {
-            return Err(format!("unknown object `{arg}` for parameter `{}`", param.name));
+        let found = resolve_name(arg, ctx.instance.objects.keys().map(String::as_str))
+            .map(|name| ctx.instance.objects.get_key_value(name));
+        let (object, ty) = match found {
+            Ok(Some(entry)) => entry,
+            Err(Resolve::Ambiguous(candidates)) => return Err(ambiguous("object", arg, &candidates)),
+            Ok(None) | Err(Resolve::Unknown) => {
+                return Err(bad(format!("unknown object `{arg}` for parameter `{}`", param.name)))
+            }
         };
         if !ctx.domain.types.is_subtype(ty, &param.ty) {
-            return Err(format!(
+            return Err(bad(format!(
                 "object `{object}` of type `{ty}` cannot bind parameter `{}` of type `{}`",
                 param.name, param.ty
-            ));
+            )));
         }
         env.push(object.as_str());
     }

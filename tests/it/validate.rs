@@ -46,7 +46,7 @@ fn steps(text: &str) -> Vec<Step> {
 fn run_serving(member: &str, plan: &str) -> Result<Validated, Failure> {
     let lowered = serving();
     let instance = &lowered.problems[0].instances().into_iter().find(|i| i.member == member).unwrap();
-    // parse_plan lowercases; the validator resolves `pr2r` back to `pr2R`.
+    // The validator resolves a lowercased `pr2r` to `pr2R`, the only object equal to it ignoring case.
     validate(&lowered.ir, instance, &steps(plan))
 }
 
@@ -323,7 +323,8 @@ fn parse_plan_reads_ipc_plan_files() {
         "; a comment\n\n(PICK Pr2R obj0)  ; trailing\n0: (place pr2r obj0 tray) [1]\n(noop)\n; cost = 3 (unit cost)\n";
     let plan = parse_plan(text).unwrap();
     let texts: Vec<String> = plan.iter().map(Step::text).collect();
-    assert_eq!(texts, ["(pick pr2r obj0)", "(place pr2r obj0 tray)", "(noop)"]);
+    // Names are kept as written: the validator matches them exactly before ignoring case.
+    assert_eq!(texts, ["(PICK Pr2R obj0)", "(place pr2r obj0 tray)", "(noop)"]);
 }
 
 #[test]
@@ -476,4 +477,82 @@ fn a_quantifier_over_too_many_bindings_fails_the_step_instead_of_guessing() {
     let instance = &lowered.problems[0].instances()[0];
     let err = validate(&lowered.ir, instance, &steps("(light home)")).unwrap_err();
     assert!(matches!(err.kind, FailureKind::GoalNotReached { .. }), "{err}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Names equal up to case (tests/fixtures/validate/cased: objects `A`, `a`, `Bb`, `bB`, actions
+// `finish`, `Finish`)
+// ---------------------------------------------------------------------------------------------
+
+const CASED: &str = "tests/fixtures/validate/cased";
+
+fn cased() -> Lowered {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join(CASED);
+    let domain = std::fs::read_to_string(root.join("domain.irsd")).unwrap();
+    let problem = std::fs::read_to_string(root.join("cased.irsp")).unwrap();
+    load(&domain, &problem)
+}
+
+#[test]
+fn exact_names_win_over_names_equal_ignoring_case() {
+    let lowered = cased();
+    let instance = &lowered.problems[0].instances()[0];
+    // `A` is the goal's object: binding `a` instead misses the goal.
+    let done = validate(&lowered.ir, instance, &steps("(finish A)")).unwrap();
+    assert!(done.final_state.iter().any(|fact| fact.text() == "done(A)"));
+    let err = validate(&lowered.ir, instance, &steps("(Finish a)")).unwrap_err();
+    assert!(matches!(err.kind, FailureKind::GoalNotReached { .. }), "{err}");
+}
+
+#[test]
+fn a_name_equal_to_several_only_ignoring_case_is_ambiguous() {
+    let lowered = cased();
+    let instance = &lowered.problems[0].instances()[0];
+    let err = validate(&lowered.ir, instance, &steps("(finish bb)")).unwrap_err();
+    assert_eq!(err.kind, FailureKind::AmbiguousName { candidates: vec!["Bb".to_string(), "bB".to_string()] });
+    assert_eq!(
+        err.to_string(),
+        "step 1 `(finish bb)`: object `bb` matches `Bb` and `bB` only ignoring case, and none exactly"
+    );
+    assert_eq!(err.code().map(|code| code.code), Some("E0731"));
+    let err = validate(&lowered.ir, instance, &steps("(finish A)\n(FINISH A)")).unwrap_err();
+    assert_eq!(err.step, Some(2));
+    assert_eq!(err.kind, FailureKind::AmbiguousName { candidates: vec!["Finish".to_string(), "finish".to_string()] });
+    // The diagnostic points at the step in the plan file.
+    let text = "; plan\n(finish A)\n  (FINISH A) ; two actions match\n";
+    let located = irs::plan::validate::parse_plan_located(text).unwrap();
+    let spans: Vec<_> = located.iter().map(|(_, span)| *span).collect();
+    let plan: Vec<Step> = located.into_iter().map(|(step, _)| step).collect();
+    let err = validate(&lowered.ir, instance, &plan).unwrap_err();
+    let diag = err.diag(&SourceFile::new("p.plan", text), &spans).unwrap();
+    assert_eq!(&text[diag.primary.span.start..diag.primary.span.end], "(FINISH A)");
+    assert!(diag.help.as_deref().unwrap().contains("`Finish` or `finish`"));
+    // A unique case-insensitive match still resolves, as for lowercased IPC plans.
+    assert!(run_serving(N2, &DIRECT.to_lowercase()).is_ok());
+}
+
+/// `irsc plan`'s own plan of a task with `A` and `a` validates; a plan naming neither spelling of
+/// `Bb`/`bB` is a finding with its code, on stderr and in the JSON.
+#[test]
+fn validate_accepts_plans_own_plan_when_names_differ_only_in_case() {
+    let sandbox = crate::cli::Sandbox::new("validate-cased");
+    let (domain, problem) = (format!("{CASED}/domain.irsd"), format!("{CASED}/cased.irsp"));
+    sandbox.copy(&domain);
+    sandbox.copy(&problem);
+    let run = sandbox.run(&["plan", &domain, &problem, "--plan-out", "cased.plan"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(sandbox.read("cased.plan").starts_with("(finish A)\n"), "{}", sandbox.read("cased.plan"));
+    let run = sandbox.run(&["validate", &domain, &problem, "cased.plan"]);
+    assert_eq!((run.code, run.stdout.as_str()), (0, "plan valid for `cased`: 1 steps, cost 1\n"), "{}", run.stderr);
+    sandbox.write("ambiguous.plan", "(finish bb)\n");
+    let run = sandbox.run(&["validate", &domain, &problem, "ambiguous.plan"]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(
+        run.stderr.contains("E0731 plan-name-ambiguous") && run.stderr.contains("ambiguous.plan:1:1"),
+        "{}",
+        run.stderr
+    );
+    let run = sandbox.run(&["--format", "json", "validate", &domain, &problem, "ambiguous.plan"]);
+    let value: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!((run.code, value["code"].as_str()), (1, Some("E0731")));
 }

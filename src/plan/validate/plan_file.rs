@@ -3,6 +3,7 @@
 use std::fmt;
 
 use crate::model::Step;
+use crate::source::Span;
 
 /// A line of a plan file that is not a step, a comment or blank.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -21,13 +22,22 @@ impl fmt::Display for PlanParseError {
 impl std::error::Error for PlanParseError {}
 
 /// Parses a plan: one `(action arg ...)` per line; `;` starts a comment (so the IPC's trailing
-/// `; cost = N (unit cost)` line is ignored); blank lines are skipped; names are lowercased. A
-/// leading `N:` step index and a trailing `[D]` duration, as temporal planners write them, are
-/// accepted and ignored.
+/// `; cost = N (unit cost)` line is ignored); blank lines are skipped; names are kept as written
+/// (the validator matches them exactly first, then ignoring case). A leading `N:` step index and a
+/// trailing `[D]` duration, as temporal planners write them, are accepted and ignored.
 pub fn parse_plan(text: &str) -> Result<Vec<Step>, PlanParseError> {
+    Ok(parse_plan_located(text)?.into_iter().map(|(step, _)| step).collect())
+}
+
+/// [`parse_plan`], with each step's span in `text` (its `(...)`), so that a finding about a step
+/// can point at it.
+pub fn parse_plan_located(text: &str) -> Result<Vec<(Step, Span)>, PlanParseError> {
     let mut steps = Vec::new();
-    for (index, raw) in text.lines().enumerate() {
+    let mut line_start = 0;
+    for (index, raw) in text.split_inclusive('\n').enumerate() {
         let line = index + 1;
+        let start = line_start;
+        line_start += raw.len();
         let err = |message: String| PlanParseError { line, message };
         let code = raw.split(';').next().unwrap_or_default().trim();
         if code.is_empty() {
@@ -41,11 +51,13 @@ pub fn parse_plan(text: &str) -> Result<Vec<Step>, PlanParseError> {
         if inner.contains(['(', ')']) {
             return Err(err(format!("a step is one flat `(action arg ...)`, found `{code}`")));
         }
-        let mut words = inner.split_whitespace().map(str::to_lowercase);
+        let mut words = inner.split_whitespace().map(str::to_string);
         let Some(action) = words.next() else {
             return Err(err("empty step `()`".to_string()));
         };
-        steps.push(Step { action, args: words.collect() });
+        // `code` is a slice of `raw`, so its offset in the line is the distance of the pointers.
+        let offset = start + (code.as_ptr() as usize).saturating_sub(raw.as_ptr() as usize);
+        steps.push((Step { action, args: words.collect() }, Span::new(offset, offset + code.len())));
     }
     Ok(steps)
 }
