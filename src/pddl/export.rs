@@ -220,7 +220,6 @@ pub fn export_domain(
                     req: &mut req,
                     diags: &mut diags,
                     scope: Vec::new(),
-                    used: BTreeSet::new(),
                 };
                 if let Some(text) = writer.action(action, costs) {
                     actions.push_str(&text);
@@ -282,9 +281,10 @@ pub fn export_domain(
         let ast::DomainItem::Predicate(decl) = item else { continue };
         let _ = write!(out, "\n    ({}", names.pddl(&decl.name.name));
         let params = domain.predicates.get(&decl.name.name).cloned().unwrap_or_default();
-        let mut used = BTreeSet::new();
+        let mut used: Vec<String> = Vec::new();
         for (param, ty) in &params {
-            let var = fresh_var(&mut used, param);
+            let var = names::first_free(&names::var_base(param), "_", |name| used.iter().any(|u| u == name));
+            used.push(var.clone());
             let _ = write!(out, " ?{var}");
             if typed {
                 let _ = write!(out, " - {}", pddl_type(&names, types.var_type(ty)));
@@ -328,13 +328,6 @@ fn pddl_type(names: &Names, ty: &str) -> String {
     }
 }
 
-/// A variable name not yet used in `used` (without the `?`).
-fn fresh_var(used: &mut BTreeSet<String>, ours: &str) -> String {
-    let name = names::first_free(&names::var_base(ours), "_", |name| used.contains(name));
-    used.insert(name.clone());
-    name
-}
-
 /// One primitive effect in its context: the variables of the enclosing `forall`s and the
 /// conditions (their filters and type predicates) under which it applies.
 struct Flat {
@@ -354,8 +347,6 @@ struct Writer<'a> {
     diags: &'a mut Vec<Diag>,
     /// Variables in scope, innermost last: (our name, PDDL name without `?`).
     scope: Vec<(String, String)>,
-    /// Every PDDL variable name used in the action, so fresh ones never shadow.
-    used: BTreeSet<String>,
 }
 
 impl Writer<'_> {
@@ -375,7 +366,7 @@ impl Writer<'_> {
     /// Binds a variable of our type `ty`; returns its `?v - T` declaration and, for a split
     /// type, the type-predicate condition on it.
     fn bind(&mut self, ours: &str, ty: &str) -> (String, Option<String>) {
-        let var = fresh_var(&mut self.used, ours);
+        let var = self.fresh_var(ours, &[]);
         self.scope.push((ours.to_string(), var.clone()));
         let decl = if self.typed {
             format!("?{var} - {}", pddl_type(self.names, self.types.var_type(ty)))
@@ -384,6 +375,16 @@ impl Writer<'_> {
         };
         let check = self.types.predicate.get(ty).map(|pred| format!("({pred} ?{var})"));
         (decl, check)
+    }
+
+    /// A PDDL variable name (without the `?`) for our `ours` that no variable in scope has, nor
+    /// any of `also`, so that it never shadows. Only the scope counts, not the whole action: a
+    /// name is free again once its quantifier closes, so two sibling `forall`s over `?o` keep
+    /// `?o` and re-exporting an exported domain gives it back unchanged.
+    fn fresh_var(&self, ours: &str, also: &[String]) -> String {
+        names::first_free(&names::var_base(ours), "_", |name| {
+            self.scope.iter().any(|(_, var)| var == name) || also.iter().any(|var| var == name)
+        })
     }
 
     fn unbind(&mut self, count: usize) {
@@ -414,6 +415,7 @@ impl Writer<'_> {
     fn atom(&mut self, atom: &ast::Atom) -> (String, Vec<String>) {
         let mut text = format!("({}", self.names.pddl(&atom.pred.name));
         let mut fresh = Vec::new();
+        let mut fresh_names = Vec::new();
         for (index, arg) in atom.args.iter().enumerate() {
             match self.term(arg) {
                 Some(arg) => {
@@ -421,7 +423,8 @@ impl Writer<'_> {
                     text.push_str(&arg);
                 }
                 None => {
-                    let var = fresh_var(&mut self.used, "w");
+                    let var = self.fresh_var("w", &fresh_names);
+                    fresh_names.push(var.clone());
                     let ty = self.param_type(&atom.pred.name, index);
                     let _ = write!(text, " ?{var}");
                     fresh.push(if self.typed {

@@ -23,6 +23,7 @@ mod layers;
 mod parse;
 mod pddl;
 mod pddl_lex;
+mod pddl_roundtrip;
 mod plan;
 mod plan_cli;
 mod plan_props;

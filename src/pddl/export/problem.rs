@@ -64,14 +64,19 @@ pub fn export_problem(domain: &DomainExport, instance: &Instance, name: &str) ->
         }
     }
     out.push_str(")\n  (:init");
-    for atom in &instance.init {
-        let _ = write!(out, "\n    {}", fact(&names, atom));
-    }
+    // The member's facts and the type predicates' facts sorted together, as one list: on
+    // re-import the type facts are ordinary facts, so a re-export writes the same order.
+    let mut facts: Vec<String> = instance.init.iter().map(|atom| fact(&names, atom)).collect();
     let typed_objects = domain.constants.iter().map(|(c, t)| (c.as_str(), t.as_str())).chain(objects.iter().copied());
     for (object, ty) in typed_objects {
         for pred in domain.type_facts.get(ty).into_iter().flatten() {
-            let _ = write!(out, "\n    ({pred} {})", names.pddl(object));
+            facts.push(format!("({pred} {})", names.pddl(object)));
         }
+    }
+    facts.sort();
+    facts.dedup();
+    for text in &facts {
+        let _ = write!(out, "\n    {text}");
     }
     if domain.costs {
         out.push_str("\n    (= (total-cost) 0)");
