@@ -142,3 +142,38 @@ impl<'c> Iterator for Conjuncts<'c> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn atom(pred: u32) -> Cond {
+        Cond::Atom(Atom { qualifier: None, pred: PredId(pred), args: Vec::new(), span: Span::default() })
+    }
+
+    fn and(items: Vec<Cond>) -> Cond {
+        Cond::And(items, Span::default())
+    }
+
+    fn preds(cond: &Cond) -> Vec<u32> {
+        cond.conjuncts()
+            .map(|c| match c {
+                Cond::Atom(a) => a.pred.0,
+                _ => u32::MAX,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn conjuncts_flatten_nested_ands_in_written_order_and_drop_true() {
+        let t = Cond::True(Span::default());
+        let cond = and(vec![atom(1), and(vec![t.clone(), and(vec![atom(2), atom(3)]), atom(4)]), and(vec![]), atom(5)]);
+        assert_eq!(preds(&cond), vec![1, 2, 3, 4, 5]);
+        assert_eq!(preds(&atom(7)), vec![7]);
+        assert!(preds(&t).is_empty());
+        assert!(preds(&and(vec![t.clone(), and(vec![t])])).is_empty());
+        // A disjunction is one conjunct, not flattened.
+        let or = Cond::Or(vec![atom(1), atom(2)], Span::default());
+        assert_eq!(or.conjuncts().count(), 1);
+    }
+}

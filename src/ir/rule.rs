@@ -66,3 +66,16 @@ pub struct RuleSet {
     pub name: String,
     pub rules: Vec<Rule>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::ConjunctTexts;
+
+    #[test]
+    fn conjunct_texts_keep_each_text_and_none_is_no_text() {
+        let texts = ConjunctTexts::new(["init on(a, b)", "count(o: item) >= 3", ""]);
+        assert_eq!(texts.iter().collect::<Vec<_>>(), vec!["init on(a, b)", "count(o: item) >= 3", ""]);
+        assert_eq!(ConjunctTexts::new(Vec::<String>::new()).iter().count(), 0);
+        assert_eq!(ConjunctTexts::new(["x"]).iter().collect::<Vec<_>>(), vec!["x"]);
+    }
+}
