@@ -59,6 +59,11 @@ pub fn check_unit(unit: &Unit) -> (Lowered, Vec<Diag>) {
 /// Lowers a unit, builds and checks the first [`MEMBER_LIMIT`] members of each family, builds
 /// the unit's graph and runs every lint.
 pub fn check(unit: &Unit) -> Checked {
+    check_with_lint_budget(unit, lints::budget::LINT_BUDGET_STEPS)
+}
+
+/// [`check`] with the lints' budget of evaluation steps given (W0107 reports a lint it stopped).
+pub fn check_with_lint_budget(unit: &Unit, lint_steps: u64) -> Checked {
     let mut member_diags = Vec::new();
     let lowered = crate::lower::lower_unit_with(unit, |problems| {
         for problem in problems.iter_mut() {
@@ -76,7 +81,7 @@ pub fn check(unit: &Unit) -> Checked {
     let (kg, rules) = rayon::join(|| crate::kg::build::unit(unit, &lowered), || lints::RuleTable::of(&lowered));
     let mut diags = lowered.diags.clone();
     diags.extend(member_diags);
-    let ctx = lints::LintCtx { unit, lowered: &lowered, kg: &kg, rules };
+    let ctx = lints::LintCtx { unit, lowered: &lowered, kg: &kg, rules, lint_steps };
     lints::run(&ctx, &mut diags);
     drop(ctx);
     crate::diag::sort_and_dedup(&mut diags);

@@ -4,6 +4,7 @@
 //! resolved and its IR) next to its registered [`Code`] and its pass/fail tests.
 
 pub mod action_never_fires;
+pub mod budget;
 pub mod rule_never_matches;
 pub mod subsumed_rule;
 pub mod unreachable_goal;
@@ -27,6 +28,7 @@ pub static ALL: &[&Code] = &[
     &subsumed_rule::SUBSUMED_RULE,
     &rule_never_matches::RULE_NEVER_MATCHES,
     &unreachable_goal::UNREACHABLE_GOAL,
+    &budget::LINT_BUDGET,
 ];
 
 /// What a lint sees: the unit as parsed, the unit as lowered, its knowledge graph, and the
@@ -37,12 +39,14 @@ pub struct LintCtx<'a> {
     /// The unit's graph (no member): the lints that are graph questions query it.
     pub kg: &'a KnowledgeGraph,
     pub rules: RuleTable<'a>,
+    /// The evaluation steps each lint whose work grows with rules × members may take.
+    pub lint_steps: u64,
 }
 
 impl<'a> LintCtx<'a> {
     /// Builds the context, interning every rule's conjuncts once for the rule lints.
     pub fn new(unit: &'a Unit, lowered: &'a Lowered, kg: &'a KnowledgeGraph) -> LintCtx<'a> {
-        LintCtx { unit, lowered, kg, rules: RuleTable::of(lowered) }
+        LintCtx { unit, lowered, kg, rules: RuleTable::of(lowered), lint_steps: budget::LINT_BUDGET_STEPS }
     }
 }
 
@@ -142,6 +146,11 @@ pub(crate) mod test_support {
 
     /// Parses `(path, text)` pairs into a unit (by extension) and runs `check_unit`.
     pub fn check(files: &[(&str, &str)]) -> Vec<crate::diag::Diag> {
+        check_with_budget(files, super::budget::LINT_BUDGET_STEPS)
+    }
+
+    /// [`check`] with the lints' budget of evaluation steps given.
+    pub fn check_with_budget(files: &[(&str, &str)], lint_steps: u64) -> Vec<crate::diag::Diag> {
         let mut unit = Unit::default();
         for (path, text) in files {
             let file = SourceFile::new(*path, *text);
@@ -164,7 +173,7 @@ pub(crate) mod test_support {
                 None => {}
             }
         }
-        crate::check::check_unit(&unit).1
+        crate::check::check_with_lint_budget(&unit, lint_steps).diags
     }
 
     /// The codes of the diagnostics, in order.

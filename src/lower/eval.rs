@@ -1,7 +1,8 @@
 //! The one condition evaluator: rule conditions, `prepare` queries, features, lints and problem
 //! goal filters, all lowered to the IR, over a member's initial state, goal and scene.
 
-use std::collections::{BTreeMap, HashMap};
+use std::cell::Cell;
+use std::collections::BTreeMap;
 
 use crate::ir::types::TypeTable;
 use crate::ir::{
@@ -19,13 +20,30 @@ const MAX_DEPTH: usize = 128;
 const MAX_BINDINGS: usize = 1_000_000;
 
 /// An indexed view of one member: facts by predicate, objects by type, body positions.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct World<'a> {
-    init: HashMap<&'a str, Vec<&'a [String]>>,
-    goal: HashMap<&'a str, Vec<&'a [String]>>,
+    init: crate::hash::Map<&'a str, Vec<&'a [String]>>,
+    goal: crate::hash::Map<&'a str, Vec<&'a [String]>>,
     by_type: BTreeMap<&'a str, Vec<&'a str>>,
-    bodies: HashMap<&'a str, [f64; 3]>,
+    bodies: crate::hash::Map<&'a str, [f64; 3]>,
     misplaced: usize,
+    /// Evaluation steps (a condition evaluated, a binding visited) left before an evaluation
+    /// stops with an [`Overflow`]: unlimited unless a caller with a budget sets it
+    /// ([`World::limit_steps`]), as the lints do.
+    steps_left: Cell<u64>,
+}
+
+impl Default for World<'_> {
+    fn default() -> Self {
+        World {
+            init: crate::hash::Map::default(),
+            goal: crate::hash::Map::default(),
+            by_type: BTreeMap::new(),
+            bodies: crate::hash::Map::default(),
+            misplaced: 0,
+            steps_left: Cell::new(u64::MAX),
+        }
+    }
 }
 
 impl<'a> World<'a> {
@@ -78,6 +96,28 @@ impl<'a> World<'a> {
     /// The member's objects (constants included) of a type, subtypes included, sorted by name.
     pub fn objects_of(&self, ty: &str) -> &[&'a str] {
         self.by_type.get(ty).map_or(&[], Vec::as_slice)
+    }
+
+    /// Allows the evaluations that follow `steps` steps in all; past them an evaluation is an
+    /// [`Overflow`] (with `steps_left() == 0`), so a caller's work budget bounds it.
+    pub fn limit_steps(&self, steps: u64) {
+        self.steps_left.set(steps);
+    }
+
+    /// The steps left of the allowance of [`World::limit_steps`].
+    pub fn steps_left(&self) -> u64 {
+        self.steps_left.get()
+    }
+
+    /// Takes one step; an exhausted allowance is an overflow.
+    fn step(&self) -> Result<(), Overflow> {
+        match self.steps_left.get() {
+            0 => Err(Overflow { limit: MAX_BINDINGS }),
+            left => {
+                self.steps_left.set(left - 1);
+                Ok(())
+            }
+        }
     }
 }
 
@@ -137,6 +177,7 @@ impl<'a> World<'a> {
         if depth > MAX_DEPTH {
             return Ok(false);
         }
+        self.step()?;
         Ok(match cond {
             ir::Cond::True(_) => true,
             ir::Cond::Atom(atom) => {
@@ -278,7 +319,7 @@ impl<'a> World<'a> {
         let end = each_combination(&domains, MAX_BINDINGS, &mut |objects| {
             env.truncate(base);
             env.extend(objects.iter().map(|o| -> &'e str { o }));
-            visit(env).unwrap_or_else(|overflow| {
+            self.step().and_then(|()| visit(env)).unwrap_or_else(|overflow| {
                 failure = Some(overflow);
                 false
             })

@@ -69,7 +69,14 @@ fn run_fixture(path: &Path) -> String {
     let expect = text.lines().next().and_then(|l| l.strip_prefix("# expect: ")).map(str::trim);
     let (unit, parse_diags) = unit_from(case, &text);
     assert!(parse_diags.is_empty(), "{case}: the fixture does not parse:\n{}", irs::diag::render::plain(&parse_diags));
-    let (_, diags) = irs::check::check_unit(&unit);
+    // `# lint-steps: N` (a line of the header) gives the lints a budget of N evaluation steps, so
+    // that a small fixture can show what a large input does to the default budget (W0107).
+    let lint_steps = text
+        .lines()
+        .take_while(|l| l.starts_with("# "))
+        .find_map(|l| l.strip_prefix("# lint-steps: "))
+        .map_or(irs::check::lints::budget::LINT_BUDGET_STEPS, |n| n.trim().parse().unwrap());
+    let diags = irs::check::check_with_lint_budget(&unit, lint_steps).diags;
     let rendered = irs::diag::render::plain(&diags);
     match outcome {
         "ok" => {
@@ -413,7 +420,9 @@ fn member_errors_are_reported_once_with_did_you_mean() {
 #[test]
 fn code_examples_report_their_code() {
     // These two need a domain and a problem of their own, which one example cannot hold.
-    let needs_own_problem = ["W0103", "W0106"];
+    // W0107 needs more work than the lints' budget allows, which no example holds (its
+    // tests in src/check/lints/budget.rs give the lints a small budget instead).
+    let needs_own_problem = ["W0103", "W0106", "W0107"];
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let serving = |name: &str| std::fs::read_to_string(root.join("domains/serving").join(name)).unwrap();
     for code in irs::lower::codes::ALL.iter().chain(irs::check::lints::ALL.iter()) {

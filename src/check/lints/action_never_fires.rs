@@ -23,6 +23,7 @@
 
 use std::collections::{BTreeSet, HashMap};
 
+use crate::check::lints::budget::{grouped, Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
 use crate::ir::enumerate::{each_combination, Enumerated};
@@ -60,13 +61,27 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let actions: &[Action] = &domain.actions;
     let mut fired: Vec<bool> = vec![false; actions.len()];
     let mut ever_reached: BTreeSet<String> = BTreeSet::new();
-    for instance in instances.iter() {
+    // The member at which the lint budget ran out, if it did: that member and the rest are
+    // unexplored, so every action not yet seen firing is given the benefit of the doubt.
+    let mut stopped_at: Option<usize> = None;
+    let budget = Budget::new(ctx.lint_steps);
+    for (index, instance) in instances.iter().enumerate() {
         if fired.iter().all(|f| *f) {
             break;
         }
+        if budget.exhausted() {
+            stopped_at = Some(index);
+            break;
+        }
         let world = World::new(instance, &domain.types);
-        let mut reach =
-            Reach { domain, world: &world, facts: BTreeSet::new(), by_pred: HashMap::new(), overflow: false };
+        let mut reach = Reach {
+            domain,
+            world: &world,
+            facts: BTreeSet::new(),
+            by_pred: HashMap::new(),
+            overflow: false,
+            budget: &budget,
+        };
         for atom in &instance.init {
             reach.insert(&atom.pred, &atom.args);
         }
@@ -77,7 +92,13 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                 *fired |= fires;
             }
             if reach.overflow {
-                fired.iter_mut().for_each(|f| *f = true);
+                // Out of budget, the lint stops and reports what it did not reach; over a
+                // member's grounding limit, nothing is known of that member's actions.
+                if budget.exhausted() {
+                    stopped_at = Some(index);
+                } else {
+                    fired.iter_mut().for_each(|f| *f = true);
+                }
                 break;
             }
             if reach.len() == before {
@@ -85,6 +106,36 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
             }
         }
         ever_reached.extend(reach.by_pred_names());
+        if stopped_at.is_some() {
+            break;
+        }
+    }
+    if let Some(index) = stopped_at {
+        let unknown = actions.iter().zip(&fired).filter(|(_, fired)| !**fired).count();
+        let at = actions.iter().zip(&fired).find(|(_, fired)| !**fired).map(|(action, _)| action.name_span);
+        if let Some(span) = at {
+            diags.push(
+                Diag::new(
+                    &LINT_BUDGET,
+                    file,
+                    span,
+                    format!(
+                        "`action-never-fires` explored {} of {} members, then stopped",
+                        grouped(index as u64),
+                        grouped(instances.len() as u64)
+                    ),
+                    format!(
+                        "the lint's budget of {} evaluation steps ran out: {} action{} not seen firing {} not reported",
+                        grouped(budget.total()),
+                        grouped(unknown as u64),
+                        if unknown == 1 { "" } else { "s" },
+                        if unknown == 1 { "is" } else { "are" }
+                    ),
+                )
+                .with_help(LINT_BUDGET.fix),
+            );
+        }
+        fired.iter_mut().for_each(|f| *f = true);
     }
     let problems: Vec<String> = ctx.lowered.problems.iter().map(|p| format!("`{}`", p.name)).collect();
     let n_members: usize = instances.len();
@@ -131,11 +182,21 @@ struct Reach<'r, 'w> {
     world: &'r World<'w>,
     facts: BTreeSet<(String, Vec<String>)>,
     by_pred: HashMap<String, Vec<Vec<String>>>,
-    /// An enumeration hit [`MAX_GROUNDINGS`]: the member's reachable set is not known.
+    /// An enumeration hit [`MAX_GROUNDINGS`], or the lint budget ran out: the member's
+    /// reachable set is not known.
     overflow: bool,
+    budget: &'r Budget,
 }
 
 impl<'r, 'w> Reach<'r, 'w> {
+    /// Spends lint budget; once it is gone the member counts as overflowing.
+    fn spend(&mut self, steps: usize) {
+        self.budget.spend(steps as u64);
+        if self.budget.exhausted() {
+            self.overflow = true;
+        }
+    }
+
     fn len(&self) -> usize {
         self.facts.len()
     }
@@ -172,6 +233,10 @@ impl<'r, 'w> Reach<'r, 'w> {
         let mut fires = false;
         let mut adds = Vec::new();
         each_combination(&domains, MAX_GROUNDINGS, &mut |objects| {
+            self.spend(1);
+            if self.overflow {
+                return false;
+            }
             let mut env: Vec<&str> = objects.to_vec();
             if self.holds(&action.pre, &mut env, 0) {
                 fires = true;
@@ -198,6 +263,10 @@ impl<'r, 'w> Reach<'r, 'w> {
         let base = first_slot as usize;
         let saved: Vec<&'w str> = env.get(base..).map(<[&str]>::to_vec).unwrap_or_default();
         let end = each_combination(&domains, MAX_GROUNDINGS, &mut |objects| {
+            self.spend(1);
+            if self.overflow {
+                return false;
+            }
             env.truncate(base);
             env.extend_from_slice(objects);
             visit(self, env)
@@ -220,9 +289,11 @@ impl<'r, 'w> Reach<'r, 'w> {
             Cond::Atom(atom) => {
                 let Some(facts) = self.by_pred.get(self.domain.pred_name(atom.pred)) else { return false };
                 let pattern: Vec<Option<&str>> = atom.args.iter().map(|t| value(t, env)).collect();
-                facts.iter().any(|args| {
+                let found = facts.iter().position(|args| {
                     args.len() == pattern.len() && args.iter().zip(&pattern).all(|(a, p)| p.is_none_or(|p| p == a))
-                })
+                });
+                self.spend(found.map_or(facts.len(), |at| at + 1));
+                found.is_some()
             }
             Cond::Equal { left, right, negated, .. } => equal(left, right, env) != *negated,
             Cond::Not(inner, _) => match inner.as_ref() {

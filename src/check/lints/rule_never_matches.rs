@@ -21,6 +21,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::check::lints::budget::{grouped, Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
 use crate::ir::{self, AuxId};
@@ -53,10 +54,23 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let instances: Vec<_> = ctx.lowered.problems.iter().flat_map(|p| p.built.values()).collect();
     let worlds: Vec<World<'_>> = instances.iter().map(|i| World::new(i, types)).collect();
     let problems: Vec<String> = ctx.lowered.problems.iter().map(|p| format!("`{}`", p.name)).collect();
+    let budget = Budget::new(ctx.lint_steps);
+    // Set when the budget ran out inside an evaluation: that rule's result is not known.
+    let cut = std::cell::Cell::new(false);
+    // Every evaluation draws on the lint's budget; one cut short by it counts as
+    // matching, like any evaluation without a defined result.
     let holds = |world: &World<'_>, aux: AuxId, cond: &ir::Cond| {
         let var = domain.auxiliary(aux).map_or("", |a| &*a.var.name);
-        world.truth(domain, cond, &mut vec![var]).unwrap_or(true)
+        let before = budget.left();
+        world.limit_steps(before);
+        let value = world.truth(domain, cond, &mut vec![var]);
+        budget.spend(before.saturating_sub(world.steps_left()));
+        if value.is_err() && budget.exhausted() {
+            cut.set(true);
+        }
+        value.unwrap_or(true)
     };
+    let mut skipped: Vec<&crate::check::lints::RuleEntry<'_>> = Vec::new();
     // Rules share most of their conjuncts, so each (conjunct, member) truth value is computed
     // once: 0 = not yet known, 1 = false, 2 = true.
     let n_cells = ctx.rules.conjuncts.len().saturating_mul(worlds.len());
@@ -83,6 +97,10 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
         if worlds.is_empty() {
             continue;
         }
+        if budget.exhausted() {
+            skipped.push(entry);
+            continue;
+        }
         let matches_some = worlds.iter().enumerate().any(|(member, world)| {
             if memo.is_empty() {
                 return holds(world, rule.auxiliary, &rule.when);
@@ -102,6 +120,10 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                 }
             })
         });
+        if cut.get() {
+            skipped.push(entry);
+            continue;
+        }
         if matches_some {
             continue;
         }
@@ -123,6 +145,28 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                 },
             )
             .with_help("check the objects, constants and numbers the condition mentions, or remove the rule"),
+        );
+    }
+    if let Some(first) = skipped.first() {
+        let evaluated = ctx.rules.rules.len() - skipped.len();
+        diags.push(
+            Diag::new(
+                &LINT_BUDGET,
+                first.file,
+                first.rule.name_span,
+                format!(
+                    "`rule-never-matches` checked {} of {} rules on the members, then stopped",
+                    grouped(evaluated as u64),
+                    grouped(ctx.rules.rules.len() as u64)
+                ),
+                format!(
+                    "the lint's budget of {} evaluation steps ran out: this rule and {} more were not evaluated on the {} members",
+                    grouped(budget.total()),
+                    grouped(skipped.len() as u64 - 1),
+                    grouped(worlds.len() as u64)
+                ),
+            )
+            .with_help(LINT_BUDGET.fix),
         );
     }
 }
