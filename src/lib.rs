@@ -35,6 +35,7 @@ pub mod kg;
 pub mod lower;
 pub mod model;
 pub mod numeric;
+pub mod output;
 pub mod pddl;
 pub mod plan;
 pub mod registry;

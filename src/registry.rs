@@ -17,6 +17,7 @@ pub fn all() -> Vec<&'static Code> {
     codes.extend_from_slice(crate::cpg::codes::ALL);
     codes.extend_from_slice(crate::plan::codes::ALL);
     codes.extend_from_slice(crate::geom::codes::ALL);
+    codes.extend_from_slice(crate::output::codes::ALL);
     codes.sort_by_key(|code| code.code);
     codes
 }
@@ -42,7 +43,7 @@ pub fn markdown() -> String {
          `irsc explain CODE` (or `irsc explain NAME`) prints the same entry; `irsc explain --all` lists them.\n\n\
          Ranges: E00xx syntax, E01xx domain resolution, E02xx rule files, E03xx problem files, \
          families and scenes, E04xx the driver (files, domain lookup), E05xx PDDL import, E06xx dataset files, \
-         E07xx planning (internal plan failures, the reference effort), E08xx geometry (kinematic chains), \
+         E07xx planning (internal plan failures, the reference effort), E08xx geometry (kinematic chains), E09xx output files, \
          W01xx lints.\n\n",
     );
     if codes.is_empty() {

@@ -138,47 +138,21 @@ pub(crate) fn decode(path: String, bytes: Vec<u8>) -> Result<Arc<SourceFile>, Bo
     }
 }
 
-/// Writes `contents` to `path` atomically: a temporary file in the same directory is written,
-/// flushed to disk and renamed over `path`, so readers see the old or the new file, never a
-/// partial one. The original file's permissions are kept.
+/// Writes `contents` to `path` atomically (see [`crate::output::write_atomically`]).
 pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), Error> {
     write_atomically_with(path, |out| out.write_all(contents))
 }
 
-/// [`write_atomically`] for contents too large to hold in memory at once: `write` streams them
-/// into the temporary file (buffered), which replaces `path` only when all of it is written.
+/// [`write_atomically`] for contents too large to hold in memory at once (see
+/// [`crate::output::write_atomically_with`]).
 pub fn write_atomically_with(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), Error> {
-    let write_error = |err: std::io::Error| Error::Write { path: display(path), reason: describe(&err) };
-    let dir = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path.file_name().map_or_else(|| "out".into(), |name| name.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{name}.irsc-tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut out = std::io::BufWriter::new(fs::File::create(&tmp)?);
-        write(&mut out)?;
-        let out = out.into_inner().map_err(std::io::IntoInnerError::into_error)?;
-        if let Ok(meta) = fs::metadata(path) {
-            out.set_permissions(meta.permissions())?;
-        }
-        out.sync_all()?;
-        drop(out);
-        fs::rename(&tmp, path)?;
-        // Persisting the rename needs the directory flushed too; not every platform can open a
-        // directory for that, and the file itself is already safe, so failure is ignored.
-        if let Ok(dir_handle) = fs::File::open(&dir) {
-            let _ = dir_handle.sync_all();
-        }
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result.map_err(write_error)
+    crate::output::write_atomically_with(path, write).map_err(|error| match error {
+        crate::output::OutputError::Io { reason, .. } => Error::Write { path: display(path), reason },
+        other => Error::Write { path: display(path), reason: other.to_string() },
+    })
 }
 
 /// The kind of a file from its extension.
@@ -198,16 +172,7 @@ pub(crate) fn canonical(path: &Path) -> PathBuf {
 
 /// An IO error as a lowercase reason without the OS error number.
 pub(crate) fn describe(err: &std::io::Error) -> String {
-    let text = err.to_string();
-    let text = match text.find(" (os error") {
-        Some(at) => text.get(..at).unwrap_or(&text).to_string(),
-        None => text,
-    };
-    let mut chars = text.chars();
-    match chars.next() {
-        Some(first) => first.to_lowercase().chain(chars).collect(),
-        None => text,
-    }
+    crate::output::describe(err)
 }
 
 fn read_error(path: &Path, err: &std::io::Error) -> Error {
