@@ -75,7 +75,7 @@ pub enum Command {
     Plan(plan::Args),
     /// Replay a plan against a domain and a problem member (exit 0 valid, 1 invalid).
     Validate(validate::Args),
-    /// PDDL interchange: `irsc pddl export DOMAIN [PROBLEM] -o DIR`.
+    /// PDDL interchange: `irsc pddl export DOMAIN [PROBLEM] --out-dir DIR`.
     Pddl(pddl::Args),
     /// Counterfactual Plan Generation: plan every scenario without and with the auxiliary
     /// objects, and write their efforts and labels as a dataset (`export`, `merge` convert it).
@@ -191,6 +191,16 @@ pub fn findings(ctx: &Ctx, diags: &[Diag]) -> ExitStatus {
 /// Prints `error: MESSAGE` and `help: HELP` to stderr: a usage error (status 2).
 pub fn usage(message: &str, help: &str) -> ExitStatus {
     err(&format!("error: {message}\nhelp: {help}\n"));
+    ExitStatus::Error
+}
+
+/// Reports an output that breaks the rule for outputs (docs/reference/cli.md, "Outputs") or
+/// cannot be written: `error[CODE NAME]: MESSAGE` and the help line (status 2).
+pub fn output_failure(failure: &irs::output::OutputError) -> ExitStatus {
+    match (failure.code(), failure.help()) {
+        (Some(code), Some(help)) => err(&format!("error[{} {}]: {failure}\nhelp: {help}\n", code.code, code.name)),
+        _ => error(&failure.to_string()),
+    }
     ExitStatus::Error
 }
 

@@ -11,6 +11,7 @@
 //! ```
 
 pub mod codes;
+pub mod excerpt;
 pub mod export;
 pub mod features;
 pub mod job;

@@ -9,14 +9,16 @@ use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
+use irs::cpg::excerpt;
 use irs::cpg::export::{self, Format as ExportFormat};
 use irs::cpg::job::{self, Event, Job, JobError, Shard, Summary};
 use irs::cpg::run::{RowError, Settings};
 use irs::cpg::store::{self, Existing, StoreError};
+use irs::output::{self, OutputError};
 use irs::plan::member::PlanError;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{err, error, findings, finish, load_failure, out, usage, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, findings, finish, load_failure, out, output_failure, usage, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -101,9 +103,18 @@ pub struct ExportArgs {
     #[arg(long, value_parser = PossibleValuesParser::new(ExportFormat::NAMES))]
     pub to: String,
 
-    /// The folder to write to (created if missing).
-    #[arg(short = 'o', long = "output", value_name = "DIR")]
-    pub output: PathBuf,
+    /// The file to write: `--to csv` only, the other formats write several files.
+    #[arg(short = 'o', long = "output", value_name = "FILE", required_unless_present = "out_dir")]
+    pub output: Option<PathBuf>,
+
+    /// The folder to write the files into (created if missing; files of the same names in it
+    /// are replaced).
+    #[arg(long = "out-dir", value_name = "DIR", conflicts_with = "output")]
+    pub out_dir: Option<PathBuf>,
+
+    /// Replace `-o FILE` if it exists.
+    #[arg(long)]
+    pub force: bool,
 
     /// The seed of the knowledge graph's train/valid/test split.
     #[arg(long, value_name = "S", default_value_t = 0)]
@@ -119,6 +130,10 @@ pub struct MergeArgs {
     /// The merged file (written atomically).
     #[arg(short = 'o', long = "output", value_name = "FILE.jsonl")]
     pub output: PathBuf,
+
+    /// Replace FILE if it exists (it may be one of the inputs).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// More worker threads than this are refused: the work is CPU-bound, and thousands of threads
@@ -133,15 +148,16 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
     }
 }
 
-/// Reports a dataset file problem: findings as diagnostics (1), the rest as an error line (2).
+/// Reports a dataset file problem: findings as diagnostics (1; in human form with long lines
+/// shown in part), the rest as an error line (2).
 fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
     match failure {
-        StoreError::Findings(diags) => findings(ctx, &diags),
-        StoreError::Exists { path } => usage(
-            &format!("`{}` already exists", path.display()),
-            "pass `--resume` to keep its rows and compute the missing ones, or `--force` to start it again",
-        ),
-        other @ (StoreError::Io { .. } | StoreError::Write(_)) => {
+        StoreError::Findings(diags) => match ctx.format {
+            Format::Human => findings(ctx, &excerpt::shortened(&diags)),
+            Format::Json => findings(ctx, &diags),
+        },
+        StoreError::Output(failure) => output_failure(&failure),
+        other @ StoreError::Io { .. } => {
             error(&other.to_string());
             ExitStatus::Error
         }
@@ -226,10 +242,14 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
             if let RowError::NotFinite { .. } = *failure {
                 err("help: a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies\n");
             }
-            err(&format!(
-                "note: the {before} rows before it are in `{}`; `--resume` continues from there\n",
-                job.output.display()
-            ));
+            if before == 0 {
+                err(&format!("note: no row was written; `{}` is as it was before the run\n", job.output.display()));
+            } else {
+                err(&format!(
+                    "note: the {before} rows before it are in `{}`; `--resume` continues from there\n",
+                    job.output.display()
+                ));
+            }
             return Err(match *failure {
                 RowError::Plan { error: PlanError::Internal(_), .. } => ExitStatus::Error,
                 RowError::Plan { .. } | RowError::Effort { .. } | RowError::NotFinite { .. } => ExitStatus::Findings,
@@ -280,27 +300,44 @@ fn print_summary(ctx: &Ctx, summary: &Summary) -> Result<(), ExitStatus> {
 }
 
 fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
-    let (_, parsed) = store::read(&args.input).map_err(|f| store_failure(ctx, f))?;
     let format: ExportFormat = args.to.parse().map_err(|message: String| {
         error(&message);
         ExitStatus::Error
     })?;
+    // The rule for outputs is checked before the dataset is read.
+    let existing = if args.force { Existing::Overwrite } else { Existing::Refuse };
+    match (&args.output, &args.out_dir) {
+        (Some(file), _) if format != ExportFormat::Csv => {
+            return Err(output_failure(&OutputError::SeveralFiles {
+                path: file.clone(),
+                what: format!("`--to {}` writes several files", args.to),
+            }))
+        }
+        (Some(file), _) => output::check_file(file, existing, false),
+        (None, Some(dir)) => output::check_dir(dir),
+        (None, None) => Ok(()),
+    }
+    .map_err(|failure| output_failure(&failure))?;
+    let (_, parsed) = store::read(&args.input).map_err(|f| store_failure(ctx, f))?;
     let stem = args.input.file_stem().map_or_else(|| "dataset".into(), |s| s.to_string_lossy().into_owned());
     let exported = export::export(&parsed.rows, format, &stem, args.seed).map_err(|failure| {
         error(&failure.to_string());
         ExitStatus::Findings
     })?;
-    std::fs::create_dir_all(&args.output).map_err(|failure| {
-        error(&format!("cannot create `{}`: {failure}", args.output.display()));
-        ExitStatus::Error
-    })?;
     let mut names = Vec::new();
     for file in &exported.files {
-        let path = args.output.join(&file.name);
-        irs::driver::write_atomically(&path, file.text.as_bytes()).map_err(|failure| {
-            error(&failure.to_string());
-            ExitStatus::Error
-        })?;
+        let path = match (&args.output, &args.out_dir) {
+            (Some(path), _) => {
+                output::create_parent(path).map_err(|failure| output_failure(&failure))?;
+                path.clone()
+            }
+            (None, dir) => {
+                let dir = dir.clone().unwrap_or_default();
+                output::prepare_dir(&dir).map_err(|failure| output_failure(&failure))?;
+                dir.join(&file.name)
+            }
+        };
+        output::write_atomically(&path, file.text.as_bytes()).map_err(|failure| output_failure(&failure))?;
         names.push(path.display().to_string());
     }
     match ctx.format {
@@ -335,6 +372,8 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
 }
 
 fn merge_inner(ctx: &Ctx, args: MergeArgs) -> Result<ExitStatus, ExitStatus> {
+    let existing = if args.force { Existing::Overwrite } else { Existing::Refuse };
+    output::check_file(&args.output, existing, false).map_err(|failure| output_failure(&failure))?;
     let mut files = Vec::new();
     for input in &args.inputs {
         files.push(store::read(input).map_err(|f| store_failure(ctx, f))?);

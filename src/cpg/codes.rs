@@ -53,4 +53,17 @@ pub static UNSUPPORTED_VERSION: Code = Code {
     fix: "# read the file with the irsc that wrote it, or regenerate it",
 };
 
-pub static ALL: &[&Code] = &[&INVALID_ROW, &TORN_ROW, &CONFLICTING_ROWS, &UNSUPPORTED_VERSION];
+pub static DUPLICATE_ROW: Code = Code {
+    code: "E0605",
+    name: "dataset-duplicate-row",
+    severity: Severity::Error,
+    summary: "a dataset file has two rows with one id",
+    why: "A dataset file holds one row per scenario. Two rows with one id in one file, identical \
+          or not, are what two runs writing into the same file leave behind; a learner reading \
+          both would count that scenario twice. `irsc cpg export`, `irsc cpg merge` and \
+          `irsc cpg --resume` refuse the file rather than pick one of the rows.",
+    example: "{\"id\": \"serving/n=1,goal_at=counter,tray_at=counter\", ...}\n{\"id\": \"serving/n=1,goal_at=counter,tray_at=counter\", ...}",
+    fix: "# regenerate the file with one run: irsc cpg DOMAIN FAMILY... -o FILE.jsonl --force",
+};
+
+pub static ALL: &[&Code] = &[&INVALID_ROW, &TORN_ROW, &CONFLICTING_ROWS, &UNSUPPORTED_VERSION, &DUPLICATE_ROW];

@@ -1,8 +1,9 @@
 //! A dataset job: what `irsc cpg DOMAIN FAMILY… -o FILE` does, as one library call.
 //!
 //! ```text
-//!  Job ─► load each family ─► checks (problem names, member caps) ─► scenarios ─► --scenario ─► --shard
-//!      ─► open the output (refuse | resume | overwrite) ─► resume checks ─► repair ─► run ─► Summary
+//!  Job ─► check the output ─► load each family ─► checks (problem names, member caps) ─► scenarios ─► --scenario ─► --shard
+//!      ─► lock and open the output (refuse | resume | overwrite) ─► resume checks ─► repair ─► run
+//!      ─► finish (or abandon: a file the run created and wrote nothing to is removed) ─► Summary
 //! ```
 //!
 //! The command line only parses its arguments into a [`Job`], calls [`run`] and prints what it
@@ -90,7 +91,8 @@ pub enum JobError {
     Store(StoreError),
     /// The worker threads could not be started (exit 2).
     Pool(String),
-    /// A scenario has no row; the `before` rows ahead of it are in the file.
+    /// A scenario has no row; the `before` rows ahead of it are in the file (with none, the
+    /// file is as it was before the run: absent, or untouched).
     Row { error: Box<RowError>, before: usize },
 }
 
@@ -166,6 +168,8 @@ pub const MAX_MEMBERS: usize = 10_000;
 /// Runs the job: every selected scenario without a row in the output gets one, appended in
 /// enumeration order. The summary describes the whole file, rows kept by `--resume` included.
 pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobError> {
+    // The rule for outputs first: a usage error costs nothing and touches nothing.
+    crate::output::check_file(&job.output, job.existing, true).map_err(|e| JobError::Store(StoreError::Output(e)))?;
     // Each family is loaded on its own, with no rules: `never` and `always` do not consult them.
     let mut tasks = Vec::new();
     for family in &job.families {
@@ -299,14 +303,17 @@ pub fn run(job: &Job, mut event: impl FnMut(Event<'_>)) -> Result<Summary, JobEr
         Ok::<(), StoreError>(())
     });
     summary.seconds = start.elapsed().as_secs_f64();
-    appender.sync().map_err(JobError::Store)?;
+    let before = appender.kept.len() + summary.rows;
+    if result.is_ok() {
+        appender.finish().map_err(JobError::Store)?;
+    } else {
+        appender.abandon().map_err(JobError::Store)?;
+    }
     match result {
         Ok(()) => Ok(summary),
         Err(GenerateError::Sink(failure)) => Err(JobError::Store(failure)),
         Err(GenerateError::Pool(message)) => Err(JobError::Pool(message)),
-        Err(GenerateError::Row(error)) => {
-            Err(JobError::Row { error: Box::new(error), before: appender.kept.len() + summary.rows })
-        }
+        Err(GenerateError::Row(error)) => Err(JobError::Row { error: Box::new(error), before }),
     }
 }
 

@@ -6,7 +6,7 @@
 //! (E0602) rather than guess; [`Appender::open`] with `resume` cuts it off and reports it.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, File};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -14,6 +14,8 @@ use std::sync::Arc;
 use crate::cpg::codes;
 use crate::cpg::row::{Row, RowSettings, VERSION};
 use crate::diag::Diag;
+use crate::output::lock::Locked;
+use crate::output::OutputError;
 use crate::plan::chain::End;
 use crate::source::{SourceFile, Span};
 
@@ -22,21 +24,18 @@ use crate::source::{SourceFile, Span};
 pub enum StoreError {
     /// Reading or writing failed (exit 2).
     Io { path: PathBuf, error: io::Error },
-    /// The output exists and neither `--resume` nor `--force` was given (exit 2).
-    Exists { path: PathBuf },
     /// The file's contents are not rows (exit 1).
     Findings(Vec<Diag>),
-    /// Writing a whole file atomically failed (exit 2); the message names the path.
-    Write(String),
+    /// The output breaks the rule for outputs or is locked by another run (exit 2).
+    Output(OutputError),
 }
 
 impl std::fmt::Display for StoreError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             StoreError::Io { path, error } => write!(f, "cannot access `{}`: {error}", path.display()),
-            StoreError::Exists { path } => write!(f, "`{}` already exists", path.display()),
             StoreError::Findings(diags) => write!(f, "{} invalid dataset lines", diags.len()),
-            StoreError::Write(message) => f.write_str(message),
+            StoreError::Output(error) => error.fmt(f),
         }
     }
 }
@@ -45,16 +44,7 @@ fn io_error(path: &Path) -> impl Fn(io::Error) -> StoreError + '_ {
     move |error| StoreError::Io { path: path.to_path_buf(), error }
 }
 
-/// How to treat an output file that already exists.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Existing {
-    /// Refuse: rows already computed are never thrown away by accident.
-    Refuse,
-    /// Keep its rows and append the missing ones.
-    Resume,
-    /// Start it again from nothing.
-    Overwrite,
-}
+pub use crate::output::Existing;
 
 /// What a resumed run needs to know of a row already in the file: its id, what it was computed
 /// with (a resumed run must use the same) and its outcome (for the run's summary).
@@ -86,10 +76,16 @@ impl Kept {
     }
 }
 
-/// An open dataset file rows are appended to.
+/// An open dataset file rows are appended to, locked against other runs until it is dropped.
+///
+/// Nothing is changed before the first row: `--force` empties the file only when that row is
+/// written (or when a run with no rows to write finishes), and a file the run created is removed
+/// again if the run ends before writing anything, so a run that fails early leaves every file
+/// as it was.
 #[derive(Debug)]
 pub struct Appender {
-    file: File,
+    /// `None` once [`Appender::finish`] or the drop has released it.
+    lock: Option<Locked>,
     path: PathBuf,
     /// The ids of the rows already in the file.
     pub done: BTreeSet<String>,
@@ -100,25 +96,44 @@ pub struct Appender {
     pub repaired: usize,
     /// The length of the file's complete lines.
     keep: u64,
+    /// `--force`: the old contents are still there, to be cut off before the first row.
+    replace: bool,
+    /// Whether a row was written (or the file cut): from then on the file is this run's.
+    touched: bool,
 }
 
 impl Appender {
-    /// Opens `path` for appending; with [`Existing::Resume`] the rows already there are read
-    /// (and must all be valid). A torn last line is only measured here, so that the caller can
-    /// still refuse the file untouched; [`Appender::repair`] cuts it off before anything is
-    /// appended.
+    /// Locks `path` and opens it for appending; with [`Existing::Resume`] the rows already there
+    /// are read (and must all be valid). A torn last line is only measured here, so that the
+    /// caller can still refuse the file untouched; [`Appender::repair`] cuts it off before
+    /// anything is appended.
     pub fn open(path: &Path, existing: Existing) -> Result<Appender, StoreError> {
-        let exists = path.exists();
-        let mut done = BTreeSet::new();
-        let mut kept = Vec::new();
-        let mut repaired = 0;
-        let mut keep = 0;
-        match (exists, existing) {
-            (true, Existing::Refuse) => return Err(StoreError::Exists { path: path.to_path_buf() }),
-            (true, Existing::Resume) => {
+        crate::output::check_file(path, Existing::Overwrite, true).map_err(StoreError::Output)?;
+        crate::output::create_parent(path).map_err(StoreError::Output)?;
+        let lock = Locked::acquire(path).map_err(StoreError::Output)?;
+        let mut appender = Appender {
+            path: path.to_path_buf(),
+            done: BTreeSet::new(),
+            kept: Vec::new(),
+            repaired: 0,
+            keep: 0,
+            replace: !lock.created && existing == Existing::Overwrite,
+            touched: false,
+            lock: Some(lock),
+        };
+        if appender.lock.as_ref().is_some_and(|lock| lock.created) {
+            return Ok(appender);
+        }
+        match existing {
+            // Checked under the lock: a file another run is writing is reported as in use.
+            Existing::Refuse => {
+                return Err(StoreError::Output(OutputError::Exists { path: path.to_path_buf(), resumable: true }))
+            }
+            Existing::Overwrite => {}
+            Existing::Resume => {
                 let text = fs::read_to_string(path).map_err(io_error(path))?;
                 let complete = text.rfind('\n').map_or(0, |end| end + 1);
-                repaired = text.len() - complete;
+                let repaired = text.len() - complete;
                 // Only the start of a row is a torn row; any other last line is not this
                 // command's to delete.
                 let tail = text.get(complete..).unwrap_or_default();
@@ -135,35 +150,45 @@ impl Appender {
                     .with_help("`--resume` cuts off only a row cut short; is this the right output file?");
                     return Err(StoreError::Findings(vec![diag]));
                 }
-                keep = complete as u64;
                 let file = SourceFile::new(path.display().to_string(), text.get(..complete).unwrap_or_default());
                 let parsed = parse(&file)?;
                 for (row, span) in parsed.rows.iter().zip(&parsed.spans) {
-                    kept.push(Kept::of(row, file.line_col(span.start).0));
-                    done.insert(row.id.clone());
+                    appender.kept.push(Kept::of(row, file.line_col(span.start).0));
+                    appender.done.insert(row.id.clone());
                 }
+                appender.repaired = repaired;
+                appender.keep = complete as u64;
             }
-            _ => {}
         }
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            fs::create_dir_all(parent).map_err(io_error(parent))?;
-        }
-        let mut options = OpenOptions::new();
-        if existing == Existing::Overwrite {
-            options.write(true).create(true).truncate(true);
-        } else {
-            options.append(true).create(true);
-        }
-        let file = options.open(path).map_err(io_error(path))?;
-        Ok(Appender { file, path: path.to_path_buf(), done, kept, repaired, keep })
+        Ok(appender)
+    }
+
+    fn file(&mut self) -> Result<&mut File, StoreError> {
+        let path = &self.path;
+        self.lock.as_mut().map(|lock| &mut lock.file).ok_or_else(|| StoreError::Io {
+            path: path.clone(),
+            error: io::Error::other("the dataset file was already closed"),
+        })
     }
 
     /// Cuts off the torn last line [`Appender::open`] found, if any.
     pub fn repair(&mut self) -> Result<(), StoreError> {
         if self.repaired > 0 {
-            self.file.set_len(self.keep).map_err(io_error(&self.path))?;
+            let keep = self.keep;
+            self.file()?.set_len(keep).map_err(io_error(&self.path))?;
             self.repaired = 0;
+            self.touched = true;
         }
+        Ok(())
+    }
+
+    /// Empties a file `--force` replaces, once: before its first row.
+    fn start(&mut self) -> Result<(), StoreError> {
+        if self.replace {
+            self.file()?.set_len(0).map_err(io_error(&self.path))?;
+            self.replace = false;
+        }
+        self.touched = true;
         Ok(())
     }
 
@@ -171,16 +196,48 @@ impl Appender {
     /// being killed (it is in the operating system's hands).
     pub fn append(&mut self, row: &Row) -> Result<(), StoreError> {
         self.repair()?;
+        self.start()?;
         let mut line = row.to_line().map_err(|e| StoreError::Io { path: self.path.clone(), error: e.into() })?;
         line.push('\n');
-        self.file.write_all(line.as_bytes()).map_err(io_error(&self.path))?;
+        let path = self.path.clone();
+        self.file()?.write_all(line.as_bytes()).map_err(io_error(&path))?;
         self.done.insert(row.id.clone());
         Ok(())
     }
 
-    /// Flushes the file to the disk (the end of a run).
-    pub fn sync(&self) -> Result<(), StoreError> {
-        self.file.sync_all().map_err(io_error(&self.path))
+    /// The end of a successful run: the file holds exactly this run's rows (a `--force` run with
+    /// nothing to write still empties it), is flushed to the disk and unlocked.
+    pub fn finish(mut self) -> Result<(), StoreError> {
+        self.start()?;
+        let path = self.path.clone();
+        self.file()?.sync_all().map_err(io_error(&path))?;
+        self.lock = None;
+        Ok(())
+    }
+
+    /// The end of a failed run: what was written is flushed to the disk; a file this run
+    /// created and wrote nothing to is removed, so no empty dataset is left behind.
+    pub fn abandon(mut self) -> Result<(), StoreError> {
+        let Some(lock) = self.lock.take() else { return Ok(()) };
+        if lock.created && !self.touched {
+            return lock.remove().map_err(StoreError::Output);
+        }
+        if self.touched {
+            lock.file.sync_all().map_err(io_error(&self.path))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Appender {
+    /// An appender dropped without [`Appender::finish`] (a run refused after opening) ends as
+    /// [`Appender::abandon`] does; there is nobody to tell about a failure here.
+    fn drop(&mut self) {
+        if let Some(lock) = self.lock.take() {
+            if lock.created && !self.touched {
+                let _ = lock.remove();
+            }
+        }
     }
 }
 
@@ -208,12 +265,15 @@ const ROW_START: &str = "{\"id\":\"";
 /// (a CSV passed by mistake) would otherwise print one report per line.
 const MAX_REPORTED: usize = 10;
 
-/// Parses dataset text (see [`read`]).
+/// Parses dataset text (see [`read`]): a line that is not a row, a row of a newer version, a
+/// second row with one id (identical or not) and a torn last line are refused.
 pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
     let text: &str = &file.text;
     let mut diags = Vec::new();
     let mut invalid = 0usize;
     let mut parsed = Parsed { rows: Vec::new(), spans: Vec::new() };
+    // The line of each id's first row: a second row with the id is refused (E0605).
+    let mut seen: BTreeMap<String, Span> = BTreeMap::new();
     let mut start = 0;
     while start < text.len() {
         let rest = text.get(start..).unwrap_or_default();
@@ -243,11 +303,15 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
                 format!("this irsc reads versions up to {VERSION}"),
             )
             .with_help("read the file with the irsc that wrote it, or regenerate it"),
-            Ok(row) => {
-                parsed.rows.push(row);
-                parsed.spans.push(span);
-                continue;
-            }
+            Ok(row) => match seen.get(row.id.as_str()) {
+                Some(&first) => duplicate(file, first, span, &row.id),
+                None => {
+                    seen.insert(row.id.clone(), span);
+                    parsed.rows.push(row);
+                    parsed.spans.push(span);
+                    continue;
+                }
+            },
             Err(error) => {
                 // serde_json counts lines and columns within the one line it was given.
                 let at = line_start + error.column().saturating_sub(1).min(line.len());
@@ -275,6 +339,24 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
     }
 }
 
+/// The diagnostic of a second row with the id of the row at `first` (both line spans).
+fn duplicate(file: &Arc<SourceFile>, first: Span, second: Span, id: &str) -> Diag {
+    let (first_line, second_line) = (file.line_col(first.start).0, file.line_col(second.start).0);
+    let same = file.slice(first) == file.slice(second);
+    let how = if same { "an identical copy of" } else { "a different row with the id of" };
+    Diag::new(
+        &codes::DUPLICATE_ROW,
+        file,
+        head(&file.text, second.start, second.end),
+        format!("row `{id}` is in the file twice, at {path}:{first_line} and {path}:{second_line}", path = file.path),
+        format!("{how} the row on line {first_line}"),
+    )
+    .with_label(head(&file.text, first.start, first.end), "the first row with this id")
+    .with_help(
+        "a dataset file has one row per scenario, so two runs wrote into it; regenerate it with one run (`--force`)",
+    )
+}
+
 /// A span from `start` of at most 60 bytes, ending on a character boundary before `end`: rows
 /// are kilobytes long, and a report that underlines all of one prints it twice.
 fn head(text: &str, start: usize, end: usize) -> Span {
@@ -288,8 +370,9 @@ fn head(text: &str, start: usize, end: usize) -> Span {
 /// Merges the rows of several files into one order: by task, then by `seq`, then by problem.
 /// Shards of one run (one task) come out in the order of the unsharded run; runs of one task with
 /// other families interleave by position; the datasets of several tasks come out one task after
-/// the other. Copies of a row are kept once; two different rows with one id, or two ids at one
-/// position of one problem, are an error (E0603).
+/// the other. Copies of a row in two files (a shard given twice) are kept once, while within
+/// one file [`parse`] already refused them (E0605); two different rows with one id, or two ids
+/// at one position of one problem, are an error (E0603).
 pub fn merge(files: Vec<(Arc<SourceFile>, Parsed)>) -> Result<Vec<Row>, StoreError> {
     type Key = (String, u64, String);
     let mut by_key: BTreeMap<Key, (Row, Arc<SourceFile>)> = BTreeMap::new();
@@ -349,12 +432,13 @@ fn conflict(file: &Arc<SourceFile>, span: Span, message: &str, label: &str) -> D
 
 /// Writes rows as a dataset file, atomically and without building the whole text in memory.
 pub fn write(path: &Path, rows: &[Row]) -> Result<(), StoreError> {
-    crate::driver::write_atomically_with(path, |out| {
+    crate::output::create_parent(path).map_err(StoreError::Output)?;
+    crate::output::write_atomically_with(path, |out| {
         for row in rows {
             serde_json::to_writer(&mut *out, row)?;
             out.write_all(b"\n")?;
         }
         Ok(())
     })
-    .map_err(|error| StoreError::Write(error.to_string()))
+    .map_err(StoreError::Output)
 }

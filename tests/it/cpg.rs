@@ -440,7 +440,7 @@ fn resume_repairs_a_torn_line_and_completes_the_file() {
     partial.push_str(&lines[20][..lines[20].len() / 2]);
     sandbox.write("s.jsonl", &partial);
     // Readers refuse the torn line rather than guess.
-    let out = sandbox.run(&["cpg", "export", "s.jsonl", "--to", "csv", "-o", "csv"]);
+    let out = sandbox.run(&["cpg", "export", "s.jsonl", "--to", "csv", "-o", "s.csv"]);
     assert_eq!(out.code, 1, "{}", out.stderr);
     assert!(out.stderr.contains("E0602"), "{}", out.stderr);
     let out = run(&sandbox, &cpg_args("serving", &["-o", "s.jsonl", "--resume"]));
@@ -477,6 +477,9 @@ fn a_killed_run_leaves_whole_rows_and_resumes() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
+    // The killed run's lock record stays behind, but its lock died with it: the resume below
+    // is not blocked, and takes the record over.
+    assert!(sandbox.path(".p.jsonl.irsc-lock").exists(), "the killed run recorded its lock");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.lines().count() < 3, "the run finished before it was killed; the test proves nothing");
     assert!(text.ends_with('\n'), "a torn line was left behind");
@@ -494,6 +497,118 @@ fn a_killed_run_leaves_whole_rows_and_resumes() {
         .collect();
     assert_eq!(expected.lines().count(), 3);
     assert_same(&std::fs::read_to_string(&path).unwrap(), &expected, "resumed after the kill");
+    assert!(!sandbox.path(".p.jsonl.irsc-lock").exists(), "a finished run removes its lock record");
+}
+
+/// The rows of the committed pouring dataset of the five-glass members.
+fn five_glasses() -> String {
+    std::fs::read_to_string(data_path("pouring"))
+        .unwrap()
+        .lines()
+        .filter(|line| line.contains("\"glasses_at\":\"t11111\""))
+        .map(|line| format!("{line}\n"))
+        .collect()
+}
+
+/// Two real runs on one output file: while the first holds the file, a second one is refused
+/// (exit 2, `E0905`, naming the first run's process), whether it would resume, replace or just
+/// start the file; the first finishes undisturbed with exactly one row per member.
+#[test]
+fn a_second_run_on_one_output_is_refused_and_no_row_is_doubled() {
+    let sandbox = Sandbox::new("cpg-lock");
+    let args = cpg_args("pouring", &["-o", "p.jsonl", "--scenario", "glasses_at=t11111", "--jobs", "1"]);
+    let mut first = Command::new(env!("CARGO_BIN_EXE_irsc"))
+        .args(&args)
+        .current_dir(sandbox.path("."))
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while !sandbox.path(".p.jsonl.irsc-lock").exists() {
+        assert!(first.try_wait().unwrap().is_none(), "the first run ended before it took its lock");
+        assert!(start.elapsed() < Duration::from_secs(120), "no lock after two minutes");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    for extra in [&["--resume"][..], &["--force"], &[]] {
+        let second = run(&sandbox, &[&args[..], &extra.iter().map(|s| s.to_string()).collect::<Vec<_>>()].concat());
+        assert!(first.try_wait().unwrap().is_none(), "the first run finished too soon; the test proves nothing");
+        assert_eq!(second.code, 2, "{extra:?}: {}", second.stderr);
+        assert!(
+            second.stderr.starts_with("error[E0905 output-in-use]: `p.jsonl` is being written by another run: process"),
+            "{extra:?}: {}",
+            second.stderr
+        );
+        assert!(second.stderr.contains(&format!("process {} (`", first.id())), "{extra:?}: {}", second.stderr);
+        assert!(second.stderr.contains(" UTC") && second.stderr.contains("\nhelp: "), "{}", second.stderr);
+    }
+    // A whole-file write over it would lose the rows the run appends after it: refused too.
+    sandbox.write("h.jsonl", std::fs::read_to_string(data_path("handover")).unwrap());
+    let merge = sandbox.run(&["cpg", "merge", "h.jsonl", "-o", "p.jsonl", "--force"]);
+    assert!(first.try_wait().unwrap().is_none(), "the first run finished too soon; the test proves nothing");
+    assert_eq!(merge.code, 2, "{}", merge.stderr);
+    assert!(merge.stderr.starts_with("error[E0905 output-in-use]"), "{}", merge.stderr);
+    let status = first.wait().unwrap();
+    assert!(status.success(), "the first run failed");
+    assert_same(&sandbox.read("p.jsonl"), &five_glasses(), "the locked run's file");
+    assert!(!sandbox.path(".p.jsonl.irsc-lock").exists());
+}
+
+/// Readers refuse a file with a row twice, identical or not (what two runs appending to one
+/// file leave), naming both lines; `--resume` too, leaving the file untouched.
+#[test]
+fn readers_refuse_duplicated_rows_identical_or_not() {
+    let sandbox = Sandbox::new("cpg-duplicates");
+    let lines: Vec<String> = std::fs::read_to_string(data_path("serving")).unwrap().lines().map(String::from).collect();
+    let other = lines[0].replace("\"seed\":0", "\"seed\":1");
+    for (second, how) in [
+        (lines[0].clone(), "an identical copy of the row on line 1"),
+        (other, "a different row with the id of the row on line 1"),
+    ] {
+        let text = format!("{}\n{}\n{}\n{}\n", lines[0], lines[1], lines[2], second);
+        sandbox.write("d.jsonl", &text);
+        for args in [
+            vec!["cpg", "export", "d.jsonl", "--to", "csv", "-o", "d.csv"],
+            vec!["cpg", "merge", "d.jsonl", "-o", "m.jsonl"],
+        ] {
+            let out = sandbox.run(&args);
+            assert_eq!(out.code, 1, "{args:?}: {}", out.stderr);
+            assert!(out.stderr.contains("E0605 dataset-duplicate-row"), "{args:?}: {}", out.stderr);
+            assert!(out.stderr.contains("d.jsonl:1 and d.jsonl:4") && out.stderr.contains(how), "{}", out.stderr);
+            assert!(out.stderr.contains("help: a dataset file has one row per scenario"), "{}", out.stderr);
+            let json = sandbox.run(&[&["--format", "json"][..], &args].concat());
+            let diags: serde_json::Value = serde_json::from_str(&json.stderr).unwrap();
+            assert_eq!(
+                (diags[0]["code"].as_str(), diags[0]["line"].as_u64()),
+                (Some("E0605"), Some(4)),
+                "{}",
+                json.stderr
+            );
+            assert_eq!(diags[0]["labels"][1]["line"], 1);
+        }
+        let out = run(&sandbox, &cpg_args("serving", &["-o", "d.jsonl", "--resume"]));
+        assert_eq!(out.code, 1, "{}", out.stderr);
+        assert!(out.stderr.contains("E0605"), "{}", out.stderr);
+        assert_eq!(sandbox.read("d.jsonl"), text, "a refused resume leaves the file");
+    }
+    assert!(!sandbox.path("d.csv").exists() && !sandbox.path("m.jsonl").exists());
+}
+
+/// A rejected line is quoted around the error, not whole: a 10 MB line gives a report of a few
+/// lines that says how long the line is.
+#[test]
+fn a_rejected_line_is_quoted_in_part() {
+    let sandbox = Sandbox::new("cpg-long-line");
+    let first = std::fs::read_to_string(data_path("handover")).unwrap().lines().next().unwrap().to_string();
+    let long = format!("{{\"id\":\"x\",\"seq\":{}}}", "9".repeat(10_000_000));
+    sandbox.write("l.jsonl", format!("{first}\n{long}\n"));
+    let out = sandbox.run(&["cpg", "export", "l.jsonl", "--to", "csv", "-o", "l.csv"]);
+    assert_eq!(out.code, 1, "{}", &out.stderr[..out.stderr.len().min(2000)]);
+    assert!(out.stderr.len() < 4_000, "{} bytes of report", out.stderr.len());
+    assert!(out.stderr.contains("E0601") && out.stderr.contains("l.jsonl:2:"), "{}", out.stderr);
+    assert!(out.stderr.contains(&format!("line 2 is {} bytes long; shown in part", long.len())), "{}", out.stderr);
+    assert!(out.stderr.contains("…"), "{}", out.stderr);
 }
 
 /// Shards computed apart and merged give the unsharded file; the three tasks' files merge into
@@ -614,8 +729,9 @@ fn unsolvable_scenarios_exit_3_and_sceneless_ones_exit_1() {
     let out = sandbox.run(&["cpg", "rooms.irsd", "walk.irsp", "-o", "walk.jsonl"]);
     assert_eq!(out.code, 1, "{}{}", out.stdout, out.stderr);
     assert!(out.stderr.contains("effort-no-robot") || out.stderr.contains("effort-no-scene"), "{}", out.stderr);
-    assert!(out.stderr.contains("`walk`") && out.stderr.contains("--resume"), "{}", out.stderr);
-    assert_eq!(sandbox.read("walk.jsonl"), "", "no row for the scenario that failed");
+    assert!(out.stderr.contains("`walk`"), "{}", out.stderr);
+    assert!(out.stderr.contains("no row was written"), "{}", out.stderr);
+    assert!(!sandbox.path("walk.jsonl").exists(), "a run that fails before its first row leaves no file");
 }
 
 /// Several families in one run are numbered across families; two runs of one task with
@@ -868,4 +984,45 @@ fn an_error_in_a_later_member_stops_the_job_before_any_row() {
     assert_eq!(out.code, 1, "{}{}", out.stdout, out.stderr);
     assert!(out.stderr.contains("E0311") && out.stderr.contains("index `2` out of range"), "{}", out.stderr);
     assert!(!sandbox.path("late.jsonl").exists(), "no dataset is written");
+}
+
+/// A run that fails in setup (an error in a member) or in its first scenario (no scene, so no
+/// effort) writes no row: a file it would have created is not left behind empty (nor its lock
+/// record), and a file `--force` or `--resume` would have changed is kept whole.
+#[test]
+fn a_run_that_fails_before_its_first_row_changes_no_file() {
+    let sandbox = Sandbox::new("cpg-early-failure");
+    sandbox.write("rooms.irsd", crate::common::ROOMS);
+    sandbox.write(
+        "walk.irsp",
+        "problem walk for rooms\nobject hall: room\nobject den: room\ninit at(hall), door(hall, den)\ngoal at(den)\n",
+    );
+    sandbox.write(
+        "big.irsp",
+        "problem big for rooms\nparam a in 1..101\nparam b in 1..100\nobject hall: room\ninit at(hall)\ngoal at(hall)\n",
+    );
+    let kept = std::fs::read_to_string(data_path("handover")).unwrap();
+    // A family too large is refused before the file is opened (exit 2), a member without a scene
+    // in its first row (exit 1); resuming another run's file is refused before anything is
+    // computed (exit 2).
+    for (family, says, failed) in
+        [("big.irsp", "has 10100 members", 2), ("walk.irsp", "no row was written; `old.jsonl` is as it was", 1)]
+    {
+        let out = sandbox.run(&["cpg", "rooms.irsd", family, "-o", "new.jsonl"]);
+        assert_eq!(out.code, failed, "{family}: {}", out.stderr);
+        assert!(!sandbox.path("new.jsonl").exists() && !sandbox.path(".new.jsonl.irsc-lock").exists(), "{family}");
+        sandbox.write("old.jsonl", &kept);
+        for flag in ["--force", "--resume"] {
+            let out = sandbox.run(&["cpg", "rooms.irsd", family, "-o", "old.jsonl", flag]);
+            assert_eq!(out.code, if flag == "--force" { failed } else { 2 }, "{family} {flag}: {}", out.stderr);
+            if flag == "--force" {
+                assert!(out.stderr.contains(says), "{family}: {}", out.stderr);
+            }
+            assert_eq!(sandbox.read("old.jsonl"), kept, "{family} {flag}");
+        }
+    }
+    // `--force` with nothing to write (an empty shard) still replaces the file, with no rows.
+    let out = sandbox.run(&["cpg", "rooms.irsd", "walk.irsp", "-o", "old.jsonl", "--force", "--shard", "2/2"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_eq!(sandbox.read("old.jsonl"), "");
 }

@@ -484,7 +484,7 @@ fn cli_exports_a_generated_dataset() {
     let rows: Vec<Row> = sandbox.read("handover.jsonl").lines().map(|line| Row::from_line(line).unwrap()).collect();
     assert_eq!(rows.len(), 15);
     for (name, format) in Format::NAMES.into_iter().zip([Format::Csv, Format::Rrl, Format::Kg]) {
-        let out = sandbox.run(&["cpg", "export", "handover.jsonl", "--to", name, "-o", name, "--seed", "3"]);
+        let out = sandbox.run(&["cpg", "export", "handover.jsonl", "--to", name, "--out-dir", name, "--seed", "3"]);
         assert_eq!(out.code, 0, "{}", out.stderr);
         assert!(out.stdout.contains("exported 15 rows"), "{}", out.stdout);
         let expected = export(&rows, format, "handover", 3).unwrap();
@@ -496,5 +496,9 @@ fn cli_exports_a_generated_dataset() {
         }
     }
     assert!(sandbox.read("csv/handover.csv").starts_with("id,task,obj0 on table_north,"));
+    // `-o FILE` names the one file of a CSV export.
+    let out = sandbox.run(&["cpg", "export", "handover.jsonl", "--to", "csv", "-o", "h.csv"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_eq!(sandbox.read("h.csv"), sandbox.read("csv/handover.csv"));
     assert_eq!(sandbox.read("kg/labels.txt").lines().count(), 15);
 }
