@@ -271,7 +271,7 @@ def export_tasks(irsc, export_dir, limit):
         shutil.rmtree(out, ignore_errors=True)
         os.makedirs(out)
         command = [irsc, "pddl", "export", os.path.join(source, "domain.irsd"),
-                   os.path.join(source, f"{task}.irsp"), "--all-members", "-o", out]
+                   os.path.join(source, f"{task}.irsp"), "--all-members", "--out-dir", out]
         completed = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
         if completed.returncode != 0:
             say(f"skipping exported task `{task}`: `{' '.join(command)}` exited {completed.returncode}: "

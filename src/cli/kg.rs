@@ -7,8 +7,9 @@ use serde::Serialize;
 
 use irs::driver::{self, task, Options, UnitReport};
 use irs::kg::{build, GraphJson, KnowledgeGraph};
+use irs::output::{self, Existing};
 
-use crate::cli::{err, error, finish, out, usage, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, finish, out, output_failure, usage, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -32,6 +33,10 @@ pub struct Args {
     /// Write to FILE (atomically) instead of stdout.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
+
+    /// Replace FILE if it exists.
+    #[arg(long, requires = "output")]
+    pub force: bool,
 }
 
 /// The JSON document of `irsc kg --format json`.
@@ -71,6 +76,10 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
             "pick one: `--triples` for tab-separated lines, `--format json` for nodes and edges",
         ));
     }
+    if let Some(path) = &args.output {
+        let existing = if args.force { Existing::Overwrite } else { Existing::Refuse };
+        output::check_file(path, existing, false).map_err(|failure| output_failure(&failure))?;
+    }
     let options = Options { domain: args.domain, cwd: std::env::current_dir().ok() };
     let report = driver::check_paths(&args.paths, &options).map_err(|failure| {
         error(&failure.to_string());
@@ -101,10 +110,9 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         Format::Human => text(&shown, args.triples),
     };
     match &args.output {
-        Some(path) => driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
-            error(&failure.to_string());
-            ExitStatus::Error
-        })?,
+        Some(path) => output::create_parent(path)
+            .and_then(|()| output::write_atomically(path, text.as_bytes()))
+            .map_err(|failure| output_failure(&failure))?,
         None => out(&text)?,
     }
     Ok(ExitStatus::Clean)

@@ -1,4 +1,4 @@
-//! `irsc pddl export DOMAIN [PROBLEM] -o DIR`: write a domain and problem members as PDDL files.
+//! `irsc pddl export DOMAIN [PROBLEM] --out-dir DIR`: write a domain and problem members as PDDL files.
 
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
@@ -7,10 +7,11 @@ use irs::driver;
 use irs::driver::task;
 use irs::lower;
 use irs::model::Instance;
+use irs::output::{self, OutputError};
 use irs::pddl::export::{self, member_stem};
 use irs::source::FileKind;
 
-use crate::cli::{err, error, finish, load_failure, out, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, finish, load_failure, out, output_failure, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -43,9 +44,14 @@ pub struct ExportArgs {
     #[arg(long)]
     pub all_members: bool,
 
-    /// The folder to write to (created if missing).
-    #[arg(short = 'o', long = "output", value_name = "DIR")]
-    pub output: PathBuf,
+    /// The folder to write the files into (created if missing; files of the same names in it
+    /// are replaced).
+    #[arg(long = "out-dir", value_name = "DIR", required_unless_present = "output")]
+    pub out_dir: Option<PathBuf>,
+
+    /// Refused with a pointer to `--out-dir`: `-o` names one file, and this writes several.
+    #[arg(short = 'o', long = "output", value_name = "FILE", hide = true, conflicts_with = "out_dir")]
+    pub output: Option<PathBuf>,
 }
 
 pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
@@ -59,6 +65,17 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
         error(&failure.to_string());
         ExitStatus::Error
     };
+    let dir = match (&args.out_dir, &args.output) {
+        (Some(dir), _) => dir.clone(),
+        (None, file) => {
+            let path = file.clone().unwrap_or_default();
+            return Err(output_failure(&OutputError::SeveralFiles {
+                path,
+                what: "`irsc pddl export` writes several files (the domain and each member)".into(),
+            }));
+        }
+    };
+    output::check_dir(&dir).map_err(|failure| output_failure(&failure))?;
     let mut paths = vec![args.domain.clone()];
     paths.extend(args.problem.clone());
     let loaded = driver::load(&paths).map_err(io_error)?;
@@ -81,20 +98,17 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
         }
     };
 
-    std::fs::create_dir_all(&args.output).map_err(|failure| {
-        error(&format!("cannot create `{}`: {failure}", args.output.display()));
-        ExitStatus::Error
-    })?;
+    output::prepare_dir(&dir).map_err(|failure| output_failure(&failure))?;
     let mut written: Vec<(String, PathBuf)> = Vec::new();
-    let domain_path = args.output.join("domain.pddl");
-    driver::write_atomically(&domain_path, exported.text.as_bytes()).map_err(io_error)?;
+    let domain_path = dir.join("domain.pddl");
+    output::write_atomically(&domain_path, exported.text.as_bytes()).map_err(|failure| output_failure(&failure))?;
     written.push((String::new(), domain_path));
     let mut stems: Vec<String> = Vec::new();
     for instance in &members {
         let stem = unique(&mut stems, file_stem(instance));
         let problem = export::export_problem(&exported, instance, &stem);
-        let path = args.output.join(format!("{stem}.pddl"));
-        driver::write_atomically(&path, problem.text.as_bytes()).map_err(io_error)?;
+        let path = dir.join(format!("{stem}.pddl"));
+        output::write_atomically(&path, problem.text.as_bytes()).map_err(|failure| output_failure(&failure))?;
         written.push((instance.member.clone(), path));
     }
     match ctx.format {

@@ -8,12 +8,13 @@ use clap::ValueEnum;
 use irs::decide::Strategy;
 use irs::driver::task::Request;
 use irs::model::Step;
+use irs::output::{self, Existing};
 use irs::plan::chain::End;
 use irs::plan::member::PlanError;
 use irs::plan::report;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{error, findings, finish, load_task, out, Ctx, ExitStatus, Format};
+use crate::cli::{error, findings, finish, load_task, out, output_failure, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -47,6 +48,10 @@ pub struct Args {
     /// Also write the plan in the IPC format VAL reads (one `(action arg ...)` a line).
     #[arg(long, value_name = "FILE")]
     pub plan_out: Option<PathBuf>,
+
+    /// Replace the `--plan-out` FILE if it exists.
+    #[arg(long, requires = "plan_out")]
+    pub force: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -62,6 +67,10 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
 
 fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     let options = args.search.options()?;
+    if let Some(path) = &args.plan_out {
+        let existing = if args.force { Existing::Overwrite } else { Existing::Refuse };
+        output::check_file(path, existing, false).map_err(|failure| output_failure(&failure))?;
+    }
     let request = Request {
         files: args.domain.clone().zip(args.problem.clone()),
         rules: args.rules.clone(),
@@ -105,17 +114,10 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         }
     })?;
     if let (Some(path), Some(text)) = (&args.plan_out, planning.ipc_text()) {
-        // A results folder that does not exist yet is made, as `-o DIR` elsewhere does.
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(|failure| {
-                error(&format!("cannot create `{}`: {failure}", parent.display()));
-                ExitStatus::Error
-            })?;
-        }
-        irs::driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
-            error(&failure.to_string());
-            ExitStatus::Error
-        })?;
+        // A results folder that does not exist yet is made, as `--out-dir DIR` elsewhere does.
+        output::create_parent(path)
+            .and_then(|()| output::write_atomically(path, text.as_bytes()))
+            .map_err(|failure| output_failure(&failure))?;
     }
     match ctx.format {
         Format::Human => out(&planning.human())?,

@@ -860,7 +860,7 @@ fn pddl_export_writes_the_domain_and_every_member() {
     sandbox.copy("domains/serving/domain.irsd");
     sandbox.copy("domains/serving/serving.irsp");
     let (domain, problem) = ("domains/serving/domain.irsd", "domains/serving/serving.irsp");
-    let run = sandbox.run(&["pddl", "export", domain, problem, "--scenario", "n=2,goal_at=dining", "-o", "out"]);
+    let run = sandbox.run(&["pddl", "export", domain, problem, "--scenario", "n=2,goal_at=dining", "--out-dir", "out"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert_eq!(run.stdout, "wrote out/domain.pddl\nwrote out/serving-n2-goal_at-dining-tray_at-counter.pddl\n");
     assert_eq!(sandbox.listing("out"), ["domain.pddl", "serving-n2-goal_at-dining-tray_at-counter.pddl"]);
@@ -888,7 +888,7 @@ fn pddl_export_writes_the_domain_and_every_member() {
         "--scenario",
         "n=1",
         "--all-members",
-        "-o",
+        "--out-dir",
         "out",
     ]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
@@ -902,13 +902,13 @@ fn pddl_export_writes_the_domain_and_every_member() {
     assert_eq!(sandbox.listing("out").len(), 11);
 
     // The domain alone.
-    let run = sandbox.run(&["pddl", "export", domain, "-o", "only"]);
+    let run = sandbox.run(&["pddl", "export", domain, "--out-dir", "only"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert_eq!(sandbox.listing("only"), ["domain.pddl"]);
 
     // PDDL in, PDDL out: a problem without parameters is written under its own name.
     sandbox.write("mini/domain.pddl", PDDL_DOMAIN).write("mini/p1.pddl", PDDL_PROBLEM);
-    let run = sandbox.run(&["pddl", "export", "mini/domain.pddl", "mini/p1.pddl", "-o", "again"]);
+    let run = sandbox.run(&["pddl", "export", "mini/domain.pddl", "mini/p1.pddl", "--out-dir", "again"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     assert_eq!(sandbox.listing("again"), ["domain.pddl", "mini_1.pddl"]);
     let run = sandbox.run(&["check", "again/domain.pddl", "again/mini_1.pddl"]);
@@ -923,20 +923,33 @@ fn pddl_export_exit_codes() {
         "count.irsd",
         "domain d\ntype item\npredicate held(o: item)\naction drop(o: item)\n  pre count(x: item where held(x)) >= 2\n  eff not held(o)\n",
     );
-    let run = sandbox.run(&["pddl", "export", "count.irsd", "-o", "out"]);
+    let run = sandbox.run(&["pddl", "export", "count.irsd", "--out-dir", "out"]);
     assert_eq!(run.code, 1, "{}", run.snapshot());
     assert!(run.stderr.contains("E0520 pddl-export-unsupported"), "{}", run.snapshot());
     assert!(!sandbox.dir.join("out").exists());
     // An input with errors is a finding too.
     sandbox.write("bad.irsd", "domain d\npredicate p(x: nosuchtype)\n");
-    assert_eq!(sandbox.run(&["pddl", "export", "bad.irsd", "-o", "out"]).code, 1);
+    assert_eq!(sandbox.run(&["pddl", "export", "bad.irsd", "--out-dir", "out"]).code, 1);
     // The output folder cannot be created: an IO error.
     sandbox.write("tiny.irsd", TINY_DOMAIN).write("file", "");
-    let run = sandbox.run(&["pddl", "export", "tiny.irsd", "-o", "file/sub"]);
+    let run = sandbox.run(&["pddl", "export", "tiny.irsd", "--out-dir", "file/sub"]);
     assert_eq!(run.code, 2, "{}", run.snapshot());
     assert!(run.stderr.starts_with("error: cannot create `file/sub`"), "{}", run.snapshot());
+    // `-o` names one file, and an export writes several; `--out-dir` names no file.
+    let run = sandbox.run(&["pddl", "export", "tiny.irsd", "-o", "out.pddl"]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    assert!(run.stderr.starts_with("error[E0904 output-several-files]:"), "{}", run.snapshot());
+    assert!(
+        run.stderr.contains("help: name the folder to write them into with `--out-dir out.pddl`"),
+        "{}",
+        run.snapshot()
+    );
+    let run = sandbox.run(&["pddl", "export", "tiny.irsd", "--out-dir", "tiny.irsd"]);
+    assert_eq!(run.code, 2, "{}", run.snapshot());
+    assert!(run.stderr.contains("E0903 output-dir-is-file"), "{}", run.snapshot());
+    assert_eq!(sandbox.read("tiny.irsd"), TINY_DOMAIN);
     // A missing input, a member that does not exist.
-    assert_eq!(sandbox.run(&["pddl", "export", "missing.irsd", "-o", "out"]).code, 2);
+    assert_eq!(sandbox.run(&["pddl", "export", "missing.irsd", "--out-dir", "out"]).code, 2);
     sandbox.copy("domains/serving/domain.irsd");
     sandbox.copy("domains/serving/serving.irsp");
     let run = sandbox.run(&[
@@ -946,7 +959,7 @@ fn pddl_export_exit_codes() {
         "domains/serving/serving.irsp",
         "--scenario",
         "n=9",
-        "-o",
+        "--out-dir",
         "out",
     ]);
     assert_eq!(run.code, 2, "{}", run.snapshot());

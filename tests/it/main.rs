@@ -20,6 +20,7 @@ mod export;
 mod fmt;
 mod kg;
 mod layers;
+mod outputs;
 mod parse;
 mod pddl;
 mod plan;

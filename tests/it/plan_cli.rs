@@ -335,7 +335,7 @@ fn without_run_dependent(mut value: serde_json::Value) -> serde_json::Value {
 fn plan_output_is_deterministic() {
     let sandbox = Sandbox::new("plan-determinism");
     let run = |extra: &[&str], out: &str| {
-        let args = ["plan", "--search", "gbfs", "--format", "json", "--plan-out", out];
+        let args = ["plan", "--search", "gbfs", "--format", "json", "--plan-out", out, "--force"];
         let run = sandbox.run(&[&args[..], extra].concat());
         assert!(run.code == 0 || run.code == 4, "{}", run.stderr);
         let plan = if run.code == 0 { sandbox.read(out) } else { String::new() };
@@ -560,8 +560,14 @@ fn a_pddl_domain_does_not_pick_up_bundled_rules() {
     sandbox.copy("domains/serving/domain.irsd");
     sandbox.copy("domains/serving/serving.irsp");
     sandbox.copy("rules/serving.irs");
-    let export =
-        sandbox.run(&["pddl", "export", "domains/serving/domain.irsd", "domains/serving/serving.irsp", "-o", "out"]);
+    let export = sandbox.run(&[
+        "pddl",
+        "export",
+        "domains/serving/domain.irsd",
+        "domains/serving/serving.irsp",
+        "--out-dir",
+        "out",
+    ]);
     assert_eq!(export.code, 0, "{}", export.stderr);
     let problem = sandbox.listing("out").into_iter().find(|name| name != "domain.pddl").unwrap();
     let run = sandbox.run(&["plan", "out/domain.pddl", &format!("out/{problem}")]);
