@@ -177,18 +177,11 @@ mod tests {
         assert!(first.created);
         // Locks are per open file, so a second open in this process conflicts as another
         // process's would.
-        match Locked::acquire(&path) {
-            Err(error @ OutputError::InUse { holder: Some(_), .. }) => {
-                let holder = match &error {
-                    OutputError::InUse { holder: Some(holder), .. } => holder.clone(),
-                    _ => unreachable!(),
-                };
-                assert_eq!(holder.pid, std::process::id());
-                assert_eq!(error.code().unwrap().code, "E0905");
-                assert!(error.to_string().contains(&format!("process {}", std::process::id())), "{error}");
-            }
-            other => panic!("a second lock: {other:?}"),
-        }
+        let error = Locked::acquire(&path).unwrap_err();
+        let OutputError::InUse { holder: Some(holder), .. } = &error else { panic!("a second lock: {error:?}") };
+        assert_eq!(holder.pid, std::process::id());
+        assert_eq!(error.code().unwrap().code, "E0905");
+        assert!(error.to_string().contains(&format!("process {} (`", std::process::id())), "{error}");
         assert!(dir.join(".d.jsonl.irsc-lock").exists());
         assert!(matches!(in_use(&path), Some(OutputError::InUse { holder: Some(_), .. })));
         drop(first);
