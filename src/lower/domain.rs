@@ -62,6 +62,9 @@ pub fn lower_domain(file: &Arc<SourceFile>, ast: &DomainFile, diags: &mut Vec<Di
         }
     }
     let known: BTreeSet<String> = declared_types.iter().map(|(n, _)| n.clone()).collect();
+    // Positions by name: a linear search per type made 100,000 types quadratic.
+    let position: BTreeMap<String, usize> =
+        declared_types.iter().enumerate().map(|(at, (n, _))| (n.clone(), at)).collect();
     for item in &ast.items {
         let DomainItem::Type(decl) = item else { continue };
         if type_spans.get(&decl.name.name) != Some(&decl.name.span) || decl.name.name == ROOT_TYPE {
@@ -88,7 +91,7 @@ pub fn lower_domain(file: &Arc<SourceFile>, ast: &DomainFile, diags: &mut Vec<Di
                 diags.push(diag);
             }
         }
-        if let Some(entry) = declared_types.iter_mut().find(|(n, _)| *n == decl.name.name) {
+        if let Some(entry) = position.get(&decl.name.name).and_then(|at| declared_types.get_mut(*at)) {
             entry.1 = supers;
         }
     }
