@@ -107,6 +107,105 @@ impl Diag {
     }
 }
 
+/// More diagnostics in one file than are shown.
+pub static ERRORS_OMITTED: Code = Code {
+    code: "E0408",
+    name: "diagnostics-omitted",
+    severity: Severity::Error,
+    summary: "a file has more diagnostics than are shown; the rest are counted",
+    why: "A file full of errors (a binary, a file in another language) would otherwise print \
+          hundreds of megabytes. The first 200 diagnostics of each file are shown, at most \
+          1,000 in one command, and this closing entry counts the others (`and 12,345 more \
+          errors`). The exit status and the summary line count every diagnostic.",
+    example: "# a file with 5,000 syntax errors",
+    fix: "# fix the errors shown and check again",
+};
+
+/// More warnings in one file than are shown (no error left out).
+pub static WARNINGS_OMITTED: Code = Code {
+    code: "W0409",
+    name: "warnings-omitted",
+    severity: Severity::Warning,
+    summary: "a file has more warnings than are shown; the rest are counted",
+    why: "As `diagnostics-omitted`, for a file whose omitted diagnostics are all warnings (a \
+          domain with 100,000 unused types): the closing entry counts them.",
+    example: "# a domain with 100,000 unused types",
+    fix: "# fix the warnings shown and check again",
+};
+
+/// The codes of this module: the closing counts of [`cap`].
+pub static ALL: &[&Code] = &[&ERRORS_OMITTED, &WARNINGS_OMITTED];
+
+/// How many diagnostics of one file are shown.
+pub const SHOWN_PER_FILE: usize = 200;
+
+/// How many diagnostics one command shows in all, so that its output stays near a megabyte.
+pub const SHOWN_IN_ALL: usize = 1_000;
+
+/// The diagnostics to show: the first [`SHOWN_PER_FILE`] of each file (at most
+/// [`SHOWN_IN_ALL`] in all, in the given order), each file's omitted ones replaced by one
+/// closing diagnostic that counts them ("and 12,345 more errors"), placed after the file's
+/// last shown one. Borrowed when nothing is omitted.
+pub fn cap(diags: &[Diag]) -> std::borrow::Cow<'_, [Diag]> {
+    if diags.len() <= SHOWN_PER_FILE {
+        return std::borrow::Cow::Borrowed(diags);
+    }
+    let mut shown: Vec<Diag> = Vec::new();
+    let mut total = 0usize;
+    let mut at = 0usize;
+    let mut capped = false;
+    while let Some(first) = diags.get(at) {
+        // One file's run: diagnostics come grouped by file (sorted by path).
+        let run =
+            diags.get(at..).map_or(0, |rest| rest.iter().take_while(|d| Arc::ptr_eq(&d.file, &first.file)).count());
+        let run = run.max(1);
+        let group = diags.get(at..at + run).unwrap_or_default();
+        let keep = group.len().min(SHOWN_PER_FILE).min(SHOWN_IN_ALL.saturating_sub(total));
+        shown.extend(group.iter().take(keep).cloned());
+        total += keep;
+        let rest = group.get(keep..).unwrap_or_default();
+        if !rest.is_empty() {
+            capped = true;
+            shown.push(omitted(first, rest, keep));
+        }
+        at += run;
+    }
+    if capped {
+        std::borrow::Cow::Owned(shown)
+    } else {
+        std::borrow::Cow::Borrowed(diags)
+    }
+}
+
+/// The closing diagnostic counting `rest`, at the first omitted one's position.
+fn omitted(first: &Diag, rest: &[Diag], shown: usize) -> Diag {
+    let errors = rest.iter().filter(|d| d.is_error()).count();
+    let warnings = rest.len() - errors;
+    let count = |n: usize, noun: &str| format!("{} more {noun}{}", thousands(n), if n == 1 { "" } else { "s" });
+    let what = match (errors, warnings) {
+        (0, w) => count(w, "warning"),
+        (e, 0) => count(e, "error"),
+        (e, w) => format!("{} and {}", count(e, "error"), count(w, "warning")),
+    };
+    let code = if errors > 0 { &ERRORS_OMITTED } else { &WARNINGS_OMITTED };
+    let span = rest.first().map_or_else(|| first.primary.span, |d| d.primary.span);
+    Diag::new(code, &first.file, span, format!("and {what} in this file"), "the first one not shown")
+        .with_help(format!("{shown} diagnostics of this file are shown; fix them and check again to see the rest"))
+}
+
+/// `12,345`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// Sorts diagnostics deterministically and drops exact duplicates (same key, so adjacent).
 pub fn sort_and_dedup(diags: &mut Vec<Diag>) {
     diags.sort_by(|a, b| a.sort_key().cmp(&b.sort_key()));
@@ -128,4 +227,27 @@ pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str
         }
     }
     best.filter(|(score, _)| *score >= 0.8).map(|(_, name)| name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cap_keeps_the_first_of_each_file_and_counts_the_rest() {
+        let a = SourceFile::new("a.irs", "x");
+        let b = SourceFile::new("b.irs", "x");
+        let warning = |file: &Arc<SourceFile>| Diag::new(&WARNINGS_OMITTED, file, Span::new(0, 1), "m", "l");
+        let mut diags: Vec<Diag> = (0..SHOWN_PER_FILE + 12_345).map(|_| warning(&a)).collect();
+        diags.push(warning(&b));
+        let shown = cap(&diags);
+        assert_eq!(shown.len(), SHOWN_PER_FILE + 2);
+        let closing = &shown[SHOWN_PER_FILE];
+        assert_eq!(closing.code.code, "W0409", "only warnings were left out");
+        assert_eq!(closing.message, "and 12,345 more warnings in this file");
+        assert_eq!(shown[SHOWN_PER_FILE + 1].file.path, "b.irs");
+        assert!(matches!(cap(&diags[..3]), std::borrow::Cow::Borrowed(_)));
+        assert_eq!(thousands(1_234_567), "1,234,567");
+        assert_eq!(thousands(12), "12");
+    }
 }

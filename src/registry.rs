@@ -12,6 +12,7 @@ pub fn all() -> Vec<&'static Code> {
     codes.extend_from_slice(crate::lower::codes::ALL);
     codes.extend_from_slice(crate::check::lints::ALL);
     codes.extend_from_slice(crate::driver::codes::ALL);
+    codes.extend_from_slice(crate::diag::ALL);
     codes.extend_from_slice(crate::pddl::codes::ALL);
     codes.extend_from_slice(crate::pddl::export::codes::ALL);
     codes.extend_from_slice(crate::cpg::codes::ALL);

@@ -23,6 +23,19 @@ pub fn plain(diags: &[Diag]) -> String {
         let start = diag.primary.span.start.min(text.len());
         let line_start = text.get(..start).and_then(|s| s.rfind('\n')).map_or(0, |i| i + 1);
         let line_end = text.get(start..).and_then(|s| s.find('\n')).map_or(text.len(), |i| start + i);
+        // A long line is shown from a little before the span (see [`CUT_CONTEXT`]).
+        let mut line_start = line_start;
+        let mut line_end = line_end;
+        if line_end - line_start > LONG_LINE {
+            line_start = start.saturating_sub(CUT_CONTEXT).max(line_start);
+            while !text.is_char_boundary(line_start) {
+                line_start -= 1;
+            }
+            line_end = start.saturating_add(2 * CUT_CONTEXT).min(line_end);
+            while !text.is_char_boundary(line_end) {
+                line_end += 1;
+            }
+        }
         let source_line = text.get(line_start..line_end).unwrap_or("");
         out.push_str(&format!("  | {source_line}\n"));
         let pad = text.get(line_start..start).map_or(0, |s| s.chars().count());
@@ -61,10 +74,19 @@ impl<'a> Miette<'a> {
             start -= 1;
         }
         let mut end = span.end.min(text.len()).max(start);
+        // On a long line only the label's start is underlined: the snippet is cut around it.
+        if self.on_long_line(start) && end - start > CUT_CONTEXT {
+            end = start + CUT_CONTEXT;
+        }
         while !text.is_char_boundary(end) {
             end += 1;
         }
         miette::SourceSpan::new(start.into(), end - start)
+    }
+
+    /// Whether the line holding byte `offset` is longer than [`LONG_LINE`].
+    fn on_long_line(&self, offset: usize) -> bool {
+        self.source.line_len(self.source.lines.line_of(offset)) > LONG_LINE
     }
 }
 
@@ -101,10 +123,19 @@ impl miette::Diagnostic for Miette<'_> {
             Some(self.diag.primary.text.clone()),
             self.span(self.diag.primary.span),
         );
+        // A secondary label far from the primary one on the same long line would stretch the
+        // cut snippet over everything between them, so it is left out (see [`FAR_LABEL`]).
+        let primary_line = self.source.lines.line_of(self.diag.primary.span.start);
+        let far = move |label: &&Label| {
+            self.on_long_line(label.span.start)
+                && self.source.lines.line_of(label.span.start) == primary_line
+                && label.span.start.abs_diff(self.diag.primary.span.start) > FAR_LABEL
+        };
         let secondary = self
             .diag
             .secondary
             .iter()
+            .filter(move |label| !far(label))
             .map(|label| miette::LabeledSpan::new_with_span(Some(label.text.clone()), self.span(label.span)));
         Some(Box::new(std::iter::once(primary).chain(secondary)))
     }
@@ -150,6 +181,16 @@ impl LineStarts {
     }
 }
 
+/// A line longer than this many bytes is not drawn whole: its snippet is cut around the span.
+pub const LONG_LINE: usize = 400;
+
+/// How many bytes of a long line are shown on each side of a span (and how much of a long span).
+pub const CUT_CONTEXT: usize = 80;
+
+/// A secondary label farther than this many bytes from the primary one on the same long line is
+/// left out: the snippet would stretch over everything between them.
+pub const FAR_LABEL: usize = 2_000;
+
 /// A file's text as a miette source that reads only the lines around a span. It hands a window
 /// of whole lines to miette's own `str` implementation and shifts the result back, so the
 /// snippets are exactly what the whole text would give.
@@ -182,6 +223,9 @@ impl miette::SourceCode for Windowed<'_> {
         // One spare line after the context, so the window never ends where miette would have
         // looked further.
         let last_line = self.lines.line_of(end).saturating_add(context_lines_after).saturating_add(2);
+        if (first_line..=last_line).any(|line| self.line_len(line) > LONG_LINE) {
+            return self.cut(start, end);
+        }
         let window_start = self.lines.start(first_line).unwrap_or(0);
         let window_end = self.lines.start(last_line).unwrap_or(self.text.len()).max(end);
         let window = self.text.get(window_start..window_end).ok_or(miette::MietteError::OutOfBounds)?;
@@ -197,6 +241,45 @@ impl miette::SourceCode for Windowed<'_> {
             inner.line() + first_line,
             inner.column(),
             line_count,
+        )))
+    }
+}
+
+impl Windowed<'_> {
+    /// The length in bytes of 0-based `line` (0 past the last line), its break included.
+    fn line_len(&self, line: usize) -> usize {
+        match (self.lines.start(line), self.lines.start(line + 1)) {
+            (Some(start), Some(next)) => next - start,
+            (Some(start), None) => self.text.len().saturating_sub(start),
+            _ => 0,
+        }
+    }
+
+    /// The span with at most [`CUT_CONTEXT`] bytes of its line on either side and no context
+    /// lines, for a span on a long line: the snippet shows the part of the line that matters
+    /// (a 10 MB line would otherwise be drawn whole), with the real line and column.
+    fn cut(&self, start: usize, end: usize) -> Result<Box<dyn miette::SpanContents<'_> + '_>, miette::MietteError> {
+        let line = self.lines.line_of(start);
+        let line_start = self.lines.start(line).unwrap_or(0);
+        let end_line = self.lines.line_of(end);
+        let end_line_end = self.lines.start(end_line + 1).map_or(self.text.len(), |next| next.saturating_sub(1));
+        let mut cut_start = start.saturating_sub(CUT_CONTEXT).max(line_start);
+        while !self.text.is_char_boundary(cut_start) {
+            cut_start -= 1;
+        }
+        let mut cut_end = end.saturating_add(CUT_CONTEXT).min(end_line_end.max(end)).min(self.text.len());
+        while !self.text.is_char_boundary(cut_end) {
+            cut_end += 1;
+        }
+        let data = self.text.get(cut_start..cut_end).ok_or(miette::MietteError::OutOfBounds)?;
+        let column = self.text.get(line_start..start).map_or(0, |s| s.chars().count());
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.to_string(),
+            data.as_bytes(),
+            miette::SourceSpan::new(cut_start.into(), cut_end - cut_start),
+            line,
+            column,
+            LineStarts::count_breaks(data.as_bytes()),
         )))
     }
 }
@@ -217,9 +300,10 @@ pub fn human(diags: &[Diag], style: HumanStyle) -> String {
     let theme = if style.fancy { miette::GraphicalTheme::unicode() } else { miette::GraphicalTheme::none() };
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
     let mut out = String::new();
+    let diags = crate::diag::cap(diags);
     // Diagnostics come sorted by file, so one index serves a whole run of them.
     let mut index: Option<(&std::sync::Arc<crate::source::SourceFile>, LineStarts)> = None;
-    for diag in diags {
+    for diag in diags.iter() {
         if !out.is_empty() {
             out.push('\n');
         }
@@ -279,6 +363,7 @@ struct JsonLabel<'a> {
 /// The `--format json` output: one JSON array with an object per diagnostic. Lines and columns
 /// are 1-based, columns count characters, and the end position is exclusive.
 pub fn json(diags: &[Diag]) -> Result<String, serde_json::Error> {
+    let diags = crate::diag::cap(diags);
     let entries: Vec<JsonDiag<'_>> = diags
         .iter()
         .map(|diag| {
