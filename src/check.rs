@@ -62,7 +62,7 @@ pub fn check(unit: &Unit) -> Checked {
     let mut member_diags = Vec::new();
     let lowered = crate::lower::lower_unit_with(unit, |problems| {
         for problem in problems.iter_mut() {
-            member_diags.extend(problem.build_first(MEMBER_LIMIT));
+            member_diags.extend(problem.check_first(MEMBER_LIMIT));
         }
         !problems.is_empty()
     });

@@ -27,7 +27,7 @@ use crate::diag::Diag;
 use crate::kg::KnowledgeGraph;
 use crate::source::{FileKind, SourceFile};
 
-pub use load::{load, parse, write_atomically, write_atomically_with};
+pub use load::{load, parse, write_atomically, write_atomically_with, MAX_FILE_BYTES};
 
 /// A failure that stops the driver: the CLI reports it and exits with status 2.
 #[derive(Debug, thiserror::Error)]
@@ -41,6 +41,12 @@ pub enum Error {
     /// A file given explicitly has an extension irs does not know.
     #[error("`{path}` is not a domain, problem or rule file (expected `.irsd`, `.irsp`, `.irs` or `.pddl`)")]
     NotSource { path: String },
+    /// A directory where a file is expected (a command's DOMAIN or PROBLEM, `--domain`).
+    #[error("{} `{path}` is a directory, not a file\nhelp: name the file itself, for example `{path}/domain.irsd`", codes::label(&codes::NOT_A_FILE))]
+    NotAFile { path: String },
+    /// The domain and problem arguments in the wrong order.
+    #[error("{} `{domain}` is a problem file and `{problem}` a domain file\nhelp: the domain comes first, then the problem: `{problem} {domain}`", codes::label(&codes::ARGUMENTS_SWAPPED))]
+    Swapped { domain: String, problem: String },
 }
 
 /// One source file to work on.

@@ -161,7 +161,7 @@ impl Summary {
 
 /// The most members one family of a dataset job may have: `irsc cpg` refuses a larger family
 /// (a stated error, never a truncated dataset), since it builds every member before it plans.
-pub const MAX_MEMBERS: usize = 10_000;
+pub const MAX_MEMBERS: usize = task::MAX_ENUMERATED;
 
 /// Runs the job: every selected scenario without a row in the output gets one, appended in
 /// enumeration order. The summary describes the whole file, rows kept by `--resume` included.

@@ -35,10 +35,11 @@ pub static DOMAIN_MISMATCH: Code = Code {
     code: "E0403",
     name: "domain-mismatch",
     severity: Severity::Error,
-    summary: "a file names a different domain than the one given with `--domain`",
-    why: "With `--domain PATH` every problem and rule file is checked against that domain. A \
-          file whose header names another domain would only produce misleading resolution \
-          errors, so it is not checked further.",
+    summary: "a file names a different domain than the one given with `--domain` or as DOMAIN",
+    why: "With `--domain PATH` every problem and rule file is checked against that domain, and \
+          `irsc plan`, `validate` and `cpg` use the domain file given as their DOMAIN argument. \
+          A file whose header names another domain would only produce a cascade of misleading \
+          resolution errors, so it is reported once and not checked further.",
     example: "# irsc check --domain domains/serving/domain.irsd rules/pouring.irs\nrules pouring for pouring",
     fix: "# irsc check --domain domains/pouring/domain.irsd rules/pouring.irs\nrules pouring for pouring",
 };
@@ -55,5 +56,58 @@ pub static DUPLICATE_DOMAIN: Code = Code {
     fix: "# a/domain.irsd\ndomain serving\n\n# b/domain.irsd\ndomain serving_variant",
 };
 
+/// A file is larger than irsc reads.
+pub static FILE_TOO_LARGE: Code = Code {
+    code: "E0405",
+    name: "file-too-large",
+    severity: Severity::Error,
+    summary: "a source file is larger than the 20 MiB irsc reads",
+    why: "Every input is read, checked and accepted or rejected in time roughly linear in its \
+          size; the size itself is bounded so that no input (a log file named by mistake, a \
+          link to `/dev/zero`) can take unbounded time or memory. At most 20 MiB of a file are \
+          read: a larger file is skipped and the other files are still checked.",
+    example: "# irsc check huge.irsd   (a 30 MB file)",
+    fix: "# split the file: one domain per file, a family's members in several problem files",
+};
+
+/// A directory where a command expects a file.
+pub static NOT_A_FILE: Code = Code {
+    code: "E0406",
+    name: "not-a-file",
+    severity: Severity::Error,
+    summary: "a directory was given where a file is expected",
+    why: "`irsc check` and `irsc fmt` walk directories, but a command's DOMAIN and PROBLEM \
+          arguments and `--domain` name one file each: walking a folder there would pick \
+          whichever files it holds. This is a usage error (exit status 2).",
+    example: "irsc plan domains/serving domains/serving/serving.irsp",
+    fix: "irsc plan domains/serving/domain.irsd domains/serving/serving.irsp",
+};
+
+/// A problem file where the domain argument is expected, and a domain file after it.
+pub static ARGUMENTS_SWAPPED: Code = Code {
+    code: "E0407",
+    name: "arguments-swapped",
+    severity: Severity::Error,
+    summary: "the domain and problem arguments are in the wrong order",
+    why: "`irsc plan`, `irsc validate`, `irsc cpg` and `irsc pddl export` take the domain \
+          first and then the problem. Given the other way round the command would read each \
+          file as the other's argument; it stops with a usage error (exit status 2) instead.",
+    example: "irsc plan domains/serving/serving.irsp domains/serving/domain.irsd",
+    fix: "irsc plan domains/serving/domain.irsd domains/serving/serving.irsp",
+};
+
 /// Every code this stage can report.
-pub static ALL: &[&Code] = &[&UNKNOWN_DOMAIN, &INVALID_UTF8, &DOMAIN_MISMATCH, &DUPLICATE_DOMAIN];
+pub static ALL: &[&Code] = &[
+    &UNKNOWN_DOMAIN,
+    &INVALID_UTF8,
+    &DOMAIN_MISMATCH,
+    &DUPLICATE_DOMAIN,
+    &FILE_TOO_LARGE,
+    &NOT_A_FILE,
+    &ARGUMENTS_SWAPPED,
+];
+
+/// `E0406 not-a-file:`, the start of a usage error's message.
+pub fn label(code: &Code) -> String {
+    format!("{} {}:", code.code, code.name)
+}

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeSet;
 use std::fs;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -48,6 +48,25 @@ pub fn load(paths: &[PathBuf]) -> Result<Loaded, Error> {
             }
             Err(diag) => loaded.diags.push(*diag),
         }
+    }
+    Ok(loaded)
+}
+
+/// Reads the files of one task: its DOMAIN and PROBLEM (each must be a file, not a
+/// directory) and its rule files. A problem file given as DOMAIN with a domain file as PROBLEM
+/// is a usage error that says so, rather than a task read the other way round.
+pub fn load_task_files(domain: &Path, problem: &Path, rules: &[PathBuf]) -> Result<Loaded, Error> {
+    for path in [domain, problem] {
+        if fs::metadata(path).is_ok_and(|meta| meta.is_dir()) {
+            return Err(Error::NotAFile { path: display(path) });
+        }
+    }
+    let mut paths = vec![domain.to_path_buf(), problem.to_path_buf()];
+    paths.extend(rules.iter().cloned());
+    let loaded = load(&paths)?;
+    let kinds: Vec<FileKind> = loaded.inputs.iter().take(2).map(|input| input.kind).collect();
+    if kinds == [FileKind::Problem, FileKind::Domain] {
+        return Err(Error::Swapped { domain: display(domain), problem: display(problem) });
     }
     Ok(loaded)
 }
@@ -107,15 +126,54 @@ pub(crate) fn pddl_kind(text: &str) -> FileKind {
     }
 }
 
-/// Reads one file: its text, or an `invalid-utf8` diagnostic if it is not UTF-8.
+/// The most bytes of one file irsc reads (20 MiB): a larger file gets `file-too-large` and is
+/// skipped. The cost of every later stage is bounded in the input's size, so this bounds it.
+pub const MAX_FILE_BYTES: usize = 20 * 1024 * 1024;
+
+/// Reads one file: its text, or an `invalid-utf8` or `file-too-large` diagnostic. At most
+/// [`MAX_FILE_BYTES`] + 1 bytes are read, so a link to `/dev/zero` or a huge log file costs
+/// nothing beyond that; a directory is a usage error.
 pub(crate) fn read_source(path: &Path) -> Result<Result<Arc<SourceFile>, Box<Diag>>, Error> {
-    let bytes = fs::read(path).map_err(|err| read_error(path, &err))?;
+    if fs::metadata(path).is_ok_and(|meta| meta.is_dir()) {
+        return Err(Error::NotAFile { path: display(path) });
+    }
+    let file = fs::File::open(path).map_err(|err| read_error(path, &err))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES as u64 + 1).read_to_end(&mut bytes).map_err(|err| read_error(path, &err))?;
+    if bytes.len() > MAX_FILE_BYTES {
+        let file = SourceFile::new(display(path), "");
+        return Ok(Err(Box::new(
+            Diag::new(
+                &codes::FILE_TOO_LARGE,
+                &file,
+                Span::new(0, 0),
+                format!("file is larger than the {} MiB irsc reads", MAX_FILE_BYTES / (1024 * 1024)),
+                "the file starts here",
+            )
+            .with_help("split it into several files; the file is skipped"),
+        )));
+    }
     Ok(decode(display(path), bytes))
 }
 
 /// Decodes bytes as UTF-8. On failure the diagnostic points at the first invalid sequence in a
 /// lossy copy of the text: the bytes before it are unchanged, so the offset is the file's.
-pub(crate) fn decode(path: String, bytes: Vec<u8>) -> Result<Arc<SourceFile>, Box<Diag>> {
+///
+/// A lone carriage return (old Mac line endings) is read as a line break, as editors read it:
+/// every stage after this one breaks lines at `\n` only, and a file of lone-CR lines would
+/// otherwise be one comment line, read as an empty file. It is replaced by `\n` in place (one
+/// byte for one), so every offset stays the file's; `\r\n` is left alone.
+pub(crate) fn decode(path: String, mut bytes: Vec<u8>) -> Result<Arc<SourceFile>, Box<Diag>> {
+    let mut at = 0;
+    while let Some(offset) = bytes.get(at..).and_then(|rest| rest.iter().position(|b| *b == b'\r')) {
+        let index = at + offset;
+        if bytes.get(index + 1) != Some(&b'\n') {
+            if let Some(byte) = bytes.get_mut(index) {
+                *byte = b'\n';
+            }
+        }
+        at = index + 1;
+    }
     match String::from_utf8(bytes) {
         Ok(text) => Ok(SourceFile::new(path, text)),
         Err(err) => {

@@ -117,6 +117,14 @@ fn context_problems(
     paths.sort();
     let mut problems = Vec::new();
     for path in paths {
+        // Only a problem whose header names this domain is read whole.
+        let other = |words: Vec<String>| match words.as_slice() {
+            [problem, _, word_for, domain, ..] => problem == "problem" && word_for == "for" && domain != name,
+            _ => false,
+        };
+        if header(&path).is_some_and(other) {
+            continue;
+        }
         let Ok(Ok(file)) = read_source(&path) else {
             continue;
         };
@@ -270,19 +278,7 @@ impl<'a> Resolver<'a> {
                 if forced_name == name.name {
                     return Some(index);
                 }
-                diags.push(
-                    Diag::new(
-                        &codes::DOMAIN_MISMATCH,
-                        &input.file,
-                        name.span,
-                        format!("file is for domain `{}` but `--domain` declares `{forced_name}`", name.name),
-                        "the domain this file is for",
-                    )
-                    .with_help(format!(
-                        "pass the file of domain `{}` with `--domain`, or check this file on its own",
-                        name.name
-                    )),
-                );
+                diags.push(domain_mismatch(&input.file, name, &forced_name, "`--domain`", "with `--domain`"));
                 return None;
             }
             Forced::No => {}
@@ -339,6 +335,19 @@ impl<'a> Resolver<'a> {
         let key = canonical(path);
         let index = match self.by_path.get(&key) {
             Some(known) => *known,
+            // A domain file whose header names another domain is not read whole (a large
+            // unrelated sibling would cost as much as checking it); its name still counts for
+            // the did-you-mean of `unknown-domain`.
+            None if path.extension().is_some_and(|ext| ext == "irsd")
+                && header(path).is_some_and(|words| {
+                    words.first().is_some_and(|w| w == "domain") && words.get(1).is_some_and(|n| n != name)
+                }) =>
+            {
+                if let Some(other) = header(path).and_then(|words| words.get(1).cloned()) {
+                    self.names_seen.insert(other);
+                }
+                return None;
+            }
             None => {
                 let index = self.read_candidate(path);
                 self.by_path.insert(key, index);
@@ -370,6 +379,44 @@ impl<'a> Resolver<'a> {
         self.domains.push(domain);
         self.domains.len() - 1
     }
+}
+
+/// `domain-mismatch`: the file's header names domain `name`, but `given` (``"`--domain`"``,
+/// "the domain file") declares `declared`; `how` completes "pass the file of domain `name` …".
+pub(crate) fn domain_mismatch(
+    file: &Arc<SourceFile>,
+    name: &ast::Ident,
+    declared: &str,
+    given: &str,
+    how: &str,
+) -> Diag {
+    Diag::new(
+        &codes::DOMAIN_MISMATCH,
+        file,
+        name.span,
+        format!("file is for domain `{}` but {given} declares `{declared}`", name.name),
+        "the domain this file is for",
+    )
+    .with_help(format!("pass the file of domain `{}` {how}, or check this file on its own", name.name))
+}
+
+/// How much of a file [`header`] reads.
+const HEADER_BYTES: u64 = 64 * 1024;
+
+/// The words of a file's first line that is not blank or a comment (`domain serving`,
+/// `problem p for serving`), read from at most [`HEADER_BYTES`] bytes; `None` if there is no
+/// such line there or the file cannot be read. Lookup uses it to skip files for other domains
+/// without reading them whole; anything it cannot tell is read and parsed as before.
+fn header(path: &Path) -> Option<Vec<String>> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    fs::File::open(path).ok()?.take(HEADER_BYTES).read_to_end(&mut bytes).ok()?;
+    let text = String::from_utf8_lossy(&bytes);
+    // The last line may be cut off by the byte limit, so it is not trusted.
+    let complete = text.rfind(['\n', '\r']).map_or("", |end| text.get(..end).unwrap_or(""));
+    let line = complete.split(['\n', '\r']).map(str::trim).find(|line| !line.is_empty() && !line.starts_with('#'))?;
+    let code = line.split('#').next().unwrap_or_default();
+    Some(code.split_whitespace().map(str::to_string).collect())
 }
 
 fn unit_for(domain: &Domain) -> Unit {

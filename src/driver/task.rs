@@ -112,12 +112,10 @@ pub fn load_task(request: &Request) -> Result<Task, Failure> {
     let find_rules = request.rules.is_empty() && !request.no_rules;
     let (loaded, near) = match &request.files {
         Some((domain, problem)) => {
-            let mut paths = vec![domain.clone(), problem.clone()];
-            paths.extend(request.rules.iter().cloned());
             // A PDDL domain declares no auxiliary objects, so a rule file about them would only
             // fail to resolve (an exported `serving` domain beside the bundled rules, say).
             let pddl = crate::pddl::is_pddl_path(&domain.to_string_lossy());
-            (load(&paths)?, (find_rules && !pddl).then_some(domain.as_path()))
+            (load::load_task_files(domain, problem, &request.rules)?, (find_rules && !pddl).then_some(domain.as_path()))
         }
         None => {
             let mut loaded = Loaded::default();
@@ -181,6 +179,24 @@ pub fn lower_inputs(loaded: Loaded, find_rules_near: Option<&Path>) -> Result<In
             (FileKind::Domain, Some(ast::AnyFile::Domain(domain))) if unit.domain.is_none() => {
                 unit.domain = Some((input.file, domain));
             }
+            // A problem or rule file for another domain would only fail to resolve, name by
+            // name: say once that it names another domain.
+            (
+                FileKind::Problem | FileKind::Rules,
+                Some(ast::AnyFile::Problem(ast::ProblemFile { domain: name, .. })),
+            )
+            | (FileKind::Problem | FileKind::Rules, Some(ast::AnyFile::Rules(ast::RuleFile { domain: name, .. })))
+                if unit.domain.as_ref().is_some_and(|(_, domain)| domain.name.name != name.name) =>
+            {
+                let declared = unit.domain.as_ref().map(|(_, domain)| domain.name.name.clone()).unwrap_or_default();
+                diags.push(crate::driver::resolve::domain_mismatch(
+                    &input.file,
+                    &name,
+                    &declared,
+                    "the domain file",
+                    "as the domain",
+                ));
+            }
             (FileKind::Problem, Some(ast::AnyFile::Problem(problem))) if unit.problems.is_empty() => {
                 problem_path = Some(input.file.path.clone());
                 unit.problems.push((input.file, problem));
@@ -235,11 +251,7 @@ fn pick_member(lowered: &mut Lowered, scenario: Option<&str>) -> Result<usize, F
     let Some(problem) = lowered.problems.first_mut() else {
         return Err(Failure::Usage("no problem to plan".into()));
     };
-    let matching = matching_members(problem, scenario).map_err(Failure::Usage)?;
-    let index = matching
-        .first()
-        .copied()
-        .ok_or_else(|| Failure::Usage(format!("problem `{}` has no members", problem.name)))?;
+    let index = first_matching(problem, scenario).map_err(Failure::Usage)?;
     match problem.materialize(index) {
         Ok(true) => Ok(index),
         Ok(false) => Err(Failure::Usage(format!("problem `{}` has no members", problem.name))),
@@ -247,12 +259,63 @@ fn pick_member(lowered: &mut Lowered, scenario: Option<&str>) -> Result<usize, F
     }
 }
 
+/// The most members a command enumerates (`irsc cpg`, `irsc pddl export --all-members`): more
+/// matching members are an error that says how many, never a truncated list.
+pub const MAX_ENUMERATED: usize = 10_000;
+
+/// The first member whose parameters have the values `--scenario` names, decoded directly from
+/// the parameters: it costs the same for a family of any size (no member is enumerated), and
+/// errs as [`matching_members`] does.
+pub fn first_matching(problem: &ProblemInfo, scenario: Option<&str>) -> Result<usize, String> {
+    let allowed = allowed_positions(problem, scenario)?;
+    let firsts: Option<Vec<usize>> = allowed.iter().map(|positions| positions.first().copied()).collect();
+    match firsts {
+        Some(positions) => Ok(member_index(problem, &positions)),
+        None => Err(no_match(problem, scenario)),
+    }
+}
+
+/// A member's index from one value position per parameter (mixed radix, the last fastest).
+fn member_index(problem: &ProblemInfo, positions: &[usize]) -> usize {
+    problem
+        .params
+        .iter()
+        .zip(positions)
+        .fold(0usize, |acc, (param, position)| acc.saturating_mul(param.values.len()).saturating_add(*position))
+}
+
 /// The indices of the members whose parameters have the values `--scenario` names
 /// (`n=2,goal_at=dining`; parameters not named may be anything), in family order; never empty.
 /// The error message says what is wrong: a pair that is not `NAME=VALUE`, a parameter the
-/// problem does not have (with the ones it has), or values no member has (with each named
-/// parameter's values).
+/// problem does not have (with the ones it has), values no member has (with each named
+/// parameter's values), or more matching members than [`MAX_ENUMERATED`].
 pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result<Vec<usize>, String> {
+    let allowed = allowed_positions(problem, scenario)?;
+    let count = allowed.iter().fold(1usize, |acc, positions| acc.saturating_mul(positions.len()));
+    if count > MAX_ENUMERATED {
+        return Err(format!(
+            "{count} members of problem `{}` match{}, more than the {MAX_ENUMERATED} a command enumerates; \
+             split the family into several problem files, or name more parameters in `--scenario`",
+            problem.name,
+            scenario.map(|s| format!(" `{s}`")).unwrap_or_default()
+        ));
+    }
+    let domains: Vec<&[usize]> = allowed.iter().map(Vec::as_slice).collect();
+    let mut matching: Vec<usize> = Vec::new();
+    // The count was checked, so the limit is never reached.
+    crate::ir::enumerate::each_combination(&domains, MAX_ENUMERATED, &mut |positions| {
+        matching.push(member_index(problem, positions));
+        true
+    });
+    if !matching.is_empty() {
+        return Ok(matching);
+    }
+    Err(no_match(problem, scenario))
+}
+
+/// Per parameter, the positions of the values `--scenario` allows (all of them for a parameter
+/// it does not name), or why `--scenario` is wrong.
+fn allowed_positions(problem: &ProblemInfo, scenario: Option<&str>) -> Result<Vec<Vec<usize>>, String> {
     if problem.members == 0 {
         return Err(format!("problem `{}` has no members", problem.name));
     }
@@ -289,24 +352,20 @@ pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result
                 .collect()
         })
         .collect();
-    let domains: Vec<&[usize]> = allowed.iter().map(Vec::as_slice).collect();
-    let mut matching: Vec<usize> = Vec::new();
-    // At most every member matches, so the limit is never reached.
-    crate::ir::enumerate::each_combination(&domains, problem.members, &mut |positions| {
-        let index =
-            problem.params.iter().zip(positions).fold(0usize, |acc, (param, position)| {
-                acc.saturating_mul(param.values.len()).saturating_add(*position)
-            });
-        matching.push(index);
-        true
-    });
-    if !matching.is_empty() {
-        return Ok(matching);
-    }
+    Ok(allowed)
+}
+
+/// The message for a `--scenario` no member matches: each named parameter's values.
+fn no_match(problem: &ProblemInfo, scenario: Option<&str>) -> String {
+    let wanted: Vec<&str> = scenario
+        .unwrap_or_default()
+        .split(',')
+        .filter_map(|pair| pair.split_once('=').map(|(name, _)| name.trim()))
+        .collect();
     // Name the values each asked-for parameter has, so a typo is easy to see.
     let values: Vec<String> = wanted
         .iter()
-        .map(|(name, _)| {
+        .map(|name| {
             let mut seen: Vec<&str> = Vec::new();
             for param in problem.params.iter().filter(|p| p.name == *name) {
                 for (label, _) in &param.values {
@@ -321,5 +380,5 @@ pub fn matching_members(problem: &ProblemInfo, scenario: Option<&str>) -> Result
         })
         .collect();
     let detail = if values.is_empty() { String::new() } else { format!(" ({})", values.join("; ")) };
-    Err(format!("no member of problem `{}` matches `{}`{detail}", problem.name, scenario.unwrap_or_default()))
+    format!("no member of problem `{}` matches `{}`{detail}", problem.name, scenario.unwrap_or_default())
 }

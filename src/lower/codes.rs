@@ -397,7 +397,21 @@ pub static UNKNOWN_START_JOINT: Code = Code {
 };
 
 /// Every code this stage can report.
+/// A parameter range with no value, so the family has no member.
+pub static EMPTY_PARAMETER_RANGE: Code = Code {
+    code: "W0301",
+    name: "empty-parameter-range",
+    severity: Severity::Warning,
+    summary: "a parameter's range is empty, so the problem has no member",
+    why: "A family's members are every combination of its parameters' values. A range whose \
+          upper bound is below its lower bound (`1..0`) has no value, so the family has no member \
+          at all and every command that plans it has nothing to do.",
+    example: "problem serving for serving\n\nparam n in 5..1\nobject tray: tray",
+    fix: "problem serving for serving\n\nparam n in 1..5\nobject tray: tray",
+};
+
 pub static ALL: &[&Code] = &[
+    &EMPTY_PARAMETER_RANGE,
     &UNKNOWN_TYPE,
     &UNKNOWN_PREDICATE,
     &UNKNOWN_NAME,

@@ -86,6 +86,18 @@ impl<'a> Family<'a> {
                             family.diags.push(too_large(file, decl.span));
                             Vec::new()
                         } else {
+                            if hi < lo {
+                                family.diags.push(
+                                    Diag::new(
+                                        &codes::EMPTY_PARAMETER_RANGE,
+                                        file,
+                                        decl.span,
+                                        format!("parameter `{}` ranges over no value ({lo}..{hi})", decl.name.name),
+                                        "this range is empty",
+                                    )
+                                    .with_help(format!("write the lower bound first: `{hi}..{lo}`")),
+                                );
+                            }
                             (lo..=hi).map(|v| (v.to_string(), Value::Int(v))).collect()
                         }
                     }

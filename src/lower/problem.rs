@@ -18,6 +18,16 @@ use crate::model::Instance;
 use crate::source::SourceFile;
 use crate::syntax::ast::ProblemFile;
 
+/// How large the members [`ProblemInfo::check_first`] keeps may be in all: objects, initial
+/// facts, goal literals and bodies summed over the members. The bundled families hold a few
+/// thousand.
+pub const BUILD_BUDGET: usize = 1_000_000;
+
+/// A member's size as [`BUILD_BUDGET`] counts it.
+fn member_size(instance: &Instance) -> usize {
+    instance.objects.len() + instance.init.len() + instance.goal.len() + instance.bodies.len()
+}
+
 /// A lowered problem file: a lazy family, with the members a command built.
 #[derive(Clone, Debug)]
 pub struct ProblemInfo {
@@ -111,12 +121,29 @@ impl ProblemInfo {
     /// order, each kept with or without errors, so a check sees what did resolve. Returns their
     /// errors and warnings, each distinct one (by span and code) once, in the order found.
     pub fn build_first(&mut self, limit: usize) -> Vec<Diag> {
+        self.build_first_within(limit, usize::MAX)
+    }
+
+    /// [`ProblemInfo::build_first`] for `irsc check`, which also stops once the kept members
+    /// hold [`BUILD_BUDGET`] objects, facts, goals and bodies in all: a family of large members
+    /// (`param n in 1..1000` with `n` objects each) then costs memory and checking time bounded
+    /// by the budget, not by the family. The members not built are reported as not checked.
+    pub fn check_first(&mut self, limit: usize) -> Vec<Diag> {
+        self.build_first_within(limit, BUILD_BUDGET)
+    }
+
+    fn build_first_within(&mut self, limit: usize, budget: usize) -> Vec<Diag> {
         let family = self.family();
         let mut seen: BTreeSet<(usize, usize, &'static str)> = BTreeSet::new();
         let mut diags = Vec::new();
         let mut built = Vec::new();
+        let mut size = 0usize;
         for member in family.members().take(limit) {
+            if size >= budget {
+                break;
+            }
             let (instance, member_diags) = family.instantiate(&self.domain, &self.ir, &member);
+            size = size.saturating_add(member_size(&instance));
             for diag in member_diags {
                 if seen.insert((diag.primary.span.start, diag.primary.span.end, diag.code.code)) {
                     diags.push(diag);

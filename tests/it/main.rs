@@ -18,6 +18,7 @@ mod docs;
 mod effort;
 mod export;
 mod fmt;
+mod hostile;
 mod kg;
 mod layers;
 mod parse;
