@@ -27,6 +27,18 @@ fn a_deep_type_chain_checks() {
     let run = sandbox.run(&["check", "chain.irsd"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(run.stdout.contains("10000 types"), "{}", run.stdout);
+    // Within 1 GiB of address space (the closure alone took 3.8 GB).
+    #[cfg(unix)]
+    {
+        let script = format!("ulimit -v 1048576 && exec '{}' check chain.irsd", env!("CARGO_BIN_EXE_irsc"));
+        let output = std::process::Command::new("sh")
+            .args(["-c", &script])
+            .current_dir(sandbox.path(""))
+            .env("NO_COLOR", "1")
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    }
 }
 
 #[test]
