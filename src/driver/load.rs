@@ -138,7 +138,9 @@ pub(crate) fn read_source(path: &Path) -> Result<Result<Arc<SourceFile>, Box<Dia
         return Err(Error::NotAFile { path: display(path) });
     }
     let file = fs::File::open(path).map_err(|err| read_error(path, &err))?;
-    let mut bytes = Vec::new();
+    // Sized from the metadata (at most the limit): one allocation instead of doubling.
+    let size = file.metadata().map_or(0, |meta| meta.len()).min(MAX_FILE_BYTES as u64 + 1);
+    let mut bytes = Vec::with_capacity(usize::try_from(size).unwrap_or(0) + 1);
     file.take(MAX_FILE_BYTES as u64 + 1).read_to_end(&mut bytes).map_err(|err| read_error(path, &err))?;
     if bytes.len() > MAX_FILE_BYTES {
         let file = SourceFile::new(display(path), "");
@@ -164,7 +166,7 @@ pub(crate) fn read_source(path: &Path) -> Result<Result<Arc<SourceFile>, Box<Dia
 /// otherwise be one comment line, read as an empty file. It is replaced by `\n` in place (one
 /// byte for one), so every offset stays the file's; `\r\n` is left alone.
 pub(crate) fn decode(path: String, mut bytes: Vec<u8>) -> Result<Arc<SourceFile>, Box<Diag>> {
-    let mut at = 0;
+    let mut at = if bytes.contains(&b'\r') { 0 } else { bytes.len() };
     while let Some(offset) = bytes.get(at..).and_then(|rest| rest.iter().position(|b| *b == b'\r')) {
         let index = at + offset;
         if bytes.get(index + 1) != Some(&b'\n') {
