@@ -52,13 +52,11 @@ pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Er
         diags.extend(resolver.force(path)?);
     }
 
-    let mut units: BTreeMap<(String, usize), Unit> = BTreeMap::new();
-    for (index, domain) in resolver.domains.iter().enumerate() {
-        if domain.used {
-            units.insert((domain.ast.name.name.clone(), index), unit_for(domain));
-        }
-    }
+    // Every dependent is resolved first, so that each used domain's syntax tree can then move
+    // into its unit instead of being copied (a copy was a third of the peak memory of checking a
+    // 19 MB domain).
     let mut discovered = std::mem::take(&mut resolver.discovered);
+    let mut resolved = Vec::new();
     for (input, dependent) in dependents {
         let Some(index) = resolver.resolve(&input, dependent.domain(), &mut diags) else {
             continue;
@@ -71,12 +69,25 @@ pub(crate) fn group(inputs: Vec<Input>, options: &Options) -> Result<Grouped, Er
             diags.append(&mut domain.diags);
             discovered.push(domain.file.path.clone());
         }
-        let unit = units.entry((domain.ast.name.name.clone(), index)).or_insert_with(|| unit_for(domain));
+        resolved.push((index, input, dependent));
+    }
+    let mut units: BTreeMap<usize, (String, Unit)> = BTreeMap::new();
+    for (index, domain) in resolver.domains.iter_mut().enumerate() {
+        if domain.used {
+            units.insert(index, (domain.ast.name.name.clone(), take_unit(domain)));
+        }
+    }
+    for (index, input, dependent) in resolved {
+        let Some((_, unit)) = units.get_mut(&index) else {
+            continue;
+        };
         match dependent {
             Dependent::Problem(problem) => unit.problems.push((input.file, problem)),
             Dependent::Rules(rules) => unit.rules.push((input.file, rules)),
         }
     }
+    let mut units: BTreeMap<(String, usize), Unit> =
+        units.into_iter().map(|(index, (name, unit))| ((name, index), unit)).collect();
     let mut context: BTreeSet<String> = discovered.iter().cloned().collect();
     for ((name, index), unit) in units.iter_mut() {
         let Some(folder) = resolver.domains.get(*index).and_then(|d| d.context_disk.as_deref()).and_then(Path::parent)
@@ -419,8 +430,12 @@ fn header(path: &Path) -> Option<Vec<String>> {
     Some(code.split_whitespace().map(str::to_string).collect())
 }
 
-fn unit_for(domain: &Domain) -> Unit {
-    Unit { domain: Some((Arc::clone(&domain.file), domain.ast.clone())), problems: Vec::new(), rules: Vec::new() }
+/// The unit of a used domain, its syntax tree moved out of the resolver (which keeps the name
+/// and span only: nothing reads the rest after resolution).
+fn take_unit(domain: &mut Domain) -> Unit {
+    let emptied = ast::DomainFile { name: domain.ast.name.clone(), items: Vec::new(), span: domain.ast.span };
+    let ast = std::mem::replace(&mut domain.ast, emptied);
+    Unit { domain: Some((Arc::clone(&domain.file), ast)), problems: Vec::new(), rules: Vec::new() }
 }
 
 /// The `.irsd` files directly in `folder`, sorted.
