@@ -53,10 +53,12 @@ fn main() {
     };
     // `n500` is a budget of 500 expanded nodes, anything else seconds.
     let options = match seconds.strip_prefix('n') {
-        Some(nodes) => Options { algorithm, heuristic, budget_nodes: nodes.parse().ok(), budget_time: None },
+        Some(nodes) => {
+            Options { algorithm, heuristic, budget_nodes: nodes.parse().ok(), budget_time: None, budget_memory: None }
+        }
         None => {
             let budget = Duration::from_secs_f64(seconds.parse().unwrap_or(10.0));
-            Options { algorithm, heuristic, budget_nodes: None, budget_time: Some(budget) }
+            Options { algorithm, heuristic, budget_nodes: None, budget_time: Some(budget), budget_memory: None }
         }
     };
     let outcome = search(&task, &options);

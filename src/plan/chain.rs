@@ -10,7 +10,8 @@
 //! Each phase is its own search on the ground task with the initial state replaced by the state
 //! the previous phase reached, the goal replaced by the sub-goal, and the actions restricted to
 //! the sub-goal's `using` subset. The node and time budgets are shared by all phases: a phase
-//! gets what the phases before it left.
+//! gets what the phases before it left. The memory budget bounds each phase on its own, since a
+//! phase's states are freed before the next phase starts.
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -20,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use crate::decide::{SubGoal, SubGoalKind};
 use crate::model::{Formula, GroundAtom, Instance, Literal, ObjectId, Step};
 use crate::plan::ground::{self, Task};
-use crate::plan::search::{self, Options, Outcome, Stats};
+use crate::plan::search::{self, Limit, Options, Outcome, Stats};
 
 /// How a phase, or the whole chain, ended; serialised as `found`, `unsolvable` or `budget`
 /// (plan reports and dataset rows).
@@ -55,6 +56,8 @@ pub struct Phase {
     /// The action subset, `None` for every action.
     pub actions: Option<Vec<String>>,
     pub end: End,
+    /// The budget that ran out, when `end` is `Budget`.
+    pub limit: Option<Limit>,
     /// The phase's own steps (empty unless found).
     pub plan: Vec<Step>,
     pub cost: f64,
@@ -65,11 +68,13 @@ pub struct Phase {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chained {
     pub end: End,
+    /// The budget that ran out, when `end` is `Budget`.
+    pub limit: Option<Limit>,
     pub phases: Vec<Phase>,
     /// The concatenated plan (empty unless every phase was found).
     pub plan: Vec<Step>,
     pub cost: f64,
-    /// The phases' statistics summed.
+    /// The phases' statistics summed (`memory`: the largest phase's).
     pub stats: Stats,
 }
 
@@ -103,12 +108,14 @@ pub fn chain(
         let stats = outcome.stats().clone();
         total.expanded += stats.expanded;
         total.generated += stats.generated;
+        total.memory = total.memory.max(stats.memory);
         let mut phase = Phase {
             kind: sub_goal.kind,
             object: sub_goal.object.clone(),
             goal: sub_goal.text.clone(),
             actions: sub_goal.actions.clone(),
             end: End::Found,
+            limit: None,
             plan: Vec::new(),
             cost: 0.0,
             stats,
@@ -125,7 +132,10 @@ pub fn chain(
                 phase.cost = step_cost;
             }
             Outcome::Unsolvable { .. } => phase.end = End::Unsolvable,
-            Outcome::Budget { .. } => phase.end = End::Budget,
+            Outcome::Budget { limit, .. } => {
+                phase.end = End::Budget;
+                phase.limit = Some(limit);
+            }
         }
         end = phase.end;
         if end == End::Found {
@@ -142,7 +152,8 @@ pub fn chain(
         plan.clear();
         cost = 0.0;
     }
-    Ok(Chained { end, phases, plan, cost, stats: total })
+    let limit = phases.last().and_then(|phase| phase.limit);
+    Ok(Chained { end, limit, phases, plan, cost, stats: total })
 }
 
 /// A phase's plan that does not replay on the ground task: a bug in the grounder or the search.

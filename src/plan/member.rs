@@ -114,6 +114,7 @@ pub fn plan_member(
         again.stats.expanded += chained.stats.expanded;
         again.stats.generated += chained.stats.generated;
         again.stats.seconds += chained.stats.seconds;
+        again.stats.memory = again.stats.memory.max(chained.stats.memory);
         fallback = chained.phases.last().map(|phase| phase.goal.clone());
         chained = again;
     }

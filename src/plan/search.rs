@@ -11,6 +11,7 @@
 //! order. docs/reference/planning.md states the tie-breaking.
 
 pub mod heuristic;
+mod memory;
 pub mod relaxed;
 mod states;
 mod successor;
@@ -85,6 +86,13 @@ impl Heuristic {
     }
 }
 
+/// The memory budget `irsc plan` and `irsc cpg` search with unless `--budget-memory` says
+/// otherwise: 2 GiB of counted search memory. It is a fixed figure, not a share of the machine's
+/// memory, so that whether a search runs out of it does not depend on the machine (dataset rows
+/// and plan reports stay the same everywhere); vectors grow by doubling, so the process's own
+/// peak can be up to about twice the counted figure, which still leaves a 8 GiB machine usable.
+pub const DEFAULT_BUDGET_MEMORY: u64 = 2 << 30;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     pub algorithm: Algorithm,
@@ -93,11 +101,50 @@ pub struct Options {
     pub budget_nodes: Option<u64>,
     /// Stop after this much wall-clock time.
     pub budget_time: Option<Duration>,
+    /// Stop when the search's counted memory exceeds this many bytes (see [`Stats::memory`]):
+    /// the states stored, their bookkeeping, the open list and the ground task, counted from
+    /// their lengths, not measured from the process, so the outcome is reproducible.
+    pub budget_memory: Option<u64>,
 }
 
 impl Default for Options {
     fn default() -> Options {
-        Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: None, budget_time: None }
+        Options {
+            algorithm: Algorithm::Bfs,
+            heuristic: Heuristic::Blind,
+            budget_nodes: None,
+            budget_time: None,
+            budget_memory: Some(DEFAULT_BUDGET_MEMORY),
+        }
+    }
+}
+
+/// Which budget ran out; serialised as `nodes`, `time` or `memory` (plan reports).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Limit {
+    Nodes,
+    Time,
+    Memory,
+}
+
+impl Limit {
+    /// The budget's name in messages: `no plan within the memory budget`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Limit::Nodes => "nodes",
+            Limit::Time => "time",
+            Limit::Memory => "memory",
+        }
+    }
+
+    /// The command-line flag that sets the budget.
+    pub fn flag(self) -> &'static str {
+        match self {
+            Limit::Nodes => "--budget-nodes",
+            Limit::Time => "--budget-time",
+            Limit::Memory => "--budget-memory",
+        }
     }
 }
 
@@ -106,6 +153,9 @@ pub struct Stats {
     pub expanded: u64,
     pub generated: u64,
     pub seconds: f64,
+    /// The largest counted memory of the search in bytes, measured before each expansion: the
+    /// figure `budget_memory` is compared with. It depends on the task and the search only.
+    pub memory: u64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -121,13 +171,15 @@ pub enum Outcome {
     },
     Budget {
         stats: Stats,
+        /// The budget that ran out.
+        limit: Limit,
     },
 }
 
 impl Outcome {
     pub fn stats(&self) -> &Stats {
         match self {
-            Outcome::Found { stats, .. } | Outcome::Unsolvable { stats } | Outcome::Budget { stats } => stats,
+            Outcome::Found { stats, .. } | Outcome::Unsolvable { stats } | Outcome::Budget { stats, .. } => stats,
         }
     }
 }
@@ -168,20 +220,36 @@ struct Budget {
     start: Instant,
     nodes: Option<u64>,
     time: Option<Duration>,
+    memory: Option<u64>,
 }
 
 impl Budget {
-    fn exhausted(&self, stats: &Stats) -> bool {
-        self.nodes.is_some_and(|n| stats.expanded >= n)
-            // Checked at every expansion: one evaluation on a task with a million ground actions
-            // takes milliseconds, so checking only every few hundred overshoots by seconds.
-            || self.time.is_some_and(|t| self.start.elapsed() >= t)
+    /// The budget that ran out, if one did; `memory` is the search's counted memory now, kept in
+    /// `stats` as its peak. The deterministic budgets are named before the time budget.
+    fn exhausted(&self, stats: &mut Stats, memory: u64) -> Option<Limit> {
+        stats.memory = stats.memory.max(memory);
+        if self.nodes.is_some_and(|n| stats.expanded >= n) {
+            Some(Limit::Nodes)
+        } else if self.memory.is_some_and(|m| memory > m) {
+            Some(Limit::Memory)
+        // Checked at every expansion: one evaluation on a task with a million ground actions
+        // takes milliseconds, so checking only every few hundred overshoots by seconds.
+        } else if self.time.is_some_and(|t| self.start.elapsed() >= t) {
+            Some(Limit::Time)
+        } else {
+            None
+        }
     }
 }
 
 /// Searches the task for a plan.
 pub fn search(task: &Task, options: &Options) -> Outcome {
-    let budget = Budget { start: Instant::now(), nodes: options.budget_nodes, time: options.budget_time };
+    let budget = Budget {
+        start: Instant::now(),
+        nodes: options.budget_nodes,
+        time: options.budget_time,
+        memory: options.budget_memory,
+    };
     let mut stats = Stats::default();
     let finish = |stats: &mut Stats| stats.seconds = budget.start.elapsed().as_secs_f64();
     if !task.goal_possible {
@@ -196,13 +264,14 @@ pub fn search(task: &Task, options: &Options) -> Outcome {
     };
     finish(&mut stats);
     match result {
-        Some(Some((plan, cost))) => Outcome::Found { plan, cost, stats },
-        Some(None) => Outcome::Unsolvable { stats },
-        None => Outcome::Budget { stats },
+        Ok(Some((plan, cost))) => Outcome::Found { plan, cost, stats },
+        Ok(None) => Outcome::Unsolvable { stats },
+        Err(limit) => Outcome::Budget { stats, limit },
     }
 }
 
-type Found = Option<Option<(Vec<Step>, f64)>>;
+/// A plan and its cost, none when the space has no goal, or the budget that ran out first.
+type Found = Result<Option<(Vec<Step>, f64)>, Limit>;
 
 /// The searched space: every state seen, with how it was first (or most cheaply) reached.
 struct Space<'t> {
@@ -213,6 +282,8 @@ struct Space<'t> {
     g: Vec<f64>,
     successors: Successors,
     relaxed: Option<Relaxed>,
+    /// The counted bytes of the ground task and the successor index, fixed for the search.
+    fixed_bytes: u64,
     /// Scratch buffers: the state being expanded, a successor, the applicable actions.
     current: Vec<u64>,
     next: Vec<u64>,
@@ -221,18 +292,31 @@ struct Space<'t> {
 
 impl<'t> Space<'t> {
     fn new(task: &'t Task) -> Space<'t> {
+        let successors = Successors::new(task);
         Space {
             task,
             states: States::new(task.words()),
             parent: Vec::new(),
             action: Vec::new(),
             g: Vec::new(),
-            successors: Successors::new(task),
+            fixed_bytes: memory::task_bytes(task) + successors.bytes(),
+            successors,
             relaxed: None,
             current: Vec::new(),
             next: Vec::new(),
             applicable: Vec::new(),
         }
+    }
+
+    /// The counted memory of the search with an open list of `open` bytes: the fixed part, the
+    /// states with their parent, action and path cost, and the heuristic's tables once built.
+    fn bytes(&self, open: u64) -> u64 {
+        let per_state = (size_of::<u32>() * 2 + size_of::<f64>()) as u64;
+        self.fixed_bytes
+            + self.states.bytes()
+            + per_state * self.parent.len() as u64
+            + self.relaxed.as_ref().map_or(0, Relaxed::bytes)
+            + open
     }
 
     /// Adds the state in `self.next` if it is new; returns its id and whether it was new.
@@ -278,13 +362,14 @@ impl<'t> Space<'t> {
     fn bfs(&mut self, budget: &Budget, stats: &mut Stats) -> Found {
         let init = self.init();
         if self.task.is_goal(self.states.get(init)) {
-            return Some(Some(self.extract(init)));
+            return Ok(Some(self.extract(init)));
         }
         let mut queue = VecDeque::from([init]);
         let mut applicable = std::mem::take(&mut self.applicable);
         while let Some(at) = queue.pop_front() {
-            if budget.exhausted(stats) {
-                return None;
+            let open = (queue.len() * size_of::<u32>()) as u64;
+            if let Some(limit) = budget.exhausted(stats, self.bytes(open)) {
+                return Err(limit);
             }
             stats.expanded += 1;
             self.load(at);
@@ -297,13 +382,13 @@ impl<'t> Space<'t> {
                 let (id, new) = self.add_next(at, *index, g + action.cost);
                 if new {
                     if self.task.is_goal(&self.next) {
-                        return Some(Some(self.extract(id)));
+                        return Ok(Some(self.extract(id)));
                     }
                     queue.push_back(id);
                 }
             }
         }
-        Some(None)
+        Ok(None)
     }
 
     fn h(&mut self, which: Heuristic, state_is_next: bool) -> f64 {
@@ -329,7 +414,7 @@ impl<'t> Space<'t> {
         let init = self.init();
         let h0 = self.h(options.heuristic, true);
         if !h0.is_finite() {
-            return Some(None);
+            return Ok(None);
         }
         let mut seq = 0u64;
         let mut open = BinaryHeap::new();
@@ -342,10 +427,11 @@ impl<'t> Space<'t> {
             }
             self.load(entry.node);
             if self.task.is_goal(&self.current) {
-                return Some(Some(self.extract(entry.node)));
+                return Ok(Some(self.extract(entry.node)));
             }
-            if budget.exhausted(stats) {
-                return None;
+            let open_bytes = (open.len() * size_of::<Open>()) as u64;
+            if let Some(limit) = budget.exhausted(stats, self.bytes(open_bytes)) {
+                return Err(limit);
             }
             stats.expanded += 1;
             self.successors.applicable(self.task, &self.current, &mut applicable);
@@ -379,7 +465,7 @@ impl<'t> Space<'t> {
                 open.push(Open { key, tie, seq, node: id, g: g2, action: NONE });
             }
         }
-        Some(None)
+        Ok(None)
     }
 
     /// Lazy greedy best-first search with h_FF and preferred operators, as Fast Downward's
@@ -394,7 +480,7 @@ impl<'t> Space<'t> {
         let init = self.init();
         let h0 = self.h(Heuristic::Hff, true);
         if !h0.is_finite() {
-            return Some(None);
+            return Ok(None);
         }
         let mut open = [BinaryHeap::new(), BinaryHeap::new()];
         let mut priority = [0i64, 0i64];
@@ -407,10 +493,10 @@ impl<'t> Space<'t> {
         loop {
             // `self.next` holds the state `at`, just evaluated to `hv`.
             if self.task.is_goal(&self.next) {
-                return Some(Some(self.extract(at)));
+                return Ok(Some(self.extract(at)));
             }
-            if budget.exhausted(stats) {
-                return None;
+            if let Some(limit) = budget.exhausted(stats, self.bytes(lazy_open_bytes(&open))) {
+                return Err(limit);
             }
             stats.expanded += 1;
             if hv < best_h {
@@ -445,13 +531,13 @@ impl<'t> Space<'t> {
             // are not expansions, so the budget is checked here too: on a task full of dead ends
             // this loop can evaluate h_FF many times between two expansions.
             loop {
-                if budget.exhausted(stats) {
-                    return None;
+                if let Some(limit) = budget.exhausted(stats, self.bytes(lazy_open_bytes(&open))) {
+                    return Err(limit);
                 }
                 let [full, pref] = &mut open;
                 let [full_priority, pref_priority] = &mut priority;
                 let (queue, p) = match (full.is_empty(), pref.is_empty()) {
-                    (true, true) => return Some(None),
+                    (true, true) => return Ok(None),
                     (false, true) => (full, full_priority),
                     (true, false) => (pref, pref_priority),
                     (false, false) if *pref_priority < *full_priority => (pref, pref_priority),
@@ -476,4 +562,9 @@ impl<'t> Space<'t> {
             }
         }
     }
+}
+
+/// The counted bytes of lazy search's two open lists.
+fn lazy_open_bytes(open: &[BinaryHeap<Open>; 2]) -> u64 {
+    open.iter().map(|queue| (queue.len() * size_of::<Open>()) as u64).sum()
 }

@@ -76,7 +76,10 @@ fn task(side: &Side, instance: &Instance) -> Task {
 }
 
 fn plan(task: &Task, algorithm: Algorithm, heuristic: Heuristic) -> (Vec<Step>, f64) {
-    let outcome = search(task, &Options { algorithm, heuristic, budget_nodes: Some(200_000), budget_time: None });
+    let outcome = search(
+        task,
+        &Options { algorithm, heuristic, budget_nodes: Some(200_000), budget_time: None, budget_memory: None },
+    );
     let Outcome::Found { plan, cost, .. } = outcome else { panic!("no plan: {outcome:?}") };
     (plan, cost)
 }

@@ -204,8 +204,13 @@ fn costs_read_from_static_functions_are_per_grounding() {
         ]
     );
     use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
-    let options =
-        Options { algorithm: Algorithm::Astar, heuristic: Heuristic::Hmax, budget_nodes: Some(100), budget_time: None };
+    let options = Options {
+        algorithm: Algorithm::Astar,
+        heuristic: Heuristic::Hmax,
+        budget_nodes: Some(100),
+        budget_time: None,
+        budget_memory: None,
+    };
     let Outcome::Found { plan, cost, .. } = search(&task, &options) else { panic!("no plan") };
     assert_eq!(cost, 5.0);
     let text: Vec<String> = plan.iter().map(|s| s.text()).collect();
@@ -497,7 +502,8 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
                 if algorithm == Algorithm::Astar && task.actions.len() > ASTAR_MAX_ACTIONS {
                     continue;
                 }
-                let options = Options { algorithm, heuristic, budget_nodes: Some(nodes), budget_time: None };
+                let options =
+                    Options { algorithm, heuristic, budget_nodes: Some(nodes), budget_time: None, budget_memory: None };
                 let outcome = search(&task, &options);
                 let Outcome::Found { plan, cost, .. } = outcome else {
                     assert!(matches!(outcome, Outcome::Budget { .. }), "{name}/{file_name}: {outcome:?}");

@@ -17,7 +17,7 @@ fn task_of(lowered: &irs::lower::Lowered, instance: &Instance) -> Task {
 }
 
 fn run(task: &Task, algorithm: Algorithm, heuristic: Heuristic) -> Outcome {
-    search(task, &Options { algorithm, heuristic, budget_nodes: Some(200_000), budget_time: None })
+    search(task, &Options { algorithm, heuristic, budget_nodes: Some(200_000), budget_time: None, budget_memory: None })
 }
 
 /// The plan of a `Found` outcome, checked by replay on the ground task.

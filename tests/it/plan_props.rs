@@ -78,7 +78,7 @@ proptest! {
             (Algorithm::Gbfs, Heuristic::Hadd, false),
         ];
         for (algorithm, heuristic, optimal) in runs {
-            let options = Options { algorithm, heuristic, budget_nodes: None, budget_time: None };
+            let options = Options { algorithm, heuristic, budget_nodes: None, budget_time: None, budget_memory: None };
             match (search(&task, &options), expected) {
                 (Outcome::Found { plan, cost, .. }, Some(length)) => {
                     let valid = validate(&lowered.ir, instance, &plan);
@@ -115,7 +115,7 @@ proptest! {
             actions: None,
         };
         let psi = [sub_goal(SubGoalKind::Prepare, via), sub_goal(SubGoalKind::Share, rooms - 1)];
-        let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: None, budget_time: None };
+        let options = Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: None, budget_time: None, budget_memory: None };
         let chained = chain(&task, instance, &psi, &[], &options).unwrap();
         let first = distances(rooms, &doors, 0)[via];
         let second = distances(rooms, &doors, via)[rooms - 1];

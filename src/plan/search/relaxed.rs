@@ -140,6 +140,28 @@ impl Compiler {
 }
 
 impl Relaxed {
+    /// The counted bytes of the tables, from their lengths; the heap and the relaxed plan are
+    /// counted at their bounds (every fact, every operator), so the figure does not depend on
+    /// the last state evaluated.
+    pub fn bytes(&self) -> u64 {
+        let u32s = self.pre.len()
+            + self.eff.len()
+            + self.watch_start.len()
+            + self.watch.len()
+            + self.free_ops.len()
+            + self.goal.len()
+            + self.support.len()
+            + self.remaining.len()
+            + self.ops.len();
+        let f64s = self.action_cost.len() + self.cost.len() + self.acc.len();
+        let bools = self.is_goal.len() + self.done.len() + self.marked.len() + self.chosen.len();
+        (self.ops.len() * size_of::<Op>()
+            + u32s * size_of::<u32>()
+            + f64s * size_of::<f64>()
+            + bools
+            + self.cost.len() * size_of::<Entry>()) as u64
+    }
+
     /// Compiles the task's actions into unary operators.
     pub fn new(task: &Task) -> Relaxed {
         let facts = task.facts.len();

@@ -39,6 +39,11 @@ impl States {
         States { words, arena: Vec::new(), len: 0, slots: vec![EMPTY; 1024] }
     }
 
+    /// The counted bytes of the set: the arena's words and the slot table.
+    pub fn bytes(&self) -> u64 {
+        ((self.arena.len() + self.slots.len()) * size_of::<u64>()) as u64
+    }
+
     /// The words of state `id` (empty for an unknown id).
     pub fn get(&self, id: u32) -> &[u64] {
         let start = id as usize * self.words;

@@ -55,6 +55,11 @@ impl Successors {
         Successors { start, listed, always }
     }
 
+    /// The counted bytes of the index.
+    pub fn bytes(&self) -> u64 {
+        ((self.start.len() + self.listed.len() + self.always.len()) * size_of::<u32>()) as u64
+    }
+
     /// Writes the actions applicable in `state` into `out`, sorted by action index.
     pub fn applicable(&self, task: &Task, state: &[u64], out: &mut Vec<u32>) {
         out.clear();
