@@ -84,9 +84,14 @@ pub enum Command {
 
 /// Runs `irsc` with the process's arguments.
 pub fn main() -> ExitStatus {
-    let cli = match Cli::try_parse() {
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
         Err(err) => {
+            // `irsc plan --format json` answers in JSON even when the command line is wrong.
+            if let Some(status) = err.use_stderr().then(|| plan::rejected_command_line(&err, &args)).flatten() {
+                return status;
+            }
             // `--help` and `--version` are "errors" too; they go to stdout and exit 0.
             let _ = err.print();
             return if err.use_stderr() { ExitStatus::Error } else { ExitStatus::Clean };

@@ -1,21 +1,42 @@
 //! `irsc plan DOMAIN PROBLEM`: parse the arguments, plan with [`irs::plan::report::plan`], print
-//! the report.
+//! the report. With `--format json` every outcome is one JSON object on stdout: the report, or a
+//! [`report::FailureReport`] when the run fails before a report exists (files with errors, a
+//! usage or IO error, an internal error), including a command line clap rejects.
 
 use std::path::PathBuf;
 
 use clap::ValueEnum;
 
 use irs::decide::Strategy;
-use irs::driver::task::Request;
+use irs::diag::Diag;
+use irs::driver::task::{Failure, Request};
 use irs::model::Step;
 use irs::plan::chain::End;
 use irs::plan::member::PlanError;
-use irs::plan::report;
+use irs::plan::report::{self, DiagnosticReport, FailureOutcome, FailureReport};
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{error, findings, finish, load_task, out, Ctx, ExitStatus, Format};
+use crate::cli::{err, error, findings, out, Ctx, ExitStatus, Format};
+
+/// The examples and exit statuses `irsc plan --help` ends with (docs/reference/cli.md).
+const AFTER_HELP: &str = "\
+Examples:
+  irsc plan --scenario n=3,goal_at=dining,tray_at=counter
+  irsc plan domains/pouring/domain.irsd domains/pouring/pouring.irsp --strategy always
+  irsc plan ipc/gripper/domain.pddl ipc/gripper/prob01.pddl --search astar --format json
+
+Exit status:
+  0  a plan was found
+  1  errors in the domain, problem or rule files, or a domain the planner cannot ground
+  2  usage and IO errors, or an internal error
+  3  the search proved that no plan exists
+  4  a budget ran out (--budget-nodes, --budget-time or --budget-memory; the output names it)
+
+With --format json every outcome, errors included, is one JSON object on stdout
+(docs/reference/plan-report.schema.json).";
 
 #[derive(Debug, clap::Args)]
+#[command(after_help = AFTER_HELP)]
 pub struct Args {
     /// The domain file (`.irsd` or `.pddl`). Without DOMAIN and PROBLEM the bundled serving task
     /// embedded in irsc is planned, with the bundled serving rules.
@@ -56,22 +77,123 @@ pub enum StrategyArg {
     Always,
 }
 
-pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
-    finish(run_inner(ctx, args))
+/// Why `irsc plan` stopped before it had a report to print.
+enum Fail {
+    /// Errors in the input files (status 1).
+    Findings(Vec<Diag>),
+    /// A usage, IO or internal error (status 2), with a help line when there is one. `diagnostic`
+    /// is the registered code of an internal error.
+    Message { message: String, help: Option<String>, diagnostic: Option<Box<DiagnosticReport>> },
+    /// Already reported: writing to stdout failed.
+    Reported(ExitStatus),
 }
 
-fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
-    let options = args.search.options()?;
+impl Fail {
+    fn usage(message: impl Into<String>, help: Option<String>) -> Fail {
+        Fail::Message { message: message.into(), help, diagnostic: None }
+    }
+}
+
+pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
+    match run_inner(ctx, args) {
+        Ok(status) => status,
+        Err(fail) => report_failure(ctx, fail),
+    }
+}
+
+/// Prints a failure: diagnostics and `error:` lines on stderr (human), or one
+/// [`FailureReport`] on stdout (json).
+fn report_failure(ctx: &Ctx, fail: Fail) -> ExitStatus {
+    match (ctx.format, fail) {
+        (_, Fail::Reported(status)) => status,
+        (Format::Human, Fail::Findings(diags)) => findings(ctx, &diags),
+        (Format::Human, Fail::Message { message, help, .. }) => {
+            error(&message);
+            if let Some(help) = help {
+                err(&format!("help: {help}\n"));
+            }
+            ExitStatus::Error
+        }
+        (Format::Json, Fail::Findings(diags)) => {
+            let diagnostics = irs::diag::render::json(&diags)
+                .ok()
+                .and_then(|text| serde_json::from_str::<Vec<serde_json::Value>>(&text).ok());
+            let Some(diagnostics) = diagnostics else {
+                error("internal error: cannot serialise diagnostics");
+                return ExitStatus::Error;
+            };
+            let report = FailureReport { diagnostics, help: None, message: None, outcome: FailureOutcome::Error };
+            print_failure(&report).unwrap_or(ExitStatus::Findings)
+        }
+        (Format::Json, Fail::Message { message, help, diagnostic }) => {
+            let diagnostics = diagnostic.and_then(|d| serde_json::to_value(*d).ok()).into_iter().collect();
+            let report = FailureReport { diagnostics, help, message: Some(message), outcome: FailureOutcome::Error };
+            print_failure(&report).unwrap_or(ExitStatus::Error)
+        }
+    }
+}
+
+/// Prints the failure's JSON; `Some(status)` when that failed.
+fn print_failure(report: &FailureReport) -> Option<ExitStatus> {
+    match report.to_json() {
+        Ok(json) => out(&format!("{json}\n")).err(),
+        Err(failure) => {
+            error(&format!("internal error: cannot serialise the failure report: {failure}"));
+            Some(ExitStatus::Error)
+        }
+    }
+}
+
+/// For a command line clap rejects: when it is `irsc plan` with `--format json` (or
+/// `IRSC_FORMAT=json`), prints the usage error as a [`FailureReport`] and returns its status;
+/// `None` for anything else, which clap reports itself.
+pub fn rejected_command_line(failure: &clap::Error, args: &[std::ffi::OsString]) -> Option<ExitStatus> {
+    let mut format = std::env::var("IRSC_FORMAT").ok();
+    let mut command = None;
+    let mut words = args.iter().skip(1).map(|arg| arg.to_string_lossy());
+    while let Some(word) = words.next() {
+        if word == "--format" {
+            format = words.next().map(|value| value.into_owned());
+        } else if let Some(value) = word.strip_prefix("--format=") {
+            format = Some(value.to_string());
+        } else if command.is_none() && !word.starts_with('-') {
+            command = Some(word.into_owned());
+        }
+    }
+    if command.as_deref() != Some("plan") || format.as_deref() != Some("json") {
+        return None;
+    }
+    let text = failure.render().to_string();
+    let mut lines = text.lines().map(str::trim).filter(|line| !line.is_empty());
+    let message = lines.next().map(|line| line.strip_prefix("error: ").unwrap_or(line).to_string());
+    let usage = lines.find(|line| line.starts_with("Usage: "));
+    let help = Some(match usage {
+        Some(usage) => format!("{}; `irsc plan --help` lists the options", usage.replacen("Usage: ", "usage: ", 1)),
+        None => "`irsc plan --help` lists the options".to_string(),
+    });
+    let report = FailureReport {
+        diagnostics: Vec::new(),
+        help,
+        message: Some(message.unwrap_or_else(|| "the command line is not valid".to_string())),
+        outcome: FailureOutcome::Error,
+    };
+    Some(print_failure(&report).unwrap_or(ExitStatus::Error))
+}
+
+fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
+    let options = args.search.try_options().map_err(|failure| Fail::usage(failure.message, Some(failure.help)))?;
     let request = Request {
         files: args.domain.clone().zip(args.problem.clone()),
         rules: args.rules.clone(),
         scenario: args.scenario.clone(),
         no_rules: false,
     };
-    let task = load_task(ctx, &request)?;
+    let task = irs::driver::task::load_task(&request).map_err(|failure| match failure {
+        Failure::Findings(diags) => Fail::Findings(diags),
+        Failure::Usage(message) => Fail::usage(message, None),
+    })?;
     let Some(instance) = task.instance() else {
-        error("the problem has no member to plan");
-        return Err(ExitStatus::Error);
+        return Err(Fail::usage("the problem has no member to plan", None));
     };
     let strategy = match args.strategy {
         StrategyArg::Irs => Strategy::Irs,
@@ -94,37 +216,33 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     })
     .map_err(|failure| match failure {
         // The domain is what cannot be grounded: a diagnostic at the action's offending node.
-        PlanError::Ground(failure) => findings(ctx, &[failure.to_diag(&task.domain_file)]),
+        PlanError::Ground(failure) => Fail::Findings(vec![failure.to_diag(&task.domain_file)]),
         PlanError::Internal(failure) => {
             let code = failure.code();
-            error(&format!(
+            let message = format!(
                 "internal error[{} {}]: {failure} (member `{member_name}`); please report this",
                 code.code, code.name
-            ));
-            ExitStatus::Error
+            );
+            let diagnostic = DiagnosticReport::new(code, failure.to_string(), None);
+            Fail::Message { message, help: None, diagnostic: Some(Box::new(diagnostic)) }
         }
     })?;
     if let (Some(path), Some(text)) = (&args.plan_out, planning.ipc_text()) {
         // A results folder that does not exist yet is made, as `-o DIR` elsewhere does.
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(|failure| {
-                error(&format!("cannot create `{}`: {failure}", parent.display()));
-                ExitStatus::Error
-            })?;
+            std::fs::create_dir_all(parent)
+                .map_err(|failure| Fail::usage(format!("cannot create `{}`: {failure}", parent.display()), None))?;
         }
-        irs::driver::write_atomically(path, text.as_bytes()).map_err(|failure| {
-            error(&failure.to_string());
-            ExitStatus::Error
-        })?;
+        irs::driver::write_atomically(path, text.as_bytes())
+            .map_err(|failure| Fail::usage(failure.to_string(), None))?;
     }
     match ctx.format {
-        Format::Human => out(&planning.human())?,
+        Format::Human => out(&planning.human()).map_err(Fail::Reported)?,
         Format::Json => {
             let json = planning.report.to_json().map_err(|failure| {
-                error(&format!("internal error: cannot serialise the plan report: {failure}"));
-                ExitStatus::Error
+                Fail::usage(format!("internal error: cannot serialise the plan report: {failure}"), None)
             })?;
-            out(&format!("{json}\n"))?;
+            out(&format!("{json}\n")).map_err(Fail::Reported)?;
         }
     }
     Ok(match planning.report.outcome {

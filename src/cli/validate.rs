@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use irs::driver::task::Request;
+use irs::plan::validate::steps_text;
 use irs::plan::validate::{self, cost_text};
 
 use crate::cli::{err, error, finish, load_task, out, Ctx, ExitStatus, Format};
@@ -64,9 +65,11 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     }
     match ctx.format {
         Format::Human => match &result {
-            Ok(valid) => {
-                out(&format!("plan valid for `{member}`: {} steps, cost {}\n", valid.steps, cost_text(valid.cost)))?
-            }
+            Ok(valid) => out(&format!(
+                "plan valid for `{member}`: {}, cost {}\n",
+                steps_text(valid.steps),
+                cost_text(valid.cost)
+            ))?,
             Err(failure) => out(&format!("plan invalid for `{member}`: {failure}\n"))?,
         },
         Format::Json => {

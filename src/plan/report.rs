@@ -5,8 +5,9 @@
 //!                                                                         └─ .human() ─────────────► text
 //! ```
 //!
-//! `irsc plan --format json` prints [`PlanReport`] serialised, and nothing else;
-//! docs/reference/plan-report.schema.json is its JSON Schema. The keys scripts read (`outcome`,
+//! `irsc plan --format json` prints [`PlanReport`] serialised, and nothing else (a failure before
+//! a report exists prints [`FailureReport`]); docs/reference/plan-report.schema.json is the JSON
+//! Schema of both. The keys scripts read (`outcome`,
 //! `decision[].use`, `decision[].rule`, `psi`, `plan`, `cost`, `effort.reference`) are stable:
 //! later versions add keys, never remove or rename one. Every field of every report type is
 //! declared in alphabetical order, so the JSON's keys come out sorted, as the reference promises.
@@ -14,15 +15,16 @@
 use serde::Serialize;
 
 use crate::decide::{ObjectDecision, Strategy, SubGoalKind};
-use crate::ir;
+use crate::diag::{Code, Severity};
+use crate::ir::{self, EffortRole};
 use crate::lower::Domain;
 use crate::model::Instance;
 use crate::model::Step;
 use crate::plan::chain::{End, Phase};
 use crate::plan::effort::{self, Breakdown, EffortError};
 use crate::plan::member::{self, PlanError, Planned};
-use crate::plan::search::{Algorithm, Heuristic, Options};
-use crate::plan::validate::{cost_text, plan_text};
+use crate::plan::search::{Algorithm, Heuristic, Limit, Options};
+use crate::plan::validate::{cost_text, plan_text, steps_text};
 
 /// What to plan, and the names the report gives it.
 pub struct Request<'a> {
@@ -55,9 +57,14 @@ pub struct Planning {
 /// The JSON `irsc plan --format json` prints (docs/reference/cli.md lists the keys).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlanReport {
+    /// The budget that ran out when `outcome` is `budget`: `nodes`, `time` or `memory`.
+    pub budget: Option<Limit>,
     /// The plan's cost, `None` unless found.
     pub cost: Option<f64>,
     pub decision: Vec<DecisionReport>,
+    /// What the human output says besides the plan, as diagnostics: for now, why the effort of
+    /// a plan found is not defined.
+    pub diagnostics: Vec<DiagnosticReport>,
     pub domain: String,
     pub effort: EffortReport,
     /// The sub-goal IRS could not reach and fell back from to the plain goal.
@@ -83,6 +90,9 @@ pub struct DecisionReport {
     pub confidence: Option<f64>,
     pub file: Option<String>,
     pub object: String,
+    /// The other rules about this object that matched and did not decide, in file order (the
+    /// human output's `also matched:` lines).
+    pub others: Vec<OtherRuleReport>,
     pub provenance: Option<ProvenanceReport>,
     pub reason: String,
     pub rule: Option<String>,
@@ -98,6 +108,61 @@ pub struct ConditionReport {
     pub text: String,
 }
 
+/// A matching rule that did not decide.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OtherRuleReport {
+    pub confidence: f64,
+    pub file: String,
+    pub rule: String,
+    #[serde(rename = "use")]
+    pub used: bool,
+}
+
+/// A finding about the run that has a registered code but no place in a file (runtime codes
+/// carry no span): its keys are those of `irsc check --format json` that need none.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DiagnosticReport {
+    pub code: &'static str,
+    pub help: Option<String>,
+    pub message: String,
+    pub name: &'static str,
+    pub severity: Severity,
+}
+
+impl DiagnosticReport {
+    pub fn new(code: &'static Code, message: String, help: Option<String>) -> DiagnosticReport {
+        DiagnosticReport { code: code.code, help, message, name: code.name, severity: code.severity }
+    }
+}
+
+/// What `irsc plan --format json` prints when it fails before a report exists: files with
+/// errors (`diagnostics` as `irsc check --format json` gives them), a usage or IO error, an
+/// internal error. `outcome` is always `error`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FailureReport {
+    /// The diagnostics (objects as `irsc check --format json` prints them); empty for a usage
+    /// or IO error.
+    pub diagnostics: Vec<serde_json::Value>,
+    /// How to fix a usage error; `None` otherwise.
+    pub help: Option<String>,
+    /// A usage, IO or internal error as one sentence; `None` when `diagnostics` says it all.
+    pub message: Option<String>,
+    pub outcome: FailureOutcome,
+}
+
+/// The outcome of a [`FailureReport`]: serialised as `error`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FailureOutcome {
+    Error,
+}
+
+impl FailureReport {
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
+    }
+}
+
 /// The deciding rule's `source` clause.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ProvenanceReport {
@@ -111,6 +176,8 @@ pub struct ProvenanceReport {
 pub struct PhaseReport {
     /// The action subset, `None` for every action.
     pub actions: Option<Vec<String>>,
+    /// The budget that ran out in this phase.
+    pub budget: Option<Limit>,
     pub cost: Option<f64>,
     pub expanded: u64,
     pub generated: u64,
@@ -126,6 +193,21 @@ pub struct PhaseReport {
 pub struct EffortReport {
     /// The reference effort; `None` without a plan or without a scene (PDDL problems).
     pub reference: Option<f64>,
+    /// Each step's share of the reference effort, in plan order (empty when `reference` is
+    /// `None`); the shares are computed in reverse plan order (docs/reference/effort.md).
+    pub steps: Vec<StepEffortReport>,
+}
+
+/// One step's share of the reference effort, as the human output's `effort +C` column.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StepEffortReport {
+    pub cost: f64,
+    /// True for a delivery by a helper robot (half the Euclidean distance from its start).
+    pub helper: bool,
+    /// The action's `effort` role; `None` for an action without one, which costs nothing.
+    pub role: Option<EffortRole>,
+    /// 1-based, in plan order.
+    pub step: usize,
 }
 
 /// The search, its statistics summed over the phases.
@@ -135,6 +217,8 @@ pub struct SearchReport {
     pub expanded: u64,
     pub generated: u64,
     pub heuristic: Heuristic,
+    /// The largest counted memory of one search in bytes, what `--budget-memory` limits.
+    pub memory: u64,
     /// Wall-clock time: with any `timing` key, the only thing that differs between two runs.
     pub seconds: f64,
 }
@@ -142,18 +226,45 @@ pub struct SearchReport {
 /// Plans the member (see [`member::plan_member`]), measures the effort of a plan found and builds
 /// its report.
 pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
-    let planned = member::plan_member(request.ir, request.rules, request.instance, request.strategy, request.options)?;
+    let mut planned =
+        member::plan_member(request.ir, request.rules, request.instance, request.strategy, request.options)?;
+    // A problem without parameters has an empty member; the report names it by the problem.
+    if planned.decision.member.is_empty() {
+        planned.decision.member = request.member_name.to_string();
+    }
     let chained = &planned.chained;
     let found = chained.end == End::Found;
     let effort = found.then(|| effort::breakdown(request.ir, request.instance, &chained.plan));
     let rename = request.rename;
     let texts = |plan: &[Step]| plan.iter().map(|step| rename(step).text()).collect::<Vec<_>>();
     let steps: Vec<Step> = chained.plan.iter().map(rename).collect();
+    let breakdown = effort.as_ref().and_then(|e| e.as_ref().ok());
+    let diagnostics = match &effort {
+        // A problem without a scene (any PDDL problem) has nothing to measure: not a finding.
+        Some(Err(failure)) if *failure != EffortError::NoScene => vec![DiagnosticReport::new(
+            failure.code(),
+            format!("the reference effort is not defined: {failure}"),
+            Some(format!("`irsc explain {}` says what the effort needs", failure.code().code)),
+        )],
+        _ => Vec::new(),
+    };
     let report = PlanReport {
+        budget: chained.limit,
         cost: found.then_some(chained.cost),
         decision: planned.decision.objects.iter().map(decision_report).collect(),
+        diagnostics,
         domain: request.domain_name.to_string(),
-        effort: EffortReport { reference: effort.as_ref().and_then(|e| e.as_ref().ok()).map(|b| b.total) },
+        effort: EffortReport {
+            reference: breakdown.map(|b| b.total),
+            steps: breakdown
+                .map(|b| {
+                    b.steps
+                        .iter()
+                        .map(|c| StepEffortReport { cost: c.cost, helper: c.helper, role: c.role, step: c.step })
+                        .collect()
+                })
+                .unwrap_or_default(),
+        },
         fallback: planned.fallback.clone(),
         member: request.member_name.to_string(),
         outcome: chained.end,
@@ -162,6 +273,7 @@ pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
             .iter()
             .map(|phase| PhaseReport {
                 actions: phase.actions.clone(),
+                budget: phase.limit,
                 cost: (phase.end == End::Found).then_some(phase.cost),
                 expanded: phase.stats.expanded,
                 generated: phase.stats.generated,
@@ -180,6 +292,7 @@ pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
             expanded: chained.stats.expanded,
             generated: chained.stats.generated,
             heuristic: request.options.heuristic,
+            memory: chained.stats.memory,
             seconds: chained.stats.seconds,
         },
         strategy: planned.decision.strategy,
@@ -194,6 +307,16 @@ fn decision_report(object: &ObjectDecision) -> DecisionReport {
         confidence: object.confidence,
         file: object.file.clone(),
         object: object.object.clone(),
+        others: object
+            .others
+            .iter()
+            .map(|other| OtherRuleReport {
+                confidence: other.confidence,
+                file: other.file.clone(),
+                rule: other.rule.clone(),
+                used: other.used,
+            })
+            .collect(),
         provenance: object.provenance.as_ref().map(|p| ProvenanceReport {
             dataset: p.dataset.clone(),
             learner: p.learner.clone(),
@@ -242,9 +365,9 @@ impl Planning {
         match chained.end {
             End::Found => {
                 text.push_str(&format!(
-                    "plan for {}: {} steps, cost {}\n",
+                    "plan for {}: {}, cost {}\n",
                     report.member,
-                    report.plan.len(),
+                    steps_text(report.plan.len()),
                     cost_text(chained.cost)
                 ));
                 let mut number = 0;
@@ -275,12 +398,34 @@ impl Planning {
             }
             End::Budget => {
                 let at = chained.phases.last().map(phase_title).unwrap_or_default();
-                text.push_str(&format!("no plan for {} within the budget (stopped in {at})\n", report.member));
+                match chained.limit {
+                    Some(limit) => {
+                        text.push_str(&format!(
+                            "no plan for {} within the {} budget (stopped in {at})\n",
+                            report.member,
+                            limit.as_str()
+                        ));
+                        text.push_str(&budget_help(limit, &chained.stats));
+                    }
+                    None => {
+                        text.push_str(&format!("no plan for {} within the budget (stopped in {at})\n", report.member));
+                    }
+                }
             }
         }
         match &self.effort {
             Some(Ok(breakdown)) => {
                 text.push_str(&format!("effort (reference): {}\n", effort_text(breakdown.total)));
+                // The shares are computed from the last step back; across chained sub-plans
+                // that makes an earlier sub-plan's shares depend on the later ones, which the
+                // grouped listing does not show.
+                if report.phases.len() > 1 && !breakdown.steps.is_empty() {
+                    text.push_str(
+                        "  note: effort is charged from the last step back, as the reference does: a pick pays \
+                         the travel from the pick after it (the last from the robot's start), so a sub-plan's \
+                         shares depend on the later ones\n",
+                    );
+                }
             }
             // A problem without a scene (any PDDL problem) has nothing to measure; saying so on
             // every run would only be noise.
@@ -297,6 +442,21 @@ impl Planning {
         ));
         text
     }
+}
+
+/// The help line under a run out of budget: what ran out and the flag that gives more.
+fn budget_help(limit: Limit, stats: &crate::plan::search::Stats) -> String {
+    let spent = match limit {
+        Limit::Nodes => format!("{} nodes expanded", stats.expanded),
+        Limit::Time => format!("{:.3} s of search", stats.seconds),
+        Limit::Memory => format!("{} MiB of counted search memory", mib_text(stats.memory)),
+    };
+    format!("  help: the search stopped after {spent}; give it more with `{} …`\n", limit.flag())
+}
+
+/// Bytes as MiB with one decimal.
+fn mib_text(bytes: u64) -> String {
+    format!("{:.1}", bytes as f64 / f64::from(1u32 << 20))
 }
 
 fn phase_title(phase: &Phase) -> String {
@@ -320,6 +480,7 @@ mod tests {
     #[test]
     fn report_keys_are_sorted_at_every_depth() {
         let report = PlanReport {
+            budget: None,
             cost: Some(2.0),
             decision: vec![DecisionReport {
                 auxiliary: "tray".into(),
@@ -327,19 +488,25 @@ mod tests {
                 confidence: Some(0.5),
                 file: Some("rules/serving.irs".into()),
                 object: "tray".into(),
+                others: vec![OtherRuleReport { confidence: 0.5, file: "f".into(), rule: "near".into(), used: false }],
                 provenance: Some(ProvenanceReport { dataset: Some("d".into()), learner: "hand".into(), seed: Some(0) }),
                 reason: "r".into(),
                 rule: Some("far".into()),
                 support: Some(3),
                 used: true,
             }],
+            diagnostics: vec![DiagnosticReport::new(&crate::plan::codes::EFFORT_NO_ROBOT, "m".into(), None)],
             domain: "serving".into(),
-            effort: EffortReport { reference: Some(1.5) },
+            effort: EffortReport {
+                reference: Some(1.5),
+                steps: vec![StepEffortReport { cost: 1.5, helper: false, role: Some(EffortRole::Pick), step: 1 }],
+            },
             fallback: None,
             member: "n=1".into(),
             outcome: End::Found,
             phases: vec![PhaseReport {
                 actions: None,
+                budget: None,
                 cost: Some(2.0),
                 expanded: 1,
                 generated: 2,
@@ -357,6 +524,7 @@ mod tests {
                 expanded: 1,
                 generated: 2,
                 heuristic: Heuristic::Blind,
+                memory: 0,
                 seconds: 0.0,
             },
             strategy: Strategy::Irs,

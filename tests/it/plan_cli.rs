@@ -16,7 +16,13 @@ use crate::common::{bundled, ROOMS};
 const TASKS: &[(&str, &str)] = &[("serving", "tray"), ("pouring", "pitcher"), ("handover", "panda_gripper")];
 
 fn bfs() -> Options {
-    Options { algorithm: Algorithm::Bfs, heuristic: Heuristic::Blind, budget_nodes: Some(1_000_000), budget_time: None }
+    Options {
+        algorithm: Algorithm::Bfs,
+        heuristic: Heuristic::Blind,
+        budget_nodes: Some(1_000_000),
+        budget_time: None,
+        budget_memory: None,
+    }
 }
 
 /// Greedy best-first with h_FF: every member in seconds even in a debug build, where
@@ -607,4 +613,200 @@ fn plan_reports_what_cannot_be_grounded_as_a_diagnostic() {
         assert_eq!(explain.code, 0, "{}", explain.stderr);
         assert!(explain.stdout.starts_with(code), "{}", explain.stdout);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The memory budget, JSON for every outcome, messages and help
+// ---------------------------------------------------------------------------------------------
+
+/// Five items carried to the dining table need a few thousand states: their counted memory is
+/// far above 200 KiB, so `--budget-memory 200K` ends in the budget outcome (exit 4) naming the
+/// memory budget, at the same point on every run, and a large budget finds the plan.
+#[test]
+fn plan_memory_budget_ends_in_the_budget_outcome_naming_memory() {
+    let schema = Schema::load();
+    let scenario = ["--scenario", "n=5,goal_at=dining,tray_at=counter"];
+    let (code, found) = plan_json(&[&scenario[..], &["--budget-memory", "1G"]].concat());
+    assert_eq!(code, 0, "{found}");
+    assert_eq!(found["outcome"], "found");
+    assert!(found["budget"].is_null(), "{found}");
+    let used = found["search"]["memory"].as_u64().unwrap();
+    assert!(used > 200 << 10, "the search counts only {used} bytes");
+    let small = [&scenario[..], &["--budget-memory", "200K"]].concat();
+    let (code, first) = plan_json(&small);
+    assert_eq!(code, 4, "{first}");
+    assert_eq!(first["outcome"], "budget");
+    assert_eq!(first["budget"], "memory");
+    assert_eq!(first["phases"].as_array().unwrap().last().unwrap()["budget"], "memory");
+    assert!(first["search"]["memory"].as_u64().unwrap() > 200 << 10, "{first}");
+    assert!(first["search"]["expanded"].as_u64().unwrap() < found["search"]["expanded"].as_u64().unwrap());
+    schema.check(&first).unwrap_or_else(|e| panic!("{e}\n{first}"));
+    let (_, second) = plan_json(&small);
+    assert_eq!(without_run_dependent(first), without_run_dependent(second));
+    // The node budget is named as such, and the human output says which budget ran out.
+    let (code, nodes) = plan_json(&[&scenario[..], &["--budget-nodes", "3"]].concat());
+    assert_eq!((code, &nodes["budget"]), (4, &serde_json::json!("nodes")), "{nodes}");
+    let sandbox = Sandbox::new("plan-memory");
+    let human = sandbox.run(&[&["plan"][..], &small].concat());
+    assert_eq!(human.code, 4, "{}", human.stderr);
+    assert!(human.stdout.contains("within the memory budget (stopped in prepare `tray`)"), "{}", human.stdout);
+    assert!(human.stdout.contains("give it more with `--budget-memory"), "{}", human.stdout);
+    for bad in ["0", "lots", "1.5G", "-3"] {
+        let run = sandbox.run(&["plan", &format!("--budget-memory={bad}")]);
+        assert_eq!(run.code, 2, "{bad}: {}", run.stdout);
+        assert!(run.stderr.contains("is not a positive size"), "{bad}: {}", run.stderr);
+    }
+}
+
+/// With `--format json` every failure is one JSON object on stdout that the schema accepts, with
+/// nothing on stderr: a file with errors (its diagnostics as `check` gives them), a missing
+/// file, a bad option value, an option clap rejects, a `--scenario` no member has.
+#[test]
+fn plan_json_failures_are_json_objects_on_stdout() {
+    let schema = Schema::load();
+    let sandbox = Sandbox::new("plan-json-fail");
+    sandbox.write("rooms/domain.irsd", ROOMS);
+    sandbox.write("bad/domain.irsd", ROOMS.replace("pre at(a)", "pre att(a)"));
+    sandbox.write("rooms/p.irsp", rooms_problem("init door(r1, r3)\n"));
+    sandbox.write("bad/p.irsp", rooms_problem("init door(r1, r3)\n"));
+    let cases: &[(&[&str], i32, &str)] = &[
+        (&["bad/domain.irsd", "bad/p.irsp"], 1, "E0102"),
+        (&["rooms/domain.irsd", "rooms/nope.irsp"], 2, "cannot read"),
+        (&["rooms/domain.irsd", "rooms/p.irsp", "--budget-time=-1"], 2, "not a positive number of seconds"),
+        (&["rooms/domain.irsd", "rooms/p.irsp", "--budget-nodes", "many"], 2, "many"),
+        (&["rooms/domain.irsd", "rooms/p.irsp", "--bogus"], 2, "--bogus"),
+        (&["rooms/domain.irsd", "rooms/p.irsp", "--scenario", "n=2"], 2, "has no parameter `n`"),
+    ];
+    for (args, code, needle) in cases {
+        for format in [&["--format", "json", "plan"][..], &["plan", "--format=json"][..]] {
+            let run = sandbox.run(&[format, args].concat());
+            assert_eq!(run.code, *code, "{args:?}: {}{}", run.stdout, run.stderr);
+            assert_eq!(run.stderr, "", "{args:?}");
+            let value = json_of(&run.stdout);
+            assert_eq!(value["outcome"], "error", "{args:?}");
+            assert!(run.stdout.contains(needle), "{args:?}: {}", run.stdout);
+            schema.check(&value).unwrap_or_else(|e| panic!("{args:?}: {e}\n{value}"));
+        }
+    }
+    let bad = sandbox.run(&["plan", "bad/domain.irsd", "bad/p.irsp", "--format", "json"]);
+    let value = json_of(&bad.stdout);
+    assert_eq!(value["diagnostics"][0]["code"], "E0102", "{value}");
+    assert_eq!(value["diagnostics"][0]["file"], "bad/domain.irsd", "{value}");
+    assert!(value["message"].is_null(), "{value}");
+    // The environment variable selects JSON for a rejected command line too; human format
+    // still gets clap's own message on stderr.
+    let env = run_in(&sandbox.path("."), &["plan", "--bogus"], &[("IRSC_FORMAT", "json")]);
+    assert_eq!(env.code, 2);
+    assert_eq!(json_of(&env.stdout)["outcome"], "error");
+    let human = sandbox.run(&["plan", "--bogus"]);
+    assert_eq!((human.code, human.stdout.as_str()), (2, ""));
+    assert!(human.stderr.contains("--bogus"), "{}", human.stderr);
+}
+
+/// The JSON carries what the human output shows: each step's effort share (the same three
+/// decimals as the `effort +C` column, summing to the reference effort) and the rules that also
+/// matched.
+#[test]
+fn plan_json_has_the_step_efforts_and_the_other_matching_rules() {
+    let args = ["--scenario", "n=3,goal_at=dining,tray_at=counter"];
+    let (code, value) = plan_json(&args);
+    assert_eq!(code, 0, "{value}");
+    let human = Sandbox::new("plan-json-human").run(&[&["plan"][..], &args[..]].concat());
+    let steps = value["effort"]["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), value["plan"].as_array().unwrap().len());
+    let mut total = 0.0;
+    for (index, step) in steps.iter().enumerate() {
+        assert_eq!(step["step"], index + 1);
+        let cost = step["cost"].as_f64().unwrap();
+        total += cost;
+        let column = format!("effort +{cost:.3}");
+        let line = human
+            .stdout
+            .lines()
+            .find(|l| l.contains(" effort +") && l.trim_start().starts_with(&format!("{}. ", index + 1)))
+            .unwrap();
+        assert!(line.ends_with(&column), "{line} vs {column}");
+    }
+    let reference = value["effort"]["reference"].as_f64().unwrap();
+    assert!((total - reference).abs() < 1e-9, "{total} vs {reference}");
+    assert_eq!(steps[0]["role"], "pick");
+    let others = value["decision"][0]["others"].as_array().unwrap();
+    assert_eq!(others.len(), 1, "{value}");
+    assert_eq!(others[0]["rule"], "far_goal");
+    assert_eq!(others[0]["use"], true);
+    assert!(human.stdout.contains("also matched: `far_goal` (use, confidence 0.5333)"), "{}", human.stdout);
+    assert!(value["diagnostics"].as_array().unwrap().is_empty(), "{value}");
+}
+
+/// A member whose effort cannot be computed (a scene without a robot) reports why as a
+/// diagnostic with its registered code in the JSON, as the human output's `not defined` line.
+#[test]
+fn plan_json_reports_an_undefined_effort_as_a_diagnostic() {
+    let sandbox = Sandbox::new("plan-effort-diag");
+    sandbox.write("rooms/domain.irsd", ROOMS.replace("type room\n", "type room\ntype thing\n"));
+    sandbox.write(
+        "rooms/p.irsp",
+        rooms_problem("init door(r1, r2)\ninit door(r2, r3)\n")
+            .replace("init at(r1)\n", "init at(r1)\nobject box: thing\nbody box: box(0.1, 0.1, 0.1) at (0, 0, 0)\n"),
+    );
+    let run = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp", "--format", "json"]);
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    let value = json_of(&run.stdout);
+    assert!(value["effort"]["reference"].is_null(), "{value}");
+    assert_eq!(value["diagnostics"][0]["name"], "effort-no-robot", "{value}");
+    Schema::load().check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
+    let human = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp"]);
+    assert!(human.stdout.contains("effort (reference): not defined"), "{}", human.stdout);
+}
+
+/// Counts agree with their nouns (`1 step`), a problem without parameters is named by its name
+/// (not an empty member), and a chained plan says how the effort of each step was attributed.
+#[test]
+fn plan_messages_use_singular_nouns_member_names_and_the_effort_note() {
+    let sandbox = Sandbox::new("plan-messages");
+    sandbox.write("rooms/domain.irsd", ROOMS);
+    sandbox.write("rooms/p.irsp", rooms_problem("init door(r1, r3)\n"));
+    let run = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp", "--plan-out", "p.plan"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.starts_with("member p of `p` (strategy irs)\n"), "{}", run.stdout);
+    assert!(run.stdout.contains("plan for p: 1 step, cost 1\n"), "{}", run.stdout);
+    assert!(!run.stdout.contains("note: "), "a one-phase plan has no note: {}", run.stdout);
+    let check = sandbox.run(&["validate", "rooms/domain.irsd", "rooms/p.irsp", "p.plan"]);
+    assert_eq!(check.stdout, "plan valid for `p`: 1 step, cost 1\n");
+    sandbox.write("empty.plan", "");
+    let empty = sandbox.run(&["validate", "rooms/domain.irsd", "rooms/p.irsp", "empty.plan"]);
+    assert_eq!(empty.code, 1);
+    assert!(empty.stdout.contains("goal not reached after 0 steps"), "{}", empty.stdout);
+    let chained = sandbox.run(&["plan", "--scenario", "n=3,goal_at=dining,tray_at=counter"]);
+    let lines: Vec<&str> = chained.stdout.lines().collect();
+    let at = lines.iter().position(|l| l.starts_with("effort (reference): ")).unwrap();
+    assert!(lines[at + 1].starts_with("  note: effort is charged from the last step back"), "{}", chained.stdout);
+    assert!(lines[at + 1].contains("the pick after it"), "{}", lines[at + 1]);
+}
+
+/// `irsc plan --help` ends with examples and the exit statuses, and the statuses are those of
+/// docs/reference/cli.md's `irsc plan` section.
+#[test]
+fn plan_help_has_examples_and_the_documented_exit_statuses() {
+    let sandbox = Sandbox::new("plan-help");
+    let help = sandbox.run(&["plan", "--help"]);
+    assert_eq!(help.code, 0, "{}", help.stderr);
+    assert!(
+        help.stdout.contains("Examples:\n  irsc plan --scenario n=3,goal_at=dining,tray_at=counter\n"),
+        "{}",
+        help.stdout
+    );
+    assert!(help.stdout.contains("--budget-memory <SIZE>"), "{}", help.stdout);
+    let docs = std::fs::read_to_string(root().join("docs/reference/cli.md")).unwrap();
+    let section = docs.split("## `irsc plan`").nth(1).unwrap().split("\n## ").next().unwrap();
+    let section = section.split_whitespace().collect::<Vec<_>>().join(" ");
+    let statuses = help.stdout.split("Exit status:\n").nth(1).unwrap();
+    for status in 0..=4 {
+        let line = statuses.lines().find(|l| l.trim_start().starts_with(&format!("{status} "))).unwrap();
+        let words: Vec<&str> = line.split_whitespace().take(4).collect();
+        assert_eq!(words.len(), 4, "{line}");
+        let said = words.join(" ");
+        assert!(section.contains(&said), "`{said}` is not in the docs' plan section");
+    }
+    assert!(section.contains("`--budget-memory SIZE`"), "the docs do not name --budget-memory");
 }
