@@ -29,7 +29,8 @@ use crate::source::{FileKind, SourceFile};
 
 pub use load::{load, parse, write_atomically, write_atomically_with, MAX_FILE_BYTES};
 
-/// A failure that stops the driver: the CLI reports it and exits with status 2.
+/// A failure that stops the driver: the CLI reports it with its code and help line and exits
+/// with status 2. The message is one line; [`Error::code`] and [`Error::help`] give the rest.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A path could not be read (missing file, permission denied, ...).
@@ -42,11 +43,49 @@ pub enum Error {
     #[error("`{path}` is not a domain, problem or rule file (expected `.irsd`, `.irsp`, `.irs` or `.pddl`)")]
     NotSource { path: String },
     /// A directory where a file is expected (a command's DOMAIN or PROBLEM, `--domain`).
-    #[error("{} `{path}` is a directory, not a file\nhelp: name the file itself, for example `{path}/domain.irsd`", codes::label(&codes::NOT_A_FILE))]
+    #[error("`{path}` is a directory, not a file")]
     NotAFile { path: String },
     /// The domain and problem arguments in the wrong order.
-    #[error("{} `{domain}` is a problem file and `{problem}` a domain file\nhelp: the domain comes first, then the problem: `{problem} {domain}`", codes::label(&codes::ARGUMENTS_SWAPPED))]
+    #[error("`{domain}` is a problem file and `{problem}` a domain file")]
     Swapped { domain: String, problem: String },
+    /// Arguments that are not a valid call (a problem without members, a second file that is
+    /// not a problem, ...).
+    #[error("{message}")]
+    Usage { message: String, help: Option<String> },
+}
+
+impl Error {
+    /// A usage error with an optional help line.
+    pub fn usage(message: impl Into<String>, help: Option<&str>) -> Error {
+        Error::Usage { message: message.into(), help: help.map(str::to_owned) }
+    }
+
+    /// The registered code of the failure.
+    pub fn code(&self) -> &'static crate::diag::Code {
+        match self {
+            Error::Read { .. } => &codes::CANNOT_READ,
+            Error::Write { .. } => &codes::CANNOT_WRITE,
+            Error::NotSource { .. } => &codes::NOT_A_SOURCE,
+            Error::NotAFile { .. } => &codes::NOT_A_FILE,
+            Error::Swapped { .. } => &codes::ARGUMENTS_SWAPPED,
+            Error::Usage { .. } => &codes::USAGE,
+        }
+    }
+
+    /// What to do about it, when there is something to say.
+    pub fn help(&self) -> Option<String> {
+        match self {
+            Error::Read { .. } | Error::Write { .. } => None,
+            Error::NotSource { .. } => {
+                Some("PDDL files are read by their `.pddl` extension; other files cannot be checked".into())
+            }
+            Error::NotAFile { path } => Some(format!("name the file itself, for example `{path}/domain.irsd`")),
+            Error::Swapped { domain, problem } => {
+                Some(format!("the domain comes first, then the problem: `{problem} {domain}`"))
+            }
+            Error::Usage { help, .. } => help.clone(),
+        }
+    }
 }
 
 /// One source file to work on.
@@ -66,6 +105,8 @@ pub struct Loaded {
     pub diags: Vec<Diag>,
     /// Display paths of every file read, including skipped ones, in load order.
     pub paths: Vec<String>,
+    /// Display paths of the folders given that hold no source file.
+    pub empty_dirs: Vec<String>,
 }
 
 /// How `check` finds domains.
@@ -164,7 +205,21 @@ pub fn check_embedded(options: &Options) -> Result<Report, Error> {
 
 /// Parses the loaded files, groups them by domain, lowers and checks every unit.
 pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
-    let Loaded { inputs, mut diags, mut paths } = loaded;
+    let Loaded { inputs, mut diags, mut paths, empty_dirs } = loaded;
+    // A folder with nothing to check would otherwise pass as checked.
+    for dir in empty_dirs {
+        let file = SourceFile::new(dir.clone(), "");
+        diags.push(
+            Diag::new(
+                &codes::NO_FILES,
+                &file,
+                crate::source::Span::new(0, 0),
+                format!("no files to check in `{dir}`"),
+                "this folder",
+            )
+            .with_help("a folder is searched for `.irsd`, `.irsp` and `.irs` files; name `.pddl` files one by one"),
+        );
+    }
     let grouped = resolve::group(inputs, options)?;
     let grouped_context = grouped.context;
     diags.extend(grouped.diags);

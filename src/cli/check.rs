@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use irs::driver::{self, Options};
 
-use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
+use crate::cli::{driver_error, err, finish, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -33,10 +33,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     } else {
         driver::check_paths(&args.paths, &options)
     };
-    let report = report.map_err(|failure| {
-        error(&failure.to_string());
-        ExitStatus::Error
-    })?;
+    let report = report.map_err(|failure| driver_error(&failure))?;
     let rendered = ctx.render_diags(&report.diags)?;
     match ctx.format {
         Format::Human => {

@@ -18,7 +18,9 @@ use irs::output::{self, OutputError};
 use irs::plan::member::PlanError;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{err, error, findings, finish, load_failure, out, output_failure, usage, Ctx, ExitStatus, Format};
+use crate::cli::{
+    err, error, fail, findings, finish, load_failure, out, output_failure, usage, Ctx, ExitStatus, Format,
+};
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -34,9 +36,15 @@ pub struct Args {
 pub enum Command {
     /// Convert a dataset file for a learner: CSV (pandas, scikit-learn), RRL's .data/.info, or
     /// knowledge-graph triples (CARL).
+    #[command(
+        after_help = "Example:\n  irsc cpg export pouring.jsonl --to rrl --out-dir rrl/\n\nExit status: 0 written, 1 a dataset line that is not a row, 2 usage or IO error."
+    )]
     Export(ExportArgs),
     /// Merge dataset files (the shards of one run, or the datasets of several tasks) into one,
     /// in the order of an unsharded run, task by task.
+    #[command(
+        after_help = "Example:\n  irsc cpg merge shard-1.jsonl shard-2.jsonl -o all.jsonl\n\nExit status: 0 written, 1 a dataset line that is not a row or rows in conflict, 2 usage or IO error."
+    )]
     Merge(MergeArgs),
 }
 
@@ -157,9 +165,11 @@ fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
             Format::Json => findings(ctx, &diags),
         },
         StoreError::Output(failure) => output_failure(&failure),
-        other @ StoreError::Io { .. } => {
-            error(&other.to_string());
-            ExitStatus::Error
+        StoreError::Io { path, error } => {
+            // Reading and appending both come here: the code of a file that cannot be used.
+            let path = path.display().to_string();
+            let message = format!("cannot access `{path}`: {}", irs::output::describe(&error));
+            fail(&irs::driver::codes::CANNOT_READ, Some(&path), &message, None)
         }
     }
 }

@@ -3,7 +3,7 @@
 use irs::diag::{did_you_mean, Code};
 use irs::registry::{self, severity_word};
 
-use crate::cli::{err, finish, out, Ctx, ExitStatus, Format};
+use crate::cli::{finish, internal, out, usage, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -31,16 +31,14 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         return Ok(ExitStatus::Clean);
     };
     let Some(code) = registry::lookup(&wanted) else {
-        let mut message = format!("error: unknown diagnostic code `{wanted}`\n");
         let candidates = codes.iter().flat_map(|code| [code.code, code.name]);
         let upper = wanted.to_ascii_uppercase();
         let suggestion = did_you_mean(&upper, candidates.clone()).or_else(|| did_you_mean(&wanted, candidates));
-        match suggestion {
-            Some(suggestion) => message.push_str(&format!("help: did you mean `{suggestion}`?\n")),
-            None => message.push_str("help: `irsc explain --all` lists every code\n"),
-        }
-        err(&message);
-        return Ok(ExitStatus::Error);
+        let help = match suggestion {
+            Some(suggestion) => format!("did you mean `{suggestion}`?"),
+            None => "`irsc explain --all` lists every code".to_owned(),
+        };
+        return Ok(usage(&format!("unknown diagnostic code `{wanted}`"), &help));
     };
     let text = match ctx.format {
         Format::Human => describe(code),
@@ -84,10 +82,9 @@ fn entry(code: &Code) -> serde_json::Value {
 }
 
 fn json(value: &serde_json::Value) -> Result<String, ExitStatus> {
-    serde_json::to_string_pretty(value).map(|text| text + "\n").map_err(|failure| {
-        err(&format!("internal error: cannot serialise the entry: {failure}\n"));
-        ExitStatus::Error
-    })
+    serde_json::to_string_pretty(value)
+        .map(|text| text + "\n")
+        .map_err(|failure| internal(&format!("cannot serialise the entry: {failure}")))
 }
 
 fn indent(text: &str) -> String {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use irs::driver;
 use irs::fmt::{format_source, FmtError};
 
-use crate::cli::{err, error, finish, out, Ctx, ExitStatus, Format};
+use crate::cli::{driver_error, err, finish, internal, json_document, out, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -39,10 +39,7 @@ impl Formatted {
 }
 
 fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
-    let loaded = driver::load(&args.paths).map_err(|failure| {
-        error(&failure.to_string());
-        ExitStatus::Error
-    })?;
+    let loaded = driver::load(&args.paths).map_err(|failure| driver_error(&failure))?;
     let mut diags = loaded.diags;
     let mut unsound = Vec::new();
     let mut formatted = Vec::new();
@@ -56,13 +53,17 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     // Nothing is written or printed unless every file formatted cleanly: a half-applied
     // `--write` over a tree is harder to reason about than none.
     if !unsound.is_empty() {
-        for (path, detail) in unsound {
-            err(&format!(
-                "internal error: formatting `{path}` would change its meaning ({detail}); this is a bug in irsc\n"
-            ));
+        let reasons: Vec<String> = unsound
+            .iter()
+            .map(|(path, detail)| {
+                format!("formatting `{path}` would change its meaning ({detail}); this is a bug in irsc")
+            })
+            .collect();
+        if ctx.format == Format::Human {
+            err(&format!("internal error: {}\nnothing was written\n", reasons.join("\ninternal error: ")));
+            return Ok(ExitStatus::Error);
         }
-        err("nothing was written\n");
-        return Ok(ExitStatus::Error);
+        return Ok(internal(&reasons.join("; ")));
     }
     if !diags.is_empty() {
         irs::diag::sort_and_dedup(&mut diags);
@@ -76,16 +77,38 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         }
         return Ok(ExitStatus::Findings);
     }
-    if args.check {
-        check(&formatted)
+    let status = if args.check {
+        check(ctx, &formatted)
     } else if args.write {
-        write(&formatted)
+        write(ctx, &formatted)
     } else {
-        print(&formatted)
+        print(ctx, &formatted)
+    }?;
+    if ctx.format == Format::Json {
+        let mode = if args.check {
+            "check"
+        } else if args.write {
+            "write"
+        } else {
+            "print"
+        };
+        let files: Vec<serde_json::Value> = formatted
+            .iter()
+            .map(|file| {
+                let (path, changed) = (&file.input.file.path, file.changed());
+                if mode == "print" {
+                    serde_json::json!({ "file": path, "changed": changed, "formatted": &*file.text })
+                } else {
+                    serde_json::json!({ "file": path, "changed": changed })
+                }
+            })
+            .collect();
+        json_document(&serde_json::json!({ "mode": mode, "files": files }))?;
     }
+    Ok(status)
 }
 
-fn print(formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
+fn print(ctx: &Ctx, formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
     let mut text = String::new();
     if let [only] = formatted {
         text.push_str(&only.text);
@@ -98,11 +121,19 @@ fn print(formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
             text.push_str(&file.text);
         }
     }
-    out(&text)?;
+    human(ctx, &text)?;
     Ok(ExitStatus::Clean)
 }
 
-fn check(formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
+/// The human summary on stdout; in json format the document replaces it.
+fn human(ctx: &Ctx, text: &str) -> Result<(), ExitStatus> {
+    match ctx.format {
+        Format::Human => out(text),
+        Format::Json => Ok(()),
+    }
+}
+
+fn check(ctx: &Ctx, formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
     let mut text = String::new();
     let mut changed = 0;
     for file in formatted.iter().filter(|file| file.changed()) {
@@ -112,7 +143,7 @@ fn check(formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
     }
     if changed == 0 {
         text.push_str(&format!("{} already formatted\n", driver::plural(formatted.len(), "file")));
-        out(&text)?;
+        human(ctx, &text)?;
         return Ok(ExitStatus::Clean);
     }
     text.push_str(&format!(
@@ -120,21 +151,18 @@ fn check(formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
         driver::plural(changed, "file"),
         formatted.len() - changed
     ));
-    out(&text)?;
+    human(ctx, &text)?;
     Ok(ExitStatus::Findings)
 }
 
-fn write(formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
+fn write(ctx: &Ctx, formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
     let mut text = String::new();
     let mut changed = 0;
     for file in formatted.iter().filter(|file| file.changed()) {
         let Some(disk) = &file.input.disk else {
             continue;
         };
-        driver::write_atomically(disk, file.text.as_bytes()).map_err(|failure| {
-            error(&failure.to_string());
-            ExitStatus::Error
-        })?;
+        driver::write_atomically(disk, file.text.as_bytes()).map_err(|failure| driver_error(&failure))?;
         changed += 1;
         text.push_str(&format!("reformatted {}\n", file.input.file.path));
     }
@@ -143,7 +171,7 @@ fn write(formatted: &[Formatted]) -> Result<ExitStatus, ExitStatus> {
         driver::plural(changed, "file"),
         formatted.len() - changed
     ));
-    out(&text)?;
+    human(ctx, &text)?;
     Ok(ExitStatus::Clean)
 }
 

@@ -9,7 +9,9 @@ use irs::driver::{self, task, Options, UnitReport};
 use irs::kg::{build, GraphJson, KnowledgeGraph};
 use irs::output::{self, Existing};
 
-use crate::cli::{err, error, finish, out, output_failure, usage, Ctx, ExitStatus, Format};
+use crate::cli::{
+    driver_error, err, error, findings, finish, internal, out, output_failure, usage, Ctx, ExitStatus, Format,
+};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -43,6 +45,8 @@ pub struct Args {
 #[derive(Serialize)]
 struct Document<'a> {
     units: Vec<UnitJson<'a>>,
+    /// The warnings of the check, in the shape `irsc check --format json` prints them.
+    diagnostics: Vec<serde_json::Value>,
 }
 
 /// One unit's graph in the JSON document.
@@ -81,17 +85,14 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         output::check_file(path, existing, false).map_err(|failure| output_failure(&failure))?;
     }
     let options = Options { domain: args.domain, cwd: std::env::current_dir().ok() };
-    let report = driver::check_paths(&args.paths, &options).map_err(|failure| {
-        error(&failure.to_string());
-        ExitStatus::Error
-    })?;
-    // The graph goes to stdout, so diagnostics go to stderr in every format.
-    if !report.diags.is_empty() {
-        err(&ctx.render_diags(&report.diags)?);
-    }
+    let report = driver::check_paths(&args.paths, &options).map_err(|failure| driver_error(&failure))?;
     if report.errors() > 0 {
-        err("the knowledge graph was not written because of the errors above\n");
-        return Ok(ExitStatus::Findings);
+        return Ok(not_written(ctx, &report.diags));
+    }
+    // In human format the graph goes to stdout and the warnings to stderr; the JSON document
+    // holds them under `diagnostics`.
+    if !report.diags.is_empty() && ctx.format == Format::Human {
+        err(&ctx.render_diags(&report.diags)?);
     }
     let shown = match &args.scenario {
         None => report
@@ -106,7 +107,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         Some(scenario) => vec![scenario_graph(ctx, &report.units, scenario)?],
     };
     let text = match ctx.format {
-        Format::Json => json(&shown)?,
+        Format::Json => json(&shown, &report.diags)?,
         Format::Human => text(&shown, args.triples),
     };
     match &args.output {
@@ -140,24 +141,14 @@ fn scenario_graph<'a>(ctx: &Ctx, units: &'a [UnitReport], scenario: &str) -> Res
         }
     };
     let instance = task::matching_members(problem, Some(scenario))
-        .map_err(|message| {
-            error(&message);
-            ExitStatus::Error
-        })?
+        .map_err(|message| error_status(&message))?
         .first()
         .and_then(|&index| problem.instance_or_build(index))
-        .ok_or_else(|| {
-            error(&format!("problem `{}` has no members", problem.name));
-            ExitStatus::Error
-        })?;
+        .ok_or_else(|| error_status(&format!("problem `{}` has no members", problem.name)))?;
     // The member is built here (unless the check built it), with its own errors.
     let instance = match instance {
         Ok(instance) => instance,
-        Err(diags) => {
-            err(&ctx.render_diags(&diags)?);
-            err("the knowledge graph was not written because of the errors above\n");
-            return Err(ExitStatus::Findings);
-        }
+        Err(diags) => return Err(not_written(ctx, &diags)),
     };
     Ok(Shown {
         unit,
@@ -188,7 +179,7 @@ fn text(shown: &[Shown<'_>], triples: bool) -> String {
 }
 
 /// `{"units": [{"domain", ["problem", "member",] "nodes", "edges"}, …]}` and a newline.
-fn json(shown: &[Shown<'_>]) -> Result<String, ExitStatus> {
+fn json(shown: &[Shown<'_>], diags: &[irs::diag::Diag]) -> Result<String, ExitStatus> {
     let units: Vec<UnitJson<'_>> = shown
         .iter()
         .map(|one| UnitJson {
@@ -198,10 +189,23 @@ fn json(shown: &[Shown<'_>]) -> Result<String, ExitStatus> {
             graph: one.graph.json(),
         })
         .collect();
-    let mut text = serde_json::to_string(&Document { units }).map_err(|failure| {
-        error(&format!("internal error: cannot write the graph as JSON: {failure}; please report this"));
-        ExitStatus::Error
-    })?;
+    let serialise = |failure: serde_json::Error| internal(&format!("cannot write the graph as JSON: {failure}"));
+    let diagnostics = irs::diag::render::json_values(diags).map_err(serialise)?;
+    let mut text = serde_json::to_string(&Document { units, diagnostics }).map_err(serialise)?;
     text.push('\n');
     Ok(text)
+}
+
+/// Reports the errors that keep the graph from being printed (status 1).
+fn not_written(ctx: &Ctx, diags: &[irs::diag::Diag]) -> ExitStatus {
+    let status = findings(ctx, diags);
+    if ctx.format == Format::Human {
+        err("the knowledge graph was not written because of the errors above\n");
+    }
+    status
+}
+
+fn error_status(message: &str) -> ExitStatus {
+    error(message);
+    ExitStatus::Error
 }

@@ -11,7 +11,7 @@ use irs::output::{self, OutputError};
 use irs::pddl::export::{self, member_stem};
 use irs::source::FileKind;
 
-use crate::cli::{err, error, finish, load_failure, out, output_failure, Ctx, ExitStatus, Format};
+use crate::cli::{driver_error, error, findings, finish, load_failure, out, output_failure, Ctx, ExitStatus, Format};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -22,6 +22,9 @@ pub struct Args {
 #[derive(Debug, clap::Subcommand)]
 pub enum Command {
     /// Write DIR/domain.pddl and one DIR/PROBLEM[-MEMBER].pddl per exported member.
+    #[command(
+        after_help = "Example:\n  irsc pddl export domains/serving/domain.irsd domains/serving/serving.irsp --all-members --out-dir out/\n\nExit status: 0 written, 1 errors in the input or a construct PDDL cannot express, 2 usage or IO error."
+    )]
     Export(ExportArgs),
 }
 
@@ -61,10 +64,7 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
 }
 
 fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
-    let io_error = |failure: driver::Error| {
-        error(&failure.to_string());
-        ExitStatus::Error
-    };
+    let io_error = |failure: driver::Error| driver_error(&failure);
     let dir = match (&args.out_dir, &args.output) {
         (Some(dir), _) => dir.clone(),
         (None, file) => {
@@ -93,8 +93,7 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
     let exported = match export::export_domain(domain_file, domain_ast, &lowered.domain) {
         Ok(exported) => exported,
         Err(export_diags) => {
-            err(&ctx.render_diags(&export_diags)?);
-            return Ok(ExitStatus::Findings);
+            return Ok(findings(ctx, &export_diags));
         }
     };
 
@@ -159,8 +158,7 @@ fn select<'l>(
         match problem.instance_or_build(*index) {
             Some(Ok(instance)) => chosen.push(instance),
             Some(Err(diags)) => {
-                err(&ctx.render_diags(&diags)?);
-                return Err(ExitStatus::Findings);
+                return Err(findings(ctx, &diags));
             }
             None => {}
         }

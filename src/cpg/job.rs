@@ -100,7 +100,8 @@ impl fmt::Display for JobError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             JobError::Load(Failure::Findings(diags)) => write!(f, "{} errors in the input files", diags.len()),
-            JobError::Load(Failure::Usage(message)) | JobError::Input(message) => f.write_str(message),
+            JobError::Load(Failure::Usage(error)) => write!(f, "{error}"),
+            JobError::Input(message) => f.write_str(message),
             JobError::Usage { message, .. } => f.write_str(message),
             JobError::Store(failure) => failure.fmt(f),
             JobError::Pool(message) => write!(f, "cannot start the worker threads: {message}"),

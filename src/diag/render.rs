@@ -333,17 +333,19 @@ pub fn human(diags: &[Diag], style: HumanStyle) -> String {
     plain(diags)
 }
 
-/// One diagnostic in `--format json` output.
+/// One diagnostic in `--format json` output. A diagnostic with no place in a source file (a
+/// usage or IO error) has the same keys, with `null` positions and no labels, so that every
+/// command's JSON has one shape of diagnostic.
 #[derive(serde::Serialize)]
 struct JsonDiag<'a> {
     code: &'static str,
     name: &'static str,
     severity: Severity,
-    file: &'a str,
-    line: usize,
-    column: usize,
-    end_line: usize,
-    end_column: usize,
+    file: Option<&'a str>,
+    line: Option<usize>,
+    column: Option<usize>,
+    end_line: Option<usize>,
+    end_column: Option<usize>,
     message: &'a str,
     help: Option<&'a str>,
     labels: Vec<JsonLabel<'a>>,
@@ -363,8 +365,13 @@ struct JsonLabel<'a> {
 /// The `--format json` output: one JSON array with an object per diagnostic. Lines and columns
 /// are 1-based, columns count characters, and the end position is exclusive.
 pub fn json(diags: &[Diag]) -> Result<String, serde_json::Error> {
+    serde_json::to_string_pretty(&json_values(diags)?)
+}
+
+/// The diagnostics of [`json`] as JSON values, for a document that holds them under a key.
+pub fn json_values(diags: &[Diag]) -> Result<Vec<serde_json::Value>, serde_json::Error> {
     let diags = crate::diag::cap(diags);
-    let entries: Vec<JsonDiag<'_>> = diags
+    diags
         .iter()
         .map(|diag| {
             let primary = json_label(diag, &diag.primary, true);
@@ -373,22 +380,44 @@ pub fn json(diags: &[Diag]) -> Result<String, serde_json::Error> {
             let labels = std::iter::once(primary)
                 .chain(diag.secondary.iter().map(|label| json_label(diag, label, false)))
                 .collect();
-            JsonDiag {
+            serde_json::to_value(JsonDiag {
                 code: diag.code.code,
                 name: diag.code.name,
                 severity: diag.severity(),
-                file: &diag.file.path,
-                line,
-                column,
-                end_line,
-                end_column,
+                file: Some(&diag.file.path),
+                line: Some(line),
+                column: Some(column),
+                end_line: Some(end_line),
+                end_column: Some(end_column),
                 message: &diag.message,
                 help: diag.help.as_deref(),
                 labels,
-            }
+            })
         })
-        .collect();
-    serde_json::to_string_pretty(&entries)
+        .collect()
+}
+
+/// A diagnostic without a place in a source file (a usage, IO or internal error) in the shape
+/// of [`json`]'s objects: positions `null`, no labels; `file` names the path it is about, if any.
+pub fn json_unplaced(
+    code: &'static crate::diag::Code,
+    file: Option<&str>,
+    message: &str,
+    help: Option<&str>,
+) -> Result<serde_json::Value, serde_json::Error> {
+    serde_json::to_value(JsonDiag {
+        code: code.code,
+        name: code.name,
+        severity: code.severity,
+        file,
+        line: None,
+        column: None,
+        end_line: None,
+        end_column: None,
+        message,
+        help,
+        labels: Vec::new(),
+    })
 }
 
 fn json_label<'a>(diag: &Diag, label: &'a Label, primary: bool) -> JsonLabel<'a> {

@@ -96,6 +96,89 @@ pub static ARGUMENTS_SWAPPED: Code = Code {
     fix: "irsc plan domains/serving/domain.irsd domains/serving/serving.irsp",
 };
 
+/// A file or folder could not be read.
+pub static CANNOT_READ: Code = Code {
+    code: "E0410",
+    name: "cannot-read",
+    severity: Severity::Error,
+    summary: "a file or folder could not be read",
+    why: "A missing path, a file without read permission or a device that fails cannot be \
+          checked; the command stops with an IO error (exit status 2) and names the path and \
+          the operating system's reason, rather than checking the other files as if the path \
+          had not been given.",
+    example: "irsc check domains/servng/domain.irsd",
+    fix: "irsc check domains/serving/domain.irsd",
+};
+
+/// A file could not be written.
+pub static CANNOT_WRITE: Code = Code {
+    code: "E0411",
+    name: "cannot-write",
+    severity: Severity::Error,
+    summary: "a file could not be written",
+    why: "Outputs are written atomically (a temporary file renamed over the target), so a \
+          failed write leaves the old file as it was; the command stops with an IO error (exit \
+          status 2) naming the path and the operating system's reason (a full disk, a folder \
+          without write permission).",
+    example: "irsc fmt --write /read-only/rules.irs",
+    fix: "# make the folder writable, or free space on the disk",
+};
+
+/// A command line that is not a valid call.
+pub static USAGE: Code = Code {
+    code: "E0412",
+    name: "usage-error",
+    severity: Severity::Error,
+    summary: "the command line is not a valid call of `irsc`",
+    why: "An unknown flag or subcommand, a missing argument, a value of the wrong form or a \
+          combination of options that contradict each other cannot be run as asked; the \
+          command stops before any work with exit status 2, and the help line or `irsc \
+          COMMAND --help` shows the accepted forms.",
+    example: "irsc check --frobnicate rules/serving.irs",
+    fix: "irsc check rules/serving.irs",
+};
+
+/// A file given by name whose extension irsc does not read.
+pub static NOT_A_SOURCE: Code = Code {
+    code: "E0413",
+    name: "not-a-source-file",
+    severity: Severity::Error,
+    summary: "a file given by name is not a domain, problem or rule file",
+    why: "irsc reads files by their extension: `.irsd` domains, `.irsp` problems, `.irs` rule \
+          files and `.pddl` PDDL domains and problems. Another file named explicitly is more \
+          likely a mistake than something to skip, so it is a usage error (exit status 2); in \
+          a folder such files are skipped.",
+    example: "irsc check notes.txt",
+    fix: "irsc check rules/serving.irs",
+};
+
+/// A folder with nothing in it to check.
+pub static NO_FILES: Code = Code {
+    code: "W0414",
+    name: "no-files-to-check",
+    severity: Severity::Warning,
+    summary: "a folder holds no domain, problem or rule file",
+    why: "`irsc check DIR` walks the folder for `.irsd`, `.irsp` and `.irs` files; a folder \
+          without any (a typo in the path, files not yet written, only `.pddl` files, which \
+          folders are not searched for) would otherwise pass with `checked 0 files` as if it \
+          had been checked.",
+    example: "irsc check empty/",
+    fix: "irsc check domains/serving/",
+};
+
+/// An internal error: a bug in irsc.
+pub static INTERNAL: Code = Code {
+    code: "E0415",
+    name: "internal-error",
+    severity: Severity::Error,
+    summary: "irsc failed in a way that is a bug in irsc",
+    why: "An invariant of irsc did not hold (a formatter that would change a file's meaning, a \
+          found plan the validator rejects, output that cannot be serialised). The command stops \
+          with exit status 2 and writes nothing; please report the command line and its inputs.",
+    example: "# internal error: formatting `rules.irs` would change its meaning",
+    fix: "# report the command line and the input files",
+};
+
 /// Every code this stage can report.
 pub static ALL: &[&Code] = &[
     &UNKNOWN_DOMAIN,
@@ -105,6 +188,12 @@ pub static ALL: &[&Code] = &[
     &FILE_TOO_LARGE,
     &NOT_A_FILE,
     &ARGUMENTS_SWAPPED,
+    &CANNOT_READ,
+    &CANNOT_WRITE,
+    &USAGE,
+    &NOT_A_SOURCE,
+    &NO_FILES,
+    &INTERNAL,
 ];
 
 /// `E0406 not-a-file:`, the start of a usage error's message.

@@ -38,5 +38,5 @@ pub fn inputs() -> Vec<Input> {
 pub fn loaded() -> Loaded {
     let inputs = inputs();
     let paths = inputs.iter().map(|input| input.file.path.clone()).collect();
-    Loaded { inputs, diags: Vec::new(), paths }
+    Loaded { inputs, diags: Vec::new(), paths, empty_dirs: Vec::new() }
 }

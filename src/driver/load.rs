@@ -19,11 +19,15 @@ use crate::syntax::{self, ast, Parsed};
 pub fn load(paths: &[PathBuf]) -> Result<Loaded, Error> {
     // `None`: a PDDL file, whose kind is known once it is read.
     let mut found: Vec<(PathBuf, Option<FileKind>)> = Vec::new();
+    let mut empty_dirs = Vec::new();
     for path in paths {
         let meta = fs::metadata(path).map_err(|err| read_error(path, &err))?;
         if meta.is_dir() {
             let mut in_dir = Vec::new();
             walk(path, &mut in_dir)?;
+            if in_dir.is_empty() {
+                empty_dirs.push(display(path));
+            }
             // Paths compare component by component, so this is the order of a sorted tree listing.
             in_dir.sort();
             found.extend(in_dir.into_iter().map(|(path, kind)| (path, Some(kind))));
@@ -35,7 +39,7 @@ pub fn load(paths: &[PathBuf]) -> Result<Loaded, Error> {
         }
     }
     let mut seen = BTreeSet::new();
-    let mut loaded = Loaded::default();
+    let mut loaded = Loaded { empty_dirs, ..Loaded::default() };
     for (path, kind) in found {
         if !seen.insert(canonical(&path)) {
             continue;

@@ -97,13 +97,13 @@ impl Task {
 pub enum Failure {
     /// The files have errors: report them as `irsc check` does (exit 1).
     Findings(Vec<Diag>),
-    /// A usage or IO problem (exit 2), as a message in the style of diagnostics.
-    Usage(String),
+    /// A usage or IO problem (exit 2), with its code and help line.
+    Usage(Error),
 }
 
 impl From<Error> for Failure {
     fn from(error: Error) -> Failure {
-        Failure::Usage(error.to_string())
+        Failure::Usage(error)
     }
 }
 
@@ -136,7 +136,10 @@ pub fn load_task(request: &Request) -> Result<Task, Failure> {
     };
     let inputs = lower_inputs(loaded, near)?;
     let Some(problem_path) = inputs.problem_path else {
-        return Err(Failure::Usage("the second file is not a problem file".into()));
+        return Err(Failure::Usage(Error::usage(
+            "the second file is not a problem file",
+            Some("the arguments are DOMAIN PROBLEM: a `.irsp` or PDDL problem file second"),
+        )));
     };
     let mut lowered = inputs.lowered;
     let member = pick_member(&mut lowered, request.scenario.as_deref())?;
@@ -218,7 +221,10 @@ pub fn lower_inputs(loaded: Loaded, find_rules_near: Option<&Path>) -> Result<In
         }
     }
     if unit.domain.is_none() && !diags.iter().any(Diag::is_error) {
-        return Err(Failure::Usage("the first file is not a domain file".into()));
+        return Err(Failure::Usage(Error::usage(
+            "the first file is not a domain file",
+            Some("the arguments are DOMAIN PROBLEM: a `.irsd` or PDDL domain file first"),
+        )));
     }
     let lowered = lower::lower_unit(&unit);
     diags.extend(lowered.diags.iter().filter(|diag| diag.is_error()).cloned());
@@ -249,12 +255,15 @@ fn bundled_rules(domain: &Path, name: &str) -> Option<PathBuf> {
 /// its errors, if it has any, are the task's findings.
 fn pick_member(lowered: &mut Lowered, scenario: Option<&str>) -> Result<usize, Failure> {
     let Some(problem) = lowered.problems.first_mut() else {
-        return Err(Failure::Usage("no problem to plan".into()));
+        return Err(Failure::Usage(Error::usage("no problem to plan", None)));
     };
-    let index = first_matching(problem, scenario).map_err(Failure::Usage)?;
+    let index = first_matching(problem, scenario).map_err(|message| Failure::Usage(Error::usage(message, None)))?;
     match problem.materialize(index) {
         Ok(true) => Ok(index),
-        Ok(false) => Err(Failure::Usage(format!("problem `{}` has no members", problem.name))),
+        Ok(false) => Err(Failure::Usage(Error::usage(
+            format!("problem `{}` has no members", problem.name),
+            Some("a parameter range with no value leaves the family empty (warning W0301)"),
+        ))),
         Err(diags) => Err(Failure::Findings(diags)),
     }
 }

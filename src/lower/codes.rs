@@ -410,7 +410,21 @@ pub static EMPTY_PARAMETER_RANGE: Code = Code {
     fix: "problem serving for serving\n\nparam n in 1..5\nobject tray: tray",
 };
 
+/// A rule file that declares no rule.
+pub static EMPTY_RULE_FILE: Code = Code {
+    code: "W0206",
+    name: "empty-rule-file",
+    severity: Severity::Warning,
+    summary: "a rule file declares no rule",
+    why: "A rule file's rules decide which auxiliary objects a plan uses. A file with only its \
+          header decides nothing: `irsc plan --rules FILE` then behaves as without rules, which \
+          is rarely what naming the file meant (rules commented out, or written into another file).",
+    example: "rules starter for serving",
+    fix: "rules starter for serving\n\nrule tray_for_many: use tray\n  when count(item) >= 3\n  confidence 0.9",
+};
+
 pub static ALL: &[&Code] = &[
+    &EMPTY_RULE_FILE,
     &EMPTY_PARAMETER_RANGE,
     &UNKNOWN_TYPE,
     &UNKNOWN_PREDICATE,

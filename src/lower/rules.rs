@@ -23,6 +23,18 @@ pub fn lower_rules<'a>(
     seen: &mut SeenRules<'a>,
     diags: &mut Vec<Diag>,
 ) {
+    if ast.rules.is_empty() {
+        diags.push(
+            Diag::new(
+                &codes::EMPTY_RULE_FILE,
+                file,
+                ast.name.span,
+                format!("rule file `{}` declares no rule", ast.name.name),
+                "no rule follows this header",
+            )
+            .with_help("add a `rule NAME: use|avoid OBJECT when ...`, or do not pass the file"),
+        );
+    }
     for rule in &ast.rules {
         let in_rule = || format!("in rule `{}`", rule.name.name);
         let lazy_context = (rule.name.span, "rule", rule.name.name.as_str());

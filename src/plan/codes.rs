@@ -177,6 +177,20 @@ pub static PLAN_NAME_AMBIGUOUS: Code = Code {
     fix: "(pick Box)",
 };
 
+/// A plan file line that is not a step.
+pub static PLAN_LINE_MALFORMED: Code = Code {
+    code: "E0732",
+    name: "plan-line-malformed",
+    severity: Severity::Error,
+    summary: "a line of a plan file is not a step `(action arg ...)`",
+    why: "`irsc validate` reads plans in the IPC format VAL reads: one `(action arg ...)` a line, \
+          `;` comments, an optional `N:` index and `[D]` duration. A line that is none of these \
+          cannot be replayed, so the plan is rejected at that line (exit status 1) rather than \
+          validated without it.",
+    example: "(pick pr2R obj0)\npick pr2R obj1",
+    fix: "(pick pr2R obj0)\n(pick pr2R obj1)",
+};
+
 pub static ALL: &[&Code] = &[
     &PLAN_DOES_NOT_REPLAY,
     &PLAN_DOES_NOT_VALIDATE,
@@ -192,4 +206,5 @@ pub static ALL: &[&Code] = &[
     &GROUND_TOO_MANY_PARAMETERS,
     &GROUND_TOO_LARGE,
     &PLAN_NAME_AMBIGUOUS,
+    &PLAN_LINE_MALFORMED,
 ];

@@ -112,7 +112,7 @@ pub(crate) fn run_in(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
 }
 
 /// The keys every object of `--format json` output has.
-const JSON_KEYS: &[&str] =
+pub(crate) const JSON_KEYS: &[&str] =
     &["code", "name", "severity", "file", "line", "column", "end_line", "end_column", "message", "help", "labels"];
 
 fn assert_json_diag_shape(entry: &serde_json::Value) {
@@ -184,7 +184,8 @@ fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
     // Same folder: the domain file is read although only the rule file was named.
     let run = sandbox.run(&["check", "tasks/starter.irs"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
-    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    // The one warning is the rule file's: it declares no rule (W0206).
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 1 warning\n"), "{}", run.snapshot());
     // `domains/*/*.irsd` below an ancestor of the file's folder.
     let run = sandbox.run(&["check", "rules/other.irs"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
@@ -194,7 +195,7 @@ fn check_finds_the_domain_in_the_same_folder_and_in_domains() {
     sandbox.write("elsewhere/small.irs", "rules small for small\n");
     let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "elsewhere/small.irs"]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
-    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 0 warnings\n"), "{}", run.snapshot());
+    assert!(run.stdout.ends_with("checked 2 files: 0 errors, 1 warning\n"), "{}", run.snapshot());
     let run = sandbox.run(&["check", "--domain", "elsewhere/d.irsd", "rules/other.irs"]);
     assert_eq!(run.code, 1, "{}", run.snapshot());
     assert!(run.stderr.contains("E0403 domain-mismatch"), "{}", run.snapshot());
@@ -248,7 +249,8 @@ fn check_reports_syntax_errors_of_a_domain_found_by_lookup() {
     let run = sandbox.run(&["check", "rules/r.irs"]);
     assert_eq!(run.code, 1, "{}", run.snapshot());
     assert!(run.stderr.contains("[domains/tiny/domain.irsd:"), "{}", run.snapshot());
-    assert!(run.stdout.ends_with("checked 2 files: 1 error, 0 warnings\n"), "{}", run.snapshot());
+    // The warning is the rule file's: it declares no rule (W0206).
+    assert!(run.stdout.ends_with("checked 2 files: 1 error, 1 warning\n"), "{}", run.snapshot());
 }
 
 #[test]
@@ -934,7 +936,7 @@ fn pddl_export_exit_codes() {
     sandbox.write("tiny.irsd", TINY_DOMAIN).write("file", "");
     let run = sandbox.run(&["pddl", "export", "tiny.irsd", "--out-dir", "file/sub"]);
     assert_eq!(run.code, 2, "{}", run.snapshot());
-    assert!(run.stderr.starts_with("error: cannot create `file/sub`"), "{}", run.snapshot());
+    assert!(run.stderr.starts_with("error[E0411 cannot-write]: cannot create `file/sub`"), "{}", run.snapshot());
     // `-o` names one file, and an export writes several; `--out-dir` names no file.
     let run = sandbox.run(&["pddl", "export", "tiny.irsd", "-o", "out.pddl"]);
     assert_eq!(run.code, 2, "{}", run.snapshot());

@@ -578,12 +578,14 @@ fn readers_refuse_duplicated_rows_identical_or_not() {
             assert!(out.stderr.contains("d.jsonl:1 and d.jsonl:4") && out.stderr.contains(how), "{}", out.stderr);
             assert!(out.stderr.contains("help: a dataset file has one row per scenario"), "{}", out.stderr);
             let json = sandbox.run(&[&["--format", "json"][..], &args].concat());
-            let diags: serde_json::Value = serde_json::from_str(&json.stderr).unwrap();
+            // The failure document on stdout: `{"exit": 1, "diagnostics": [...]}`.
+            let document: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
+            let diags = &document["diagnostics"];
             assert_eq!(
                 (diags[0]["code"].as_str(), diags[0]["line"].as_u64()),
                 (Some("E0605"), Some(4)),
                 "{}",
-                json.stderr
+                json.stdout
             );
             assert_eq!(diags[0]["labels"][1]["line"], 1);
         }

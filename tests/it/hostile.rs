@@ -171,7 +171,7 @@ fn plan_scenario_selects_a_member_of_a_huge_family_directly() {
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(run.stdout.contains("member n=2,a=1000,b=1000,c=9,goal_at=dining,tray_at=dining"), "{}", run.stdout);
     // Enumerating it is an error that says how many members match, not a truncated list.
-    let run = sandbox.run(&["pddl", "export", SERVING_DOMAIN, SERVING_PROBLEM, "--all-members", "-o", "out"]);
+    let run = sandbox.run(&["pddl", "export", SERVING_DOMAIN, SERVING_PROBLEM, "--all-members", "--out-dir", "out"]);
     assert_eq!(run.code, 2, "{}", run.stdout);
     assert!(run.stderr.contains("405000000 members of problem `serving` match"), "{}", run.stderr);
     let run = sandbox.run(&["cpg", SERVING_DOMAIN, SERVING_PROBLEM, "-o", "x.jsonl"]);

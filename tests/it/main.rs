@@ -10,6 +10,7 @@
 
 mod check;
 mod cli;
+mod cli_contract;
 mod common;
 mod cpg;
 mod cpg_export;
