@@ -14,6 +14,7 @@ use irs::cpg::export::{self, Format as ExportFormat};
 use irs::cpg::job::{self, Event, Job, JobError, Shard, Summary};
 use irs::cpg::run::{RowError, Settings};
 use irs::cpg::store::{self, Existing, StoreError};
+use irs::driver::plural;
 use irs::output::{self, OutputError};
 use irs::plan::member::PlanError;
 
@@ -287,21 +288,29 @@ fn print_summary(ctx: &Ctx, summary: &Summary) -> Result<(), ExitStatus> {
             out(&format!("{json}\n"))
         }
         Format::Human => {
-            let mut text = format!("wrote {} rows to `{}` in {:.2} s", summary.rows, summary.output, summary.seconds);
+            let mut text =
+                format!("wrote {} to `{}` in {:.2} s", plural(summary.rows, "row"), summary.output, summary.seconds);
             if summary.skipped > 0 {
                 text.push_str(&format!(" ({} already there)", summary.skipped));
             }
             text.push('\n');
             for (task, count) in &summary.tasks {
                 text.push_str(&format!(
-                    "  {task}: {} rows, {} use the auxiliary objects (label 1)\n",
-                    count.rows, count.positives
+                    "  {task}: {}, {} use the auxiliary objects (label 1)\n",
+                    plural(count.rows, "row"),
+                    count.positives
                 ));
             }
             if summary.unlabelled > 0 {
                 text.push_str(&format!(
-                    "  {} rows have no label: a plan was not found ({} out of budget, {} unsolvable)\n",
-                    summary.unlabelled, summary.budget, summary.unsolvable
+                    "  {} no label: a plan was not found ({} out of budget, {} unsolvable)\n",
+                    if summary.unlabelled == 1 {
+                        "1 row has".to_owned()
+                    } else {
+                        format!("{} rows have", summary.unlabelled)
+                    },
+                    summary.budget,
+                    summary.unsolvable
                 ));
             }
             out(&text)
@@ -356,7 +365,7 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
             json!({"files": names, "rows": exported.rows, "skipped": exported.skipped, "left_out": exported.left_out})
         ))?,
         Format::Human => {
-            let mut text = format!("exported {} rows", exported.rows);
+            let mut text = format!("exported {}", plural(exported.rows, "row"));
             if exported.skipped > 0 {
                 text.push_str(&format!(" ({} without a label left out)", exported.skipped));
             }
@@ -394,7 +403,7 @@ fn merge_inner(ctx: &Ctx, args: MergeArgs) -> Result<ExitStatus, ExitStatus> {
         Format::Json => {
             out(&format!("{}\n", json!({"output": args.output.display().to_string(), "rows": rows.len()})))?
         }
-        Format::Human => out(&format!("merged {} rows into `{}`\n", rows.len(), args.output.display()))?,
+        Format::Human => out(&format!("merged {} into `{}`\n", plural(rows.len(), "row"), args.output.display()))?,
     }
     Ok(ExitStatus::Clean)
 }

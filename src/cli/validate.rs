@@ -62,9 +62,11 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
     }
     match ctx.format {
         Format::Human => match &result {
-            Ok(valid) => {
-                out(&format!("plan valid for `{member}`: {} steps, cost {}\n", valid.steps, cost_text(valid.cost)))?
-            }
+            Ok(valid) => out(&format!(
+                "plan valid for `{member}`: {}, cost {}\n",
+                irs::driver::plural(valid.steps, "step"),
+                cost_text(valid.cost)
+            ))?,
             Err(failure) => out(&format!("plan invalid for `{member}`: {failure}\n"))?,
         },
         Format::Json => {

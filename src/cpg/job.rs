@@ -99,7 +99,9 @@ pub enum JobError {
 impl fmt::Display for JobError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            JobError::Load(Failure::Findings(diags)) => write!(f, "{} errors in the input files", diags.len()),
+            JobError::Load(Failure::Findings(diags)) => {
+                write!(f, "{} in the input files", crate::driver::plural(diags.len(), "error"))
+            }
             JobError::Load(Failure::Usage(error)) => write!(f, "{error}"),
             JobError::Input(message) => f.write_str(message),
             JobError::Usage { message, .. } => f.write_str(message),

@@ -201,7 +201,13 @@ pub fn validate(domain: &ir::Domain, instance: &Instance, plan: &[Step]) -> Resu
         return Err(Failure {
             step: None,
             action: String::new(),
-            detail: format!("goal not reached after {} steps: goal {noun} {listed} {verb} false", plan.len()),
+            detail: format!(
+                "goal not reached after {}: goal {noun} {listed} {verb} false",
+                match plan.len() {
+                    1 => "1 step".to_owned(),
+                    steps => format!("{steps} steps"),
+                }
+            ),
             kind: FailureKind::GoalNotReached { unmet },
         });
     }

@@ -723,7 +723,7 @@ fn unsolvable_scenarios_exit_3_and_sceneless_ones_exit_1() {
     sandbox.write("stuck.irsp", problem("attic"));
     let out = sandbox.run(&["cpg", "rooms.irsd", "stuck.irsp", "-o", "stuck.jsonl"]);
     assert_eq!(out.code, 3, "{}{}", out.stdout, out.stderr);
-    assert!(out.stdout.contains("1 rows have no label") && out.stdout.contains("1 unsolvable"), "{}", out.stdout);
+    assert!(out.stdout.contains("1 row has no label") && out.stdout.contains("1 unsolvable"), "{}", out.stdout);
     let row = Row::from_line(sandbox.read("stuck.jsonl").trim_end()).unwrap();
     assert_eq!((row.id.as_str(), row.outcome_without.as_str(), row.label), ("walk", "unsolvable", None));
 

@@ -543,7 +543,7 @@ fn validate_accepts_plans_own_plan_when_names_differ_only_in_case() {
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(sandbox.read("cased.plan").starts_with("(finish A)\n"), "{}", sandbox.read("cased.plan"));
     let run = sandbox.run(&["validate", &domain, &problem, "cased.plan"]);
-    assert_eq!((run.code, run.stdout.as_str()), (0, "plan valid for `cased`: 1 steps, cost 1\n"), "{}", run.stderr);
+    assert_eq!((run.code, run.stdout.as_str()), (0, "plan valid for `cased`: 1 step, cost 1\n"), "{}", run.stderr);
     sandbox.write("ambiguous.plan", "(finish bb)\n");
     let run = sandbox.run(&["validate", &domain, &problem, "ambiguous.plan"]);
     assert_eq!(run.code, 1, "{}", run.stderr);
