@@ -243,10 +243,21 @@ pub fn err(text: &str) {
 /// `error[CODE NAME]: MESSAGE` and a `help:` line on stderr; in json format the failure document
 /// (see [`json_failure`]) on stdout.
 pub fn fail(code: &'static Code, file: Option<&str>, message: &str, help: Option<&str>) -> ExitStatus {
+    fail_with(code, file, message, help, ExitStatus::Error)
+}
+
+/// [`fail`] with another exit status (a failure at run time that is the input's fault: 1).
+pub fn fail_with(
+    code: &'static Code,
+    file: Option<&str>,
+    message: &str,
+    help: Option<&str>,
+    status: ExitStatus,
+) -> ExitStatus {
     if json_output() {
         let entry = render::json_unplaced(code, file, message, help);
         return match entry {
-            Ok(entry) => json_failure(vec![entry], ExitStatus::Error),
+            Ok(entry) => json_failure(vec![entry], status),
             Err(failure) => internal(&format!("cannot serialise a diagnostic: {failure}")),
         };
     }
@@ -255,7 +266,7 @@ pub fn fail(code: &'static Code, file: Option<&str>, message: &str, help: Option
         text.push_str(&format!("help: {help}\n"));
     }
     err(&text);
-    ExitStatus::Error
+    status
 }
 
 /// Prints the failure document of `--format json` on stdout and returns `status`:

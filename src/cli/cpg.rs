@@ -20,7 +20,7 @@ use irs::plan::member::PlanError;
 
 use crate::cli::search::SearchArgs;
 use crate::cli::{
-    err, error, fail, findings, finish, load_failure, out, output_failure, usage, Ctx, ExitStatus, Format,
+    err, error, fail, fail_with, findings, finish, load_failure, out, output_failure, usage, Ctx, ExitStatus, Format,
 };
 
 #[derive(Debug, clap::Args)]
@@ -248,24 +248,7 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
         Err(JobError::Usage { message, help }) => return Err(usage(&message, &help)),
         Err(failure @ (JobError::Input(_) | JobError::Pool(_))) => return Err(plain(&failure.to_string())),
         Err(JobError::Store(failure)) => return Err(store_failure(ctx, failure)),
-        Err(JobError::Row { error: failure, before }) => {
-            error(&failure.to_string());
-            if let RowError::NotFinite { .. } = *failure {
-                err("help: a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies\n");
-            }
-            if before == 0 {
-                err(&format!("note: no row was written; `{}` is as it was before the run\n", job.output.display()));
-            } else {
-                err(&format!(
-                    "note: the {before} rows before it are in `{}`; `--resume` continues from there\n",
-                    job.output.display()
-                ));
-            }
-            return Err(match *failure {
-                RowError::Plan { error: PlanError::Internal(_), .. } => ExitStatus::Error,
-                RowError::Plan { .. } | RowError::Effort { .. } | RowError::NotFinite { .. } => ExitStatus::Findings,
-            });
-        }
+        Err(JobError::Row { error: failure, before }) => return Err(row_failure(&failure, before, &job.output)),
     };
     print_summary(ctx, &summary)?;
     Ok(if summary.budget > 0 {
@@ -406,4 +389,32 @@ fn merge_inner(ctx: &Ctx, args: MergeArgs) -> Result<ExitStatus, ExitStatus> {
         Format::Human => out(&format!("merged {} into `{}`\n", plural(rows.len(), "row"), args.output.display()))?,
     }
     Ok(ExitStatus::Clean)
+}
+
+/// Reports a scenario whose row cannot be computed, with the failure's code: status 1 for the
+/// input's fault, 2 for a bug in irsc (a plan the validator rejects).
+fn row_failure(failure: &RowError, before: usize, output: &std::path::Path) -> ExitStatus {
+    let (code, status) = match failure {
+        RowError::Plan { error: PlanError::Internal(internal), .. } => (internal.code(), ExitStatus::Error),
+        RowError::Plan { error: PlanError::Ground(ground), .. } => (ground.code(), ExitStatus::Findings),
+        RowError::Effort { error, .. } => (error.code(), ExitStatus::Findings),
+        RowError::NotFinite { .. } => (&irs::cpg::codes::NOT_FINITE, ExitStatus::Findings),
+    };
+    let mut help = match failure {
+        RowError::NotFinite { .. } => {
+            "a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies; "
+                .to_owned()
+        }
+        _ => String::new(),
+    };
+    if before == 0 {
+        help.push_str(&format!("no row was written; `{}` is as it was before the run", output.display()));
+    } else {
+        help.push_str(&format!(
+            "the {} before it in `{}`; `--resume` continues from there",
+            if before == 1 { "1 row is".to_owned() } else { format!("{before} rows are") },
+            output.display()
+        ));
+    }
+    fail_with(code, None, &failure.to_string(), Some(&help), status)
 }

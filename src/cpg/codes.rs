@@ -66,4 +66,19 @@ pub static DUPLICATE_ROW: Code = Code {
     fix: "# regenerate the file with one run: irsc cpg DOMAIN FAMILY... -o FILE.jsonl --force",
 };
 
-pub static ALL: &[&Code] = &[&INVALID_ROW, &TORN_ROW, &CONFLICTING_ROWS, &UNSUPPORTED_VERSION, &DUPLICATE_ROW];
+/// A scenario whose effort, ITE or a distance is not a finite number.
+pub static NOT_FINITE: Code = Code {
+    code: "E0606",
+    name: "effort-not-finite",
+    severity: Severity::Error,
+    summary: "a scenario's effort or a distance is not a finite number",
+    why: "A row holds efforts, the ITE and the label computed from them; JSON cannot hold an \
+          infinite value or NaN, and a label from one would be meaningless. A scene coordinate \
+          or size so large that distances overflow gives one; `irsc cpg` stops at that \
+          scenario (exit status 1) with the rows before it kept for `--resume`.",
+    example: "body tray at (1e308, 0, 0) size (0.4, 0.3, 0.02)",
+    fix: "body tray at (1.0, 0, 0) size (0.4, 0.3, 0.02)",
+};
+
+pub static ALL: &[&Code] =
+    &[&INVALID_ROW, &TORN_ROW, &CONFLICTING_ROWS, &UNSUPPORTED_VERSION, &DUPLICATE_ROW, &NOT_FINITE];
