@@ -14,11 +14,14 @@ use irs::cpg::export::{self, Format as ExportFormat};
 use irs::cpg::job::{self, Event, Job, JobError, Shard, Summary};
 use irs::cpg::run::{RowError, Settings};
 use irs::cpg::store::{self, Existing, StoreError};
+use irs::driver::plural;
 use irs::output::{self, OutputError};
 use irs::plan::member::PlanError;
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{err, error, findings, finish, load_failure, out, output_failure, usage, Ctx, ExitStatus, Format};
+use crate::cli::{
+    err, error, fail, fail_with, findings, finish, load_failure, out, output_failure, usage, Ctx, ExitStatus, Format,
+};
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -34,9 +37,15 @@ pub struct Args {
 pub enum Command {
     /// Convert a dataset file for a learner: CSV (pandas, scikit-learn), RRL's .data/.info, or
     /// knowledge-graph triples (CARL).
+    #[command(
+        after_help = "Example:\n  irsc cpg export pouring.jsonl --to rrl --out-dir rrl/\n\nExit status: 0 written, 1 a dataset line that is not a row, 2 usage or IO error."
+    )]
     Export(ExportArgs),
     /// Merge dataset files (the shards of one run, or the datasets of several tasks) into one,
     /// in the order of an unsharded run, task by task.
+    #[command(
+        after_help = "Example:\n  irsc cpg merge shard-1.jsonl shard-2.jsonl -o all.jsonl\n\nExit status: 0 written, 1 a dataset line that is not a row or rows in conflict, 2 usage or IO error."
+    )]
     Merge(MergeArgs),
 }
 
@@ -157,9 +166,11 @@ fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
             Format::Json => findings(ctx, &diags),
         },
         StoreError::Output(failure) => output_failure(&failure),
-        other @ StoreError::Io { .. } => {
-            error(&other.to_string());
-            ExitStatus::Error
+        StoreError::Io { path, error } => {
+            // Reading and appending both come here: the code of a file that cannot be used.
+            let path = path.display().to_string();
+            let message = format!("cannot access `{path}`: {}", irs::output::describe(&error));
+            fail(&irs::driver::codes::CANNOT_READ, Some(&path), &message, None)
         }
     }
 }
@@ -237,24 +248,7 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
         Err(JobError::Usage { message, help }) => return Err(usage(&message, &help)),
         Err(failure @ (JobError::Input(_) | JobError::Pool(_))) => return Err(plain(&failure.to_string())),
         Err(JobError::Store(failure)) => return Err(store_failure(ctx, failure)),
-        Err(JobError::Row { error: failure, before }) => {
-            error(&failure.to_string());
-            if let RowError::NotFinite { .. } = *failure {
-                err("help: a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies\n");
-            }
-            if before == 0 {
-                err(&format!("note: no row was written; `{}` is as it was before the run\n", job.output.display()));
-            } else {
-                err(&format!(
-                    "note: the {before} rows before it are in `{}`; `--resume` continues from there\n",
-                    job.output.display()
-                ));
-            }
-            return Err(match *failure {
-                RowError::Plan { error: PlanError::Internal(_), .. } => ExitStatus::Error,
-                RowError::Plan { .. } | RowError::Effort { .. } | RowError::NotFinite { .. } => ExitStatus::Findings,
-            });
-        }
+        Err(JobError::Row { error: failure, before }) => return Err(row_failure(&failure, before, &job.output)),
     };
     print_summary(ctx, &summary)?;
     Ok(if summary.budget > 0 {
@@ -277,21 +271,29 @@ fn print_summary(ctx: &Ctx, summary: &Summary) -> Result<(), ExitStatus> {
             out(&format!("{json}\n"))
         }
         Format::Human => {
-            let mut text = format!("wrote {} rows to `{}` in {:.2} s", summary.rows, summary.output, summary.seconds);
+            let mut text =
+                format!("wrote {} to `{}` in {:.2} s", plural(summary.rows, "row"), summary.output, summary.seconds);
             if summary.skipped > 0 {
                 text.push_str(&format!(" ({} already there)", summary.skipped));
             }
             text.push('\n');
             for (task, count) in &summary.tasks {
                 text.push_str(&format!(
-                    "  {task}: {} rows, {} use the auxiliary objects (label 1)\n",
-                    count.rows, count.positives
+                    "  {task}: {}, {} use the auxiliary objects (label 1)\n",
+                    plural(count.rows, "row"),
+                    count.positives
                 ));
             }
             if summary.unlabelled > 0 {
                 text.push_str(&format!(
-                    "  {} rows have no label: a plan was not found ({} out of budget, {} unsolvable)\n",
-                    summary.unlabelled, summary.budget, summary.unsolvable
+                    "  {} no label: a plan was not found ({} out of budget, {} unsolvable)\n",
+                    if summary.unlabelled == 1 {
+                        "1 row has".to_owned()
+                    } else {
+                        format!("{} rows have", summary.unlabelled)
+                    },
+                    summary.budget,
+                    summary.unsolvable
                 ));
             }
             out(&text)
@@ -346,7 +348,7 @@ fn export_inner(ctx: &Ctx, args: ExportArgs) -> Result<ExitStatus, ExitStatus> {
             json!({"files": names, "rows": exported.rows, "skipped": exported.skipped, "left_out": exported.left_out})
         ))?,
         Format::Human => {
-            let mut text = format!("exported {} rows", exported.rows);
+            let mut text = format!("exported {}", plural(exported.rows, "row"));
             if exported.skipped > 0 {
                 text.push_str(&format!(" ({} without a label left out)", exported.skipped));
             }
@@ -384,7 +386,35 @@ fn merge_inner(ctx: &Ctx, args: MergeArgs) -> Result<ExitStatus, ExitStatus> {
         Format::Json => {
             out(&format!("{}\n", json!({"output": args.output.display().to_string(), "rows": rows.len()})))?
         }
-        Format::Human => out(&format!("merged {} rows into `{}`\n", rows.len(), args.output.display()))?,
+        Format::Human => out(&format!("merged {} into `{}`\n", plural(rows.len(), "row"), args.output.display()))?,
     }
     Ok(ExitStatus::Clean)
+}
+
+/// Reports a scenario whose row cannot be computed, with the failure's code: status 1 for the
+/// input's fault, 2 for a bug in irsc (a plan the validator rejects).
+fn row_failure(failure: &RowError, before: usize, output: &std::path::Path) -> ExitStatus {
+    let (code, status) = match failure {
+        RowError::Plan { error: PlanError::Internal(internal), .. } => (internal.code(), ExitStatus::Error),
+        RowError::Plan { error: PlanError::Ground(ground), .. } => (ground.code(), ExitStatus::Findings),
+        RowError::Effort { error, .. } => (error.code(), ExitStatus::Findings),
+        RowError::NotFinite { .. } => (&irs::cpg::codes::NOT_FINITE, ExitStatus::Findings),
+    };
+    let mut help = match failure {
+        RowError::NotFinite { .. } => {
+            "a scene coordinate or size is too large for its distances to be computed; check the problem file's bodies; "
+                .to_owned()
+        }
+        _ => String::new(),
+    };
+    if before == 0 {
+        help.push_str(&format!("no row was written; `{}` is as it was before the run", output.display()));
+    } else {
+        help.push_str(&format!(
+            "the {} before it in `{}`; `--resume` continues from there",
+            if before == 1 { "1 row is".to_owned() } else { format!("{before} rows are") },
+            output.display()
+        ));
+    }
+    fail_with(code, None, &failure.to_string(), Some(&help), status)
 }

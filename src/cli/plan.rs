@@ -17,7 +17,7 @@ use irs::plan::member::PlanError;
 use irs::plan::report::{self, DiagnosticReport, FailureOutcome, FailureReport};
 
 use crate::cli::search::SearchArgs;
-use crate::cli::{err, error, findings, out, output_failure, Ctx, ExitStatus, Format};
+use crate::cli::{driver_error, err, error, findings, out, output_failure, Ctx, ExitStatus, Format};
 
 /// The examples and exit statuses `irsc plan --help` ends with (docs/reference/cli.md).
 const AFTER_HELP: &str = "\
@@ -93,6 +93,8 @@ enum Fail {
     Reported(ExitStatus),
     /// `--plan-out` breaks the rule for outputs (docs/reference/cli.md, "Outputs").
     Output(irs::output::OutputError),
+    /// A usage or IO error of loading the task (a directory given as a file, swapped arguments…).
+    Driver(irs::driver::Error),
 }
 
 impl Fail {
@@ -114,6 +116,18 @@ fn report_failure(ctx: &Ctx, fail: Fail) -> ExitStatus {
     match (ctx.format, fail) {
         (_, Fail::Reported(status)) => status,
         (Format::Human, Fail::Output(failure)) => output_failure(&failure),
+        (Format::Human, Fail::Driver(failure)) => driver_error(&failure),
+        (Format::Json, Fail::Driver(failure)) => {
+            let code = failure.code();
+            let message = format!("{} {}: {failure}", code.code, code.name);
+            let report = FailureReport {
+                diagnostics: Vec::new(),
+                help: failure.help(),
+                message: Some(message),
+                outcome: FailureOutcome::Error,
+            };
+            print_failure(&report).unwrap_or(ExitStatus::Error)
+        }
         (Format::Json, Fail::Output(failure)) => {
             let message = match failure.code() {
                 Some(code) => format!("{} {}: {failure}", code.code, code.name),
@@ -215,7 +229,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
     };
     let task = irs::driver::task::load_task(&request).map_err(|failure| match failure {
         Failure::Findings(diags) => Fail::Findings(diags),
-        Failure::Usage(message) => Fail::usage(message, None),
+        Failure::Usage(failure) => Fail::Driver(failure),
     })?;
     let Some(instance) = task.instance() else {
         return Err(Fail::usage("the problem has no member to plan", None));

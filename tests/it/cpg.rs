@@ -578,12 +578,14 @@ fn readers_refuse_duplicated_rows_identical_or_not() {
             assert!(out.stderr.contains("d.jsonl:1 and d.jsonl:4") && out.stderr.contains(how), "{}", out.stderr);
             assert!(out.stderr.contains("help: a dataset file has one row per scenario"), "{}", out.stderr);
             let json = sandbox.run(&[&["--format", "json"][..], &args].concat());
-            let diags: serde_json::Value = serde_json::from_str(&json.stderr).unwrap();
+            // The failure document on stdout: `{"exit": 1, "diagnostics": [...]}`.
+            let document: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
+            let diags = &document["diagnostics"];
             assert_eq!(
                 (diags[0]["code"].as_str(), diags[0]["line"].as_u64()),
                 (Some("E0605"), Some(4)),
                 "{}",
-                json.stderr
+                json.stdout
             );
             assert_eq!(diags[0]["labels"][1]["line"], 1);
         }
@@ -721,7 +723,7 @@ fn unsolvable_scenarios_exit_3_and_sceneless_ones_exit_1() {
     sandbox.write("stuck.irsp", problem("attic"));
     let out = sandbox.run(&["cpg", "rooms.irsd", "stuck.irsp", "-o", "stuck.jsonl"]);
     assert_eq!(out.code, 3, "{}{}", out.stdout, out.stderr);
-    assert!(out.stdout.contains("1 rows have no label") && out.stdout.contains("1 unsolvable"), "{}", out.stdout);
+    assert!(out.stdout.contains("1 row has no label") && out.stdout.contains("1 unsolvable"), "{}", out.stdout);
     let row = Row::from_line(sandbox.read("stuck.jsonl").trim_end()).unwrap();
     assert_eq!((row.id.as_str(), row.outcome_without.as_str(), row.label), ("walk", "unsolvable", None));
 
