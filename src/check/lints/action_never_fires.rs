@@ -23,7 +23,7 @@
 
 use std::collections::{BTreeSet, HashMap};
 
-use crate::check::lints::budget::{grouped, Budget, LINT_BUDGET};
+use crate::check::lints::budget::{counted, grouped, Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
 use crate::ir::enumerate::{each_combination, Enumerated};
@@ -120,13 +120,13 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                     file,
                     span,
                     format!(
-                        "`action-never-fires` explored {} of {} members, then stopped",
+                        "`action-never-fires` explored {} of {}, then stopped",
                         grouped(index as u64),
-                        grouped(instances.len() as u64)
+                        counted(instances.len() as u64, "member")
                     ),
                     format!(
-                        "the lint's budget of {} evaluation steps ran out: {} action{} not seen firing {} not reported",
-                        grouped(budget.total()),
+                        "the lint's budget of {} ran out: {} action{} not seen firing {} not reported",
+                        counted(budget.total(), "evaluation step"),
                         grouped(unknown as u64),
                         if unknown == 1 { "" } else { "s" },
                         if unknown == 1 { "is" } else { "are" }

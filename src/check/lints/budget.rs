@@ -89,6 +89,15 @@ pub fn grouped(n: u64) -> String {
     out
 }
 
+/// A count and its noun, singular for one: `1 member`, `10,000 rules`.
+pub fn counted(n: u64, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{} {noun}s", grouped(n))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -174,5 +183,7 @@ mod tests {
         assert_eq!(grouped(999), "999");
         assert_eq!(grouped(1000), "1,000");
         assert_eq!(grouped(50_000_000), "50,000,000");
+        assert_eq!(counted(1, "member"), "1 member");
+        assert_eq!(counted(1000, "rule"), "1,000 rules");
     }
 }

@@ -21,7 +21,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::check::lints::budget::{grouped, Budget, LINT_BUDGET};
+use crate::check::lints::budget::{counted, grouped, Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
 use crate::diag::{Code, Diag, Severity};
 use crate::ir::{self, AuxId};
@@ -155,15 +155,15 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                 first.file,
                 first.rule.name_span,
                 format!(
-                    "`rule-never-matches` checked {} of {} rules on the members, then stopped",
+                    "`rule-never-matches` checked {} of {} on the members, then stopped",
                     grouped(evaluated as u64),
-                    grouped(ctx.rules.rules.len() as u64)
+                    counted(ctx.rules.rules.len() as u64, "rule")
                 ),
                 format!(
-                    "the lint's budget of {} evaluation steps ran out: this rule and {} more were not evaluated on the {} members",
-                    grouped(budget.total()),
+                    "the lint's budget of {} ran out: this rule and {} more were not evaluated on the {}",
+                    counted(budget.total(), "evaluation step"),
                     grouped(skipped.len() as u64 - 1),
-                    grouped(worlds.len() as u64)
+                    counted(worlds.len() as u64, "member")
                 ),
             )
             .with_help(LINT_BUDGET.fix),
