@@ -205,46 +205,55 @@ fn parse_items<'i, L: Lang, T: Send>(
     parse: impl Fn(&'i str) -> PestResult<'i, L> + Sync,
     convert: impl Fn(Cx, &Pair<'i, L>) -> Result<T, Malformed> + Sync,
 ) -> Vec<T> {
-    let parse_group = |group: &[lex::Chunk]| -> Vec<Result<T, Box<Diag>>> {
-        group.iter().map(|chunk| parse_chunk(file, kind, chunk, &parse, &convert)).collect()
+    // Each group gives its items and its diagnostics separately, and the groups are appended
+    // in chunk order: no list of both is held beside the result (that doubled the peak memory
+    // of a file of many items).
+    let parse_group = |group: &[lex::Chunk]| -> (Vec<T>, Vec<Diag>) {
+        let mut items = Vec::with_capacity(group.len());
+        let mut diags = Vec::new();
+        for chunk in group {
+            match parse_chunk(file, kind, chunk, &parse, &convert) {
+                Ok(item) => items.push(item),
+                Err(diag) => diags.push(*diag),
+            }
+        }
+        (items, diags)
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8);
-    let results: Vec<Result<T, Box<Diag>>> = if file.text.len() >= PARALLEL_MIN_BYTES && threads > 1 && chunks.len() > 1
-    {
-        let group_len = chunks.len().div_ceil(threads);
-        std::thread::scope(|scope| {
-            let spawned: Vec<_> = chunks
-                .chunks(group_len)
-                .map(|group| {
-                    let handle = std::thread::Builder::new()
-                        .stack_size(THREAD_STACK_BYTES)
-                        .spawn_scoped(scope, move || parse_group(group));
-                    (group, handle)
-                })
-                .collect();
-            spawned
-                .into_iter()
-                .flat_map(|(group, handle)| {
-                    // A thread that could not be started (or, which cannot happen, panicked)
-                    // leaves its group to this thread.
-                    match handle.map_err(|_| ()).and_then(|h| h.join().map_err(|_| ())) {
-                        Ok(results) => results,
-                        Err(()) => parse_group(group),
-                    }
-                })
-                .collect()
-        })
-    } else {
-        parse_group(chunks)
-    };
-    let mut items = Vec::with_capacity(results.len());
-    for result in results {
-        match result {
-            Ok(item) => items.push(item),
-            Err(diag) => diags.push(*diag),
-        }
+    if !(file.text.len() >= PARALLEL_MIN_BYTES && threads > 1 && chunks.len() > 1) {
+        let (items, group_diags) = parse_group(chunks);
+        diags.extend(group_diags);
+        return items;
     }
-    items
+    let group_len = chunks.len().div_ceil(threads);
+    std::thread::scope(|scope| {
+        let spawned: Vec<_> = chunks
+            .chunks(group_len)
+            .map(|group| {
+                let handle = std::thread::Builder::new()
+                    .stack_size(THREAD_STACK_BYTES)
+                    .spawn_scoped(scope, move || parse_group(group));
+                (group, handle)
+            })
+            .collect();
+        let mut items = Vec::new();
+        for (group, handle) in spawned {
+            // A thread that could not be started (or, which cannot happen, panicked) leaves its
+            // group to this thread.
+            let (group_items, group_diags) = match handle.map_err(|_| ()).and_then(|h| h.join().map_err(|_| ())) {
+                Ok(parsed) => parsed,
+                Err(()) => parse_group(group),
+            };
+            if items.is_empty() {
+                items = group_items;
+                items.reserve(chunks.len().saturating_sub(items.len()));
+            } else {
+                items.extend(group_items);
+            }
+            diags.extend(group_diags);
+        }
+        items
+    })
 }
 
 /// Parses one item chunk: the item, or the one diagnostic that drops it.

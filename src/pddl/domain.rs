@@ -54,7 +54,7 @@ pub fn sections(cx: &mut Cx, sections: &[Sexp]) -> Vec<DomainItem> {
             }
             Some(":action") => {
                 if let Some(action) = action(cx, section, parts) {
-                    items.push(DomainItem::Action(action));
+                    items.push(DomainItem::Action(Box::new(action)));
                 }
             }
             Some(other) => {

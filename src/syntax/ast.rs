@@ -178,8 +178,10 @@ pub enum DomainItem {
     Type(TypeDecl),
     Constant(ConstantDecl),
     Predicate(PredicateDecl),
-    Action(ActionDecl),
-    Auxiliary(AuxiliaryDecl),
+    /// Boxed, as is `Auxiliary`: an action is several hundred bytes, and inline it made every
+    /// item that size (a domain of 700,000 predicates held 300 MB of item slots).
+    Action(Box<ActionDecl>),
+    Auxiliary(Box<AuxiliaryDecl>),
 }
 
 /// `type tray: item, surface` (supertypes optional).

@@ -106,7 +106,8 @@ fn check_cond(src: &str, expect: &str) {
     assert!(parsed.diags.is_empty(), "{}", crate::diag::render::plain(&parsed.diags));
     let domain = parsed.ast.expect("header parsed");
     match domain.items.first() {
-        Some(DomainItem::Action(ActionDecl { pre: Some(pre), .. })) => {
+        Some(DomainItem::Action(action)) if action.pre.is_some() => {
+            let Some(pre) = &action.pre else { unreachable!() };
             assert_eq!(cond(pre), expect)
         }
         other => panic!("expected an action, got {other:?}"),

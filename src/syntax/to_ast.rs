@@ -384,8 +384,8 @@ pub fn domain_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<DomainItem> {
             params: typed_vars(cx, &first(cx, pair, Kind::params)?)?,
             span,
         })),
-        Kind::action_decl => action(cx, pair).map(DomainItem::Action),
-        Kind::auxiliary_decl => auxiliary(cx, pair).map(DomainItem::Auxiliary),
+        Kind::action_decl => action(cx, pair).map(|decl| DomainItem::Action(Box::new(decl))),
+        Kind::auxiliary_decl => auxiliary(cx, pair).map(|decl| DomainItem::Auxiliary(Box::new(decl))),
         _ => Err(Malformed(span)),
     }
 }

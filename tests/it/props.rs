@@ -689,13 +689,13 @@ fn domain_item() -> impl Strategy<Value = DomainItem> {
         prop::option::of(name()),
     )
         .prop_map(|(name, params, pre, effects, cost, motion, effort)| {
-            DomainItem::Action(ActionDecl { name, params, pre, effects, cost, motion, effort, span: sp() })
+            DomainItem::Action(Box::new(ActionDecl { name, params, pre, effects, cost, motion, effort, span: sp() }))
         });
     let var = (name(), name()).prop_map(|(name, ty)| TypedVar { name, ty, span: sp() });
     let auxiliary =
         (name(), var, cond(false), prop::collection::vec(name(), 0..3), prop::collection::vec(name(), 1..3)).prop_map(
             |(name, var, prepare, using, share)| {
-                DomainItem::Auxiliary(AuxiliaryDecl { name, var, prepare, using, share, span: sp() })
+                DomainItem::Auxiliary(Box::new(AuxiliaryDecl { name, var, prepare, using, share, span: sp() }))
             },
         );
     prop_oneof![
