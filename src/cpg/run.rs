@@ -111,10 +111,8 @@ impl fmt::Display for RowError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RowError::Plan { id, error } => write!(f, "cannot plan `{id}`: {error}"),
-            RowError::Effort { id, error } => {
-                let code = error.code();
-                write!(f, "cannot compute the effort of `{id}` ({} {}): {error}", code.code, code.name)
-            }
+            // The code is the diagnostic's own (`error[E0711 effort-no-scene]: …`), not the text's.
+            RowError::Effort { id, error } => write!(f, "cannot compute the effort of `{id}`: {error}"),
             RowError::NotFinite { id, what } => write!(f, "{what} is not a finite number in scenario `{id}`"),
         }
     }

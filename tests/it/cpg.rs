@@ -471,7 +471,8 @@ fn a_killed_run_leaves_whole_rows_and_resumes() {
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while std::fs::read_to_string(&path).map_or(0, |text| text.lines().count()) < 1 {
+    // Whole lines only: a reader can see a row's write half done, and `lines()` would count it.
+    while std::fs::read_to_string(&path).map_or(0, |text| text.matches('\n').count()) < 1 {
         assert!(start.elapsed() < Duration::from_secs(120), "no row after two minutes");
         std::thread::sleep(Duration::from_millis(5));
     }
@@ -731,6 +732,8 @@ fn unsolvable_scenarios_exit_3_and_sceneless_ones_exit_1() {
     let out = sandbox.run(&["cpg", "rooms.irsd", "walk.irsp", "-o", "walk.jsonl"]);
     assert_eq!(out.code, 1, "{}{}", out.stdout, out.stderr);
     assert!(out.stderr.contains("effort-no-robot") || out.stderr.contains("effort-no-scene"), "{}", out.stderr);
+    // The code is in the diagnostic's header, once, not repeated in its message.
+    assert_eq!(out.stderr.matches("effort-no-").count(), 1, "{}", out.stderr);
     assert!(out.stderr.contains("`walk`"), "{}", out.stderr);
     assert!(out.stderr.contains("no row was written"), "{}", out.stderr);
     assert!(!sandbox.path("walk.jsonl").exists(), "a run that fails before its first row leaves no file");
