@@ -228,6 +228,10 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
             paths.push(path);
         }
     }
+    // A rule file whose rules all failed to parse has no rule left, but `empty-rule-file` would
+    // only restate its syntax errors: files with errors so far get no such warning.
+    let broken: std::collections::BTreeSet<String> =
+        diags.iter().filter(|d| d.is_error()).map(|d| d.file.path.clone()).collect();
     let mut units = Vec::new();
     for (name, unit) in grouped.units {
         let mut files: Vec<String> = Vec::new();
@@ -237,9 +241,12 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         let crate::check::Checked { lowered, kg, diags: unit_diags, families } = crate::check::check(&unit);
         // Files read as context were not asked about: their errors matter (the check of the
         // asked-for files depends on them), their warnings would only be noise.
-        diags.extend(
-            unit_diags.into_iter().filter(|diag| diag.is_error() || !grouped_context.contains(&diag.file.path)),
-        );
+        diags.extend(unit_diags.into_iter().filter(|diag| {
+            diag.is_error()
+                || !(grouped_context.contains(&diag.file.path)
+                    || (std::ptr::eq(diag.code, &crate::lower::codes::EMPTY_RULE_FILE)
+                        && broken.contains(&diag.file.path)))
+        }));
         units.push(UnitReport { domain: name, files, kg, problems: lowered.problems, families });
     }
     crate::diag::sort_and_dedup(&mut diags);

@@ -418,7 +418,8 @@ pub static EMPTY_RULE_FILE: Code = Code {
     summary: "a rule file declares no rule",
     why: "A rule file's rules decide which auxiliary objects a plan uses. A file with only its \
           header decides nothing: `irsc plan --rules FILE` then behaves as without rules, which \
-          is rarely what naming the file meant (rules commented out, or written into another file).",
+          is rarely what naming the file meant (rules commented out, or written into another file). \
+          A file with syntax errors does not get it: its rules may be the ones that did not parse.",
     example: "rules starter for serving",
     fix: "rules starter for serving\n\nrule tray_for_many: use tray\n  when count(item) >= 3\n  confidence 0.9",
 };

@@ -85,8 +85,9 @@ fn every_command_prints_json_for_every_outcome() {
     assert_eq!(run.code, 0, "{}", show(&run));
     let document = json(&run);
     assert!(document["units"].is_array() && document["diagnostics"].is_array(), "{}", show(&run));
-    let document = assert_failure_document(&json_run(&["kg", "broken.irs", "--domain", DOMAIN]), 1, "W0206");
-    assert!(document["diagnostics"].as_array().unwrap().iter().any(|diag| diag["code"] == "E0001"));
+    // (The file's only rule does not parse: its syntax error, and no `empty-rule-file` beside it.)
+    let document = assert_failure_document(&json_run(&["kg", "broken.irs", "--domain", DOMAIN]), 1, "E0001");
+    assert!(!document["diagnostics"].as_array().unwrap().iter().any(|diag| diag["code"] == "W0206"));
     assert_failure_document(&json_run(&["kg", "missing.irsd"]), 2, "E0410");
 
     // validate: a plan line that is not a step is a validation object with its diagnostic.
@@ -250,6 +251,15 @@ fn a_folder_without_files_and_a_rule_file_without_rules_are_warnings() {
     let warning = warning.unwrap_or_else(|| panic!("no W0206: {}", show(&run)));
     assert_eq!((warning["file"].as_str(), warning["line"].as_u64()), (Some("rules/none.irs"), Some(1)));
     assert!(warning["help"].is_string());
+
+    // A file whose only rule does not parse has its syntax error, not also "no rules".
+    sandbox.write("rules/broken.irs", "rules broken for serving\n\nrule r: use tray\n  when init on(\n");
+    let run = sandbox.run(&["--format", "json", "check", "rules/broken.irs"]);
+    assert_eq!(run.code, 1, "{}", show(&run));
+    let codes: Vec<String> =
+        json(&run).as_array().unwrap().iter().map(|diag| diag["code"].as_str().unwrap_or("").to_string()).collect();
+    assert!(codes.iter().any(|code| code.starts_with('E')), "{codes:?}");
+    assert!(!codes.iter().any(|code| code == "W0206"), "{codes:?}");
 }
 
 #[test]
