@@ -117,29 +117,14 @@ fn report_failure(ctx: &Ctx, fail: Fail) -> ExitStatus {
         (_, Fail::Reported(status)) => status,
         (Format::Human, Fail::Output(failure)) => output_failure(&failure),
         (Format::Human, Fail::Driver(failure)) => driver_error(&failure),
+        // In JSON a usage or output failure is a message with its code, like any other.
         (Format::Json, Fail::Driver(failure)) => {
-            let code = failure.code();
-            let message = format!("{} {}: {failure}", code.code, code.name);
-            let report = FailureReport {
-                diagnostics: Vec::new(),
-                help: failure.help(),
-                message: Some(message),
-                outcome: FailureOutcome::Error,
-            };
-            print_failure(&report).unwrap_or(ExitStatus::Error)
+            let message = coded(Some(failure.code()), &failure.to_string());
+            report_failure(ctx, Fail::Message { message, help: failure.help(), diagnostic: None })
         }
         (Format::Json, Fail::Output(failure)) => {
-            let message = match failure.code() {
-                Some(code) => format!("{} {}: {failure}", code.code, code.name),
-                None => failure.to_string(),
-            };
-            let report = FailureReport {
-                diagnostics: Vec::new(),
-                help: failure.help(),
-                message: Some(message),
-                outcome: FailureOutcome::Error,
-            };
-            print_failure(&report).unwrap_or(ExitStatus::Error)
+            let message = coded(failure.code(), &failure.to_string());
+            report_failure(ctx, Fail::Message { message, help: failure.help(), diagnostic: None })
         }
         (Format::Human, Fail::Findings(diags)) => findings(ctx, &diags),
         (Format::Human, Fail::Message { message, help, .. }) => {
@@ -165,6 +150,14 @@ fn report_failure(ctx: &Ctx, fail: Fail) -> ExitStatus {
             let report = FailureReport { diagnostics, help, message: Some(message), outcome: FailureOutcome::Error };
             print_failure(&report).unwrap_or(ExitStatus::Error)
         }
+    }
+}
+
+/// A message led by its code and name (`E0902 output-exists: …`), as a JSON failure carries it.
+fn coded(code: Option<&irs::diag::Code>, text: &str) -> String {
+    match code {
+        Some(code) => format!("{} {}: {text}", code.code, code.name),
+        None => text.to_string(),
     }
 }
 
