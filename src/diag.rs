@@ -181,7 +181,7 @@ pub fn cap(diags: &[Diag]) -> std::borrow::Cow<'_, [Diag]> {
 fn omitted(first: &Diag, rest: &[Diag], shown: usize) -> Diag {
     let errors = rest.iter().filter(|d| d.is_error()).count();
     let warnings = rest.len() - errors;
-    let count = |n: usize, noun: &str| format!("{} more {noun}{}", thousands(n), if n == 1 { "" } else { "s" });
+    let count = |n: usize, noun: &str| format!("{} more {noun}{}", thousands(n as u64), if n == 1 { "" } else { "s" });
     let what = match (errors, warnings) {
         (0, w) => count(w, "warning"),
         (e, 0) => count(e, "error"),
@@ -193,8 +193,8 @@ fn omitted(first: &Diag, rest: &[Diag], shown: usize) -> Diag {
         .with_help(format!("{shown} diagnostics of this file are shown; fix them and check again to see the rest"))
 }
 
-/// `12,345`.
-fn thousands(n: usize) -> String {
+/// A whole number with thousands separators, as messages print counts: `12,345`.
+pub fn thousands(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {

@@ -23,9 +23,9 @@
 
 use std::collections::{BTreeSet, HashMap};
 
-use crate::check::lints::budget::{counted, grouped, Budget, LINT_BUDGET};
+use crate::check::lints::budget::{counted, Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
-use crate::diag::{Code, Diag, Severity};
+use crate::diag::{thousands, Code, Diag, Severity};
 use crate::ir::enumerate::{each_combination, Enumerated};
 use crate::ir::{self, Action, Cond, Effect, Param, Term};
 use crate::lower::eval::World;
@@ -121,13 +121,13 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                     span,
                     format!(
                         "`action-never-fires` explored {} of {}, then stopped",
-                        grouped(index as u64),
+                        thousands(index as u64),
                         counted(instances.len() as u64, "member")
                     ),
                     format!(
                         "the lint's budget of {} ran out: {} action{} not seen firing {} not reported",
                         counted(budget.total(), "evaluation step"),
-                        grouped(unknown as u64),
+                        thousands(unknown as u64),
                         if unknown == 1 { "" } else { "s" },
                         if unknown == 1 { "is" } else { "are" }
                     ),

@@ -23,7 +23,7 @@
 
 use std::cell::Cell;
 
-use crate::diag::{Code, Severity};
+use crate::diag::{thousands, Code, Severity};
 
 pub static LINT_BUDGET: Code = Code {
     code: "W0107",
@@ -76,25 +76,12 @@ impl Default for Budget {
     }
 }
 
-/// A whole number with thousands separators, as the messages print counts.
-pub fn grouped(n: u64) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, digit) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(digit);
-    }
-    out
-}
-
 /// A count and its noun, singular for one: `1 member`, `10,000 rules`.
 pub fn counted(n: u64, noun: &str) -> String {
     if n == 1 {
         format!("1 {noun}")
     } else {
-        format!("{} {noun}s", grouped(n))
+        format!("{} {noun}s", thousands(n))
     }
 }
 
@@ -178,11 +165,7 @@ mod tests {
     }
 
     #[test]
-    fn counts_are_grouped_by_thousands() {
-        assert_eq!(grouped(0), "0");
-        assert_eq!(grouped(999), "999");
-        assert_eq!(grouped(1000), "1,000");
-        assert_eq!(grouped(50_000_000), "50,000,000");
+    fn counts_say_one_in_the_singular() {
         assert_eq!(counted(1, "member"), "1 member");
         assert_eq!(counted(1000, "rule"), "1,000 rules");
     }

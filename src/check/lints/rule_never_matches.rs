@@ -21,9 +21,9 @@
 
 use std::collections::BTreeMap;
 
-use crate::check::lints::budget::{counted, grouped, Budget, LINT_BUDGET};
+use crate::check::lints::budget::{counted, Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
-use crate::diag::{Code, Diag, Severity};
+use crate::diag::{thousands, Code, Diag, Severity};
 use crate::ir::{self, AuxId};
 use crate::lower::eval::World;
 use crate::syntax::ast::{CmpOp, Qualifier};
@@ -156,13 +156,13 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                 first.rule.name_span,
                 format!(
                     "`rule-never-matches` checked {} of {} on the members, then stopped",
-                    grouped(evaluated as u64),
+                    thousands(evaluated as u64),
                     counted(ctx.rules.rules.len() as u64, "rule")
                 ),
                 format!(
                     "the lint's budget of {} ran out: this rule and {} more were not evaluated on the {}",
                     counted(budget.total(), "evaluation step"),
-                    grouped(skipped.len() as u64 - 1),
+                    thousands(skipped.len() as u64 - 1),
                     counted(worlds.len() as u64, "member")
                 ),
             )
