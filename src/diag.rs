@@ -193,6 +193,24 @@ fn omitted(first: &Diag, rest: &[Diag], shown: usize) -> Diag {
         .with_help(format!("{shown} diagnostics of this file are shown; fix them and check again to see the rest"))
 }
 
+/// `1 file`, `2 files`: a count and its noun as every message prints them.
+pub fn plural(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("{count} {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
+}
+
+/// [`plural`] with thousands separators: `1 member`, `10,000 rules`.
+pub fn counted(n: u64, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{} {noun}s", thousands(n))
+    }
+}
+
 /// A whole number with thousands separators, as messages print counts: `12,345`.
 pub fn thousands(n: u64) -> String {
     let digits = n.to_string();
@@ -249,5 +267,9 @@ mod tests {
         assert!(matches!(cap(&diags[..3]), std::borrow::Cow::Borrowed(_)));
         assert_eq!(thousands(1_234_567), "1,234,567");
         assert_eq!(thousands(12), "12");
+        assert_eq!(counted(1, "member"), "1 member");
+        assert_eq!(counted(1000, "rule"), "1,000 rules");
+        assert_eq!(plural(1, "step"), "1 step");
+        assert_eq!(plural(1000, "step"), "1000 steps");
     }
 }

@@ -183,14 +183,7 @@ impl Report {
     }
 }
 
-/// `1 file`, `2 files`.
-pub fn plural(count: usize, noun: &str) -> String {
-    if count == 1 {
-        format!("{count} {noun}")
-    } else {
-        format!("{count} {noun}s")
-    }
-}
+pub use crate::diag::plural;
 
 /// Loads `paths` and checks them.
 pub fn check_paths(paths: &[PathBuf], options: &Options) -> Result<Report, Error> {

@@ -24,7 +24,7 @@ use crate::plan::chain::{End, Phase};
 use crate::plan::effort::{self, Breakdown, EffortError};
 use crate::plan::member::{self, PlanError, Planned};
 use crate::plan::search::{Algorithm, Heuristic, Limit, Options};
-use crate::plan::validate::{cost_text, plan_text, steps_text};
+use crate::plan::validate::{cost_text, plan_text};
 
 /// What to plan, and the names the report gives it.
 pub struct Request<'a> {
@@ -367,7 +367,7 @@ impl Planning {
                 text.push_str(&format!(
                     "plan for {}: {}, cost {}\n",
                     report.member,
-                    steps_text(report.plan.len()),
+                    crate::diag::plural(report.plan.len(), "step"),
                     cost_text(chained.cost)
                 ));
                 let mut number = 0;

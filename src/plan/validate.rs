@@ -201,7 +201,10 @@ pub fn validate(domain: &ir::Domain, instance: &Instance, plan: &[Step]) -> Resu
         return Err(Failure {
             step: None,
             action: String::new(),
-            detail: format!("goal not reached after {}: goal {noun} {listed} {verb} false", steps_text(plan.len())),
+            detail: format!(
+                "goal not reached after {}: goal {noun} {listed} {verb} false",
+                crate::diag::plural(plan.len(), "step")
+            ),
             kind: FailureKind::GoalNotReached { unmet },
         });
     }
@@ -625,15 +628,6 @@ impl Resugar<'_, '_> {
                 span: *span,
             },
         }
-    }
-}
-
-/// `1 step`, `8 steps`.
-pub fn steps_text(count: usize) -> String {
-    if count == 1 {
-        "1 step".to_string()
-    } else {
-        format!("{count} steps")
     }
 }
 

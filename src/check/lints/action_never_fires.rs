@@ -23,9 +23,9 @@
 
 use std::collections::{BTreeSet, HashMap};
 
-use crate::check::lints::budget::{counted, Budget, LINT_BUDGET};
+use crate::check::lints::budget::{Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
-use crate::diag::{thousands, Code, Diag, Severity};
+use crate::diag::{counted, thousands, Code, Diag, Severity};
 use crate::ir::enumerate::{each_combination, Enumerated};
 use crate::ir::{self, Action, Cond, Effect, Param, Term};
 use crate::lower::eval::World;

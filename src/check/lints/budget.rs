@@ -23,7 +23,7 @@
 
 use std::cell::Cell;
 
-use crate::diag::{thousands, Code, Severity};
+use crate::diag::{Code, Severity};
 
 pub static LINT_BUDGET: Code = Code {
     code: "W0107",
@@ -73,15 +73,6 @@ impl Budget {
 impl Default for Budget {
     fn default() -> Budget {
         Budget::new(LINT_BUDGET_STEPS)
-    }
-}
-
-/// A count and its noun, singular for one: `1 member`, `10,000 rules`.
-pub fn counted(n: u64, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{} {noun}s", thousands(n))
     }
 }
 
@@ -162,11 +153,5 @@ mod tests {
         assert_eq!(budget.left(), 0);
         assert!(budget.exhausted());
         assert_eq!(budget.total(), 10);
-    }
-
-    #[test]
-    fn counts_say_one_in_the_singular() {
-        assert_eq!(counted(1, "member"), "1 member");
-        assert_eq!(counted(1000, "rule"), "1,000 rules");
     }
 }

@@ -21,9 +21,9 @@
 
 use std::collections::BTreeMap;
 
-use crate::check::lints::budget::{counted, Budget, LINT_BUDGET};
+use crate::check::lints::budget::{Budget, LINT_BUDGET};
 use crate::check::lints::LintCtx;
-use crate::diag::{thousands, Code, Diag, Severity};
+use crate::diag::{counted, thousands, Code, Diag, Severity};
 use crate::ir::{self, AuxId};
 use crate::lower::eval::World;
 use crate::syntax::ast::{CmpOp, Qualifier};
