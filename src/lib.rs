@@ -33,6 +33,7 @@ pub mod geom;
 pub mod hash;
 pub mod ir;
 pub mod kg;
+pub mod learn;
 pub mod lower;
 pub mod model;
 pub mod numeric;

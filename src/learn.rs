@@ -1,0 +1,13 @@
+//! Rule learning: rows of the counterfactual dataset become a typed model of rules, which the
+//! compiler half writes as a `.irs` file the decision interprets exactly as the model predicts.
+//!
+//! ```text
+//!  rows (cpg::store) ─► table (rule-condition columns, labels) ─► learner (rrl, …) ─► model
+//!                                                                    model ─► .irs (printer)
+//! ```
+//!
+//! [`table::Table`] is what every learner reads and [`model::Model`] what every learner returns:
+//! a learner knows neither rows nor rule syntax, and the emitted file knows no learner.
+
+pub mod model;
+pub mod table;
