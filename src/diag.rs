@@ -8,6 +8,7 @@
 
 pub mod render;
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use crate::source::{SourceFile, Span};
@@ -42,7 +43,9 @@ pub struct Code {
 #[derive(Clone, Debug)]
 pub struct Label {
     pub span: Span,
-    pub text: String,
+    /// Borrowed when static: most labels and helps are fixed texts, and a lint may report a
+    /// million findings before the cap picks the ones shown.
+    pub text: Cow<'static, str>,
 }
 
 /// One reported problem.
@@ -53,7 +56,7 @@ pub struct Diag {
     pub file: Arc<SourceFile>,
     pub primary: Label,
     pub secondary: Vec<Label>,
-    pub help: Option<String>,
+    pub help: Option<Cow<'static, str>>,
 }
 
 impl Diag {
@@ -63,7 +66,7 @@ impl Diag {
         file: &Arc<SourceFile>,
         span: Span,
         message: impl Into<String>,
-        label: impl Into<String>,
+        label: impl Into<Cow<'static, str>>,
     ) -> Diag {
         Diag {
             code,
@@ -76,13 +79,13 @@ impl Diag {
     }
 
     /// Adds the help line.
-    pub fn with_help(mut self, help: impl Into<String>) -> Diag {
+    pub fn with_help(mut self, help: impl Into<Cow<'static, str>>) -> Diag {
         self.help = Some(help.into());
         self
     }
 
     /// Adds a secondary label (context such as the enclosing action or rule).
-    pub fn with_label(mut self, span: Span, text: impl Into<String>) -> Diag {
+    pub fn with_label(mut self, span: Span, text: impl Into<Cow<'static, str>>) -> Diag {
         self.secondary.push(Label { span, text: text.into() });
         self
     }

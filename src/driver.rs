@@ -234,12 +234,19 @@ pub fn check(loaded: Loaded, options: &Options) -> Result<Report, Error> {
         let crate::check::Checked { lowered, kg, diags: unit_diags, families } = crate::check::check(&unit);
         // Files read as context were not asked about: their errors matter (the check of the
         // asked-for files depends on them), their warnings would only be noise.
-        diags.extend(unit_diags.into_iter().filter(|diag| {
+        let mut unit_diags = unit_diags;
+        unit_diags.retain(|diag| {
             diag.is_error()
                 || !(grouped_context.contains(&diag.file.path)
                     || (std::ptr::eq(diag.code, &crate::lower::codes::EMPTY_RULE_FILE)
                         && broken.contains(&diag.file.path)))
-        }));
+        });
+        // The smaller list moves into the larger one (they are sorted below): a unit of a
+        // million diagnostics is not copied into a second, growing vector.
+        if unit_diags.len() > diags.len() {
+            std::mem::swap(&mut diags, &mut unit_diags);
+        }
+        diags.append(&mut unit_diags);
         units.push(UnitReport { domain: name, files, kg, problems: lowered.problems, families });
     }
     crate::diag::sort_and_dedup(&mut diags);

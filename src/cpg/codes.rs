@@ -47,8 +47,9 @@ pub static UNSUPPORTED_VERSION: Code = Code {
     severity: Severity::Error,
     summary: "a dataset row has a schema version this irsc does not know",
     why: "The meaning of a row's fields is fixed per schema version (docs/reference/dataset.md). \
-          A row from a newer irsc may use fields differently, so it is not read as if it were \
-          the version this irsc writes.",
+          A row from a newer irsc may use fields differently, and a row from an older one lacks \
+          fields this version needs (version 2 added `budget_memory`), so neither is read as if \
+          it were the version this irsc writes.",
     example: "{\"id\": \"serving/n=1,goal_at=counter,tray_at=counter\", \"version\": 99, ...}",
     fix: "# read the file with the irsc that wrote it, or regenerate it",
 };

@@ -131,7 +131,7 @@ fn shorten_file(diags: &[Diag]) -> Vec<Diag> {
             let (span, line) = remap(diag.primary.span);
             let mut text = diag.primary.text.clone();
             if let Some(line) = line.filter(|line| line.cut()) {
-                text.push_str(&format!(
+                text.to_mut().push_str(&format!(
                     " (line {} is {} bytes long; shown in part)",
                     line_of(line.start) + 1,
                     line.end - line.start

@@ -13,8 +13,9 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use crate::plan::chain::End;
 use crate::plan::search::{Algorithm, Heuristic};
 
-/// The schema version written in every row; bumped when a field changes meaning.
-pub const VERSION: u32 = 1;
+/// The schema version written in every row; bumped when a field changes meaning or a field is
+/// added (version 2 added `budget_memory`).
+pub const VERSION: u32 = 2;
 
 /// One scenario of the counterfactual dataset. Every field is required when a row is read, the
 /// `Option` ones too (as `null`), and no other field is accepted: a row that lacks a field or
@@ -73,6 +74,11 @@ pub struct Row {
     pub budget_nodes: Option<u64>,
     #[serde(deserialize_with = "Option::deserialize")]
     pub budget_seconds: Option<f64>,
+    /// The search's memory budget in bytes of counted memory (`--budget-memory`; `None`:
+    /// unlimited). Counted, not measured, so it decides outcomes deterministically, and a
+    /// resumed run must use the same one.
+    #[serde(deserialize_with = "Option::deserialize")]
+    pub budget_memory: Option<u64>,
     pub seed: u64,
     pub version: u32,
 }
@@ -196,7 +202,8 @@ impl EffortKind {
 
 /// The settings a row is computed with: a resumed run must use the same ones, compared as
 /// values. Its text (for messages) is one line:
-/// `effort reference, search bfs with blind, node budget none, time budget none, seed 0`.
+/// `effort reference, search bfs with blind, node budget none, time budget none, memory budget
+/// 2147483648 bytes, seed 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RowSettings {
     pub effort_kind: EffortKind,
@@ -204,6 +211,7 @@ pub struct RowSettings {
     pub heuristic: Heuristic,
     pub budget_nodes: Option<u64>,
     pub budget_seconds: Option<f64>,
+    pub budget_memory: Option<u64>,
     pub seed: u64,
 }
 
@@ -225,6 +233,11 @@ impl fmt::Display for RowSettings {
             Some(seconds) => write!(f, "{seconds} s")?,
             None => f.write_str("none")?,
         }
+        f.write_str(", memory budget ")?;
+        match self.budget_memory {
+            Some(bytes) => write!(f, "{bytes} bytes")?,
+            None => f.write_str("none")?,
+        }
         write!(f, ", seed {}", self.seed)
     }
 }
@@ -238,6 +251,7 @@ impl Row {
             heuristic: self.heuristic,
             budget_nodes: self.budget_nodes,
             budget_seconds: self.budget_seconds,
+            budget_memory: self.budget_memory,
             seed: self.seed,
         }
     }
@@ -259,24 +273,28 @@ mod tests {
 
     #[test]
     fn settings_text_names_every_setting() {
-        // The defaults of `irsc cpg`: breadth-first search, no budgets, seed 0.
+        // The defaults of `irsc cpg`: breadth-first search, no node or time budget, 2 GiB of
+        // counted memory, seed 0.
         let defaults = crate::cpg::run::Settings { search: Default::default(), seed: 0 };
         let mut settings = defaults.recorded();
         assert_eq!(
             settings.to_string(),
-            "effort reference, search bfs with blind, node budget none, time budget none, seed 0"
+            "effort reference, search bfs with blind, node budget none, time budget none, \
+             memory budget 2147483648 bytes, seed 0"
         );
         settings = RowSettings {
             search: Algorithm::Astar,
             heuristic: Heuristic::Hmax,
             budget_nodes: Some(500),
             budget_seconds: Some(2.5),
+            budget_memory: None,
             seed: 7,
             ..settings
         };
         assert_eq!(
             settings.to_string(),
-            "effort reference, search astar with hmax, node budget 500, time budget 2.5 s, seed 7"
+            "effort reference, search astar with hmax, node budget 500, time budget 2.5 s, \
+             memory budget none, seed 7"
         );
     }
 

@@ -53,7 +53,7 @@ impl Scenario<'_> {
 }
 
 /// How the rows are computed; all of it is recorded in every row (`search`, `heuristic`,
-/// `budget_nodes`, `budget_seconds`, `seed`).
+/// `budget_nodes`, `budget_seconds`, `budget_memory`, `seed`).
 #[derive(Clone, Debug)]
 pub struct Settings {
     /// The search both plans use; breadth-first search by default, as in the reference, whose
@@ -73,6 +73,7 @@ impl Settings {
             heuristic: self.search.heuristic,
             budget_nodes: self.search.budget_nodes,
             budget_seconds: self.search.budget_time.map(|t| t.as_secs_f64()),
+            budget_memory: self.search.budget_memory,
             seed: self.seed,
         }
     }
@@ -184,6 +185,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         heuristic: recorded.heuristic,
         budget_nodes: recorded.budget_nodes,
         budget_seconds: recorded.budget_seconds,
+        budget_memory: recorded.budget_memory,
         seed: recorded.seed,
         version: VERSION,
     })

@@ -265,6 +265,15 @@ const ROW_START: &str = "{\"id\":\"";
 /// (a CSV passed by mistake) would otherwise print one report per line.
 const MAX_REPORTED: usize = 10;
 
+/// The schema version of a line that is no row of this version but names an older one.
+fn older_version(line: &str) -> Option<u32> {
+    #[derive(serde::Deserialize)]
+    struct Versioned {
+        version: u32,
+    }
+    serde_json::from_str::<Versioned>(line).ok().map(|v| v.version).filter(|&v| v < VERSION)
+}
+
 /// Parses dataset text (see [`read`]): a line that is not a row, a row of a newer version, a
 /// second row with one id (identical or not) and a torn last line are refused.
 pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
@@ -300,7 +309,7 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
                 file,
                 head(text, line_start, span.end),
                 format!("row `{}` has schema version {}", row.id, row.version),
-                format!("this irsc reads versions up to {VERSION}"),
+                format!("this irsc reads version {VERSION}"),
             )
             .with_help("read the file with the irsc that wrote it, or regenerate it"),
             Ok(row) => match seen.get(row.id.as_str()) {
@@ -312,14 +321,30 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
                     continue;
                 }
             },
-            Err(error) => {
-                // serde_json counts lines and columns within the one line it was given.
-                let at = line_start + error.column().saturating_sub(1).min(line.len());
-                let message = error.to_string();
-                let label = message.split(" at line ").next().unwrap_or(&message).to_string();
-                Diag::new(&codes::INVALID_ROW, file, head(text, at, span.end), "this line is not a dataset row", label)
+            Err(error) => match older_version(line) {
+                Some(version) => Diag::new(
+                    &codes::UNSUPPORTED_VERSION,
+                    file,
+                    head(text, line_start, span.end),
+                    format!("row has schema version {version}, older than this irsc's"),
+                    format!("this irsc reads version {VERSION}"),
+                )
+                .with_help("regenerate the file with `irsc cpg` (docs/reference/dataset.md lists what changed)"),
+                None => {
+                    // serde_json counts lines and columns within the one line it was given.
+                    let at = line_start + error.column().saturating_sub(1).min(line.len());
+                    let message = error.to_string();
+                    let label = message.split(" at line ").next().unwrap_or(&message).to_string();
+                    Diag::new(
+                        &codes::INVALID_ROW,
+                        file,
+                        head(text, at, span.end),
+                        "this line is not a dataset row",
+                        label,
+                    )
                     .with_help("every line is one row as `irsc cpg` writes it (docs/reference/dataset.md)")
-            }
+                }
+            },
         };
         invalid += 1;
         if invalid <= MAX_REPORTED {
@@ -329,7 +354,7 @@ pub fn parse(file: &Arc<SourceFile>) -> Result<Parsed, StoreError> {
     if invalid > MAX_REPORTED {
         if let Some(last) = diags.iter_mut().rev().find(|d| d.code.code != codes::TORN_ROW.code) {
             let help = last.help.take().unwrap_or_default();
-            last.help = Some(format!("{help}; {} more invalid lines are not reported", invalid - MAX_REPORTED));
+            last.help = Some(format!("{help}; {} more invalid lines are not reported", invalid - MAX_REPORTED).into());
         }
     }
     if diags.is_empty() {
@@ -394,7 +419,7 @@ pub fn merge(files: Vec<(Arc<SourceFile>, Parsed)>) -> Result<Vec<Row>, StoreErr
                     if *first != row {
                         let label = format!("the row with this id in `{}` differs", first_file.path);
                         let message = format!("row `{}` has the id of another row", row.id);
-                        report(&mut diags, conflict(&file, span, &message, &label));
+                        report(&mut diags, conflict(&file, span, &message, label));
                     }
                 }
                 continue;
@@ -415,7 +440,7 @@ pub fn merge(files: Vec<(Arc<SourceFile>, Parsed)>) -> Result<Vec<Row>, StoreErr
             if let Some(last) = diags.get_mut(reported..).and_then(|d| d.last_mut()) {
                 let help = last.help.take().unwrap_or_default();
                 last.help =
-                    Some(format!("{help}; {} more conflicting rows are not reported", conflicts - MAX_REPORTED));
+                    Some(format!("{help}; {} more conflicting rows are not reported", conflicts - MAX_REPORTED).into());
             }
         }
     }
@@ -425,7 +450,12 @@ pub fn merge(files: Vec<(Arc<SourceFile>, Parsed)>) -> Result<Vec<Row>, StoreErr
     Ok(by_key.into_values().map(|(row, _)| row).collect())
 }
 
-fn conflict(file: &Arc<SourceFile>, span: Span, message: &str, label: &str) -> Diag {
+fn conflict(
+    file: &Arc<SourceFile>,
+    span: Span,
+    message: &str,
+    label: impl Into<std::borrow::Cow<'static, str>>,
+) -> Diag {
     Diag::new(&codes::CONFLICTING_ROWS, file, span, message, label)
         .with_help("merge the shards of one run: the same domain, families and options in every shard")
 }

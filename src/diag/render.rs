@@ -120,7 +120,7 @@ impl miette::Diagnostic for Miette<'_> {
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
         let primary = miette::LabeledSpan::new_primary_with_span(
-            Some(self.diag.primary.text.clone()),
+            Some(self.diag.primary.text.to_string()),
             self.span(self.diag.primary.span),
         );
         // A secondary label far from the primary one on the same long line would stretch the
@@ -136,7 +136,7 @@ impl miette::Diagnostic for Miette<'_> {
             .secondary
             .iter()
             .filter(move |label| !far(label))
-            .map(|label| miette::LabeledSpan::new_with_span(Some(label.text.clone()), self.span(label.span)));
+            .map(|label| miette::LabeledSpan::new_with_span(Some(label.text.to_string()), self.span(label.span)));
         Some(Box::new(std::iter::once(primary).chain(secondary)))
     }
 }

@@ -201,7 +201,8 @@ fn typed_params(
     kind: &'static str,
     diags: &mut Vec<Diag>,
 ) -> Vec<(String, String)> {
-    let mut out: Vec<(String, String)> = Vec::new();
+    // Sized once: pushing from empty reserves four slots, and a domain holds one list per predicate.
+    let mut out: Vec<(String, String)> = Vec::with_capacity(params.len());
     let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
     for param in params {
         if let Some(first) = seen.get(param.name.name.as_str()) {

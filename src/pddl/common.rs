@@ -44,7 +44,7 @@ impl<'f> Cx<'f> {
         Cx { file, diags: Vec::new() }
     }
 
-    pub fn syntax(&mut self, span: Span, message: impl Into<String>, label: impl Into<String>) {
+    pub fn syntax(&mut self, span: Span, message: impl Into<String>, label: impl Into<std::borrow::Cow<'static, str>>) {
         self.diags.push(Diag::new(&codes::PDDL_SYNTAX_ERROR, self.file, span, message, label));
     }
 

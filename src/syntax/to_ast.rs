@@ -153,7 +153,11 @@ fn typed_var<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<TypedVar> {
 }
 
 fn typed_vars<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Vec<TypedVar>> {
-    children(pair, Kind::typed_var).map(|p| typed_var(cx, &p)).collect()
+    let mut vars: Vec<TypedVar> = children(pair, Kind::typed_var).map(|p| typed_var(cx, &p)).collect::<Res<_>>()?;
+    // Collecting from a filter starts at four slots; most lists hold one or two variables, and a
+    // domain of 700,000 one-parameter predicates kept 200 MB of empty slots.
+    vars.shrink_to_fit();
+    Ok(vars)
 }
 
 fn term<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Term> {

@@ -680,10 +680,17 @@ fn merge_refuses_conflicting_rows() {
     assert_eq!(out.code, 1, "{}", out.stderr);
     assert_eq!(out.stderr.matches("E0601").count(), 10, "{}", out.stderr);
     assert!(out.stderr.contains("490 more invalid lines"), "{}", out.stderr);
-    sandbox.write("d.jsonl", format!("{}\n", line.replace("\"version\":1", "\"version\":7")));
+    sandbox.write("d.jsonl", format!("{}\n", line.replace("\"version\":2", "\"version\":7")));
     let out = sandbox.run(&["cpg", "merge", "d.jsonl", "-o", "m.jsonl"]);
     assert_eq!(out.code, 1, "{}", out.stderr);
     assert!(out.stderr.contains("E0604"), "{}", out.stderr);
+    // A version-1 row (before `budget_memory`) is an older version, not a malformed line.
+    let v1 = line.replace(",\"budget_memory\":2147483648", "").replace("\"version\":2", "\"version\":1");
+    sandbox.write("v1.jsonl", format!("{v1}\n"));
+    let out = sandbox.run(&["cpg", "merge", "v1.jsonl", "-o", "m.jsonl"]);
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    assert!(out.stderr.contains("E0604") && out.stderr.contains("schema version 1, older"), "{}", out.stderr);
+    assert!(!out.stderr.contains("E0601"), "{}", out.stderr);
     assert!(!sandbox.path("m.jsonl").exists(), "nothing written on failure");
 }
 
@@ -808,6 +815,8 @@ fn resume_keeps_to_the_run_that_wrote_the_file() {
         (vec!["--seed", "7"], "seed 0"),
         (vec!["--search", "astar"], "search bfs with blind"),
         (vec!["--budget-nodes", "100000"], "node budget none"),
+        // The memory budget decides outcomes as the node budget does (counted, not measured).
+        (vec!["--budget-memory", "512M"], "memory budget 2147483648 bytes"),
         (vec!["--shard", "1/2"], "is not where this run puts its rows"),
     ] {
         let mut args = vec!["-o", "s.jsonl", "--scenario", "n=1", "--resume"];

@@ -45,6 +45,7 @@ fn row(id: &str, task: &str, features: Vec<(String, Feature)>, efforts: Option<(
         heuristic: Heuristic::Blind,
         budget_nodes: None,
         budget_seconds: None,
+        budget_memory: None,
         seed: 0,
         version: 1,
     }

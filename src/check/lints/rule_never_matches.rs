@@ -381,7 +381,7 @@ mod tests {
         if with_problem {
             files.push(("p.irsp", PROBLEM));
         }
-        check(&files).into_iter().filter(|d| d.code.code == "W0105").map(|d| d.primary.text).collect()
+        check(&files).into_iter().filter(|d| d.code.code == "W0105").map(|d| d.primary.text.into_owned()).collect()
     }
 
     #[test]

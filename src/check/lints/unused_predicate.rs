@@ -58,7 +58,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                 file,
                 decl.name.span,
                 format!("predicate `{}` is never used", decl.name.name),
-                "no action, auxiliary, rule or problem mentions it".to_string(),
+                "no action, auxiliary, rule or problem mentions it",
             )
             .with_help("remove it, or use it in an action's precondition or effects"),
         );

@@ -56,7 +56,7 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
                 file,
                 decl.name.span,
                 format!("type `{}` is never used", decl.name.name),
-                "no supertype list, parameter, variable, constant or object refers to it".to_string(),
+                "no supertype list, parameter, variable, constant or object refers to it",
             )
             .with_help("remove it, or use it as the type of a parameter or object"),
         );
