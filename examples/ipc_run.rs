@@ -13,7 +13,7 @@ use irs::source::SourceFile;
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let [_, domain, problem, algorithm, heuristic, seconds] = args.as_slice() else {
-        eprintln!("usage: ipc_run DOMAIN PROBLEM bfs|astar|gbfs blind|hmax|hadd|hff SECONDS");
+        eprintln!("usage: ipc_run DOMAIN PROBLEM bfs|astar|gbfs blind|hmax|hadd|hff|lmcut SECONDS");
         std::process::exit(2);
     };
     let read = |p: &String| std::fs::read_to_string(p).unwrap_or_default();
@@ -49,6 +49,7 @@ fn main() {
         "blind" => Heuristic::Blind,
         "hmax" => Heuristic::Hmax,
         "hadd" => Heuristic::Hadd,
+        "lmcut" => Heuristic::Lmcut,
         _ => Heuristic::Hff,
     };
     // `n500` is a budget of 500 expanded nodes, anything else seconds.

@@ -72,6 +72,7 @@ pub enum HeuristicArg {
     Hmax,
     Hadd,
     Hff,
+    Lmcut,
 }
 
 impl SearchArgs {
@@ -104,6 +105,7 @@ impl SearchArgs {
             (_, Some(HeuristicArg::Hmax)) => Heuristic::Hmax,
             (_, Some(HeuristicArg::Hadd)) => Heuristic::Hadd,
             (_, Some(HeuristicArg::Hff)) => Heuristic::Hff,
+            (_, Some(HeuristicArg::Lmcut)) => Heuristic::Lmcut,
         };
         let budget_time = match self.budget_time {
             None => None,

@@ -11,6 +11,7 @@
 //! order. docs/reference/planning.md states the tie-breaking.
 
 pub mod heuristic;
+pub mod lmcut;
 mod memory;
 pub mod relaxed;
 mod states;
@@ -24,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::Step;
 use crate::plan::ground::{apply_into, Task};
+use lmcut::LmCut;
 use relaxed::{Combine, Relaxed};
 use states::States;
 use successor::Successors;
@@ -38,6 +40,20 @@ fn bucket_starts(counts: &[u32]) -> (Vec<u32>, u32) {
         total += c;
     }
     (starts, total)
+}
+
+/// The facts a state bitset holds, in increasing order.
+fn facts_of(state: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    state.iter().enumerate().flat_map(|(w, word)| {
+        let mut bits = *word;
+        std::iter::from_fn(move || {
+            (bits != 0).then(|| {
+                let fact = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                fact
+            })
+        })
+    })
 }
 
 /// A search algorithm; serialised as `--search` spells it (plan reports and dataset rows).
@@ -61,6 +77,9 @@ pub enum Heuristic {
     Hadd,
     /// h_FF: a relaxed plan's cost (not admissible).
     Hff,
+    /// LM-cut: a cost partitioning over landmark cuts of h_max's justification graph
+    /// (admissible, and at least h_max).
+    Lmcut,
 }
 
 impl Algorithm {
@@ -82,6 +101,7 @@ impl Heuristic {
             Heuristic::Hmax => "hmax",
             Heuristic::Hadd => "hadd",
             Heuristic::Hff => "hff",
+            Heuristic::Lmcut => "lmcut",
         }
     }
 }
@@ -282,6 +302,7 @@ struct Space<'t> {
     g: Vec<f64>,
     successors: Successors,
     relaxed: Option<Relaxed>,
+    lmcut: Option<LmCut>,
     /// The counted bytes of the ground task and the successor index, fixed for the search.
     fixed_bytes: u64,
     /// Scratch buffers: the state being expanded, a successor, the applicable actions.
@@ -302,6 +323,7 @@ impl<'t> Space<'t> {
             fixed_bytes: memory::task_bytes(task) + successors.bytes(),
             successors,
             relaxed: None,
+            lmcut: None,
             current: Vec::new(),
             next: Vec::new(),
             applicable: Vec::new(),
@@ -316,6 +338,7 @@ impl<'t> Space<'t> {
             + self.states.bytes()
             + per_state * self.parent.len() as u64
             + self.relaxed.as_ref().map_or(0, Relaxed::bytes)
+            + self.lmcut.as_ref().map_or(0, LmCut::bytes)
             + open
     }
 
@@ -396,10 +419,13 @@ impl<'t> Space<'t> {
             return 0.0;
         }
         let task = self.task;
-        let relaxed = self.relaxed.get_or_insert_with(|| Relaxed::new(task));
         let state = if state_is_next { &self.next } else { &self.current };
+        if which == Heuristic::Lmcut {
+            return self.lmcut.get_or_insert_with(|| LmCut::new(task)).h(state);
+        }
+        let relaxed = self.relaxed.get_or_insert_with(|| Relaxed::new(task));
         match which {
-            Heuristic::Blind => 0.0,
+            Heuristic::Blind | Heuristic::Lmcut => 0.0,
             Heuristic::Hmax => relaxed.h(state, Combine::Max),
             Heuristic::Hadd => relaxed.h(state, Combine::Sum),
             Heuristic::Hff => relaxed.h_ff(state),

@@ -453,12 +453,12 @@ const ASTAR_NODES: u64 = 500;
 /// ...and lazy greedy search, one evaluation per expansion, on every grounded task.
 const GBFS_NODES: u64 = 500;
 
-/// Every IPC problem up to [`MAX_PROBLEM_BYTES`] grounds; A* with h_max and lazy greedy search with
-/// h_FF, within their node budgets, find plans that the validator (which does not use the
-/// grounder) accepts at the cost the search reports, and A*'s cost is REFERENCE.tsv's optimum.
-/// Returns (problems grounded, A* plans, GBFS plans, A* costs compared with the optimum), or
-/// `None` when the benchmarks are absent.
-fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
+/// Every IPC problem up to [`MAX_PROBLEM_BYTES`] grounds; A* with h_max and with LM-cut and lazy
+/// greedy search with h_FF, within their node budgets, find plans that the validator (which does
+/// not use the grounder) accepts at the cost the search reports, and A*'s cost is REFERENCE.tsv's
+/// optimum. Returns (problems grounded, A* plans with h_max, GBFS plans, A* costs compared with
+/// the optimum, A* plans with LM-cut), or `None` when the benchmarks are absent.
+fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize, usize)> {
     use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
     let Some(root) = IPC.iter().map(Path::new).find(|p| p.is_dir()) else {
         eprintln!("skipping: the IPC benchmark folder ({}) is absent", IPC.join(" or "));
@@ -467,10 +467,10 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
     let optimal = optimal_costs(root);
     let dirs: Vec<PathBuf> = domains.iter().map(|d| root.join(d)).collect();
     let mut report = Vec::new();
-    let (mut total, mut astar_total, mut gbfs_total, mut optimal_checked) = (0, 0, 0, 0);
+    let (mut total, mut astar_total, mut gbfs_total, mut optimal_checked, mut lmcut_total) = (0, 0, 0, 0, 0);
     for dir in &dirs {
         let name = dir.file_name().unwrap().to_str().unwrap().to_string();
-        let (mut problems, mut astar_solved, mut gbfs_solved) = (0, 0, 0);
+        let (mut problems, mut astar_solved, mut gbfs_solved, mut lmcut_solved) = (0, 0, 0, 0);
         let started = std::time::Instant::now();
         for (domain_path, problem_path) in benchmark_pairs(dir) {
             if std::fs::metadata(&problem_path).unwrap().len() > MAX_PROBLEM_BYTES {
@@ -496,8 +496,11 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
                 assert_eq!(again.facts, task.facts, "{name}/{file_name}: fact order differs");
             }
             problems += 1;
-            let runs =
-                [(Algorithm::Astar, Heuristic::Hmax, ASTAR_NODES), (Algorithm::Gbfs, Heuristic::Hff, GBFS_NODES)];
+            let runs = [
+                (Algorithm::Astar, Heuristic::Hmax, ASTAR_NODES),
+                (Algorithm::Astar, Heuristic::Lmcut, ASTAR_NODES),
+                (Algorithm::Gbfs, Heuristic::Hff, GBFS_NODES),
+            ];
             for (algorithm, heuristic, nodes) in runs {
                 if algorithm == Algorithm::Astar && task.actions.len() > ASTAR_MAX_ACTIONS {
                     continue;
@@ -515,9 +518,12 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
                 assert_eq!(checked, Ok(cost), "{name}/{file_name} {algorithm:?}: the validator disagrees");
                 let best = optimal.get(&(name.clone(), file_name.clone()));
                 if algorithm == Algorithm::Astar {
-                    astar_solved += 1;
+                    match heuristic {
+                        Heuristic::Lmcut => lmcut_solved += 1,
+                        _ => astar_solved += 1,
+                    }
                     if let Some(best) = best {
-                        assert_eq!(cost, *best, "{name}/{file_name}: A* with h_max is not optimal");
+                        assert_eq!(cost, *best, "{name}/{file_name}: A* with {heuristic:?} is not optimal");
                         optimal_checked += 1;
                     }
                 } else {
@@ -528,37 +534,39 @@ fn ipc_check(domains: &[&str]) -> Option<(usize, usize, usize, usize)> {
         }
         let seconds = started.elapsed().as_secs_f64();
         report.push(format!(
-            "{name}: {problems} problems, A* {astar_solved}, GBFS {gbfs_solved} ({seconds:.1} s, {optimal_checked} optimal so far)"
+            "{name}: {problems} problems, A* {astar_solved}, A* LM-cut {lmcut_solved}, GBFS {gbfs_solved} ({seconds:.1} s, {optimal_checked} optimal so far)"
         ));
         total += problems;
         astar_total += astar_solved;
         gbfs_total += gbfs_solved;
+        lmcut_total += lmcut_solved;
     }
     eprintln!("{}", report.join("\n"));
-    Some((total, astar_total, gbfs_total, optimal_checked))
+    Some((total, astar_total, gbfs_total, optimal_checked, lmcut_total))
 }
 
 /// Each group checks its counts against what the budgets solve today (node budgets make them
 /// deterministic), so a regression in search or heuristic quality fails here.
-fn ipc_group(domains: &[&str], floor: (usize, usize, usize, usize)) {
-    let Some((total, astar, gbfs, optimal)) = ipc_check(domains) else { return };
+fn ipc_group(domains: &[&str], floor: (usize, usize, usize, usize, usize)) {
+    let Some((total, astar, gbfs, optimal, lmcut)) = ipc_check(domains) else { return };
     assert_eq!(total, floor.0, "problems grounded");
     assert!(astar >= floor.1, "A* solved {astar}, expected at least {}", floor.1);
     assert!(gbfs >= floor.2, "GBFS solved {gbfs}, expected at least {}", floor.2);
     assert!(optimal >= floor.3, "{optimal} optimal costs checked, expected at least {}", floor.3);
+    assert!(lmcut >= floor.4, "A* with LM-cut solved {lmcut}, expected at least {}", floor.4);
 }
 
 #[test]
 fn ipc_plans_validate_strips_group() {
-    ipc_group(&["blocks", "gripper", "logistics00", "miconic", "visitall-opt11-strips"], (153, 28, 138, 28));
+    ipc_group(&["blocks", "gripper", "logistics00", "miconic", "visitall-opt11-strips"], (153, 28, 138, 28, 79));
 }
 
 #[test]
 fn ipc_plans_validate_transport_group() {
-    ipc_group(&["depot", "rovers", "satellite"], (49, 3, 35, 3));
+    ipc_group(&["depot", "rovers", "satellite"], (49, 3, 35, 3, 10));
 }
 
 #[test]
 fn ipc_plans_validate_cost_group() {
-    ipc_group(&["barman-opt11-strips", "childsnack-opt14-strips", "elevators-opt08-strips"], (70, 0, 21, 0));
+    ipc_group(&["barman-opt11-strips", "childsnack-opt14-strips", "elevators-opt08-strips"], (70, 0, 21, 0, 1));
 }

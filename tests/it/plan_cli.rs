@@ -464,6 +464,7 @@ fn plan_json_of_failed_searches_and_pddl_tasks_matches_the_schema() {
         (&["carts/domain.irsd", "carts/p.irsp", "--strategy", "always"], 3, "unsolvable"),
         (&["domain.pddl", "p0.pddl"], 0, "found"),
         (&["--search", "astar", "--heuristic", "hadd"], 0, "found"),
+        (&["--search", "astar", "--heuristic", "lmcut"], 0, "found"),
     ];
     for (args, code, outcome) in cases {
         let run = sandbox.run(&[&["plan", "--format", "json"][..], args].concat());
@@ -471,6 +472,21 @@ fn plan_json_of_failed_searches_and_pddl_tasks_matches_the_schema() {
         let value = json_of(&run.stdout);
         assert_eq!(value["outcome"], *outcome, "{args:?}");
         schema.check(&value).unwrap_or_else(|e| panic!("{args:?}: {e}\n{value}"));
+    }
+}
+
+/// A* with LM-cut and with h_max are both optimal: on members of the bundled tasks they find plans
+/// of one cost (each validated before it is printed), LM-cut expanding no more states.
+#[test]
+fn astar_with_lmcut_finds_plans_as_cheap_as_with_hmax() {
+    for scenario in ["n=3,goal_at=dining,tray_at=counter", "n=4,goal_at=kitchen,tray_at=dining"] {
+        let run = |h: &str| plan_json(&["--scenario", scenario, "--search", "astar", "--heuristic", h]).1;
+        let (hmax, lmcut) = (run("hmax"), run("lmcut"));
+        assert_eq!(lmcut["outcome"], "found", "{lmcut}");
+        assert_eq!(lmcut["search"]["heuristic"], "lmcut");
+        assert_eq!(lmcut["cost"], hmax["cost"], "{scenario}");
+        let expanded = |v: &serde_json::Value| v["search"]["expanded"].as_u64().unwrap();
+        assert!(expanded(&lmcut) <= expanded(&hmax), "{scenario}: {} > {}", expanded(&lmcut), expanded(&hmax));
     }
 }
 

@@ -18,7 +18,7 @@ use crate::plan::ground::Task;
 const MAX_DEPTH: usize = 128;
 
 /// No operator (facts of the state, unreached facts) or no action (virtual operators).
-const NONE: u32 = u32::MAX;
+pub(super) const NONE: u32 = u32::MAX;
 
 /// How fact costs combine over a conjunction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,21 +31,21 @@ pub enum Combine {
 
 /// A unary operator: preconditions `pre_start..pre_end` of [`Relaxed::pre`], effects likewise.
 #[derive(Clone, Debug)]
-struct Op {
-    pre_start: u32,
-    pre_end: u32,
+pub(super) struct Op {
+    pub(super) pre_start: u32,
+    pub(super) pre_end: u32,
     eff_start: u32,
     eff_end: u32,
     cost: f64,
     /// The ground action, or [`NONE`] for a disjunction branch.
-    action: u32,
+    pub(super) action: u32,
 }
 
 /// A heap entry: pops the cheapest fact first, then the lowest fact id.
 #[derive(Clone, Copy, Debug)]
-struct Entry {
-    cost: f64,
-    var: u32,
+pub(super) struct Entry {
+    pub(super) cost: f64,
+    pub(super) var: u32,
 }
 
 impl PartialEq for Entry {
@@ -69,17 +69,17 @@ impl Ord for Entry {
 #[derive(Clone, Debug)]
 pub struct Relaxed {
     /// Unary operators over facts `0..task.facts.len()` and, after them, the virtual facts.
-    ops: Vec<Op>,
-    pre: Vec<u32>,
+    pub(super) ops: Vec<Op>,
+    pub(super) pre: Vec<u32>,
     eff: Vec<u32>,
     /// Fact → the operators it is a precondition of, once per occurrence (CSR layout).
     watch_start: Vec<u32>,
-    watch: Vec<u32>,
+    pub(super) watch: Vec<u32>,
     /// Operators without preconditions.
-    free_ops: Vec<u32>,
-    goal: Vec<u32>,
+    pub(super) free_ops: Vec<u32>,
+    pub(super) goal: Vec<u32>,
     is_goal: Vec<bool>,
-    action_cost: Vec<f64>,
+    pub(super) action_cost: Vec<f64>,
     cost: Vec<f64>,
     support: Vec<u32>,
     done: Vec<bool>,
@@ -140,6 +140,23 @@ impl Compiler {
 }
 
 impl Relaxed {
+    /// The number of facts the operators range over: the task's, then the virtual ones.
+    pub(super) fn vars(&self) -> usize {
+        self.cost.len()
+    }
+
+    /// An operator's effects.
+    pub(super) fn effects(&self, op: &Op) -> &[u32] {
+        self.eff.get(op.eff_start as usize..op.eff_end as usize).unwrap_or_default()
+    }
+
+    /// The positions in `watch` of the operators `var` is a precondition of.
+    pub(super) fn watchers(&self, var: u32) -> std::ops::Range<usize> {
+        let from = self.watch_start.get(var as usize).copied().unwrap_or(0) as usize;
+        let to = self.watch_start.get(var as usize + 1).copied().unwrap_or(0) as usize;
+        from..to
+    }
+
     /// The counted bytes of the tables, from their lengths; the heap and the relaxed plan are
     /// counted at their bounds (every fact, every operator), so the figure does not depend on
     /// the last state evaluated.
@@ -264,15 +281,10 @@ impl Relaxed {
             *left = op.pre_end - op.pre_start;
         }
         self.heap.clear();
-        for (w, word) in state.iter().enumerate() {
-            let mut bits = *word;
-            while bits != 0 {
-                let fact = w * 64 + bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                if let Some(c) = self.cost.get_mut(fact) {
-                    *c = 0.0;
-                    self.heap.push(Entry { cost: 0.0, var: fact as u32 });
-                }
+        for fact in super::facts_of(state) {
+            if let Some(c) = self.cost.get_mut(fact) {
+                *c = 0.0;
+                self.heap.push(Entry { cost: 0.0, var: fact as u32 });
             }
         }
         for i in 0..self.free_ops.len() {

@@ -71,16 +71,11 @@ impl Successors {
         for index in &self.always {
             test(*index);
         }
-        for (w, word) in state.iter().enumerate() {
-            let mut bits = *word;
-            while bits != 0 {
-                let fact = w * 64 + bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                let from = self.start.get(fact).copied().unwrap_or(0) as usize;
-                let to = self.start.get(fact + 1).copied().unwrap_or(0) as usize;
-                for index in self.listed.get(from..to).unwrap_or_default() {
-                    test(*index);
-                }
+        for fact in super::facts_of(state) {
+            let from = self.start.get(fact).copied().unwrap_or(0) as usize;
+            let to = self.start.get(fact + 1).copied().unwrap_or(0) as usize;
+            for index in self.listed.get(from..to).unwrap_or_default() {
+                test(*index);
             }
         }
         out.sort_unstable();

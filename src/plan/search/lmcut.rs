@@ -1,0 +1,414 @@
+//! The LM-cut heuristic (Helmert & Domshlak 2009): a cost partitioning over disjunctive action
+//! landmarks found as cuts in h_max's justification graph. Admissible, and far better informed
+//! than h_max.
+//!
+//! One evaluation repeats, until h_max of the goal is 0: compute h_max with the actions'
+//! remaining costs, recording each operator's *precondition choice* (its precondition of largest
+//! h_max, the last to be reached); grow the *goal zone* backwards from the goal's most expensive
+//! fact over zero-cost operators; walk forwards from the state over precondition choices without
+//! entering the zone; the operators that step into the zone form the cut, a set of which every
+//! relaxed plan, hence every plan, uses one. The cut's smallest remaining cost is added to h and
+//! taken off every action in it.
+//!
+//! The operators are [`Relaxed`]'s: one per ground action, one more per conditional effect,
+//! zero-cost ones for disjunctive preconditions. An action's conditional effects are several
+//! operators of one action, and a plan pays the action once however many of its effects fire,
+//! so remaining cost is kept *per ground action*, shared by all its operators: a cut holding two
+//! operators of one action takes the landmark's cost off that action once. Each cut's actions
+//! are a disjunctive action landmark of the task, and the landmarks' costs partition the
+//! actions' costs, so the sum stays below the optimal plan's cost (charging a cut per operator
+//! instead would not: one application of an action with two needed conditional effects would
+//! be paid twice). Sharing costs can leave the sum below h_max, which charges every operator on
+//! a chain in full (a chain that uses an action twice pays it twice, as a plan does), so the
+//! value is the larger of the two, admissible as both are.
+//!
+//! The first h_max runs to the fixpoint, with no early stop: a cut needs every operator
+//! reachable in the relaxation, not only those reached before the goal. After a cut, costs only
+//! fall, so h_max is updated incrementally (as Fast Downward's LM-cut does): the operators of the
+//! cut's actions are re-fired, and a fact whose value falls re-evaluates the operators it is
+//! the precondition choice of, which pick their new largest precondition; nothing else changes.
+
+use std::collections::BinaryHeap;
+
+use crate::plan::ground::Task;
+use crate::plan::search::relaxed::{Entry, Relaxed, NONE};
+
+/// The precondition choice of an operator without preconditions: it hangs from the state itself.
+const SOURCE: u32 = u32::MAX - 1;
+
+/// The compiled task and the buffers one evaluation reuses.
+#[derive(Clone, Debug)]
+pub struct LmCut {
+    relaxed: Relaxed,
+    /// Fact → the operators adding it (CSR layout), for the goal zone's backward walk.
+    adder_start: Vec<u32>,
+    adders: Vec<u32>,
+    /// Ground action → its operators (CSR layout), re-fired when a cut lowers the action's cost.
+    action_op_start: Vec<u32>,
+    action_ops: Vec<u32>,
+    /// Per ground action: the cost not yet given to a landmark in this evaluation.
+    remaining: Vec<f64>,
+    hmax: Vec<f64>,
+    done: Vec<bool>,
+    /// Per operator: preconditions not yet reached, and the precondition choice ([`NONE`]: not
+    /// reached; [`SOURCE`]: no preconditions).
+    left: Vec<u32>,
+    choice: Vec<u32>,
+    heap: BinaryHeap<Entry>,
+    zone: Vec<bool>,
+    reached: Vec<bool>,
+    stack: Vec<u32>,
+    cut: Vec<u32>,
+    in_cut: Vec<bool>,
+    /// The actions of the current cut, each once.
+    cut_actions: Vec<u32>,
+    action_in_cut: Vec<bool>,
+}
+
+impl LmCut {
+    pub fn new(task: &Task) -> LmCut {
+        let relaxed = Relaxed::new(task);
+        let vars = relaxed.vars();
+        let n_ops = relaxed.ops.len();
+        let mut counts = vec![0u32; vars + 1];
+        for op in &relaxed.ops {
+            for e in relaxed.effects(op) {
+                if let Some(c) = counts.get_mut(*e as usize) {
+                    *c += 1;
+                }
+            }
+        }
+        let (adder_start, total) = super::bucket_starts(&counts);
+        let mut fill = adder_start.clone();
+        let mut adders = vec![0u32; total as usize];
+        for (id, op) in relaxed.ops.iter().enumerate() {
+            for e in relaxed.effects(op) {
+                if let Some(at) = fill.get_mut(*e as usize) {
+                    if let Some(slot) = adders.get_mut(*at as usize) {
+                        *slot = id as u32;
+                    }
+                    *at += 1;
+                }
+            }
+        }
+        let actions = relaxed.action_cost.len();
+        let mut per_action = vec![0u32; actions + 1];
+        for op in &relaxed.ops {
+            if let Some(c) = per_action.get_mut(op.action as usize) {
+                *c += 1;
+            }
+        }
+        let (action_op_start, total) = super::bucket_starts(&per_action);
+        let mut fill = action_op_start.clone();
+        let mut action_ops = vec![0u32; total as usize];
+        for (id, op) in relaxed.ops.iter().enumerate() {
+            if let Some(at) = fill.get_mut(op.action as usize) {
+                if let Some(slot) = action_ops.get_mut(*at as usize) {
+                    *slot = id as u32;
+                }
+                *at += 1;
+            }
+        }
+        LmCut {
+            action_op_start,
+            action_ops,
+            adder_start,
+            adders,
+            remaining: vec![0.0; actions],
+            hmax: vec![f64::INFINITY; vars],
+            done: vec![false; vars],
+            left: vec![0; n_ops],
+            choice: vec![NONE; n_ops],
+            heap: BinaryHeap::new(),
+            zone: vec![false; vars],
+            reached: vec![false; vars],
+            stack: Vec::new(),
+            cut: Vec::new(),
+            in_cut: vec![false; n_ops],
+            cut_actions: Vec::new(),
+            action_in_cut: vec![false; actions],
+            relaxed,
+        }
+    }
+
+    /// The counted bytes of the tables and buffers, at their bounds (see [`Relaxed::bytes`]).
+    pub fn bytes(&self) -> u64 {
+        let vars = self.hmax.len();
+        let ops = self.left.len();
+        let actions = self.remaining.len();
+        self.relaxed.bytes()
+            + ((self.adder_start.len() + self.adders.len() + self.action_op_start.len() + self.action_ops.len())
+                * size_of::<u32>()
+                + vars * (size_of::<f64>() + 3 + size_of::<u32>() + size_of::<Entry>())
+                + ops * (2 * size_of::<u32>() + 1 + size_of::<u32>())
+                + actions * (size_of::<f64>() + 1 + size_of::<u32>())) as u64
+    }
+
+    /// The cost an operator has now: its action's remaining cost (0 for a disjunction branch).
+    fn op_cost(&self, op: u32) -> f64 {
+        match self.relaxed.ops.get(op as usize) {
+            Some(o) if o.action != NONE => self.remaining.get(o.action as usize).copied().unwrap_or(0.0),
+            _ => 0.0,
+        }
+    }
+
+    /// LM-cut of the goal from `state`; infinite when the goal is relaxed-unreachable.
+    pub fn h(&mut self, state: &[u64]) -> f64 {
+        self.remaining.clear();
+        self.remaining.extend_from_slice(&self.relaxed.action_cost);
+        let mut h = 0.0;
+        // h_max of the first round, with the full costs.
+        let mut hmax = 0.0;
+        // Every round zeroes at least one action's remaining cost (the cut's cheapest), so there
+        // are at most as many rounds as actions; the bound only guards against a cut that breaks
+        // that argument through rounding.
+        for round in 0..=self.remaining.len() {
+            if round == 0 {
+                self.explore(state);
+            } else {
+                self.update();
+            }
+            let Some((goal_cost, top)) = self.goal_cost() else { return h };
+            if !goal_cost.is_finite() {
+                return f64::INFINITY;
+            }
+            if round == 0 {
+                hmax = goal_cost;
+            }
+            if goal_cost <= 0.0 {
+                return h.max(hmax);
+            }
+            self.goal_zone(top);
+            let landmark = self.find_cut(state);
+            if landmark.is_none_or(|cost| cost <= 0.0) {
+                return h.max(hmax);
+            }
+            let cost = landmark.unwrap_or(0.0);
+            h += cost;
+            for a in &self.cut_actions {
+                if let Some(r) = self.remaining.get_mut(*a as usize) {
+                    // The cheapest action of the cut lands on exactly 0.
+                    *r = (*r - cost).max(0.0);
+                }
+            }
+        }
+        h.max(hmax)
+    }
+
+    /// h_max of every fact from `state` with the full costs, to the fixpoint, recording
+    /// precondition choices.
+    fn explore(&mut self, state: &[u64]) {
+        self.hmax.iter_mut().for_each(|c| *c = f64::INFINITY);
+        self.done.iter_mut().for_each(|d| *d = false);
+        self.choice.iter_mut().for_each(|c| *c = NONE);
+        for (op, left) in self.relaxed.ops.iter().zip(self.left.iter_mut()) {
+            *left = op.pre_end - op.pre_start;
+        }
+        self.heap.clear();
+        for fact in super::facts_of(state) {
+            if let Some(c) = self.hmax.get_mut(fact) {
+                *c = 0.0;
+                self.heap.push(Entry { cost: 0.0, var: fact as u32 });
+            }
+        }
+        for i in 0..self.relaxed.free_ops.len() {
+            if let Some(op) = self.relaxed.free_ops.get(i).copied() {
+                if let Some(c) = self.choice.get_mut(op as usize) {
+                    *c = SOURCE;
+                }
+                self.fire(op, 0.0);
+            }
+        }
+        while let Some(Entry { cost, var }) = self.heap.pop() {
+            match self.done.get_mut(var as usize) {
+                Some(d) if !*d => *d = true,
+                _ => continue,
+            }
+            for i in self.relaxed.watchers(var) {
+                let Some(op) = self.relaxed.watch.get(i).copied() else { continue };
+                let Some(left) = self.left.get_mut(op as usize) else { continue };
+                *left -= 1;
+                if *left == 0 {
+                    // Facts are reached in order of h_max, so the precondition reached last
+                    // is one of largest h_max: the precondition choice.
+                    if let Some(c) = self.choice.get_mut(op as usize) {
+                        *c = var;
+                    }
+                    self.fire(op, cost);
+                }
+            }
+        }
+    }
+
+    /// h_max after the last cut lowered its actions' costs: their operators fire again at the
+    /// new cost, and every fact whose value falls passes the change on to the operators whose
+    /// precondition choice it is (a lower value of another precondition changes no maximum).
+    fn update(&mut self) {
+        self.heap.clear();
+        for i in 0..self.cut_actions.len() {
+            let Some(action) = self.cut_actions.get(i).copied() else { continue };
+            let from = self.action_op_start.get(action as usize).copied().unwrap_or(0) as usize;
+            let to = self.action_op_start.get(action as usize + 1).copied().unwrap_or(0) as usize;
+            for j in from..to {
+                let Some(op) = self.action_ops.get(j).copied() else { continue };
+                let base = match self.choice.get(op as usize).copied() {
+                    None | Some(NONE) => continue,
+                    Some(SOURCE) => 0.0,
+                    Some(pcf) => self.hmax.get(pcf as usize).copied().unwrap_or(f64::INFINITY),
+                };
+                self.fire(op, base);
+            }
+        }
+        while let Some(Entry { cost, var }) = self.heap.pop() {
+            if self.hmax.get(var as usize).is_none_or(|c| cost > *c) {
+                continue;
+            }
+            for i in self.relaxed.watchers(var) {
+                let Some(op) = self.relaxed.watch.get(i).copied() else { continue };
+                if self.choice.get(op as usize).copied() != Some(var) {
+                    continue;
+                }
+                // The largest precondition now; the last of equals in precondition order.
+                let Some(o) = self.relaxed.ops.get(op as usize) else { continue };
+                let mut best = (f64::NEG_INFINITY, var);
+                for p in self.relaxed.pre.get(o.pre_start as usize..o.pre_end as usize).unwrap_or_default() {
+                    let c = self.hmax.get(*p as usize).copied().unwrap_or(f64::INFINITY);
+                    if c >= best.0 {
+                        best = (c, *p);
+                    }
+                }
+                if let Some(choice) = self.choice.get_mut(op as usize) {
+                    *choice = best.1;
+                }
+                self.fire(op, best.0);
+            }
+        }
+    }
+
+    /// h_max of the goal and its most expensive fact (`None` for an empty goal).
+    fn goal_cost(&self) -> Option<(f64, u32)> {
+        let mut top: Option<(f64, u32)> = None;
+        for g in &self.relaxed.goal {
+            let c = self.hmax.get(*g as usize).copied().unwrap_or(f64::INFINITY);
+            if top.is_none_or(|(best, _)| c > best) {
+                top = Some((c, *g));
+            }
+        }
+        top
+    }
+
+    fn fire(&mut self, op: u32, pre_cost: f64) {
+        let value = pre_cost + self.op_cost(op);
+        let Some(o) = self.relaxed.ops.get(op as usize) else { return };
+        for e in self.relaxed.effects(o) {
+            if let Some(c) = self.hmax.get_mut(*e as usize) {
+                if value < *c {
+                    *c = value;
+                    self.heap.push(Entry { cost: value, var: *e });
+                }
+            }
+        }
+    }
+
+    /// The goal zone: the goal's most expensive fact and every fact from which a zero-cost
+    /// operator's precondition choice leads into the zone.
+    fn goal_zone(&mut self, top: u32) {
+        self.zone.iter_mut().for_each(|z| *z = false);
+        self.stack.clear();
+        if let Some(z) = self.zone.get_mut(top as usize) {
+            *z = true;
+            self.stack.push(top);
+        }
+        while let Some(fact) = self.stack.pop() {
+            let from = self.adder_start.get(fact as usize).copied().unwrap_or(0) as usize;
+            let to = self.adder_start.get(fact as usize + 1).copied().unwrap_or(0) as usize;
+            for i in from..to {
+                let Some(op) = self.adders.get(i).copied() else { continue };
+                let pcf = self.choice.get(op as usize).copied().unwrap_or(NONE);
+                if pcf == NONE || pcf == SOURCE || self.op_cost(op) > 0.0 {
+                    continue;
+                }
+                if let Some(z) = self.zone.get_mut(pcf as usize) {
+                    if !*z {
+                        *z = true;
+                        self.stack.push(pcf);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The cut between the facts reached from `state` outside the goal zone and the zone: the
+    /// operators whose precondition choice is reached and which add a zone fact. Returns the
+    /// cut's smallest remaining cost and leaves its actions in `cut_actions`.
+    fn find_cut(&mut self, state: &[u64]) -> Option<f64> {
+        self.reached.iter_mut().for_each(|r| *r = false);
+        for op in self.cut.drain(..) {
+            if let Some(c) = self.in_cut.get_mut(op as usize) {
+                *c = false;
+            }
+        }
+        for a in self.cut_actions.drain(..) {
+            if let Some(c) = self.action_in_cut.get_mut(a as usize) {
+                *c = false;
+            }
+        }
+        self.stack.clear();
+        for fact in super::facts_of(state) {
+            if let Some(r) = self.reached.get_mut(fact) {
+                *r = true;
+                self.stack.push(fact as u32);
+            }
+        }
+        for i in 0..self.relaxed.free_ops.len() {
+            if let Some(op) = self.relaxed.free_ops.get(i).copied() {
+                self.step(op);
+            }
+        }
+        while let Some(fact) = self.stack.pop() {
+            for i in self.relaxed.watchers(fact) {
+                let Some(op) = self.relaxed.watch.get(i).copied() else { continue };
+                if self.choice.get(op as usize).copied() == Some(fact) {
+                    self.step(op);
+                }
+            }
+        }
+        let mut cheapest: Option<f64> = None;
+        for i in 0..self.cut.len() {
+            let Some(op) = self.cut.get(i).copied() else { continue };
+            let cost = self.op_cost(op);
+            if cheapest.is_none_or(|c| cost < c) {
+                cheapest = Some(cost);
+            }
+            let action = self.relaxed.ops.get(op as usize).map_or(NONE, |o| o.action);
+            if let Some(seen) = self.action_in_cut.get_mut(action as usize) {
+                if !*seen {
+                    *seen = true;
+                    self.cut_actions.push(action);
+                }
+            }
+        }
+        cheapest
+    }
+
+    /// Follows an operator out of a reached fact: into the cut when it adds a zone fact, and on
+    /// to its effects outside the zone.
+    fn step(&mut self, op: u32) {
+        let Some(o) = self.relaxed.ops.get(op as usize) else { return };
+        for e in self.relaxed.effects(o) {
+            if self.zone.get(*e as usize).copied().unwrap_or(false) {
+                if let Some(c) = self.in_cut.get_mut(op as usize) {
+                    if !*c {
+                        *c = true;
+                        self.cut.push(op);
+                    }
+                }
+            } else if let Some(r) = self.reached.get_mut(*e as usize) {
+                if !*r {
+                    *r = true;
+                    self.stack.push(*e);
+                }
+            }
+        }
+    }
+}

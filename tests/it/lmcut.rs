@@ -1,0 +1,222 @@
+//! LM-cut against exact costs: on random small ground tasks with action costs (zero included),
+//! negative and disjunctive preconditions and conditional effects, the optimal cost h* of every
+//! reachable state is computed here by Dijkstra over the explicit state graph, independently of
+//! the planner, and LM-cut must lie between h_max and h* in every state (admissible, and never
+//! weaker than h_max), be infinite exactly where no goal is reachable, and A* with it must find
+//! plans of cost h*(init).
+
+use std::collections::{BTreeMap, BinaryHeap, VecDeque};
+
+use irs::model::{Formula, GroundAtom};
+use irs::plan::ground::{Action, CondEffect, Task};
+use irs::plan::search::heuristic::{h_combine, Combine};
+use irs::plan::search::lmcut::LmCut;
+use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
+use proptest::prelude::*;
+
+fn config() -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(192);
+    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+}
+
+const FACTS: u32 = 7;
+
+fn facts(max: usize) -> impl Strategy<Value = Vec<u32>> {
+    prop::collection::btree_set(0..FACTS, 0..=max).prop_map(|s| s.into_iter().collect())
+}
+
+/// `True`, a negated fact, or a disjunction of two facts.
+fn other() -> impl Strategy<Value = Formula<u32>> {
+    prop_oneof![
+        3 => Just(Formula::True),
+        1 => (0..FACTS).prop_map(|f| Formula::Not(Box::new(Formula::Atom(f)))),
+        1 => (0..FACTS, 0..FACTS).prop_map(|(a, b)| Formula::Or(vec![Formula::Atom(a), Formula::Atom(b)])),
+    ]
+}
+
+fn cond_effect() -> impl Strategy<Value = CondEffect> {
+    (0..FACTS, facts(2), facts(1)).prop_map(|(c, add, del)| CondEffect { cond: Formula::Atom(c), add, del })
+}
+
+fn action() -> impl Strategy<Value = Action> {
+    let costs = prop_oneof![Just(0.0), Just(1.0), Just(2.0), Just(3.0), Just(5.0)];
+    (facts(2), facts(1), other(), facts(2), facts(2), prop::collection::vec(cond_effect(), 0..=2), costs).prop_map(
+        |(pre_pos, pre_neg, pre_other, add, del, cond, cost)| Action {
+            name: "a".into(),
+            args: vec![],
+            objects: vec![],
+            pre_neg: pre_neg.into_iter().filter(|f| !pre_pos.contains(f)).collect(),
+            pre_pos,
+            pre_other,
+            add,
+            del,
+            cond,
+            cost,
+        },
+    )
+}
+
+fn task() -> impl Strategy<Value = Task> {
+    (prop::collection::vec(action(), 1..10), facts(3), prop::collection::btree_set(0..FACTS, 1..=3)).prop_map(
+        |(actions, init, goal)| Task {
+            facts: (0..FACTS).map(|i| GroundAtom { pred: format!("f{i}"), args: vec![] }).collect(),
+            actions,
+            init,
+            goal_pos: goal.into_iter().collect(),
+            goal_neg: vec![],
+            goal_other: Formula::True,
+            goal_possible: true,
+        },
+    )
+}
+
+/// Every state reachable from the initial one (a state is one word: seven facts), and h* of
+/// each by Dijkstra backwards from the goal states over the explicit graph.
+fn exact_costs(task: &Task) -> BTreeMap<u64, f64> {
+    let init = task.init_state();
+    let mut edges: Vec<(u64, u64, f64)> = Vec::new();
+    let mut seen = BTreeMap::from([(init[0], ())]);
+    let mut queue = VecDeque::from([init[0]]);
+    while let Some(state) = queue.pop_front() {
+        for action in &task.actions {
+            if !task.applicable(action, &[state]) {
+                continue;
+            }
+            let next = task.apply(action, &[state])[0];
+            edges.push((state, next, action.cost));
+            if seen.insert(next, ()).is_none() {
+                queue.push_back(next);
+            }
+        }
+    }
+    let mut cost: BTreeMap<u64, f64> = seen.keys().map(|s| (*s, f64::INFINITY)).collect();
+    #[derive(PartialEq)]
+    struct Entry(f64, u64);
+    impl Eq for Entry {}
+    impl PartialOrd for Entry {
+        fn partial_cmp(&self, other: &Entry) -> Option<std::cmp::Ordering> {
+            Some(self.cmp(other))
+        }
+    }
+    impl Ord for Entry {
+        fn cmp(&self, other: &Entry) -> std::cmp::Ordering {
+            other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+        }
+    }
+    let mut heap = BinaryHeap::new();
+    for state in seen.keys() {
+        if task.is_goal(&[*state]) {
+            cost.insert(*state, 0.0);
+            heap.push(Entry(0.0, *state));
+        }
+    }
+    while let Some(Entry(c, state)) = heap.pop() {
+        if c > cost[&state] {
+            continue;
+        }
+        for (from, _, w) in edges.iter().filter(|(_, to, _)| *to == state) {
+            if c + w < cost[from] {
+                cost.insert(*from, c + w);
+                heap.push(Entry(c + w, *from));
+            }
+        }
+    }
+    cost
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn lmcut_lies_between_hmax_and_the_optimal_cost(task in task()) {
+        let exact = exact_costs(&task);
+        let mut lmcut = LmCut::new(&task);
+        for (state, star) in &exact {
+            let h = lmcut.h(&[*state]);
+            let hmax = h_combine(&task, &[*state], Combine::Max);
+            if star.is_finite() {
+                prop_assert!(h <= *star + 1e-9, "state {state:07b}: LM-cut {h} > h* {star}");
+            }
+            // h_max is infinite exactly on relaxed dead ends, and LM-cut with it.
+            prop_assert_eq!(h.is_finite(), hmax.is_finite(), "state {:07b}", state);
+            if hmax.is_finite() {
+                prop_assert!(h >= hmax - 1e-9, "state {state:07b}: LM-cut {h} < h_max {hmax}");
+            }
+        }
+        let options = Options {
+            algorithm: Algorithm::Astar,
+            heuristic: Heuristic::Lmcut,
+            budget_nodes: None,
+            budget_time: None,
+            budget_memory: None,
+        };
+        let star = exact[&task.init_state()[0]];
+        match search(&task, &options) {
+            Outcome::Found { cost, .. } => prop_assert!((cost - star).abs() < 1e-9, "A* found {cost}, h* is {star}"),
+            Outcome::Unsolvable { .. } => prop_assert!(star.is_infinite(), "A* found no plan, h* is {star}"),
+            Outcome::Budget { .. } => prop_assert!(false, "no budget was set"),
+        }
+    }
+}
+
+/// A hand-made case where counting an action once per conditional effect would overestimate:
+/// one action of cost 1 whose two conditional effects reach both goal facts.
+#[test]
+fn an_action_with_two_conditional_effects_is_paid_once() {
+    let atom = |i: u32| GroundAtom { pred: format!("f{i}"), args: vec![] };
+    let task = Task {
+        facts: (0..3).map(atom).collect(),
+        actions: vec![Action {
+            name: "both".into(),
+            args: vec![],
+            objects: vec![],
+            pre_pos: vec![],
+            pre_neg: vec![],
+            pre_other: Formula::True,
+            add: vec![],
+            del: vec![],
+            cond: vec![
+                CondEffect { cond: Formula::Atom(0), add: vec![1], del: vec![] },
+                CondEffect { cond: Formula::Atom(0), add: vec![2], del: vec![] },
+            ],
+            cost: 1.0,
+        }],
+        init: vec![0],
+        goal_pos: vec![1, 2],
+        goal_neg: vec![],
+        goal_other: Formula::True,
+        goal_possible: true,
+    };
+    assert_eq!(LmCut::new(&task).h(&task.init_state()), 1.0);
+}
+
+/// On a chain of unit-cost steps LM-cut finds one landmark per step, more than h_max's 1 at
+/// the start of a two-goal task.
+#[test]
+fn lmcut_adds_landmarks_where_hmax_takes_the_maximum() {
+    let atom = |i: u32| GroundAtom { pred: format!("f{i}"), args: vec![] };
+    let step = |from: u32, to: u32| Action {
+        name: format!("s{to}"),
+        args: vec![],
+        objects: vec![],
+        pre_pos: vec![from],
+        pre_neg: vec![],
+        pre_other: Formula::True,
+        add: vec![to],
+        del: vec![],
+        cond: vec![],
+        cost: 1.0,
+    };
+    let task = Task {
+        facts: (0..3).map(atom).collect(),
+        actions: vec![step(0, 1), step(0, 2)],
+        init: vec![0],
+        goal_pos: vec![1, 2],
+        goal_neg: vec![],
+        goal_other: Formula::True,
+        goal_possible: true,
+    };
+    let state = task.init_state();
+    assert_eq!(h_combine(&task, &state, Combine::Max), 1.0);
+    assert_eq!(LmCut::new(&task).h(&state), 2.0);
+}
