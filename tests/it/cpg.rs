@@ -40,13 +40,17 @@ fn committed(task: &str) -> Vec<Row> {
 /// The dataset of a bundled task as `irsc cpg DOMAIN FAMILY -o FILE` computes it (reference
 /// effort, breadth-first search, seed 0, two workers), as file text.
 fn generate(task: &str) -> String {
+    generate_with(task, Options::default())
+}
+
+fn generate_with(task: &str, search: Options) -> String {
     let mut loaded = bundled(task);
     // Lowering builds no member; the job builds every one before it plans, and so does this.
     assert!(loaded.lowered.problems[0].build_first(irs::cpg::job::MAX_MEMBERS).is_empty());
     let inputs = Inputs { ir: &loaded.lowered.ir };
     let families = [&loaded.lowered.problems[0]];
     let scenarios = run::scenarios(&families);
-    let settings = Settings { search: Options::default(), seed: 0 };
+    let settings = Settings { search, seed: 0 };
     let mut text = String::new();
     run::generate(inputs, &scenarios, &settings, 2, |row| {
         text.push_str(&row.to_line().unwrap());
@@ -55,6 +59,31 @@ fn generate(task: &str) -> String {
     })
     .unwrap();
     text
+}
+
+/// A* with LM-cut finds, on every bundled member, the plans breadth-first search found (both
+/// optimal in unit cost; A* breaks ties by lower h, then first generated), so the efforts and
+/// labels are the committed ones too: only the search fields of the rows differ.
+/// docs/reference/dataset.md records the comparison and its timing.
+#[test]
+fn astar_with_lmcut_reproduces_the_bundled_plans_and_labels() {
+    use irs::plan::search::{Algorithm, Heuristic};
+    let options = Options { algorithm: Algorithm::Astar, heuristic: Heuristic::Lmcut, ..Options::default() };
+    for task in TASKS {
+        let text = generate_with(task, options.clone());
+        let rows: Vec<Row> = text.lines().map(|line| Row::from_line(line).unwrap()).collect();
+        let committed = committed(task);
+        assert_eq!(rows.len(), committed.len(), "{task}");
+        for (row, old) in rows.iter().zip(&committed) {
+            assert_eq!(row.id, old.id);
+            assert_eq!((&row.plan_without, &row.plan_with), (&old.plan_without, &old.plan_with), "{}", row.id);
+            assert_eq!(
+                (row.effort_without, row.effort_with, row.label),
+                (old.effort_without, old.effort_with, old.label)
+            );
+            assert_eq!((row.search, row.heuristic), (Algorithm::Astar, Heuristic::Lmcut));
+        }
+    }
 }
 
 /// Regenerates every bundled dataset and compares it byte for byte with the committed file
