@@ -15,5 +15,5 @@ mod step;
 pub use atom::{GoalLiteral, GroundAtom, Literal};
 pub use formula::Formula;
 pub use instance::{Instance, NumericTable, ObjectId};
-pub use scene::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
+pub use scene::{Base, BaseKind, Body, Collision, Gripper, Joint, JointKind, Robot, Shape};
 pub use step::Step;

@@ -529,8 +529,22 @@ impl<'a> Printer<'a> {
             ShapeKind::Box => "box",
             ShapeKind::Cylinder => "cylinder",
             ShapeKind::Sphere => "sphere",
+            ShapeKind::Capsule => "capsule",
         };
         format!("{kind}({})", self.exprs(&shape.dims, 0))
+    }
+
+    /// A shape on a robot frame with its offset and orientation; `end` moves to its last part.
+    fn placed_shape(&mut self, placed: &PlacedShape, end: &mut Span) -> String {
+        let mut text = self.shape(&placed.shape);
+        *end = placed.shape.span;
+        for (keyword, value) in [("at", &placed.at), ("rpy", &placed.rpy)] {
+            if let Some(value) = value {
+                text.push_str(&format!(" {keyword} {}", self.expr(value, 1)));
+                *end = value.span();
+            }
+        }
+        text
     }
 
     fn fact_atom(&mut self, fact: &FactAtom) -> String {
@@ -663,9 +677,11 @@ impl<'a> Printer<'a> {
                     self.expr(&decl.at, 1)
                 );
                 let mut end = decl.at.span();
-                if let Some(yaw) = &decl.yaw {
-                    text.push_str(&format!(" yaw {}", self.expr(yaw, 1)));
-                    end = yaw.span();
+                for (keyword, value) in [("yaw", &decl.yaw), ("rpy", &decl.rpy), ("reference at", &decl.reference)] {
+                    if let Some(value) = value {
+                        text.push_str(&format!(" {keyword} {}", self.expr(value, 1)));
+                        end = value.span();
+                    }
                 }
                 if let Some(on) = &decl.on {
                     text.push_str(&format!(" on {}", self.expr(on, 1)));
@@ -751,12 +767,16 @@ impl<'a> Printer<'a> {
 
     fn robot_clause(&mut self, clause: &RobotClause) -> Line {
         match clause {
-            RobotClause::Base { kind, at, yaw, .. } => {
+            RobotClause::Base { kind, at, yaw, link, .. } => {
                 let mut text = format!("base {} at {}", kind.name, self.expr(at, 1));
                 let mut end = at.span();
                 if let Some(yaw) = yaw {
                     text.push_str(&format!(" yaw {}", self.expr(yaw, 1)));
                     end = yaw.span();
+                }
+                if let Some(link) = link {
+                    let shape = self.placed_shape(link, &mut end);
+                    text.push_str(&format!(" link {shape}"));
                 }
                 line(2, text, join_spans(kind.span, end))
             }
@@ -773,13 +793,13 @@ impl<'a> Printer<'a> {
                     text.push_str(&format!(" limits ({}, {})", self.expr(lo, 1), self.expr(hi, 1)));
                     end = hi.span();
                 }
-                if let Some(shape) = &joint.link {
-                    text.push_str(&format!(" link {}", self.shape(shape)));
-                    end = shape.span;
+                if let Some(link) = &joint.link {
+                    let shape = self.placed_shape(link, &mut end);
+                    text.push_str(&format!(" link {shape}"));
                 }
                 line(2, text, join_spans(joint.name.span, end))
             }
-            RobotClause::Gripper { name, link, at, rpy, .. } => {
+            RobotClause::Gripper { name, link, at, rpy, shape, .. } => {
                 let mut text = format!("gripper {} on {}", name.name, link.name);
                 let mut end = link.span;
                 for (keyword, value) in [("at", at), ("rpy", rpy)] {
@@ -787,6 +807,10 @@ impl<'a> Printer<'a> {
                         text.push_str(&format!(" {keyword} {}", self.expr(value, 1)));
                         end = value.span();
                     }
+                }
+                if let Some(shape) = shape {
+                    let shape = self.placed_shape(shape, &mut end);
+                    text.push_str(&format!(" shape {shape}"));
                 }
                 line(2, text, join_spans(name.span, end))
             }

@@ -396,6 +396,26 @@ pub static UNKNOWN_START_JOINT: Code = Code {
     fix: "name a joint of the robot, or correct the spelling",
 };
 
+pub static OBJECT_WITHOUT_BODY: Code = Code {
+    code: "E0322",
+    name: "object-without-body",
+    severity: Severity::Error,
+    summary: "a member with a scene has an object with no body or gripper of its name",
+    why: "in a member with a scene every object stands for a thing with a pose: a `body` of its name or a robot's `gripper` of its name; the reference effort measures objects at their bodies and the collision model needs their shapes, so an object without one would fail only once a plan names it",
+    example: "problem p for serving\nobject tray: tray\nbody counter: box(1, 3, 0.1) at (3, 0, 0.6)",
+    fix: "declare its body: `body tray: box(0.4, 0.4, 0.04) at (2.9, -0.6, 0.67) on counter`",
+};
+
+pub static DUPLICATE_SCENE_NAME: Code = Code {
+    code: "E0323",
+    name: "duplicate-scene-name",
+    severity: Severity::Error,
+    summary: "two bodies, joints or grippers of a problem have the same name",
+    why: "frames are named by their bare names (`irsc scene` keys its frames by them, a grasp names its gripper), so a body, a joint and a gripper share one namespace across all robots",
+    example: "problem p for serving\nbody hand: box(0.1, 0.1, 0.1) at (0, 0, 1)\nrobot r\n  base fixed at (0, 0, 0)\n  gripper hand on base",
+    fix: "give each its own name, e.g. `gripper r_hand on base`",
+};
+
 /// Every code this stage can report.
 /// A parameter range with no value, so the family has no member.
 pub static EMPTY_PARAMETER_RANGE: Code = Code {
@@ -466,6 +486,8 @@ pub static ALL: &[&Code] = &[
     &UNKNOWN_PARENT_LINK,
     &UNKNOWN_GRIPPER_LINK,
     &UNKNOWN_START_JOINT,
+    &OBJECT_WITHOUT_BODY,
+    &DUPLICATE_SCENE_NAME,
 ];
 
 /// The message of [`ARITY_MISMATCH`]: ``takes 2 arguments, found 3``.

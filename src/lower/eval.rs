@@ -64,8 +64,10 @@ impl<'a> World<'a> {
                 world.by_type.entry(ty.as_str()).or_default().push(name.as_str());
             }
         }
+        // `distance` reads the reference coordinates, like the reference effort: the learned
+        // rules and the datasets are the reference's (docs/reference/effort.md).
         for body in &instance.bodies {
-            world.bodies.insert(body.name.as_str(), body.position);
+            world.bodies.insert(body.name.as_str(), body.reference);
         }
         world.misplaced = misplaced(instance);
         world

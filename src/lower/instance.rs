@@ -13,6 +13,7 @@ use std::sync::Arc;
 
 use crate::diag::{did_you_mean, Diag};
 use crate::ir::enumerate::{each_combination, Enumerated};
+use crate::ir::EffortRole;
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
 use crate::lower::eval::World;
@@ -141,6 +142,7 @@ impl<'b> Builder<'b> {
         }
         self.instance.init = init.into_iter().collect();
         self.instance.goal = goal;
+        let measured = self.measured();
         let mut scene = Scene::new(self.file, self.params, &mut self.diags);
         for item in &problem.items {
             match item {
@@ -153,8 +155,32 @@ impl<'b> Builder<'b> {
                 | ProblemItem::Alias(_) => {}
             }
         }
-        (self.instance.bodies, self.instance.robots) = scene.finish();
+        (self.instance.bodies, self.instance.robots) = scene.finish(&measured, &object_spans, problem.name.span);
         self.aliases(problem);
+    }
+
+    /// The objects the reference effort measures at their bodies: those whose type fits an
+    /// argument an action's `effort` role reads, with the type and that argument (the first one
+    /// in declaration order), e.g. `argument 2 of `pick``.
+    fn measured(&self) -> BTreeMap<String, (String, String)> {
+        let mut out = BTreeMap::new();
+        for action in &self.ir.actions {
+            let positions: &[usize] = match action.effort {
+                Some(EffortRole::Carry | EffortRole::Place | EffortRole::Give) => &[2, 3],
+                Some(EffortRole::Pick | EffortRole::Reach) => &[2],
+                Some(EffortRole::Fill) => &[3],
+                Some(EffortRole::Pour | EffortRole::Hand) | None => &[],
+            };
+            for position in positions {
+                let Some(param) = action.params.get(position - 1) else { continue };
+                for (object, ty) in &self.instance.objects {
+                    if !out.contains_key(object) && self.ir.types.is_subtype(ty, &param.ty) {
+                        out.insert(object.clone(), (ty.clone(), format!("argument {position} of `{}`", action.name)));
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// Expands the `alias` items once the member's objects and bodies are known.

@@ -3,21 +3,28 @@
 //!
 //! ```irs
 //! body kitchen_counter: box(1, 3, 0.1) at (3, 0, 0.6)
-//! body obj{i}: box(0.08, 0.08, 0.15) at (2.65, 0.4 + 0.19 * i, 0.75) on kitchen_counter for i in 0..n - 1
+//! body obj{i}: box(0.08, 0.08, 0.15) at (2.65, 0.4 + 0.19 * i, 0.725) reference at (2.65, 0.4 + 0.19 * i, 0.75) on kitchen_counter for i in 0..n - 1
 //! robot pr2
-//!   base planar at (2, 2, 0.05) yaw 90
+//!   base planar at (2, 2, 0.05) yaw 90 link box(0.67, 0.67, 0.3) at (0, 0, 0.1)
 //!   joint torso_lift: prismatic parent base at (-0.05, 0, 0.739675) axis (0, 0, 1) limits (0, 0.31)
 //! ```
+//!
+//! Objects and bodies are tied by the domain's declarations: an object that an action's `effort`
+//! role measures (its type fits an argument the role reads) needs a body of its name in a member
+//! with a scene (E0322), where a plan would otherwise fail only when its effort is computed.
+//! Bodies, joints and grippers share one namespace (E0323), so a frame is named by its bare name.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 
 use crate::diag::{did_you_mean, Code, Diag};
 use crate::lower::codes;
 use crate::lower::value::{eval_name, expand, EvalError, Evaluator, Value};
-use crate::model::{Base, BaseKind, Body, Gripper, Joint, JointKind, Robot, Shape};
+use crate::model::{Base, BaseKind, Body, Collision, Gripper, Joint, JointKind, Robot, Shape};
 use crate::source::{SourceFile, Span};
-use crate::syntax::ast::{BodyDecl, Expr, NameTemplate, RobotClause, RobotDecl, Shape as AstShape, ShapeKind};
+use crate::syntax::ast::{
+    BodyDecl, Expr, NameTemplate, PlacedShape, RobotClause, RobotDecl, Shape as AstShape, ShapeKind,
+};
 
 /// One member's scene as it is lowered: the bodies and robots so far, errors into the member's
 /// diagnostics.
@@ -30,16 +37,67 @@ pub(super) struct Scene<'s> {
     /// declaration), so a body resting on an unknown body can be reported there.
     body_spans: Vec<Span>,
     robots: Vec<Robot>,
+    /// Every body, joint and gripper name with the span that declared it, in declaration order.
+    names: Vec<(String, Span)>,
 }
 
 impl<'s> Scene<'s> {
     pub(super) fn new(file: &'s Arc<SourceFile>, params: &'s [(String, Value)], diags: &'s mut Vec<Diag>) -> Scene<'s> {
-        Scene { file, params, diags, bodies: Vec::new(), body_spans: Vec::new(), robots: Vec::new() }
+        Scene { file, params, diags, bodies: Vec::new(), body_spans: Vec::new(), robots: Vec::new(), names: Vec::new() }
     }
 
-    /// The bodies and robots, once every body is declared: a body resting on an unknown body is
-    /// reported here.
-    pub(super) fn finish(self) -> (Vec<Body>, Vec<Robot>) {
+    /// The bodies and robots, once every body is declared: a body resting on an unknown body, a
+    /// name declared twice in the scene and an object the reference effort measures but that has
+    /// no body (`measured`: object → type and the action argument that reads it; `spans` for the
+    /// problem's own objects, `header` for the domain's constants) are reported here.
+    pub(super) fn finish(
+        self,
+        measured: &BTreeMap<String, (String, String)>,
+        spans: &BTreeMap<String, Span>,
+        header: Span,
+    ) -> (Vec<Body>, Vec<Robot>) {
+        let mut first: BTreeMap<&str, Span> = BTreeMap::new();
+        for (name, span) in &self.names {
+            match first.get(name.as_str()) {
+                Some(earlier) => self.diags.push(
+                    Diag::new(
+                        &codes::DUPLICATE_SCENE_NAME,
+                        self.file,
+                        *span,
+                        format!("`{name}` is declared twice in the scene"),
+                        "declared again here".to_string(),
+                    )
+                    .with_label(*earlier, "first declared here".to_string())
+                    .with_help("bodies, joints and grippers share one namespace; give each its own name"),
+                ),
+                None => {
+                    first.insert(name, *span);
+                }
+            }
+        }
+        // Only a member with a scene has positions to measure; a PDDL-like problem has none and
+        // no effort (E0711 says so once a plan asks).
+        if !self.bodies.is_empty() || !self.robots.is_empty() {
+            for (object, (ty, reader)) in measured {
+                if self.bodies.iter().any(|body| &body.name == object) {
+                    continue;
+                }
+                let (span, label) = match spans.get(object) {
+                    Some(span) => (*span, "declared here".to_string()),
+                    None => (header, format!("`{object}` is a constant of the domain")),
+                };
+                self.diags.push(
+                    Diag::new(
+                        &codes::OBJECT_WITHOUT_BODY,
+                        self.file,
+                        span,
+                        format!("object `{object}` ({ty}) has no body, but {reader} is measured by the effort"),
+                        label,
+                    )
+                    .with_help(format!("declare its body: `body {object}: SHAPE at (x, y, z)`")),
+                );
+            }
+        }
         let names: BTreeSet<String> = self.bodies.iter().map(|b| b.name.clone()).collect();
         for (body, span) in self.bodies.iter().zip(self.body_spans.iter().copied()) {
             let Some(on) = &body.on else { continue };
@@ -94,8 +152,9 @@ impl<'s> Scene<'s> {
             (ShapeKind::Box, [x, y, z]) => (Some(Shape::Box { size: [*x, *y, *z] }), 3),
             (ShapeKind::Cylinder, [radius, height]) => (Some(Shape::Cylinder { radius: *radius, height: *height }), 2),
             (ShapeKind::Sphere, [radius]) => (Some(Shape::Sphere { radius: *radius }), 1),
+            (ShapeKind::Capsule, [radius, length]) => (Some(Shape::Capsule { radius: *radius, length: *length }), 2),
             (ShapeKind::Box, _) => (None, 3),
-            (ShapeKind::Cylinder, _) => (None, 2),
+            (ShapeKind::Cylinder | ShapeKind::Capsule, _) => (None, 2),
             (ShapeKind::Sphere, _) => (None, 1),
         };
         if result.is_none() {
@@ -103,6 +162,7 @@ impl<'s> Scene<'s> {
                 ShapeKind::Box => "box",
                 ShapeKind::Cylinder => "cylinder",
                 ShapeKind::Sphere => "sphere",
+                ShapeKind::Capsule => "capsule",
             };
             self.diags.push(Diag::new(
                 &codes::SHAPE_DIMENSION_MISMATCH,
@@ -119,6 +179,18 @@ impl<'s> Scene<'s> {
         result
     }
 
+    /// A collision shape on a robot frame with its offset and orientation (default none).
+    fn collision(&mut self, evaluator: &Evaluator<'_>, placed: &PlacedShape) -> Option<Collision> {
+        let shape = self.shape(evaluator, &placed.shape)?;
+        let mut triple = |expr: &Option<Expr>| match expr {
+            None => Some([0.0; 3]),
+            Some(expr) => evaluator.triple(expr).map_err(|error| self.report(error)).ok(),
+        };
+        let origin = triple(&placed.at)?;
+        let rpy_deg = triple(&placed.rpy)?;
+        Some(Collision { shape, origin, rpy_deg })
+    }
+
     pub(super) fn bodies(&mut self, decl: &BodyDecl) {
         for locals in self.expand(&decl.comps, decl.span) {
             let evaluator = Evaluator { params: self.params, locals };
@@ -133,8 +205,20 @@ impl<'s> Scene<'s> {
                     continue;
                 }
             };
-            let yaw_deg = match decl.yaw.as_ref().map(|yaw| evaluator.float(yaw)).transpose() {
-                Ok(yaw) => yaw.unwrap_or(0.0),
+            let rpy_deg = match (&decl.yaw, &decl.rpy) {
+                (Some(yaw), _) => evaluator.float(yaw).map(|yaw| [0.0, 0.0, yaw]),
+                (None, Some(rpy)) => evaluator.triple(rpy),
+                (None, None) => Ok([0.0; 3]),
+            };
+            let rpy_deg = match rpy_deg {
+                Ok(rpy) => rpy,
+                Err(error) => {
+                    self.report(error);
+                    continue;
+                }
+            };
+            let reference = match decl.reference.as_ref().map(|at| evaluator.triple(at)).transpose() {
+                Ok(reference) => reference.unwrap_or(position),
                 Err(error) => {
                     self.report(error);
                     continue;
@@ -158,7 +242,8 @@ impl<'s> Scene<'s> {
                 }
             };
             self.body_spans.push(decl.on.as_ref().map_or(decl.span, Expr::span));
-            self.bodies.push(Body { name, shape, position, yaw_deg, on });
+            self.names.push((name.clone(), decl.name.span));
+            self.bodies.push(Body { name, shape, position, rpy_deg, reference, on });
         }
     }
 
@@ -166,10 +251,11 @@ impl<'s> Scene<'s> {
         let evaluator = self.evaluator();
         let mut errors: Vec<EvalError> = Vec::new();
         let mut scene: Vec<(&'static Code, Span, String)> = Vec::new();
-        let mut shapes: Vec<(usize, &AstShape)> = Vec::new();
+        // Collision shapes by frame: the base, a joint's link (by index) or a gripper (by index).
+        let mut shapes: Vec<(Frame, &PlacedShape)> = Vec::new();
         let mut robot = Robot {
             name: decl.name.name.clone(),
-            base: Base { kind: BaseKind::Fixed, position: [0.0; 3], yaw_deg: 0.0 },
+            base: Base { kind: BaseKind::Fixed, position: [0.0; 3], yaw_deg: 0.0, link: None },
             joints: Vec::new(),
             grippers: Vec::new(),
             start: Vec::new(),
@@ -184,7 +270,10 @@ impl<'s> Scene<'s> {
         let mut links: BTreeSet<String> = BTreeSet::from(["base".to_string()]);
         for clause in &decl.clauses {
             match clause {
-                RobotClause::Base { kind, at, yaw, .. } => {
+                RobotClause::Base { kind, at, yaw, link, .. } => {
+                    if let Some(link) = link {
+                        shapes.push((Frame::Base, link));
+                    }
                     robot.base.kind = match kind.name.as_str() {
                         "planar" => BaseKind::Planar,
                         "fixed" => BaseKind::Fixed,
@@ -238,8 +327,9 @@ impl<'s> Scene<'s> {
                         },
                     };
                     if let Some(link) = &joint.link {
-                        shapes.push((robot.joints.len(), link));
+                        shapes.push((Frame::Link(robot.joints.len()), link));
                     }
+                    self.names.push((joint.name.name.clone(), joint.name.span));
                     robot.joints.push(Joint {
                         name: joint.name.name.clone(),
                         kind,
@@ -252,7 +342,11 @@ impl<'s> Scene<'s> {
                     });
                     links.insert(joint.name.name.clone());
                 }
-                RobotClause::Gripper { name, link, at, rpy, .. } => {
+                RobotClause::Gripper { name, link, at, rpy, shape, .. } => {
+                    if let Some(shape) = shape {
+                        shapes.push((Frame::Gripper(robot.grippers.len()), shape));
+                    }
+                    self.names.push((name.name.clone(), name.span));
                     if !links.contains(&link.name) {
                         scene.push((
                             &codes::UNKNOWN_GRIPPER_LINK,
@@ -265,6 +359,7 @@ impl<'s> Scene<'s> {
                         link: link.name.clone(),
                         origin: triple_or(at, [0.0; 3], &mut errors),
                         rpy_deg: triple_or(rpy, [0.0; 3], &mut errors),
+                        shape: None,
                     });
                 }
                 RobotClause::Start(values, _) => {
@@ -284,10 +379,15 @@ impl<'s> Scene<'s> {
                 }
             }
         }
-        for (index, shape) in shapes {
-            let link = self.shape(&evaluator, shape);
-            if let Some(joint) = robot.joints.get_mut(index) {
-                joint.link = link;
+        for (frame, placed) in shapes {
+            let collision = self.collision(&evaluator, placed);
+            let slot = match frame {
+                Frame::Base => Some(&mut robot.base.link),
+                Frame::Link(index) => robot.joints.get_mut(index).map(|joint| &mut joint.link),
+                Frame::Gripper(index) => robot.grippers.get_mut(index).map(|gripper| &mut gripper.shape),
+            };
+            if let Some(slot) = slot {
+                *slot = collision;
             }
         }
         for error in errors {
@@ -301,4 +401,12 @@ impl<'s> Scene<'s> {
         }
         self.robots.push(robot);
     }
+}
+
+/// The robot frame a collision shape is declared on, while the robot is lowered.
+#[derive(Clone, Copy)]
+enum Frame {
+    Base,
+    Link(usize),
+    Gripper(usize),
 }

@@ -211,7 +211,9 @@ impl Scene {
         if instance.bodies.is_empty() && instance.robots.is_empty() {
             return Err(EffortError::NoScene);
         }
-        let bodies = instance.bodies.iter().map(|b| (b.name.clone(), b.position)).collect();
+        // The reference coordinates, not the true poses: the metric is the reference code's, on its
+        // object centres (docs/reference/effort.md).
+        let bodies = instance.bodies.iter().map(|b| (b.name.clone(), b.reference)).collect();
         let mut robots = instance.robots.iter();
         let first = robots.next().ok_or(EffortError::NoRobot)?;
         let poses = start_poses(first)?;

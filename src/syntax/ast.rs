@@ -287,7 +287,8 @@ pub enum ProblemItem {
     Object(ObjectDecl),
     Init(FactsDecl),
     Goal(FactsDecl),
-    Body(BodyDecl),
+    /// Boxed: a body's optional parts (orientation, reference centre) make it the largest item.
+    Body(Box<BodyDecl>),
     Robot(RobotDecl),
     Alias(AliasDecl),
 }
@@ -435,6 +436,8 @@ pub enum ShapeKind {
     Cylinder,
     /// `sphere(radius)`.
     Sphere,
+    /// `capsule(radius, length)`: a segment of `length` along z with its ends rounded by `radius`.
+    Capsule,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -444,16 +447,29 @@ pub struct Shape {
     pub span: Span,
 }
 
-/// `body obj{i}: box(0.08, 0.08, 0.15) at (2.65, 0.4 + 0.19 * i, 0.75) yaw 0 on kitchen_counter for i in 0..n - 1`.
+/// A collision shape on a robot frame: `box(0.1, 0.08, 0.05) at (0.05, 0, 0) rpy (0, 90, 0)`,
+/// the offset and orientation in the frame (default none).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacedShape {
+    pub shape: Shape,
+    pub at: Option<Expr>,
+    pub rpy: Option<Expr>,
+    pub span: Span,
+}
+
+/// `body obj{i}: box(0.08, 0.08, 0.15) at (2.65, 0.4 + 0.19 * i, 0.725) yaw 0 reference at (2.65, 0.4 + 0.19 * i, 0.75) on kitchen_counter for i in 0..n - 1`.
 ///
-/// `at` is the centre in world coordinates (metres), `yaw` is degrees about z, `on` names the
-/// body it rests on.
+/// `at` is the centre in world coordinates (metres), `yaw` is degrees about z (or `rpy` a full
+/// orientation), `reference at` the centre the reference code used (default `at`), `on` names
+/// the body it rests on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyDecl {
     pub name: NameTemplate,
     pub shape: Shape,
     pub at: Expr,
     pub yaw: Option<Expr>,
+    pub rpy: Option<Expr>,
+    pub reference: Option<Expr>,
     pub on: Option<Expr>,
     pub comps: Vec<Comprehension>,
     pub span: Span,
@@ -475,12 +491,12 @@ pub struct RobotDecl {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum RobotClause {
-    /// `base planar|fixed at (x, y, z) [yaw DEG]`.
-    Base { kind: Ident, at: Expr, yaw: Option<Expr>, span: Span },
+    /// `base planar|fixed at (x, y, z) [yaw DEG] [link SHAPE]`.
+    Base { kind: Ident, at: Expr, yaw: Option<Expr>, link: Option<PlacedShape>, span: Span },
     /// Boxed: a joint has many optional parts and would make every clause as large as it.
     Joint(Box<JointDecl>),
-    /// `gripper NAME on LINK [at (x, y, z)] [rpy (r, p, y)]`.
-    Gripper { name: Ident, link: Ident, at: Option<Expr>, rpy: Option<Expr>, span: Span },
+    /// `gripper NAME on LINK [at (x, y, z)] [rpy (r, p, y)] [shape SHAPE]`.
+    Gripper { name: Ident, link: Ident, at: Option<Expr>, rpy: Option<Expr>, shape: Option<PlacedShape>, span: Span },
     /// `start joint = value, ...` (radians for revolute joints, metres for prismatic ones).
     Start(Vec<(Ident, Expr)>, Span),
 }
@@ -497,7 +513,7 @@ pub struct JointDecl {
     pub rpy: Option<Expr>,
     pub axis: Option<Expr>,
     pub limits: Option<(Expr, Expr)>,
-    pub link: Option<Shape>,
+    pub link: Option<PlacedShape>,
     pub span: Span,
 }
 

@@ -492,7 +492,7 @@ pub fn problem_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ProblemItem> {
         })),
         Kind::init_decl => Ok(ProblemItem::Init(facts(cx, pair)?)),
         Kind::goal_decl => Ok(ProblemItem::Goal(facts(cx, pair)?)),
-        Kind::body_decl => body(cx, pair).map(ProblemItem::Body),
+        Kind::body_decl => body(cx, pair).map(|decl| ProblemItem::Body(Box::new(decl))),
         Kind::robot_decl => robot(cx, pair).map(ProblemItem::Robot),
         Kind::alias_decl => {
             let mut names = children(pair, Kind::name);
@@ -564,10 +564,25 @@ fn shape<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<Shape> {
         ShapeKind::Box
     } else if has(pair, Kind::kw_cylinder) {
         ShapeKind::Cylinder
+    } else if has(pair, Kind::kw_capsule) {
+        ShapeKind::Capsule
     } else {
         ShapeKind::Sphere
     };
     Ok(Shape { kind, dims: exprs(cx, pair, 0)?, span: cx.span(pair) })
+}
+
+fn placed_shape<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<PlacedShape> {
+    let mut placed =
+        PlacedShape { shape: shape(cx, &first(cx, pair, Kind::shape)?)?, at: None, rpy: None, span: cx.span(pair) };
+    for (keyword, child) in after_keyword(pair) {
+        match keyword {
+            Kind::kw_at => placed.at = Some(expr(cx, &child, 0)?),
+            Kind::kw_rpy => placed.rpy = Some(expr(cx, &child, 0)?),
+            _ => {}
+        }
+    }
+    Ok(placed)
 }
 
 /// Which keyword an expression child of a clause follows (`at`, `yaw`, `on`, ...).
@@ -576,7 +591,7 @@ fn after_keyword<'i, L: Lang>(pair: &Pair<'i, L>) -> Vec<(Kind, Pair<'i, L>)> {
     let mut out = Vec::new();
     for child in pair.clone().into_inner() {
         match kind(&child) {
-            Kind::expr | Kind::shape => out.push((last, child)),
+            Kind::expr | Kind::shape | Kind::placed_shape => out.push((last, child)),
             other => last = other,
         }
     }
@@ -586,11 +601,29 @@ fn after_keyword<'i, L: Lang>(pair: &Pair<'i, L>) -> Vec<(Kind, Pair<'i, L>)> {
 fn body<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<BodyDecl> {
     let mut at = None;
     let mut yaw = None;
+    let mut rpy = None;
+    let mut reference = None;
     let mut on = None;
-    for (keyword, child) in after_keyword(pair) {
+    // `reference at` ends in `at` like the body's own `at`, which comes before it.
+    let mut after_reference = false;
+    let mut last = Kind::EOI;
+    for child in pair.clone().into_inner() {
+        let keyword = match kind(&child) {
+            Kind::expr => last,
+            Kind::kw_reference => {
+                after_reference = true;
+                continue;
+            }
+            other => {
+                last = other;
+                continue;
+            }
+        };
         let slot = match keyword {
+            Kind::kw_at if after_reference => &mut reference,
             Kind::kw_at => &mut at,
             Kind::kw_yaw => &mut yaw,
+            Kind::kw_rpy => &mut rpy,
             Kind::kw_on => &mut on,
             _ => continue,
         };
@@ -601,6 +634,8 @@ fn body<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<BodyDecl> {
         shape: shape(cx, &first(cx, pair, Kind::shape)?)?,
         at: at.ok_or_else(|| Malformed(cx.span(pair)))?,
         yaw,
+        rpy,
+        reference,
         on,
         comps: comprehensions(cx, pair)?,
         span: cx.span(pair),
@@ -615,10 +650,12 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
             Kind::base_clause => {
                 let mut at = None;
                 let mut yaw = None;
+                let mut link = None;
                 for (keyword, child) in after_keyword(&clause) {
                     match keyword {
                         Kind::kw_at => at = Some(expr(cx, &child, 0)?),
                         Kind::kw_yaw => yaw = Some(expr(cx, &child, 0)?),
+                        Kind::kw_link => link = Some(placed_shape(cx, &child)?),
                         _ => {}
                     }
                 }
@@ -626,6 +663,7 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
                     kind: nth_ident(cx, &clause, 0)?,
                     at: at.ok_or(Malformed(span))?,
                     yaw,
+                    link,
                     span,
                 });
             }
@@ -633,10 +671,12 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
             Kind::gripper_clause => {
                 let mut at = None;
                 let mut rpy = None;
+                let mut shape = None;
                 for (keyword, child) in after_keyword(&clause) {
                     match keyword {
                         Kind::kw_at => at = Some(expr(cx, &child, 0)?),
                         Kind::kw_rpy => rpy = Some(expr(cx, &child, 0)?),
+                        Kind::kw_shape => shape = Some(placed_shape(cx, &child)?),
                         _ => {}
                     }
                 }
@@ -645,6 +685,7 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
                     link: nth_ident(cx, &clause, 1)?,
                     at,
                     rpy,
+                    shape,
                     span,
                 });
             }
@@ -680,7 +721,7 @@ fn joint<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<JointDecl> {
             Kind::kw_axis => decl.axis = Some(expr(cx, &child, 0)?),
             // The limits' two expressions follow `limits (` and `,`.
             Kind::lparen | Kind::comma => limits.push(expr(cx, &child, 0)?),
-            Kind::kw_link => decl.link = Some(shape(cx, &child)?),
+            Kind::kw_link => decl.link = Some(placed_shape(cx, &child)?),
             _ => {}
         }
     }

@@ -216,14 +216,14 @@ fn joint(name: &str, kind: JointKind, parent: &str, origin: [f64; 3], axis: [f64
 }
 
 fn gripper(name: &str, link: &str, origin: [f64; 3], rpy_deg: [f64; 3]) -> Gripper {
-    Gripper { name: name.to_string(), link: link.to_string(), origin, rpy_deg }
+    Gripper { name: name.to_string(), link: link.to_string(), origin, rpy_deg, shape: None }
 }
 
 /// A planar two-link arm: links of length 1 and 0.5 turning about z, the tip at the second's end.
 fn two_link(base_at: [f64; 3], yaw_deg: f64) -> Robot {
     Robot {
         name: "arm".to_string(),
-        base: Base { kind: BaseKind::Fixed, position: base_at, yaw_deg },
+        base: Base { kind: BaseKind::Fixed, position: base_at, yaw_deg, link: None },
         joints: vec![
             joint("shoulder", JointKind::Revolute, "base", [0.0; 3], [0.0, 0.0, 1.0]),
             joint("elbow", JointKind::Revolute, "shoulder", [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
@@ -317,14 +317,21 @@ fn broken_chains_are_errors_with_codes() {
 }
 
 fn body(name: &str, position: [f64; 3]) -> Body {
-    Body { name: name.to_string(), shape: Shape::Box { size: [0.1; 3] }, position, yaw_deg: 0.0, on: None }
+    Body {
+        name: name.to_string(),
+        shape: Shape::Box { size: [0.1; 3] },
+        position,
+        rpy_deg: [0.0; 3],
+        reference: position,
+        on: None,
+    }
 }
 
 /// A robot standing still with one gripper on its base at `at`.
 fn still(name: &str, gripper_name: &str, at: [f64; 3]) -> Robot {
     Robot {
         name: name.to_string(),
-        base: Base { kind: BaseKind::Fixed, position: at, yaw_deg: 0.0 },
+        base: Base { kind: BaseKind::Fixed, position: at, yaw_deg: 0.0, link: None },
         joints: Vec::new(),
         grippers: vec![gripper(gripper_name, "base", [0.0; 3], [0.0; 3])],
         start: Vec::new(),

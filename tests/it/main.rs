@@ -19,6 +19,7 @@ mod docs;
 mod effort;
 mod export;
 mod fmt;
+mod geom;
 mod hostile;
 mod kg;
 mod layers;

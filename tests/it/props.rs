@@ -571,7 +571,17 @@ fn shape() -> impl Strategy<Value = Shape> {
         prop::collection::vec(expr(), 3).prop_map(|dims| Shape { kind: ShapeKind::Box, dims, span: sp() }),
         prop::collection::vec(expr(), 2).prop_map(|dims| Shape { kind: ShapeKind::Cylinder, dims, span: sp() }),
         prop::collection::vec(expr(), 1).prop_map(|dims| Shape { kind: ShapeKind::Sphere, dims, span: sp() }),
+        prop::collection::vec(expr(), 2).prop_map(|dims| Shape { kind: ShapeKind::Capsule, dims, span: sp() }),
     ]
+}
+
+fn placed_shape() -> impl Strategy<Value = PlacedShape> {
+    (shape(), prop::option::of(expr()), prop::option::of(expr())).prop_map(|(shape, at, rpy)| PlacedShape {
+        shape,
+        at,
+        rpy,
+        span: sp(),
+    })
 }
 
 fn fact_atom() -> impl Strategy<Value = FactAtom> {
@@ -598,25 +608,28 @@ fn fact() -> impl Strategy<Value = Fact> {
 fn robot_clause() -> impl Strategy<Value = RobotClause> {
     let opt = || prop::option::of(expr());
     prop_oneof![
-        (name(), expr(), opt()).prop_map(|(kind, at, yaw)| RobotClause::Base { kind, at, yaw, span: sp() }),
-        (name(), name(), name(), opt(), opt(), opt(), prop::option::of((expr(), expr())), prop::option::of(shape()))
-            .prop_map(|(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(Box::new(JointDecl {
-                name,
-                kind,
-                parent,
-                at,
-                rpy,
-                axis,
-                limits,
-                link,
-                span: sp()
-            }))),
-        (name(), name(), opt(), opt()).prop_map(|(name, link, at, rpy)| RobotClause::Gripper {
-            name,
-            link,
+        (name(), expr(), opt(), prop::option::of(placed_shape())).prop_map(|(kind, at, yaw, link)| RobotClause::Base {
+            kind,
             at,
-            rpy,
+            yaw,
+            link,
             span: sp()
+        }),
+        (
+            name(),
+            name(),
+            name(),
+            opt(),
+            opt(),
+            opt(),
+            prop::option::of((expr(), expr())),
+            prop::option::of(placed_shape())
+        )
+            .prop_map(|(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(Box::new(
+                JointDecl { name, kind, parent, at, rpy, axis, limits, link, span: sp() }
+            ))),
+        (name(), name(), opt(), opt(), prop::option::of(placed_shape())).prop_map(|(name, link, at, rpy, shape)| {
+            RobotClause::Gripper { name, link, at, rpy, shape, span: sp() }
         }),
         prop::collection::vec((name(), expr()), 1..3).prop_map(|values| RobotClause::Start(values, sp())),
     ]
@@ -652,17 +665,27 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
             comps,
             span: sp()
         })),
-        (template(), shape(), expr(), prop::option::of(expr()), prop::option::of(expr()), comps()).prop_map(
-            |(name, shape, at, yaw, on, comps)| ProblemItem::Body(BodyDecl {
+        (
+            template(),
+            shape(),
+            expr(),
+            // `yaw` and `rpy` exclude each other.
+            prop::option::of((any::<bool>(), expr())),
+            prop::option::of(expr()),
+            prop::option::of(expr()),
+            comps()
+        )
+            .prop_map(|(name, shape, at, turn, reference, on, comps)| ProblemItem::Body(Box::new(BodyDecl {
                 name,
                 shape,
                 at,
-                yaw,
+                yaw: turn.clone().filter(|(yaw, _)| *yaw).map(|(_, e)| e),
+                rpy: turn.filter(|(yaw, _)| !*yaw).map(|(_, e)| e),
+                reference,
                 on,
                 comps,
                 span: sp()
-            })
-        ),
+            }))),
         (name(), prop::collection::vec(robot_clause(), 0..4))
             .prop_map(|(name, clauses)| ProblemItem::Robot(RobotDecl { name, clauses, span: sp() })),
         (template(), template(), comps()).prop_map(|(name, alias, comps)| ProblemItem::Alias(AliasDecl {
