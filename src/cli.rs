@@ -8,6 +8,7 @@ mod fmt;
 mod kg;
 mod pddl;
 mod plan;
+mod scene;
 mod search;
 mod validate;
 
@@ -111,6 +112,12 @@ pub enum Command {
         after_help = "Example:\n  irsc cpg domains/pouring/domain.irsd domains/pouring/pouring.irsp -o pouring.jsonl\n  irsc cpg export pouring.jsonl --to csv -o pouring.csv\n\nExit status: 0 every row labelled, 1 errors in the inputs, 2 usage or IO error, 3 some plan does not exist, 4 some plan ran out of budget."
     )]
     Cpg(cpg::Args),
+    /// A member's scene: every frame's pose, the configuration, the signed distance of every
+    /// checked pair, a frame's Jacobian (`--jacobian`), a top-down picture (`--svg`).
+    #[command(
+        after_help = "Example:\n  irsc scene domains/serving/domain.irsd domains/serving/serving.irsp --scenario n=2 --q pr2.base_x=0.5 --jacobian pr2R --format json\n  irsc scene domains/handover/domain.irsd domains/handover/handover.irsp --svg handover.svg\n\nExit status: 0 shown, 1 errors in the files, 2 usage or IO error (an unknown or fixed joint in --q)."
+    )]
+    Scene(scene::Args),
 }
 
 /// Runs `irsc` with the process's arguments.
@@ -139,6 +146,7 @@ pub fn main() -> ExitStatus {
         Command::Validate(args) => validate::run(&ctx, args),
         Command::Pddl(args) => pddl::run(&ctx, args),
         Command::Cpg(args) => cpg::run(&ctx, args),
+        Command::Scene(args) => scene::run(&ctx, args),
     }
 }
 
@@ -328,6 +336,40 @@ pub fn driver_error(failure: &irs::driver::Error) -> ExitStatus {
 /// Loads a planning task for `plan` and `validate`; see [`load_failure`] for what a failure prints.
 pub fn load_task(ctx: &Ctx, request: &irs::driver::task::Request) -> Result<irs::driver::task::Task, ExitStatus> {
     irs::driver::task::load_task(request).map_err(|failure| load_failure(ctx, failure))
+}
+
+/// The member a command works on: `DOMAIN PROBLEM [--scenario ...]` (`validate`, `scene`).
+#[derive(Debug, clap::Args)]
+pub struct MemberArgs {
+    /// The domain file (`.irsd` or `.pddl`).
+    #[arg(value_name = "DOMAIN")]
+    pub domain: std::path::PathBuf,
+
+    /// The problem file (`.irsp` or `.pddl`); a family's first member unless `--scenario` picks another.
+    #[arg(value_name = "PROBLEM")]
+    pub problem: std::path::PathBuf,
+
+    /// The family member, by parameter values: `n=2,goal_at=dining` (unnamed parameters may be
+    /// anything; the first matching member is used).
+    #[arg(long, value_name = "NAME=VALUE,...")]
+    pub scenario: Option<String>,
+}
+
+/// Loads one member of a problem without rules; a problem without members is a usage error
+/// saying there is no member to `what` (e.g. "validate against").
+pub fn load_member(ctx: &Ctx, member: &MemberArgs, what: &str) -> Result<irs::driver::task::Task, ExitStatus> {
+    let request = irs::driver::task::Request {
+        files: Some((member.domain.clone(), member.problem.clone())),
+        rules: Vec::new(),
+        scenario: member.scenario.clone(),
+        no_rules: true,
+    };
+    let task = load_task(ctx, &request)?;
+    if task.instance().is_none() {
+        error(&format!("the problem has no member to {what}"));
+        return Err(ExitStatus::Error);
+    }
+    Ok(task)
 }
 
 /// Reports why files could not be loaded: errors in them as by `check` (status 1), usage and IO

@@ -2,30 +2,19 @@
 
 use std::path::PathBuf;
 
-use irs::driver::task::Request;
 use irs::plan::codes::PLAN_LINE_MALFORMED;
 use irs::plan::validate::{self, cost_text};
 
-use crate::cli::{driver_error, err, error, finish, internal, load_task, out, Ctx, ExitStatus, Format};
+use crate::cli::{driver_error, err, finish, internal, load_member, out, Ctx, ExitStatus, Format, MemberArgs};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The domain file (`.irsd` or `.pddl`).
-    #[arg(value_name = "DOMAIN")]
-    pub domain: PathBuf,
-
-    /// The problem file (`.irsp` or `.pddl`); a family's first member unless `--scenario` picks another.
-    #[arg(value_name = "PROBLEM")]
-    pub problem: PathBuf,
+    #[command(flatten)]
+    pub member: MemberArgs,
 
     /// The plan: one `(action arg ...)` a line, `;` comments (the IPC format VAL reads).
     #[arg(value_name = "PLAN")]
     pub plan: PathBuf,
-
-    /// The family member, by parameter values: `n=2,goal_at=dining` (unnamed parameters may be
-    /// anything; the first matching member is used).
-    #[arg(long, value_name = "NAME=VALUE,...")]
-    pub scenario: Option<String>,
 }
 
 pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
@@ -33,17 +22,8 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
 }
 
 fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
-    let request = Request {
-        files: Some((args.domain.clone(), args.problem.clone())),
-        rules: Vec::new(),
-        scenario: args.scenario.clone(),
-        no_rules: true,
-    };
-    let task = load_task(ctx, &request)?;
-    let Some(instance) = task.instance() else {
-        error("the problem has no member to validate against");
-        return Err(ExitStatus::Error);
-    };
+    let task = load_member(ctx, &args.member, "validate against")?;
+    let instance = task.instance().ok_or(ExitStatus::Error)?;
     let plan_path = args.plan.display().to_string();
     let plan_text = std::fs::read_to_string(&args.plan).map_err(|failure| {
         driver_error(&irs::driver::Error::Read { path: plan_path.clone(), reason: irs::output::describe(&failure) })

@@ -66,5 +66,18 @@ pub static WRONG_LENGTH: Code = Code {
     fix: "# pass one value per joint, e.g. chain.start.clone()",
 };
 
+pub static VALUE_OUTSIDE_LIMITS: Code = Code {
+    code: "W0806",
+    name: "value-outside-limits",
+    severity: Severity::Warning,
+    summary: "a configuration value given on the command line is outside its joint's limits",
+    why: "`irsc scene --q` evaluates any configuration, also one the robot cannot reach, so that a \
+          pose can be inspected; a value outside the joint's `limits` is shown as asked and \
+          flagged, since a planner would never choose it.",
+    example: "irsc scene domains/serving/domain.irsd domains/serving/serving.irsp --q pr2.torso_lift=0.5",
+    fix: "irsc scene domains/serving/domain.irsd domains/serving/serving.irsp --q pr2.torso_lift=0.3",
+};
+
 /// Every code this stage can report.
-pub static ALL: &[&Code] = &[&UNKNOWN_PARENT, &UNKNOWN_LINK, &ZERO_AXIS, &UNKNOWN_JOINT, &WRONG_LENGTH];
+pub static ALL: &[&Code] =
+    &[&UNKNOWN_PARENT, &UNKNOWN_LINK, &ZERO_AXIS, &UNKNOWN_JOINT, &WRONG_LENGTH, &VALUE_OUTSIDE_LIMITS];

@@ -354,3 +354,124 @@ fn an_attached_object_rides_on_its_gripper() {
     frames.forward(&start, &mut poses);
     assert!(close(poses[cup], put), "the released cup stays put");
 }
+
+// ---------------------------------------------------------------------------------------------
+// `irsc scene`
+// ---------------------------------------------------------------------------------------------
+
+fn scene_cli(args: &[&str]) -> crate::cli::Run {
+    let root = crate::cli::root();
+    let mut all = vec!["scene", "domains/serving/domain.irsd", "domains/serving/serving.irsp"];
+    all.extend_from_slice(args);
+    crate::cli::run_in(&root, &all, &[])
+}
+
+fn json_of(run: &crate::cli::Run) -> serde_json::Value {
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    serde_json::from_str(&run.stdout).unwrap()
+}
+
+#[test]
+fn scene_json_has_frames_q_distances_and_the_jacobian() {
+    let run =
+        scene_cli(&["--scenario", "n=2,goal_at=dining,tray_at=kitchen", "--jacobian", "pr2R", "--format", "json"]);
+    let doc = json_of(&run);
+    assert_eq!(doc["member"], "n=2,goal_at=dining,tray_at=kitchen");
+    // Frames by bare name: bodies, joints' links, grippers, bases.
+    for frame in ["kitchen_counter", "obj1", "tray", "dining_goal", "r_elbow_flex", "pr2R", "pr2.base"] {
+        assert!(doc["frames"][frame]["position"].is_array(), "no frame {frame}");
+    }
+    let p: Vec<f64> = serde_json::from_value(doc["frames"]["pr2R"]["position"].clone()).unwrap();
+    assert_near([p[0], p[1], p[2]], [0.2594, 0.4841, 0.9889], 1e-3, "pr2R");
+    let quaternion: Vec<f64> = serde_json::from_value(doc["frames"]["pr2.base"]["quaternion"].clone()).unwrap();
+    // Heading 90° about z: (cos 45°, 0, 0, sin 45°), w first.
+    assert_near(
+        [quaternion[0], quaternion[3], quaternion[1]],
+        [0.5f64.sqrt(), 0.5f64.sqrt(), 0.0],
+        1e-12,
+        "base quaternion",
+    );
+    // The items rest on the counter: their centres half their height above its top.
+    assert_eq!(doc["frames"]["obj0"]["position"][2].as_f64(), Some(0.725));
+    // Radians, and base variables in world coordinates.
+    assert_eq!(doc["q"]["pr2.base_theta"].as_f64(), Some(std::f64::consts::FRAC_PI_2));
+    assert_eq!(doc["q"]["pr2.r_elbow_flex"].as_f64(), Some(-2.0));
+    let distances = doc["distances"].as_array().unwrap();
+    assert!(distances.iter().any(|d| d["a"] == "obj0" && d["b"] == "obj1"));
+    for d in distances {
+        let (a, b): (Vec<f64>, Vec<f64>) = (
+            serde_json::from_value(d["point_a"].clone()).unwrap(),
+            serde_json::from_value(d["point_b"].clone()).unwrap(),
+        );
+        let n: Vec<f64> = serde_json::from_value(d["normal"].clone()).unwrap();
+        let gap = (0..3).map(|k| (b[k] - a[k]) * n[k]).sum::<f64>();
+        assert!((gap - d["distance"].as_f64().unwrap()).abs() < 1e-6, "normal from a to b: {d}");
+    }
+    let jacobian = &doc["jacobian"];
+    assert_eq!(jacobian["frame"], "pr2R");
+    let columns: Vec<String> = serde_json::from_value(jacobian["columns"].clone()).unwrap();
+    assert_eq!(&columns[..4], ["pr2.base_x", "pr2.base_y", "pr2.base_theta", "pr2.torso_lift"]);
+    let rows = jacobian["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6);
+    assert!(rows.iter().all(|row| row.as_array().unwrap().len() == columns.len()));
+    // d pr2R / d base_x is world x; the torso lifts it along z.
+    assert_eq!(rows[0][0].as_f64(), Some(1.0));
+    assert_eq!(rows[2][3].as_f64(), Some(1.0));
+}
+
+#[test]
+fn scene_q_moves_frames_and_checks_its_names() {
+    let doc = json_of(&scene_cli(&["--q", "pr2.base_x=+1.5e0, pr2.torso_lift=0.4", "--format", "json"]));
+    let x = doc["frames"]["pr2R"]["position"][0].as_f64().unwrap();
+    assert!((x - (0.2594 + 1.5)).abs() < 1e-3, "the base moved the gripper: {x}");
+    let warnings = doc["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].as_str().unwrap().contains("pr2.torso_lift"));
+    let human = scene_cli(&["--q", "pr2.torso_lift=0.4"]);
+    assert_eq!(human.code, 0);
+    assert!(human.stderr.contains("warning[W0806 value-outside-limits]"), "{}", human.stderr);
+    for (q, says) in [
+        ("pr2.base_link=1", "fixed joint"),
+        ("pr2.elbow=1", "not a configuration variable"),
+        ("pr2.r_elbow_flex=big", "not a finite number"),
+        ("pr2.r_elbow_flex", "not `ROBOT.JOINT=VALUE`"),
+    ] {
+        let run = scene_cli(&["--q", q]);
+        assert_eq!(run.code, 2, "{q}: {}", run.stderr);
+        assert!(run.stderr.contains("E0412") && run.stderr.contains(says), "{q}: {}", run.stderr);
+    }
+    let run = scene_cli(&["--jacobian", "nowhere"]);
+    assert_eq!(run.code, 2);
+    assert!(run.stderr.contains("unknown frame `nowhere`"), "{}", run.stderr);
+}
+
+#[test]
+fn scene_svg_draws_the_member_and_follows_the_output_rule() {
+    let dir = std::env::temp_dir().join(format!("irs-scene-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("handover.svg");
+    let _ = std::fs::remove_file(&path);
+    let path_text = path.to_str().unwrap();
+    let root = crate::cli::root();
+    let args = ["scene", "domains/handover/domain.irsd", "domains/handover/handover.irsp", "--svg", path_text];
+    let run = crate::cli::run_in(&root, &args, &[]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.starts_with("<svg"), "{svg}");
+    let labels: Vec<&str> =
+        svg.split("</text>").filter_map(|part| part.rsplit_once('>')).map(|(_, text)| text.trim()).collect();
+    for name in ["table_panda", "goal_area", "obj0", "pr2", "panda", "panda_gripper"] {
+        assert!(labels.contains(&name), "{name} missing from {labels:?}");
+    }
+    // The goal area green, objects red, furniture grey, robots blue.
+    for colour in ["#8fd694", "#ef9a9a", "#d6d6d6", "#90caf9"] {
+        assert!(svg.contains(colour), "{colour} missing");
+    }
+    let again = crate::cli::run_in(&root, &args, &[]);
+    assert_eq!(again.code, 2);
+    assert!(again.stderr.contains("E0902"), "{}", again.stderr);
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    assert_eq!(crate::cli::run_in(&root, &forced, &[]).code, 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
