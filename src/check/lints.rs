@@ -4,8 +4,13 @@
 //! resolved and its IR) next to its registered [`Code`] and its pass/fail tests.
 
 pub mod action_never_fires;
+pub mod bodies_interpenetrate;
 pub mod budget;
+pub mod not_resting_on_support;
 pub mod rule_never_matches;
+pub mod start_in_collision;
+pub mod start_outside_limits;
+pub mod start_scene;
 pub mod subsumed_rule;
 pub mod unreachable_goal;
 pub mod unused_predicate;
@@ -29,6 +34,10 @@ pub static ALL: &[&Code] = &[
     &rule_never_matches::RULE_NEVER_MATCHES,
     &unreachable_goal::UNREACHABLE_GOAL,
     &budget::LINT_BUDGET,
+    &bodies_interpenetrate::BODIES_INTERPENETRATE,
+    &not_resting_on_support::NOT_RESTING_ON_SUPPORT,
+    &start_outside_limits::START_OUTSIDE_LIMITS,
+    &start_in_collision::START_IN_COLLISION,
 ];
 
 /// What a lint sees: the unit as parsed, the unit as lowered, its knowledge graph, and the
@@ -135,6 +144,10 @@ pub fn run(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     subsumed_rule::check(ctx, diags);
     rule_never_matches::check(ctx, diags);
     unreachable_goal::check(ctx, diags);
+    bodies_interpenetrate::check(ctx, diags);
+    not_resting_on_support::check(ctx, diags);
+    start_outside_limits::check(ctx, diags);
+    start_in_collision::check(ctx, diags);
 }
 
 #[cfg(test)]

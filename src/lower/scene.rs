@@ -243,7 +243,7 @@ impl<'s> Scene<'s> {
             };
             self.body_spans.push(decl.on.as_ref().map_or(decl.span, Expr::span));
             self.names.push((name.clone(), decl.name.span));
-            self.bodies.push(Body { name, shape, position, rpy_deg, reference, on });
+            self.bodies.push(Body { name, shape, position, rpy_deg, reference, on, span: decl.name.span });
         }
     }
 
@@ -259,6 +259,7 @@ impl<'s> Scene<'s> {
             joints: Vec::new(),
             grippers: Vec::new(),
             start: Vec::new(),
+            span: decl.name.span,
         };
         let triple_or = |expr: &Option<Expr>, default: [f64; 3], errors: &mut Vec<EvalError>| match expr {
             None => default,

@@ -1,6 +1,8 @@
 //! The scene of a member: rigid bodies and robots (bases, joint chains, grippers, their collision
 //! shapes) as lowered from a problem file's `body` and `robot` items.
 
+use crate::source::Span;
+
 /// A body's shape and dimensions in metres.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
@@ -47,6 +49,8 @@ pub struct Body {
     pub reference: [f64; 3],
     /// The body it rests on.
     pub on: Option<String>,
+    /// The declaration's name, where the scene lints point.
+    pub span: Span,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -111,4 +115,6 @@ pub struct Robot {
     pub grippers: Vec<Gripper>,
     /// Start values of the listed joints (unlisted joints start at 0).
     pub start: Vec<(String, f64)>,
+    /// The declaration's name, where the scene lints point.
+    pub span: Span,
 }

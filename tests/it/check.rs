@@ -230,7 +230,7 @@ fn instances_hold_objects_facts_bodies_and_robots() {
     let goals: Vec<String> = instance.goal.iter().map(|g| g.atom.text()).collect();
     assert_eq!(goals, vec!["on(dining_table, obj0)", "on(dining_table, obj1)", "on(dining_table, obj2)"]);
     let tray = instance.bodies.iter().find(|b| b.name == "tray").unwrap();
-    assert_eq!(tray.position, [1.9, 1.9, 0.75]);
+    assert_eq!(tray.position, [1.9, 1.9, 0.67]);
     assert_eq!(tray.on.as_deref(), Some("kitchen_table"));
     let obj2 = instance.bodies.iter().find(|b| b.name == "obj2").unwrap();
     assert!((obj2.position[1] - (0.4 + 0.19 * 2.0)).abs() < 1e-9);

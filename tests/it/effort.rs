@@ -230,6 +230,7 @@ fn two_link(base_at: [f64; 3], yaw_deg: f64) -> Robot {
         ],
         grippers: vec![gripper("tip", "elbow", [0.5, 0.0, 0.0], [0.0; 3])],
         start: vec![("shoulder".to_string(), FRAC_PI_2), ("elbow".to_string(), -FRAC_PI_2)],
+        span: Span::default(),
     }
 }
 
@@ -324,6 +325,7 @@ fn body(name: &str, position: [f64; 3]) -> Body {
         rpy_deg: [0.0; 3],
         reference: position,
         on: None,
+        span: Span::default(),
     }
 }
 
@@ -335,6 +337,7 @@ fn still(name: &str, gripper_name: &str, at: [f64; 3]) -> Robot {
         joints: Vec::new(),
         grippers: vec![gripper(gripper_name, "base", [0.0; 3], [0.0; 3])],
         start: Vec::new(),
+        span: Span::default(),
     }
 }
 

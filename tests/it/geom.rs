@@ -18,7 +18,15 @@ fn first_member(task: &Task) -> Instance {
 }
 
 fn body(name: &str, shape: Shape, position: [f64; 3], on: Option<&str>) -> Body {
-    Body { name: name.into(), shape, position, rpy_deg: [0.0; 3], reference: position, on: on.map(Into::into) }
+    Body {
+        name: name.into(),
+        shape,
+        position,
+        rpy_deg: [0.0; 3],
+        reference: position,
+        on: on.map(Into::into),
+        span: Default::default(),
+    }
 }
 
 fn scene(bodies: Vec<Body>, robots: Vec<Robot>) -> Instance {
@@ -66,6 +74,7 @@ fn arm() -> Robot {
             shape: None,
         }],
         start: vec![("shoulder".into(), 0.0)],
+        span: Default::default(),
     }
 }
 
