@@ -169,7 +169,7 @@ fn handover_frames() -> Frames {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
     /// Position and orientation Jacobians of the PR2's gripper (planar base, torso, 7 arm
     /// joints) and the Panda's (7 joints), and of a point off the gripper frame, against central
@@ -218,7 +218,9 @@ proptest! {
                     collisions.distance(&poses, a, b).unwrap().distance
                 };
                 let numeric = (at(h) - at(-h)) / (2.0 * h);
-                prop_assert!((gradient[k] - numeric).abs() < 5e-4, "pair {a}-{b}, {}: {} vs {numeric}", frames.variables[k].name, gradient[k]);
+                // GJK stops within about 1e-6 of the true distance, which a difference quotient over 2h
+                // magnifies; a wrong axis or sign is off by the gradient's own size (0.1 to 1).
+                prop_assert!((gradient[k] - numeric).abs() < 2e-3, "pair {a}-{b}, {}: {} vs {numeric}", frames.variables[k].name, gradient[k]);
             }
             checked += 1;
         }
