@@ -74,8 +74,18 @@ else:
         C.computeCollisions()
         pairs = C.getCollisions(1e6)
     seconds = (time.perf_counter() - start) / n
+    # The same pairs irs checks, one distance each (rai's shape frames are FRAME_shape0).
+    checked = json.load(open(configs_path))
+    names = [[a + "_shape0", b + "_shape0"] for a, b, _ in checked]
+    rounds = max(1, n // 10)
+    start = time.perf_counter()
+    for _ in range(rounds):
+        values = [C.eval(ry.FS.negDistance, pair)[0][0] for pair in names]
+    each = (time.perf_counter() - start) / rounds
+    worst = max(abs(-v - d) for v, (_, _, d) in zip(values, checked))
     print(json.dumps({"per_scene_us": seconds * 1e6, "calls_per_scene": 2, "noop_us": noop * 1e6,
-                      "pairs": len(pairs)}))
+                      "pairs": len(pairs), "same_pairs_us": each * 1e6, "same_pairs": len(names),
+                      "max_distance_difference": worst}))
 '''
 
 
@@ -151,6 +161,9 @@ def main():
     ours_out = os.path.join(work, "irs.txt")
     ours = json.loads(bench(binary, "kinematics", *HANDOVER, "panda", "panda_gripper", configs, ours_out))
     dist = json.loads(bench(binary, "distances", *SERVING, "all", str(args.repeats)))
+    pairs_path = os.path.join(work, "pairs.json")
+    with open(pairs_path, "w") as f:
+        json.dump(dist["distances"], f)
 
     print(f"scene files in {work}")
     print(f"Panda gripper pose + Jacobian ({ours['variables']} joints), {args.configs} configurations:")
@@ -167,13 +180,17 @@ def main():
     rai_out = os.path.join(work, "rai.txt")
     run = lambda *a: json.loads(subprocess.run([python, side, *a], check=True, capture_output=True, text=True).stdout.splitlines()[-1])
     rai = run("kinematics", panda_g, "panda_gripper", configs, rai_out, "0")
-    rai_dist = run("distances", serving_g, "", "", "", str(args.repeats))
+    rai_dist = run("distances", serving_g, "", pairs_path, "", str(args.repeats))
     net = rai["per_config_us"] - rai["calls_per_config"] * rai["noop_us"]
     print(f"  rai:  {rai['per_config_us']:.3f} us per configuration ({rai['calls_per_config']} calls), "
           f"no-op call {rai['noop_us']:.3f} us, net of overhead {net:.3f} us")
     net_d = rai_dist["per_scene_us"] - rai_dist["calls_per_scene"] * rai_dist["noop_us"]
     print(f"  rai:  {rai_dist['per_scene_us']:.2f} us for computeCollisions + getCollisions "
           f"({rai_dist['pairs']} pairs its FCL broad phase reports), net of overhead {net_d:.2f} us")
+    net_s = rai_dist["same_pairs_us"] - rai_dist["same_pairs"] * rai_dist["noop_us"]
+    print(f"  rai:  {rai_dist['same_pairs_us']:.2f} us for the same {rai_dist['same_pairs']} pairs "
+          f"(one eval(FS.negDistance) each), net of overhead {net_s:.2f} us; "
+          f"max distance difference to irs {rai_dist['max_distance_difference']:.2e} m")
     worst = compare(ours_out, rai_out)
     print(f"agreement (max abs difference): position {worst[0]:.2e}, quaternion {worst[1]:.2e}, "
           f"position Jacobian {worst[2]:.2e}")

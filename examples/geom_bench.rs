@@ -86,11 +86,15 @@ fn export(frames: &Frames) -> String {
         // rai places a root frame by its absolute pose `X`, a child by `Q` relative to its parent.
         let key = if parent.is_some() { "Q" } else { "X" };
         let parent_text = parent.map_or(String::new(), |p| format!("({p})"));
+        let start = |var: usize| frames.variables.get(var).map_or(0.0, |v| v.start);
+        // rai starts every joint at its `q`, irs at the member's start configuration.
         let joint = match f.motion {
             Motion::Fixed => None,
-            Motion::Rotate { var, axis } => Some((var, axis_name("hinge", &axis))),
-            Motion::Slide { var, axis } => Some((var, axis_name("trans", &axis))),
-            Motion::Planar { .. } => Some((0, "transXYPhi".to_string())),
+            Motion::Rotate { var, axis } => Some((var, axis_name("hinge", &axis), format!("{:e}", start(var)))),
+            Motion::Slide { var, axis } => Some((var, axis_name("trans", &axis), format!("{:e}", start(var)))),
+            Motion::Planar { x, y, theta, .. } => {
+                Some((x, "transXYPhi".to_string(), format!("[{:e}, {:e}, {:e}]", start(x), start(y), start(theta))))
+            }
         };
         let origin = match f.motion {
             Motion::Planar { z, .. } => frame([0.0, 0.0, z], [0.0; 3]),
@@ -100,14 +104,14 @@ fn export(frames: &Frames) -> String {
             None => {
                 let _ = writeln!(out, "{} {parent_text} {{ {key}: {} }}", f.name, q7(&origin));
             }
-            Some((var, kind)) => {
+            Some((var, kind, q)) => {
                 let limits = frames
                     .variables
                     .get(var)
                     .and_then(|v| v.limits)
                     .map_or(String::new(), |(lo, hi)| format!(", limits: [{lo:e}, {hi:e}]"));
                 let _ = writeln!(out, "{}_origin {parent_text} {{ {key}: {} }}", f.name, q7(&origin));
-                let _ = writeln!(out, "{} ({}_origin) {{ joint: {kind}{limits} }}", f.name, f.name);
+                let _ = writeln!(out, "{} ({}_origin) {{ joint: {kind}{limits}, q: {q} }}", f.name, f.name);
             }
         }
         for (k, shape) in f.shapes.iter().enumerate() {
