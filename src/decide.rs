@@ -113,6 +113,9 @@ impl ObjectDecision {
             let held = if condition.held { "held" } else { "did not hold" };
             out.push_str(&format!("    {}: {held}\n", condition.text));
         }
+        if let Some(vote) = &self.vote {
+            out.push_str(&format!("  vote: {}\n", vote.text()));
+        }
         for other in &self.others {
             let verb = if other.used { "use" } else { "avoid" };
             out.push_str(&format!(
@@ -150,16 +153,56 @@ pub struct ObjectDecision {
     pub conditions: Vec<ConditionCheck>,
     /// The other rules about this auxiliary that matched, in file order.
     pub others: Vec<OtherRule>,
+    /// How the vote came out, for rule files that `decide by vote`; `None` otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vote: Option<Vote>,
     /// Why the verdict is what it is, in one sentence.
     pub reason: String,
 }
 
-/// Where a rule came from: `source LEARNER dataset "..." seed N`.
+/// The weighted vote on one object: `score = bias + Σ weight` of the matching rules, summed in
+/// file order; the object is used iff `score > 0`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Vote {
+    pub bias: f64,
+    /// The matching rules with their weights, in file order.
+    pub rules: Vec<RuleVote>,
+    pub score: f64,
+}
+
+/// One matching rule's vote.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RuleVote {
+    pub file: String,
+    pub rule: String,
+    pub weight: f64,
+}
+
+impl Vote {
+    /// `bias -0.25, +0.93 `far`, -0.4 `near` = 0.28 > 0`.
+    pub fn text(&self) -> String {
+        let float = crate::lower::text::float_text;
+        let mut out = format!("bias {}", float(self.bias));
+        for rule in &self.rules {
+            let sign = if rule.weight >= 0.0 { "+" } else { "" };
+            out.push_str(&format!(", {sign}{} `{}`", float(rule.weight), rule.rule));
+        }
+        let compare = if self.score > 0.0 { ">" } else { "<=" };
+        out.push_str(&format!(" = {} {compare} 0", float(self.score)));
+        out
+    }
+}
+
+/// Where a rule came from: `source LEARNER dataset "..." hash "..." seed N split T, V`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Provenance {
     pub learner: String,
     pub dataset: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hash: Option<String>,
     pub seed: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub split: Option<(f64, f64)>,
 }
 
 /// One conjunct of a rule condition and its value on the member.
@@ -236,6 +279,7 @@ fn decide_object(
         provenance: None,
         conditions: Vec::new(),
         others: Vec::new(),
+        vote: None,
         reason: String::new(),
     };
     match strategy {
@@ -258,12 +302,37 @@ fn decide_object(
             }
         }
     }
-    let Some(best) = best_match(&matches) else {
-        decision.reason = format!("no rule about `{}` matched: the plain plan avoids it", auxiliary.name);
+    // The first file's mode is the unit's: files of one unit that state different modes are an
+    // error (E0210 mixed-decision-modes), so this only chooses for unchecked input.
+    let mode = rules.first().map_or(ir::rule::Mode::HighestConfidence, |set| set.mode);
+    let best = match mode {
+        ir::rule::Mode::HighestConfidence => best_match(&matches),
+        ir::rule::Mode::WeightedVote { .. } => {
+            let vote = weighted_vote(rules, &matches);
+            decision.used = vote.score > 0.0;
+            let verb = if decision.used { "use" } else { "avoid" };
+            let above = if decision.used { "above" } else { "not above" };
+            decision.reason = match vote.rules.len() {
+                0 => format!("no rule about `{}` matched and the bias alone is {above} 0: {verb}", auxiliary.name),
+                n => format!(
+                    "the bias and the weights of {} sum to {}, {above} 0: {verb}",
+                    crate::diag::counted(n as u64, "matching rule"),
+                    crate::lower::text::float_text(vote.score)
+                ),
+            };
+            decision.vote = Some(vote);
+            strongest_voter(&matches, decision.used)
+        }
+    };
+    let Some(best) = best else {
+        if decision.vote.is_none() {
+            decision.reason = format!("no rule about `{}` matched: the plain plan avoids it", auxiliary.name);
+        }
         return decision;
     };
     let rule = best.rule;
-    decision.used = rule.verdict == Verdict::Use;
+    let voted = decision.vote.is_some();
+    decision.used = if voted { decision.used } else { rule.verdict == Verdict::Use };
     decision.rule = Some(rule.name.clone());
     decision.file = Some(best.file.path.clone());
     decision.confidence = Some(rule.confidence);
@@ -271,7 +340,9 @@ fn decide_object(
     decision.provenance = rule.provenance.as_ref().map(|p| Provenance {
         learner: p.learner.clone(),
         dataset: p.dataset.clone(),
+        hash: p.hash.clone(),
         seed: p.seed,
+        split: p.split,
     });
     decision.conditions = rule
         .when
@@ -289,6 +360,9 @@ fn decide_object(
             confidence: m.rule.confidence,
         })
         .collect();
+    if voted {
+        return decision;
+    }
     let verb = if decision.used { "use" } else { "avoid" };
     decision.reason = if matches.len() == 1 {
         format!("rule `{}` is the only matching rule and says {verb}", rule.name)
@@ -313,6 +387,49 @@ fn best_match<'m, 'a>(matches: &'m [Match<'a>]) -> Option<&'m Match<'a>> {
             }
         };
         if better {
+            best = Some(candidate);
+        }
+    }
+    best
+}
+
+/// The vote of the matching rules: every file's bias in file order (a file that decides by
+/// confidence has none), then, in file order, the weight of each matching rule (a rule without
+/// one votes 0). For one file this is exactly `learn::model::Model::predict`'s sum: the same
+/// numbers added in the same order.
+fn weighted_vote(rules: &[ir::RuleSet], matches: &[Match<'_>]) -> Vote {
+    let mut score = 0.0;
+    let mut bias = 0.0;
+    for set in rules {
+        if let ir::rule::Mode::WeightedVote { bias: b } = set.mode {
+            score += b;
+            bias += b;
+        }
+    }
+    let mut votes = Vec::with_capacity(matches.len());
+    for m in matches {
+        let weight = m.rule.weight.unwrap_or(0.0);
+        score += weight;
+        votes.push(RuleVote { file: m.file.path.clone(), rule: m.rule.name.clone(), weight });
+    }
+    Vote { bias, rules: votes, score }
+}
+
+/// The rule an explanation names for a vote: the matching rule that pushed hardest towards the
+/// verdict (largest weight for `use`, most negative for `avoid`), the first among equals; `None`
+/// when no matching rule voted for the verdict (the bias decided).
+fn strongest_voter<'m, 'a>(matches: &'m [Match<'a>], used: bool) -> Option<&'m Match<'a>> {
+    let pull = |m: &Match<'_>| {
+        let weight = m.rule.weight.unwrap_or(0.0);
+        if used {
+            weight
+        } else {
+            -weight
+        }
+    };
+    let mut best: Option<&Match<'a>> = None;
+    for candidate in matches.iter().filter(|m| pull(m) > 0.0) {
+        if best.is_none_or(|b| pull(candidate) > pull(b)) {
             best = Some(candidate);
         }
     }

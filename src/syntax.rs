@@ -126,8 +126,13 @@ pub fn parse_rules(file: &Arc<SourceFile>) -> Parsed<ast::RuleFile> {
     );
     let ast = header.and_then(|(header, cx)| {
         let (name, domain) = two_idents(cx, &header)?;
+        let mode = header
+            .clone()
+            .into_inner()
+            .find(|p| p.as_rule().kind() == grammar::Kind::decide_clause)
+            .and_then(|clause| to_ast::decide_mode(cx, &clause).ok());
         let span = file_span(cx, &header, rules.last().map(|rule| rule.span));
-        Some(ast::RuleFile { name, domain, rules, span })
+        Some(ast::RuleFile { name, domain, mode, rules, span })
     });
     Parsed { ast, diags }
 }

@@ -806,7 +806,15 @@ impl<'a> Printer<'a> {
     pub fn rules(&mut self, file: &RuleFile) -> Vec<Block> {
         let header = Span { start: 0, end: file.domain.span.end.max(file.name.span.end) };
         let text = format!("rules {} for {}", file.name.name, file.domain.name);
-        let mut blocks = vec![Block { group: None, lines: vec![line(0, text, header)] }];
+        let mut lines = vec![line(0, text, header)];
+        match &file.mode {
+            Some(DecideMode::Confidence(span)) => lines.push(line(2, "decide by confidence".to_string(), *span)),
+            Some(DecideMode::Vote { bias, span }) => {
+                lines.push(line(2, format!("decide by vote bias {}", number(bias)), *span));
+            }
+            None => {}
+        }
+        let mut blocks = vec![Block { group: None, lines }];
         for rule in &file.rules {
             blocks.push(self.rule(rule));
         }
@@ -824,6 +832,9 @@ impl<'a> Printer<'a> {
             head_span(rule.span, rule.auxiliary.span),
         )];
         lines.extend(self.cond_clause("when", &rule.when, 2));
+        if let Some(weight) = &rule.weight {
+            lines.push(line(2, format!("weight {}", number(weight)), weight.span));
+        }
         if let Some(confidence) = &rule.confidence {
             lines.push(line(2, format!("confidence {}", number(confidence)), confidence.span));
         }
@@ -837,9 +848,17 @@ impl<'a> Printer<'a> {
                 text.push_str(&format!(" dataset {}", string(dataset)));
                 end = dataset.span;
             }
+            if let Some(hash) = &source.hash {
+                text.push_str(&format!(" hash {}", string(hash)));
+                end = hash.span;
+            }
             if let Some(seed) = &source.seed {
                 text.push_str(&format!(" seed {}", number(seed)));
                 end = seed.span;
+            }
+            if let Some(split) = &source.split {
+                text.push_str(&format!(" split {}, {}", number(&split.train), number(&split.validation)));
+                end = split.span;
             }
             lines.push(line(2, text, join_spans(source.learner.span, end)));
         }

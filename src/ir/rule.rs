@@ -1,4 +1,5 @@
-//! Lowered rule files: each rule's resolved condition, verdict, confidence, support and source.
+//! Lowered rule files: the file's decision mode and each rule's resolved condition, verdict,
+//! weight, confidence, support and source.
 
 use std::sync::Arc;
 
@@ -7,12 +8,28 @@ use crate::ir::AuxId;
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::Verdict;
 
-/// Where a rule came from: `source LEARNER dataset "..." seed N`.
+/// Where a rule came from: `source LEARNER dataset "..." hash "..." seed N split T, V`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Provenance {
     pub learner: String,
     pub dataset: Option<String>,
+    /// The content hash of the rows it was learnt from.
+    pub hash: Option<String>,
     pub seed: Option<u64>,
+    /// The fractions of training and validation rows.
+    pub split: Option<(f64, f64)>,
+}
+
+/// How the rules of a file decide together: the decision's semantics and a learnt model's
+/// (`learn::model::Model` holds the same type, so the two cannot drift apart).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// The matching rule of highest confidence decides; among equals an `avoid` rule, then the
+    /// first in file order; no match means avoid (`decide by confidence`, the default).
+    HighestConfidence,
+    /// Use iff `bias + Σ weight` over the matching rules, summed in file order starting from
+    /// the bias, is > 0 (`decide by vote bias B`).
+    WeightedVote { bias: f64 },
 }
 
 /// One rule: when `when` holds on a member, use (or avoid) the auxiliary object.
@@ -23,6 +40,8 @@ pub struct Rule {
     pub auxiliary: AuxId,
     /// Slot 0 is the auxiliary's variable, bound to the object decided on.
     pub when: Cond,
+    /// The rule's `weight` (its vote under [`Mode::WeightedVote`]).
+    pub weight: Option<f64>,
     /// The canonical one-line text of each top-level conjunct of `when`, for explanations.
     pub conjuncts: ConjunctTexts,
     /// 1 when the rule states none.
@@ -64,6 +83,7 @@ impl ConjunctTexts {
 pub struct RuleSet {
     pub file: Arc<SourceFile>,
     pub name: String,
+    pub mode: Mode,
     pub rules: Vec<Rule>,
 }
 

@@ -186,6 +186,46 @@ pub static DUPLICATE_RULE: Code = Code {
     fix: "rename one of the rules",
 };
 
+pub static WEIGHT_WITHOUT_VOTE: Code = Code {
+    code: "E0207",
+    name: "weight-without-vote",
+    severity: Severity::Error,
+    summary: "a rule states a `weight` in a file that does not decide by vote",
+    why: "weights are votes: only `decide by vote bias B` adds them up; under the default `decide by confidence` a weight would be silently ignored",
+    example: "rules r for serving\nrule a: use tray\n  when init on(kitchen_counter, _)\n  weight 0.5",
+    fix: "add `decide by vote bias 0` below the header, or remove the weight",
+};
+
+pub static MISSING_WEIGHT: Code = Code {
+    code: "E0208",
+    name: "missing-weight",
+    severity: Severity::Error,
+    summary: "a rule of a file that decides by vote states no `weight`",
+    why: "under `decide by vote` a rule decides only through its weight; a rule without one would match and change nothing",
+    example: "rules r for serving\n  decide by vote bias 0\nrule a: use tray\n  when init on(kitchen_counter, _)",
+    fix: "give the rule a weight (positive for `use`, negative for `avoid`), or remove it",
+};
+
+pub static WEIGHT_AGAINST_VERDICT: Code = Code {
+    code: "E0209",
+    name: "weight-against-verdict",
+    severity: Severity::Error,
+    summary: "a rule's weight does not point the way its verdict says",
+    why: "a `use` rule's weight must be above 0 and an `avoid` rule's below 0: a rule that says `use` but votes against it misleads every reader of the file and of its explanations",
+    example: "rules r for serving\n  decide by vote bias 0\nrule a: use tray\n  when init on(kitchen_counter, _)\n  weight -0.5",
+    fix: "flip the verdict or the weight's sign; remove a rule of weight 0, which decides nothing",
+};
+
+pub static MIXED_DECISION_MODES: Code = Code {
+    code: "E0210",
+    name: "mixed-decision-modes",
+    severity: Severity::Error,
+    summary: "rule files of one unit decide in different modes",
+    why: "the rules of all files about an auxiliary decide together; a highest-confidence choice and a weighted vote cannot be combined into one decision",
+    example: "rules a for serving\n  decide by vote bias 0\nrule x: use tray\n  when true\n  weight 1\n#- b.irs\nrules b for serving\nrule y: avoid tray\n  when true",
+    fix: "pass rule files of one mode together, or state the same `decide by` in each",
+};
+
 pub static UNKNOWN_PARAMETER: Code = Code {
     code: "E0301",
     name: "unknown-parameter",
@@ -445,6 +485,10 @@ pub static ALL: &[&Code] = &[
     &UNQUALIFIED_ATOM_IN_RULE,
     &INVALID_SUPPORT,
     &DUPLICATE_RULE,
+    &WEIGHT_WITHOUT_VOTE,
+    &MISSING_WEIGHT,
+    &WEIGHT_AGAINST_VERDICT,
+    &MIXED_DECISION_MODES,
     &UNKNOWN_PARAMETER,
     &EXPRESSION_TYPE_ERROR,
     &UNKNOWN_OBJECT,

@@ -1,4 +1,5 @@
-//! Lowering rule files: auxiliaries, conditions, confidence, support and unique names.
+//! Lowering rule files: auxiliaries, conditions, the decision mode and weights, confidence,
+//! support and unique names.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
@@ -8,10 +9,116 @@ use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
 use crate::lower::vocab::Domain;
 use crate::source::{SourceFile, Span};
-use crate::syntax::ast::RuleFile;
+use crate::syntax::ast::{DecideMode, RuleFile, Verdict};
 
-/// Where each rule name of the unit was first declared, to report duplicates across files.
-pub type SeenRules<'a> = BTreeMap<&'a str, (&'a Arc<SourceFile>, Span)>;
+/// What the unit's earlier rule files declared: where each rule name was first declared, to
+/// report duplicates across files, and the first file's decision mode, to report mixed modes.
+#[derive(Default)]
+pub struct SeenRules<'a> {
+    names: BTreeMap<&'a str, (&'a Arc<SourceFile>, Span)>,
+    mode: Option<(&'a Arc<SourceFile>, bool)>,
+}
+
+impl<'a> SeenRules<'a> {
+    pub fn new() -> SeenRules<'a> {
+        SeenRules::default()
+    }
+
+    fn get(&self, name: &str) -> Option<&(&'a Arc<SourceFile>, Span)> {
+        self.names.get(name)
+    }
+
+    fn insert(&mut self, name: &'a str, at: (&'a Arc<SourceFile>, Span)) {
+        self.names.insert(name, at);
+    }
+}
+
+/// Reports the file's decision mode against the first file's, and each rule's weight against
+/// the mode and its verdict.
+fn check_mode<'a>(file: &'a Arc<SourceFile>, ast: &'a RuleFile, seen: &mut SeenRules<'a>, diags: &mut Vec<Diag>) {
+    let vote = matches!(ast.mode, Some(DecideMode::Vote { .. }));
+    let mode_span = match &ast.mode {
+        Some(DecideMode::Vote { span, .. } | DecideMode::Confidence(span)) => *span,
+        None => ast.name.span,
+    };
+    let words = |vote: bool| if vote { "by vote" } else { "by confidence" };
+    match seen.mode {
+        None => seen.mode = Some((file, vote)),
+        Some((first, first_vote)) if first_vote != vote => diags.push(
+            Diag::new(
+                &codes::MIXED_DECISION_MODES,
+                file,
+                mode_span,
+                format!(
+                    "rule file `{}` decides {} but `{}` decides {}",
+                    ast.name.name,
+                    words(vote),
+                    first.path,
+                    words(first_vote)
+                ),
+                format!("this file decides {}", words(vote)),
+            )
+            .with_help("pass rule files of one mode together, or state the same `decide by` in each"),
+        ),
+        Some(_) => {}
+    }
+    for rule in &ast.rules {
+        let in_rule = || format!("in rule `{}`", rule.name.name);
+        match (&rule.weight, vote) {
+            (Some(weight), false) => diags.push(
+                Diag::new(
+                    &codes::WEIGHT_WITHOUT_VOTE,
+                    file,
+                    weight.span,
+                    format!("rule `{}` states a weight but its file decides by confidence", rule.name.name),
+                    "only `decide by vote` adds weights up".to_string(),
+                )
+                .with_label(rule.name.span, in_rule())
+                .with_help("add `decide by vote bias 0` below the header, or remove the weight"),
+            ),
+            (None, true) => diags.push(
+                Diag::new(
+                    &codes::MISSING_WEIGHT,
+                    file,
+                    rule.name.span,
+                    format!("rule `{}` states no weight but its file decides by vote", rule.name.name),
+                    "this rule would match and change nothing".to_string(),
+                )
+                .with_help("give the rule a weight: above 0 for `use`, below 0 for `avoid`"),
+            ),
+            (Some(weight), true) => {
+                let agrees = match rule.verdict {
+                    Verdict::Use => weight.value > 0.0,
+                    Verdict::Avoid => weight.value < 0.0,
+                };
+                if !agrees {
+                    let (verb, side) = match rule.verdict {
+                        Verdict::Use => ("use", "above"),
+                        Verdict::Avoid => ("avoid", "below"),
+                    };
+                    diags.push(
+                        Diag::new(
+                            &codes::WEIGHT_AGAINST_VERDICT,
+                            file,
+                            weight.span,
+                            format!(
+                                "rule `{}` says {verb} but its weight `{}` is not {side} 0",
+                                rule.name.name,
+                                crate::fmt::number_text(weight)
+                            ),
+                            format!("a `{verb}` rule votes {side} 0"),
+                        )
+                        .with_label(rule.name.span, in_rule())
+                        .with_help(
+                            "flip the verdict or the weight's sign; remove a rule of weight 0, which decides nothing",
+                        ),
+                    );
+                }
+            }
+            (None, false) => {}
+        }
+    }
+}
 
 /// Checks one rule file. `objects` are the objects of the unit's problems with their types
 /// (`None` when the unit has no problems, so object names cannot be checked).
@@ -23,6 +130,7 @@ pub fn lower_rules<'a>(
     seen: &mut SeenRules<'a>,
     diags: &mut Vec<Diag>,
 ) {
+    check_mode(file, ast, seen, diags);
     if ast.rules.is_empty() {
         diags.push(
             Diag::new(

@@ -80,20 +80,27 @@ pub fn rules_to_ir(file: &Arc<SourceFile>, ast: &ast::RuleFile, domain: &ir::Dom
                 crate::lower::text::conjuncts(&rule.when).into_iter().map(cond_text),
             ),
             when,
+            weight: rule.weight.as_ref().map(|w| w.value),
             confidence: rule.confidence.as_ref().map_or(1.0, |c| c.value),
             support: rule.support.as_ref().and_then(count),
             provenance: rule.source.as_ref().map(|p| {
                 Box::new(ir::rule::Provenance {
                     learner: p.learner.name.clone(),
                     dataset: p.dataset.as_ref().map(|d| d.value.clone()),
+                    hash: p.hash.as_ref().map(|h| h.value.clone()),
                     seed: p.seed.as_ref().and_then(count),
+                    split: p.split.as_ref().map(|s| (s.train.value, s.validation.value)),
                 })
             }),
             span: rule.span,
             name_span: rule.name.span,
         });
     }
-    ir::RuleSet { file: Arc::clone(file), name: ast.name.name.clone(), rules }
+    let mode = match &ast.mode {
+        Some(ast::DecideMode::Vote { bias, .. }) => ir::rule::Mode::WeightedVote { bias: bias.value },
+        Some(ast::DecideMode::Confidence(_)) | None => ir::rule::Mode::HighestConfidence,
+    };
+    ir::RuleSet { file: Arc::clone(file), name: ast.name.name.clone(), mode, rules }
 }
 
 /// Lowers a condition with the given variables in scope (slots `0..scope.len()`), as problem

@@ -99,6 +99,9 @@ pub struct DecisionReport {
     pub support: Option<u64>,
     #[serde(rename = "use")]
     pub used: bool,
+    /// How the vote came out, for rule files that `decide by vote` (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vote: Option<crate::decide::Vote>,
 }
 
 /// One top-level conjunct of the deciding rule's condition.
@@ -167,8 +170,13 @@ impl FailureReport {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ProvenanceReport {
     pub dataset: Option<String>,
+    /// The learnt rules' dataset hash and split, present when the `source` clause states them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hash: Option<String>,
     pub learner: String,
     pub seed: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub split: Option<(f64, f64)>,
 }
 
 /// One sub-problem of the chain.
@@ -319,13 +327,16 @@ fn decision_report(object: &ObjectDecision) -> DecisionReport {
             .collect(),
         provenance: object.provenance.as_ref().map(|p| ProvenanceReport {
             dataset: p.dataset.clone(),
+            hash: p.hash.clone(),
             learner: p.learner.clone(),
             seed: p.seed,
+            split: p.split,
         }),
         reason: object.reason.clone(),
         rule: object.rule.clone(),
         support: object.support,
         used: object.used,
+        vote: object.vote.clone(),
     }
 }
 
@@ -489,11 +500,22 @@ mod tests {
                 file: Some("rules/serving.irs".into()),
                 object: "tray".into(),
                 others: vec![OtherRuleReport { confidence: 0.5, file: "f".into(), rule: "near".into(), used: false }],
-                provenance: Some(ProvenanceReport { dataset: Some("d".into()), learner: "hand".into(), seed: Some(0) }),
+                provenance: Some(ProvenanceReport {
+                    dataset: Some("d".into()),
+                    hash: Some("fnv1a64:0".into()),
+                    learner: "hand".into(),
+                    seed: Some(0),
+                    split: Some((0.8, 0.2)),
+                }),
                 reason: "r".into(),
                 rule: Some("far".into()),
                 support: Some(3),
                 used: true,
+                vote: Some(crate::decide::Vote {
+                    bias: -0.5,
+                    rules: vec![crate::decide::RuleVote { file: "f".into(), rule: "far".into(), weight: 1.0 }],
+                    score: 0.5,
+                }),
             }],
             diagnostics: vec![DiagnosticReport::new(&crate::plan::codes::EFFORT_NO_ROBOT, "m".into(), None)],
             domain: "serving".into(),

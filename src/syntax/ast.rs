@@ -510,8 +510,19 @@ pub struct JointDecl {
 pub struct RuleFile {
     pub name: Ident,
     pub domain: Ident,
+    /// `decide by ...` after the header; `None`: highest confidence, as before modes existed.
+    pub mode: Option<DecideMode>,
     pub rules: Vec<RuleDecl>,
     pub span: Span,
+}
+
+/// How a file's rules decide together (docs/reference/rules-language.md, "Decision modes").
+#[derive(Clone, Debug, PartialEq)]
+pub enum DecideMode {
+    /// `decide by confidence`: the matching rule with the highest confidence decides.
+    Confidence(Span),
+    /// `decide by vote bias B`: use iff `B` plus the weights of the matching rules is above 0.
+    Vote { bias: Number, span: Span },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -533,18 +544,32 @@ pub struct RuleDecl {
     pub verdict: Verdict,
     pub auxiliary: Ident,
     pub when: Cond,
+    /// `weight W`: the rule's vote under `decide by vote`.
+    pub weight: Option<Number>,
     pub confidence: Option<Number>,
     pub support: Option<Number>,
     pub source: Option<Provenance>,
     pub span: Span,
 }
 
-/// `source LEARNER [dataset "..."] [seed N]`.
+/// `source LEARNER [dataset "..."] [hash "..."] [seed N] [split TRAIN, VALIDATION]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Provenance {
     pub learner: Ident,
     pub dataset: Option<StrLit>,
+    /// The content hash of the rows the rule was learnt from.
+    pub hash: Option<StrLit>,
     pub seed: Option<Number>,
+    /// The fractions of training and validation rows.
+    pub split: Option<Split>,
+    pub span: Span,
+}
+
+/// `split 0.8, 0.2`: the fractions of the rows used for training and for validation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Split {
+    pub train: Number,
+    pub validation: Number,
     pub span: Span,
 }
 

@@ -338,7 +338,7 @@ fn synopsis(kind: FileKind, keyword: Option<&str>) -> Option<String> {
         Some("body") => "write `body NAME: SHAPE at (X, Y, Z) [yaw DEG] [on SURFACE]`, with SHAPE `box(SX, SY, SZ)`, `cylinder(R, H)` or `sphere(R)`",
         Some("alias") => "write `alias NAME as DATASET_NAME`, optionally followed by `for VAR in LO..HI`",
         Some("robot") => "a robot is `robot NAME` followed by `base`, `joint`, `gripper` and `start` lines",
-        Some("rule") => "a rule is `rule NAME: use|avoid AUX when COND` followed by optional `confidence`, `support` and `source` lines, in that order",
+        Some("rule") => "a rule is `rule NAME: use|avoid AUX when COND` followed by optional `weight`, `confidence`, `support` and `source` lines, in that order",
         Some(_) => return None,
     };
     Some(text.to_string())

@@ -189,6 +189,17 @@ pub enum Kind {
     confidence_clause,
     support_clause,
     source_clause,
+    kw_decide,
+    kw_by,
+    kw_vote,
+    kw_bias,
+    kw_weight,
+    kw_hash,
+    kw_split,
+    decide_clause,
+    vote_mode,
+    weight_clause,
+    split_part,
 }
 
 /// A language's generated `Rule` type, seen through [`Kind`].
@@ -416,6 +427,17 @@ pub mod rules {
         confidence_clause,
         support_clause,
         source_clause,
+        kw_decide,
+        kw_by,
+        kw_vote,
+        kw_bias,
+        kw_weight,
+        kw_hash,
+        kw_split,
+        decide_clause,
+        vote_mode,
+        weight_clause,
+        split_part,
     );
 }
 
@@ -567,6 +589,13 @@ pub fn describe(kind: Kind) -> Option<&'static str> {
         K::confidence_clause => "`confidence`",
         K::support_clause => "`support`",
         K::source_clause => "`source`",
+        K::kw_decide | K::decide_clause => "`decide`",
+        K::kw_by => "`by`",
+        K::kw_vote | K::vote_mode => "`vote`",
+        K::kw_bias => "`bias`",
+        K::kw_weight | K::weight_clause => "`weight`",
+        K::kw_hash => "`hash`",
+        K::kw_split | K::split_part => "`split`",
         K::WHITESPACE | K::ident_start | K::ident_char | K::word_end | K::reserved => {
             return None;
         }

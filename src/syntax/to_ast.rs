@@ -810,6 +810,7 @@ pub fn rule_decl<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RuleDecl> {
     let mut verdict = Verdict::Use;
     let mut auxiliary = None;
     let mut when = None;
+    let mut weight = None;
     let mut confidence = None;
     let mut support = None;
     let mut source = None;
@@ -819,23 +820,58 @@ pub fn rule_decl<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RuleDecl> {
             Kind::ident => auxiliary = Some(ident(cx, &clause)),
             Kind::kw_avoid => verdict = Verdict::Avoid,
             Kind::cond => when = Some(cond(cx, &clause, 0)?),
+            Kind::weight_clause => weight = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
             Kind::confidence_clause => confidence = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
             Kind::support_clause => support = Some(number(cx, &first(cx, &clause, Kind::number)?)?),
-            Kind::source_clause => {
-                source = Some(Provenance {
-                    learner: nth_ident(cx, &clause, 0)?,
-                    dataset: children(&clause, Kind::string).next().map(|s| string(cx, &s)),
-                    seed: children(&clause, Kind::number).next().map(|n| number(cx, &n)).transpose()?,
-                    span: cx.span(&clause),
-                });
-            }
+            Kind::source_clause => source = Some(provenance(cx, &clause)?),
             _ => {}
         }
     }
     match (name, auxiliary, when) {
         (Some(name), Some(auxiliary), Some(when)) => {
-            Ok(RuleDecl { name, verdict, auxiliary, when, confidence, support, source, span })
+            Ok(RuleDecl { name, verdict, auxiliary, when, weight, confidence, support, source, span })
         }
         _ => Err(Malformed(span)),
+    }
+}
+
+/// `source LEARNER [dataset "..."] [hash "..."] [seed N] [split T, V]`: the two strings are told
+/// apart by their keywords, the seed from the split's numbers by being outside `split_part`.
+fn provenance<L: Lang>(cx: Cx, clause: &Pair<'_, L>) -> Res<Provenance> {
+    let mut dataset = None;
+    let mut hash = None;
+    let mut seed = None;
+    let mut split = None;
+    let mut after: Option<Kind> = None;
+    for part in clause.clone().into_inner() {
+        match (kind(&part), after) {
+            (Kind::string, Some(Kind::kw_dataset)) => dataset = Some(string(cx, &part)),
+            (Kind::string, Some(Kind::kw_hash)) => hash = Some(string(cx, &part)),
+            (Kind::number, Some(Kind::kw_seed)) => seed = Some(number(cx, &part)?),
+            (Kind::split_part, _) => {
+                let mut numbers = children(&part, Kind::number);
+                match (numbers.next(), numbers.next()) {
+                    (Some(train), Some(validation)) => {
+                        split = Some(Split {
+                            train: number(cx, &train)?,
+                            validation: number(cx, &validation)?,
+                            span: cx.span(&part),
+                        });
+                    }
+                    _ => return Err(Malformed(cx.span(&part))),
+                }
+            }
+            (other, _) => after = Some(other),
+        }
+    }
+    Ok(Provenance { learner: nth_ident(cx, clause, 0)?, dataset, hash, seed, split, span: cx.span(clause) })
+}
+
+/// The `decide by ...` clause of a rule file's header.
+pub fn decide_mode<L: Lang>(cx: Cx, clause: &Pair<'_, L>) -> Res<DecideMode> {
+    let span = cx.span(clause);
+    match children(clause, Kind::vote_mode).next() {
+        Some(vote) => Ok(DecideMode::Vote { bias: number(cx, &first(cx, &vote, Kind::number)?)?, span }),
+        None => Ok(DecideMode::Confidence(span)),
     }
 }

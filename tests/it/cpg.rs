@@ -361,7 +361,7 @@ fn every_feature_is_its_rule_condition_as_the_decision_evaluates_it() {
             for expect in expect {
                 let index = conditions.iter().position(|c| *c == expect.rule).unwrap();
                 let rule = set.rules[index].clone();
-                let one = RuleSet { file: set.file.clone(), name: set.name.clone(), rules: vec![rule] };
+                let one = RuleSet { file: set.file.clone(), name: set.name.clone(), mode: set.mode, rules: vec![rule] };
                 let decision = decide(&[one], &lowered.ir, instance, Strategy::Irs);
                 let used = decision.used().any(|object| row.auxiliary.contains(&object.object));
                 assert_eq!(used, expect.fires, "{}", expect.why);

@@ -498,19 +498,33 @@ fn dataset() -> impl Strategy<Value = Option<StrLit>> {
 }
 
 fn rule() -> impl Strategy<Value = RuleDecl> {
-    let source = prop::option::of((name(), dataset(), prop::option::of(number())))
-        .prop_map(|s| s.map(|(learner, dataset, seed)| Provenance { learner, dataset, seed, span: sp() }));
-    (name(), any::<bool>(), name(), cond(true), prop::option::of(number()), prop::option::of(number()), source)
-        .prop_map(|(name, use_it, auxiliary, when, confidence, support, source)| RuleDecl {
+    let split = prop::option::of((number(), number()))
+        .prop_map(|s| s.map(|(train, validation)| Split { train, validation, span: sp() }));
+    let source = prop::option::of((name(), dataset(), dataset(), prop::option::of(number()), split)).prop_map(|s| {
+        s.map(|(learner, dataset, hash, seed, split)| Provenance { learner, dataset, hash, seed, split, span: sp() })
+    });
+    let clauses = (prop::option::of(number()), prop::option::of(number()), prop::option::of(number()), source);
+    (name(), any::<bool>(), name(), cond(true), clauses).prop_map(
+        |(name, use_it, auxiliary, when, (weight, confidence, support, source))| RuleDecl {
             name,
             verdict: if use_it { Verdict::Use } else { Verdict::Avoid },
             auxiliary,
             when,
+            weight,
             confidence,
             support,
             source,
             span: sp(),
-        })
+        },
+    )
+}
+
+fn decide_mode() -> impl Strategy<Value = Option<DecideMode>> {
+    prop_oneof![
+        Just(None),
+        Just(Some(DecideMode::Confidence(sp()))),
+        number().prop_map(|bias| Some(DecideMode::Vote { bias, span: sp() })),
+    ]
 }
 
 fn effect() -> impl Strategy<Value = Effect> {
@@ -729,8 +743,8 @@ proptest! {
     #![proptest_config(config())]
 
     #[test]
-    fn generated_rule_files_round_trip(rules in prop::collection::vec(rule(), 1..4)) {
-        let file = RuleFile { name: ident("r"), domain: ident("d"), rules, span: sp() };
+    fn generated_rule_files_round_trip(mode in decide_mode(), rules in prop::collection::vec(rule(), 1..4)) {
+        let file = RuleFile { name: ident("r"), domain: ident("d"), mode, rules, span: sp() };
         let text = print_rules(&file);
         round_trip(&text, FileKind::Rules, &AnyFile::Rules(file))?;
     }

@@ -23,6 +23,9 @@
 //! ## Use instead
 //! Remove `b`, or give it a higher confidence than `a` if it is the more specific, better rule.
 //!
+//! Rules of a file that decides by vote are not compared: each matching rule adds its weight,
+//! so a more specific rule changes the score wherever it matches.
+//!
 //! Rules are grouped by auxiliary and verdict and indexed by their exact conjunct set; a rule is
 //! compared only with the strongest rule of each subset of its own conjuncts, so 10,000 rules
 //! take a few milliseconds instead of 10^8 comparisons.
@@ -62,7 +65,15 @@ const MAX_SUBSET_BITS: usize = 10;
 /// Reports every rule subsumed by another rule of the unit.
 pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
     let mut groups: BTreeMap<(AuxId, bool), Vec<RuleFacts<'_>>> = BTreeMap::new();
-    for entry in &ctx.rules.rules {
+    // Under `decide by vote` every matching rule adds its weight, so a rule that matches only
+    // where another does still changes the score: subsumption means nothing there.
+    let votes = |file: &Arc<SourceFile>| {
+        ctx.lowered
+            .rules
+            .iter()
+            .any(|set| Arc::ptr_eq(&set.file, file) && matches!(set.mode, crate::ir::rule::Mode::WeightedVote { .. }))
+    };
+    for entry in ctx.rules.rules.iter().filter(|entry| !votes(entry.file)) {
         let rule = entry.rule;
         let key = (rule.auxiliary, matches!(rule.verdict, Verdict::Use));
         groups.entry(key).or_default().push(RuleFacts {
