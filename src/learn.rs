@@ -9,5 +9,7 @@
 //! [`table::Table`] is what every learner reads and [`model::Model`] what every learner returns:
 //! a learner knows neither rows nor rule syntax, and the emitted file knows no learner.
 
+pub mod emit;
 pub mod model;
+pub mod split;
 pub mod table;

@@ -73,16 +73,13 @@ pub struct LearnedRule {
     pub support: u64,
 }
 
-/// How a model's rules decide together.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Mode {
-    /// The matching rule of highest confidence decides (among equals an `avoid` rule, then the
-    /// first in model order); no match means avoid. The rule language's original semantics
-    /// (`decide::best_match`).
-    HighestConfidence,
-    /// Use iff `bias + Σ weight` over the matching rules, summed in model order, is > 0.
-    WeightedVote { bias: f64 },
-}
+/// How a model's rules decide together: the rule language's decision modes themselves
+/// (`decide by confidence`, `decide by vote bias B`), so a model and its emitted file cannot
+/// disagree on what a mode means. `HighestConfidence` is `decide::best_match`'s rule (among
+/// equals an `avoid` rule, then the first in model order; no match means avoid);
+/// `WeightedVote { bias }` uses iff `bias + Σ weight` over the matching rules, summed in model
+/// order, is > 0.
+pub use crate::ir::rule::Mode;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
