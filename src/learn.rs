@@ -10,4 +10,5 @@
 //! a learner knows neither rows nor rule syntax, and the emitted file knows no learner.
 
 pub mod model;
+pub mod rrl;
 pub mod table;
