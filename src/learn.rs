@@ -11,5 +11,6 @@
 
 pub mod emit;
 pub mod model;
+pub mod rrl;
 pub mod split;
 pub mod table;
