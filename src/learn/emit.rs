@@ -114,11 +114,23 @@ fn number(value: f64) -> String {
 enum Lit {
     Const(bool),
     /// A binary column: its fact holds (`true`) or fails.
-    Fact { column: usize, holds: bool },
-    AtMost { column: usize, t: f64 },
-    Above { column: usize, t: f64 },
+    Fact {
+        column: usize,
+        holds: bool,
+    },
+    AtMost {
+        column: usize,
+        t: f64,
+    },
+    Above {
+        column: usize,
+        t: f64,
+    },
     /// A numeric column compared for equality (a learner's `Holds`/`Fails` on a count).
-    Equals { column: usize, v: f64 },
+    Equals {
+        column: usize,
+        v: f64,
+    },
 }
 
 /// Folds a literal to its form on the target: constants for invalid columns (the table's value
@@ -345,7 +357,7 @@ pub fn emit(model: &Model, table: &Table, target: &Target<'_>, source: &Source) 
         }
         if planned.len() == before {
             return Ok(Emitted {
-                rules: planned.len(),
+                rules: planned.len().max(1),
                 conditions: planned.iter().map(|p| p.cond.lits.len()).sum(),
                 pruned: pruned + (planned_at_first - planned.len()),
                 text: canonical,
@@ -367,7 +379,8 @@ fn rule_named_at(file: &SourceFile, span: Span) -> Option<String> {
 /// True when the model with only `kept` of its rules predicts every given row as the whole
 /// model does.
 fn predictions_kept(model: &Model, table: &Table, rows: &[usize], kept: &[&LearnedRule]) -> bool {
-    let smaller = Model { learner: model.learner.clone(), mode: model.mode, rules: kept.iter().map(|r| (*r).clone()).collect() };
+    let smaller =
+        Model { learner: model.learner.clone(), mode: model.mode, rules: kept.iter().map(|r| (*r).clone()).collect() };
     rows.iter().all(|&row| smaller.predict(table.row(row)) == model.predict(table.row(row)))
 }
 
@@ -408,8 +421,28 @@ fn file_text(
         }
         text.push_str(&format!("  support {}\n  {provenance}\n", p.rule.support));
     }
+    if planned.is_empty() {
+        // Every rule was pruned: the model decides every member alike. A file without rules
+        // would say so less plainly (and draw W0206 empty-rule-file), so one rule that always
+        // matches states the model's constant decision: under a vote it keeps the score's
+        // sign (a positive bias plus itself stays above 0; 0 or less minus 1 stays at most 0),
+        // under confidence it is the no-match default, avoid.
+        let (verb, weight) = match model.mode {
+            Mode::WeightedVote { bias } if bias > 0.0 => ("use", Some(bias)),
+            Mode::WeightedVote { .. } => ("avoid", Some(-1.0)),
+            Mode::HighestConfidence => ("avoid", None),
+        };
+        text.push_str(&format!("\nrule {OTHERWISE}: {verb} {auxiliary}\n  when true\n"));
+        if let Some(weight) = weight {
+            text.push_str(&format!("  weight {}\n", number(weight)));
+        }
+        text.push_str(&format!("  support 0\n  {provenance}\n"));
+    }
     text
 }
+
+/// The name of the one rule of a model whose rules were all pruned.
+pub const OTHERWISE: &str = "otherwise";
 
 /// A string literal: `"` and `\` escaped, the rule language's only escapes.
 fn quoted(text: &str) -> String {
@@ -475,7 +508,11 @@ fn valid_columns(table: &Table, used: &BTreeSet<usize>, target: &Target<'_>, aux
     // A rule that did not parse is missing from `ast.rules`: its column is invalid.
     let parsed_names: BTreeSet<&str> = ast.rules.iter().map(|r| r.name.name.as_str()).collect();
     valid.retain(|column| parsed_names.contains(format!("c{column}").as_str()));
-    let unit = Unit { domain: Some(target.domain.clone()), problems: target.problems.to_vec(), rules: vec![(Arc::clone(&file), ast)] };
+    let unit = Unit {
+        domain: Some(target.domain.clone()),
+        problems: target.problems.to_vec(),
+        rules: vec![(Arc::clone(&file), ast)],
+    };
     let lowered = crate::lower::lower_unit_with(&unit, |problems| {
         for problem in problems.iter_mut() {
             // The members' objects are what object names are checked against.

@@ -22,6 +22,7 @@ mod fmt;
 mod hostile;
 mod kg;
 mod layers;
+mod learn;
 mod outputs;
 mod parse;
 mod pddl;
