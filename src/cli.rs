@@ -6,8 +6,10 @@ mod cpg;
 mod explain;
 mod fmt;
 mod kg;
+mod learn;
 mod pddl;
 mod plan;
+mod rules;
 mod search;
 mod validate;
 
@@ -111,6 +113,17 @@ pub enum Command {
         after_help = "Example:\n  irsc cpg domains/pouring/domain.irsd domains/pouring/pouring.irsp -o pouring.jsonl\n  irsc cpg export pouring.jsonl --to csv -o pouring.csv\n\nExit status: 0 every row labelled, 1 errors in the inputs, 2 usage or IO error, 3 some plan does not exist, 4 some plan ran out of budget."
     )]
     Cpg(cpg::Args),
+    /// Learn a rule file per task from a dataset (`irsc cpg` output), checked before it is written.
+    #[command(
+        after_help = "Example:\n  irsc learn domains/serving/data/serving.jsonl --learner rrl -o serving.irs\n  irsc learn domains/*/data/*.jsonl --learner rrl --seed 3 --out-dir learnt/ --format json\n\nExit status: 0 written, 1 a dataset line that is not a row or a task without labelled rows, 2 usage, IO or internal error."
+    )]
+    Learn(learn::Args),
+    /// Rule files: `irsc rules diff OLD.irs NEW.irs --data DATA.jsonl` lists the members whose
+    /// decision flips.
+    #[command(
+        after_help = "Example:\n  irsc rules diff rules/serving.irs learnt/serving.irs --data domains/serving/data/serving.jsonl\n\nExit status: 0 no decision flips, 1 some decision flips (or errors in the files), 2 usage or IO error."
+    )]
+    Rules(rules::Args),
 }
 
 /// Runs `irsc` with the process's arguments.
@@ -139,6 +152,8 @@ pub fn main() -> ExitStatus {
         Command::Validate(args) => validate::run(&ctx, args),
         Command::Pddl(args) => pddl::run(&ctx, args),
         Command::Cpg(args) => cpg::run(&ctx, args),
+        Command::Learn(args) => learn::run(&ctx, args),
+        Command::Rules(args) => rules::run(&ctx, args),
     }
 }
 

@@ -9,6 +9,7 @@
 //! [`table::Table`] is what every learner reads and [`model::Model`] what every learner returns:
 //! a learner knows neither rows nor rule syntax, and the emitted file knows no learner.
 
+pub mod codes;
 pub mod emit;
 pub mod model;
 pub mod rrl;

@@ -19,6 +19,7 @@ pub fn all() -> Vec<&'static Code> {
     codes.extend_from_slice(crate::plan::codes::ALL);
     codes.extend_from_slice(crate::geom::codes::ALL);
     codes.extend_from_slice(crate::output::codes::ALL);
+    codes.extend_from_slice(crate::learn::codes::ALL);
     codes.sort_by_key(|code| code.code);
     codes
 }

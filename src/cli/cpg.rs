@@ -159,7 +159,7 @@ pub fn run(ctx: &Ctx, args: Args) -> ExitStatus {
 
 /// Reports a dataset file problem: findings as diagnostics (1; in human form with long lines
 /// shown in part), the rest as an error line (2).
-fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
+pub fn store_failure(ctx: &Ctx, failure: StoreError) -> ExitStatus {
     match failure {
         StoreError::Findings(diags) => match ctx.format {
             Format::Human => findings(ctx, &excerpt::shortened(&diags)),

@@ -120,3 +120,41 @@ impl Model {
         (0..table.len()).map(|i| self.predict(table.row(i))).collect()
     }
 }
+
+/// How a model's predictions on some rows compare with their labels, "use" the positive class.
+/// A ratio whose denominator is 0 (no row, no predicted or no actual "use") is `None`.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Scores {
+    pub rows: usize,
+    pub accuracy: Option<f64>,
+    pub precision: Option<f64>,
+    pub recall: Option<f64>,
+    pub f1: Option<f64>,
+}
+
+impl Model {
+    /// The scores of the model's predictions on `rows` (indices into `table`).
+    pub fn scores(&self, table: &Table, rows: &[usize]) -> Scores {
+        let (mut tp, mut fp, mut fn_, mut right) = (0usize, 0usize, 0usize, 0usize);
+        for &row in rows {
+            let predicted = self.predict(table.row(row));
+            let actual = table.labels.get(row).copied().unwrap_or(false);
+            right += usize::from(predicted == actual);
+            match (predicted, actual) {
+                (true, true) => tp += 1,
+                (true, false) => fp += 1,
+                (false, true) => fn_ += 1,
+                (false, false) => {}
+            }
+        }
+        let ratio = |a: usize, b: usize| (b > 0).then(|| a as f64 / b as f64);
+        let precision = ratio(tp, tp + fp);
+        let recall = ratio(tp, tp + fn_);
+        let f1 = match (precision, recall) {
+            (Some(p), Some(r)) if p + r > 0.0 => Some(2.0 * p * r / (p + r)),
+            (Some(_), Some(_)) => Some(0.0),
+            _ => None,
+        };
+        Scores { rows: rows.len(), accuracy: ratio(right, rows.len()), precision, recall, f1 }
+    }
+}
