@@ -199,3 +199,45 @@ proptest! {
         }
     }
 }
+
+
+// ---------------------------------------------------------------------------------------------
+// RRL on the bundled tasks
+// ---------------------------------------------------------------------------------------------
+
+/// The model and file `irsc learn domains/TASK/data/TASK.jsonl --learner rrl` computes, through
+/// the same library calls: the default split and RRL's default parameters at `seed`.
+fn rrl_file(task: &str, seed: u64) -> (Table, Model, Emitted) {
+    let rows = committed(task);
+    let table = Table::from_rows(&rows);
+    let all: Vec<usize> = (0..table.len()).collect();
+    let fractions = irs::learn::split::Fractions::default();
+    let split = irs::learn::split::stratified(&table.labels, &all, fractions, seed);
+    let params = irs::learn::rrl::Params::default();
+    let trained = irs::learn::rrl::train(&table, &split.train, &split.validation, &params, seed, &mut |_| {});
+    let lines: Vec<String> = rows.iter().map(|row| row.to_line().unwrap()).collect();
+    let source = Source {
+        dataset: format!("{task}.jsonl"),
+        hash: irs::learn::emit::content_hash(lines.iter().map(String::as_bytes)),
+        seed,
+        split: (fractions.train, fractions.validation),
+    };
+    let files = files(task);
+    let path = format!("{task}.irs");
+    let target = Target { domain: &files.domain, problems: &files.problems, task, path: &path, rows: &all };
+    let emitted = emit(&trained.model, &table, &target, &source).unwrap();
+    (table, trained.model, emitted)
+}
+
+/// The RRL rule file of every bundled task at seed 0, as a snapshot (any change in learning
+/// shows as a diff in review), check- and fmt-clean, deciding every row as the model predicts.
+/// Debug builds train pouring's 165 rows in about 30 s; the other two take a few seconds.
+#[test]
+fn rrl_rule_files_of_the_bundled_tasks_decide_as_the_model() {
+    for task in TASKS {
+        let (table, model, emitted) = rrl_file(task, 0);
+        let rows: Vec<usize> = (0..table.len()).collect();
+        assert_decides_as_predicted(&model, &table, task, &rows, &emitted);
+        insta::assert_snapshot!(format!("rrl_{task}_seed0"), emitted.text);
+    }
+}
