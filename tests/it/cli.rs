@@ -86,7 +86,7 @@ pub(crate) struct Run {
 
 impl Run {
     /// Exit code, stdout and stderr in one text for a snapshot.
-    fn snapshot(&self) -> String {
+    pub(crate) fn snapshot(&self) -> String {
         format!("exit: {}\n----- stdout -----\n{}----- stderr -----\n{}", self.code, self.stdout, self.stderr)
     }
 

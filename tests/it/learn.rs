@@ -200,7 +200,6 @@ proptest! {
     }
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // RRL on the bundled tasks
 // ---------------------------------------------------------------------------------------------
@@ -240,4 +239,229 @@ fn rrl_rule_files_of_the_bundled_tasks_decide_as_the_model() {
         assert_decides_as_predicted(&model, &table, task, &rows, &emitted);
         insta::assert_snapshot!(format!("rrl_{task}_seed0"), emitted.text);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// `irsc learn` and `irsc rules diff`
+// ---------------------------------------------------------------------------------------------
+
+use crate::cli::{run_in, Sandbox};
+
+/// A sandbox holding the bundled files of `tasks` at their repository paths.
+fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
+    let sandbox = Sandbox::new(name);
+    for task in tasks {
+        for rel in [format!("domains/{task}/domain.irsd"), format!("domains/{task}/{task}.irsp"), data(task)] {
+            sandbox.copy(&rel);
+        }
+    }
+    sandbox
+}
+
+fn data(task: &str) -> String {
+    format!("domains/{task}/data/{task}.jsonl")
+}
+
+/// `irsc learn` writes what the library computes: the snapshot's file, byte for byte.
+#[test]
+fn learn_writes_the_library_file_and_a_json_summary() {
+    let sandbox = sandbox_with("learn-one", &["serving"]);
+    let run = run_in(
+        &sandbox.path(""),
+        &["learn", &data("serving"), "--learner", "rrl", "-o", "serving.irs", "--format", "json"],
+        &[],
+    );
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    let written = std::fs::read_to_string(sandbox.path("serving.irs")).unwrap();
+    let (table, model, emitted) = rrl_file("serving", 0);
+    assert_eq!(written, emitted.text);
+    let summary: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(
+        (summary["learner"].as_str(), summary["seed"].as_u64(), summary["pool"].as_bool()),
+        (Some("rrl"), Some(0), Some(false))
+    );
+    let task = &summary["tasks"][0];
+    assert_eq!(task["task"], "serving");
+    assert_eq!(task["rules"].as_u64(), Some(emitted.rules as u64));
+    assert_eq!(task["conditions"].as_u64(), Some(emitted.conditions as u64));
+    // The scores are the model's on its split (36 training, 9 validation rows of 45).
+    let all: Vec<usize> = (0..table.len()).collect();
+    let split = irs::learn::split::stratified(&table.labels, &all, irs::learn::split::Fractions::default(), 0);
+    let scores = model.scores(&table, &split.validation);
+    assert_eq!(task["validation"]["rows"].as_u64(), Some(9));
+    assert_eq!(task["train"]["rows"].as_u64(), Some(36));
+    assert_eq!(task["validation"]["accuracy"].as_f64(), scores.accuracy);
+    for key in ["accuracy", "precision", "recall", "f1"] {
+        assert!(task["train"].get(key).is_some(), "{key}");
+    }
+    // The file is what `irsc check` and `irsc fmt --check` accept.
+    let check = run_in(&sandbox.path(""), &["check", "domains/serving/", "serving.irs", "--deny-warnings"], &[]);
+    assert_eq!(check.code, 0, "{}", check.snapshot());
+    let fmt = run_in(&sandbox.path(""), &["fmt", "--check", "serving.irs"], &[]);
+    assert_eq!(fmt.code, 0, "{}", fmt.snapshot());
+}
+
+/// Several tasks go to `--out-dir`, one file each; the same data and seed give the same bytes
+/// whatever the number of threads; another seed gives another file.
+#[test]
+fn learn_out_dir_is_deterministic_across_thread_counts() {
+    let sandbox = sandbox_with("learn-dir", &["serving", "handover"]);
+    let args = |dir: &'static str, seed: &'static str| {
+        vec![
+            "learn",
+            "domains/serving/data/serving.jsonl",
+            "domains/handover/data/handover.jsonl",
+            "--learner",
+            "rrl",
+            "--seed",
+            seed,
+            "--out-dir",
+            dir,
+        ]
+    };
+    let one = run_in(&sandbox.path(""), &args("one", "1"), &[("RAYON_NUM_THREADS", "1")]);
+    assert_eq!(one.code, 0, "{}", one.snapshot());
+    let two = run_in(&sandbox.path(""), &args("two", "1"), &[("RAYON_NUM_THREADS", "2")]);
+    assert_eq!(two.code, 0, "{}", two.snapshot());
+    let other = run_in(&sandbox.path(""), &args("other", "2"), &[]);
+    assert_eq!(other.code, 0, "{}", other.snapshot());
+    for task in ["serving", "handover"] {
+        let read = |dir: &str| std::fs::read_to_string(sandbox.path(&format!("{dir}/{task}.irs"))).unwrap();
+        assert_eq!(read("one"), read("two"), "{task}");
+        assert_ne!(read("one"), read("other"), "{task}");
+        assert!(read("one").starts_with(&format!("rules rrl_{task} for {task}\n  decide by vote bias ")), "{task}");
+        assert!(read("one").contains(" seed 1 split 0.8, 0.2\n"), "{task}");
+    }
+    assert!(one.stdout.contains("serving: ") && one.stdout.contains("handover: "), "{}", one.stdout);
+}
+
+/// The rule for outputs: `-o` with several tasks, an existing file without `--force`, and an
+/// `--out-dir` where one of the files exists are refused before any training, nothing written.
+#[test]
+fn learn_refuses_outputs_before_any_work() {
+    let sandbox = sandbox_with("learn-refused", &["serving", "handover"]);
+    let both = ["domains/serving/data/serving.jsonl", "domains/handover/data/handover.jsonl"];
+    let several = run_in(&sandbox.path(""), &["learn", both[0], both[1], "--learner", "rrl", "-o", "x.irs"], &[]);
+    assert_eq!(several.code, 2, "{}", several.snapshot());
+    assert!(several.stderr.contains("E0904"), "{}", several.stderr);
+    assert!(!sandbox.path("x.irs").exists());
+    sandbox.write("x.irs", "old");
+    let exists = run_in(&sandbox.path(""), &["learn", both[0], "--learner", "rrl", "-o", "x.irs"], &[]);
+    assert_eq!(exists.code, 2, "{}", exists.snapshot());
+    assert!(exists.stderr.contains("E0902"), "{}", exists.stderr);
+    assert_eq!(std::fs::read_to_string(sandbox.path("x.irs")).unwrap(), "old");
+    sandbox.write("out/handover.irs", "old");
+    let partly = run_in(&sandbox.path(""), &["learn", both[0], both[1], "--learner", "rrl", "--out-dir", "out"], &[]);
+    assert_eq!(partly.code, 2, "{}", partly.snapshot());
+    assert!(!sandbox.path("out/serving.irs").exists(), "all or nothing");
+    let forced =
+        run_in(&sandbox.path(""), &["learn", both[0], both[1], "--learner", "rrl", "--out-dir", "out", "--force"], &[]);
+    assert_eq!(forced.code, 0, "{}", forced.snapshot());
+    assert!(std::fs::read_to_string(sandbox.path("out/handover.irs")).unwrap().starts_with("rules rrl_handover"));
+    for split in ["0.9,0.2", "0.8", "x,0.2"] {
+        let bad =
+            run_in(&sandbox.path(""), &["learn", both[0], "--learner", "rrl", "-o", "y.irs", "--split", split], &[]);
+        assert_eq!(bad.code, 2, "{split}: {}", bad.snapshot());
+        assert!(bad.stderr.contains("invalid `--split`"), "{}", bad.stderr);
+    }
+}
+
+/// `--pool`: one model over both tasks, a file per task that checks clean against its own
+/// task, each rule's provenance hashing all rows.
+#[test]
+fn learn_pool_writes_a_valid_file_per_task() {
+    let sandbox = sandbox_with("learn-pool", &["serving", "handover"]);
+    let run = run_in(
+        &sandbox.path(""),
+        &[
+            "learn",
+            &data("serving"),
+            &data("handover"),
+            "--learner",
+            "rrl",
+            "--pool",
+            "--out-dir",
+            "out",
+            "--format",
+            "json",
+        ],
+        &[],
+    );
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    let summary: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(summary["pool"].as_bool(), Some(true));
+    let mut hashes = Vec::new();
+    for task in ["serving", "handover"] {
+        let text = std::fs::read_to_string(sandbox.path(&format!("out/{task}.irs"))).unwrap();
+        assert_clean(task, &text);
+        let hash = text.split(" hash \"").nth(1).unwrap().split('"').next().unwrap().to_string();
+        hashes.push(hash);
+    }
+    assert_eq!(hashes[0], hashes[1], "a pooled model's rules name one dataset");
+}
+
+/// Data without its task's files nearby is checked against the bundled task of its name.
+#[test]
+fn learn_falls_back_to_the_bundled_task() {
+    let sandbox = Sandbox::new("learn-embedded");
+    sandbox.write("h.jsonl", std::fs::read_to_string(root().join(data("handover"))).unwrap());
+    let run = run_in(&sandbox.path(""), &["learn", "h.jsonl", "--learner", "rrl", "-o", "h.irs"], &[]);
+    assert_eq!(run.code, 0, "{}", run.snapshot());
+    assert!(std::fs::read_to_string(sandbox.path("h.irs")).unwrap().contains("dataset \"h.jsonl\""));
+}
+
+/// `irsc rules diff`: the members whose decision flips, with the deciding rules, in text and
+/// JSON; no flip between a file and itself.
+#[test]
+fn rules_diff_lists_flipped_members_with_their_rules() {
+    let sandbox = sandbox_with("rules-diff", &["serving"]);
+    sandbox.copy("rules/serving.irs");
+    let (table, model, emitted) = rrl_file("serving", 0);
+    sandbox.write("new.irs", &emitted.text);
+    let run = run_in(
+        &sandbox.path(""),
+        &["rules", "diff", "rules/serving.irs", "new.irs", "--data", &data("serving"), "--format", "json"],
+        &[],
+    );
+    let doc: serde_json::Value = serde_json::from_str(&run.stdout).unwrap_or_else(|_| panic!("{}", run.snapshot()));
+    assert_eq!(doc["members"].as_u64(), Some(45));
+    // The expected flips, computed independently: the bundled file's decisions against the
+    // model's predictions.
+    let lowered = lowered_with("serving", &std::fs::read_to_string(root().join("rules/serving.irs")).unwrap());
+    let instances = lowered.problems[0].instances();
+    let mut expected = Vec::new();
+    for row in 0..table.len() {
+        let instance = instances.iter().find(|i| table.ids[row] == format!("{}/{}", i.problem, i.member)).unwrap();
+        let old = decide(&lowered.rules, &lowered.ir, instance, Strategy::Irs).objects[0].used;
+        if old != model.predict(table.row(row)) {
+            expected.push(table.ids[row].clone());
+        }
+    }
+    let found: Vec<String> =
+        doc["flips"].as_array().unwrap().iter().map(|f| f["id"].as_str().unwrap().to_string()).collect();
+    let mut sorted = found.clone();
+    sorted.sort();
+    expected.sort();
+    assert_eq!(sorted, expected);
+    assert_eq!(run.code, if expected.is_empty() { 0 } else { 1 }, "{}", run.snapshot());
+    for flip in doc["flips"].as_array().unwrap() {
+        assert_ne!(flip["old"]["use"], flip["new"]["use"]);
+        if flip["new"]["use"] == true {
+            assert!(flip["new"]["rule"].is_string(), "{flip}");
+        }
+        assert!(flip["new"]["score"].is_number(), "a vote file's side has its score: {flip}");
+    }
+    let text =
+        run_in(&sandbox.path(""), &["rules", "diff", "rules/serving.irs", "new.irs", "--data", &data("serving")], &[]);
+    assert!(
+        text.stdout.ends_with(&format!(
+            "{} of 45 members flip\n",
+            if expected.len() == 1 { "1 decision".to_string() } else { format!("{} decisions", expected.len()) }
+        )),
+        "{}",
+        text.stdout
+    );
+    let same = run_in(&sandbox.path(""), &["rules", "diff", "new.irs", "new.irs", "--data", &data("serving")], &[]);
+    assert_eq!(same.code, 0, "{}", same.snapshot());
+    assert_eq!(same.stdout, "0 decisions of 45 members flip\n");
 }
