@@ -465,3 +465,88 @@ fn rules_diff_lists_flipped_members_with_their_rules() {
     assert_eq!(same.code, 0, "{}", same.snapshot());
     assert_eq!(same.stdout, "0 decisions of 45 members flip\n");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The weighted vote and features a task lacks
+// ---------------------------------------------------------------------------------------------
+
+/// `decide by vote`: the sign of the bias plus the matching rules' weights decides (a score of
+/// exactly 0 avoids), and the explanation says how the vote came out.
+#[test]
+fn the_vote_decides_by_the_sign_of_bias_plus_weights() {
+    let rules = |bias: &str| {
+        format!(
+            "rules vote for serving\n  decide by vote bias {bias}\n\nrule many: use tray\n  when count(o: item) > 2.5\n  weight 0.75\n\nrule far: use tray\n  when goal on(dining_goal, _)\n  weight 0.5\n\nrule near: avoid tray\n  when goal on(kitchen_counter_goal, _)\n  weight -2\n"
+        )
+    };
+    let member = |lowered: &Lowered, name: &str| -> Instance {
+        lowered.problems[0].instances().into_iter().find(|i| i.member == name).unwrap()
+    };
+    // n=3 at the dining table: many and far match: -1 + 0.75 + 0.5 = 0.25 > 0.
+    let lowered = lowered_with("serving", &rules("-1"));
+    let instance = member(&lowered, "n=3,goal_at=dining,tray_at=counter");
+    let decision = decide(&lowered.rules, &lowered.ir, &instance, Strategy::Irs);
+    let tray = &decision.objects[0];
+    assert!(tray.used);
+    let vote = tray.vote.as_ref().unwrap();
+    assert_eq!((vote.bias, vote.score), (-1.0, 0.25));
+    let voters: Vec<(&str, f64)> = vote.rules.iter().map(|r| (r.rule.as_str(), r.weight)).collect();
+    assert_eq!(voters, vec![("many", 0.75), ("far", 0.5)]);
+    assert_eq!(tray.rule.as_deref(), Some("many"), "the rule that pulled hardest towards use");
+    let text = decision.text();
+    assert!(text.contains("  vote: bias -1, +0.75 `many`, +0.5 `far` = 0.25 > 0\n"), "{text}");
+    assert!(text.contains("reason: the bias and the weights of 2 matching rules sum to 0.25, above 0: use"), "{text}");
+    let json = serde_json::to_value(tray).unwrap();
+    assert_eq!(json["vote"]["score"], 0.25);
+    // A score of exactly 0 avoids: -1.25 + 0.75 + 0.5.
+    let lowered = lowered_with("serving", &rules("-1.25"));
+    let decision =
+        decide(&lowered.rules, &lowered.ir, &member(&lowered, "n=3,goal_at=dining,tray_at=counter"), Strategy::Irs);
+    assert!(!decision.objects[0].used);
+    assert_eq!(decision.objects[0].vote.as_ref().unwrap().score, 0.0);
+    assert_eq!(decision.objects[0].rule, None, "no matching rule voted to avoid");
+    // Nothing matches n=1 in the kitchen but the bias: 0.5 > 0 uses the tray.
+    let lowered = lowered_with("serving", &rules("0.5"));
+    let decision =
+        decide(&lowered.rules, &lowered.ir, &member(&lowered, "n=1,goal_at=kitchen,tray_at=counter"), Strategy::Irs);
+    assert!(decision.objects[0].used);
+    assert!(decision.objects[0].reason.starts_with("no rule about `tray` matched and the bias alone is above 0"));
+}
+
+/// Under `--pool` a literal over a feature the task lacks folds to the table's value for the
+/// task's rows: a fact of another domain is false (so `not` it holds and drops out of a
+/// conjunction, and a conjunction needing it is pruned), a count or distance another task has
+/// is NaN (every threshold false); the file names only the task's own conditions.
+#[test]
+fn pooled_features_a_task_lacks_fold_to_the_table_value() {
+    let rows: Vec<Row> = TASKS.iter().flat_map(|task| committed(task)).collect();
+    let table = Table::from_rows(&rows);
+    let column = |name: &str| table.columns.iter().position(|c| c.key.to_string() == name).unwrap();
+    let filled = column("goal filled(glass0)"); // pouring's
+    let glasses = column("count(o: glass)"); // pouring's, NaN on serving rows
+    let items = column("count(o: item)"); // serving's
+    let lit = |column, test| Literal { column, test };
+    let rule = |body, weight: f64| LearnedRule { body, verdict: Verdict::Use, weight, confidence: 1.0, support: 1 };
+    let model = Model {
+        learner: "pool".into(),
+        mode: Mode::WeightedVote { bias: -0.5 },
+        rules: vec![
+            rule(Body::All(vec![lit(filled, Test::Fails), lit(items, Test::Above(2.5))]), 1.0),
+            rule(Body::All(vec![lit(filled, Test::Holds), lit(items, Test::Above(0.5))]), 4.0),
+            rule(Body::Any(vec![lit(glasses, Test::AtMost(10.0)), lit(glasses, Test::Above(-1.0))]), 8.0),
+        ],
+    };
+    let serving: Vec<usize> = (0..table.len()).filter(|&r| table.ids[r].starts_with("serving/")).collect();
+    assert!(serving.iter().all(|&r| table.row(r)[glasses].is_nan() && table.row(r)[filled] == 0.0));
+    let emitted = emit_for(&model, &table, "serving", &serving);
+    assert!(emitted.text.contains("rule r0: use tray\n  when count(o: item) > 2.5\n"), "{}", emitted.text);
+    assert!(!emitted.text.contains("rule r1:") && !emitted.text.contains("rule r2:"), "{}", emitted.text);
+    assert!(!emitted.text.contains("glass"), "{}", emitted.text);
+    assert_eq!((emitted.rules, emitted.pruned), (1, 2));
+    assert_decides_as_predicted(&model, &table, "serving", &serving, &emitted);
+    // For pouring the same model keeps its own features and folds serving's count away.
+    let pouring: Vec<usize> = (0..table.len()).filter(|&r| table.ids[r].starts_with("pouring/")).collect();
+    let emitted = emit_for(&model, &table, "pouring", &pouring);
+    assert!(!emitted.text.contains("count(o: item)"), "{}", emitted.text);
+    assert_decides_as_predicted(&model, &table, "pouring", &pouring, &emitted);
+}
