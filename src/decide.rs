@@ -102,8 +102,14 @@ impl ObjectDecision {
                 if let Some(dataset) = &source.dataset {
                     line.push_str(&format!(" dataset {dataset:?}"));
                 }
+                if let Some(hash) = &source.hash {
+                    line.push_str(&format!(" hash {hash:?}"));
+                }
                 if let Some(seed) = source.seed {
                     line.push_str(&format!(" seed {seed}"));
+                }
+                if let Some((train, validation)) = source.split {
+                    line.push_str(&format!(" split {train:?}, {validation:?}"));
                 }
             }
             out.push_str(&line);
