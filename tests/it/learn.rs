@@ -550,3 +550,59 @@ fn pooled_features_a_task_lacks_fold_to_the_table_value() {
     assert!(!emitted.text.contains("count(o: item)"), "{}", emitted.text);
     assert_decides_as_predicted(&model, &table, "pouring", &pouring, &emitted);
 }
+
+/// The fenced blocks of a language in a markdown text, in order.
+fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
+    let open = format!("```{lang}\n");
+    markdown.split(&open).skip(1).map(|rest| &rest[..rest.find("```").unwrap()]).collect()
+}
+
+/// Tutorial 4 shows what `irsc learn`, the learnt file, `irsc plan` and `irsc rules diff` print
+/// (the dataset of tutorial 3 is the bundled one, byte for byte, so it is copied, not generated).
+#[test]
+fn tutorial_four_shows_what_irsc_prints() {
+    let markdown = std::fs::read_to_string(root().join("docs/tutorial/04-learning.md")).unwrap();
+    let (texts, files) = (fenced(&markdown, "text"), fenced(&markdown, "irs"));
+    assert_eq!((texts.len(), files.len()), (2, 1));
+    let sandbox = Sandbox::new("tutorial4");
+    for (from, to) in [
+        ("domains/serving/domain.irsd", "serving/domain.irsd"),
+        ("domains/serving/serving.irsp", "serving/serving.irsp"),
+        ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
+        ("rules/serving.irs", "hand.irs"),
+    ] {
+        sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
+    }
+    let learn =
+        run_in(&sandbox.path(""), &["learn", "serving/serving.jsonl", "--learner", "rrl", "-o", "learnt.irs"], &[]);
+    assert_eq!((learn.code, learn.stdout.as_str()), (0, texts[0]), "{}", learn.snapshot());
+    let learnt = std::fs::read_to_string(sandbox.path("learnt.irs")).unwrap();
+    assert!(learnt.starts_with(files[0]), "the tutorial shows the file's start:\n{learnt}");
+    let plan = run_in(
+        &sandbox.path(""),
+        &[
+            "plan",
+            "serving/domain.irsd",
+            "serving/serving.irsp",
+            "--rules",
+            "learnt.irs",
+            "--scenario",
+            "n=3,goal_at=dining,tray_at=counter",
+        ],
+        &[],
+    );
+    assert_eq!(plan.code, 0, "{}", plan.snapshot());
+    for line in texts[1].lines() {
+        match line.split_once('…') {
+            Some((start, end)) => assert!(
+                plan.stdout.lines().any(|l| l.starts_with(start) && l.ends_with(end)),
+                "`{line}` in\n{}",
+                plan.stdout
+            ),
+            None => assert!(plan.stdout.lines().any(|l| l == line), "`{line}` in\n{}", plan.stdout),
+        }
+    }
+    let diff =
+        run_in(&sandbox.path(""), &["rules", "diff", "hand.irs", "learnt.irs", "--data", "serving/serving.jsonl"], &[]);
+    assert!(markdown.contains(&format!("`{}`", diff.stdout.lines().last().unwrap())), "{}", diff.stdout);
+}
