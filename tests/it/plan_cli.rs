@@ -816,3 +816,32 @@ fn plan_help_has_examples_and_the_documented_exit_statuses() {
     }
     assert!(section.contains("`--budget-memory SIZE`"), "the docs do not name --budget-memory");
 }
+
+/// A rule file that decides by vote: the report's decision holds the vote (bias, the matching
+/// rules' weights, the score) and the provenance's hash and split, and still matches the schema.
+#[test]
+fn plan_json_of_a_vote_file_matches_the_schema() {
+    let schema = Schema::load();
+    let sandbox = Sandbox::new("plan-vote");
+    sandbox.write(
+        "vote.irs",
+        "rules vote for serving\n  decide by vote bias -1\n\nrule many: use tray\n  when count(o: item) > 2.5\n  weight 0.75\n  source rrl dataset \"serving.jsonl\" hash \"fnv1a64:0123456789abcdef\" seed 0 split 0.8, 0.2\n\nrule far: use tray\n  when goal on(dining_goal, _)\n  weight 0.5\n",
+    );
+    let rules = sandbox.path("vote.irs").display().to_string();
+    let (code, report) = plan_json(&[
+        "domains/serving/domain.irsd",
+        "domains/serving/serving.irsp",
+        "--rules",
+        &rules,
+        "--scenario",
+        "n=3,goal_at=dining,tray_at=counter",
+    ]);
+    assert_eq!(code, 0);
+    schema.check(&report).unwrap();
+    let decision = &report["decision"][0];
+    assert_eq!(decision["use"], true);
+    assert_eq!(decision["vote"]["score"], 0.25);
+    assert_eq!(decision["vote"]["rules"].as_array().unwrap().len(), 2);
+    assert_eq!(decision["provenance"]["hash"], "fnv1a64:0123456789abcdef");
+    assert_eq!(decision["provenance"]["split"], serde_json::json!([0.8, 0.2]));
+}
