@@ -30,6 +30,10 @@ pub struct Column {
 /// records the facts of its member's initial state and goal, so an unrecorded fact is one the
 /// member does not hold. A numeric feature a row does not record (a distance to a body the
 /// member lacks) is NaN, and a threshold test on NaN is false (see [`crate::learn::model::Test`]).
+/// Both agree with the decision's evaluator: an atom naming an object the member lacks is false,
+/// a distance to a missing body has no value and every comparison with it is false. A column no
+/// row of a task records at all (another task's, under `irsc learn --pool`) takes the same
+/// values, which `learn::emit` folds into constants when it writes that task's file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Table {
     pub columns: Vec<Column>,
