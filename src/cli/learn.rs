@@ -233,9 +233,9 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
                 &own
             }
         };
-        let mine: Vec<usize> = (0..table.len())
-            .filter(|&r| table.ids.get(r).is_some_and(|id| task_rows.iter().any(|row| row.id == *id)))
-            .collect();
+        let ids: std::collections::BTreeSet<&str> = task_rows.iter().map(|row| row.id.as_str()).collect();
+        let mine: Vec<usize> =
+            (0..table.len()).filter(|&r| table.ids.get(r).is_some_and(|id| ids.contains(id.as_str()))).collect();
         if mine.is_empty() {
             return Err(no_rows(task));
         }
@@ -251,7 +251,8 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
         let display = path.display().to_string();
         let target = Target { domain: &files.domain, problems: &files.problems, task, path: &display, rows: &mine };
         let emitted = emit::emit(model, table, &target, &source).map_err(|failure| emit_failure(ctx, task, failure))?;
-        let in_task = |rows: &[usize]| -> Vec<usize> { rows.iter().copied().filter(|r| mine.contains(r)).collect() };
+        let in_task =
+            |rows: &[usize]| -> Vec<usize> { rows.iter().copied().filter(|r| mine.binary_search(r).is_ok()).collect() };
         learnt.push(Learnt {
             task: task.clone(),
             path: path.clone(),

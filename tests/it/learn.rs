@@ -576,8 +576,17 @@ fn tutorial_four_shows_what_irsc_prints() {
     let learn =
         run_in(&sandbox.path(""), &["learn", "serving/serving.jsonl", "--learner", "rrl", "-o", "learnt.irs"], &[]);
     assert_eq!((learn.code, learn.stdout.as_str()), (0, texts[0]), "{}", learn.snapshot());
+    // The hash names the rows' bytes, which change with every field a dataset row gains; the
+    // tutorial's shows one such version.
+    let unhashed = |text: &str| {
+        text.split(" hash \"")
+            .enumerate()
+            .map(|(i, part)| if i == 0 { part } else { &part[part.find('"').unwrap()..] })
+            .collect::<Vec<_>>()
+            .join(" hash \"H")
+    };
     let learnt = std::fs::read_to_string(sandbox.path("learnt.irs")).unwrap();
-    assert!(learnt.starts_with(files[0]), "the tutorial shows the file's start:\n{learnt}");
+    assert!(unhashed(&learnt).starts_with(&unhashed(files[0])), "the tutorial shows the file's start:\n{learnt}");
     let plan = run_in(
         &sandbox.path(""),
         &[
@@ -592,14 +601,13 @@ fn tutorial_four_shows_what_irsc_prints() {
         &[],
     );
     assert_eq!(plan.code, 0, "{}", plan.snapshot());
-    for line in texts[1].lines() {
+    let shown = unhashed(&plan.stdout);
+    for line in unhashed(texts[1]).lines() {
         match line.split_once('…') {
-            Some((start, end)) => assert!(
-                plan.stdout.lines().any(|l| l.starts_with(start) && l.ends_with(end)),
-                "`{line}` in\n{}",
-                plan.stdout
-            ),
-            None => assert!(plan.stdout.lines().any(|l| l == line), "`{line}` in\n{}", plan.stdout),
+            Some((start, end)) => {
+                assert!(shown.lines().any(|l| l.starts_with(start) && l.ends_with(end)), "`{line}` in\n{shown}")
+            }
+            None => assert!(shown.lines().any(|l| l == line), "`{line}` in\n{shown}"),
         }
     }
     let diff =
