@@ -129,7 +129,7 @@ pub fn train(
     let mut net = Net::new(width, params, &mut rng);
     let mut adam = Adam::new(&net);
     let mut order = train.to_vec();
-    let mut best = (0, f64::NEG_INFINITY, net.clone(), extract::deploy(&net, &train_bits));
+    let mut best = (0, f64::NEG_INFINITY, net.clone(), extract::deploy(&net, &net.hidden(&train_bits)));
     let mut log = Vec::with_capacity(params.epochs);
     for epoch in 1..=params.epochs {
         let decays = (epoch - 1) / params.decay_every.max(1);
@@ -143,10 +143,11 @@ pub fn train(
             total += loss * batch.len() as f64;
         }
         let loss = total / train.len().max(1) as f64;
-        let deployed = extract::deploy(&net, &train_bits);
-        let train_accuracy = accuracy(&extract::predict(&net, &deployed, &train_bits), &train_labels);
+        let hidden = net.hidden(&train_bits);
+        let deployed = extract::deploy(&net, &hidden);
+        let train_accuracy = accuracy(&extract::predict(&deployed, &hidden), &train_labels);
         let validation_accuracy = (!validation.is_empty())
-            .then(|| accuracy(&extract::predict(&net, &deployed, &validation_bits), &validation_labels));
+            .then(|| accuracy(&extract::predict(&deployed, &net.hidden(&validation_bits)), &validation_labels));
         log.push(EpochLog { epoch, loss, train_accuracy, validation_accuracy });
         progress(Epoch { epoch, epochs: params.epochs, loss });
         // Strictly better only, so that among equal accuracies the earliest epoch stays.
@@ -158,7 +159,7 @@ pub fn train(
     let (epoch, _, net, deployed) = best;
     Trained {
         model: extract::model(&net, &deployed, &encoding, table, train),
-        predictions: extract::predict(&net, &deployed, &bits),
+        predictions: extract::predict(&deployed, &net.hidden(&bits)),
         epoch,
         log,
         inputs: width,
@@ -181,4 +182,183 @@ fn labels(table: &Table, rows: &[usize]) -> Vec<bool> {
 fn accuracy(predicted: &[bool], labels: &[bool]) -> f64 {
     let right = predicted.iter().zip(labels).filter(|(p, l)| p == l).count();
     right as f64 / labels.len().max(1) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cpg::features::FeatureKey;
+    use crate::cpg::store;
+    use crate::learn::model::{Body, Mode, Test};
+    use crate::learn::table::{Column, ColumnKind};
+    use crate::syntax::ast::Verdict;
+
+    /// A table of `rows` random rows over `width` binary columns, labelled by `rule`.
+    fn synthetic(rows: usize, width: usize, seed: u64, rule: impl Fn(&[f64]) -> bool) -> Table {
+        let mut rng = Rng::new(seed);
+        let columns = (0..width)
+            .map(|i| Column {
+                key: FeatureKey::from_name(&format!("init p(x{i:02})")).unwrap(),
+                kind: ColumnKind::Binary,
+            })
+            .collect();
+        let mut values = Vec::new();
+        let mut labels = Vec::new();
+        for _ in 0..rows {
+            let row: Vec<f64> = (0..width).map(|_| if rng.unit() < 0.5 { 1.0 } else { 0.0 }).collect();
+            labels.push(rule(&row));
+            values.extend(row);
+        }
+        let ids = (0..rows).map(|i| format!("r{i}")).collect();
+        Table { columns, values, labels, ids }
+    }
+
+    fn planted(row: &[f64]) -> bool {
+        (row[0] == 1.0 && row[3] == 1.0) || (row[7] == 1.0 && row[12] == 0.0)
+    }
+
+    /// Every fifth row validates, the others train.
+    fn split(n: usize) -> (Vec<usize>, Vec<usize>) {
+        (0..n).partition(|i| i % 5 != 0)
+    }
+
+    fn bundled(task: &str) -> Table {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("domains/{task}/data/{task}.jsonl"));
+        let (_, parsed) = store::read(&path).unwrap();
+        Table::from_rows(&parsed.rows)
+    }
+
+    /// What every trained model must satisfy, whatever it learnt.
+    fn assert_extraction_invariants(table: &Table, train: &[usize], trained: &Trained) {
+        let model = &trained.model;
+        assert_eq!(model.learner, "rrl");
+        assert!(matches!(model.mode, Mode::WeightedVote { .. }));
+        // The model decides as the network on every row, training or not.
+        for (i, &network) in trained.predictions.iter().enumerate() {
+            assert_eq!(model.predict(table.row(i)), network, "row {} ({})", i, table.ids[i]);
+        }
+        assert_eq!(trained.predictions.len(), table.len());
+        let magnitudes: Vec<f64> = model.rules.iter().map(|r| r.weight.abs()).collect();
+        assert!(magnitudes.windows(2).all(|w| w[0] >= w[1]), "not sorted by |weight|: {magnitudes:?}");
+        for (k, rule) in model.rules.iter().enumerate() {
+            assert_ne!(rule.weight, 0.0);
+            assert_eq!(rule.verdict == Verdict::Use, rule.weight > 0.0);
+            let matched: Vec<usize> = train.iter().copied().filter(|&r| rule.body.holds(table.row(r))).collect();
+            // Dead nodes are gone: no rule matches none or all of the training rows.
+            assert!(!matched.is_empty() && matched.len() < train.len(), "rule {k} matches {}", matched.len());
+            assert_eq!(rule.support, matched.len() as u64);
+            let agree = matched.iter().filter(|&&r| table.labels[r] == (rule.verdict == Verdict::Use)).count();
+            assert_eq!(rule.confidence, agree as f64 / matched.len() as f64);
+            assert!(!model.rules[..k].iter().any(|other| other.body == rule.body), "duplicate rule {k}");
+        }
+    }
+
+    #[test]
+    fn planted_rule_is_learnt_to_full_training_accuracy() {
+        let table = synthetic(400, 16, 1, planted);
+        let (train, validation) = split(table.len());
+        let params = Params { nodes: 16, epochs: 40, ..Params::default() };
+        let trained = super::train(&table, &train, &validation, &params, 0, &mut |_| {});
+        let best = &trained.log[trained.epoch - 1];
+        assert_eq!(best.train_accuracy, 1.0, "{:?}", trained.log);
+        assert_eq!(best.validation_accuracy, Some(1.0));
+        assert_extraction_invariants(&table, &train, &trained);
+    }
+
+    #[test]
+    fn same_arguments_give_the_same_model_and_another_seed_another_network() {
+        let table = synthetic(120, 14, 2, planted);
+        let (train, validation) = split(table.len());
+        let params = Params { nodes: 8, epochs: 5, ..Params::default() };
+        let run = |seed| super::train(&table, &train, &validation, &params, seed, &mut |_| {});
+        let (a, b) = (run(3), run(3));
+        assert_eq!(format!("{:?}", a), format!("{:?}", b));
+        assert_eq!(a, b);
+        assert_ne!(format!("{:?}", a.log), format!("{:?}", run(4).log));
+    }
+
+    #[test]
+    fn progress_reports_every_epoch_and_the_kept_epoch_has_the_best_validation_accuracy() {
+        let table = synthetic(100, 14, 5, planted);
+        let (train, validation) = split(table.len());
+        let params = Params { nodes: 8, epochs: 12, ..Params::default() };
+        let mut seen = Vec::new();
+        let trained = super::train(&table, &train, &validation, &params, 1, &mut |e| seen.push(e));
+        assert_eq!(
+            seen.iter().map(|e| (e.epoch, e.epochs)).collect::<Vec<_>>(),
+            (1..=12).map(|e| (e, 12)).collect::<Vec<_>>()
+        );
+        assert!(seen.iter().zip(&trained.log).all(|(e, l)| e.loss == l.loss && e.loss.is_finite()));
+        let accuracies: Vec<f64> = trained.log.iter().map(|l| l.validation_accuracy.unwrap()).collect();
+        let best = accuracies.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        // The earliest epoch of the best accuracy.
+        assert_eq!(trained.epoch, accuracies.iter().position(|&a| a == best).unwrap() + 1);
+        // The model is that epoch's: its accuracy on the validation rows is the logged one.
+        let right = validation.iter().filter(|&&r| trained.model.predict(table.row(r)) == table.labels[r]).count();
+        assert_eq!(right as f64 / validation.len() as f64, best);
+    }
+
+    #[test]
+    fn without_validation_rows_the_last_epoch_is_kept() {
+        let table = synthetic(60, 14, 8, planted);
+        let train: Vec<usize> = (0..table.len()).collect();
+        let params = Params { nodes: 4, epochs: 3, ..Params::default() };
+        let trained = super::train(&table, &train, &[], &params, 0, &mut |_| {});
+        assert_eq!(trained.epoch, 3);
+        assert!(trained.log.iter().all(|l| l.validation_accuracy.is_none()));
+        assert_extraction_invariants(&table, &train, &trained);
+    }
+
+    #[test]
+    fn numeric_thresholds_are_learnt_in_raw_units_and_merged() {
+        // use iff d <= 1.25 (d in 0.0, 0.25, …, 4.75), or NaN-free rows only: rows lacking d
+        // (NaN) are labelled avoid and no threshold literal holds on them.
+        let mut values = Vec::new();
+        let mut labels = Vec::new();
+        for i in 0..80 {
+            let d = if i % 10 == 9 { f64::NAN } else { f64::from(i % 20) * 0.25 };
+            values.push(d);
+            labels.push(d <= 1.25);
+        }
+        let table = Table {
+            columns: vec![Column { key: FeatureKey::from_name("distance(a, b)").unwrap(), kind: ColumnKind::Numeric }],
+            values,
+            labels,
+            ids: (0..80).map(|i| format!("r{i}")).collect(),
+        };
+        let train: Vec<usize> = (0..80).collect();
+        let params = Params { nodes: 8, epochs: 30, thresholds: 20, ..Params::default() };
+        let trained = super::train(&table, &train, &[], &params, 0, &mut |_| {});
+        assert_extraction_invariants(&table, &train, &trained);
+        assert_eq!(trained.log.last().unwrap().train_accuracy, 1.0, "{:?}", trained.model);
+        for rule in &trained.model.rules {
+            let literals = rule.body.literals();
+            // At most one bound per direction after merging, each a value the data has.
+            for test in [|t: &Test| matches!(t, Test::AtMost(_)), |t: &Test| matches!(t, Test::Above(_))] {
+                assert!(literals.iter().filter(|l| test(&l.test)).count() <= 1, "{rule:?}");
+            }
+            for l in literals {
+                let (Test::AtMost(t) | Test::Above(t)) = l.test else { panic!("{l:?}") };
+                assert_eq!((t / 0.25).fract(), 0.0, "{t} is not a value of the column");
+            }
+        }
+    }
+
+    #[test]
+    fn bundled_tasks_train_and_their_models_decide_as_their_networks() {
+        for task in ["serving", "pouring", "handover"] {
+            let table = bundled(task);
+            let (train, validation) = split(table.len());
+            let trained = super::train(&table, &train, &validation, &Params::default(), 0, &mut |_| {});
+            assert_extraction_invariants(&table, &train, &trained);
+            assert_eq!(trained.log.len(), 100);
+            // Pruning and the grid do not change a training row's decision against the raw
+            // two-logit network of the kept epoch: argmax over (avoid, use), a tie to avoid.
+            let best = &trained.log[trained.epoch - 1];
+            let right = train.iter().filter(|&&r| trained.predictions[r] == table.labels[r]).count();
+            assert_eq!(right as f64 / train.len() as f64, best.train_accuracy, "{task}");
+            assert!(!trained.model.rules.is_empty(), "{task}: no rule");
+            let _: Vec<&Body> = trained.model.rules.iter().map(|r| &r.body).collect();
+        }
+    }
 }

@@ -5,6 +5,8 @@
 //! `f64` with the same test, so a threshold needs no de-standardisation and cannot drift from
 //! what the decision compares.
 
+use std::collections::BTreeSet;
+
 use crate::learn::model::{Literal, Test};
 use crate::learn::table::{ColumnKind, Table};
 
@@ -20,7 +22,10 @@ impl Encoding {
     /// one-hot encoding drops the first category, which keeps one polarity chosen by string
     /// order; with both, a conjunction can say `x ∧ ¬y` whatever the names), unless it is
     /// constant on the training rows. A numeric column gets up to `thresholds` thresholds among
-    /// its distinct finite training values (see [`thresholds`]).
+    /// its distinct finite training values (see [`thresholds`]). A literal that holds on exactly
+    /// the training rows an earlier one holds on is left out: the network cannot tell the two
+    /// apart, and the bundled data has many (distances between bodies that move together), so
+    /// this keeps the layer about a third narrower.
     pub fn new(table: &Table, train: &[usize], thresholds: usize) -> Encoding {
         let mut literals = Vec::new();
         for (column, c) in table.columns.iter().enumerate() {
@@ -45,6 +50,10 @@ impl Encoding {
                 }
             }
         }
+        let mut seen: BTreeSet<Vec<bool>> = BTreeSet::new();
+        literals.retain(|l| {
+            seen.insert(train.iter().map(|&r| table.row(r).get(l.column).is_some_and(|&v| l.test.holds(v))).collect())
+        });
         Encoding { literals }
     }
 
@@ -126,5 +135,14 @@ mod tests {
         assert_eq!(enc.bits(table.row(2)), vec![1.0, 0.0, 0.0, 1.0]);
         // Constant on the training rows 0 and 2: column 0 gives no literal.
         assert_eq!(Encoding::new(&table, &[0, 2], 8).width(), 2);
+        // On rows 0 and 1, `distance(a, b) <= 0.5` holds where `init on(a, b)` does (and no
+        // threshold splits the single finite value, so no threshold at all); with column 0
+        // repeated, the copy's literals are dropped as the same bits.
+        let mut twice = table.clone();
+        twice.columns.insert(1, twice.columns[0].clone());
+        twice.values = vec![1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 1.0, f64::NAN, 1.0, 1.0, 1.0, 2.5];
+        let literals = Encoding::new(&twice, &[0, 1, 2], 8).literals;
+        assert_eq!(literals.iter().filter(|l| l.column == 1).count(), 0, "{literals:?}");
+        assert_eq!(literals.len(), 4);
     }
 }

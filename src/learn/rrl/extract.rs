@@ -37,15 +37,15 @@ pub struct Deployed {
 /// Significant bits a weight keeps; partial sums then need at most 52 of f64's 53.
 const GRID_BITS: i32 = 50;
 
-/// The deployed form of `net`, pruned on the training rows' bits `train` (`rows × inputs`).
-pub fn deploy(net: &Net, train: &Mat) -> Deployed {
+/// The deployed form of `net`, pruned on `hidden`, its discrete logical layer's outputs on the
+/// training rows ([`Net::hidden`]).
+pub fn deploy(net: &Net, hidden: &Mat) -> Deployed {
     let r = &net.readout;
     let raw: Vec<f64> = (0..r.w.rows).map(|i| score_weight(r.w.row(i))).collect();
     let raw_bias = r.b.get(1).zip(r.b.first()).map_or(0.0, |(u, a)| u - a);
     let total = raw.iter().fold(raw_bias.abs(), |s, w| s + w.abs());
     let q = grid(total);
     let on_grid = |v: f64| (v / q).round() * q;
-    let hidden = net.hidden(train);
     let mut fired = vec![0usize; hidden.cols];
     for row in 0..hidden.rows {
         for (count, &h) in fired.iter_mut().zip(hidden.row(row)) {
@@ -60,7 +60,7 @@ pub fn deploy(net: &Net, train: &Mat) -> Deployed {
         let w = on_grid(w);
         if count == 0 {
             weights.push(0.0);
-        } else if count == train.rows {
+        } else if count == hidden.rows {
             bias += w;
             weights.push(0.0);
         } else {
@@ -84,10 +84,9 @@ fn grid(total: f64) -> f64 {
     2f64.powi(exponent - GRID_BITS)
 }
 
-/// The deployed network's decisions on rows of bits (`rows × inputs`): the discrete logical
-/// layer, then use iff `bias + Σ weight·output > 0`.
-pub fn predict(net: &Net, deployed: &Deployed, bits: &Mat) -> Vec<bool> {
-    let hidden = net.hidden(bits);
+/// The deployed network's decisions from its discrete logical layer's outputs `hidden`
+/// ([`Net::hidden`] of rows of bits): use iff `bias + Σ weight·output > 0`.
+pub fn predict(deployed: &Deployed, hidden: &Mat) -> Vec<bool> {
     (0..hidden.rows)
         .map(|r| hidden.row(r).iter().zip(&deployed.weights).fold(deployed.bias, |s, (h, w)| s + h * w) > 0.0)
         .collect()

@@ -84,18 +84,46 @@ fn axpy(out: &mut [f64], a: f64, x: &[f64]) {
     }
 }
 
+/// `x^e`, by square-and-multiply when `e` is a small whole number (β and γ usually are):
+/// `powf`, and the `powi` runtime call, dominated training time.
+fn pow(x: f64, e: f64) -> f64 {
+    let n = e as i32;
+    if f64::from(n) != e || n.abs() > 64 {
+        return x.powf(e);
+    }
+    let (mut result, mut base, mut k) = (1.0, x, n.unsigned_abs());
+    while k > 0 {
+        if k & 1 == 1 {
+            result *= base;
+        }
+        base *= base;
+        k >>= 1;
+    }
+    if n < 0 {
+        1.0 / result
+    } else {
+        result
+    }
+}
+
 impl Nlaf {
     /// φ(u) = 1 − 1/(1 − (αu)^β), ≤ 0 on [0, 1] with φ(0) = 0.
     pub fn phi(&self, u: f64) -> f64 {
-        1.0 - 1.0 / (1.0 - (self.alpha * u).powf(self.beta))
+        self.phi_dphi(u).0
     }
 
     /// φ'(u) = −βα(αu)^(β−1) / (1 − (αu)^β)², written without dividing by `u` so that it is
     /// 0 at u = 0 (β > 1) instead of 0/0.
     pub fn dphi(&self, u: f64) -> f64 {
+        self.phi_dphi(u).1
+    }
+
+    /// φ(u) and φ'(u) from one power: the weights need both at every step.
+    pub fn phi_dphi(&self, u: f64) -> (f64, f64) {
         let au = self.alpha * u;
-        let d = 1.0 - au.powf(self.beta);
-        -self.beta * self.alpha * au.powf(self.beta - 1.0) / (d * d)
+        let p = pow(au, self.beta - 1.0);
+        let inv = 1.0 / (1.0 - p * au);
+        (1.0 - inv, -self.beta * self.alpha * p * inv * inv)
     }
 }
 
@@ -112,7 +140,6 @@ pub enum Kind {
 pub struct Relaxed {
     /// φ(X'), X' = 1 − X (conjunction) or X (disjunction).
     phi_x: Mat,
-    phi_w: Mat,
     s: Mat,
     /// The relaxed node outputs, `batch × nodes`.
     pub y: Mat,
@@ -126,45 +153,59 @@ pub fn selected(w: f64) -> bool {
 
 /// The discrete half-layer on 0/1 inputs `x` (`batch × inputs`): 0/1 outputs `batch × nodes`.
 pub fn discrete(kind: Kind, w: &Mat, x: &Mat) -> Mat {
+    // Each node's selected inputs, listed once: weights start below 0.5 and few cross it, so a
+    // node costs the length of its selection per row, not the width of the layer.
+    let mut chosen: Vec<Vec<usize>> = vec![Vec::new(); w.cols];
+    for j in 0..w.rows {
+        for (inputs, &v) in chosen.iter_mut().zip(w.row(j)) {
+            if selected(v) {
+                inputs.push(j);
+            }
+        }
+    }
     let mut out = Mat::zeros(x.rows, w.cols);
     for r in 0..x.rows {
-        let fired = out.row_mut(r);
-        fired.fill(match kind {
-            Kind::Conj => 1.0,
-            Kind::Disj => 0.0,
-        });
-        for (j, &bit) in x.row(r).iter().enumerate() {
-            // A conjunction is killed by a selected 0 input, a disjunction lit by a selected 1.
-            let (trigger, result) = match kind {
-                Kind::Conj => (0.0, 0.0),
-                Kind::Disj => (1.0, 1.0),
+        let bits = x.row(r);
+        let on = |j: &usize| bits.get(*j) == Some(&1.0);
+        for (o, inputs) in out.row_mut(r).iter_mut().zip(&chosen) {
+            let fires = match kind {
+                Kind::Conj => inputs.iter().all(on),
+                Kind::Disj => inputs.iter().any(on),
             };
-            if bit == trigger {
-                for (f, &wji) in fired.iter_mut().zip(w.row(j)) {
-                    if selected(wji) {
-                        *f = result;
-                    }
-                }
-            }
+            *o = if fires { 1.0 } else { 0.0 };
         }
     }
     out
 }
 
+/// φ(W) and φ'(W) of one half-layer's weights, computed once per step for the forward and the
+/// backward.
+pub struct PhiW {
+    pub phi: Mat,
+    pub dphi: Mat,
+}
+
+impl PhiW {
+    pub fn new(nlaf: &Nlaf, w: &Mat) -> PhiW {
+        let (phi, dphi) = w.data.iter().map(|&v| nlaf.phi_dphi(v)).unzip();
+        let shape = |data| Mat { rows: w.rows, cols: w.cols, data };
+        PhiW { phi: shape(phi), dphi: shape(dphi) }
+    }
+}
+
 /// The NLAF relaxation of one half-layer on inputs `x` in [0, 1].
-pub fn relaxed(kind: Kind, nlaf: &Nlaf, w: &Mat, x: &Mat) -> Relaxed {
+pub fn relaxed(kind: Kind, nlaf: &Nlaf, w: &PhiW, x: &Mat) -> Relaxed {
     let phi_x = match kind {
         Kind::Conj => x.map(|v| nlaf.phi(1.0 - v)),
         Kind::Disj => x.map(|v| nlaf.phi(v)),
     };
-    let phi_w = w.map(|v| nlaf.phi(v));
-    let s = phi_x.mul(&phi_w);
+    let s = phi_x.mul(&w.phi);
     let g = nlaf.gamma;
     let y = match kind {
-        Kind::Conj => s.map(|v| (1.0 + v).powf(-g)),
-        Kind::Disj => s.map(|v| 1.0 - (1.0 + v).powf(-g)),
+        Kind::Conj => s.map(|v| pow(1.0 + v, -g)),
+        Kind::Disj => s.map(|v| 1.0 - pow(1.0 + v, -g)),
     };
-    Relaxed { phi_x, phi_w, s, y }
+    Relaxed { phi_x, s, y }
 }
 
 /// Backward of [`relaxed`]: from the gradient `g_y` of the outputs, the gradients of the
@@ -172,7 +213,7 @@ pub fn relaxed(kind: Kind, nlaf: &Nlaf, w: &Mat, x: &Mat) -> Relaxed {
 pub fn relaxed_backward(
     kind: Kind,
     nlaf: &Nlaf,
-    w: &Mat,
+    w: &PhiW,
     x: &Mat,
     fwd: &Relaxed,
     g_y: &Mat,
@@ -183,16 +224,16 @@ pub fn relaxed_backward(
         Kind::Conj => -1.0,
         Kind::Disj => 1.0,
     };
-    let dy_ds = fwd.s.map(|v| sign * g * (1.0 + v).powf(-g - 1.0));
+    let dy_ds = fwd.s.map(|v| sign * g * pow(1.0 + v, -g - 1.0));
     let g_s = g_y.hadamard(&dy_ds);
-    let g_w = fwd.phi_x.t_mul(&g_s).hadamard(&w.map(|v| nlaf.dphi(v)));
+    let g_w = fwd.phi_x.t_mul(&g_s).hadamard(&w.dphi);
     let g_x = input.then(|| {
         // X' = 1 − X for the conjunction, so its chain rule adds a minus sign.
         let dphi_x = match kind {
             Kind::Conj => x.map(|v| -nlaf.dphi(1.0 - v)),
             Kind::Disj => x.map(|v| nlaf.dphi(v)),
         };
-        g_s.mul_t(&fwd.phi_w).hadamard(&dphi_x)
+        g_s.mul_t(&w.phi).hadamard(&dphi_x)
     });
     (g_w, g_x)
 }
@@ -297,10 +338,12 @@ mod tests {
                 let w = random(&mut rng, 5, 3, 0.05, 0.95);
                 let g_y = random(&mut rng, 4, 3, -1.0, 1.0);
                 let objective = |w: &Mat, x: &Mat| -> f64 {
-                    relaxed(kind, &nlaf, w, x).y.data.iter().zip(&g_y.data).map(|(y, g)| y * g).sum()
+                    let y = relaxed(kind, &nlaf, &PhiW::new(&nlaf, w), x).y;
+                    y.data.iter().zip(&g_y.data).map(|(y, g)| y * g).sum()
                 };
-                let fwd = relaxed(kind, &nlaf, &w, &x);
-                let (g_w, g_x) = relaxed_backward(kind, &nlaf, &w, &x, &fwd, &g_y, true);
+                let phi_w = PhiW::new(&nlaf, &w);
+                let fwd = relaxed(kind, &nlaf, &phi_w, &x);
+                let (g_w, g_x) = relaxed_backward(kind, &nlaf, &phi_w, &x, &fwd, &g_y, true);
                 check(&w, &g_w, |w| objective(w, &x));
                 check(&x, &g_x.unwrap(), |x| objective(&w, x));
             }
@@ -351,7 +394,7 @@ mod tests {
         let x = Mat { rows: 2, cols: 3, data: vec![1.0, 0.0, 1.0, 0.0, 1.0, 1.0] };
         for kind in [Kind::Conj, Kind::Disj] {
             let d = discrete(kind, &w, &x);
-            let y = relaxed(kind, &IRS, &w, &x).y;
+            let y = relaxed(kind, &IRS, &PhiW::new(&IRS, &w), &x).y;
             for (d, y) in d.data.iter().zip(&y.data) {
                 assert_eq!(*d == 1.0, *y > 0.5, "{kind:?}: discrete {d}, relaxed {y}");
             }

@@ -43,10 +43,11 @@ impl Net {
         let rg = self.readout.backward(&h, &z, &g_z);
         let (g_conj_y, g_disj_y) = split(&rg.h, self.conj.cols);
         let back = |kind: Kind, w: &Mat, g_y: &Mat| {
-            let fwd = net::relaxed(kind, &params.nlaf, w, x);
+            let w = net::PhiW::new(&params.nlaf, w);
+            let fwd = net::relaxed(kind, &params.nlaf, &w, x);
             // The first logical layer reads the binarised table, which learns nothing, so no
             // gradient is taken with respect to its input.
-            net::relaxed_backward(kind, &params.nlaf, w, x, &fwd, g_y, false).0
+            net::relaxed_backward(kind, &params.nlaf, &w, x, &fwd, g_y, false).0
         };
         let g_conj = back(Kind::Conj, &self.conj, &g_conj_y);
         let g_disj = back(Kind::Disj, &self.disj, &g_disj_y);
@@ -60,28 +61,15 @@ impl Net {
         (ce + penalty, grad)
     }
 
-    /// Every parameter, in one fixed order, for the optimiser.
-    fn params_mut(&mut self) -> impl Iterator<Item = &mut f64> {
+    /// Every parameter tensor, in one fixed order, for the optimiser.
+    fn tensors_mut(&mut self) -> [&mut [f64]; 4] {
         let r = &mut self.readout;
-        self.conj
-            .data
-            .iter_mut()
-            .chain(self.disj.data.iter_mut())
-            .chain(r.w.data.iter_mut())
-            .chain(r.b.iter_mut())
-            .chain(std::iter::once(&mut r.log_t))
+        [&mut self.conj.data, &mut self.disj.data, &mut r.w.data, &mut r.b]
     }
 
-    fn params(&self) -> impl Iterator<Item = f64> + '_ {
+    fn tensors(&self) -> [&[f64]; 4] {
         let r = &self.readout;
-        self.conj
-            .data
-            .iter()
-            .chain(&self.disj.data)
-            .chain(&r.w.data)
-            .chain(&r.b)
-            .chain(std::iter::once(&r.log_t))
-            .copied()
+        [&self.conj.data, &self.disj.data, &r.w.data, &r.b]
     }
 
     /// Clamps the logical layer's weights to [0, 1] (the read-out and the temperature are
@@ -115,10 +103,10 @@ fn split(m: &Mat, left: usize) -> (Mat, Mat) {
 }
 
 /// Adam with torch's semantics (bias-corrected moments, ε added to √v̂), weight decay 0: RRL
-/// v2 puts its L2 penalty in the loss instead.
+/// v2 puts its L2 penalty in the loss instead. The moments are kept per tensor (the last one is
+/// the log-temperature's), so the update runs over plain slices.
 pub struct Adam {
-    m: Vec<f64>,
-    v: Vec<f64>,
+    moments: Vec<(Vec<f64>, Vec<f64>)>,
     t: i32,
 }
 
@@ -128,17 +116,33 @@ const EPS: f64 = 1e-8;
 
 impl Adam {
     pub fn new(net: &Net) -> Adam {
-        let n = net.params().count();
-        Adam { m: vec![0.0; n], v: vec![0.0; n], t: 0 }
+        let mut moments: Vec<(Vec<f64>, Vec<f64>)> =
+            net.tensors().iter().map(|t| (vec![0.0; t.len()], vec![0.0; t.len()])).collect();
+        moments.push((vec![0.0], vec![0.0]));
+        Adam { moments, t: 0 }
     }
 
     pub fn step(&mut self, net: &mut Net, grad: &Net, lr: f64) {
         self.t += 1;
-        let (c1, c2) = (1.0 - BETA1.powi(self.t), 1.0 - BETA2.powi(self.t));
-        for (((p, g), m), v) in net.params_mut().zip(grad.params()).zip(&mut self.m).zip(&mut self.v) {
-            *m = BETA1 * *m + (1.0 - BETA1) * g;
-            *v = BETA2 * *v + (1.0 - BETA2) * g * g;
-            *p -= lr * (*m / c1) / ((*v / c2).sqrt() + EPS);
+        // θ −= lr·m̂/(√v̂ + ε) with m̂ = m/c1, v̂ = v/c2, rearranged to one division per
+        // parameter (Adam was a quarter of the training time otherwise).
+        let step = lr / (1.0 - BETA1.powi(self.t));
+        let root_c2 = (1.0 - BETA2.powi(self.t)).sqrt();
+        let update = |p: &mut [f64], g: &[f64], (m, v): &mut (Vec<f64>, Vec<f64>)| {
+            for (((p, g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+                *m = BETA1 * *m + (1.0 - BETA1) * g;
+                *v = BETA2 * *v + (1.0 - BETA2) * g * g;
+                *p -= step * *m / (v.sqrt() / root_c2 + EPS);
+            }
+        };
+        let mut moments = self.moments.iter_mut();
+        for (p, g) in net.tensors_mut().into_iter().zip(grad.tensors()) {
+            if let Some(m) = moments.next() {
+                update(p, g, m);
+            }
+        }
+        if let Some(m) = moments.next() {
+            update(std::slice::from_mut(&mut net.readout.log_t), &[grad.readout.log_t], m);
         }
     }
 }
@@ -166,8 +170,9 @@ mod tests {
         let (_, g_z) = net::cross_entropy(&z, &labels);
         let g_h = net.readout.backward(&h, &z, &g_z).h;
         let g_y = Mat::from_fn(3, 3, |r, c| g_h.row(r)[c]);
-        let fwd = net::relaxed(Kind::Conj, &params.nlaf, &net.conj, &x);
-        let (g_w, _) = net::relaxed_backward(Kind::Conj, &params.nlaf, &net.conj, &x, &fwd, &g_y, false);
+        let phi_w = net::PhiW::new(&params.nlaf, &net.conj);
+        let fwd = net::relaxed(Kind::Conj, &params.nlaf, &phi_w, &x);
+        let (g_w, _) = net::relaxed_backward(Kind::Conj, &params.nlaf, &phi_w, &x, &fwd, &g_y, false);
         let expected = add_scaled(&g_w, 2.0 * params.l2, &net.conj);
         assert_eq!(grad.conj, expected);
     }
