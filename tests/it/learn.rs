@@ -230,7 +230,7 @@ fn rrl_file(task: &str, seed: u64) -> (Table, Model, Emitted) {
 
 /// The RRL rule file of every bundled task at seed 0, as a snapshot (any change in learning
 /// shows as a diff in review), check- and fmt-clean, deciding every row as the model predicts.
-/// Debug builds train pouring's 165 rows in about 30 s; the other two take a few seconds.
+/// Debug builds train pouring's 165 rows in about 15 s; the other two take a few seconds.
 #[test]
 fn rrl_rule_files_of_the_bundled_tasks_decide_as_the_model() {
     for task in TASKS {
