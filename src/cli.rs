@@ -6,8 +6,10 @@ mod cpg;
 mod explain;
 mod fmt;
 mod kg;
+mod learn;
 mod pddl;
 mod plan;
+mod rules;
 mod scene;
 mod search;
 mod validate;
@@ -118,6 +120,17 @@ pub enum Command {
         after_help = "Example:\n  irsc scene domains/serving/domain.irsd domains/serving/serving.irsp --scenario n=2 --q pr2.base_x=0.5 --jacobian pr2R --format json\n  irsc scene domains/handover/domain.irsd domains/handover/handover.irsp --svg handover.svg\n\nExit status: 0 shown, 1 errors in the files, 2 usage or IO error (an unknown or fixed joint in --q)."
     )]
     Scene(scene::Args),
+    /// Learn a rule file per task from a dataset (`irsc cpg` output), checked before it is written.
+    #[command(
+        after_help = "Example:\n  irsc learn domains/serving/data/serving.jsonl --learner rrl -o serving.irs\n  irsc learn domains/*/data/*.jsonl --learner rrl --seed 3 --out-dir learnt/ --format json\n\nExit status: 0 written, 1 a dataset line that is not a row or a task without labelled rows, 2 usage, IO or internal error."
+    )]
+    Learn(learn::Args),
+    /// Rule files: `irsc rules diff OLD.irs NEW.irs --data DATA.jsonl` lists the members whose
+    /// decision flips.
+    #[command(
+        after_help = "Example:\n  irsc rules diff rules/serving.irs learnt/serving.irs --data domains/serving/data/serving.jsonl\n\nExit status: 0 no decision flips, 1 some decision flips (or errors in the files), 2 usage or IO error."
+    )]
+    Rules(rules::Args),
 }
 
 /// Runs `irsc` with the process's arguments.
@@ -147,6 +160,8 @@ pub fn main() -> ExitStatus {
         Command::Pddl(args) => pddl::run(&ctx, args),
         Command::Cpg(args) => cpg::run(&ctx, args),
         Command::Scene(args) => scene::run(&ctx, args),
+        Command::Learn(args) => learn::run(&ctx, args),
+        Command::Rules(args) => rules::run(&ctx, args),
     }
 }
 

@@ -23,6 +23,7 @@ mod geom;
 mod hostile;
 mod kg;
 mod layers;
+mod learn;
 mod lmcut;
 mod outputs;
 mod parse;
