@@ -100,6 +100,10 @@ pub struct Trained {
     pub log: Vec<EpochLog>,
     /// The literals the network read (the width of its input).
     pub inputs: usize,
+    /// The kept epoch's network, before deployment, and the encoding of its input: what the
+    /// model was extracted from, for inspection and tests.
+    pub net: Net,
+    pub encoding: Encoding,
 }
 
 /// Trains RRL on the `train` rows of `table` (indices into it), keeping the epoch of best
@@ -163,6 +167,8 @@ pub fn train(
         epoch,
         log,
         inputs: width,
+        net,
+        encoding,
     }
 }
 
@@ -189,7 +195,7 @@ mod tests {
     use super::*;
     use crate::cpg::features::FeatureKey;
     use crate::cpg::store;
-    use crate::learn::model::{Body, Mode, Test};
+    use crate::learn::model::{Mode, Test};
     use crate::learn::table::{Column, ColumnKind};
     use crate::syntax::ast::Verdict;
 
@@ -354,11 +360,17 @@ mod tests {
             assert_eq!(trained.log.len(), 100);
             // Pruning and the grid do not change a training row's decision against the raw
             // two-logit network of the kept epoch: argmax over (avoid, use), a tie to avoid.
+            let (net, encoding) = (&trained.net, &trained.encoding);
+            for &r in &train {
+                let bits = encoding.bits(table.row(r));
+                let x = Mat { rows: 1, cols: bits.len(), data: bits };
+                let z = net.readout.logits(&net.hidden(&x));
+                assert_eq!(z.data[1] > z.data[0], trained.predictions[r], "{task}: row {r}");
+            }
             let best = &trained.log[trained.epoch - 1];
             let right = train.iter().filter(|&&r| trained.predictions[r] == table.labels[r]).count();
             assert_eq!(right as f64 / train.len() as f64, best.train_accuracy, "{task}");
             assert!(!trained.model.rules.is_empty(), "{task}: no rule");
-            let _: Vec<&Body> = trained.model.rules.iter().map(|r| &r.body).collect();
         }
     }
 }

@@ -39,27 +39,35 @@ impl Mat {
     }
 
     /// `self · other`. Zero entries of `self` are skipped: binary inputs make φ(X') half zeros.
+    /// The inner dimension is walked in blocks of [`BLOCK`] rows of `other`, which stay in the
+    /// first-level cache while every row of `self` reads them (φ(W) of a wide layer does not fit).
     pub fn mul(&self, other: &Mat) -> Mat {
         let mut out = Mat::zeros(self.rows, other.cols);
-        for r in 0..self.rows {
-            let out_row = out.row_mut(r);
-            for (k, &a) in self.row(r).iter().enumerate() {
-                if a != 0.0 {
-                    axpy(out_row, a, other.row(k));
+        for start in (0..self.cols).step_by(BLOCK) {
+            let end = (start + BLOCK).min(self.cols);
+            for r in 0..self.rows {
+                let a_row = self.row(r).get(start..end).unwrap_or(&[]);
+                let out_row = out.row_mut(r);
+                for (k, &a) in (start..end).zip(a_row) {
+                    if a != 0.0 {
+                        axpy(out_row, a, other.row(k));
+                    }
                 }
             }
         }
         out
     }
 
-    /// `selfᵀ · other` (both with the same number of rows).
+    /// `selfᵀ · other` (both with the same number of rows). Each output row is finished before
+    /// the next is started, so it is written once, not once per row of `self`.
     pub fn t_mul(&self, other: &Mat) -> Mat {
         let mut out = Mat::zeros(self.cols, other.cols);
-        for r in 0..self.rows {
-            let b = other.row(r);
-            for (k, &a) in self.row(r).iter().enumerate() {
+        for k in 0..self.cols {
+            let out_row = out.row_mut(k);
+            for r in 0..self.rows {
+                let a = self.row(r).get(k).copied().unwrap_or(0.0);
                 if a != 0.0 {
-                    axpy(out.row_mut(k), a, b);
+                    axpy(out_row, a, other.row(r));
                 }
             }
         }
@@ -77,6 +85,9 @@ impl Mat {
         Mat { rows: self.rows, cols: self.cols, data }
     }
 }
+
+/// Rows of the right-hand matrix per block in [`Mat::mul`]: 64 rows of 64 f64 are 32 KiB.
+const BLOCK: usize = 64;
 
 fn axpy(out: &mut [f64], a: f64, x: &[f64]) {
     for (o, &v) in out.iter_mut().zip(x) {

@@ -1,0 +1,204 @@
+#!/usr/bin/env python3
+"""RRL's training time, peak memory and accuracy beside scikit-learn's decision tree.
+
+Usage: python3 benches/learn.py [--rows N] [--seed S] [--split TRAIN,VAL] [--venv DIR]
+                                [--irsc PATH --rrl-train PATH] [--out DIR]
+
+For each dataset (the three bundled tasks and a synthetic serving dataset of --rows rows,
+10,000 by default), in the same run:
+
+1. `irsc learn DATA --learner rrl --seed S --split TRAIN,VAL -o FILE --format json`: the whole
+   command's wall time and peak RSS (from wait4's rusage), the rules it wrote and its accuracy
+   per split (its JSON summary);
+2. `examples/rrl_train DATA S TRAIN,VAL SPLIT.tsv`: the same table, split and training as
+   `irsc learn` (the library's `learn::split::stratified`), timed around `rrl::train` alone, and
+   the accuracy of the model on the rows the split leaves over (test); it writes every row's id
+   and split;
+3. `irsc cpg export DATA --to csv`, then scikit-learn's `DecisionTreeClassifier(random_state=0)`
+   fitted on the CSV's training rows (the ids of SPLIT.tsv) in a child process of the venv's
+   Python: fit time, its peak RSS, accuracy on the training, validation and test rows.
+
+The decision tree reads every feature column of the CSV (facts as 0/1, numbers with NaN where a
+row lacks them, which scikit-learn's trees accept since 1.3); not the efforts, the ITE or the
+label. The default split 0.6,0.2 leaves 0.2 of each label's rows as test rows, which neither
+learner sees (RRL picks its epoch on the validation rows).
+
+The synthetic dataset copies bundled serving rows (drawn with the seed) with every distance
+scaled by a factor in [0.8, 1.2] and the label flipped with probability 0.05: rows in the row
+schema (docs/reference/dataset.md) that `irsc learn` checks against the bundled serving task,
+whose labels no learner can predict beyond about 0.95.
+
+The venv (default target/bench-learn-venv) is created if missing and gets scikit-learn from
+PyPI at the pinned version. irsc and rrl_train are built in release mode unless given.
+"""
+
+import argparse
+import json
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+TASKS = ["serving", "pouring", "handover"]
+PEERS = {"scikit-learn": "1.9.1"}
+
+
+def say(message):
+    print(message, file=sys.stderr, flush=True)
+
+
+def ensure_venv(venv):
+    python = os.path.join(venv, "bin", "python")
+    if not os.path.exists(python):
+        say(f"creating the virtual environment {venv}")
+        subprocess.run([sys.executable, "-m", "venv", venv], check=True)
+    listed = subprocess.run([python, "-m", "pip", "list", "--format=json"], capture_output=True, text=True)
+    have = {p["name"].lower(): p["version"] for p in json.loads(listed.stdout or "[]")}
+    missing = [f"{name}=={version}" for name, version in PEERS.items() if have.get(name) != version]
+    if missing:
+        say(f"installing {' '.join(missing)} into {venv}")
+        subprocess.run([python, "-m", "pip", "install", "--quiet", *missing], check=True)
+    return python
+
+
+def build():
+    say("building irsc and examples/rrl_train (cargo build --release)")
+    subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "irsc", "--example", "rrl_train"], cwd=ROOT, check=True)
+    target = Path(os.environ.get("CARGO_TARGET_DIR") or ROOT / "target")
+    return str(target / "release" / "irsc"), str(target / "release" / "examples" / "rrl_train")
+
+
+def run(argv):
+    """Runs a child to completion; returns (stdout, wall seconds)."""
+    start = time.perf_counter()
+    child = subprocess.run(argv, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    if child.returncode != 0:
+        raise SystemExit(f"error: {' '.join(argv)} exited {child.returncode}:\n{child.stderr}")
+    return child.stdout, wall
+
+
+def measured(argv):
+    """(stdout, wall s, peak RSS MiB) of one child, run from a fresh helper process: the
+    children's rusage is the maximum over every child waited for, so each measured one needs a
+    parent of its own."""
+    helper = (
+        "import os, resource, subprocess, sys, time, json\n"
+        "s = time.perf_counter()\n"
+        "c = subprocess.run(sys.argv[1:], capture_output=True, text=True)\n"
+        "w = time.perf_counter() - s\n"
+        "u = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
+        "print(json.dumps({'rc': c.returncode, 'out': c.stdout, 'err': c.stderr, 'wall': w, 'rss': u.ru_maxrss / 1024}))\n"
+    )
+    out, _ = run([sys.executable, "-c", helper, *argv])
+    result = json.loads(out)
+    if result["rc"] != 0:
+        raise SystemExit(f"error: {' '.join(argv)} exited {result['rc']}:\n{result['err']}")
+    return result["out"], result["wall"], result["rss"]
+
+
+def synthesise(path, n, seed):
+    template = [json.loads(line) for line in open(ROOT / "domains/serving/data/serving.jsonl")]
+    template = [row for row in template if row["label"] is not None]
+    rng = random.Random(seed)
+    with open(path, "w") as out:
+        for i in range(n):
+            row = json.loads(json.dumps(rng.choice(template)))
+            row["id"] = f"{row['id']},copy={i}"
+            row["seq"] = i
+            for name, value in row["features"].items():
+                if name.startswith("distance(") and isinstance(value, float):
+                    row["features"][name] = value * rng.uniform(0.8, 1.2)
+            label = row["label"] if rng.random() >= 0.05 else 1 - row["label"]
+            row["label"] = label
+            row["ite"] = -1.0 if label == 1 else 1.0
+            row["effort_with"] = row["effort_without"] + row["ite"]
+            out.write(json.dumps(row, separators=(",", ":")) + "\n")
+
+
+TREE = r"""
+import csv, json, math, sys, time
+import numpy as np
+from sklearn.tree import DecisionTreeClassifier
+data, ids = sys.argv[1], sys.argv[2]
+part = dict(line.rstrip("\n").split("\t") for line in open(ids))
+with open(data, newline="") as f:
+    reader = csv.reader(f)
+    header = next(reader)
+    rows = list(reader)
+first, last = header.index("task") + 1, header.index("effort_without")
+x = np.array([[float(v) if v != "" else math.nan for v in r[first:last]] for r in rows])
+y = np.array([int(r[header.index("label")]) for r in rows])
+which = np.array([part.get(r[0], "none") for r in rows])
+start = time.perf_counter()
+tree = DecisionTreeClassifier(random_state=0).fit(x[which == "train"], y[which == "train"])
+fit = time.perf_counter() - start
+acc = lambda p: float((tree.predict(x[which == p]) == y[which == p]).mean()) if (which == p).any() else None
+print(json.dumps({"fit": fit, "train": acc("train"), "validation": acc("validation"), "test": acc("test"),
+                  "leaves": int(tree.get_n_leaves()), "columns": last - first}))
+"""
+
+
+def fmt(v, digits=3):
+    return "–" if v is None else f"{v:.{digits}f}"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--rows", type=int, default=10_000, help="rows of the synthetic dataset")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--split", default="0.6,0.2")
+    parser.add_argument("--venv", default=str(ROOT / "target" / "bench-learn-venv"))
+    parser.add_argument("--irsc")
+    parser.add_argument("--rrl-train")
+    parser.add_argument("--out", help="keep the learnt files, exports and splits here")
+    args = parser.parse_args()
+    python = ensure_venv(args.venv)
+    irsc, rrl_train = (args.irsc, args.rrl_train) if args.irsc and args.rrl_train else build()
+    work = Path(args.out or tempfile.mkdtemp(prefix="irs-bench-learn-"))
+    work.mkdir(parents=True, exist_ok=True)
+    synthetic = work / "synthetic" / "serving.jsonl"
+    synthetic.parent.mkdir(exist_ok=True)
+    synthesise(synthetic, args.rows, args.seed)
+    datasets = [(t, ROOT / f"domains/{t}/data/{t}.jsonl") for t in TASKS] + [(f"synthetic serving ({args.rows:,})", synthetic)]
+    lines = [
+        f"| dataset | rows | RRL inputs | `irsc learn` (s) | its peak RSS (MiB) | `rrl::train` (s) | rules | RRL train / val / test acc | tree fit (s) | tree peak RSS (MiB) | tree leaves | tree train / val / test acc |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, data in datasets:
+        say(f"{name}: irsc learn")
+        stem = work / name.split()[0]
+        stem.mkdir(exist_ok=True)
+        out, wall, rss = measured([irsc, "learn", str(data), "--learner", "rrl", "--seed", str(args.seed), "--split", args.split,
+                                   "-o", str(stem / "rules.irs"), "--force", "--format", "json"])
+        summary = json.loads(out)["tasks"][0]
+        say(f"{name}: rrl_train")
+        line, _, _ = measured([rrl_train, str(data), str(args.seed), args.split, str(stem / "split.tsv")])
+        rrl = json.loads(line)
+        if rrl["rules"] < summary["rules"]:
+            raise SystemExit(f"error: {name}: rrl_train learnt {rrl['rules']} rules, irsc learn wrote {summary['rules']}")
+        for part in ("train", "validation"):
+            if summary[part]["accuracy"] is not None and abs(summary[part]["accuracy"] - rrl[part]) > 1e-12:
+                raise SystemExit(f"error: {name}: rrl_train and irsc learn disagree on the {part} accuracy")
+        say(f"{name}: cpg export and the decision tree")
+        run([irsc, "cpg", "export", str(data), "--to", "csv", "-o", str(stem / "data.csv"), "--force"])
+        tree_out, _, tree_rss = measured([python, "-c", TREE, str(stem / "data.csv"), str(stem / "split.tsv")])
+        tree = json.loads(tree_out)
+        lines.append(
+            f"| {name} | {rrl['rows']:,} | {rrl['inputs']} | {wall:.3f} | {rss:.1f} | {rrl['seconds']:.3f} | {summary['rules']} "
+            f"| {fmt(rrl['train'])} / {fmt(rrl['validation'])} / {fmt(rrl['test'])} | {tree['fit']:.3f} | {tree_rss:.1f} "
+            f"| {tree['leaves']} | {fmt(tree['train'])} / {fmt(tree['validation'])} / {fmt(tree['test'])} |"
+        )
+    versions = subprocess.run([python, "-c", "import sklearn, numpy; print(sklearn.__version__, numpy.__version__)"],
+                              capture_output=True, text=True).stdout.split()
+    print("\n".join(lines))
+    print(f"\nseed {args.seed}, split {args.split}; scikit-learn {versions[0] if versions else '?'}, numpy {versions[1] if len(versions) > 1 else '?'}; "
+          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the end")
+
+
+if __name__ == "__main__":
+    main()
