@@ -171,6 +171,78 @@ pub fn merge_bounds(literals: Vec<Literal>, conjunction: bool) -> Vec<Literal> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cpg::features::FeatureKey;
+    use crate::learn::rrl::net::Readout;
+    use crate::learn::table::{Column, ColumnKind};
+
+    /// A hand-built network over 4 literals and 4 training rows with every case of extraction:
+    /// bounds to merge, two nodes that merge into one rule, an always-active node (folded), a
+    /// node that never fires (dropped however large its weight), a zero-weight node.
+    #[test]
+    fn extraction_of_a_hand_built_network() {
+        let table = Table {
+            columns: vec![
+                Column { key: FeatureKey::from_name("init on(a, b)").unwrap(), kind: ColumnKind::Binary },
+                Column { key: FeatureKey::from_name("distance(a, b)").unwrap(), kind: ColumnKind::Numeric },
+            ],
+            values: vec![1.0, 0.5, 1.0, 1.5, 0.0, 2.5, 0.0, 3.5],
+            labels: vec![true, false, false, false],
+            ids: (0..4).map(|i| format!("r{i}")).collect(),
+        };
+        let encoding = Encoding {
+            literals: vec![
+                lit(0, Test::Holds),
+                lit(1, Test::AtMost(1.0)),
+                lit(1, Test::AtMost(2.0)),
+                lit(1, Test::Above(3.0)),
+            ],
+        };
+        let (on, off) = (0.9, 0.1);
+        let net = Net {
+            // conj0 selects literals 0, 1, 2; conj1 0, 1; conj2 none.
+            conj: Mat { rows: 4, cols: 3, data: vec![on, on, off, on, on, off, on, off, off, off, off, off] },
+            // disj0 selects literal 3; disj1 none; disj2 literals 1, 2.
+            disj: Mat { rows: 4, cols: 3, data: vec![off, off, off, off, off, on, off, off, on, on, off, off] },
+            readout: Readout {
+                w: Mat {
+                    rows: 6,
+                    cols: 2,
+                    data: vec![0.25, 0.5, 0.125, 0.25, 0.125, 0.0, 0.5, 0.0, 0.0, 1.0, 0.25, 0.25],
+                },
+                b: [0.125, 0.375],
+                log_t: 0.001f64.ln(),
+            },
+        };
+        let train = [0, 1, 2, 3];
+        let bits = Mat { rows: 4, cols: 4, data: (0..4).flat_map(|r| encoding.bits(table.row(r))).collect() };
+        let hidden = net.hidden(&bits);
+        let deployed = deploy(&net, &hidden);
+        assert_eq!(deployed, Deployed { weights: vec![0.25, 0.125, 0.0, -0.5, 0.0, 0.0], bias: 0.125 });
+        let model = model(&net, &deployed, &encoding, &table, &train);
+        assert_eq!(model.mode, Mode::WeightedVote { bias: 0.125 });
+        assert_eq!(
+            model.rules,
+            vec![
+                LearnedRule {
+                    body: Body::Any(vec![lit(1, Test::Above(3.0))]),
+                    verdict: Verdict::Avoid,
+                    weight: -0.5,
+                    confidence: 1.0,
+                    support: 1,
+                },
+                LearnedRule {
+                    body: Body::All(vec![lit(0, Test::Holds), lit(1, Test::AtMost(1.0))]),
+                    verdict: Verdict::Use,
+                    weight: 0.375,
+                    confidence: 1.0,
+                    support: 1,
+                },
+            ]
+        );
+        let network = predict(&deployed, &hidden);
+        assert_eq!(network, vec![true, true, true, false]);
+        assert_eq!(model.predict_all(&table), network);
+    }
 
     fn lit(column: usize, test: Test) -> Literal {
         Literal { column, test }
