@@ -133,6 +133,12 @@ impl Nlaf {
     pub fn phi_dphi(&self, u: f64) -> (f64, f64) {
         let au = self.alpha * u;
         let p = pow(au, self.beta - 1.0);
+        // A weight near 0 gives a subnormal power: φ is then exactly 0 (1 − p·au rounds to 1)
+        // and φ' below 1e-300; both as 0 keep subnormal numbers out of the products, which
+        // are many times slower.
+        if p < f64::MIN_POSITIVE {
+            return (0.0, 0.0);
+        }
         let inv = 1.0 / (1.0 - p * au);
         (1.0 - inv, -self.beta * self.alpha * p * inv * inv)
     }

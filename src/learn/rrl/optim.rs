@@ -110,6 +110,19 @@ pub struct Adam {
     t: i32,
 }
 
+/// A subnormal moment as 0. A weight whose gradient stays 0 has moments decaying by 0.9 and
+/// 0.999 per step, which reach subnormal numbers after a few thousand steps (a 10,000-row table
+/// takes 37,500), and subnormal arithmetic is so slow that Adam took half the training time.
+/// The update such a moment gives (below 1e-300) is absorbed by any weight it is added to, and
+/// √v that small is absorbed by ε, so flushing changes nothing else.
+fn flush(x: f64) -> f64 {
+    if x.abs() < f64::MIN_POSITIVE {
+        0.0
+    } else {
+        x
+    }
+}
+
 const BETA1: f64 = 0.9;
 const BETA2: f64 = 0.999;
 const EPS: f64 = 1e-8;
@@ -130,8 +143,8 @@ impl Adam {
         let root_c2 = (1.0 - BETA2.powi(self.t)).sqrt();
         let update = |p: &mut [f64], g: &[f64], (m, v): &mut (Vec<f64>, Vec<f64>)| {
             for (((p, g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
-                *m = BETA1 * *m + (1.0 - BETA1) * g;
-                *v = BETA2 * *v + (1.0 - BETA2) * g * g;
+                *m = flush(BETA1 * *m + (1.0 - BETA1) * g);
+                *v = flush(BETA2 * *v + (1.0 - BETA2) * g * g);
                 *p -= step * *m / (v.sqrt() / root_c2 + EPS);
             }
         };
