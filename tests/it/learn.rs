@@ -230,7 +230,7 @@ fn rrl_file(task: &str, seed: u64) -> (Table, Model, Emitted) {
 
 /// The RRL rule file of every bundled task at seed 0, as a snapshot (any change in learning
 /// shows as a diff in review), check- and fmt-clean, deciding every row as the model predicts.
-/// Debug builds train pouring's 165 rows in about 30 s; the other two take a few seconds.
+/// Debug builds train pouring's 165 rows in about 15 s; the other two take a few seconds.
 #[test]
 fn rrl_rule_files_of_the_bundled_tasks_decide_as_the_model() {
     for task in TASKS {
@@ -549,4 +549,68 @@ fn pooled_features_a_task_lacks_fold_to_the_table_value() {
     let emitted = emit_for(&model, &table, "pouring", &pouring);
     assert!(!emitted.text.contains("count(o: item)"), "{}", emitted.text);
     assert_decides_as_predicted(&model, &table, "pouring", &pouring, &emitted);
+}
+
+/// The fenced blocks of a language in a markdown text, in order.
+fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
+    let open = format!("```{lang}\n");
+    markdown.split(&open).skip(1).map(|rest| &rest[..rest.find("```").unwrap()]).collect()
+}
+
+/// Tutorial 4 shows what `irsc learn`, the learnt file, `irsc plan` and `irsc rules diff` print
+/// (the dataset of tutorial 3 is the bundled one, byte for byte, so it is copied, not generated).
+#[test]
+fn tutorial_four_shows_what_irsc_prints() {
+    let markdown = std::fs::read_to_string(root().join("docs/tutorial/04-learning.md")).unwrap();
+    let (texts, files) = (fenced(&markdown, "text"), fenced(&markdown, "irs"));
+    assert_eq!((texts.len(), files.len()), (2, 1));
+    let sandbox = Sandbox::new("tutorial4");
+    for (from, to) in [
+        ("domains/serving/domain.irsd", "serving/domain.irsd"),
+        ("domains/serving/serving.irsp", "serving/serving.irsp"),
+        ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
+        ("rules/serving.irs", "hand.irs"),
+    ] {
+        sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
+    }
+    let learn =
+        run_in(&sandbox.path(""), &["learn", "serving/serving.jsonl", "--learner", "rrl", "-o", "learnt.irs"], &[]);
+    assert_eq!((learn.code, learn.stdout.as_str()), (0, texts[0]), "{}", learn.snapshot());
+    // The hash names the rows' bytes, which change with every field a dataset row gains; the
+    // tutorial's shows one such version.
+    let unhashed = |text: &str| {
+        text.split(" hash \"")
+            .enumerate()
+            .map(|(i, part)| if i == 0 { part } else { &part[part.find('"').unwrap()..] })
+            .collect::<Vec<_>>()
+            .join(" hash \"H")
+    };
+    let learnt = std::fs::read_to_string(sandbox.path("learnt.irs")).unwrap();
+    assert!(unhashed(&learnt).starts_with(&unhashed(files[0])), "the tutorial shows the file's start:\n{learnt}");
+    let plan = run_in(
+        &sandbox.path(""),
+        &[
+            "plan",
+            "serving/domain.irsd",
+            "serving/serving.irsp",
+            "--rules",
+            "learnt.irs",
+            "--scenario",
+            "n=3,goal_at=dining,tray_at=counter",
+        ],
+        &[],
+    );
+    assert_eq!(plan.code, 0, "{}", plan.snapshot());
+    let shown = unhashed(&plan.stdout);
+    for line in unhashed(texts[1]).lines() {
+        match line.split_once('…') {
+            Some((start, end)) => {
+                assert!(shown.lines().any(|l| l.starts_with(start) && l.ends_with(end)), "`{line}` in\n{shown}")
+            }
+            None => assert!(shown.lines().any(|l| l == line), "`{line}` in\n{shown}"),
+        }
+    }
+    let diff =
+        run_in(&sandbox.path(""), &["rules", "diff", "hand.irs", "learnt.irs", "--data", "serving/serving.jsonl"], &[]);
+    assert!(markdown.contains(&format!("`{}`", diff.stdout.lines().last().unwrap())), "{}", diff.stdout);
 }
