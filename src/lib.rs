@@ -40,6 +40,7 @@ pub mod numeric;
 pub mod output;
 pub mod pddl;
 pub mod plan;
+pub mod random;
 pub mod registry;
 pub mod source;
 pub mod syntax;

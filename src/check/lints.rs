@@ -162,6 +162,11 @@ pub(crate) mod test_support {
         check_with_budget(files, super::budget::LINT_BUDGET_STEPS)
     }
 
+    /// The messages of the diagnostics of `code` that [`check`] gives on `files`.
+    pub fn messages(files: &[(&str, &str)], code: &str) -> Vec<String> {
+        check(files).into_iter().filter(|d| d.code.code == code).map(|d| d.message).collect()
+    }
+
     /// [`check`] with the lints' budget of evaluation steps given.
     pub fn check_with_budget(files: &[(&str, &str)], lint_steps: u64) -> Vec<crate::diag::Diag> {
         let mut unit = Unit::default();

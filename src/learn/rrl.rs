@@ -12,14 +12,13 @@ pub mod encode;
 pub mod extract;
 pub mod net;
 pub mod optim;
-pub mod rng;
 
 use crate::learn::model::Model;
 use crate::learn::table::Table;
+use crate::random::Rng;
 use encode::Encoding;
 use net::Mat;
 use optim::{Adam, Net};
-use rng::Rng;
 
 /// The non-linear activation function's shape parameters (α ∈ (0, 1), β, γ > 0).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,7 +5,7 @@
 //! `round(n · train)` of them train and the next `round(n · validation)` validate; whatever
 //! is left (when the fractions sum to less than 1) is the test rows `irsc eval` holds out.
 
-use crate::learn::rrl::rng::Rng;
+use crate::random::Rng;
 
 /// The fractions of each label's rows used for training and for validation.
 #[derive(Clone, Copy, Debug, PartialEq)]

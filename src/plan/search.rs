@@ -42,6 +42,30 @@ fn bucket_starts(counts: &[u32]) -> (Vec<u32>, u32) {
     (starts, total)
 }
 
+/// `(bucket, item)` pairs grouped by bucket in one flat array (the layout of [`bucket_starts`]):
+/// bucket `b`'s items are `items[starts[b]..starts[b + 1]]`, in the order given; a pair whose
+/// bucket is `buckets` or more is left out.
+fn group_by_bucket<I: Iterator<Item = (usize, u32)> + Clone>(buckets: usize, pairs: I) -> (Vec<u32>, Vec<u32>) {
+    let mut counts = vec![0u32; buckets + 1];
+    for (bucket, _) in pairs.clone() {
+        if let Some(c) = counts.get_mut(bucket).filter(|_| bucket < buckets) {
+            *c += 1;
+        }
+    }
+    let (starts, total) = bucket_starts(&counts);
+    let mut fill = starts.clone();
+    let mut items = vec![0u32; total as usize];
+    for (bucket, item) in pairs {
+        if let Some(at) = fill.get_mut(bucket).filter(|_| bucket < buckets) {
+            if let Some(slot) = items.get_mut(*at as usize) {
+                *slot = item;
+            }
+            *at += 1;
+        }
+    }
+    (starts, items)
+}
+
 /// The facts a state bitset holds, in increasing order.
 fn facts_of(state: &[u64]) -> impl Iterator<Item = usize> + '_ {
     state.iter().enumerate().flat_map(|(w, word)| {

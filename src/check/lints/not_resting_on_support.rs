@@ -95,15 +95,14 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
 
 #[cfg(test)]
 mod tests {
-    use crate::check::lints::test_support::{check, codes};
+    use crate::check::lints::test_support::{check, codes, messages};
 
     const DOMAIN: &str =
         "domain d\ntype item\ntype surface\nconstant table: surface\npredicate on(s: surface, o: item)\n";
 
     fn found(body: &str) -> Vec<String> {
         let problem = format!("problem p for d\nobject mug: item\nbody table: box(1, 1, 0.1) at (0, 0, 0.6)\n{body}\n");
-        let diags = check(&[("d.irsd", DOMAIN), ("p.irsp", &problem)]);
-        diags.iter().filter(|d| d.code.code == "W0109").map(|d| d.message.clone()).collect()
+        messages(&[("d.irsd", DOMAIN), ("p.irsp", &problem)], "W0109")
     }
 
     #[test]

@@ -83,14 +83,13 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
 
 #[cfg(test)]
 mod tests {
-    use crate::check::lints::test_support::check;
+    use crate::check::lints::test_support::messages;
 
     const DOMAIN: &str = "domain d\ntype item\npredicate held(o: item)\n";
 
     fn found(base: &str) -> Vec<String> {
         let problem = format!("problem p for d\nbody table: box(1, 1, 0.1) at (0, 0, 0.6)\nrobot r\n  base planar at {base} link box(0.6, 0.6, 0.8) at (0, 0, 0.4)\n  joint arm: revolute parent base at (0, 0, 1) axis (0, 1, 0) link capsule(0.05, 0.2) at (0, 0, -0.1)\n");
-        let diags = check(&[("d.irsd", DOMAIN), ("p.irsp", &problem)]);
-        diags.iter().filter(|d| d.code.code == "W0111").map(|d| d.message.clone()).collect()
+        messages(&[("d.irsd", DOMAIN), ("p.irsp", &problem)], "W0111")
     }
 
     #[test]

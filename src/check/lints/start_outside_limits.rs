@@ -64,14 +64,13 @@ pub fn check(ctx: &LintCtx<'_>, diags: &mut Vec<Diag>) {
 
 #[cfg(test)]
 mod tests {
-    use crate::check::lints::test_support::check;
+    use crate::check::lints::test_support::messages;
 
     const DOMAIN: &str = "domain d\ntype item\npredicate held(o: item)\n";
 
     fn found(start: &str) -> Vec<String> {
         let problem = format!("problem p for d\nrobot r\n  base fixed at (0, 0, 0)\n  joint lift: prismatic parent base limits (0, 0.31)\n  joint spin: continuous parent lift\n  start {start}\n");
-        let diags = check(&[("d.irsd", DOMAIN), ("p.irsp", &problem)]);
-        diags.iter().filter(|d| d.code.code == "W0110").map(|d| d.message.clone()).collect()
+        messages(&[("d.irsd", DOMAIN), ("p.irsp", &problem)], "W0110")
     }
 
     #[test]

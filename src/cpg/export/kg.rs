@@ -13,6 +13,7 @@ use std::collections::BTreeSet;
 
 use crate::cpg::export::{number, sanitised_names, Column, ExportError, ExportFile, Kind, Table};
 use crate::kg::dataset::{self, DatasetError, Scenario, LABEL};
+use crate::random::Rng;
 
 /// The prefix CARL gives inverse relations; it takes any relation whose name contains it for
 /// one, so no feature's relation may.
@@ -91,11 +92,12 @@ fn triple(head: &str, relation: &str, tail: &str) -> String {
 /// split file lists its rows in the dataset's order.
 fn split(n: usize, seed: u64) -> [Vec<usize>; 3] {
     let mut order: Vec<usize> = (0..n).collect();
-    let mut random = SplitMix64(seed);
-    // Fisher–Yates, from the end.
+    let mut random = Rng::new(seed);
+    // Fisher–Yates, from the end, by remainder (not `Rng::shuffle`'s rejection): the split
+    // files CARL reads stay those of every earlier export.
     for i in (1..n).rev() {
         let bound = u64::try_from(i + 1).unwrap_or(u64::MAX);
-        let j = usize::try_from(random.next() % bound).unwrap_or(0);
+        let j = usize::try_from(random.next_u64() % bound).unwrap_or(0);
         order.swap(i, j);
     }
     let train = n.div_ceil(2);
@@ -117,18 +119,4 @@ fn split(n: usize, seed: u64) -> [Vec<usize>; 3] {
         list.sort_unstable();
     }
     parts
-}
-
-/// Steele, Lea and Flood's SplitMix64: a tiny, fast generator whose stream is fixed by its
-/// seed on every platform, which is all a reproducible split needs.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
 }

@@ -324,7 +324,7 @@ impl Readout {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::learn::rrl::rng::Rng;
+    use crate::random::Rng;
 
     const IRS: Nlaf = Nlaf { alpha: 0.8, beta: 3.0, gamma: 3.0 };
 

@@ -2,8 +2,8 @@
 //! layer to [0, 1], and the parameters it updates.
 
 use crate::learn::rrl::net::{self, Kind, Mat, Readout};
-use crate::learn::rrl::rng::Rng;
 use crate::learn::rrl::Params;
+use crate::random::Rng;
 
 /// The trainable parameters: the logical layer's two halves (`inputs × nodes` each) and the
 /// read-out over their `2 × nodes` outputs (conjunctions first).

@@ -70,45 +70,20 @@ impl LmCut {
         let relaxed = Relaxed::new(task);
         let vars = relaxed.vars();
         let n_ops = relaxed.ops.len();
-        let mut counts = vec![0u32; vars + 1];
-        for op in &relaxed.ops {
-            for e in relaxed.effects(op) {
-                if let Some(c) = counts.get_mut(*e as usize) {
-                    *c += 1;
-                }
-            }
-        }
-        let (adder_start, total) = super::bucket_starts(&counts);
-        let mut fill = adder_start.clone();
-        let mut adders = vec![0u32; total as usize];
-        for (id, op) in relaxed.ops.iter().enumerate() {
-            for e in relaxed.effects(op) {
-                if let Some(at) = fill.get_mut(*e as usize) {
-                    if let Some(slot) = adders.get_mut(*at as usize) {
-                        *slot = id as u32;
-                    }
-                    *at += 1;
-                }
-            }
-        }
+        let (adder_start, adders) = super::group_by_bucket(
+            vars,
+            relaxed
+                .ops
+                .iter()
+                .enumerate()
+                .flat_map(|(id, op)| relaxed.effects(op).iter().map(move |e| (*e as usize, id as u32))),
+        );
         let actions = relaxed.action_cost.len();
-        let mut per_action = vec![0u32; actions + 1];
-        for op in &relaxed.ops {
-            if let Some(c) = per_action.get_mut(op.action as usize) {
-                *c += 1;
-            }
-        }
-        let (action_op_start, total) = super::bucket_starts(&per_action);
-        let mut fill = action_op_start.clone();
-        let mut action_ops = vec![0u32; total as usize];
-        for (id, op) in relaxed.ops.iter().enumerate() {
-            if let Some(at) = fill.get_mut(op.action as usize) {
-                if let Some(slot) = action_ops.get_mut(*at as usize) {
-                    *slot = id as u32;
-                }
-                *at += 1;
-            }
-        }
+        // Disjunction branches (action `NONE`) fall outside the buckets.
+        let (action_op_start, action_ops) = super::group_by_bucket(
+            actions,
+            relaxed.ops.iter().enumerate().map(|(id, op)| (op.action as usize, id as u32)),
+        );
         LmCut {
             action_op_start,
             action_ops,

@@ -1,6 +1,7 @@
-//! A small deterministic random number generator (SplitMix64) for RRL's initialisation and
-//! batch order: the same seed gives the same stream on every platform and build, which is what
-//! makes a learnt rule file reproducible byte for byte.
+//! The one seeded random number generator (SplitMix64): RRL's initial weights and batch order,
+//! the learning split and the knowledge-graph export's split. The same seed gives the same
+//! stream on every platform and build, which is what makes a learnt rule file and an export
+//! reproducible byte for byte.
 //!
 //! Statistical quality far beyond what initial weights and shuffles need, in a dozen lines, so
 //! the `rand` crate does not earn its place here.
