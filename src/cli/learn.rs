@@ -190,6 +190,17 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
     for row in &rows {
         by_task.entry(row.task.clone()).or_default().push(row.clone());
     }
+    // No row at all (empty files) is no task to learn: refused like a task without labels,
+    // not a silent success that writes nothing.
+    if by_task.is_empty() {
+        return Err(fail_with(
+            &codes::NO_LABELLED_ROWS,
+            None,
+            "the data holds no row",
+            Some("give the JSON-lines files `irsc cpg` writes; these are empty"),
+            ExitStatus::Findings,
+        ));
+    }
     if let (Some(file), true) = (&args.output, by_task.len() > 1) {
         let tasks: Vec<String> = by_task.keys().map(|t| format!("`{t}`")).collect();
         return Err(output_failure(&OutputError::SeveralFiles {

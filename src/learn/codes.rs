@@ -20,9 +20,10 @@ pub static NO_LABELLED_ROWS: Code = Code {
     code: "E1002",
     name: "learn-no-labelled-rows",
     severity: Severity::Error,
-    summary: "a task of the dataset has no labelled row to learn from",
+    summary: "a task of the dataset has no labelled row to learn from (or the data no row at all)",
     why: "A row is labelled when both of its plans were found; a task whose rows all lack a \
-          label (every plan unsolvable or out of budget) gives a learner nothing to learn.",
+          label (every plan unsolvable or out of budget), or data without any row (empty \
+          files), gives a learner nothing to learn.",
     example: "# irsc learn unsolved.jsonl --learner rrl -o rules.irs",
     fix: "# regenerate the dataset with a larger budget: irsc cpg ... --budget-nodes 1000000",
 };

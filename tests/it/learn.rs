@@ -366,6 +366,25 @@ fn learn_refuses_outputs_before_any_work() {
     }
 }
 
+/// Data without a row (an empty file) is refused with E1002, exit 1, and nothing is written;
+/// it used to exit 0 having learnt nothing.
+#[test]
+fn learn_refuses_data_without_rows() {
+    let sandbox = Sandbox::new("learn-empty");
+    sandbox.write("empty.jsonl", "");
+    for format in ["human", "json"] {
+        let run = run_in(
+            &sandbox.path(""),
+            &["learn", "empty.jsonl", "--learner", "rrl", "-o", "x.irs", "--format", format],
+            &[],
+        );
+        assert_eq!(run.code, 1, "{}", run.snapshot());
+        let shown = if format == "json" { &run.stdout } else { &run.stderr };
+        assert!(shown.contains("E1002") && shown.contains("no row"), "{}", run.snapshot());
+        assert!(!sandbox.path("x.irs").exists());
+    }
+}
+
 /// `--pool`: one model over both tasks, a file per task that checks clean against its own
 /// task, each rule's provenance hashing all rows.
 #[test]
