@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Point3, Vector3};
 use serde_json::{json, Map, Value};
-use svg::node::element::{Circle, Group, Line, Polygon, Polyline, Text as SvgText};
+use svg::node::element::{Circle, Group, Line, Polygon, Polyline, Rectangle, Text as SvgText};
 use svg::Document;
 
 use irs::geom::codes::VALUE_OUTSIDE_LIMITS;
@@ -14,6 +14,8 @@ use irs::geom::frames::{FrameKind, Frames, Jacobian};
 use irs::geom::kinematics::Pose;
 use irs::model::{Instance, Shape};
 use irs::output::{self, Existing};
+
+mod labels;
 
 use crate::cli::{err, finish, internal, load_member, out, output_failure, usage, Ctx, ExitStatus, Format, MemberArgs};
 
@@ -286,8 +288,12 @@ fn picture(instance: &Instance, frames: &Frames, collisions: &Collisions, poses:
         Some((FrameKind::Body { support: None }, _)) | None => ("#d6d6d6", "#616161"),
         Some(_) => ("#90caf9", "#1565c0"),
     };
-    let mut document =
-        Document::new().set("viewBox", (0.0, 0.0, width, height)).set("width", width).set("height", height);
+    // A white ground, so the picture reads the same in a viewer with a dark background.
+    let mut document = Document::new()
+        .set("viewBox", (0.0, 0.0, width, height))
+        .set("width", width)
+        .set("height", height)
+        .add(Rectangle::new().set("width", "100%").set("height", "100%").set("fill", "white"));
     let mut shapes = Group::new().set("stroke-width", 1.5);
     // Furniture first, so objects and robots are drawn over it.
     outlines.sort_by_key(|(frame, _)| {
@@ -328,33 +334,75 @@ fn picture(instance: &Instance, frames: &Frames, collisions: &Collisions, poses:
             }
         }
     }
-    let mut labels = Group::new().set("font-family", "sans-serif").set("font-size", 11).set("text-anchor", "middle");
+    // The world's axes at its origin, half a metre long, named so they read as axes.
+    let (ox, oy) = map((0.0, 0.0));
+    let (xx, xy) = map((0.5, 0.0));
+    let (yx, yy) = map((0.0, 0.5));
+    let axes = Polyline::new()
+        .set("points", format!("{yx:.1},{yy:.1} {ox:.1},{oy:.1} {xx:.1},{xy:.1}"))
+        .set("fill", "none")
+        .set("stroke", "black");
+    let axis_names = [("x", (xx + 8.0, xy + 0.3 * labels::FONT)), ("y", (yx, yy - 3.0))];
+    // Names: the small, constrained ones (objects, grippers) first, furniture last.
+    let mut boxes: Vec<Option<[f64; 4]>> = vec![None; frames.frames.len()];
+    for (frame, outline) in &outlines {
+        for &(x, y) in outline {
+            let (x, y) = map((x, y));
+            let b = boxes.get_mut(*frame).and_then(Option::as_mut);
+            match b {
+                Some(b) => *b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)],
+                None => {
+                    if let Some(slot) = boxes.get_mut(*frame) {
+                        *slot = Some([x, y, x, y]);
+                    }
+                }
+            }
+        }
+    }
+    let rank = |kind: FrameKind, name: &str| match kind {
+        FrameKind::Body { support: Some(_) } | FrameKind::Gripper { .. } => 0,
+        FrameKind::Base { .. } => 1,
+        FrameKind::Body { .. } if goal_regions.contains(&name) => 2,
+        _ => 3,
+    };
+    let mut named: Vec<(u8, usize, labels::Wanted)> = Vec::new();
+    let mut keep_clear = Vec::new();
     for (index, frame) in frames.frames.iter().enumerate() {
-        let named = matches!(frame.kind, FrameKind::Body { .. } | FrameKind::Base { .. } | FrameKind::Gripper { .. });
-        let Some(pose) = poses.get(index).filter(|_| named) else { continue };
+        if !matches!(frame.kind, FrameKind::Body { .. } | FrameKind::Base { .. } | FrameKind::Gripper { .. }) {
+            continue;
+        }
+        let Some(pose) = poses.get(index) else { continue };
         let (x, y) = map((pose.translation.x, pose.translation.y));
-        let name = match frame.kind {
+        let mark = [x - 4.0, y - 4.0, x + 4.0, y + 4.0];
+        let shape = match boxes.get(index).copied().flatten() {
+            Some(b) if matches!(frame.kind, FrameKind::Gripper { .. }) => {
+                [b[0].min(mark[0]), b[1].min(mark[1]), b[2].max(mark[2]), b[3].max(mark[3])]
+            }
+            Some(b) => b,
+            None => mark,
+        };
+        let text = match frame.kind {
             FrameKind::Base { robot } => frames.robots.get(robot).cloned().unwrap_or_default(),
             _ => frame.name.clone(),
         };
-        labels = labels.add(SvgText::new(name).set("x", x).set("y", y - 4.0));
+        let rank = rank(frame.kind, &frame.name);
+        if rank == 0 {
+            keep_clear.push(shape);
+        }
+        named.push((rank, index, labels::Wanted { text, shape }));
     }
-    let axes = Polyline::new()
-        .set(
-            "points",
-            format!(
-                "{:.1},{:.1} {:.1},{:.1} {:.1},{:.1}",
-                map((0.0, 0.5)).0,
-                map((0.0, 0.5)).1,
-                map((0.0, 0.0)).0,
-                map((0.0, 0.0)).1,
-                map((0.5, 0.0)).0,
-                map((0.5, 0.0)).1
-            ),
-        )
-        .set("fill", "none")
-        .set("stroke", "black");
-    document.add(labels).add(axes)
+    named.sort_by_key(|(rank, index, _)| (*rank, *index));
+    let wanted: Vec<labels::Wanted> = named.into_iter().map(|(_, _, w)| w).collect();
+    let fixed: Vec<[f64; 4]> = axis_names.iter().map(|(text, at)| labels::extent(text, *at)).collect();
+    let mut names =
+        Group::new().set("font-family", "sans-serif").set("font-size", labels::FONT).set("text-anchor", "middle");
+    for (item, (x, y)) in wanted.iter().zip(labels::place(&wanted, &fixed, &keep_clear)) {
+        names = names.add(SvgText::new(item.text.clone()).set("x", tenth(x)).set("y", tenth(y)));
+    }
+    for (text, (x, y)) in axis_names {
+        names = names.add(SvgText::new(text).set("x", tenth(x)).set("y", tenth(y)));
+    }
+    document.add(axes).add(names)
 }
 
 /// The shape of the first collision shape on a frame.

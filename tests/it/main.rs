@@ -30,6 +30,7 @@ mod parse;
 mod pddl;
 mod pddl_lex;
 mod pddl_roundtrip;
+mod picture;
 mod plan;
 mod plan_cli;
 mod plan_props;
