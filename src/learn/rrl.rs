@@ -49,6 +49,11 @@ pub struct Params {
     /// Thresholds per numeric column, among its training values (see [`encode::thresholds`]).
     /// The IRS data was all binary; 8 lets a distance or a count split at up to 8 places.
     pub thresholds: usize,
+    /// Stop after the first epoch whose validation accuracy is 1. The kept epoch is the
+    /// earliest with the best validation accuracy (a later one must be strictly better to
+    /// replace it), so no later epoch could be kept: the model is the same as after all
+    /// `epochs`, only the log is shorter. Pouring's rows reach it at epoch 9 of 100.
+    pub stop_when_perfect: bool,
 }
 
 impl Default for Params {
@@ -64,6 +69,7 @@ impl Default for Params {
             nlaf: Nlaf { alpha: 0.8, beta: 3.0, gamma: 3.0 },
             temperature: 0.001,
             thresholds: 8,
+            stop_when_perfect: true,
         }
     }
 }
@@ -157,6 +163,9 @@ pub fn train(
         let score = validation_accuracy.unwrap_or(f64::INFINITY);
         if score > best.1 || validation_accuracy.is_none() {
             best = (epoch, score, net.clone(), deployed);
+        }
+        if params.stop_when_perfect && validation_accuracy == Some(1.0) {
+            break;
         }
     }
     let (epoch, _, net, deployed) = best;
@@ -286,7 +295,8 @@ mod tests {
     fn progress_reports_every_epoch_and_the_kept_epoch_has_the_best_validation_accuracy() {
         let table = synthetic(100, 14, 5, planted);
         let (train, validation) = split(table.len());
-        let params = Params { nodes: 8, epochs: 12, ..Params::default() };
+        // Every epoch, even past a perfect one.
+        let params = Params { nodes: 8, epochs: 12, stop_when_perfect: false, ..Params::default() };
         let mut seen = Vec::new();
         let trained = super::train(&table, &train, &validation, &params, 1, &mut |e| seen.push(e));
         assert_eq!(
@@ -301,6 +311,26 @@ mod tests {
         // The model is that epoch's: its accuracy on the validation rows is the logged one.
         let right = validation.iter().filter(|&&r| trained.model.predict(table.row(r)) == table.labels[r]).count();
         assert_eq!(right as f64 / validation.len() as f64, best);
+    }
+
+    #[test]
+    fn stopping_at_perfect_validation_keeps_the_model_of_the_full_run() {
+        for task in ["serving", "pouring", "handover"] {
+            let table = bundled(task);
+            let (train, validation) = split(table.len());
+            let run = |stop_when_perfect| {
+                let params = Params { stop_when_perfect, ..Params::default() };
+                super::train(&table, &train, &validation, &params, 0, &mut |_| {})
+            };
+            let (stopped, full) = (run(true), run(false));
+            assert_eq!(full.log.len(), 100);
+            assert_eq!(stopped.model, full.model, "{task}");
+            assert_eq!((stopped.epoch, &stopped.net, &stopped.predictions), (full.epoch, &full.net, &full.predictions));
+            // The shorter log is the full log's beginning, ending at the first perfect epoch.
+            assert_eq!(stopped.log[..], full.log[..stopped.log.len()]);
+            let first_perfect = full.log.iter().position(|l| l.validation_accuracy == Some(1.0));
+            assert_eq!(first_perfect.map_or(100, |p| p + 1), stopped.log.len(), "{task}");
+        }
     }
 
     #[test]
@@ -356,7 +386,7 @@ mod tests {
             let (train, validation) = split(table.len());
             let trained = super::train(&table, &train, &validation, &Params::default(), 0, &mut |_| {});
             assert_extraction_invariants(&table, &train, &trained);
-            assert_eq!(trained.log.len(), 100);
+            assert!(trained.log.len() <= 100);
             // Pruning and the grid do not change a training row's decision against the raw
             // two-logit network of the kept epoch: argmax over (avoid, use), a tie to avoid.
             let (net, encoding) = (&trained.net, &trained.encoding);

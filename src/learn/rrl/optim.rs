@@ -29,7 +29,9 @@ impl Net {
 
     /// The discrete logical layer's outputs on 0/1 inputs: `batch × 2n`, conjunctions first.
     pub fn hidden(&self, x: &Mat) -> Mat {
-        concat(&net::discrete(Kind::Conj, &self.conj, x), &net::discrete(Kind::Disj, &self.disj, x))
+        let (conj, disj) =
+            rayon::join(|| net::discrete(Kind::Conj, &self.conj, x), || net::discrete(Kind::Disj, &self.disj, x));
+        concat(&conj, &disj)
     }
 
     /// One batch's loss (cross-entropy on the discrete network, plus the L2 penalty) and the
@@ -49,8 +51,10 @@ impl Net {
             // gradient is taken with respect to its input.
             net::relaxed_backward(kind, &params.nlaf, &w, x, &fwd, g_y, false).0
         };
-        let g_conj = back(Kind::Conj, &self.conj, &g_conj_y);
-        let g_disj = back(Kind::Disj, &self.disj, &g_disj_y);
+        // The two halves share nothing, so they run side by side; each is computed exactly as
+        // alone, so the result does not depend on the number of threads.
+        let (g_conj, g_disj) =
+            rayon::join(|| back(Kind::Conj, &self.conj, &g_conj_y), || back(Kind::Disj, &self.disj, &g_disj_y));
         let l2 = params.l2;
         let penalty = l2 * [&self.conj, &self.disj, &self.readout.w].iter().map(|m| sum_sq(m)).sum::<f64>();
         let grad = Net {
