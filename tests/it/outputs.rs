@@ -2,7 +2,8 @@
 //! command that writes files: `-o FILE` is a file (a directory there is refused, with or
 //! without `--force`; an existing file is replaced only with `--force`), `--out-dir DIR` is a
 //! folder (a file there is refused), and `-o` on a command that writes several files points to
-//! `--out-dir`. Every refusal exits 2 with its code and a help line and changes nothing.
+//! `--out-dir`. Every refusal exits 2 with its code and a help line and changes nothing. `irsc
+//! learn` follows it too; `irsc rules diff` only prints.
 
 use crate::cli::{root, Run, Sandbox};
 
@@ -48,6 +49,7 @@ fn every_file_output_follows_the_rule() {
         ("export", vec!["cpg", "export", &data, "--to", "csv", "-o"], false),
         ("kg", vec!["kg", &domain, "-o"], false),
         ("plan", vec!["plan", &domain, &problem, "--scenario", scenario, "--plan-out"], false),
+        ("learn", vec!["learn", &data, "--learner", "rrl", "-o"], false),
     ];
     sandbox.write("dir/keep", "keep");
     for (name, args, resumable) in &commands {
@@ -100,4 +102,31 @@ fn several_files_go_to_an_out_dir() {
         assert_eq!(run.code, 0, "{}", run.stderr);
     }
     assert_eq!(sandbox.listing("pddl"), ["domain.pddl", "notes.txt"]);
+}
+
+/// `irsc learn` on the data of two tasks writes a rule file each, so only to an `--out-dir`; a
+/// file of the same name already there stops the run before anything is written, unless
+/// `--force`.
+#[test]
+fn learn_writes_one_file_per_task_to_an_out_dir_all_or_nothing() {
+    let sandbox = Sandbox::new("outputs-learn");
+    let handover = root().join("domains/handover/data/handover.jsonl").display().to_string();
+    let serving = root().join("domains/serving/data/serving.jsonl").display().to_string();
+    let learn = ["learn", handover.as_str(), serving.as_str(), "--learner", "rrl"];
+    sandbox.write("file", "keep");
+    let run = assert_refused(&sandbox, &[&learn[..], &["-o", "x.irs"]].concat(), "E0904");
+    assert!(run.stderr.contains("`handover`, `serving`"), "{}", run.stderr);
+    assert!(run.stderr.contains("--out-dir x.irs"), "{}", run.stderr);
+    assert_refused(&sandbox, &[&learn[..], &["--out-dir", "file"]].concat(), "E0903");
+    sandbox.write("rules/serving.irs", "mine\n");
+    let run = assert_refused(&sandbox, &[&learn[..], &["--out-dir", "rules"]].concat(), "E0902");
+    assert!(run.stderr.contains("serving.irs"), "{}", run.stderr);
+    assert_eq!(sandbox.listing("rules"), ["serving.irs"], "nothing written beside the refused file");
+    let run = sandbox.run(&[&learn[..], &["--out-dir", "rules", "--force"]].concat());
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert_eq!(sandbox.listing("rules"), ["handover.irs", "serving.irs"]);
+    for task in ["handover", "serving"] {
+        let text = sandbox.read(&format!("rules/{task}.irs"));
+        assert!(text.starts_with(&format!("rules rrl_{task} for ")), "{task}: {text}");
+    }
 }
