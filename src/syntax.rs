@@ -318,6 +318,7 @@ fn problem_item_span(item: &ast::ProblemItem) -> Span {
         ast::ProblemItem::Body(decl) => decl.span,
         ast::ProblemItem::Robot(decl) => decl.span,
         ast::ProblemItem::Alias(decl) => decl.span,
+        ast::ProblemItem::Abstract(decl) => decl.span,
     }
 }
 

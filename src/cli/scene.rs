@@ -273,12 +273,12 @@ fn picture(instance: &Instance, frames: &Frames, collisions: &Collisions, poses:
     let map = |(x, y): (f64, f64)| (tenth((x - min_x + margin) * SCALE), tenth((max_y - y + margin) * SCALE));
     let width = (max_x - min_x + 2.0 * margin) * SCALE;
     let height = (max_y - min_y + 2.0 * margin) * SCALE;
+    // Facts name objects; a body is found through the object it is declared `of`.
     let goal_regions: Vec<&str> = instance
-        .bodies
-        .iter()
-        .map(|b| b.name.as_str())
-        .filter(|name| instance.goal.iter().any(|g| g.atom.args.iter().any(|a| a == name)))
-        .filter(|name| !instance.init.iter().any(|atom| atom.args.iter().any(|a| a == name)))
+        .object_bodies()
+        .filter(|(object, _)| instance.goal.iter().any(|g| g.atom.args.iter().any(|a| a == object)))
+        .filter(|(object, _)| !instance.init.iter().any(|atom| atom.args.iter().any(|a| a == object)))
+        .map(|(_, body)| body.name.as_str())
         .collect();
     let colour = |frame: usize| match frames.frames.get(frame).map(|f| (f.kind, f.name.as_str())) {
         Some((_, name)) if goal_regions.contains(&name) => ("#8fd694", "#2e7d32"),

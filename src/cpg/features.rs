@@ -304,13 +304,15 @@ fn schema(
         }
     }
 
-    let helper = auxiliary.iter().any(|aux| instance.robots.iter().any(|r| r.grippers.iter().any(|g| &g.name == aux)));
+    let helper = auxiliary
+        .iter()
+        .any(|aux| instance.robots.iter().any(|r| r.grippers.iter().any(|g| g.object.as_ref() == Some(aux))));
     out.push((FeatureKey::HelperExists, Feature::Binary(helper)));
 
     // A goal region counts as being at the table its body rests on; a target that rests on no
     // start surface (the handover goal area) stands for itself.
     let support = |target: &str| -> Option<&str> {
-        let body = instance.bodies.iter().find(|body| body.name == target)?;
+        let body = instance.body_of(target)?;
         body.on.as_deref().filter(|on| surfaces.contains(on))
     };
     let mut at: Vec<&str> = surfaces.clone();
@@ -344,8 +346,7 @@ fn conditions(domain: &ir::Domain, instance: &Instance, objects: &[&str]) -> Vec
             FeatureKey::GoalNot(literal.atom.clone())
         }
     }));
-    let bodies: Vec<&str> =
-        objects.iter().copied().filter(|o| instance.bodies.iter().any(|body| body.name == *o)).collect();
+    let bodies: Vec<&str> = objects.iter().copied().filter(|o| instance.body_of(o).is_some()).collect();
     // Two domain constants are furniture every member has; their distance tells members apart
     // only if the scene moves furniture, and then a member's own objects still measure it.
     let constant = |name: &str| domain.constants.iter().any(|(c, _)| c == name);

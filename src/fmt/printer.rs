@@ -42,7 +42,8 @@ pub struct Line {
 #[derive(Clone, Debug)]
 pub struct Block {
     /// The item keyword for items that may stand in a group without blank lines between them
-    /// (`type`, `constant`, `predicate`, `param`, `object`, `init`, `goal`, `body`, `alias`),
+    /// (`type`, `constant`, `predicate`, `param`, `object`, `init`, `goal`, `body`, `alias`,
+    /// `abstract`),
     /// when the item fits on one line; `None` for every other block.
     pub group: Option<&'static str>,
     pub lines: Vec<Line>,
@@ -670,12 +671,14 @@ impl<'a> Printer<'a> {
             ProblemItem::Init(decl) => self.facts("init", decl),
             ProblemItem::Goal(decl) => self.facts("goal", decl),
             ProblemItem::Body(decl) => {
-                let mut text = format!(
-                    "body {}: {} at {}",
-                    self.template(&decl.name, 1),
-                    self.shape(&decl.shape),
-                    self.expr(&decl.at, 1)
-                );
+                let head = match &decl.of {
+                    Tie::None => self.template(&decl.name, 1),
+                    Tie::Own => format!("of {}", self.template(&decl.name, 1)),
+                    Tie::Object(object) => {
+                        format!("{} of {}", self.template(&decl.name, 1), self.template(object, 1))
+                    }
+                };
+                let mut text = format!("body {head}: {} at {}", self.shape(&decl.shape), self.expr(&decl.at, 1));
                 let mut end = decl.at.span();
                 for (keyword, value) in [("yaw", &decl.yaw), ("rpy", &decl.rpy), ("reference at", &decl.reference)] {
                     if let Some(value) = value {
@@ -702,6 +705,10 @@ impl<'a> Printer<'a> {
                 );
                 let end = decl.comps.last().map_or(decl.alias.span, |c| c.span);
                 one_line("alias", text, head_span(decl.span, end))
+            }
+            ProblemItem::Abstract(decl) => {
+                let end = decl.types.last().map_or(decl.span, |t| t.span);
+                one_line("abstract", format!("abstract {}", idents(&decl.types)), head_span(decl.span, end))
             }
             ProblemItem::Robot(decl) => {
                 let mut lines =
@@ -799,8 +806,13 @@ impl<'a> Printer<'a> {
                 }
                 line(2, text, join_spans(joint.name.span, end))
             }
-            RobotClause::Gripper { name, link, at, rpy, shape, .. } => {
-                let mut text = format!("gripper {} on {}", name.name, link.name);
+            RobotClause::Gripper { name, of, link, at, rpy, shape, .. } => {
+                let head = match of {
+                    Tie::None => name.name.clone(),
+                    Tie::Own => format!("of {}", name.name),
+                    Tie::Object(object) => format!("{} of {}", name.name, object.name),
+                };
+                let mut text = format!("gripper {head} on {}", link.name);
                 let mut end = link.span;
                 for (keyword, value) in [("at", at), ("rpy", rpy)] {
                     if let Some(value) = value {

@@ -160,6 +160,19 @@ impl Frames {
         Ok(tree)
     }
 
+    /// The frame tree of one robot alone (no bodies): its base, links and grippers. The base is
+    /// fixed at its start pose whatever its kind, so the variables are exactly the robot's moving
+    /// joints; this is the tree `geom::kinematics` evaluates for the reference effort.
+    pub fn of_robot(robot: &Robot) -> Result<Frames, KinematicsError> {
+        let mut frames = Vec::new();
+        let mut variables = Vec::new();
+        let fixed = Robot { base: crate::model::Base { kind: BaseKind::Fixed, ..robot.base.clone() }, ..robot.clone() };
+        add_robot(&mut frames, &mut variables, 0, &fixed)?;
+        let mut tree = Frames { frames, variables, robots: vec![robot.name.clone()], order: Vec::new() };
+        tree.reorder();
+        Ok(tree)
+    }
+
     /// The index of a frame by name (`ROBOT.base` for a base).
     pub fn frame_index(&self, name: &str) -> Option<usize> {
         self.frames.iter().position(|f| f.name == name)

@@ -1,4 +1,6 @@
-//! Forward kinematics: the world pose of every link and gripper of a lowered robot at a joint vector.
+//! Forward kinematics of one robot by joint vector: a view of the frame tree
+//! ([`crate::geom::frames`]), which holds the one implementation of the conventions below and
+//! computes every pose; this module names the poses by link and gripper for the reference effort.
 //!
 //! The conventions are URDF's, which is where the bundled chains come from
 //! (docs/reference/effort.md states them with the checks):
@@ -12,15 +14,18 @@
 //! - a gripper frame is `link · T(at) · R(rpy)` on its link (`base` is the base frame).
 //!
 //! A joint's parent must be `base` or an earlier joint, so one forward pass over the joints in
-//! declaration order computes every pose without recursion.
+//! declaration order computes every pose without recursion. A joint vector has one value per
+//! joint, fixed ones included (their value is ignored), where the frame tree's configuration has
+//! one per moving variable; [`Chain`] maps the one onto the other.
 
 use std::fmt;
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use crate::diag::Code;
 use crate::geom::codes;
-use crate::model::{JointKind, Robot};
+use crate::geom::frames::{Frames, Motion};
+use crate::model::Robot;
 
 /// A rigid transform in world coordinates (metres, radians).
 pub type Pose = Isometry3<f64>;
@@ -78,54 +83,6 @@ impl fmt::Display for KinematicsError {
 
 impl std::error::Error for KinematicsError {}
 
-/// How a joint moves its child link.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Motion {
-    Fixed,
-    /// Rotation by the joint value (radians) about the unit axis.
-    Rotate(Unit<Vector3<f64>>),
-    /// Translation by the joint value (metres) along the unit axis.
-    Slide(Unit<Vector3<f64>>),
-}
-
-/// One joint of a [`Chain`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct ChainJoint {
-    /// The joint's name, which is also its child link's name.
-    pub name: String,
-    /// The parent joint's index; `None` is the base.
-    pub parent: Option<usize>,
-    /// The joint frame in the parent link's frame.
-    pub origin: Pose,
-    pub motion: Motion,
-    /// Radians or metres; `None` means unlimited.
-    pub limits: Option<(f64, f64)>,
-}
-
-/// A gripper frame of a [`Chain`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct ChainGripper {
-    pub name: String,
-    /// The link's joint index; `None` is the base.
-    pub link: Option<usize>,
-    /// The gripper frame in the link's frame.
-    pub origin: Pose,
-}
-
-/// A robot's kinematic chain, ready to be evaluated at joint vectors.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Chain {
-    pub robot: String,
-    /// The base frame in the world at the start.
-    pub base: Pose,
-    /// In declaration order; a joint vector has one value per joint, in this order (fixed joints
-    /// included, their value is ignored).
-    pub joints: Vec<ChainJoint>,
-    pub grippers: Vec<ChainGripper>,
-    /// The start configuration (unlisted joints at 0).
-    pub start: Vec<f64>,
-}
-
 /// The world poses of a robot's frames at one configuration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Poses {
@@ -164,126 +121,110 @@ pub fn base_pose(at: [f64; 3], yaw: f64) -> Pose {
     Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(0.0, 0.0, yaw))
 }
 
-/// The link a joint or gripper is mounted on: `Some(None)` for the base, `Some(Some(i))` for
-/// joint `i` declared before it, `None` for a name that is neither.
-fn link_of(joints: &[ChainJoint], link: &str) -> Option<Option<usize>> {
-    if link == "base" {
-        Some(None)
-    } else {
-        joints.iter().position(|j| j.name == link).map(Some)
-    }
+/// A robot's kinematic chain, ready to be evaluated at joint vectors: its frame tree
+/// ([`Frames::of_robot`], the base fixed at its start pose) with the joints' and grippers' frames.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    pub robot: String,
+    /// The start configuration, one value per joint (unlisted joints at 0).
+    pub start: Vec<f64>,
+    tree: Frames,
+    /// For every joint in declaration order: its names, its frame and its variable (`None`: fixed).
+    joints: Vec<(String, usize, Option<usize>)>,
+    /// For every gripper in declaration order: its name and frame.
+    grippers: Vec<(String, usize)>,
+    /// The base's frame.
+    base: usize,
 }
 
 impl Chain {
     /// Builds the chain of a lowered robot and checks its links and start configuration.
     pub fn new(robot: &Robot) -> Result<Chain, KinematicsError> {
-        let name = robot.name.clone();
-        let mut joints: Vec<ChainJoint> = Vec::with_capacity(robot.joints.len());
-        for joint in &robot.joints {
-            let parent = link_of(&joints, &joint.parent).ok_or_else(|| KinematicsError::UnknownParent {
-                robot: name.clone(),
-                joint: joint.name.clone(),
-                parent: joint.parent.clone(),
-            })?;
-            let axis = || {
-                Unit::try_new(Vector3::from(joint.axis), 1e-12)
-                    .ok_or_else(|| KinematicsError::ZeroAxis { robot: name.clone(), joint: joint.name.clone() })
-            };
-            let motion = match joint.kind {
-                JointKind::Fixed => Motion::Fixed,
-                JointKind::Revolute | JointKind::Continuous => Motion::Rotate(axis()?),
-                JointKind::Prismatic => Motion::Slide(axis()?),
-            };
-            joints.push(ChainJoint {
-                name: joint.name.clone(),
-                parent,
-                origin: frame(joint.origin, joint.rpy_deg),
-                motion,
-                limits: joint.limits,
-            });
-        }
-        let mut grippers = Vec::with_capacity(robot.grippers.len());
-        for gripper in &robot.grippers {
-            let link = link_of(&joints, &gripper.link).ok_or_else(|| KinematicsError::UnknownLink {
-                robot: name.clone(),
-                gripper: gripper.name.clone(),
-                link: gripper.link.clone(),
-            })?;
-            grippers.push(ChainGripper {
-                name: gripper.name.clone(),
-                link,
-                origin: frame(gripper.origin, gripper.rpy_deg),
-            });
-        }
+        let tree = Frames::of_robot(robot)?;
+        // `Frames::of_robot` adds the base, then every joint's link, then every gripper, in
+        // declaration order.
+        let base = 0;
+        let joints: Vec<(String, usize, Option<usize>)> = robot
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(index, joint)| {
+                let frame = base + 1 + index;
+                let var = tree.frames.get(frame).and_then(|f| match f.motion {
+                    Motion::Rotate { var, .. } | Motion::Slide { var, .. } => Some(var),
+                    Motion::Fixed | Motion::Planar { .. } => None,
+                });
+                (joint.name.clone(), frame, var)
+            })
+            .collect();
+        let grippers = robot
+            .grippers
+            .iter()
+            .enumerate()
+            .map(|(index, gripper)| (gripper.name.clone(), base + 1 + joints.len() + index))
+            .collect();
         let mut start = vec![0.0; joints.len()];
         for (joint, value) in &robot.start {
-            let slot = joints
-                .iter()
-                .position(|j| &j.name == joint)
-                .and_then(|index| start.get_mut(index))
-                .ok_or_else(|| KinematicsError::UnknownJoint { robot: name.clone(), joint: joint.clone() })?;
-            *slot = *value;
+            // `Frames::of_robot` has rejected a start value of an unknown joint.
+            if let Some(slot) = joints.iter().position(|(name, _, _)| name == joint).and_then(|i| start.get_mut(i)) {
+                *slot = *value;
+            }
         }
-        let base = frame(robot.base.position, [0.0, 0.0, robot.base.yaw_deg]);
-        Ok(Chain { robot: name, base, joints, grippers, start })
+        Ok(Chain { robot: robot.name.clone(), start, tree, joints, grippers, base })
     }
 
     /// The index of a joint in joint vectors.
     pub fn joint_index(&self, name: &str) -> Option<usize> {
-        self.joints.iter().position(|j| j.name == name)
+        self.joints.iter().position(|(joint, _, _)| joint == name)
     }
 
     /// The poses at the start configuration with the base at its start pose.
     pub fn start_poses(&self) -> Poses {
-        self.evaluate(&self.base, &self.start)
+        self.evaluate(&self.tree, &self.start)
     }
 
     /// The poses at joint vector `q` with the base at its start pose.
     pub fn poses(&self, q: &[f64]) -> Result<Poses, KinematicsError> {
-        self.poses_at(&self.base, q)
+        self.check_length(q)?;
+        Ok(self.evaluate(&self.tree, q))
     }
 
     /// The poses at joint vector `q` with the base frame at `base` (a planar base that moved).
+    /// The tree is copied with the base's origin replaced, so this allocates; the evaluations the
+    /// effort and the optimiser repeat use the start base or [`Frames::forward`] directly.
     pub fn poses_at(&self, base: &Pose, q: &[f64]) -> Result<Poses, KinematicsError> {
-        if q.len() != self.joints.len() {
-            return Err(KinematicsError::WrongLength {
-                robot: self.robot.clone(),
-                expected: self.joints.len(),
-                found: q.len(),
-            });
+        self.check_length(q)?;
+        let mut tree = self.tree.clone();
+        if let Some(frame) = tree.frames.get_mut(self.base) {
+            frame.origin = *base;
         }
-        Ok(self.evaluate(base, q))
+        Ok(self.evaluate(&tree, q))
     }
 
-    /// The forward pass; `q` has one value per joint (the callers check it).
-    fn evaluate(&self, base: &Pose, q: &[f64]) -> Poses {
-        let mut links: Vec<(String, Pose)> = Vec::with_capacity(self.joints.len());
-        for (joint, value) in self.joints.iter().zip(q) {
-            let parent = link_pose(base, &links, joint.parent);
-            let motion = match joint.motion {
-                Motion::Fixed => Pose::identity(),
-                Motion::Rotate(axis) => {
-                    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, *value))
-                }
-                Motion::Slide(axis) => {
-                    Isometry3::from_parts(Translation3::from(axis.into_inner() * *value), UnitQuaternion::identity())
-                }
-            };
-            links.push((joint.name.clone(), parent * joint.origin * motion));
+    fn check_length(&self, q: &[f64]) -> Result<(), KinematicsError> {
+        if q.len() == self.joints.len() {
+            return Ok(());
         }
-        let grippers = self
-            .grippers
-            .iter()
-            .map(|gripper| (gripper.name.clone(), link_pose(base, &links, gripper.link) * gripper.origin))
-            .collect();
-        Poses { base: *base, links, grippers }
+        Err(KinematicsError::WrongLength { robot: self.robot.clone(), expected: self.joints.len(), found: q.len() })
     }
-}
 
-/// The pose of the link with joint index `index` among those computed so far (`None`: the base).
-fn link_pose(base: &Pose, links: &[(String, Pose)], index: Option<usize>) -> Pose {
-    // Chain::new only admits parents that are earlier joints, so the lookup always succeeds.
-    index.and_then(|i| links.get(i)).map_or(*base, |(_, pose)| *pose)
+    /// One forward pass of `tree` (this chain's or a copy with another base) at joint vector `q`.
+    fn evaluate(&self, tree: &Frames, q: &[f64]) -> Poses {
+        let mut values = vec![0.0; tree.variables.len()];
+        for ((_, _, var), value) in self.joints.iter().zip(q) {
+            if let Some(slot) = var.and_then(|var| values.get_mut(var)) {
+                *slot = *value;
+            }
+        }
+        let mut poses = tree.pose_buffer();
+        tree.forward(&values, &mut poses);
+        let at = |frame: usize| poses.get(frame).copied().unwrap_or_else(Pose::identity);
+        Poses {
+            base: at(self.base),
+            links: self.joints.iter().map(|(name, frame, _)| (name.clone(), at(*frame))).collect(),
+            grippers: self.grippers.iter().map(|(name, frame)| (name.clone(), at(*frame))).collect(),
+        }
+    }
 }
 
 /// The world poses of a robot's frames at its start configuration.

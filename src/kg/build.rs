@@ -201,7 +201,7 @@ fn add_member(kg: &mut KnowledgeGraph, instance: &Instance) {
     }
     for body in &instance.bodies {
         let node = kg.add_node(NodeKind::Body, &body.name);
-        if let Some(owner) = named(kg, &body.name) {
+        if let Some(owner) = body.object.as_deref().and_then(|object| named(kg, object)) {
             kg.add_edge(owner, Relation::HasBody, node);
         }
         if let Some(below) = &body.on {
@@ -386,7 +386,11 @@ fn problem_vocabulary(ast: &ProblemFile) -> (Mentions<'_>, Vec<&str>) {
                     }
                 }
             }
-            ProblemItem::Param(_) | ProblemItem::Body(_) | ProblemItem::Robot(_) | ProblemItem::Alias(_) => {}
+            ProblemItem::Param(_)
+            | ProblemItem::Body(_)
+            | ProblemItem::Robot(_)
+            | ProblemItem::Alias(_)
+            | ProblemItem::Abstract(_) => {}
         }
     }
     (mentions, declared)

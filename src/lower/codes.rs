@@ -440,10 +440,10 @@ pub static OBJECT_WITHOUT_BODY: Code = Code {
     code: "E0322",
     name: "object-without-body",
     severity: Severity::Error,
-    summary: "a member with a scene has an object with no body or gripper of its name",
-    why: "in a member with a scene every object stands for a thing with a pose: a `body` of its name or a robot's `gripper` of its name; the reference effort measures objects at their bodies and the collision model needs their shapes, so an object without one would fail only once a plan names it",
+    summary: "a member with a scene has an object that no body or gripper is declared `of` and whose type is not `abstract`",
+    why: "in a member with a scene every object is a thing with a pose unless its type is declared `abstract` (rooms, humans, locations): the reference effort measures objects at their bodies, `distance` reads them and the collision model needs their shapes, so an object without one would fail only once a plan names it; the tie is declared (`body of NAME`), never guessed from equal names",
     example: "problem p for serving\nobject tray: tray\nbody counter: box(1, 3, 0.1) at (3, 0, 0.6)",
-    fix: "declare its body: `body tray: box(0.4, 0.4, 0.04) at (2.9, -0.6, 0.67) on counter`",
+    fix: "declare its body, `body of tray: box(0.4, 0.4, 0.04) at (2.9, -0.6, 0.67) on counter`, or, for a type whose objects have no pose, `abstract TYPE`",
 };
 
 pub static DUPLICATE_SCENE_NAME: Code = Code {
@@ -454,6 +454,36 @@ pub static DUPLICATE_SCENE_NAME: Code = Code {
     why: "frames are named by their bare names (`irsc scene` keys its frames by them, a grasp names its gripper), so a body, a joint and a gripper share one namespace across all robots",
     example: "problem p for serving\nbody hand: box(0.1, 0.1, 0.1) at (0, 0, 1)\nrobot r\n  base fixed at (0, 0, 0)\n  gripper hand on base",
     fix: "give each its own name, e.g. `gripper r_hand on base`",
+};
+
+pub static UNKNOWN_TIED_OBJECT: Code = Code {
+    code: "E0324",
+    name: "unknown-tied-object",
+    severity: Severity::Error,
+    summary: "a body or gripper is declared `of` a name that is no object of the member",
+    why: "`body NAME of OBJECT` and `gripper NAME of OBJECT` say which object the frame is: the effort, `distance` and the dataset's features find the object's pose through this tie, so a tie to an undeclared name is usually a misspelling and would leave the intended object without a body",
+    example: "problem p for serving\nobject tray: tray\nbody of try: box(0.4, 0.4, 0.04) at (2.9, -0.6, 0.67)",
+    fix: "name an object or domain constant, or correct the spelling; a body that is no object is written without `of`",
+};
+
+pub static OBJECT_WITH_TWO_BODIES: Code = Code {
+    code: "E0325",
+    name: "object-with-two-bodies",
+    severity: Severity::Error,
+    summary: "two bodies or grippers are declared `of` the same object",
+    why: "an object has one pose, which the effort and `distance` read from its one body or gripper; with two, which one is meant would depend on declaration order",
+    example: "problem p for serving\nobject tray: tray\nbody of tray: box(0.4, 0.4, 0.04) at (2.9, -0.6, 0.67)\nbody tray_rim of tray: box(0.4, 0.4, 0.01) at (2.9, -0.6, 0.7)",
+    fix: "tie one frame to the object and write the other without `of` (a body that is no object)",
+};
+
+pub static BODY_OF_ABSTRACT_OBJECT: Code = Code {
+    code: "E0326",
+    name: "body-of-abstract-object",
+    severity: Severity::Error,
+    summary: "a body or gripper is declared `of` an object whose type is `abstract`",
+    why: "`abstract TYPE` says that objects of the type (a room, a human) stand for no thing with a pose; giving one a body contradicts that, and which of the two is meant cannot be guessed",
+    example: "problem p for serving\nabstract region\nobject goal: region\nbody of goal: box(0.3, 0.3, 0.04) at (3, 0, 0.67)",
+    fix: "drop the `of` (the body is then scenery), or remove the type from `abstract`",
 };
 
 /// Every code this stage can report.
@@ -532,6 +562,9 @@ pub static ALL: &[&Code] = &[
     &UNKNOWN_START_JOINT,
     &OBJECT_WITHOUT_BODY,
     &DUPLICATE_SCENE_NAME,
+    &UNKNOWN_TIED_OBJECT,
+    &OBJECT_WITH_TWO_BODIES,
+    &BODY_OF_ABSTRACT_OBJECT,
 ];
 
 /// The message of [`ARITY_MISMATCH`]: ``takes 2 arguments, found 3``.

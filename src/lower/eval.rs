@@ -66,8 +66,8 @@ impl<'a> World<'a> {
         }
         // `distance` reads the reference coordinates, like the reference effort: the learned
         // rules and the datasets are the reference's (docs/reference/effort.md).
-        for body in &instance.bodies {
-            world.bodies.insert(body.name.as_str(), body.reference);
+        for (object, body) in instance.object_bodies() {
+            world.bodies.insert(object, body.reference);
         }
         world.misplaced = misplaced(instance);
         world

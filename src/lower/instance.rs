@@ -13,11 +13,10 @@ use std::sync::Arc;
 
 use crate::diag::{did_you_mean, Diag};
 use crate::ir::enumerate::{each_combination, Enumerated};
-use crate::ir::EffortRole;
 use crate::lower::codes;
 use crate::lower::cond::{Place, Resolver};
 use crate::lower::eval::World;
-use crate::lower::scene::Scene;
+use crate::lower::scene::{Objects, Scene};
 use crate::lower::value::{eval_name, expand, EvalError, Evaluator, Value, MAX_EXPANSION};
 use crate::lower::vocab::Domain;
 use crate::model::{GoalLiteral, GroundAtom, Instance, Literal, NumericTable};
@@ -142,7 +141,7 @@ impl<'b> Builder<'b> {
         }
         self.instance.init = init.into_iter().collect();
         self.instance.goal = goal;
-        let measured = self.measured();
+        let abstract_types = self.abstract_types(problem);
         let mut scene = Scene::new(self.file, self.params, &mut self.diags);
         for item in &problem.items {
             match item {
@@ -152,31 +151,28 @@ impl<'b> Builder<'b> {
                 | ProblemItem::Object(_)
                 | ProblemItem::Init(_)
                 | ProblemItem::Goal(_)
-                | ProblemItem::Alias(_) => {}
+                | ProblemItem::Alias(_)
+                | ProblemItem::Abstract(_) => {}
             }
         }
-        (self.instance.bodies, self.instance.robots) = scene.finish(&measured, &object_spans, problem.name.span);
+        let objects = Objects {
+            types: &self.instance.objects,
+            spans: &object_spans,
+            header: problem.name.span,
+            is_abstract: &|ty: &str| abstract_types.iter().any(|sup| self.ir.types.is_subtype(ty, sup)),
+        };
+        (self.instance.bodies, self.instance.robots) = scene.finish(&objects);
         self.aliases(problem);
     }
 
-    /// The objects the reference effort measures at their bodies: those whose type fits an
-    /// argument an action's `effort` role reads, with the type and that argument (the first one
-    /// in declaration order), e.g. `argument 2 of `pick``.
-    fn measured(&self) -> BTreeMap<String, (String, String)> {
-        let mut out = BTreeMap::new();
-        for action in &self.ir.actions {
-            let positions: &[usize] = match action.effort {
-                Some(EffortRole::Carry | EffortRole::Place | EffortRole::Give) => &[2, 3],
-                Some(EffortRole::Pick | EffortRole::Reach) => &[2],
-                Some(EffortRole::Fill) => &[3],
-                Some(EffortRole::Pour | EffortRole::Hand) | None => &[],
-            };
-            for position in positions {
-                let Some(param) = action.params.get(position - 1) else { continue };
-                for (object, ty) in &self.instance.objects {
-                    if !out.contains_key(object) && self.ir.types.is_subtype(ty, &param.ty) {
-                        out.insert(object.clone(), (ty.clone(), format!("argument {position} of `{}`", action.name)));
-                    }
+    /// The types the `abstract` items name (unknown ones reported and left out).
+    fn abstract_types(&mut self, problem: &ProblemFile) -> Vec<String> {
+        let mut out = Vec::new();
+        for item in &problem.items {
+            let ProblemItem::Abstract(decl) = item else { continue };
+            for ty in &decl.types {
+                if self.check_object_type(&ty.name, ty.span) {
+                    out.push(ty.name.clone());
                 }
             }
         }

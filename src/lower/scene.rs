@@ -9,10 +9,12 @@
 //!   joint torso_lift: prismatic parent base at (-0.05, 0, 0.739675) axis (0, 0, 1) limits (0, 0.31)
 //! ```
 //!
-//! Objects and bodies are tied by the domain's declarations: an object that an action's `effort`
-//! role measures (its type fits an argument the role reads) needs a body of its name in a member
-//! with a scene (E0322), where a plan would otherwise fail only when its effort is computed.
-//! Bodies, joints and grippers share one namespace (E0323), so a frame is named by its bare name.
+//! Objects and frames are tied by declarations, never by equal names: `body of NAME` (or `body
+//! NAME of OBJECT`, `gripper of NAME on LINK`) says which object a frame is, and `abstract TYPE`
+//! which objects have none. In a member with a scene every other object needs exactly one such
+//! frame (E0322, E0325); a tie to a name that is no object (E0324) or to an abstract object
+//! (E0326) is an error. Bodies, joints and grippers share one namespace (E0323), so a frame is
+//! named by its bare name.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
@@ -23,7 +25,7 @@ use crate::lower::value::{eval_name, expand, EvalError, Evaluator, Value};
 use crate::model::{Base, BaseKind, Body, Collision, Gripper, Joint, JointKind, Robot, Shape};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{
-    BodyDecl, Expr, NameTemplate, PlacedShape, RobotClause, RobotDecl, Shape as AstShape, ShapeKind,
+    BodyDecl, Expr, NameTemplate, PlacedShape, RobotClause, RobotDecl, Shape as AstShape, ShapeKind, Tie,
 };
 
 /// One member's scene as it is lowered: the bodies and robots so far, errors into the member's
@@ -39,23 +41,39 @@ pub(super) struct Scene<'s> {
     robots: Vec<Robot>,
     /// Every body, joint and gripper name with the span that declared it, in declaration order.
     names: Vec<(String, Span)>,
+    /// Every declared tie: the object, the span naming it and the frame that is it.
+    ties: Vec<(String, Span, String)>,
+}
+
+/// The member's objects as the scene's ties are checked against them.
+pub(super) struct Objects<'o> {
+    /// Every object (domain constants included) with its type.
+    pub types: &'o BTreeMap<String, String>,
+    /// Where the problem's own objects are declared.
+    pub spans: &'o BTreeMap<String, Span>,
+    /// The problem's header, where a domain constant's error points.
+    pub header: Span,
+    /// Whether a type is declared `abstract` (or below one that is).
+    pub is_abstract: &'o dyn Fn(&str) -> bool,
 }
 
 impl<'s> Scene<'s> {
     pub(super) fn new(file: &'s Arc<SourceFile>, params: &'s [(String, Value)], diags: &'s mut Vec<Diag>) -> Scene<'s> {
-        Scene { file, params, diags, bodies: Vec::new(), body_spans: Vec::new(), robots: Vec::new(), names: Vec::new() }
+        Scene {
+            file,
+            params,
+            diags,
+            bodies: Vec::new(),
+            body_spans: Vec::new(),
+            robots: Vec::new(),
+            names: Vec::new(),
+            ties: Vec::new(),
+        }
     }
 
     /// The bodies and robots, once every body is declared: a body resting on an unknown body, a
-    /// name declared twice in the scene and an object the reference effort measures but that has
-    /// no body (`measured`: object → type and the action argument that reads it; `spans` for the
-    /// problem's own objects, `header` for the domain's constants) are reported here.
-    pub(super) fn finish(
-        self,
-        measured: &BTreeMap<String, (String, String)>,
-        spans: &BTreeMap<String, Span>,
-        header: Span,
-    ) -> (Vec<Body>, Vec<Robot>) {
+    /// name declared twice in the scene and the ties between frames and `objects` are checked.
+    pub(super) fn finish(mut self, objects: &Objects<'_>) -> (Vec<Body>, Vec<Robot>) {
         let mut first: BTreeMap<&str, Span> = BTreeMap::new();
         for (name, span) in &self.names {
             match first.get(name.as_str()) {
@@ -75,29 +93,7 @@ impl<'s> Scene<'s> {
                 }
             }
         }
-        // Only a member with a scene has positions to measure; a PDDL-like problem has none and
-        // no effort (E0711 says so once a plan asks).
-        if !self.bodies.is_empty() || !self.robots.is_empty() {
-            for (object, (ty, reader)) in measured {
-                if self.bodies.iter().any(|body| &body.name == object) {
-                    continue;
-                }
-                let (span, label) = match spans.get(object) {
-                    Some(span) => (*span, "declared here".to_string()),
-                    None => (header, format!("`{object}` is a constant of the domain")),
-                };
-                self.diags.push(
-                    Diag::new(
-                        &codes::OBJECT_WITHOUT_BODY,
-                        self.file,
-                        span,
-                        format!("object `{object}` ({ty}) has no body, but {reader} is measured by the effort"),
-                        label,
-                    )
-                    .with_help(format!("declare its body: `body {object}: SHAPE at (x, y, z)`")),
-                );
-            }
-        }
+        self.check_ties(objects);
         let names: BTreeSet<String> = self.bodies.iter().map(|b| b.name.clone()).collect();
         for (body, span) in self.bodies.iter().zip(self.body_spans.iter().copied()) {
             let Some(on) = &body.on else { continue };
@@ -118,6 +114,111 @@ impl<'s> Scene<'s> {
             self.diags.push(diag);
         }
         (self.bodies, self.robots)
+    }
+
+    /// Every tie names an object that is not abstract and has no other frame; in a member with a
+    /// scene, every object that is not abstract has a frame. A rejected tie is dropped.
+    fn check_ties(&mut self, objects: &Objects<'_>) {
+        let mut tied: BTreeMap<String, Span> = BTreeMap::new();
+        let mut rejected: BTreeSet<usize> = BTreeSet::new();
+        for (index, (object, span, frame)) in self.ties.iter().enumerate() {
+            let diag = match objects.types.get(object) {
+                None => {
+                    let help = match did_you_mean(object, objects.types.keys().map(String::as_str)) {
+                        Some(close) => format!("did you mean `{close}`?"),
+                        None => format!(
+                            "declare `object {object}: TYPE`, or write the body without `of` if it is no object"
+                        ),
+                    };
+                    Some(
+                        Diag::new(
+                            &codes::UNKNOWN_TIED_OBJECT,
+                            self.file,
+                            *span,
+                            format!("`{frame}` is declared the body of `{object}`, which is no object of the problem"),
+                            "no object of this name".to_string(),
+                        )
+                        .with_help(help),
+                    )
+                }
+                Some(ty) if (objects.is_abstract)(ty) => Some(
+                    Diag::new(
+                        &codes::BODY_OF_ABSTRACT_OBJECT,
+                        self.file,
+                        *span,
+                        format!("`{frame}` is declared the body of `{object}`, whose type `{ty}` is abstract"),
+                        "an abstract object has no body".to_string(),
+                    )
+                    .with_help("write the body without `of`, or remove the type from `abstract`"),
+                ),
+                Some(_) => match tied.get(object) {
+                    Some(earlier) => Some(
+                        Diag::new(
+                            &codes::OBJECT_WITH_TWO_BODIES,
+                            self.file,
+                            *span,
+                            format!("object `{object}` is given a second body, `{frame}`"),
+                            "second body here".to_string(),
+                        )
+                        .with_label(*earlier, "first body here".to_string())
+                        .with_help("tie one frame to the object and write the other without `of`"),
+                    ),
+                    None => {
+                        tied.insert(object.clone(), *span);
+                        None
+                    }
+                },
+            };
+            if let Some(diag) = diag {
+                self.diags.push(diag);
+                rejected.insert(index);
+            }
+        }
+        // A rejected tie is left out of the model, so nothing reads a frame as an object it is not.
+        let dropped: BTreeSet<&str> = self
+            .ties
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| rejected.contains(i))
+            .map(|(_, (_, _, f))| f.as_str())
+            .collect();
+        let kept = |object: &mut Option<String>, frame: &str| {
+            if dropped.contains(frame) {
+                *object = None;
+            }
+        };
+        for body in &mut self.bodies {
+            kept(&mut body.object, &body.name);
+        }
+        for gripper in self.robots.iter_mut().flat_map(|robot| robot.grippers.iter_mut()) {
+            kept(&mut gripper.object, &gripper.name);
+        }
+        // Only a member with a scene has positions; a PDDL-like problem has none and no effort
+        // (E0711 says so once a plan asks).
+        if self.bodies.is_empty() && self.robots.is_empty() {
+            return;
+        }
+        for (object, ty) in objects.types {
+            if tied.contains_key(object) || (objects.is_abstract)(ty) {
+                continue;
+            }
+            let (span, label) = match objects.spans.get(object) {
+                Some(span) => (*span, "declared here".to_string()),
+                None => (objects.header, format!("`{object}` is a constant of the domain")),
+            };
+            self.diags.push(
+                Diag::new(
+                    &codes::OBJECT_WITHOUT_BODY,
+                    self.file,
+                    span,
+                    format!("object `{object}` ({ty}) has no body"),
+                    label,
+                )
+                .with_help(format!(
+                    "declare its body, `body of {object}: SHAPE at (x, y, z)`, or, if objects of type `{ty}` have no pose, `abstract {ty}`"
+                )),
+            );
+        }
     }
 
     fn evaluator(&self) -> Evaluator<'s> {
@@ -197,6 +298,19 @@ impl<'s> Scene<'s> {
             let Some(name) = self.eval_name(&evaluator, &decl.name, "a body") else {
                 continue;
             };
+            // The tie is recorded before the body's geometry is evaluated, so that a body whose
+            // shape or position is in error is reported once, not again as a missing body.
+            let object = match &decl.of {
+                Tie::None => None,
+                Tie::Own => Some((name.clone(), decl.name.span)),
+                Tie::Object(template) => match self.eval_name(&evaluator, template, "an object") {
+                    Some(object) => Some((object, template.span)),
+                    None => continue,
+                },
+            };
+            if let Some((object, span)) = &object {
+                self.ties.push((object.clone(), *span, name.clone()));
+            }
             let Some(shape) = self.shape(&evaluator, &decl.shape) else { continue };
             let position = match evaluator.triple(&decl.at) {
                 Ok(position) => position,
@@ -243,7 +357,8 @@ impl<'s> Scene<'s> {
             };
             self.body_spans.push(decl.on.as_ref().map_or(decl.span, Expr::span));
             self.names.push((name.clone(), decl.name.span));
-            self.bodies.push(Body { name, shape, position, rpy_deg, reference, on, span: decl.name.span });
+            let object = object.map(|(object, _)| object);
+            self.bodies.push(Body { name, object, shape, position, rpy_deg, reference, on, span: decl.name.span });
         }
     }
 
@@ -343,9 +458,17 @@ impl<'s> Scene<'s> {
                     });
                     links.insert(joint.name.name.clone());
                 }
-                RobotClause::Gripper { name, link, at, rpy, shape, .. } => {
+                RobotClause::Gripper { name, of, link, at, rpy, shape, .. } => {
                     if let Some(shape) = shape {
                         shapes.push((Frame::Gripper(robot.grippers.len()), shape));
+                    }
+                    let object = match of {
+                        Tie::None => None,
+                        Tie::Own => Some(name),
+                        Tie::Object(object) => Some(object),
+                    };
+                    if let Some(object) = object {
+                        self.ties.push((object.name.clone(), object.span, name.name.clone()));
                     }
                     self.names.push((name.name.clone(), name.span));
                     if !links.contains(&link.name) {
@@ -357,6 +480,7 @@ impl<'s> Scene<'s> {
                     }
                     robot.grippers.push(Gripper {
                         name: name.name.clone(),
+                        object: object.map(|object| object.name.clone()),
                         link: link.name.clone(),
                         origin: triple_or(at, [0.0; 3], &mut errors),
                         rpy_deg: triple_or(rpy, [0.0; 3], &mut errors),

@@ -76,4 +76,14 @@ impl Instance {
     pub fn object_name(&self, id: ObjectId) -> Option<&str> {
         self.objects.keys().nth(id.0 as usize).map(String::as_str)
     }
+
+    /// The body declared `of` object `object` (lowering admits at most one per object).
+    pub fn body_of(&self, object: &str) -> Option<&Body> {
+        self.bodies.iter().find(|body| body.object.as_deref() == Some(object))
+    }
+
+    /// Every body that is an object, as `(object, body)` in declaration order.
+    pub fn object_bodies(&self) -> impl Iterator<Item = (&str, &crate::model::Body)> {
+        self.bodies.iter().filter_map(|body| body.object.as_deref().map(|object| (object, body)))
+    }
 }

@@ -38,6 +38,9 @@ pub struct Collision {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
     pub name: String,
+    /// The object this body is (`body of NAME`, `body NAME of OBJECT`); `None` for a body that is
+    /// no object (a wall). The effort, `distance` and the features find objects through this.
+    pub object: Option<String>,
     pub shape: Shape,
     /// The centre in world coordinates (metres).
     pub position: [f64; 3],
@@ -100,6 +103,8 @@ pub struct Joint {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gripper {
     pub name: String,
+    /// The object this gripper frame is (`gripper of NAME`), as for [`Body::object`].
+    pub object: Option<String>,
     pub link: String,
     pub origin: [f64; 3],
     pub rpy_deg: [f64; 3],

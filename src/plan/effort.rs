@@ -213,7 +213,8 @@ impl Scene {
         }
         // The reference coordinates, not the true poses: the metric is the reference code's, on its
         // object centres (docs/reference/effort.md).
-        let bodies = instance.bodies.iter().map(|b| (b.name.clone(), b.reference)).collect();
+        // Objects are found through their declared bodies (`body of NAME`), not by equal names.
+        let bodies = instance.object_bodies().map(|(object, body)| (object.to_string(), body.reference)).collect();
         let mut robots = instance.robots.iter();
         let first = robots.next().ok_or(EffortError::NoRobot)?;
         let poses = start_poses(first)?;
@@ -221,8 +222,11 @@ impl Scene {
         let start = point(pose);
         let mut helpers = BTreeMap::new();
         for robot in robots {
-            for (name, pose) in start_poses(robot)?.grippers {
-                helpers.insert(name, point(&pose));
+            // A step names the gripper's object; the poses come in the robot's gripper order.
+            for (gripper, (_, pose)) in robot.grippers.iter().zip(start_poses(robot)?.grippers) {
+                if let Some(object) = &gripper.object {
+                    helpers.insert(object.clone(), point(&pose));
+                }
             }
         }
         Ok(Scene { bodies, start, helpers })

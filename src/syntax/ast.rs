@@ -291,6 +291,7 @@ pub enum ProblemItem {
     Body(Box<BodyDecl>),
     Robot(RobotDecl),
     Alias(AliasDecl),
+    Abstract(AbstractDecl),
 }
 
 /// A value expression in a problem file (parameters, counts, poses, sizes).
@@ -399,6 +400,25 @@ pub struct AliasDecl {
     pub span: Span,
 }
 
+/// `abstract room, human`: objects of these types (subtypes included) have no body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AbstractDecl {
+    pub types: Vec<Ident>,
+    pub span: Span,
+}
+
+/// Which object a body or gripper frame is (docs/reference/problem-language.md, "Objects and
+/// bodies"): the tie is declared, never inferred from equal names.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Tie<N> {
+    /// `body NAME:`: a body that is no object (a wall, a stand).
+    None,
+    /// `body of NAME:`: the body of object `NAME`, named after it.
+    Own,
+    /// `body NAME of OBJECT:`: the body of object `OBJECT` under its own name.
+    Object(N),
+}
+
 /// A fact in `init` or `goal`: `[not] pred(expr, ...)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FactAtom {
@@ -464,7 +484,9 @@ pub struct PlacedShape {
 /// the body it rests on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyDecl {
+    /// The body's name; for `body of OBJECT`, the object's.
     pub name: NameTemplate,
+    pub of: Tie<NameTemplate>,
     pub shape: Shape,
     pub at: Expr,
     pub yaw: Option<Expr>,
@@ -495,8 +517,17 @@ pub enum RobotClause {
     Base { kind: Ident, at: Expr, yaw: Option<Expr>, link: Option<PlacedShape>, span: Span },
     /// Boxed: a joint has many optional parts and would make every clause as large as it.
     Joint(Box<JointDecl>),
-    /// `gripper NAME on LINK [at (x, y, z)] [rpy (r, p, y)] [shape SHAPE]`.
-    Gripper { name: Ident, link: Ident, at: Option<Expr>, rpy: Option<Expr>, shape: Option<PlacedShape>, span: Span },
+    /// `gripper NAME [of OBJECT] on LINK [at (x, y, z)] [rpy (r, p, y)] [shape SHAPE]` or
+    /// `gripper of OBJECT on LINK ...` (`name` is then the object's).
+    Gripper {
+        name: Ident,
+        of: Tie<Ident>,
+        link: Ident,
+        at: Option<Expr>,
+        rpy: Option<Expr>,
+        shape: Option<PlacedShape>,
+        span: Span,
+    },
     /// `start joint = value, ...` (radians for revolute joints, metres for prismatic ones).
     Start(Vec<(Ident, Expr)>, Span),
 }

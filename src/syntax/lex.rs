@@ -368,7 +368,7 @@ pub struct Chunk {
 pub fn item_keywords(kind: FileKind) -> &'static [&'static str] {
     match kind {
         FileKind::Domain => &["type", "constant", "predicate", "action", "auxiliary"],
-        FileKind::Problem => &["param", "object", "init", "goal", "body", "robot", "alias"],
+        FileKind::Problem => &["param", "object", "init", "goal", "body", "robot", "alias", "abstract"],
         FileKind::Rules => &["rule"],
     }
 }

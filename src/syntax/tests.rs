@@ -448,3 +448,76 @@ fn broken_alias_items_are_reported_and_skipped() {
     );
     check_err(FileKind::Problem, "problem p for d\nalias a as\n", &["E0001 `` unexpected end of file, expected name"]);
 }
+
+#[test]
+fn ties_and_abstract_items_parse_with_of_usable_as_a_name() {
+    let text = [
+        "problem p for d",
+        "abstract room, human",
+        "body of obj{i}: box(1, 1, 1) at (0, 0, 0) for i in 0..2",
+        "body top of counter: box(1, 1, 1) at (0, 0, 0)",
+        "body wall: box(1, 1, 1) at (0, 0, 0)",
+        "body of: sphere(1) at (0, 0, 0)",
+        "body of of: sphere(1) at (0, 0, 0)",
+        "robot r",
+        "  base fixed at (0, 0, 0)",
+        "  gripper of hand on base",
+        "  gripper tip of arm on base",
+        "  gripper pad on base",
+        "  gripper of on base",
+        "",
+    ]
+    .join("\n");
+    let text = text.as_str();
+    let source = file(text);
+    let parsed = parse_problem(&source);
+    assert!(parsed.diags.is_empty(), "{}", crate::diag::render::plain(&parsed.diags));
+    let tie = |name: String, of: &Tie<String>| match of {
+        Tie::None => name,
+        Tie::Own => format!("of {name}"),
+        Tie::Object(object) => format!("{name} of {object}"),
+    };
+    let mut got = Vec::new();
+    for item in parsed.ast.expect("parsed").items {
+        match item {
+            ProblemItem::Abstract(decl) => got
+                .push(format!("abstract {}", decl.types.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(" "))),
+            ProblemItem::Body(decl) => {
+                let of = match &decl.of {
+                    Tie::None => Tie::None,
+                    Tie::Own => Tie::Own,
+                    Tie::Object(object) => Tie::Object(template(object)),
+                };
+                got.push(format!("body {}", tie(template(&decl.name), &of)));
+            }
+            ProblemItem::Robot(decl) => {
+                for clause in &decl.clauses {
+                    if let RobotClause::Gripper { name, of, link, .. } = clause {
+                        let of = match of {
+                            Tie::None => Tie::None,
+                            Tie::Own => Tie::Own,
+                            Tie::Object(object) => Tie::Object(object.name.clone()),
+                        };
+                        got.push(format!("gripper {} on {}", tie(name.name.clone(), &of), link.name));
+                    }
+                }
+            }
+            other => got.push(format!("{other:?}")),
+        }
+    }
+    assert_eq!(
+        got,
+        [
+            "abstract room human",
+            "body of obj{i}",
+            "body top of counter",
+            "body wall",
+            "body of",
+            "body of of",
+            "gripper of hand on base",
+            "gripper tip of arm on base",
+            "gripper pad on base",
+            "gripper of on base",
+        ]
+    );
+}

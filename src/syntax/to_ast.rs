@@ -510,6 +510,7 @@ pub fn problem_item<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<ProblemItem> {
                 span,
             }))
         }
+        Kind::abstract_decl => Ok(ProblemItem::Abstract(AbstractDecl { types: idents(cx, pair), span })),
         _ => Err(Malformed(span)),
     }
 }
@@ -633,8 +634,18 @@ fn body<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<BodyDecl> {
         };
         *slot = Some(expr(cx, &child, 0)?);
     }
+    // `body of OBJECT` starts with `of`; `body NAME of OBJECT` has a second name.
+    let own = pair.clone().into_inner().nth(1).is_some_and(|p| kind(&p) == Kind::kw_of);
+    let mut names = children(pair, Kind::name);
+    let first_name = name(cx, &names.next().ok_or_else(|| Malformed(cx.span(pair)))?, 0)?;
+    let of = match (own, names.next()) {
+        (true, _) => Tie::Own,
+        (false, Some(object)) => Tie::Object(name(cx, &object, 0)?),
+        (false, None) => Tie::None,
+    };
     Ok(BodyDecl {
-        name: name(cx, &first(cx, pair, Kind::name)?, 0)?,
+        name: first_name,
+        of,
         shape: shape(cx, &first(cx, pair, Kind::shape)?)?,
         at: at.ok_or_else(|| Malformed(cx.span(pair)))?,
         yaw,
@@ -684,9 +695,18 @@ fn robot<L: Lang>(cx: Cx, pair: &Pair<'_, L>) -> Res<RobotDecl> {
                         _ => {}
                     }
                 }
+                // `gripper of OBJECT on LINK` or `gripper NAME [of OBJECT] on LINK`.
+                let own = clause.clone().into_inner().nth(1).is_some_and(|p| kind(&p) == Kind::kw_of);
+                let named = !own && has(&clause, Kind::kw_of);
+                let of = match (own, named) {
+                    (true, _) => Tie::Own,
+                    (false, true) => Tie::Object(nth_ident(cx, &clause, 1)?),
+                    (false, false) => Tie::None,
+                };
                 clauses.push(RobotClause::Gripper {
                     name: nth_ident(cx, &clause, 0)?,
-                    link: nth_ident(cx, &clause, 1)?,
+                    of,
+                    link: nth_ident(cx, &clause, if named { 2 } else { 1 })?,
                     at,
                     rpy,
                     shape,

@@ -285,7 +285,9 @@ pub fn generated_unit(n_rules: usize) -> String {
         "object obj{i}: item for i in 0..n - 1\nobject tray: tray\n",
         "init on(kitchen_counter, obj{i}) for i in 0..n - 1\ninit on(tray_at, tray)\n",
         "goal on(goal_at, obj{i}) for i in 0..n - 1\n",
-        "body kitchen_counter: box(1, 3, 0.1) at (3, 0, 0.6)\nbody kitchen_table: box(1, 1, 0.1) at (2, 2, 0.6)\nbody dining_table: box(1, 1, 0.1) at (-2, 3, 0.6)\n",
+        // Only the furniture is in the scene: the items and the hand have no pose here.
+        "abstract item, gripper\n",
+        "body of kitchen_counter: box(1, 3, 0.1) at (3, 0, 0.6)\nbody of kitchen_table: box(1, 1, 0.1) at (2, 2, 0.6)\nbody of dining_table: box(1, 1, 0.1) at (-2, 3, 0.6)\n",
         "#- rules.irs\n",
         "rules generated for gen\n",
     ));

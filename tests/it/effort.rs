@@ -216,7 +216,14 @@ fn joint(name: &str, kind: JointKind, parent: &str, origin: [f64; 3], axis: [f64
 }
 
 fn gripper(name: &str, link: &str, origin: [f64; 3], rpy_deg: [f64; 3]) -> Gripper {
-    Gripper { name: name.to_string(), link: link.to_string(), origin, rpy_deg, shape: None }
+    Gripper {
+        name: name.to_string(),
+        object: Some(name.to_string()),
+        link: link.to_string(),
+        origin,
+        rpy_deg,
+        shape: None,
+    }
 }
 
 /// A planar two-link arm: links of length 1 and 0.5 turning about z, the tip at the second's end.
@@ -320,6 +327,7 @@ fn broken_chains_are_errors_with_codes() {
 fn body(name: &str, position: [f64; 3]) -> Body {
     Body {
         name: name.to_string(),
+        object: Some(name.to_string()),
         shape: Shape::Box { size: [0.1; 3] },
         position,
         rpy_deg: [0.0; 3],

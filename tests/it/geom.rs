@@ -20,6 +20,7 @@ fn first_member(task: &Task) -> Instance {
 fn body(name: &str, shape: Shape, position: [f64; 3], on: Option<&str>) -> Body {
     Body {
         name: name.into(),
+        object: None,
         shape,
         position,
         rpy_deg: [0.0; 3],
@@ -68,6 +69,7 @@ fn arm() -> Robot {
         ],
         grippers: vec![Gripper {
             name: "hand".into(),
+            object: None,
             link: "elbow".into(),
             origin: [0.5, 0.0, 0.0],
             rpy_deg: [0.0; 3],

@@ -642,11 +642,16 @@ fn robot_clause() -> impl Strategy<Value = RobotClause> {
             .prop_map(|(name, kind, parent, at, rpy, axis, limits, link)| RobotClause::Joint(Box::new(
                 JointDecl { name, kind, parent, at, rpy, axis, limits, link, span: sp() }
             ))),
-        (name(), name(), opt(), opt(), prop::option::of(placed_shape())).prop_map(|(name, link, at, rpy, shape)| {
-            RobotClause::Gripper { name, link, at, rpy, shape, span: sp() }
-        }),
+        (name(), tie(name()), name(), opt(), opt(), prop::option::of(placed_shape())).prop_map(
+            |(name, of, link, at, rpy, shape)| RobotClause::Gripper { name, of, link, at, rpy, shape, span: sp() }
+        ),
         prop::collection::vec((name(), expr()), 1..3).prop_map(|values| RobotClause::Start(values, sp())),
     ]
+}
+
+/// Which object a body or gripper is: none, its own name's, or another's.
+fn tie<N: Clone + std::fmt::Debug>(names: impl Strategy<Value = N>) -> impl Strategy<Value = Tie<N>> {
+    prop_oneof![Just(Tie::None), Just(Tie::Own), names.prop_map(Tie::Object)]
 }
 
 fn problem_item() -> impl Strategy<Value = ProblemItem> {
@@ -680,7 +685,7 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
             span: sp()
         })),
         (
-            template(),
+            (template(), tie(template())),
             shape(),
             expr(),
             // `yaw` and `rpy` exclude each other.
@@ -689,17 +694,20 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
             prop::option::of(expr()),
             comps()
         )
-            .prop_map(|(name, shape, at, turn, reference, on, comps)| ProblemItem::Body(Box::new(BodyDecl {
-                name,
-                shape,
-                at,
-                yaw: turn.clone().filter(|(yaw, _)| *yaw).map(|(_, e)| e),
-                rpy: turn.filter(|(yaw, _)| !*yaw).map(|(_, e)| e),
-                reference,
-                on,
-                comps,
-                span: sp()
-            }))),
+            .prop_map(|((name, of), shape, at, turn, reference, on, comps)| ProblemItem::Body(Box::new(
+                BodyDecl {
+                    name,
+                    of,
+                    shape,
+                    at,
+                    yaw: turn.clone().filter(|(yaw, _)| *yaw).map(|(_, e)| e),
+                    rpy: turn.filter(|(yaw, _)| !*yaw).map(|(_, e)| e),
+                    reference,
+                    on,
+                    comps,
+                    span: sp()
+                }
+            ))),
         (name(), prop::collection::vec(robot_clause(), 0..4))
             .prop_map(|(name, clauses)| ProblemItem::Robot(RobotDecl { name, clauses, span: sp() })),
         (template(), template(), comps()).prop_map(|(name, alias, comps)| ProblemItem::Alias(AliasDecl {
@@ -708,6 +716,7 @@ fn problem_item() -> impl Strategy<Value = ProblemItem> {
             comps,
             span: sp()
         })),
+        prop::collection::vec(name(), 1..3).prop_map(|types| ProblemItem::Abstract(AbstractDecl { types, span: sp() })),
     ]
 }
 
