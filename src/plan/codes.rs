@@ -52,7 +52,7 @@ pub static EFFORT_NO_ROBOT: Code = Code {
     summary: "the scene has bodies but no robot, so a plan has no reference effort",
     why: "The gripper travel of the reference effort starts at the first robot's first gripper; \
           without a robot there is no start to measure from.",
-    example: "problem p for serving\nobject mug: item\nbody mug: cylinder(0.04, 0.1) at (0, 0, 0.8)",
+    example: "problem p for serving\nobject mug: item\nbody of mug: cylinder(0.04, 0.1) at (0, 0, 0.8)",
     fix: "# declare the robot: `robot pr2` with its `base`, `joint`, `gripper` and `start` lines",
 };
 
@@ -64,7 +64,7 @@ pub static EFFORT_NO_GRIPPER: Code = Code {
     why: "The gripper travel of the reference effort starts at the first robot's first gripper at \
           its start configuration; a robot without a `gripper` line gives no start.",
     example: "problem p for serving\nrobot pr2\n  base planar at (0, 0, 0)",
-    fix: "problem p for serving\nrobot pr2\n  base planar at (0, 0, 0)\n  gripper pr2R on base at (0.5, 0, 1)",
+    fix: "problem p for serving\nrobot pr2\n  base planar at (0, 0, 0)\n  gripper of pr2R on base at (0.5, 0, 1)",
 };
 
 pub static EFFORT_NO_BODY: Code = Code {
@@ -73,9 +73,10 @@ pub static EFFORT_NO_BODY: Code = Code {
     severity: Severity::Error,
     summary: "a plan step names an object that has no body in the scene",
     why: "The reference effort charges a step by the initial positions of the objects it names \
-          (by its action's `effort` role); an object without a `body` item has no position.",
-    example: "problem p for serving\nobject mug: item\n# no `body mug: ...` item",
-    fix: "problem p for serving\nobject mug: item\nbody mug: cylinder(0.04, 0.1) at (0, 0, 0.8)",
+          (by its action's `effort` role); an object that no `body` item is declared `of` has no \
+          position.",
+    example: "problem p for serving\nobject mug: item\n# no `body of mug: ...` item",
+    fix: "problem p for serving\nobject mug: item\nbody of mug: cylinder(0.04, 0.1) at (0, 0, 0.8)",
 };
 
 pub static EFFORT_MISSING_ARGUMENT: Code = Code {

@@ -578,3 +578,56 @@ fn bundled_domains_declare_the_roles_their_action_names_imply() {
         assert_eq!(found.len(), loaded.lowered.ir.actions.len(), "{task}");
     }
 }
+
+/// Objects are measured at the bodies and grippers declared `of` them, whatever those are called:
+/// renamed frames with the same ties give the same costs, and a body that is no object measures
+/// nothing even under the object's name.
+#[test]
+fn the_effort_finds_objects_through_their_ties_not_their_names() {
+    let plan = steps(&["pick hand a", "give hand a b", "handover_pick helper a b", "place helper a goal"]);
+    let tied = scene(vec![still("r", "hand", [0.0; 3]), still("h", "helper", [4.0, 0.0, 0.0])]);
+    let expected = effort::breakdown(&roles(), &tied, &plan).unwrap();
+    let mut renamed = tied.clone();
+    for body in &mut renamed.bodies {
+        body.name = format!("{}_body", body.name);
+    }
+    for gripper in renamed.robots.iter_mut().flat_map(|r| r.grippers.iter_mut()) {
+        gripper.name = format!("{}_frame", gripper.name);
+    }
+    assert_eq!(effort::breakdown(&roles(), &renamed, &plan).unwrap(), expected);
+    // Untied, the helper's gripper is no longer the step's `helper`: its delivery is the first
+    // robot's Manhattan distance from `a` instead of half the helper's straight line.
+    let mut untied_helper = tied.clone();
+    untied_helper.robots[1].grippers[0].object = None;
+    let found = effort::breakdown(&roles(), &untied_helper, &plan).unwrap();
+    assert_eq!(found.steps.iter().map(|c| c.helper).collect::<Vec<_>>(), [false; 4]);
+    // In reverse order the helper's delivery reads only the goal; the give (step 2) reads `a`.
+    let mut untied_body = tied;
+    untied_body.bodies[0].object = None;
+    assert_eq!(
+        effort::breakdown(&roles(), &untied_body, &plan).unwrap_err(),
+        EffortError::NoBody { step: 2, object: "a".to_string() }
+    );
+}
+
+/// One forward kinematics: the chain the effort reads is the frame tree's forward pass, so the
+/// bundled robots' gripper poses at the start agree with `Frames::new`'s to rounding (the tree of
+/// a member turns a planar base with an axis-angle quaternion, the chain's fixes it at its start
+/// pose with roll-pitch-yaw; both are `Rz(yaw)`).
+#[test]
+fn the_chain_is_the_frame_trees_forward_pass() {
+    for task in ["serving", "pouring", "handover"] {
+        let instance = bundled(task).instances().remove(0);
+        let frames = irs::geom::frames::Frames::new(&instance).unwrap();
+        let mut poses = frames.pose_buffer();
+        frames.forward(&frames.start(), &mut poses);
+        for robot in &instance.robots {
+            let chain = start_poses(robot).unwrap();
+            for (name, pose) in chain.links.iter().chain(&chain.grippers) {
+                let tree = poses[frames.frame_index(name).unwrap()];
+                assert_near(xyz(pose), xyz(&tree), 1e-12, &format!("{task}: {name}"));
+                assert!(pose.rotation.angle_to(&tree.rotation) < 1e-12, "{task}: {name} turned apart");
+            }
+        }
+    }
+}

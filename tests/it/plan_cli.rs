@@ -768,8 +768,10 @@ fn plan_json_reports_an_undefined_effort_as_a_diagnostic() {
     sandbox.write("rooms/domain.irsd", ROOMS.replace("type room\n", "type room\ntype thing\n"));
     sandbox.write(
         "rooms/p.irsp",
-        rooms_problem("init door(r1, r2)\ninit door(r2, r3)\n")
-            .replace("init at(r1)\n", "init at(r1)\nobject box: thing\nbody box: box(0.1, 0.1, 0.1) at (0, 0, 0)\n"),
+        rooms_problem("init door(r1, r2)\ninit door(r2, r3)\n").replace(
+            "init at(r1)\n",
+            "init at(r1)\nobject box: thing\nabstract room\nbody of box: box(0.1, 0.1, 0.1) at (0, 0, 0)\n",
+        ),
     );
     let run = sandbox.run(&["plan", "rooms/domain.irsd", "rooms/p.irsp", "--format", "json"]);
     assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);

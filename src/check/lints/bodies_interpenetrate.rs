@@ -74,7 +74,7 @@ mod tests {
 
     #[test]
     fn reports_overlapping_bodies_once() {
-        let problem = "problem p for d\nparam n in 1..2\nobject mug: item\nobject cup: item\nbody table: box(1, 1, 0.1) at (0, 0, 0.6)\nbody mug: box(0.1, 0.1, 0.1) at (0, 0, 0.7) on table\nbody cup: box(0.1, 0.1, 0.1) at (0.05, 0, 0.7) on table\n";
+        let problem = "problem p for d\nparam n in 1..2\nobject mug: item\nobject cup: item\nbody of table: box(1, 1, 0.1) at (0, 0, 0.6)\nbody of mug: box(0.1, 0.1, 0.1) at (0, 0, 0.7) on table\nbody of cup: box(0.1, 0.1, 0.1) at (0.05, 0, 0.7) on table\n";
         let diags = check(&[("d.irsd", DOMAIN), ("p.irsp", problem)]);
         let found: Vec<_> = diags.iter().filter(|d| d.code.code == "W0108").collect();
         assert_eq!(found.len(), 1, "{diags:?}");
@@ -83,7 +83,7 @@ mod tests {
 
     #[test]
     fn bodies_apart_or_on_their_support_pass() {
-        let problem = "problem p for d\nobject mug: item\nobject cup: item\nbody table: box(1, 1, 0.1) at (0, 0, 0.6)\nbody mug: box(0.1, 0.1, 0.1) at (0, 0, 0.7) on table\nbody cup: box(0.1, 0.1, 0.1) at (0.2, 0, 0.7) on table\n";
+        let problem = "problem p for d\nobject mug: item\nobject cup: item\nbody of table: box(1, 1, 0.1) at (0, 0, 0.6)\nbody of mug: box(0.1, 0.1, 0.1) at (0, 0, 0.7) on table\nbody of cup: box(0.1, 0.1, 0.1) at (0.2, 0, 0.7) on table\n";
         assert!(!codes(&check(&[("d.irsd", DOMAIN), ("p.irsp", problem)])).contains(&"W0108"));
     }
 }

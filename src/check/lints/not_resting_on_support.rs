@@ -101,30 +101,31 @@ mod tests {
         "domain d\ntype item\ntype surface\nconstant table: surface\npredicate on(s: surface, o: item)\n";
 
     fn found(body: &str) -> Vec<String> {
-        let problem = format!("problem p for d\nobject mug: item\nbody table: box(1, 1, 0.1) at (0, 0, 0.6)\n{body}\n");
+        let problem =
+            format!("problem p for d\nobject mug: item\nbody of table: box(1, 1, 0.1) at (0, 0, 0.6)\n{body}\n");
         messages(&[("d.irsd", DOMAIN), ("p.irsp", &problem)], "W0109")
     }
 
     #[test]
     fn reports_floating_sunken_and_misplaced_bodies() {
         assert_eq!(
-            found("body mug: box(0.1, 0.1, 0.1) at (0, 0, 0.75) on table"),
+            found("body of mug: box(0.1, 0.1, 0.1) at (0, 0, 0.75) on table"),
             ["body `mug` is declared on `table`, but it floats 5.0 cm above the top of `table`"]
         );
         assert_eq!(
-            found("body mug: box(0.1, 0.1, 0.1) at (0, 0, 0.68) on table"),
+            found("body of mug: box(0.1, 0.1, 0.1) at (0, 0, 0.68) on table"),
             ["body `mug` is declared on `table`, but it sinks 2.0 cm into `table`"]
         );
         assert_eq!(
-            found("body mug: box(0.1, 0.1, 0.1) at (2, 0, 0.7) on table"),
+            found("body of mug: box(0.1, 0.1, 0.1) at (2, 0, 0.7) on table"),
             ["body `mug` is declared on `table`, but its centre is not over `table`"]
         );
     }
 
     #[test]
     fn a_body_on_its_support_passes() {
-        assert!(found("body mug: box(0.1, 0.1, 0.1) at (0.3, -0.2, 0.7) on table").is_empty());
-        let problem = "problem p for d\nbody table: box(1, 1, 0.1) at (0, 0, 0.6)\nbody ball: sphere(0.05) at (0, 0, 0.7) on table\n";
+        assert!(found("body of mug: box(0.1, 0.1, 0.1) at (0.3, -0.2, 0.7) on table").is_empty());
+        let problem = "problem p for d\nbody of table: box(1, 1, 0.1) at (0, 0, 0.6)\nbody ball: sphere(0.05) at (0, 0, 0.7) on table\n";
         assert!(!codes(&check(&[("d.irsd", DOMAIN), ("p.irsp", problem)])).contains(&"W0109"));
     }
 }
