@@ -13,7 +13,7 @@ use std::sync::Arc;
 use crate::common::Built;
 use irs::diag::Diag;
 use irs::lower::Unit;
-use irs::source::{FileKind, SourceFile};
+use irs::source::{FileKind, SourceFile, Span};
 
 /// The sections of a fixture: `(file name, text)`.
 fn sections(text: &str) -> Vec<(String, String)> {
@@ -575,4 +575,35 @@ fn a_million_member_family_checks_its_first_members_and_plans_any_member() {
     let late = sandbox.run(&["plan", "d.irsd", "q.irsp", "--scenario", "a=12,b=1"]);
     assert_eq!(late.code, 1, "{}{}", late.stdout, late.stderr);
     assert!(late.stderr.contains("E0311"), "{}", late.stderr);
+}
+
+/// Objects are tied to frames by `of`, not by names: a body named otherwise is the object's, a
+/// body of the object's name without `of` is not, abstract types need none, and `distance`
+/// measures an object at the body tied to it.
+#[test]
+fn bodies_and_grippers_are_their_objects_by_declaration() {
+    let text = "#- d.irsd\ndomain d\ntype item\ntype surface\ntype room\ntype hand\nconstant counter: surface\n\
+                predicate on(s: surface, o: item)\n#- p.irsp\nproblem p for d\nabstract room\nobject mug: item\n\
+                object kitchen: room\nobject claw: hand\ninit on(counter, mug)\n\
+                body top of counter: box(1, 1, 0.1) at (5, 0, 0.6)\nbody of mug: box(0.1, 0.1, 0.1) at (5, 0, 0.7) on top\n\
+                body counter: box(1, 1, 1) at (-5, 0, 0.5)\nrobot r\n  base fixed at (0, 0, 0)\n  gripper hand of claw on base\n";
+    let (unit, parse_diags) = unit_from("ties", text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    let (lowered, diags) = irs::check::check_unit(&unit);
+    let errors: Vec<Diag> = diags.into_iter().filter(Diag::is_error).collect();
+    assert!(errors.is_empty(), "{}", irs::diag::render::plain(&errors));
+    let instance = lowered.problems.first().unwrap().instances().remove(0);
+    assert_eq!(instance.body_of("counter").map(|b| b.name.as_str()), Some("top"));
+    assert_eq!(instance.body_of("mug").map(|b| b.name.as_str()), Some("mug"));
+    assert!(instance.body_of("kitchen").is_none());
+    let scenery = instance.bodies.iter().find(|b| b.name == "counter").unwrap();
+    assert_eq!(scenery.object, None);
+    assert_eq!(instance.robots[0].grippers[0].object.as_deref(), Some("claw"));
+    // `distance(counter, mug)` reads the tied body `top` at x = 5 (0.1 from the mug), not the
+    // scenery `counter` at x = -5.
+    let world = irs::lower::eval::World::new(&instance, &lowered.ir.types);
+    let object = |name: &str| irs::ir::Term::Object(name.into(), Span::default());
+    let distance = irs::ir::Num::Distance { from: object("counter"), to: object("mug"), span: Span::default() };
+    let found = world.value(&lowered.ir, &distance, &mut Vec::new()).unwrap().unwrap();
+    assert!((found - 0.1).abs() < 1e-12, "{found}");
 }
