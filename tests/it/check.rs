@@ -607,3 +607,17 @@ fn bodies_and_grippers_are_their_objects_by_declaration() {
     let found = world.value(&lowered.ir, &distance, &mut Vec::new()).unwrap().unwrap();
     assert!((found - 0.1).abs() < 1e-12, "{found}");
 }
+
+/// A type in `abstract` that the domain does not declare is `unknown-type` at its name, and it
+/// exempts nothing: the object of the misspelt type's intended one still needs a body.
+#[test]
+fn an_unknown_abstract_type_is_reported_and_exempts_nothing() {
+    let text = "#- d.irsd\ndomain d\ntype room\n#- p.irsp\nproblem p for d\nabstract rooom\nobject kitchen: room\n\
+                body wall: box(1, 1, 1) at (0, 0, 0.5)\n";
+    let (unit, parse_diags) = unit_from("abstract", text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    let (_, diags) = irs::check::check_unit(&unit);
+    let codes: Vec<&str> = diags.iter().filter(|d| d.is_error()).map(|d| d.code.code).collect();
+    assert_eq!(codes, ["E0101", "E0322"], "{}", irs::diag::render::plain(&diags));
+    assert!(irs::diag::render::plain(&diags).contains("rooom"));
+}
