@@ -13,7 +13,7 @@ use std::sync::Arc;
 use crate::common::Built;
 use irs::diag::Diag;
 use irs::lower::Unit;
-use irs::source::{FileKind, SourceFile};
+use irs::source::{FileKind, SourceFile, Span};
 
 /// The sections of a fixture: `(file name, text)`.
 fn sections(text: &str) -> Vec<(String, String)> {
@@ -285,7 +285,9 @@ pub fn generated_unit(n_rules: usize) -> String {
         "object obj{i}: item for i in 0..n - 1\nobject tray: tray\n",
         "init on(kitchen_counter, obj{i}) for i in 0..n - 1\ninit on(tray_at, tray)\n",
         "goal on(goal_at, obj{i}) for i in 0..n - 1\n",
-        "body kitchen_counter: box(1, 3, 0.1) at (3, 0, 0.6)\nbody kitchen_table: box(1, 1, 0.1) at (2, 2, 0.6)\nbody dining_table: box(1, 1, 0.1) at (-2, 3, 0.6)\n",
+        // Only the furniture is in the scene: the items and the hand have no pose here.
+        "abstract item, gripper\n",
+        "body of kitchen_counter: box(1, 3, 0.1) at (3, 0, 0.6)\nbody of kitchen_table: box(1, 1, 0.1) at (2, 2, 0.6)\nbody of dining_table: box(1, 1, 0.1) at (-2, 3, 0.6)\n",
         "#- rules.irs\n",
         "rules generated for gen\n",
     ));
@@ -573,4 +575,49 @@ fn a_million_member_family_checks_its_first_members_and_plans_any_member() {
     let late = sandbox.run(&["plan", "d.irsd", "q.irsp", "--scenario", "a=12,b=1"]);
     assert_eq!(late.code, 1, "{}{}", late.stdout, late.stderr);
     assert!(late.stderr.contains("E0311"), "{}", late.stderr);
+}
+
+/// Objects are tied to frames by `of`, not by names: a body named otherwise is the object's, a
+/// body of the object's name without `of` is not, abstract types need none, and `distance`
+/// measures an object at the body tied to it.
+#[test]
+fn bodies_and_grippers_are_their_objects_by_declaration() {
+    let text = "#- d.irsd\ndomain d\ntype item\ntype surface\ntype room\ntype hand\nconstant counter: surface\n\
+                predicate on(s: surface, o: item)\n#- p.irsp\nproblem p for d\nabstract room\nobject mug: item\n\
+                object kitchen: room\nobject claw: hand\ninit on(counter, mug)\n\
+                body top of counter: box(1, 1, 0.1) at (5, 0, 0.6)\nbody of mug: box(0.1, 0.1, 0.1) at (5, 0, 0.7) on top\n\
+                body counter: box(1, 1, 1) at (-5, 0, 0.5)\nrobot r\n  base fixed at (0, 0, 0)\n  gripper hand of claw on base\n";
+    let (unit, parse_diags) = unit_from("ties", text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    let (lowered, diags) = irs::check::check_unit(&unit);
+    let errors: Vec<Diag> = diags.into_iter().filter(Diag::is_error).collect();
+    assert!(errors.is_empty(), "{}", irs::diag::render::plain(&errors));
+    let instance = lowered.problems.first().unwrap().instances().remove(0);
+    assert_eq!(instance.body_of("counter").map(|b| b.name.as_str()), Some("top"));
+    assert_eq!(instance.body_of("mug").map(|b| b.name.as_str()), Some("mug"));
+    assert!(instance.body_of("kitchen").is_none());
+    let scenery = instance.bodies.iter().find(|b| b.name == "counter").unwrap();
+    assert_eq!(scenery.object, None);
+    assert_eq!(instance.robots[0].grippers[0].object.as_deref(), Some("claw"));
+    // `distance(counter, mug)` reads the tied body `top` at x = 5 (0.1 from the mug), not the
+    // scenery `counter` at x = -5.
+    let world = irs::lower::eval::World::new(&instance, &lowered.ir.types);
+    let object = |name: &str| irs::ir::Term::Object(name.into(), Span::default());
+    let distance = irs::ir::Num::Distance { from: object("counter"), to: object("mug"), span: Span::default() };
+    let found = world.value(&lowered.ir, &distance, &mut Vec::new()).unwrap().unwrap();
+    assert!((found - 0.1).abs() < 1e-12, "{found}");
+}
+
+/// A type in `abstract` that the domain does not declare is `unknown-type` at its name, and it
+/// exempts nothing: the object of the misspelt type's intended one still needs a body.
+#[test]
+fn an_unknown_abstract_type_is_reported_and_exempts_nothing() {
+    let text = "#- d.irsd\ndomain d\ntype room\n#- p.irsp\nproblem p for d\nabstract rooom\nobject kitchen: room\n\
+                body wall: box(1, 1, 1) at (0, 0, 0.5)\n";
+    let (unit, parse_diags) = unit_from("abstract", text);
+    assert!(parse_diags.is_empty(), "{}", irs::diag::render::plain(&parse_diags));
+    let (_, diags) = irs::check::check_unit(&unit);
+    let codes: Vec<&str> = diags.iter().filter(|d| d.is_error()).map(|d| d.code.code).collect();
+    assert_eq!(codes, ["E0101", "E0322"], "{}", irs::diag::render::plain(&diags));
+    assert!(irs::diag::render::plain(&diags).contains("rooom"));
 }
