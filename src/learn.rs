@@ -2,13 +2,14 @@
 //! compiler half writes as a `.irs` file the decision interprets exactly as the model predicts.
 //!
 //! ```text
-//!  rows (cpg::store) ─► table (rule-condition columns, labels) ─► learner (rrl, …) ─► model
+//!  rows (cpg::store) ─► table (rule-condition columns, labels) ─► learner (rrl, carl, …) ─► model
 //!                                                                    model ─► .irs (printer)
 //! ```
 //!
 //! [`table::Table`] is what every learner reads and [`model::Model`] what every learner returns:
 //! a learner knows neither rows nor rule syntax, and the emitted file knows no learner.
 
+pub mod carl;
 pub mod codes;
 pub mod emit;
 pub mod model;

@@ -1,8 +1,8 @@
-//! `irsc learn DATA… --learner rrl [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
+//! `irsc learn DATA… --learner rrl|carl [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
 //! [--pool] [--force]`: learns a rule file per task of the dataset and writes it, verified.
 //!
 //! ```text
-//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl::train ─► emit (checked) ─► FILE(s)
+//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl::train | carl::train ─► emit (checked) ─► FILE(s)
 //! ```
 
 use std::collections::BTreeMap;
@@ -33,7 +33,7 @@ pub struct Args {
     pub inputs: Vec<PathBuf>,
 
     /// The learner.
-    #[arg(long, value_parser = ["rrl"])]
+    #[arg(long, value_parser = ["rrl", "carl"])]
     pub learner: String,
 
     /// The seed of the split and of the learner.
@@ -232,15 +232,18 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
 
     let mut learnt: Vec<Learnt> = Vec::new();
     // With `--pool` one table, split and model serve every task; otherwise each task has its own.
-    let pooled =
-        if args.pool { Some(train_on(&rows, fractions, args.seed, show_progress, "all tasks")?) } else { None };
+    let pooled = if args.pool {
+        Some(train_on(&rows, fractions, args.seed, show_progress, "all tasks", &args.learner)?)
+    } else {
+        None
+    };
     for (task, files, path) in &targets {
         let task_rows = by_task.get(task).map(Vec::as_slice).unwrap_or_default();
         let own;
         let (table, split, model) = match &pooled {
             Some(pooled) => pooled,
             None => {
-                own = train_on(task_rows, fractions, args.seed, show_progress, task)?;
+                own = train_on(task_rows, fractions, args.seed, show_progress, task, &args.learner)?;
                 &own
             }
         };
@@ -297,13 +300,14 @@ fn no_rows(task: &str) -> ExitStatus {
     )
 }
 
-/// The table, split and RRL model of some rows.
+/// The table, split and model of some rows, learnt by `learner` (`rrl` or `carl`).
 fn train_on(
     rows: &[Row],
     fractions: Fractions,
     seed: u64,
     show_progress: bool,
     what: &str,
+    learner: &str,
 ) -> Result<(Table, Split, Model), ExitStatus> {
     let table = Table::from_rows(rows);
     if table.is_empty() {
@@ -311,22 +315,32 @@ fn train_on(
     }
     let all: Vec<usize> = (0..table.len()).collect();
     let split = split::stratified(&table.labels, &all, fractions, seed);
-    let params = irs::learn::rrl::Params::default();
+    let rrl = irs::learn::rrl::Params::default();
+    let carl = irs::learn::carl::Params::default();
+    let epochs = if learner == "carl" { carl.steps } else { rrl.epochs };
     let bar = if show_progress {
-        let bar = ProgressBar::with_draw_target(Some(params.epochs as u64), ProgressDrawTarget::stderr());
+        let bar = ProgressBar::with_draw_target(Some(epochs as u64), ProgressDrawTarget::stderr());
         if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] epoch {pos}/{len}") {
             bar.set_style(style);
         }
-        bar.set_message(format!("rrl on {what}"));
+        bar.set_message(format!("{learner} on {what}"));
         bar
     } else {
         ProgressBar::hidden()
     };
-    let trained = irs::learn::rrl::train(&table, &split.train, &split.validation, &params, seed, &mut |epoch| {
-        bar.set_position(epoch.epoch as u64);
-    });
+    let model = if learner == "carl" {
+        irs::learn::carl::train(&table, &split.train, &split.validation, &carl, seed, &mut |epoch| {
+            bar.set_position(epoch.epoch as u64);
+        })
+        .model
+    } else {
+        irs::learn::rrl::train(&table, &split.train, &split.validation, &rrl, seed, &mut |epoch| {
+            bar.set_position(epoch.epoch as u64);
+        })
+        .model
+    };
     bar.finish_and_clear();
-    Ok((table, split, trained.model))
+    Ok((table, split, model))
 }
 
 fn emit_failure(ctx: &Ctx, task: &str, failure: EmitError) -> ExitStatus {
