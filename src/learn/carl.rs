@@ -22,9 +22,10 @@ use net::{Adam, Dims, Dropout, Net};
 use rules::Confidence;
 
 /// CARL's hyper-parameters. The default is a small model that trains on a bundled task in
-/// seconds (docs/benchmarks.md compares it with the paper's size, [`Params::paper`]); the
-/// rest is CARL's as IRS ran it (rule-learners.md §2.5): learning rate 1e-3, α = 0.8, batch
-/// 1000, dropout 0.1, 5000 anchors, top 100 bodies per head, negatives at rate 0.1.
+/// well under a second in a release build: d = 8 in 2 heads, 50 steps of 100 samples, 200
+/// anchors (docs/benchmarks.md compares it with the paper's size, [`Params::paper`]); the
+/// rest is CARL's as IRS ran it (rule-learners.md §2.5): learning rate 1e-3, α = 0.8, dropout
+/// 0.1, top 100 bodies per head, negatives at rate 0.1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
     /// The embedding size, rounded down to a multiple of `heads`.
@@ -48,14 +49,14 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Params {
         Params {
-            dim: 16,
-            heads: 4,
-            steps: 100,
-            batch: 1000,
+            dim: 8,
+            heads: 2,
+            steps: 50,
+            batch: 100,
             learning_rate: 1e-3,
             alpha: 0.8,
             dropout: 0.1,
-            anchors: 5000,
+            anchors: 200,
             negative_rate: 0.1,
             top_k: 100,
         }
@@ -63,9 +64,10 @@ impl Default for Params {
 }
 
 impl Params {
-    /// The paper's size: d = 512 in 8 heads, 1000 steps (IRS's edit of CARL).
+    /// The paper's size, as IRS ran it: d = 512 in 8 heads, 1000 steps of 1000 samples, 5000
+    /// anchors.
     pub fn paper() -> Params {
-        Params { dim: 512, heads: 8, steps: 1000, ..Params::default() }
+        Params { dim: 512, heads: 8, steps: 1000, batch: 1000, anchors: 5000, ..Params::default() }
     }
 }
 

@@ -92,7 +92,7 @@ fn assert_clean(task: &str, text: &str) {
 
 /// Decides the member of every listed table row with the emitted file and asserts that every
 /// auxiliary object's verdict is the model's prediction of the row.
-fn assert_decides_as_predicted(model: &Model, table: &Table, task: &str, rows: &[usize], emitted: &Emitted) {
+pub fn assert_decides_as_predicted(model: &Model, table: &Table, task: &str, rows: &[usize], emitted: &Emitted) {
     assert_clean(task, &emitted.text);
     let lowered = lowered_with(task, &emitted.text);
     let instances: Vec<Instance> = lowered.problems[0].instances();
@@ -207,13 +207,27 @@ proptest! {
 /// The model and file `irsc learn domains/TASK/data/TASK.jsonl --learner rrl` computes, through
 /// the same library calls: the default split and RRL's default parameters at `seed`.
 fn rrl_file(task: &str, seed: u64) -> (Table, Model, Emitted) {
+    let (table, trained, emitted) = learnt_file(task, seed, |table, split| {
+        let params = irs::learn::rrl::Params::default();
+        let trained = irs::learn::rrl::train(table, &split.train, &split.validation, &params, seed, &mut |_| {});
+        (trained.model.clone(), trained)
+    });
+    (table, trained.model, emitted)
+}
+
+/// The table of a bundled task, what `learn` trains on its default split at `seed` and the
+/// file `irsc learn` emits for that model: the same library calls as the command.
+pub fn learnt_file<T>(
+    task: &str,
+    seed: u64,
+    learn: impl FnOnce(&Table, &irs::learn::split::Split) -> (Model, T),
+) -> (Table, T, Emitted) {
     let rows = committed(task);
     let table = Table::from_rows(&rows);
     let all: Vec<usize> = (0..table.len()).collect();
     let fractions = irs::learn::split::Fractions::default();
     let split = irs::learn::split::stratified(&table.labels, &all, fractions, seed);
-    let params = irs::learn::rrl::Params::default();
-    let trained = irs::learn::rrl::train(&table, &split.train, &split.validation, &params, seed, &mut |_| {});
+    let (model, trained) = learn(&table, &split);
     let lines: Vec<String> = rows.iter().map(|row| row.to_line().unwrap()).collect();
     let source = Source {
         dataset: format!("{task}.jsonl"),
@@ -224,8 +238,8 @@ fn rrl_file(task: &str, seed: u64) -> (Table, Model, Emitted) {
     let files = files(task);
     let path = format!("{task}.irs");
     let target = Target { domain: &files.domain, problems: &files.problems, task, path: &path, rows: &all };
-    let emitted = emit(&trained.model, &table, &target, &source).unwrap();
-    (table, trained.model, emitted)
+    let emitted = emit(&model, &table, &target, &source).unwrap();
+    (table, trained, emitted)
 }
 
 /// The RRL rule file of every bundled task at seed 0, as a snapshot (any change in learning
@@ -248,7 +262,7 @@ fn rrl_rule_files_of_the_bundled_tasks_decide_as_the_model() {
 use crate::cli::{run_in, Sandbox};
 
 /// A sandbox holding the bundled files of `tasks` at their repository paths.
-fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
+pub fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
     let sandbox = Sandbox::new(name);
     for task in tasks {
         for rel in [format!("domains/{task}/domain.irsd"), format!("domains/{task}/{task}.irsp"), data(task)] {
@@ -258,7 +272,7 @@ fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
     sandbox
 }
 
-fn data(task: &str) -> String {
+pub fn data(task: &str) -> String {
     format!("domains/{task}/data/{task}.jsonl")
 }
 

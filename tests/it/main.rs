@@ -24,6 +24,7 @@ mod hostile;
 mod kg;
 mod layers;
 mod learn;
+mod learn_carl;
 mod lmcut;
 mod outputs;
 mod parse;
