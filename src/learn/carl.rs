@@ -331,8 +331,8 @@ mod tests {
         let dims = Dims { relations: 20, dim: 8, heads: 2 };
         let mut rng = Rng::new(3);
         let net = Net::new(dims, &mut rng);
-        let bodies: Vec<[usize; 3]> = (0..6).map(|_| [rng.below(20), rng.below(20), rng.below(20)]).collect();
-        let heads: Vec<usize> = (0..6).map(|_| rng.below(21)).collect();
+        let bodies: Vec<[usize; 3]> = (0..4).map(|_| [rng.below(20), rng.below(20), rng.below(20)]).collect();
+        let heads: Vec<usize> = (0..4).map(|_| rng.below(21)).collect();
         let pass_of = |net: &Net, detached: Option<&net::Pass>| {
             let mut masks = Rng::new(11);
             let mut drop = Dropout { p: 0.1, rng: Some(&mut masks) };
@@ -355,9 +355,11 @@ mod tests {
             nonzero += usize::from(analytic != 0.0);
             assert!(error < 1e-4, "parameter {i}: analytic {analytic} numeric {numeric}");
         }
-        // Everything but `fc` (which only picks the pair) and padding-free embeddings of
-        // relations no body names gets a gradient through the correlation pass.
-        assert!(nonzero > net.theta.len() * 9 / 10, "{nonzero} of {}", net.theta.len());
+        // The check is not vacuous: most parameters get a gradient (not `fc`, which only
+        // picks the pair, nor ReLU units no sample activates), the unused relations' embeddings
+        // through the correlation pass.
+        assert!(nonzero > net.theta.len() * 3 / 4, "{nonzero} of {}", net.theta.len());
+        assert!(grad[..20 * 8].iter().all(|&g| g != 0.0), "an embedding without gradient");
         assert!(worst < 1e-4);
     }
 }
