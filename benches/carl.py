@@ -2,7 +2,7 @@
 """CARL's default model against the paper's size: accuracy, training time, peak memory.
 
 Usage: python3 benches/carl.py [--seed S] [--split TRAIN,VAL] [--paper-steps N]
-                               [--tasks T,...] [--carl-train PATH]
+                               [--tasks T,...] [--sizes default,paper,untrained] [--carl-train PATH]
 
 For each bundled task, `examples/carl_train DATA S TRAIN,VAL [DIM HEADS STEPS BATCH ANCHORS]`
 builds the table and the stratified split exactly as `irsc learn` does and trains CARL twice:
@@ -11,7 +11,9 @@ builds the table and the stratified split exactly as `irsc learn` does and train
    samples, 200 anchors), what `irsc learn --learner carl` trains;
 2. the paper's size (`Params::paper()`: d = 512 in 8 heads, 1000 steps of 1000 samples, 5000
    anchors); `--paper-steps N` trains it for N steps instead of 1000 (the table says so), since
-   a step at d = 512 takes seconds without a tuned GEMM.
+   a step at d = 512 takes seconds without a tuned GEMM;
+3. a control: the default size with 0 steps, the untrained network's confidences, which shows
+   how much of the accuracy the training adds.
 
 Each run's training seconds (training alone), peak RSS (wait4's rusage of the child), the
 samples the sampler drew, the first and last step's loss, the number of rules, and the accuracy
@@ -71,14 +73,17 @@ def main():
     parser.add_argument("--split", default="0.6,0.2")
     parser.add_argument("--paper-steps", type=int, default=1000)
     parser.add_argument("--tasks", default=",".join(TASKS))
+    parser.add_argument("--sizes", default="default,paper,untrained")
     parser.add_argument("--carl-train")
     args = parser.parse_args()
     carl_train = args.carl_train or build()
-    sizes = [
-        ("default (d 8, 2 heads, 50 steps of 100, 200 anchors)", []),
-        (f"paper (d 512, 8 heads, {args.paper_steps} steps of 1000, 5000 anchors)",
-         ["512", "8", str(args.paper_steps), "1000", "5000"]),
-    ]
+    known = {
+        "default": ("default (d 8, 2 heads, 50 steps of 100, 200 anchors)", []),
+        "paper": (f"paper (d 512, 8 heads, {args.paper_steps} steps of 1000, 5000 anchors)",
+                  ["512", "8", str(args.paper_steps), "1000", "5000"]),
+        "untrained": ("untrained (d 8, 2 heads, 0 steps, 200 anchors)", ["8", "2", "0", "100", "200"]),
+    }
+    sizes = [known[name] for name in args.sizes.split(",")]
     print(f"seed {args.seed}, split {args.split}")
     print()
     print("| task | model | relations | samples | train (s) | peak RSS (MiB) | loss first → last | rules | train / val / test acc |")
