@@ -54,7 +54,7 @@ fn source() -> Source {
 }
 
 /// Emits `model` for `task`, checking it against the task's rows `rows` of `table`.
-fn emit_for(model: &Model, table: &Table, task: &str, rows: &[usize]) -> Emitted {
+pub fn emit_for(model: &Model, table: &Table, task: &str, rows: &[usize]) -> Emitted {
     let files = files(task);
     let path = format!("{}_{task}.irs", model.learner);
     let target = Target { domain: &files.domain, problems: &files.problems, task, path: &path, rows };
@@ -166,7 +166,7 @@ fn random_model(table: &Table, seed: u64, vote: bool) -> Model {
     Model { learner: "random".into(), mode, rules }
 }
 
-fn table_of(task: &str) -> Table {
+pub fn table_of(task: &str) -> Table {
     Table::from_rows(&committed(task))
 }
 

@@ -1,13 +1,16 @@
 //! Integration tests of CARL (`irsc learn --learner carl`): the rule file of every bundled task
 //! at seed 0 as a snapshot, deciding every row as CARL's completion predicts it, and the command
-//! in both output formats, the same bytes on one thread as on two.
+//! in both output formats, the same bytes on one thread as on two; CARL on random splits (and
+//! pooled) decides row by row as predicted.
 
 use irs::learn::emit::Emitted;
 use irs::learn::model::Model;
 use irs::learn::table::Table;
 
 use crate::cli::run_in;
-use crate::learn::{assert_decides_as_predicted, data, learnt_file, sandbox_with, TASKS};
+use crate::learn::{
+    assert_decides_as_predicted, committed, data, emit_for, learnt_file, sandbox_with, table_of, TASKS,
+};
 
 /// The table, CARL's training result and the file `irsc learn domains/TASK/data/TASK.jsonl
 /// --learner carl` computes, through the same library calls: the default split and CARL's
@@ -70,4 +73,32 @@ fn learn_carl_writes_the_library_file_in_both_formats_on_any_thread_count() {
     assert!(human.stdout.contains(&format!(": {} rule", emitted.rules)), "{}", human.stdout);
     let check = run_in(&sandbox.path(""), &["check", "domains/serving/", "human.irs", "--deny-warnings"], &[]);
     assert_eq!(check.code, 0, "{}", check.snapshot());
+}
+
+/// A CARL small enough for many runs in a debug build.
+fn tiny() -> irs::learn::carl::Params {
+    irs::learn::carl::Params { dim: 4, heads: 2, steps: 5, batch: 50, anchors: 100, ..Default::default() }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 2, failure_persistence: None, ..Default::default() })]
+
+    /// CARL trained on a random split of each task (and, as `--pool` does, of all three tasks'
+    /// rows together), emitted and decided row by row: the file decides as CARL's completion.
+    #[test]
+    fn carl_models_on_random_splits_decide_every_row_as_predicted(seed in proptest::prelude::any::<u64>()) {
+        let pooled: Vec<irs::cpg::row::Row> = TASKS.iter().flat_map(|task| committed(task)).collect();
+        let pooled = Table::from_rows(&pooled);
+        for (task, table) in TASKS.iter().map(|task| (Some(*task), table_of(task))).chain([(None, pooled)]) {
+            let all: Vec<usize> = (0..table.len()).collect();
+            let split = irs::learn::split::stratified(&table.labels, &all, irs::learn::split::Fractions::default(), seed);
+            let trained = irs::learn::carl::train(&table, &split.train, &split.validation, &tiny(), seed, &mut |_| {});
+            assert_eq!(trained.model.predict_all(&table), trained.predictions);
+            for target in task.map_or_else(|| TASKS.to_vec(), |task| vec![task]) {
+                let rows: Vec<usize> = all.iter().copied().filter(|&r| table.ids[r].starts_with(&format!("{target}/"))).collect();
+                let emitted = emit_for(&trained.model, &table, target, &rows);
+                assert_decides_as_predicted(&trained.model, &table, target, &rows, &emitted);
+            }
+        }
+    }
 }
