@@ -7,51 +7,24 @@
 //! benches/learn.py can train a peer on the same rows. Not part of the test suite.
 
 use std::fmt::Write as _;
-use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use irs::cpg::store;
 use irs::learn::rrl::{self, Params};
-use irs::learn::split::{self, Fractions};
-use irs::learn::table::Table;
+
+#[path = "common/split_rows.rs"]
+mod split_rows;
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let (Some(path), Some(seed), Some(fractions)) = (
-        args.first(),
-        args.get(1).and_then(|s| s.parse::<u64>().ok()),
-        args.get(2).and_then(|s| Fractions::parse(s).ok()),
-    ) else {
-        eprintln!("usage: rrl_train DATA.jsonl SEED TRAIN,VAL [SPLIT.tsv]");
-        return ExitCode::from(2);
-    };
-    let rows = match store::read(Path::new(path)) {
-        Ok((_, parsed)) => parsed.rows,
-        Err(e) => {
-            eprintln!("{path}: {e:?}");
-            return ExitCode::from(2);
-        }
-    };
-    let table = Table::from_rows(&rows);
-    let all: Vec<usize> = (0..table.len()).collect();
-    let split = split::stratified(&table.labels, &all, fractions, seed);
-    let test: Vec<usize> =
-        all.iter().copied().filter(|r| !split.train.contains(r) && !split.validation.contains(r)).collect();
+    let split_rows::Run { table, split, test, seed, args } =
+        match split_rows::start("rrl_train DATA.jsonl SEED TRAIN,VAL [SPLIT.tsv]") {
+            Ok(run) => run,
+            Err(code) => return code,
+        };
     let start = Instant::now();
     let trained = rrl::train(&table, &split.train, &split.validation, &Params::default(), seed, &mut |_| {});
     let seconds = start.elapsed().as_secs_f64();
-    let accuracy = |rows: &[usize]| -> String {
-        let right = rows
-            .iter()
-            .filter(|&&r| trained.model.predict(table.row(r)) == table.labels.get(r).copied().unwrap_or(false))
-            .count();
-        if rows.is_empty() {
-            "null".to_string()
-        } else {
-            format!("{}", right as f64 / rows.len() as f64)
-        }
-    };
+    let accuracy = |rows: &[usize]| split_rows::accuracy(&trained.model, &table, rows);
     println!(
         "{{\"rows\": {}, \"columns\": {}, \"inputs\": {}, \"seconds\": {seconds}, \"epoch\": {}, \"train\": {}, \"validation\": {}, \"test\": {}, \"rules\": {}}}",
         table.len(),
