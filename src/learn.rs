@@ -12,6 +12,8 @@
 pub mod codes;
 pub mod emit;
 pub mod model;
+pub mod ors;
+pub mod pool;
 pub mod rrl;
 pub mod split;
 pub mod table;

@@ -32,8 +32,8 @@ pub struct Args {
     #[arg(value_name = "DATA.jsonl", required = true)]
     pub inputs: Vec<PathBuf>,
 
-    /// The learner.
-    #[arg(long, value_parser = ["rrl"])]
+    /// The learner: `rrl`, or `ors` (the best combination of the pool's rules, docs/dev/learning.md).
+    #[arg(long, value_parser = ["rrl", "ors"])]
     pub learner: String,
 
     /// The seed of the split and of the learner.
@@ -167,6 +167,8 @@ struct Learnt {
     pruned: usize,
     train: irs::learn::model::Scores,
     validation: irs::learn::model::Scores,
+    /// ORS's combination search, for the summary.
+    search: Option<serde_json::Value>,
 }
 
 fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
@@ -232,15 +234,14 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
 
     let mut learnt: Vec<Learnt> = Vec::new();
     // With `--pool` one table, split and model serve every task; otherwise each task has its own.
-    let pooled =
-        if args.pool { Some(train_on(&rows, fractions, args.seed, show_progress, "all tasks")?) } else { None };
+    let pooled = if args.pool { Some(train_on(&rows, fractions, args, show_progress, "all tasks")?) } else { None };
     for (task, files, path) in &targets {
         let task_rows = by_task.get(task).map(Vec::as_slice).unwrap_or_default();
         let own;
-        let (table, split, model) = match &pooled {
+        let (table, split, model, search) = match &pooled {
             Some(pooled) => pooled,
             None => {
-                own = train_on(task_rows, fractions, args.seed, show_progress, task)?;
+                own = train_on(task_rows, fractions, args, show_progress, task)?;
                 &own
             }
         };
@@ -273,6 +274,7 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
             pruned: emitted.pruned,
             train: model.scores(table, &in_task(&split.train)),
             validation: model.scores(table, &in_task(&split.validation)),
+            search: search.clone(),
         });
     }
     // All files are computed and checked before the first is written.
@@ -297,36 +299,61 @@ fn no_rows(task: &str) -> ExitStatus {
     )
 }
 
-/// The table, split and RRL model of some rows.
+/// The table, split and model of some rows, and for ORS its search in the summary's form.
 fn train_on(
     rows: &[Row],
     fractions: Fractions,
-    seed: u64,
+    args: &Args,
     show_progress: bool,
     what: &str,
-) -> Result<(Table, Split, Model), ExitStatus> {
+) -> Result<(Table, Split, Model, Option<serde_json::Value>), ExitStatus> {
     let table = Table::from_rows(rows);
     if table.is_empty() {
         return Err(no_rows(what));
     }
     let all: Vec<usize> = (0..table.len()).collect();
-    let split = split::stratified(&table.labels, &all, fractions, seed);
-    let params = irs::learn::rrl::Params::default();
-    let bar = if show_progress {
-        let bar = ProgressBar::with_draw_target(Some(params.epochs as u64), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] epoch {pos}/{len}") {
+    let split = split::stratified(&table.labels, &all, fractions, args.seed);
+    let bar = |len: usize, unit: &str| {
+        if !show_progress {
+            return ProgressBar::hidden();
+        }
+        let bar = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template(&format!("{{msg}} [{{bar:30}}] {unit} {{pos}}/{{len}}")) {
             bar.set_style(style);
         }
-        bar.set_message(format!("rrl on {what}"));
+        bar.set_message(format!("{} on {what}", args.learner));
         bar
-    } else {
-        ProgressBar::hidden()
     };
-    let trained = irs::learn::rrl::train(&table, &split.train, &split.validation, &params, seed, &mut |epoch| {
+    if args.learner == "ors" {
+        let params = irs::learn::ors::Params::default();
+        let bar = bar(params.beta, "split");
+        let trained = irs::learn::ors::train(
+            &table,
+            &split.train,
+            &split.validation,
+            &params,
+            args.seed,
+            irs::learn::pool::LEARNERS,
+            &mut |done, _| bar.set_position(done as u64),
+        );
+        bar.finish_and_clear();
+        let search = json!({
+            "pool": trained.pool.len(),
+            "offered": trained.offered,
+            "runs": trained.runs.len(),
+            "examined": trained.examined,
+            "space": trained.space() * trained.runs.len() as f64,
+            "rules_per_run": trained.runs.iter().filter_map(|r| r.chosen.and_then(|c| r.levels.get(c)).map(|l| l.rules.len())).collect::<Vec<_>>(),
+        });
+        return Ok((table, split, trained.model, Some(search)));
+    }
+    let params = irs::learn::rrl::Params::default();
+    let bar = bar(params.epochs, "epoch");
+    let trained = irs::learn::rrl::train(&table, &split.train, &split.validation, &params, args.seed, &mut |epoch| {
         bar.set_position(epoch.epoch as u64);
     });
     bar.finish_and_clear();
-    Ok((table, split, trained.model))
+    Ok((table, split, trained.model, None))
 }
 
 fn emit_failure(ctx: &Ctx, task: &str, failure: EmitError) -> ExitStatus {
@@ -352,7 +379,7 @@ fn summary(ctx: &Ctx, args: &Args, fractions: Fractions, learnt: &[Learnt]) -> R
             let tasks: Vec<serde_json::Value> = learnt
                 .iter()
                 .map(|l| {
-                    json!({
+                    let mut entry = json!({
                         "task": l.task,
                         "file": l.path.display().to_string(),
                         "rules": l.rules,
@@ -360,7 +387,11 @@ fn summary(ctx: &Ctx, args: &Args, fractions: Fractions, learnt: &[Learnt]) -> R
                         "pruned": l.pruned,
                         "train": l.train,
                         "validation": l.validation,
-                    })
+                    });
+                    if let (Some(search), Some(entry)) = (&l.search, entry.as_object_mut()) {
+                        entry.insert("search".to_string(), search.clone());
+                    }
+                    entry
                 })
                 .collect();
             json_document(&json!({

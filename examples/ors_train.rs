@@ -1,0 +1,118 @@
+//! Measurement driver for ORS: `ors_train DATA.jsonl SEED TRAIN,VAL [SPLIT.tsv]` builds the
+//! table and the stratified split exactly as `irsc learn` does (one task), trains ORS at the
+//! defaults and prints one JSON line: rows, pool size, the seconds of the whole of `ors::train`
+//! and of the pool alone (the combination search is the difference), the combinations examined
+//! against 2^|pool| per run, accuracy on the training, validation and left-over (test) rows, the
+//! rules and conditions of the model, and RRL's test accuracy on the same split (trained as
+//! `irsc learn --learner rrl` does). With SPLIT.tsv it writes each row's id and split (`train`,
+//! `validation`, `test`), so that benches/learn.py can train peers on the same rows. With
+//! `ORS_LEVELS=1` in the environment it prints every run's levels to stderr. Not part of the
+//! test suite.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use irs::cpg::store;
+use irs::learn::model::Model;
+use irs::learn::split::{self, Fractions};
+use irs::learn::table::Table;
+use irs::learn::{ors, pool, rrl};
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (Some(path), Some(seed), Some(fractions)) = (
+        args.first(),
+        args.get(1).and_then(|s| s.parse::<u64>().ok()),
+        args.get(2).and_then(|s| Fractions::parse(s).ok()),
+    ) else {
+        eprintln!("usage: ors_train DATA.jsonl SEED TRAIN,VAL [SPLIT.tsv]");
+        return ExitCode::from(2);
+    };
+    let rows = match store::read(Path::new(path)) {
+        Ok((_, parsed)) => parsed.rows,
+        Err(e) => {
+            eprintln!("{path}: {e:?}");
+            return ExitCode::from(2);
+        }
+    };
+    let table = Table::from_rows(&rows);
+    let all: Vec<usize> = (0..table.len()).collect();
+    let split = split::stratified(&table.labels, &all, fractions, seed);
+    let test: Vec<usize> =
+        all.iter().copied().filter(|r| !split.train.contains(r) && !split.validation.contains(r)).collect();
+    let params = ors::Params::default();
+    let start = Instant::now();
+    let _ = pool::pool(&table, &split.train, seed, pool::LEARNERS, params.cap);
+    let pool_seconds = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let trained = ors::train(&table, &split.train, &split.validation, &params, seed, pool::LEARNERS, &mut |_, _| {});
+    let seconds = start.elapsed().as_secs_f64();
+    if std::env::var_os("ORS_LEVELS").is_some() {
+        for (i, c) in trained.pool.iter().enumerate() {
+            eprintln!("pool {i}: {:?} {:?} conf {} support {}", c.verdict, c.literals, c.confidence, c.support);
+        }
+        for run in &trained.runs {
+            eprintln!("run (chosen {:?}, examined {})", run.chosen, run.examined);
+            for l in &run.levels {
+                eprintln!(
+                    "  {:?} default_use {} conditions {} train {:.3} val {:.3} interp {:.3} balance {:.4}",
+                    l.rules,
+                    l.default_use,
+                    l.conditions,
+                    l.train_accuracy,
+                    l.validation_accuracy,
+                    l.interpretability,
+                    l.balance
+                );
+            }
+        }
+        eprintln!("joined {:?} default_use {}", trained.rules, trained.default_use);
+    }
+    let rrl = rrl::train(&table, &split.train, &split.validation, &rrl::Params::default(), seed, &mut |_| {}).model;
+    let accuracy = |model: &Model, rows: &[usize]| -> String {
+        let right = rows
+            .iter()
+            .filter(|&&r| model.predict(table.row(r)) == table.labels.get(r).copied().unwrap_or(false))
+            .count();
+        if rows.is_empty() {
+            "null".to_string()
+        } else {
+            format!("{}", right as f64 / rows.len() as f64)
+        }
+    };
+    let right = |model: &Model| {
+        test.iter().filter(|&&r| model.predict(table.row(r)) == table.labels.get(r).copied().unwrap_or(false)).count()
+    };
+    let conditions: usize = trained.model.rules.iter().map(|r| r.body.literals().len()).sum();
+    println!(
+        "{{\"rows\": {}, \"pool\": {}, \"seconds\": {seconds}, \"pool_seconds\": {pool_seconds}, \"examined\": {}, \"space\": {}, \"train\": {}, \"validation\": {}, \"test\": {}, \"test_rows\": {}, \"test_right\": {}, \"rules\": {}, \"conditions\": {conditions}, \"rrl_test\": {}, \"rrl_test_right\": {}, \"rrl_rules\": {}}}",
+        table.len(),
+        trained.pool.len(),
+        trained.examined,
+        trained.space() * trained.runs.len() as f64,
+        accuracy(&trained.model, &split.train),
+        accuracy(&trained.model, &split.validation),
+        accuracy(&trained.model, &test),
+        test.len(),
+        right(&trained.model),
+        trained.model.rules.len(),
+        accuracy(&rrl, &test),
+        right(&rrl),
+        rrl.rules.len(),
+    );
+    if let Some(out) = args.get(3) {
+        let mut text = String::new();
+        for (part, rows) in [("train", &split.train), ("validation", &split.validation), ("test", &test)] {
+            for &r in rows.iter() {
+                let _ = writeln!(text, "{}\t{part}", table.ids.get(r).map_or("", String::as_str));
+            }
+        }
+        if let Err(e) = std::fs::write(out, text) {
+            eprintln!("{out}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    ExitCode::SUCCESS
+}
