@@ -1,8 +1,8 @@
-//! `irsc learn DATA… --learner rrl [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
+//! `irsc learn DATA… --learner rrl|carl [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
 //! [--pool] [--force]`: learns a rule file per task of the dataset and writes it, verified.
 //!
 //! ```text
-//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl::train ─► emit (checked) ─► FILE(s)
+//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl::train | carl::train ─► emit (checked) ─► FILE(s)
 //! ```
 
 use std::collections::BTreeMap;
@@ -32,8 +32,9 @@ pub struct Args {
     #[arg(value_name = "DATA.jsonl", required = true)]
     pub inputs: Vec<PathBuf>,
 
-    /// The learner: `rrl`, or `ors` (the best combination of the pool's rules, docs/dev/learning.md).
-    #[arg(long, value_parser = ["rrl", "ors"])]
+    /// The learner: `rrl`, `carl`, or `ors` (the best combination of the pool's rules,
+    /// docs/dev/learning.md).
+    #[arg(long, value_parser = ["rrl", "carl", "ors"])]
     pub learner: String,
 
     /// The seed of the split and of the learner.
@@ -346,6 +347,16 @@ fn train_on(
             "rules_per_run": trained.runs.iter().filter_map(|r| r.chosen.and_then(|c| r.levels.get(c)).map(|l| l.rules.len())).collect::<Vec<_>>(),
         });
         return Ok((table, split, trained.model, Some(search)));
+    }
+    if args.learner == "carl" {
+        let params = irs::learn::carl::Params::default();
+        let bar = bar(params.steps, "epoch");
+        let trained =
+            irs::learn::carl::train(&table, &split.train, &split.validation, &params, args.seed, &mut |epoch| {
+                bar.set_position(epoch.epoch as u64);
+            });
+        bar.finish_and_clear();
+        return Ok((table, split, trained.model, None));
     }
     let params = irs::learn::rrl::Params::default();
     let bar = bar(params.epochs, "epoch");

@@ -27,8 +27,13 @@ fn rrl(table: &Table, train: &[usize], seed: u64) -> Model {
     crate::learn::rrl::train(table, train, &[], &params, seed, &mut |_| {}).model
 }
 
+fn carl(table: &Table, train: &[usize], seed: u64) -> Model {
+    let params = crate::learn::carl::Params::default();
+    crate::learn::carl::train(table, train, &[], &params, seed, &mut |_| {}).model
+}
+
 /// The pool's learners, in the order the cap takes their rules in turn.
-pub static LEARNERS: &[Learner] = &[Learner { name: "rrl", learn: rrl }];
+pub static LEARNERS: &[Learner] = &[Learner { name: "rrl", learn: rrl }, Learner { name: "carl", learn: carl }];
 
 /// A rule of the pool: a conjunction of literals with a verdict, measured on the training rows.
 #[derive(Clone, Debug, PartialEq)]
