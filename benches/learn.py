@@ -1,8 +1,24 @@
 #!/usr/bin/env python3
-"""RRL's training time, peak memory and accuracy beside scikit-learn's decision tree.
+"""RRL's training time, peak memory and accuracy beside scikit-learn's decision tree; ORS's
+held-out accuracy, pooled over the three tasks, beside RRL, CARL and scikit-learn's decision tree
+and gradient boosting on the same repeated splits.
 
 Usage: python3 benches/learn.py [--rows N] [--seed S] [--split TRAIN,VAL] [--venv DIR]
-                                [--irsc PATH --rrl-train PATH] [--out DIR]
+                                [--irsc PATH --rrl-train PATH --ors-train PATH] [--out DIR]
+                                [--seeds K] [--ors-split TRAIN,VAL] [--only ors|rrl]
+
+ORS (the second table; `--only ors` runs it alone): the bundled data has 45, 165 and 15 rows,
+so one split's test rows (9, 33 and 3 at 0.6,0.2) say little; the figure is pooled over the
+three tasks and K seeds (default 5, as the thesis' five seeds): for each seed and task,
+`examples/ors_train DATA SEED TRAIN,VAL SPLIT.tsv` trains ORS, RRL and CARL on the split
+`irsc learn` makes and counts each one's right test rows, and scikit-learn's
+`DecisionTreeClassifier(random_state=0)` and `GradientBoostingClassifier(random_state=0)` are
+fitted on the same split's training and validation rows (all rows ORS sees: its β splits draw
+from both; the baselines need no validation of their own) and scored on the same test rows.
+Pooled accuracy is the sum of right test rows over the sum of test rows. It also reports, per
+task, the rules and conditions of the committed rules/<task>.irs (ORS at seed 0, default split),
+the wall time and peak RSS of one `irsc learn --learner ors` on all three tasks, and the longest
+combination search (ors_train's whole `ors::train` less its pool).
 
 For each dataset (the three bundled tasks and a synthetic serving dataset of --rows rows,
 10,000 by default), in the same run:
@@ -66,10 +82,12 @@ def ensure_venv(venv):
 
 
 def build():
-    say("building irsc and examples/rrl_train (cargo build --release)")
-    subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "irsc", "--example", "rrl_train"], cwd=ROOT, check=True)
+    say("building irsc, examples/rrl_train and examples/ors_train (cargo build --release)")
+    subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "irsc", "--example", "rrl_train", "--example", "ors_train"],
+                   cwd=ROOT, check=True)
     target = Path(os.environ.get("CARGO_TARGET_DIR") or ROOT / "target")
-    return str(target / "release" / "irsc"), str(target / "release" / "examples" / "rrl_train")
+    release = target / "release"
+    return str(release / "irsc"), str(release / "examples" / "rrl_train"), str(release / "examples" / "ors_train")
 
 
 def run(argv):
@@ -143,6 +161,94 @@ print(json.dumps({"fit": fit, "train": acc("train"), "validation": acc("validati
 """
 
 
+PEER_FITS = r"""
+import csv, json, math, sys
+import numpy as np
+from sklearn.ensemble import GradientBoostingClassifier
+from sklearn.tree import DecisionTreeClassifier
+data, ids = sys.argv[1], sys.argv[2]
+part = dict(line.rstrip("\n").split("\t") for line in open(ids))
+with open(data, newline="") as f:
+    reader = csv.reader(f)
+    header = next(reader)
+    rows = list(reader)
+first, last = header.index("task") + 1, header.index("effort_without")
+x = np.array([[float(v) if v != "" else math.nan for v in r[first:last]] for r in rows])
+y = np.array([int(r[header.index("label")]) for r in rows])
+which = np.array([part.get(r[0], "none") for r in rows])
+seen, test = (which == "train") | (which == "validation"), which == "test"
+out = {}
+for name, model in [("tree", DecisionTreeClassifier(random_state=0)), ("boosting", GradientBoostingClassifier(random_state=0))]:
+    # Gradient boosting takes no NaN: a missing distance is -1 (every distance is >= 0).
+    xs = np.nan_to_num(x, nan=-1.0) if name == "boosting" else x
+    if len(set(y[seen])) < 2:
+        predicted = np.full(test.sum(), y[seen][0])
+    else:
+        predicted = model.fit(xs[seen], y[seen]).predict(xs[test])
+    out[name] = int((predicted == y[test]).sum())
+out["test_rows"] = int(test.sum())
+print(json.dumps(out))
+"""
+
+
+def count_rules(path):
+    """Rules and conditions (top-level `and`-joined conditions of `when`) of a rule file."""
+    rules = conditions = 0
+    for line in open(path):
+        if line.startswith("rule "):
+            rules += 1
+        elif line.startswith("  when "):
+            body = line[len("  when "):].strip()
+            conditions += 0 if body == "true" else body.count(" and ") + 1
+    return rules, conditions
+
+
+def ors_table(args, irsc, ors_train, python, work):
+    seeds = list(range(args.seeds))
+    learners = ["ORS", "RRL", "CARL", "decision tree", "gradient boosting"]
+    keys = {"ORS": "test_right", "RRL": "rrl_test_right", "CARL": "carl_test_right"}
+    right = {l: {t: 0 for t in TASKS} for l in learners}
+    rows = {t: 0 for t in TASKS}
+    search = 0.0
+    for seed in seeds:
+        for task in TASKS:
+            data = ROOT / f"domains/{task}/data/{task}.jsonl"
+            stem = work / "ors" / f"{task}-{seed}"
+            stem.mkdir(parents=True, exist_ok=True)
+            say(f"ors: {task} seed {seed}")
+            line, _ = run([ors_train, str(data), str(seed), args.ors_split, str(stem / "split.tsv")])
+            got = json.loads(line)
+            search = max(search, got["seconds"] - got["pool_seconds"])
+            for learner, key in keys.items():
+                right[learner][task] += got[key]
+            run([irsc, "cpg", "export", str(data), "--to", "csv", "-o", str(stem / "data.csv"), "--force"])
+            peers, _ = run([python, "-c", PEER_FITS, str(stem / "data.csv"), str(stem / "split.tsv")])
+            peers = json.loads(peers)
+            if peers["test_rows"] != got["test_rows"]:
+                raise SystemExit(f"error: {task} seed {seed}: the peers saw {peers['test_rows']} test rows, ors_train {got['test_rows']}")
+            right["decision tree"][task] += peers["tree"]
+            right["gradient boosting"][task] += peers["boosting"]
+            rows[task] += got["test_rows"]
+    say("ors: irsc learn --learner ors on the three tasks")
+    datas = [str(ROOT / f"domains/{t}/data/{t}.jsonl") for t in TASKS]
+    _, wall, rss = measured([irsc, "learn", *datas, "--learner", "ors", "--out-dir", str(work / "ors" / "learnt"), "--force"])
+    total = sum(rows.values())
+    lines = [
+        f"| learner | pooled test accuracy | {' | '.join(TASKS)} |",
+        "|---|---|" + "---|" * len(TASKS),
+    ]
+    for learner in learners:
+        per = " | ".join(f"{right[learner][t] / rows[t]:.3f}" for t in TASKS)
+        lines.append(f"| {learner} | {sum(right[learner].values()) / total:.3f} ({sum(right[learner].values())}/{total}) | {per} |")
+    lines += ["", "| task | rules/<task>.irs rules | conditions | test rows (all seeds) |", "|---|---|---|---|"]
+    for task in TASKS:
+        r, c = count_rules(ROOT / f"rules/{task}.irs")
+        lines.append(f"| {task} | {r} | {c} | {rows[task]} |")
+    lines.append(f"\n`irsc learn --learner ors` on the three tasks: {wall:.2f} s wall, peak RSS {rss:.1f} MiB; "
+                 f"longest combination search {search:.3f} s; seeds {seeds[0]}..{seeds[-1]}, split {args.ors_split}")
+    return lines
+
+
 def fmt(v, digits=3):
     return "–" if v is None else f"{v:.{digits}f}"
 
@@ -155,12 +261,26 @@ def main():
     parser.add_argument("--venv", default=str(ROOT / "target" / "bench-learn-venv"))
     parser.add_argument("--irsc")
     parser.add_argument("--rrl-train")
+    parser.add_argument("--ors-train")
     parser.add_argument("--out", help="keep the learnt files, exports and splits here")
+    parser.add_argument("--seeds", type=int, default=5, help="seeds of the ORS comparison's repeated splits")
+    parser.add_argument("--ors-split", default="0.6,0.2")
+    parser.add_argument("--only", choices=["ors", "rrl"], help="run one of the two tables")
     args = parser.parse_args()
     python = ensure_venv(args.venv)
-    irsc, rrl_train = (args.irsc, args.rrl_train) if args.irsc and args.rrl_train else build()
+    given = args.irsc and args.rrl_train and args.ors_train
+    irsc, rrl_train, ors_train = (args.irsc, args.rrl_train, args.ors_train) if given else build()
     work = Path(args.out or tempfile.mkdtemp(prefix="irs-bench-learn-"))
     work.mkdir(parents=True, exist_ok=True)
+    versions = subprocess.run([python, "-c", "import sklearn, numpy; print(sklearn.__version__, numpy.__version__)"],
+                              capture_output=True, text=True).stdout.split()
+    machine = (f"scikit-learn {versions[0] if versions else '?'}, numpy {versions[1] if len(versions) > 1 else '?'}; "
+               f"{os.cpu_count()} cores")
+    if args.only != "rrl":
+        print("\n".join(ors_table(args, irsc, ors_train, python, work)))
+        print(f"{machine}, load average {os.getloadavg()[0]:.2f} at the end\n")
+    if args.only == "ors":
+        return
     synthetic = work / "synthetic" / "serving.jsonl"
     synthetic.parent.mkdir(exist_ok=True)
     synthesise(synthetic, args.rows, args.seed)
@@ -193,11 +313,8 @@ def main():
             f"| {fmt(rrl['train'])} / {fmt(rrl['validation'])} / {fmt(rrl['test'])} | {tree['fit']:.3f} | {tree_rss:.1f} "
             f"| {tree['leaves']} | {fmt(tree['train'])} / {fmt(tree['validation'])} / {fmt(tree['test'])} |"
         )
-    versions = subprocess.run([python, "-c", "import sklearn, numpy; print(sklearn.__version__, numpy.__version__)"],
-                              capture_output=True, text=True).stdout.split()
     print("\n".join(lines))
-    print(f"\nseed {args.seed}, split {args.split}; scikit-learn {versions[0] if versions else '?'}, numpy {versions[1] if len(versions) > 1 else '?'}; "
-          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the end")
+    print(f"\nseed {args.seed}, split {args.split}; {machine}, load average {os.getloadavg()[0]:.2f} at the end")
 
 
 if __name__ == "__main__":

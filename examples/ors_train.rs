@@ -3,8 +3,8 @@
 //! defaults and prints one JSON line: rows, pool size, the seconds of the whole of `ors::train`
 //! and of the pool alone (the combination search is the difference), the combinations examined
 //! against 2^|pool| per run, accuracy on the training, validation and left-over (test) rows, the
-//! rules and conditions of the model, and RRL's test accuracy on the same split (trained as
-//! `irsc learn --learner rrl` does). With SPLIT.tsv it writes each row's id and split (`train`,
+//! rules and conditions of the model, and RRL's and CARL's right test rows on the same split (trained as
+//! `irsc learn --learner rrl` does) and CARL's. With SPLIT.tsv it writes each row's id and split (`train`,
 //! `validation`, `test`), so that benches/learn.py can train peers on the same rows. With
 //! `ORS_LEVELS=1` in the environment it prints every run's levels to stderr. Not part of the
 //! test suite.
@@ -18,7 +18,7 @@ use irs::cpg::store;
 use irs::learn::model::Model;
 use irs::learn::split::{self, Fractions};
 use irs::learn::table::Table;
-use irs::learn::{ors, pool, rrl};
+use irs::learn::{carl, ors, pool, rrl};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -71,6 +71,7 @@ fn main() -> ExitCode {
         eprintln!("joined {:?} default_use {}", trained.rules, trained.default_use);
     }
     let rrl = rrl::train(&table, &split.train, &split.validation, &rrl::Params::default(), seed, &mut |_| {}).model;
+    let carl = carl::train(&table, &split.train, &split.validation, &carl::Params::default(), seed, &mut |_| {}).model;
     let accuracy = |model: &Model, rows: &[usize]| -> String {
         let right = rows
             .iter()
@@ -87,7 +88,7 @@ fn main() -> ExitCode {
     };
     let conditions: usize = trained.model.rules.iter().map(|r| r.body.literals().len()).sum();
     println!(
-        "{{\"rows\": {}, \"pool\": {}, \"seconds\": {seconds}, \"pool_seconds\": {pool_seconds}, \"examined\": {}, \"space\": {}, \"train\": {}, \"validation\": {}, \"test\": {}, \"test_rows\": {}, \"test_right\": {}, \"rules\": {}, \"conditions\": {conditions}, \"rrl_test\": {}, \"rrl_test_right\": {}, \"rrl_rules\": {}}}",
+        "{{\"rows\": {}, \"pool\": {}, \"seconds\": {seconds}, \"pool_seconds\": {pool_seconds}, \"examined\": {}, \"space\": {}, \"train\": {}, \"validation\": {}, \"test\": {}, \"test_rows\": {}, \"test_right\": {}, \"rules\": {}, \"conditions\": {conditions}, \"rrl_test\": {}, \"rrl_test_right\": {}, \"rrl_rules\": {}, \"carl_test_right\": {}, \"carl_rules\": {}}}",
         table.len(),
         trained.pool.len(),
         trained.examined,
@@ -101,6 +102,8 @@ fn main() -> ExitCode {
         accuracy(&rrl, &test),
         right(&rrl),
         rrl.rules.len(),
+        right(&carl),
+        carl.rules.len(),
     );
     if let Some(out) = args.get(3) {
         let mut text = String::new();

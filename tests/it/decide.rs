@@ -43,7 +43,7 @@ fn load_with(task: &str, edit_domain: impl Fn(String) -> String, rules: Option<&
     let read = |path: &Path| std::fs::read_to_string(root.join(path)).unwrap();
     let domain_path = Path::new("domains").join(task).join("domain.irsd");
     let problem_path = Path::new("domains").join(task).join(format!("{task}.irsp"));
-    let rules_path = Path::new("rules").join(format!("{task}.irs"));
+    let rules_path = Path::new("rules/handwritten").join(format!("{task}.irs"));
     let domain_file = SourceFile::new(domain_path.display().to_string(), edit_domain(read(&domain_path)));
     let problem_file = SourceFile::new(problem_path.display().to_string(), read(&problem_path));
     let rules_text = rules.map_or_else(|| read(&rules_path), str::to_string);

@@ -22,7 +22,7 @@ use crate::common::Built;
 
 pub const TASKS: &[&str] = &["serving", "pouring", "handover"];
 
-fn root() -> &'static Path {
+pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
@@ -92,7 +92,7 @@ fn assert_clean(task: &str, text: &str) {
 
 /// Decides the member of every listed table row with the emitted file and asserts that every
 /// auxiliary object's verdict is the model's prediction of the row.
-fn assert_decides_as_predicted(model: &Model, table: &Table, task: &str, rows: &[usize], emitted: &Emitted) {
+pub fn assert_decides_as_predicted(model: &Model, table: &Table, task: &str, rows: &[usize], emitted: &Emitted) {
     assert_clean(task, &emitted.text);
     let lowered = lowered_with(task, &emitted.text);
     let instances: Vec<Instance> = lowered.problems[0].instances();
@@ -248,7 +248,7 @@ fn rrl_rule_files_of_the_bundled_tasks_decide_as_the_model() {
 use crate::cli::{run_in, Sandbox};
 
 /// A sandbox holding the bundled files of `tasks` at their repository paths.
-fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
+pub fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
     let sandbox = Sandbox::new(name);
     for task in tasks {
         for rel in [format!("domains/{task}/domain.irsd"), format!("domains/{task}/{task}.irsp"), data(task)] {
@@ -258,7 +258,7 @@ fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
     sandbox
 }
 
-fn data(task: &str) -> String {
+pub fn data(task: &str) -> String {
     format!("domains/{task}/data/{task}.jsonl")
 }
 
@@ -571,7 +571,7 @@ fn pooled_features_a_task_lacks_fold_to_the_table_value() {
 }
 
 /// The fenced blocks of a language in a markdown text, in order.
-fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
+pub fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
     let open = format!("```{lang}\n");
     markdown.split(&open).skip(1).map(|rest| &rest[..rest.find("```").unwrap()]).collect()
 }
@@ -582,13 +582,14 @@ fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
 fn tutorial_four_shows_what_irsc_prints() {
     let markdown = std::fs::read_to_string(root().join("docs/tutorial/04-learning.md")).unwrap();
     let (texts, files) = (fenced(&markdown, "text"), fenced(&markdown, "irs"));
-    assert_eq!((texts.len(), files.len()), (2, 1));
+    // The RRL part's blocks come first; the ORS part's are tests/it/learn_ors.rs's.
+    assert!(texts.len() >= 2 && !files.is_empty(), "{} text and {} irs blocks", texts.len(), files.len());
     let sandbox = Sandbox::new("tutorial4");
     for (from, to) in [
         ("domains/serving/domain.irsd", "serving/domain.irsd"),
         ("domains/serving/serving.irsp", "serving/serving.irsp"),
         ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
-        ("rules/serving.irs", "hand.irs"),
+        ("rules/handwritten/serving.irs", "hand.irs"),
     ] {
         sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
     }

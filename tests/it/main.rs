@@ -24,6 +24,7 @@ mod hostile;
 mod kg;
 mod layers;
 mod learn;
+mod learn_ors;
 mod lmcut;
 mod outputs;
 mod parse;

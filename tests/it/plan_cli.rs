@@ -730,7 +730,9 @@ fn plan_json_failures_are_json_objects_on_stdout() {
 /// matched.
 #[test]
 fn plan_json_has_the_step_efforts_and_the_other_matching_rules() {
-    let args = ["--scenario", "n=3,goal_at=dining,tray_at=counter"];
+    // The hand-written rules, whose `far_goal` also matches this member.
+    let hand = root().join("rules/handwritten/serving.irs").display().to_string();
+    let args = ["--scenario", "n=3,goal_at=dining,tray_at=counter", "--rules", &hand];
     let (code, value) = plan_json(&args);
     assert_eq!(code, 0, "{value}");
     let human = Sandbox::new("plan-json-human").run(&[&["plan"][..], &args[..]].concat());
