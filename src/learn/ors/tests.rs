@@ -1,4 +1,5 @@
-//! ORS on planted rules with stand-in learners, and on the bundled tasks with RRL's pool.
+//! ORS on planted rules with stand-in learners (the bundled tasks with the real pool are
+//! tests/it/learn_ors.rs's, which a debug build trains once).
 
 use super::*;
 use crate::cpg::features::FeatureKey;
@@ -196,27 +197,4 @@ fn an_avoid_combination_states_its_use_default_as_the_lowest_rule() {
     assert_eq!((last.verdict, &last.body), (Verdict::Use, &Body::All(vec![])));
     assert!(trained.model.rules.iter().all(|r| r.confidence >= last.confidence));
     assert!((0..table.len()).all(|r| trained.model.predict(table.row(r)) == table.labels[r]));
-}
-
-#[test]
-fn bundled_tasks_give_small_rule_sets_that_decide_as_the_combination() {
-    for task in ["serving", "pouring", "handover"] {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("domains/{task}/data/{task}.jsonl"));
-        let (_, parsed) = crate::cpg::store::read(&path).unwrap();
-        let table = Table::from_rows(&parsed.rows);
-        let all: Vec<usize> = (0..table.len()).collect();
-        let split = split::stratified(&table.labels, &all, Fractions::default(), 0);
-        let trained = super::train(
-            &table,
-            &split.train,
-            &split.validation,
-            &Params::default(),
-            0,
-            pool::LEARNERS,
-            &mut |_, _| {},
-        );
-        assert_model_is_the_combination(&table, &trained);
-        assert!(trained.pool.len() <= 24, "{task}");
-        assert!(trained.model.rules.len() <= 13, "{task}: {:?}", trained.model.rules);
-    }
 }
