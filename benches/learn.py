@@ -200,6 +200,9 @@ def count_rules(path):
         elif line.startswith("  when "):
             body = line[len("  when "):].strip()
             conditions += 0 if body == "true" else body.count(" and ") + 1
+        elif line.startswith("    and "):
+            # The formatter breaks a long conjunction before each further `and`.
+            conditions += line.count(" and ")
     return rules, conditions
 
 

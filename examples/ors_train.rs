@@ -3,7 +3,7 @@
 //! defaults and prints one JSON line: rows, pool size, the seconds of the whole of `ors::train`
 //! and of the pool alone (the combination search is the difference), the combinations examined
 //! against 2^|pool| per run, accuracy on the training, validation and left-over (test) rows, the
-//! rules and conditions of the model, and RRL's and CARL's right test rows on the same split (trained as
+//! rules and conditions of the model (`ors::train` is `pool::pool` then `ors::combine`, timed apart), and RRL's and CARL's right test rows on the same split (trained as
 //! `irsc learn --learner rrl` does) and CARL's. With SPLIT.tsv it writes each row's id and split (`train`,
 //! `validation`, `test`), so that benches/learn.py can train peers on the same rows. With
 //! `ORS_LEVELS=1` in the environment it prints every run's levels to stderr. Not part of the
@@ -44,10 +44,9 @@ fn main() -> ExitCode {
         all.iter().copied().filter(|r| !split.train.contains(r) && !split.validation.contains(r)).collect();
     let params = ors::Params::default();
     let start = Instant::now();
-    let _ = pool::pool(&table, &split.train, seed, pool::LEARNERS, params.cap);
+    let pool = pool::pool(&table, &split.train, seed, pool::LEARNERS, params.cap);
     let pool_seconds = start.elapsed().as_secs_f64();
-    let start = Instant::now();
-    let trained = ors::train(&table, &split.train, &split.validation, &params, seed, pool::LEARNERS, &mut |_, _| {});
+    let trained = ors::combine(&table, pool, &split.train, &split.validation, &params, seed, &mut |_, _| {});
     let seconds = start.elapsed().as_secs_f64();
     if std::env::var_os("ORS_LEVELS").is_some() {
         for (i, c) in trained.pool.iter().enumerate() {

@@ -137,7 +137,21 @@ pub fn train(
     learners: &[Learner],
     progress: &mut dyn FnMut(usize, usize),
 ) -> Trained {
-    let Pool { rules, offered } = pool::pool(table, train, seed, learners, params.cap);
+    let pool = pool::pool(table, train, seed, learners, params.cap);
+    combine(table, pool, train, validation, params, seed, progress)
+}
+
+/// ORS after its pool: the β runs and the joined model over a given pool (learnt on `train`).
+pub fn combine(
+    table: &Table,
+    pool: Pool,
+    train: &[usize],
+    validation: &[usize],
+    params: &Params,
+    seed: u64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Trained {
+    let Pool { rules, offered } = pool;
     let pool = decision_order(rules);
     let mut given: Vec<usize> = train.iter().chain(validation).copied().collect();
     given.sort_unstable();

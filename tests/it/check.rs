@@ -335,7 +335,9 @@ fn bundled_unit(task: &str) -> Unit {
     let mut text = String::new();
     let mut paths: Vec<std::path::PathBuf> =
         std::fs::read_dir(root.join("domains").join(task)).unwrap().map(|e| e.unwrap().path()).collect();
-    paths.push(root.join("rules").join(format!("{task}.irs")));
+    // The hand-written rules, whose support counts the members they match (a learnt file's
+    // counts its training rows).
+    paths.push(root.join("rules/handwritten").join(format!("{task}.irs")));
     paths.sort();
     for path in paths {
         let name = path.file_name().unwrap().to_str().unwrap().to_string();

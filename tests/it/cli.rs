@@ -389,7 +389,9 @@ fn check_without_paths_checks_the_embedded_tasks() {
 
 #[test]
 fn check_bundled_files_from_disk_match_the_embedded_check() {
-    let from_disk = run_in(&root(), &["check", "domains", "rules"], &[]);
+    // The planner's rules (rules/handwritten/ holds the starters, which are not embedded).
+    let from_disk =
+        run_in(&root(), &["check", "domains", "rules/handover.irs", "rules/pouring.irs", "rules/serving.irs"], &[]);
     assert_eq!(from_disk.code, 0, "{}", from_disk.snapshot());
     let embedded = Sandbox::new("check-embedded-compare").run(&["check"]);
     assert_eq!(from_disk.stdout, embedded.stdout);
@@ -402,7 +404,7 @@ fn every_bundled_file_is_embedded() {
     while let Some(dir) = stack.pop() {
         for entry in std::fs::read_dir(&dir).unwrap() {
             let path = entry.unwrap().path();
-            if path.is_dir() {
+            if path.is_dir() && !path.ends_with("rules/handwritten") {
                 stack.push(path);
             } else if irs::source::FileKind::from_path(&path.to_string_lossy()).is_some() {
                 on_disk.push(path.strip_prefix(root()).unwrap().display().to_string());

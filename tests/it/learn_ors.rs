@@ -3,37 +3,24 @@
 //! split and `irsc plan` decides with them by default, and `irsc learn --learner ors` reports
 //! its combination search.
 
-use irs::learn::emit::{emit, Emitted, Source, Target};
+use irs::learn::emit::Emitted;
 use irs::learn::model::{Mode, Model};
 use irs::learn::table::Table;
 
 use crate::cli::run_in;
-use crate::learn::{assert_decides_as_predicted, committed, data, files, root, sandbox_with, TASKS};
+use crate::cli::Sandbox;
+use crate::learn::{assert_decides_as_predicted, data, fenced, learnt_file, root, sandbox_with, TASKS};
 
 /// The model and file `irsc learn domains/TASK/data/TASK.jsonl --learner ors` computes, through
 /// the same library calls: the default split, ORS's defaults, the pool's learners, at `seed`.
 fn ors_file(task: &str, seed: u64) -> (Table, irs::learn::ors::Trained, Emitted) {
-    let rows = committed(task);
-    let table = Table::from_rows(&rows);
-    let all: Vec<usize> = (0..table.len()).collect();
-    let fractions = irs::learn::split::Fractions::default();
-    let split = irs::learn::split::stratified(&table.labels, &all, fractions, seed);
-    let params = irs::learn::ors::Params::default();
-    let learners = irs::learn::pool::LEARNERS;
-    let trained =
-        irs::learn::ors::train(&table, &split.train, &split.validation, &params, seed, learners, &mut |_, _| {});
-    let lines: Vec<String> = rows.iter().map(|row| row.to_line().unwrap()).collect();
-    let source = Source {
-        dataset: format!("{task}.jsonl"),
-        hash: irs::learn::emit::content_hash(lines.iter().map(String::as_bytes)),
-        seed,
-        split: (fractions.train, fractions.validation),
-    };
-    let files = files(task);
-    let path = format!("{task}.irs");
-    let target = Target { domain: &files.domain, problems: &files.problems, task, path: &path, rows: &all };
-    let emitted = emit(&trained.model, &table, &target, &source).unwrap();
-    (table, trained, emitted)
+    learnt_file(task, seed, |table, split| {
+        let params = irs::learn::ors::Params::default();
+        let learners = irs::learn::pool::LEARNERS;
+        let trained =
+            irs::learn::ors::train(table, &split.train, &split.validation, &params, seed, learners, &mut |_, _| {});
+        (trained.model.clone(), trained)
+    })
 }
 
 /// ORS's file of every bundled task at seed 0, as a snapshot; check- and fmt-clean, deciding
@@ -99,17 +86,63 @@ fn learn_ors_writes_the_library_file_and_reports_the_search() {
 }
 
 /// The README's first command plans with the bundled (learnt) serving rules: the deciding rule
-/// is ORS's, and its provenance says so.
+/// is ORS's, its provenance says so, and the lines the README shows are what it prints.
 #[test]
 fn plan_decides_with_the_learnt_rules_by_default() {
-    let run = run_in(
-        &root().join("tests"),
-        &["plan", "--scenario", "n=3,goal_at=dining,tray_at=counter", "--format", "json"],
-        &[],
-    );
+    let args = ["plan", "--scenario", "n=3,goal_at=dining,tray_at=counter"];
+    let run = run_in(&root().join("tests"), &[&args[..], &["--format", "json"]].concat(), &[]);
     assert_eq!(run.code, 0, "{}", run.snapshot());
     let report: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
     let tray = &report["decision"][0];
     assert_eq!(tray["provenance"]["learner"], "ors", "{tray}");
+    assert_eq!(tray["use"], true, "{tray}");
     assert!(tray["file"].as_str().unwrap().ends_with("rules/serving.irs"), "{tray}");
+    let human = Sandbox::new("readme-first").run(&args);
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let shown = fenced(&readme, "text");
+    assert!(!shown.is_empty());
+    for line in shown[0].lines() {
+        assert!(human.stdout.lines().any(|l| l == line), "README's `{line}` in\n{}", human.stdout);
+    }
+}
+
+/// Tutorial 4's ORS part: `irsc learn --learner ors` prints the line shown and writes the file
+/// shown, which is the bundled rules/serving.irs, and planning with it prints the lines shown.
+#[test]
+fn tutorial_four_ors_part_shows_what_irsc_prints() {
+    let markdown = std::fs::read_to_string(root().join("docs/tutorial/04-learning.md")).unwrap();
+    let ors = &markdown[markdown.find("## ORS").unwrap()..];
+    let (texts, files) = (fenced(ors, "text"), fenced(ors, "irs"));
+    assert_eq!((texts.len(), files.len()), (2, 1));
+    let sandbox = Sandbox::new("tutorial4-ors");
+    for (from, to) in [
+        ("domains/serving/domain.irsd", "serving/domain.irsd"),
+        ("domains/serving/serving.irsp", "serving/serving.irsp"),
+        ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
+    ] {
+        sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
+    }
+    let learn =
+        run_in(&sandbox.path(""), &["learn", "serving/serving.jsonl", "--learner", "ors", "-o", "ors.irs"], &[]);
+    assert_eq!((learn.code, learn.stdout.as_str()), (0, texts[0]), "{}", learn.snapshot());
+    let learnt = std::fs::read_to_string(sandbox.path("ors.irs")).unwrap();
+    assert_eq!(learnt, files[0]);
+    assert_eq!(learnt, std::fs::read_to_string(root().join("rules/serving.irs")).unwrap());
+    let plan = run_in(
+        &sandbox.path(""),
+        &[
+            "plan",
+            "serving/domain.irsd",
+            "serving/serving.irsp",
+            "--rules",
+            "ors.irs",
+            "--scenario",
+            "n=3,goal_at=dining,tray_at=counter",
+        ],
+        &[],
+    );
+    assert_eq!(plan.code, 0, "{}", plan.snapshot());
+    for line in texts[1].lines() {
+        assert!(plan.stdout.lines().any(|l| l == line), "`{line}` in\n{}", plan.stdout);
+    }
 }
