@@ -138,10 +138,9 @@ def synthesise(path, n, seed):
             out.write(json.dumps(row, separators=(",", ":")) + "\n")
 
 
-TREE = r"""
+CSV_ROWS = r"""
 import csv, json, math, sys, time
 import numpy as np
-from sklearn.tree import DecisionTreeClassifier
 data, ids = sys.argv[1], sys.argv[2]
 part = dict(line.rstrip("\n").split("\t") for line in open(ids))
 with open(data, newline="") as f:
@@ -152,6 +151,10 @@ first, last = header.index("task") + 1, header.index("effort_without")
 x = np.array([[float(v) if v != "" else math.nan for v in r[first:last]] for r in rows])
 y = np.array([int(r[header.index("label")]) for r in rows])
 which = np.array([part.get(r[0], "none") for r in rows])
+"""
+
+TREE = CSV_ROWS + r"""
+from sklearn.tree import DecisionTreeClassifier
 start = time.perf_counter()
 tree = DecisionTreeClassifier(random_state=0).fit(x[which == "train"], y[which == "train"])
 fit = time.perf_counter() - start
@@ -161,21 +164,9 @@ print(json.dumps({"fit": fit, "train": acc("train"), "validation": acc("validati
 """
 
 
-PEER_FITS = r"""
-import csv, json, math, sys
-import numpy as np
+PEER_FITS = CSV_ROWS + r"""
 from sklearn.ensemble import GradientBoostingClassifier
 from sklearn.tree import DecisionTreeClassifier
-data, ids = sys.argv[1], sys.argv[2]
-part = dict(line.rstrip("\n").split("\t") for line in open(ids))
-with open(data, newline="") as f:
-    reader = csv.reader(f)
-    header = next(reader)
-    rows = list(reader)
-first, last = header.index("task") + 1, header.index("effort_without")
-x = np.array([[float(v) if v != "" else math.nan for v in r[first:last]] for r in rows])
-y = np.array([int(r[header.index("label")]) for r in rows])
-which = np.array([part.get(r[0], "none") for r in rows])
 seen, test = (which == "train") | (which == "validation"), which == "test"
 out = {}
 for name, model in [("tree", DecisionTreeClassifier(random_state=0)), ("boosting", GradientBoostingClassifier(random_state=0))]:
