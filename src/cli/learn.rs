@@ -1,8 +1,8 @@
-//! `irsc learn DATA… --learner rrl|carl [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
+//! `irsc learn DATA… --learner rrl|carl|ors [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
 //! [--pool] [--force]`: learns a rule file per task of the dataset and writes it, verified.
 //!
 //! ```text
-//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl::train | carl::train ─► emit (checked) ─► FILE(s)
+//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl | carl | ors::train ─► emit (checked) ─► FILE(s)
 //! ```
 
 use std::collections::BTreeMap;
@@ -169,7 +169,22 @@ struct Learnt {
     train: irs::learn::model::Scores,
     validation: irs::learn::model::Scores,
     /// ORS's combination search, for the summary.
-    search: Option<serde_json::Value>,
+    search: Option<Search>,
+}
+
+/// ORS's combination search as the JSON summary reports it (cli.md, `irsc learn`).
+#[derive(Clone, Debug, serde::Serialize)]
+struct Search {
+    /// The pool's rules, and the conjunctions its learners offered before the cap.
+    pool: usize,
+    offered: usize,
+    runs: usize,
+    /// Combinations whose decisions were computed, over all runs.
+    examined: u64,
+    /// runs · 2^pool: what enumerating every combination would examine.
+    space: f64,
+    /// Each run's chosen number of rules.
+    rules_per_run: Vec<usize>,
 }
 
 fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
@@ -307,7 +322,7 @@ fn train_on(
     args: &Args,
     show_progress: bool,
     what: &str,
-) -> Result<(Table, Split, Model, Option<serde_json::Value>), ExitStatus> {
+) -> Result<(Table, Split, Model, Option<Search>), ExitStatus> {
     let table = Table::from_rows(rows);
     if table.is_empty() {
         return Err(no_rows(what));
@@ -338,14 +353,18 @@ fn train_on(
             &mut |done, _| bar.set_position(done as u64),
         );
         bar.finish_and_clear();
-        let search = json!({
-            "pool": trained.pool.len(),
-            "offered": trained.offered,
-            "runs": trained.runs.len(),
-            "examined": trained.examined,
-            "space": trained.space() * trained.runs.len() as f64,
-            "rules_per_run": trained.runs.iter().filter_map(|r| r.chosen.and_then(|c| r.levels.get(c)).map(|l| l.rules.len())).collect::<Vec<_>>(),
-        });
+        let search = Search {
+            pool: trained.pool.len(),
+            offered: trained.offered,
+            runs: trained.runs.len(),
+            examined: trained.examined,
+            space: trained.space() * trained.runs.len() as f64,
+            rules_per_run: trained
+                .runs
+                .iter()
+                .filter_map(|r| r.chosen.and_then(|c| r.levels.get(c)).map(|l| l.rules.len()))
+                .collect(),
+        };
         return Ok((table, split, trained.model, Some(search)));
     }
     if args.learner == "carl" {
@@ -400,7 +419,7 @@ fn summary(ctx: &Ctx, args: &Args, fractions: Fractions, learnt: &[Learnt]) -> R
                         "validation": l.validation,
                     });
                     if let (Some(search), Some(entry)) = (&l.search, entry.as_object_mut()) {
-                        entry.insert("search".to_string(), search.clone());
+                        entry.insert("search".to_string(), json!(search));
                     }
                     entry
                 })
