@@ -1,8 +1,8 @@
-//! `irsc learn DATA… --learner rrl|carl [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
+//! `irsc learn DATA… --learner rrl|carl|ors [--seed S] [--split TRAIN,VAL] (-o FILE | --out-dir DIR)
 //! [--pool] [--force]`: learns a rule file per task of the dataset and writes it, verified.
 //!
 //! ```text
-//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl::train | carl::train ─► emit (checked) ─► FILE(s)
+//!  DATA.jsonl… ─► rows by task ─► table ─► stratified split ─► rrl | carl | ors::train ─► emit (checked) ─► FILE(s)
 //! ```
 
 use std::collections::BTreeMap;
@@ -32,8 +32,9 @@ pub struct Args {
     #[arg(value_name = "DATA.jsonl", required = true)]
     pub inputs: Vec<PathBuf>,
 
-    /// The learner.
-    #[arg(long, value_parser = ["rrl", "carl"])]
+    /// The learner: `rrl`, `carl`, or `ors` (the best combination of the pool's rules,
+    /// docs/dev/learning.md).
+    #[arg(long, value_parser = ["rrl", "carl", "ors"])]
     pub learner: String,
 
     /// The seed of the split and of the learner.
@@ -167,6 +168,23 @@ struct Learnt {
     pruned: usize,
     train: irs::learn::model::Scores,
     validation: irs::learn::model::Scores,
+    /// ORS's combination search, for the summary.
+    search: Option<Search>,
+}
+
+/// ORS's combination search as the JSON summary reports it (cli.md, `irsc learn`).
+#[derive(Clone, Debug, serde::Serialize)]
+struct Search {
+    /// The pool's rules, and the conjunctions its learners offered before the cap.
+    pool: usize,
+    offered: usize,
+    runs: usize,
+    /// Combinations whose decisions were computed, over all runs.
+    examined: u64,
+    /// runs · 2^pool: what enumerating every combination would examine.
+    space: f64,
+    /// Each run's chosen number of rules.
+    rules_per_run: Vec<usize>,
 }
 
 fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
@@ -232,18 +250,14 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
 
     let mut learnt: Vec<Learnt> = Vec::new();
     // With `--pool` one table, split and model serve every task; otherwise each task has its own.
-    let pooled = if args.pool {
-        Some(train_on(&rows, fractions, args.seed, show_progress, "all tasks", &args.learner)?)
-    } else {
-        None
-    };
+    let pooled = if args.pool { Some(train_on(&rows, fractions, args, show_progress, "all tasks")?) } else { None };
     for (task, files, path) in &targets {
         let task_rows = by_task.get(task).map(Vec::as_slice).unwrap_or_default();
         let own;
-        let (table, split, model) = match &pooled {
+        let (table, split, model, search) = match &pooled {
             Some(pooled) => pooled,
             None => {
-                own = train_on(task_rows, fractions, args.seed, show_progress, task, &args.learner)?;
+                own = train_on(task_rows, fractions, args, show_progress, task)?;
                 &own
             }
         };
@@ -276,6 +290,7 @@ fn learn(ctx: &Ctx, args: &Args) -> Result<ExitStatus, ExitStatus> {
             pruned: emitted.pruned,
             train: model.scores(table, &in_task(&split.train)),
             validation: model.scores(table, &in_task(&split.validation)),
+            search: search.clone(),
         });
     }
     // All files are computed and checked before the first is written.
@@ -300,47 +315,75 @@ fn no_rows(task: &str) -> ExitStatus {
     )
 }
 
-/// The table, split and model of some rows, learnt by `learner` (`rrl` or `carl`).
+/// The table, split and model of some rows, and for ORS its search in the summary's form.
 fn train_on(
     rows: &[Row],
     fractions: Fractions,
-    seed: u64,
+    args: &Args,
     show_progress: bool,
     what: &str,
-    learner: &str,
-) -> Result<(Table, Split, Model), ExitStatus> {
+) -> Result<(Table, Split, Model, Option<Search>), ExitStatus> {
     let table = Table::from_rows(rows);
     if table.is_empty() {
         return Err(no_rows(what));
     }
     let all: Vec<usize> = (0..table.len()).collect();
-    let split = split::stratified(&table.labels, &all, fractions, seed);
-    let rrl = irs::learn::rrl::Params::default();
-    let carl = irs::learn::carl::Params::default();
-    let epochs = if learner == "carl" { carl.steps } else { rrl.epochs };
-    let bar = if show_progress {
-        let bar = ProgressBar::with_draw_target(Some(epochs as u64), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] epoch {pos}/{len}") {
+    let split = split::stratified(&table.labels, &all, fractions, args.seed);
+    let bar = |len: usize, unit: &str| {
+        if !show_progress {
+            return ProgressBar::hidden();
+        }
+        let bar = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template(&format!("{{msg}} [{{bar:30}}] {unit} {{pos}}/{{len}}")) {
             bar.set_style(style);
         }
-        bar.set_message(format!("{learner} on {what}"));
+        bar.set_message(format!("{} on {what}", args.learner));
         bar
-    } else {
-        ProgressBar::hidden()
     };
-    let model = if learner == "carl" {
-        irs::learn::carl::train(&table, &split.train, &split.validation, &carl, seed, &mut |epoch| {
-            bar.set_position(epoch.epoch as u64);
-        })
-        .model
-    } else {
-        irs::learn::rrl::train(&table, &split.train, &split.validation, &rrl, seed, &mut |epoch| {
-            bar.set_position(epoch.epoch as u64);
-        })
-        .model
-    };
+    if args.learner == "ors" {
+        let params = irs::learn::ors::Params::default();
+        let bar = bar(params.beta, "split");
+        let trained = irs::learn::ors::train(
+            &table,
+            &split.train,
+            &split.validation,
+            &params,
+            args.seed,
+            irs::learn::pool::LEARNERS,
+            &mut |done, _| bar.set_position(done as u64),
+        );
+        bar.finish_and_clear();
+        let search = Search {
+            pool: trained.pool.len(),
+            offered: trained.offered,
+            runs: trained.runs.len(),
+            examined: trained.examined,
+            space: trained.space() * trained.runs.len() as f64,
+            rules_per_run: trained
+                .runs
+                .iter()
+                .filter_map(|r| r.chosen.and_then(|c| r.levels.get(c)).map(|l| l.rules.len()))
+                .collect(),
+        };
+        return Ok((table, split, trained.model, Some(search)));
+    }
+    if args.learner == "carl" {
+        let params = irs::learn::carl::Params::default();
+        let bar = bar(params.steps, "epoch");
+        let trained =
+            irs::learn::carl::train(&table, &split.train, &split.validation, &params, args.seed, &mut |epoch| {
+                bar.set_position(epoch.epoch as u64);
+            });
+        bar.finish_and_clear();
+        return Ok((table, split, trained.model, None));
+    }
+    let params = irs::learn::rrl::Params::default();
+    let bar = bar(params.epochs, "epoch");
+    let trained = irs::learn::rrl::train(&table, &split.train, &split.validation, &params, args.seed, &mut |epoch| {
+        bar.set_position(epoch.epoch as u64);
+    });
     bar.finish_and_clear();
-    Ok((table, split, model))
+    Ok((table, split, trained.model, None))
 }
 
 fn emit_failure(ctx: &Ctx, task: &str, failure: EmitError) -> ExitStatus {
@@ -366,7 +409,7 @@ fn summary(ctx: &Ctx, args: &Args, fractions: Fractions, learnt: &[Learnt]) -> R
             let tasks: Vec<serde_json::Value> = learnt
                 .iter()
                 .map(|l| {
-                    json!({
+                    let mut entry = json!({
                         "task": l.task,
                         "file": l.path.display().to_string(),
                         "rules": l.rules,
@@ -374,7 +417,11 @@ fn summary(ctx: &Ctx, args: &Args, fractions: Fractions, learnt: &[Learnt]) -> R
                         "pruned": l.pruned,
                         "train": l.train,
                         "validation": l.validation,
-                    })
+                    });
+                    if let (Some(search), Some(entry)) = (&l.search, entry.as_object_mut()) {
+                        entry.insert("search".to_string(), json!(search));
+                    }
+                    entry
                 })
                 .collect();
             json_document(&json!({

@@ -22,7 +22,7 @@ use crate::common::Built;
 
 pub const TASKS: &[&str] = &["serving", "pouring", "handover"];
 
-fn root() -> &'static Path {
+pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
@@ -585,7 +585,7 @@ fn pooled_features_a_task_lacks_fold_to_the_table_value() {
 }
 
 /// The fenced blocks of a language in a markdown text, in order.
-fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
+pub fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
     let open = format!("```{lang}\n");
     markdown.split(&open).skip(1).map(|rest| &rest[..rest.find("```").unwrap()]).collect()
 }
@@ -596,13 +596,14 @@ fn fenced<'m>(markdown: &'m str, lang: &str) -> Vec<&'m str> {
 fn tutorial_four_shows_what_irsc_prints() {
     let markdown = std::fs::read_to_string(root().join("docs/tutorial/04-learning.md")).unwrap();
     let (texts, files) = (fenced(&markdown, "text"), fenced(&markdown, "irs"));
-    assert_eq!((texts.len(), files.len()), (2, 1));
+    // The RRL part's blocks come first; the ORS part's are tests/it/learn_ors.rs's.
+    assert!(texts.len() >= 2 && !files.is_empty(), "{} text and {} irs blocks", texts.len(), files.len());
     let sandbox = Sandbox::new("tutorial4");
     for (from, to) in [
         ("domains/serving/domain.irsd", "serving/domain.irsd"),
         ("domains/serving/serving.irsp", "serving/serving.irsp"),
         ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
-        ("rules/serving.irs", "hand.irs"),
+        ("rules/handwritten/serving.irs", "hand.irs"),
     ] {
         sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
     }

@@ -25,6 +25,7 @@ mod kg;
 mod layers;
 mod learn;
 mod learn_carl;
+mod learn_ors;
 mod lmcut;
 mod outputs;
 mod parse;
