@@ -36,6 +36,7 @@ pub mod kg;
 pub mod learn;
 pub mod lower;
 pub mod model;
+pub mod motion;
 pub mod numeric;
 pub mod output;
 pub mod pddl;

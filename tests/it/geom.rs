@@ -17,7 +17,7 @@ fn first_member(task: &Task) -> Instance {
     Built::instances(&task.lowered.problems[0]).remove(0)
 }
 
-fn body(name: &str, shape: Shape, position: [f64; 3], on: Option<&str>) -> Body {
+pub fn body(name: &str, shape: Shape, position: [f64; 3], on: Option<&str>) -> Body {
     Body {
         name: name.into(),
         shape,
@@ -29,7 +29,7 @@ fn body(name: &str, shape: Shape, position: [f64; 3], on: Option<&str>) -> Body 
     }
 }
 
-fn scene(bodies: Vec<Body>, robots: Vec<Robot>) -> Instance {
+pub fn scene(bodies: Vec<Body>, robots: Vec<Robot>) -> Instance {
     Instance {
         problem: "p".into(),
         member: "m".into(),

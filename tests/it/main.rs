@@ -25,6 +25,7 @@ mod kg;
 mod layers;
 mod learn;
 mod lmcut;
+mod motion;
 mod outputs;
 mod parse;
 mod pddl;
