@@ -19,6 +19,7 @@ pub mod nlp;
 pub mod problem;
 pub mod report;
 pub mod solve;
+pub mod spec;
 
 pub use feature::Feature;
 pub use problem::{Kind, Problem, ProblemError, Switch, Term};

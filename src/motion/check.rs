@@ -152,10 +152,28 @@ pub fn check(problem: &Problem, trajectory: &[Vec<f64>]) -> Checked {
         for t in term.first..=term.last {
             let t = t as isize;
             let now = at(t);
+            // Orientations are compared up to the quaternion's sign: each earlier slice's
+            // quaternion is taken on the side of the later one's.
+            let orientation = matches!(term.feature, Feature::Orientation { .. });
+            let toward = |earlier: Vec<f64>, later: &[f64]| -> Vec<f64> {
+                let dot: f64 = earlier.iter().zip(later).map(|(a, b)| a * b).sum();
+                if orientation && dot < 0.0 {
+                    earlier.iter().map(|v| -v).collect()
+                } else {
+                    earlier
+                }
+            };
             let diff: Vec<f64> = match k {
                 0 => now,
-                1 => now.iter().zip(at(t - 1)).map(|(a, b)| a - b).collect(),
-                _ => now.iter().zip(at(t - 1)).zip(at(t - 2)).map(|((a, b), c)| a - 2.0 * b + c).collect(),
+                1 => {
+                    let before = toward(at(t - 1), &now);
+                    now.iter().zip(before).map(|(a, b)| a - b).collect()
+                }
+                _ => {
+                    let before = toward(at(t - 1), &now);
+                    let earliest = toward(at(t - 2), &before);
+                    now.iter().zip(&before).zip(earliest).map(|((a, b), c)| a - 2.0 * b + c).collect()
+                }
             };
             for (component, d) in diff.iter().enumerate() {
                 let target = term.target.get(component).copied().unwrap_or(0.0);

@@ -91,6 +91,19 @@ pub static CYCLIC_SWITCH: Code = Code {
     fix: "# Problem::switch(1, \"obj0\", \"pr2R\", pose)",
 };
 
+pub static BAD_SPEC: Code = Code {
+    code: "E1109",
+    name: "motion-bad-spec",
+    severity: Severity::Error,
+    summary: "a JSON problem description is not valid JSON or not of the described shape",
+    why: "A problem description (docs/dev/motion.md, \"Problem descriptions\") has `slices`, `tau` \
+          and `terms`, each term a `name`, a `feature` with its `type` and a `kind` (`sos`, `eq` \
+          or `ineq`); an unknown field is refused rather than ignored, since a misspelt `scale` \
+          would silently be 1.",
+    example: "{ \"slices\": 1, \"tau\": 1, \"terms\": [{ \"name\": \"r\", \"feature\": { \"type\": \"joints\" }, \"kind\": \"sos\", \"scael\": 2 }] }",
+    fix: "{ \"slices\": 1, \"tau\": 1, \"terms\": [{ \"name\": \"r\", \"feature\": { \"type\": \"joints\" }, \"kind\": \"sos\", \"scale\": 2 }] }",
+};
+
 /// Every code this stage can report.
 pub static ALL: &[&Code] = &[
     &UNKNOWN_FRAME,
@@ -101,4 +114,5 @@ pub static ALL: &[&Code] = &[
     &BAD_ORDER,
     &NOT_FINITE,
     &CYCLIC_SWITCH,
+    &BAD_SPEC,
 ];

@@ -9,7 +9,7 @@
 
 use crate::geom::frames::Frames;
 use crate::geom::kinematics::Pose;
-use crate::motion::feature::{At, Scratch};
+use crate::motion::feature::{At, Feature, Scratch};
 use crate::motion::problem::{Kind, Problem};
 
 /// Where a residual row comes from.
@@ -51,6 +51,21 @@ pub fn coefficients(order: usize) -> &'static [f64] {
         0 => &[1.0],
         1 => &[-1.0, 1.0],
         _ => &[1.0, -2.0, 1.0],
+    }
+}
+
+/// Turns each quaternion (and its Jacobian) to the sign of the one at the slice after it, from
+/// the last slice back: `q` and `−q` are the same orientation, and a finite difference of
+/// orientations must not see the sign (as KOMO's quaternion differences do not).
+pub fn align_quaternions(values: &mut [f64], jacs: &mut [f64], jac_len: usize) {
+    let count = values.len() / 4;
+    for i in (0..count.saturating_sub(1)).rev() {
+        let dot: f64 =
+            (0..4).map(|c| values.get(i * 4 + c).unwrap_or(&0.0) * values.get((i + 1) * 4 + c).unwrap_or(&0.0)).sum();
+        if dot < 0.0 {
+            values.iter_mut().skip(i * 4).take(4).for_each(|v| *v = -*v);
+            jacs.iter_mut().skip(i * jac_len).take(jac_len).for_each(|v| *v = -*v);
+        }
     }
 }
 
@@ -159,6 +174,9 @@ impl<'p> Nlp<'p> {
                     continue;
                 };
                 term.feature.eval(&at, &mut scratch, value, jac);
+            }
+            if k > 0 && matches!(term.feature, Feature::Orientation { .. }) {
+                align_quaternions(&mut values, &mut jacs, dim * columns);
             }
             for slice in term.first..=term.last {
                 for component in 0..dim {

@@ -105,6 +105,8 @@ pub enum ProblemError {
     NotFinite { term: String },
     #[error("the switch at slice {slice} would attach `{child}` below itself")]
     CyclicSwitch { slice: usize, child: String },
+    #[error("the problem description is not valid: {message}")]
+    Spec { message: String },
 }
 
 impl ProblemError {
@@ -119,6 +121,7 @@ impl ProblemError {
             ProblemError::BadOrder { .. } => &codes::BAD_ORDER,
             ProblemError::NotFinite { .. } => &codes::NOT_FINITE,
             ProblemError::CyclicSwitch { .. } => &codes::CYCLIC_SWITCH,
+            ProblemError::Spec { .. } => &codes::BAD_SPEC,
         }
     }
 }

@@ -29,12 +29,14 @@ pub struct Options {
     pub tolerance: f64,
     /// An inner solve ends when a step moves no value by more than this.
     pub step_tolerance: f64,
+    /// An inner solve also ends when a step lowers its objective by less than this (relative).
+    pub decrease_tolerance: f64,
     pub mu_init: f64,
     pub mu_inc: f64,
     pub mu_max: f64,
     /// The Levenberg damping added to the Gauss–Newton matrix's diagonal.
     pub damping: f64,
-    /// No value moves by more than this in one step.
+    /// No value moves by more than this in one step (a longer step is shortened).
     pub step_max: f64,
 }
 
@@ -42,14 +44,15 @@ impl Default for Options {
     fn default() -> Options {
         Options {
             max_outer: 50,
-            max_inner: 50,
-            tolerance: 1e-3,
-            step_tolerance: 1e-4,
+            max_inner: 8,
+            tolerance: 1e-4,
+            step_tolerance: 1e-2,
+            decrease_tolerance: 1e-5,
             mu_init: 1.0,
-            mu_inc: 5.0,
+            mu_inc: 10.0,
             mu_max: 1e4,
             damping: 1e-6,
-            step_max: 0.5,
+            step_max: 1.0,
         }
     }
 }
@@ -174,17 +177,47 @@ fn assemble(nlp: &Nlp<'_>, values: &Values, al: &Lagrangian, h: &mut Banded, g: 
 }
 
 /// One QP step: `min ½ dᵀ(H + βI)d + gᵀd` inside the box; `None` if clarabel fails.
-fn qp_step(h: &Banded, g: &[f64], lower: &[f64], upper: &[f64], damping: f64, work: &mut Work) -> Option<Vec<f64>> {
+fn qp_step(h: &Banded, g: &[f64], bounds: &[(usize, f64, f64)], damping: f64, work: &mut Work) -> Option<Vec<f64>> {
     let size = g.len();
-    let p = h.upper_csc(damping);
+    let mut p = h.upper_csc(0.0);
     work.nonzeros = p.nzval.len();
-    // Rows 2i and 2i + 1 hold d_i ≤ upper_i and −d_i ≤ −lower_i.
-    let colptr: Vec<usize> = (0..=size).map(|i| 2 * i).collect();
-    let rowval: Vec<usize> = (0..2 * size).collect();
-    let nzval: Vec<f64> = (0..size).flat_map(|_| [1.0, -1.0]).collect();
-    let a = CscMatrix::new(2 * size, size, colptr, rowval, nzval);
-    let b: Vec<f64> = upper.iter().zip(lower).flat_map(|(&u, &l)| [u, -l]).collect();
-    let cones = [NonnegativeConeT(2 * size)];
+    // The matrix and gradient scaled by the largest diagonal entry, the damping relative to it:
+    // velocities over a short slice duration make entries of 1e6 and more, which the interior
+    // point handles better at unit scale. The minimiser is unchanged.
+    let diagonal = (0..size)
+        .filter_map(|column| {
+            let end = *p.colptr.get(column + 1)?;
+            (end > 0).then(|| p.nzval.get(end - 1).copied()).flatten()
+        })
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let unit = if diagonal > 0.0 { 1.0 / diagonal } else { 1.0 };
+    p.nzval.iter_mut().for_each(|v| *v *= unit);
+    for column in 0..size {
+        // The last entry of each column of the upper triangle is its diagonal.
+        if let Some(end) = p.colptr.get(column + 1).copied().filter(|&e| e > 0) {
+            if let Some(v) = p.nzval.get_mut(end - 1) {
+                *v += damping;
+            }
+        }
+    }
+    let g: Vec<f64> = g.iter().map(|v| v * unit).collect();
+    let g = &g[..];
+    // Rows 2k and 2k + 1 hold d_i ≤ upper and −d_i ≤ −lower of the k-th bound (on value i).
+    let mut colptr = Vec::with_capacity(size + 1);
+    let mut rowval = Vec::with_capacity(2 * bounds.len());
+    let mut nzval = Vec::with_capacity(2 * bounds.len());
+    let mut next = bounds.iter().enumerate().peekable();
+    colptr.push(0);
+    for column in 0..size {
+        while let Some((k, _)) = next.next_if(|(_, b)| b.0 == column) {
+            rowval.extend([2 * k, 2 * k + 1]);
+            nzval.extend([1.0, -1.0]);
+        }
+        colptr.push(rowval.len());
+    }
+    let a = CscMatrix::new(2 * bounds.len(), size, colptr, rowval, nzval);
+    let b: Vec<f64> = bounds.iter().flat_map(|&(_, l, u)| [u, -l]).collect();
+    let cones: Vec<_> = if bounds.is_empty() { Vec::new() } else { vec![NonnegativeConeT(2 * bounds.len())] };
     let settings = DefaultSettingsBuilder::default().verbose(false).build().ok()?;
     let mut solver = DefaultSolver::new(&p, g, &a, &b, &cones, settings).ok()?;
     solver.solve();
@@ -196,24 +229,27 @@ fn qp_step(h: &Banded, g: &[f64], lower: &[f64], upper: &[f64], damping: f64, wo
     }
 }
 
-/// The box of one step at `x`: inside the joint limits and at most `step_max` per value.
-fn step_box(problem: &Problem, x: &[f64], step_max: f64) -> (Vec<f64>, Vec<f64>) {
+/// The joint limits as bounds on one step at `x`: `(index, lower, upper)` for every value of a
+/// limited variable within the step bound of a limit; other values get no row, so a step far
+/// from every limit is an unconstrained QP (one factorisation).
+fn step_bounds(problem: &Problem, x: &[f64], step_max: f64) -> Vec<(usize, f64, f64)> {
     let n = problem.active.len();
-    let mut lower = vec![-step_max; x.len()];
-    let mut upper = vec![step_max; x.len()];
+    let mut bounds = Vec::new();
     for (column, lo, hi) in limited(&problem.frames, &problem.active) {
         for t in 0..problem.slices {
             let i = t * n + column;
-            let (Some(&xi), Some(l), Some(u)) = (x.get(i), lower.get_mut(i), upper.get_mut(i)) else { continue };
-            *l = l.max(lo - xi);
-            *u = u.min(hi - xi);
-            // A value outside its limits (a start there) may move back by more than the bound.
-            if *l > *u {
-                *u = *l;
+            let Some(&xi) = x.get(i) else { continue };
+            // A limit farther than the step bound cannot be crossed by a (shortened) step, so
+            // it needs no row; an empty set of rows is an unconstrained QP.
+            if xi - lo >= step_max && hi - xi >= step_max {
+                continue;
             }
+            // A value outside its limits (a start there) may move back, but not further out.
+            bounds.push((i, (lo - xi).min(0.0), (hi - xi).max(0.0)));
         }
     }
-    (lower, upper)
+    bounds.sort_by_key(|b| b.0);
+    bounds
 }
 
 /// Minimises the problem's sums of squares subject to its constraints from the initial guess
@@ -232,6 +268,7 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
     let mut gradient = vec![0.0; x.len()];
     let mut termination = Termination::Infeasible;
     let mut previous = f64::INFINITY;
+    let mut stalled = 0;
     'outer: for _ in 0..options.max_outer {
         work.outer += 1;
         let mut last_step = f64::INFINITY;
@@ -240,21 +277,27 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
             work.evaluations += 1;
             let current = al.value(&nlp, &values);
             assemble(&nlp, &values, &al, &mut hessian, &mut gradient);
-            let (lower, upper) = step_box(problem, &x, options.step_max);
+            let bounds = step_bounds(problem, &x, options.step_max);
             // More damping on a failed QP: a singular matrix (a term-free variable) stays solvable.
             let mut step = None;
             let mut damping = options.damping;
             for _ in 0..4 {
-                step = qp_step(&hessian, &gradient, &lower, &upper, damping, &mut work);
+                step = qp_step(&hessian, &gradient, &bounds, damping, &mut work);
                 if step.is_some() {
                     break;
                 }
                 damping = (damping * 100.0).max(1e-4);
             }
-            let Some(d) = step else {
+            let Some(mut d) = step else {
                 termination = Termination::SolverFailed;
                 break 'outer;
             };
+            // No value moves by more than the step bound: the Gauss–Newton model is local.
+            let longest = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if longest > options.step_max {
+                let shrink = options.step_max / longest;
+                d.iter_mut().for_each(|v| *v *= shrink);
+            }
             let slope: f64 = gradient.iter().zip(&d).map(|(g, d)| g * d).sum();
             let mut alpha = 1.0;
             let mut accepted = false;
@@ -279,7 +322,8 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
             std::mem::swap(&mut x, &mut candidate);
             work.inner += 1;
             last_step = d.iter().fold(0.0f64, |m, v| m.max(v.abs())) * alpha;
-            if last_step < options.step_tolerance {
+            let decrease = current - al.value(&nlp, &trial);
+            if last_step < options.step_tolerance || decrease <= options.decrease_tolerance * (1.0 + current.abs()) {
                 break;
             }
         }
@@ -291,7 +335,10 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
             termination = Termination::Converged;
             break;
         }
-        if al.mu >= options.mu_max && violation > 0.99 * previous {
+        // Infeasible once the penalty is at its maximum and three multiplier updates in a row
+        // did not shrink the violation by a percent: an unreachable target stays as far.
+        stalled = if al.mu >= options.mu_max && violation > 0.99 * previous { stalled + 1 } else { 0 };
+        if stalled >= 3 {
             termination = Termination::Infeasible;
             break;
         }

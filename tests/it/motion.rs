@@ -15,6 +15,7 @@ use irs::model::{Base, BaseKind, Collision, Instance, Joint, JointKind, Robot, S
 use irs::motion::check::check;
 use irs::motion::feature::{At, Scratch};
 use irs::motion::nlp::{Nlp, Values};
+use irs::motion::spec::Spec;
 use irs::motion::{solve, Feature, Kind, Options, Problem, ProblemError, Report, Term, Termination};
 
 use crate::common::{bundled, Built};
@@ -57,8 +58,15 @@ fn disc(at: [f64; 3]) -> Robot {
 }
 
 fn checked_against_report(problem: &Problem, report: &Report) {
+    checked_within(problem, report, 0.0);
+}
+
+/// The checker against the report to 1e-9 relative, plus `slack` absolute: parry's `distance`
+/// (the checker's) and its `closest_points` (the optimiser's) are separate GJK runs whose
+/// results differ by up to about 1e-4 m between boxes, so terms on distances get that much.
+fn checked_within(problem: &Problem, report: &Report, slack: f64) {
     let checked = check(problem, &report.trajectory);
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+    let close = |a: f64, b: f64| (a - b).abs() <= slack + 1e-9 * (1.0 + a.abs().max(b.abs()));
     assert!(close(checked.cost, report.summary.cost), "cost: checker {} report {}", checked.cost, report.summary.cost);
     assert!(close(checked.eq_max, report.summary.eq_max), "eq: {} vs {}", checked.eq_max, report.summary.eq_max);
     assert!(
@@ -504,4 +512,42 @@ fn problems_that_cannot_be_built_are_errors_with_codes() {
     assert!(problem.add(at(1)).is_ok());
     // Collisions are built once for the problem; a feature's collider indices point into it.
     let _: &Collisions = &problem.collisions;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The benchmark's problem descriptions (benches/motion/*.json, the NLPs benches/motion.py hands
+// to rai as well).
+
+fn described(name: &str) -> Problem {
+    let text = std::fs::read_to_string(crate::cli::root().join("benches/motion").join(format!("{name}.json"))).unwrap();
+    let spec = Spec::from_json(&text).unwrap();
+    spec.problem(Frames::new(&spec.scene(&member("serving"))).unwrap()).unwrap()
+}
+
+#[test]
+fn the_benchmark_descriptions_solve_and_pass_the_checker() {
+    let pick = described("pick_place");
+    // The stable switch spells out KOMO's no-jump terms before the described ones.
+    assert_eq!(pick.terms[0].name, "obj0 no jump position");
+    assert_eq!(pick.terms[1].name, "obj0 no jump orientation");
+    let path = described("path");
+    assert_eq!((path.slices, path.active.len(), path.terms.len()), (40, 3, 8));
+    // Scale 10 on the path's distances: 1e-4 m is 1e-3.
+    for (problem, slack) in [(&pick, 0.0), (&path, 1e-3)] {
+        let report = solve(problem, &problem.initial(), &Options::default());
+        assert_eq!(report.termination, Termination::Converged, "{:?}", report.failure());
+        checked_within(problem, &report, slack);
+    }
+}
+
+#[test]
+fn a_description_with_an_unknown_field_or_name_is_refused_with_a_code() {
+    let typo = r#"{ "slices": 1, "tau": 1, "terms": [{ "name": "r", "feature": { "type": "joints" }, "kind": "sos", "scael": 2 }] }"#;
+    let e = Spec::from_json(typo).unwrap_err();
+    assert_eq!(e.code().code, "E1109");
+    assert!(e.to_string().contains("scael"), "{e}");
+    let unknown = r#"{ "slices": 1, "tau": 1, "terms": [{ "name": "r", "feature": { "type": "upright", "frame": "hand" }, "kind": "eq" }] }"#;
+    let spec = Spec::from_json(unknown).unwrap();
+    let e = spec.problem(frames("serving")).unwrap_err();
+    assert_eq!(e, ProblemError::UnknownFrame { name: "hand".into() });
 }
