@@ -45,14 +45,14 @@ impl Default for Options {
         Options {
             max_outer: 50,
             max_inner: 8,
-            tolerance: 1e-4,
+            tolerance: 1e-5,
             step_tolerance: 1e-2,
             decrease_tolerance: 1e-5,
             mu_init: 1.0,
             mu_inc: 10.0,
             mu_max: 1e4,
             damping: 1e-6,
-            step_max: 1.0,
+            step_max: 2.0,
         }
     }
 }
