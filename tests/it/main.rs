@@ -27,6 +27,7 @@ mod learn;
 mod learn_carl;
 mod learn_ors;
 mod lmcut;
+mod motion;
 mod outputs;
 mod parse;
 mod pddl;
