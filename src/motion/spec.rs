@@ -149,6 +149,8 @@ impl Spec {
                 rpy_deg: [0.0; 3],
                 reference: body.at,
                 on: body.on.clone(),
+                // An obstacle the spec adds is scenery, the body of no object.
+                object: None,
                 span: Default::default(),
             });
         }
