@@ -218,7 +218,11 @@ fn qp_step(h: &Banded, g: &[f64], bounds: &[(usize, f64, f64)], damping: f64, wo
     let a = CscMatrix::new(2 * bounds.len(), size, colptr, rowval, nzval);
     let b: Vec<f64> = bounds.iter().flat_map(|&(_, l, u)| [u, -l]).collect();
     let cones: Vec<_> = if bounds.is_empty() { Vec::new() } else { vec![NonnegativeConeT(2 * bounds.len())] };
-    let settings = DefaultSettingsBuilder::default().verbose(false).build().ok()?;
+    // No iterative refinement: the QP is at unit scale and small, so the regularised KKT solves
+    // are accurate enough for a Gauss–Newton step the outer loop corrects anyway; refinement's
+    // extra solves per interior-point iteration were a quarter of pick-and-place's time
+    // (benches/motion.py: 3.7 → 2.7 ms, the same cost and violation to the printed digits).
+    let settings = DefaultSettingsBuilder::default().verbose(false).iterative_refinement_enable(false).build().ok()?;
     let mut solver = DefaultSolver::new(&p, g, &a, &b, &cones, settings).ok()?;
     solver.solve();
     work.qps += 1;
