@@ -33,6 +33,10 @@ import subprocess
 import sys
 import tempfile
 
+# The rai venv (robotic and numpy from PyPI) and the cargo target folder, as the geometry
+# benchmark makes and finds them: both scripts share one venv.
+from geometry import cargo_target, venv_python
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SERVING = ("domains/serving/domain.irsd", "domains/serving/serving.irsp")
 PROBLEMS = ["pick_place", "path"]
@@ -131,10 +135,6 @@ print(json.dumps({"seconds_median": sorted(seconds)[len(seconds) // 2], "eq": re
 '''
 
 
-def cargo_target():
-    return os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
-
-
 def build():
     subprocess.run(["cargo", "build", "--release", "--example", "motion", "--example", "geom_bench"], cwd=ROOT, check=True)
     examples = os.path.join(cargo_target(), "release", "examples")
@@ -143,16 +143,6 @@ def build():
 
 def run(*args):
     return json.loads(subprocess.run(list(args), cwd=ROOT, check=True, capture_output=True, text=True).stdout.splitlines()[-1])
-
-
-def venv_python(venv):
-    python = os.path.join(venv, "bin", "python")
-    if not os.path.exists(python):
-        subprocess.run([sys.executable, "-m", "venv", venv], check=True)
-    probe = subprocess.run([python, "-c", "import robotic, numpy"], capture_output=True)
-    if probe.returncode != 0:
-        subprocess.run([python, "-m", "pip", "install", "-q", "robotic", "numpy"], check=True)
-    return python
 
 
 def q7(at):

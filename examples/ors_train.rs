@@ -9,7 +9,6 @@
 //! `ORS_LEVELS=1` in the environment it prints every run's levels to stderr. Not part of the
 //! test suite.
 
-use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -78,15 +77,8 @@ fn main() -> ExitCode {
         carl.rules.len(),
     );
     if let Some(out) = args.get(3) {
-        let mut text = String::new();
-        for (part, rows) in [("train", &split.train), ("validation", &split.validation), ("test", &test)] {
-            for &r in rows.iter() {
-                let _ = writeln!(text, "{}\t{part}", table.ids.get(r).map_or("", String::as_str));
-            }
-        }
-        if let Err(e) = std::fs::write(out, text) {
-            eprintln!("{out}: {e}");
-            return ExitCode::from(2);
+        if let Err(code) = split_rows::write_split(out, &table, &split, &test) {
+            return code;
         }
     }
     ExitCode::SUCCESS

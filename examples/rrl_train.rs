@@ -6,7 +6,6 @@
 //! With SPLIT.tsv it writes each row's id and split (`train`, `validation`, `test`), so that
 //! benches/learn.py can train a peer on the same rows. Not part of the test suite.
 
-use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -37,15 +36,8 @@ fn main() -> ExitCode {
         trained.model.rules.len()
     );
     if let Some(out) = args.get(3) {
-        let mut text = String::new();
-        for (part, rows) in [("train", &split.train), ("validation", &split.validation), ("test", &test)] {
-            for &r in rows.iter() {
-                let _ = writeln!(text, "{}\t{part}", table.ids.get(r).map_or("", String::as_str));
-            }
-        }
-        if let Err(e) = std::fs::write(out, text) {
-            eprintln!("{out}: {e}");
-            return ExitCode::from(2);
+        if let Err(code) = split_rows::write_split(out, &table, &split, &test) {
+            return code;
         }
     }
     ExitCode::SUCCESS

@@ -18,3 +18,13 @@ pub mod pool;
 pub mod rrl;
 pub mod split;
 pub mod table;
+
+/// A learner's progress after an epoch: `epoch` of `epochs` (from 1), its training loss (RRL's
+/// mean over the epoch's batches; CARL calls each Adam step an epoch). One type, so that the
+/// command's progress bar serves every learner.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Epoch {
+    pub epoch: usize,
+    pub epochs: usize,
+    pub loss: f64,
+}

@@ -1,6 +1,6 @@
 //! What the learners' measurement drivers (rrl_train, carl_train) share: a dataset file's table
 //! and its stratified split as `irsc learn` makes them, the rows left over as test rows, and a
-//! model's accuracy on some rows as a JSON number.
+//! model's accuracy on some rows as a JSON number, and the file of each row's split.
 
 use std::path::Path;
 
@@ -62,4 +62,22 @@ pub fn start(usage: &str) -> Result<Run, std::process::ExitCode> {
         std::process::ExitCode::from(2)
     })?;
     Ok(Run { table, split, test, seed, args })
+}
+
+/// Writes each row's id and part (`train`, `validation`, `test`) to `out`, one row a line, so
+/// that benches/learn.py trains its peers on the same rows; prints the error and gives exit
+/// code 2 on failure.
+#[allow(dead_code, reason = "carl_train writes no split file")]
+pub fn write_split(out: &str, table: &Table, split: &Split, test: &[usize]) -> Result<(), std::process::ExitCode> {
+    use std::fmt::Write as _;
+    let mut text = String::new();
+    for (part, rows) in [("train", &split.train[..]), ("validation", &split.validation[..]), ("test", test)] {
+        for &r in rows {
+            let _ = writeln!(text, "{}\t{part}", table.ids.get(r).map_or("", String::as_str));
+        }
+    }
+    std::fs::write(out, text).map_err(|e| {
+        eprintln!("{out}: {e}");
+        std::process::ExitCode::from(2)
+    })
 }

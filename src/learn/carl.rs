@@ -71,14 +71,7 @@ impl Params {
     }
 }
 
-/// Progress after a step: `epoch` of `epochs` (from 1; CARL calls each Adam step an epoch),
-/// its training loss.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Epoch {
-    pub epoch: usize,
-    pub epochs: usize,
-    pub loss: f64,
-}
+pub use crate::learn::Epoch;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trained {

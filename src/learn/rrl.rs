@@ -74,13 +74,7 @@ impl Default for Params {
     }
 }
 
-/// Progress after an epoch: `epoch` of `epochs` (from 1), its mean training loss.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Epoch {
-    pub epoch: usize,
-    pub epochs: usize,
-    pub loss: f64,
-}
+pub use crate::learn::Epoch;
 
 /// One epoch's record in the training log.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -204,33 +198,11 @@ mod tests {
     use crate::cpg::features::FeatureKey;
     use crate::cpg::store;
     use crate::learn::model::{Mode, Test};
+    use crate::learn::table::test_support::{planted, synthetic};
     use crate::learn::table::{Column, ColumnKind};
     use crate::syntax::ast::Verdict;
 
     /// A table of `rows` random rows over `width` binary columns, labelled by `rule`.
-    fn synthetic(rows: usize, width: usize, seed: u64, rule: impl Fn(&[f64]) -> bool) -> Table {
-        let mut rng = Rng::new(seed);
-        let columns = (0..width)
-            .map(|i| Column {
-                key: FeatureKey::from_name(&format!("init p(x{i:02})")).unwrap(),
-                kind: ColumnKind::Binary,
-            })
-            .collect();
-        let mut values = Vec::new();
-        let mut labels = Vec::new();
-        for _ in 0..rows {
-            let row: Vec<f64> = (0..width).map(|_| if rng.unit() < 0.5 { 1.0 } else { 0.0 }).collect();
-            labels.push(rule(&row));
-            values.extend(row);
-        }
-        let ids = (0..rows).map(|i| format!("r{i}")).collect();
-        Table { columns, values, labels, ids }
-    }
-
-    fn planted(row: &[f64]) -> bool {
-        (row[0] == 1.0 && row[3] == 1.0) || (row[7] == 1.0 && row[12] == 0.0)
-    }
-
     /// Every fifth row validates, the others train.
     fn split(n: usize) -> (Vec<usize>, Vec<usize>) {
         (0..n).partition(|i| i % 5 != 0)

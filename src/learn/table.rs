@@ -101,3 +101,35 @@ impl Table {
         self.values.get(i * width..(i + 1) * width).unwrap_or(&[])
     }
 }
+
+/// Tables the learners' unit tests train on.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use super::{Column, ColumnKind, Table};
+    use crate::cpg::features::FeatureKey;
+    use crate::random::Rng;
+
+    /// `rows` random rows over `width` binary columns `init p(xNN)`, labelled by `rule`.
+    pub fn synthetic(rows: usize, width: usize, seed: u64, rule: impl Fn(&[f64]) -> bool) -> Table {
+        let mut rng = Rng::new(seed);
+        let columns = (0..width)
+            .map(|i| Column {
+                key: FeatureKey::from_name(&format!("init p(x{i:02})")).unwrap(),
+                kind: ColumnKind::Binary,
+            })
+            .collect();
+        let mut values = Vec::new();
+        let mut labels = Vec::new();
+        for _ in 0..rows {
+            let row: Vec<f64> = (0..width).map(|_| if rng.unit() < 0.5 { 1.0 } else { 0.0 }).collect();
+            labels.push(rule(&row));
+            values.extend(row);
+        }
+        Table { columns, values, labels, ids: (0..rows).map(|i| format!("r{i}")).collect() }
+    }
+
+    /// The planted rule both learners must find: (x00 ∧ x03) ∨ (x07 ∧ ¬x12).
+    pub fn planted(row: &[f64]) -> bool {
+        (row[0] == 1.0 && row[3] == 1.0) || (row[7] == 1.0 && row[12] == 0.0)
+    }
+}

@@ -272,6 +272,19 @@ pub fn sandbox_with(name: &str, tasks: &[&str]) -> Sandbox {
     sandbox
 }
 
+/// The folder tutorial 4 works in: the serving domain, problem and dataset under `serving/`.
+pub fn tutorial_sandbox(name: &str) -> Sandbox {
+    let sandbox = Sandbox::new(name);
+    for (from, to) in [
+        ("domains/serving/domain.irsd", "serving/domain.irsd"),
+        ("domains/serving/serving.irsp", "serving/serving.irsp"),
+        ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
+    ] {
+        sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
+    }
+    sandbox
+}
+
 pub fn data(task: &str) -> String {
     format!("domains/{task}/data/{task}.jsonl")
 }
@@ -598,15 +611,8 @@ fn tutorial_four_shows_what_irsc_prints() {
     let (texts, files) = (fenced(&markdown, "text"), fenced(&markdown, "irs"));
     // The RRL part's blocks come first; the ORS part's are tests/it/learn_ors.rs's.
     assert!(texts.len() >= 2 && !files.is_empty(), "{} text and {} irs blocks", texts.len(), files.len());
-    let sandbox = Sandbox::new("tutorial4");
-    for (from, to) in [
-        ("domains/serving/domain.irsd", "serving/domain.irsd"),
-        ("domains/serving/serving.irsp", "serving/serving.irsp"),
-        ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
-        ("rules/handwritten/serving.irs", "hand.irs"),
-    ] {
-        sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
-    }
+    let sandbox = tutorial_sandbox("tutorial4");
+    sandbox.write("hand.irs", std::fs::read_to_string(root().join("rules/handwritten/serving.irs")).unwrap());
     let learn =
         run_in(&sandbox.path(""), &["learn", "serving/serving.jsonl", "--learner", "rrl", "-o", "learnt.irs"], &[]);
     assert_eq!((learn.code, learn.stdout.as_str()), (0, texts[0]), "{}", learn.snapshot());

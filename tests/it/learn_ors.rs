@@ -114,14 +114,7 @@ fn tutorial_four_ors_part_shows_what_irsc_prints() {
     let ors = &markdown[markdown.find("## ORS").unwrap()..];
     let (texts, files) = (fenced(ors, "text"), fenced(ors, "irs"));
     assert_eq!((texts.len(), files.len()), (2, 1));
-    let sandbox = Sandbox::new("tutorial4-ors");
-    for (from, to) in [
-        ("domains/serving/domain.irsd", "serving/domain.irsd"),
-        ("domains/serving/serving.irsp", "serving/serving.irsp"),
-        ("domains/serving/data/serving.jsonl", "serving/serving.jsonl"),
-    ] {
-        sandbox.write(to, std::fs::read_to_string(root().join(from)).unwrap());
-    }
+    let sandbox = crate::learn::tutorial_sandbox("tutorial4-ors");
     let learn =
         run_in(&sandbox.path(""), &["learn", "serving/serving.jsonl", "--learner", "ors", "-o", "ors.irs"], &[]);
     assert_eq!((learn.code, learn.stdout.as_str()), (0, texts[0]), "{}", learn.snapshot());

@@ -2,29 +2,8 @@
 //! tests/it/learn_ors.rs's, which a debug build trains once).
 
 use super::*;
-use crate::cpg::features::FeatureKey;
 use crate::learn::model::{Literal, Test};
-use crate::learn::table::{Column, ColumnKind};
-
-/// `rows` random rows over `width` binary columns, labelled by `rule`.
-fn synthetic(rows: usize, width: usize, seed: u64, rule: impl Fn(&[f64]) -> bool) -> Table {
-    let mut rng = Rng::new(seed);
-    let columns = (0..width)
-        .map(|i| Column { key: FeatureKey::from_name(&format!("init p(x{i:02})")).unwrap(), kind: ColumnKind::Binary })
-        .collect();
-    let mut values = Vec::new();
-    let mut labels = Vec::new();
-    for _ in 0..rows {
-        let row: Vec<f64> = (0..width).map(|_| if rng.unit() < 0.5 { 1.0 } else { 0.0 }).collect();
-        labels.push(rule(&row));
-        values.extend(row);
-    }
-    Table { columns, values, labels, ids: (0..rows).map(|i| format!("r{i}")).collect() }
-}
-
-fn planted(row: &[f64]) -> bool {
-    (row[0] == 1.0 && row[3] == 1.0) || (row[7] == 1.0 && row[12] == 0.0)
-}
+use crate::learn::table::test_support::{planted, synthetic};
 
 fn lit(column: usize, test: Test) -> Literal {
     Literal { column, test }
