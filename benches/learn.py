@@ -12,8 +12,9 @@ so one split's test rows (9, 33 and 3 at 0.6,0.2) say little; the figure is pool
 three tasks and K seeds (default 5, as the thesis' five seeds): for each seed and task,
 `examples/ors_train DATA SEED TRAIN,VAL SPLIT.tsv` trains ORS, RRL and CARL on the split
 `irsc learn` makes and counts each one's right test rows, and scikit-learn's
-`DecisionTreeClassifier(random_state=0)` and `GradientBoostingClassifier(random_state=0)` are
-fitted on the same split's training and validation rows (all rows ORS sees: its β splits draw
+`DecisionTreeClassifier(random_state=0)`, `GradientBoostingClassifier(random_state=0)` and a
+`LogisticRegression()` on standardised columns (scikit-learn's defaults) are fitted on the same
+split's training and validation rows (all rows ORS sees: its β splits draw
 from both; the baselines need no validation of their own) and scored on the same test rows.
 Pooled accuracy is the sum of right test rows over the sum of test rows. It also reports, per
 task, the rules and conditions of the committed rules/<task>.irs (ORS at seed 0, default split),
@@ -166,12 +167,22 @@ print(json.dumps({"fit": fit, "train": acc("train"), "validation": acc("validati
 
 PEER_FITS = CSV_ROWS + r"""
 from sklearn.ensemble import GradientBoostingClassifier
+from sklearn.linear_model import LogisticRegression
+from sklearn.pipeline import make_pipeline
+from sklearn.preprocessing import StandardScaler
 from sklearn.tree import DecisionTreeClassifier
 seen, test = (which == "train") | (which == "validation"), which == "test"
 out = {}
-for name, model in [("tree", DecisionTreeClassifier(random_state=0)), ("boosting", GradientBoostingClassifier(random_state=0))]:
-    # Gradient boosting takes no NaN: a missing distance is -1 (every distance is >= 0).
-    xs = np.nan_to_num(x, nan=-1.0) if name == "boosting" else x
+models = [
+    ("tree", DecisionTreeClassifier(random_state=0)),
+    ("boosting", GradientBoostingClassifier(random_state=0)),
+    # scikit-learn's defaults (C = 1, L2) on standardised columns; no parameter was tuned.
+    ("logistic", make_pipeline(StandardScaler(), LogisticRegression(max_iter=10000))),
+]
+for name, model in models:
+    # Gradient boosting and logistic regression take no NaN: a missing distance is -1 (every
+    # distance is >= 0).
+    xs = x if name == "tree" else np.nan_to_num(x, nan=-1.0)
     if len(set(y[seen])) < 2:
         predicted = np.full(test.sum(), y[seen][0])
     else:
@@ -199,7 +210,7 @@ def count_rules(path):
 
 def ors_table(args, irsc, ors_train, python, work):
     seeds = list(range(args.seeds))
-    learners = ["ORS", "RRL", "CARL", "decision tree", "gradient boosting"]
+    learners = ["ORS", "RRL", "CARL", "decision tree", "gradient boosting", "logistic regression"]
     keys = {"ORS": "test_right", "RRL": "rrl_test_right", "CARL": "carl_test_right"}
     right = {l: {t: 0 for t in TASKS} for l in learners}
     rows = {t: 0 for t in TASKS}
@@ -222,6 +233,7 @@ def ors_table(args, irsc, ors_train, python, work):
                 raise SystemExit(f"error: {task} seed {seed}: the peers saw {peers['test_rows']} test rows, ors_train {got['test_rows']}")
             right["decision tree"][task] += peers["tree"]
             right["gradient boosting"][task] += peers["boosting"]
+            right["logistic regression"][task] += peers["logistic"]
             rows[task] += got["test_rows"]
     say("ors: irsc learn --learner ors on the three tasks")
     datas = [str(ROOT / f"domains/{t}/data/{t}.jsonl") for t in TASKS]

@@ -122,6 +122,15 @@ impl ObjectDecision {
         if let Some(vote) = &self.vote {
             out.push_str(&format!("  vote: {}\n", vote.text()));
         }
+        for passed in &self.passed_over {
+            let verb = if passed.used { "use" } else { "avoid" };
+            out.push_str(&format!(
+                "  passed over: `{}` ({verb}, confidence {}): {} did not hold\n",
+                passed.rule,
+                crate::lower::text::float_text(passed.confidence),
+                passed.failed.join(", ")
+            ));
+        }
         for other in &self.others {
             let verb = if other.used { "use" } else { "avoid" };
             out.push_str(&format!(
@@ -159,6 +168,12 @@ pub struct ObjectDecision {
     pub conditions: Vec<ConditionCheck>,
     /// The other rules about this auxiliary that matched, in file order.
     pub others: Vec<OtherRule>,
+    /// Under `decide by confidence`: the rules of the other verdict, of at least the deciding
+    /// rule's confidence, that did not match — those that would have decided otherwise — in
+    /// file order, each with the conjuncts that did not hold. Empty (and left out of JSON)
+    /// otherwise.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub passed_over: Vec<PassedOver>,
     /// How the vote came out, for rule files that `decide by vote`; `None` otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vote: Option<Vote>,
@@ -228,6 +243,19 @@ pub struct OtherRule {
     pub confidence: f64,
 }
 
+/// A rule that did not match and would have outranked the deciding rule had it matched.
+/// Fields in key order: the plan report's JSON keys are sorted at every depth.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PassedOver {
+    pub confidence: f64,
+    /// The top-level conjuncts of its `when` that did not hold.
+    pub failed: Vec<String>,
+    pub file: String,
+    pub rule: String,
+    #[serde(rename = "use")]
+    pub used: bool,
+}
+
 /// A rule that matched, with where it sits, for choosing the deciding one.
 struct Match<'a> {
     file: &'a Arc<SourceFile>,
@@ -285,6 +313,7 @@ fn decide_object(
         provenance: None,
         conditions: Vec::new(),
         others: Vec::new(),
+        passed_over: Vec::new(),
         vote: None,
         reason: String::new(),
     };
@@ -369,6 +398,7 @@ fn decide_object(
     if voted {
         return decision;
     }
+    decision.passed_over = passed_over(rules, domain, id, rule, world, object);
     let verb = if decision.used { "use" } else { "avoid" };
     decision.reason = if matches.len() == 1 {
         format!("rule `{}` is the only matching rule and says {verb}", rule.name)
@@ -376,6 +406,47 @@ fn decide_object(
         format!("rule `{}` has the highest confidence of {} matching rules and says {verb}", rule.name, matches.len())
     };
     decision
+}
+
+/// The rules about the auxiliary with the other verdict and at least the deciding rule's
+/// confidence that did not match: had one held, it would have decided instead (at equal
+/// confidence an `avoid` rule outranks a `use` rule, and a `use` rule outranks an `avoid` rule
+/// only at higher confidence).
+fn passed_over(
+    rules: &[ir::RuleSet],
+    domain: &ir::Domain,
+    id: ir::AuxId,
+    decider: &ir::Rule,
+    world: &World<'_>,
+    object: &str,
+) -> Vec<PassedOver> {
+    let outranks = |rule: &ir::Rule| match rule.verdict {
+        Verdict::Avoid => rule.confidence >= decider.confidence,
+        Verdict::Use => rule.confidence > decider.confidence,
+    };
+    let mut out = Vec::new();
+    for set in rules {
+        for rule in set.rules.iter().filter(|r| r.auxiliary == id && r.verdict != decider.verdict && outranks(r)) {
+            if rule_holds(world, domain, &rule.when, object) {
+                continue;
+            }
+            let failed = rule
+                .when
+                .conjuncts()
+                .zip(rule.conjuncts.iter())
+                .filter(|(c, _)| !rule_holds(world, domain, c, object))
+                .map(|(_, text)| text.to_string())
+                .collect();
+            out.push(PassedOver {
+                rule: rule.name.clone(),
+                file: set.file.path.clone(),
+                used: rule.verdict == Verdict::Use,
+                confidence: rule.confidence,
+                failed,
+            });
+        }
+    }
+    out
 }
 
 /// The deciding match: highest confidence; on equal confidence `avoid` beats `use`, then the

@@ -38,7 +38,7 @@ pub struct Params {
     pub cap: usize,
     /// Eq. 4.3's α.
     pub alpha: f64,
-    /// The largest combination tried; also the R of [`select::interpretability`].
+    /// The largest combination tried.
     pub max_rules: usize,
 }
 
@@ -61,6 +61,12 @@ pub struct Level {
     pub validation_accuracy: f64,
     pub interpretability: f64,
     pub balance: f64,
+}
+
+impl Level {
+    pub fn score(&self) -> select::Score {
+        select::Score { balance: self.balance, train_accuracy: self.train_accuracy }
+    }
 }
 
 /// One of the β runs.
@@ -169,9 +175,9 @@ pub fn combine(
         runs.push(run(table, &pool, split.train, split.validation, params, run_seed));
         progress(b + 1, params.beta);
     }
-    let choices: Vec<(Vec<usize>, f64)> = runs
+    let choices: Vec<(Vec<usize>, select::Score)> = runs
         .iter()
-        .filter_map(|r| r.chosen.and_then(|c| r.levels.get(c)).map(|l| (l.rules.clone(), l.balance)))
+        .filter_map(|r| r.chosen.and_then(|c| r.levels.get(c)).map(|l| (l.rules.clone(), l.score())))
         .collect();
     let rules = select::majority(&choices, pool.len());
     // The default of the joined rules: the label of most training rows they leave undecided.
@@ -216,12 +222,7 @@ fn run(
         let train_accuracy = found.correct as f64 / rows.max(1) as f64;
         let validation_accuracy =
             accuracy(table, pool, &found.rules, found.default_use, &validation).unwrap_or(train_accuracy);
-        // The default is a rule of the file when it is `use` (decide's own default is avoid).
-        let interpretability = select::interpretability(
-            found.rules.len() + usize::from(found.default_use),
-            found.conditions,
-            params.max_rules,
-        );
+        let interpretability = select::interpretability(found.rules.len(), found.conditions);
         levels.push(Level {
             balance: select::balance(params.alpha, validation_accuracy, interpretability),
             rules: found.rules,
@@ -235,8 +236,8 @@ fn run(
             break;
         }
     }
-    let balances: Vec<f64> = levels.iter().map(|l| l.balance).collect();
-    Run { seed, train, validation, chosen: select::best_level(&balances), levels, examined }
+    let scores: Vec<select::Score> = levels.iter().map(Level::score).collect();
+    Run { seed, train, validation, chosen: select::best_level(&scores), levels, examined }
 }
 
 /// The joined rules as a model: each rule with its training confidence and support, in

@@ -93,6 +93,10 @@ pub struct DecisionReport {
     /// The other rules about this object that matched and did not decide, in file order (the
     /// human output's `also matched:` lines).
     pub others: Vec<OtherRuleReport>,
+    /// Under `decide by confidence`: the rules that would have decided otherwise and did not
+    /// hold (the human output's `passed over:` lines); absent when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub passed_over: Vec<crate::decide::PassedOver>,
     pub provenance: Option<ProvenanceReport>,
     pub reason: String,
     pub rule: Option<String>,
@@ -325,6 +329,7 @@ fn decision_report(object: &ObjectDecision) -> DecisionReport {
                 used: other.used,
             })
             .collect(),
+        passed_over: object.passed_over.clone(),
         provenance: object.provenance.as_ref().map(|p| ProvenanceReport {
             dataset: p.dataset.clone(),
             hash: p.hash.clone(),
@@ -500,6 +505,13 @@ mod tests {
                 file: Some("rules/serving.irs".into()),
                 object: "tray".into(),
                 others: vec![OtherRuleReport { confidence: 0.5, file: "f".into(), rule: "near".into(), used: false }],
+                passed_over: vec![crate::decide::PassedOver {
+                    confidence: 1.0,
+                    failed: vec!["count(o: item) = 1".into()],
+                    file: "f".into(),
+                    rule: "one".into(),
+                    used: false,
+                }],
                 provenance: Some(ProvenanceReport {
                     dataset: Some("d".into()),
                     hash: Some("fnv1a64:0".into()),

@@ -153,8 +153,13 @@ fn runs_are_seeded_and_deterministic() {
         let mut given: Vec<usize> = train.iter().chain(&validation).copied().collect();
         given.sort_unstable();
         assert_eq!(all, given);
-        let balances: Vec<f64> = run.levels.iter().map(|l| l.balance).collect();
-        assert_eq!(run.chosen, select::best_level(&balances));
+        // The chosen level has the highest balance, and no level of equal balance fits more
+        // training rows.
+        let chosen = run.chosen.and_then(|c| run.levels.get(c)).expect("a chosen level");
+        for level in &run.levels {
+            assert!(level.balance <= chosen.balance);
+            assert!(level.balance < chosen.balance || level.train_accuracy <= chosen.train_accuracy);
+        }
     }
 }
 
