@@ -61,6 +61,7 @@ fn run() -> Result<Value, String> {
                 "terms": terms(&s.terms),
                 "work": {
                     "outer": report.work.outer, "inner": report.work.inner, "qps": report.work.qps,
+                    "factorisations": report.work.factorisations, "interior_points": report.work.interior_points,
                     "qp_iterations": report.work.qp_iterations, "evaluations": report.work.evaluations,
                     "nonzeros": report.work.nonzeros,
                 },

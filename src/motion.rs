@@ -17,6 +17,7 @@ pub mod codes;
 pub mod feature;
 pub mod nlp;
 pub mod problem;
+pub mod qp;
 pub mod report;
 pub mod solve;
 pub mod spec;

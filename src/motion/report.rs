@@ -129,9 +129,13 @@ pub struct Work {
     pub outer: usize,
     /// Accepted Gauss–Newton steps.
     pub inner: usize,
-    /// QPs solved by clarabel (steps and their damped retries).
+    /// Step QPs solved (steps and their damped retries).
     pub qps: usize,
-    /// Interior-point iterations over all QPs.
+    /// Numerical LDLᵀ factorisations of the active-set method (at least one per QP).
+    pub factorisations: usize,
+    /// QPs the active set left to clarabel's interior point.
+    pub interior_points: usize,
+    /// Interior-point iterations over those QPs.
     pub qp_iterations: usize,
     /// Evaluations of the NLP (with and without Jacobians).
     pub evaluations: usize,

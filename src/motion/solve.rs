@@ -10,12 +10,10 @@
 
 use std::time::Instant;
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
-
 use crate::motion::feature::limited;
 use crate::motion::nlp::{Nlp, Values};
 use crate::motion::problem::{Kind, Problem};
+use crate::motion::qp::{Banded, Bound, StepSolver};
 use crate::motion::report::{summarize, Report, Termination, Work};
 
 /// The solver's settings; the defaults follow rai's NLP_Solver where they have a counterpart.
@@ -89,56 +87,6 @@ impl Lagrangian {
     }
 }
 
-/// The block-banded Gauss–Newton matrix: block `(t, t + d)` for `d ≤ band` at
-/// `(t · (band + 1) + d) · n²`, row-major `n × n`.
-struct Banded {
-    n: usize,
-    slices: usize,
-    band: usize,
-    data: Vec<f64>,
-}
-
-impl Banded {
-    fn new(n: usize, slices: usize, band: usize) -> Banded {
-        Banded { n, slices, band, data: vec![0.0; slices * (band + 1) * n * n] }
-    }
-
-    fn block(&self, t: usize, d: usize) -> usize {
-        (t * (self.band + 1) + d) * self.n * self.n
-    }
-
-    /// The upper triangle of the matrix plus `damping · I`, as clarabel's CSC, every entry of
-    /// the band stored (zeros too) so the structure depends only on the sizes.
-    fn upper_csc(&self, damping: f64) -> CscMatrix<f64> {
-        let n = self.n;
-        let size = n * self.slices;
-        let mut colptr = Vec::with_capacity(size + 1);
-        let mut rowval = Vec::new();
-        let mut nzval = Vec::new();
-        colptr.push(0);
-        for t2 in 0..self.slices {
-            for a2 in 0..n {
-                let column = t2 * n + a2;
-                for t1 in t2.saturating_sub(self.band)..=t2 {
-                    let base = self.block(t1, t2 - t1);
-                    let rows = if t1 == t2 { a2 + 1 } else { n };
-                    for a1 in 0..rows {
-                        let mut v = self.data.get(base + a1 * n + a2).copied().unwrap_or(0.0);
-                        if t1 == t2 && a1 == a2 {
-                            v += damping;
-                        }
-                        rowval.push(t1 * n + a1);
-                        nzval.push(v);
-                    }
-                }
-                colptr.push(rowval.len());
-                debug_assert!(column < size);
-            }
-        }
-        CscMatrix::new(size, size, colptr, rowval, nzval)
-    }
-}
-
 /// The Gauss–Newton matrix `H` and gradient `g` of the inner objective at `values`.
 fn assemble(nlp: &Nlp<'_>, values: &Values, al: &Lagrangian, h: &mut Banded, g: &mut [f64]) {
     let n = nlp.problem.active.len();
@@ -176,67 +124,9 @@ fn assemble(nlp: &Nlp<'_>, values: &Values, al: &Lagrangian, h: &mut Banded, g: 
     }
 }
 
-/// One QP step: `min ½ dᵀ(H + βI)d + gᵀd` inside the box; `None` if clarabel fails.
-fn qp_step(h: &Banded, g: &[f64], bounds: &[(usize, f64, f64)], damping: f64, work: &mut Work) -> Option<Vec<f64>> {
-    let size = g.len();
-    let mut p = h.upper_csc(0.0);
-    work.nonzeros = p.nzval.len();
-    // The matrix and gradient scaled by the largest diagonal entry, the damping relative to it:
-    // velocities over a short slice duration make entries of 1e6 and more, which the interior
-    // point handles better at unit scale. The minimiser is unchanged.
-    let diagonal = (0..size)
-        .filter_map(|column| {
-            let end = *p.colptr.get(column + 1)?;
-            (end > 0).then(|| p.nzval.get(end - 1).copied()).flatten()
-        })
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let unit = if diagonal > 0.0 { 1.0 / diagonal } else { 1.0 };
-    p.nzval.iter_mut().for_each(|v| *v *= unit);
-    for column in 0..size {
-        // The last entry of each column of the upper triangle is its diagonal.
-        if let Some(end) = p.colptr.get(column + 1).copied().filter(|&e| e > 0) {
-            if let Some(v) = p.nzval.get_mut(end - 1) {
-                *v += damping;
-            }
-        }
-    }
-    let g: Vec<f64> = g.iter().map(|v| v * unit).collect();
-    let g = &g[..];
-    // Rows 2k and 2k + 1 hold d_i ≤ upper and −d_i ≤ −lower of the k-th bound (on value i).
-    let mut colptr = Vec::with_capacity(size + 1);
-    let mut rowval = Vec::with_capacity(2 * bounds.len());
-    let mut nzval = Vec::with_capacity(2 * bounds.len());
-    let mut next = bounds.iter().enumerate().peekable();
-    colptr.push(0);
-    for column in 0..size {
-        while let Some((k, _)) = next.next_if(|(_, b)| b.0 == column) {
-            rowval.extend([2 * k, 2 * k + 1]);
-            nzval.extend([1.0, -1.0]);
-        }
-        colptr.push(rowval.len());
-    }
-    let a = CscMatrix::new(2 * bounds.len(), size, colptr, rowval, nzval);
-    let b: Vec<f64> = bounds.iter().flat_map(|&(_, l, u)| [u, -l]).collect();
-    let cones: Vec<_> = if bounds.is_empty() { Vec::new() } else { vec![NonnegativeConeT(2 * bounds.len())] };
-    // No iterative refinement: the QP is at unit scale and small, so the regularised KKT solves
-    // are accurate enough for a Gauss–Newton step the outer loop corrects anyway; refinement's
-    // extra solves per interior-point iteration were a quarter of pick-and-place's time
-    // (benches/motion.py: 3.7 → 2.7 ms, the same cost and violation to the printed digits).
-    let settings = DefaultSettingsBuilder::default().verbose(false).iterative_refinement_enable(false).build().ok()?;
-    let mut solver = DefaultSolver::new(&p, g, &a, &b, &cones, settings).ok()?;
-    solver.solve();
-    work.qps += 1;
-    work.qp_iterations += solver.solution.iterations as usize;
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Some(solver.solution.x.clone()),
-        _ => None,
-    }
-}
-
-/// The joint limits as bounds on one step at `x`: `(index, lower, upper)` for every value of a
-/// limited variable within the step bound of a limit; other values get no row, so a step far
-/// from every limit is an unconstrained QP (one factorisation).
-fn step_bounds(problem: &Problem, x: &[f64], step_max: f64) -> Vec<(usize, f64, f64)> {
+/// The joint limits as bounds on one step at `x`, for every value of a limited variable within
+/// the step bound of a limit; other values get none, as a (shortened) step cannot reach theirs.
+fn step_bounds(problem: &Problem, x: &[f64], step_max: f64) -> Vec<Bound> {
     let n = problem.active.len();
     let mut bounds = Vec::new();
     for (column, lo, hi) in limited(&problem.frames, &problem.active) {
@@ -244,15 +134,15 @@ fn step_bounds(problem: &Problem, x: &[f64], step_max: f64) -> Vec<(usize, f64, 
             let i = t * n + column;
             let Some(&xi) = x.get(i) else { continue };
             // A limit farther than the step bound cannot be crossed by a (shortened) step, so
-            // it needs no row; an empty set of rows is an unconstrained QP.
+            // it needs no bound.
             if xi - lo >= step_max && hi - xi >= step_max {
                 continue;
             }
             // A value outside its limits (a start there) may move back, but not further out.
-            bounds.push((i, (lo - xi).min(0.0), (hi - xi).max(0.0)));
+            bounds.push(Bound { index: i, lower: (lo - xi).min(0.0), upper: (hi - xi).max(0.0) });
         }
     }
-    bounds.sort_by_key(|b| b.0);
+    bounds.sort_by_key(|b| b.index);
     bounds
 }
 
@@ -269,16 +159,20 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
     let mut values = Values::default();
     let mut trial = Values::default();
     let mut hessian = Banded::new(n, problem.slices, problem.order());
+    let mut qp = StepSolver::new(&hessian);
     let mut gradient = vec![0.0; x.len()];
+    let mut candidate = x.clone();
     let mut termination = Termination::Infeasible;
     let mut previous = f64::INFINITY;
     let mut stalled = 0;
+    // `values` holds the evaluation (with Jacobians) at `x` throughout: an accepted trial point
+    // was evaluated with its Jacobians, so the next step needs no evaluation of its own.
+    nlp.eval(&x, true, &mut values);
+    work.evaluations += 1;
     'outer: for _ in 0..options.max_outer {
         work.outer += 1;
         let mut last_step = f64::INFINITY;
         for _ in 0..options.max_inner {
-            nlp.eval(&x, true, &mut values);
-            work.evaluations += 1;
             let current = al.value(&nlp, &values);
             assemble(&nlp, &values, &al, &mut hessian, &mut gradient);
             let bounds = step_bounds(problem, &x, options.step_max);
@@ -286,7 +180,7 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
             let mut step = None;
             let mut damping = options.damping;
             for _ in 0..4 {
-                step = qp_step(&hessian, &gradient, &bounds, damping, &mut work);
+                step = qp.step(&hessian, &gradient, &bounds, damping, &mut work);
                 if step.is_some() {
                     break;
                 }
@@ -304,35 +198,34 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
             }
             let slope: f64 = gradient.iter().zip(&d).map(|(g, d)| g * d).sum();
             let mut alpha = 1.0;
-            let mut accepted = false;
-            let mut candidate = x.clone();
+            let mut accepted = None;
             for _ in 0..12 {
                 for ((c, &xi), &di) in candidate.iter_mut().zip(&x).zip(&d) {
                     *c = xi + alpha * di;
                 }
-                nlp.eval(&candidate, false, &mut trial);
+                nlp.eval(&candidate, true, &mut trial);
                 work.evaluations += 1;
-                if al.value(&nlp, &trial) <= current + 1e-4 * alpha * slope.min(0.0) {
-                    accepted = true;
+                let value = al.value(&nlp, &trial);
+                if value <= current + 1e-4 * alpha * slope.min(0.0) {
+                    accepted = Some(value);
                     break;
                 }
                 alpha *= 0.5;
             }
-            if !accepted {
+            let Some(value) = accepted else {
                 // No descent along the step: the inner problem is at a stationary point.
                 last_step = 0.0;
                 break;
-            }
+            };
             std::mem::swap(&mut x, &mut candidate);
+            std::mem::swap(&mut values, &mut trial);
             work.inner += 1;
             last_step = d.iter().fold(0.0f64, |m, v| m.max(v.abs())) * alpha;
-            let decrease = current - al.value(&nlp, &trial);
+            let decrease = current - value;
             if last_step < options.step_tolerance || decrease <= options.decrease_tolerance * (1.0 + current.abs()) {
                 break;
             }
         }
-        nlp.eval(&x, false, &mut values);
-        work.evaluations += 1;
         let summary = summarize(&nlp, &values);
         let violation = summary.eq_max.max(summary.ineq_max);
         if violation <= options.tolerance && last_step < options.step_tolerance.max(options.tolerance) {
@@ -357,7 +250,6 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
         }
         al.mu = (al.mu * options.mu_inc).min(options.mu_max);
     }
-    nlp.eval(&x, false, &mut values);
     let summary = summarize(&nlp, &values);
     if termination == Termination::Converged && summary.eq_max.max(summary.ineq_max) > options.tolerance {
         termination = Termination::Infeasible;
