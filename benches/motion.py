@@ -189,9 +189,12 @@ def main():
         theirs = run(motion, "check", *SERVING, spec_path, "-", path_file)
         rai_violation = max(theirs["eq_max"], theirs["ineq_max"])
         ratio = rai["seconds_median"] / ours["seconds_median"]
-        print(f"| {name} | {ours['seconds_median'] * 1e3:.1f} ms | {rai['seconds_median'] * 1e3:.1f} ms | {ratio:.2f} | "
+        print(f"| {name} | {ours['seconds_median'] * 1e3:.2f} ms | {rai['seconds_median'] * 1e3:.2f} ms | {ratio:.2f} | "
               f"{ours['cost']:.4f} | {theirs['cost']:.4f} | {ours_violation:.1e} | {rai_violation:.1e} |")
-        print(f"    irs: {ours['termination']}, {ours['work']['inner']} steps, {ours['work']['qps']} QPs; "
+        work = ours["work"]
+        print(f"    irs: {ours['termination']}, {work['inner']} steps, {work['qps']} QPs "
+              f"({work['factorisations']} LDL factorisations, {work['interior_points']} by the interior point), "
+              f"{work['evaluations']} evaluations; "
               f"rai: feasible {rai['feasible']}, {rai['evals']} evaluations, its own eq {rai['eq']:.1e}, "
               f"ineq {rai['ineq']:.1e}, sos {rai['sos']:.4f}")
     return 1 if failed else 0

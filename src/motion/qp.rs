@@ -4,8 +4,9 @@
 //!
 //! Bounds are the only constraints of the step (the joint limits), and `P` is positive
 //! definite (damped), so fixing the values at their active bounds leaves an unconstrained
-//! problem in the others: one sparse linear system. The active set starts empty (a step far
-//! from every limit is one factorisation), adds every free value its solution pushes out of its
+//! problem in the others: one sparse linear system. The active set starts from the previous
+//! step's (consecutive steps mostly hold the same limits; empty at first, so a step far from
+//! every limit is one factorisation), adds every free value its solution pushes out of its
 //! box and frees every fixed value whose bound no longer pushes back (the sign of its
 //! gradient), until neither happens: then the step satisfies the QP's optimality conditions
 //! exactly. The fixed values' rows and columns become identity rows in place, so the pattern,
@@ -64,6 +65,8 @@ pub struct StepSolver {
     /// `0..nnz`, the entries [`QDLDLFactorisation::update_values`] overwrites.
     all: Vec<usize>,
     factor: Option<QDLDLFactorisation<f64>>,
+    /// The active set the last step settled on, where the next one starts.
+    last: Vec<Fixed>,
 }
 
 /// The stored entries of a CSC pattern column by column: `(row, column, entry index)`.
@@ -116,6 +119,7 @@ impl StepSolver {
             reduced: vec![0.0; nnz],
             all: (0..nnz).collect(),
             factor: None,
+            last: vec![Fixed::Free; size],
         }
     }
 
@@ -156,7 +160,18 @@ impl StepSolver {
     /// The active-set method; `None` if a factorisation fails or the set has not settled
     /// after [`MAX_CHANGES`] changes.
     fn active_set(&mut self, g: &[f64], bounds: &[Bound], work: &mut Work) -> Option<Vec<f64>> {
+        // The previous step's held values, held at this step's bounds on the same side.
         let mut fixed = vec![Fixed::Free; self.size];
+        for b in bounds {
+            if let (Some(slot), Some(last)) = (fixed.get_mut(b.index), self.last.get(b.index)) {
+                *slot = match last {
+                    Fixed::Free => Fixed::Free,
+                    Fixed::Lower(_) => Fixed::Lower(b.lower),
+                    Fixed::Upper(_) => Fixed::Upper(b.upper),
+                };
+            }
+        }
+        self.last.iter_mut().for_each(|f| *f = Fixed::Free);
         for _ in 0..=MAX_CHANGES {
             let d = self.solve_fixed(g, &fixed, work)?;
             let mut changed = false;
@@ -189,6 +204,7 @@ impl StepSolver {
                 }
             }
             if !changed {
+                self.last = fixed;
                 return Some(d);
             }
         }
@@ -387,6 +403,24 @@ mod tests {
             *value = h.data[i] * unit;
         }
         g.iter().map(|v| v * unit).collect()
+    }
+
+    #[test]
+    fn a_step_starts_from_the_last_active_set_and_settles_at_once_when_it_holds() {
+        let mut seed = 5;
+        let h = banded(3, 4, 1, &mut seed);
+        // A gradient large enough that the unconstrained step leaves the box in several values.
+        let g: Vec<f64> = (0..12).map(|_| 20.0 * noise(&mut seed)).collect();
+        let bounds: Vec<Bound> = (0..12).map(|index| Bound { index, lower: -0.1, upper: 0.1 }).collect();
+        let mut solver = StepSolver::new(&h);
+        let mut work = Work::default();
+        let first = solver.step(&h, &g, &bounds, 1e-6, &mut work).unwrap();
+        let cold = work.factorisations;
+        assert!(cold >= 2, "the first step should change its active set ({cold} factorisations)");
+        let second = solver.step(&h, &g, &bounds, 1e-6, &mut work).unwrap();
+        assert_eq!(work.factorisations - cold, 1);
+        assert_eq!(first, second);
+        assert!(first.iter().any(|v| v.abs() == 0.1), "no bound held: {first:?}");
     }
 
     #[test]

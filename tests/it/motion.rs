@@ -406,6 +406,15 @@ fn a_two_keyframe_pick_and_place_moves_the_box_between_tables() {
     let inside = |v: f64, lo: f64, hi: f64| v > lo - 1e-3 && v < hi + 1e-3;
     assert!(inside(p.x, 0.35, 2.25) && inside(p.y, 1.55, 2.45), "placed at {p:?}");
     assert!((place.rotation * nalgebra::Vector3::z()).z > 0.999);
+    // A joint limit is within a step of every iterate, yet the active set settles each step's
+    // box QP on clarabel's LDLᵀ (starting from the last step's set: mostly one factorisation a
+    // step, no interior point), and an
+    // accepted trial point's evaluation serves the next step: one evaluation per step, plus
+    // the start's and the rejected line-search trials.
+    let work = report.work;
+    assert_eq!(work.interior_points, 0, "{work:?}");
+    assert!(work.factorisations <= 2 * work.qps, "{work:?}");
+    assert!(work.evaluations <= work.inner + 4, "{work:?}");
 }
 
 /// The disc robot (its base moving in x and y) crossing from x = 0 to x = 2 in 40 slices past a
