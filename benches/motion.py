@@ -191,10 +191,10 @@ def main():
         ratio = rai["seconds_median"] / ours["seconds_median"]
         print(f"| {name} | {ours['seconds_median'] * 1e3:.2f} ms | {rai['seconds_median'] * 1e3:.2f} ms | {ratio:.2f} | "
               f"{ours['cost']:.4f} | {theirs['cost']:.4f} | {ours_violation:.1e} | {rai_violation:.1e} |")
-        work = ours["work"]
-        print(f"    irs: {ours['termination']}, {work['inner']} steps, {work['qps']} QPs "
-              f"({work['factorisations']} LDL factorisations, {work['interior_points']} by the interior point), "
-              f"{work['evaluations']} evaluations; "
+        done = ours["work"]
+        print(f"    irs: {ours['termination']}, {done['inner']} steps, {done['qps']} QPs "
+              f"({done['factorisations']} LDL factorisations, {done['interior_points']} by the interior point), "
+              f"{done['evaluations']} evaluations; "
               f"rai: feasible {rai['feasible']}, {rai['evals']} evaluations, its own eq {rai['eq']:.1e}, "
               f"ineq {rai['ineq']:.1e}, sos {rai['sos']:.4f}")
     return 1 if failed else 0
