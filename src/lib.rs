@@ -34,6 +34,7 @@ pub mod hash;
 pub mod ir;
 pub mod kg;
 pub mod learn;
+pub mod lgp;
 pub mod lower;
 pub mod model;
 pub mod motion;

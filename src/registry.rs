@@ -21,6 +21,7 @@ pub fn all() -> Vec<&'static Code> {
     codes.extend_from_slice(crate::output::codes::ALL);
     codes.extend_from_slice(crate::learn::codes::ALL);
     codes.extend_from_slice(crate::motion::codes::ALL);
+    codes.extend_from_slice(crate::lgp::codes::ALL);
     codes.sort_by_key(|code| code.code);
     codes
 }
@@ -46,7 +47,7 @@ pub fn markdown() -> String {
          `irsc explain CODE` (or `irsc explain NAME`) prints the same entry; `irsc explain --all` lists them.\n\n\
          Ranges: E00xx syntax, E01xx domain resolution, E02xx rule files, E03xx problem files, \
          families and scenes, E04xx the driver (files, domain lookup), E05xx PDDL import, E06xx dataset files, \
-         E07xx planning (internal plan failures, the reference effort), E08xx geometry (kinematic chains), E09xx output files, E11xx motion problems, \
+         E07xx planning (internal plan failures, the reference effort), E08xx geometry (kinematic chains), E09xx output files, E11xx motion problems, E12xx LGP skeletons, \
          W01xx lints.\n\n",
     );
     if codes.is_empty() {

@@ -26,6 +26,7 @@ mod layers;
 mod learn;
 mod learn_carl;
 mod learn_ors;
+mod lgp;
 mod lmcut;
 mod motion;
 mod outputs;
