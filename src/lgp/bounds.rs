@@ -44,7 +44,8 @@ pub struct BoundReport {
     pub switch: Option<usize>,
     /// The problem's slices.
     pub slices: usize,
-    /// Every constraint within [`Settings::tolerance`] (for P_path: by the checker).
+    /// Every constraint within [`Settings::tolerance`] (for P_path: by the checker, within
+    /// [`Settings::check_tolerance`]).
     pub feasible: bool,
     /// The worst violated constraint (term, slice, amount), when infeasible.
     pub violation: Option<Violation>,
@@ -62,6 +63,8 @@ pub struct Settings {
     pub steps: usize,
     /// The largest violation (metres, radians, unit vectors) a feasible bound may have.
     pub tolerance: f64,
+    /// The largest violation the independent checker accepts on the dense path.
+    pub check_tolerance: f64,
     /// The dense check's points per P_path slice.
     pub density: usize,
     pub options: Options,
@@ -69,7 +72,7 @@ pub struct Settings {
 
 impl Default for Settings {
     fn default() -> Settings {
-        Settings { steps: 20, tolerance: 1e-3, density: 4, options: Options::default() }
+        Settings { steps: 20, tolerance: 1e-3, check_tolerance: 1e-3, density: 4, options: Options::default() }
     }
 }
 
@@ -85,6 +88,9 @@ pub struct Path {
     /// The checker's largest violation on the densely interpolated trajectory, and its term.
     pub checked_max: f64,
     pub checked_worst: Option<Violation>,
+    /// The deepest penetration of two shapes the sweep found on the dense trajectory (metres,
+    /// 0 without one), with the frames and the dense point.
+    pub collision: Option<Contact>,
     /// The first P_path failed the checker and was solved again with twice the slices.
     pub refined: bool,
 }
@@ -94,6 +100,17 @@ impl Path {
     pub fn passed(&self, tolerance: f64) -> bool {
         self.checked_max <= tolerance
     }
+}
+
+/// Two shapes that overlap at a point of the dense trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Contact {
+    pub a: String,
+    pub b: String,
+    /// The dense point's index (`density` points per P_path slice).
+    pub point: usize,
+    /// How far they overlap (metres, positive).
+    pub depth: f64,
 }
 
 /// Everything LGP did on one plan.
@@ -146,14 +163,20 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     // P_pose, switch by switch: each sees the modes the switches before it left, releases at
     // the placements their own P_pose chose.
     let mut placements: Vec<Option<Pose>> = Vec::new();
-    let mut poses = Vec::new();
+    let mut poses: Vec<Vec<f64>> = Vec::new();
     for (index, switch) in lgp.skeleton.switches.iter().enumerate() {
         let mut problem = base(&frames, 2);
         for (earlier, placement) in lgp.skeleton.switches.iter().zip(&placements) {
             keyframe::modes(&mut problem, earlier, 0, placement.as_ref())?;
         }
         keyframe::add(&mut problem, switch, 1, None)?;
-        let report = solve(&problem, &problem.initial(), &settings.options);
+        // Started at the previous switch's keyframe: consecutive keyframes are near each other
+        // (the object just grasped is where the gripper was).
+        let guess = match poses.last() {
+            Some(previous) => [previous.clone(), previous.clone()].concat(),
+            None => problem.initial(),
+        };
+        let report = solve(&problem, &guess, &settings.options);
         let bound = bound_report(Bound::Pose, Some(index), &problem, &report, settings.tolerance);
         let feasible = bound.feasible;
         lgp.reports.push(bound);
@@ -186,8 +209,9 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
         let trajectory = interpolate(&problem.start, &report.trajectory, settings.density.max(1));
         let checked = check(&dense, &trajectory);
         let worst = worst(&checked.terms);
+        let collision = sweep(&dense, &trajectory);
         let checked_max = checked.eq_max.max(checked.ineq_max);
-        let passed = checked_max <= settings.tolerance;
+        let passed = checked_max <= settings.check_tolerance;
         let mut bound = bound_report(Bound::Path, None, &problem, &report, settings.tolerance);
         bound.feasible = passed;
         bound.violation = if passed { None } else { worst.clone() };
@@ -199,6 +223,7 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
                 joints,
                 checked_max,
                 checked_worst: worst,
+                collision,
                 refined,
             });
             return Ok(lgp);
@@ -208,7 +233,8 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     }
 }
 
-/// A problem over every variable with the velocity cost and the joint limits.
+/// A problem over every variable with the velocity cost and the joint limits. Nothing keeps the
+/// robots off the scenery yet: [`sweep`] measures it (docs/dev/lgp.md, "Not covered").
 fn base(frames: &Frames, slices: usize) -> Problem {
     let mut problem = Problem::new(frames.clone(), slices, 1.0);
     // Both terms hold on any problem: every variable is active, the slices start at 0.
@@ -262,6 +288,34 @@ fn interpolate(start: &[f64], keyframes: &[Vec<f64>], points: usize) -> Vec<Vec<
         from = to;
     }
     out
+}
+
+/// The collision sweep: every checked pair of shapes at every point, each in its mode's tree,
+/// leaving out pairs where one frame rides on the other (a held object and its gripper's arm,
+/// a placed object and its support, which its rest-on terms hold); the deepest overlap.
+fn sweep(problem: &Problem, trajectory: &[Vec<f64>]) -> Option<Contact> {
+    let nlp = Nlp::new(problem);
+    let collisions = &problem.collisions;
+    let mut deepest: Option<Contact> = None;
+    let mut distances = Vec::new();
+    for (point, q) in trajectory.iter().enumerate() {
+        let tree = nlp.tree(isize::try_from(point).unwrap_or(isize::MAX));
+        let mut poses = tree.pose_buffer();
+        tree.forward(q, &mut poses);
+        collisions.all(&poses, &mut distances);
+        for d in &distances {
+            let frame = |c: usize| collisions.colliders.get(c).map_or(usize::MAX, |c| c.frame);
+            let (fa, fb) = (frame(d.a), frame(d.b));
+            if tree.descends(fa, fb) || tree.descends(fb, fa) || d.distance >= 0.0 {
+                continue;
+            }
+            if deepest.as_ref().is_none_or(|c| -d.distance > c.depth) {
+                let name = |f: usize| tree.frames.get(f).map_or_else(String::new, |f| f.name.clone());
+                deepest = Some(Contact { a: name(fa), b: name(fb), point, depth: -d.distance });
+            }
+        }
+    }
+    deepest
 }
 
 /// The constraint term with the largest violation.

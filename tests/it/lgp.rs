@@ -48,12 +48,17 @@ fn assert_feasible(result: &Lgp, switches: usize) {
     assert!(!path.refined);
     assert_eq!(path.configurations.len(), switches * path.steps);
     // The checker recomputed every constraint on four interpolated points per slice.
-    assert!(path.passed(settings().tolerance), "{} {:?}", path.checked_max, path.checked_worst);
+    assert!(path.passed(settings().check_tolerance), "{} {:?}", path.checked_max, path.checked_worst);
     // The path starts near the start configuration and ends at the last keyframe's.
     let last = path.configurations.last().unwrap();
     let keyframe = result.keyframes.last().unwrap();
     let gap = last.iter().zip(keyframe).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(gap < 0.5, "the path ends {gap} from the last keyframe");
+    // The collision sweep ran over the dense path; nothing keeps the robot off the furniture
+    // yet (docs/dev/lgp.md), and the sweep sees the torso drive into the table it reaches over.
+    let contact = path.collision.as_ref().unwrap();
+    assert!(contact.depth > 0.0 && contact.point < path.configurations.len() * 4, "{contact:?}");
+    assert_eq!(contact.b, "torso_lift", "{contact:?}");
 }
 
 #[test]
@@ -122,6 +127,22 @@ fn an_object_out_of_reach_is_reported_with_its_constraint_and_mode() {
     // The mode the failed switch would enter: obj0 on the gripper.
     assert_eq!(result.skeleton.switches[0].mode.holder("obj0"), &Holder::Gripper("pr2R".into()));
     assert!(result.keyframes.is_empty() && result.path.is_none());
+}
+
+#[test]
+fn a_path_the_checker_rejects_is_refined_once_with_twice_the_slices() {
+    // A checker tolerance of 0 rejects every path (the solver stops near 1e-5): the path is
+    // solved again on twice the slices, then reported as it is, rejected.
+    let (files, instance, plan) = planned("serving", Strategy::Never);
+    let strict = Settings { check_tolerance: 0.0, ..settings() };
+    let result = run(&files.lowered.ir, &instance, &plan, &strict).unwrap();
+    let paths: Vec<(usize, bool)> =
+        result.reports.iter().filter(|r| r.bound == Bound::Path).map(|r| (r.slices, r.feasible)).collect();
+    assert_eq!(paths, [(8, false), (16, false)]);
+    let path = result.path.as_ref().unwrap();
+    assert!(path.refined && path.steps == 8 && path.configurations.len() == 16);
+    assert!(!path.passed(0.0) && path.checked_worst.is_some());
+    assert_eq!(result.rejected().map(|r| r.bound), Some(Bound::Path));
 }
 
 #[test]
