@@ -6,8 +6,10 @@
 //! remaining costs, recording each operator's *precondition choice* (its precondition of largest
 //! h_max, the last to be reached); grow the *goal zone* backwards from the goal's most expensive
 //! fact over zero-cost operators; walk forwards from the state over precondition choices without
-//! entering the zone; the operators that step into the zone form the cut, a set of which every
-//! relaxed plan, hence every plan, uses one. The cut's smallest remaining cost is added to h and
+//! entering the zone and without passing through an operator that enters it; the operators that
+//! step into the zone form the cut, a set of which every relaxed plan, hence every plan, uses
+//! one. The ties among equals follow Fast Downward where it measured better (docs/reference/
+//! planning.md "LM-cut"). The cut's smallest remaining cost is added to h and
 //! taken off every action in it.
 //!
 //! The operators are [`Relaxed`]'s: one per ground action, one more per conditional effect,
@@ -33,6 +35,12 @@ use std::collections::BinaryHeap;
 use crate::plan::ground::Task;
 use crate::plan::search::relaxed::{Entry, Relaxed, NONE};
 
+/// The h_max exploration's heap entries pop the cheapest fact first and, among equals, the one
+/// pushed last: the tie is (push number, fact). Fast Downward's bucket queue is last-in
+/// first-out within a bucket; the order decides which of equally expensive preconditions is
+/// reached last and becomes the choice.
+type Tied = Entry<(u64, u32)>;
+
 /// The precondition choice of an operator without preconditions: it hangs from the state itself.
 const SOURCE: u32 = u32::MAX - 1;
 
@@ -54,7 +62,7 @@ pub struct LmCut {
     /// reached; [`SOURCE`]: no preconditions).
     left: Vec<u32>,
     choice: Vec<u32>,
-    heap: BinaryHeap<Entry>,
+    heap: BinaryHeap<Tied>,
     zone: Vec<bool>,
     reached: Vec<bool>,
     stack: Vec<u32>,
@@ -63,6 +71,8 @@ pub struct LmCut {
     /// The actions of the current cut, each once.
     cut_actions: Vec<u32>,
     action_in_cut: Vec<bool>,
+    /// Heap pushes so far in this evaluation, the heap's tie-breaker.
+    seq: u64,
 }
 
 impl LmCut {
@@ -102,6 +112,7 @@ impl LmCut {
             in_cut: vec![false; n_ops],
             cut_actions: Vec::new(),
             action_in_cut: vec![false; actions],
+            seq: 0,
             relaxed,
         }
     }
@@ -114,7 +125,7 @@ impl LmCut {
         self.relaxed.bytes()
             + ((self.adder_start.len() + self.adders.len() + self.action_op_start.len() + self.action_ops.len())
                 * size_of::<u32>()
-                + vars * (size_of::<f64>() + 3 + size_of::<u32>() + size_of::<Entry>())
+                + vars * (size_of::<f64>() + 3 + size_of::<u32>() + size_of::<Tied>())
                 + ops * (2 * size_of::<u32>() + 1 + size_of::<u32>())
                 + actions * (size_of::<f64>() + 1 + size_of::<u32>())) as u64
     }
@@ -180,10 +191,11 @@ impl LmCut {
             *left = op.pre_end - op.pre_start;
         }
         self.heap.clear();
+        self.seq = 0;
         for fact in super::facts_of(state) {
             if let Some(c) = self.hmax.get_mut(fact) {
                 *c = 0.0;
-                self.heap.push(Entry { cost: 0.0, var: fact as u32 });
+                self.push(0.0, fact as u32);
             }
         }
         for i in 0..self.relaxed.free_ops.len() {
@@ -194,7 +206,7 @@ impl LmCut {
                 self.fire(op, 0.0);
             }
         }
-        while let Some(Entry { cost, var }) = self.heap.pop() {
+        while let Some(Entry { cost, tie: (_, var) }) = self.heap.pop() {
             match self.done.get_mut(var as usize) {
                 Some(d) if !*d => *d = true,
                 _ => continue,
@@ -234,7 +246,7 @@ impl LmCut {
                 self.fire(op, base);
             }
         }
-        while let Some(Entry { cost, var }) = self.heap.pop() {
+        while let Some(Entry { cost, tie: (_, var) }) = self.heap.pop() {
             if self.hmax.get(var as usize).is_none_or(|c| cost > *c) {
                 continue;
             }
@@ -243,24 +255,37 @@ impl LmCut {
                 if self.choice.get(op as usize).copied() != Some(var) {
                     continue;
                 }
-                // The largest precondition now; the last of equals in precondition order.
                 let Some(o) = self.relaxed.ops.get(op as usize) else { continue };
-                let mut best = (f64::NEG_INFINITY, var);
-                for p in self.relaxed.pre.get(o.pre_start as usize..o.pre_end as usize).unwrap_or_default() {
-                    let c = self.hmax.get(*p as usize).copied().unwrap_or(f64::INFINITY);
-                    if c >= best.0 {
-                        best = (c, *p);
-                    }
-                }
+                let pre = self.relaxed.pre.get(o.pre_start as usize..o.pre_end as usize).unwrap_or_default();
+                let best = self.largest(var, pre);
                 if let Some(choice) = self.choice.get_mut(op as usize) {
-                    *choice = best.1;
+                    *choice = best;
                 }
-                self.fire(op, best.0);
+                let base = self.hmax.get(best as usize).copied().unwrap_or(f64::INFINITY);
+                self.fire(op, base);
             }
         }
     }
 
-    /// h_max of the goal and its most expensive fact (`None` for an empty goal).
+    /// The new precondition choice among `facts` after the value of the old one, `old`, fell:
+    /// `old` while it is still of largest h_max, else the first of largest h_max (Fast
+    /// Downward's rule; keeping the old choice among equals keeps the justification graph, and
+    /// so the cuts, from shifting between equally good supporters).
+    fn largest(&self, old: u32, facts: &[u32]) -> u32 {
+        let value = |f: u32| self.hmax.get(f as usize).copied().unwrap_or(f64::INFINITY);
+        let mut best = (value(old), old);
+        for f in facts {
+            let c = value(*f);
+            if c > best.0 {
+                best = (c, *f);
+            }
+        }
+        best.1
+    }
+
+    /// h_max of the goal and its first fact of largest h_max in goal order (`None` for an
+    /// empty goal). Fast Downward's artificial goal operator takes the goal fact reached last
+    /// instead; on the IPC problems measured (docs/benchmarks.md) the first did better.
     fn goal_cost(&self) -> Option<(f64, u32)> {
         let mut top: Option<(f64, u32)> = None;
         for g in &self.relaxed.goal {
@@ -272,6 +297,11 @@ impl LmCut {
         top
     }
 
+    fn push(&mut self, cost: f64, var: u32) {
+        self.seq += 1;
+        self.heap.push(Entry { cost, tie: (self.seq, var) });
+    }
+
     fn fire(&mut self, op: u32, pre_cost: f64) {
         let value = pre_cost + self.op_cost(op);
         let Some(o) = self.relaxed.ops.get(op as usize) else { return };
@@ -279,7 +309,8 @@ impl LmCut {
             if let Some(c) = self.hmax.get_mut(*e as usize) {
                 if value < *c {
                     *c = value;
-                    self.heap.push(Entry { cost: value, var: *e });
+                    self.seq += 1;
+                    self.heap.push(Entry { cost: value, tie: (self.seq, *e) });
                 }
             }
         }
@@ -366,19 +397,25 @@ impl LmCut {
         cheapest
     }
 
-    /// Follows an operator out of a reached fact: into the cut when it adds a zone fact, and on
-    /// to its effects outside the zone.
+    /// Follows an operator out of a reached fact: into the cut when it adds a zone fact, else on
+    /// to its effects. A cut operator's other effects are not followed (as in Fast Downward): the
+    /// facts reached stay those a plan can reach without any cut operator, so the cut is still
+    /// a landmark, and a smaller one than the paper's, which follows them: fewer operators share
+    /// the landmark's cost, and its cheapest one costs at least as much.
     fn step(&mut self, op: u32) {
         let Some(o) = self.relaxed.ops.get(op as usize) else { return };
-        for e in self.relaxed.effects(o) {
-            if self.zone.get(*e as usize).copied().unwrap_or(false) {
-                if let Some(c) = self.in_cut.get_mut(op as usize) {
-                    if !*c {
-                        *c = true;
-                        self.cut.push(op);
-                    }
+        let effects = self.relaxed.effects(o);
+        if effects.iter().any(|e| self.zone.get(*e as usize).copied().unwrap_or(false)) {
+            if let Some(c) = self.in_cut.get_mut(op as usize) {
+                if !*c {
+                    *c = true;
+                    self.cut.push(op);
                 }
-            } else if let Some(r) = self.reached.get_mut(*e as usize) {
+            }
+            return;
+        }
+        for e in effects {
+            if let Some(r) = self.reached.get_mut(*e as usize) {
                 if !*r {
                     *r = true;
                     self.stack.push(*e);

@@ -8,7 +8,7 @@
 //! exactly what the fixpoint over formulas computes (`min` over branches, `max` or `+` over
 //! conjuncts) without expanding formulas into disjunctive normal form.
 
-use std::cmp::Ordering;
+use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
 use crate::model::Formula;
@@ -41,27 +41,28 @@ pub(super) struct Op {
     pub(super) action: u32,
 }
 
-/// A heap entry: pops the cheapest fact first, then the lowest fact id.
+/// A heap entry: pops the cheapest fact first, then the greatest `tie`. Here the tie is the
+/// fact id reversed (the lowest id first); LM-cut's exploration orders its ties otherwise.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Entry {
+pub(super) struct Entry<T> {
     pub(super) cost: f64,
-    pub(super) var: u32,
+    pub(super) tie: T,
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, other: &Entry) -> bool {
+impl<T: Ord> PartialEq for Entry<T> {
+    fn eq(&self, other: &Entry<T>) -> bool {
         self.cmp(other) == Ordering::Equal
     }
 }
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Entry) -> Option<Ordering> {
+impl<T: Ord> Eq for Entry<T> {}
+impl<T: Ord> PartialOrd for Entry<T> {
+    fn partial_cmp(&self, other: &Entry<T>) -> Option<Ordering> {
         Some(self.cmp(other))
     }
 }
-impl Ord for Entry {
-    fn cmp(&self, other: &Entry) -> Ordering {
-        other.cost.total_cmp(&self.cost).then(other.var.cmp(&self.var))
+impl<T: Ord> Ord for Entry<T> {
+    fn cmp(&self, other: &Entry<T>) -> Ordering {
+        other.cost.total_cmp(&self.cost).then(self.tie.cmp(&other.tie))
     }
 }
 
@@ -85,7 +86,7 @@ pub struct Relaxed {
     done: Vec<bool>,
     remaining: Vec<u32>,
     acc: Vec<f64>,
-    heap: BinaryHeap<Entry>,
+    heap: BinaryHeap<Entry<Reverse<u32>>>,
     marked: Vec<bool>,
     chosen: Vec<bool>,
     plan: Vec<u32>,
@@ -176,7 +177,7 @@ impl Relaxed {
             + u32s * size_of::<u32>()
             + f64s * size_of::<f64>()
             + bools
-            + self.cost.len() * size_of::<Entry>()) as u64
+            + self.cost.len() * size_of::<Entry<Reverse<u32>>>()) as u64
     }
 
     /// Compiles the task's actions into unary operators.
@@ -284,7 +285,7 @@ impl Relaxed {
         for fact in super::facts_of(state) {
             if let Some(c) = self.cost.get_mut(fact) {
                 *c = 0.0;
-                self.heap.push(Entry { cost: 0.0, var: fact as u32 });
+                self.heap.push(Entry { cost: 0.0, tie: Reverse(fact as u32) });
             }
         }
         for i in 0..self.free_ops.len() {
@@ -293,7 +294,7 @@ impl Relaxed {
             }
         }
         let mut goals_left = self.goal.len();
-        while let Some(Entry { cost, var }) = self.heap.pop() {
+        while let Some(Entry { cost, tie: Reverse(var) }) = self.heap.pop() {
             if goals_left == 0 {
                 break;
             }
@@ -342,7 +343,7 @@ impl Relaxed {
                     if let Some(s) = self.support.get_mut(*e as usize) {
                         *s = op;
                     }
-                    self.heap.push(Entry { cost: value, var: *e });
+                    self.heap.push(Entry { cost: value, tie: Reverse(*e) });
                 }
             }
         }
