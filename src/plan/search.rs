@@ -8,12 +8,14 @@
 //! with h_FF is lazy (children are queued under their parent's value and evaluated when popped)
 //! and alternates between all successors and the preferred ones (the relaxed plan's actions);
 //! with the other heuristics it evaluates children on generation and orders by h, then insertion
-//! order. docs/reference/planning.md states the tie-breaking.
+//! order. A* with LM-cut searches the task's projection onto what can matter for the goal
+//! ([`relevance`]). docs/reference/planning.md states the tie-breaking.
 
 pub mod heuristic;
 pub mod lmcut;
 mod memory;
 pub mod relaxed;
+pub mod relevance;
 mod states;
 mod successor;
 
@@ -300,6 +302,16 @@ pub fn search(task: &Task, options: &Options) -> Outcome {
         finish(&mut stats);
         return Outcome::Unsolvable { stats };
     }
+    // A* with LM-cut searches the projection onto what can matter for the goal, as Fast
+    // Downward does (see relevance.rs); the other searches keep the whole task, so their plans
+    // (and the bundled datasets built from them) stay as they were.
+    let projected;
+    let task = if options.algorithm == Algorithm::Astar && options.heuristic == Heuristic::Lmcut {
+        projected = relevance::project(task);
+        &projected
+    } else {
+        task
+    };
     let mut space = Space::new(task);
     let result = match (options.algorithm, options.heuristic) {
         (Algorithm::Bfs, _) => space.bfs(&budget, &mut stats),

@@ -11,7 +11,8 @@ use irs::model::{Formula, GroundAtom};
 use irs::plan::ground::{Action, CondEffect, Task};
 use irs::plan::search::heuristic::{h_combine, Combine};
 use irs::plan::search::lmcut::LmCut;
-use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome};
+use irs::plan::search::relevance;
+use irs::plan::search::{search, Algorithm, Heuristic, Options, Outcome, Stats};
 use proptest::prelude::*;
 
 fn config() -> ProptestConfig {
@@ -68,6 +69,17 @@ fn task() -> impl Strategy<Value = Task> {
             goal_possible: true,
         },
     )
+}
+
+/// A* with LM-cut without budgets.
+fn astar_lmcut_options() -> Options {
+    Options {
+        algorithm: Algorithm::Astar,
+        heuristic: Heuristic::Lmcut,
+        budget_nodes: None,
+        budget_time: None,
+        budget_memory: None,
+    }
 }
 
 /// Every state reachable from the initial one (a state is one word: seven facts), and h* of
@@ -143,13 +155,7 @@ proptest! {
                 prop_assert!(h >= hmax - 1e-9, "state {state:07b}: LM-cut {h} < h_max {hmax}");
             }
         }
-        let options = Options {
-            algorithm: Algorithm::Astar,
-            heuristic: Heuristic::Lmcut,
-            budget_nodes: None,
-            budget_time: None,
-            budget_memory: None,
-        };
+        let options = astar_lmcut_options();
         let star = exact[&task.init_state()[0]];
         match search(&task, &options) {
             Outcome::Found { cost, .. } => prop_assert!((cost - star).abs() < 1e-9, "A* found {cost}, h* is {star}"),
@@ -219,4 +225,88 @@ fn lmcut_adds_landmarks_where_hmax_takes_the_maximum() {
     let state = task.init_state();
     assert_eq!(h_combine(&task, &state, Combine::Max), 1.0);
     assert_eq!(LmCut::new(&task).h(&state), 2.0);
+}
+
+/// A STRIPS action for the hand-made cases below.
+fn strips(name: &str, pre: &[u32], add: &[u32], del: &[u32], cost: f64) -> Action {
+    Action {
+        name: name.into(),
+        args: vec![],
+        objects: vec![],
+        pre_pos: pre.to_vec(),
+        pre_neg: vec![],
+        pre_other: Formula::True,
+        add: add.to_vec(),
+        del: del.to_vec(),
+        cond: vec![],
+        cost,
+    }
+}
+
+fn strips_task(facts: u32, actions: Vec<Action>, init: &[u32], goal: &[u32]) -> Task {
+    Task {
+        facts: (0..facts).map(|i| GroundAtom { pred: format!("f{i}"), args: vec![] }).collect(),
+        actions,
+        init: init.to_vec(),
+        goal_pos: goal.to_vec(),
+        goal_neg: vec![],
+        goal_other: Formula::True,
+        goal_possible: true,
+    }
+}
+
+/// The cut's operators stop the walk from the state: `b` reaches the goal zone {f2} and also
+/// adds f3, the precondition choice of `c`. Following f3 (the paper's wording) puts `c` in the
+/// first cut too, which then takes 3 off `c` and leaves only 3 in all; not following it (Fast
+/// Downward's rule) leaves `c` its cost for the second cut {a, c} over f5, and LM-cut finds the
+/// optimum 5 (`a` then `b`).
+#[test]
+fn a_cut_operators_other_effects_are_not_followed() {
+    let task = strips_task(
+        6,
+        vec![
+            strips("a", &[], &[5], &[], 2.0),
+            strips("b", &[], &[2, 3], &[], 3.0),
+            strips("c", &[0, 3], &[2, 5], &[], 3.0),
+        ],
+        &[0],
+        &[2, 5],
+    );
+    let state = task.init_state();
+    assert_eq!(h_combine(&task, &state, Combine::Max), 3.0);
+    assert_eq!(LmCut::new(&task).h(&state), 5.0);
+}
+
+fn astar_lmcut(task: &Task) -> (f64, Stats) {
+    match search(task, &astar_lmcut_options()) {
+        Outcome::Found { cost, stats, .. } => (cost, stats),
+        other => panic!("expected a plan, got {other:?}"),
+    }
+}
+
+/// The projection keeps what can matter for the goal f2 (the chain `s1`, `s2` and `clear`,
+/// whose delete enables `s2`'s negative precondition) with its effects on relevant facts, and
+/// drops the zero-cost toggles of facts nothing needs; A* with LM-cut then expands the chain's
+/// states only, not every combination of the toggled facts, at the same optimal cost.
+#[test]
+fn the_relevance_projection_keeps_what_can_matter_and_merges_the_rest() {
+    let mut s2 = strips("s2", &[1], &[2], &[], 1.0);
+    s2.pre_neg = vec![6];
+    let mut actions = vec![strips("s1", &[0], &[1, 3], &[], 1.0), s2, strips("clear", &[], &[], &[6], 1.0)];
+    for (i, fact) in [3u32, 4, 5].iter().enumerate() {
+        actions.push(strips(&format!("t{i}"), &[], &[*fact], &[], 0.0));
+        actions.push(strips(&format!("u{i}"), &[*fact], &[], &[*fact], 0.0));
+    }
+    let task = strips_task(7, actions, &[0, 6], &[2]);
+    let projected = relevance::project(&task);
+    let names: Vec<&str> = projected.actions.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(names, ["s1", "s2", "clear"]);
+    assert_eq!(projected.actions[0].add, [1], "s1's add of the irrelevant f3 is dropped");
+    assert_eq!(projected.actions[2].del, [6], "clear's delete enables s2");
+    assert_eq!(projected.facts.len(), task.facts.len());
+    let (cost, stats) = astar_lmcut(&task);
+    assert_eq!(cost, 3.0);
+    // The states with f0, f6 then without f6, then with f1: four expansions at most, where
+    // the toggles alone would make eight states of each.
+    assert!(stats.expanded <= 4, "expanded {}", stats.expanded);
 }
