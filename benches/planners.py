@@ -732,10 +732,12 @@ def optimal_table(groups, order):
     pair = ("irsc-astar-lmcut", "fd-astar-lmcut")
     lines = ["Optimal search, A* with LM-cut: coverage, whole-process time ratio irsc / Fast Downward on the "
              "problems both solve (median, min–max), and expanded states (median over those problems, "
-             "irsc / Fast Downward).", "",
-             "| suite | domain | irsc solved | FD solved | time ratio | expanded irsc | expanded FD |",
-             "|---|---|---|---|---|---|---|"]
-    totals = {"irsc": 0, "fd": 0, "ratios": []}
+             "irsc / Fast Downward), and on how many of those problems irsc expands fewer, as many or more "
+             "states than Fast Downward.", "",
+             "| suite | domain | irsc solved | FD solved | time ratio | expanded irsc | expanded FD | fewer / same / more |",
+             "|---|---|---|---|---|---|---|---|"]
+    totals = {"irsc": 0, "fd": 0, "ratios": [], "sides": [0, 0, 0]}
+    rows = []
     for group in order:
         records = groups.get(group, {})
         ours = {r["problem"]: r for r in records.get(pair[0], []) if r["outcome"] == "solved"}
@@ -747,12 +749,26 @@ def optimal_table(groups, order):
         def median_expanded(side):
             values = [side[p].get("expanded") for p in both if side[p].get("expanded") is not None]
             return f"{statistics.median(values):.0f}" if values else "–"
+        sides = [0, 0, 0]
+        for problem in both:
+            mine, other = ours[problem].get("expanded"), theirs[problem].get("expanded")
+            if mine is None or other is None:
+                continue
+            sides[0 if mine < other else 1 if mine == other else 2] += 1
+            rows.append(f"| {group[1]} | {problem} | {mine} | {other} | {mine / max(other, 1):.2f} |")
         totals["irsc"] += len(ours)
         totals["fd"] += len(theirs)
         totals["ratios"].extend(ratios)
+        totals["sides"] = [a + b for a, b in zip(totals["sides"], sides)]
         lines.append(f"| {group[0]} | {group[1]} | {len(ours)} | {len(theirs)} | {fmt_ratio(ratios)} | "
-                     f"{median_expanded(ours)} | {median_expanded(theirs)} |")
-    lines.append(f"| all | all | {totals['irsc']} | {totals['fd']} | {fmt_ratio(totals['ratios'])} | | |")
+                     f"{median_expanded(ours)} | {median_expanded(theirs)} | {' / '.join(map(str, sides))} |")
+    lines.append(f"| all | all | {totals['irsc']} | {totals['fd']} | {fmt_ratio(totals['ratios'])} | | | "
+                 f"{' / '.join(map(str, totals['sides']))} |")
+    lines.append("")
+    # Every problem both solve, so the heuristic's effect can be read problem by problem.
+    lines.extend(["Expanded states per problem both solve (irsc, Fast Downward, irsc / Fast Downward):", "",
+                  "| domain | problem | expanded irsc | expanded FD | ratio |", "|---|---|---|---|---|"])
+    lines.extend(rows)
     lines.append("")
     return lines
 
