@@ -292,6 +292,15 @@ fn rule_holds(world: &World<'_>, domain: &ir::Domain, cond: &ir::Cond, object: &
     world.truth(domain, cond, &mut vec![object]).unwrap_or(false)
 }
 
+/// Each top-level conjunct of a rule's `when`, as canonical text, and whether it holds.
+fn conjunct_checks(world: &World<'_>, domain: &ir::Domain, rule: &ir::Rule, object: &str) -> Vec<ConditionCheck> {
+    rule.when
+        .conjuncts()
+        .zip(rule.conjuncts.iter())
+        .map(|(c, text)| ConditionCheck { text: text.to_string(), held: rule_holds(world, domain, c, object) })
+        .collect()
+}
+
 fn decide_object(
     rules: &[ir::RuleSet],
     domain: &ir::Domain,
@@ -379,12 +388,7 @@ fn decide_object(
         seed: p.seed,
         split: p.split,
     });
-    decision.conditions = rule
-        .when
-        .conjuncts()
-        .zip(rule.conjuncts.iter())
-        .map(|(c, text)| ConditionCheck { text: text.to_string(), held: rule_holds(world, domain, c, object) })
-        .collect();
+    decision.conditions = conjunct_checks(world, domain, rule, object);
     decision.others = matches
         .iter()
         .filter(|m| !std::ptr::eq(m.rule, rule))
@@ -430,13 +434,8 @@ fn passed_over(
             if rule_holds(world, domain, &rule.when, object) {
                 continue;
             }
-            let failed = rule
-                .when
-                .conjuncts()
-                .zip(rule.conjuncts.iter())
-                .filter(|(c, _)| !rule_holds(world, domain, c, object))
-                .map(|(_, text)| text.to_string())
-                .collect();
+            let failed =
+                conjunct_checks(world, domain, rule, object).into_iter().filter(|c| !c.held).map(|c| c.text).collect();
             out.push(PassedOver {
                 rule: rule.name.clone(),
                 file: set.file.path.clone(),
