@@ -7,8 +7,10 @@
 
 pub mod bounds;
 pub mod codes;
+pub mod drive;
 pub mod keyframe;
 pub mod skeleton;
+pub mod trajectory;
 
 pub use bounds::{run, Bound, BoundReport, Lgp, Settings};
 pub use skeleton::{skeleton, Constraint, Holder, Mode, Skeleton, SkeletonError, Switch};

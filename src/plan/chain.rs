@@ -172,7 +172,7 @@ impl std::fmt::Display for StepDoesNotApply {
 
 /// The task with `state` as its initial state, the sub-goal as its goal and only the sub-goal's
 /// actions, none of them binding an avoided object.
-fn sub_task(
+pub fn sub_task(
     task: &Task,
     instance: &Instance,
     index: &BTreeMap<&GroundAtom, u32>,

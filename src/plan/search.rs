@@ -290,6 +290,58 @@ impl Budget {
 
 /// Searches the task for a plan.
 pub fn search(task: &Task, options: &Options) -> Outcome {
+    let mut first = None;
+    let enumerated = search_plans(task, options, &mut |plan: Vec<Step>, cost: f64, _: &mut Stats| {
+        first = Some((plan, cost));
+        Next::Stop
+    });
+    match (enumerated, first) {
+        (Enumerated::Stopped { stats }, Some((plan, cost))) => Outcome::Found { plan, cost, stats },
+        (Enumerated::Stopped { stats } | Enumerated::Exhausted { stats }, _) => Outcome::Unsolvable { stats },
+        (Enumerated::Budget { stats, limit }, _) => Outcome::Budget { stats, limit },
+    }
+}
+
+/// What the caller of [`search_plans`] wants after a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Next {
+    /// The search's next plan.
+    Continue,
+    /// No more plans: the enumeration ends.
+    Stop,
+}
+
+/// How an enumeration of plans ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Enumerated {
+    /// The visitor said [`Next::Stop`].
+    Stopped { stats: Stats },
+    /// The search has no further plan.
+    Exhausted { stats: Stats },
+    /// A budget ran out before the next plan.
+    Budget { stats: Stats, limit: Limit },
+}
+
+impl Enumerated {
+    pub fn stats(&self) -> &Stats {
+        match self {
+            Enumerated::Stopped { stats } | Enumerated::Exhausted { stats } | Enumerated::Budget { stats, .. } => stats,
+        }
+    }
+}
+
+/// The callback of [`search_plans`]: a plan, its cost and the search's statistics so far. The
+/// visitor may add work it did on the plan (later phases' searches) to the statistics' counts,
+/// which the node budget then counts too.
+pub type Visit<'v> = dyn FnMut(Vec<Step>, f64, &mut Stats) -> Next + 'v;
+
+/// Enumerates the task's plans, one search that goes on past each plan the visitor declines
+/// (docs/reference/planning.md, "Further plans"): every plan leads to a goal state no earlier
+/// plan reached, along the path the search keeps to it (the first path found, for A* the
+/// cheapest found when the state is taken from the open list), in the order the search reaches
+/// those states; goal states are not expanded. The first plan is the one [`search`] returns,
+/// with the same statistics, and the budgets count the whole enumeration.
+pub fn search_plans(task: &Task, options: &Options, visit: &mut Visit<'_>) -> Enumerated {
     let budget = Budget {
         start: Instant::now(),
         nodes: options.budget_nodes,
@@ -300,7 +352,7 @@ pub fn search(task: &Task, options: &Options) -> Outcome {
     let finish = |stats: &mut Stats| stats.seconds = budget.start.elapsed().as_secs_f64();
     if !task.goal_possible {
         finish(&mut stats);
-        return Outcome::Unsolvable { stats };
+        return Enumerated::Exhausted { stats };
     }
     // A* with LM-cut searches the projection onto what can matter for the goal, as Fast
     // Downward does (see relevance.rs); the other searches keep the whole task, so their plans
@@ -314,20 +366,26 @@ pub fn search(task: &Task, options: &Options) -> Outcome {
     };
     let mut space = Space::new(task);
     let result = match (options.algorithm, options.heuristic) {
-        (Algorithm::Bfs, _) => space.bfs(&budget, &mut stats),
-        (Algorithm::Gbfs, Heuristic::Hff) => space.lazy(&budget, &mut stats),
-        (Algorithm::Astar | Algorithm::Gbfs, _) => space.best_first(options, &budget, &mut stats),
+        (Algorithm::Bfs, _) => space.bfs(&budget, &mut stats, visit),
+        (Algorithm::Gbfs, Heuristic::Hff) => space.lazy(&budget, &mut stats, visit),
+        (Algorithm::Astar | Algorithm::Gbfs, _) => space.best_first(options, &budget, &mut stats, visit),
     };
     finish(&mut stats);
     match result {
-        Ok(Some((plan, cost))) => Outcome::Found { plan, cost, stats },
-        Ok(None) => Outcome::Unsolvable { stats },
-        Err(limit) => Outcome::Budget { stats, limit },
+        Ok(Flow::Stopped) => Enumerated::Stopped { stats },
+        Ok(Flow::Exhausted) => Enumerated::Exhausted { stats },
+        Err(limit) => Enumerated::Budget { stats, limit },
     }
 }
 
-/// A plan and its cost, none when the space has no goal, or the budget that ran out first.
-type Found = Result<Option<(Vec<Step>, f64)>, Limit>;
+/// Whether the visitor stopped the enumeration or the space ran out of plans.
+enum Flow {
+    Stopped,
+    Exhausted,
+}
+
+/// How an enumeration ended, or the budget that ran out first.
+type Found = Result<Flow, Limit>;
 
 /// The searched space: every state seen, with how it was first (or most cheaply) reached.
 struct Space<'t> {
@@ -418,10 +476,14 @@ impl<'t> Space<'t> {
 
     /// Breadth-first search with the goal test on generation (equivalent to testing on expansion
     /// in FIFO order, but without expanding the goal's siblings).
-    fn bfs(&mut self, budget: &Budget, stats: &mut Stats) -> Found {
+    fn bfs(&mut self, budget: &Budget, stats: &mut Stats, visit: &mut Visit<'_>) -> Found {
         let init = self.init();
         if self.task.is_goal(self.states.get(init)) {
-            return Ok(Some(self.extract(init)));
+            // Goal states are not expanded, so the empty plan is the only one.
+            return Ok(match self.offer(init, stats, visit) {
+                Next::Stop => Flow::Stopped,
+                Next::Continue => Flow::Exhausted,
+            });
         }
         let mut queue = VecDeque::from([init]);
         let mut applicable = std::mem::take(&mut self.applicable);
@@ -441,13 +503,22 @@ impl<'t> Space<'t> {
                 let (id, new) = self.add_next(at, *index, g + action.cost);
                 if new {
                     if self.task.is_goal(&self.next) {
-                        return Ok(Some(self.extract(id)));
+                        if self.offer(id, stats, visit) == Next::Stop {
+                            return Ok(Flow::Stopped);
+                        }
+                        continue;
                     }
                     queue.push_back(id);
                 }
             }
         }
-        Ok(None)
+        Ok(Flow::Exhausted)
+    }
+
+    /// Hands the plan to state `at` to the visitor.
+    fn offer(&self, at: u32, stats: &mut Stats, visit: &mut Visit<'_>) -> Next {
+        let (plan, cost) = self.extract(at);
+        visit(plan, cost, stats)
     }
 
     fn h(&mut self, which: Heuristic, state_is_next: bool) -> f64 {
@@ -471,13 +542,16 @@ impl<'t> Space<'t> {
     /// A* (f = g + h, ties by lower h, then FIFO) or greedy best-first (h, then FIFO), evaluating
     /// children when they are generated. A* reopens states reached again more cheaply; greedy
     /// search keeps the first path to each state.
-    fn best_first(&mut self, options: &Options, budget: &Budget, stats: &mut Stats) -> Found {
+    fn best_first(&mut self, options: &Options, budget: &Budget, stats: &mut Stats, visit: &mut Visit<'_>) -> Found {
         let astar = options.algorithm == Algorithm::Astar;
         let init = self.init();
         let h0 = self.h(options.heuristic, true);
         if !h0.is_finite() {
-            return Ok(None);
+            return Ok(Flow::Exhausted);
         }
+        // A* may take a goal state from the open list again after reaching it more cheaply;
+        // each goal state is offered once.
+        let mut offered = std::collections::BTreeSet::new();
         let mut seq = 0u64;
         let mut open = BinaryHeap::new();
         open.push(Open { key: h0, tie: if astar { h0 } else { 0.0 }, seq, node: init, g: 0.0, action: NONE });
@@ -489,7 +563,10 @@ impl<'t> Space<'t> {
             }
             self.load(entry.node);
             if self.task.is_goal(&self.current) {
-                return Ok(Some(self.extract(entry.node)));
+                if offered.insert(entry.node) && self.offer(entry.node, stats, visit) == Next::Stop {
+                    return Ok(Flow::Stopped);
+                }
+                continue;
             }
             let open_bytes = (open.len() * size_of::<Open>()) as u64;
             if let Some(limit) = budget.exhausted(stats, self.bytes(open_bytes)) {
@@ -527,7 +604,7 @@ impl<'t> Space<'t> {
                 open.push(Open { key, tie, seq, node: id, g: g2, action: NONE });
             }
         }
-        Ok(None)
+        Ok(Flow::Exhausted)
     }
 
     /// Lazy greedy best-first search with h_FF and preferred operators, as Fast Downward's
@@ -536,13 +613,13 @@ impl<'t> Space<'t> {
     /// with the preferred ones (the actions of the state's relaxed plan); each pop raises that
     /// queue's priority counter by one, the lower counter is popped next (the full queue on a
     /// tie), and every new best h lowers the preferred queue's counter by 1000.
-    fn lazy(&mut self, budget: &Budget, stats: &mut Stats) -> Found {
+    fn lazy(&mut self, budget: &Budget, stats: &mut Stats, visit: &mut Visit<'_>) -> Found {
         const BOOST: i64 = 1000;
         // `init` leaves the initial state in `self.next`.
         let init = self.init();
         let h0 = self.h(Heuristic::Hff, true);
         if !h0.is_finite() {
-            return Ok(None);
+            return Ok(Flow::Exhausted);
         }
         let mut open = [BinaryHeap::new(), BinaryHeap::new()];
         let mut priority = [0i64, 0i64];
@@ -553,40 +630,44 @@ impl<'t> Space<'t> {
         let mut at = init;
         let mut hv = h0;
         loop {
-            // `self.next` holds the state `at`, just evaluated to `hv`.
+            // `self.next` holds the state `at`, just evaluated to `hv`. A goal state is offered
+            // and not expanded.
             if self.task.is_goal(&self.next) {
-                return Ok(Some(self.extract(at)));
-            }
-            if let Some(limit) = budget.exhausted(stats, self.bytes(lazy_open_bytes(&open))) {
-                return Err(limit);
-            }
-            stats.expanded += 1;
-            if hv < best_h {
-                best_h = hv;
-                let [_, pref_priority] = &mut priority;
-                *pref_priority -= BOOST;
-            }
-            let plan: Vec<u32> = self.relaxed.as_ref().map(|r| r.plan().to_vec()).unwrap_or_default();
-            for a in &plan {
-                if let Some(p) = preferred.get_mut(*a as usize) {
-                    *p = true;
+                if self.offer(at, stats, visit) == Next::Stop {
+                    return Ok(Flow::Stopped);
                 }
-            }
-            std::mem::swap(&mut self.current, &mut self.next);
-            self.successors.applicable(self.task, &self.current, &mut applicable);
-            let g = self.g.get(at as usize).copied().unwrap_or(0.0);
-            for index in &applicable {
-                seq += 1;
-                let entry = |seq| Open { key: hv, tie: 0.0, seq, node: at, g, action: *index };
-                let [full, pref] = &mut open;
-                if preferred.get(*index as usize).copied().unwrap_or(false) {
-                    pref.push(entry(seq));
+            } else {
+                if let Some(limit) = budget.exhausted(stats, self.bytes(lazy_open_bytes(&open))) {
+                    return Err(limit);
                 }
-                full.push(entry(seq));
-            }
-            for a in &plan {
-                if let Some(p) = preferred.get_mut(*a as usize) {
-                    *p = false;
+                stats.expanded += 1;
+                if hv < best_h {
+                    best_h = hv;
+                    let [_, pref_priority] = &mut priority;
+                    *pref_priority -= BOOST;
+                }
+                let plan: Vec<u32> = self.relaxed.as_ref().map(|r| r.plan().to_vec()).unwrap_or_default();
+                for a in &plan {
+                    if let Some(p) = preferred.get_mut(*a as usize) {
+                        *p = true;
+                    }
+                }
+                std::mem::swap(&mut self.current, &mut self.next);
+                self.successors.applicable(self.task, &self.current, &mut applicable);
+                let g = self.g.get(at as usize).copied().unwrap_or(0.0);
+                for index in &applicable {
+                    seq += 1;
+                    let entry = |seq| Open { key: hv, tie: 0.0, seq, node: at, g, action: *index };
+                    let [full, pref] = &mut open;
+                    if preferred.get(*index as usize).copied().unwrap_or(false) {
+                        pref.push(entry(seq));
+                    }
+                    full.push(entry(seq));
+                }
+                for a in &plan {
+                    if let Some(p) = preferred.get_mut(*a as usize) {
+                        *p = false;
+                    }
                 }
             }
             // Pop entries until one yields a new, non-dead-end state. Dead ends and duplicates
@@ -599,7 +680,7 @@ impl<'t> Space<'t> {
                 let [full, pref] = &mut open;
                 let [full_priority, pref_priority] = &mut priority;
                 let (queue, p) = match (full.is_empty(), pref.is_empty()) {
-                    (true, true) => return Ok(None),
+                    (true, true) => return Ok(Flow::Exhausted),
                     (false, true) => (full, full_priority),
                     (true, false) => (pref, pref_priority),
                     (false, false) if *pref_priority < *full_priority => (pref, pref_priority),

@@ -37,6 +37,7 @@ mod pddl_roundtrip;
 mod picture;
 mod plan;
 mod plan_cli;
+mod plan_motion;
 mod plan_props;
 mod props;
 mod validate;

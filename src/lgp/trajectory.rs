@@ -1,0 +1,242 @@
+//! An accepted path as `irsc plan --motion` reports it: its constraints checked once more by
+//! `motion::check` with the placements where the path lets go of each object, the violations per
+//! feature kind in their own units, the trajectory effort (total joint displacement,
+//! docs/reference/effort.md) and the time-parameterised trajectory of `--trajectory-out` (ROS's
+//! JointTrajectory layout).
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::geom::frames::Frames;
+use crate::geom::kinematics::Pose;
+use crate::lgp::bounds::{LgpError, Path};
+use crate::lgp::keyframe;
+use crate::lgp::skeleton::{Constraint, Skeleton};
+use crate::model::Instance;
+use crate::motion::check::check;
+use crate::motion::nlp::Nlp;
+use crate::motion::report::Violation;
+use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
+
+/// The duration of one P_path slice in `--trajectory-out` (seconds): the optimiser's `tau`, so
+/// the velocities written are the ones its velocity cost measured.
+pub const SLICE_SECONDS: f64 = 1.0;
+
+/// What the second check found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rechecked {
+    /// The largest violation as the checker's tolerance reads it (each term's scale applied).
+    pub max: f64,
+    /// The worst violated term.
+    pub worst: Option<Violation>,
+    /// Per feature kind (`position`, `above`, `joint_limits`…), its largest violation in the
+    /// kind's own unit: metres, radians (or metres for prismatic joints), unit-quaternion and
+    /// unit-vector components; every constraint kind of the problem is listed, 0 when held.
+    pub by_kind: BTreeMap<String, f64>,
+}
+
+/// Checks `path` against the skeleton's constraints once more: `motion::check` on the path
+/// interpolated linearly with `density` points per slice, each released object placed where the
+/// path's gripper holds it at the release keyframe (so the touch terms hold by construction and
+/// the rest-on terms judge where the object was really put down).
+pub fn recheck(instance: &Instance, skeleton: &Skeleton, path: &Path, density: usize) -> Result<Rechecked, LgpError> {
+    let frames = Frames::new(instance).map_err(|failure| LgpError::Scene { message: failure.to_string() })?;
+    let steps = path.steps.max(1);
+    let placements = placements(&frames, skeleton, path)?;
+    let density = density.max(1);
+    let dense_steps = steps * density;
+    let mut problem = limits(&frames, (skeleton.switches.len() * dense_steps).max(1));
+    for (index, switch) in skeleton.switches.iter().enumerate() {
+        let placement = placements.get(index).and_then(Option::as_ref);
+        keyframe::add(&mut problem, switch, (index + 1) * dense_steps - 1, placement)?;
+    }
+    let trajectory = interpolate(&problem.start, &path.configurations, density);
+    let checked = check(&problem, &trajectory);
+    let mut by_kind = BTreeMap::new();
+    let mut max: f64 = 0.0;
+    let mut worst: Option<Violation> = None;
+    for (term, violation) in problem.terms.iter().zip(&checked.terms) {
+        let Some(kind) = kind_name(&term.feature).filter(|_| term.kind != Kind::Squares) else { continue };
+        let own = if term.scale > 0.0 { violation.amount / term.scale } else { violation.amount };
+        let slot = by_kind.entry(kind.to_string()).or_insert(0.0_f64);
+        *slot = slot.max(own);
+        max = max.max(violation.amount);
+        if violation.amount > 0.0 && worst.as_ref().is_none_or(|w| violation.amount > w.amount) {
+            worst = Some(violation.clone());
+        }
+    }
+    Ok(Rechecked { max, worst, by_kind })
+}
+
+/// A problem over every variable with only the joint limits, over all slices.
+fn limits(frames: &Frames, slices: usize) -> Problem {
+    let mut problem = Problem::new(frames.clone(), slices, 1.0);
+    let limits = Term::new("joint limits", Feature::JointLimits { margin: 0.0 }, Kind::Inequal);
+    problem.terms.push(Term { last: slices - 1, ..limits });
+    problem
+}
+
+/// Each released object's pose in its support's frame where the path lets go of it: the
+/// object rides on its gripper until its release keyframe, so its pose there is the gripper's.
+fn placements(frames: &Frames, skeleton: &Skeleton, path: &Path) -> Result<Vec<Option<Pose>>, ProblemError> {
+    let steps = path.steps.max(1);
+    let mut problem = limits(frames, (skeleton.switches.len() * steps).max(1));
+    let mut out = Vec::new();
+    for (index, switch) in skeleton.switches.iter().enumerate() {
+        let slice = (index + 1) * steps - 1;
+        let rest = switch.constraints.iter().find_map(|c| match c {
+            Constraint::RestOn { object, support } => Some((object, support)),
+            _ => None,
+        });
+        let placement = match (rest, path.configurations.get(slice)) {
+            (Some((object, support)), Some(q)) => {
+                // The tree of this slice before the switch's own modes: the object still held.
+                let nlp = Nlp::new(&problem);
+                let tree = nlp.tree(isize::try_from(slice).unwrap_or(isize::MAX));
+                let mut poses = tree.pose_buffer();
+                tree.forward(q, &mut poses);
+                let (o, s) = (problem.frame(object)?, problem.frame(support)?);
+                match (poses.get(o), poses.get(s)) {
+                    (Some(o), Some(s)) => Some(s.inverse() * o),
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        keyframe::modes(&mut problem, switch, slice, placement.as_ref())?;
+        out.push(placement);
+    }
+    Ok(out)
+}
+
+/// `points` configurations per interval, linear in the joints from the start to the first
+/// configuration and between consecutive ones, each interval ending at its configuration.
+fn interpolate(start: &[f64], configurations: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
+    let mut out = Vec::with_capacity(configurations.len() * points);
+    let mut from = start;
+    for to in configurations {
+        for i in 1..=points {
+            let s = i as f64 / points as f64;
+            out.push(from.iter().zip(to).map(|(a, b)| a + s * (b - a)).collect());
+        }
+        from = to;
+    }
+    out
+}
+
+/// The name a constraint's feature is reported under in `violations.by_kind`.
+fn kind_name(feature: &Feature) -> Option<&'static str> {
+    Some(match feature {
+        Feature::Position { .. } => "position",
+        Feature::Orientation { .. } => "orientation",
+        Feature::Vector { .. } => "vector",
+        Feature::Distance { .. } => "distance",
+        Feature::JointLimits { .. } => "joint_limits",
+        Feature::Above { .. } => "above",
+        Feature::Inside { .. } => "inside",
+        Feature::Upright { .. } => "upright",
+        Feature::Joints => return None,
+    })
+}
+
+/// The trajectory effort (docs/reference/effort.md, "Trajectory effort"): over every pair of
+/// consecutive configurations, from the start through every slice, each robot's displacement —
+/// the L2 norm of its variables' changes (radians and metres alike), except that in a member
+/// with more than one robot (handover) its base's x and y are measured by their Manhattan
+/// distance and added to the L2 norm of the rest — summed over the robots, helpers included.
+pub fn effort(instance: &Instance, joints: &[String], start: &[f64], configurations: &[Vec<f64>]) -> f64 {
+    let dual = instance.robots.len() > 1;
+    // Each variable's robot and whether it is a base's x or y.
+    let owner: Vec<(Option<usize>, bool)> = joints
+        .iter()
+        .map(|name| {
+            let (robot, variable) = name.split_once('.').unwrap_or((name.as_str(), ""));
+            let index = instance.robots.iter().position(|r| r.name == robot);
+            (index, matches!(variable, "base_x" | "base_y"))
+        })
+        .collect();
+    let mut total = 0.0;
+    let mut from = start;
+    for to in configurations {
+        let mut squares = vec![0.0; instance.robots.len()];
+        let mut manhattan = vec![0.0; instance.robots.len()];
+        for ((a, b), (robot, planar)) in from.iter().zip(to).zip(&owner) {
+            let Some(robot) = robot else { continue };
+            let d = b - a;
+            if dual && *planar {
+                if let Some(slot) = manhattan.get_mut(*robot) {
+                    *slot += d.abs();
+                }
+            } else if let Some(slot) = squares.get_mut(*robot) {
+                *slot += d * d;
+            }
+        }
+        total += squares.iter().map(|s| s.sqrt()).sum::<f64>() + manhattan.iter().sum::<f64>();
+        from = to;
+    }
+    total
+}
+
+/// A trajectory in the layout of ROS's `trajectory_msgs/JointTrajectory`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointTrajectory {
+    pub joint_names: Vec<String>,
+    pub points: Vec<JointTrajectoryPoint>,
+}
+
+/// One `trajectory_msgs/JointTrajectoryPoint`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointTrajectoryPoint {
+    pub positions: Vec<f64>,
+    pub velocities: Vec<f64>,
+    /// Empty: the trajectory prescribes positions and velocities only.
+    pub accelerations: Vec<f64>,
+    pub effort: Vec<f64>,
+    pub time_from_start: Duration,
+}
+
+/// `builtin_interfaces/Duration`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Duration {
+    pub sec: i32,
+    pub nanosec: u32,
+}
+
+/// The path as a JointTrajectory: the start configuration at time 0, then slice `t` at
+/// `(t + 1) · SLICE_SECONDS`; velocities by central differences of the neighbouring points, 0
+/// at the first and the last point (the robot starts and ends at rest).
+pub fn joint_trajectory(joints: &[String], start: &[f64], configurations: &[Vec<f64>]) -> JointTrajectory {
+    let mut positions: Vec<&[f64]> = vec![start];
+    positions.extend(configurations.iter().map(Vec::as_slice));
+    let last = positions.len().saturating_sub(1);
+    let points = positions
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let velocities = match (i.checked_sub(1).and_then(|p| positions.get(p)), positions.get(i + 1)) {
+                (Some(before), Some(after)) if i < last => {
+                    before.iter().zip(after.iter()).map(|(a, b)| (b - a) / (2.0 * SLICE_SECONDS)).collect()
+                }
+                _ => vec![0.0; q.len()],
+            };
+            JointTrajectoryPoint {
+                positions: q.to_vec(),
+                velocities,
+                accelerations: Vec::new(),
+                effort: Vec::new(),
+                time_from_start: duration(i as f64 * SLICE_SECONDS),
+            }
+        })
+        .collect();
+    JointTrajectory { joint_names: joints.to_vec(), points }
+}
+
+/// Seconds as whole seconds and nanoseconds, rounded to the nanosecond.
+fn duration(seconds: f64) -> Duration {
+    let nanos = (seconds * 1e9).round().max(0.0);
+    let sec = (nanos / 1e9).floor();
+    let nanosec = nanos - sec * 1e9;
+    // Both fit: a plan of a million slices is 11 days, far from i32's 68 years.
+    Duration { sec: sec.min(f64::from(i32::MAX)) as i32, nanosec: nanosec.clamp(0.0, 999_999_999.0) as u32 }
+}
