@@ -10,6 +10,8 @@ use clap::ValueEnum;
 use irs::decide::Strategy;
 use irs::diag::Diag;
 use irs::driver::task::{Failure, Request};
+use irs::lgp::drive::{self, DriveError, Verdict};
+use irs::lgp::trajectory;
 use irs::model::Step;
 use irs::output::{self, Existing};
 use irs::plan::chain::End;
@@ -30,7 +32,8 @@ Exit status:
   0  a plan was found
   1  errors in the domain, problem or rule files, or a domain the planner cannot ground
   2  usage and IO errors, or an internal error
-  3  the search proved that no plan exists
+  3  the search proved that no plan exists; with --motion also: no plan LGP ran on was
+     geometrically feasible (the output names the bound, term, slice, amount and mode)
   4  a budget ran out (--budget-nodes, --budget-time or --budget-memory; the output names it)
 
 With --format json every outcome, errors included, is one JSON object on stdout
@@ -70,9 +73,31 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub plan_out: Option<PathBuf>,
 
-    /// Replace the `--plan-out` FILE if it exists.
-    #[arg(long, requires = "plan_out")]
+    /// Replace the output files (`--plan-out`, `--svg`, `--trajectory-out`) if they exist.
+    #[arg(long)]
     pub force: bool,
+
+    /// Also plan the motion: LGP's bounds on each symbolic plan, the search going on to its next
+    /// plan when a bound rejects one; the report adds the checked trajectory (docs/reference/cli.md,
+    /// "Motion").
+    #[arg(long)]
+    pub motion: bool,
+
+    /// P_path's slices per plan step [default: 20].
+    #[arg(long, value_name = "T", requires = "motion", value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub steps: Option<u32>,
+
+    /// The most symbolic plans LGP runs on before giving up [default: 10].
+    #[arg(long, value_name = "N", requires = "motion", value_parser = clap::value_parser!(u32).range(1..))]
+    pub motion_plans: Option<u32>,
+
+    /// Write a top-down SVG of the scene with the base path, the object moves and the keyframes.
+    #[arg(long, value_name = "FILE", requires = "motion")]
+    pub svg: Option<PathBuf>,
+
+    /// Write the trajectory as JSON in the layout of ROS's JointTrajectory.
+    #[arg(long, value_name = "FILE", requires = "motion")]
+    pub trajectory_out: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -210,7 +235,7 @@ pub fn rejected_command_line(failure: &clap::Error, args: &[std::ffi::OsString])
 
 fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
     let options = args.search.try_options().map_err(|failure| Fail::usage(failure.message, Some(failure.help)))?;
-    if let Some(path) = &args.plan_out {
+    for path in [&args.plan_out, &args.svg, &args.trajectory_out].into_iter().flatten() {
         let existing = if args.force { Existing::Overwrite } else { Existing::Refuse };
         output::check_file(path, existing, false).map_err(Fail::Output)?;
     }
@@ -234,7 +259,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
     };
     let member_name = task.member_name();
     let rename = |step: &Step| task.output_step(step);
-    let planning = report::plan(&report::Request {
+    let request = report::Request {
         domain: &task.lowered.domain,
         ir: &task.lowered.ir,
         rules: &task.lowered.rules,
@@ -245,8 +270,8 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
         problem_name: task.lowered.problems.first().map(|p| p.name.as_str()),
         member_name: &member_name,
         rename: &rename,
-    })
-    .map_err(|failure| match failure {
+    };
+    let internal = |failure: PlanError| match failure {
         // The domain is what cannot be grounded: a diagnostic at the action's offending node.
         PlanError::Ground(failure) => Fail::Findings(vec![failure.to_diag(&task.domain_file)]),
         PlanError::Internal(failure) => {
@@ -258,7 +283,29 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
             let diagnostic = DiagnosticReport::new(code, failure.to_string(), None);
             Fail::Message { message, help: None, diagnostic: Some(Box::new(diagnostic)) }
         }
-    })?;
+    };
+    let (planning, motion) = if args.motion {
+        let settings = motion_settings(&args);
+        let driven = drive::drive(&task.lowered.ir, &task.lowered.rules, instance, strategy, &options, &settings)
+            .map_err(|failure| match failure {
+                DriveError::Plan(failure) => internal(failure),
+                DriveError::Lgp(failure) => {
+                    let code = failure.code();
+                    Fail::usage(
+                        format!("{} {}: motion cannot be planned: {failure}", code.code, code.name),
+                        Some("`--motion` needs a scene whose frames every step's motion constraints name".into()),
+                    )
+                }
+            })?;
+        let mut planning = report::from_planned(&request, driven.planned.clone());
+        trajectory::fill(&mut planning.report, instance, &driven, settings.lgp.check_tolerance);
+        (planning, Some(driven))
+    } else {
+        (report::plan(&request).map_err(internal)?, None)
+    };
+    if let Some(Verdict::Accepted(lgp, _)) = motion.as_ref().map(|d| &d.verdict) {
+        write_motion_files(&args, instance, lgp)?;
+    }
     if let (Some(path), Some(text)) = (&args.plan_out, planning.ipc_text()) {
         // A results folder that does not exist yet is made, as `--out-dir DIR` elsewhere does.
         output::create_parent(path)
@@ -279,4 +326,39 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
         End::Unsolvable => ExitStatus::NoPlan,
         End::Budget => ExitStatus::Budget,
     })
+}
+
+/// `--steps` and `--motion-plans` over the defaults.
+fn motion_settings(args: &Args) -> drive::Settings {
+    let mut settings = drive::Settings::default();
+    if let Some(steps) = args.steps {
+        settings.lgp.steps = steps as usize;
+    }
+    if let Some(plans) = args.motion_plans {
+        settings.plans = plans as usize;
+    }
+    settings
+}
+
+/// Writes `--trajectory-out` and `--svg` for an accepted path, each atomically.
+fn write_motion_files(args: &Args, instance: &irs::model::Instance, lgp: &irs::lgp::Lgp) -> Result<(), Fail> {
+    let Some(path) = &lgp.path else { return Ok(()) };
+    let write = |file: &std::path::Path, bytes: &[u8]| {
+        output::create_parent(file).and_then(|()| output::write_atomically(file, bytes)).map_err(Fail::Output)
+    };
+    if let Some(file) = &args.trajectory_out {
+        let frames = irs::geom::frames::Frames::new(instance)
+            .map_err(|failure| Fail::usage(format!("internal error: {failure}"), None))?;
+        let ros = trajectory::joint_trajectory(&path.joints, &frames.start(), &path.configurations);
+        let json = serde_json::to_string_pretty(&ros).map_err(|failure| {
+            Fail::usage(format!("internal error: cannot serialise the trajectory: {failure}"), None)
+        })?;
+        write(file, format!("{json}\n").as_bytes())?;
+    }
+    if let Some(file) = &args.svg {
+        let picture = crate::cli::scene::motion_picture(instance, lgp)
+            .map_err(|failure| Fail::usage(format!("internal error: {failure}"), None))?;
+        write(file, picture.as_bytes())?;
+    }
+    Ok(())
 }

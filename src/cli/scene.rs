@@ -16,6 +16,9 @@ use irs::model::{Instance, Shape};
 use irs::output::{self, Existing};
 
 mod labels;
+mod motion;
+
+pub use motion::motion_picture;
 
 use crate::cli::{err, finish, internal, load_member, out, output_failure, usage, Ctx, ExitStatus, Format, MemberArgs};
 
@@ -77,7 +80,7 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, ExitStatus> {
         (index, j)
     });
     if let Some(path) = &args.svg {
-        let picture = picture(instance, &frames, &collisions, &poses);
+        let picture = picture(instance, &frames, &collisions, &poses, &Overlay::default());
         output::write_atomically(path, picture.to_string().as_bytes()).map_err(|failure| output_failure(&failure))?;
     }
     let view = View { instance, frames: &frames, collisions: &collisions, poses: &poses, q: &q, distances: &distances };
@@ -250,7 +253,27 @@ const SCALE: f64 = 100.0;
 /// The top-down picture: furniture grey, objects red, goal regions (bodies the goal names that
 /// the initial state does not) green, robots blue with their arms as polylines through their
 /// frames, every body and robot named.
-fn picture(instance: &Instance, frames: &Frames, collisions: &Collisions, poses: &[Pose]) -> Document {
+/// Marks drawn over the scene, in world x and y: dashed polylines and labelled points.
+#[derive(Default)]
+struct Overlay {
+    lines: Vec<OverlayLine>,
+    marks: Vec<(String, (f64, f64))>,
+}
+
+/// A dashed polyline with its SVG class and colour.
+struct OverlayLine {
+    class: &'static str,
+    colour: &'static str,
+    points: Vec<(f64, f64)>,
+}
+
+fn picture(
+    instance: &Instance,
+    frames: &Frames,
+    collisions: &Collisions,
+    poses: &[Pose],
+    overlay: &Overlay,
+) -> Document {
     let mut outlines: Vec<(usize, Vec<(f64, f64)>)> = Vec::new();
     for (index, collider) in collisions.colliders.iter().enumerate() {
         outlines
@@ -259,7 +282,9 @@ fn picture(instance: &Instance, frames: &Frames, collisions: &Collisions, poses:
     let points = outlines
         .iter()
         .flat_map(|(_, o)| o.iter().copied())
-        .chain(poses.iter().map(|p| (p.translation.x, p.translation.y)));
+        .chain(poses.iter().map(|p| (p.translation.x, p.translation.y)))
+        .chain(overlay.lines.iter().flat_map(|line| line.points.iter().copied()))
+        .chain(overlay.marks.iter().map(|(_, at)| *at));
     let (mut min_x, mut min_y, mut max_x, mut max_y) =
         (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
     for (x, y) in points {
@@ -333,6 +358,29 @@ fn picture(instance: &Instance, frames: &Frames, collisions: &Collisions, poses:
                 document = document.add(Circle::new().set("cx", x2).set("cy", y2).set("r", 4).set("fill", "#0d47a1"));
             }
         }
+    }
+    for OverlayLine { class, colour, points } in &overlay.lines {
+        let points: Vec<String> = points.iter().map(|p| map(*p)).map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+        document = document.add(
+            Polyline::new()
+                .set("class", *class)
+                .set("points", points.join(" "))
+                .set("fill", "none")
+                .set("stroke", *colour)
+                .set("stroke-width", 2)
+                .set("stroke-dasharray", "6 3"),
+        );
+    }
+    let mut marks =
+        Group::new().set("class", "keyframes").set("font-family", "sans-serif").set("font-size", labels::FONT);
+    for (text, at) in &overlay.marks {
+        let (x, y) = map(*at);
+        marks = marks
+            .add(Circle::new().set("class", "keyframe").set("cx", x).set("cy", y).set("r", 5).set("fill", "#ff6f00"))
+            .add(SvgText::new(text.clone()).set("x", tenth(x + 7.0)).set("y", tenth(y - 7.0)).set("fill", "#e65100"));
+    }
+    if !overlay.marks.is_empty() {
+        document = document.add(marks);
     }
     // The world's axes at its origin, half a metre long, named so they read as axes.
     let (ox, oy) = map((0.0, 0.0));

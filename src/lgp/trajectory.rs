@@ -10,7 +10,8 @@ use serde::Serialize;
 
 use crate::geom::frames::Frames;
 use crate::geom::kinematics::Pose;
-use crate::lgp::bounds::{LgpError, Path};
+use crate::lgp::bounds::{Bound, LgpError, Path};
+use crate::lgp::drive::{Driven, Rejected, Verdict};
 use crate::lgp::keyframe;
 use crate::lgp::skeleton::{Constraint, Skeleton};
 use crate::model::Instance;
@@ -18,6 +19,10 @@ use crate::motion::check::check;
 use crate::motion::nlp::Nlp;
 use crate::motion::report::Violation;
 use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
+use crate::plan::report::{
+    MotionOutcome, MotionReport, PlanReport, RejectedReport, SegmentReport, TimingReport, TrajectoryReport,
+    ViolationsReport,
+};
 
 /// The duration of one P_path slice in `--trajectory-out` (seconds): the optimiser's `tau`, so
 /// the velocities written are the ones its velocity cost measured.
@@ -239,4 +244,61 @@ fn duration(seconds: f64) -> Duration {
     let nanosec = nanos - sec * 1e9;
     // Both fit: a plan of a million slices is 11 days, far from i32's 68 years.
     Duration { sec: sec.min(f64::from(i32::MAX)) as i32, nanosec: nanosec.clamp(0.0, 999_999_999.0) as u32 }
+}
+
+/// Fills the `--motion` parts of a plan report from a drive: `motion`, `timing`, and for an
+/// accepted plan `trajectory`, `violations` and `effort.trajectory`.
+pub fn fill(report: &mut PlanReport, instance: &Instance, driven: &Driven, tolerance: f64) {
+    let mut timing = TimingReport { path: 0.0, pose: 0.0, seq: 0.0 };
+    for bound in &driven.reports {
+        match bound.bound {
+            Bound::Pose => timing.pose += bound.seconds,
+            Bound::Seq => timing.seq += bound.seconds,
+            Bound::Path => timing.path += bound.seconds,
+        }
+    }
+    report.timing = Some(timing);
+    let rejected = driven.rejected.iter().map(rejected_report).collect();
+    let (outcome, plans) = match &driven.verdict {
+        Verdict::Accepted(..) => (MotionOutcome::Feasible, driven.rejected.len() + 1),
+        Verdict::Infeasible { .. } => (MotionOutcome::Infeasible, driven.rejected.len()),
+        Verdict::NoPlan => (MotionOutcome::NoPlan, driven.rejected.len()),
+    };
+    let mut motion = MotionReport { outcome, plans, rejected, steps: None };
+    if let Verdict::Accepted(lgp, rechecked) = &driven.verdict {
+        if let Some(path) = &lgp.path {
+            motion.steps = Some(path.steps);
+            let start = Frames::new(instance).map(|frames| frames.start()).unwrap_or_default();
+            report.effort.trajectory = Some(effort(instance, &path.joints, &start, &path.configurations));
+            let segments = lgp
+                .skeleton
+                .switches
+                .iter()
+                .zip(path.configurations.chunks(path.steps.max(1)))
+                .map(|(switch, rows)| SegmentReport {
+                    action: switch.action.clone(),
+                    step: switch.step + 1,
+                    values: rows.to_vec(),
+                })
+                .collect();
+            report.trajectory = Some(TrajectoryReport { joints: path.joints.clone(), segments });
+            let max = rechecked.by_kind.values().copied().fold(0.0, f64::max);
+            report.violations = Some(ViolationsReport { by_kind: rechecked.by_kind.clone(), max, tolerance });
+        }
+    }
+    report.motion = Some(motion);
+}
+
+fn rejected_report(rejected: &Rejected) -> RejectedReport {
+    let violation = rejected.report.violation.as_ref();
+    RejectedReport {
+        action: rejected.action.clone(),
+        amount: violation.map(|v| v.amount),
+        bound: rejected.report.bound.word().to_string(),
+        mode: rejected.mode.clone(),
+        plan: rejected.plan.iter().map(crate::model::Step::text).collect(),
+        slice: violation.map(|v| v.slice),
+        switch: rejected.report.switch.map(|s| s + 1),
+        term: violation.map(|v| v.term.clone()),
+    }
 }

@@ -71,6 +71,9 @@ pub struct PlanReport {
     pub fallback: Option<String>,
     /// The parameter values, or the problem's name for a problem without parameters.
     pub member: String,
+    /// What `--motion` did: the plans LGP ran on and the ones it rejected (absent without it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionReport>,
     pub outcome: End,
     pub phases: Vec<PhaseReport>,
     /// The whole plan, one `(action arg ...)` a step; empty unless found.
@@ -80,6 +83,95 @@ pub struct PlanReport {
     pub psi: Vec<String>,
     pub search: SearchReport,
     pub strategy: Strategy,
+    /// `--motion`: the seconds of each bound over every LGP run (run-dependent, like
+    /// `search.seconds`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timing: Option<TimingReport>,
+    /// `--motion`: the accepted plan's path, one segment per plan step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<TrajectoryReport>,
+    /// `--motion`: the accepted path's largest constraint violations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub violations: Option<ViolationsReport>,
+}
+
+/// What `irsc plan --motion` did.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MotionReport {
+    /// `feasible` (a plan's path passed the checker), `infeasible` (every plan LGP ran on was
+    /// rejected), `no-plan` (the search found none: `outcome` says why).
+    pub outcome: MotionOutcome,
+    /// The symbolic plans LGP ran on.
+    pub plans: usize,
+    /// Every rejected plan, in the order tried.
+    pub rejected: Vec<RejectedReport>,
+    /// P_path's slices per plan step of the accepted path (twice `--steps` when refined).
+    pub steps: Option<usize>,
+}
+
+/// How `--motion` ended; serialised as `feasible`, `infeasible` or `no-plan`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MotionOutcome {
+    Feasible,
+    Infeasible,
+    NoPlan,
+}
+
+/// A plan a bound rejected and why: the bound, the term, its slice and amount, and the mode.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RejectedReport {
+    /// The rejected switch's step, `(pick pr2R obj0)` (P_pose only).
+    pub action: Option<String>,
+    /// The term's violation (scaled, as the tolerance reads it).
+    pub amount: Option<f64>,
+    /// `pose`, `seq` or `path`.
+    pub bound: String,
+    /// The mode from the rejected switch on (P_pose only).
+    pub mode: Option<String>,
+    pub plan: Vec<String>,
+    pub slice: Option<usize>,
+    /// The rejected switch, 1-based like the plan's steps (P_pose only).
+    pub switch: Option<usize>,
+    pub term: Option<String>,
+}
+
+/// The seconds each bound took, summed over every LGP run of the member.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TimingReport {
+    pub path: f64,
+    pub pose: f64,
+    pub seq: f64,
+}
+
+/// A path: the variables' names and each plan step's configurations.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TrajectoryReport {
+    /// `ROBOT.JOINT`, `ROBOT.base_x`, `ROBOT.base_y`, `ROBOT.base_theta`, in configuration order.
+    pub joints: Vec<String>,
+    pub segments: Vec<SegmentReport>,
+}
+
+/// One plan step's slices.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SegmentReport {
+    pub action: String,
+    /// 1-based, in plan order.
+    pub step: usize,
+    /// One row per slice, the whole configuration (radians and metres); the step's keyframe is
+    /// the last row.
+    pub values: Vec<Vec<f64>>,
+}
+
+/// The largest violations of the accepted path, as the second check found them.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ViolationsReport {
+    /// Per feature kind, in its own unit (docs/reference/cli.md, "Motion").
+    pub by_kind: std::collections::BTreeMap<String, f64>,
+    /// The largest of `by_kind`.
+    pub max: f64,
+    /// The checker's tolerance on each term's scaled value.
+    pub tolerance: f64,
 }
 
 /// The verdict on one auxiliary object and why.
@@ -208,6 +300,10 @@ pub struct EffortReport {
     /// Each step's share of the reference effort, in plan order (empty when `reference` is
     /// `None`); the shares are computed in reverse plan order (docs/reference/effort.md).
     pub steps: Vec<StepEffortReport>,
+    /// `--motion`: the accepted path's total joint displacement (docs/reference/effort.md,
+    /// "Trajectory effort").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<f64>,
 }
 
 /// One step's share of the reference effort, as the human output's `effort +C` column.
@@ -238,8 +334,12 @@ pub struct SearchReport {
 /// Plans the member (see [`member::plan_member`]), measures the effort of a plan found and builds
 /// its report.
 pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
-    let mut planned =
-        member::plan_member(request.ir, request.rules, request.instance, request.strategy, request.options)?;
+    let planned = member::plan_member(request.ir, request.rules, request.instance, request.strategy, request.options)?;
+    Ok(from_planned(request, planned))
+}
+
+/// The report of a member planned already (`irsc plan --motion` plans through `lgp::drive`).
+pub fn from_planned(request: &Request<'_>, mut planned: Planned) -> Planning {
     // A problem without parameters has an empty member; the report names it by the problem.
     if planned.decision.member.is_empty() {
         planned.decision.member = request.member_name.to_string();
@@ -276,9 +376,11 @@ pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
                         .collect()
                 })
                 .unwrap_or_default(),
+            trajectory: None,
         },
         fallback: planned.fallback.clone(),
         member: request.member_name.to_string(),
+        motion: None,
         outcome: chained.end,
         phases: chained
             .phases
@@ -308,8 +410,11 @@ pub fn plan(request: &Request<'_>) -> Result<Planning, PlanError> {
             seconds: chained.stats.seconds,
         },
         strategy: planned.decision.strategy,
+        timing: None,
+        trajectory: None,
+        violations: None,
     };
-    Ok(Planning { planned, effort, steps, report })
+    Planning { planned, effort, steps, report }
 }
 
 fn decision_report(object: &ObjectDecision) -> DecisionReport {
@@ -408,6 +513,14 @@ impl Planning {
                     }
                 }
             }
+            End::Unsolvable if report.motion.as_ref().is_some_and(|m| m.outcome == MotionOutcome::Infeasible) => {
+                let tried = report.motion.as_ref().map_or(0, |m| m.plans);
+                text.push_str(&format!(
+                    "no geometrically feasible plan for {}: {} tried, each rejected by a bound\n",
+                    report.member,
+                    crate::diag::plural(tried, "plan")
+                ));
+            }
             End::Unsolvable => {
                 let at = chained.phases.last().map(phase_title).unwrap_or_default();
                 text.push_str(&format!("no plan for {}: {at} is unreachable\n", report.member));
@@ -448,6 +561,9 @@ impl Planning {
             Some(Err(EffortError::NoScene)) | None => {}
             Some(Err(failure)) => text.push_str(&format!("effort (reference): not defined ({failure})\n")),
         }
+        if let Some(motion) = &report.motion {
+            text.push_str(&motion_text(report, motion));
+        }
         let search = &report.search;
         text.push_str(&format!(
             "search: {}; {} expanded, {} generated, {:.3} s\n",
@@ -458,6 +574,49 @@ impl Planning {
         ));
         text
     }
+}
+
+/// The `--motion` lines: the accepted path (its slices, the largest violation, the trajectory
+/// effort) and every rejected plan with the bound, term, slice, amount and mode that rejected it.
+fn motion_text(report: &PlanReport, motion: &MotionReport) -> String {
+    let mut text = String::new();
+    if let (Some(violations), Some(trajectory)) = (&report.violations, &report.trajectory) {
+        let slices: usize = trajectory.segments.iter().map(|s| s.values.len()).sum();
+        text.push_str(&format!(
+            "motion: a path of {} ({} per step) passed the checker, largest violation {:.1e} (tolerance {:.0e} scaled)\n",
+            crate::diag::plural(slices, "slice"),
+            motion.steps.unwrap_or(0),
+            violations.max,
+            violations.tolerance
+        ));
+    }
+    if let Some(effort) = report.effort.trajectory {
+        text.push_str(&format!("effort (trajectory): {}\n", effort_text(effort)));
+    }
+    for (index, rejected) in motion.rejected.iter().enumerate() {
+        text.push_str(&format!("  rejected plan {}: {}\n", index + 1, rejected.plan.join(" ")));
+        text.push_str(&format!("    {}\n", rejection_text(rejected)));
+    }
+    text
+}
+
+/// Why a plan was rejected, in one line: `P_pose of switch 1 (pick pr2R obj0): term … violated
+/// by 3.1e0 at slice 1, in mode obj0 held by pr2R`.
+pub fn rejection_text(rejected: &RejectedReport) -> String {
+    let mut text = format!("P_{}", rejected.bound);
+    if let (Some(switch), Some(action)) = (rejected.switch, &rejected.action) {
+        text.push_str(&format!(" of switch {switch} {action}"));
+    }
+    match (&rejected.term, rejected.amount, rejected.slice) {
+        (Some(term), Some(amount), Some(slice)) => {
+            text.push_str(&format!(": term `{term}` violated by {amount:.3e} at slice {slice}"));
+        }
+        _ => text.push_str(": infeasible"),
+    }
+    if let Some(mode) = &rejected.mode {
+        text.push_str(&format!(", in mode {mode}"));
+    }
+    text
 }
 
 /// The help line under a run out of budget: what ran out and the flag that gives more.
@@ -534,9 +693,25 @@ mod tests {
             effort: EffortReport {
                 reference: Some(1.5),
                 steps: vec![StepEffortReport { cost: 1.5, helper: false, role: Some(EffortRole::Pick), step: 1 }],
+                trajectory: Some(2.5),
             },
             fallback: None,
             member: "n=1".into(),
+            motion: Some(MotionReport {
+                outcome: MotionOutcome::Feasible,
+                plans: 2,
+                rejected: vec![RejectedReport {
+                    action: Some("(pick r obj0)".into()),
+                    amount: Some(0.5),
+                    bound: "pose".into(),
+                    mode: Some("obj0 held by r".into()),
+                    plan: vec!["(pick r obj0)".into()],
+                    slice: Some(1),
+                    switch: Some(1),
+                    term: Some("t".into()),
+                }],
+                steps: Some(4),
+            }),
             outcome: End::Found,
             phases: vec![PhaseReport {
                 actions: None,
@@ -562,6 +737,16 @@ mod tests {
                 seconds: 0.0,
             },
             strategy: Strategy::Irs,
+            timing: Some(TimingReport { path: 1.0, pose: 0.5, seq: 0.2 }),
+            trajectory: Some(TrajectoryReport {
+                joints: vec!["r.j".into()],
+                segments: vec![SegmentReport { action: "(pick r obj0)".into(), step: 1, values: vec![vec![0.5]] }],
+            }),
+            violations: Some(ViolationsReport {
+                by_kind: [("above".to_string(), 1e-5), ("position".to_string(), 2e-5)].into_iter().collect(),
+                max: 2e-5,
+                tolerance: 1e-3,
+            }),
         };
         // The serialiser keeps declaration order and serde_json's own map sorts its keys, so
         // the text equals its re-print through a map exactly when every object's keys are sorted.

@@ -317,7 +317,7 @@ fn irs_falls_back_to_the_plain_goal_when_a_sub_goal_is_unreachable() {
 
 /// The report without what docs/reference/cli.md allows to differ between two runs:
 /// `search.seconds` and anything under a `timing` key, at any depth.
-fn without_run_dependent(mut value: serde_json::Value) -> serde_json::Value {
+pub(crate) fn without_run_dependent(mut value: serde_json::Value) -> serde_json::Value {
     fn strip(value: &mut serde_json::Value) {
         match value {
             serde_json::Value::Object(map) => {
@@ -364,13 +364,13 @@ fn plan_output_is_deterministic() {
 // ---------------------------------------------------------------------------------------------
 
 /// The committed schema, compiled as draft 2020-12.
-struct Schema {
+pub(crate) struct Schema {
     schemas: boon::Schemas,
     index: boon::SchemaIndex,
 }
 
 impl Schema {
-    fn load() -> Schema {
+    pub(crate) fn load() -> Schema {
         let path = root().join("docs/reference/plan-report.schema.json");
         let text = std::fs::read_to_string(&path).unwrap();
         let value: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -385,7 +385,7 @@ impl Schema {
     }
 
     /// `Err` with the validator's explanation when `value` is not a plan report.
-    fn check(&self, value: &serde_json::Value) -> Result<(), String> {
+    pub(crate) fn check(&self, value: &serde_json::Value) -> Result<(), String> {
         self.schemas.validate(value, self.index).map_err(|e| format!("{e:#}"))
     }
 }

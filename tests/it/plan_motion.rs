@@ -232,3 +232,272 @@ fn a_plan_out_of_reach_is_rejected_and_the_search_goes_on_to_its_next_plan() {
     assert_eq!(driven.verdict, Verdict::Infeasible { exhausted: false });
     assert_eq!(driven.planned.chained.end, irs::plan::chain::End::Unsolvable);
 }
+
+// ---------------------------------------------------------------------------------------------
+// `irsc plan --motion`
+// ---------------------------------------------------------------------------------------------
+
+use irs::lgp::skeleton::Constraint;
+use irs::motion::{Feature, Kind, Problem, Term};
+
+use crate::cli::Sandbox;
+use crate::plan_cli::{without_run_dependent, Schema};
+
+fn json_of(stdout: &str) -> serde_json::Value {
+    serde_json::from_str(stdout).unwrap_or_else(|err| panic!("stdout is not JSON ({err}):\n{stdout}"))
+}
+
+/// The trajectory's rows, all segments in order.
+fn rows(value: &serde_json::Value) -> Vec<Vec<f64>> {
+    let segments = value["trajectory"]["segments"].as_array().unwrap();
+    segments
+        .iter()
+        .flat_map(|s| s["values"].as_array().unwrap().iter())
+        .map(|row| row.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect())
+        .collect()
+}
+
+/// Holds the printed trajectory against `motion::check`, rebuilt here from the JSON alone: the
+/// plan's skeleton, each released object put where its gripper is at the release keyframe
+/// (the supports stand still then in the bundled plans), four interpolated points per slice.
+fn assert_checked(instance: &Instance, ir: &irs::ir::Domain, value: &serde_json::Value) {
+    let plan: Vec<Step> = value["plan"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| irs::plan::validate::parse_plan(s.as_str().unwrap()).unwrap().remove(0))
+        .collect();
+    let skeleton = irs::lgp::skeleton(ir, instance, &plan).unwrap();
+    let rows = rows(value);
+    let steps = rows.len() / plan.len();
+    assert_eq!(rows.len(), steps * plan.len());
+    let frames = Frames::new(instance).unwrap();
+    let joints: Vec<&str> =
+        value["trajectory"]["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
+    let names: Vec<&str> = frames.variables.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(joints, names);
+    let density = 4;
+    let slices = rows.len() * density;
+    let mut problem = Problem::new(frames.clone(), slices, 1.0);
+    let limits = Term::new("joint limits", Feature::JointLimits { margin: 0.0 }, Kind::Inequal);
+    problem.terms.push(Term { last: slices - 1, ..limits });
+    let mut poses = frames.pose_buffer();
+    for (index, switch) in skeleton.switches.iter().enumerate() {
+        frames.forward(&rows[(index + 1) * steps - 1], &mut poses);
+        let mut placement = None;
+        for c in &switch.constraints {
+            if let Constraint::RestOn { support, .. } = c {
+                let gripper = switch.constraints.iter().find_map(|c| match c {
+                    Constraint::Release { gripper, .. } => Some(gripper),
+                    _ => None,
+                });
+                let (g, s) = (frames.frame_index(gripper.unwrap()).unwrap(), frames.frame_index(support).unwrap());
+                placement = Some(poses[s].inverse() * poses[g]);
+            }
+        }
+        irs::lgp::keyframe::add(&mut problem, switch, (index + 1) * steps * density - 1, placement.as_ref()).unwrap();
+    }
+    let mut dense = Vec::new();
+    let mut from = problem.start.clone();
+    for to in &rows {
+        for i in 1..=density {
+            let s = i as f64 / density as f64;
+            dense.push(from.iter().zip(to).map(|(a, b)| a + s * (b - a)).collect::<Vec<f64>>());
+        }
+        from.clone_from(to);
+    }
+    let checked = irs::motion::check::check(&problem, &dense);
+    let tolerance = value["violations"]["tolerance"].as_f64().unwrap();
+    assert_eq!(tolerance, 1e-3);
+    assert!(checked.eq_max.max(checked.ineq_max) <= tolerance, "{:?}", checked.terms);
+    // The effort is the test's own sum: one robot, the L2 norm of each slice's change.
+    let mut effort = 0.0;
+    let mut from = problem.start.clone();
+    for row in &rows {
+        effort += from.iter().zip(row).map(|(a, b)| (b - a) * (b - a)).sum::<f64>().sqrt();
+        from.clone_from(row);
+    }
+    let reported = value["effort"]["trajectory"].as_f64().unwrap();
+    assert!((reported - effort).abs() < 1e-9, "{reported} vs {effort}");
+}
+
+/// The SVG's elements, which must nest properly; `(name, class)` for each start tag.
+fn svg_elements(text: &str) -> Vec<(String, Option<String>)> {
+    use svg::node::element::tag::Type;
+    use svg::parser::Event;
+    let mut open: Vec<String> = Vec::new();
+    let mut elements = Vec::new();
+    for event in svg::read(text).unwrap() {
+        match event {
+            Event::Tag(name, kind, attributes) => {
+                let class = attributes.get("class").map(|c| c.to_string());
+                match kind {
+                    Type::Start => {
+                        open.push(name.to_string());
+                        elements.push((name.to_string(), class));
+                    }
+                    Type::Empty => elements.push((name.to_string(), class)),
+                    Type::End => assert_eq!(open.pop().as_deref(), Some(name), "unbalanced </{name}>"),
+                }
+            }
+            Event::Error(failure) => panic!("not XML: {failure}"),
+            _ => {}
+        }
+    }
+    assert!(open.is_empty(), "unclosed {open:?}");
+    elements
+}
+
+#[test]
+fn plan_motion_prints_a_checked_trajectory_with_its_effort_and_writes_the_trajectory_and_the_picture() {
+    let schema = Schema::load();
+    let sandbox = Sandbox::new("plan-motion");
+    let task = bundled("serving");
+    let instance = task.instance().unwrap().clone();
+    for (strategy, steps) in [("never", 2), ("always", 4)] {
+        let args = ["plan", "--motion", "--steps", "3", "--strategy", strategy, "--format", "json"];
+        let outputs = ["--trajectory-out", "out/t.json", "--svg", "out/s.svg", "--force"];
+        let run = sandbox.run(&[&args[..], &outputs[..]].concat());
+        assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+        let value = json_of(&run.stdout);
+        schema.check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
+        assert_eq!(value["motion"]["outcome"], "feasible");
+        assert_eq!(value["motion"]["steps"], 3);
+        let segments = value["trajectory"]["segments"].as_array().unwrap();
+        assert_eq!(segments.len(), steps);
+        for (i, segment) in segments.iter().enumerate() {
+            assert_eq!(segment["step"], i + 1);
+            assert_eq!(segment["action"], value["plan"][i]);
+            assert_eq!(segment["values"].as_array().unwrap().len(), 3);
+        }
+        let violations = &value["violations"];
+        let by_kind = violations["by_kind"].as_object().unwrap();
+        for kind in ["above", "inside", "joint_limits", "orientation", "position", "upright"] {
+            assert!(by_kind[kind].as_f64().unwrap() <= 1e-3, "{kind} in {violations}");
+        }
+        assert!(value["timing"]["pose"].as_f64().unwrap() >= 0.0);
+        assert_checked(&instance, &task.lowered.ir, &value);
+        // The JointTrajectory: the start and then every slice, time strictly increasing, at rest
+        // at both ends.
+        let ros = json_of(&sandbox.read("out/t.json"));
+        assert_eq!(ros["joint_names"], value["trajectory"]["joints"]);
+        let points = ros["points"].as_array().unwrap();
+        let rows = rows(&value);
+        assert_eq!(points.len(), rows.len() + 1);
+        let time = |p: &serde_json::Value| {
+            p["time_from_start"]["sec"].as_f64().unwrap() + p["time_from_start"]["nanosec"].as_f64().unwrap() * 1e-9
+        };
+        assert_eq!(time(&points[0]), 0.0);
+        assert!(points.windows(2).all(|w| time(&w[0]) < time(&w[1])));
+        for (point, row) in points[1..].iter().zip(&rows) {
+            let positions: Vec<f64> =
+                point["positions"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+            assert_eq!(&positions, row);
+        }
+        for end in [&points[0], points.last().unwrap()] {
+            assert!(end["velocities"].as_array().unwrap().iter().all(|v| v.as_f64() == Some(0.0)));
+        }
+        // Central differences inside: slice 1's velocity is (slice 2 − slice 0) / 2 s.
+        let velocity = points[2]["velocities"][4].as_f64().unwrap();
+        assert!((velocity - (rows[2][4] - rows[0][4]) / 2.0).abs() < 1e-12);
+        // The picture: well-formed, the base path, an object move per placement, a keyframe a step.
+        let elements = svg_elements(&sandbox.read("out/s.svg"));
+        let count = |class: &str| elements.iter().filter(|(_, c)| c.as_deref() == Some(class)).count();
+        assert_eq!(count("base-path"), 1);
+        assert_eq!(count("object-move"), steps / 2);
+        assert_eq!(count("keyframe"), steps);
+        assert!(elements.iter().any(|(name, _)| name == "polygon"), "the scene's shapes are drawn");
+    }
+}
+
+/// The bundled serving files in the sandbox, every item floating 3 m above the counter.
+fn raised_serving(sandbox: &Sandbox) {
+    sandbox.copy("domains/serving/domain.irsd");
+    let problem = sandbox.copy("domains/serving/serving.irsp");
+    let raised = problem.replace("at (2.65, 0.4 + 0.19 * i, 0.725)", "at (2.65, 0.4 + 0.19 * i, 3.5)");
+    assert_ne!(raised, problem);
+    sandbox.write("domains/serving/serving.irsp", raised);
+}
+
+#[test]
+fn plan_motion_without_a_feasible_plan_exits_3_naming_the_bound_term_and_mode() {
+    let schema = Schema::load();
+    let sandbox = Sandbox::new("plan-motion-infeasible");
+    raised_serving(&sandbox);
+    let files = ["plan", "domains/serving/domain.irsd", "domains/serving/serving.irsp", "--strategy", "never"];
+    let motion = ["--motion", "--steps", "2", "--trajectory-out", "t.json", "--svg", "s.svg"];
+    let human = sandbox.run(&[&files[..], &motion[..]].concat());
+    assert_eq!(human.code, 3, "{}{}", human.stdout, human.stderr);
+    for needle in [
+        "no geometrically feasible plan for n=1,goal_at=counter,tray_at=counter: 1 plan tried",
+        "rejected plan 1: (pick pr2R obj0) (place pr2R obj0 kitchen_counter_goal)",
+        "P_pose of switch 1 (pick pr2R obj0): term `(pick pr2R obj0) grasp(pr2R, obj0): no jump",
+        "at slice 1, in mode obj0 held by pr2R",
+    ] {
+        assert!(human.stdout.contains(needle), "no `{needle}` in\n{}", human.stdout);
+    }
+    // Nothing is written without a checked trajectory.
+    assert!(!sandbox.path("t.json").exists() && !sandbox.path("s.svg").exists());
+    let json = sandbox.run(&[&files[..], &motion[..3], &["--format", "json"][..]].concat());
+    assert_eq!(json.code, 3, "{}", json.stderr);
+    let value = json_of(&json.stdout);
+    schema.check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
+    assert_eq!(value["outcome"], "unsolvable");
+    assert_eq!(value["plan"], serde_json::json!([]));
+    assert!(value.get("trajectory").is_none() && value.get("violations").is_none());
+    let motion = &value["motion"];
+    assert_eq!((motion["outcome"].as_str(), motion["plans"].as_u64()), (Some("infeasible"), Some(1)));
+    let rejected = &motion["rejected"][0];
+    assert_eq!((rejected["bound"].as_str(), rejected["switch"].as_u64()), (Some("pose"), Some(1)));
+    assert_eq!(rejected["mode"], "obj0 held by pr2R");
+    assert!(rejected["amount"].as_f64().unwrap() > 0.1, "{rejected}");
+}
+
+#[test]
+fn plan_motion_goes_on_to_the_next_plan_when_the_first_is_out_of_reach() {
+    let sandbox = Sandbox::new("plan-motion-next");
+    sandbox.write("served/domain.irsd", served_domain()).write("served/p.irsp", served_problem(true));
+    let args = ["plan", "served/domain.irsd", "served/p.irsp", "--motion", "--steps", "2", "--format", "json"];
+    let run = sandbox.run(&args);
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    let value = json_of(&run.stdout);
+    Schema::load().check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
+    assert_eq!(value["plan"], serde_json::json!(["(pick pr2R obj1)", "(place pr2R obj1 kitchen_counter_goal)"]));
+    let motion = &value["motion"];
+    assert_eq!(motion["plans"], 2);
+    assert_eq!(motion["rejected"][0]["plan"][0], "(pick pr2R obj0)");
+    // With one plan allowed the rejection is the answer.
+    let one = sandbox.run(&[&args[..], &["--motion-plans", "1"][..]].concat());
+    assert_eq!(one.code, 3, "{}", one.stdout);
+    assert_eq!(json_of(&one.stdout)["motion"]["outcome"], "infeasible");
+}
+
+#[test]
+fn plan_motion_output_is_deterministic_and_its_budget_ends_in_exit_4() {
+    let sandbox = Sandbox::new("plan-motion-determinism");
+    let run = |out: &str| {
+        let args = ["plan", "--motion", "--steps", "2", "--strategy", "always", "--format", "json"];
+        let outputs = ["--trajectory-out", &format!("{out}.json"), "--svg", &format!("{out}.svg")];
+        let run = sandbox.run(&[&args[..], &outputs[..]].concat());
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let files = (sandbox.read(&format!("{out}.json")), sandbox.read(&format!("{out}.svg")));
+        (without_run_dependent(json_of(&run.stdout)), files)
+    };
+    let (first, first_files) = run("a");
+    let (second, second_files) = run("b");
+    assert_eq!(first, second);
+    assert_eq!(first_files, second_files);
+    assert!(first.get("timing").is_none() && first.get("trajectory").is_some());
+    // A node budget the search runs out of: exit 4, and LGP ran on nothing.
+    let budget = sandbox.run(&["plan", "--motion", "--budget-nodes", "1", "--format", "json"]);
+    assert_eq!(budget.code, 4, "{}", budget.stdout);
+    let value = json_of(&budget.stdout);
+    assert_eq!((value["outcome"].as_str(), value["budget"].as_str()), (Some("budget"), Some("nodes")));
+    assert_eq!(value["motion"]["outcome"], "no-plan");
+    // The motion options need --motion.
+    for args in
+        [&["plan", "--steps", "3"][..], &["plan", "--svg", "s.svg"][..], &["plan", "--motion", "--steps", "0"][..]]
+    {
+        assert_eq!(sandbox.run(args).code, 2, "{args:?}");
+    }
+}
