@@ -289,6 +289,13 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
         let driven = drive::drive(&task.lowered.ir, &task.lowered.rules, instance, strategy, &options, &settings)
             .map_err(|failure| match failure {
                 DriveError::Plan(failure) => internal(failure),
+                DriveError::NoRobot => Fail::usage(
+                    "`--motion` needs a robot to move, and the member's scene has none",
+                    Some(
+                        "PDDL problems have no scene: plan a problem written in the problem language with a `robot`"
+                            .into(),
+                    ),
+                ),
                 DriveError::Lgp(failure) => {
                     let code = failure.code();
                     Fail::usage(

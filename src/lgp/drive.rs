@@ -9,6 +9,9 @@
 //!                       └─ the rejected switch's phase takes its next plan ◄─────────────────┘
 //! ```
 //!
+//! A path that passed `lgp`'s dense check is checked once more ([`trajectory::recheck`]) before
+//! it is accepted, with each released object where the path's gripper lets go of it.
+//!
 //! With Ψ the plans are enumerated depth first over the phases: each plan of a phase starts the
 //! next phase's own enumeration from the state it reached. A plan P_pose rejects at switch `i`
 //! is fixed by changing the phase that holds step `i` (P_pose of a switch sees only the switches
@@ -92,6 +95,8 @@ pub enum DriveError {
     Plan(PlanError),
     /// A plan LGP cannot take (a step without a skeleton, a scene without frames).
     Lgp(LgpError),
+    /// The member's scene has no robot (every PDDL problem).
+    NoRobot,
 }
 
 /// Decides the member under `strategy` and drives its plans through LGP (see the module
@@ -105,6 +110,11 @@ pub fn drive(
     options: &Options,
     settings: &Settings,
 ) -> Result<Driven, DriveError> {
+    // Without a robot there is nothing to move (and no variable to optimise): a PDDL task, or a
+    // scene of bodies only.
+    if instance.robots.is_empty() {
+        return Err(DriveError::NoRobot);
+    }
     let start = Instant::now();
     let task =
         ground::ground(ir, instance).map_err(|failure| DriveError::Plan(PlanError::Ground(Box::new(failure))))?;

@@ -500,4 +500,9 @@ fn plan_motion_output_is_deterministic_and_its_budget_ends_in_exit_4() {
     {
         assert_eq!(sandbox.run(args).code, 2, "{args:?}");
     }
+    // A PDDL task has no scene and so nothing to move: a usage error, not a crash.
+    sandbox.write("d.pddl", crate::common::LAMP_DOMAIN).write("p.pddl", crate::common::LAMP_PROBLEM);
+    let pddl = sandbox.run(&["plan", "d.pddl", "p.pddl", "--motion"]);
+    assert_eq!(pddl.code, 2, "{}", pddl.stderr);
+    assert!(pddl.stderr.contains("`--motion` needs a robot to move"), "{}", pddl.stderr);
 }
