@@ -15,6 +15,7 @@ use irs::cpg::job::{self, Event, Job, JobError, Shard, Summary};
 use irs::cpg::run::{RowError, Settings};
 use irs::cpg::store::{self, Existing, StoreError};
 use irs::driver::plural;
+use irs::lgp::drive::DriveError;
 use irs::output::{self, OutputError};
 use irs::plan::member::PlanError;
 
@@ -64,7 +65,8 @@ pub struct GenerateArgs {
     pub output: Option<PathBuf>,
 
     /// How effort is measured: `reference` (the reference implementation's formulas on the
-    /// symbolic plan) or `trajectory` (needs the motion planner).
+    /// symbolic plan) or `trajectory` (the joint displacement of the path LGP accepts, each plan
+    /// driven as `irsc plan --motion` drives it).
     #[arg(long, value_enum, default_value_t = EffortArg::Reference)]
     pub effort: EffortArg,
 
@@ -183,12 +185,6 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
     let (Some(domain), Some(output)) = (args.domain.clone(), args.output.clone()) else {
         return Err(plain("`irsc cpg` needs DOMAIN, at least one FAMILY and `-o FILE.jsonl`"));
     };
-    if args.effort == EffortArg::Trajectory {
-        return Err(usage(
-            "`--effort trajectory` needs the motion planner, which this irsc does not have yet",
-            "use `--effort reference`, the reference implementation's effort formulas on the symbolic plans",
-        ));
-    }
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose().map_err(|m| {
         usage(&m, "`--shard 2/8` is the second of eight shards: every eighth scenario from the second on")
     })?;
@@ -216,7 +212,11 @@ fn generate_inner(ctx: &Ctx, args: GenerateArgs) -> Result<ExitStatus, ExitStatu
         scenario: args.scenario,
         shard,
         existing,
-        settings: Settings { search, seed: args.seed },
+        settings: Settings {
+            search,
+            seed: args.seed,
+            motion: (args.effort == EffortArg::Trajectory).then(irs::lgp::drive::Settings::default),
+        },
         jobs,
     };
 
@@ -399,6 +399,12 @@ fn row_failure(failure: &RowError, before: usize, output: &std::path::Path) -> E
         RowError::Plan { error: PlanError::Ground(ground), .. } => (ground.code(), ExitStatus::Findings),
         RowError::Effort { error, .. } => (error.code(), ExitStatus::Findings),
         RowError::NotFinite { .. } => (&irs::cpg::codes::NOT_FINITE, ExitStatus::Findings),
+        RowError::Motion { error, .. } => match error.as_ref() {
+            DriveError::Plan(PlanError::Internal(internal)) => (internal.code(), ExitStatus::Error),
+            DriveError::Plan(PlanError::Ground(ground)) => (ground.code(), ExitStatus::Findings),
+            DriveError::Lgp(error) => (error.code(), ExitStatus::Findings),
+            DriveError::NoRobot => (&irs::lgp::codes::NO_FRAME, ExitStatus::Findings),
+        },
     };
     let mut help = match failure {
         RowError::NotFinite { .. } => {

@@ -275,7 +275,7 @@ mod tests {
     fn settings_text_names_every_setting() {
         // The defaults of `irsc cpg`: breadth-first search, no node or time budget, 2 GiB of
         // counted memory, seed 0.
-        let defaults = crate::cpg::run::Settings { search: Default::default(), seed: 0 };
+        let defaults = crate::cpg::run::Settings { search: Default::default(), seed: 0, motion: None };
         let mut settings = defaults.recorded();
         assert_eq!(
             settings.to_string(),

@@ -19,6 +19,9 @@ use std::sync::mpsc;
 use crate::cpg::features::features;
 use crate::cpg::row::{EffortKind, Feature, Ordered, Row, RowSettings, VERSION};
 use crate::decide::Strategy;
+use crate::geom::frames::Frames;
+use crate::lgp::drive::{drive, DriveError, Verdict};
+use crate::lgp::trajectory;
 use crate::lower::problem::ProblemInfo;
 use crate::model::Instance;
 use crate::plan::chain::End;
@@ -59,16 +62,18 @@ pub struct Settings {
     /// The search both plans use; breadth-first search by default, as in the reference, whose
     /// effort formulas assume the plans it finds first.
     pub search: Options,
-    /// Recorded in every row. Reference effort draws no random numbers, so it changes nothing
-    /// else; it is the seed of the stochastic parts to come (trajectory effort).
+    /// Recorded in every row. Neither effort draws random numbers, so it changes nothing else.
     pub seed: u64,
+    /// `Some`: trajectory effort (`--effort trajectory`), each plan driven through LGP with these
+    /// settings (`lgp::drive`) and measured on its checked path; `None`: reference effort.
+    pub motion: Option<crate::lgp::drive::Settings>,
 }
 
 impl Settings {
     /// The settings as rows record them.
     pub fn recorded(&self) -> RowSettings {
         RowSettings {
-            effort_kind: EffortKind::Reference,
+            effort_kind: if self.motion.is_some() { EffortKind::Trajectory } else { EffortKind::Reference },
             search: self.search.algorithm,
             heuristic: self.search.heuristic,
             budget_nodes: self.search.budget_nodes,
@@ -103,6 +108,9 @@ pub enum RowError {
     Plan { id: String, error: PlanError },
     /// A plan was found but its reference effort cannot be computed.
     Effort { id: String, error: EffortError },
+    /// `--effort trajectory`: LGP cannot take the member's plans (a scene without a robot, a
+    /// step without a skeleton).
+    Motion { id: String, error: Box<DriveError> },
     /// An effort, ITE or distance is infinite or not a number (a scene coordinate out of
     /// range): JSON cannot hold it, and a label from it would be meaningless.
     NotFinite { id: String, what: String },
@@ -115,31 +123,48 @@ impl fmt::Display for RowError {
             // The code is the diagnostic's own (`error[E0711 effort-no-scene]: …`), not the text's.
             RowError::Effort { id, error } => write!(f, "cannot compute the effort of `{id}`: {error}"),
             RowError::NotFinite { id, what } => write!(f, "{what} is not a finite number in scenario `{id}`"),
+            RowError::Motion { id, error } => match error.as_ref() {
+                DriveError::Plan(error) => write!(f, "cannot plan `{id}`: {error}"),
+                DriveError::Lgp(error) => write!(f, "cannot plan the motion of `{id}`: {error}"),
+                DriveError::NoRobot => write!(f, "cannot plan the motion of `{id}`: its scene has no robot"),
+            },
         }
     }
 }
 
 /// Computes one scenario's row: the plan without the auxiliary objects (strategy `never`), the
-/// plan with all of them (strategy `always`, Ψ chained), both reference efforts, ITE and label.
+/// plan with all of them (strategy `always`, Ψ chained), both efforts, ITE and label. With
+/// trajectory effort each plan is the first of its search whose path LGP accepts, and a member
+/// without one has the outcome `unsolvable` and no effort.
 pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> Result<Row, RowError> {
     let id = scenario.id();
     let instance = scenario.instance;
-    let plan = |strategy| {
-        plan_member(inputs.ir, &[], instance, strategy, &settings.search)
-            .map_err(|error| RowError::Plan { id: id.clone(), error })
+    let plan = |strategy| -> Result<(Planned, Option<f64>), RowError> {
+        let Some(motion) = &settings.motion else {
+            let planned = plan_member(inputs.ir, &[], instance, strategy, &settings.search)
+                .map_err(|error| RowError::Plan { id: id.clone(), error })?;
+            let effort = match planned.chained.end {
+                End::Found => Some(
+                    effort::reference(inputs.ir, instance, &planned.chained.plan)
+                        .map_err(|error| RowError::Effort { id: id.clone(), error })?,
+                ),
+                _ => None,
+            };
+            return Ok((planned, effort));
+        };
+        let driven = drive(inputs.ir, &[], instance, strategy, &settings.search, motion)
+            .map_err(|error| RowError::Motion { id: id.clone(), error: Box::new(error) })?;
+        let effort = match &driven.verdict {
+            Verdict::Accepted(lgp, _) => lgp.path.as_ref().map(|path| {
+                let start: Vec<f64> = Frames::new(instance).map(|frames| frames.start()).unwrap_or_default();
+                trajectory::effort(instance, &path.joints, &start, &path.configurations)
+            }),
+            Verdict::Infeasible { .. } | Verdict::NoPlan => None,
+        };
+        Ok((driven.planned, effort))
     };
-    let without = plan(Strategy::Never)?;
-    let with = plan(Strategy::Always)?;
-    let effort_of = |planned: &Planned| -> Result<Option<f64>, RowError> {
-        if planned.chained.end != End::Found {
-            return Ok(None);
-        }
-        effort::reference(inputs.ir, instance, &planned.chained.plan)
-            .map(Some)
-            .map_err(|error| RowError::Effort { id: id.clone(), error })
-    };
-    let effort_without = effort_of(&without)?;
-    let effort_with = effort_of(&with)?;
+    let (without, effort_without) = plan(Strategy::Never)?;
+    let (with, effort_with) = plan(Strategy::Always)?;
     let ite = effort_with.zip(effort_without).map(|(w, wo)| w - wo);
     let not_finite = |what: &str| RowError::NotFinite { id: id.clone(), what: what.to_string() };
     for (what, value) in [

@@ -50,7 +50,7 @@ fn generate_with(task: &str, search: Options) -> String {
     let inputs = Inputs { ir: &loaded.lowered.ir };
     let families = [&loaded.lowered.problems[0]];
     let scenarios = run::scenarios(&families);
-    let settings = Settings { search, seed: 0 };
+    let settings = Settings { search, seed: 0, motion: None };
     let mut text = String::new();
     run::generate(inputs, &scenarios, &settings, 2, |row| {
         text.push_str(&row.to_line().unwrap());
@@ -723,13 +723,33 @@ fn merge_refuses_conflicting_rows() {
     assert!(!sandbox.path("m.jsonl").exists(), "nothing written on failure");
 }
 
+/// `--effort trajectory` labels by the joint displacement of the paths LGP accepts: each row's
+/// efforts are those `irsc plan --motion` reports for the same member and strategy, and its
+/// label says which is smaller.
 #[test]
-fn trajectory_effort_is_a_clear_usage_error() {
+fn trajectory_effort_labels_by_the_paths_irsc_plan_motion_prints() {
     let sandbox = Sandbox::new("cpg-trajectory");
-    let out = run(&sandbox, &cpg_args("serving", &["-o", "t.jsonl", "--effort", "trajectory"]));
-    assert_eq!(out.code, 2, "{}", out.stderr);
-    assert!(out.stderr.contains("needs the motion planner") && out.stderr.contains("--effort reference"));
-    assert!(!sandbox.path("t.jsonl").exists());
+    let scenario = ["--scenario", "n=1,goal_at=counter,tray_at=counter"];
+    let out = run(
+        &sandbox,
+        &cpg_args("serving", &[&["-o", "t.jsonl", "--effort", "trajectory"][..], &scenario[..]].concat()),
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let text = sandbox.read("t.jsonl");
+    let rows: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(rows.len(), 1);
+    let row = &rows[0];
+    assert_eq!(row["effort_kind"], "trajectory");
+    let effort = |strategy: &str| {
+        let args = [&["plan", "--motion", "--format", "json", "--strategy", strategy][..], &scenario[..]].concat();
+        let plan = sandbox.run(&args);
+        assert_eq!(plan.code, 0, "{}", plan.stderr);
+        serde_json::from_str::<serde_json::Value>(&plan.stdout).unwrap()["effort"]["trajectory"].as_f64().unwrap()
+    };
+    let (without, with) = (effort("never"), effort("always"));
+    assert_eq!(row["effort_without"].as_f64(), Some(without));
+    assert_eq!(row["effort_with"].as_f64(), Some(with));
+    assert_eq!(row["label"].as_u64(), Some(u64::from(with - without < 0.0)));
 }
 
 /// Out of budget, a scenario still gets a row, without a label, and the run says so and exits 4.
@@ -955,7 +975,7 @@ fn the_dataset_job_runs_resumes_and_compares_settings_as_values() {
         scenario: Some("n=1,goal_at=counter".into()),
         shard: None,
         existing: Existing::Refuse,
-        settings: Settings { search: Options::default(), seed: 0 },
+        settings: Settings { search: Options::default(), seed: 0, motion: None },
         jobs: 2,
     };
     let run_job = |job: &Job| {
@@ -994,7 +1014,7 @@ fn the_dataset_job_runs_resumes_and_compares_settings_as_values() {
             output: sandbox.path("t.jsonl"),
             scenario: Some("n=1,goal_at=counter,tray_at=counter".into()),
             existing,
-            settings: Settings { search, seed: 0 },
+            settings: Settings { search, seed: 0, motion: None },
             ..job.clone()
         }
     };
