@@ -36,6 +36,9 @@ pub enum ExitStatus {
     NoPlan = 3,
     /// `irsc plan` ran out of budget without an answer.
     Budget = 4,
+    /// `irsc plan --motion`: no trajectory passed, and the independent checker (not a bound)
+    /// rejected at least one plan's path, refined once.
+    CheckFailed = 5,
 }
 
 impl From<ExitStatus> for std::process::ExitCode {

@@ -35,6 +35,8 @@ Exit status:
   3  the search proved that no plan exists; with --motion also: no plan LGP ran on was
      geometrically feasible (the output names the bound, term, slice, amount and mode)
   4  a budget ran out (--budget-nodes, --budget-time or --budget-memory; the output names it)
+  5  --motion: no trajectory passed the independent checker, which rejected a path (refined
+     once) that no bound had rejected (the output names the term, the time and the amount)
 
 With --format json every outcome, errors included, is one JSON object on stdout
 (docs/reference/plan-report.schema.json).";
@@ -90,6 +92,10 @@ pub struct Args {
     /// The most symbolic plans LGP runs on before giving up [default: 10].
     #[arg(long, value_name = "N", requires = "motion", value_parser = clap::value_parser!(u32).range(1..))]
     pub motion_plans: Option<u32>,
+
+    /// The independent checker's tolerance on each term's scaled value [default: 1e-3].
+    #[arg(long, value_name = "TOL", requires = "motion", value_parser = check_tolerance)]
+    pub check_tolerance: Option<f64>,
 
     /// Write a top-down SVG of the scene with the base path, the object moves and the keyframes.
     #[arg(long, value_name = "FILE", requires = "motion")]
@@ -328,6 +334,9 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
             out(&format!("{json}\n")).map_err(Fail::Reported)?;
         }
     }
+    if let Some(Verdict::CheckFailed) = motion.as_ref().map(|d| &d.verdict) {
+        return Ok(ExitStatus::CheckFailed);
+    }
     Ok(match planning.report.outcome {
         End::Found => ExitStatus::Clean,
         End::Unsolvable => ExitStatus::NoPlan,
@@ -340,6 +349,9 @@ fn motion_settings(args: &Args) -> drive::Settings {
     let mut settings = drive::Settings::default();
     if let Some(steps) = args.steps {
         settings.lgp.steps = steps as usize;
+    }
+    if let Some(tolerance) = args.check_tolerance {
+        settings.lgp.check_tolerance = tolerance;
     }
     if let Some(plans) = args.motion_plans {
         settings.plans = plans as usize;
@@ -368,4 +380,12 @@ fn write_motion_files(args: &Args, instance: &irs::model::Instance, lgp: &irs::l
         write(file, picture.as_bytes())?;
     }
     Ok(())
+}
+
+/// `--check-tolerance`: a finite number, at least 0.
+fn check_tolerance(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(value) if value.is_finite() && value >= 0.0 => Ok(value),
+        _ => Err(format!("`{text}` is not a tolerance: give a finite number at least 0, such as 1e-3")),
+    }
 }

@@ -159,7 +159,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
                 let start: Vec<f64> = Frames::new(instance).map(|frames| frames.start()).unwrap_or_default();
                 trajectory::effort(instance, &path.joints, &start, &path.configurations)
             }),
-            Verdict::Infeasible { .. } | Verdict::NoPlan => None,
+            Verdict::Infeasible { .. } | Verdict::CheckFailed | Verdict::NoPlan => None,
         };
         Ok((driven.planned, effort))
     };

@@ -24,7 +24,7 @@ use std::time::Instant;
 
 use crate::decide::{self, Decision, Strategy, SubGoal};
 use crate::ir;
-use crate::lgp::bounds::{self, BoundReport, Lgp, LgpError};
+use crate::lgp::bounds::{self, Bound, BoundReport, Lgp, LgpError};
 use crate::lgp::skeleton::{Holder, Mode};
 use crate::lgp::trajectory::{self, Rechecked};
 use crate::model::{GroundAtom, Instance, ObjectId, Step};
@@ -61,6 +61,11 @@ pub struct Rejected {
     /// The rejected switch's step and the mode from it on (P_pose), as text.
     pub action: Option<String>,
     pub mode: Option<String>,
+    /// P_pose and P_seq were feasible and the independent checker rejected the path, refined
+    /// once (P_path's own check, or the second check): the time from the path's start of the
+    /// dense point where `report.violation` is largest, in the seconds of `--trajectory-out`
+    /// ([`trajectory::SLICE_SECONDS`] a slice).
+    pub checked_at: Option<f64>,
 }
 
 /// How the drive ended.
@@ -69,9 +74,13 @@ pub enum Verdict {
     /// A plan's path passed the checker and the second check (boxed: it holds the whole
     /// trajectory).
     Accepted(Box<Lgp>, Box<Rechecked>),
-    /// No plan was geometrically feasible: every plan of the search was rejected
+    /// No plan was geometrically feasible: every plan of the search was rejected by a bound
     /// (`exhausted`), or `Settings::plans` of them were.
     Infeasible { exhausted: bool },
+    /// No plan was accepted, and the independent checker rejected at least one plan's path,
+    /// refined once, after its P_pose and P_seq were feasible: no bound proved that plan
+    /// infeasible, the optimiser's path failed the check.
+    CheckFailed,
     /// The search found no symbolic plan at all (`planned.chained.end` says why).
     NoPlan,
 }
@@ -288,12 +297,22 @@ impl<'a> Walk<'a> {
             }
         };
         self.reports.extend(lgp.reports.iter().cloned());
+        let mut checked_at = None;
+        let density = self.settings.lgp.density.max(1);
+        // A dense point `i` of a check (`density` per P_path slice) ends `(i + 1) / density`
+        // slices from the path's start.
+        let time_of = |point: usize| (point + 1) as f64 / density as f64 * trajectory::SLICE_SECONDS;
         let report = match (lgp.rejected(), &lgp.path) {
+            // P_path's feasibility is the checker's verdict on the densely interpolated path,
+            // refined once: a rejected P_path is a path the independent checker rejected.
+            (Some(report), Some(_)) if report.bound == Bound::Path => {
+                checked_at = Some(report.violation.as_ref().map_or(0.0, |worst| time_of(worst.slice)));
+                report.clone()
+            }
             (Some(report), _) => report.clone(),
             (None, Some(path)) => {
                 // The path passed `lgp`'s check; it is printed only if it passes the second one
                 // too, with the placements where it really lets go of the objects.
-                let density = self.settings.lgp.density;
                 let rechecked = match trajectory::recheck(self.instance, &lgp.skeleton, path, density) {
                     Ok(rechecked) => rechecked,
                     Err(failure) => {
@@ -307,6 +326,8 @@ impl<'a> Walk<'a> {
                 }
                 let mut report = lgp.reports.last().cloned().unwrap_or_else(|| missing_path(path));
                 report.feasible = false;
+                // The recheck's slices are its dense points too.
+                checked_at = Some(rechecked.worst.as_ref().map_or(0.0, |worst| time_of(worst.slice)));
                 report.violation = rechecked.worst;
                 report
             }
@@ -328,6 +349,7 @@ impl<'a> Walk<'a> {
             action: switch.map(|s| s.action.clone()),
             mode: switch.map(|s| mode_text(&s.mode)),
             report,
+            checked_at,
         });
     }
 
@@ -350,11 +372,12 @@ impl<'a> Walk<'a> {
                 let end = if self.limit.is_some() { End::Budget } else { End::Unsolvable };
                 let verdict = match (self.tried, self.limit) {
                     (0, _) | (_, Some(_)) => Verdict::NoPlan,
+                    (_, None) if self.rejected.iter().any(|r| r.checked_at.is_some()) => Verdict::CheckFailed,
                     (tried, None) => Verdict::Infeasible { exhausted: tried < self.settings.plans.max(1) },
                 };
                 // Without a budget out, the phases of the last plan rejected say what was tried.
                 let phases = match verdict {
-                    Verdict::Infeasible { .. } => self.tried_phases,
+                    Verdict::Infeasible { .. } | Verdict::CheckFailed => self.tried_phases,
                     _ => self.phases,
                 };
                 let chained = Chained { end, limit: self.limit, phases, plan: Vec::new(), cost: 0.0, stats };

@@ -262,6 +262,7 @@ pub fn fill(report: &mut PlanReport, instance: &Instance, driven: &Driven, toler
     let (outcome, plans) = match &driven.verdict {
         Verdict::Accepted(..) => (MotionOutcome::Feasible, driven.rejected.len() + 1),
         Verdict::Infeasible { .. } => (MotionOutcome::Infeasible, driven.rejected.len()),
+        Verdict::CheckFailed => (MotionOutcome::CheckFailed, driven.rejected.len()),
         Verdict::NoPlan => (MotionOutcome::NoPlan, driven.rejected.len()),
     };
     let mut motion = MotionReport { outcome, plans, rejected, steps: None };
@@ -294,11 +295,13 @@ fn rejected_report(rejected: &Rejected) -> RejectedReport {
     RejectedReport {
         action: rejected.action.clone(),
         amount: violation.map(|v| v.amount),
-        bound: rejected.report.bound.word().to_string(),
+        // A path the checker rejected after P_pose and P_seq held is the checker's finding.
+        bound: if rejected.checked_at.is_some() { "check" } else { rejected.report.bound.word() }.to_string(),
         mode: rejected.mode.clone(),
         plan: rejected.plan.iter().map(crate::model::Step::text).collect(),
         slice: violation.map(|v| v.slice),
         switch: rejected.report.switch.map(|s| s + 1),
         term: violation.map(|v| v.term.clone()),
+        time: rejected.checked_at,
     }
 }

@@ -99,7 +99,9 @@ pub struct PlanReport {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MotionReport {
     /// `feasible` (a plan's path passed the checker), `infeasible` (every plan LGP ran on was
-    /// rejected), `no-plan` (the search found none: `outcome` says why).
+    /// rejected by a bound), `check-failed` (no plan accepted, and the independent checker
+    /// rejected a path, refined once, after P_pose and P_seq were feasible), `no-plan` (the
+    /// search found none: `outcome` says why).
     pub outcome: MotionOutcome,
     /// The symbolic plans LGP ran on.
     pub plans: usize,
@@ -109,12 +111,13 @@ pub struct MotionReport {
     pub steps: Option<usize>,
 }
 
-/// How `--motion` ended; serialised as `feasible`, `infeasible` or `no-plan`.
+/// How `--motion` ended; serialised as `feasible`, `infeasible`, `check-failed` or `no-plan`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MotionOutcome {
     Feasible,
     Infeasible,
+    CheckFailed,
     NoPlan,
 }
 
@@ -125,7 +128,9 @@ pub struct RejectedReport {
     pub action: Option<String>,
     /// The term's violation (scaled, as the tolerance reads it).
     pub amount: Option<f64>,
-    /// `pose`, `seq` or `path`.
+    /// `pose` or `seq`: the bound that rejected the plan; `check`: P_pose and P_seq were
+    /// feasible and the independent checker rejected the path, refined once (P_path's
+    /// feasibility is the checker's verdict, so a rejected P_path is reported as `check`).
     pub bound: String,
     /// The mode from the rejected switch on (P_pose only).
     pub mode: Option<String>,
@@ -134,6 +139,9 @@ pub struct RejectedReport {
     /// The rejected switch, 1-based like the plan's steps (P_pose only).
     pub switch: Option<usize>,
     pub term: Option<String>,
+    /// `check` only: the seconds from the path's start (1 s a slice, as `--trajectory-out`) of
+    /// the dense point where the term is violated most.
+    pub time: Option<f64>,
 }
 
 /// The seconds each bound took, summed over every LGP run of the member.
@@ -521,6 +529,15 @@ impl Planning {
                     crate::diag::plural(tried, "plan")
                 ));
             }
+            End::Unsolvable if report.motion.as_ref().is_some_and(|m| m.outcome == MotionOutcome::CheckFailed) => {
+                let tried = report.motion.as_ref().map_or(0, |m| m.plans);
+                text.push_str(&format!(
+                    "no checked trajectory for {}: {} tried; the independent checker rejected a path, refined \
+                     once, that no bound had rejected\n",
+                    report.member,
+                    crate::diag::plural(tried, "plan")
+                ));
+            }
             End::Unsolvable => {
                 let at = chained.phases.last().map(phase_title).unwrap_or_default();
                 text.push_str(&format!("no plan for {}: {at} is unreachable\n", report.member));
@@ -603,6 +620,13 @@ fn motion_text(report: &PlanReport, motion: &MotionReport) -> String {
 /// Why a plan was rejected, in one line: `P_pose of switch 1 (pick pr2R obj0): term … violated
 /// by 3.1e0 at slice 1, in mode obj0 held by pr2R`.
 pub fn rejection_text(rejected: &RejectedReport) -> String {
+    if let Some(time) = rejected.time {
+        let mut text = "P_pose and P_seq feasible, the independent checker rejected the path".to_string();
+        if let (Some(term), Some(amount)) = (&rejected.term, rejected.amount) {
+            text.push_str(&format!(": term `{term}` violated by {amount:.3e} at t = {time:.3} s"));
+        }
+        return text;
+    }
     let mut text = format!("P_{}", rejected.bound);
     if let (Some(switch), Some(action)) = (rejected.switch, &rejected.action) {
         text.push_str(&format!(" of switch {switch} {action}"));
@@ -709,6 +733,7 @@ mod tests {
                     slice: Some(1),
                     switch: Some(1),
                     term: Some("t".into()),
+                    time: None,
                 }],
                 steps: Some(4),
             }),

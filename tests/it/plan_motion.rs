@@ -506,3 +506,51 @@ fn plan_motion_output_is_deterministic_and_its_budget_ends_in_exit_4() {
     assert_eq!(pddl.code, 2, "{}", pddl.stderr);
     assert!(pddl.stderr.contains("`--motion` needs a robot to move"), "{}", pddl.stderr);
 }
+
+#[test]
+fn a_path_the_checker_rejects_after_refinement_is_its_own_outcome_with_exit_5() {
+    // The library: at tolerance 0 no path passes the checker, although P_pose and P_seq are
+    // feasible.
+    let task = bundled("serving");
+    let instance = task.instance().unwrap().clone();
+    let mut strict = settings();
+    strict.lgp.check_tolerance = 0.0;
+    strict.plans = 2;
+    let lowered = &task.lowered;
+    let driven = drive(&lowered.ir, &lowered.rules, &instance, Strategy::Never, &Options::default(), &strict).unwrap();
+    assert_eq!(driven.verdict, Verdict::CheckFailed);
+    assert!(!driven.rejected.is_empty());
+    for rejected in &driven.rejected {
+        let time = rejected.checked_at.expect("rejected by the checker");
+        // Two steps of 4 slices, refined once to 8 slices a step: the path lasts 16 s.
+        assert!(time > 0.0 && time <= 16.0, "{time}");
+        assert!(rejected.report.violation.as_ref().is_some_and(|v| v.amount > 0.0), "{rejected:?}");
+    }
+    // The command line names the term, the time and the amount, and exits 5.
+    let schema = Schema::load();
+    let sandbox = Sandbox::new("plan-motion-check-failed");
+    let args = ["plan", "--motion", "--steps", "2", "--strategy", "never", "--check-tolerance", "0"];
+    let human = sandbox.run(&[&args[..], &["--trajectory-out", "t.json"][..]].concat());
+    assert_eq!(human.code, 5, "{}{}", human.stdout, human.stderr);
+    for needle in [
+        "no checked trajectory for n=1,goal_at=counter,tray_at=counter",
+        "P_pose and P_seq feasible, the independent checker rejected the path: term `",
+        " s\n",
+    ] {
+        assert!(human.stdout.contains(needle), "no `{needle}` in\n{}", human.stdout);
+    }
+    assert!(!sandbox.path("t.json").exists(), "nothing unchecked is written");
+    let json = sandbox.run(&[&args[..], &["--format", "json"][..]].concat());
+    assert_eq!(json.code, 5, "{}", json.stderr);
+    let value = json_of(&json.stdout);
+    schema.check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
+    assert_eq!(value["motion"]["outcome"], "check-failed");
+    assert!(value.get("trajectory").is_none());
+    let rejected = &value["motion"]["rejected"][0];
+    assert_eq!(rejected["bound"], "check");
+    assert!(rejected["time"].as_f64().unwrap() > 0.0 && rejected["amount"].as_f64().unwrap() > 0.0, "{rejected}");
+    assert!(rejected["term"].is_string(), "{rejected}");
+    // A bound's rejection has no time; a tolerance that is not one is a usage error.
+    assert_eq!(sandbox.run(&[&args[..6], &["--check-tolerance", "-1"][..]].concat()).code, 2);
+    assert_eq!(sandbox.run(&["plan", "--check-tolerance", "1e-3"]).code, 2, "needs --motion");
+}
