@@ -176,6 +176,20 @@ impl Collisions {
         }
     }
 
+    /// The signed distance of colliders `a` and `b` when it may be below `range`: `None` when
+    /// their bounding boxes, each grown by half the range, do not overlap (the boxes' gap, a
+    /// lower bound of the shapes' distance, is then above the range), so a caller that clips
+    /// distances at `range` needs no narrow-phase query for far pairs.
+    pub fn within(&self, poses: &[Pose], a: usize, b: usize, range: f64) -> Option<Distance> {
+        let (ca, cb) = (self.colliders.get(a)?, self.colliders.get(b)?);
+        let box_a = ca.shape.compute_aabb(&self.pose(poses, a)).loosened(range / 2.0);
+        let box_b = cb.shape.compute_aabb(&self.pose(poses, b)).loosened(range / 2.0);
+        if !box_a.intersects(&box_b) {
+            return None;
+        }
+        self.distance(poses, a, b)
+    }
+
     /// The signed distance of every checked pair, in pair order, into `out` (cleared first).
     pub fn all(&self, poses: &[Pose], out: &mut Vec<Distance>) {
         out.clear();

@@ -25,14 +25,16 @@ pub struct Checked {
 }
 
 /// The world poses of every frame at each slice of `trajectory` (whole configurations), index
-/// 0 the start and index `t + 1` slice `t`, each in the tree of its slice's mode.
-fn slice_poses(problem: &Problem, trajectory: &[Vec<f64>]) -> Vec<Vec<Pose>> {
+/// 0 the start and index `t + 1` slice `t`, each in the tree of its slice's mode, and that
+/// mode's index into the trees (the tree after that many switches), which are returned too.
+fn slice_poses(problem: &Problem, trajectory: &[Vec<f64>]) -> (Vec<(Vec<Pose>, usize)>, Vec<Frames>) {
     let mut out = Vec::new();
     let mut tree = problem.frames.clone();
+    let mut trees = vec![tree.clone()];
     let mut applied = 0;
     let mut poses = tree.pose_buffer();
     tree.forward(&problem.start, &mut poses);
-    out.push(poses.clone());
+    out.push((poses.clone(), 0));
     for (t, q) in trajectory.iter().enumerate() {
         while let Some(switch) = problem.switches.get(applied).filter(|s| s.slice <= t) {
             // Re-parent at the switch's relative pose, measured at the start configuration.
@@ -43,12 +45,25 @@ fn slice_poses(problem: &Problem, trajectory: &[Vec<f64>]) -> Vec<Vec<Pose>> {
                 *slot = parent * switch.relative;
             }
             tree.attach(switch.child, Some(switch.parent), &at_start);
+            trees.push(tree.clone());
             applied += 1;
         }
         tree.forward(q, &mut poses);
-        out.push(poses.clone());
+        out.push((poses.clone(), applied));
     }
-    out
+    (out, trees)
+}
+
+/// The signed distance of two colliders by parry's queries: its distance, 0 for touching or
+/// penetrating shapes, whose depth its contact query gives.
+fn signed_distance(problem: &Problem, poses: &[Pose], a: usize, b: usize) -> Option<f64> {
+    let (ca, cb) = (problem.collisions.colliders.get(a)?, problem.collisions.colliders.get(b)?);
+    let pose = |f: usize| poses.get(f).copied().unwrap_or_else(Pose::identity);
+    let (pa, pb) = (pose(ca.frame) * ca.local, pose(cb.frame) * cb.local);
+    Some(match query::distance(&pa, &*ca.shape, &pb, &*cb.shape) {
+        Ok(d) if d > 0.0 => d,
+        _ => query::contact(&pa, &*ca.shape, &pb, &*cb.shape, 0.0).ok().flatten().map_or(0.0, |c| c.dist),
+    })
 }
 
 fn position(poses: &[Pose], frame: usize) -> Vector3<f64> {
@@ -60,7 +75,7 @@ fn first_shape(frames: &Frames, frame: usize) -> Option<&Shape> {
 }
 
 /// The feature's values at one slice, from poses and the configuration alone.
-fn values(problem: &Problem, feature: &Feature, poses: &[Pose], q: &[f64]) -> Vec<f64> {
+fn values(problem: &Problem, feature: &Feature, poses: &[Pose], q: &[f64], tree: &Frames) -> Vec<f64> {
     let frames = &problem.frames;
     let pose = |f: usize| poses.get(f).copied().unwrap_or_else(Pose::identity);
     match *feature {
@@ -82,20 +97,20 @@ fn values(problem: &Problem, feature: &Feature, poses: &[Pose], q: &[f64]) -> Ve
             let d = pose(to) * Point3::from(to_point) - pose(from) * Point3::from(from_point);
             vec![d.x, d.y, d.z]
         }
-        Feature::Distance { a, b, margin } => {
-            let (Some(ca), Some(cb)) = (problem.collisions.colliders.get(a), problem.collisions.colliders.get(b))
-            else {
-                return vec![0.0];
-            };
-            let (pa, pb) = (pose(ca.frame) * ca.local, pose(cb.frame) * cb.local);
-            // parry's distance is 0 for touching or penetrating shapes; its contact query gives
-            // the penetration depth.
-            let d = match query::distance(&pa, &*ca.shape, &pb, &*cb.shape) {
-                Ok(d) if d > 0.0 => d,
-                _ => query::contact(&pa, &*ca.shape, &pb, &*cb.shape, 0.0).ok().flatten().map_or(0.0, |c| c.dist),
-            };
-            vec![margin - d]
-        }
+        Feature::Distance { a, b, margin } => vec![margin - signed_distance(problem, poses, a, b).unwrap_or(0.0)],
+        Feature::Clearance { ref pairs, margin, range } => pairs
+            .iter()
+            .map(|&(a, b)| {
+                let frame = |c: usize| problem.collisions.colliders.get(c).map(|c| c.frame);
+                // A pair riding on one another in this mode (held, placed) is not measured.
+                let rides = match (frame(a), frame(b)) {
+                    (Some(fa), Some(fb)) => tree.descends(fa, fb) || tree.descends(fb, fa),
+                    _ => true,
+                };
+                let d = if rides { range } else { signed_distance(problem, poses, a, b).unwrap_or(range) };
+                margin - d.min(range)
+            })
+            .collect(),
         Feature::JointLimits { margin } => problem
             .active
             .iter()
@@ -138,7 +153,7 @@ fn values(problem: &Problem, feature: &Feature, poses: &[Pose], q: &[f64]) -> Ve
 
 /// Recomputes every term of `problem` on `trajectory` (one whole configuration per slice).
 pub fn check(problem: &Problem, trajectory: &[Vec<f64>]) -> Checked {
-    let poses = slice_poses(problem, trajectory);
+    let (poses, trees) = slice_poses(problem, trajectory);
     let mut checked = Checked { cost: 0.0, eq_max: 0.0, ineq_max: 0.0, terms: Vec::new() };
     for term in &problem.terms {
         let k = term.order;
@@ -146,7 +161,9 @@ pub fn check(problem: &Problem, trajectory: &[Vec<f64>]) -> Checked {
         let at = |s: isize| -> Vec<f64> {
             let index = usize::try_from(s + 1).unwrap_or(0);
             let q = usize::try_from(s).ok().and_then(|t| trajectory.get(t)).unwrap_or(&problem.start);
-            poses.get(index).map_or_else(Vec::new, |p| values(problem, &term.feature, p, q))
+            poses.get(index).map_or_else(Vec::new, |(p, mode)| {
+                values(problem, &term.feature, p, q, trees.get(*mode).unwrap_or(&problem.frames))
+            })
         };
         let mut worst = Violation { term: term.name.clone(), kind: term.kind, slice: term.first, amount: 0.0 };
         for t in term.first..=term.last {

@@ -43,6 +43,14 @@ pub enum Feature {
     Inside { object: usize, support: usize, margin: f64 },
     /// The frame's z axis minus world z (3): zero when the frame stands upright.
     Upright { frame: usize },
+    /// For every pair of colliders `(a, b)`: `margin − min(d, range)` for their signed distance
+    /// `d` (one row a pair); as an inequality it keeps every pair at least `margin` apart, as
+    /// KOMO's collision inequalities do. A pair whose frames ride on one another in the slice's
+    /// mode (a held object and its arm, a placed object and its support) and a pair farther
+    /// apart than `range` have the constant `margin − range` and no gradient, so far pairs
+    /// need no narrow-phase query; `range` above `margin` keeps every row that can be active
+    /// exact.
+    Clearance { pairs: Vec<(usize, usize)>, margin: f64, range: f64 },
 }
 
 /// One slice as a feature sees it.
@@ -78,6 +86,7 @@ impl Feature {
             Feature::Orientation { .. } | Feature::Inside { .. } => 4,
             Feature::Distance { .. } | Feature::Above { .. } => 1,
             Feature::Joints => active.len(),
+            Feature::Clearance { pairs, .. } => pairs.len(),
             Feature::JointLimits { .. } => 2 * limited(frames, active).count(),
         }
     }
@@ -89,6 +98,35 @@ impl Feature {
         jac.iter_mut().for_each(|v| *v = 0.0);
         let columns = at.active.len();
         match *self {
+            Feature::Clearance { ref pairs, margin, range } => {
+                let mut gradient = vec![0.0; at.frames.variables.len()];
+                for (row, &(a, b)) in pairs.iter().enumerate() {
+                    if let Some(slot) = value.get_mut(row) {
+                        *slot = margin - range;
+                    }
+                    if rides(at, a, b) {
+                        continue;
+                    }
+                    let Some(distance) = at.collisions.within(at.poses, a, b, range) else { continue };
+                    if distance.distance >= range {
+                        continue;
+                    }
+                    if let Some(slot) = value.get_mut(row) {
+                        *slot = margin - distance.distance;
+                    }
+                    at.collisions.gradient(
+                        at.frames,
+                        at.poses,
+                        &distance,
+                        &mut scratch.a,
+                        &mut scratch.b,
+                        &mut gradient,
+                    );
+                    for (column, &var) in at.active.iter().enumerate() {
+                        set(jac, columns, row, column, -gradient.get(var).copied().unwrap_or(0.0));
+                    }
+                }
+            }
             Feature::Position { frame, relative_to } => {
                 let p = origin(at, frame);
                 at.frames.jacobian(at.poses, frame, &p, &mut scratch.a);
@@ -252,6 +290,13 @@ pub fn half_footprint(frames: &Frames, frame: usize) -> [f64; 2] {
         }
         None => [0.0, 0.0],
     }
+}
+
+/// Colliders `a` and `b` are on frames one of which rides on the other in the slice's tree.
+fn rides(at: &At<'_>, a: usize, b: usize) -> bool {
+    let frame = |c: usize| at.collisions.colliders.get(c).map(|c| c.frame);
+    let (Some(fa), Some(fb)) = (frame(a), frame(b)) else { return true };
+    at.frames.descends(fa, fb) || at.frames.descends(fb, fa)
 }
 
 fn pose(at: &At<'_>, frame: usize) -> Pose {
