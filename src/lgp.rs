@@ -6,6 +6,7 @@
 //! See docs/dev/lgp.md for the design and what is not covered yet.
 
 pub mod bounds;
+pub mod clearance;
 pub mod codes;
 pub mod keyframe;
 pub mod skeleton;

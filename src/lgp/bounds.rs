@@ -10,7 +10,8 @@
 use crate::geom::frames::Frames;
 use crate::geom::kinematics::Pose;
 use crate::ir;
-use crate::lgp::keyframe;
+use crate::lgp::clearance::{self, Clearance};
+use crate::lgp::keyframe::{self, Fixed};
 use crate::lgp::skeleton::{self, Constraint, Skeleton, SkeletonError};
 use crate::model::{Instance, Step};
 use crate::motion::check::check;
@@ -159,37 +160,43 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     let skeleton = skeleton::skeleton(domain, instance, plan)?;
     let frames = Frames::new(instance).map_err(|failure| LgpError::Scene { message: failure.to_string() })?;
     let joints = frames.variables.iter().map(|v| v.name.clone()).collect();
+    let clearance = Clearance::new(&frames, &skeleton);
     let mut lgp = Lgp { skeleton, reports: Vec::new(), keyframes: Vec::new(), path: None };
-    // P_pose, switch by switch: each sees the modes the switches before it left, releases at
-    // the placements their own P_pose chose.
-    let mut placements: Vec<Option<Pose>> = Vec::new();
+    // P_pose, switch by switch: each sees the modes the switches before it left, grasps and
+    // releases at the relative poses their own P_pose chose.
+    let mut fixed: Vec<Fixed> = Vec::new();
     let mut poses: Vec<Vec<f64>> = Vec::new();
     for (index, switch) in lgp.skeleton.switches.iter().enumerate() {
         let mut problem = base(&frames, 2);
-        for (earlier, placement) in lgp.skeleton.switches.iter().zip(&placements) {
-            keyframe::modes(&mut problem, earlier, 0, placement.as_ref())?;
+        for (earlier, chosen) in lgp.skeleton.switches.iter().zip(&fixed) {
+            keyframe::modes(&mut problem, earlier, 0, chosen)?;
         }
-        keyframe::add(&mut problem, switch, 1, None)?;
+        keyframe::add(&mut problem, switch, 1, &Fixed::default())?;
         // Started at the previous switch's keyframe: consecutive keyframes are near each other
         // (the object just grasped is where the gripper was).
         let guess = match poses.last() {
             Some(previous) => [previous.clone(), previous.clone()].concat(),
             None => problem.initial(),
         };
-        let report = solve(&problem, &guess, &settings.options);
+        let mut keyframes = vec![None; index];
+        keyframes.push(Some(1));
+        // Slice 0 is only the way there: the keyframe alone is kept clear, as KOMO's pose bound
+        // checks its final slice.
+        let (problem, report) = staged(problem, &clearance, 1, &keyframes, &guess, &settings.options)?;
         let bound = bound_report(Bound::Pose, Some(index), &problem, &report, settings.tolerance);
         let feasible = bound.feasible;
         lgp.reports.push(bound);
         if !feasible {
             return Ok(lgp);
         }
-        placements.push(placement(&problem, switch, &report));
+        let held = held(&lgp.skeleton, &fixed, switch);
+        fixed.push(choose(&problem, switch, &report, held));
         poses.push(report.trajectory.get(1).cloned().unwrap_or_default());
     }
     // P_seq: every keyframe jointly, started at the P_pose solutions.
     let switches = lgp.skeleton.switches.len();
-    let problem = sequence(&frames, &lgp.skeleton, 1, &placements)?;
-    let report = solve(&problem, &poses.concat(), &settings.options);
+    let problem = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
+    let (problem, report) = staged(problem, &clearance, 0, &slices(switches, 1), &poses.concat(), &settings.options)?;
     let bound = bound_report(Bound::Seq, None, &problem, &report, settings.tolerance);
     let feasible = bound.feasible;
     lgp.reports.push(bound);
@@ -202,14 +209,19 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     let mut steps = settings.steps.max(1);
     let mut refined = false;
     loop {
-        let problem = sequence(&frames, &lgp.skeleton, steps, &placements)?;
+        let problem = sequence(&frames, &lgp.skeleton, steps, &fixed)?;
         let guess = interpolate(&problem.start, &lgp.keyframes, steps);
-        let report = solve(&problem, &guess.concat(), &settings.options);
-        let dense = sequence(&frames, &lgp.skeleton, steps * settings.density.max(1), &placements)?;
-        let trajectory = interpolate(&problem.start, &report.trajectory, settings.density.max(1));
+        let (problem, report) =
+            staged(problem, &clearance, 0, &slices(switches, steps), &guess.concat(), &settings.options)?;
+        // The dense check holds the property itself, no overlap (margin 0, in metres), not the
+        // optimiser's safety margin.
+        let density = settings.density.max(1);
+        let mut dense = sequence(&frames, &lgp.skeleton, steps * density, &fixed)?;
+        clearance.add(&mut dense, 0, &slices(switches, steps * density), 0.0, 1.0)?;
+        let trajectory = interpolate(&problem.start, &report.trajectory, density);
         let checked = check(&dense, &trajectory);
         let worst = worst(&checked.terms);
-        let collision = sweep(&dense, &trajectory);
+        let collision = sweep(&dense, &trajectory, &clearance);
         let checked_max = checked.eq_max.max(checked.ineq_max);
         let passed = checked_max <= settings.check_tolerance;
         let mut bound = bound_report(Bound::Path, None, &problem, &report, settings.tolerance);
@@ -233,8 +245,34 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     }
 }
 
-/// A problem over every variable with the velocity cost and the joint limits. Nothing keeps the
-/// robots off the scenery yet: [`sweep`] measures it (docs/dev/lgp.md, "Not covered").
+/// Solves `problem` from `guess` without its clearance terms, then with them from that
+/// solution, as LGP solvers commonly stage collisions: the first solve reaches the keyframes'
+/// constraints from any start, the second only pushes the shapes apart from there. The
+/// report's iterations and seconds are both solves'.
+fn staged(
+    mut problem: Problem,
+    clearance: &Clearance,
+    first: usize,
+    keyframes: &[Option<usize>],
+    guess: &[f64],
+    options: &Options,
+) -> Result<(Problem, Report), ProblemError> {
+    let free = solve(&problem, guess, options);
+    clearance.add(&mut problem, first, keyframes, clearance::MARGIN, clearance::SCALE)?;
+    let mut report = solve(&problem, &free.x, options);
+    report.work.outer += free.work.outer;
+    report.work.inner += free.work.inner;
+    report.seconds += free.seconds;
+    Ok((problem, report))
+}
+
+/// Each switch's keyframe slice with `steps` slices a step.
+fn slices(switches: usize, steps: usize) -> Vec<Option<usize>> {
+    (1..=switches).map(|i| Some(i * steps - 1)).collect()
+}
+
+/// A problem over every variable with the velocity cost and the joint limits; the clearance
+/// terms are added by [`staged`].
 fn base(frames: &Frames, slices: usize) -> Problem {
     let mut problem = Problem::new(frames.clone(), slices, 1.0);
     // Both terms hold on any problem: every variable is active, the slices start at 0.
@@ -246,33 +284,55 @@ fn base(frames: &Frames, slices: usize) -> Problem {
     problem
 }
 
-/// Every keyframe at the last of its step's `steps` slices, releases at their placements.
-fn sequence(
-    frames: &Frames,
-    skeleton: &Skeleton,
-    steps: usize,
-    placements: &[Option<Pose>],
-) -> Result<Problem, ProblemError> {
+/// Every keyframe at the last of its step's `steps` slices, grasps and releases at the relative
+/// poses P_pose chose.
+fn sequence(frames: &Frames, skeleton: &Skeleton, steps: usize, fixed: &[Fixed]) -> Result<Problem, ProblemError> {
     let mut problem = base(frames, (skeleton.switches.len() * steps).max(1));
     for (index, switch) in skeleton.switches.iter().enumerate() {
-        let placement = placements.get(index).and_then(Option::as_ref);
-        keyframe::add(&mut problem, switch, (index + 1) * steps - 1, placement)?;
+        let chosen = fixed.get(index).copied().unwrap_or_default();
+        keyframe::add(&mut problem, switch, (index + 1) * steps - 1, &chosen)?;
     }
     Ok(problem)
 }
 
-/// A released object's pose in its support's frame at the P_pose solution's keyframe.
-fn placement(problem: &Problem, switch: &skeleton::Switch, report: &Report) -> Option<Pose> {
-    let (object, support) = switch.constraints.iter().find_map(|c| match c {
-        Constraint::RestOn { object, support } => Some((object, support)),
-        _ => None,
-    })?;
+/// The relative poses at the P_pose solution's keyframe: a grasped object's pose in its
+/// gripper's frame, a released one's in its support's frame (and the grasp it was held at).
+fn choose(problem: &Problem, switch: &skeleton::Switch, report: &Report, held: Option<Pose>) -> Fixed {
     let nlp = Nlp::new(problem);
     let tree = nlp.tree(1);
     let mut poses = tree.pose_buffer();
-    tree.forward(report.trajectory.get(1)?, &mut poses);
-    let (o, s) = (problem.frame(object).ok()?, problem.frame(support).ok()?);
-    Some(poses.get(s)?.inverse() * poses.get(o)?)
+    let Some(q) = report.trajectory.get(1) else { return Fixed::default() };
+    tree.forward(q, &mut poses);
+    let relative = |child: &str, parent: &str| -> Option<Pose> {
+        let (c, p) = (problem.frame(child).ok()?, problem.frame(parent).ok()?);
+        Some(poses.get(p)?.inverse() * poses.get(c)?)
+    };
+    let mut fixed = Fixed { held, ..Fixed::default() };
+    for constraint in &switch.constraints {
+        match constraint {
+            Constraint::Grasp { gripper, object } => fixed.grasp = relative(object, gripper),
+            Constraint::RestOn { object, support } => fixed.placement = relative(object, support),
+            _ => {}
+        }
+    }
+    fixed
+}
+
+/// The grasp a switch's released object was held at: that of the latest earlier grasp of it.
+fn held(skeleton: &Skeleton, fixed: &[Fixed], switch: &skeleton::Switch) -> Option<Pose> {
+    let released = switch.constraints.iter().find_map(|c| match c {
+        Constraint::Release { object, .. } => Some(object),
+        _ => None,
+    })?;
+    skeleton.switches.iter().zip(fixed).rev().find_map(|(earlier, chosen)| {
+        let grasps =
+            earlier.constraints.iter().any(|c| matches!(c, Constraint::Grasp { object, .. } if object == released));
+        if grasps {
+            chosen.grasp
+        } else {
+            None
+        }
+    })
 }
 
 /// `points` configurations per keyframe interval, linear in the joints from the start to the
@@ -293,7 +353,7 @@ fn interpolate(start: &[f64], keyframes: &[Vec<f64>], points: usize) -> Vec<Vec<
 /// The collision sweep: every checked pair of shapes at every point, each in its mode's tree,
 /// leaving out pairs where one frame rides on the other (a held object and its gripper's arm,
 /// a placed object and its support, which its rest-on terms hold); the deepest overlap.
-fn sweep(problem: &Problem, trajectory: &[Vec<f64>]) -> Option<Contact> {
+fn sweep(problem: &Problem, trajectory: &[Vec<f64>], clearance: &Clearance) -> Option<Contact> {
     let nlp = Nlp::new(problem);
     let collisions = &problem.collisions;
     let mut deepest: Option<Contact> = None;
@@ -306,7 +366,12 @@ fn sweep(problem: &Problem, trajectory: &[Vec<f64>]) -> Option<Contact> {
         for d in &distances {
             let frame = |c: usize| collisions.colliders.get(c).map_or(usize::MAX, |c| c.frame);
             let (fa, fb) = (frame(d.a), frame(d.b));
-            if tree.descends(fa, fb) || tree.descends(fb, fa) || d.distance >= 0.0 {
+            if tree.descends(fa, fb)
+                || tree.descends(fb, fa)
+                || clearance.touching(fa, fb)
+                || clearance.still(fa, fb)
+                || d.distance >= 0.0
+            {
                 continue;
             }
             if deepest.as_ref().is_none_or(|c| -d.distance > c.depth) {

@@ -3,13 +3,14 @@
 //!
 //! | constraint | at the keyframe slice |
 //! |---|---|
-//! | `grasp(g, o)` | `o` rides on `g` at `g`'s pose; `o`'s position and orientation do not jump (order 1, = 0) |
-//! | `release(g, o)` + `rest-on(o, s)` | with a placement: `o` stays on `s` at it, `g` touches `o` (`o`'s pose relative to `g` the identity); without one (P_pose): `o` still on `g`; both: `o` above `s` (= 0), inside its footprint (≤ 0), upright (= 0) |
-//! | `reach(g, o)` | the signed distance of `g`'s and `o`'s shapes = 0 |
+//! | `grasp(g, o)` | with a grasp: `o` rides on `g` at it, `o`'s position and orientation do not jump (order 1, = 0); without one (P_pose): `g`'s origin at the centre of `o`'s top face (= 0), the orientation free |
+//! | `release(g, o)` + `rest-on(o, s)` | with a placement: `o` stays on `s` at it, `g` touches `o` (`o`'s pose relative to `g` its grasp); without one (P_pose): `o` still on `g`; both: `o` above `s` (= 0), inside its footprint (≤ 0), upright (= 0) |
+//! | `reach(g, o)` | `g`'s origin at the centre of `o`'s top face (= 0) |
 //! | `pour(c, o)` | `c` above `o` (≤ 0), its centre inside `o`'s footprint (≤ 0), tilted by at least 45.6° (z axis's z ≤ 0.7) |
 
 use crate::geom::kinematics::Pose;
 use crate::lgp::skeleton::{Constraint, Switch};
+use crate::motion::feature::half_height;
 use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
 
 /// The scale of every keyframe constraint (KOMO's usual 10 for switch terms).
@@ -19,20 +20,33 @@ const FOOTPRINT_MARGIN: f64 = 0.02;
 /// A pouring container's z axis has at most this z component (tilted by at least acos(0.7)).
 const POUR_TILT: f64 = 0.7;
 
+/// The relative poses a switch's P_pose chose, fixed for every later problem: `motion`'s
+/// switches attach at a fixed relative pose, as KOMO's free stable joint is once its switch is
+/// solved.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Fixed {
+    /// A grasped object's pose in its gripper's frame.
+    pub grasp: Option<Pose>,
+    /// A released object's pose in its support's frame.
+    pub placement: Option<Pose>,
+    /// A released object's pose in its gripper's frame: the grasp it was held at.
+    pub held: Option<Pose>,
+}
+
 /// Applies the switch's mode changes at `slice` without its terms: a keyframe before the one a
-/// P_pose problem solves. A release without a placement is skipped (the object stays held).
-pub fn modes(
-    problem: &mut Problem,
-    switch: &Switch,
-    slice: usize,
-    placement: Option<&Pose>,
-) -> Result<(), ProblemError> {
+/// P_pose problem solves. A grasp or release without its fixed pose is skipped (the object
+/// stays where it was).
+pub fn modes(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed) -> Result<(), ProblemError> {
     for constraint in &switch.constraints {
         match constraint {
-            Constraint::Grasp { gripper, object } => problem.switch(slice, object, gripper, Pose::identity())?,
+            Constraint::Grasp { gripper, object } => {
+                if let Some(pose) = fixed.grasp {
+                    problem.switch(slice, object, gripper, pose)?;
+                }
+            }
             Constraint::RestOn { object, support } => {
-                if let Some(pose) = placement {
-                    problem.switch(slice, object, support, *pose)?;
+                if let Some(pose) = fixed.placement {
+                    problem.switch(slice, object, support, pose)?;
                 }
             }
             _ => {}
@@ -41,18 +55,30 @@ pub fn modes(
     Ok(())
 }
 
-/// Applies the switch's mode changes at `slice` and adds its terms there. `placement` is a
-/// released object's pose in its support's frame (P_seq, P_path); `None` leaves it on the
-/// gripper, where the rest-on terms choose it (P_pose).
-pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, placement: Option<&Pose>) -> Result<(), ProblemError> {
-    modes(problem, switch, slice, placement)?;
+/// Applies the switch's mode changes at `slice` and adds its terms there. `fixed` holds the
+/// grasp (the object's pose in its gripper's frame) and the placement (a released object's pose
+/// in its support's frame) for P_seq and P_path; without them (P_pose) the grasp's touch and
+/// the rest-on terms on the still-held object choose them.
+pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed) -> Result<(), ProblemError> {
+    modes(problem, switch, slice, fixed)?;
+    let placement = fixed.placement;
     for constraint in &switch.constraints {
         let name = |part: &str| format!("{} {}: {part}", switch.action, word(constraint));
         let term =
             |part: &str, feature: Feature, kind: Kind| Term::new(&name(part), feature, kind).at(slice).scale(SCALE);
         match constraint {
-            Constraint::Grasp { object, .. } => {
-                let o = problem.frame(object)?;
+            Constraint::Grasp { gripper, object } => {
+                let (g, o) = (problem.frame(gripper)?, problem.frame(object)?);
+                if fixed.grasp.is_none() {
+                    // The gripper's origin at the centre of the object's top face, its
+                    // orientation free: the grasp is KOMO's free stable joint, its relative pose
+                    // chosen here. (At the object's centre the hand's shape would reach into the
+                    // support under a flat object such as a tray.)
+                    let top = [0.0, 0.0, half_height(&problem.frames, o)];
+                    let touch = Feature::Position { frame: g, relative_to: Some(o) };
+                    problem.add(term("touch", touch, Kind::Equal).target(&top))?;
+                    continue;
+                }
                 problem.add(
                     term("no jump position", Feature::Position { frame: o, relative_to: None }, Kind::Equal).order(1),
                 )?;
@@ -61,14 +87,24 @@ pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, placement: Opti
             }
             Constraint::Release { gripper, object } => {
                 if placement.is_some() {
+                    // The gripper still where it held the object: the object's origin and two
+                    // points a metre along its x and y axes at their grasp places on the
+                    // gripper (points, not quaternions: a quaternion's sign is arbitrary).
                     let (g, o) = (problem.frame(gripper)?, problem.frame(object)?);
-                    problem.add(term(
-                        "touch position",
-                        Feature::Position { frame: o, relative_to: Some(g) },
-                        Kind::Equal,
-                    ))?;
-                    let orientation = Feature::Orientation { frame: o, relative_to: Some(g) };
-                    problem.add(term("touch orientation", orientation, Kind::Equal).target(&[1.0, 0.0, 0.0, 0.0]))?;
+                    let held = fixed.held.unwrap_or_else(Pose::identity);
+                    let target: Vec<f64> = held.translation.vector.iter().copied().collect();
+                    let touch = Feature::Position { frame: o, relative_to: Some(g) };
+                    problem.add(term("touch position", touch, Kind::Equal).target(&target))?;
+                    for (axis, point) in [("x", [1.0, 0.0, 0.0]), ("y", [0.0, 1.0, 0.0])] {
+                        let on_gripper = held * nalgebra::Point3::from(point);
+                        let feature = Feature::Vector {
+                            from: g,
+                            from_point: [on_gripper.x, on_gripper.y, on_gripper.z],
+                            to: o,
+                            to_point: point,
+                        };
+                        problem.add(term(&format!("touch orientation {axis}"), feature, Kind::Equal))?;
+                    }
                 }
             }
             Constraint::RestOn { object, support } => {
@@ -79,8 +115,13 @@ pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, placement: Opti
                 problem.add(term("upright", Feature::Upright { frame: o }, Kind::Equal))?;
             }
             Constraint::Reach { gripper, object } => {
-                let (a, b) = (problem.collider(gripper)?, problem.collider(object)?);
-                problem.add(term("touch", Feature::Distance { a, b, margin: 0.0 }, Kind::Equal))?;
+                // As a grasp's touch: the gripper's origin on the object's top face. (A signed distance of 0 between the shapes, KOMO's touch,
+                // stalls the solver millimetres short: at contact parry's distance switches
+                // from closest points to penetration depth, and its gradient with it.)
+                let (g, o) = (problem.frame(gripper)?, problem.frame(object)?);
+                let top = [0.0, 0.0, half_height(&problem.frames, o)];
+                let touch = Feature::Position { frame: g, relative_to: Some(o) };
+                problem.add(term("touch", touch, Kind::Equal).target(&top))?;
             }
             Constraint::Pour { container, target } => {
                 let (c, t) = (problem.frame(container)?, problem.frame(target)?);

@@ -1,8 +1,11 @@
 //! Integration tests of Logic-Geometric Programming (src/lgp): the skeletons of the bundled
 //! families' first members (serving with and without the tray, pouring with and without the
-//! pitcher, handover with and without the helper), their bounds P_pose and P_seq feasible, a
-//! P_path trajectory that passes `motion`'s independent checker on the densely interpolated
-//! path, and an object out of reach reported with its constraint and mode.
+//! pitcher, handover with and without the helper); serving and pouring without their auxiliary
+//! objects feasible through P_path, the path passing `motion`'s independent checker on the
+//! densely interpolated path and the collision sweep finding no overlap; the plans the
+//! clearance rejects, with their bound, switch, term and slice; the clearance rows against
+//! the checker and finite differences; objects out of reach reported with their constraint and
+//! mode.
 
 use irs::decide::Strategy;
 use irs::lgp::bounds::{run, Bound, Lgp, Settings};
@@ -26,7 +29,7 @@ fn planned(task: &str, strategy: Strategy) -> (irs::driver::task::Task, Instance
 
 /// Small P_path slices keep the debug build fast.
 fn settings() -> Settings {
-    Settings { steps: 4, ..Settings::default() }
+    Settings { steps: 5, ..Settings::default() }
 }
 
 fn lgp(task: &str, strategy: Strategy) -> Lgp {
@@ -54,11 +57,26 @@ fn assert_feasible(result: &Lgp, switches: usize) {
     let keyframe = result.keyframes.last().unwrap();
     let gap = last.iter().zip(keyframe).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(gap < 0.5, "the path ends {gap} from the last keyframe");
-    // The collision sweep ran over the dense path; nothing keeps the robot off the furniture
-    // yet (docs/dev/lgp.md), and the sweep sees the torso drive into the table it reaches over.
-    let contact = path.collision.as_ref().unwrap();
-    assert!(contact.depth > 0.0 && contact.point < path.configurations.len() * 4, "{contact:?}");
-    assert_eq!(contact.b, "torso_lift", "{contact:?}");
+    // The collision sweep ran over the dense path and found no two shapes overlapping beyond
+    // the tolerance: the clearance terms keep the robot off the furniture.
+    assert!(path.collision.as_ref().is_none_or(|c| c.depth <= settings().check_tolerance), "{:?}", path.collision);
+}
+
+/// P_pose feasible for the switches before `switch`, then `bound` (P_pose of `switch`, or
+/// P_seq) rejected by the clearance at `slice` by more than the tolerance.
+fn assert_rejected_by_clearance(result: &Lgp, bound: Bound, switch: usize, slice: usize) {
+    let rejected = result.rejected().unwrap();
+    let switches = if bound == Bound::Seq { switch } else { switch + 1 };
+    assert_eq!(result.reports.len(), switches + usize::from(bound == Bound::Seq), "{:?}", result.reports);
+    assert!(result.reports.iter().take(result.reports.len() - 1).all(|r| r.feasible), "{:?}", result.reports);
+    assert_eq!(rejected.bound, bound);
+    if bound == Bound::Pose {
+        assert_eq!(rejected.switch, Some(switch));
+    }
+    let violation = rejected.violation.as_ref().unwrap();
+    assert_eq!((violation.term.as_str(), violation.slice), ("clearance", slice), "{violation:?}");
+    assert!(violation.amount > settings().tolerance, "{violation:?}");
+    assert!(result.path.is_none());
 }
 
 #[test]
@@ -100,9 +118,91 @@ fn serving_without_the_tray_is_feasible_to_the_checked_path() {
 }
 
 #[test]
-fn serving_with_the_tray_is_feasible_to_the_checked_path() {
+fn serving_with_the_tray_is_rejected_at_the_trays_grasp_by_the_clearance() {
+    // The hand on the thin tray's top face reaches within the margin of the counter under it
+    // (docs/dev/lgp.md, "Not covered"): P_pose of `(pick pr2R tray)` is rejected.
     let result = lgp("serving", Strategy::Always);
-    assert_feasible(&result, 4);
+    assert_rejected_by_clearance(&result, Bound::Pose, 2, 1);
+    assert_eq!(result.skeleton.switches[2].mode.holder("tray"), &Holder::Gripper("pr2R".into()));
+}
+
+#[test]
+fn pouring_with_the_pitcher_has_every_pose_and_is_rejected_by_the_clearance_of_the_sequence() {
+    // Every switch alone is feasible (the support hand's reach included); jointly, the arms'
+    // shapes come within the margin of each other at the pitcher's second grasp.
+    let result = lgp("pouring", Strategy::Always);
+    let actions: Vec<&str> = result.skeleton.switches.iter().map(|s| s.action.as_str()).collect();
+    assert_eq!(
+        actions,
+        [
+            "(pick pr2R pitcher)",
+            "(fill pr2R pitcher water_source)",
+            "(pick pr2R pitcher)",
+            "(reach pr2L glass0)",
+            "(pour pr2L pr2R glass0 pitcher)"
+        ]
+    );
+    assert_rejected_by_clearance(&result, Bound::Seq, 5, 2);
+}
+
+#[test]
+fn handover_plans_are_rejected_at_their_first_place_by_the_clearance() {
+    // The PR2's torso cannot stay clear of the table it places on: the goal stand without the
+    // helper, the helper's table with it (docs/dev/lgp.md, "Not covered").
+    for strategy in [Strategy::Never, Strategy::Always] {
+        let result = lgp("handover", strategy);
+        assert!(result.skeleton.switches[1].action.starts_with("(place pr2R obj0"), "{:?}", result.skeleton);
+        assert_rejected_by_clearance(&result, Bound::Pose, 1, 1);
+    }
+}
+
+#[test]
+fn the_clearance_rows_agree_with_the_checker_and_finite_differences() {
+    use irs::geom::frames::Frames;
+    use irs::motion::check::check;
+    use irs::motion::nlp::{Nlp, Values};
+    use irs::motion::{Feature, Kind, Problem, Term};
+    let (_, instance, _) = planned("serving", Strategy::Never);
+    let frames = Frames::new(&instance).unwrap();
+    let mut problem = Problem::new(frames, 1, 1.0);
+    let pairs = problem.collisions.pairs.clone();
+    let feature = Feature::Clearance { pairs: pairs.clone(), margin: 0.01, range: 0.25 };
+    problem.add(Term::new("clearance", feature, Kind::Inequal)).unwrap();
+    // The PR2 driven next to the kitchen counter with its torso raised: some pairs near, some
+    // penetrating, most far.
+    let mut x = problem.initial();
+    let index = |name: &str| problem.active.iter().position(|&v| problem.frames.variables[v].name == name).unwrap();
+    x[index("pr2.base_x")] = 2.4;
+    x[index("pr2.base_theta")] = 0.3;
+    x[index("pr2.torso_lift")] = 0.2;
+    let nlp = Nlp::new(&problem);
+    let mut values = Values::default();
+    nlp.eval(&x, true, &mut values);
+    let checked = check(&problem, &problem.configurations(&x));
+    let worst = values.value.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!((worst.max(0.0) - checked.ineq_max).abs() < 1e-9, "{worst} {}", checked.ineq_max);
+    let near = values.value.iter().filter(|v| **v > 0.01 - 0.25).count();
+    assert!(near > 0 && near < pairs.len(), "{near} of {}", pairs.len());
+    assert!(worst > 0.0, "a pair penetrates: {worst}");
+    // Central differences of every row that is not clipped.
+    let h = 1e-6;
+    let columns = problem.active.len();
+    for column in 0..columns {
+        let (mut plus, mut minus) = (x.clone(), x.clone());
+        plus[column] += h;
+        minus[column] -= h;
+        let (mut vp, mut vm) = (Values::default(), Values::default());
+        nlp.eval(&plus, false, &mut vp);
+        nlp.eval(&minus, false, &mut vm);
+        for row in 0..pairs.len() {
+            if values.value[row] <= 0.01 - 0.25 + 1e-3 {
+                continue;
+            }
+            let fd = (vp.value[row] - vm.value[row]) / (2.0 * h);
+            let analytic = nlp.row_jacobian(&values, row)[column];
+            assert!((fd - analytic).abs() < 1e-4 * (1.0 + fd.abs()), "row {row} column {column}: {fd} vs {analytic}");
+        }
+    }
 }
 
 #[test]
@@ -110,23 +210,35 @@ fn pouring_without_the_pitcher_is_feasible_to_the_checked_path() {
     assert_feasible(&lgp("pouring", Strategy::Never), 2);
 }
 
-#[test]
-fn an_object_out_of_reach_is_reported_with_its_constraint_and_mode() {
-    let (files, mut instance, plan) = planned("serving", Strategy::Never);
-    // obj0 floats 3 m above the counter: the PR2's torso and arm cannot get there.
-    let body = instance.bodies.iter_mut().find(|b| b.name == "obj0").unwrap();
+/// The plan of `task`'s first member without its auxiliary object, with `object` moved 3.5 m
+/// up (floating 3 m above its support, out of the PR2's reach), rejected by P_pose of its
+/// first switch, the pick, with the grasp's term at the keyframe.
+fn assert_out_of_reach(task: &str, object: &str) {
+    let (files, mut instance, plan) = planned(task, Strategy::Never);
+    let body = instance.bodies.iter_mut().find(|b| b.name == object).unwrap();
     body.position[2] = 3.5;
     let result = run(&files.lowered.ir, &instance, &plan, &settings()).unwrap();
     assert_eq!(result.reports.len(), 1, "the cheapest bound rejects the plan: {:?}", result.reports);
     let rejected = result.rejected().unwrap();
     assert_eq!((rejected.bound, rejected.switch), (Bound::Pose, Some(0)));
     let violation = rejected.violation.as_ref().unwrap();
-    assert!(violation.term.starts_with("(pick pr2R obj0) grasp(pr2R, obj0)"), "{violation:?}");
+    let grasp = format!("(pick pr2R {object}) grasp(pr2R, {object}): touch");
+    assert!(violation.term.starts_with(&grasp), "{violation:?}");
     assert_eq!(violation.slice, 1);
     assert!(violation.amount > 0.1, "{violation:?}");
-    // The mode the failed switch would enter: obj0 on the gripper.
-    assert_eq!(result.skeleton.switches[0].mode.holder("obj0"), &Holder::Gripper("pr2R".into()));
+    // The mode the failed switch would enter: the object on the gripper.
+    assert_eq!(result.skeleton.switches[0].mode.holder(object), &Holder::Gripper("pr2R".into()));
     assert!(result.keyframes.is_empty() && result.path.is_none());
+}
+
+#[test]
+fn an_object_out_of_reach_is_reported_with_its_constraint_and_mode() {
+    assert_out_of_reach("serving", "obj0");
+}
+
+#[test]
+fn a_glass_out_of_reach_is_reported_with_its_constraint_and_mode() {
+    assert_out_of_reach("pouring", "glass0");
 }
 
 #[test]
@@ -138,9 +250,9 @@ fn a_path_the_checker_rejects_is_refined_once_with_twice_the_slices() {
     let result = run(&files.lowered.ir, &instance, &plan, &strict).unwrap();
     let paths: Vec<(usize, bool)> =
         result.reports.iter().filter(|r| r.bound == Bound::Path).map(|r| (r.slices, r.feasible)).collect();
-    assert_eq!(paths, [(8, false), (16, false)]);
+    assert_eq!(paths, [(10, false), (20, false)]);
     let path = result.path.as_ref().unwrap();
-    assert!(path.refined && path.steps == 8 && path.configurations.len() == 16);
+    assert!(path.refined && path.steps == 10 && path.configurations.len() == 20);
     assert!(!path.passed(0.0) && path.checked_worst.is_some());
     assert_eq!(result.rejected().map(|r| r.bound), Some(Bound::Path));
 }
