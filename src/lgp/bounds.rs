@@ -402,14 +402,28 @@ fn bound_report(
     report: &Report,
     tolerance: f64,
 ) -> BoundReport {
-    let summary = &report.summary;
-    let feasible = summary.eq_max.max(summary.ineq_max) <= tolerance;
+    // The clearance is held against contact, as the dense check holds it: its margin is the
+    // optimiser's buffer, not part of the bound (a pair 8 mm apart is clear).
+    let terms: Vec<Violation> = report
+        .summary
+        .terms
+        .iter()
+        .zip(&problem.terms)
+        .map(|(violation, term)| match term.feature {
+            Feature::Clearance { margin, .. } => {
+                Violation { amount: (violation.amount - margin * term.scale).max(0.0), ..violation.clone() }
+            }
+            _ => violation.clone(),
+        })
+        .collect();
+    let violation = worst(&terms);
+    let feasible = violation.as_ref().is_none_or(|v| v.amount <= tolerance);
     BoundReport {
         bound,
         switch,
         slices: problem.slices,
         feasible,
-        violation: if feasible { None } else { summary.worst.clone() },
+        violation: if feasible { None } else { violation },
         outer: report.work.outer,
         inner: report.work.inner,
         seconds: report.seconds,

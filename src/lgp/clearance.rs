@@ -6,10 +6,11 @@
 //! the hand's envelope around the object), so that pair is left out on the whole path; a
 //! placed object and its support touch at the placement's keyframe, so that pair is left out
 //! at that slice only (before it, the held object is kept off the support like any other
-//! pair). Pairs that ride on one another in a slice's mode are left out by the feature itself.
+//! pair), and so is an object picked up again from where a release put it at the grasp's
+//! keyframe. Pairs that ride on one another in a slice's mode are left out by the feature itself.
 
 use crate::geom::frames::Frames;
-use crate::lgp::skeleton::{Constraint, Skeleton};
+use crate::lgp::skeleton::{Constraint, Holder, Skeleton};
 use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
 
 /// The optimiser's clearance (metres): above the check's 0 so that the corners the linear
@@ -27,8 +28,9 @@ pub const SCALE: f64 = 1.0;
 pub struct Clearance {
     /// Frame pairs that touch on the whole path (gripper and object).
     touching: Vec<(usize, usize)>,
-    /// Per switch, the frame pair its rest-on makes touch at its keyframe.
-    resting: Vec<Option<(usize, usize)>>,
+    /// Per switch, the frame pairs that touch at its keyframe: its rest-on's object and
+    /// support, a grasped object and the support an earlier release put it on.
+    resting: Vec<Vec<(usize, usize)>>,
     /// Per frame: some variable moves it, or it is grasped (and what rides on it with it).
     moving: Vec<bool>,
 }
@@ -38,22 +40,32 @@ impl Clearance {
         let pair = |a: &str, b: &str| Some((frames.frame_index(a)?, frames.frame_index(b)?));
         let mut touching = Vec::new();
         let mut resting = Vec::new();
+        let mut mode = &skeleton.initial;
         for switch in &skeleton.switches {
-            let mut rest = None;
+            let mut rest = Vec::new();
             for constraint in &switch.constraints {
                 match constraint {
-                    Constraint::Grasp { gripper, object }
-                    | Constraint::Release { gripper, object }
-                    | Constraint::Reach { gripper, object } => touching.extend(pair(gripper, object)),
+                    Constraint::Grasp { gripper, object } => {
+                        touching.extend(pair(gripper, object));
+                        // Picked up from where an earlier release put it, the object still
+                        // stands on that support at the grasp's keyframe.
+                        if let Holder::Support(support) = mode.holder(object) {
+                            rest.extend(pair(object, support));
+                        }
+                    }
+                    Constraint::Release { gripper, object } | Constraint::Reach { gripper, object } => {
+                        touching.extend(pair(gripper, object));
+                    }
                     Constraint::HandOver { giver, taker, object } => {
                         touching.extend(pair(giver, object));
                         touching.extend(pair(taker, object));
                     }
-                    Constraint::RestOn { object, support } => rest = pair(object, support),
+                    Constraint::RestOn { object, support } => rest.extend(pair(object, support)),
                     Constraint::Pour { .. } => {}
                 }
             }
             resting.push(rest);
+            mode = &switch.mode;
         }
         touching.sort_unstable();
         touching.dedup();
@@ -108,23 +120,24 @@ impl Clearance {
             .collect();
         let feature = |pairs: Vec<(usize, usize)>| Feature::Clearance { pairs, margin, range: RANGE.max(2.0 * margin) };
         // Every slice gets one term; a keyframe with a resting pair gets its own without it.
-        let mut special: Vec<(usize, (usize, usize))> =
-            self.resting.iter().zip(keyframes).filter_map(|(rest, slice)| Some(((*slice)?, (*rest)?))).collect();
+        let mut special: Vec<(usize, &[(usize, usize)])> = self
+            .resting
+            .iter()
+            .zip(keyframes)
+            .filter_map(|(rest, slice)| Some(((*slice)?, rest.as_slice())).filter(|_| !rest.is_empty()))
+            .collect();
         special.sort_unstable();
         let mut terms = Vec::new();
         let mut first = first;
-        for &(slice, (o, s)) in &special {
+        for &(slice, rest) in &special {
             if slice < first || slice >= problem.slices {
                 continue;
             }
             if slice > first {
                 terms.push((first, slice - 1, feature(checked.clone())));
             }
-            let pairs = checked
-                .iter()
-                .copied()
-                .filter(|&(a, b)| !matches!((frame(a), frame(b)), (x, y) if (x, y) == (o, s) || (x, y) == (s, o)))
-                .collect();
+            let resting = |a: usize, b: usize| rest.iter().any(|&(x, y)| (x, y) == (a, b) || (x, y) == (b, a));
+            let pairs = checked.iter().copied().filter(|&(a, b)| !resting(frame(a), frame(b))).collect();
             terms.push((slice, slice, feature(pairs)));
             first = slice + 1;
         }

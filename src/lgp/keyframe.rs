@@ -5,7 +5,7 @@
 //! |---|---|
 //! | `grasp(g, o)` | with a grasp: `o` rides on `g` at it, `o`'s position and orientation do not jump (order 1, = 0); without one (P_pose): `g`'s origin at the centre of `o`'s top face (= 0), the orientation free |
 //! | `release(g, o)` + `rest-on(o, s)` | with a placement: `o` stays on `s` at it, `g` touches `o` (`o`'s pose relative to `g` its grasp); without one (P_pose): `o` still on `g`; both: `o` above `s` (= 0), inside its footprint (≤ 0), upright (= 0) |
-//! | `reach(g, o)` | `g`'s origin at the centre of `o`'s top face (= 0) |
+//! | `reach(g, o)` | `g`'s origin at `o`'s centre (= 0) |
 //! | `pour(c, o)` | `c` above `o` (≤ 0), its centre inside `o`'s footprint (≤ 0), tilted by at least 45.6° (z axis's z ≤ 0.7) |
 
 use crate::geom::kinematics::Pose;
@@ -115,13 +115,13 @@ pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed) 
                 problem.add(term("upright", Feature::Upright { frame: o }, Kind::Equal))?;
             }
             Constraint::Reach { gripper, object } => {
-                // As a grasp's touch: the gripper's origin on the object's top face. (A signed distance of 0 between the shapes, KOMO's touch,
-                // stalls the solver millimetres short: at contact parry's distance switches
-                // from closest points to penetration depth, and its gradient with it.)
+                // The gripper's origin at the object's centre, the hand around it, which keeps
+                // the top free for pouring. (A signed distance of 0 between the shapes, KOMO's
+                // touch, stalls the solver millimetres short: at contact parry's distance
+                // switches from closest points to penetration depth, and its gradient with it.)
                 let (g, o) = (problem.frame(gripper)?, problem.frame(object)?);
-                let top = [0.0, 0.0, half_height(&problem.frames, o)];
                 let touch = Feature::Position { frame: g, relative_to: Some(o) };
-                problem.add(term("touch", touch, Kind::Equal).target(&top))?;
+                problem.add(term("touch", touch, Kind::Equal))?;
             }
             Constraint::Pour { container, target } => {
                 let (c, t) = (problem.frame(container)?, problem.frame(target)?);

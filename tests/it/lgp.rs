@@ -127,9 +127,10 @@ fn serving_with_the_tray_is_rejected_at_the_trays_grasp_by_the_clearance() {
 }
 
 #[test]
-fn pouring_with_the_pitcher_has_every_pose_and_is_rejected_by_the_clearance_of_the_sequence() {
-    // Every switch alone is feasible (the support hand's reach included); jointly, the arms'
-    // shapes come within the margin of each other at the pitcher's second grasp.
+fn pouring_with_the_pitcher_is_feasible_to_the_sequence_and_its_path_rejected_by_the_check() {
+    // Every switch alone and every keyframe jointly are feasible (the support hand's reach and
+    // the pitcher picked again from the water source included); between the path's slices the
+    // arms' shapes cross, and the check's clearance rejects the path, refined once too.
     let result = lgp("pouring", Strategy::Always);
     let actions: Vec<&str> = result.skeleton.switches.iter().map(|s| s.action.as_str()).collect();
     assert_eq!(
@@ -142,7 +143,17 @@ fn pouring_with_the_pitcher_has_every_pose_and_is_rejected_by_the_clearance_of_t
             "(pour pr2L pr2R glass0 pitcher)"
         ]
     );
-    assert_rejected_by_clearance(&result, Bound::Seq, 5, 2);
+    let bounds: Vec<(Bound, usize, bool)> = result.reports.iter().map(|r| (r.bound, r.slices, r.feasible)).collect();
+    let mut expected = vec![(Bound::Pose, 2, true); 5];
+    expected.extend([(Bound::Seq, 5, true), (Bound::Path, 25, false), (Bound::Path, 50, false)]);
+    assert_eq!(bounds, expected, "{:?}", result.reports);
+    let path = result.path.as_ref().unwrap();
+    assert!(path.refined);
+    let worst = path.checked_worst.as_ref().unwrap();
+    assert_eq!(worst.term, "clearance", "{worst:?}");
+    let contact = path.collision.as_ref().unwrap();
+    assert!(contact.depth > settings().check_tolerance, "{contact:?}");
+    assert!((contact.depth - worst.amount).abs() < 1e-6, "the sweep and the check agree: {contact:?} {worst:?}");
 }
 
 #[test]
