@@ -313,7 +313,7 @@ impl<'a> Walk<'a> {
             (None, Some(path)) => {
                 // The path passed `lgp`'s check; it is printed only if it passes the second one
                 // too, with the placements where it really lets go of the objects.
-                let rechecked = match trajectory::recheck(self.instance, &lgp.skeleton, path, density) {
+                let rechecked = match trajectory::recheck(self.instance, &lgp.skeleton, &lgp.fixed, path, density) {
                     Ok(rechecked) => rechecked,
                     Err(failure) => {
                         self.failure = Some(DriveError::Lgp(failure));

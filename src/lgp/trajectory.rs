@@ -9,10 +9,9 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::geom::frames::Frames;
-use crate::geom::kinematics::Pose;
 use crate::lgp::bounds::{Bound, LgpError, Path};
 use crate::lgp::drive::{Driven, Rejected, Verdict};
-use crate::lgp::keyframe;
+use crate::lgp::keyframe::{self, Fixed};
 use crate::lgp::skeleton::{Constraint, Skeleton};
 use crate::model::Instance;
 use crate::motion::check::check;
@@ -45,16 +44,22 @@ pub struct Rechecked {
 /// interpolated linearly with `density` points per slice, each released object placed where the
 /// path's gripper holds it at the release keyframe (so the touch terms hold by construction and
 /// the rest-on terms judge where the object was really put down).
-pub fn recheck(instance: &Instance, skeleton: &Skeleton, path: &Path, density: usize) -> Result<Rechecked, LgpError> {
+pub fn recheck(
+    instance: &Instance,
+    skeleton: &Skeleton,
+    fixed: &[Fixed],
+    path: &Path,
+    density: usize,
+) -> Result<Rechecked, LgpError> {
     let frames = Frames::new(instance).map_err(|failure| LgpError::Scene { message: failure.to_string() })?;
     let steps = path.steps.max(1);
-    let placements = placements(&frames, skeleton, path)?;
+    let chosen = placements(&frames, skeleton, fixed, path)?;
     let density = density.max(1);
     let dense_steps = steps * density;
     let mut problem = limits(&frames, (skeleton.switches.len() * dense_steps).max(1));
     for (index, switch) in skeleton.switches.iter().enumerate() {
-        let placement = placements.get(index).and_then(Option::as_ref);
-        keyframe::add(&mut problem, switch, (index + 1) * dense_steps - 1, placement)?;
+        let at = chosen.get(index).copied().unwrap_or_default();
+        keyframe::add(&mut problem, switch, (index + 1) * dense_steps - 1, &at)?;
     }
     let trajectory = interpolate(&problem.start, &path.configurations, density);
     let checked = check(&problem, &trajectory);
@@ -82,9 +87,10 @@ fn limits(frames: &Frames, slices: usize) -> Problem {
     problem
 }
 
-/// Each released object's pose in its support's frame where the path lets go of it: the
-/// object rides on its gripper until its release keyframe, so its pose there is the gripper's.
-fn placements(frames: &Frames, skeleton: &Skeleton, path: &Path) -> Result<Vec<Option<Pose>>, ProblemError> {
+/// Each switch's relative poses for the second check: the grasps P_pose chose (the object rides
+/// on its gripper at them), and each released object's pose in its support's frame where the
+/// path lets go of it, which is where it rides on its gripper at the release keyframe.
+fn placements(frames: &Frames, skeleton: &Skeleton, fixed: &[Fixed], path: &Path) -> Result<Vec<Fixed>, ProblemError> {
     let steps = path.steps.max(1);
     let mut problem = limits(frames, (skeleton.switches.len() * steps).max(1));
     let mut out = Vec::new();
@@ -109,8 +115,9 @@ fn placements(frames: &Frames, skeleton: &Skeleton, path: &Path) -> Result<Vec<O
             }
             _ => None,
         };
-        keyframe::modes(&mut problem, switch, slice, placement.as_ref())?;
-        out.push(placement);
+        let chosen = Fixed { placement, ..fixed.get(index).copied().unwrap_or_default() };
+        keyframe::modes(&mut problem, switch, slice, &chosen)?;
+        out.push(chosen);
     }
     Ok(out)
 }
@@ -141,6 +148,7 @@ fn kind_name(feature: &Feature) -> Option<&'static str> {
         Feature::Above { .. } => "above",
         Feature::Inside { .. } => "inside",
         Feature::Upright { .. } => "upright",
+        Feature::Clearance { .. } => "clearance",
         Feature::Joints => return None,
     })
 }

@@ -134,7 +134,8 @@ fn the_node_budget_counts_the_whole_enumeration_and_the_work_a_visitor_charges()
 /// Small P_path slices keep the debug build fast.
 fn settings() -> Settings {
     let mut settings = Settings::default();
-    settings.lgp.steps = 4;
+    // Fewer slices let the linear interpolation between them cut through the counter.
+    settings.lgp.steps = 5;
     settings
 }
 
@@ -166,15 +167,26 @@ fn assert_accepted(driven: &Driven, instance: &Instance, steps: usize) {
 }
 
 #[test]
-fn serving_with_and_without_the_tray_drives_its_first_plan_to_a_checked_path() {
+fn serving_and_pouring_without_their_auxiliary_objects_drive_their_first_plan_to_a_checked_path() {
+    for name in ["serving", "pouring"] {
+        let task = bundled(name);
+        let instance = task.instance().unwrap().clone();
+        let plain = drive_member(&task, &instance, Strategy::Never);
+        assert_accepted(&plain, &instance, 2);
+        assert!(plain.rejected.is_empty(), "{name}: {:?}", plain.rejected);
+    }
+    // With the tray, the tray's grasp keeps the hand 6.4 mm inside the counter under the thin
+    // tray (docs/dev/lgp.md, "Not covered yet"): P_pose rejects the chained plan at that switch,
+    // and the drive goes on to the next plans without an accepted one.
     let task = bundled("serving");
     let instance = task.instance().unwrap().clone();
-    let plain = drive_member(&task, &instance, Strategy::Never);
-    assert_accepted(&plain, &instance, 2);
-    assert!(plain.rejected.is_empty());
     let tray = drive_member(&task, &instance, Strategy::Always);
-    assert_accepted(&tray, &instance, 4);
-    assert_eq!(tray.planned.chained.phases.len(), 2);
+    assert!(!matches!(tray.verdict, Verdict::Accepted(..)), "{:?}", tray.verdict);
+    let first = &tray.rejected[0];
+    assert_eq!(first.action.as_deref(), Some("(pick pr2R tray)"));
+    assert_eq!((first.report.bound, first.report.switch), (irs::lgp::Bound::Pose, Some(2)));
+    assert_eq!(first.report.violation.as_ref().map(|v| v.term.as_str()), Some("clearance"));
+    assert!(tray.rejected.len() > 1, "the search went on past the first plan");
 }
 
 /// Serving with a `served` mark on the goal region: either item on it reaches the goal, so the
@@ -282,20 +294,36 @@ fn assert_checked(instance: &Instance, ir: &irs::ir::Domain, value: &serde_json:
     let limits = Term::new("joint limits", Feature::JointLimits { margin: 0.0 }, Kind::Inequal);
     problem.terms.push(Term { last: slices - 1, ..limits });
     let mut poses = frames.pose_buffer();
+    // Each grasp's relative pose from the path itself: at the grasp keyframe the object still
+    // stands where the scene puts it (the bundled plans grasp every object there), so its pose
+    // in the gripper's frame is what P_pose chose; a release puts it down where the gripper
+    // holds it at that grasp.
+    let mut grasps = std::collections::BTreeMap::new();
     for (index, switch) in skeleton.switches.iter().enumerate() {
         frames.forward(&rows[(index + 1) * steps - 1], &mut poses);
-        let mut placement = None;
+        let mut fixed = irs::lgp::keyframe::Fixed::default();
+        let index_of = |name: &str| frames.frame_index(name).unwrap();
         for c in &switch.constraints {
-            if let Constraint::RestOn { support, .. } = c {
-                let gripper = switch.constraints.iter().find_map(|c| match c {
-                    Constraint::Release { gripper, .. } => Some(gripper),
-                    _ => None,
-                });
-                let (g, s) = (frames.frame_index(gripper.unwrap()).unwrap(), frames.frame_index(support).unwrap());
-                placement = Some(poses[s].inverse() * poses[g]);
+            match c {
+                Constraint::Grasp { gripper, object } => {
+                    let grasp = poses[index_of(gripper)].inverse() * poses[index_of(object)];
+                    grasps.insert(object.clone(), grasp);
+                    fixed.grasp = Some(grasp);
+                }
+                Constraint::RestOn { object, support } => {
+                    let gripper = switch.constraints.iter().find_map(|c| match c {
+                        Constraint::Release { gripper, .. } => Some(gripper),
+                        _ => None,
+                    });
+                    let held = grasps[object];
+                    fixed.held = Some(held);
+                    fixed.placement =
+                        Some(poses[index_of(support)].inverse() * poses[index_of(gripper.unwrap())] * held);
+                }
+                _ => {}
             }
         }
-        irs::lgp::keyframe::add(&mut problem, switch, (index + 1) * steps * density - 1, placement.as_ref()).unwrap();
+        irs::lgp::keyframe::add(&mut problem, switch, (index + 1) * steps * density - 1, &fixed).unwrap();
     }
     let mut dense = Vec::new();
     let mut from = problem.start.clone();
@@ -352,23 +380,29 @@ fn svg_elements(text: &str) -> Vec<(String, Option<String>)> {
 fn plan_motion_prints_a_checked_trajectory_with_its_effort_and_writes_the_trajectory_and_the_picture() {
     let schema = Schema::load();
     let sandbox = Sandbox::new("plan-motion");
-    let task = bundled("serving");
-    let instance = task.instance().unwrap().clone();
-    for (strategy, steps) in [("never", 2), ("always", 4)] {
-        let args = ["plan", "--motion", "--steps", "3", "--strategy", strategy, "--format", "json"];
+    sandbox.copy("domains/pouring/domain.irsd");
+    sandbox.copy("domains/pouring/pouring.irsp");
+    let pouring = ["domains/pouring/domain.irsd", "domains/pouring/pouring.irsp"];
+    // The embedded serving task and the bundled pouring one, each without its auxiliary object
+    // (with it, no bundled first member has a checked path yet: docs/dev/lgp.md).
+    for (name, files) in [("serving", &[][..]), ("pouring", &pouring[..])] {
+        let (strategy, steps) = ("never", 2);
+        let task = bundled(name);
+        let instance = task.instance().unwrap().clone();
+        let args = ["plan", "--motion", "--steps", "5", "--strategy", strategy, "--format", "json"];
         let outputs = ["--trajectory-out", "out/t.json", "--svg", "out/s.svg", "--force"];
-        let run = sandbox.run(&[&args[..], &outputs[..]].concat());
+        let run = sandbox.run(&[&args[..2], files, &args[2..], &outputs[..]].concat());
         assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
         let value = json_of(&run.stdout);
         schema.check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
         assert_eq!(value["motion"]["outcome"], "feasible");
-        assert_eq!(value["motion"]["steps"], 3);
+        assert_eq!(value["motion"]["steps"], 5);
         let segments = value["trajectory"]["segments"].as_array().unwrap();
         assert_eq!(segments.len(), steps);
         for (i, segment) in segments.iter().enumerate() {
             assert_eq!(segment["step"], i + 1);
             assert_eq!(segment["action"], value["plan"][i]);
-            assert_eq!(segment["values"].as_array().unwrap().len(), 3);
+            assert_eq!(segment["values"].as_array().unwrap().len(), 5);
         }
         let violations = &value["violations"];
         let by_kind = violations["by_kind"].as_object().unwrap();
@@ -425,13 +459,13 @@ fn plan_motion_without_a_feasible_plan_exits_3_naming_the_bound_term_and_mode() 
     let sandbox = Sandbox::new("plan-motion-infeasible");
     raised_serving(&sandbox);
     let files = ["plan", "domains/serving/domain.irsd", "domains/serving/serving.irsp", "--strategy", "never"];
-    let motion = ["--motion", "--steps", "2", "--trajectory-out", "t.json", "--svg", "s.svg"];
+    let motion = ["--motion", "--steps", "5", "--trajectory-out", "t.json", "--svg", "s.svg"];
     let human = sandbox.run(&[&files[..], &motion[..]].concat());
     assert_eq!(human.code, 3, "{}{}", human.stdout, human.stderr);
     for needle in [
         "no geometrically feasible plan for n=1,goal_at=counter,tray_at=counter: 1 plan tried",
         "rejected plan 1: (pick pr2R obj0) (place pr2R obj0 kitchen_counter_goal)",
-        "P_pose of switch 1 (pick pr2R obj0): term `(pick pr2R obj0) grasp(pr2R, obj0): no jump",
+        "P_pose of switch 1 (pick pr2R obj0): term `(pick pr2R obj0) grasp(pr2R, obj0): touch`",
         "at slice 1, in mode obj0 held by pr2R",
     ] {
         assert!(human.stdout.contains(needle), "no `{needle}` in\n{}", human.stdout);
@@ -457,7 +491,7 @@ fn plan_motion_without_a_feasible_plan_exits_3_naming_the_bound_term_and_mode() 
 fn plan_motion_goes_on_to_the_next_plan_when_the_first_is_out_of_reach() {
     let sandbox = Sandbox::new("plan-motion-next");
     sandbox.write("served/domain.irsd", served_domain()).write("served/p.irsp", served_problem(true));
-    let args = ["plan", "served/domain.irsd", "served/p.irsp", "--motion", "--steps", "2", "--format", "json"];
+    let args = ["plan", "served/domain.irsd", "served/p.irsp", "--motion", "--steps", "5", "--format", "json"];
     let run = sandbox.run(&args);
     assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
     let value = json_of(&run.stdout);
@@ -476,7 +510,7 @@ fn plan_motion_goes_on_to_the_next_plan_when_the_first_is_out_of_reach() {
 fn plan_motion_output_is_deterministic_and_its_budget_ends_in_exit_4() {
     let sandbox = Sandbox::new("plan-motion-determinism");
     let run = |out: &str| {
-        let args = ["plan", "--motion", "--steps", "2", "--strategy", "always", "--format", "json"];
+        let args = ["plan", "--motion", "--steps", "5", "--strategy", "never", "--format", "json"];
         let outputs = ["--trajectory-out", &format!("{out}.json"), "--svg", &format!("{out}.svg")];
         let run = sandbox.run(&[&args[..], &outputs[..]].concat());
         assert_eq!(run.code, 0, "{}", run.stderr);
