@@ -154,6 +154,22 @@ pub fn solve(problem: &Problem, x0: &[f64], options: &Options) -> Report {
     let n = problem.active.len();
     let mut x = x0.to_vec();
     x.resize(problem.dimension(), 0.0);
+    if n == 0 {
+        // Nothing to move (a scene without a robot, or every variable held): the start is the
+        // answer, judged like any other; the step QPs below need a variable.
+        let mut values = Values::default();
+        nlp.eval(&x, false, &mut values);
+        let summary = summarize(&nlp, &values);
+        let feasible = summary.eq_max.max(summary.ineq_max) <= options.tolerance;
+        return Report {
+            termination: if feasible { Termination::Converged } else { Termination::Infeasible },
+            summary,
+            work: Work { evaluations: 1, ..Work::default() },
+            seconds: clock.elapsed().as_secs_f64(),
+            trajectory: problem.configurations(&x),
+            x,
+        };
+    }
     let mut work = Work::default();
     let mut al = Lagrangian { lambda: vec![0.0; nlp.rows.len()], mu: options.mu_init };
     let mut values = Values::default();

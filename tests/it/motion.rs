@@ -236,6 +236,34 @@ fn a_quadratic_with_linear_constraints_meets_its_closed_form() {
     checked_against_report(&problem, &report);
 }
 
+#[test]
+fn a_problem_without_a_variable_is_judged_at_its_start_without_a_step() {
+    // A scene of bodies only has no variable to move; with every variable held the same holds.
+    // The solver reports the start, feasible or not, rather than failing inside its step QPs.
+    for (instance, active) in
+        [(scene(Vec::new(), Vec::new()), None), (scene(Vec::new(), vec![disc([0.0; 3])]), Some([]))]
+    {
+        let mut problem = Problem::new(Frames::new(&instance).unwrap(), 3, 1.0);
+        if let Some(names) = active {
+            problem.activate(&names).unwrap();
+        }
+        problem.add(Term::new("velocity", Feature::Joints, Kind::Squares).order(1)).unwrap();
+        let report = solve(&problem, &problem.initial(), &Options::default());
+        assert_eq!(report.termination, Termination::Converged);
+        assert_eq!((report.work.evaluations, report.work.inner), (1, 0));
+        assert_eq!(report.trajectory.len(), 3);
+    }
+    // Held at the start, an unmet target is reported as infeasible.
+    let mut problem = Problem::new(Frames::new(&scene(Vec::new(), vec![disc([0.0; 3])])).unwrap(), 1, 1.0);
+    problem.activate(&[]).unwrap();
+    let base = problem.frame("disc.base").unwrap();
+    let at = Feature::Position { frame: base, relative_to: None };
+    problem.add(Term::new("there", at, Kind::Equal).at(0).target(&[0.9, 0.0, 0.0])).unwrap();
+    let report = solve(&problem, &problem.initial(), &Options::default());
+    assert_eq!(report.termination, Termination::Infeasible);
+    assert!((report.summary.eq_max - 0.9).abs() < 1e-12, "{}", report.summary.eq_max);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Inverse kinematics.
 
