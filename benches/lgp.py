@@ -3,19 +3,21 @@
 
 Usage: python3 benches/lgp.py [--repeats 5] [--steps 20] [--rai-collisions 10] [--venv DIR]
 
-For the first serving member (one item on the kitchen counter, the goal region beside it, the
-tray on the counter) and each strategy (`never`: pick and place; `always`: the item onto the
-tray, the tray carried), in one run:
+For the first members of serving (one item on the kitchen counter, the goal region beside it, the
+tray on the counter) and pouring (one glass, the pitcher), with strategy `never` (pick and place; pick and fill) and, for
+serving, `always` (the item onto the tray, the tray carried; pouring's `always` pours, which no
+rai skeleton symbol expresses), in one run:
 
 1. irs: `irsc plan --strategy S --motion --steps T --format json`, --repeats times. It reports
    each bound's solve time (`timing`, summed over the plans LGP ran on, which the table counts), the accepted plan and the largest violation of the path
    as its independent checker measures it (`violations.max`, each kind in its own unit). The
    figures are the medians of the bound times: P_seq (every keyframe jointly) and P_path (T
    slices a step, started from the P_seq keyframes), and P_pose (each switch alone), which rai's
-   skeleton solver has no counterpart of.
-2. rai: the accepted plan's steps as a `ry.Skeleton`, rai's own translation of a skeleton into
+   skeleton solver has no counterpart of. Where irs finds no checked path, the table says why
+   (the first plan's rejection) and its times cover every plan it tried.
+2. rai: the first plan LGP runs on (the chained symbolic plan of `irsc plan`) as a `ry.Skeleton`, rai's own translation of a skeleton into
    KOMO (the LGP tool's): a `pick g o` at phase k is `touch(g, o)` at k and `stable(g, o)` from k
-   to the phase that releases o; a `place g o s` or `carry g t s` at phase k is `stableOn(s, o)`
+   to the phase that releases o; a `place g o s`, `carry g t s` or `fill g o s` at phase k is `stableOn(s, o)`
    (resp. `t`) from k on. `getKomo_waypoints` is P_seq, `getKomo_path` with T steps per phase,
    initialised with the waypoints, is P_path; both solved by `ry.NLP_Solver`, --repeats times
    (median). Scales: length 1e-1, homing 1e-2, acceleration 1 (rai's tutorial defaults), and
@@ -44,8 +46,13 @@ import tempfile
 from geometry import cargo_target, venv_python
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SERVING = ("domains/serving/domain.irsd", "domains/serving/serving.irsp")
-STRATEGIES = ["never", "always"]
+TASKS = {
+    "serving": ("domains/serving/domain.irsd", "domains/serving/serving.irsp"),
+    "pouring": ("domains/pouring/domain.irsd", "domains/pouring/pouring.irsp"),
+}
+# Pouring with the pitcher is left out: its `pour` (the spout above the glass, tilted by 45°) has
+# no rai skeleton symbol, so the two would not solve the same problem.
+CASES = [("serving", "never"), ("serving", "always"), ("pouring", "never")]
 
 RAI_SIDE = r'''
 import json, sys, time
@@ -64,7 +71,7 @@ def skeleton():
             g, o = args
             S.addEntry([float(k), float(k)], ry.SY.touch, [g, o])
             held[o] = (g, k)
-        elif action in ("place", "carry"):
+        elif action in ("place", "carry", "fill"):
             g, o, s = args
             grabbed_by, since = held.pop(o)
             S.addEntry([float(since), float(k)], ry.SY.stable, [grabbed_by, o])
@@ -132,45 +139,60 @@ def main():
 
     irsc, geom_bench = build()
     work = tempfile.mkdtemp(prefix="irs-lgp-")
-    exported = os.path.join(work, "serving.g")
-    subprocess.run([geom_bench, "export", *SERVING, "all", exported], cwd=ROOT, check=True)
-    g_file = os.path.join(work, "serving-rai.g")
-    with open(exported) as f, open(g_file, "w") as out:
-        out.write(rai_scene(f.read()))
     python = venv_python(args.venv)
     side = os.path.join(work, "rai_side.py")
     with open(side, "w") as f:
         f.write(RAI_SIDE)
+    scenes = {}
+    for task, files in TASKS.items():
+        exported = os.path.join(work, f"{task}.g")
+        subprocess.run([geom_bench, "export", *files, "all", exported], cwd=ROOT, check=True)
+        scenes[task] = os.path.join(work, f"{task}-rai.g")
+        with open(exported) as f, open(scenes[task], "w") as out:
+            out.write(rai_scene(f.read()))
     print(f"scene files in {work}")
-    print("| strategy | steps (plans LGP ran on) | irs P_pose | irs P_seq | rai waypoints | irs P_path | rai path | rai / irs (seq, path) "
-          "| irs violation (checker) | rai eq / ineq (its own), feasible |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for strategy in STRATEGIES:
+    print("| task, strategy | steps (plans LGP ran on) | irs outcome | irs P_pose | irs P_seq | rai waypoints | irs P_path "
+          "| rai path | rai / irs (seq, path) | irs violation (checker) | rai eq / ineq (its own), feasible |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for task, strategy in CASES:
+        files = TASKS[task]
+        # The plan LGP runs on first: the chained symbolic plan, which rai gets too.
+        symbolic = subprocess.run([irsc, "plan", *files, "--strategy", strategy, "--format", "json"], cwd=ROOT,
+                                  capture_output=True, text=True)
+        plan = json.loads(symbolic.stdout)["plan"]
         runs = []
         for _ in range(args.repeats):
-            child = subprocess.run([irsc, "plan", *SERVING, "--strategy", strategy, "--motion", "--steps", str(args.steps),
+            child = subprocess.run([irsc, "plan", *files, "--strategy", strategy, "--motion", "--steps", str(args.steps),
                                     "--format", "json"], cwd=ROOT, capture_output=True, text=True)
-            if child.returncode != 0:
+            if child.returncode not in (0, 3, 5):
                 raise SystemExit(f"irsc plan --strategy {strategy} --motion exited {child.returncode}:\n{child.stdout[:2000]}")
             runs.append(json.loads(child.stdout))
         report = runs[0]
         med = {b: statistics.median(r["timing"][b] for r in runs) for b in ("pose", "seq", "path")}
-        plan = report["plan"]
-        plan_file = os.path.join(work, f"plan-{strategy}.json")
+        motion = report["motion"]
+        if motion["outcome"] == "feasible":
+            outcome = "feasible"
+            violation = f"{report['violations']['max']:.1e}"
+        else:
+            first = motion["rejected"][0]
+            where = f" switch {first['switch']}" if first.get("switch") else ""
+            outcome = f"{motion['outcome']}: first plan's {first['bound']}{where}, `{first['term']}` {first['amount']:.1e}"
+            violation = "–"
+        plan_file = os.path.join(work, f"plan-{task}-{strategy}.json")
         with open(plan_file, "w") as f:
             json.dump(plan, f)
-        child = subprocess.run([python, side, g_file, plan_file, str(args.steps), str(args.repeats),
-                                str(args.rai_collisions)],
-                               capture_output=True, text=True)
+        child = subprocess.run([python, side, scenes[task], plan_file, str(args.steps), str(args.repeats),
+                                str(args.rai_collisions)], capture_output=True, text=True)
         if child.returncode != 0:
             raise SystemExit(f"rai side exited {child.returncode}:\n{child.stderr[-2000:]}")
         rai = json.loads(child.stdout.splitlines()[-1])
         ms = lambda s: f"{s * 1e3:.1f} ms"
-        print(f"| {strategy} | {len(plan)} ({report['motion']['plans']}) | {ms(med['pose'])} | {ms(med['seq'])} | {ms(rai['seq']['seconds'])} | "
-              f"{ms(med['path'])} | {ms(rai['path']['seconds'])} | "
-              f"{rai['seq']['seconds'] / med['seq']:.2f}, {rai['path']['seconds'] / med['path']:.2f} | "
-              f"{report['violations']['max']:.1e} | seq {rai['seq']['eq']:.1e} / {rai['seq']['ineq']:.1e} "
-              f"{rai['seq']['feasible']}, path {rai['path']['eq']:.1e} / {rai['path']['ineq']:.1e} {rai['path']['feasible']} |")
+        ratio = lambda a, b: f"{a / b:.2f}" if b > 0 else "–"
+        print(f"| {task}, {strategy} | {len(plan)} ({motion['plans']}) | {outcome} | {ms(med['pose'])} | {ms(med['seq'])} | "
+              f"{ms(rai['seq']['seconds'])} | {ms(med['path'])} | {ms(rai['path']['seconds'])} | "
+              f"{ratio(rai['seq']['seconds'], med['seq'])}, {ratio(rai['path']['seconds'], med['path'])} | {violation} | "
+              f"seq {rai['seq']['eq']:.1e} / {rai['seq']['ineq']:.1e} {rai['seq']['feasible']}, "
+              f"path {rai['path']['eq']:.1e} / {rai['path']['ineq']:.1e} {rai['path']['feasible']} |")
         sys.stdout.flush()
     return 0
 
