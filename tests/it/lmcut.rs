@@ -310,3 +310,48 @@ fn the_relevance_projection_keeps_what_can_matter_and_merges_the_rest() {
     // the toggles alone would make eight states of each.
     assert!(stats.expanded <= 4, "expanded {}", stats.expanded);
 }
+
+/// Visitall's 4×4 grid (IPC 2011, problem04-full): facts `at(c)` = c and `visited(c)` = 16 + c
+/// for the cell c = 4x + y, a move between neighbours of cost 1 that sets both of the target,
+/// and the goal to have visited every cell. The robot starts at (2, 2), visited.
+fn visitall_grid(robot: u32, visited: &[u32]) -> Task {
+    let mut actions = Vec::new();
+    for x in 0..4i32 {
+        for y in 0..4i32 {
+            for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1)] {
+                let (nx, ny) = (x + dx, y + dy);
+                if (0..4).contains(&nx) && (0..4).contains(&ny) {
+                    let (from, to) = ((4 * x + y) as u32, (4 * nx + ny) as u32);
+                    actions.push(strips("move", &[from], &[to, 16 + to], &[from], 1.0));
+                }
+            }
+        }
+    }
+    let mut init = vec![robot];
+    init.extend(visited.iter().map(|c| 16 + c));
+    init.sort_unstable();
+    strips_task(32, actions, &init, &(16..32).collect::<Vec<u32>>())
+}
+
+/// After the first move of visitall's problem04-full, 14 cells are unvisited and each needs a
+/// move into it: 14 disjoint landmarks, so 14 ≤ h* = 14. The classic choice of the goal zone's
+/// supporters gives 7 to 11 in this encoding (12 or 13 in the PDDL one; Fast Downward 26.6
+/// without `border_detection` 10):
+/// once the moves into the farthest cell are cut, that cell's `visited` fact is still of
+/// largest h_max and pulls the next zone back over the cut moves, whose next cut then uses up
+/// the moves into its neighbours. Choosing the zone's supporters on its border finds all 14,
+/// and A* then expands little more than one optimal path.
+#[test]
+fn lmcut_finds_visitalls_disjoint_landmarks_after_the_first_move() {
+    let start = 4 * 2 + 2;
+    for next in [4 + 2, 4 * 2 + 1, 4 * 2 + 3, 4 * 3 + 2] {
+        let task = visitall_grid(next, &[start, next]);
+        assert_eq!(LmCut::new(&task).h(&task.init_state()), 14.0, "robot moved to cell {next}");
+    }
+    let task = visitall_grid(start, &[start]);
+    assert_eq!(LmCut::new(&task).h(&task.init_state()), 15.0);
+    let (cost, stats) = astar_lmcut(&task);
+    assert_eq!(cost, 15.0);
+    // The 16 states of one optimal path and a few of its ties.
+    assert!(stats.expanded <= 25, "expanded {}", stats.expanded);
+}

@@ -66,6 +66,8 @@ pub struct LmCut {
     zone: Vec<bool>,
     reached: Vec<bool>,
     stack: Vec<u32>,
+    /// The goal zone's depth-first walk: (fact, position of its next adder in `adders`).
+    frames: Vec<(u32, u32)>,
     cut: Vec<u32>,
     in_cut: Vec<bool>,
     /// The actions of the current cut, each once.
@@ -108,6 +110,7 @@ impl LmCut {
             zone: vec![false; vars],
             reached: vec![false; vars],
             stack: Vec::new(),
+            frames: Vec::new(),
             cut: Vec::new(),
             in_cut: vec![false; n_ops],
             cut_actions: Vec::new(),
@@ -125,7 +128,7 @@ impl LmCut {
         self.relaxed.bytes()
             + ((self.adder_start.len() + self.adders.len() + self.action_op_start.len() + self.action_ops.len())
                 * size_of::<u32>()
-                + vars * (size_of::<f64>() + 3 + size_of::<u32>() + size_of::<Tied>())
+                + vars * (size_of::<f64>() + 3 + size_of::<u32>() + size_of::<Tied>() + size_of::<(u32, u32)>())
                 + ops * (2 * size_of::<u32>() + 1 + size_of::<u32>())
                 + actions * (size_of::<f64>() + 1 + size_of::<u32>())) as u64
     }
@@ -164,7 +167,7 @@ impl LmCut {
             if goal_cost <= 0.0 {
                 return h.max(hmax);
             }
-            self.goal_zone(top);
+            self.goal_zone(top, state);
             let landmark = self.find_cut(state);
             if landmark.is_none_or(|cost| cost <= 0.0) {
                 return h.max(hmax);
@@ -283,18 +286,23 @@ impl LmCut {
         best.1
     }
 
-    /// h_max of the goal and its first fact of largest h_max in goal order (`None` for an
-    /// empty goal). Fast Downward's artificial goal operator takes the goal fact reached last
-    /// instead; on the IPC problems measured (docs/benchmarks.md) the first did better.
+    /// h_max of the goal and the fact the goal zone grows from (`None` for an empty goal): the
+    /// first goal fact of largest h_max on the zone's border (see [`Self::goal_zone`]), else the
+    /// first of largest h_max, in goal order. A goal fact whose adders were all cut before
+    /// would pull the zone back over those cuts.
     fn goal_cost(&self) -> Option<(f64, u32)> {
-        let mut top: Option<(f64, u32)> = None;
+        let mut top: Option<(f64, u32, bool)> = None;
         for g in &self.relaxed.goal {
             let c = self.hmax.get(*g as usize).copied().unwrap_or(f64::INFINITY);
-            if top.is_none_or(|(best, _)| c > best) {
-                top = Some((c, *g));
+            let better = match top {
+                None => true,
+                Some((best, _, border)) => c > best || (c == best && !border && self.border(*g)),
+            };
+            if better {
+                top = Some((c, *g, self.border(*g)));
             }
         }
-        top
+        top.map(|(c, g, _)| (c, g))
     }
 
     fn push(&mut self, cost: f64, var: u32) {
@@ -317,31 +325,79 @@ impl LmCut {
     }
 
     /// The goal zone: the goal's most expensive fact and every fact from which a zero-cost
-    /// operator's precondition choice leads into the zone.
-    fn goal_zone(&mut self, top: u32) {
+    /// operator's precondition choice leads into the zone, without the state's facts (which the
+    /// forward walk starts from, so the zone and the walk's facts stay disjoint, as the cut's
+    /// landmark argument needs).
+    ///
+    /// The walk is depth-first and settles each zero-cost operator's choice when it reaches it:
+    /// among the preconditions as expensive as the choice, the first that is already in the zone
+    /// or on its *border* (no adder of zero remaining cost, so the zone stops there) replaces it,
+    /// for good, so the forward walk and later rounds use it too (Fast Downward's
+    /// `goal_zone_detection` and `border_detection`, its defaults since 26.6). Any precondition of
+    /// largest h_max is a valid choice, so h_max and the landmark argument are unchanged; what
+    /// changes is that the zone stays small, and the cut does not reach back into the landmarks
+    /// of facts cut before (docs/reference/planning.md "LM-cut").
+    fn goal_zone(&mut self, top: u32, state: &[u64]) {
         self.zone.iter_mut().for_each(|z| *z = false);
-        self.stack.clear();
-        if let Some(z) = self.zone.get_mut(top as usize) {
-            *z = true;
-            self.stack.push(top);
+        self.frames.clear();
+        self.enter(top);
+        while let Some((fact, next)) = self.frames.last().copied() {
+            let to = self.adder_start.get(fact as usize + 1).copied().unwrap_or(0);
+            if next >= to {
+                self.frames.pop();
+                continue;
+            }
+            if let Some(frame) = self.frames.last_mut() {
+                frame.1 = next + 1;
+            }
+            let Some(op) = self.adders.get(next as usize).copied() else { continue };
+            let pcf = self.choice.get(op as usize).copied().unwrap_or(NONE);
+            if pcf == NONE || pcf == SOURCE || self.op_cost(op) > 0.0 {
+                continue;
+            }
+            let best = self.settle(op, pcf);
+            if let Some(c) = self.choice.get_mut(op as usize) {
+                *c = best;
+            }
+            self.enter(best);
         }
-        while let Some(fact) = self.stack.pop() {
-            let from = self.adder_start.get(fact as usize).copied().unwrap_or(0) as usize;
-            let to = self.adder_start.get(fact as usize + 1).copied().unwrap_or(0) as usize;
-            for i in from..to {
-                let Some(op) = self.adders.get(i).copied() else { continue };
-                let pcf = self.choice.get(op as usize).copied().unwrap_or(NONE);
-                if pcf == NONE || pcf == SOURCE || self.op_cost(op) > 0.0 {
-                    continue;
-                }
-                if let Some(z) = self.zone.get_mut(pcf as usize) {
-                    if !*z {
-                        *z = true;
-                        self.stack.push(pcf);
-                    }
-                }
+        for fact in super::facts_of(state) {
+            if let Some(z) = self.zone.get_mut(fact) {
+                *z = false;
             }
         }
+    }
+
+    /// Marks a fact as in the goal zone and schedules its adders, unless it is there already.
+    fn enter(&mut self, fact: u32) {
+        if let Some(z) = self.zone.get_mut(fact as usize) {
+            if !*z {
+                *z = true;
+                let from = self.adder_start.get(fact as usize).copied().unwrap_or(0);
+                self.frames.push((fact, from));
+            }
+        }
+    }
+
+    /// A zero-cost operator's precondition choice for the goal zone: the first precondition as
+    /// expensive as `pcf` that is in the zone or on its border, else `pcf`.
+    fn settle(&self, op: u32, pcf: u32) -> u32 {
+        let value = |f: u32| self.hmax.get(f as usize).copied().unwrap_or(f64::INFINITY);
+        let Some(o) = self.relaxed.ops.get(op as usize) else { return pcf };
+        let pre = self.relaxed.pre.get(o.pre_start as usize..o.pre_end as usize).unwrap_or_default();
+        let level = value(pcf);
+        pre.iter()
+            .copied()
+            .find(|f| value(*f) == level && (self.zone.get(*f as usize).copied().unwrap_or(false) || self.border(*f)))
+            .unwrap_or(pcf)
+    }
+
+    /// Whether every adder of `fact` still has a positive remaining cost: a zone entered there
+    /// grows no further.
+    fn border(&self, fact: u32) -> bool {
+        let from = self.adder_start.get(fact as usize).copied().unwrap_or(0) as usize;
+        let to = self.adder_start.get(fact as usize + 1).copied().unwrap_or(0) as usize;
+        self.adders.get(from..to).unwrap_or_default().iter().all(|op| self.op_cost(*op) > 0.0)
     }
 
     /// The cut between the facts reached from `state` outside the goal zone and the zone: the
