@@ -8,9 +8,10 @@
 //! fact over zero-cost operators; walk forwards from the state over precondition choices without
 //! entering the zone and without passing through an operator that enters it; the operators that
 //! step into the zone form the cut, a set of which every relaxed plan, hence every plan, uses
-//! one. The ties among equals follow Fast Downward where it measured better (docs/reference/
-//! planning.md "LM-cut"). The cut's smallest remaining cost is added to h and
-//! taken off every action in it.
+//! one. The ties among equals follow Fast Downward 26.6 where it measured better, among them its
+//! choice of the goal zone's supporters in the zone or on its border (docs/reference/
+//! planning.md "LM-cut"). The cut's smallest remaining cost is added to h and taken off every
+//! action in it.
 //!
 //! The operators are [`Relaxed`]'s: one per ground action, one more per conditional effect,
 //! zero-cost ones for disjunctive preconditions. An action's conditional effects are several
