@@ -219,7 +219,14 @@ proptest! {
                     frames.forward(&moved, &mut poses);
                     collisions.distance(&poses, a, b).unwrap().distance
                 };
-                let numeric = (at(h) - at(-h)) / (2.0 * h);
+                let (before, here, after) = (at(-h), d.distance, at(h));
+                // Where the closest features switch within ±h (a face to an edge of a box), the
+                // distance has a kink and no gradient: the one-sided quotients disagree there by
+                // far more than GJK's noise, and that direction is skipped rather than compared.
+                if ((after - here) / h - (here - before) / h).abs() > 2e-3 {
+                    continue;
+                }
+                let numeric = (after - before) / (2.0 * h);
                 // GJK stops within about 1e-6 of the true distance, which a difference quotient over 2h
                 // magnifies; a wrong axis or sign is off by the gradient's own size (0.1 to 1).
                 prop_assert!((gradient[k] - numeric).abs() < 2e-3, "pair {a}-{b}, {}: {} vs {numeric}", frames.variables[k].name, gradient[k]);
