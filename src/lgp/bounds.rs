@@ -340,9 +340,10 @@ fn held(skeleton: &Skeleton, fixed: &[Fixed], switch: &skeleton::Switch) -> Opti
 }
 
 /// `points` configurations per keyframe interval, linear in the joints from the start to the
-/// first keyframe and between keyframes, each interval ending at its keyframe.
-fn interpolate(start: &[f64], keyframes: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
-    let mut out = Vec::new();
+/// first keyframe and between keyframes, each interval ending at its keyframe: P_path's start
+/// from the keyframes, and the dense trajectory a check reads from a path's slices.
+pub(crate) fn interpolate(start: &[f64], keyframes: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
+    let mut out = Vec::with_capacity(keyframes.len() * points);
     let mut from = start;
     for to in keyframes {
         for i in 1..=points {

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::geom::frames::Frames;
-use crate::lgp::bounds::{Bound, LgpError, Path};
+use crate::lgp::bounds::{interpolate, Bound, LgpError, Path};
 use crate::lgp::drive::{Driven, Rejected, Verdict};
 use crate::lgp::keyframe::{self, Fixed};
 use crate::lgp::skeleton::{Constraint, Skeleton};
@@ -120,21 +120,6 @@ fn placements(frames: &Frames, skeleton: &Skeleton, fixed: &[Fixed], path: &Path
         out.push(chosen);
     }
     Ok(out)
-}
-
-/// `points` configurations per interval, linear in the joints from the start to the first
-/// configuration and between consecutive ones, each interval ending at its configuration.
-fn interpolate(start: &[f64], configurations: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
-    let mut out = Vec::with_capacity(configurations.len() * points);
-    let mut from = start;
-    for to in configurations {
-        for i in 1..=points {
-            let s = i as f64 / points as f64;
-            out.push(from.iter().zip(to).map(|(a, b)| a + s * (b - a)).collect());
-        }
-        from = to;
-    }
-    out
 }
 
 /// The name a constraint's feature is reported under in `violations.by_kind`.
