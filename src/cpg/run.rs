@@ -19,7 +19,6 @@ use std::sync::mpsc;
 use crate::cpg::features::features;
 use crate::cpg::row::{EffortKind, Feature, Ordered, Row, RowSettings, VERSION};
 use crate::decide::Strategy;
-use crate::geom::frames::Frames;
 use crate::lgp::drive::{drive, DriveError, Verdict};
 use crate::lgp::trajectory;
 use crate::lower::problem::ProblemInfo;
@@ -155,10 +154,7 @@ pub fn row(inputs: Inputs<'_>, scenario: &Scenario<'_>, settings: &Settings) -> 
         let driven = drive(inputs.ir, &[], instance, strategy, &settings.search, motion)
             .map_err(|error| RowError::Motion { id: id.clone(), error: Box::new(error) })?;
         let effort = match &driven.verdict {
-            Verdict::Accepted(lgp, _) => lgp.path.as_ref().map(|path| {
-                let start: Vec<f64> = Frames::new(instance).map(|frames| frames.start()).unwrap_or_default();
-                trajectory::effort(instance, &path.joints, &start, &path.configurations)
-            }),
+            Verdict::Accepted(lgp, _) => lgp.path.as_ref().map(|path| trajectory::path_effort(instance, path)),
             Verdict::Infeasible { .. } | Verdict::CheckFailed | Verdict::NoPlan => None,
         };
         Ok((driven.planned, effort))

@@ -138,6 +138,13 @@ fn kind_name(feature: &Feature) -> Option<&'static str> {
     })
 }
 
+/// The trajectory effort of a path from the member's start configuration: what `irsc plan
+/// --motion` reports and `irsc cpg --effort trajectory` labels by.
+pub fn path_effort(instance: &Instance, path: &Path) -> f64 {
+    let start = Frames::new(instance).map(|frames| frames.start()).unwrap_or_default();
+    effort(instance, &path.joints, &start, &path.configurations)
+}
+
 /// The trajectory effort (docs/reference/effort.md, "Trajectory effort"): over every pair of
 /// consecutive configurations, from the start through every slice, each robot's displacement —
 /// the L2 norm of its variables' changes (radians and metres alike), except that in a member
@@ -262,8 +269,7 @@ pub fn fill(report: &mut PlanReport, instance: &Instance, driven: &Driven, toler
     if let Verdict::Accepted(lgp, rechecked) = &driven.verdict {
         if let Some(path) = &lgp.path {
             motion.steps = Some(path.steps);
-            let start = Frames::new(instance).map(|frames| frames.start()).unwrap_or_default();
-            report.effort.trajectory = Some(effort(instance, &path.joints, &start, &path.configurations));
+            report.effort.trajectory = Some(path_effort(instance, path));
             let segments = lgp
                 .skeleton
                 .switches
