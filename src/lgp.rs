@@ -10,6 +10,7 @@ pub mod clearance;
 pub mod codes;
 pub mod drive;
 pub mod keyframe;
+pub mod placement;
 pub mod skeleton;
 pub mod trajectory;
 

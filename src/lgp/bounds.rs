@@ -10,14 +10,29 @@
 use crate::geom::frames::Frames;
 use crate::geom::kinematics::Pose;
 use crate::ir;
-use crate::lgp::clearance::{self, Clearance};
+use crate::lgp::clearance::{self, Clearance, Sampled};
 use crate::lgp::keyframe::{self, Fixed};
+use crate::lgp::placement;
 use crate::lgp::skeleton::{self, Constraint, Skeleton, SkeletonError};
 use crate::model::{Instance, Step};
 use crate::motion::check::check;
 use crate::motion::nlp::Nlp;
 use crate::motion::report::Violation;
 use crate::motion::{solve, Feature, Kind, Options, Problem, ProblemError, Report, Term};
+use crate::random::Rng;
+
+/// P_pose's restarts of a rejected switch from its perturbed solution, and the perturbation's
+/// half-width (metres for the base and prismatic joints, radians for revolute ones).
+const RESTARTS: usize = 4;
+const RESTART_NOISE: f64 = 0.2;
+/// The restarts' clearance scale, KOMO's usual 10 for collision terms: at the bounds' 1 the
+/// first Gauss–Newton steps, before the penalty grows, jump back into the overlap.
+const RESTART_SCALE: f64 = 10.0;
+/// The restarts' seed (xor the switch's index).
+const RESTART_SEED: u64 = 0x4c47_5021;
+/// A rejected place's free spots tried, and how far apart they are at least (metres).
+const SPOTS: usize = 3;
+const SPOT_SEPARATION: f64 = 0.1;
 
 /// Which bound a report is of.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -130,9 +145,11 @@ pub struct Lgp {
 }
 
 impl Lgp {
-    /// The first infeasible bound's report, if any.
+    /// The infeasible bound's report, if any: the last report, since `run` stops at the first
+    /// infeasible bound except P_path's first solve, whose rejection the refinement (the last
+    /// report) overrides.
     pub fn rejected(&self) -> Option<&BoundReport> {
-        self.reports.iter().find(|r| !r.feasible)
+        self.reports.last().filter(|r| !r.feasible)
     }
 }
 
@@ -170,11 +187,15 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     let mut fixed: Vec<Fixed> = Vec::new();
     let mut poses: Vec<Vec<f64>> = Vec::new();
     for (index, switch) in lgp.skeleton.switches.iter().enumerate() {
-        let mut problem = base(&frames, 2);
-        for (earlier, chosen) in lgp.skeleton.switches.iter().zip(&fixed) {
-            keyframe::modes(&mut problem, earlier, 0, chosen)?;
-        }
-        keyframe::add(&mut problem, switch, 1, &Fixed::default())?;
+        let pose_problem = || -> Result<Problem, ProblemError> {
+            let mut problem = base(&frames, 2);
+            for (earlier, chosen) in lgp.skeleton.switches.iter().zip(&fixed) {
+                keyframe::modes(&mut problem, earlier, 0, chosen)?;
+            }
+            keyframe::add(&mut problem, switch, 1, &Fixed::default())?;
+            Ok(problem)
+        };
+        let problem = pose_problem()?;
         // Started at the previous switch's keyframe: consecutive keyframes are near each other
         // (the object just grasped is where the gripper was).
         let guess = match poses.last() {
@@ -185,8 +206,15 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
         keyframes.push(Some(1));
         // Slice 0 is only the way there: the keyframe alone is kept clear, as KOMO's pose bound
         // checks its final slice.
-        let (problem, report) = staged(problem, &clearance, 1, &keyframes, &guess, &settings.options)?;
+        let (problem, report) = staged(problem, &clearance, 1, &keyframes, &guess, &settings.options, false)?;
         let bound = bound_report(Bound::Pose, Some(index), &problem, &report, settings.tolerance);
+        let mut attempt = Attempt { problem, report, bound };
+        if !attempt.bound.feasible {
+            let starts =
+                Starts { index, switch, clearance: &clearance, keyframes: &keyframes, guess: &guess, settings };
+            starts.run(&mut attempt, &pose_problem)?;
+        }
+        let Attempt { problem, report, bound } = attempt;
         let feasible = bound.feasible;
         lgp.reports.push(bound);
         if !feasible {
@@ -200,7 +228,8 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     // P_seq: every keyframe jointly, started at the P_pose solutions.
     let switches = lgp.skeleton.switches.len();
     let problem = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
-    let (problem, report) = staged(problem, &clearance, 0, &slices(switches, 1), &poses.concat(), &settings.options)?;
+    let (problem, report) =
+        staged(problem, &clearance, 0, &slices(switches, 1), &poses.concat(), &settings.options, false)?;
     let bound = bound_report(Bound::Seq, None, &problem, &report, settings.tolerance);
     let feasible = bound.feasible;
     lgp.reports.push(bound);
@@ -216,12 +245,12 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
         let problem = sequence(&frames, &lgp.skeleton, steps, &fixed)?;
         let guess = interpolate(&problem.start, &lgp.keyframes, steps);
         let (problem, report) =
-            staged(problem, &clearance, 0, &slices(switches, steps), &guess.concat(), &settings.options)?;
+            staged(problem, &clearance, 0, &slices(switches, steps), &guess.concat(), &settings.options, true)?;
         // The dense check holds the property itself, no overlap (margin 0, in metres), not the
         // optimiser's safety margin.
         let density = settings.density.max(1);
         let mut dense = sequence(&frames, &lgp.skeleton, steps * density, &fixed)?;
-        clearance.add(&mut dense, 0, &slices(switches, steps * density), 0.0, 1.0)?;
+        clearance.add(&mut dense, (0, &slices(switches, steps * density)), 0.0, 1.0, Sampled::Slices)?;
         let trajectory = interpolate(&problem.start, &report.trajectory, density);
         let checked = check(&dense, &trajectory);
         let worst = worst(&checked.terms);
@@ -260,14 +289,139 @@ fn staged(
     keyframes: &[Option<usize>],
     guess: &[f64],
     options: &Options,
+    midway: bool,
 ) -> Result<(Problem, Report), ProblemError> {
     let free = solve(&problem, guess, options);
-    clearance.add(&mut problem, first, keyframes, clearance::MARGIN, clearance::SCALE)?;
+    clearance.add(&mut problem, (first, keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Slices)?;
+    if midway {
+        clearance.add(&mut problem, (first, keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Halfway)?;
+    }
     let mut report = solve(&problem, &free.x, options);
     report.work.outer += free.work.outer;
     report.work.inner += free.work.inner;
     report.seconds += free.seconds;
     Ok((problem, report))
+}
+
+/// A P_pose solve: its problem, the solver's report and the bound's verdict.
+struct Attempt {
+    problem: Problem,
+    report: Report,
+    bound: BoundReport,
+}
+
+/// P_pose's second starts for a switch its first solve left infeasible, tried in order until
+/// one is feasible (each only where it applies):
+///
+/// 1. a grasp as a top grasp (KOMO's): the hand above the object, approaching straight down.
+///    Under a flat object (the tray, 4 cm) only that hand clears the support; the solver does
+///    not turn a tilted hand over on its own, and started from the top grasp without keeping
+///    it the velocity cost turns it back;
+/// 2. a place at a free spot on its support ([`placement::free_spots`]), the item's centre held
+///    there: the solver puts the next item where the last one went;
+/// 3. restarts from the rejected solution, every variable moved by up to `RESTART_NOISE`
+///    (seeded by the switch: the same plan gives the same restarts), the clearance on from the
+///    start at `RESTART_SCALE`: a solve stuck in a deep overlap starts again from a partial one.
+///
+/// The kept attempt's iterations and seconds include every start's.
+struct Starts<'a> {
+    index: usize,
+    switch: &'a skeleton::Switch,
+    clearance: &'a Clearance,
+    keyframes: &'a [Option<usize>],
+    guess: &'a [f64],
+    settings: &'a Settings,
+}
+
+impl Starts<'_> {
+    fn run(
+        &self,
+        attempt: &mut Attempt,
+        pose_problem: &dyn Fn() -> Result<Problem, ProblemError>,
+    ) -> Result<(), ProblemError> {
+        let options = &self.settings.options;
+        for constraint in &self.switch.constraints {
+            let hints: Vec<Term> = match constraint {
+                Constraint::Grasp { gripper, .. } => vec![top_grasp(&attempt.problem, gripper)?],
+                Constraint::RestOn { object, support } => self.spots(attempt, object, support)?,
+                _ => continue,
+            };
+            for hint in hints {
+                if attempt.bound.feasible {
+                    return Ok(());
+                }
+                let mut hinted = pose_problem()?;
+                hinted.add(hint)?;
+                let (retried, again) = staged(hinted, self.clearance, 1, self.keyframes, self.guess, options, false)?;
+                self.adopt(attempt, retried, again);
+            }
+        }
+        let mut rng = Rng::new(RESTART_SEED ^ self.index as u64);
+        for _ in 0..RESTARTS {
+            if attempt.bound.feasible {
+                return Ok(());
+            }
+            let start: Vec<f64> =
+                attempt.report.x.iter().map(|v| v + rng.uniform(-RESTART_NOISE, RESTART_NOISE)).collect();
+            let mut retried = pose_problem()?;
+            self.clearance.add(&mut retried, (1, self.keyframes), clearance::MARGIN, RESTART_SCALE, Sampled::Slices)?;
+            let again = solve(&retried, &start, options);
+            self.adopt(attempt, retried, again);
+        }
+        Ok(())
+    }
+
+    /// The free-spot terms of a place: the item's centre at each of up to `SPOTS` free spots
+    /// on its support, nearest where the rejected solve put it first.
+    fn spots(&self, attempt: &Attempt, object: &str, support: &str) -> Result<Vec<Term>, ProblemError> {
+        let problem = &attempt.problem;
+        let (o, s) = (problem.frame(object)?, problem.frame(support)?);
+        let nlp = Nlp::new(problem);
+        let tree = nlp.tree(1);
+        let mut poses = tree.pose_buffer();
+        let Some(q) = attempt.report.trajectory.get(1) else { return Ok(Vec::new()) };
+        tree.forward(q, &mut poses);
+        let near = poses.get(o).map_or([0.0; 2], |p| [p.translation.vector.x, p.translation.vector.y]);
+        let wanted = placement::Wanted {
+            near,
+            margin: keyframe::FOOTPRINT_MARGIN,
+            clearance: clearance::MARGIN,
+            count: SPOTS,
+            separation: SPOT_SEPARATION,
+        };
+        let spots = placement::free_spots(problem, &poses, o, s, &wanted);
+        let name = format!("{}: free spot", self.switch.action);
+        let centre = Feature::Position { frame: o, relative_to: None };
+        Ok(spots
+            .iter()
+            .map(|spot| Term::new(&name, centre.clone(), Kind::Equal).at(1).scale(10.0).target(spot))
+            .collect())
+    }
+
+    /// Keeps the retried solve if it is feasible; either way its work is counted.
+    fn adopt(&self, attempt: &mut Attempt, retried: Problem, again: Report) {
+        let second = bound_report(Bound::Pose, Some(self.index), &retried, &again, self.settings.tolerance);
+        let spent = (attempt.bound.outer + second.outer, attempt.bound.inner + second.inner);
+        let seconds = attempt.bound.seconds + second.seconds;
+        if second.feasible {
+            *attempt = Attempt { problem: retried, report: again, bound: second };
+        }
+        (attempt.bound.outer, attempt.bound.inner, attempt.bound.seconds) = (spent.0, spent.1, seconds);
+    }
+}
+
+/// The top grasp's term at the keyframe: the gripper's approach axis pointing straight down.
+/// The approach is the direction from the link the gripper hangs on to the gripper (the PR2's
+/// gripper frames point their z axis back along it, the Panda's forward), so the term holds
+/// the point a metre back along it straight above the gripper's origin.
+fn top_grasp(problem: &Problem, gripper: &str) -> Result<Term, ProblemError> {
+    let g = problem.frame(gripper)?;
+    let origin = problem.frames.frames.get(g).map(|f| f.origin).unwrap_or_else(Pose::identity);
+    // The link's origin in the gripper's frame, then the unit direction towards it.
+    let back = origin.inverse_transform_point(&nalgebra::Point3::origin()).coords;
+    let back = if back.norm() > 1e-9 { back.normalize() } else { nalgebra::Vector3::z() };
+    let feature = Feature::Vector { from: g, from_point: [0.0; 3], to: g, to_point: [back.x, back.y, back.z] };
+    Ok(Term::new(&format!("{gripper}: top grasp"), feature, Kind::Equal).at(1).scale(10.0).target(&[0.0, 0.0, 1.0]))
 }
 
 /// Each switch's keyframe slice with `steps` slices a step.
@@ -418,6 +572,12 @@ fn bound_report(
             Feature::Clearance { margin, .. } => {
                 Violation { amount: (violation.amount - margin * term.scale).max(0.0), ..violation.clone() }
             }
+            Feature::Midway(ref inner) => match **inner {
+                Feature::Clearance { margin, .. } => {
+                    Violation { amount: (violation.amount - margin * term.scale).max(0.0), ..violation.clone() }
+                }
+                _ => violation.clone(),
+            },
             _ => violation.clone(),
         })
         .collect();

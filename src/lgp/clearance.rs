@@ -15,13 +15,20 @@ use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
 
 /// The optimiser's clearance (metres): above the check's 0 so that the corners the linear
 /// interpolation between slices cuts stay clear.
-pub const MARGIN: f64 = 0.01;
+pub const MARGIN: f64 = 0.02;
 /// Pairs farther apart than this are measured by their bounding boxes only (the rows'
 /// constant value): every row that can become active within a step is exact.
 const RANGE: f64 = 0.25;
 /// The optimiser's scale of the clearance rows: 1 keeps their violations in metres, the unit
 /// the bounds' tolerance is stated in.
 pub const SCALE: f64 = 1.0;
+
+/// Where the clearance is held: at the slices, or halfway between consecutive ones.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sampled {
+    Slices,
+    Halfway,
+}
 
 /// The pairs a skeleton leaves out, by frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -101,15 +108,42 @@ impl Clearance {
 
     /// Adds the clearance terms to the slices of `problem` from `first` on; `keyframes` is each
     /// switch's keyframe slice, in switch order (those of a P_pose problem's earlier switches
-    /// are none).
+    /// are none). With [`Sampled::Halfway`] the terms hold halfway between consecutive slices
+    /// instead (the interval into slice `first` included), as [`Feature::Midway`] terms:
+    /// P_path's, so that no link passes through another between two slices that are both
+    /// clear; a keyframe's resting pairs are then left out on the intervals into and out of it
+    /// (the object is on its way onto, or off, its support there).
     pub fn add(
         &self,
         problem: &mut Problem,
+        (first, keyframes): (usize, &[Option<usize>]),
+        margin: f64,
+        scale: f64,
+        sampled: Sampled,
+    ) -> Result<(), ProblemError> {
+        let halfway = sampled == Sampled::Halfway;
+        for (from, to, feature) in self.terms(problem, first, keyframes, margin, halfway) {
+            let (name, feature) = if halfway {
+                ("clearance halfway", Feature::Midway(Box::new(feature)))
+            } else {
+                ("clearance", feature)
+            };
+            problem.add(Term::new(name, feature, Kind::Inequal).over(from, to).scale(scale))?;
+        }
+        Ok(())
+    }
+
+    /// The clearance features and the slice ranges they hold over: one for every run of
+    /// slices, and one of its own for each keyframe with resting pairs, without them (with
+    /// `around`, for the slice after it as well).
+    fn terms(
+        &self,
+        problem: &Problem,
         first: usize,
         keyframes: &[Option<usize>],
         margin: f64,
-        scale: f64,
-    ) -> Result<(), ProblemError> {
+        around: bool,
+    ) -> Vec<(usize, usize, Feature)> {
         let frame = |c: usize| problem.collisions.colliders.get(c).map_or(usize::MAX, |c| c.frame);
         let checked: Vec<(usize, usize)> = problem
             .collisions
@@ -119,17 +153,21 @@ impl Clearance {
             .filter(|&(a, b)| !self.touching(frame(a), frame(b)) && !self.still(frame(a), frame(b)))
             .collect();
         let feature = |pairs: Vec<(usize, usize)>| Feature::Clearance { pairs, margin, range: RANGE.max(2.0 * margin) };
-        // Every slice gets one term; a keyframe with a resting pair gets its own without it.
-        let mut special: Vec<(usize, &[(usize, usize)])> = self
-            .resting
-            .iter()
-            .zip(keyframes)
-            .filter_map(|(rest, slice)| Some(((*slice)?, rest.as_slice())).filter(|_| !rest.is_empty()))
-            .collect();
-        special.sort_unstable();
+        // The slices with resting pairs, each with every pair resting there.
+        let mut special: std::collections::BTreeMap<usize, Vec<(usize, usize)>> = std::collections::BTreeMap::new();
+        for (rest, slice) in self.resting.iter().zip(keyframes) {
+            let Some(slice) = *slice else { continue };
+            if rest.is_empty() {
+                continue;
+            }
+            let slices = if around { vec![slice, slice + 1] } else { vec![slice] };
+            for s in slices {
+                special.entry(s).or_default().extend(rest.iter().copied());
+            }
+        }
         let mut terms = Vec::new();
         let mut first = first;
-        for &(slice, rest) in &special {
+        for (&slice, rest) in &special {
             if slice < first || slice >= problem.slices {
                 continue;
             }
@@ -142,11 +180,8 @@ impl Clearance {
             first = slice + 1;
         }
         if first < problem.slices {
-            terms.push((first, problem.slices - 1, feature(checked.clone())));
+            terms.push((first, problem.slices - 1, feature(checked)));
         }
-        for (from, to, feature) in terms {
-            problem.add(Term::new("clearance", feature, Kind::Inequal).over(from, to).scale(scale))?;
-        }
-        Ok(())
+        terms
     }
 }

@@ -16,7 +16,7 @@ use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
 /// The scale of every keyframe constraint (KOMO's usual 10 for switch terms).
 const SCALE: f64 = 10.0;
 /// A placed object's centre stays this far inside its support's footprint.
-const FOOTPRINT_MARGIN: f64 = 0.02;
+pub(crate) const FOOTPRINT_MARGIN: f64 = 0.02;
 /// A pouring container's z axis has at most this z component (tilted by at least acos(0.7)).
 const POUR_TILT: f64 = 0.7;
 

@@ -134,6 +134,7 @@ fn kind_name(feature: &Feature) -> Option<&'static str> {
         Feature::Inside { .. } => "inside",
         Feature::Upright { .. } => "upright",
         Feature::Clearance { .. } => "clearance",
+        Feature::Midway(inner) => return kind_name(inner),
         Feature::Joints => return None,
     })
 }

@@ -148,7 +148,60 @@ fn values(problem: &Problem, feature: &Feature, poses: &[Pose], q: &[f64], tree:
             let z = pose(frame).rotation * Vector3::z();
             vec![z.x, z.y, z.z - 1.0]
         }
+        // `check` evaluates it at the halfway configuration ([`midway`]).
+        Feature::Midway(ref inner) => values(problem, inner, poses, q, tree),
     }
+}
+
+/// Counts one residual `v` of `worst`'s term at `slice`: a cost's square, or a constraint's
+/// violation into the largest of its kind and the term's worst.
+fn tally(checked: &mut Checked, worst: &mut Violation, v: f64, slice: usize) {
+    let amount = match worst.kind {
+        Kind::Squares => {
+            checked.cost += v * v;
+            worst.amount += v * v;
+            return;
+        }
+        Kind::Equal => v.abs(),
+        Kind::Inequal => v.max(0.0),
+    };
+    if worst.kind == Kind::Equal {
+        checked.eq_max = checked.eq_max.max(amount);
+    } else {
+        checked.ineq_max = checked.ineq_max.max(amount);
+    }
+    if amount > worst.amount {
+        worst.amount = amount;
+        worst.slice = slice;
+    }
+}
+
+/// A [`Feature::Midway`] term: its inner feature at the configuration halfway between each
+/// slice and the one before it (the start before slice 0), in the earlier slice's mode.
+fn midway(
+    problem: &Problem,
+    term: &crate::motion::problem::Term,
+    inner: &Feature,
+    trajectory: &[Vec<f64>],
+    trees: &[Frames],
+    poses: &[(Vec<Pose>, usize)],
+    checked: &mut Checked,
+) -> Violation {
+    let mut worst = Violation { term: term.name.clone(), kind: term.kind, slice: term.first, amount: 0.0 };
+    for t in term.first..=term.last {
+        let now = trajectory.get(t).unwrap_or(&problem.start);
+        let before = t.checked_sub(1).and_then(|s| trajectory.get(s)).unwrap_or(&problem.start);
+        let q: Vec<f64> = before.iter().zip(now).map(|(a, b)| 0.5 * (a + b)).collect();
+        // `poses[t]` is slice t − 1 (index 0 the start): its mode's tree.
+        let tree = poses.get(t).and_then(|(_, mode)| trees.get(*mode)).unwrap_or(&problem.frames);
+        let mut at = tree.pose_buffer();
+        tree.forward(&q, &mut at);
+        for (component, value) in values(problem, inner, &at, &q, tree).iter().enumerate() {
+            let target = term.target.get(component).copied().unwrap_or(0.0);
+            tally(checked, &mut worst, term.scale * (value - target), t);
+        }
+    }
+    worst
 }
 
 /// Recomputes every term of `problem` on `trajectory` (one whole configuration per slice).
@@ -156,6 +209,11 @@ pub fn check(problem: &Problem, trajectory: &[Vec<f64>]) -> Checked {
     let (poses, trees) = slice_poses(problem, trajectory);
     let mut checked = Checked { cost: 0.0, eq_max: 0.0, ineq_max: 0.0, terms: Vec::new() };
     for term in &problem.terms {
+        if let Feature::Midway(inner) = &term.feature {
+            let worst = midway(problem, term, inner, trajectory, &trees, &poses, &mut checked);
+            checked.terms.push(worst);
+            continue;
+        }
         let k = term.order;
         // The feature at slice s (−1 and −2 are the start) is at index s + 1 of `poses`.
         let at = |s: isize| -> Vec<f64> {
@@ -194,25 +252,7 @@ pub fn check(problem: &Problem, trajectory: &[Vec<f64>]) -> Checked {
             };
             for (component, d) in diff.iter().enumerate() {
                 let target = term.target.get(component).copied().unwrap_or(0.0);
-                let v = term.scale * (d / problem.tau.powi(k as i32) - target);
-                let amount = match term.kind {
-                    Kind::Squares => {
-                        checked.cost += v * v;
-                        worst.amount += v * v;
-                        continue;
-                    }
-                    Kind::Equal => v.abs(),
-                    Kind::Inequal => v.max(0.0),
-                };
-                if term.kind == Kind::Equal {
-                    checked.eq_max = checked.eq_max.max(amount);
-                } else {
-                    checked.ineq_max = checked.ineq_max.max(amount);
-                }
-                if amount > worst.amount {
-                    worst.amount = amount;
-                    worst.slice = t as usize;
-                }
+                tally(&mut checked, &mut worst, term.scale * (d / problem.tau.powi(k as i32) - target), t as usize);
             }
         }
         checked.terms.push(worst);

@@ -51,6 +51,12 @@ pub enum Feature {
     /// need no narrow-phase query; `range` above `margin` keeps every row that can be active
     /// exact.
     Clearance { pairs: Vec<(usize, usize)>, margin: f64, range: f64 },
+    /// The inner feature at the configuration halfway between slice `t − 1` and slice `t`, in
+    /// slice `t − 1`'s mode (the linear interpolation a path is checked on passes there). Its
+    /// rows depend on both slices, half the inner Jacobian each, so its term has order 1; it is
+    /// not differenced. A clearance kept halfway as well as at the slices stops the optimiser
+    /// from moving a link through another between two slices that are both clear.
+    Midway(Box<Feature>),
 }
 
 /// One slice as a feature sees it.
@@ -88,6 +94,7 @@ impl Feature {
             Feature::Joints => active.len(),
             Feature::Clearance { pairs, .. } => pairs.len(),
             Feature::JointLimits { .. } => 2 * limited(frames, active).count(),
+            Feature::Midway(inner) => inner.dim(frames, active),
         }
     }
 
@@ -98,6 +105,8 @@ impl Feature {
         jac.iter_mut().for_each(|v| *v = 0.0);
         let columns = at.active.len();
         match *self {
+            // The NLP evaluates it at the halfway configuration's poses (motion::nlp).
+            Feature::Midway(ref inner) => inner.eval(at, scratch, value, jac),
             Feature::Clearance { ref pairs, margin, range } => {
                 let mut gradient = vec![0.0; at.frames.variables.len()];
                 for (row, &(a, b)) in pairs.iter().enumerate() {

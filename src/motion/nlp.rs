@@ -151,6 +151,10 @@ impl<'p> Nlp<'p> {
         let mut row = 0;
         for term in &problem.terms {
             let dim = term.feature.dim(&problem.frames, &problem.active);
+            if let Feature::Midway(inner) = &term.feature {
+                row = self.eval_midway(term, inner, dim, &configs, jacobian, &mut scratch, row, out);
+                continue;
+            }
             let k = term.order;
             let coef = coefficients(k);
             let factor = term.scale / problem.tau.powi(k as i32);
@@ -215,6 +219,63 @@ impl<'p> Nlp<'p> {
                 }
             }
         }
+    }
+
+    /// The rows of a [`Feature::Midway`] term from `row` on: the inner feature at the halfway
+    /// configuration of each slice and the one before it (the start before slice 0), half its
+    /// Jacobian on each of the two slices' blocks (none on the fixed start). Returns the next
+    /// row.
+    #[allow(clippy::too_many_arguments, reason = "it writes into `eval`'s state: rows, scratch and output")]
+    fn eval_midway(
+        &self,
+        term: &crate::motion::problem::Term,
+        inner: &Feature,
+        dim: usize,
+        configs: &[Vec<f64>],
+        jacobian: bool,
+        scratch: &mut Scratch,
+        mut row: usize,
+        out: &mut Values,
+    ) -> usize {
+        let problem = self.problem;
+        let columns = problem.active.len();
+        let mut value = vec![0.0; dim];
+        let mut jac = vec![0.0; dim * columns];
+        for slice in term.first..=term.last {
+            let now = configs.get(slice).map_or(&problem.start[..], |q| &q[..]);
+            let before = slice.checked_sub(1).and_then(|t| configs.get(t)).map_or(&problem.start[..], |q| &q[..]);
+            let q: Vec<f64> = before.iter().zip(now).map(|(a, b)| 0.5 * (a + b)).collect();
+            let tree = self.tree(slice as isize - 1);
+            let mut poses = tree.pose_buffer();
+            tree.forward(&q, &mut poses);
+            let at =
+                At { frames: tree, collisions: &problem.collisions, poses: &poses, q: &q, active: &problem.active };
+            inner.eval(&at, scratch, &mut value, &mut jac);
+            for component in 0..dim {
+                let target = term.target.get(component).copied().unwrap_or(0.0);
+                if let Some(slot) = out.value.get_mut(row) {
+                    *slot = term.scale * (value.get(component).copied().unwrap_or(0.0) - target);
+                }
+                if jacobian {
+                    if let Some(layout) = self.rows.get(row) {
+                        // Block 0 is slice − 1 when the row has two blocks, else the slice itself.
+                        for block in 0..layout.blocks {
+                            let target = layout.offset + block * columns;
+                            for column in 0..columns {
+                                let (Some(from), Some(slot)) =
+                                    (jac.get(component * columns + column).copied(), out.jac.get_mut(target + column))
+                                else {
+                                    continue;
+                                };
+                                *slot = 0.5 * term.scale * from;
+                            }
+                        }
+                    }
+                }
+                row += 1;
+            }
+        }
+        row
     }
 
     /// The Jacobian blocks of row `row` (empty outside).

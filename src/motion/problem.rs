@@ -209,6 +209,10 @@ impl Problem {
         if term.first > term.last {
             return Err(ProblemError::SliceOutOfRange { term: term.name, first: term.first, last: term.last, max });
         }
+        if matches!(term.feature, Feature::Midway(_)) {
+            // Its rows read two slices, and it is not differenced (Feature::Midway).
+            term.order = 1;
+        }
         if term.order > 2 {
             return Err(ProblemError::BadOrder { term: term.name, order: term.order });
         }

@@ -118,12 +118,20 @@ fn serving_without_the_tray_is_feasible_to_the_checked_path() {
 }
 
 #[test]
-fn serving_with_the_tray_is_rejected_at_the_trays_grasp_by_the_clearance() {
-    // The hand on the thin tray's top face reaches within the margin of the counter under it
-    // (docs/dev/lgp.md, "Not covered"): P_pose of `(pick pr2R tray)` is rejected.
-    let result = lgp("serving", Strategy::Always);
-    assert_rejected_by_clearance(&result, Bound::Pose, 2, 1);
+fn serving_with_the_tray_grasps_it_from_above_and_is_feasible_to_the_checked_path() {
+    // The free grasp of the thin tray keeps the hand in the counter under it; P_pose's second
+    // start, the top grasp, clears it (docs/dev/lgp.md, "Second starts"). At 5 slices a step
+    // the interpolation between slices still grazes by 2 mm, so this path has the default 20.
+    let (files, instance, plan) = planned("serving", Strategy::Always);
+    let settings = Settings { steps: 20, ..Settings::default() };
+    let result = run(&files.lowered.ir, &instance, &plan, &settings).unwrap();
+    assert_feasible(&result, 4);
     assert_eq!(result.skeleton.switches[2].mode.holder("tray"), &Holder::Gripper("pr2R".into()));
+    // The tray's grasp: the gripper's z axis (the PR2's points back along the approach) up,
+    // so the hand comes down onto the tray.
+    let grasp = result.fixed[2].grasp.expect("the tray's grasp");
+    let tray_z_in_gripper = grasp.rotation * nalgebra::Vector3::z();
+    assert!(tray_z_in_gripper.z > 0.999, "{tray_z_in_gripper:?}");
 }
 
 #[test]
@@ -157,14 +165,17 @@ fn pouring_with_the_pitcher_is_feasible_to_the_sequence_and_its_path_rejected_by
 }
 
 #[test]
-fn handover_plans_are_rejected_at_their_first_place_by_the_clearance() {
-    // The PR2's torso cannot stay clear of the table it places on: the goal stand without the
-    // helper, the helper's table with it (docs/dev/lgp.md, "Not covered").
-    for strategy in [Strategy::Never, Strategy::Always] {
-        let result = lgp("handover", strategy);
-        assert!(result.skeleton.switches[1].action.starts_with("(place pr2R obj0"), "{:?}", result.skeleton);
-        assert_rejected_by_clearance(&result, Bound::Pose, 1, 1);
-    }
+fn handover_plans_are_rejected_by_the_clearance_with_the_torso_in_a_table() {
+    // The PR2's torso cannot stay clear of the thin table tops (docs/dev/lgp.md, "Not covered
+    // yet"): without the helper, P_pose of the place on the goal stand; with it, every switch
+    // alone is feasible (the second starts place obj0 on the helper's table) and P_seq, all
+    // keyframes jointly, is rejected.
+    let never = lgp("handover", Strategy::Never);
+    assert!(never.skeleton.switches[1].action.starts_with("(place pr2R obj0 goal_area"), "{:?}", never.skeleton);
+    assert_rejected_by_clearance(&never, Bound::Pose, 1, 1);
+    let always = lgp("handover", Strategy::Always);
+    assert!(always.skeleton.switches[1].action.starts_with("(place pr2R obj0 table_panda"), "{:?}", always.skeleton);
+    assert_rejected_by_clearance(&always, Bound::Seq, 4, 1);
 }
 
 #[test]
@@ -195,22 +206,30 @@ fn the_clearance_rows_agree_with_the_checker_and_finite_differences() {
     let near = values.value.iter().filter(|v| **v > 0.01 - 0.25).count();
     assert!(near > 0 && near < pairs.len(), "{near} of {}", pairs.len());
     assert!(worst > 0.0, "a pair penetrates: {worst}");
-    // Central differences of every row that is not clipped.
+    assert_rows_match_differences(&nlp, &values, &x);
+}
+
+/// Central differences of every clearance row that is not clipped (margin 0.01, range 0.25)
+/// against its Jacobian blocks, over every optimised value.
+fn assert_rows_match_differences(nlp: &irs::motion::nlp::Nlp<'_>, values: &irs::motion::nlp::Values, x: &[f64]) {
     let h = 1e-6;
-    let columns = problem.active.len();
-    for column in 0..columns {
-        let (mut plus, mut minus) = (x.clone(), x.clone());
+    let columns = nlp.problem.active.len();
+    for column in 0..x.len() {
+        let (mut plus, mut minus) = (x.to_vec(), x.to_vec());
         plus[column] += h;
         minus[column] -= h;
-        let (mut vp, mut vm) = (Values::default(), Values::default());
+        let (mut vp, mut vm) = (irs::motion::nlp::Values::default(), irs::motion::nlp::Values::default());
         nlp.eval(&plus, false, &mut vp);
         nlp.eval(&minus, false, &mut vm);
-        for row in 0..pairs.len() {
+        for row in 0..values.value.len() {
             if values.value[row] <= 0.01 - 0.25 + 1e-3 {
                 continue;
             }
+            let layout = nlp.rows[row];
             let fd = (vp.value[row] - vm.value[row]) / (2.0 * h);
-            let analytic = nlp.row_jacobian(&values, row)[column];
+            // A row's blocks are the slices `first .. first + blocks`.
+            let block = (column / columns).checked_sub(layout.first).filter(|b| *b < layout.blocks);
+            let analytic = block.map_or(0.0, |b| nlp.row_jacobian(values, row)[b * columns + column % columns]);
             assert!((fd - analytic).abs() < 1e-4 * (1.0 + fd.abs()), "row {row} column {column}: {fd} vs {analytic}");
         }
     }
@@ -278,4 +297,94 @@ fn a_step_of_another_domain_has_no_skeleton() {
     let step = Step { action: "pick".into(), args: vec!["pr2R".into(), "ghost".into(), "kitchen_counter".into()] };
     let failure = skeleton(&files.lowered.ir, &instance, &[step]).unwrap_err();
     assert_eq!(failure.code().code, "E1202");
+}
+
+#[test]
+fn the_halfway_clearance_rows_agree_with_the_checker_and_finite_differences() {
+    // Feature::Midway: the clearance at the configuration halfway between two slices, half its
+    // Jacobian on each. The PR2 driven towards the counter between slice 0 and slice 1, its
+    // torso raised: halfway it is where the test above has it penetrate.
+    use irs::geom::frames::Frames;
+    use irs::motion::check::check;
+    use irs::motion::nlp::{Nlp, Values};
+    use irs::motion::{Feature, Kind, Problem, Term};
+    let (_, instance, _) = planned("serving", Strategy::Never);
+    let frames = Frames::new(&instance).unwrap();
+    let mut problem = Problem::new(frames, 2, 1.0);
+    let pairs = problem.collisions.pairs.clone();
+    let inner = Feature::Clearance { pairs: pairs.clone(), margin: 0.01, range: 0.25 };
+    problem.add(Term::new("clearance halfway", Feature::Midway(Box::new(inner)), Kind::Inequal)).unwrap();
+    assert_eq!(problem.terms[0].order, 1, "a halfway term reads two slices");
+    let columns = problem.active.len();
+    let index = |name: &str| problem.active.iter().position(|&v| problem.frames.variables[v].name == name).unwrap();
+    let mut x = problem.initial();
+    for (slice, base_x, theta) in [(0, 2.0, 0.2), (1, 2.8, 0.4)] {
+        x[slice * columns + index("pr2.base_x")] = base_x;
+        x[slice * columns + index("pr2.base_theta")] = theta;
+        x[slice * columns + index("pr2.torso_lift")] = 0.2;
+    }
+    let nlp = Nlp::new(&problem);
+    let mut values = Values::default();
+    nlp.eval(&x, true, &mut values);
+    assert_eq!(values.value.len(), 2 * pairs.len());
+    // The checker's halfway values (its own forward kinematics and parry queries).
+    let checked = check(&problem, &problem.configurations(&x));
+    let worst = values.value.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!(worst > 0.0, "the halfway configuration penetrates: {worst}");
+    assert!((worst - checked.ineq_max).abs() < 1e-9, "{worst} {}", checked.ineq_max);
+    // Slice 1's rows read slices 0 and 1; slice 0's read slice 0 (the start is fixed).
+    assert_eq!((nlp.rows[pairs.len()].first, nlp.rows[pairs.len()].blocks), (0, 2));
+    assert_eq!((nlp.rows[0].first, nlp.rows[0].blocks), (0, 1));
+    assert_rows_match_differences(&nlp, &values, &x);
+}
+
+#[test]
+fn a_free_spot_is_clear_of_the_bodies_on_the_support_and_nearest_first() {
+    use irs::geom::frames::Frames;
+    use irs::lgp::placement::{free_spots, Wanted};
+    use irs::motion::Problem;
+    // Serving's first member: obj0 and the tray on the kitchen counter. Spots for obj0 near the
+    // tray's centre keep obj0's disc (its half diagonal, 5.7 cm, plus 1 cm) off the tray.
+    let (_, instance, _) = planned("serving", Strategy::Never);
+    let frames = Frames::new(&instance).unwrap();
+    let problem = Problem::new(frames, 1, 1.0);
+    let mut poses = problem.frames.pose_buffer();
+    problem.frames.forward(&problem.start, &mut poses);
+    let (obj0, counter, tray) =
+        (problem.frame("obj0").unwrap(), problem.frame("kitchen_counter").unwrap(), problem.frame("tray").unwrap());
+    let centre = poses[tray].translation.vector;
+    let wanted = Wanted { near: [centre.x, centre.y], margin: 0.02, clearance: 0.01, count: 3, separation: 0.1 };
+    let spots = free_spots(&problem, &poses, obj0, counter, &wanted);
+    assert_eq!(spots.len(), 3);
+    let radius = 0.04_f64.hypot(0.04) + 0.01;
+    for spot in &spots {
+        // Outside the tray's 0.4 m square grown by the disc, on the counter's top (z 0.65),
+        // the item's centre half its 0.15 m height above it.
+        let (dx, dy) = ((spot[0] - centre.x).abs() - 0.2, (spot[1] - centre.y).abs() - 0.2);
+        assert!(dx.max(0.0).hypot(dy.max(0.0)) > radius, "{spot:?} on the tray");
+        assert!((spot[2] - (0.65 + 0.075)).abs() < 1e-9, "{spot:?}");
+        assert!((spot[0] - 3.0).abs() <= 0.5 - 0.02 + 1e-9 && spot[1].abs() <= 1.5 - 0.02 + 1e-9, "{spot:?}");
+    }
+    // Nearest first, at least 0.1 m apart, and the nearest within a grid step of the tray's
+    // grown edge.
+    let distance = |s: &[f64; 3]| (s[0] - centre.x).hypot(s[1] - centre.y);
+    assert!(spots.windows(2).all(|w| distance(&w[0]) <= distance(&w[1])), "{spots:?}");
+    assert!((spots[0][0] - spots[1][0]).hypot(spots[0][1] - spots[1][1]) >= 0.1);
+    assert!(distance(&spots[0]) < 0.2 + radius + 0.02, "{spots:?}");
+    // The same call gives the same spots.
+    assert_eq!(spots, free_spots(&problem, &poses, obj0, counter, &wanted));
+}
+
+#[test]
+fn a_refined_path_that_passes_the_checker_is_no_rejection() {
+    // `run` ends at its first infeasible bound except P_path's first solve: when the
+    // refinement passes, the plan is not rejected.
+    let mut result = lgp("serving", Strategy::Never);
+    let passed = result.reports.last().cloned().unwrap();
+    assert_eq!((passed.bound, passed.feasible), (Bound::Path, true));
+    let first = irs::lgp::BoundReport { feasible: false, ..passed.clone() };
+    result.reports.insert(result.reports.len() - 1, first);
+    assert_eq!(result.rejected(), None);
+    result.reports.pop();
+    assert_eq!(result.rejected().map(|r| (r.bound, r.feasible)), Some((Bound::Path, false)));
 }

@@ -175,18 +175,29 @@ fn serving_and_pouring_without_their_auxiliary_objects_drive_their_first_plan_to
         assert_accepted(&plain, &instance, 2);
         assert!(plain.rejected.is_empty(), "{name}: {:?}", plain.rejected);
     }
-    // With the tray, the tray's grasp keeps the hand 6.4 mm inside the counter under the thin
-    // tray (docs/dev/lgp.md, "Not covered yet"): P_pose rejects the chained plan at that switch,
-    // and the drive goes on to the next plans without an accepted one.
+    // With the tray: its grasp from above passes P_pose (a second start, docs/dev/lgp.md), so
+    // no plan is rejected at a switch alone; at this test's 4 slices a step the chained plan's
+    // path grazes between slices and the drive goes on to the next plans (tests/it/lgp.rs
+    // drives it through the checker at 20).
     let task = bundled("serving");
     let instance = task.instance().unwrap().clone();
     let tray = drive_member(&task, &instance, Strategy::Always);
-    assert!(!matches!(tray.verdict, Verdict::Accepted(..)), "{:?}", tray.verdict);
-    let first = &tray.rejected[0];
-    assert_eq!(first.action.as_deref(), Some("(pick pr2R tray)"));
-    assert_eq!((first.report.bound, first.report.switch), (irs::lgp::Bound::Pose, Some(2)));
-    assert_eq!(first.report.violation.as_ref().map(|v| v.term.as_str()), Some("clearance"));
-    assert!(tray.rejected.len() > 1, "the search went on past the first plan");
+    if !matches!(tray.verdict, Verdict::Accepted(..)) {
+        let first = &tray.rejected[0];
+        let actions: Vec<String> = first.plan.iter().map(Step::text).collect();
+        assert_eq!(
+            actions,
+            [
+                "(pick pr2R obj0)",
+                "(place pr2R obj0 tray)",
+                "(pick pr2R tray)",
+                "(carry pr2R tray kitchen_counter_goal)"
+            ]
+        );
+        assert_eq!(first.report.bound, irs::lgp::Bound::Path, "{first:?}");
+        assert!(first.checked_at.is_some(), "{first:?}");
+    }
+    assert!(tray.rejected.iter().all(|r| r.action.as_deref() != Some("(pick pr2R tray)")), "{:?}", tray.rejected);
 }
 
 /// Serving with a `served` mark on the goal region: either item on it reaches the goal, so the
@@ -556,8 +567,10 @@ fn a_path_the_checker_rejects_after_refinement_is_its_own_outcome_with_exit_5() 
     assert!(!driven.rejected.is_empty());
     for rejected in &driven.rejected {
         let time = rejected.checked_at.expect("rejected by the checker");
-        // Two steps of 4 slices, refined once to 8 slices a step: the path lasts 16 s.
-        assert!(time > 0.0 && time <= 16.0, "{time}");
+        // The slices a step refined once to twice as many, a second a slice: the refined
+        // path's length.
+        let length = (2 * strict.lgp.steps * rejected.plan.len()) as f64;
+        assert!(time > 0.0 && time <= length, "{time} of {length}");
         assert!(rejected.report.violation.as_ref().is_some_and(|v| v.amount > 0.0), "{rejected:?}");
     }
     // The command line names the term, the time and the amount, and exits 5.
