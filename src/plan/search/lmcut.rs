@@ -9,8 +9,8 @@
 //! entering the zone and without passing through an operator that enters it; the operators that
 //! step into the zone form the cut, a set of which every relaxed plan, hence every plan, uses
 //! one. The ties among equals follow Fast Downward 26.6 where it measured better, among them its
-//! choice of the goal zone's supporters in the zone or on its border (docs/reference/
-//! planning.md "LM-cut"). The cut's smallest remaining cost is added to h and taken off every
+//! choice of the goal zone's supporters in the zone or on its border, the zone preferred
+//! (docs/reference/planning.md "LM-cut"). The cut's smallest remaining cost is added to h and taken off every
 //! action in it.
 //!
 //! The operators are [`Relaxed`]'s: one per ground action, one more per conditional effect,
@@ -331,10 +331,11 @@ impl LmCut {
     /// landmark argument needs).
     ///
     /// The walk is depth-first and settles each zero-cost operator's choice when it reaches it:
-    /// among the preconditions as expensive as the choice, the first that is already in the zone
-    /// or on its *border* (no adder of zero remaining cost, so the zone stops there) replaces it,
-    /// for good, so the forward walk and later rounds use it too (Fast Downward's
-    /// `goal_zone_detection` and `border_detection`, its defaults since 26.6). Any precondition of
+    /// among the preconditions as expensive as the choice, the first that is already in the zone,
+    /// else the first on its *border* (no adder of zero remaining cost, so the zone stops there),
+    /// replaces it, for good, so the forward walk and later rounds use it too (Fast Downward's
+    /// `goal_zone_detection` and `border_detection`, its defaults since 26.6, take the first of
+    /// either; the zone first expanded no more states anywhere measured). Any precondition of
     /// largest h_max is a valid choice, so h_max and the landmark argument are unchanged; what
     /// changes is that the zone stays small, and the cut does not reach back into the landmarks
     /// of facts cut before (docs/reference/planning.md "LM-cut").
@@ -381,15 +382,18 @@ impl LmCut {
     }
 
     /// A zero-cost operator's precondition choice for the goal zone: the first precondition as
-    /// expensive as `pcf` that is in the zone or on its border, else `pcf`.
+    /// expensive as `pcf` that is in the zone, else the first on its border, else `pcf`.
     fn settle(&self, op: u32, pcf: u32) -> u32 {
         let value = |f: u32| self.hmax.get(f as usize).copied().unwrap_or(f64::INFINITY);
         let Some(o) = self.relaxed.ops.get(op as usize) else { return pcf };
         let pre = self.relaxed.pre.get(o.pre_start as usize..o.pre_end as usize).unwrap_or_default();
         let level = value(pcf);
-        pre.iter()
-            .copied()
-            .find(|f| value(*f) == level && (self.zone.get(*f as usize).copied().unwrap_or(false) || self.border(*f)))
+        // In the zone first, else on the border: the tied precondition already in the zone
+        // keeps the zone from growing at all (docs/reference/planning.md, "LM-cut").
+        let tied = || pre.iter().copied().filter(|f| value(*f) == level);
+        tied()
+            .find(|f| self.zone.get(*f as usize).copied().unwrap_or(false))
+            .or_else(|| tied().find(|f| self.border(*f)))
             .unwrap_or(pcf)
     }
 
