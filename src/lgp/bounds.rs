@@ -376,11 +376,7 @@ impl Starts<'_> {
     fn spots(&self, attempt: &Attempt, object: &str, support: &str) -> Result<Vec<Term>, ProblemError> {
         let problem = &attempt.problem;
         let (o, s) = (problem.frame(object)?, problem.frame(support)?);
-        let nlp = Nlp::new(problem);
-        let tree = nlp.tree(1);
-        let mut poses = tree.pose_buffer();
-        let Some(q) = attempt.report.trajectory.get(1) else { return Ok(Vec::new()) };
-        tree.forward(q, &mut poses);
+        let Some(poses) = keyframe_poses(problem, &attempt.report) else { return Ok(Vec::new()) };
         let near = poses.get(o).map_or([0.0; 2], |p| [p.translation.vector.x, p.translation.vector.y]);
         let wanted = placement::Wanted {
             near,
@@ -453,14 +449,19 @@ fn sequence(frames: &Frames, skeleton: &Skeleton, steps: usize, fixed: &[Fixed])
     Ok(problem)
 }
 
-/// The relative poses at the P_pose solution's keyframe: a grasped object's pose in its
-/// gripper's frame, a released one's in its support's frame (and the grasp it was held at).
-fn choose(problem: &Problem, switch: &skeleton::Switch, report: &Report, held: Option<Pose>) -> Fixed {
+/// Every frame's world pose at a P_pose solution's keyframe (slice 1), in that slice's mode.
+fn keyframe_poses(problem: &Problem, report: &Report) -> Option<Vec<Pose>> {
     let nlp = Nlp::new(problem);
     let tree = nlp.tree(1);
     let mut poses = tree.pose_buffer();
-    let Some(q) = report.trajectory.get(1) else { return Fixed::default() };
-    tree.forward(q, &mut poses);
+    tree.forward(report.trajectory.get(1)?, &mut poses);
+    Some(poses)
+}
+
+/// The relative poses at the P_pose solution's keyframe: a grasped object's pose in its
+/// gripper's frame, a released one's in its support's frame (and the grasp it was held at).
+fn choose(problem: &Problem, switch: &skeleton::Switch, report: &Report, held: Option<Pose>) -> Fixed {
+    let Some(poses) = keyframe_poses(problem, report) else { return Fixed::default() };
     let relative = |child: &str, parent: &str| -> Option<Pose> {
         let (c, p) = (problem.frame(child).ok()?, problem.frame(parent).ok()?);
         Some(poses.get(p)?.inverse() * poses.get(c)?)

@@ -180,16 +180,9 @@ fn handover_plans_are_rejected_by_the_clearance_with_the_torso_in_a_table() {
 
 #[test]
 fn the_clearance_rows_agree_with_the_checker_and_finite_differences() {
-    use irs::geom::frames::Frames;
     use irs::motion::check::check;
     use irs::motion::nlp::{Nlp, Values};
-    use irs::motion::{Feature, Kind, Problem, Term};
-    let (_, instance, _) = planned("serving", Strategy::Never);
-    let frames = Frames::new(&instance).unwrap();
-    let mut problem = Problem::new(frames, 1, 1.0);
-    let pairs = problem.collisions.pairs.clone();
-    let feature = Feature::Clearance { pairs: pairs.clone(), margin: 0.01, range: 0.25 };
-    problem.add(Term::new("clearance", feature, Kind::Inequal)).unwrap();
+    let (problem, pairs) = serving_clearance(1, |clearance| clearance);
     // The PR2 driven next to the kitchen counter with its torso raised: some pairs near, some
     // penetrating, most far.
     let mut x = problem.initial();
@@ -207,6 +200,21 @@ fn the_clearance_rows_agree_with_the_checker_and_finite_differences() {
     assert!(near > 0 && near < pairs.len(), "{near} of {}", pairs.len());
     assert!(worst > 0.0, "a pair penetrates: {worst}");
     assert_rows_match_differences(&nlp, &values, &x);
+}
+
+/// Serving's first member's scene over `slices` slices with one term over all of them: every
+/// collision pair's clearance (margin 0.01, range 0.25), wrapped by `wrap`; and the pairs.
+fn serving_clearance(
+    slices: usize,
+    wrap: impl Fn(irs::motion::Feature) -> irs::motion::Feature,
+) -> (irs::motion::Problem, Vec<(usize, usize)>) {
+    use irs::motion::{Feature, Kind, Problem, Term};
+    let (_, instance, _) = planned("serving", Strategy::Never);
+    let mut problem = Problem::new(irs::geom::frames::Frames::new(&instance).unwrap(), slices, 1.0);
+    let pairs = problem.collisions.pairs.clone();
+    let clearance = Feature::Clearance { pairs: pairs.clone(), margin: 0.01, range: 0.25 };
+    problem.add(Term::new("clearance", wrap(clearance), Kind::Inequal)).unwrap();
+    (problem, pairs)
 }
 
 /// Central differences of every clearance row that is not clipped (margin 0.01, range 0.25)
@@ -304,16 +312,10 @@ fn the_halfway_clearance_rows_agree_with_the_checker_and_finite_differences() {
     // Feature::Midway: the clearance at the configuration halfway between two slices, half its
     // Jacobian on each. The PR2 driven towards the counter between slice 0 and slice 1, its
     // torso raised: halfway it is where the test above has it penetrate.
-    use irs::geom::frames::Frames;
     use irs::motion::check::check;
     use irs::motion::nlp::{Nlp, Values};
-    use irs::motion::{Feature, Kind, Problem, Term};
-    let (_, instance, _) = planned("serving", Strategy::Never);
-    let frames = Frames::new(&instance).unwrap();
-    let mut problem = Problem::new(frames, 2, 1.0);
-    let pairs = problem.collisions.pairs.clone();
-    let inner = Feature::Clearance { pairs: pairs.clone(), margin: 0.01, range: 0.25 };
-    problem.add(Term::new("clearance halfway", Feature::Midway(Box::new(inner)), Kind::Inequal)).unwrap();
+    use irs::motion::Feature;
+    let (problem, pairs) = serving_clearance(2, |clearance| Feature::Midway(Box::new(clearance)));
     assert_eq!(problem.terms[0].order, 1, "a halfway term reads two slices");
     let columns = problem.active.len();
     let index = |name: &str| problem.active.iter().position(|&v| problem.frames.variables[v].name == name).unwrap();
