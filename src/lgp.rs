@@ -11,7 +11,9 @@ pub mod codes;
 pub mod drive;
 pub mod keyframe;
 pub mod placement;
+pub mod route;
 pub mod skeleton;
+pub mod standoff;
 pub mod trajectory;
 
 pub use bounds::{run, Bound, BoundReport, Lgp, Settings};

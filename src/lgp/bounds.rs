@@ -13,7 +13,9 @@ use crate::ir;
 use crate::lgp::clearance::{self, Clearance, Sampled};
 use crate::lgp::keyframe::{self, Fixed};
 use crate::lgp::placement;
+use crate::lgp::route;
 use crate::lgp::skeleton::{self, Constraint, Skeleton, SkeletonError};
+use crate::lgp::standoff;
 use crate::model::{Instance, Step};
 use crate::motion::check::check;
 use crate::motion::nlp::Nlp;
@@ -33,6 +35,11 @@ const RESTART_SEED: u64 = 0x4c47_5021;
 /// A rejected place's free spots tried, and how far apart they are at least (metres).
 const SPOTS: usize = 3;
 const SPOT_SEPARATION: f64 = 0.1;
+/// A mobile robot's base poses tried around a rejected switch's target, how far apart they are
+/// at least, and how far its trunk stays off every other shape there (metres).
+const STANDOFFS: usize = 4;
+const STANDOFF_SEPARATION: f64 = 0.2;
+const STANDOFF_CLEARANCE: f64 = 0.05;
 
 /// Which bound a report is of.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -65,6 +72,9 @@ pub struct BoundReport {
     pub feasible: bool,
     /// The worst violated constraint (term, slice, amount), when infeasible.
     pub violation: Option<Violation>,
+    /// When that constraint is a clearance: the two frames closest to touching (or deepest in
+    /// each other) at its slice, so that a rejection names what collides.
+    pub contact: Option<Contact>,
     /// Augmented-Lagrangian and Gauss–Newton iterations.
     pub outer: usize,
     pub inner: usize,
@@ -118,14 +128,16 @@ impl Path {
     }
 }
 
-/// Two shapes that overlap at a point of the dense trajectory.
+/// Two shapes that overlap at a point of the dense trajectory (the sweep's), or the closest pair
+/// of a violated clearance term at its slice (a bound's).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contact {
     pub a: String,
     pub b: String,
-    /// The dense point's index (`density` points per P_path slice).
+    /// The dense point's index (`density` points per P_path slice) for the sweep's; the slice
+    /// for a bound's.
     pub point: usize,
-    /// How far they overlap (metres, positive).
+    /// How far they overlap (metres; negative: a gap narrower than the optimiser's margin).
     pub depth: f64,
 }
 
@@ -228,9 +240,23 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     // P_seq: every keyframe jointly, started at the P_pose solutions.
     let switches = lgp.skeleton.switches.len();
     let problem = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
-    let (problem, report) =
-        staged(problem, &clearance, 0, &slices(switches, 1), &poses.concat(), &settings.options, false)?;
-    let bound = bound_report(Bound::Seq, None, &problem, &report, settings.tolerance);
+    let keyframes = slices(switches, 1);
+    let (problem, mut report) = staged(problem, &clearance, 0, &keyframes, &poses.concat(), &settings.options, false)?;
+    let mut bound = bound_report(Bound::Seq, None, &problem, &report, settings.tolerance);
+    if !bound.feasible {
+        // A second start: the P_pose solutions with the clearance on from the start, at the
+        // restarts' scale. The free solve pulls keyframes towards one another along straight
+        // lines, and a mobile base's keyframes on two sides of a table meet inside it.
+        let mut retried = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
+        clearance.add(&mut retried, (0, &keyframes), clearance::MARGIN, RESTART_SCALE, Sampled::Slices)?;
+        let again = solve(&retried, &poses.concat(), &settings.options);
+        let second = bound_report(Bound::Seq, None, &retried, &again, settings.tolerance);
+        let spent = (bound.outer + second.outer, bound.inner + second.inner, bound.seconds + second.seconds);
+        if second.feasible {
+            (report, bound) = (again, second);
+        }
+        (bound.outer, bound.inner, bound.seconds) = spent;
+    }
     let feasible = bound.feasible;
     lgp.reports.push(bound);
     if !feasible || switches == 0 {
@@ -243,9 +269,19 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     let mut refined = false;
     loop {
         let problem = sequence(&frames, &lgp.skeleton, steps, &fixed)?;
-        let guess = interpolate(&problem.start, &lgp.keyframes, steps);
-        let (problem, report) =
-            staged(problem, &clearance, 0, &slices(switches, steps), &guess.concat(), &settings.options, true)?;
+        let mut guess = interpolate(&problem.start, &lgp.keyframes, steps);
+        // A base routed round the furniture starts with the clearance on: the free solve would
+        // pull it straight through the tables again.
+        let (problem, report) = if route::reroute(&problem, &mut guess, steps) {
+            let mut problem = problem;
+            let keyframes = slices(switches, steps);
+            clearance.add(&mut problem, (0, &keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Slices)?;
+            clearance.add(&mut problem, (0, &keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Halfway)?;
+            let report = solve(&problem, &guess.concat(), &settings.options);
+            (problem, report)
+        } else {
+            staged(problem, &clearance, 0, &slices(switches, steps), &guess.concat(), &settings.options, true)?
+        };
         // The dense check holds the property itself, no overlap (margin 0, in metres), not the
         // optimiser's safety margin.
         let density = settings.density.max(1);
@@ -260,6 +296,11 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
         let mut bound = bound_report(Bound::Path, None, &problem, &report, settings.tolerance);
         bound.feasible = passed;
         bound.violation = if passed { None } else { worst.clone() };
+        // The checker's finding names the sweep's deepest pair, not the optimiser's slice.
+        bound.contact = match &worst {
+            Some(w) if !passed && w.term.starts_with("clearance") => collision.clone(),
+            _ => None,
+        };
         lgp.reports.push(bound);
         if passed || refined {
             lgp.path = Some(Path {
@@ -356,6 +397,18 @@ impl Starts<'_> {
                 self.adopt(attempt, retried, again);
             }
         }
+        if attempt.bound.feasible {
+            return Ok(());
+        }
+        for start in self.standoffs(attempt)? {
+            if attempt.bound.feasible {
+                return Ok(());
+            }
+            let mut retried = pose_problem()?;
+            self.clearance.add(&mut retried, (1, self.keyframes), clearance::MARGIN, RESTART_SCALE, Sampled::Slices)?;
+            let again = solve(&retried, &start, options);
+            self.adopt(attempt, retried, again);
+        }
         let mut rng = Rng::new(RESTART_SEED ^ self.index as u64);
         for _ in 0..RESTARTS {
             if attempt.bound.feasible {
@@ -371,9 +424,51 @@ impl Starts<'_> {
         Ok(())
     }
 
-    /// The free-spot terms of a place: the item's centre at each of up to `SPOTS` free spots
-    /// on its support, nearest where the rejected solve put it first.
-    fn spots(&self, attempt: &Attempt, object: &str, support: &str) -> Result<Vec<Term>, ProblemError> {
+    /// The starts of a switch whose gripper rides on a planar base: the first start (the
+    /// previous keyframe) with the base at each of up to `STANDOFFS` poses around the target
+    /// ([`standoff::standoffs`]) at both slices. The target is a place's support's centre (the
+    /// place's `inside` term lets the item go anywhere on it), or the object a grasp, reach or
+    /// hand-over touches.
+    fn standoffs(&self, attempt: &Attempt) -> Result<Vec<Vec<f64>>, ProblemError> {
+        let problem = &attempt.problem;
+        let Some(poses) = keyframe_poses(problem, &attempt.report) else { return Ok(Vec::new()) };
+        let Some((gripper, target)) = reach_target(problem, &poses, self.switch)? else { return Ok(Vec::new()) };
+        let Some(base) = standoff::base_of(&problem.frames, problem.frame(gripper)?) else { return Ok(Vec::new()) };
+        let columns = problem.active.len();
+        let Some(q) = self.guess.get(columns..2 * columns) else { return Ok(Vec::new()) };
+        // The guess's columns as a whole configuration (inactive variables at the start).
+        let mut whole = problem.start.clone();
+        for (&v, &value) in problem.active.iter().zip(q) {
+            if let Some(slot) = whole.get_mut(v) {
+                *slot = value;
+            }
+        }
+        let nlp = Nlp::new(problem);
+        let wanted = standoff::Wanted {
+            target,
+            clearance: STANDOFF_CLEARANCE,
+            count: STANDOFFS,
+            separation: STANDOFF_SEPARATION,
+        };
+        let poses = standoff::standoffs(problem, nlp.tree(1), &whole, base, &wanted);
+        Ok(poses
+            .iter()
+            .map(|&[x, y, theta]| {
+                let column = |v: usize, value: f64| match v {
+                    v if v == base.x => x,
+                    v if v == base.y => y,
+                    v if v == base.theta => theta,
+                    _ => value,
+                };
+                let slice: Vec<f64> = problem.active.iter().zip(q).map(|(&v, &value)| column(v, value)).collect();
+                [slice.clone(), slice].concat()
+            })
+            .collect())
+    }
+
+    /// The free spots of a place on its support ([`placement::free_spots`]), nearest where
+    /// the rejected solve put the item first.
+    fn free_spots(&self, attempt: &Attempt, object: &str, support: &str) -> Result<Vec<[f64; 3]>, ProblemError> {
         let problem = &attempt.problem;
         let (o, s) = (problem.frame(object)?, problem.frame(support)?);
         let Some(poses) = keyframe_poses(problem, &attempt.report) else { return Ok(Vec::new()) };
@@ -385,7 +480,15 @@ impl Starts<'_> {
             count: SPOTS,
             separation: SPOT_SEPARATION,
         };
-        let spots = placement::free_spots(problem, &poses, o, s, &wanted);
+        Ok(placement::free_spots(problem, &poses, o, s, &wanted))
+    }
+
+    /// The free-spot terms of a place: the item's centre at each of up to `SPOTS` free spots
+    /// on its support, nearest where the rejected solve put it first.
+    fn spots(&self, attempt: &Attempt, object: &str, support: &str) -> Result<Vec<Term>, ProblemError> {
+        let problem = &attempt.problem;
+        let o = problem.frame(object)?;
+        let spots = self.free_spots(attempt, object, support)?;
         let name = format!("{}: free spot", self.switch.action);
         let centre = Feature::Position { frame: o, relative_to: None };
         Ok(spots
@@ -404,6 +507,32 @@ impl Starts<'_> {
         }
         (attempt.bound.outer, attempt.bound.inner, attempt.bound.seconds) = (spent.0, spent.1, seconds);
     }
+}
+
+/// The gripper a switch moves and the point it has to reach (world x, y) at `poses`: a
+/// place's support's centre (the `inside` term lets the item go anywhere on it), or the object
+/// a grasp, reach or hand-over touches. `None` for a switch without a gripper (a pour).
+fn reach_target<'s>(
+    problem: &Problem,
+    poses: &[Pose],
+    switch: &'s skeleton::Switch,
+) -> Result<Option<(&'s str, [f64; 2])>, ProblemError> {
+    let mut gripper = None;
+    let mut target = None;
+    for constraint in &switch.constraints {
+        match constraint {
+            Constraint::Grasp { gripper: g, object }
+            | Constraint::Reach { gripper: g, object }
+            | Constraint::HandOver { giver: g, object, .. } => {
+                gripper = gripper.or(Some(g.as_str()));
+                target = target.or(standoff::planar(poses, problem.frame(object)?));
+            }
+            Constraint::Release { gripper: g, .. } => gripper = gripper.or(Some(g.as_str())),
+            Constraint::RestOn { support, .. } => target = standoff::planar(poses, problem.frame(support)?),
+            Constraint::Pour { .. } => {}
+        }
+    }
+    Ok(gripper.zip(target))
 }
 
 /// The top grasp's term at the keyframe: the gripper's approach axis pointing straight down.
@@ -584,14 +713,53 @@ fn bound_report(
         .collect();
     let violation = worst(&terms);
     let feasible = violation.as_ref().is_none_or(|v| v.amount <= tolerance);
+    let contact = if feasible { None } else { violation.as_ref().and_then(|v| closest_pair(problem, report, v)) };
     BoundReport {
         bound,
         switch,
         slices: problem.slices,
         feasible,
         violation: if feasible { None } else { violation },
+        contact,
         outer: report.work.outer,
         inner: report.work.inner,
         seconds: report.seconds,
     }
+}
+
+/// The closest pair of a violated clearance term at its slice: the pair of its own rows (the
+/// skeleton's exemptions already applied) with the smallest signed distance, measured in the
+/// slice's mode tree; for a halfway term, at the configuration halfway into that slice. `None`
+/// when `violation` is no clearance term's.
+fn closest_pair(problem: &Problem, report: &Report, violation: &Violation) -> Option<Contact> {
+    let term =
+        problem.terms.iter().find(|t| t.name == violation.term && (t.first..=t.last).contains(&violation.slice))?;
+    let (pairs, halfway) = match &term.feature {
+        Feature::Clearance { pairs, .. } => (pairs, false),
+        Feature::Midway(inner) => match &**inner {
+            Feature::Clearance { pairs, .. } => (pairs, true),
+            _ => return None,
+        },
+        _ => return None,
+    };
+    let at = report.trajectory.get(violation.slice)?;
+    let q: Vec<f64> = if halfway {
+        let before = violation.slice.checked_sub(1).and_then(|s| report.trajectory.get(s)).unwrap_or(&problem.start);
+        before.iter().zip(at).map(|(a, b)| 0.5 * (a + b)).collect()
+    } else {
+        at.clone()
+    };
+    let nlp = Nlp::new(problem);
+    let tree = nlp.tree(isize::try_from(violation.slice).unwrap_or(isize::MAX));
+    let mut poses = tree.pose_buffer();
+    tree.forward(&q, &mut poses);
+    let collisions = &problem.collisions;
+    let frame = |c: usize| collisions.colliders.get(c).map_or(usize::MAX, |c| c.frame);
+    let name = |f: usize| tree.frames.get(f).map_or_else(String::new, |f| f.name.clone());
+    pairs
+        .iter()
+        .filter(|&&(a, b)| !(tree.descends(frame(a), frame(b)) || tree.descends(frame(b), frame(a))))
+        .filter_map(|&(a, b)| collisions.distance(&poses, a, b))
+        .min_by(|x, y| x.distance.total_cmp(&y.distance))
+        .map(|d| Contact { a: name(frame(d.a)), b: name(frame(d.b)), point: violation.slice, depth: -d.distance })
 }

@@ -443,6 +443,7 @@ fn missing_path(path: &crate::lgp::bounds::Path) -> BoundReport {
         slices: path.configurations.len(),
         feasible: false,
         violation: None,
+        contact: None,
         outer: 0,
         inner: 0,
         seconds: 0.0,

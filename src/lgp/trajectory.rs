@@ -295,6 +295,7 @@ fn rejected_report(rejected: &Rejected) -> RejectedReport {
     RejectedReport {
         action: rejected.action.clone(),
         amount: violation.map(|v| v.amount),
+        between: rejected.report.contact.as_ref().map(|c| [c.a.clone(), c.b.clone()]),
         // A path the checker rejected after P_pose and P_seq held is the checker's finding.
         bound: if rejected.checked_at.is_some() { "check" } else { rejected.report.bound.word() }.to_string(),
         mode: rejected.mode.clone(),

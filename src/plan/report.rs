@@ -128,6 +128,9 @@ pub struct RejectedReport {
     pub action: Option<String>,
     /// The term's violation (scaled, as the tolerance reads it).
     pub amount: Option<f64>,
+    /// A clearance term's two frames closest to each other at its slice (the sweep's deepest
+    /// pair for `check`).
+    pub between: Option<[String; 2]>,
     /// `pose` or `seq`: the bound that rejected the plan; `check`: P_pose and P_seq were
     /// feasible and the independent checker rejected the path, refined once (P_path's
     /// feasibility is the checker's verdict, so a rejected P_path is reported as `check`).
@@ -624,6 +627,7 @@ pub fn rejection_text(rejected: &RejectedReport) -> String {
         let mut text = "P_pose and P_seq feasible, the independent checker rejected the path".to_string();
         if let (Some(term), Some(amount)) = (&rejected.term, rejected.amount) {
             text.push_str(&format!(": term `{term}` violated by {amount:.3e} at t = {time:.3} s"));
+            text.push_str(&between_text(rejected));
         }
         return text;
     }
@@ -634,6 +638,7 @@ pub fn rejection_text(rejected: &RejectedReport) -> String {
     match (&rejected.term, rejected.amount, rejected.slice) {
         (Some(term), Some(amount), Some(slice)) => {
             text.push_str(&format!(": term `{term}` violated by {amount:.3e} at slice {slice}"));
+            text.push_str(&between_text(rejected));
         }
         _ => text.push_str(": infeasible"),
     }
@@ -641,6 +646,11 @@ pub fn rejection_text(rejected: &RejectedReport) -> String {
         text.push_str(&format!(", in mode {mode}"));
     }
     text
+}
+
+/// ` between `a` and `b`` for a clearance rejection that names its pair, else nothing.
+fn between_text(rejected: &RejectedReport) -> String {
+    rejected.between.as_ref().map_or_else(String::new, |[a, b]| format!(" between `{a}` and `{b}`"))
 }
 
 /// The help line under a run out of budget: what ran out and the flag that gives more.
@@ -727,6 +737,7 @@ mod tests {
                 rejected: vec![RejectedReport {
                     action: Some("(pick r obj0)".into()),
                     amount: Some(0.5),
+                    between: Some(["r".into(), "table".into()]),
                     bound: "pose".into(),
                     mode: Some("obj0 held by r".into()),
                     plan: vec!["(pick r obj0)".into()],

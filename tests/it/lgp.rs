@@ -1,9 +1,11 @@
 //! Integration tests of Logic-Geometric Programming (src/lgp): the skeletons of the bundled
 //! families' first members (serving with and without the tray, pouring with and without the
 //! pitcher, handover with and without the helper); serving and pouring without their auxiliary
-//! objects feasible through P_path, the path passing `motion`'s independent checker on the
-//! densely interpolated path and the collision sweep finding no overlap; the plans the
-//! clearance rejects, with their bound, switch, term and slice; the clearance rows against
+//! objects, serving with the tray and handover without the helper (its base routed round the
+//! tables) feasible through P_path, the path passing `motion`'s independent checker on the
+//! densely interpolated path and the collision sweep finding no overlap; pouring with the
+//! pitcher and handover with the helper feasible through P_seq and their paths rejected by the
+//! check, naming the pair; the clearance rows against
 //! the checker and finite differences; objects out of reach reported with their constraint and
 //! mode.
 
@@ -37,6 +39,13 @@ fn lgp(task: &str, strategy: Strategy) -> Lgp {
     run(&files.lowered.ir, &instance, &plan, &settings()).unwrap()
 }
 
+/// LGP on the first member's plan at the default 20 slices a step, and the member.
+fn lgp_at_20(task: &str, strategy: Strategy) -> (Lgp, Instance) {
+    let (files, instance, plan) = planned(task, strategy);
+    let result = run(&files.lowered.ir, &instance, &plan, &Settings { steps: 20, ..Settings::default() }).unwrap();
+    (result, instance)
+}
+
 /// Every bound of a plan feasible, P_pose once per switch and the path through the checker.
 fn assert_feasible(result: &Lgp, switches: usize) {
     let bounds: Vec<Bound> = result.reports.iter().map(|r| r.bound).collect();
@@ -60,23 +69,6 @@ fn assert_feasible(result: &Lgp, switches: usize) {
     // The collision sweep ran over the dense path and found no two shapes overlapping beyond
     // the tolerance: the clearance terms keep the robot off the furniture.
     assert!(path.collision.as_ref().is_none_or(|c| c.depth <= settings().check_tolerance), "{:?}", path.collision);
-}
-
-/// P_pose feasible for the switches before `switch`, then `bound` (P_pose of `switch`, or
-/// P_seq) rejected by the clearance at `slice` by more than the tolerance.
-fn assert_rejected_by_clearance(result: &Lgp, bound: Bound, switch: usize, slice: usize) {
-    let rejected = result.rejected().unwrap();
-    let switches = if bound == Bound::Seq { switch } else { switch + 1 };
-    assert_eq!(result.reports.len(), switches + usize::from(bound == Bound::Seq), "{:?}", result.reports);
-    assert!(result.reports.iter().take(result.reports.len() - 1).all(|r| r.feasible), "{:?}", result.reports);
-    assert_eq!(rejected.bound, bound);
-    if bound == Bound::Pose {
-        assert_eq!(rejected.switch, Some(switch));
-    }
-    let violation = rejected.violation.as_ref().unwrap();
-    assert_eq!((violation.term.as_str(), violation.slice), ("clearance", slice), "{violation:?}");
-    assert!(violation.amount > settings().tolerance, "{violation:?}");
-    assert!(result.path.is_none());
 }
 
 #[test]
@@ -122,9 +114,7 @@ fn serving_with_the_tray_grasps_it_from_above_and_is_feasible_to_the_checked_pat
     // The free grasp of the thin tray keeps the hand in the counter under it; P_pose's second
     // start, the top grasp, clears it (docs/dev/lgp.md, "Second starts"). At 5 slices a step
     // the interpolation between slices still grazes by 2 mm, so this path has the default 20.
-    let (files, instance, plan) = planned("serving", Strategy::Always);
-    let settings = Settings { steps: 20, ..Settings::default() };
-    let result = run(&files.lowered.ir, &instance, &plan, &settings).unwrap();
+    let (result, _) = lgp_at_20("serving", Strategy::Always);
     assert_feasible(&result, 4);
     assert_eq!(result.skeleton.switches[2].mode.holder("tray"), &Holder::Gripper("pr2R".into()));
     // The tray's grasp: the gripper's z axis (the PR2's points back along the approach) up,
@@ -165,17 +155,44 @@ fn pouring_with_the_pitcher_is_feasible_to_the_sequence_and_its_path_rejected_by
 }
 
 #[test]
-fn handover_plans_are_rejected_by_the_clearance_with_the_torso_in_a_table() {
-    // The PR2's torso cannot stay clear of the thin table tops (docs/dev/lgp.md, "Not covered
-    // yet"): without the helper, P_pose of the place on the goal stand; with it, every switch
-    // alone is feasible (the second starts place obj0 on the helper's table) and P_seq, all
-    // keyframes jointly, is rejected.
-    let never = lgp("handover", Strategy::Never);
-    assert!(never.skeleton.switches[1].action.starts_with("(place pr2R obj0 goal_area"), "{:?}", never.skeleton);
-    assert_rejected_by_clearance(&never, Bound::Pose, 1, 1);
-    let always = lgp("handover", Strategy::Always);
-    assert!(always.skeleton.switches[1].action.starts_with("(place pr2R obj0 table_panda"), "{:?}", always.skeleton);
-    assert_rejected_by_clearance(&always, Bound::Seq, 4, 1);
+fn handover_without_the_helper_drives_round_the_tables_to_the_checked_path() {
+    // The place's first P_pose leaves the torso 0.2 m inside the helper's table and is solved
+    // again from a base standoff round the goal stand (lgp/standoff.rs); the base's straight
+    // line from its start to obj0 runs through the obstacle table and the helper's, and P_path
+    // starts from the route round them (lgp/route.rs). 20 slices a step: at 5 the straight
+    // lines between slices cut the route's corners through the obstacle table.
+    let (result, instance) = lgp_at_20("handover", Strategy::Never);
+    assert!(result.skeleton.switches[1].action.starts_with("(place pr2R obj0 goal_area"), "{:?}", result.skeleton);
+    assert_feasible(&result, 2);
+    // Between y = -0.5 and 0.5 the obstacle table (x 0.05..0.95) and the helper's (x 1..3)
+    // leave 5 cm gaps and the wall stands at x 3.05: the base can only pass west of x 0.05.
+    let frames = irs::geom::frames::Frames::new(&instance).unwrap();
+    let (x, y) = (frames.variable_index("pr2.base_x").unwrap(), frames.variable_index("pr2.base_y").unwrap());
+    let path = result.path.as_ref().unwrap();
+    let crossing: Vec<[f64; 2]> =
+        path.configurations[..path.steps].iter().filter(|q| q[y].abs() < 0.5).map(|q| [q[x], q[y]]).collect();
+    assert!(!crossing.is_empty(), "the first step crosses y = 0");
+    assert!(crossing.iter().all(|p| p[0] < 0.05), "{crossing:?}");
+}
+
+#[test]
+fn handover_with_the_helper_is_feasible_to_the_sequence_and_its_path_rejected_by_the_check() {
+    // Every switch alone is feasible, and all keyframes jointly from P_seq's second start (the
+    // clearance on from the P_pose solutions: the free solve pulled the place on the helper's
+    // table into it). The Panda's place on the goal area folds its arm back over itself, and
+    // the path there sweeps the gripper into the wall behind it: the check's finding names
+    // the pair.
+    let (result, _) = lgp_at_20("handover", Strategy::Always);
+    assert!(result.skeleton.switches[1].action.starts_with("(place pr2R obj0 table_panda"), "{:?}", result.skeleton);
+    let bounds: Vec<(Bound, bool)> = result.reports.iter().map(|r| (r.bound, r.feasible)).collect();
+    let mut expected = vec![(Bound::Pose, true); 4];
+    expected.extend([(Bound::Seq, true), (Bound::Path, false), (Bound::Path, false)]);
+    assert_eq!(bounds, expected, "{:?}", result.reports);
+    let rejected = result.rejected().unwrap();
+    let contact = rejected.contact.as_ref().unwrap();
+    let pair = [contact.a.as_str(), contact.b.as_str()];
+    assert!(pair.contains(&"wall_1") && pair.iter().any(|f| f.starts_with("panda")), "{contact:?}");
+    assert!(contact.depth > settings().check_tolerance, "{contact:?}");
 }
 
 #[test]

@@ -496,6 +496,37 @@ fn plan_motion_without_a_feasible_plan_exits_3_naming_the_bound_term_and_mode() 
     assert_eq!((rejected["bound"].as_str(), rejected["switch"].as_u64()), (Some("pose"), Some(1)));
     assert_eq!(rejected["mode"], "obj0 held by pr2R");
     assert!(rejected["amount"].as_f64().unwrap() > 0.1, "{rejected}");
+    // A touch term is no clearance: no pair is named.
+    assert!(rejected["between"].is_null(), "{rejected}");
+}
+
+#[test]
+fn a_clearance_rejection_names_the_two_frames_closest_at_its_slice() {
+    // A box standing over the whole goal region: every placement of obj0 on it overlaps the
+    // box, and the rejection names the pair its clearance term measured.
+    let sandbox = Sandbox::new("plan-motion-between");
+    sandbox.copy("domains/serving/domain.irsd");
+    let problem = sandbox.copy("domains/serving/serving.irsp");
+    sandbox.write(
+        "domains/serving/serving.irsp",
+        format!("{problem}\nbody blocker: box(0.4, 0.4, 0.3) at (3, 0, 0.84)\n"),
+    );
+    let args = ["plan", "domains/serving/domain.irsd", "domains/serving/serving.irsp", "--strategy", "never"];
+    let motion = ["--motion", "--steps", "5", "--motion-plans", "1"];
+    let json = sandbox.run(&[&args[..], &motion[..], &["--format", "json"][..]].concat());
+    assert_eq!(json.code, 3, "{}{}", json.stdout, json.stderr);
+    let value = json_of(&json.stdout);
+    Schema::load().check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
+    let rejected = &value["motion"]["rejected"][0];
+    assert_eq!((rejected["bound"].as_str(), rejected["switch"].as_u64()), (Some("pose"), Some(2)), "{rejected}");
+    assert_eq!(rejected["term"], "clearance");
+    let mut between: Vec<&str> = rejected["between"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    between.sort_unstable();
+    assert_eq!(between, ["blocker", "obj0"], "{rejected}");
+    let human = sandbox.run(&[&args[..], &motion[..]].concat());
+    assert_eq!(human.code, 3, "{}", human.stderr);
+    let line = human.stdout.lines().find(|l| l.contains("P_pose of switch 2")).unwrap_or_default();
+    assert!(line.contains(" between `") && line.contains("`blocker`") && line.contains("`obj0`"), "{}", human.stdout);
 }
 
 #[test]
