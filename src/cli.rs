@@ -37,7 +37,7 @@ pub enum ExitStatus {
     /// `irsc plan` ran out of budget without an answer.
     Budget = 4,
     /// `irsc plan --motion`: no trajectory passed, and the independent checker (not a bound)
-    /// rejected at least one plan's path, refined once.
+    /// rejected at least one plan's path, refined and started tucked.
     CheckFailed = 5,
 }
 

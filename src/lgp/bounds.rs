@@ -1,7 +1,8 @@
 //! The bounds of a skeleton, cheapest first as Multi-Bound Tree Search orders them: P_pose (each
 //! switch alone, in plan order), P_seq (every keyframe jointly, one slice each) and P_path (`T`
 //! slices per step, started from the P_seq keyframes), the path held against `motion`'s
-//! independent checker on a densely interpolated trajectory and refined once when it fails.
+//! independent checker on a densely interpolated trajectory, refined once when it fails and
+//! then started from the arms tucked.
 //!
 //! A released object's pose on its support is chosen by its switch's P_pose (the rest-on terms
 //! on the still-held object) and fixed for P_seq and P_path, where the gripper must touch it
@@ -117,7 +118,8 @@ pub struct Path {
     /// The deepest penetration of two shapes the sweep found on the dense trajectory (metres,
     /// 0 without one), with the frames and the dense point.
     pub collision: Option<Contact>,
-    /// The first P_path failed the checker and was solved again with twice the slices.
+    /// The first P_path failed the checker and was solved again with twice the slices (and,
+    /// if that failed too, from the arms tucked).
     pub refined: bool,
 }
 
@@ -264,12 +266,16 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     }
     lgp.keyframes = report.trajectory.clone();
     // P_path from the P_seq keyframes, refined once with twice the slices if the checker
-    // rejects it.
-    let mut steps = settings.steps.max(1);
-    let mut refined = false;
-    loop {
+    // rejects it, and then started once more from the arms tucked between keyframes.
+    let attempts = [(1, Start::Straight), (2, Start::Straight), (2, Start::Tucked)];
+    for (attempt, &(factor, start)) in attempts.iter().enumerate() {
+        let steps = settings.steps.max(1) * factor;
+        let refined = attempt > 0;
         let problem = sequence(&frames, &lgp.skeleton, steps, &fixed)?;
-        let mut guess = interpolate(&problem.start, &lgp.keyframes, steps);
+        let mut guess = match start {
+            Start::Straight => interpolate(&problem.start, &lgp.keyframes, steps),
+            Start::Tucked => tucked(&problem, &lgp.keyframes, steps),
+        };
         // A base routed round the furniture starts with the clearance on: the free solve would
         // pull it straight through the tables again.
         let (problem, report) = if route::reroute(&problem, &mut guess, steps) {
@@ -302,7 +308,7 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
             _ => None,
         };
         lgp.reports.push(bound);
-        if passed || refined {
+        if passed || attempt + 1 == attempts.len() {
             lgp.path = Some(Path {
                 steps,
                 configurations: report.trajectory,
@@ -312,11 +318,19 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
                 collision,
                 refined,
             });
-            return Ok(lgp);
+            break;
         }
-        steps *= 2;
-        refined = true;
     }
+    Ok(lgp)
+}
+
+/// How a P_path attempt's initial trajectory goes from keyframe to keyframe.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Start {
+    /// Every joint linearly ([`interpolate`]).
+    Straight,
+    /// The arms by way of their start configuration ([`tucked`]).
+    Tucked,
 }
 
 /// Solves `problem` from `guess` without its clearance terms, then with them from that
@@ -626,6 +640,51 @@ fn held(skeleton: &Skeleton, fixed: &[Fixed], switch: &skeleton::Switch) -> Opti
 /// `points` configurations per keyframe interval, linear in the joints from the start to the
 /// first keyframe and between keyframes, each interval ending at its keyframe: P_path's start
 /// from the keyframes, and the dense trajectory a check reads from a path's slices.
+/// Like [`interpolate`], but every joint that is not a planar base's goes from each keyframe
+/// back to its start value over the step's first half and on to the next keyframe over the
+/// second: the arms tucked in while they turn, as a retract-move-extend motion does (the
+/// bases move linearly, and [`route::reroute`] may replace that). The straight line between
+/// two arm keyframes can sweep one arm through the other (pouring's left arm reaching the
+/// glass through the right arm holding the pitcher) or a long arm through what stands behind
+/// it (the Panda turning from its table to the goal area, into the wall); the robots' start
+/// configurations are tucked, clear of their own bodies and the furniture.
+fn tucked(problem: &Problem, keyframes: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
+    use crate::geom::frames::Motion;
+    let base: Vec<bool> = problem
+        .frames
+        .variables
+        .iter()
+        .map(|v| problem.frames.frames.get(v.frame).is_some_and(|f| matches!(f.motion, Motion::Planar { .. })))
+        .collect();
+    let mut out = Vec::with_capacity(keyframes.len() * points);
+    let mut from: &[f64] = &problem.start;
+    for to in keyframes {
+        let home: Vec<f64> =
+            from.iter().zip(&problem.start).zip(&base).map(|((&f, &s), &b)| if b { f } else { s }).collect();
+        for i in 1..=points {
+            let s = i as f64 / points as f64;
+            let row: Vec<f64> = from
+                .iter()
+                .zip(to)
+                .zip(&home)
+                .zip(&base)
+                .map(|(((&a, &b), &h), &moves_base)| {
+                    if moves_base {
+                        a + s * (b - a)
+                    } else if s <= 0.5 {
+                        a + 2.0 * s * (h - a)
+                    } else {
+                        h + (2.0 * s - 1.0) * (b - h)
+                    }
+                })
+                .collect();
+            out.push(row);
+        }
+        from = to;
+    }
+    out
+}
+
 pub(crate) fn interpolate(start: &[f64], keyframes: &[Vec<f64>], points: usize) -> Vec<Vec<f64>> {
     let mut out = Vec::with_capacity(keyframes.len() * points);
     let mut from = start;

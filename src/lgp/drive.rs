@@ -62,7 +62,7 @@ pub struct Rejected {
     pub action: Option<String>,
     pub mode: Option<String>,
     /// P_pose and P_seq were feasible and the independent checker rejected the path, refined
-    /// once (P_path's own check, or the second check): the time from the path's start of the
+    /// and started tucked (P_path's own check, or the second check): the time from the path's start of the
     /// dense point where `report.violation` is largest, in the seconds of `--trajectory-out`
     /// ([`trajectory::SLICE_SECONDS`] a slice).
     pub checked_at: Option<f64>,
@@ -78,7 +78,7 @@ pub enum Verdict {
     /// (`exhausted`), or `Settings::plans` of them were.
     Infeasible { exhausted: bool },
     /// No plan was accepted, and the independent checker rejected at least one plan's path,
-    /// refined once, after its P_pose and P_seq were feasible: no bound proved that plan
+    /// refined and started tucked, after its P_pose and P_seq were feasible: no bound proved that plan
     /// infeasible, the optimiser's path failed the check.
     CheckFailed,
     /// The search found no symbolic plan at all (`planned.chained.end` says why).
@@ -304,7 +304,7 @@ impl<'a> Walk<'a> {
         let time_of = |point: usize| (point + 1) as f64 / density as f64 * trajectory::SLICE_SECONDS;
         let report = match (lgp.rejected(), &lgp.path) {
             // P_path's feasibility is the checker's verdict on the densely interpolated path,
-            // refined once: a rejected P_path is a path the independent checker rejected.
+            // refined and started tucked: a rejected P_path is a path the independent checker rejected.
             (Some(report), Some(_)) if report.bound == Bound::Path => {
                 checked_at = Some(report.violation.as_ref().map_or(0.0, |worst| time_of(worst.slice)));
                 report.clone()

@@ -100,14 +100,15 @@ pub struct PlanReport {
 pub struct MotionReport {
     /// `feasible` (a plan's path passed the checker), `infeasible` (every plan LGP ran on was
     /// rejected by a bound), `check-failed` (no plan accepted, and the independent checker
-    /// rejected a path, refined once, after P_pose and P_seq were feasible), `no-plan` (the
+    /// rejected a path, refined and started tucked, after P_pose and P_seq were feasible), `no-plan` (the
     /// search found none: `outcome` says why).
     pub outcome: MotionOutcome,
     /// The symbolic plans LGP ran on.
     pub plans: usize,
     /// Every rejected plan, in the order tried.
     pub rejected: Vec<RejectedReport>,
-    /// P_path's slices per plan step of the accepted path (twice `--steps` when refined).
+    /// P_path's slices per plan step of the accepted path (twice `--steps` when refined or
+    /// started tucked).
     pub steps: Option<usize>,
 }
 
@@ -132,7 +133,7 @@ pub struct RejectedReport {
     /// pair for `check`).
     pub between: Option<[String; 2]>,
     /// `pose` or `seq`: the bound that rejected the plan; `check`: P_pose and P_seq were
-    /// feasible and the independent checker rejected the path, refined once (P_path's
+    /// feasible and the independent checker rejected the path, refined and started tucked (P_path's
     /// feasibility is the checker's verdict, so a rejected P_path is reported as `check`).
     pub bound: String,
     /// The mode from the rejected switch on (P_pose only).
@@ -536,7 +537,7 @@ impl Planning {
                 let tried = report.motion.as_ref().map_or(0, |m| m.plans);
                 text.push_str(&format!(
                     "no checked trajectory for {}: {} tried; the independent checker rejected a path, refined \
-                     once, that no bound had rejected\n",
+                     and started tucked, that no bound had rejected\n",
                     report.member,
                     crate::diag::plural(tried, "plan")
                 ));

@@ -4,8 +4,9 @@
 //! objects, serving with the tray and handover without the helper (its base routed round the
 //! tables) feasible through P_path, the path passing `motion`'s independent checker on the
 //! densely interpolated path and the collision sweep finding no overlap; pouring with the
-//! pitcher and handover with the helper feasible through P_seq and their paths rejected by the
-//! check, naming the pair; the clearance rows against
+//! pitcher and handover with the helper accepted from the third P_path start (the arms tucked
+//! between keyframes) after the straight ones fail the check, naming the pair; the clearance
+//! rows against
 //! the checker and finite differences; objects out of reach reported with their constraint and
 //! mode.
 
@@ -125,11 +126,13 @@ fn serving_with_the_tray_grasps_it_from_above_and_is_feasible_to_the_checked_pat
 }
 
 #[test]
-fn pouring_with_the_pitcher_is_feasible_to_the_sequence_and_its_path_rejected_by_the_check() {
+fn pouring_with_the_pitcher_pours_on_a_checked_path_started_with_the_arms_tucked() {
     // Every switch alone and every keyframe jointly are feasible (the support hand's reach and
-    // the pitcher picked again from the water source included); between the path's slices the
-    // arms' shapes cross, and the check's clearance rejects the path, refined once too.
-    let result = lgp("pouring", Strategy::Always);
+    // the pitcher picked again from the water source included). From the straight start the
+    // left arm, reaching glass0, sweeps through the right arm holding the pitcher between
+    // slices, refined too; the third attempt starts with both arms tucked between keyframes
+    // and passes the check.
+    let (result, _) = lgp_at_20("pouring", Strategy::Always);
     let actions: Vec<&str> = result.skeleton.switches.iter().map(|s| s.action.as_str()).collect();
     assert_eq!(
         actions,
@@ -141,17 +144,26 @@ fn pouring_with_the_pitcher_is_feasible_to_the_sequence_and_its_path_rejected_by
             "(pour pr2L pr2R glass0 pitcher)"
         ]
     );
+    assert_tucked_path_accepted(&result, 5);
+}
+
+/// P_pose for every switch and P_seq feasible; P_path from the straight start rejected by the
+/// check at 20 and at 40 slices a step, and accepted from the tucked start at 40.
+fn assert_tucked_path_accepted(result: &Lgp, switches: usize) {
     let bounds: Vec<(Bound, usize, bool)> = result.reports.iter().map(|r| (r.bound, r.slices, r.feasible)).collect();
-    let mut expected = vec![(Bound::Pose, 2, true); 5];
-    expected.extend([(Bound::Seq, 5, true), (Bound::Path, 25, false), (Bound::Path, 50, false)]);
+    let mut expected = vec![(Bound::Pose, 2, true); switches];
+    expected.extend([
+        (Bound::Seq, switches, true),
+        (Bound::Path, 20 * switches, false),
+        (Bound::Path, 40 * switches, false),
+        (Bound::Path, 40 * switches, true),
+    ]);
     assert_eq!(bounds, expected, "{:?}", result.reports);
+    assert_eq!(result.rejected(), None);
     let path = result.path.as_ref().unwrap();
-    assert!(path.refined);
-    let worst = path.checked_worst.as_ref().unwrap();
-    assert_eq!(worst.term, "clearance", "{worst:?}");
-    let contact = path.collision.as_ref().unwrap();
-    assert!(contact.depth > settings().check_tolerance, "{contact:?}");
-    assert!((contact.depth - worst.amount).abs() < 1e-6, "the sweep and the check agree: {contact:?} {worst:?}");
+    assert!(path.refined && path.steps == 40, "{} {}", path.refined, path.steps);
+    assert!(path.passed(settings().check_tolerance), "{} {:?}", path.checked_max, path.checked_worst);
+    assert!(path.collision.as_ref().is_none_or(|c| c.depth <= settings().check_tolerance), "{:?}", path.collision);
 }
 
 #[test]
@@ -176,20 +188,17 @@ fn handover_without_the_helper_drives_round_the_tables_to_the_checked_path() {
 }
 
 #[test]
-fn handover_with_the_helper_is_feasible_to_the_sequence_and_its_path_rejected_by_the_check() {
+fn handover_with_the_helper_passes_the_check_from_the_arms_tucked() {
     // Every switch alone is feasible, and all keyframes jointly from P_seq's second start (the
     // clearance on from the P_pose solutions: the free solve pulled the place on the helper's
-    // table into it). The Panda's place on the goal area folds its arm back over itself, and
-    // the path there sweeps the gripper into the wall behind it: the check's finding names
-    // the pair.
+    // table into it). The Panda's place on the goal area folds its arm back over its base:
+    // straight from its hand-over pick, the path sweeps the gripper into the wall behind it
+    // (the check's finding names the pair); with the arm tucked on the way it passes.
     let (result, _) = lgp_at_20("handover", Strategy::Always);
     assert!(result.skeleton.switches[1].action.starts_with("(place pr2R obj0 table_panda"), "{:?}", result.skeleton);
-    let bounds: Vec<(Bound, bool)> = result.reports.iter().map(|r| (r.bound, r.feasible)).collect();
-    let mut expected = vec![(Bound::Pose, true); 4];
-    expected.extend([(Bound::Seq, true), (Bound::Path, false), (Bound::Path, false)]);
-    assert_eq!(bounds, expected, "{:?}", result.reports);
-    let rejected = result.rejected().unwrap();
-    let contact = rejected.contact.as_ref().unwrap();
+    assert_tucked_path_accepted(&result, 4);
+    let straight = result.reports.iter().rfind(|r| r.bound == Bound::Path && !r.feasible).unwrap();
+    let contact = straight.contact.as_ref().unwrap();
     let pair = [contact.a.as_str(), contact.b.as_str()];
     assert!(pair.contains(&"wall_1") && pair.iter().any(|f| f.starts_with("panda")), "{contact:?}");
     assert!(contact.depth > settings().check_tolerance, "{contact:?}");
@@ -297,15 +306,16 @@ fn a_glass_out_of_reach_is_reported_with_its_constraint_and_mode() {
 }
 
 #[test]
-fn a_path_the_checker_rejects_is_refined_once_with_twice_the_slices() {
+fn a_path_the_checker_rejects_is_refined_then_started_tucked_then_reported() {
     // A checker tolerance of 0 rejects every path (the solver stops near 1e-5): the path is
-    // solved again on twice the slices, then reported as it is, rejected.
+    // solved again on twice the slices, then on those from the arms tucked, then reported as
+    // it is, rejected.
     let (files, instance, plan) = planned("serving", Strategy::Never);
     let strict = Settings { check_tolerance: 0.0, ..settings() };
     let result = run(&files.lowered.ir, &instance, &plan, &strict).unwrap();
     let paths: Vec<(usize, bool)> =
         result.reports.iter().filter(|r| r.bound == Bound::Path).map(|r| (r.slices, r.feasible)).collect();
-    assert_eq!(paths, [(10, false), (20, false)]);
+    assert_eq!(paths, [(10, false), (20, false), (20, false)]);
     let path = result.path.as_ref().unwrap();
     assert!(path.refined && path.steps == 10 && path.configurations.len() == 20);
     assert!(!path.passed(0.0) && path.checked_worst.is_some());
