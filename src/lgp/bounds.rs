@@ -243,22 +243,20 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     let switches = lgp.skeleton.switches.len();
     let problem = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
     let keyframes = slices(switches, 1);
-    let (problem, mut report) = staged(problem, &clearance, 0, &keyframes, &poses.concat(), &settings.options, false)?;
-    let mut bound = bound_report(Bound::Seq, None, &problem, &report, settings.tolerance);
-    if !bound.feasible {
+    let (problem, report) = staged(problem, &clearance, 0, &keyframes, &poses.concat(), &settings.options, false)?;
+    let bound = bound_report(Bound::Seq, None, &problem, &report, settings.tolerance);
+    let mut attempt = Attempt { problem, report, bound };
+    if !attempt.bound.feasible {
         // A second start: the P_pose solutions with the clearance on from the start, at the
         // restarts' scale. The free solve pulls keyframes towards one another along straight
         // lines, and a mobile base's keyframes on two sides of a table meet inside it.
-        let mut retried = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
-        clearance.add(&mut retried, (0, &keyframes), clearance::MARGIN, RESTART_SCALE, Sampled::Slices)?;
-        let again = solve(&retried, &poses.concat(), &settings.options);
+        let retried = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
+        let (retried, again) =
+            cleared(retried, &clearance, (0, &keyframes), RESTART_SCALE, false, &poses.concat(), &settings.options)?;
         let second = bound_report(Bound::Seq, None, &retried, &again, settings.tolerance);
-        let spent = (bound.outer + second.outer, bound.inner + second.inner, bound.seconds + second.seconds);
-        if second.feasible {
-            (report, bound) = (again, second);
-        }
-        (bound.outer, bound.inner, bound.seconds) = spent;
+        attempt.adopt(retried, again, second);
     }
+    let Attempt { report, bound, .. } = attempt;
     let feasible = bound.feasible;
     lgp.reports.push(bound);
     if !feasible || switches == 0 {
@@ -278,15 +276,11 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
         };
         // A base routed round the furniture starts with the clearance on: the free solve would
         // pull it straight through the tables again.
+        let keyframes = slices(switches, steps);
         let (problem, report) = if route::reroute(&problem, &mut guess, steps) {
-            let mut problem = problem;
-            let keyframes = slices(switches, steps);
-            clearance.add(&mut problem, (0, &keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Slices)?;
-            clearance.add(&mut problem, (0, &keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Halfway)?;
-            let report = solve(&problem, &guess.concat(), &settings.options);
-            (problem, report)
+            cleared(problem, &clearance, (0, &keyframes), clearance::SCALE, true, &guess.concat(), &settings.options)?
         } else {
-            staged(problem, &clearance, 0, &slices(switches, steps), &guess.concat(), &settings.options, true)?
+            staged(problem, &clearance, 0, &keyframes, &guess.concat(), &settings.options, true)?
         };
         // The dense check holds the property itself, no overlap (margin 0, in metres), not the
         // optimiser's safety margin.
@@ -338,7 +332,7 @@ enum Start {
 /// constraints from any start, the second only pushes the shapes apart from there. The
 /// report's iterations and seconds are both solves'.
 fn staged(
-    mut problem: Problem,
+    problem: Problem,
     clearance: &Clearance,
     first: usize,
     keyframes: &[Option<usize>],
@@ -347,22 +341,53 @@ fn staged(
     midway: bool,
 ) -> Result<(Problem, Report), ProblemError> {
     let free = solve(&problem, guess, options);
-    clearance.add(&mut problem, (first, keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Slices)?;
-    if midway {
-        clearance.add(&mut problem, (first, keyframes), clearance::MARGIN, clearance::SCALE, Sampled::Halfway)?;
-    }
-    let mut report = solve(&problem, &free.x, options);
+    let (problem, mut report) =
+        cleared(problem, clearance, (first, keyframes), clearance::SCALE, midway, &free.x, options)?;
     report.work.outer += free.work.outer;
     report.work.inner += free.work.inner;
     report.seconds += free.seconds;
     Ok((problem, report))
 }
 
-/// A P_pose solve: its problem, the solver's report and the bound's verdict.
+/// Solves `problem` from `start` with its clearance terms on from the start (at the slices
+/// from `first`, and with `midway` halfway between them too), at `scale`: the second solve of
+/// [`staged`], and by itself a start already near clear that a free solve would pull back
+/// into an overlap (the second starts, a routed base).
+fn cleared(
+    mut problem: Problem,
+    clearance: &Clearance,
+    (first, keyframes): (usize, &[Option<usize>]),
+    scale: f64,
+    midway: bool,
+    start: &[f64],
+    options: &Options,
+) -> Result<(Problem, Report), ProblemError> {
+    clearance.add(&mut problem, (first, keyframes), clearance::MARGIN, scale, Sampled::Slices)?;
+    if midway {
+        clearance.add(&mut problem, (first, keyframes), clearance::MARGIN, scale, Sampled::Halfway)?;
+    }
+    let report = solve(&problem, start, options);
+    Ok((problem, report))
+}
+
+/// A bound's solve: its problem, the solver's report and the bound's verdict.
 struct Attempt {
     problem: Problem,
     report: Report,
     bound: BoundReport,
+}
+
+impl Attempt {
+    /// Keeps a second start's solve if it is feasible (`second` its verdict); either way its
+    /// work is counted.
+    fn adopt(&mut self, retried: Problem, again: Report, second: BoundReport) {
+        let spent =
+            (self.bound.outer + second.outer, self.bound.inner + second.inner, self.bound.seconds + second.seconds);
+        if second.feasible {
+            *self = Attempt { problem: retried, report: again, bound: second };
+        }
+        (self.bound.outer, self.bound.inner, self.bound.seconds) = spent;
+    }
 }
 
 /// P_pose's second starts for a switch its first solve left infeasible, tried in order until
@@ -418,9 +443,8 @@ impl Starts<'_> {
             if attempt.bound.feasible {
                 return Ok(());
             }
-            let mut retried = pose_problem()?;
-            self.clearance.add(&mut retried, (1, self.keyframes), clearance::MARGIN, RESTART_SCALE, Sampled::Slices)?;
-            let again = solve(&retried, &start, options);
+            let (retried, again) =
+                cleared(pose_problem()?, self.clearance, (1, self.keyframes), RESTART_SCALE, false, &start, options)?;
             self.adopt(attempt, retried, again);
         }
         let mut rng = Rng::new(RESTART_SEED ^ self.index as u64);
@@ -430,9 +454,8 @@ impl Starts<'_> {
             }
             let start: Vec<f64> =
                 attempt.report.x.iter().map(|v| v + rng.uniform(-RESTART_NOISE, RESTART_NOISE)).collect();
-            let mut retried = pose_problem()?;
-            self.clearance.add(&mut retried, (1, self.keyframes), clearance::MARGIN, RESTART_SCALE, Sampled::Slices)?;
-            let again = solve(&retried, &start, options);
+            let (retried, again) =
+                cleared(pose_problem()?, self.clearance, (1, self.keyframes), RESTART_SCALE, false, &start, options)?;
             self.adopt(attempt, retried, again);
         }
         Ok(())
@@ -514,12 +537,7 @@ impl Starts<'_> {
     /// Keeps the retried solve if it is feasible; either way its work is counted.
     fn adopt(&self, attempt: &mut Attempt, retried: Problem, again: Report) {
         let second = bound_report(Bound::Pose, Some(self.index), &retried, &again, self.settings.tolerance);
-        let spent = (attempt.bound.outer + second.outer, attempt.bound.inner + second.inner);
-        let seconds = attempt.bound.seconds + second.seconds;
-        if second.feasible {
-            *attempt = Attempt { problem: retried, report: again, bound: second };
-        }
-        (attempt.bound.outer, attempt.bound.inner, attempt.bound.seconds) = (spent.0, spent.1, seconds);
+        attempt.adopt(retried, again, second);
     }
 }
 
