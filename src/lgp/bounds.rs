@@ -464,8 +464,8 @@ impl Starts<'_> {
     /// The starts of a switch whose gripper rides on a planar base: the first start (the
     /// previous keyframe) with the base at each of up to `STANDOFFS` poses around the target
     /// ([`standoff::standoffs`]) at both slices. The target is a place's support's centre (the
-    /// place's `inside` term lets the item go anywhere on it), or the object a grasp, reach or
-    /// hand-over touches.
+    /// place's `inside` term lets the item go anywhere on it), the object a grasp or reach
+    /// touches, or a hand-over's taker.
     fn standoffs(&self, attempt: &Attempt) -> Result<Vec<Vec<f64>>, ProblemError> {
         let problem = &attempt.problem;
         let Some(poses) = keyframe_poses(problem, &attempt.report) else { return Ok(Vec::new()) };
@@ -542,8 +542,9 @@ impl Starts<'_> {
 }
 
 /// The gripper a switch moves and the point it has to reach (world x, y) at `poses`: a
-/// place's support's centre (the `inside` term lets the item go anywhere on it), or the object
-/// a grasp, reach or hand-over touches. `None` for a switch without a gripper (a pour).
+/// place's support's centre (the `inside` term lets the item go anywhere on it), the object a
+/// grasp or reach touches, or a hand-over's taker. `None` for a switch without a gripper (a
+/// pour).
 fn reach_target<'s>(
     problem: &Problem,
     poses: &[Pose],
@@ -553,11 +554,14 @@ fn reach_target<'s>(
     let mut target = None;
     for constraint in &switch.constraints {
         match constraint {
-            Constraint::Grasp { gripper: g, object }
-            | Constraint::Reach { gripper: g, object }
-            | Constraint::HandOver { giver: g, object, .. } => {
+            Constraint::Grasp { gripper: g, object } | Constraint::Reach { gripper: g, object } => {
                 gripper = gripper.or(Some(g.as_str()));
                 target = target.or(standoff::planar(poses, problem.frame(object)?));
+            }
+            // The giver carries the object to the taker, which has to reach it too.
+            Constraint::HandOver { giver, taker, .. } => {
+                gripper = gripper.or(Some(giver.as_str()));
+                target = target.or(standoff::planar(poses, problem.frame(taker)?));
             }
             Constraint::Release { gripper: g, .. } => gripper = gripper.or(Some(g.as_str())),
             Constraint::RestOn { support, .. } => target = standoff::planar(poses, problem.frame(support)?),
@@ -630,7 +634,9 @@ fn choose(problem: &Problem, switch: &skeleton::Switch, report: &Report, held: O
     let mut fixed = Fixed { held, ..Fixed::default() };
     for constraint in &switch.constraints {
         match constraint {
-            Constraint::Grasp { gripper, object } => fixed.grasp = relative(object, gripper),
+            Constraint::Grasp { gripper, object } | Constraint::HandOver { taker: gripper, object, .. } => {
+                fixed.grasp = relative(object, gripper);
+            }
             Constraint::RestOn { object, support } => fixed.placement = relative(object, support),
             _ => {}
         }
@@ -638,15 +644,17 @@ fn choose(problem: &Problem, switch: &skeleton::Switch, report: &Report, held: O
     fixed
 }
 
-/// The grasp a switch's released object was held at: that of the latest earlier grasp of it.
+/// The grasp a switch's released or handed-over object was held at: that of the latest earlier
+/// switch that gave it to its gripper (a grasp, or a hand-over to it).
 fn held(skeleton: &Skeleton, fixed: &[Fixed], switch: &skeleton::Switch) -> Option<Pose> {
     let released = switch.constraints.iter().find_map(|c| match c {
-        Constraint::Release { object, .. } => Some(object),
+        Constraint::Release { object, .. } | Constraint::HandOver { object, .. } => Some(object),
         _ => None,
     })?;
     skeleton.switches.iter().zip(fixed).rev().find_map(|(earlier, chosen)| {
-        let grasps =
-            earlier.constraints.iter().any(|c| matches!(c, Constraint::Grasp { object, .. } if object == released));
+        let grasps = earlier.constraints.iter().any(|c| {
+            matches!(c, Constraint::Grasp { object, .. } | Constraint::HandOver { object, .. } if object == released)
+        });
         if grasps {
             chosen.grasp
         } else {

@@ -81,7 +81,7 @@ impl Clearance {
             .iter()
             .flat_map(|s| &s.constraints)
             .filter_map(|c| match c {
-                Constraint::Grasp { object, .. } => frames.frame_index(object),
+                Constraint::Grasp { object, .. } | Constraint::HandOver { object, .. } => frames.frame_index(object),
                 _ => None,
             })
             .collect();

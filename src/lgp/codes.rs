@@ -30,13 +30,24 @@ pub static UNSUPPORTED: Code = Code {
     code: "E1203",
     name: "lgp-unsupported-constraint",
     severity: Severity::Error,
-    summary: "a motion constraint has no keyframe terms yet",
-    why: "`hand-over(g, h, o)` needs both robots' grippers on the object at one switch, which the \
-          skeleton does not model yet (docs/dev/lgp.md, \"Not covered\"); the bundled handover \
-          task hands over through the helper's table with grasp, release and rest-on instead.",
-    example: "action give(g: gripper, h: gripper, o: item)\n  motion hand-over(g, h, o)",
-    fix: "action put(g: gripper, o: item, z: zone)\n  motion release(g, o), rest-on(o, z)",
+    summary: "a motion constraint has no keyframe terms in its step",
+    why: "A `release(g, o)` lets go of the object, and only a `rest-on(o, s)` in the same step \
+          says where it stays from then on; without one its pose after the switch is not defined.",
+    example: "action drop(g: gripper, o: item)\n  motion release(g, o)",
+    fix: "action put(g: gripper, o: item, s: surface)\n  motion release(g, o), rest-on(o, s)",
+};
+
+pub static NOT_HELD: Code = Code {
+    code: "E1204",
+    name: "lgp-not-held",
+    severity: Severity::Error,
+    summary: "a release or hand-over lets go of an object its gripper does not hold at that step",
+    why: "The object's pose at a `release(g, o)` or `hand-over(g, h, o)` is the grasp it rides on \
+          `g` at, chosen where `g` took it (a `grasp` or an earlier hand-over to `g`); a plan whose \
+          domain lets `g` let go of an object it never took has no such pose.",
+    example: "action give(g: gripper, h: gripper, o: item)\n  pre not holding(g, o)\n  motion hand-over(g, h, o)",
+    fix: "action give(g: gripper, h: gripper, o: item)\n  pre holding(g, o)\n  eff not holding(g, o), holding(h, o)\n  motion hand-over(g, h, o)",
 };
 
 /// Every code this stage can report.
-pub static ALL: &[&Code] = &[&UNKNOWN_ACTION, &NO_FRAME, &UNSUPPORTED];
+pub static ALL: &[&Code] = &[&UNKNOWN_ACTION, &NO_FRAME, &UNSUPPORTED, &NOT_HELD];

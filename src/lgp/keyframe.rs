@@ -7,8 +7,10 @@
 //! | `release(g, o)` + `rest-on(o, s)` | with a placement: `o` stays on `s` at it, `g` touches `o` (`o`'s pose relative to `g` its grasp); without one (P_pose): `o` still on `g`; both: `o` above `s` (= 0), inside its footprint (≤ 0), upright (= 0) |
 //! | `reach(g, o)` | `g`'s origin at `o`'s centre (= 0) |
 //! | `pour(c, o)` | `c` above `o` (≤ 0), its centre inside `o`'s footprint (≤ 0), tilted by at least 45.6° (z axis's z ≤ 0.7) |
+//! | `hand-over(g, h, o)` | with a grasp: `o` rides on `h` at it, `g` still touches `o` (`o`'s pose relative to `g` the grasp it was held at); without one (P_pose): `o` still on `g`, `h`'s origin at the centre of `o`'s lower half (= 0), the orientation free |
 
 use crate::geom::kinematics::Pose;
+use crate::lgp::clearance;
 use crate::lgp::skeleton::{Constraint, Switch};
 use crate::motion::feature::half_height;
 use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
@@ -17,6 +19,10 @@ use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
 const SCALE: f64 = 10.0;
 /// A placed object's centre stays this far inside its support's footprint.
 pub(crate) const FOOTPRINT_MARGIN: f64 = 0.02;
+/// A hand-over's taker holds the object within this fraction of its half height of its centre.
+const HAND_OVER_BAND: f64 = 0.5;
+/// A target no row of a unit-scale feature reaches (metres): the row it stands for is inactive.
+const BEYOND: f64 = 100.0;
 /// A pouring container's z axis has at most this z component (tilted by at least acos(0.7)).
 const POUR_TILT: f64 = 0.7;
 
@@ -47,6 +53,11 @@ pub fn modes(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed
             Constraint::RestOn { object, support } => {
                 if let Some(pose) = fixed.placement {
                     problem.switch(slice, object, support, pose)?;
+                }
+            }
+            Constraint::HandOver { taker, object, .. } => {
+                if let Some(pose) = fixed.grasp {
+                    problem.switch(slice, object, taker, pose)?;
                 }
             }
             _ => {}
@@ -87,24 +98,42 @@ pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed) 
             }
             Constraint::Release { gripper, object } => {
                 if placement.is_some() {
-                    // The gripper still where it held the object: the object's origin and two
-                    // points a metre along its x and y axes at their grasp places on the
-                    // gripper (points, not quaternions: a quaternion's sign is arbitrary).
                     let (g, o) = (problem.frame(gripper)?, problem.frame(object)?);
-                    let held = fixed.held.unwrap_or_else(Pose::identity);
-                    let target: Vec<f64> = held.translation.vector.iter().copied().collect();
-                    let touch = Feature::Position { frame: o, relative_to: Some(g) };
-                    problem.add(term("touch position", touch, Kind::Equal).target(&target))?;
-                    for (axis, point) in [("x", [1.0, 0.0, 0.0]), ("y", [0.0, 1.0, 0.0])] {
-                        let on_gripper = held * nalgebra::Point3::from(point);
-                        let feature = Feature::Vector {
-                            from: g,
-                            from_point: [on_gripper.x, on_gripper.y, on_gripper.z],
-                            to: o,
-                            to_point: point,
-                        };
-                        problem.add(term(&format!("touch orientation {axis}"), feature, Kind::Equal))?;
+                    for (part, feature, target) in still_held(g, o, fixed.held.unwrap_or_else(Pose::identity)) {
+                        problem.add(term(part, feature, Kind::Equal).target(&target))?;
                     }
+                }
+            }
+            Constraint::HandOver { giver, taker, object } => {
+                let (g, t, o) = (problem.frame(giver)?, problem.frame(taker)?, problem.frame(object)?);
+                if fixed.grasp.is_none() {
+                    // P_pose: the object still on the giver and upright (as it stood, and as it
+                    // will stand where the taker puts it); the taker's origin on its vertical
+                    // axis within its middle half, the orientation free: the taker's grasp is
+                    // chosen here, as a grasp's is. The taker's hand keeps clear of the object's
+                    // bottom face by the optimiser's clearance, so that it can put the object
+                    // down: a grasp chosen without it reaches below the object, clear of the
+                    // giver's hand on the top face, and no later pose of the arm lifts it out
+                    // of the support. Inequalities scaled by -1 bound from below.
+                    let half = half_height(&problem.frames, o);
+                    let band = HAND_OVER_BAND * half;
+                    let touch = Feature::Position { frame: t, relative_to: Some(o) };
+                    problem.add(term("taker touch", touch.clone(), Kind::Inequal).target(&[0.0, 0.0, band]))?;
+                    problem.add(term("taker touch", touch, Kind::Inequal).scale(-SCALE).target(&[0.0, 0.0, -band]))?;
+                    problem.add(term("upright", Feature::Upright { frame: o }, Kind::Equal))?;
+                    for corner in corners(problem, t) {
+                        let feature =
+                            Feature::Vector { from: o, from_point: [0.0, 0.0, -half], to: t, to_point: corner };
+                        // Only the z row is bounded: the x and y rows' targets are out of reach.
+                        let clear = term("taker above bottom", feature, Kind::Inequal).scale(-SCALE);
+                        problem.add(clear.target(&[-BEYOND, -BEYOND, clearance::MARGIN]))?;
+                    }
+                    continue;
+                }
+                // The object rides on the taker at its chosen grasp from this slice on, and the
+                // giver still holds it there: both grippers on the object at the switch.
+                for (part, feature, target) in still_held(g, o, fixed.held.unwrap_or_else(Pose::identity)) {
+                    problem.add(term(&format!("giver {part}"), feature, Kind::Equal).target(&target))?;
                 }
             }
             Constraint::RestOn { object, support } => {
@@ -133,11 +162,38 @@ pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed) 
                 let tilt = [3.0, 3.0, POUR_TILT - 1.0];
                 problem.add(term("tilted", Feature::Upright { frame: c }, Kind::Inequal).target(&tilt))?;
             }
-            // The skeleton refuses hand-overs (E1203).
-            Constraint::HandOver { .. } => {}
         }
     }
     Ok(())
+}
+
+/// The corners of the bounding boxes of `frame`'s shapes, in its coordinates.
+fn corners(problem: &Problem, frame: usize) -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    for collider in problem.collisions.colliders.iter().filter(|c| c.frame == frame) {
+        let aabb = collider.shape.compute_aabb(&collider.local);
+        for i in 0..8 {
+            let pick = |bit: usize, lo: f64, hi: f64| if i & bit == 0 { lo } else { hi };
+            let (lo, hi) = (aabb.mins, aabb.maxs);
+            out.push([pick(1, lo.x, hi.x), pick(2, lo.y, hi.y), pick(4, lo.z, hi.z)]);
+        }
+    }
+    out
+}
+
+/// The terms that keep gripper `g` where it holds object `o` at grasp `held` (`o`'s pose in
+/// `g`'s frame): `o`'s origin, and two points a metre along its x and y axes, at their grasp
+/// places on the gripper (points, not quaternions: a quaternion's sign is arbitrary). Each is
+/// the term's name part, its feature and its target.
+fn still_held(g: usize, o: usize, held: Pose) -> Vec<(&'static str, Feature, Vec<f64>)> {
+    let position = held.translation.vector.iter().copied().collect();
+    let mut terms = vec![("touch position", Feature::Position { frame: o, relative_to: Some(g) }, position)];
+    for (part, point) in [("touch orientation x", [1.0, 0.0, 0.0]), ("touch orientation y", [0.0, 1.0, 0.0])] {
+        let on_gripper = held * nalgebra::Point3::from(point);
+        let from_point = [on_gripper.x, on_gripper.y, on_gripper.z];
+        terms.push((part, Feature::Vector { from: g, from_point, to: o, to_point: point }, Vec::new()));
+    }
+    terms
 }
 
 /// The constraint as the domain language writes it, with its arguments.

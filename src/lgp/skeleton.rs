@@ -20,7 +20,8 @@ pub enum Constraint {
     Reach { gripper: String, object: String },
     /// The held container is tilted above the target.
     Pour { container: String, target: String },
-    /// The object passes from the giver to the taker.
+    /// The object passes from the giver, which holds it, to the taker: both grippers on it at
+    /// the switch, the object riding on the taker from it on.
     HandOver { giver: String, taker: String, object: String },
 }
 
@@ -78,10 +79,10 @@ pub enum SkeletonError {
     UnboundArgument { step: usize, action: String, position: usize },
     #[error("step {step} `{action}`: `{object}` has no frame in the scene")]
     NoFrame { step: usize, action: String, object: String },
-    #[error(
-        "step {step} `{action}`: the `{kind}` constraint has no terms yet (a release needs a rest-on of its object)"
-    )]
+    #[error("step {step} `{action}`: the `{kind}` constraint has no keyframe terms without a `rest-on` of its object in the same step")]
     Unsupported { step: usize, action: String, kind: &'static str },
+    #[error("step {step} `{action}`: `{gripper}` lets go of `{object}`, which it does not hold there ({holder})")]
+    NotHeld { step: usize, action: String, gripper: String, object: String, holder: String },
 }
 
 impl SkeletonError {
@@ -91,6 +92,7 @@ impl SkeletonError {
             SkeletonError::UnknownAction { .. } | SkeletonError::UnboundArgument { .. } => &codes::UNKNOWN_ACTION,
             SkeletonError::NoFrame { .. } => &codes::NO_FRAME,
             SkeletonError::Unsupported { .. } => &codes::UNSUPPORTED,
+            SkeletonError::NotHeld { .. } => &codes::NOT_HELD,
         }
     }
 }
@@ -125,9 +127,7 @@ pub fn skeleton(domain: &ir::Domain, instance: &Instance, plan: &[Step]) -> Resu
                 MotionKind::RestOn => Constraint::RestOn { object: arg(0), support: arg(1) },
                 MotionKind::Reach => Constraint::Reach { gripper: arg(0), object: arg(1) },
                 MotionKind::Pour => Constraint::Pour { container: arg(0), target: arg(1) },
-                MotionKind::HandOver => {
-                    return Err(SkeletonError::Unsupported { step, action, kind: MotionKind::HandOver.as_str() })
-                }
+                MotionKind::HandOver => Constraint::HandOver { giver: arg(0), taker: arg(1), object: arg(2) },
             };
             constraints.push(constraint);
         }
@@ -142,9 +142,27 @@ pub fn skeleton(domain: &ir::Domain, instance: &Instance, plan: &[Step]) -> Resu
                 }
             }
         }
+        // A release or hand-over lets go of what its gripper holds: the object's pose at the
+        // switch is its grasp on that gripper, which an object held elsewhere does not have.
+        for constraint in &constraints {
+            if let Constraint::Release { gripper, object } | Constraint::HandOver { giver: gripper, object, .. } =
+                constraint
+            {
+                let holder = mode.holder(object);
+                if holder != &Holder::Gripper(gripper.clone()) {
+                    let holder = match holder {
+                        Holder::Scene => "where the scene puts it".to_string(),
+                        Holder::Gripper(other) => format!("held by `{other}`"),
+                        Holder::Support(support) => format!("on `{support}`"),
+                    };
+                    let (gripper, object) = (gripper.clone(), object.clone());
+                    return Err(SkeletonError::NotHeld { step, action, gripper, object, holder });
+                }
+            }
+        }
         for constraint in &constraints {
             match constraint {
-                Constraint::Grasp { gripper, object } => {
+                Constraint::Grasp { gripper, object } | Constraint::HandOver { taker: gripper, object, .. } => {
                     mode.holders.insert(object.clone(), Holder::Gripper(gripper.clone()));
                 }
                 Constraint::RestOn { object, support } => {

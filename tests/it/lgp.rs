@@ -8,7 +8,8 @@
 //! between keyframes) after the straight ones fail the check, naming the pair; the clearance
 //! rows against
 //! the checker and finite differences; objects out of reach reported with their constraint and
-//! mode.
+//! mode; a direct hand-over from the PR2 to the Panda (both grippers on the object at its
+//! switch, from the path's own poses) and E1204 for a hand-over of an object not held.
 
 use irs::decide::Strategy;
 use irs::lgp::bounds::{run, Bound, Lgp, Settings};
@@ -416,4 +417,109 @@ fn a_refined_path_that_passes_the_checker_is_no_rejection() {
     assert_eq!(result.rejected(), None);
     result.reports.pop();
     assert_eq!(result.rejected().map(|r| (r.bound, r.feasible)), Some((Bound::Path, false)));
+}
+
+/// The bundled handover domain without its auxiliary object and with a direct hand-over: the
+/// PR2 gives an item it holds to the Panda's gripper.
+pub fn given_domain() -> String {
+    let domain = std::fs::read_to_string(crate::cli::root().join("domains/handover/domain.irsd")).unwrap();
+    let auxiliary = domain.find("auxiliary helper").unwrap();
+    let end = auxiliary + domain[auxiliary..].find("share handover_pick\n").unwrap() + "share handover_pick\n".len();
+    let give = "action give(g: gripper, h: helper_gripper, o: item)\n  pre holding(g, o) and not busy(h)\n  \
+                eff not holding(g, o), not busy(g), holding(h, o), busy(h)\n  motion hand-over(g, h, o)\n  \
+                effort hand\n";
+    format!("{}{give}", &domain[..auxiliary]) + &domain[end..]
+}
+
+/// The bundled handover scenes, the goal `goal` instead of the items on the goal area.
+pub fn given_problem(goal: &str) -> String {
+    let problem = std::fs::read_to_string(crate::cli::root().join("domains/handover/handover.irsp")).unwrap();
+    let line = problem.lines().find(|l| l.starts_with("goal ")).unwrap();
+    problem.replace(line, goal)
+}
+
+/// Steps written as the plan prints them, one per line.
+fn steps_of(steps: &[&str]) -> Vec<Step> {
+    irs::plan::validate::parse_plan(&steps.join("\n")).unwrap()
+}
+
+#[test]
+fn a_hand_over_puts_both_grippers_on_the_object_at_its_switch_and_the_taker_carries_it_on() {
+    // Member `objects_at=s`: obj0 on the south table. The PR2 picks it, drives to the helper's
+    // table and hands it to the Panda, which puts it on the goal area.
+    let (_, lowered) = crate::common::lower_text(&given_domain(), &given_problem("goal on(goal_area, obj0)"));
+    let (instance, _) = lowered.problems[0].build(1).unwrap();
+    let plan =
+        steps_of(&["(pick pr2R obj0)", "(give pr2R panda_gripper obj0)", "(place panda_gripper obj0 goal_area)"]);
+    irs::plan::validate::validate(&lowered.ir, &instance, &plan).unwrap();
+    let result = run(&lowered.ir, &instance, &plan, &settings()).unwrap();
+    eprintln!(
+        "DEBUG grasp {:?}",
+        result
+            .fixed
+            .get(1)
+            .map(|f| f.grasp.map(|g| (g.inverse().translation.vector, g.inverse().rotation.to_rotation_matrix())))
+    );
+    eprintln!(
+        "DEBUG pick {:?}",
+        result
+            .fixed
+            .first()
+            .map(|f| f.grasp.map(|g| (g.inverse().translation.vector, g.inverse().rotation.to_rotation_matrix())))
+    );
+    let hand_over = &result.skeleton.switches[1];
+    assert_eq!(
+        hand_over.constraints,
+        [Constraint::HandOver { giver: "pr2R".into(), taker: "panda_gripper".into(), object: "obj0".into() }]
+    );
+    assert_eq!(hand_over.mode.holder("obj0"), &Holder::Gripper("panda_gripper".into()));
+    assert_feasible(&result, 3);
+    // Held against the path's own poses, not the optimiser's terms: at the hand-over's keyframe
+    // the object where the PR2 holds it at its pick's grasp is where the Panda holds it at its
+    // own, so both grippers are on it; the Panda's grasp is below the PR2's.
+    let frames = irs::geom::frames::Frames::new(&instance).unwrap();
+    let path = result.path.as_ref().unwrap();
+    let mut poses = frames.pose_buffer();
+    frames.forward(&path.configurations[2 * path.steps - 1], &mut poses);
+    let index = |name: &str| frames.frame_index(name).unwrap();
+    let (held, grasp) = (result.fixed[1].held.unwrap(), result.fixed[1].grasp.unwrap());
+    assert_eq!(Some(held), result.fixed[0].grasp, "the giver holds it at its pick's grasp");
+    let by_giver = poses[index("pr2R")] * held;
+    let by_taker = poses[index("panda_gripper")] * grasp;
+    let apart = (by_giver.translation.vector - by_taker.translation.vector).norm();
+    assert!(apart < 2e-3, "the two grippers hold obj0 {apart} m apart");
+    assert!(by_giver.rotation.angle_to(&by_taker.rotation) < 2e-3);
+    // The Panda's origin on obj0's axis within the middle half of its height (obj0 is 0.15 m
+    // tall), below the PR2's at the top face's centre.
+    let taker_in_object = grasp.inverse().translation.vector;
+    assert!(taker_in_object.xy().norm() < 2e-3 && taker_in_object.z.abs() <= 0.0375 + 1e-3, "{taker_in_object:?}");
+    assert!(held.inverse().translation.vector.z > taker_in_object.z);
+    // The Panda's place lets go of obj0 at the grasp it took it at.
+    assert_eq!(result.fixed[2].held, Some(grasp));
+}
+
+#[test]
+fn a_hand_over_of_an_object_the_giver_does_not_hold_has_no_skeleton() {
+    let (_, lowered) = crate::common::lower_text(&given_domain(), &given_problem("goal on(goal_area, obj0)"));
+    let (instance, _) = lowered.problems[0].build(1).unwrap();
+    let failure = skeleton(&lowered.ir, &instance, &steps_of(&["(give pr2R panda_gripper obj0)"])).unwrap_err();
+    assert_eq!(failure.code().code, "E1204");
+    assert_eq!(
+        failure.to_string(),
+        "step 0 `(give pr2R panda_gripper obj0)`: `pr2R` lets go of `obj0`, which it does not hold there \
+         (where the scene puts it)"
+    );
+}
+
+#[test]
+fn a_release_without_a_rest_on_has_no_skeleton() {
+    let drop = "action drop(g: gripper, o: item)\n  pre holding(g, o)\n  eff not holding(g, o), not busy(g)\n  \
+                motion release(g, o)\n";
+    let domain = given_domain() + drop;
+    let (_, lowered) = crate::common::lower_text(&domain, &given_problem("goal on(goal_area, obj0)"));
+    let (instance, _) = lowered.problems[0].build(1).unwrap();
+    let plan = steps_of(&["(pick pr2R obj0)", "(drop pr2R obj0)"]);
+    let failure = skeleton(&lowered.ir, &instance, &plan).unwrap_err();
+    assert_eq!(failure, SkeletonError::Unsupported { step: 1, action: "(drop pr2R obj0)".into(), kind: "release" });
+    assert_eq!(failure.code().code, "E1203");
 }

@@ -282,7 +282,8 @@ fn rows(value: &serde_json::Value) -> Vec<Vec<f64>> {
 
 /// Holds the printed trajectory against `motion::check`, rebuilt here from the JSON alone: the
 /// plan's skeleton, each released object put where its gripper is at the release keyframe
-/// (the supports stand still then in the bundled plans), four interpolated points per slice.
+/// (the supports stand still then in the bundled plans), each handed-over one taken where the
+/// giver holds it, four interpolated points per slice.
 fn assert_checked(instance: &Instance, ir: &irs::ir::Domain, value: &serde_json::Value) {
     let plan: Vec<Step> = value["plan"]
         .as_array()
@@ -321,6 +322,14 @@ fn assert_checked(instance: &Instance, ir: &irs::ir::Domain, value: &serde_json:
                     grasps.insert(object.clone(), grasp);
                     fixed.grasp = Some(grasp);
                 }
+                // The taker's grasp: where the giver holds the object at its own, in the
+                // taker's frame.
+                Constraint::HandOver { giver, taker, object } => {
+                    let held = grasps[object];
+                    let grasp = poses[index_of(taker)].inverse() * poses[index_of(giver)] * held;
+                    grasps.insert(object.clone(), grasp);
+                    (fixed.held, fixed.grasp) = (Some(held), Some(grasp));
+                }
                 Constraint::RestOn { object, support } => {
                     let gripper = switch.constraints.iter().find_map(|c| match c {
                         Constraint::Release { gripper, .. } => Some(gripper),
@@ -349,11 +358,29 @@ fn assert_checked(instance: &Instance, ir: &irs::ir::Domain, value: &serde_json:
     let tolerance = value["violations"]["tolerance"].as_f64().unwrap();
     assert_eq!(tolerance, 1e-3);
     assert!(checked.eq_max.max(checked.ineq_max) <= tolerance, "{:?}", checked.terms);
-    // The effort is the test's own sum: one robot, the L2 norm of each slice's change.
+    // The effort is the test's own sum (docs/reference/effort.md): with one robot the L2 norm
+    // of each slice's change; with more, per robot its base's x and y in Manhattan distance and
+    // the L2 norm of the rest.
+    let robot = |joint: &str| joint.split('.').next().unwrap_or_default().to_string();
+    let robots: std::collections::BTreeSet<String> = joints.iter().map(|j| robot(j)).collect();
     let mut effort = 0.0;
     let mut from = problem.start.clone();
     for row in &rows {
-        effort += from.iter().zip(row).map(|(a, b)| (b - a) * (b - a)).sum::<f64>().sqrt();
+        for name in &robots {
+            let (mut manhattan, mut squares) = (0.0, 0.0);
+            for ((joint, a), b) in joints.iter().zip(&from).zip(row) {
+                if &robot(joint) != name {
+                    continue;
+                }
+                let planar = joint.ends_with(".base_x") || joint.ends_with(".base_y");
+                if robots.len() > 1 && planar {
+                    manhattan += (b - a).abs();
+                } else {
+                    squares += (b - a) * (b - a);
+                }
+            }
+            effort += manhattan + squares.sqrt();
+        }
         from.clone_from(row);
     }
     let reported = value["effort"]["trajectory"].as_f64().unwrap();
@@ -395,7 +422,7 @@ fn plan_motion_prints_a_checked_trajectory_with_its_effort_and_writes_the_trajec
     sandbox.copy("domains/pouring/pouring.irsp");
     let pouring = ["domains/pouring/domain.irsd", "domains/pouring/pouring.irsp"];
     // The embedded serving task and the bundled pouring one, each without its auxiliary object
-    // (with it, no bundled first member has a checked path yet: docs/dev/lgp.md).
+    // (tests/it/lgp.rs runs both with theirs).
     for (name, files) in [("serving", &[][..]), ("pouring", &pouring[..])] {
         let (strategy, steps) = ("never", 2);
         let task = bundled(name);
@@ -453,6 +480,33 @@ fn plan_motion_prints_a_checked_trajectory_with_its_effort_and_writes_the_trajec
         assert_eq!(count("keyframe"), steps);
         assert!(elements.iter().any(|(name, _)| name == "polygon"), "the scene's shapes are drawn");
     }
+}
+
+#[test]
+fn plan_motion_hands_an_item_from_the_pr2_to_the_panda_on_a_checked_path() {
+    // The handover scenes with a domain in which only the Panda puts items down and the PR2
+    // hands them over (`hand-over(g, h, o)`): the plan picks obj0 from the south table, gives
+    // it to the Panda and the Panda puts it on the goal area.
+    let schema = Schema::load();
+    let sandbox = Sandbox::new("plan-motion-hand-over");
+    let domain = crate::lgp::given_domain().replace("action place(h: hand,", "action place(h: helper_gripper,");
+    sandbox.write("give/domain.irsd", domain);
+    sandbox.write(
+        "give/handover.irsp",
+        crate::lgp::given_problem("goal on(goal_area, obj{i}) for i in 0..objects_at.0 - 1"),
+    );
+    let files = ["give/domain.irsd", "give/handover.irsp"];
+    let args = ["plan", "--motion", "--steps", "10", "--scenario", "objects_at=s", "--format", "json"];
+    let run = sandbox.run(&[&args[..2], &files[..], &args[2..]].concat());
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    let value = json_of(&run.stdout);
+    schema.check(&value).unwrap_or_else(|e| panic!("{e}\n{value}"));
+    assert_eq!(value["motion"]["outcome"], "feasible");
+    let plan: Vec<&str> = value["plan"].as_array().unwrap().iter().map(|s| s.as_str().unwrap()).collect();
+    assert_eq!(plan, ["(pick pr2R obj0)", "(give pr2R panda_gripper obj0)", "(place panda_gripper obj0 goal_area)"]);
+    let (_, lowered) = lower_text(&sandbox.read(files[0]), &sandbox.read(files[1]));
+    let (instance, _) = lowered.problems[0].build(1).unwrap();
+    assert_checked(&instance, &lowered.ir, &value);
 }
 
 /// The bundled serving files in the sandbox, every item floating 3 m above the counter.

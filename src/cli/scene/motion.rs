@@ -45,9 +45,10 @@ pub fn motion_picture(instance: &Instance, lgp: &Lgp) -> Result<String, String> 
         let gripper = switch.constraints.iter().find_map(|c| match c {
             Constraint::Grasp { gripper, .. }
             | Constraint::Release { gripper, .. }
-            | Constraint::Reach { gripper, .. } => Some(gripper.as_str()),
+            | Constraint::Reach { gripper, .. }
+            | Constraint::HandOver { giver: gripper, .. } => Some(gripper.as_str()),
             Constraint::Pour { container, .. } => Some(container.as_str()),
-            Constraint::RestOn { .. } | Constraint::HandOver { .. } => None,
+            Constraint::RestOn { .. } => None,
         });
         let Some(at) = gripper.and_then(|g| frames.frame_index(g)).and_then(|g| xy(keyframe, g)) else { continue };
         overlay.marks.push(((switch.step + 1).to_string(), at));
