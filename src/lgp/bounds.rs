@@ -12,7 +12,7 @@ use crate::geom::frames::Frames;
 use crate::geom::kinematics::Pose;
 use crate::ir;
 use crate::lgp::clearance::{self, Clearance, Sampled};
-use crate::lgp::keyframe::{self, Fixed};
+use crate::lgp::keyframe::{self, Fixed, Grip};
 use crate::lgp::placement;
 use crate::lgp::route;
 use crate::lgp::skeleton::{self, Constraint, Skeleton, SkeletonError};
@@ -201,15 +201,15 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     let mut fixed: Vec<Fixed> = Vec::new();
     let mut poses: Vec<Vec<f64>> = Vec::new();
     for (index, switch) in lgp.skeleton.switches.iter().enumerate() {
-        let pose_problem = || -> Result<Problem, ProblemError> {
+        let pose_problem = |grip: Grip| -> Result<Problem, ProblemError> {
             let mut problem = base(&frames, 2);
             for (earlier, chosen) in lgp.skeleton.switches.iter().zip(&fixed) {
                 keyframe::modes(&mut problem, earlier, 0, chosen)?;
             }
-            keyframe::add(&mut problem, switch, 1, &Fixed::default())?;
+            keyframe::add_with(&mut problem, switch, 1, &Fixed::default(), grip)?;
             Ok(problem)
         };
-        let problem = pose_problem()?;
+        let problem = pose_problem(Grip::Centre)?;
         // Started at the previous switch's keyframe: consecutive keyframes are near each other
         // (the object just grasped is where the gripper was).
         let guess = match poses.last() {
@@ -399,9 +399,14 @@ impl Attempt {
 ///    it the velocity cost turns it back;
 /// 2. a place at a free spot on its support ([`placement::free_spots`]), the item's centre held
 ///    there: the solver puts the next item where the last one went;
-/// 3. restarts from the rejected solution, every variable moved by up to `RESTART_NOISE`
+/// 3. for a gripper on a planar base, the base moved to standoffs round the target
+///    ([`standoff::standoffs`], [`Starts::standoffs`]);
+/// 4. restarts from the rejected solution, every variable moved by up to `RESTART_NOISE`
 ///    (seeded by the switch: the same plan gives the same restarts), the clearance on from the
-///    start at `RESTART_SCALE`: a solve stuck in a deep overlap starts again from a partial one.
+///    start at `RESTART_SCALE`: a solve stuck in a deep overlap starts again from a partial one;
+/// 5. last, a grasp anywhere on the object's top face ([`Grip::Face`]) from above: the tray
+///    with items standing round its centre is grasped by a free part of its face. Tried after
+///    every other start, so that a grasp they make feasible stays at the face's centre.
 ///
 /// The kept attempt's iterations and seconds include every start's.
 struct Starts<'a> {
@@ -417,7 +422,7 @@ impl Starts<'_> {
     fn run(
         &self,
         attempt: &mut Attempt,
-        pose_problem: &dyn Fn() -> Result<Problem, ProblemError>,
+        pose_problem: &dyn Fn(Grip) -> Result<Problem, ProblemError>,
     ) -> Result<(), ProblemError> {
         let options = &self.settings.options;
         for constraint in &self.switch.constraints {
@@ -430,7 +435,7 @@ impl Starts<'_> {
                 if attempt.bound.feasible {
                     return Ok(());
                 }
-                let mut hinted = pose_problem()?;
+                let mut hinted = pose_problem(Grip::Centre)?;
                 hinted.add(hint)?;
                 let (retried, again) = staged(hinted, self.clearance, 1, self.keyframes, self.guess, options, false)?;
                 self.adopt(attempt, retried, again);
@@ -443,8 +448,9 @@ impl Starts<'_> {
             if attempt.bound.feasible {
                 return Ok(());
             }
+            let problem = pose_problem(Grip::Centre)?;
             let (retried, again) =
-                cleared(pose_problem()?, self.clearance, (1, self.keyframes), RESTART_SCALE, false, &start, options)?;
+                cleared(problem, self.clearance, (1, self.keyframes), RESTART_SCALE, false, &start, options)?;
             self.adopt(attempt, retried, again);
         }
         let mut rng = Rng::new(RESTART_SEED ^ self.index as u64);
@@ -454,8 +460,21 @@ impl Starts<'_> {
             }
             let start: Vec<f64> =
                 attempt.report.x.iter().map(|v| v + rng.uniform(-RESTART_NOISE, RESTART_NOISE)).collect();
+            let problem = pose_problem(Grip::Centre)?;
             let (retried, again) =
-                cleared(pose_problem()?, self.clearance, (1, self.keyframes), RESTART_SCALE, false, &start, options)?;
+                cleared(problem, self.clearance, (1, self.keyframes), RESTART_SCALE, false, &start, options)?;
+            self.adopt(attempt, retried, again);
+        }
+        // Last, a grasp anywhere on the object's top face from above: where the face's centre
+        // is covered (items standing on the tray), the hand takes the object by a free part.
+        for constraint in &self.switch.constraints {
+            if attempt.bound.feasible {
+                return Ok(());
+            }
+            let Constraint::Grasp { gripper, .. } = constraint else { continue };
+            let mut face = pose_problem(Grip::Face)?;
+            face.add(top_grasp(&attempt.problem, gripper)?)?;
+            let (retried, again) = staged(face, self.clearance, 1, self.keyframes, self.guess, options, false)?;
             self.adopt(attempt, retried, again);
         }
         Ok(())

@@ -12,7 +12,7 @@
 use crate::geom::kinematics::Pose;
 use crate::lgp::clearance;
 use crate::lgp::skeleton::{Constraint, Switch};
-use crate::motion::feature::half_height;
+use crate::motion::feature::{half_footprint, half_height};
 use crate::motion::{Feature, Kind, Problem, ProblemError, Term};
 
 /// The scale of every keyframe constraint (KOMO's usual 10 for switch terms).
@@ -71,6 +71,27 @@ pub fn modes(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed
 /// in its support's frame) for P_seq and P_path; without them (P_pose) the grasp's touch and
 /// the rest-on terms on the still-held object choose them.
 pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed) -> Result<(), ProblemError> {
+    add_with(problem, switch, slice, fixed, Grip::Centre)
+}
+
+/// Where a grasp's P_pose puts the gripper's origin on the object's top face.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grip {
+    /// At the face's centre.
+    Centre,
+    /// Anywhere on the face, `FOOTPRINT_MARGIN` inside its edges: a second start for an
+    /// object whose centre is covered (items standing on a tray).
+    Face,
+}
+
+/// [`add`], a grasp without its fixed pose touching where `grip` says.
+pub fn add_with(
+    problem: &mut Problem,
+    switch: &Switch,
+    slice: usize,
+    fixed: &Fixed,
+    grip: Grip,
+) -> Result<(), ProblemError> {
     modes(problem, switch, slice, fixed)?;
     let placement = fixed.placement;
     for constraint in &switch.constraints {
@@ -85,9 +106,19 @@ pub fn add(problem: &mut Problem, switch: &Switch, slice: usize, fixed: &Fixed) 
                     // orientation free: the grasp is KOMO's free stable joint, its relative pose
                     // chosen here. (At the object's centre the hand's shape would reach into the
                     // support under a flat object such as a tray.)
-                    let top = [0.0, 0.0, half_height(&problem.frames, o)];
+                    let top = half_height(&problem.frames, o);
                     let touch = Feature::Position { frame: g, relative_to: Some(o) };
-                    problem.add(term("touch", touch, Kind::Equal).target(&top))?;
+                    match grip {
+                        Grip::Centre => problem.add(term("touch", touch, Kind::Equal).target(&[0.0, 0.0, top]))?,
+                        Grip::Face => {
+                            // Two inequalities, the second scaled by -1: the origin in the face's
+                            // rectangle, at its height.
+                            let [x, y] = half_footprint(&problem.frames, o).map(|h| (h - FOOTPRINT_MARGIN).max(0.0));
+                            problem.add(term("touch", touch.clone(), Kind::Inequal).target(&[x, y, top]))?;
+                            let below = term("touch", touch, Kind::Inequal).scale(-SCALE).target(&[-x, -y, top]);
+                            problem.add(below)?;
+                        }
+                    }
                     continue;
                 }
                 problem.add(

@@ -523,3 +523,37 @@ fn a_release_without_a_rest_on_has_no_skeleton() {
     assert_eq!(failure, SkeletonError::Unsupported { step: 1, action: "(drop pr2R obj0)".into(), kind: "release" });
     assert_eq!(failure.code().code, "E1203");
 }
+
+#[test]
+fn a_tray_with_items_round_its_centre_is_grasped_by_a_free_part_of_its_top_face() {
+    // Serving with five items and the tray: the plan with four on the tray and obj0 served by
+    // hand, which `irsc plan --motion` accepts after the plan with all five on the tray
+    // (docs/benchmarks.md). The items cover the centre of the tray's top face, and the last of
+    // P_pose's second starts grasps it from above off the centre (lgp/bounds.rs, `Grip::Face`).
+    let request = irs::driver::task::Request {
+        files: None,
+        rules: vec![],
+        scenario: Some("n=5,goal_at=dining,tray_at=counter".into()),
+        no_rules: true,
+    };
+    let task = irs::driver::task::load_task(&request).unwrap();
+    let instance = task.instance().unwrap().clone();
+    let mut texts: Vec<String> =
+        (0..5).flat_map(|i| [format!("(pick pr2R obj{i})"), format!("(place pr2R obj{i} tray)")]).collect();
+    texts.extend(
+        ["(pick pr2R obj0)", "(place pr2R obj0 dining_goal)", "(pick pr2R tray)", "(carry pr2R tray dining_goal)"]
+            .map(String::from),
+    );
+    let steps = |texts: &[String]| steps_of(&texts.iter().map(String::as_str).collect::<Vec<_>>());
+    let four = steps(&texts);
+    irs::plan::validate::validate(&task.lowered.ir, &instance, &four).unwrap();
+    let result = run(&task.lowered.ir, &instance, &four, &settings()).unwrap();
+    let poses: Vec<&irs::lgp::BoundReport> = result.reports.iter().filter(|r| r.bound == Bound::Pose).collect();
+    assert_eq!(poses.len(), 14);
+    assert!(poses.iter().all(|r| r.feasible), "{:?}", result.reports);
+    // The gripper on the tray's top face (0.04 thick), off its centre.
+    let gripper_in_tray = result.fixed[12].grasp.unwrap().inverse().translation.vector;
+    assert!((gripper_in_tray.z - 0.02).abs() < 2e-3, "{gripper_in_tray:?}");
+    assert!(gripper_in_tray.xy().norm() > 0.05, "{gripper_in_tray:?}");
+    assert!(gripper_in_tray.x.abs().max(gripper_in_tray.y.abs()) <= 0.18 + 2e-3, "{gripper_in_tray:?}");
+}
