@@ -36,6 +36,8 @@ const RESTART_SEED: u64 = 0x4c47_5021;
 /// A rejected place's free spots tried, and how far apart they are at least (metres).
 const SPOTS: usize = 3;
 const SPOT_SEPARATION: f64 = 0.1;
+/// The penalty's cap in P_seq's third start (the solver's default is 1e4).
+const SEQ_MU_MAX: f64 = 1e6;
 /// A mobile robot's base poses tried around a rejected switch's target, how far apart they are
 /// at least, and how far its trunk stays off every other shape there (metres).
 const STANDOFFS: usize = 4;
@@ -255,6 +257,18 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
             cleared(retried, &clearance, (0, &keyframes), RESTART_SCALE, false, &poses.concat(), &settings.options)?;
         let second = bound_report(Bound::Seq, None, &retried, &again, settings.tolerance);
         attempt.adopt(retried, again, second);
+    }
+    if !attempt.bound.feasible {
+        // A third: the second with the penalty allowed to grow to `SEQ_MU_MAX`. Jointly, a
+        // touch and a clearance pair inside its margin at the same keyframe can stall the
+        // multiplier updates at the default cap with the touch short of its target (pouring's
+        // reach of the glass, 0.7 to 1.0 mm, beside the right arm holding the pitcher).
+        let retried = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
+        let options = Options { mu_max: SEQ_MU_MAX, ..settings.options.clone() };
+        let (retried, again) =
+            cleared(retried, &clearance, (0, &keyframes), RESTART_SCALE, false, &poses.concat(), &options)?;
+        let third = bound_report(Bound::Seq, None, &retried, &again, settings.tolerance);
+        attempt.adopt(retried, again, third);
     }
     let Attempt { report, bound, .. } = attempt;
     let feasible = bound.feasible;

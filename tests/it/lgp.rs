@@ -557,3 +557,30 @@ fn a_tray_with_items_round_its_centre_is_grasped_by_a_free_part_of_its_top_face(
     assert!(gripper_in_tray.xy().norm() > 0.05, "{gripper_in_tray:?}");
     assert!(gripper_in_tray.x.abs().max(gripper_in_tray.y.abs()) <= 0.18 + 2e-3, "{gripper_in_tray:?}");
 }
+
+#[test]
+fn a_joint_solve_stalled_at_the_default_penalty_cap_is_solved_again_with_a_higher_one() {
+    // Pouring with the pitcher, `glasses_at=t1,jug_at=t2`: every switch alone is feasible, and
+    // jointly the left hand's reach of glass0 stops 0.7 mm short beside the right arm holding
+    // the pitcher, from the first and the second start alike, the multiplier updates stalled at
+    // the solver's cap of 1e4; P_seq's third start, the cap at 1e6, reaches it.
+    let request = irs::driver::task::Request {
+        files: Some((
+            crate::cli::root().join("domains/pouring/domain.irsd"),
+            crate::cli::root().join("domains/pouring/pouring.irsp"),
+        )),
+        rules: vec![],
+        scenario: Some("glasses_at=t1,jug_at=t2".into()),
+        no_rules: true,
+    };
+    let task = irs::driver::task::load_task(&request).unwrap();
+    let instance = task.instance().unwrap().clone();
+    let plan =
+        plan_member(&task.lowered.ir, &[], &instance, Strategy::Always, &Options::default()).unwrap().chained.plan;
+    let actions: Vec<String> = plan.iter().map(Step::text).collect();
+    assert_eq!(actions.last().map(String::as_str), Some("(pour pr2L pr2R glass0 pitcher)"));
+    let result = run(&task.lowered.ir, &instance, &plan, &settings()).unwrap();
+    let seq = result.reports.iter().find(|r| r.bound == Bound::Seq).unwrap();
+    assert!(seq.feasible && seq.violation.is_none(), "{:?}", result.reports);
+    assert_eq!(result.keyframes.len(), plan.len());
+}
