@@ -9,7 +9,8 @@
 //! rows against
 //! the checker and finite differences; objects out of reach reported with their constraint and
 //! mode; a direct hand-over from the PR2 to the Panda (both grippers on the object at its
-//! switch, from the path's own poses) and E1204 for a hand-over of an object not held.
+//! switch, from the path's own poses) and E1204 for a hand-over of an object not held; the
+//! tray with four items grasped off the centre of its top face; P_seq's third start.
 
 use irs::decide::Strategy;
 use irs::lgp::bounds::{run, Bound, Lgp, Settings};
