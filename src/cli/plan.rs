@@ -306,7 +306,10 @@ fn run_inner(ctx: &Ctx, args: Args) -> Result<ExitStatus, Fail> {
                     let code = failure.code();
                     Fail::usage(
                         format!("{} {}: motion cannot be planned: {failure}", code.code, code.name),
-                        Some("`--motion` needs a scene whose frames every step's motion constraints name".into()),
+                        Some(format!(
+                            "{}; `irsc explain {}` shows why, an example and its fix",
+                            code.summary, code.code
+                        )),
                     )
                 }
             })?;

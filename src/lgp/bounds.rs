@@ -248,27 +248,23 @@ pub fn run(domain: &ir::Domain, instance: &Instance, plan: &[Step], settings: &S
     let (problem, report) = staged(problem, &clearance, 0, &keyframes, &poses.concat(), &settings.options, false)?;
     let bound = bound_report(Bound::Seq, None, &problem, &report, settings.tolerance);
     let mut attempt = Attempt { problem, report, bound };
-    if !attempt.bound.feasible {
-        // A second start: the P_pose solutions with the clearance on from the start, at the
-        // restarts' scale. The free solve pulls keyframes towards one another along straight
-        // lines, and a mobile base's keyframes on two sides of a table meet inside it.
+    // Then from the P_pose solutions with the clearance on from the start, at the restarts'
+    // scale: the free solve pulls keyframes towards one another along straight lines, and a
+    // mobile base's keyframes on two sides of a table meet inside it. Last the same with the
+    // penalty allowed to grow to `SEQ_MU_MAX`: jointly, a touch and a clearance pair inside its
+    // margin at the same keyframe can stall the multiplier updates at the default cap with the
+    // touch short of its target (pouring's reach of the glass, 0.7 to 1.0 mm, beside the right
+    // arm holding the pitcher).
+    let raised = Options { mu_max: SEQ_MU_MAX, ..settings.options.clone() };
+    for options in [&settings.options, &raised] {
+        if attempt.bound.feasible {
+            break;
+        }
         let retried = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
         let (retried, again) =
-            cleared(retried, &clearance, (0, &keyframes), RESTART_SCALE, false, &poses.concat(), &settings.options)?;
-        let second = bound_report(Bound::Seq, None, &retried, &again, settings.tolerance);
-        attempt.adopt(retried, again, second);
-    }
-    if !attempt.bound.feasible {
-        // A third: the second with the penalty allowed to grow to `SEQ_MU_MAX`. Jointly, a
-        // touch and a clearance pair inside its margin at the same keyframe can stall the
-        // multiplier updates at the default cap with the touch short of its target (pouring's
-        // reach of the glass, 0.7 to 1.0 mm, beside the right arm holding the pitcher).
-        let retried = sequence(&frames, &lgp.skeleton, 1, &fixed)?;
-        let options = Options { mu_max: SEQ_MU_MAX, ..settings.options.clone() };
-        let (retried, again) =
-            cleared(retried, &clearance, (0, &keyframes), RESTART_SCALE, false, &poses.concat(), &options)?;
-        let third = bound_report(Bound::Seq, None, &retried, &again, settings.tolerance);
-        attempt.adopt(retried, again, third);
+            cleared(retried, &clearance, (0, &keyframes), RESTART_SCALE, false, &poses.concat(), options)?;
+        let again_bound = bound_report(Bound::Seq, None, &retried, &again, settings.tolerance);
+        attempt.adopt(retried, again, again_bound);
     }
     let Attempt { report, bound, .. } = attempt;
     let feasible = bound.feasible;

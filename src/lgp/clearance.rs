@@ -2,8 +2,8 @@
 //! kept `MARGIN` apart at every slice (KOMO's collision inequalities, one row a pair), except
 //! the pairs the skeleton's constraints make touch.
 //!
-//! A gripper and the object it grasps, releases or reaches touch by definition (its shape is
-//! the hand's envelope around the object), so that pair is left out on the whole path; a
+//! A gripper and the object it grasps, releases, reaches or hands over (giver and taker) touch
+//! by definition (its shape is the hand's envelope around the object), so that pair is left out on the whole path; a
 //! placed object and its support touch at the placement's keyframe, so that pair is left out
 //! at that slice only (before it, the held object is kept off the support like any other
 //! pair), and so is an object picked up again from where a release put it at the grasp's

@@ -111,12 +111,11 @@ pub fn add_with(
                     match grip {
                         Grip::Centre => problem.add(term("touch", touch, Kind::Equal).target(&[0.0, 0.0, top]))?,
                         Grip::Face => {
-                            // Two inequalities, the second scaled by -1: the origin in the face's
-                            // rectangle, at its height.
+                            // The origin in the face's rectangle, at its height.
                             let [x, y] = half_footprint(&problem.frames, o).map(|h| (h - FOOTPRINT_MARGIN).max(0.0));
-                            problem.add(term("touch", touch.clone(), Kind::Inequal).target(&[x, y, top]))?;
-                            let below = term("touch", touch, Kind::Inequal).scale(-SCALE).target(&[-x, -y, top]);
-                            problem.add(below)?;
+                            for side in between(&term("touch", touch, Kind::Inequal), [-x, -y, top], [x, y, top]) {
+                                problem.add(side)?;
+                            }
                         }
                     }
                     continue;
@@ -145,12 +144,14 @@ pub fn add_with(
                     // bottom face by the optimiser's clearance, so that it can put the object
                     // down: a grasp chosen without it reaches below the object, clear of the
                     // giver's hand on the top face, and no later pose of the arm lifts it out
-                    // of the support. Inequalities scaled by -1 bound from below.
+                    // of the support.
                     let half = half_height(&problem.frames, o);
                     let band = HAND_OVER_BAND * half;
-                    let touch = Feature::Position { frame: t, relative_to: Some(o) };
-                    problem.add(term("taker touch", touch.clone(), Kind::Inequal).target(&[0.0, 0.0, band]))?;
-                    problem.add(term("taker touch", touch, Kind::Inequal).scale(-SCALE).target(&[0.0, 0.0, -band]))?;
+                    let touch =
+                        term("taker touch", Feature::Position { frame: t, relative_to: Some(o) }, Kind::Inequal);
+                    for side in between(&touch, [0.0, 0.0, -band], [0.0, 0.0, band]) {
+                        problem.add(side)?;
+                    }
                     problem.add(term("upright", Feature::Upright { frame: o }, Kind::Equal))?;
                     for corner in corners(problem, t) {
                         let feature =
@@ -196,6 +197,13 @@ pub fn add_with(
         }
     }
     Ok(())
+}
+
+/// An inequality term twice, holding each row of its feature between `lo` and `hi`: as it is
+/// (≤ `hi`) and scaled by −1 (≥ `lo`).
+fn between(term: &Term, lo: [f64; 3], hi: [f64; 3]) -> [Term; 2] {
+    let above = Term { scale: -term.scale, ..term.clone() }.target(&lo);
+    [term.clone().target(&hi), above]
 }
 
 /// The corners of the bounding boxes of `frame`'s shapes, in its coordinates.

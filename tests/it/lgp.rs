@@ -32,6 +32,20 @@ fn planned(task: &str, strategy: Strategy) -> (irs::driver::task::Task, Instance
     (task_files, instance, plan)
 }
 
+/// A bundled task with the member `scenario` names (`n=5,goal_at=dining`), without rules.
+fn member(task: &str, scenario: &str) -> (irs::driver::task::Task, Instance) {
+    let dir = crate::cli::root().join("domains").join(task);
+    let request = irs::driver::task::Request {
+        files: Some((dir.join("domain.irsd"), dir.join(format!("{task}.irsp")))),
+        rules: vec![],
+        scenario: Some(scenario.into()),
+        no_rules: true,
+    };
+    let task = irs::driver::task::load_task(&request).unwrap();
+    let instance = task.instance().unwrap().clone();
+    (task, instance)
+}
+
 /// Small P_path slices keep the debug build fast.
 fn settings() -> Settings {
     Settings { steps: 5, ..Settings::default() }
@@ -531,14 +545,7 @@ fn a_tray_with_items_round_its_centre_is_grasped_by_a_free_part_of_its_top_face(
     // hand, which `irsc plan --motion` accepts after the plan with all five on the tray
     // (docs/benchmarks.md). The items cover the centre of the tray's top face, and the last of
     // P_pose's second starts grasps it from above off the centre (lgp/bounds.rs, `Grip::Face`).
-    let request = irs::driver::task::Request {
-        files: None,
-        rules: vec![],
-        scenario: Some("n=5,goal_at=dining,tray_at=counter".into()),
-        no_rules: true,
-    };
-    let task = irs::driver::task::load_task(&request).unwrap();
-    let instance = task.instance().unwrap().clone();
+    let (task, instance) = member("serving", "n=5,goal_at=dining,tray_at=counter");
     let mut texts: Vec<String> =
         (0..5).flat_map(|i| [format!("(pick pr2R obj{i})"), format!("(place pr2R obj{i} tray)")]).collect();
     texts.extend(
@@ -565,17 +572,7 @@ fn a_joint_solve_stalled_at_the_default_penalty_cap_is_solved_again_with_a_highe
     // jointly the left hand's reach of glass0 stops 0.7 mm short beside the right arm holding
     // the pitcher, from the first and the second start alike, the multiplier updates stalled at
     // the solver's cap of 1e4; P_seq's third start, the cap at 1e6, reaches it.
-    let request = irs::driver::task::Request {
-        files: Some((
-            crate::cli::root().join("domains/pouring/domain.irsd"),
-            crate::cli::root().join("domains/pouring/pouring.irsp"),
-        )),
-        rules: vec![],
-        scenario: Some("glasses_at=t1,jug_at=t2".into()),
-        no_rules: true,
-    };
-    let task = irs::driver::task::load_task(&request).unwrap();
-    let instance = task.instance().unwrap().clone();
+    let (task, instance) = member("pouring", "glasses_at=t1,jug_at=t2");
     let plan =
         plan_member(&task.lowered.ir, &[], &instance, Strategy::Always, &Options::default()).unwrap().chained.plan;
     let actions: Vec<String> = plan.iter().map(Step::text).collect();

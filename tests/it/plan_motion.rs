@@ -509,6 +509,27 @@ fn plan_motion_hands_an_item_from_the_pr2_to_the_panda_on_a_checked_path() {
     assert_checked(&instance, &lowered.ir, &value);
 }
 
+#[test]
+fn plan_motion_of_a_hand_over_of_an_object_never_taken_exits_2_with_e1204() {
+    // A `give` whose precondition does not ask the giver to hold the item: the search gives
+    // obj0 straight away, and the plan has no skeleton.
+    let sandbox = Sandbox::new("plan-motion-not-held");
+    let domain = crate::lgp::given_domain().replace("pre holding(g, o) and not busy(h)", "pre not busy(h)");
+    sandbox.write("give/domain.irsd", domain);
+    sandbox.write("give/handover.irsp", crate::lgp::given_problem("goal holding(panda_gripper, obj0)"));
+    let run =
+        sandbox.run(&["plan", "give/domain.irsd", "give/handover.irsp", "--motion", "--scenario", "objects_at=s"]);
+    assert_eq!(run.code, 2, "{}{}", run.stdout, run.stderr);
+    assert!(run.stderr.contains("E1204 lgp-not-held"), "{}", run.stderr);
+    assert!(run.stderr.contains("`pr2R` lets go of `obj0`, which it does not hold there"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("help: a release or hand-over lets go of an object its gripper does not hold"),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("`irsc explain E1204`"), "{}", run.stderr);
+}
+
 /// The bundled serving files in the sandbox, every item floating 3 m above the counter.
 fn raised_serving(sandbox: &Sandbox) {
     sandbox.copy("domains/serving/domain.irsd");
